@@ -1,0 +1,125 @@
+"""The blade-model interface and its registry.
+
+A blade model is one file in ``analytic/blades/`` holding one subclass of :class:`BladeModel`,
+decorated with :func:`register`. It describes a single blade in its root frame (the hub frame
+turned by the blade's azimuth); :mod:`analytic.derive` composes it with the fuselage motion,
+the interblade elements and Lagrange's equations, so a new model needs nothing else in
+``analytic/`` to change. ``tests/test_blade_contract.py`` runs every registered model through
+the same checks (positive-definite mass matrix, zero state an equilibrium, the rotating-flap
+frequency nu^2 = 1 + e S*/I_b + K_beta*, the Omega -> 0 limit).
+"""
+
+from __future__ import annotations
+
+import inspect
+from abc import ABC, abstractmethod
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, ClassVar
+
+if TYPE_CHECKING:  # SymPy is imported only when deriving, never on a warm start
+    import numpy as np
+    import sympy as sp
+
+    from analytic.kinematics import Coordinate, Frame
+    from analytic.params import RotorBodyParameters
+
+
+class BladeModel(ABC):
+    """One blade, described in its root frame, for the symbolic derivation.
+
+    Class attributes
+    ----------------
+    name : str
+        Registry key (``--set blade_model=NAME`` in a later issue).
+    dof_names : tuple of str
+        Names of the blade's generalised coordinates, e.g. ``("beta", "xi")``.
+    dof_kinds : tuple of str
+        ``"flap"`` or ``"lag"`` for each coordinate: which multiblade family it belongs to.
+    parameter_names : tuple of str
+        Names of the blade's symbolic parameters, in the order ``parameter_values`` returns them.
+    """
+
+    name: ClassVar[str]
+    dof_names: ClassVar[tuple[str, ...]]
+    dof_kinds: ClassVar[tuple[str, ...]]
+    parameter_names: ClassVar[tuple[str, ...]]
+
+    @abstractmethod
+    def inertia(
+        self, frame: Frame, q: Sequence[Coordinate], p: dict[str, sp.Symbol]
+    ) -> tuple[list[sp.Matrix], sp.Matrix]:
+        """Inertial vectors r_a and a symmetric matrix m_ab with T = sum m_ab r_a'.r_b' / 2.
+
+        The kinetic energy per I_b Omega^2 of the blade whose root frame is ``frame``, in the
+        form from which :mod:`analytic.derive` takes Lagrange's equations without squaring T:
+        ``d/dt dT/dq' - dT/dq = sum_ab m_ab r_b''.dr_a/dq``. A rigid blade has two vectors
+        (hinge position and span direction); a discretised elastic blade has one per station.
+        """
+
+    @abstractmethod
+    def potential_energy(self, q: Sequence[Coordinate], p: dict[str, sp.Symbol]) -> sp.Expr:
+        """Structural potential energy per I_b Omega^2 (root springs, bending)."""
+
+    @abstractmethod
+    def dissipation(self, q: Sequence[Coordinate], p: dict[str, sp.Symbol]) -> sp.Expr:
+        """Rayleigh dissipation function per I_b Omega (root dampers, structural damping)."""
+
+    @abstractmethod
+    def attachment_point(
+        self, q: Sequence[Coordinate], p: dict[str, sp.Symbol], station: sp.Expr
+    ) -> sp.Matrix:
+        """Root-frame position of the material point at distance ``station`` from the hinge."""
+
+    @abstractmethod
+    def parameter_values(
+        self, params: RotorBodyParameters, pitch: np.ndarray | float = 0.0
+    ) -> tuple[np.ndarray | float, ...]:
+        """Numerical values of ``parameter_names`` for a parameter set and blade pitch (rad)."""
+
+    @classmethod
+    def definition_files(cls) -> tuple[Path, ...]:
+        """Files whose text defines the model (hashed to key the generated-code cache)."""
+        return (Path(inspect.getfile(cls)),)
+
+
+_REGISTRY: dict[str, type[BladeModel]] = {}
+
+
+def register(cls: type[BladeModel]) -> type[BladeModel]:
+    """Class decorator: add a blade model to the registry under ``cls.name``."""
+    if cls.name in _REGISTRY and _REGISTRY[cls.name] is not cls:
+        raise ValueError(f"blade model name {cls.name!r} is registered twice")
+    if len(cls.dof_names) != len(cls.dof_kinds):
+        raise ValueError(f"blade model {cls.name!r}: dof_names and dof_kinds differ in length")
+    _REGISTRY[cls.name] = cls
+    return cls
+
+
+def get_blade_model(name: str) -> BladeModel:
+    """An instance of the registered blade model ``name`` (ValueError naming the choices)."""
+    _load_builtin_models()
+    try:
+        return _REGISTRY[name]()
+    except KeyError:
+        raise ValueError(
+            f"blade_model={name!r} is unknown: valid are {', '.join(sorted(_REGISTRY))}"
+        ) from None
+
+
+def registered_models() -> tuple[str, ...]:
+    """Names of all registered blade models."""
+    _load_builtin_models()
+    return tuple(sorted(_REGISTRY))
+
+
+def _load_builtin_models() -> None:
+    # Importing a model file registers it; every module in this folder but base.py is a model.
+    import importlib
+    import pkgutil
+
+    import analytic.blades as package
+
+    for info in pkgutil.iter_modules(package.__path__):
+        if info.name != "base":
+            importlib.import_module(f"{package.__name__}.{info.name}")

@@ -1,0 +1,89 @@
+"""Multiblade coordinates for any number of blades (CONVENTIONS.md).
+
+For each blade coordinate family (flap beta, lag xi) the rotating coordinates of the Nb blades
+are ``x_k = x_0 + sum_n (x_nc cos n psi_k + x_ns sin n psi_k) + x_d (-1)^(k-1)``, n from 1 to
+(Nb - 1) // 2, the differential x_d for even Nb only; inversely ``x_0 = (1/Nb) sum x_k``,
+``x_nc = (2/Nb) sum x_k cos n psi_k``, ``x_ns = (2/Nb) sum x_k sin n psi_k``,
+``x_d = (1/Nb) sum (-1)^(k-1) x_k`` (Johnson, *Helicopter Theory*, 1980, sec. 8.4). Body
+coordinates pass through unchanged.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class MultibladeCoordinate:
+    """One fixed-frame coordinate: family (flap/lag/body name), kind and harmonic."""
+
+    family: str  # "flap", "lag", or a body coordinate name ("pitch", "roll")
+    kind: str  # "collective", "cos", "sin", "differential", "body"
+    harmonic: int = 0
+
+    @property
+    def name(self) -> str:
+        if self.kind == "body":
+            return self.family
+        symbol = {"flap": "beta", "lag": "xi"}.get(self.family, self.family)
+        suffix = {"collective": "0", "differential": "d"}.get(self.kind)
+        if suffix is None:
+            suffix = f"{self.harmonic}{'c' if self.kind == 'cos' else 's'}"
+        return f"{symbol}_{suffix}"
+
+
+def cyclic_harmonics(n_blades: int) -> range:
+    """Harmonics n of the cyclic pairs: 1 <= n < Nb / 2."""
+    return range(1, (n_blades - 1) // 2 + 1)
+
+
+def coordinates(
+    n_blades: int, blade_kinds: tuple[str, ...], body: tuple[str, ...] = ()
+) -> list[MultibladeCoordinate]:
+    """The fixed-frame coordinates in the order of :func:`transformation` columns.
+
+    For each blade dof d (kind ``blade_kinds[d]``): collective, (cos, sin) per harmonic,
+    differential (even Nb); then the body coordinates.
+    """
+    out: list[MultibladeCoordinate] = []
+    for kind in blade_kinds:
+        out.append(MultibladeCoordinate(kind, "collective"))
+        for n in cyclic_harmonics(n_blades):
+            out.append(MultibladeCoordinate(kind, "cos", n))
+            out.append(MultibladeCoordinate(kind, "sin", n))
+        if n_blades % 2 == 0:
+            out.append(MultibladeCoordinate(kind, "differential", n_blades // 2))
+    out.extend(MultibladeCoordinate(name, "body") for name in body)
+    return out
+
+
+def transformation(
+    azimuths: np.ndarray, blade_kinds: tuple[str, ...], n_body: int, order: int = 0
+) -> np.ndarray:
+    """``d^order T / d psi^order`` of ``q = T(psi) y`` (rotating from fixed-frame coordinates).
+
+    ``azimuths`` are the Nb blade azimuths psi_k; rows follow the rotating layout of
+    :class:`analytic.system.RotorBodySystem` (blade-major, then body), columns
+    :func:`coordinates`.
+    """
+    psi = np.asarray(azimuths, dtype=float)
+    nb, nd = psi.size, len(blade_kinds)
+    blade_columns = [np.ones(nb) if order == 0 else np.zeros(nb)]
+    for n in cyclic_harmonics(nb):
+        # d^k/dpsi^k of cos(n psi) = n^k cos(n psi + k pi / 2); likewise sin.
+        blade_columns.append(n**order * np.cos(n * psi + order * math.pi / 2))
+        blade_columns.append(n**order * np.sin(n * psi + order * math.pi / 2))
+    if nb % 2 == 0:
+        sign = (-1.0) ** np.arange(nb)
+        blade_columns.append(sign if order == 0 else np.zeros(nb))
+    per_family = np.column_stack(blade_columns)  # (Nb, Nb)
+    n = nb * nd + n_body
+    t = np.zeros((n, n))
+    for d in range(nd):
+        t[np.arange(nb) * nd + d, d * nb : (d + 1) * nb] = per_family
+    if n_body and order == 0:
+        t[nb * nd :, nb * nd :] = np.eye(n_body)
+    return t

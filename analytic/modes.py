@@ -1,0 +1,278 @@
+"""In-vacuo modes about the zero state in multiblade coordinates, labelled per CONVENTIONS.md.
+
+Linearise the rotating-coordinate equations ``M q'' + C q' + K q = 0`` about the zero state,
+substitute ``q = T(psi) y`` (:mod:`analytic.mbc`)::
+
+    M T y'' + (2 M T' + C T) y' + (M T'' + C T' + K T) y = 0,   T' = dT/dtau = Omega_R dT/dpsi
+
+and premultiply by T^-1. For an isotropic rotor (Nb >= 3) the result does not depend on the
+azimuth; this is checked at a second azimuth and a periodic system is refused (its modes need
+the Floquet analysis of the stability engine). The eigenvalues s of the first-order form are
+the characteristic exponents per rev: ``real = Re s`` (> 0 unstable) and the fixed-frame
+``frequency = |Im s|``, one entry per conjugate pair.
+
+Labels: each eigenvector's energy-weighted content (``diag(T^T M T) |y|^2``, normalised) is
+split among the labels; a cyclic pair's content is split into its forward and backward whirl
+components, ``y_c + i y_s = A e^{i w t} + B e^{-i w t}``. A whirl of signed fixed-frame
+frequency w on harmonic n is progressive if ``w > n Omega_R`` and regressive otherwise (the
+rotating frequency nu = |w - n Omega_R|, regressive at |n Omega_R - nu|, progressive at
+n Omega_R + nu). Each label then goes to one eigenvalue pair by a maximum-content assignment.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+from analytic import mbc
+from analytic.params import RotorBodyParameters
+from analytic.system import RotorBodySystem
+
+BODY_LABELS = {"pitch": "body pitch", "roll": "body roll"}
+_INVARIANCE_TOLERANCE = 1e-9
+
+
+class PeriodicSystemError(ValueError):
+    """The multiblade system still depends on azimuth (Nb = 2 with body motion, anisotropy)."""
+
+
+@dataclass(frozen=True)
+class Mode:
+    """One eigenvalue pair of the linearised system.
+
+    Attributes
+    ----------
+    label : str
+        Mode name (CONVENTIONS.md), e.g. ``"lag regressive"``.
+    frequency : float
+        Fixed-frame frequency |Im s|, per rev.
+    real : float
+        Re s, per rev (> 0 unstable): the mode's damping in the paper's sense.
+    damping_ratio : float
+        -Re s / |s|.
+    content : dict
+        Energy-weighted content by label, fractions summing to 1.
+    eigenvalue : complex
+        s with Im s >= 0.
+    shape : ndarray
+        Eigenvector in multiblade coordinates (order of :func:`analytic.mbc.coordinates`).
+    """
+
+    label: str
+    frequency: float
+    real: float
+    damping_ratio: float
+    content: dict[str, float]
+    eigenvalue: complex
+    shape: np.ndarray = field(repr=False)
+
+    def to_dict(self) -> dict:
+        return {
+            "label": self.label,
+            "frequency": self.frequency,
+            "real": self.real,
+            "damping_ratio": self.damping_ratio,
+            "content": dict(self.content),
+        }
+
+
+@dataclass(frozen=True)
+class ModeSet:
+    """The labelled modes of one configuration and condition."""
+
+    parameters: RotorBodyParameters
+    condition: str
+    modes: tuple[Mode, ...]
+    coordinates: tuple[mbc.MultibladeCoordinate, ...] = field(repr=False)
+
+    def __getitem__(self, label: str) -> Mode:
+        for mode in self.modes:
+            if mode.label == label:
+                return mode
+        raise KeyError(f"no mode labelled {label!r}: have {', '.join(self.labels)}")
+
+    @property
+    def labels(self) -> tuple[str, ...]:
+        return tuple(m.label for m in self.modes)
+
+    @property
+    def max_real(self) -> float:
+        """Largest real part (per rev): > 0 means the configuration is unstable."""
+        return max(m.real for m in self.modes)
+
+    def to_dict(self) -> dict:
+        return {
+            "parameters": self.parameters.as_dict(),
+            "condition": self.condition,
+            "modes": [m.to_dict() for m in self.modes],
+        }
+
+
+def mode_labels(n_blades: int, blade_kinds: tuple[str, ...], body: tuple[str, ...]) -> list[str]:
+    """Every label of a configuration, one per multiblade coordinate (CONVENTIONS.md)."""
+    labels = []
+    for kind in blade_kinds:
+        labels.append(f"{kind} collective")
+        for n in mbc.cyclic_harmonics(n_blades):
+            prefix = kind if n == 1 else f"{kind} cyclic{n}"
+            labels += [f"{prefix} regressive", f"{prefix} progressive"]
+        if n_blades % 2 == 0:
+            labels.append(f"{kind} differential")
+    labels += [BODY_LABELS[b] for b in body]
+    return labels
+
+
+def multiblade_system(system: RotorBodySystem, tau=0.0):
+    """(M, C, K) in multiblade coordinates at time(s) tau, premultiplied by T^-1, and T^T M T.
+
+    ``tau`` may be an array: every output then has a leading time axis.
+    """
+    tau = np.asarray(tau, dtype=float)
+    psi = system.azimuths(tau)
+    kinds = system.model.dof_kinds
+    nbody = system.body_dofs
+    omega = system.params.rotor_speed
+    lin = system.linearize(tau)
+    outputs = []
+    for k in np.ndindex(tau.shape):
+        t0 = mbc.transformation(psi[k], kinds, nbody, 0)
+        t1 = omega * mbc.transformation(psi[k], kinds, nbody, 1)
+        t2 = omega**2 * mbc.transformation(psi[k], kinds, nbody, 2)
+        m, c, s = lin.mass[k], lin.damping[k], lin.stiffness[k]
+        inverse = np.linalg.inv(t0)
+        outputs.append(
+            (
+                inverse @ m @ t0,
+                inverse @ (2.0 * m @ t1 + c @ t0),
+                inverse @ (m @ t2 + c @ t1 + s @ t0),
+                t0.T @ m @ t0,
+            )
+        )
+    return tuple(np.array(x).reshape(*tau.shape, *x[0].shape) for x in zip(*outputs, strict=True))
+
+
+def in_vacuo_modes(
+    params: RotorBodyParameters,
+    condition: str = "ground",
+    ordering: str = "eps2",
+    blade_model: str = "rigid",
+) -> ModeSet:
+    """Labelled modes of the linearised in-vacuo system about the zero state.
+
+    Parameters
+    ----------
+    params : RotorBodyParameters
+        Configuration; ``lock_number`` must be 0 (aerodynamics come with trim).
+    condition : {"clamped", "ground"}
+        Body fixed, or on its ground springs.
+    ordering : {"eps2", "exact"}
+        Both give the same linearisation about the zero state.
+    """
+    system = RotorBodySystem(params, condition, blade_model=blade_model, ordering=ordering)
+    return modes_of(system)
+
+
+def modes_of(system: RotorBodySystem) -> ModeSet:
+    """Modes of an assembled system about its zero state (time-invariant in MBC)."""
+    probe = 0.6180339887 / system.params.rotor_speed  # a generic second azimuth
+    masses, dampings, stiffnesses, energies = multiblade_system(system, np.array([0.0, probe]))
+    mass, damping, stiffness, energy = masses[0], dampings[0], stiffnesses[0], energies[0]
+    scale = max(np.abs(stiffness).max(), np.abs(mass).max(), 1.0)
+    drift = max(np.abs(x[0] - x[1]).max() for x in (masses, dampings, stiffnesses))
+    if drift > _INVARIANCE_TOLERANCE * scale:
+        raise PeriodicSystemError(
+            f"the multiblade equations vary with azimuth (change {drift:.3g}) for "
+            f"n_blades={system.n_blades} in condition {system.condition!r}: their modes need "
+            "a Floquet analysis (valid here: isotropic rotors with n_blades >= 3, or the "
+            "clamped condition)"
+        )
+    n = system.n_dofs
+    minv = np.linalg.inv(mass)
+    state = np.block([[np.zeros((n, n)), np.eye(n)], [-minv @ stiffness, -minv @ damping]])
+    values, vectors = np.linalg.eig(state)
+    keep = values.imag >= -1e-10 * np.maximum(1.0, np.abs(values))
+    values, shapes = values[keep], vectors[:n, keep]
+    coords = mbc.coordinates(system.n_blades, system.model.dof_kinds, _body_names(system))
+    labels = mode_labels(system.n_blades, system.model.dof_kinds, _body_names(system))
+    weights = np.real(np.diag(energy))
+    content = np.array(
+        [
+            _content(shapes[:, j], values[j], coords, weights, labels, system.params.rotor_speed)
+            for j in range(values.size)
+        ]
+    )
+    label_of = _assign(content, labels, values.real)
+    modes = []
+    for j in np.argsort([labels.index(label_of[j]) for j in range(values.size)], kind="stable"):
+        s = complex(values[j])
+        s = complex(s.real, abs(s.imag))
+        modes.append(
+            Mode(
+                label=label_of[j],
+                frequency=abs(s.imag),
+                real=s.real,
+                damping_ratio=-s.real / abs(s) if abs(s) > 0 else 0.0,
+                content={lab: float(c) for lab, c in zip(labels, content[j], strict=True) if c > 0},
+                eigenvalue=s,
+                shape=shapes[:, j],
+            )
+        )
+    return ModeSet(system.params, system.condition, tuple(modes), tuple(coords))
+
+
+def _body_names(system: RotorBodySystem) -> tuple[str, ...]:
+    return ("pitch", "roll") if system.body_dofs else ()
+
+
+def _content(shape, value, coords, weights, labels, rotor_speed) -> np.ndarray:
+    """Energy-weighted content of one eigenvector, split among the labels."""
+    share = np.zeros(len(labels))
+    omega = abs(value.imag)
+    energy = weights * np.abs(shape) ** 2
+    if value.imag < 0:
+        shape = shape.conj()
+    for i, c in enumerate(coords):
+        if c.kind in ("collective", "differential"):
+            share[labels.index(f"{c.family} {c.kind}")] += energy[i]
+        elif c.kind == "body":
+            share[labels.index(BODY_LABELS[c.family])] += energy[i]
+        elif c.kind == "cos":
+            a, b = shape[i], shape[i + 1]  # the sin partner follows its cos
+            pair = energy[i] + energy[i + 1]
+            forward = abs(a + 1j * b) ** 2
+            backward = abs(np.conj(a) + 1j * np.conj(b)) ** 2
+            total = forward + backward
+            prefix = c.family if c.harmonic == 1 else f"{c.family} cyclic{c.harmonic}"
+            regressive = labels.index(f"{prefix} regressive")
+            progressive = labels.index(f"{prefix} progressive")
+            f_share = forward / total if total > 0 else 0.0
+            forward_label = progressive if omega > c.harmonic * rotor_speed else regressive
+            share[forward_label] += pair * f_share
+            share[regressive] += pair * (1.0 - f_share)
+    total = share.sum()
+    return share / total if total > 0 else share
+
+
+def _assign(content: np.ndarray, labels: list[str], real: np.ndarray) -> list[str]:
+    """One label per eigenvalue pair, maximising the total content (Hungarian algorithm).
+
+    An undamped coalescence (flutter) gives two eigenvalues with the same frequency, opposite
+    real parts and identical content, which no content measure can tell apart; by convention
+    the rotor label goes to the less stable one (ground resonance is reported as an
+    instability of the lag regressive mode, as in the paper).
+    """
+    order = np.argsort(-real, kind="stable")  # ties resolve toward the least stable first
+    rows, cols = linear_sum_assignment(-content[order])
+    out = [labels[int(np.argmax(content[j]))] for j in range(content.shape[0])]
+    for r, c in zip(rows, cols, strict=True):
+        out[order[r]] = labels[c]
+    is_body = [label in BODY_LABELS.values() for label in out]
+    for i in range(len(out)):
+        for j in range(len(out)):
+            twins = np.abs(content[i] - content[j]).max() < 1e-6
+            if twins and is_body[i] and not is_body[j] and real[i] > real[j]:
+                out[i], out[j] = out[j], out[i]
+                is_body[i], is_body[j] = is_body[j], is_body[i]
+    return out

@@ -1,0 +1,204 @@
+"""The Nb-bladed rotor-body system, assembled numerically from the generated components.
+
+State layout (rotating blade coordinates): ``q = [blade 1 dofs, ..., blade Nb dofs, body]``,
+blade k's dof d at ``k * nd + d`` (``nd`` = the blade model's dofs, (beta, xi) for the rigid
+blade), then ``alpha_p, alpha_r`` for the ground condition; ``clamped`` has no body dofs (the
+body held at zero). Blade k (1-based) is at azimuth ``psi_k = Omega_R tau + 2 pi (k - 1) / Nb``;
+element k joins blades k and k + 1 (cyclically).
+
+The residual is ``F(tau, q, q', q'') = 0`` with time tau = Omega t (nominal Omega). Its
+derivatives (mass ``dF/dq''``, damping ``dF/dq'``, stiffness ``dF/dq``) are taken by the
+complex step ``dF/dx = Im F(x + i h) / h`` with h = 1e-30 on each component (Squire & Trapp,
+SIAM Review 40(1), 1998): exact to round-off, all perturbations in one vectorised call.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cached_property
+from typing import Literal
+
+import numpy as np
+
+from analytic.blades import get_blade_model
+from analytic.codegen import GeneratedModel, load_model
+from analytic.params import RotorBodyParameters
+
+Condition = Literal["clamped", "ground"]
+CONDITIONS: tuple[str, ...] = ("clamped", "ground")
+_STEP = 1e-30
+
+
+class AerodynamicsNotAvailable(ValueError):
+    """lock_number > 0 was asked for before the aerodynamics exist."""
+
+
+@dataclass(frozen=True)
+class LinearSystem:
+    """``M q'' + C q' + K q = 0`` at one instant, rotating blade coordinates."""
+
+    mass: np.ndarray
+    damping: np.ndarray
+    stiffness: np.ndarray
+
+
+class RotorBodySystem:
+    """Residual and linearisation of the rotor-body equations for one parameter set.
+
+    Parameters
+    ----------
+    params : RotorBodyParameters
+        The configuration (``lock_number`` must be 0 until the aerodynamics exist).
+    condition : {"clamped", "ground"}
+        ``clamped``: isolated rotor, body fixed. ``ground``: body on its ground springs.
+    blade_model : str
+        A registered blade model (:func:`analytic.blades.registered_models`).
+    ordering : {"eps2", "exact"}
+        The paper's second-order equations or the unordered ones.
+    """
+
+    def __init__(
+        self,
+        params: RotorBodyParameters,
+        condition: Condition = "ground",
+        blade_model: str = "rigid",
+        ordering: str = "eps2",
+    ) -> None:
+        if condition not in CONDITIONS:
+            raise ValueError(f"condition={condition!r} is unknown: valid are {', '.join(CONDITIONS)}")
+        if params.lock_number > 0.0:
+            raise AerodynamicsNotAvailable(
+                f"parameter lock_number={params.lock_number!r} asks for aerodynamics, which are "
+                "not implemented yet: valid range is lock_number = 0 (in vacuo); "
+                "use --set lock_number=0"
+            )
+        self.params = params
+        self.condition = condition
+        self.model = get_blade_model(blade_model)
+        self.generated: GeneratedModel = load_model(blade_model, ordering)
+        self.n_blades = params.n_blades
+        self.blade_dofs = len(self.model.dof_names)
+        self.body_dofs = 2 if condition == "ground" else 0
+        self.n_dofs = self.n_blades * self.blade_dofs + self.body_dofs
+        nb = self.n_blades
+        self.element_first = np.arange(params.n_elements)
+        self.element_second = (self.element_first + 1) % nb
+
+    # -------------------------------------------------------------------- parameters
+    def _parameters(self, component: str) -> tuple:
+        p = self.params
+        values = dict(zip(self.model.parameter_names, self.model.parameter_values(p), strict=True))
+        values.update(h_f=p.hub_height, X_cg=p.cg_offset, Omega_R=p.rotor_speed)
+        values.update(
+            h=p.interblade_attachment,
+            L0=p.interblade_length,
+            w_h2=p.interblade_stiffness**2,
+            c_IB=p.interblade_damping_coefficient,
+            m_IB=p.interblade_mass,
+        )
+        values.update(
+            I_xx=p.roll_inertia,
+            I_yy=p.pitch_inertia,
+            I_zz=p.yaw_inertia,
+            I_xz=p.product_inertia,
+            K_p=p.pitch_frequency**2 * p.pitch_inertia,
+            K_r=p.roll_frequency**2 * p.roll_inertia,
+            C_p=2.0 * p.pitch_damping * p.pitch_frequency * p.pitch_inertia,
+            C_r=2.0 * p.roll_damping * p.roll_frequency * p.roll_inertia,
+        )
+        return tuple(values[name] for name in self.generated.parameters(component))
+
+    def azimuths(self, tau: np.ndarray | float) -> np.ndarray:
+        """Blade azimuths psi_k = Omega_R tau + 2 pi (k - 1) / Nb, shape (..., Nb)."""
+        tau = np.asarray(tau, dtype=float)
+        phase = 2.0 * math.pi * np.arange(self.n_blades) / self.n_blades
+        return self.params.rotor_speed * tau[..., None] + phase
+
+    # ---------------------------------------------------------------- index bookkeeping
+    @cached_property
+    def _layout(self) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+        """Per component: global index of each coordinate (rows, coords; -1 = held at zero)
+        and the blade index whose azimuth it takes."""
+        nd, nb = self.blade_dofs, self.n_blades
+        names = self.model.dof_names
+        body = {"alpha_p": 0, "alpha_r": 1}
+        layouts = {}
+        for component in ("blade", "element", "element_mass", "fuselage"):
+            if component == "blade":
+                first, second = np.arange(nb), np.arange(nb)
+            elif component == "fuselage":
+                first = second = np.zeros(1, dtype=int)
+            else:
+                first, second = self.element_first, self.element_second
+            columns = []
+            for name in self.generated.coordinates(component):
+                if name in body:
+                    k = nb * nd + body[name] if self.body_dofs else -1
+                    columns.append(np.full(first.size, k))
+                elif name in names:
+                    columns.append(first * nd + names.index(name))
+                else:  # the neighbour's coordinate, name + "_n"
+                    columns.append(second * nd + names.index(name.removesuffix("_n")))
+            layouts[component] = (np.column_stack(columns), first)
+        return layouts
+
+    @cached_property
+    def _active_components(self) -> list[tuple[str, tuple]]:
+        p = self.params
+        active = [("blade", self._parameters("blade"))]
+        if p.interblade_stiffness or p.interblade_damping:
+            active.append(("element", self._parameters("element")))
+        if p.interblade_mass:
+            active.append(("element_mass", self._parameters("element_mass")))
+        if self.body_dofs:
+            active.append(("fuselage", self._parameters("fuselage")))
+        return active
+
+    # ------------------------------------------------------------------ evaluation
+    def residual(self, tau, q, qd, qdd) -> np.ndarray:
+        """F(tau, q, q', q''), shape (..., n_dofs); zero on a solution of the equations.
+
+        ``tau`` broadcasts against the leading axes of the states.
+        """
+        q, qd, qdd = (np.asarray(v) for v in (q, qd, qdd))
+        batch = np.broadcast_shapes(q.shape[:-1], qd.shape[:-1], qdd.shape[:-1], np.shape(tau))
+        dtype = np.result_type(q, qd, qdd, float)
+        extended = []  # a zero appended: index -1 reads a coordinate held at zero
+        for v in (q, qd, qdd):
+            v = np.broadcast_to(v, (*batch, self.n_dofs))
+            extended.append(np.concatenate([v, np.zeros((*batch, 1), dtype=v.dtype)], axis=-1))
+        psi = self.azimuths(np.broadcast_to(tau, batch))
+        spacing = 2.0 * math.pi / self.n_blades
+        total = np.zeros((*batch, self.n_dofs + 1), dtype=dtype)  # last slot absorbs -1
+        for name, par in self._active_components:
+            index, blade = self._layout[name]
+            x = [v[..., index[:, j]] for v in extended for j in range(index.shape[1])]
+            for argument in self.generated.arguments(name)[3 * index.shape[1] :]:
+                x.append(psi[..., blade] if argument == "psi" else spacing)
+            out = np.zeros((*batch, *index.shape), dtype=dtype)
+            self.generated.function(name)(out, x, par)
+            np.add.at(total, (..., index), out)
+        return total[..., : self.n_dofs]
+
+    def linearize(self, tau=0.0, q=None, qd=None, qdd=None) -> LinearSystem:
+        """Mass, damping and stiffness matrices about a state (the zero state by default).
+
+        ``tau`` may be an array of k times: the matrices then have shape (k, n, n), all from
+        one vectorised residual call (3n complex-step perturbations per time).
+        """
+        n = self.n_dofs
+        zero = np.zeros(n)
+        q = zero if q is None else np.asarray(q, dtype=float)
+        qd = zero if qd is None else np.asarray(qd, dtype=float)
+        qdd = zero if qdd is None else np.asarray(qdd, dtype=float)
+        tau = np.asarray(tau, dtype=float)
+        perturb = np.eye(3 * n) * (1j * _STEP)
+        states = np.concatenate([q, qd, qdd], axis=-1)[..., None, :] + perturb  # (.., 3n, 3n)
+        f = self.residual(
+            tau[..., None], states[..., :n], states[..., n : 2 * n], states[..., 2 * n :]
+        )
+        jac = np.swapaxes(f.imag, -1, -2) / _STEP  # (..., n rows, 3n columns)
+        return LinearSystem(
+            mass=jac[..., 2 * n :], damping=jac[..., n : 2 * n], stiffness=jac[..., :n]
+        )

@@ -1,0 +1,1 @@
+"""Cross-model verification, the paper's figures and claims, the report, and the CLI."""

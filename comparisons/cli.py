@@ -1,0 +1,98 @@
+"""The ``rotorbody`` command.
+
+``rotorbody modes [--condition clamped|ground] [--set name=value ...] [--config F.toml]
+[--ordering eps2|exact] [--json]`` prints the labelled in-vacuo modes about the zero state: a
+table by default, or with ``--json`` an object
+``{"parameters": {...}, "condition": ..., "modes": [{"label", "frequency", "real",
+"damping_ratio", "content"}]}``; frequencies are fixed-frame, per rev, one entry per conjugate
+pair, ``real`` the real part of the characteristic exponent per rev (> 0 unstable).
+
+Bad input (unknown or out-of-range parameter, a malformed ``--set``, aerodynamics asked for
+before they exist) prints one line on stderr and exits with status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+
+from analytic.params import FIELD_SPECS, ParameterError, RotorBodyParameters
+
+EXIT_BAD_INPUT = 2
+
+
+class _OneLineParser(argparse.ArgumentParser):
+    """argparse that reports a usage error as one line (and exit status 2)."""
+
+    def error(self, message: str):  # type: ignore[override]
+        self.exit(EXIT_BAD_INPUT, f"rotorbody: error: {message}\n")
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = _OneLineParser(prog="rotorbody", description=__doc__.splitlines()[0])
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=_OneLineParser)
+    modes = commands.add_parser(
+        "modes",
+        help="labelled in-vacuo modes about the zero state",
+        description="Linearise about the zero state, transform to multiblade coordinates and "
+        "label the modes (CONVENTIONS.md). Parameters: "
+        + ", ".join(f"{k} ({v.symbol})" for k, v in FIELD_SPECS.items()),
+    )
+    modes.add_argument("--condition", choices=("clamped", "ground"), default="ground")
+    modes.add_argument(
+        "--set",
+        dest="assignments",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="override a parameter (repeatable)",
+    )
+    modes.add_argument("--config", metavar="FILE.toml", help="parameters from a TOML file")
+    modes.add_argument("--ordering", choices=("eps2", "exact"), default="eps2")
+    modes.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    return parser
+
+
+def _parameters(args: argparse.Namespace) -> RotorBodyParameters:
+    base = RotorBodyParameters.from_toml(args.config) if args.config else RotorBodyParameters()
+    return base.with_overrides(args.assignments)
+
+
+def _table(result) -> str:
+    lines = [
+        f"rotor-body modes, condition {result.condition}, in vacuo, zero state "
+        "(frequencies fixed-frame, per rev; real part > 0 unstable)",
+        f"{'mode':<24}{'frequency':>11}{'real part':>13}{'damping ratio':>15}  content",
+    ]
+    for m in result.modes:
+        top = sorted(m.content.items(), key=lambda kv: -kv[1])[:3]
+        content = ", ".join(f"{k} {v:.0%}" for k, v in top if v >= 0.01)
+        numbers = (round(x, 5) + 0.0 for x in (m.frequency, m.real, m.damping_ratio))
+        frequency, real, ratio = numbers  # + 0.0 turns a rounded -0.0 into 0.0
+        lines.append(f"{m.label:<24}{frequency:>11.5f}{real:>13.5f}{ratio:>15.5f}  {content}")
+    return "\n".join(lines)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``rotorbody`` console script; returns the exit status."""
+    args = _parser().parse_args(argv)
+    try:
+        params = _parameters(args)
+        if args.command == "modes":
+            from analytic.modes import in_vacuo_modes
+
+            result = in_vacuo_modes(params, args.condition, ordering=args.ordering)
+    except (ParameterError, ValueError, OSError) as error:
+        print(f"rotorbody: error: {error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    if args.json:
+        print(json.dumps(result.to_dict(), indent=2))
+    else:
+        print(_table(result))
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
