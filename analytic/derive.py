@@ -218,9 +218,7 @@ def fuselage_component() -> Component:
     clock = Clock(sp.Symbol("psi", real=True), sp.Integer(1))
     body = _body_coordinates()
     w = body_angular_velocity(body, clock)
-    inertia = sp.Matrix(
-        [[p["I_xx"], 0, -p["I_xz"]], [0, p["I_yy"], 0], [-p["I_xz"], 0, p["I_zz"]]]
-    )
+    inertia = sp.Matrix([[p["I_xx"], 0, -p["I_xz"]], [0, p["I_yy"], 0], [-p["I_xz"], 0, p["I_zz"]]])
     a_p, a_r = body
     return Component(
         name="fuselage",
@@ -329,9 +327,7 @@ class _OrderedAlgebra:
         return sum(monomial[i] for i in self.state_index)
 
     def truncate(self, a):
-        return self.ring.from_dict(
-            {m: c for m, c in a.items() if self._degree(m) <= self.degree}
-        )
+        return self.ring.from_dict({m: c for m, c in a.items() if self._degree(m) <= self.degree})
 
     def _graded(self, a) -> dict[int, sp.Expr]:
         parts: dict[int, dict] = {}
@@ -384,23 +380,17 @@ def equations_of_motion(component: Component, ordering: Ordering = "eps2") -> Co
 
     vectors = [[alg.lift(x) for x in v] for v in component.vectors]
     accelerations = [[alg.dt(alg.dt(x)) for x in v] for v in vectors]
-    lengths = [
-        alg.lift(sp.sqrt(e.rest_length**2 + e.squared_excess)) for e in component.axial
-    ]
+    lengths = [alg.lift(sp.sqrt(e.rest_length**2 + e.squared_excess)) for e in component.axial]
     stretches = [
         length - alg.lift(e.rest_length) for length, e in zip(lengths, component.axial, strict=True)
     ]
     rates = [alg.dt(length) for length in lengths]
     t, v, d = (
-        alg.lift(e)
-        for e in (component.kinetic_extra, component.potential, component.dissipation)
+        alg.lift(e) for e in (component.kinetic_extra, component.potential, component.dissipation)
     )
     m = component.inertia_matrix
     weights = {
-        (a, b): coefficient(m[a, b])
-        for a in range(m.rows)
-        for b in range(m.cols)
-        if m[a, b] != 0
+        (a, b): coefficient(m[a, b]) for a in range(m.rows) for b in range(m.cols) if m[a, b] != 0
     }
     rows = []
     for c in coords:
@@ -409,8 +399,9 @@ def equations_of_motion(component: Component, ordering: Ordering = "eps2") -> Co
             lever = [alg.diff(x, c.q) for x in vectors[a]]
             dot = [alg.product(accelerations[b][k], lever[k]) for k in range(3)]
             terms.append(weight * sp.Add(*dot))
-        for e, length, stretch, rate in zip(component.axial, lengths, stretches, rates,
-                                            strict=True):
+        for e, length, stretch, rate in zip(
+            component.axial, lengths, stretches, rates, strict=True
+        ):
             lever = alg.diff(length, c.q)
             terms.append(coefficient(e.stiffness) * alg.product(stretch, lever))
             terms.append(coefficient(e.damping) * alg.product(rate, lever))

@@ -81,12 +81,16 @@ FIELD_SPECS: dict[str, FieldSpec] = {
         low_open=True,
     ),
     "flap_damping": FieldSpec(
-        "zeta_beta", "flap root damper, fraction of critical on the nonrotating flap frequency",
-        ">= 0", 0.0,
+        "zeta_beta",
+        "flap root damper, fraction of critical on the nonrotating flap frequency",
+        ">= 0",
+        0.0,
     ),
     "lag_damping": FieldSpec(
-        "zeta_xi", "lag root damper, fraction of critical on the nonrotating lag frequency",
-        ">= 0", 0.0,
+        "zeta_xi",
+        "lag root damper, fraction of critical on the nonrotating lag frequency",
+        ">= 0",
+        0.0,
     ),
     "flap_lag_coupling": FieldSpec(
         "R_e",
@@ -108,20 +112,28 @@ FIELD_SPECS: dict[str, FieldSpec] = {
         "mu_IB", "interblade element mass, mu_IB = M_IB h^2 / I_b", ">= 0", 0.0
     ),
     "interblade_attachment": FieldSpec(
-        "h", "element attachment distance from the hinge, per R", "0 < h <= 1 - e", 0.0, 1.0,
+        "h",
+        "element attachment distance from the hinge, per R",
+        "0 < h <= 1 - e",
+        0.0,
+        1.0,
         low_open=True,
     ),
     "lock_number": FieldSpec("gamma", "Lock number rho a c R^4 / I_b", ">= 0", 0.0),
-    "solidity": FieldSpec("sigma", "rotor solidity N_b c / (pi R)", "0 < sigma <= 1", 0.0, 1.0,
-                          low_open=True),
+    "solidity": FieldSpec(
+        "sigma", "rotor solidity N_b c / (pi R)", "0 < sigma <= 1", 0.0, 1.0, low_open=True
+    ),
     "lift_slope": FieldSpec("a", "sectional lift-curve slope, per rad", "> 0", 0.0, low_open=True),
     "drag_coefficient": FieldSpec("C_d0", "sectional profile drag coefficient", ">= 0", 0.0),
-    "blade_loading": FieldSpec("C_T/sigma", "thrust coefficient over solidity", "> 0", 0.0,
-                               low_open=True),
-    "advance_ratio": FieldSpec("mu", "advance ratio V / (Omega R)", "0 <= mu < 1", 0.0, 1.0,
-                               high_open=True),
-    "rotor_speed": FieldSpec("Omega_R", "rotor speed as a fraction of nominal", "> 0", 0.0,
-                             low_open=True),
+    "blade_loading": FieldSpec(
+        "C_T/sigma", "thrust coefficient over solidity", "> 0", 0.0, low_open=True
+    ),
+    "advance_ratio": FieldSpec(
+        "mu", "advance ratio V / (Omega R)", "0 <= mu < 1", 0.0, 1.0, high_open=True
+    ),
+    "rotor_speed": FieldSpec(
+        "Omega_R", "rotor speed as a fraction of nominal", "> 0", 0.0, low_open=True
+    ),
     "pitch_frequency": FieldSpec(
         "omega_p", "body pitch frequency on the fuselage pitch inertia alone, per rev", ">= 0", 0.0
     ),
@@ -135,12 +147,21 @@ FIELD_SPECS: dict[str, FieldSpec] = {
         "zeta_r", "body roll damper, fraction of critical on omega_r and I_xx", ">= 0", 0.0
     ),
     "hub_height": FieldSpec("h_f", "hub height above the fuselage c.g., per R", "finite"),
-    "cg_offset": FieldSpec("X_cg", "c.g. distance aft of the hub, per R", "-1 < X_cg < 1", -1.0,
-                           1.0, low_open=True, high_open=True),
-    "roll_inertia": FieldSpec("I_xx", "fuselage roll inertia about its c.g., per I_b", "> 0", 0.0,
-                              low_open=True),
-    "pitch_inertia": FieldSpec("I_yy", "fuselage pitch inertia about its c.g., per I_b", "> 0",
-                               0.0, low_open=True),
+    "cg_offset": FieldSpec(
+        "X_cg",
+        "c.g. distance aft of the hub, per R",
+        "-1 < X_cg < 1",
+        -1.0,
+        1.0,
+        low_open=True,
+        high_open=True,
+    ),
+    "roll_inertia": FieldSpec(
+        "I_xx", "fuselage roll inertia about its c.g., per I_b", "> 0", 0.0, low_open=True
+    ),
+    "pitch_inertia": FieldSpec(
+        "I_yy", "fuselage pitch inertia about its c.g., per I_b", "> 0", 0.0, low_open=True
+    ),
     "product_inertia": FieldSpec(
         "I_xz",
         "fuselage product of inertia sum(x z dm) in the hub frame (x aft, z up), per I_b",
@@ -154,8 +175,7 @@ FIELD_SPECS: dict[str, FieldSpec] = {
         0.0,
         low_open=True,
     ),
-    "fuselage_drag": FieldSpec("f", "fuselage equivalent flat-plate area, per pi R^2", ">= 0",
-                               0.0),
+    "fuselage_drag": FieldSpec("f", "fuselage equivalent flat-plate area, per pi R^2", ">= 0", 0.0),
     "inflow_power": FieldSpec(
         "highest power",
         "Peters-He highest power of r: 1 -> 3 inflow states, 2 -> 6, 3 -> 10, 4 -> 15",
@@ -319,8 +339,10 @@ class RotorBodyParameters:
     @property
     def interblade_length(self) -> float:
         """Undeformed element length L0 = 2 (e + h) sin(pi / Nb), per R."""
-        return 2.0 * (self.hinge_offset + self.interblade_attachment) * math.sin(
-            math.pi / self.n_blades
+        return (
+            2.0
+            * (self.hinge_offset + self.interblade_attachment)
+            * math.sin(math.pi / self.n_blades)
         )
 
     @property
@@ -372,28 +394,28 @@ def validate(p: RotorBodyParameters) -> None:
             raise ParameterError(f.name, value, spec.valid)
         if spec.low is not None and (value < spec.low or (spec.low_open and value == spec.low)):
             raise ParameterError(f.name, value, spec.valid)
-        if spec.high is not None and (
-            value > spec.high or (spec.high_open and value == spec.high)
-        ):
+        if spec.high is not None and (value > spec.high or (spec.high_open and value == spec.high)):
             raise ParameterError(f.name, value, spec.valid)
+    centrifugal = p.hinge_offset * 1.5 / (1.0 - p.hinge_offset)  # e S* of the uniform blade
     if _flap_root_stiffness(p.flap_frequency, p.hinge_offset) < 0.0:
         raise ParameterError(
             "flap_frequency",
             p.flap_frequency,
-            f"omega_beta0 >= sqrt(1 + e S*) = "
-            f"{math.sqrt(1 + p.hinge_offset * 1.5 / (1 - p.hinge_offset)):.6g} "
-            f"(else the implied flap root spring is negative)",
+            f"omega_beta0 >= sqrt(1 + e S*) = {math.sqrt(1 + centrifugal):.6g} "
+            "(else the implied flap root spring is negative)",
         )
     if _lag_root_stiffness(p.lag_frequency, p.hinge_offset) < 0.0:
         raise ParameterError(
             "lag_frequency",
             p.lag_frequency,
-            f"omega_xi0 >= sqrt(e S*) = {math.sqrt(p.hinge_offset * 1.5 / (1 - p.hinge_offset)):.6g}"
-            f" (else the implied lag root spring is negative)",
+            f"omega_xi0 >= sqrt(e S*) = {math.sqrt(centrifugal):.6g} "
+            "(else the implied lag root spring is negative)",
         )
     if p.interblade_attachment > 1.0 - p.hinge_offset:
         raise ParameterError(
-            "interblade_attachment", p.interblade_attachment, f"0 < h <= 1 - e = {1 - p.hinge_offset:g}"
+            "interblade_attachment",
+            p.interblade_attachment,
+            f"0 < h <= 1 - e = {1 - p.hinge_offset:g}",
         )
     if p.roll_inertia * p.yaw_inertia <= p.product_inertia**2:
         raise ParameterError(

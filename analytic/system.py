@@ -66,7 +66,9 @@ class RotorBodySystem:
         ordering: str = "eps2",
     ) -> None:
         if condition not in CONDITIONS:
-            raise ValueError(f"condition={condition!r} is unknown: valid are {', '.join(CONDITIONS)}")
+            raise ValueError(
+                f"condition={condition!r} is unknown: valid are {', '.join(CONDITIONS)}"
+            )
         if params.lock_number > 0.0:
             raise AerodynamicsNotAvailable(
                 f"parameter lock_number={params.lock_number!r} asks for aerodynamics, which are "

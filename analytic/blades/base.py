@@ -113,8 +113,14 @@ def registered_models() -> tuple[str, ...]:
     return tuple(sorted(_REGISTRY))
 
 
+_SCANNED = False
+
+
 def _load_builtin_models() -> None:
     # Importing a model file registers it; every module in this folder but base.py is a model.
+    global _SCANNED
+    if _SCANNED:
+        return
     import importlib
     import pkgutil
 
@@ -123,3 +129,4 @@ def _load_builtin_models() -> None:
     for info in pkgutil.iter_modules(package.__path__):
         if info.name != "base":
             importlib.import_module(f"{package.__name__}.{info.name}")
+    _SCANNED = True

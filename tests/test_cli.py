@@ -1,0 +1,63 @@
+"""The rotorbody command: table, JSON, config files, and one-line errors with status 2."""
+
+import json
+
+import pytest
+
+from comparisons.cli import main
+
+
+def test_modes_table(capsys):
+    assert main(["modes", "--set", "lock_number=0"]) == 0
+    out = capsys.readouterr().out
+    assert "lag regressive" in out and "body pitch" in out and "condition ground" in out
+
+
+def test_modes_json(capsys):
+    assert main(["modes", "--condition", "clamped", "--set", "lock_number=0", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["condition"] == "clamped"
+    assert data["parameters"]["lock_number"] == 0.0
+    labels = {m["label"] for m in data["modes"]}
+    assert labels == {
+        "flap collective",
+        "flap regressive",
+        "flap progressive",
+        "lag collective",
+        "lag regressive",
+        "lag progressive",
+    }
+    lag = next(m for m in data["modes"] if m["label"] == "lag regressive")
+    assert lag["frequency"] == pytest.approx(0.65, abs=1e-8)  # |1 - omega_xi0|
+
+
+def test_modes_config_file(tmp_path, capsys):
+    path = tmp_path / "four.toml"
+    path.write_text("n_blades = 4\nlock_number = 0\n")
+    assert main(["modes", "--config", str(path), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["parameters"]["n_blades"] == 4
+    assert "lag differential" in {m["label"] for m in data["modes"]}
+
+
+@pytest.mark.parametrize(
+    "argv, fragment",
+    [
+        (["modes"], "lock_number"),  # aerodynamics not yet available
+        (["modes", "--set", "lock_number=0", "--set", "n_blades=1"], "n_blades"),
+        (["modes", "--set", "lock_number=0", "--set", "omega_h=1"], "omega_h"),
+        (["modes", "--set", "lock_number=0", "--set", "lag_frequency=nan"], "lag_frequency"),
+        (["modes", "--set", "lock_number"], "name=value"),
+        (["modes", "--condition", "air"], "condition"),
+        (["modes", "--config", "/nonexistent.toml"], "nonexistent"),
+        (["modes", "--set", "lock_number=0", "--set", "n_blades=2"], "Floquet"),
+    ],
+)
+def test_bad_input_one_line_exit_2(argv, fragment, capsys):
+    with pytest.raises(SystemExit) as info:
+        code = main(argv)
+        raise SystemExit(code)
+    assert info.value.code == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("rotorbody: error:")
+    assert fragment in err
