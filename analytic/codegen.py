@@ -111,6 +111,12 @@ def load_model(blade_model: str = "rigid", ordering: str = "eps2") -> GeneratedM
     path = cache_dir() / f"rotorbody_{blade_model}_{ordering}_{model_hash(model, ordering)[:20]}.py"
     seconds = None
     if not path.exists():
+        if sys.stderr.isatty():  # progress for a person waiting; scripts see only results
+            print(
+                f"rotorbody: deriving the {ordering} equations of blade model {blade_model!r} "
+                f"(first run only, about 10 s) into {path.parent}",
+                file=sys.stderr,
+            )
         start = time.perf_counter()
         source = generate_source(model, ordering)
         _write_atomic(path, source)

@@ -1,6 +1,6 @@
 """Symbolic derivation of the rotor-body equations (the paper's DEHIM-2 step, in SymPy).
 
-The Lagrangian is split into three kinds of component that add up:
+The Lagrangian is split into four kinds of component that add up:
 
 ``blade``
     One blade (any registered :class:`~analytic.blades.base.BladeModel`) on the pitching and
@@ -9,10 +9,12 @@ The Lagrangian is split into three kinds of component that add up:
 ``element``
     The interblade element between a blade (azimuth psi) and the next (psi + alpha_N): an axial
     spring ``V = K_IB (L - L0)^2 / 2`` and damper ``D = C_IB L'^2 / 2`` on the exact distance L
-    between the attachment points (the paper's ``|r_hi,i+1|``), and a uniform rod of mass
-    M_IB between them, ``T = M_IB (v_i^2 + v_i.v_j + v_j^2) / 6``. Coordinates: both blades'
-    and the body's. L depends only on the blades' coordinates (a rigid rotation keeps
-    lengths), so the element's spring and damper exert no net moment on the body.
+    between the attachment points (the paper's ``|r_hi,i+1|``). L depends only on the two
+    blades' coordinates (a rigid rotation keeps lengths), so this component has no azimuth or
+    body coordinates and exerts no net moment on the body.
+``element_mass``
+    The element's mass M_IB as a uniform rod between the moving pins,
+    ``T = M_IB (v_i^2 + v_i.v_j + v_j^2) / 6``. Coordinates: both blades' and the body's.
 ``fuselage``
     The fuselage pitching and rolling about its c.g.: ``T = w.J w / 2``, ground springs and
     dampers (CONVENTIONS.md).
