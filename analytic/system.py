@@ -183,24 +183,64 @@ class RotorBodySystem:
             np.add.at(total, (..., index), out)
         return total[..., : self.n_dofs]
 
+    def _extended(self, batch, *vectors):
+        """States broadcast to ``batch`` with a zero appended (index -1 reads it)."""
+        out = []
+        for v in vectors:
+            v = np.broadcast_to(np.asarray(v, dtype=float), (*batch, self.n_dofs))
+            out.append(np.concatenate([v, np.zeros((*batch, 1))], axis=-1))
+        return out
+
     def linearize(self, tau=0.0, q=None, qd=None, qdd=None) -> LinearSystem:
         """Mass, damping and stiffness matrices about a state (the zero state by default).
 
-        ``tau`` may be an array of k times: the matrices then have shape (k, n, n), all from
-        one vectorised residual call (3n complex-step perturbations per time).
+        ``tau`` may be an array of k times: the matrices then have shape (k, n, n). Each
+        component is differentiated by the complex step in its own 3 n_c arguments only (all
+        perturbations in one vectorised call) and its Jacobian scattered into the system's.
         """
         n = self.n_dofs
         zero = np.zeros(n)
-        q = zero if q is None else np.asarray(q, dtype=float)
-        qd = zero if qd is None else np.asarray(qd, dtype=float)
-        qdd = zero if qdd is None else np.asarray(qdd, dtype=float)
         tau = np.asarray(tau, dtype=float)
-        perturb = np.eye(3 * n) * (1j * _STEP)
-        states = np.concatenate([q, qd, qdd], axis=-1)[..., None, :] + perturb  # (.., 3n, 3n)
-        f = self.residual(
-            tau[..., None], states[..., :n], states[..., n : 2 * n], states[..., 2 * n :]
-        )
-        jac = np.swapaxes(f.imag, -1, -2) / _STEP  # (..., n rows, 3n columns)
+        batch = tau.shape
+        q, qd, qdd = (zero if v is None else v for v in (q, qd, qdd))
+        extended = self._extended(batch, q, qd, qdd)
+        psi = self.azimuths(tau)
+        spacing = 2.0 * math.pi / self.n_blades
+        total = np.zeros((*batch, 3, (n + 1) * (n + 1)))
+        for name, par in self._active_components:
+            index, blade = self._layout[name]
+            rows, nc = index.shape
+            perturbations = 3 * nc
+            kick = np.eye(perturbations) * (1j * _STEP)  # (P, P)
+            x = []
+            for a, (v, j) in enumerate((v, j) for v in extended for j in range(nc)):
+                x.append(v[..., None, index[:, j]] + kick[:, a, None])  # (..., P, rows)
+            for argument in self.generated.arguments(name)[perturbations:]:
+                x.append(psi[..., None, blade] if argument == "psi" else spacing)
+            out = np.zeros((*batch, perturbations, rows, nc), dtype=complex)
+            self.generated.function(name)(out, x, par)
+            jac = out.imag.reshape(*batch, 3, nc, rows, nc) / _STEP  # (.., kind, col, row, eq)
+            jac = np.moveaxis(jac, -3, -1)  # (..., kind, row, eq, col)
+            slot = np.where(index < 0, n, index)
+            flat = slot[:, :, None] * (n + 1) + slot[:, None, :]  # (rows, eq, col)
+            np.add.at(total, (..., flat), jac)
+        total = total.reshape(*batch, 3, n + 1, n + 1)[..., :n, :n]
         return LinearSystem(
-            mass=jac[..., 2 * n :], damping=jac[..., n : 2 * n], stiffness=jac[..., :n]
+            mass=total[..., 2, :, :], damping=total[..., 1, :, :], stiffness=total[..., 0, :, :]
         )
+
+    def state_matrix(self, tau) -> np.ndarray:
+        """First-order ``A(tau)`` of ``x' = A x``, x = (q, q'), about the zero state.
+
+        ``A = [[0, I], [-M^-1 K, -M^-1 C]]``; ``tau`` may be an array of k times, giving
+        (k, 2n, 2n) from one vectorised linearisation (the form :func:`analytic.floquet.monodromy`
+        calls once for all its Gauss points).
+        """
+        lin = self.linearize(tau)
+        n = self.n_dofs
+        solve = np.linalg.solve(lin.mass, np.concatenate([lin.stiffness, lin.damping], axis=-1))
+        shape = (*np.shape(tau), 2 * n, 2 * n)
+        a = np.zeros(shape)
+        a[..., :n, n:] = np.eye(n)
+        a[..., n:, :] = -solve
+        return a

@@ -1,0 +1,87 @@
+"""The generic Floquet routine on the Mathieu equation x'' + (a - 2 q cos 2t) x = 0 (period pi).
+
+Reference: the characteristic values a_m(q), b_m(q) of scipy.special.mathieu_a / mathieu_b
+(Abramowitz & Stegun, ch. 20; NIST DLMF 28.2). At a = a_m or b_m a solution is periodic with
+period pi (m even) or 2 pi (m odd), so the monodromy over pi has the double multiplier
+(-1)^m and trace 2 (-1)^m. Between a_m and b_(m+1) the equation is stable (|trace| < 2), between
+b_m and a_m unstable (|trace| > 2) for q > 0 (the Ince-Strutt chart, DLMF 28.17).
+"""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.special import mathieu_a, mathieu_b
+
+from analytic.floquet import characteristic_exponents, monodromy
+
+
+def mathieu(a, q):
+    def matrix(t):
+        t = np.asarray(t, dtype=float)
+        out = np.zeros((*t.shape, 2, 2))
+        out[..., 0, 1] = 1.0
+        out[..., 1, 0] = -(a - 2.0 * q * np.cos(2.0 * t))
+        return out
+
+    return matrix
+
+
+@pytest.mark.parametrize("q", [0.5, 1.0, 2.5, 5.0])
+@pytest.mark.parametrize("m", [0, 1, 2, 3])
+def test_trace_at_characteristic_values(m, q):
+    values = [mathieu_a(m, q)] + ([mathieu_b(m, q)] if m >= 1 else [])
+    for a in values:
+        phi = monodromy(mathieu(a, q), math.pi)
+        assert np.trace(phi) == pytest.approx(2.0 * (-1) ** m, abs=1e-8)
+        assert np.linalg.det(phi) == pytest.approx(1.0, abs=1e-10)  # Liouville: tr A = 0
+
+
+@pytest.mark.parametrize("q", [0.5, 1.0, 3.0])
+def test_ince_strutt_regions(q):
+    def trace(a):
+        return np.trace(monodromy(mathieu(a, q), math.pi))
+
+    a0, b1, a1, b2, a2 = (
+        mathieu_a(0, q),
+        mathieu_b(1, q),
+        mathieu_a(1, q),
+        mathieu_b(2, q),
+        mathieu_a(2, q),
+    )
+    assert abs(trace(a0 - 0.2)) > 2  # below a_0: unstable
+    assert abs(trace(0.5 * (a0 + b1))) < 2  # a_0 < a < b_1: stable
+    assert abs(trace(0.5 * (b1 + a1))) > 2  # b_1 < a < a_1: unstable
+    assert abs(trace(0.5 * (a1 + b2))) < 2  # a_1 < a < b_2: stable
+    assert abs(trace(0.5 * (b2 + a2))) > 2  # b_2 < a < a_2: unstable
+    exponents = characteristic_exponents(monodromy(mathieu(0.5 * (b1 + a1), q), math.pi), math.pi)
+    assert exponents.real.max() > 0
+
+
+def test_sixth_order_convergence_and_scalar_callable():
+    a, q = 2.3, 1.1
+    exact = monodromy(mathieu(a, q), math.pi)  # converged to 1e-10
+
+    def scalar_only(t):  # a callable that takes one time: evaluated point by point
+        return mathieu(a, q)(float(t))
+
+    errors = [np.abs(monodromy(scalar_only, math.pi, steps=n) - exact).max() for n in (8, 16)]
+    assert errors[0] / errors[1] == pytest.approx(64.0, rel=0.25)  # O(h^6)
+
+
+def test_time_invariant_system_equals_matrix_exponential():
+    from scipy.linalg import expm
+
+    rng = np.random.default_rng(3)
+    a = rng.standard_normal((16, 16)) * 0.3
+    np.testing.assert_allclose(monodromy(lambda t: a, 2.0, steps=3), expm(2.0 * a), rtol=1e-10)
+    exps = characteristic_exponents(expm(2.0 * a), 2.0)
+    eig = np.linalg.eigvals(a)
+    assert np.allclose(np.sort(exps.real), np.sort(eig.real), atol=1e-10)
+
+
+@pytest.mark.parametrize("bad", [{"period": 0.0}, {"period": math.nan}, {"steps": 0}])
+def test_bad_input(bad):
+    kwargs = {"period": math.pi, **bad}
+    with pytest.raises(ValueError, match=next(iter(bad))):
+        monodromy(mathieu(1.0, 1.0), **kwargs)
