@@ -166,10 +166,7 @@ class RotorBodySystem:
         q, qd, qdd = (np.asarray(v) for v in (q, qd, qdd))
         batch = np.broadcast_shapes(q.shape[:-1], qd.shape[:-1], qdd.shape[:-1], np.shape(tau))
         dtype = np.result_type(q, qd, qdd, float)
-        extended = []  # a zero appended: index -1 reads a coordinate held at zero
-        for v in (q, qd, qdd):
-            v = np.broadcast_to(v, (*batch, self.n_dofs))
-            extended.append(np.concatenate([v, np.zeros((*batch, 1), dtype=v.dtype)], axis=-1))
+        extended = self._extended(batch, q, qd, qdd)
         psi = self.azimuths(np.broadcast_to(tau, batch))
         spacing = 2.0 * math.pi / self.n_blades
         total = np.zeros((*batch, self.n_dofs + 1), dtype=dtype)  # last slot absorbs -1
@@ -184,11 +181,13 @@ class RotorBodySystem:
         return total[..., : self.n_dofs]
 
     def _extended(self, batch, *vectors):
-        """States broadcast to ``batch`` with a zero appended (index -1 reads it)."""
+        """States broadcast to ``batch`` with a zero appended: index -1 reads a coordinate
+        held at zero (the body in the clamped condition)."""
         out = []
         for v in vectors:
-            v = np.broadcast_to(np.asarray(v, dtype=float), (*batch, self.n_dofs))
-            out.append(np.concatenate([v, np.zeros((*batch, 1))], axis=-1))
+            v = np.asarray(v)
+            v = np.broadcast_to(v.astype(np.result_type(v, float)), (*batch, self.n_dofs))
+            out.append(np.concatenate([v, np.zeros((*batch, 1), dtype=v.dtype)], axis=-1))
         return out
 
     def linearize(self, tau=0.0, q=None, qd=None, qdd=None) -> LinearSystem:
