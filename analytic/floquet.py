@@ -11,9 +11,15 @@ sixth-order Magnus integrator on three Gauss-Legendre points per step (Blanes, C
     Omega = a1 + a3 / 12 + [-20 a1 - a3 + C1, a2 + C2] / 240,   Phi_step = expm(Omega).
 
 All steps are vectorised: A is evaluated at every Gauss point in one call where it accepts an
-array of times, the step exponentials are one batched ``expm``, and the ordered product
-Phi(T) = Phi_N ... Phi_1 is a pairwise tree of batched matrix products. No per-column ODE
-solve. The characteristic exponents are ``log(lambda) / T`` of its eigenvalues (principal
+array of times, the step exponentials are one batched scaling-and-squaring Pade-13
+exponential (:func:`expm_batch`), and the ordered product Phi(T) = Phi_N ... Phi_1 is a pairwise
+tree of batched matrix products. No per-column ODE solve.
+
+Step count: with ``steps=None`` the steps double from 16; the error of the finer of two
+results is estimated as ``|Phi_2N - Phi_N| / 63`` (sixth order: halving h divides the error by
+64) and accepted below 1e-10 relative.
+
+The characteristic exponents are ``log(lambda) / T`` of its eigenvalues (principal
 logarithm: the imaginary parts are known modulo 2 pi / T, Floquet's frequency ambiguity).
 """
 
@@ -22,7 +28,6 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
-from scipy.linalg import expm
 
 _GAUSS = np.array([0.5 - np.sqrt(15.0) / 10.0, 0.5, 0.5 + np.sqrt(15.0) / 10.0])
 _TOLERANCE = 1e-10
@@ -37,6 +42,53 @@ def _evaluate(a: Callable, times: np.ndarray) -> np.ndarray:
     except (TypeError, ValueError):
         pass
     return np.array([np.asarray(a(float(t))) for t in times])
+
+
+# Pade-13 coefficients and the 1-norm bound theta_13 of Higham, "The scaling and squaring method
+# for the matrix exponential revisited", SIAM J. Matrix Anal. Appl. 26(4), 2005, table 2.1.
+_PADE13 = (
+    64764752532480000.0,
+    32382376266240000.0,
+    7771770303897600.0,
+    1187353796428800.0,
+    129060195264000.0,
+    10559470521600.0,
+    670442572800.0,
+    33522128640.0,
+    1323241920.0,
+    40840800.0,
+    960960.0,
+    16380.0,
+    182.0,
+    1.0,
+)
+_THETA13 = 5.371920351148152
+
+
+def expm_batch(x: np.ndarray) -> np.ndarray:
+    """Matrix exponentials of a stack (..., n, n): Pade-13 with scaling and squaring.
+
+    Higham's 2005 algorithm with one scaling for the whole stack (the largest 1-norm decides,
+    so every matrix meets the theta_13 bound); about 6 + s batched products and one batched
+    solve, against a Python loop over the stack in ``scipy.linalg.expm``.
+    """
+    x = np.asarray(x, dtype=float)
+    norm = np.abs(x).sum(axis=-2).max() if x.size else 0.0
+    squarings = max(0, int(np.ceil(np.log2(norm / _THETA13)))) if norm > _THETA13 else 0
+    a = x / 2.0**squarings
+    b = _PADE13
+    eye = np.broadcast_to(np.eye(x.shape[-1]), x.shape)
+    a2 = a @ a
+    a4 = a2 @ a2
+    a6 = a4 @ a2
+    u = a @ (
+        a6 @ (b[13] * a6 + b[11] * a4 + b[9] * a2) + b[7] * a6 + b[5] * a4 + b[3] * a2 + b[1] * eye
+    )
+    v = a6 @ (b[12] * a6 + b[10] * a4 + b[8] * a2) + b[6] * a6 + b[4] * a4 + b[2] * a2 + b[0] * eye
+    r = np.linalg.solve(v - u, v + u)
+    for _ in range(squarings):
+        r = r @ r
+    return r
 
 
 def _commutator(x: np.ndarray, y: np.ndarray) -> np.ndarray:
@@ -55,7 +107,7 @@ def step_propagators(a_values: np.ndarray, h: float) -> np.ndarray:
     c1 = _commutator(b1, b2)
     c2 = -_commutator(b1, 2.0 * b3 + c1) / 60.0
     omega = b1 + b3 / 12.0 + _commutator(-20.0 * b1 - b3 + c1, b2 + c2) / 240.0
-    return expm(omega)
+    return expm_batch(omega)
 
 
 def ordered_product(propagators: np.ndarray) -> np.ndarray:
@@ -89,33 +141,60 @@ def monodromy(
     period : float
         The period T (> 0).
     steps : int, optional
-        Magnus steps over the period. ``None`` doubles from 16 until two successive results
-        agree to 1e-10 relative (the finer one is returned, ~64 times more accurate).
+        Magnus steps over the period. ``None`` doubles from 16 until the estimated error of
+        the finer result, ``|Phi_2N - Phi_N| / 63``, is below 1e-10 relative.
     t0 : float
         Start of the period.
+    """
+    return ordered_product(step_sequence(a, period, steps, t0))
+
+
+def step_sequence(
+    a: Callable[[np.ndarray], np.ndarray],
+    period: float,
+    steps: int | None = None,
+    t0: float = 0.0,
+) -> np.ndarray:
+    """The Magnus step propagators Phi(t_k+1, t_k) over one period, (N, n, n).
+
+    Same arguments as :func:`monodromy`, whose result is their ordered product; the
+    intermediate transition matrices Phi(t_k, t0) (:func:`transition_matrices`) give the
+    periodic Floquet eigenvectors.
     """
     if not (np.isfinite(period) and period > 0):
         raise ValueError(f"period={period!r} is invalid: valid range is a finite T > 0")
     if steps is not None:
         if int(steps) != steps or steps < 1:
             raise ValueError(f"steps={steps!r} is invalid: valid range is an integer >= 1")
-        return _monodromy(a, period, int(steps), t0)
-    n_steps, previous = 16, _monodromy(a, period, 16, t0)
+        return _propagators(a, period, int(steps), t0)
+    n_steps = 16
+    previous = ordered_product(_propagators(a, period, n_steps, t0))
     while True:
         n_steps *= 2
-        current = _monodromy(a, period, n_steps, t0)
+        sequence = _propagators(a, period, n_steps, t0)
+        current = ordered_product(sequence)
         scale = max(np.abs(current).max(), 1.0)
-        if np.abs(current - previous).max() <= _TOLERANCE * scale:
-            return current
+        estimate = np.abs(current - previous).max() / 63.0
+        if estimate <= _TOLERANCE * scale:
+            return sequence
         if n_steps >= 1 << 16:
             raise RuntimeError(
                 f"monodromy did not converge to {_TOLERANCE:g} with {n_steps} steps "
-                f"(last change {np.abs(current - previous).max() / scale:.3g})"
+                f"(estimated error {estimate / scale:.3g})"
             )
         previous = current
 
 
-def _monodromy(a: Callable, period: float, steps: int, t0: float) -> np.ndarray:
+def transition_matrices(propagators: np.ndarray) -> np.ndarray:
+    """Phi(t_k, t0) for k = 0 .. N - 1 from the step propagators: the running product."""
+    out = np.empty_like(propagators)
+    out[0] = np.eye(propagators.shape[-1])
+    for k in range(1, propagators.shape[0]):
+        out[k] = propagators[k - 1] @ out[k - 1]
+    return out
+
+
+def _propagators(a: Callable, period: float, steps: int, t0: float) -> np.ndarray:
     h = period / steps
     starts = t0 + h * np.arange(steps)
     times = (starts[:, None] + h * _GAUSS[None, :]).ravel()
@@ -123,7 +202,7 @@ def _monodromy(a: Callable, period: float, steps: int, t0: float) -> np.ndarray:
     if not np.all(np.isfinite(values)):
         raise ValueError("A(t) returned a non-finite value")
     n = values.shape[-1]
-    return ordered_product(step_propagators(values.reshape(steps, 3, n, n), h))
+    return step_propagators(values.reshape(steps, 3, n, n), h)
 
 
 def characteristic_exponents(monodromy_matrix: np.ndarray, period: float) -> np.ndarray:

@@ -65,25 +65,50 @@ def transformation(
 ) -> np.ndarray:
     """``d^order T / d psi^order`` of ``q = T(psi) y`` (rotating from fixed-frame coordinates).
 
-    ``azimuths`` are the Nb blade azimuths psi_k; rows follow the rotating layout of
-    :class:`analytic.system.RotorBodySystem` (blade-major, then body), columns
-    :func:`coordinates`.
+    ``azimuths`` are the Nb blade azimuths psi_k, shape (..., Nb) for a stack of instants;
+    rows follow the rotating layout of :class:`analytic.system.RotorBodySystem` (blade-major,
+    then body), columns :func:`coordinates`.
     """
     psi = np.asarray(azimuths, dtype=float)
-    nb, nd = psi.size, len(blade_kinds)
-    blade_columns = [np.ones(nb) if order == 0 else np.zeros(nb)]
+    nb = psi.shape[-1]
+    blade_columns = [np.full(psi.shape, 1.0 if order == 0 else 0.0)]
     for n in cyclic_harmonics(nb):
         # d^k/dpsi^k of cos(n psi) = n^k cos(n psi + k pi / 2); likewise sin.
         blade_columns.append(n**order * np.cos(n * psi + order * math.pi / 2))
         blade_columns.append(n**order * np.sin(n * psi + order * math.pi / 2))
     if nb % 2 == 0:
         sign = (-1.0) ** np.arange(nb)
-        blade_columns.append(sign if order == 0 else np.zeros(nb))
-    per_family = np.column_stack(blade_columns)  # (Nb, Nb)
+        blade_columns.append(np.broadcast_to(sign if order == 0 else 0.0 * sign, psi.shape))
+    return _assemble(np.stack(blade_columns, axis=-1), len(blade_kinds), n_body, order == 0)
+
+
+def inverse_transformation(
+    azimuths: np.ndarray, blade_kinds: tuple[str, ...], n_body: int
+) -> np.ndarray:
+    """``T(psi)^-1``: the multiblade sums of the module docstring, (..., n, n), no solve."""
+    psi = np.asarray(azimuths, dtype=float)
+    nb = psi.shape[-1]
+    rows = [np.full(psi.shape, 1.0 / nb)]
+    for n in cyclic_harmonics(nb):
+        rows.append((2.0 / nb) * np.cos(n * psi))
+        rows.append((2.0 / nb) * np.sin(n * psi))
+    if nb % 2 == 0:
+        rows.append(np.broadcast_to((-1.0) ** np.arange(nb) / nb, psi.shape))
+    per_family = np.swapaxes(np.stack(rows, axis=-1), -1, -2)  # (..., coordinate, blade)
+    return _assemble(per_family, len(blade_kinds), n_body, True, inverse=True)
+
+
+def _assemble(per_family, nd: int, n_body: int, identity: bool, inverse: bool = False):
+    """Place one family's (Nb, Nb) block for each blade dof; the body block is I or 0."""
+    nb = per_family.shape[-1]
     n = nb * nd + n_body
-    t = np.zeros((n, n))
+    t = np.zeros((*per_family.shape[:-2], n, n))
+    blade_rows = np.arange(nb) * nd
     for d in range(nd):
-        t[np.arange(nb) * nd + d, d * nb : (d + 1) * nb] = per_family
-    if n_body and order == 0:
-        t[nb * nd :, nb * nd :] = np.eye(n_body)
+        rotating = blade_rows + d
+        fixed = np.arange(d * nb, (d + 1) * nb)
+        rows, cols = (fixed, rotating) if inverse else (rotating, fixed)
+        t[..., rows[:, None], cols[None, :]] = per_family
+    if n_body and identity:
+        t[..., nb * nd :, nb * nd :] = np.eye(n_body)
     return t

@@ -86,6 +86,7 @@ class ModeSet:
     condition: str
     modes: tuple[Mode, ...]
     coordinates: tuple[mbc.MultibladeCoordinate, ...] = field(repr=False)
+    method: str = "mbc"
 
     def __getitem__(self, label: str) -> Mode:
         for mode in self.modes:
@@ -106,6 +107,7 @@ class ModeSet:
         return {
             "parameters": self.parameters.as_dict(),
             "condition": self.condition,
+            "method": self.method,
             "modes": [m.to_dict() for m in self.modes],
         }
 
@@ -135,22 +137,20 @@ def multiblade_system(system: RotorBodySystem, tau=0.0):
     nbody = system.body_dofs
     omega = system.params.rotor_speed
     lin = system.linearize(tau)
-    outputs = []
-    for k in np.ndindex(tau.shape):
-        t0 = mbc.transformation(psi[k], kinds, nbody, 0)
-        t1 = omega * mbc.transformation(psi[k], kinds, nbody, 1)
-        t2 = omega**2 * mbc.transformation(psi[k], kinds, nbody, 2)
-        m, c, s = lin.mass[k], lin.damping[k], lin.stiffness[k]
-        inverse = np.linalg.inv(t0)
-        outputs.append(
-            (
-                inverse @ m @ t0,
-                inverse @ (2.0 * m @ t1 + c @ t0),
-                inverse @ (m @ t2 + c @ t1 + s @ t0),
-                t0.T @ m @ t0,
-            )
-        )
-    return tuple(np.array(x).reshape(*tau.shape, *x[0].shape) for x in zip(*outputs, strict=True))
+    t0 = mbc.transformation(psi, kinds, nbody, 0)
+    t1 = omega * mbc.transformation(psi, kinds, nbody, 1)
+    t2 = omega**2 * mbc.transformation(psi, kinds, nbody, 2)
+    inverse = mbc.inverse_transformation(psi, kinds, nbody)
+    m, c, k = lin.mass, lin.damping, lin.stiffness
+    return (
+        inverse @ m @ t0,
+        inverse @ (2.0 * m @ t1 + c @ t0),
+        inverse @ (m @ t2 + c @ t1 + k @ t0),
+        np.swapaxes(t0, -1, -2) @ m @ t0,
+    )
+
+
+METHODS: tuple[str, ...] = ("auto", "mbc", "floquet")
 
 
 def in_vacuo_modes(
@@ -158,6 +158,7 @@ def in_vacuo_modes(
     condition: str = "ground",
     ordering: str = "eps2",
     blade_model: str = "rigid",
+    method: str = "auto",
 ) -> ModeSet:
     """Labelled modes of the linearised in-vacuo system about the zero state.
 
@@ -165,16 +166,39 @@ def in_vacuo_modes(
     ----------
     params : RotorBodyParameters
         Configuration; ``lock_number`` must be 0 (aerodynamics come with trim).
-    condition : {"clamped", "ground"}
-        Body fixed, or on its ground springs.
+    condition : {"clamped", "ground", "hub"}
+        Body fixed, on its ground springs, or the translating hub of Coleman & Feingold.
     ordering : {"eps2", "exact"}
         Both give the same linearisation about the zero state.
+    method : {"auto", "mbc", "floquet"}
+        ``mbc``: eigenvalues of the time-invariant multiblade system (refused with
+        :class:`PeriodicSystemError` when it is periodic); ``floquet``: the Floquet analysis
+        of :mod:`analytic.floquet_modes`; ``auto``: MBC where the multiblade system is
+        time-invariant, Floquet otherwise.
     """
     system = RotorBodySystem(params, condition, blade_model=blade_model, ordering=ordering)
-    return modes_of(system)
+    return modes_of(system, method)
 
 
-def modes_of(system: RotorBodySystem) -> ModeSet:
+def modes_of(system: RotorBodySystem, method: str = "auto") -> ModeSet:
+    """Modes of an assembled system about its zero state by ``method`` (see in_vacuo_modes)."""
+    if method not in METHODS:
+        raise ValueError(f"method={method!r} is unknown: valid are {', '.join(METHODS)}")
+    if method == "floquet":
+        from analytic.floquet_modes import floquet_modes
+
+        return floquet_modes(system)
+    try:
+        return mbc_modes(system)
+    except PeriodicSystemError:
+        if method == "mbc":
+            raise
+        from analytic.floquet_modes import floquet_modes
+
+        return floquet_modes(system)
+
+
+def mbc_modes(system: RotorBodySystem) -> ModeSet:
     """Modes of an assembled system about its zero state (time-invariant in MBC)."""
     probe = 0.6180339887 / system.params.rotor_speed  # a generic second azimuth
     masses, dampings, stiffnesses, energies = multiblade_system(system, np.array([0.0, probe]))
@@ -185,8 +209,8 @@ def modes_of(system: RotorBodySystem) -> ModeSet:
         raise PeriodicSystemError(
             f"the multiblade equations vary with azimuth (change {drift:.3g}) for "
             f"n_blades={system.n_blades} in condition {system.condition!r}: their modes need "
-            "a Floquet analysis (valid here: isotropic rotors with n_blades >= 3, or the "
-            "clamped condition)"
+            "a Floquet analysis, method 'floquet' or 'auto' (valid for 'mbc': isotropic "
+            "rotors with n_blades >= 3, or the clamped condition)"
         )
     n = system.n_dofs
     minv = np.linalg.inv(mass)
@@ -203,6 +227,17 @@ def modes_of(system: RotorBodySystem) -> ModeSet:
             for j in range(values.size)
         ]
     )
+    return labelled_modes(system, values, shapes, content, "mbc")
+
+
+def labelled_modes(system, values, shapes, content, method: str) -> ModeSet:
+    """Assign the labels by content and build the ModeSet (shared by MBC and Floquet).
+
+    ``values`` are the characteristic exponents (Im >= 0, one per pair), ``shapes`` their
+    multiblade eigenvectors (columns), ``content`` the normalised content (rows).
+    """
+    coords = mbc.coordinates(system.n_blades, system.model.dof_kinds, _body_names(system))
+    labels = mode_labels(system.n_blades, system.model.dof_kinds, _body_names(system))
     label_of = _assign(content, labels, values.real)
     modes = []
     for j in np.argsort([labels.index(label_of[j]) for j in range(values.size)], kind="stable"):
@@ -219,15 +254,18 @@ def modes_of(system: RotorBodySystem) -> ModeSet:
                 shape=shapes[:, j],
             )
         )
-    return ModeSet(system.params, system.condition, tuple(modes), tuple(coords))
+    return ModeSet(system.params, system.condition, tuple(modes), tuple(coords), method)
 
 
 def _body_names(system: RotorBodySystem) -> tuple[str, ...]:
     return ("pitch", "roll") if system.body_dofs else ()
 
 
-def _content(shape, value, coords, weights, labels, rotor_speed) -> np.ndarray:
-    """Energy-weighted content of one eigenvector, split among the labels."""
+def _content(shape, value, coords, weights, labels, rotor_speed, normalize=True) -> np.ndarray:
+    """Energy-weighted content of one eigenvector, split among the labels.
+
+    ``normalize=False`` keeps the energies (the Floquet analysis sums them over harmonics).
+    """
     share = np.zeros(len(labels))
     omega = abs(value.imag)
     energy = weights * np.abs(shape) ** 2
@@ -252,7 +290,7 @@ def _content(shape, value, coords, weights, labels, rotor_speed) -> np.ndarray:
             share[forward_label] += pair * f_share
             share[regressive] += pair * (1.0 - f_share)
     total = share.sum()
-    return share / total if total > 0 else share
+    return share / total if normalize and total > 0 else share
 
 
 def _assign(content: np.ndarray, labels: list[str], real: np.ndarray) -> list[str]:

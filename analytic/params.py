@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 import tomllib
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, fields
@@ -57,6 +58,7 @@ class FieldSpec:
     low_open: bool = False
     high_open: bool = False
     integer: bool = False
+    optional: bool = False  # None allowed (the documented default rule applies)
 
 
 # One table: paper symbol, meaning and normalisation, valid range. The glossary, the validation
@@ -92,12 +94,38 @@ FIELD_SPECS: dict[str, FieldSpec] = {
         ">= 0",
         0.0,
     ),
+    "lag_damper": FieldSpec(
+        "C_xi*",
+        "lag root damper coefficient C_xi / (I_b Omega), given directly instead of as lag_damping "
+        "(for an articulated lag hinge, whose zero spring has no critical damping); "
+        "None: from lag_damping",
+        "None or >= 0, with lag_damping = 0",
+        0.0,
+        optional=True,
+    ),
     "flap_lag_coupling": FieldSpec(
         "R_e",
         "structural flap-lag coupling: fraction of root flexibility outboard of the pitch bearing",
         "0 <= R_e <= 1",
         0.0,
         1.0,
+    ),
+    "blade_mass": FieldSpec(
+        "M_b*",
+        "blade mass M_b R^2 / I_b; None: the uniform blade from hinge to tip, 3 / (1 - e)^2",
+        "None or > 0, with S*^2 <= M_b* (the blade's inertia about the hinge is I_b)",
+        0.0,
+        low_open=True,
+        optional=True,
+    ),
+    "blade_first_moment": FieldSpec(
+        "S*",
+        "blade first mass moment about the hinge S R / I_b; None: the uniform blade, "
+        "3 / (2 (1 - e))",
+        "None or > 0, with S*^2 <= M_b*",
+        0.0,
+        low_open=True,
+        optional=True,
     ),
     "interblade_stiffness": FieldSpec(
         "omega_h", "interblade element stiffness, omega_h^2 = K_IB h^2 / (I_b Omega^2)", ">= 0", 0.0
@@ -176,6 +204,43 @@ FIELD_SPECS: dict[str, FieldSpec] = {
         low_open=True,
     ),
     "fuselage_drag": FieldSpec("f", "fuselage equivalent flat-plate area, per pi R^2", ">= 0", 0.0),
+    "hub_mass_x": FieldSpec(
+        "M_x*",
+        "translating-hub model (condition 'hub'): effective hub mass along x, M_x R^2 / I_b, "
+        "without the blades (their mass enters through the equations)",
+        "> 0",
+        0.0,
+        low_open=True,
+    ),
+    "hub_mass_y": FieldSpec(
+        "M_y*",
+        "translating-hub model: effective hub mass along y, M_y R^2 / I_b",
+        "> 0",
+        0.0,
+        low_open=True,
+    ),
+    "hub_frequency_x": FieldSpec(
+        "omega_x",
+        "translating-hub model: hub frequency along x on the hub mass alone, sqrt(K_x / M_x), "
+        "per rev",
+        ">= 0",
+        0.0,
+    ),
+    "hub_frequency_y": FieldSpec(
+        "omega_y",
+        "translating-hub model: hub frequency along y, sqrt(K_y / M_y), per rev",
+        ">= 0",
+        0.0,
+    ),
+    "hub_damping_x": FieldSpec(
+        "zeta_x",
+        "translating-hub model: hub damper along x, fraction of critical on omega_x and M_x",
+        ">= 0",
+        0.0,
+    ),
+    "hub_damping_y": FieldSpec(
+        "zeta_y", "translating-hub model: hub damper along y, fraction of critical", ">= 0", 0.0
+    ),
     "inflow_power": FieldSpec(
         "highest power",
         "Peters-He highest power of r: 1 -> 3 inflow states, 2 -> 6, 3 -> 10, 4 -> 15",
@@ -185,6 +250,28 @@ FIELD_SPECS: dict[str, FieldSpec] = {
         integer=True,
     ),
 }
+
+
+BLADE_PROPERTIES: tuple[str, ...] = (
+    "flap_frequency",
+    "lag_frequency",
+    "flap_damping",
+    "lag_damping",
+    "lag_damper",
+    "flap_lag_coupling",
+    "blade_mass",
+    "blade_first_moment",
+)
+"""Properties one blade may override (``blade[k].NAME``)."""
+
+ELEMENT_PROPERTIES: tuple[str, ...] = (
+    "interblade_stiffness",
+    "interblade_damping",
+    "interblade_mass",
+)
+"""Properties one interblade element may override (``element[k].NAME``)."""
+
+_OVERRIDE = re.compile(r"^\s*(blade|element)\[(-?\d+)\]\.(\w+)\s*$")
 
 
 @dataclass(frozen=True)
@@ -202,9 +289,16 @@ class RotorBodyParameters:
         speed, per rev. The root springs follow from them (see ``flap_root_stiffness``).
     flap_damping, lag_damping : float
         Root dampers zeta_beta, zeta_xi as fractions of critical on the nonrotating frequency.
+    lag_damper : float or None
+        Lag root damper coefficient C_xi / (I_b Omega) given directly (None: from
+        ``lag_damping``). An articulated lag hinge (zero spring, Hammond 1974) needs it: the
+        fraction of critical damping of a zero spring is undefined.
     flap_lag_coupling : float
         Structural flap-lag coupling R_e (Ormiston & Hodges, NASA TN D-6753, 1972): the
         fraction of the root flexibility outboard of the pitch bearing.
+    blade_mass, blade_first_moment : float or None
+        Blade mass M_b R^2 / I_b and first moment S R / I_b about the hinge (the inertia about
+        the hinge is I_b, the unit); None: the uniform blade from hinge to tip.
     interblade_stiffness, interblade_damping, interblade_mass : float
         Interblade element omega_h, zeta_IB and mu_IB (the paper's definitions).
     interblade_attachment : float
@@ -221,8 +315,18 @@ class RotorBodyParameters:
         Fuselage inertias I_xx, I_yy, I_xz, I_zz about its c.g., per I_b.
     fuselage_drag : float
         Fuselage flat-plate area f, per pi R^2.
+    hub_mass_x, hub_mass_y, hub_frequency_x, hub_frequency_y, hub_damping_x, hub_damping_y
+        The translating-hub body of Coleman & Feingold (NACA Report 1351), used by the
+        condition ``"hub"``: effective hub masses M R^2 / I_b without the blades, frequencies
+        sqrt(K / M) per rev and dampers as fractions of critical, on the hub mass alone. Not in
+        the paper; the defaults are illustrative.
     inflow_power : int
         Peters-He highest power (1 -> 3 inflow states).
+    blade_overrides, element_overrides : tuple of (k, name, value)
+        Anisotropic rotors (CONVENTIONS.md): blade k's (1-based) property ``name`` is
+        ``value``; element k joins blades k and k + 1. Set them with
+        ``with_overrides(["blade[2].lag_damping=0"])``; :meth:`blade` and :meth:`element` give
+        the parameters one blade or element sees.
     """
 
     n_blades: int = 3
@@ -231,7 +335,10 @@ class RotorBodyParameters:
     lag_frequency: float = 0.35
     flap_damping: float = 0.0
     lag_damping: float = 0.0
+    lag_damper: float | None = None
     flap_lag_coupling: float = 0.0
+    blade_mass: float | None = None
+    blade_first_moment: float | None = None
     interblade_stiffness: float = 0.0
     interblade_damping: float = 0.0
     interblade_mass: float = 0.0
@@ -254,7 +361,15 @@ class RotorBodyParameters:
     product_inertia: float = 5.0
     yaw_inertia: float = 31.0
     fuselage_drag: float = 0.0125
+    hub_mass_x: float = 100.0
+    hub_mass_y: float = 100.0
+    hub_frequency_x: float = 0.5
+    hub_frequency_y: float = 0.5
+    hub_damping_x: float = 0.0
+    hub_damping_y: float = 0.0
     inflow_power: int = 1
+    blade_overrides: tuple[tuple[int, str, float], ...] = ()
+    element_overrides: tuple[tuple[int, str, float], ...] = ()
 
     def __post_init__(self) -> None:
         validate(self)
@@ -267,9 +382,16 @@ class RotorBodyParameters:
 
     @classmethod
     def from_mapping(cls, values: Mapping[str, Any]) -> RotorBodyParameters:
-        """Build from a mapping of field names to values, Table 1 for the rest."""
-        _check_names(values)
-        return cls(**{k: _coerce(k, v) for k, v in values.items()})
+        """Build from a mapping of names to values, Table 1 for the rest.
+
+        Keys are field names or per-blade / per-element overrides ``"blade[2].lag_damping"``
+        (the form :meth:`as_dict` writes, so a manifest round-trips).
+        """
+        plain = {k: v for k, v in values.items() if not _OVERRIDE.match(str(k))}
+        _check_names(plain)
+        base = cls(**{k: _coerce(k, v) for k, v in plain.items()})
+        overrides = [(k, v) for k, v in values.items() if _OVERRIDE.match(str(k))]
+        return base.with_overrides(f"{k}={v}" for k, v in overrides)
 
     @classmethod
     def from_toml(cls, path: str | Path) -> RotorBodyParameters:
@@ -285,41 +407,88 @@ class RotorBodyParameters:
         return cls.from_mapping(data)
 
     def with_overrides(self, assignments: Iterable[str]) -> RotorBodyParameters:
-        """Apply CLI-style ``name=value`` strings."""
+        """Apply CLI-style ``name=value`` strings, also ``blade[k].name=value`` and
+        ``element[k].name=value`` (k 1-based, CONVENTIONS.md)."""
         changes: dict[str, Any] = {}
+        blades = dict(((k, n), v) for k, n, v in self.blade_overrides)
+        elements = dict(((k, n), v) for k, n, v in self.element_overrides)
         for text in assignments:
             name, sep, value = text.partition("=")
             name = name.strip()
             if not sep:
                 raise ParameterError(text, None, "an assignment name=value")
+            match = _OVERRIDE.match(name)
+            if match:
+                kind, index, prop = match.group(1), int(match.group(2)), match.group(3)
+                allowed = BLADE_PROPERTIES if kind == "blade" else ELEMENT_PROPERTIES
+                if prop not in allowed:
+                    raise ParameterError(name, value, ", ".join(allowed), unknown=True)
+                target = blades if kind == "blade" else elements
+                target[(index, prop)] = _coerce(prop, value.strip())
+                continue
             _check_names({name: value})
             changes[name] = _coerce(name, value.strip())
-        return dataclasses.replace(self, **changes) if changes else self
+        changes["blade_overrides"] = tuple((k, n, v) for (k, n), v in sorted(blades.items()))
+        changes["element_overrides"] = tuple((k, n, v) for (k, n), v in sorted(elements.items()))
+        return dataclasses.replace(self, **changes)
 
     def as_dict(self) -> dict[str, Any]:
-        """Field names to values, in declaration order (for JSON and manifests)."""
-        return {f.name: getattr(self, f.name) for f in fields(self)}
+        """Field names to values, in declaration order (for JSON and manifests); overrides
+        follow as ``"blade[k].name": value`` entries."""
+        out = {f.name: getattr(self, f.name) for f in fields(self) if f.name in FIELD_SPECS}
+        for k, name, value in self.blade_overrides:
+            out[f"blade[{k}].{name}"] = value
+        for k, name, value in self.element_overrides:
+            out[f"element[{k}].{name}"] = value
+        return out
+
+    # --------------------------------------------------------------- anisotropy
+    def blade(self, k: int) -> RotorBodyParameters:
+        """The parameters blade k (1-based) sees: the rotor's with its own overrides applied.
+
+        Its root springs and dampers then follow from its own frequencies (CONVENTIONS.md).
+        """
+        _check_index("blade", k, self.n_blades)
+        own = {n: v for i, n, v in self.blade_overrides if i == k}
+        return dataclasses.replace(self, blade_overrides=(), element_overrides=(), **own)
+
+    def element(self, k: int) -> RotorBodyParameters:
+        """The parameters interblade element k (joining blades k and k + 1) sees.
+
+        Only the element's own properties change: its damper's scale stays the rotor-wide
+        ``sqrt(K_xi*)`` (CONVENTIONS.md).
+        """
+        _check_index("element", k, self.n_elements)
+        own = {n: v for i, n, v in self.element_overrides if i == k}
+        return dataclasses.replace(self, blade_overrides=(), element_overrides=(), **own)
+
+    @property
+    def is_isotropic(self) -> bool:
+        """True when no override changes a value (an override equal to the default is none)."""
+        blades = all(getattr(self, n) == v for _, n, v in self.blade_overrides)
+        elements = all(getattr(self, n) == v for _, n, v in self.element_overrides)
+        return blades and elements
 
     # ----------------------------------------------------------- derived quantities
     @property
-    def blade_mass(self) -> float:
-        """M_b R^2 / I_b = 3 / (1 - e)^2 for the uniform blade from hinge to tip."""
-        return 3.0 / (1.0 - self.hinge_offset) ** 2
+    def effective_blade_mass(self) -> float:
+        """M_b R^2 / I_b: ``blade_mass``, or 3 / (1 - e)^2 for the uniform blade."""
+        return _blade_mass(self)
 
     @property
-    def blade_first_moment(self) -> float:
-        """S* = S R / I_b = 3 / (2 (1 - e)), first mass moment about the hinge."""
-        return 1.5 / (1.0 - self.hinge_offset)
+    def effective_blade_first_moment(self) -> float:
+        """S* = S R / I_b: ``blade_first_moment``, or 3 / (2 (1 - e)) for the uniform blade."""
+        return _first_moment(self)
 
     @property
     def flap_root_stiffness(self) -> float:
         """K_beta / (I_b Omega^2) = omega_beta0^2 - 1 - e S*  (CONVENTIONS.md)."""
-        return _flap_root_stiffness(self.flap_frequency, self.hinge_offset)
+        return _flap_root_stiffness(self.flap_frequency, self.hinge_offset, _first_moment(self))
 
     @property
     def lag_root_stiffness(self) -> float:
         """K_xi / (I_b Omega^2) = omega_xi0^2 - e S*  (CONVENTIONS.md)."""
-        return _lag_root_stiffness(self.lag_frequency, self.hinge_offset)
+        return _lag_root_stiffness(self.lag_frequency, self.hinge_offset, _first_moment(self))
 
     @property
     def flap_root_damping(self) -> float:
@@ -328,7 +497,9 @@ class RotorBodyParameters:
 
     @property
     def lag_root_damping(self) -> float:
-        """C_xi / (I_b Omega) = 2 zeta_xi sqrt(K_xi*)."""
+        """C_xi / (I_b Omega) = 2 zeta_xi sqrt(K_xi*), or ``lag_damper`` when given."""
+        if self.lag_damper is not None:
+            return float(self.lag_damper)
         return 2.0 * self.lag_damping * math.sqrt(self.lag_root_stiffness)
 
     @property
@@ -351,12 +522,24 @@ class RotorBodyParameters:
         return 1 if self.n_blades == 2 else self.n_blades
 
 
-def _flap_root_stiffness(flap_frequency: float, hinge_offset: float) -> float:
-    return flap_frequency**2 - 1.0 - hinge_offset * 1.5 / (1.0 - hinge_offset)
+def _blade_mass(p: RotorBodyParameters) -> float:
+    if p.blade_mass is not None:
+        return float(p.blade_mass)
+    return 3.0 / (1.0 - p.hinge_offset) ** 2
 
 
-def _lag_root_stiffness(lag_frequency: float, hinge_offset: float) -> float:
-    return lag_frequency**2 - hinge_offset * 1.5 / (1.0 - hinge_offset)
+def _first_moment(p: RotorBodyParameters) -> float:
+    if p.blade_first_moment is not None:
+        return float(p.blade_first_moment)
+    return 1.5 / (1.0 - p.hinge_offset)
+
+
+def _flap_root_stiffness(flap_frequency: float, hinge_offset: float, first_moment: float) -> float:
+    return flap_frequency**2 - 1.0 - hinge_offset * first_moment
+
+
+def _lag_root_stiffness(lag_frequency: float, hinge_offset: float, first_moment: float) -> float:
+    return lag_frequency**2 - hinge_offset * first_moment
 
 
 def _check_names(values: Mapping[str, Any]) -> None:
@@ -368,6 +551,8 @@ def _check_names(values: Mapping[str, Any]) -> None:
 def _coerce(name: str, value: Any) -> Any:
     """Turn a CLI/TOML value into the field's type, or raise naming the parameter."""
     spec = FIELD_SPECS[name]
+    if spec.optional and (value is None or (isinstance(value, str) and value.lower() == "none")):
+        return None
     try:
         if isinstance(value, bool):
             raise TypeError
@@ -384,8 +569,12 @@ def _coerce(name: str, value: Any) -> Any:
 def validate(p: RotorBodyParameters) -> None:
     """Check every field against FIELD_SPECS and the cross-field rules; raise ParameterError."""
     for f in fields(p):
+        if f.name not in FIELD_SPECS:
+            continue
         spec = FIELD_SPECS[f.name]
         value = getattr(p, f.name)
+        if value is None and spec.optional:
+            continue
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise ParameterError(f.name, value, spec.valid)
         if spec.integer and not isinstance(value, int):
@@ -396,15 +585,30 @@ def validate(p: RotorBodyParameters) -> None:
             raise ParameterError(f.name, value, spec.valid)
         if spec.high is not None and (value > spec.high or (spec.high_open and value == spec.high)):
             raise ParameterError(f.name, value, spec.valid)
-    centrifugal = p.hinge_offset * 1.5 / (1.0 - p.hinge_offset)  # e S* of the uniform blade
-    if _flap_root_stiffness(p.flap_frequency, p.hinge_offset) < 0.0:
+    mass, moment = _blade_mass(p), _first_moment(p)
+    if moment**2 > mass:
+        name = "blade_first_moment" if p.blade_first_moment is not None else "blade_mass"
+        raise ParameterError(
+            name,
+            getattr(p, name),
+            f"S*^2 <= M_b* (Cauchy-Schwarz with the unit inertia; here S* = {moment:.6g}, "
+            f"M_b* = {mass:.6g})",
+        )
+    if p.lag_damper is not None and p.lag_damping != 0.0:
+        raise ParameterError(
+            "lag_damper",
+            p.lag_damper,
+            "None when lag_damping is given (two definitions of one damper): set lag_damping=0",
+        )
+    centrifugal = p.hinge_offset * moment  # e S*
+    if _flap_root_stiffness(p.flap_frequency, p.hinge_offset, moment) < 0.0:
         raise ParameterError(
             "flap_frequency",
             p.flap_frequency,
             f"omega_beta0 >= sqrt(1 + e S*) = {math.sqrt(1 + centrifugal):.6g} "
             "(else the implied flap root spring is negative)",
         )
-    if _lag_root_stiffness(p.lag_frequency, p.hinge_offset) < 0.0:
+    if _lag_root_stiffness(p.lag_frequency, p.hinge_offset, moment) < 0.0:
         raise ParameterError(
             "lag_frequency",
             p.lag_frequency,
@@ -423,3 +627,30 @@ def validate(p: RotorBodyParameters) -> None:
             p.product_inertia,
             f"|I_xz| < sqrt(I_xx I_zz) = {math.sqrt(p.roll_inertia * p.yaw_inertia):.6g}",
         )
+    _validate_overrides(p)
+
+
+def _check_index(kind: str, k: Any, count: int) -> None:
+    if isinstance(k, bool) or not isinstance(k, int) or not 1 <= k <= count:
+        raise ParameterError(f"{kind}[{k}]", k, f"{kind} index 1 <= k <= {count}")
+
+
+def _validate_overrides(p: RotorBodyParameters) -> None:
+    for kind, overrides, allowed, count in (
+        ("blade", p.blade_overrides, BLADE_PROPERTIES, p.n_blades),
+        ("element", p.element_overrides, ELEMENT_PROPERTIES, p.n_elements),
+    ):
+        if not isinstance(overrides, tuple):
+            raise ParameterError(f"{kind}_overrides", overrides, "a tuple of (k, name, value)")
+        for entry in overrides:
+            k, name, value = entry
+            _check_index(kind, k, count)
+            if name not in allowed:
+                raise ParameterError(f"{kind}[{k}].{name}", value, ", ".join(allowed), unknown=True)
+        for k in sorted({entry[0] for entry in overrides}):
+            try:
+                (p.blade if kind == "blade" else p.element)(k)
+            except ParameterError as error:
+                raise ParameterError(
+                    f"{kind}[{k}].{error.name}", error.value, error.valid
+                ) from None

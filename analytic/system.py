@@ -88,9 +88,10 @@ class RotorBodySystem:
         self.element_second = (self.element_first + 1) % nb
 
     # -------------------------------------------------------------------- parameters
-    def _parameters(self, component: str) -> tuple:
-        p = self.params
-        values = dict(zip(self.model.parameter_names, self.model.parameter_values(p), strict=True))
+    @staticmethod
+    def _values(p: RotorBodyParameters, model) -> dict[str, float]:
+        """Every symbolic parameter's value for one blade's or element's view ``p``."""
+        values = dict(zip(model.parameter_names, model.parameter_values(p), strict=True))
         values.update(h_f=p.hub_height, X_cg=p.cg_offset, Omega_R=p.rotor_speed)
         values.update(
             h=p.interblade_attachment,
@@ -109,7 +110,27 @@ class RotorBodySystem:
             C_p=2.0 * p.pitch_damping * p.pitch_frequency * p.pitch_inertia,
             C_r=2.0 * p.roll_damping * p.roll_frequency * p.roll_inertia,
         )
-        return tuple(values[name] for name in self.generated.parameters(component))
+        return values
+
+    def _parameters(self, component: str) -> tuple[np.ndarray, ...]:
+        """The component's parameters, one array entry per row (blade or element).
+
+        Blade rows see their own overrides (:meth:`RotorBodyParameters.blade`), element rows
+        theirs (:meth:`RotorBodyParameters.element`); the arrays broadcast against the states'
+        last axis in the generated code.
+        """
+        p = self.params
+        if component == "blade":
+            views = [p.blade(k + 1) for k in range(self.n_blades)]
+        elif component in ("element", "element_mass"):
+            views = [p.element(k + 1) for k in range(p.n_elements)]
+        else:
+            views = [p]
+        rows = [self._values(view, self.model) for view in views]
+        return tuple(
+            np.array([row[name] for row in rows], dtype=float)
+            for name in self.generated.parameters(component)
+        )
 
     def azimuths(self, tau: np.ndarray | float) -> np.ndarray:
         """Blade azimuths psi_k = Omega_R tau + 2 pi (k - 1) / Nb, shape (..., Nb)."""
@@ -147,12 +168,15 @@ class RotorBodySystem:
 
     @cached_property
     def _active_components(self) -> list[tuple[str, tuple]]:
-        p = self.params
         active = [("blade", self._parameters("blade"))]
-        if p.interblade_stiffness or p.interblade_damping:
-            active.append(("element", self._parameters("element")))
-        if p.interblade_mass:
-            active.append(("element_mass", self._parameters("element_mass")))
+        element = self._parameters("element")
+        named = dict(zip(self.generated.parameters("element"), element, strict=True))
+        if np.any(named["w_h2"]) or np.any(named["c_IB"]):
+            active.append(("element", element))
+        mass = self._parameters("element_mass")
+        named = dict(zip(self.generated.parameters("element_mass"), mass, strict=True))
+        if np.any(named["m_IB"]):
+            active.append(("element_mass", mass))
         if self.body_dofs:
             active.append(("fuselage", self._parameters("fuselage")))
         return active
@@ -201,32 +225,45 @@ class RotorBodySystem:
         zero = np.zeros(n)
         tau = np.asarray(tau, dtype=float)
         batch = tau.shape
+        steady = q is None and qd is None and qdd is None  # the zero state at every time
         q, qd, qdd = (zero if v is None else v for v in (q, qd, qdd))
         extended = self._extended(batch, q, qd, qdd)
         psi = self.azimuths(tau)
-        spacing = 2.0 * math.pi / self.n_blades
         total = np.zeros((*batch, 3, (n + 1) * (n + 1)))
         for name, par in self._active_components:
-            index, blade = self._layout[name]
-            rows, nc = index.shape
-            perturbations = 3 * nc
-            kick = np.eye(perturbations) * (1j * _STEP)  # (P, P)
-            x = []
-            for a, (v, j) in enumerate((v, j) for v in extended for j in range(nc)):
-                x.append(v[..., None, index[:, j]] + kick[:, a, None])  # (..., P, rows)
-            for argument in self.generated.arguments(name)[perturbations:]:
-                x.append(psi[..., None, blade] if argument == "psi" else spacing)
-            out = np.zeros((*batch, perturbations, rows, nc), dtype=complex)
-            self.generated.function(name)(out, x, par)
-            jac = out.imag.reshape(*batch, 3, nc, rows, nc) / _STEP  # (.., kind, col, row, eq)
-            jac = np.moveaxis(jac, -3, -1)  # (..., kind, row, eq, col)
-            slot = np.where(index < 0, n, index)
-            flat = slot[:, :, None] * (n + 1) + slot[:, None, :]  # (rows, eq, col)
-            np.add.at(total, (..., flat), jac)
+            if steady and "psi" not in self.generated.arguments(name):
+                # No azimuth in the component (the element): one evaluation serves every time.
+                single = [v[(0,) * len(batch)] for v in extended]
+                once = np.zeros((3, (n + 1) * (n + 1)))
+                self._add_jacobian(once, name, par, single, psi[(0,) * len(batch)])
+                total += once
+            else:
+                self._add_jacobian(total, name, par, extended, psi)
         total = total.reshape(*batch, 3, n + 1, n + 1)[..., :n, :n]
         return LinearSystem(
             mass=total[..., 2, :, :], damping=total[..., 1, :, :], stiffness=total[..., 0, :, :]
         )
+
+    def _add_jacobian(self, total, name, par, extended, psi) -> None:
+        """Scatter one component's complex-step Jacobian into ``total`` (..., 3, (n+1)^2)."""
+        n = self.n_dofs
+        batch = total.shape[:-2]
+        index, blade = self._layout[name]
+        rows, nc = index.shape
+        perturbations = 3 * nc
+        kick = np.eye(perturbations) * (1j * _STEP)  # (P, P)
+        x = []
+        for a, (v, j) in enumerate((v, j) for v in extended for j in range(nc)):
+            x.append(v[..., None, index[:, j]] + kick[:, a, None])  # (..., P, rows)
+        for argument in self.generated.arguments(name)[perturbations:]:
+            x.append(psi[..., None, blade] if argument == "psi" else 2.0 * math.pi / self.n_blades)
+        out = np.zeros((*batch, perturbations, rows, nc), dtype=complex)
+        self.generated.function(name)(out, x, par)
+        jac = out.imag.reshape(*batch, 3, nc, rows, nc) / _STEP  # (.., kind, col, row, eq)
+        jac = np.moveaxis(jac, -3, -1)  # (..., kind, row, eq, col)
+        slot = np.where(index < 0, n, index)
+        flat = slot[:, :, None] * (n + 1) + slot[:, None, :]  # (rows, eq, col)
+        np.add.at(total, (..., flat), jac)
 
     def state_matrix(self, tau) -> np.ndarray:
         """First-order ``A(tau)`` of ``x' = A x``, x = (q, q'), about the zero state.
@@ -235,11 +272,88 @@ class RotorBodySystem:
         (k, 2n, 2n) from one vectorised linearisation (the form :func:`analytic.floquet.monodromy`
         calls once for all its Gauss points).
         """
-        lin = self.linearize(tau)
-        n = self.n_dofs
-        solve = np.linalg.solve(lin.mass, np.concatenate([lin.stiffness, lin.damping], axis=-1))
-        shape = (*np.shape(tau), 2 * n, 2 * n)
-        a = np.zeros(shape)
-        a[..., :n, n:] = np.eye(n)
-        a[..., n:, :] = -solve
-        return a
+        return first_order(self.linearize(tau))
+
+    def periodic_linearization(self) -> PeriodicLinearization:
+        """M, C, K about the zero state as trigonometric polynomials in the azimuth.
+
+        About the zero state every coefficient is a trigonometric polynomial of low degree in
+        ``theta = Omega_R tau`` (a blade's position holds the hub rotation once, so products
+        in Lagrange's equations hold it at most twice). The matrices are sampled at 2H + 1
+        equally spaced azimuths (H = 4 first) and the interpolant checked against a direct
+        linearisation at an azimuth off the grid; H doubles until they agree to 1e-11
+        relative. Evaluating the polynomial at the hundreds of Gauss points of a Floquet
+        analysis then costs a few products instead of a linearisation each.
+        """
+        omega = self.params.rotor_speed
+        probe = 0.6180339887498949 * 2.0 * math.pi  # an azimuth off every grid
+        for harmonics in (4, 8, 16):
+            count = 2 * harmonics + 1
+            theta = np.append(2.0 * math.pi * np.arange(count) / count, probe)
+            lin = self.linearize(theta / omega)  # one call: the grid and the probe
+            samples = np.stack([lin.stiffness, lin.damping, lin.mass], axis=1)  # (N+1, 3, n, n)
+            basis = _trig_basis(theta[:count], harmonics)  # (N, 2H + 1)
+            weights = np.full(2 * harmonics + 1, 2.0 / count)
+            weights[0] = 1.0 / count
+            coefficients = np.einsum("jb,j...->b...", basis, samples[:count])
+            result = PeriodicLinearization(
+                omega, harmonics, coefficients * weights[:, None, None, None]
+            )
+            exact = samples[count]
+            error = np.abs(result.coefficients_at(probe / omega) - exact).max()
+            scale = max(np.abs(exact).max(), 1.0)
+            if error <= 1e-11 * scale:
+                return result
+        raise RuntimeError(
+            f"the zero-state linearisation is not a trigonometric polynomial of degree <= 16 in "
+            f"the azimuth (interpolation error {error / scale:.3g}); use state_matrix directly"
+        )
+
+
+def _trig_basis(theta: np.ndarray, harmonics: int) -> np.ndarray:
+    """[1, cos theta, sin theta, cos 2 theta, sin 2 theta, ...], shape (..., 2H + 1)."""
+    m = np.arange(1, harmonics + 1)
+    angles = np.asarray(theta)[..., None] * m
+    out = np.empty((*np.shape(theta), 2 * harmonics + 1))
+    out[..., 0] = 1.0
+    out[..., 1::2] = np.cos(angles)
+    out[..., 2::2] = np.sin(angles)
+    return out
+
+
+def first_order(lin: LinearSystem) -> np.ndarray:
+    """``A = [[0, I], [-M^-1 K, -M^-1 C]]`` from (stacks of) M, C, K."""
+    n = lin.mass.shape[-1]
+    solve = np.linalg.solve(lin.mass, np.concatenate([lin.stiffness, lin.damping], axis=-1))
+    a = np.zeros((*lin.mass.shape[:-2], 2 * n, 2 * n))
+    a[..., :n, n:] = np.eye(n)
+    a[..., n:, :] = -solve
+    return a
+
+
+@dataclass(frozen=True)
+class PeriodicLinearization:
+    """M, C, K about the zero state as trigonometric polynomials in theta = Omega_R tau.
+
+    ``coefficients[b, kind]`` multiplies basis function b of ``[1, cos theta, sin theta,
+    cos 2 theta, ...]``; kind 0, 1, 2 = stiffness, damping, mass.
+    """
+
+    rotor_speed: float
+    harmonics: int
+    coefficients: np.ndarray
+
+    def coefficients_at(self, tau) -> np.ndarray:
+        """(..., 3, n, n): stiffness, damping, mass at the times tau."""
+        basis = _trig_basis(self.rotor_speed * np.asarray(tau, dtype=float), self.harmonics)
+        return np.einsum("...b,bkij->...kij", basis, self.coefficients)
+
+    def linear_system(self, tau) -> LinearSystem:
+        values = self.coefficients_at(tau)
+        return LinearSystem(
+            mass=values[..., 2, :, :], damping=values[..., 1, :, :], stiffness=values[..., 0, :, :]
+        )
+
+    def state_matrix(self, tau) -> np.ndarray:
+        """The first-order A(tau), as :meth:`RotorBodySystem.state_matrix`."""
+        return first_order(self.linear_system(tau))

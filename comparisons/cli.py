@@ -1,11 +1,14 @@
 """The ``rotorbody`` command.
 
-``rotorbody modes [--condition clamped|ground] [--set name=value ...] [--config F.toml]
-[--ordering eps2|exact] [--json]`` prints the labelled in-vacuo modes about the zero state: a
-table by default, or with ``--json`` an object
-``{"parameters": {...}, "condition": ..., "modes": [{"label", "frequency", "real",
-"damping_ratio", "content"}]}``; frequencies are fixed-frame, per rev, one entry per conjugate
-pair, ``real`` the real part of the characteristic exponent per rev (> 0 unstable).
+``rotorbody modes [--condition clamped|ground|hub] [--method auto|mbc|floquet]
+[--set name=value ...] [--config F.toml] [--ordering eps2|exact] [--json]`` prints the labelled
+in-vacuo modes about the zero state: a table by default, or with ``--json`` an object
+``{"parameters": {...}, "condition": ..., "method": ..., "modes": [{"label", "frequency",
+"real", "damping_ratio", "content"}]}``; frequencies are fixed-frame, per rev, one entry per
+conjugate pair, ``real`` the real part of the characteristic exponent per rev (> 0 unstable).
+``--set`` also takes per-blade and per-element overrides, ``blade[2].lag_damping=0`` and
+``element[1].interblade_stiffness=0`` (CONVENTIONS.md); ``--preset hammond1974`` starts from a
+published configuration (:mod:`analytic.presets`).
 
 Bad input (unknown or out-of-range parameter, a malformed ``--set``, aerodynamics asked for
 before they exist) prints one line on stderr and exits with status 2.
@@ -40,7 +43,14 @@ def _parser() -> argparse.ArgumentParser:
         "label the modes (CONVENTIONS.md). Parameters: "
         + ", ".join(f"{k} ({v.symbol})" for k, v in FIELD_SPECS.items()),
     )
-    modes.add_argument("--condition", choices=("clamped", "ground"), default="ground")
+    modes.add_argument("--condition", choices=("clamped", "ground", "hub"), default="ground")
+    modes.add_argument(
+        "--method",
+        choices=("auto", "mbc", "floquet"),
+        default="auto",
+        help="mbc: time-invariant multiblade eigenvalues; floquet: Floquet transition matrix; "
+        "auto: mbc where the multiblade system is time-invariant, floquet otherwise",
+    )
     modes.add_argument(
         "--set",
         dest="assignments",
@@ -62,7 +72,8 @@ def _parameters(args: argparse.Namespace) -> RotorBodyParameters:
 
 def _table(result) -> str:
     lines = [
-        f"rotor-body modes, condition {result.condition}, in vacuo, zero state "
+        f"rotor-body modes, condition {result.condition}, in vacuo, zero state, "
+        f"method {result.method} "
         "(frequencies fixed-frame, per rev; real part > 0 unstable)",
         f"{'mode':<24}{'frequency':>11}{'real part':>13}{'damping ratio':>15}  content",
     ]
@@ -83,7 +94,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.command == "modes":
             from analytic.modes import in_vacuo_modes
 
-            result = in_vacuo_modes(params, args.condition, ordering=args.ordering)
+            result = in_vacuo_modes(
+                params, args.condition, ordering=args.ordering, method=args.method
+            )
     except (ParameterError, ValueError, OSError) as error:
         print(f"rotorbody: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT

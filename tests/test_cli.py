@@ -50,7 +50,10 @@ def test_modes_config_file(tmp_path, capsys):
         (["modes", "--set", "lock_number"], "name=value"),
         (["modes", "--condition", "air"], "condition"),
         (["modes", "--config", "/nonexistent.toml"], "nonexistent"),
-        (["modes", "--set", "lock_number=0", "--set", "n_blades=2"], "Floquet"),
+        (["modes", "--set", "lock_number=0", "--set", "n_blades=2", "--method", "mbc"], "Floquet"),
+        (["modes", "--set", "lock_number=0", "--set", "blade[4].lag_damping=0"], "blade[4]"),
+        (["modes", "--set", "lock_number=0", "--set", "blade[1].hub_height=0"], "blade[1]"),
+        (["modes", "--set", "lock_number=0", "--method", "hill"], "method"),
     ],
 )
 def test_bad_input_one_line_exit_2(argv, fragment, capsys):
@@ -61,3 +64,18 @@ def test_bad_input_one_line_exit_2(argv, fragment, capsys):
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and err.startswith("rotorbody: error:")
     assert fragment in err
+
+
+def test_modes_anisotropic_rotor_uses_floquet(capsys):
+    argv = ["modes", "--set", "lock_number=0", "--set", "lag_damping=0.02"]
+    assert main([*argv, "--set", "blade[2].lag_damping=0", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["method"] == "floquet"
+    assert data["parameters"]["blade[2].lag_damping"] == 0.0
+    assert main([*argv, "--method", "floquet", "--json"]) == 0
+    floquet = json.loads(capsys.readouterr().out)
+    assert main([*argv, "--method", "mbc", "--json"]) == 0
+    mbc = json.loads(capsys.readouterr().out)
+    for a, b in zip(floquet["modes"], mbc["modes"], strict=True):
+        assert a["label"] == b["label"]
+        assert a["frequency"] == pytest.approx(b["frequency"], abs=1e-8)

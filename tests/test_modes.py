@@ -136,7 +136,7 @@ def test_ground_resonance_and_interblade_stiffness():
 
 def test_periodic_multiblade_system_is_refused():
     with pytest.raises(PeriodicSystemError, match="Floquet"):
-        in_vacuo_modes(VACUUM.replace(n_blades=2), "ground")
+        in_vacuo_modes(VACUUM.replace(n_blades=2), "ground", method="mbc")
     two = in_vacuo_modes(VACUUM.replace(n_blades=2), "clamped")
     assert set(two.labels) == {
         "flap collective",
@@ -151,7 +151,7 @@ def test_rotor_speed_scales_centrifugal_stiffening_only():
     p = VACUUM.replace(hinge_offset=0.05, rotor_speed=0.8)
     lin = RotorBodySystem(p, "clamped").linearize()
     nu2 = np.sort(np.linalg.eigvals(np.linalg.solve(lin.mass, lin.stiffness)).real)
-    es = p.hinge_offset * p.blade_first_moment
+    es = p.hinge_offset * p.effective_blade_first_moment
     flap = p.flap_root_stiffness + 0.8**2 * (1 + es)
     lag = p.lag_root_stiffness + 0.8**2 * es
     np.testing.assert_allclose(nu2, np.sort([flap] * 3 + [lag] * 3), rtol=1e-10)

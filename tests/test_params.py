@@ -50,8 +50,8 @@ def test_every_field_has_a_spec_and_a_glossary_entry():
 
 def test_derived_quantities_follow_conventions():
     p = RotorBodyParameters(hinge_offset=0.05)
-    assert p.blade_mass == pytest.approx(3 / 0.95**2)
-    assert p.blade_first_moment == pytest.approx(1.5 / 0.95)
+    assert p.effective_blade_mass == pytest.approx(3 / 0.95**2)
+    assert p.effective_blade_first_moment == pytest.approx(1.5 / 0.95)
     assert p.flap_root_stiffness == pytest.approx(1.05**2 - 1 - 0.05 * 1.5 / 0.95)
     assert p.lag_root_stiffness == pytest.approx(0.35**2 - 0.05 * 1.5 / 0.95)
     assert p.interblade_length == pytest.approx(2 * 0.15 * math.sin(math.pi / 3))
@@ -131,3 +131,54 @@ def test_toml(tmp_path):
     bad.write_text("lag_frequncy = 0.3\n")
     with pytest.raises(ParameterError, match="lag_frequncy"):
         RotorBodyParameters.from_toml(bad)
+
+
+def test_per_blade_and_per_element_overrides_follow_conventions():
+    # CONVENTIONS.md, "Per-blade and per-element overrides": a blade's root spring and damper
+    # follow its own frequency; the interblade damper's scale stays the rotor-wide sqrt(K_xi*).
+    p = RotorBodyParameters(interblade_damping=0.02, lag_damping=0.03).with_overrides(
+        ["blade[2].lag_frequency=0.5", "element[1].interblade_damping=0.04"]
+    )
+    own = p.blade(2)
+    assert own.lag_root_stiffness == pytest.approx(0.25)
+    assert own.lag_root_damping == pytest.approx(2 * 0.03 * 0.5)
+    assert p.blade(1).lag_root_stiffness == pytest.approx(0.35**2)
+    assert p.element(1).interblade_damping_coefficient == pytest.approx(2 * 0.04 * 0.35)
+    assert p.element(2).interblade_damping_coefficient == pytest.approx(2 * 0.02 * 0.35)
+    assert not p.is_isotropic
+    assert RotorBodyParameters.from_mapping(p.as_dict()) == p  # manifests round-trip
+
+
+@pytest.mark.parametrize(
+    "assignment, name",
+    [
+        ("blade[0].lag_damping=0", "blade[0]"),
+        ("blade[4].lag_damping=0", "blade[4]"),
+        ("blade[1].hub_height=0.1", "blade[1].hub_height"),
+        ("element[2].lag_damping=0", "element[2].lag_damping"),
+        ("blade[1].lag_damping=-1", "blade[1].lag_damping"),
+        ("blade[1].lag_frequency=0.1", "blade[1].lag_frequency"),  # negative spring with e > 0
+    ],
+)
+def test_bad_overrides_name_the_blade(assignment, name):
+    with pytest.raises(ParameterError) as info:
+        RotorBodyParameters(hinge_offset=0.05).with_overrides([assignment])
+    assert info.value.name == name
+
+
+def test_blade_mass_properties_and_direct_lag_damper():
+    p = RotorBodyParameters(
+        hinge_offset=0.1,
+        blade_mass=4.0,
+        blade_first_moment=1.8,
+        flap_frequency=1.1,
+        lag_frequency=0.5,
+    )
+    assert p.effective_blade_first_moment == 1.8
+    assert p.lag_root_stiffness == pytest.approx(0.5**2 - 0.1 * 1.8)  # K = w^2 - e S*
+    with pytest.raises(ParameterError, match="blade_first_moment"):
+        RotorBodyParameters(blade_mass=1.0, blade_first_moment=1.5)  # S*^2 > M* I*
+    q = RotorBodyParameters(lag_damper=0.3)
+    assert q.lag_root_damping == 0.3
+    with pytest.raises(ParameterError, match="lag_damper"):
+        RotorBodyParameters(lag_damper=0.3, lag_damping=0.01)

@@ -76,8 +76,8 @@ class RigidFlapLagBlade(BladeModel):
         k_bb, k_bx, k_xx = root_stiffness_matrix(k_b, k_x, params.flap_lag_coupling, pitch)
         return (
             params.hinge_offset,
-            params.blade_mass,
-            params.blade_first_moment,
+            params.effective_blade_mass,
+            params.effective_blade_first_moment,
             k_bb,
             k_bx,
             k_xx,

@@ -1,0 +1,139 @@
+"""Floquet modes of the rotor-body system, identified in multiblade coordinates.
+
+About a periodic state (today the zero state, in rotating blade coordinates) the linearised
+equations x' = A(tau) x have the period ``T = 2 pi / Omega_R`` of one revolution. With the
+transition matrices Phi(tau, 0) of :mod:`analytic.floquet` and the monodromy Phi(T, 0) = V L V^-1,
+mode j is ``x_j(tau) = exp(s_j tau) p_j(tau)`` with ``s_j = log(lambda_j) / T`` and the
+periodic eigenvector ``p_j(tau) = exp(-s_j tau) Phi(tau, 0) v_j``.
+
+**Frequency ambiguity.** ``Im s_j`` is known only modulo Omega_R. The displacement part of
+p_j is transformed to multiblade coordinates, ``y(tau) = T(psi)^-1 q(tau)``, and expanded in
+harmonics of the rotor frequency, ``y(tau) = sum_m c_m exp(i m Omega_R tau)``; the response
+``exp(s tau) y(tau)`` then holds the components ``exp((s + i m Omega_R) tau)``. The
+identified exponent is ``s + i m* Omega_R`` with m* the harmonic of largest energy-weighted
+content ``sum_i w_i |c_m,i|^2``, w the diagonal of T^T M T (Peters & Hohenemser, "Application
+of the Floquet transition matrix to problems of lifting rotor stability", JAHS 16(2), 1971;
+Bauchau & Nikishkov, "An implicit Floquet analysis for rotorcraft stability evaluation",
+JAHS 46(3), 2001). For an isotropic rotor the multiblade response is a single harmonic and
+the identified exponents are the MBC eigenvalues.
+
+**Labels** come from the content of every harmonic, each split into forward and backward
+whirl at its own frequency, and the assignment of :mod:`analytic.modes`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from analytic import mbc
+from analytic.floquet import step_sequence, transition_matrices
+from analytic.modes import ModeSet, _body_names, _content, labelled_modes, mode_labels
+from analytic.system import RotorBodySystem
+
+
+def floquet_modes(system: RotorBodySystem, steps: int | None = None) -> ModeSet:
+    """Labelled Floquet modes of ``system`` about its zero state.
+
+    Parameters
+    ----------
+    system : RotorBodySystem
+        Any rotor: isotropic or with per-blade and per-element overrides, any Nb >= 2.
+    steps : int, optional
+        Magnus steps per revolution; ``None`` chooses them for ~1e-10 relative accuracy of the
+        monodromy (:func:`analytic.floquet.monodromy`).
+
+    Returns
+    -------
+    ModeSet
+        One mode per exponent pair (Im s >= 0 after the ambiguity is resolved), with
+        ``method = "floquet"``; ``shape`` is the dominant harmonic's multiblade vector.
+    """
+    omega = system.params.rotor_speed
+    period = 2.0 * math.pi / omega
+    linear = system.periodic_linearization()
+    propagators = step_sequence(linear.state_matrix, period, steps)
+    count = propagators.shape[0]
+    phis = transition_matrices(propagators)  # Phi(t_k, 0), k = 0 .. N - 1
+    monodromy = propagators[-1] @ phis[-1]
+    multipliers, vectors = np.linalg.eig(monodromy)
+    exponents = np.log(multipliers.astype(complex)) / period
+
+    n = system.n_dofs
+    times = period * np.arange(count) / count
+    periodic = (phis @ vectors) * np.exp(-np.outer(times, exponents))[:, None, :]
+    kinds, n_body = system.model.dof_kinds, system.body_dofs
+    psi = system.azimuths(times)
+    transforms = mbc.transformation(psi, kinds, n_body)  # (N, n, n)
+    y = mbc.inverse_transformation(psi, kinds, n_body) @ periodic[:, :n, :]  # multiblade
+    harmonics = np.fft.fft(y, axis=0) / count  # y_k = sum_m c_m exp(2 pi i m k / N)
+    orders = np.rint(np.fft.fftfreq(count, 1.0 / count)).astype(int)
+    mass = linear.linear_system(times).mass
+    weights = np.einsum("kij,kil,klj->j", transforms, mass, transforms).real / count
+    for cluster in _clusters(multipliers):
+        harmonics[:, :, cluster] = _pure_harmonics(harmonics[:, :, cluster], weights)
+    energy = np.einsum("i,mij->mj", weights, np.abs(harmonics) ** 2)  # (harmonic, mode)
+    dominant = orders[np.argmax(energy, axis=0)]
+    identified = exponents + 1j * dominant * omega
+
+    keep = identified.imag >= -1e-10 * np.maximum(1.0, np.abs(identified))
+    coords = mbc.coordinates(system.n_blades, kinds, _body_names(system))
+    labels = mode_labels(system.n_blades, kinds, _body_names(system))
+    shapes, content = [], []
+    for j in np.flatnonzero(keep):
+        share = np.zeros(len(labels))
+        for m in np.flatnonzero(energy[:, j] > 1e-14 * energy[:, j].max()):
+            value = exponents[j] + 1j * orders[m] * omega
+            share += _content(
+                harmonics[m, :, j], value, coords, weights, labels, omega, normalize=False
+            )
+        content.append(share / share.sum())
+        shapes.append(harmonics[np.flatnonzero(orders == dominant[j])[0], :, j])
+    return labelled_modes(
+        system, identified[keep], np.array(shapes).T, np.array(content), "floquet"
+    )
+
+
+def _clusters(multipliers: np.ndarray, tolerance: float = 1e-7) -> list[np.ndarray]:
+    """Groups of (numerically) repeated multipliers, e.g. the isolated blades of a clamped
+    isotropic rotor: their eigenvectors are any basis of the eigenspace."""
+    groups, seen = [], np.zeros(multipliers.size, dtype=bool)
+    for i in range(multipliers.size):
+        if seen[i]:
+            continue
+        close = np.abs(multipliers - multipliers[i]) <= tolerance * max(1.0, abs(multipliers[i]))
+        seen |= close
+        if close.sum() > 1:
+            groups.append(np.flatnonzero(close))
+    return groups
+
+
+def _pure_harmonics(coefficients: np.ndarray, weights: np.ndarray) -> np.ndarray:
+    """Rebase a repeated multiplier's eigenspace on single-harmonic modes.
+
+    ``coefficients`` (harmonic, coordinate, r) are the harmonic coefficients of r periodic
+    eigenvectors sharing one multiplier; any combination ``a`` is a Floquet mode. Greedily take
+    the combination with the largest fraction of its energy in one harmonic (a generalised
+    Hermitian eigenproblem per harmonic), then continue in the energy-orthogonal complement.
+    """
+    from scipy.linalg import eigh, null_space
+
+    r = coefficients.shape[-1]
+    w = weights[None, :, None]
+    per_harmonic = np.einsum("mia,mib->mab", coefficients.conj(), w * coefficients)
+    total = per_harmonic.sum(axis=0)
+    basis = np.eye(r, dtype=complex)  # the remaining combinations, columns
+    chosen = []
+    for _ in range(r):
+        reduced_total = basis.conj().T @ total @ basis
+        best = (-1.0, None)
+        for e in per_harmonic:
+            values, vectors = eigh(basis.conj().T @ e @ basis, reduced_total)
+            if values[-1] > best[0]:
+                best = (values[-1], basis @ vectors[:, -1])
+        a = best[1]
+        chosen.append(a)
+        if len(chosen) < r:  # the complement, orthogonal in the total energy
+            basis = null_space(np.array(chosen).conj() @ total)
+    return np.einsum("mia,ab->mib", coefficients, np.array(chosen).T)
