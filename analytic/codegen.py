@@ -34,7 +34,15 @@ from analytic.blades import get_blade_model
 from analytic.blades.base import BladeModel
 
 FORMAT_VERSION = "1"
-COMPONENTS = ("blade", "element", "element_mass", "fuselage")
+COMPONENTS = (
+    "blade",
+    "element",
+    "element_mass",
+    "fuselage",
+    "blade_hub",
+    "element_mass_hub",
+    "hub",
+)
 _HERE = Path(__file__).resolve().parent
 
 

@@ -18,6 +18,11 @@ The Lagrangian is split into four kinds of component that add up:
 ``fuselage``
     The fuselage pitching and rolling about its c.g.: ``T = w.J w / 2``, ground springs and
     dampers (CONVENTIONS.md).
+``blade_hub``, ``element_mass_hub``, ``hub``
+    The same blade and element mass on the classic ground-resonance body instead: a hub
+    translating in its plane (x_h, y_h) on springs and dampers (Coleman & Feingold, NACA
+    Report 1351), ``T = (M_x x_h'^2 + M_y y_h'^2) / 2``; the hub masses exclude the blades,
+    whose mass enters through their own kinetic energy.
 
 Lagrange's equations ``d/dt dT/dq' - dT/dq + dV/dq + dD/dq' = 0`` are taken over each
 component's coordinates. Only one blade and one element are derived, with the neighbour's
@@ -60,12 +65,15 @@ from analytic.kinematics import (
     body_angular_velocity,
     rot_z,
     time_derivative,
+    translating_hub_frame,
 )
 
 Ordering = Literal["eps2", "exact"]
 ORDERINGS: tuple[str, ...] = ("eps2", "exact")
 
 BODY_NAMES = ("alpha_p", "alpha_r")
+HUB_NAMES = ("x_h", "y_h")
+HUB_PARAMETERS = ("M_hx", "M_hy", "K_hx", "K_hy", "C_hx", "C_hy")  # not C_x: the lag damper
 ROTOR_SPEED = "Omega_R"
 BODY_GEOMETRY = ("h_f", "X_cg")
 FUSELAGE_PARAMETERS = ("I_xx", "I_yy", "I_zz", "I_xz", "K_p", "K_r", "C_p", "C_r")
@@ -135,20 +143,27 @@ def _symbols(names: Sequence[str], **assumptions) -> dict[str, sp.Symbol]:
     return {n: sp.Symbol(n, real=True, **assumptions) for n in names}
 
 
-def _body_coordinates() -> tuple[Coordinate, ...]:
-    return tuple(Coordinate.make(n) for n in BODY_NAMES)
+def _body_coordinates(hub: bool = False) -> tuple[Coordinate, ...]:
+    return tuple(Coordinate.make(n) for n in (HUB_NAMES if hub else BODY_NAMES))
 
 
-def blade_component(model: BladeModel) -> Component:
-    """One blade of ``model`` on the moving fuselage."""
-    p = _symbols((*model.parameter_names, *BODY_GEOMETRY, ROTOR_SPEED))
+def _root_frame(body, clock, p, hub: bool):
+    if hub:
+        return translating_hub_frame(body, clock)
+    return blade_root_frame(body, clock, p["h_f"], p["X_cg"])
+
+
+def blade_component(model: BladeModel, hub: bool = False) -> Component:
+    """One blade of ``model`` on the moving fuselage (or, ``hub=True``, the translating hub)."""
+    geometry = () if hub else BODY_GEOMETRY
+    p = _symbols((*model.parameter_names, *geometry, ROTOR_SPEED))
     clock = Clock(sp.Symbol("psi", real=True), p[ROTOR_SPEED])
-    body = _body_coordinates()
+    body = _body_coordinates(hub)
     q = tuple(Coordinate.make(n) for n in model.dof_names)
-    frame = blade_root_frame(body, clock, p["h_f"], p["X_cg"])
+    frame = _root_frame(body, clock, p, hub)
     vectors, matrix = model.inertia(frame, q, p)
     return Component(
-        name="blade",
+        name="blade_hub" if hub else "blade",
         coords=(*q, *body),
         inputs=(clock.psi,),
         params=tuple(p.values()),
@@ -160,8 +175,8 @@ def blade_component(model: BladeModel) -> Component:
     )
 
 
-def _element_parts(model: BladeModel):
-    p = _symbols((*model.parameter_names, *BODY_GEOMETRY, ROTOR_SPEED))
+def _element_parts(model: BladeModel, hub: bool = False):
+    p = _symbols((*model.parameter_names, *(() if hub else BODY_GEOMETRY), ROTOR_SPEED))
     p.update(_symbols(("h", "L0"), positive=True))
     p.update(_symbols(("w_h2", "c_IB", "m_IB")))
     clock = Clock(sp.Symbol("psi", real=True), p[ROTOR_SPEED])
@@ -196,15 +211,16 @@ def element_component(model: BladeModel) -> Component:
     )
 
 
-def element_mass_component(model: BladeModel) -> Component:
-    """The interblade element's mass: a uniform rod between the pins on the moving fuselage."""
-    p, clock, spacing, here, there, pin_i, pin_j = _element_parts(model)
-    body = _body_coordinates()
-    frame = blade_root_frame(body, clock, p["h_f"], p["X_cg"])
+def element_mass_component(model: BladeModel, hub: bool = False) -> Component:
+    """The interblade element's mass: a uniform rod between the pins on the moving fuselage
+    (or, ``hub=True``, the translating hub)."""
+    p, clock, spacing, here, there, pin_i, pin_j = _element_parts(model, hub)
+    body = _body_coordinates(hub)
+    frame = _root_frame(body, clock, p, hub)
     rod = p["m_IB"] / p["h"] ** 2 / 6  # T = M (v_i^2 + v_i.v_j + v_j^2) / 6
-    names = (*model.parameter_names, *BODY_GEOMETRY, ROTOR_SPEED, "h", "m_IB")
+    names = (*model.parameter_names, *(() if hub else BODY_GEOMETRY), ROTOR_SPEED, "h", "m_IB")
     return Component(
-        name="element_mass",
+        name="element_mass_hub" if hub else "element_mass",
         coords=(*here, *there, *body),
         inputs=(clock.psi, spacing),
         params=tuple(p[n] for n in names),
@@ -231,6 +247,23 @@ def fuselage_component() -> Component:
         kinetic_extra=(w.T * inertia * w)[0, 0] / 2,
         potential=(p["K_p"] * a_p.q**2 + p["K_r"] * a_r.q**2) / 2,
         dissipation=(p["C_p"] * a_p.qd**2 + p["C_r"] * a_r.qd**2) / 2,
+    )
+
+
+def hub_component() -> Component:
+    """The translating hub: masses, springs and dampers along x and y (per I_b, R, Omega)."""
+    p = _symbols(HUB_PARAMETERS)
+    clock = Clock(sp.Symbol("psi", real=True), sp.Integer(1))
+    x, y = _body_coordinates(hub=True)
+    return Component(
+        name="hub",
+        coords=(x, y),
+        inputs=(),
+        params=tuple(p.values()),
+        clock=clock,
+        kinetic_extra=(p["M_hx"] * x.qd**2 + p["M_hy"] * y.qd**2) / 2,
+        potential=(p["K_hx"] * x.q**2 + p["K_hy"] * y.q**2) / 2,
+        dissipation=(p["C_hx"] * x.qd**2 + p["C_hy"] * y.qd**2) / 2,
     )
 
 
@@ -453,5 +486,8 @@ def derive_all(model: BladeModel, ordering: Ordering = "eps2") -> dict[str, Comp
             element_component(model),
             element_mass_component(model),
             fuselage_component(),
+            blade_component(model, hub=True),
+            element_mass_component(model, hub=True),
+            hub_component(),
         )
     }

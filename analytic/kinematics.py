@@ -117,6 +117,16 @@ def blade_root_frame(
     return Frame(hub, r_body * rot_z(clock.psi), tuple(body), clock)
 
 
+def translating_hub_frame(hub: Sequence[Coordinate], clock: Clock) -> Frame:
+    """Root frame of a blade at azimuth ``clock.psi`` on a hub translating in its plane.
+
+    ``hub`` is (x_h, y_h), the in-plane hub displacements in the nonrotating hub frame
+    (Coleman & Feingold, NACA Report 1351); no rotation of the shaft.
+    """
+    x_h, y_h = hub
+    return Frame(sp.Matrix([x_h.q, y_h.q, 0]), rot_z(clock.psi), tuple(hub), clock)
+
+
 def body_rotation(body: Sequence[Coordinate]) -> sp.Matrix:
     """Fuselage rotation R_body = Rx(alpha_r) Ry(-alpha_p) (CONVENTIONS.md)."""
     alpha_p, alpha_r = body

@@ -30,7 +30,8 @@ from analytic import mbc
 from analytic.params import RotorBodyParameters
 from analytic.system import RotorBodySystem
 
-BODY_LABELS = {"pitch": "body pitch", "roll": "body roll"}
+BODY_LABELS = {"pitch": "body pitch", "roll": "body roll", "x": "hub x", "y": "hub y"}
+_BODY_FAMILY = {"alpha_p": "pitch", "alpha_r": "roll", "x_h": "x", "y_h": "y"}
 _INVARIANCE_TOLERANCE = 1e-9
 
 
@@ -258,7 +259,7 @@ def labelled_modes(system, values, shapes, content, method: str) -> ModeSet:
 
 
 def _body_names(system: RotorBodySystem) -> tuple[str, ...]:
-    return ("pitch", "roll") if system.body_dofs else ()
+    return tuple(_BODY_FAMILY[name] for name in system.body_names)
 
 
 def _content(shape, value, coords, weights, labels, rotor_speed, normalize=True) -> np.ndarray:

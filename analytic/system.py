@@ -2,9 +2,10 @@
 
 State layout (rotating blade coordinates): ``q = [blade 1 dofs, ..., blade Nb dofs, body]``,
 blade k's dof d at ``k * nd + d`` (``nd`` = the blade model's dofs, (beta, xi) for the rigid
-blade), then ``alpha_p, alpha_r`` for the ground condition; ``clamped`` has no body dofs (the
-body held at zero). Blade k (1-based) is at azimuth ``psi_k = Omega_R tau + 2 pi (k - 1) / Nb``;
-element k joins blades k and k + 1 (cyclically).
+blade), then ``alpha_p, alpha_r`` for the ground condition, or the hub translations
+``x_h, y_h`` for the ``hub`` condition (Coleman & Feingold's body); ``clamped`` has no body
+dofs (the body held at zero). Blade k (1-based) is at azimuth
+``psi_k = Omega_R tau + 2 pi (k - 1) / Nb``; element k joins blades k and k + 1 (cyclically).
 
 The residual is ``F(tau, q, q', q'') = 0`` with time tau = Omega t (nominal Omega). Its
 derivatives (mass ``dF/dq''``, damping ``dF/dq'``, stiffness ``dF/dq``) are taken by the
@@ -25,8 +26,9 @@ from analytic.blades import get_blade_model
 from analytic.codegen import GeneratedModel, load_model
 from analytic.params import RotorBodyParameters
 
-Condition = Literal["clamped", "ground"]
-CONDITIONS: tuple[str, ...] = ("clamped", "ground")
+Condition = Literal["clamped", "ground", "hub"]
+CONDITIONS: tuple[str, ...] = ("clamped", "ground", "hub")
+BODY_COORDINATES = {"clamped": (), "ground": ("alpha_p", "alpha_r"), "hub": ("x_h", "y_h")}
 _STEP = 1e-30
 
 
@@ -50,8 +52,10 @@ class RotorBodySystem:
     ----------
     params : RotorBodyParameters
         The configuration (``lock_number`` must be 0 until the aerodynamics exist).
-    condition : {"clamped", "ground"}
-        ``clamped``: isolated rotor, body fixed. ``ground``: body on its ground springs.
+    condition : {"clamped", "ground", "hub"}
+        ``clamped``: isolated rotor, body fixed. ``ground``: body pitching and rolling on its
+        ground springs. ``hub``: a hub translating in its plane on springs and dampers
+        (Coleman & Feingold, NACA Report 1351; ``hub_*`` parameters).
     blade_model : str
         A registered blade model (:func:`analytic.blades.registered_models`).
     ordering : {"eps2", "exact"}
@@ -81,7 +85,15 @@ class RotorBodySystem:
         self.generated: GeneratedModel = load_model(blade_model, ordering)
         self.n_blades = params.n_blades
         self.blade_dofs = len(self.model.dof_names)
-        self.body_dofs = 2 if condition == "ground" else 0
+        self.body_names = BODY_COORDINATES[condition]
+        self.body_dofs = len(self.body_names)
+        hub = condition == "hub"
+        self.components = {  # role -> generated component
+            "blade": "blade_hub" if hub else "blade",
+            "element": "element",
+            "element_mass": "element_mass_hub" if hub else "element_mass",
+            "body": "hub" if hub else "fuselage",
+        }
         self.n_dofs = self.n_blades * self.blade_dofs + self.body_dofs
         nb = self.n_blades
         self.element_first = np.arange(params.n_elements)
@@ -99,6 +111,14 @@ class RotorBodySystem:
             w_h2=p.interblade_stiffness**2,
             c_IB=p.interblade_damping_coefficient,
             m_IB=p.interblade_mass,
+        )
+        values.update(
+            M_hx=p.hub_mass_x,
+            M_hy=p.hub_mass_y,
+            K_hx=p.hub_frequency_x**2 * p.hub_mass_x,
+            K_hy=p.hub_frequency_y**2 * p.hub_mass_y,
+            C_hx=2.0 * p.hub_damping_x * p.hub_frequency_x * p.hub_mass_x,
+            C_hy=2.0 * p.hub_damping_y * p.hub_frequency_y * p.hub_mass_y,
         )
         values.update(
             I_xx=p.roll_inertia,
@@ -120,9 +140,9 @@ class RotorBodySystem:
         last axis in the generated code.
         """
         p = self.params
-        if component == "blade":
+        if component in ("blade", "blade_hub"):
             views = [p.blade(k + 1) for k in range(self.n_blades)]
-        elif component in ("element", "element_mass"):
+        elif component in ("element", "element_mass", "element_mass_hub"):
             views = [p.element(k + 1) for k in range(p.n_elements)]
         else:
             views = [p]
@@ -145,19 +165,19 @@ class RotorBodySystem:
         and the blade index whose azimuth it takes."""
         nd, nb = self.blade_dofs, self.n_blades
         names = self.model.dof_names
-        body = {"alpha_p": 0, "alpha_r": 1}
+        body = {c: k for group in BODY_COORDINATES.values() for k, c in enumerate(group)}
         layouts = {}
-        for component in ("blade", "element", "element_mass", "fuselage"):
-            if component == "blade":
+        for role, component in self.components.items():
+            if role == "blade":
                 first, second = np.arange(nb), np.arange(nb)
-            elif component == "fuselage":
+            elif role == "body":
                 first = second = np.zeros(1, dtype=int)
             else:
                 first, second = self.element_first, self.element_second
             columns = []
             for name in self.generated.coordinates(component):
                 if name in body:
-                    k = nb * nd + body[name] if self.body_dofs else -1
+                    k = nb * nd + body[name] if name in self.body_names else -1
                     columns.append(np.full(first.size, k))
                 elif name in names:
                     columns.append(first * nd + names.index(name))
@@ -168,17 +188,18 @@ class RotorBodySystem:
 
     @cached_property
     def _active_components(self) -> list[tuple[str, tuple]]:
-        active = [("blade", self._parameters("blade"))]
+        names = self.components
+        active = [(names["blade"], self._parameters(names["blade"]))]
         element = self._parameters("element")
         named = dict(zip(self.generated.parameters("element"), element, strict=True))
         if np.any(named["w_h2"]) or np.any(named["c_IB"]):
             active.append(("element", element))
-        mass = self._parameters("element_mass")
-        named = dict(zip(self.generated.parameters("element_mass"), mass, strict=True))
+        mass = self._parameters(names["element_mass"])
+        named = dict(zip(self.generated.parameters(names["element_mass"]), mass, strict=True))
         if np.any(named["m_IB"]):
-            active.append(("element_mass", mass))
+            active.append((names["element_mass"], mass))
         if self.body_dofs:
-            active.append(("fuselage", self._parameters("fuselage")))
+            active.append((names["body"], self._parameters(names["body"])))
         return active
 
     # ------------------------------------------------------------------ evaluation

@@ -21,6 +21,9 @@ COMPONENTS = {
     "element": derive.element_component,
     "element_mass": derive.element_mass_component,
     "fuselage": lambda model: derive.fuselage_component(),
+    "blade_hub": lambda model: derive.blade_component(model, hub=True),
+    "element_mass_hub": lambda model: derive.element_mass_component(model, hub=True),
+    "hub": lambda model: derive.hub_component(),
 }
 # A configuration that exercises every term: hinge offset, elements with mass and damping,
 # a non-nominal rotor speed, body dampers, flap-lag coupling at a nonzero pitch.
@@ -60,7 +63,7 @@ def test_fast_route_equals_lagrange_reference(name):
 
 
 @pytest.mark.parametrize("ordering", ["eps2", "exact"])
-@pytest.mark.parametrize("name", ["blade", "element", "fuselage"])
+@pytest.mark.parametrize("name", ["blade", "element", "fuselage", "blade_hub", "hub"])
 def test_generated_code_matches_symbolic_residual(name, ordering):
     model = get_blade_model("rigid")
     component = COMPONENTS[name](model)
