@@ -91,7 +91,7 @@ def floquet_modes(system: RotorBodySystem, steps: int | None = None) -> ModeSet:
         content.append(share / share.sum())
         shapes.append(harmonics[np.flatnonzero(orders == dominant[j])[0], :, j])
     return labelled_modes(
-        system, identified[keep], np.array(shapes).T, np.array(content), "floquet"
+        system, identified[keep], np.array(shapes).T, np.array(content), "floquet", weights
     )
 
 

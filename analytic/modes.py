@@ -88,6 +88,7 @@ class ModeSet:
     modes: tuple[Mode, ...]
     coordinates: tuple[mbc.MultibladeCoordinate, ...] = field(repr=False)
     method: str = "mbc"
+    weights: np.ndarray | None = field(default=None, repr=False)  # energy weight per coordinate
 
     def __getitem__(self, label: str) -> Mode:
         for mode in self.modes:
@@ -228,10 +229,10 @@ def mbc_modes(system: RotorBodySystem) -> ModeSet:
             for j in range(values.size)
         ]
     )
-    return labelled_modes(system, values, shapes, content, "mbc")
+    return labelled_modes(system, values, shapes, content, "mbc", weights)
 
 
-def labelled_modes(system, values, shapes, content, method: str) -> ModeSet:
+def labelled_modes(system, values, shapes, content, method: str, weights=None) -> ModeSet:
     """Assign the labels by content and build the ModeSet (shared by MBC and Floquet).
 
     ``values`` are the characteristic exponents (Im >= 0, one per pair), ``shapes`` their
@@ -255,7 +256,7 @@ def labelled_modes(system, values, shapes, content, method: str) -> ModeSet:
                 shape=shapes[:, j],
             )
         )
-    return ModeSet(system.params, system.condition, tuple(modes), tuple(coords), method)
+    return ModeSet(system.params, system.condition, tuple(modes), tuple(coords), method, weights)
 
 
 def _body_names(system: RotorBodySystem) -> tuple[str, ...]:

@@ -1,0 +1,74 @@
+"""Mode tracking along omega_h sweeps: one label, one continuous eigenvalue branch.
+
+References: the baseline in-vacuo ground resonance (the paper's Table 1 rotor, lag regressive
+coalescing with body pitch at omega_h = 0 and separating near omega_h = 0.19, see
+tests/test_modes.py); eigenvalues of a matrix depending continuously on a parameter are
+continuous (Kato, *Perturbation Theory for Linear Operators*, 1966, II.5.1), so a correctly
+tracked branch has no jump larger than its neighbours' steps.
+"""
+
+import numpy as np
+import pytest
+
+from analytic.modes import in_vacuo_modes
+from analytic.params import RotorBodyParameters
+from analytic.tracking import track
+
+STIFFNESS = np.linspace(0.0, 0.8, 81)  # omega_h, step 0.01
+
+
+def _sweep(base):
+    sets = [
+        in_vacuo_modes(base.replace(interblade_stiffness=float(w)), "ground") for w in STIFFNESS
+    ]
+    return sets, track(sets, STIFFNESS, "interblade_stiffness")
+
+
+def _largest_jump(values):
+    return float(np.abs(np.diff(values)).max())
+
+
+def test_baseline_coalescence_labels_are_continuous():
+    sets, tracked = _sweep(RotorBodyParameters(lock_number=0.0))
+    lag = tracked.eigenvalues[:, tracked.labels.index("lag regressive")]
+    pitch = tracked.eigenvalues[:, tracked.labels.index("body pitch")]
+    # Coalesced at omega_h = 0 (same frequency, opposite real parts; the unstable one is the
+    # lag regressive mode by convention) ...
+    assert lag[0].real > 0.04 and pitch[0].real == pytest.approx(-lag[0].real, abs=1e-9)
+    assert lag[0].imag == pytest.approx(pitch[0].imag, abs=1e-9)
+    # ... separated beyond the threshold, the lag regressive branch is the lower, falling one.
+    separated = STIFFNESS > 0.2
+    assert np.all(lag[separated].imag < pitch[separated].imag)
+    assert np.all(np.diff(lag[separated].imag) < 0)
+    # The sequence of labels: the tracked lag regressive mode is the content's lag regressive
+    # mode at every point of this sweep, and every branch is continuous.
+    column = tracked.labels.index("lag regressive")
+    assert list(tracked.content_labels[:, column]) == ["lag regressive"] * STIFFNESS.size
+    for j in range(len(tracked.labels)):
+        assert _largest_jump(tracked.eigenvalues[:, j]) < 0.02, tracked.labels[j]
+
+
+def test_tracking_follows_branches_where_content_labels_jump():
+    # A softer lag (regressive frequency 0.75 at omega_h = 0) with lag dampers: the lag
+    # regressive mode sweeps down through body roll and body pitch, and the two body modes
+    # exchange character, so labelling each point by content alone swaps their labels.
+    base = RotorBodyParameters(lock_number=0.0, lag_frequency=0.25, lag_damping=0.02)
+    sets, tracked = _sweep(base)
+    for label in ("body pitch", "body roll"):
+        by_content = np.array([m[label].eigenvalue for m in sets])
+        assert _largest_jump(by_content) > 0.04  # the content labels jump between branches
+        column = tracked.labels.index(label)
+        assert _largest_jump(tracked.eigenvalues[:, column]) < 0.01  # the tracked one does not
+        assert set(tracked.content_labels[:, column]) == {"body pitch", "body roll"}
+    assert tracked.real("body pitch").shape == STIFFNESS.shape
+
+
+def test_bad_sweeps():
+    sets = [in_vacuo_modes(RotorBodyParameters(lock_number=0.0), "ground")]
+    with pytest.raises(ValueError, match="equal length"):
+        track(sets, [0.0, 1.0])
+    other = in_vacuo_modes(RotorBodyParameters(lock_number=0.0, n_blades=4), "ground")
+    with pytest.raises(ValueError, match="degrees of freedom"):
+        track([sets[0], other], [0.0, 1.0])
+    with pytest.raises(KeyError, match="tracked"):
+        track(sets, [0.0]).real("hub x")
