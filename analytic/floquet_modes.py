@@ -91,7 +91,13 @@ def floquet_modes(system: RotorBodySystem, steps: int | None = None) -> ModeSet:
         content.append(share / share.sum())
         shapes.append(harmonics[np.flatnonzero(orders == dominant[j])[0], :, j])
     return labelled_modes(
-        system, identified[keep], np.array(shapes).T, np.array(content), "floquet", weights
+        system,
+        identified[keep],
+        np.array(shapes).T,
+        np.array(content),
+        "floquet",
+        weights,
+        real_solutions=np.abs(multipliers.imag[keep]) <= 1e-10 * np.abs(multipliers[keep]),
     )
 
 
@@ -123,6 +129,8 @@ def _pure_harmonics(coefficients: np.ndarray, weights: np.ndarray) -> np.ndarray
     w = weights[None, :, None]
     per_harmonic = np.einsum("mia,mib->mab", coefficients.conj(), w * coefficients)
     total = per_harmonic.sum(axis=0)
+    share = np.real(np.einsum("maa->m", per_harmonic))
+    per_harmonic = per_harmonic[share > 1e-12 * share.sum()]  # the harmonics present
     basis = np.eye(r, dtype=complex)  # the remaining combinations, columns
     chosen = []
     for _ in range(r):

@@ -59,6 +59,10 @@ class Mode:
         s with Im s >= 0.
     shape : ndarray
         Eigenvector in multiblade coordinates (order of :func:`analytic.mbc.coordinates`).
+    real_solution : bool
+        The exponent alone describes a real solution (a real MBC eigenvalue, or a real Floquet
+        multiplier: an overdamped mode, or a frequency locked to a multiple of Omega_R / 2);
+        otherwise it and its conjugate form one oscillating mode.
     """
 
     label: str
@@ -68,6 +72,7 @@ class Mode:
     content: dict[str, float]
     eigenvalue: complex
     shape: np.ndarray = field(repr=False)
+    real_solution: bool = False
 
     def to_dict(self) -> dict:
         return {
@@ -232,12 +237,18 @@ def mbc_modes(system: RotorBodySystem) -> ModeSet:
     return labelled_modes(system, values, shapes, content, "mbc", weights)
 
 
-def labelled_modes(system, values, shapes, content, method: str, weights=None) -> ModeSet:
+def labelled_modes(
+    system, values, shapes, content, method: str, weights=None, real_solutions=None
+) -> ModeSet:
     """Assign the labels by content and build the ModeSet (shared by MBC and Floquet).
 
     ``values`` are the characteristic exponents (Im >= 0, one per pair), ``shapes`` their
-    multiblade eigenvectors (columns), ``content`` the normalised content (rows).
+    multiblade eigenvectors (columns), ``content`` the normalised content (rows);
+    ``real_solutions`` flags the exponents that stand for a real solution alone (default:
+    the real ones).
     """
+    if real_solutions is None:
+        real_solutions = np.abs(values.imag) <= 1e-10 * np.maximum(1.0, np.abs(values))
     coords = mbc.coordinates(system.n_blades, system.model.dof_kinds, _body_names(system))
     labels = mode_labels(system.n_blades, system.model.dof_kinds, _body_names(system))
     label_of = _assign(content, labels, values.real)
@@ -254,6 +265,7 @@ def labelled_modes(system, values, shapes, content, method: str, weights=None) -
                 content={lab: float(c) for lab, c in zip(labels, content[j], strict=True) if c > 0},
                 eigenvalue=s,
                 shape=shapes[:, j],
+                real_solution=bool(real_solutions[j]),
             )
         )
     return ModeSet(system.params, system.condition, tuple(modes), tuple(coords), method, weights)

@@ -381,21 +381,27 @@ class RotorBodyParameters:
         return dataclasses.replace(self, **changes)
 
     @classmethod
-    def from_mapping(cls, values: Mapping[str, Any]) -> RotorBodyParameters:
-        """Build from a mapping of names to values, Table 1 for the rest.
+    def from_mapping(
+        cls, values: Mapping[str, Any], base: RotorBodyParameters | None = None
+    ) -> RotorBodyParameters:
+        """Build from a mapping of names to values, the rest from ``base`` (Table 1 if None).
 
         Keys are field names or per-blade / per-element overrides ``"blade[2].lag_damping"``
         (the form :meth:`as_dict` writes, so a manifest round-trips).
         """
         plain = {k: v for k, v in values.items() if not _OVERRIDE.match(str(k))}
         _check_names(plain)
-        base = cls(**{k: _coerce(k, v) for k, v in plain.items()})
+        changes = {k: _coerce(k, v) for k, v in plain.items()}
+        start = cls(**changes) if base is None else dataclasses.replace(base, **changes)
         overrides = [(k, v) for k, v in values.items() if _OVERRIDE.match(str(k))]
-        return base.with_overrides(f"{k}={v}" for k, v in overrides)
+        return start.with_overrides(f"{k}={v}" for k, v in overrides)
 
     @classmethod
-    def from_toml(cls, path: str | Path) -> RotorBodyParameters:
-        """Read a TOML file: field names at the top level or in a ``[parameters]`` table."""
+    def from_toml(
+        cls, path: str | Path, base: RotorBodyParameters | None = None
+    ) -> RotorBodyParameters:
+        """Read a TOML file: names at the top level or in a ``[parameters]`` table; the rest
+        from ``base`` (Table 1 if None)."""
         with open(path, "rb") as handle:
             data = tomllib.load(handle)
         if "parameters" in data and isinstance(data["parameters"], dict):
@@ -404,7 +410,7 @@ class RotorBodyParameters:
                 name = sorted(extra)[0]
                 raise ParameterError(name, data[name], ", ".join(FIELD_SPECS), unknown=True)
             data = data["parameters"]
-        return cls.from_mapping(data)
+        return cls.from_mapping(data, base)
 
     def with_overrides(self, assignments: Iterable[str]) -> RotorBodyParameters:
         """Apply CLI-style ``name=value`` strings, also ``blade[k].name=value`` and

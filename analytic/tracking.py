@@ -40,9 +40,10 @@ class TrackedModes:
     values : ndarray, (points,)
         Its values.
     labels : tuple of str
-        The tracked labels (those of the first point).
+        The tracked labels: those of the first point, then their conjugate branches ``X'``.
     eigenvalues : ndarray, (points, modes)
-        Column j follows ``labels[j]``: characteristic exponent s, Im s >= 0, per rev.
+        Column j follows ``labels[j]``: characteristic exponent s, per rev (Im s >= 0 at the
+        first point for the unprimed labels; a branch may become real, overdamped).
     content_labels : ndarray of str, (points, modes)
         The label the content alone would give the same eigenvalue at each point.
     """
@@ -78,6 +79,31 @@ def _mac(a: np.ndarray, b: np.ndarray, weights: np.ndarray) -> np.ndarray:
     return cross / np.where(norms > 0, norms, 1.0)
 
 
+def _branches(modes: ModeSet):
+    """Every eigenvalue of a ModeSet, conjugates included, with unique names.
+
+    A ModeSet lists one exponent per conjugate pair; a sweep can turn a pair into two real
+    exponents (a mode becoming overdamped), so the tracker follows all 2n eigenvalues, whose
+    number never changes. The conjugate of mode ``X`` (and a real pair's second root) is
+    named ``X'``.
+    """
+    values, shapes, names = [], [], []
+
+    def add(value, shape, name):
+        while name in names:
+            name += "'"
+        values.append(value)
+        shapes.append(shape)
+        names.append(name)
+
+    for m in modes.modes:
+        add(m.eigenvalue, m.shape, m.label)
+    for m in modes.modes:
+        if not m.real_solution:
+            add(m.eigenvalue.conjugate(), m.shape.conj(), m.label + "'")
+    return np.array(values), np.column_stack(shapes), names
+
+
 def track(
     mode_sets: Sequence[ModeSet], values: Sequence[float], parameter: str = ""
 ) -> TrackedModes:
@@ -97,23 +123,20 @@ def track(
             f"mode_sets and values must be non-empty and of equal length, "
             f"got {len(mode_sets)} and {len(values)}"
         )
-    first = mode_sets[0]
-    labels = first.labels
+    branches = [_branches(m) for m in mode_sets]
+    labels = tuple(branches[0][2])
     count = len(labels)
     eigen = np.empty((len(mode_sets), count), dtype=complex)
     content = np.empty((len(mode_sets), count), dtype=object)
-    shapes = np.column_stack([m.shape for m in first.modes])
-    eigen[0] = [m.eigenvalue for m in first.modes]
-    content[0] = labels
+    eigen[0], shapes, content[0] = branches[0][0], branches[0][1], labels
     for k in range(1, len(mode_sets)):
-        current = mode_sets[k]
-        if len(current.modes) != count:
+        new_values, new_shapes, names = branches[k]
+        if new_values.size != count:
             raise ValueError(
-                f"point {k} has {len(current.modes)} modes, the first {count}: a sweep must keep "
-                "the configuration's degrees of freedom"
+                f"point {k} has {new_values.size} eigenvalues, the first {count}: a sweep must "
+                "keep the configuration's degrees of freedom"
             )
-        new_shapes = np.column_stack([m.shape for m in current.modes])
-        new_values = np.array([m.eigenvalue for m in current.modes])
+        current = mode_sets[k]
         weights = current.weights if current.weights is not None else np.ones(shapes.shape[0])
         if k >= 2:
             step = np.abs(eigen[k - 1] - eigen[k - 2])
@@ -126,6 +149,6 @@ def track(
         rows, cols = linear_sum_assignment(cost)
         order = cols[np.argsort(rows)]
         eigen[k] = new_values[order]
-        content[k] = [current.modes[j].label for j in order]
+        content[k] = [names[j] for j in order]
         shapes = new_shapes[:, order]
     return TrackedModes(parameter, np.asarray(values, dtype=float), labels, eigen, content)

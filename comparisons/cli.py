@@ -22,6 +22,7 @@ import sys
 from collections.abc import Sequence
 
 from analytic.params import FIELD_SPECS, ParameterError, RotorBodyParameters
+from analytic.presets import PRESETS, preset
 
 EXIT_BAD_INPUT = 2
 
@@ -60,14 +61,21 @@ def _parser() -> argparse.ArgumentParser:
         help="override a parameter (repeatable)",
     )
     modes.add_argument("--config", metavar="FILE.toml", help="parameters from a TOML file")
+    modes.add_argument(
+        "--preset",
+        choices=sorted(PRESETS),
+        help="start from a published configuration (then --config, then --set)",
+    )
     modes.add_argument("--ordering", choices=("eps2", "exact"), default="eps2")
     modes.add_argument("--json", action="store_true", help="print JSON instead of a table")
     return parser
 
 
 def _parameters(args: argparse.Namespace) -> RotorBodyParameters:
-    base = RotorBodyParameters.from_toml(args.config) if args.config else RotorBodyParameters()
-    return base.with_overrides(args.assignments)
+    base = preset(args.preset) if args.preset else None
+    if args.config:
+        base = RotorBodyParameters.from_toml(args.config, base)
+    return (base or RotorBodyParameters()).with_overrides(args.assignments)
 
 
 def _table(result) -> str:

@@ -79,3 +79,18 @@ def test_modes_anisotropic_rotor_uses_floquet(capsys):
     for a, b in zip(floquet["modes"], mbc["modes"], strict=True):
         assert a["label"] == b["label"]
         assert a["frequency"] == pytest.approx(b["frequency"], abs=1e-8)
+
+
+def test_preset_config_and_set_apply_in_order(tmp_path, capsys):
+    # Hammond (1974) via the preset; the config changes one field, --set another.
+    path = tmp_path / "speed.toml"
+    path.write_text("rotor_speed = 25.0\n")
+    argv = ["modes", "--preset", "hammond1974", "--condition", "hub", "--config", str(path)]
+    assert main([*argv, "--set", "blade[1].lag_damper=0", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["parameters"]["n_blades"] == 4 and data["parameters"]["rotor_speed"] == 25.0
+    assert data["parameters"]["blade[1].lag_damper"] == 0.0
+    assert data["method"] == "floquet"
+    assert {"hub x", "hub y"} <= {m["label"] for m in data["modes"]}
+    # Hammond's one-damper-inoperative instability at 25 rad/s (tests/test_ground_resonance.py)
+    assert max(m["real"] for m in data["modes"]) > 0.0
