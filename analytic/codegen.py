@@ -89,6 +89,10 @@ class GeneratedModel:
     path: Path
     derivation_seconds: float | None  # set when this call derived it (a cold start)
 
+    def jacobian(self, component: str):
+        """The zero-state Jacobian function of a component, or None (exact ordering)."""
+        return getattr(self.module, f"{component}_jacobian", None)
+
     def function(self, component: str):
         return getattr(self.module, component)
 
@@ -178,11 +182,48 @@ def generate_source(model: BladeModel, ordering: str) -> str:
     ]
     for name in COMPONENTS:
         lines.extend(_function_source(name, equations[name]))
+        if equations[name].zero_state_jacobian is not None:
+            lines.extend(_jacobian_source(name, equations[name]))
     return "\n".join(lines) + "\n"
 
 
 def _meta(equations: dict[str, Any], get) -> str:
     return repr({name: tuple(get(equations[name])) for name in COMPONENTS})
+
+
+def _jacobian_source(name: str, eq) -> list[str]:
+    """``NAME_jacobian(out, x, p)``: dF/dq, dF/dq', dF/dq'' about the zero state.
+
+    ``x`` holds the component's extra inputs only (azimuth, blade spacing); ``out`` has shape
+    (..., 3, equations, coordinates, rows) and is filled where the entry is not zero.
+    """
+    import sympy as sp
+    from sympy.printing.numpy import NumPyPrinter
+
+    printer = NumPyPrinter({"fully_qualified_modules": True})
+    entries = [
+        (k, i, j, matrix[i, j])
+        for k, matrix in enumerate(eq.zero_state_jacobian)
+        for i in range(matrix.rows)
+        for j in range(matrix.cols)
+        if matrix[i, j] != 0
+    ]
+    replacements, reduced = sp.cse(
+        [e for *_, e in entries], symbols=sp.numbered_symbols("_x"), order="none"
+    )
+    body = [
+        f"def {name}_jacobian(out, x, p):",
+        f'    """Zero-state dF/dq, dF/dq\', dF/dq\'\' of the {name} component."""',
+        f"    ({''.join(s.name + ', ' for s in eq.component.inputs)}) = x",
+        f"    ({', '.join(s.name for s in eq.component.params)},) = p",
+    ]
+    for symbol, expr in replacements:
+        body.append(f"    {symbol} = {printer.doprint(expr)}")
+    for (k, i, j, _), expr in zip(entries, reduced, strict=True):
+        body.append(f"    out[..., {k}, {i}, {j}, :] = {printer.doprint(expr)}")
+    body.append("")
+    body.append("")
+    return body
 
 
 def _function_source(name: str, eq) -> list[str]:

@@ -117,14 +117,18 @@ class Component:
 class ComponentEquations:
     """Lagrange's equations of a component: the residual F(q, q', q''), one row per coordinate.
 
-    The mass, damping and stiffness matrices dF/dq'', dF/dq', dF/dq are taken from the
-    generated residual by complex-step differentiation (exact to round-off, see
-    :mod:`analytic.system`), so the derivation never differentiates the residual again.
+    The mass, damping and stiffness matrices dF/dq'', dF/dq', dF/dq about a general state
+    are taken from the generated residual by complex-step differentiation (exact to round-off,
+    see :mod:`analytic.system`), so the derivation never differentiates the full residual.
+    About the zero state, the stability analyses' usual point, the eps^2 derivation also keeps
+    them symbolically (``zero_state_jacobian``, from the degree-1 truncation, which is small):
+    the generated code then evaluates them in a fraction of the complex step's time.
     """
 
     component: Component
     ordering: str
     residual: sp.Matrix
+    zero_state_jacobian: tuple[sp.Matrix, ...] | None = None  # (dF/dq, dF/dq', dF/dq'') at 0
 
     @property
     def arguments(self) -> tuple[sp.Symbol, ...]:
@@ -306,7 +310,7 @@ class _ExactAlgebra:
     def lift(self, expr: sp.Expr, degree: int = 3) -> sp.Expr:
         return expr
 
-    def product(self, a: sp.Expr, b: sp.Expr) -> sp.Expr:
+    def product(self, a: sp.Expr, b: sp.Expr, degree: int | None = None) -> sp.Expr:
         return a * b
 
     def diff(self, a: sp.Expr, symbol: sp.Symbol) -> sp.Expr:
@@ -315,7 +319,7 @@ class _ExactAlgebra:
     def dt(self, a: sp.Expr) -> sp.Expr:
         return time_derivative(a, self.coords, self.clock)
 
-    def to_expr(self, a: sp.Expr) -> sp.Expr:
+    def to_expr(self, a: sp.Expr, degree: int | None = None) -> sp.Expr:
         return a
 
 
@@ -331,6 +335,7 @@ class _OrderedAlgebra:
         from sympy.polys.rings import ring
 
         self.component, self.degree = component, degree
+        self._parts: dict[int, tuple] = {}
         self.coords, self.clock = component.coords, component.clock
         self.angles = {}
         for angle in component.inputs:
@@ -361,25 +366,30 @@ class _OrderedAlgebra:
     def _degree(self, monomial) -> int:
         return sum(monomial[i] for i in self.state_index)
 
-    def truncate(self, a):
-        return self.ring.from_dict({m: c for m, c in a.items() if self._degree(m) <= self.degree})
+    def truncate(self, a, degree: int | None = None):
+        top = self.degree if degree is None else degree
+        return self.ring.from_dict({m: c for m, c in a.items() if self._degree(m) <= top})
 
     def _graded(self, a) -> dict[int, sp.Expr]:
+        key = id(a)
+        if key in self._parts:  # the same lifted vectors recur in every row and ordering
+            return self._parts[key][1]
         parts: dict[int, dict] = {}
         for m, c in a.items():
             k = self._degree(m)
             if k <= self.degree:
                 parts.setdefault(k, {})[m] = c
-        return {k: self.to_expr(self.ring.from_dict(v)) for k, v in parts.items()}
+        graded = {k: self.to_expr(self.ring.from_dict(v)) for k, v in parts.items()}
+        self._parts[key] = (a, graded)  # keep a alive: its id stays unique
+        return graded
 
-    def product(self, a, b) -> sp.Expr:
-        """The product truncated at ``degree``, as an unexpanded sum of products of
-        homogeneous parts, sum_{i + j <= degree} a_i b_j: the parts recur across rows and
-        common-subexpression elimination computes each once."""
+    def product(self, a, b, degree: int | None = None) -> sp.Expr:
+        """The product truncated at ``degree`` (default the algebra's), as an unexpanded sum
+        of products of homogeneous parts, sum_{i + j <= degree} a_i b_j: the parts recur
+        across rows and common-subexpression elimination computes each once."""
+        top = self.degree if degree is None else degree
         ga, gb = self._graded(a), self._graded(b)
-        return sp.Add(
-            *(x * y for i, x in ga.items() for j, y in gb.items() if i + j <= self.degree)
-        )
+        return sp.Add(*(x * y for i, x in ga.items() for j, y in gb.items() if i + j <= top))
 
     def diff(self, a, symbol: sp.Symbol):
         return a.diff(self.gen[symbol])
@@ -395,8 +405,8 @@ class _OrderedAlgebra:
                 result += rate * (a.diff(g[sin_]) * g[cos_] - a.diff(g[cos_]) * g[sin_])
         return result
 
-    def to_expr(self, a) -> sp.Expr:
-        return self.truncate(a).as_expr().xreplace(self.back)
+    def to_expr(self, a, degree: int | None = None) -> sp.Expr:
+        return self.truncate(a, degree).as_expr().xreplace(self.back)
 
 
 # --------------------------------------------------------------------------- equations
@@ -427,24 +437,37 @@ def equations_of_motion(component: Component, ordering: Ordering = "eps2") -> Co
     weights = {
         (a, b): coefficient(m[a, b]) for a in range(m.rows) for b in range(m.cols) if m[a, b] != 0
     }
-    rows = []
-    for c in coords:
-        terms = []
-        for (a, b), weight in weights.items():
-            lever = [alg.diff(x, c.q) for x in vectors[a]]
-            dot = [alg.product(accelerations[b][k], lever[k]) for k in range(3)]
-            terms.append(weight * sp.Add(*dot))
-        for e, length, stretch, rate in zip(
-            component.axial, lengths, stretches, rates, strict=True
-        ):
-            lever = alg.diff(length, c.q)
-            terms.append(coefficient(e.stiffness) * alg.product(stretch, lever))
-            terms.append(coefficient(e.damping) * alg.product(rate, lever))
-        # d/dt dT/dq' - dT/dq + dV/dq + dD/dq' for the energies given as such
-        rest = alg.dt(alg.diff(t, c.qd)) - alg.diff(t, c.q) + alg.diff(v, c.q)
-        terms.append(alg.to_expr(rest + alg.diff(d, c.qd)))
-        rows.append(sp.Add(*terms))
-    return ComponentEquations(component, ordering, sp.Matrix(rows))
+
+    def rows(degree: int | None) -> list[sp.Expr]:
+        out = []
+        for c in coords:
+            terms = []
+            for (a, b), weight in weights.items():
+                lever = [alg.diff(x, c.q) for x in vectors[a]]
+                dot = [alg.product(accelerations[b][k], lever[k], degree) for k in range(3)]
+                terms.append(weight * sp.Add(*dot))
+            for e, length, stretch, rate in zip(
+                component.axial, lengths, stretches, rates, strict=True
+            ):
+                lever = alg.diff(length, c.q)
+                terms.append(coefficient(e.stiffness) * alg.product(stretch, lever, degree))
+                terms.append(coefficient(e.damping) * alg.product(rate, lever, degree))
+            # d/dt dT/dq' - dT/dq + dV/dq + dD/dq' for the energies given as such
+            rest = alg.dt(alg.diff(t, c.qd)) - alg.diff(t, c.q) + alg.diff(v, c.q)
+            terms.append(alg.to_expr(rest + alg.diff(d, c.qd), degree))
+            out.append(sp.Add(*terms))
+        return out
+
+    if ordering == "eps2":
+        # The degree-1 truncation is the linearisation about the zero state; its coefficients
+        # are the zero-state mass, damping and stiffness matrices (cheap to print and to run).
+        linear = rows(1)
+        jacobian = tuple(
+            sp.Matrix([[sp.diff(row, getattr(x, kind)) for x in coords] for row in linear])
+            for kind in ("q", "qd", "qdd")
+        )
+        return ComponentEquations(component, ordering, sp.Matrix(rows(None)), jacobian)
+    return ComponentEquations(component, ordering, sp.Matrix(rows(None)))
 
 
 def _lagrange_operator(t, v, d, c: Coordinate, coords, clock) -> sp.Expr:

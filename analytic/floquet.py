@@ -44,47 +44,92 @@ def _evaluate(a: Callable, times: np.ndarray) -> np.ndarray:
     return np.array([np.asarray(a(float(t))) for t in times])
 
 
-# Pade-13 coefficients and the 1-norm bound theta_13 of Higham, "The scaling and squaring method
-# for the matrix exponential revisited", SIAM J. Matrix Anal. Appl. 26(4), 2005, table 2.1.
-_PADE13 = (
-    64764752532480000.0,
-    32382376266240000.0,
-    7771770303897600.0,
-    1187353796428800.0,
-    129060195264000.0,
-    10559470521600.0,
-    670442572800.0,
-    33522128640.0,
-    1323241920.0,
-    40840800.0,
-    960960.0,
-    16380.0,
-    182.0,
-    1.0,
-)
-_THETA13 = 5.371920351148152
+# Pade coefficients b_k and 1-norm bounds theta_m of Higham, "The scaling and squaring method
+# for the matrix exponential revisited", SIAM J. Matrix Anal. Appl. 26(4), 2005, tables 2.1
+# and 2.3 (algorithm 2.3): degree m is exact to double precision for ||A||_1 <= theta_m.
+_PADE = {
+    3: (120.0, 60.0, 12.0, 1.0),
+    5: (30240.0, 15120.0, 3360.0, 420.0, 30.0, 1.0),
+    7: (17297280.0, 8648640.0, 1995840.0, 277200.0, 25200.0, 1512.0, 56.0, 1.0),
+    9: (
+        17643225600.0,
+        8821612800.0,
+        2075673600.0,
+        302702400.0,
+        30270240.0,
+        2162160.0,
+        110880.0,
+        3960.0,
+        90.0,
+        1.0,
+    ),
+    13: (
+        64764752532480000.0,
+        32382376266240000.0,
+        7771770303897600.0,
+        1187353796428800.0,
+        129060195264000.0,
+        10559470521600.0,
+        670442572800.0,
+        33522128640.0,
+        1323241920.0,
+        40840800.0,
+        960960.0,
+        16380.0,
+        182.0,
+        1.0,
+    ),
+}
+_THETA = {
+    3: 1.495585217958292e-2,
+    5: 2.539398330063230e-1,
+    7: 9.504178996162932e-1,
+    9: 2.097847961257068e0,
+    13: 5.371920351148152e0,
+}
 
 
 def expm_batch(x: np.ndarray) -> np.ndarray:
-    """Matrix exponentials of a stack (..., n, n): Pade-13 with scaling and squaring.
+    """Matrix exponentials of a stack (..., n, n): Pade with scaling and squaring.
 
-    Higham's 2005 algorithm with one scaling for the whole stack (the largest 1-norm decides,
-    so every matrix meets the theta_13 bound); about 6 + s batched products and one batched
-    solve, against a Python loop over the stack in ``scipy.linalg.expm``.
+    Higham's 2005 algorithm with one choice for the whole stack, made on the largest 1-norm:
+    the lowest Pade degree m in (3, 5, 7, 9) whose theta_m bound holds, else degree 13 with
+    s squarings. A few batched products and one batched solve, against a Python loop over
+    the stack in ``scipy.linalg.expm``.
     """
     x = np.asarray(x, dtype=float)
     norm = np.abs(x).sum(axis=-2).max() if x.size else 0.0
-    squarings = max(0, int(np.ceil(np.log2(norm / _THETA13)))) if norm > _THETA13 else 0
+    degree = next((m for m in (3, 5, 7, 9) if norm <= _THETA[m]), 13)
+    squarings = 0
+    if degree == 13 and norm > _THETA[13]:
+        squarings = int(np.ceil(np.log2(norm / _THETA[13])))
     a = x / 2.0**squarings
-    b = _PADE13
+    b = _PADE[degree]
     eye = np.broadcast_to(np.eye(x.shape[-1]), x.shape)
     a2 = a @ a
-    a4 = a2 @ a2
-    a6 = a4 @ a2
-    u = a @ (
-        a6 @ (b[13] * a6 + b[11] * a4 + b[9] * a2) + b[7] * a6 + b[5] * a4 + b[3] * a2 + b[1] * eye
-    )
-    v = a6 @ (b[12] * a6 + b[10] * a4 + b[8] * a2) + b[6] * a6 + b[4] * a4 + b[2] * a2 + b[0] * eye
+    if degree == 13:
+        a4 = a2 @ a2
+        a6 = a4 @ a2
+        u = a @ (
+            a6 @ (b[13] * a6 + b[11] * a4 + b[9] * a2)
+            + b[7] * a6
+            + b[5] * a4
+            + b[3] * a2
+            + b[1] * eye
+        )
+        v = (
+            a6 @ (b[12] * a6 + b[10] * a4 + b[8] * a2)
+            + b[6] * a6
+            + b[4] * a4
+            + b[2] * a2
+            + b[0] * eye
+        )
+    else:
+        powers = [eye, a2]
+        while len(powers) < (degree + 1) // 2:
+            powers.append(powers[-1] @ a2)
+        u = a @ sum(b[2 * j + 1] * p for j, p in enumerate(powers))
+        v = sum(b[2 * j] * p for j, p in enumerate(powers))
     r = np.linalg.solve(v - u, v + u)
     for _ in range(squarings):
         r = r @ r

@@ -252,7 +252,9 @@ class RotorBodySystem:
         psi = self.azimuths(tau)
         total = np.zeros((*batch, 3, (n + 1) * (n + 1)))
         for name, par in self._active_components:
-            if steady and "psi" not in self.generated.arguments(name):
+            if steady and self.generated.jacobian(name) is not None:
+                self._add_zero_state_jacobian(total, name, par, psi)
+            elif steady and "psi" not in self.generated.arguments(name):
                 # No azimuth in the component (the element): one evaluation serves every time.
                 single = [v[(0,) * len(batch)] for v in extended]
                 once = np.zeros((3, (n + 1) * (n + 1)))
@@ -265,9 +267,69 @@ class RotorBodySystem:
             mass=total[..., 2, :, :], damping=total[..., 1, :, :], stiffness=total[..., 0, :, :]
         )
 
+    def _inputs(self, name: str, skip: int, psi, blade, axis=()) -> list:
+        """The component's non-state arguments: blade azimuths and the blade spacing."""
+        spacing = 2.0 * math.pi / self.n_blades
+        inputs = self.generated.arguments(name)[skip:]
+        return [psi[(..., *axis, blade)] if a == "psi" else spacing for a in inputs]
+
+    def _scatter(self, total, name, jac) -> None:
+        """Add a component's (..., 3, rows, eq, col) Jacobian into ``total``."""
+        n = self.n_dofs
+        index = self._layout[name][0]
+        slot = np.where(index < 0, n, index)
+        flat = slot[:, :, None] * (n + 1) + slot[:, None, :]  # (rows, eq, col)
+        np.add.at(total, (..., flat), jac)
+
+    def linearize_many(self, parameter_sets, tau: float = 0.0) -> LinearSystem:
+        """M, C, K about the zero state for many parameter sets at once, (points, n, n).
+
+        Every set must be isotropic (no overrides) with this system's ``n_blades``; they may
+        differ in any other parameter. One call of each component's symbolic zero-state
+        Jacobian (eps^2 derivation) with the parameters stacked along a leading axis: a
+        parameter map costs a few array operations per component, not a linearisation per
+        point.
+        """
+        if self.generated.jacobian(self.components["blade"]) is None:
+            raise ValueError(
+                f"linearize_many needs the symbolic zero-state Jacobians of ordering 'eps2' "
+                f"(this system uses {self.generated.ordering!r}; the zero-state linearisation "
+                "is the same for both)"
+            )
+        sets = list(parameter_sets)
+        for p in sets:
+            if p.n_blades != self.n_blades or p.blade_overrides or p.element_overrides:
+                raise ValueError(
+                    "linearize_many: every parameter set must be isotropic with "
+                    f"n_blades={self.n_blades} (valid: no blade[k]/element[k] overrides)"
+                )
+        values = [self._values(p, self.model) for p in sets]
+        speeds = np.array([p.rotor_speed for p in sets])
+        phase = 2.0 * math.pi * np.arange(self.n_blades) / self.n_blades
+        psi = speeds[:, None] * tau + phase  # (points, Nb)
+        n = self.n_dofs
+        total = np.zeros((len(sets), 3, (n + 1) * (n + 1)))
+        for role, name in self.components.items():
+            if role == "body" and not self.body_dofs:
+                continue
+            par = tuple(
+                np.array([v[key] for v in values])[:, None]
+                for key in self.generated.parameters(name)
+            )
+            self._add_zero_state_jacobian(total, name, par, psi)
+        total = total.reshape(len(sets), 3, n + 1, n + 1)[..., :n, :n]
+        return LinearSystem(mass=total[:, 2], damping=total[:, 1], stiffness=total[:, 0])
+
+    def _add_zero_state_jacobian(self, total, name, par, psi) -> None:
+        """The symbolic zero-state Jacobian of the eps^2 derivation (no complex step)."""
+        index, blade = self._layout[name]
+        rows, nc = index.shape
+        out = np.zeros((*total.shape[:-2], 3, nc, nc, rows))
+        self.generated.jacobian(name)(out, self._inputs(name, 3 * nc, psi, blade), par)
+        self._scatter(total, name, np.moveaxis(out, -1, -3))
+
     def _add_jacobian(self, total, name, par, extended, psi) -> None:
         """Scatter one component's complex-step Jacobian into ``total`` (..., 3, (n+1)^2)."""
-        n = self.n_dofs
         batch = total.shape[:-2]
         index, blade = self._layout[name]
         rows, nc = index.shape
@@ -276,15 +338,11 @@ class RotorBodySystem:
         x = []
         for a, (v, j) in enumerate((v, j) for v in extended for j in range(nc)):
             x.append(v[..., None, index[:, j]] + kick[:, a, None])  # (..., P, rows)
-        for argument in self.generated.arguments(name)[perturbations:]:
-            x.append(psi[..., None, blade] if argument == "psi" else 2.0 * math.pi / self.n_blades)
+        x += self._inputs(name, perturbations, psi, blade, axis=(None,))
         out = np.zeros((*batch, perturbations, rows, nc), dtype=complex)
         self.generated.function(name)(out, x, par)
         jac = out.imag.reshape(*batch, 3, nc, rows, nc) / _STEP  # (.., kind, col, row, eq)
-        jac = np.moveaxis(jac, -3, -1)  # (..., kind, row, eq, col)
-        slot = np.where(index < 0, n, index)
-        flat = slot[:, :, None] * (n + 1) + slot[:, None, :]  # (rows, eq, col)
-        np.add.at(total, (..., flat), jac)
+        self._scatter(total, name, np.moveaxis(jac, -3, -1))  # (..., kind, row, eq, col)
 
     def state_matrix(self, tau) -> np.ndarray:
         """First-order ``A(tau)`` of ``x' = A x``, x = (q, q'), about the zero state.
@@ -301,14 +359,14 @@ class RotorBodySystem:
         About the zero state every coefficient is a trigonometric polynomial of low degree in
         ``theta = Omega_R tau`` (a blade's position holds the hub rotation once, so products
         in Lagrange's equations hold it at most twice). The matrices are sampled at 2H + 1
-        equally spaced azimuths (H = 4 first) and the interpolant checked against a direct
+        equally spaced azimuths (H = 2 first) and the interpolant checked against a direct
         linearisation at an azimuth off the grid; H doubles until they agree to 1e-11
         relative. Evaluating the polynomial at the hundreds of Gauss points of a Floquet
         analysis then costs a few products instead of a linearisation each.
         """
         omega = self.params.rotor_speed
         probe = 0.6180339887498949 * 2.0 * math.pi  # an azimuth off every grid
-        for harmonics in (4, 8, 16):
+        for harmonics in (2, 4, 8, 16):
             count = 2 * harmonics + 1
             theta = np.append(2.0 * math.pi * np.arange(count) / count, probe)
             lin = self.linearize(theta / omega)  # one call: the grid and the probe

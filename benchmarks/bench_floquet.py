@@ -1,11 +1,22 @@
-"""Floquet benchmark: the generic Magnus-6 monodromy against scipy's solve_ivp (issue 3).
+"""Floquet benchmarks (issue 3): Magnus-6 monodromy against scipy's solve_ivp in the same run.
 
-Run: ``python3 benchmarks/bench_floquet.py``. System: the Nb = 3 rotor-body system in ground
-contact, in vacuo, rotating blade coordinates (16 states, periodic with the rotor period
-2 pi / Omega_R), with interblade stiffness and dampers. Reference: solve_ivp (RK45,
-rtol = atol = 1e-10) integrating all 16 columns of the identity at once. The Magnus step count
-is the smallest power of two whose multipliers agree with the reference to 1e-8. Reported:
-median wall times in the same run and their ratio.
+Run: ``python3 benchmarks/bench_floquet.py``.
+
+1. The Nb = 3 rotor-body system in ground contact, in vacuo, rotating blade coordinates
+   (16 states, period 2 pi / Omega_R), with interblade stiffness and dampers. A "Floquet point"
+   is everything one parameter point needs: the zero-state linearisation as a trigonometric
+   polynomial (``periodic_linearization``), the monodromy and its eigenvalues. The full
+   labelled analysis (``floquet_modes``: periodic eigenvectors, frequency identification,
+   labels) is timed too.
+2. A generic smooth 16-state periodic system, A(t) = A0 + A1 cos t + B1 sin t + A2 cos 2t with
+   random matrices (seeded), through the generic ``monodromy``.
+
+Reference for both: solve_ivp (RK45, rtol = 1e-10, atol = 1e-12) integrating all 16 columns of
+the identity at once, with the same (fastest available) A(t). The Magnus step count is the
+smallest of 8, 12, 16, 24, 32, ... whose multipliers agree with the reference to 1e-8
+(relative to max(1, |lambda|)) ("equal
+accuracy"). Reported: median wall times in this run and their ratio. Targets: <= 5 ms per
+point and >= 50x.
 """
 
 from __future__ import annotations
@@ -22,8 +33,11 @@ from scipy.integrate import solve_ivp
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from analytic.floquet import monodromy  # noqa: E402
+from analytic.floquet_modes import floquet_modes  # noqa: E402
 from analytic.params import RotorBodyParameters  # noqa: E402
 from analytic.system import RotorBodySystem  # noqa: E402
+
+STEP_COUNTS = (8, 12, 16, 24, 32, 48, 64, 96, 128, 256)
 
 
 def _median_seconds(f, repeat: int) -> float:
@@ -35,41 +49,85 @@ def _median_seconds(f, repeat: int) -> float:
     return statistics.median(times)
 
 
-def main() -> None:
+def _reference(a, period, n):
+    def rhs(t, y):
+        return (a(t) @ y.reshape(n, n)).ravel()
+
+    def run():
+        sol = solve_ivp(
+            rhs, (0.0, period), np.eye(n).ravel(), method="RK45", rtol=1e-10, atol=1e-12
+        )
+        return sol.y[:, -1].reshape(n, n)
+
+    return run
+
+
+def _distance(values, reference):
+    """Largest distance from a multiplier to its nearest reference one, relative to
+    max(1, |reference|)."""
+    d = np.abs(values[:, None] - reference[None, :]) / np.maximum(1.0, np.abs(reference))
+    return float(d.min(axis=1).max())
+
+
+def _matched(point, multipliers):
+    """The smallest step count whose multipliers match the reference to 1e-8."""
+    for steps in STEP_COUNTS:
+        error = _distance(np.linalg.eigvals(point(steps)), multipliers)
+        if error < 1e-8:
+            return steps, error
+    raise RuntimeError("no step count reached 1e-8")
+
+
+def rotor_body() -> None:
     p = RotorBodyParameters(
         lock_number=0.0, interblade_stiffness=0.5, interblade_damping=0.02, lag_damping=0.01
     )
     system = RotorBodySystem(p, "ground")
     period = 2.0 * math.pi / p.rotor_speed
     n = 2 * system.n_dofs
+    fast_a = system.periodic_linearization().state_matrix
+    reference = _reference(fast_a, period, n)
+    multipliers = np.linalg.eigvals(reference())
 
-    def rhs(t, y):
-        return (system.state_matrix(t) @ y.reshape(n, n)).ravel()
+    def point(steps):
+        lin = system.periodic_linearization()
+        return monodromy(lin.state_matrix, period, steps=steps)
 
-    def reference():
-        sol = solve_ivp(
-            rhs, (0.0, period), np.eye(n).ravel(), method="RK45", rtol=1e-10, atol=1e-10
-        )
-        return sol.y[:, -1].reshape(n, n)
-
-    exact = reference()
-    multipliers = np.sort_complex(np.linalg.eigvals(exact))
-    steps = 4
-    while True:
-        phi = monodromy(system.state_matrix, period, steps=steps)
-        error = np.abs(np.sort_complex(np.linalg.eigvals(phi)) - multipliers).max()
-        if error < 1e-8 or steps > 4096:
-            break
-        steps *= 2
-    t_magnus = _median_seconds(lambda: monodromy(system.state_matrix, period, steps=steps), 30)
+    steps, error = _matched(point, multipliers)
+    t_point = _median_seconds(lambda: np.linalg.eigvals(point(steps)), 50)
+    t_modes = _median_seconds(lambda: floquet_modes(system, steps=steps), 20)
     t_ivp = _median_seconds(reference, 3)
     print(
-        f"rotor-body Floquet point (Nb = 3, ground, 16 states): Magnus-6 with {steps} steps "
-        f"{t_magnus * 1e3:.2f} ms median (multipliers within {error:.1e} of the reference; "
+        f"rotor-body Floquet point (Nb = 3, ground, {n} states): {steps} Magnus-6 steps, "
+        f"{t_point * 1e3:.2f} ms median (multipliers within {error:.1e} of the reference; "
         f"target <= 5 ms); solve_ivp RK45 rtol 1e-10 {t_ivp * 1e3:.0f} ms; "
-        f"ratio {t_ivp / t_magnus:.0f}x (target >= 50x)"
+        f"ratio {t_ivp / t_point:.0f}x (target >= 50x); labelled floquet_modes "
+        f"{t_modes * 1e3:.2f} ms"
+    )
+
+
+def generic() -> None:
+    rng = np.random.default_rng(2026)
+    n = 16
+    a0, a1, b1, a2 = rng.standard_normal((4, n, n)) * np.array([0.5, 0.3, 0.3, 0.2])[:, None, None]
+
+    def a(t):
+        t = np.asarray(t, dtype=float)[..., None, None]
+        return a0 + a1 * np.cos(t) + b1 * np.sin(t) + a2 * np.cos(2.0 * t)
+
+    period = 2.0 * math.pi
+    reference = _reference(a, period, n)
+    multipliers = np.linalg.eigvals(reference())
+    steps, error = _matched(lambda s: monodromy(a, period, steps=s), multipliers)
+    t_magnus = _median_seconds(lambda: monodromy(a, period, steps=steps), 50)
+    t_ivp = _median_seconds(reference, 3)
+    print(
+        f"generic smooth periodic system ({n} states): {steps} Magnus-6 steps, "
+        f"{t_magnus * 1e3:.2f} ms median (multipliers within {error:.1e}); solve_ivp RK45 "
+        f"{t_ivp * 1e3:.0f} ms; ratio {t_ivp / t_magnus:.0f}x (target >= 50x)"
     )
 
 
 if __name__ == "__main__":
-    main()
+    rotor_body()
+    generic()

@@ -140,3 +140,19 @@ def test_cache_key_follows_the_model_definition():
     assert codegen.model_hash(model, "eps2") == codegen.model_hash(model, "eps2")
     path = load_model("rigid", "eps2").path
     assert codegen.model_hash(model, "eps2")[:20] in path.name
+
+
+@pytest.mark.parametrize("condition", ["clamped", "ground", "hub"])
+def test_symbolic_zero_state_jacobian_equals_complex_step(condition):
+    # Two independent routes to the same matrices: the degree-1 truncation printed
+    # symbolically (used about the zero state) and the complex step of the full residual
+    # (used about any other state; here asked for by passing the zero state explicitly).
+    p = RICH.with_overrides(["blade[2].lag_damping=0.05", "element[1].interblade_mass=0.3"])
+    system = RotorBodySystem(p, condition)
+    tau = np.linspace(0.0, 7.0, 5)
+    symbolic = system.linearize(tau)
+    stepped = system.linearize(tau, q=np.zeros(system.n_dofs))
+    for kind in ("mass", "damping", "stiffness"):
+        a, b = getattr(symbolic, kind), getattr(stepped, kind)
+        assert np.abs(a).max() > 0
+        np.testing.assert_allclose(a, b, rtol=0, atol=1e-12 * np.abs(b).max())

@@ -87,19 +87,18 @@ def test_bad_input(bad):
         monodromy(mathieu(1.0, 1.0), **kwargs)
 
 
-def test_batched_exponential_equals_scipy():
-    # Reference: scipy.linalg.expm (Al-Mohy & Higham 2009), matrix by matrix, over norms that
-    # need no scaling and many squarings.
+@pytest.mark.parametrize("scale", [1e-3, 0.05, 0.3, 1.0, 3.0, 40.0])
+def test_batched_exponential_equals_scipy(scale):
+    # Reference: scipy.linalg.expm (Al-Mohy & Higham 2009), matrix by matrix. The scales put
+    # the stack's 1-norm in each Pade-degree range of Higham (2005): 3, 5, 7, 9, 13, and 13
+    # with squarings.
     from scipy.linalg import expm
 
     from analytic.floquet import expm_batch
 
     rng = np.random.default_rng(7)
-    stack = (
-        rng.standard_normal((6, 12, 12))
-        * np.array([1e-3, 0.1, 0.5, 2.0, 10.0, 40.0])[:, None, None]
-    )
+    stack = rng.standard_normal((5, 12, 12)) * scale / 12
     ours = expm_batch(stack)
     for x, y in zip(stack, ours, strict=True):
         reference = expm(x)
-        assert np.abs(y - reference).max() <= 1e-11 * max(1.0, np.abs(reference).max())
+        assert np.abs(y - reference).max() <= 1e-12 * max(1.0, np.abs(reference).max())

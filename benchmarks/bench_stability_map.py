@@ -1,0 +1,48 @@
+"""Stability-map benchmark (issue 3): a 100 x 100 ground-resonance map, MBC, batched.
+
+Run: ``python3 benchmarks/bench_stability_map.py``. The paper's baseline in vacuo with a 1 %
+lag damper and 2 % body dampers, swept over interblade stiffness omega_h in [0, 1] and lag
+frequency omega_xi0 in [0.2, 0.8] (10 000 points). Baseline in the same run: the labelled
+point-by-point analysis (``in_vacuo_modes``) on 100 of the points, scaled to 10 000.
+Target: <= 10 s on 2 cores.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from analytic.modes import in_vacuo_modes  # noqa: E402
+from analytic.params import RotorBodyParameters  # noqa: E402
+from analytic.stability_map import stability_map  # noqa: E402
+
+
+def main() -> None:
+    base = RotorBodyParameters(
+        lock_number=0.0, lag_damping=0.01, pitch_damping=0.02, roll_damping=0.02
+    )
+    x, y = np.linspace(0.0, 1.0, 100), np.linspace(0.2, 0.8, 100)
+    stability_map(base, "interblade_stiffness", x[:2], "lag_frequency", y[:2])  # load code
+    start = time.perf_counter()
+    result = stability_map(base, "interblade_stiffness", x, "lag_frequency", y)
+    t_map = time.perf_counter() - start
+    start = time.perf_counter()
+    for j in range(100):
+        p = base.replace(interblade_stiffness=float(x[j]), lag_frequency=float(y[j]))
+        in_vacuo_modes(p, "ground")
+    t_points = (time.perf_counter() - start) * 100
+    print(
+        f"100 x 100 ground-resonance stability map (MBC, batched): {t_map:.2f} s "
+        f"(target <= 10 s); {result.unstable.mean():.0%} of the points unstable; "
+        f"point-by-point labelled analysis would take {t_points:.1f} s "
+        f"(ratio {t_points / t_map:.0f}x)"
+    )
+
+
+if __name__ == "__main__":
+    main()
