@@ -10,7 +10,9 @@ dofs (the body held at zero). Blade k (1-based) is at azimuth
 The residual is ``F(tau, q, q', q'') = 0`` with time tau = Omega t (nominal Omega). Its
 derivatives (mass ``dF/dq''``, damping ``dF/dq'``, stiffness ``dF/dq``) are taken by the
 complex step ``dF/dx = Im F(x + i h) / h`` with h = 1e-30 on each component (Squire & Trapp,
-SIAM Review 40(1), 1998): exact to round-off, all perturbations in one vectorised call.
+SIAM Review 40(1), 1998): exact to round-off, all perturbations in one vectorised call. About
+the zero state (``linearize()`` without a state) the eps^2 code's symbolic zero-state
+Jacobians are used instead: the same matrices (tested to 1e-12), several times faster.
 """
 
 from __future__ import annotations
