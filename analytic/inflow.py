@@ -1,0 +1,218 @@
+"""Peters-He finite-state inflow (the paper's "Inflow Equations"), any truncation, closed form.
+
+The inflow over the disk is expanded as (the paper's equation)
+
+    lambda(r, psi, t) = sum_m sum_n phi_n^m(r) [alpha_n^m(t) cos(m psi) + beta_n^m(t) sin(m psi)]
+
+with n = m + 1, m + 3, ... and the radial shape functions ``phi_n^m(r) = Pbar_n^m(nu) / nu``,
+``nu = sqrt(1 - r^2)``, where Pbar are the normalised associated Legendre functions of the first
+kind, ``Pbar_n^m = (-1)^m P_n^m / rho_n^m``, ``(rho_n^m)^2 = (n + m)! / ((2n + 1) (n - m)!)``, so
+that ``int_0^1 (Pbar_n^m)^2 d nu = 1`` (P_n^m with the Condon-Shortley phase, as
+``scipy.special.lpmv``). The states obey
+
+    M alpha' + V_c L_c^-1 alpha = tau^c / 2,     M beta' + V_s L_s^-1 beta = tau^s / 2.
+
+Closed forms (D. A. Peters & C. J. He, "Finite state induced flow models. Part II:
+three-dimensional rotor disk", J. Aircraft 32(2), 1995), with X = tan(chi / 2), chi the wake
+skew angle, and ``H_n^m = (n + m - 1)!! (n - m - 1)!! / ((n + m)!! (n - m)!!)``:
+
+* apparent mass, diagonal: ``K_n^m = (2 / pi) H_n^m``;
+* influence coefficients between the row state (r, j) and the column state (m, n):
+  ``L_c = X^m Gamma`` for r = 0, ``L_c = [X^|m-r| + (-1)^l X^(m+r)] Gamma`` and
+  ``L_s = [X^|m-r| - (-1)^l X^(m+r)] Gamma`` for r >= 1, l = min(r, m), with
+  ``Gamma_jn^rm = (-1)^((n+j-2r)/2) 2 sqrt((2n+1)(2j+1)) / (sqrt(H_n^m H_j^r) (n+j)(n+j+2)
+  ((n-j)^2 - 1))`` for r + m even, ``pi sign(r - m) / (2 sqrt(H_n^m H_j^r) sqrt((2n+1)(2j+1)))``
+  for r + m odd and |n - j| = 1, and 0 otherwise. In axial flow only r = m survives and
+  ``Gamma_jn^mm = int_0^1 Pbar_j^m(nu) Pbar_n^m(nu) nu d nu``: the projection of a pressure mode's
+  induced flow (proportional to the pressure in axial flow) onto the inflow shapes, which
+  ``tests/test_inflow.py`` checks by quadrature.
+
+The truncation is by the highest power of r in the shape functions (phi_n^m is a polynomial of
+degree n - 1 in r): ``highest_power`` 1 gives the paper's 3 states (alpha_1^0, alpha_2^1,
+beta_2^1), 2 gives 6, 3 gives 10, 4 gives 15.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.special import lpmv
+
+
+def _double_factorial(k: int) -> int:
+    return 1 if k <= 0 else math.prod(range(k, 0, -2))
+
+
+def h_factor(m: int, n: int) -> float:
+    """H_n^m = (n + m - 1)!! (n - m - 1)!! / ((n + m)!! (n - m)!!)."""
+    return (
+        _double_factorial(n + m - 1)
+        * _double_factorial(n - m - 1)
+        / (_double_factorial(n + m) * _double_factorial(n - m))
+    )
+
+
+def normalized_legendre(m: int, n: int, nu: np.ndarray) -> np.ndarray:
+    """Pbar_n^m(nu) = (-1)^m P_n^m(nu) / rho_n^m, unit norm on [0, 1]."""
+    rho2 = math.factorial(n + m) / ((2 * n + 1) * math.factorial(n - m))
+    return (-1) ** m * lpmv(m, n, np.asarray(nu, dtype=float)) / math.sqrt(rho2)
+
+
+def shape_function(m: int, n: int, r: np.ndarray) -> np.ndarray:
+    """phi_n^m(r) = Pbar_n^m(nu) / nu, nu = sqrt(1 - r^2): a polynomial of degree n - 1 in r.
+
+    Evaluated without the 0/0 at the tip (r = 1) by the polynomial form
+    ``(-1)^m P_n^m(nu) / nu = r^m d^m P_n / d nu^m / nu`` through its values.
+    """
+    r = np.asarray(r, dtype=float)
+    nu = np.sqrt(np.clip(1.0 - r**2, 0.0, None))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        value = normalized_legendre(m, n, nu) / nu
+    tip = nu < 1e-8
+    if np.any(tip):  # continuous extension: fit the polynomial through interior points
+        grid = np.linspace(0.0, 0.9, n + 2)
+        coefficients = np.polyfit(grid, shape_function(m, n, grid), n - 1)
+        value = np.where(tip, np.polyval(coefficients, r), value)
+    return value
+
+
+def states(highest_power: int, kind: str) -> list[tuple[int, int]]:
+    """The (harmonic m, radial index n) of the cosine or sine states, m-major."""
+    out = []
+    for m in range(highest_power + 1):
+        for n in range(m + 1, highest_power + 2, 2):
+            if kind == "cos" or m > 0:
+                out.append((m, n))
+    return out
+
+
+def _gamma(r: int, j: int, m: int, n: int) -> float:
+    h = math.sqrt(h_factor(m, n) * h_factor(r, j))
+    if (r + m) % 2 == 0:
+        sign = (-1) ** ((n + j - 2 * r) // 2)
+        return (
+            sign
+            * 2.0
+            * math.sqrt((2 * n + 1) * (2 * j + 1))
+            / (h * (n + j) * (n + j + 2) * ((n - j) ** 2 - 1))
+        )
+    if abs(n - j) == 1:
+        return (
+            math.pi * math.copysign(1.0, r - m) / (2.0 * h * math.sqrt((2 * n + 1) * (2 * j + 1)))
+        )
+    return 0.0
+
+
+@dataclass(frozen=True)
+class PetersHeMatrices:
+    """The Peters-He apparent-mass and influence matrices of one truncation and skew angle."""
+
+    highest_power: int
+    skew_angle: float
+    cos_states: list[tuple[int, int]]
+    sin_states: list[tuple[int, int]]
+    M_cos: np.ndarray
+    M_sin: np.ndarray
+    L_cos: np.ndarray
+    L_sin: np.ndarray
+
+    @property
+    def n_states(self) -> int:
+        return len(self.cos_states) + len(self.sin_states)
+
+
+def peters_he_matrices(highest_power: int, skew_angle: float) -> PetersHeMatrices:
+    """M and L of the Peters-He model (module docstring) for ``highest_power`` and chi (rad)."""
+    if isinstance(highest_power, bool) or int(highest_power) != highest_power or highest_power < 1:
+        raise ValueError(
+            f"highest_power={highest_power!r} is invalid: valid range is an integer >= 1"
+        )
+    if not (math.isfinite(skew_angle) and 0.0 <= skew_angle < math.pi / 2):
+        raise ValueError(
+            f"skew_angle={skew_angle!r} is invalid: valid range is 0 <= chi < pi/2 (rad)"
+        )
+    x = math.tan(skew_angle / 2.0)
+    cos_states, sin_states = states(highest_power, "cos"), states(highest_power, "sin")
+
+    def influence(rows, cols, kind):
+        out = np.zeros((len(rows), len(cols)))
+        for a, (r, j) in enumerate(rows):
+            for b, (m, n) in enumerate(cols):
+                g = _gamma(r, j, m, n)
+                if r == 0:
+                    factor = x**m
+                else:
+                    parity = (-1) ** min(r, m)
+                    sign = 1.0 if kind == "cos" else -1.0
+                    factor = x ** abs(m - r) + sign * parity * x ** (m + r)
+                out[a, b] = factor * g
+        return out
+
+    def mass(states_):
+        return np.diag([2.0 / math.pi * h_factor(m, n) for m, n in states_])
+
+    return PetersHeMatrices(
+        highest_power,
+        skew_angle,
+        cos_states,
+        sin_states,
+        mass(cos_states),
+        mass(sin_states),
+        influence(cos_states, cos_states, "cos"),
+        influence(sin_states, sin_states, "sin"),
+    )
+
+
+def mass_flow_matrices(
+    matrices: PetersHeMatrices, advance_ratio: float, total_inflow: float, induced_inflow: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Diagonal V_c, V_s: V_T = sqrt(mu^2 + lambda_T^2) for the (0, 1) state, elsewhere
+    V = [mu^2 + (lambda_T + lambda_m) lambda_m] / V_T (the paper; lambda_m the induced part)."""
+    v_t = math.hypot(advance_ratio, total_inflow)
+    if v_t <= 0.0:
+        raise ValueError("the mass-flow parameter V_T = sqrt(mu^2 + lambda_T^2) is zero")
+    v = (advance_ratio**2 + (total_inflow + induced_inflow) * induced_inflow) / v_t
+    cos = np.array([v_t if s == (0, 1) else v for s in matrices.cos_states])
+    sin = np.full(len(matrices.sin_states), v)
+    return np.diag(cos), np.diag(sin)
+
+
+def pressure_coefficients(
+    matrices: PetersHeMatrices,
+    lift: np.ndarray,
+    radius: np.ndarray,
+    weights: np.ndarray,
+    azimuths: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """tau^c, tau^s from the blades' sectional circulatory lift (the paper's equations).
+
+    ``lift`` (Nb, points): L_i / (rho Omega^2 R^3) at the span quadrature points ``radius``
+    with ``weights``; ``azimuths`` (Nb,). ``tau_n^0c = (1/2pi) sum_i int L_i phi_n^0 dr``,
+    ``tau_n^mc = (1/pi) sum_i int L_i phi_n^m cos(m psi_i) dr``, likewise sine.
+    """
+    lift = np.asarray(lift, dtype=float)
+    azimuths = np.asarray(azimuths, dtype=float)
+    tau_c, tau_s = [], []
+    for m, n in matrices.cos_states:
+        integral = (lift * shape_function(m, n, radius)) @ weights  # (Nb,)
+        scale = 1.0 / (2.0 * math.pi) if m == 0 else 1.0 / math.pi
+        tau_c.append(scale * np.sum(integral * np.cos(m * azimuths)))
+    for m, n in matrices.sin_states:
+        integral = (lift * shape_function(m, n, radius)) @ weights
+        tau_s.append(np.sum(integral * np.sin(m * azimuths)) / math.pi)
+    return np.array(tau_c), np.array(tau_s)
+
+
+def inflow_at(
+    matrices: PetersHeMatrices, alpha: np.ndarray, beta: np.ndarray, radius, psi
+) -> np.ndarray:
+    """lambda(r, psi) from the state values (induced inflow, positive down through the disk)."""
+    radius, psi = np.asarray(radius, dtype=float), np.asarray(psi, dtype=float)
+    total = np.zeros(np.broadcast_shapes(radius.shape, psi.shape))
+    for value, (m, n) in zip(alpha, matrices.cos_states, strict=True):
+        total = total + value * shape_function(m, n, radius) * np.cos(m * psi)
+    for value, (m, n) in zip(beta, matrices.sin_states, strict=True):
+        total = total + value * shape_function(m, n, radius) * np.sin(m * psi)
+    return total
