@@ -96,6 +96,17 @@ class GeneratedModel:
     def function(self, component: str):
         return getattr(self.module, component)
 
+    def section(self, hub: bool = False):
+        """The section-kinematics function, its argument, coordinate and parameter names."""
+        name = "section_hub" if hub else "section"
+        m = self.module
+        return (
+            getattr(m, name),
+            m.SECTION_ARGUMENTS[name],
+            m.SECTION_COORDINATES[name],
+            m.SECTION_PARAMETERS[name],
+        )
+
     def arguments(self, component: str) -> tuple[str, ...]:
         return self.module.ARGUMENTS[component]
 
@@ -184,11 +195,45 @@ def generate_source(model: BladeModel, ordering: str) -> str:
         lines.extend(_function_source(name, equations[name]))
         if equations[name].zero_state_jacobian is not None:
             lines.extend(_jacobian_source(name, equations[name]))
+    sections = [derive.section_kinematics(model, hub) for hub in (False, True)]
+    for label, get in (
+        ("ARGUMENTS", lambda s: s.arguments),
+        ("COORDINATES", lambda s: [c.q for c in s.coords]),
+        ("PARAMETERS", lambda s: s.params),
+    ):
+        table = {s.name: tuple(a.name for a in get(s)) for s in sections}
+        lines.append(f"SECTION_{label} = {table!r}")
+    lines.append("")
+    for section in sections:
+        lines.extend(_section_source(section))
     return "\n".join(lines) + "\n"
 
 
 def _meta(equations: dict[str, Any], get) -> str:
     return repr({name: tuple(get(equations[name])) for name in COMPONENTS})
+
+
+def _section_source(section) -> list[str]:
+    """``section(out, x, p)``: the exact section kinematics (derive.SectionKinematics)."""
+    import sympy as sp
+    from sympy.printing.numpy import NumPyPrinter
+
+    printer = NumPyPrinter({"fully_qualified_modules": True})
+    replacements, reduced = sp.cse(
+        list(section.outputs), symbols=sp.numbered_symbols("_x"), order="none"
+    )
+    body = [
+        f"def {section.name}(out, x, p):",
+        f'    """Section axes, velocity and partial velocities ({section.name})."""',
+        f"    ({', '.join(a.name for a in section.arguments)},) = x",
+        f"    ({', '.join(a.name for a in section.params)},) = p",
+    ]
+    for symbol, expr in replacements:
+        body.append(f"    {symbol} = {printer.doprint(expr)}")
+    for i, expr in enumerate(reduced):
+        body.append(f"    out[..., {i}] = {printer.doprint(expr)}")
+    body.extend(["", ""])
+    return body
 
 
 def _jacobian_source(name: str, eq) -> list[str]:

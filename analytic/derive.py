@@ -271,6 +271,53 @@ def hub_component() -> Component:
     )
 
 
+@dataclass(frozen=True)
+class SectionKinematics:
+    """Exact kinematics of the blade section at distance x from the hinge, for the aerodynamics.
+
+    ``outputs`` (all inertial components, lengths per R, velocities per Omega R): the section
+    axes before pitch (span, lead, normal: 9 entries, column-major), the section's velocity
+    (3), and its partial velocities d v / d q'_k for each coordinate (3 per coordinate, in the
+    order of ``coords``), so that a sectional force F does the virtual work
+    ``sum_k (F . dv/dq'_k) dq_k``.
+    """
+
+    name: str
+    coords: tuple[Coordinate, ...]
+    inputs: tuple[sp.Symbol, ...]
+    params: tuple[sp.Symbol, ...]
+    outputs: tuple[sp.Expr, ...]
+
+    @property
+    def arguments(self) -> tuple[sp.Symbol, ...]:
+        c = self.coords
+        return (*(x.q for x in c), *(x.qd for x in c), *self.inputs)
+
+
+def section_kinematics(model: BladeModel, hub: bool = False) -> SectionKinematics:
+    """The section kinematics of ``model`` on the fuselage (or the translating hub)."""
+    geometry = () if hub else BODY_GEOMETRY
+    p = _symbols((*model.parameter_names, *geometry, ROTOR_SPEED))
+    clock = Clock(sp.Symbol("psi", real=True), p[ROTOR_SPEED])
+    station = sp.Symbol("x", real=True)
+    body = _body_coordinates(hub)
+    q = tuple(Coordinate.make(n) for n in model.dof_names)
+    frame = _root_frame(body, clock, p, hub)
+    coords = (*q, *body)
+    position = frame.position(model.attachment_point(q, p, station))
+    velocity = position.applyfunc(lambda e: time_derivative(e, coords, clock))
+    axes = frame.rotation * model.section_axes(q, p, station)
+    partial = [velocity.diff(c.qd) for c in coords]
+    outputs = [*axes.T, *velocity, *(e for column in partial for e in column)]  # axes by column
+    return SectionKinematics(
+        "section_hub" if hub else "section",
+        coords,
+        (clock.psi, station),
+        tuple(p.values()),
+        tuple(outputs),
+    )
+
+
 # ---------------------------------------------------------------------------- ordering
 def _state_symbols(coords: Sequence[Coordinate]) -> frozenset[sp.Symbol]:
     return frozenset(s for c in coords for s in (c.q, c.qd, c.qdd))

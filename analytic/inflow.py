@@ -169,11 +169,13 @@ def mass_flow_matrices(
     matrices: PetersHeMatrices, advance_ratio: float, total_inflow: float, induced_inflow: float
 ) -> tuple[np.ndarray, np.ndarray]:
     """Diagonal V_c, V_s: V_T = sqrt(mu^2 + lambda_T^2) for the (0, 1) state, elsewhere
-    V = [mu^2 + (lambda_T + lambda_m) lambda_m] / V_T (the paper; lambda_m the induced part)."""
+    V = [mu^2 + (lambda_T + lambda_m) lambda_T] / V_T (the paper, after Peters & He 1995:
+    lambda_T the total inflow, lambda_m = C_T / (2 V_T) its thrust-induced part; in hover
+    V_T = lambda and V = 2 lambda)."""
     v_t = math.hypot(advance_ratio, total_inflow)
     if v_t <= 0.0:
         raise ValueError("the mass-flow parameter V_T = sqrt(mu^2 + lambda_T^2) is zero")
-    v = (advance_ratio**2 + (total_inflow + induced_inflow) * induced_inflow) / v_t
+    v = (advance_ratio**2 + (total_inflow + induced_inflow) * total_inflow) / v_t
     cos = np.array([v_t if s == (0, 1) else v for s in matrices.cos_states])
     sin = np.full(len(matrices.sin_states), v)
     return np.diag(cos), np.diag(sin)

@@ -28,7 +28,7 @@ from scipy.optimize import linear_sum_assignment
 
 from analytic import mbc
 from analytic.params import RotorBodyParameters
-from analytic.system import RotorBodySystem
+from analytic.system import RotorBodySystem, require_vacuum
 
 BODY_LABELS = {"pitch": "body pitch", "roll": "body roll", "x": "hub x", "y": "hub y"}
 _BODY_FAMILY = {"alpha_p": "pitch", "alpha_r": "roll", "x_h": "x", "y_h": "y"}
@@ -183,6 +183,7 @@ def in_vacuo_modes(
         of :mod:`analytic.floquet_modes`; ``auto``: MBC where the multiblade system is
         time-invariant, Floquet otherwise.
     """
+    require_vacuum(params, "the in-vacuo mode analysis")
     system = RotorBodySystem(params, condition, blade_model=blade_model, ordering=ordering)
     return modes_of(system, method)
 
@@ -191,6 +192,7 @@ def modes_of(system: RotorBodySystem, method: str = "auto") -> ModeSet:
     """Modes of an assembled system about its zero state by ``method`` (see in_vacuo_modes)."""
     if method not in METHODS:
         raise ValueError(f"method={method!r} is unknown: valid are {', '.join(METHODS)}")
+    require_vacuum(system.params, "the in-vacuo mode analysis")
     if method == "floquet":
         from analytic.floquet_modes import floquet_modes
 

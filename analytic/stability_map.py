@@ -19,7 +19,7 @@ import numpy as np
 from analytic import mbc
 from analytic.modes import PeriodicSystemError
 from analytic.params import RotorBodyParameters
-from analytic.system import LinearSystem, RotorBodySystem, first_order
+from analytic.system import LinearSystem, RotorBodySystem, first_order, require_vacuum
 
 
 @dataclass(frozen=True)
@@ -63,6 +63,7 @@ def stability_map(
         Their values.
     condition : {"clamped", "ground", "hub"}
     """
+    require_vacuum(base, "the in-vacuo stability map")
     system = RotorBodySystem(base, condition)
     if condition != "clamped" and base.n_blades < 3:
         raise PeriodicSystemError(

@@ -35,7 +35,17 @@ _STEP = 1e-30
 
 
 class AerodynamicsNotAvailable(ValueError):
-    """lock_number > 0 was asked for before the aerodynamics exist."""
+    """An in-vacuo analysis was asked for with lock_number > 0 (aerodynamics on)."""
+
+
+def require_vacuum(params: RotorBodyParameters, what: str) -> None:
+    """Refuse lock_number > 0 for an analysis that has no aerodynamics."""
+    if params.lock_number > 0.0:
+        raise AerodynamicsNotAvailable(
+            f"parameter lock_number={params.lock_number!r} asks for aerodynamics, which "
+            f"{what} does not include: valid range is lock_number = 0 (in vacuo); "
+            "use --set lock_number=0"
+        )
 
 
 @dataclass(frozen=True)
@@ -53,7 +63,9 @@ class RotorBodySystem:
     Parameters
     ----------
     params : RotorBodyParameters
-        The configuration (``lock_number`` must be 0 until the aerodynamics exist).
+        The configuration. This is the structural and inertial model: the aerodynamic loads
+        and the inflow are added by :mod:`analytic.aeroelastic` (``lock_number`` is not read
+        here).
     condition : {"clamped", "ground", "hub"}
         ``clamped``: isolated rotor, body fixed. ``ground``: body pitching and rolling on its
         ground springs. ``hub``: a hub translating in its plane on springs and dampers
@@ -74,12 +86,6 @@ class RotorBodySystem:
         if condition not in CONDITIONS:
             raise ValueError(
                 f"condition={condition!r} is unknown: valid are {', '.join(CONDITIONS)}"
-            )
-        if params.lock_number > 0.0:
-            raise AerodynamicsNotAvailable(
-                f"parameter lock_number={params.lock_number!r} asks for aerodynamics, which are "
-                "not implemented yet: valid range is lock_number = 0 (in vacuo); "
-                "use --set lock_number=0"
             )
         self.params = params
         self.condition = condition

@@ -117,3 +117,16 @@ def test_bad_input(bad):
     kwargs = {"highest_power": 1, "skew_angle": 0.1, **bad}
     with pytest.raises(ValueError, match=next(iter(bad))):
         peters_he_matrices(**kwargs)
+
+
+def test_mass_flow_in_hover_and_edgewise_flight():
+    # Peters & He (1995): hover, lambda_T = lambda_m = lambda: V_T = lambda, V = 2 lambda;
+    # edgewise flight (lambda_T -> 0): V_T = V = mu.
+    from analytic.inflow import mass_flow_matrices
+
+    m = peters_he_matrices(2, 0.0)
+    v_c, v_s = mass_flow_matrices(m, 0.0, 0.06, 0.06)
+    assert v_c[0, 0] == pytest.approx(0.06) and np.allclose(np.diag(v_c)[1:], 0.12)
+    assert np.allclose(np.diag(v_s), 0.12)
+    v_c, v_s = mass_flow_matrices(m, 0.3, 0.0, 0.0)
+    assert np.allclose(np.diag(v_c), 0.3) and np.allclose(np.diag(v_s), 0.3)

@@ -72,6 +72,14 @@ class BladeModel(ABC):
         """Root-frame position of the material point at distance ``station`` from the hinge."""
 
     @abstractmethod
+    def section_axes(
+        self, q: Sequence[Coordinate], p: dict[str, sp.Symbol], station: sp.Expr
+    ) -> sp.Matrix:
+        """Root-frame axes of the blade section at ``station``, before blade pitch: a rotation
+        matrix whose columns are the span direction, the in-plane direction of rotation (lead)
+        and the out-of-plane normal (up). The aerodynamics resolve the air velocity on them."""
+
+    @abstractmethod
     def parameter_values(
         self, params: RotorBodyParameters, pitch: np.ndarray | float = 0.0
     ) -> tuple[np.ndarray | float, ...]:

@@ -71,6 +71,11 @@ class RigidFlapLagBlade(BladeModel):
 
         return sp.Matrix([p["e"], 0, 0]) + station * self.span_vector(q)
 
+    def section_axes(self, q, p, station):
+        from analytic.kinematics import rot_y, rot_z
+
+        return rot_z(q[1].q) * rot_y(-q[0].q)  # the span vector is its first column
+
     def parameter_values(self, params: RotorBodyParameters, pitch=0.0):
         k_b, k_x = params.flap_root_stiffness, params.lag_root_stiffness
         k_bb, k_bx, k_xx = root_stiffness_matrix(k_b, k_x, params.flap_lag_coupling, pitch)
