@@ -20,8 +20,8 @@ import numpy as np
 class MultibladeCoordinate:
     """One fixed-frame coordinate: family (flap/lag/body name), kind and harmonic."""
 
-    family: str  # "flap", "lag", or a body coordinate name ("pitch", "roll")
-    kind: str  # "collective", "cos", "sin", "differential", "body"
+    family: str  # "flap", "lag", a body coordinate name ("pitch", "roll"), or "inflow"
+    kind: str  # "collective", "cos", "sin", "differential", "body", "inflow"
     harmonic: int = 0
 
     @property

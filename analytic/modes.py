@@ -240,7 +240,7 @@ def mbc_modes(system: RotorBodySystem) -> ModeSet:
 
 
 def labelled_modes(
-    system, values, shapes, content, method: str, weights=None, real_solutions=None
+    system, values, shapes, content, method: str, weights=None, real_solutions=None, inflow=0
 ) -> ModeSet:
     """Assign the labels by content and build the ModeSet (shared by MBC and Floquet).
 
@@ -251,8 +251,7 @@ def labelled_modes(
     """
     if real_solutions is None:
         real_solutions = np.abs(values.imag) <= 1e-10 * np.maximum(1.0, np.abs(values))
-    coords = mbc.coordinates(system.n_blades, system.model.dof_kinds, _body_names(system))
-    labels = mode_labels(system.n_blades, system.model.dof_kinds, _body_names(system))
+    coords, labels = coordinates_and_labels(system, inflow)
     label_of = _assign(content, labels, values.real)
     modes = []
     for j in np.argsort([labels.index(label_of[j]) for j in range(values.size)], kind="stable"):
@@ -271,6 +270,16 @@ def labelled_modes(
             )
         )
     return ModeSet(system.params, system.condition, tuple(modes), tuple(coords), method, weights)
+
+
+def coordinates_and_labels(system, inflow: int = 0):
+    """Multiblade coordinates (then ``inflow`` Peters-He states) and the labels (CONVENTIONS)."""
+    coords = mbc.coordinates(system.n_blades, system.model.dof_kinds, _body_names(system))
+    labels = mode_labels(system.n_blades, system.model.dof_kinds, _body_names(system))
+    if inflow:
+        coords += [mbc.MultibladeCoordinate("inflow", "inflow")] * inflow
+        labels.append("inflow")
+    return coords, labels
 
 
 def _body_names(system: RotorBodySystem) -> tuple[str, ...]:
@@ -292,6 +301,8 @@ def _content(shape, value, coords, weights, labels, rotor_speed, normalize=True)
             share[labels.index(f"{c.family} {c.kind}")] += energy[i]
         elif c.kind == "body":
             share[labels.index(BODY_LABELS[c.family])] += energy[i]
+        elif c.kind == "inflow":
+            share[labels.index("inflow")] += energy[i]
         elif c.kind == "cos":
             a, b = shape[i], shape[i + 1]  # the sin partner follows its cos
             pair = energy[i] + energy[i + 1]
@@ -313,20 +324,28 @@ def _assign(content: np.ndarray, labels: list[str], real: np.ndarray) -> list[st
     """One label per eigenvalue pair, maximising the total content (Hungarian algorithm).
 
     An undamped coalescence (flutter) gives two eigenvalues with the same frequency, opposite
-    real parts and identical content, which no content measure can tell apart; by convention
-    the rotor label goes to the less stable one (ground resonance is reported as an
-    instability of the lag regressive mode, as in the paper).
+    real parts and identical content, which no content measure can tell apart; a damped one
+    gives two eigenvalues both dominated by the rotor label. By convention the rotor label then
+    goes to the less stable one (ground resonance is reported as an instability of the lag
+    regressive mode, as in the paper).
     """
     order = np.argsort(-real, kind="stable")  # ties resolve toward the least stable first
     rows, cols = linear_sum_assignment(-content[order])
     out = [labels[int(np.argmax(content[j]))] for j in range(content.shape[0])]
     for r, c in zip(rows, cols, strict=True):
         out[order[r]] = labels[c]
+    # Two eigenvalues dominated by the same rotor label (a coalescence: undamped, with
+    # identical content, or damped, with the rotor content largest in both): the rotor label
+    # goes to the less stable one, as the paper reports ground resonance.
     is_body = [label in BODY_LABELS.values() for label in out]
+    margin = 1e-9 * max(1.0, float(np.abs(real).max()))  # round-off of undamped real parts
     for i in range(len(out)):
         for j in range(len(out)):
+            if not (is_body[i] and not is_body[j]) or real[i] <= real[j] + margin:
+                continue
             twins = np.abs(content[i] - content[j]).max() < 1e-6
-            if twins and is_body[i] and not is_body[j] and real[i] > real[j]:
+            shared = labels[int(np.argmax(content[i]))] == out[j]
+            if twins or shared:
                 out[i], out[j] = out[j], out[i]
                 is_body[i], is_body[j] = is_body[j], is_body[i]
     return out

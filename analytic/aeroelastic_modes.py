@@ -1,0 +1,88 @@
+"""Modes of the rotor-body system with aerodynamics and inflow about its hover trim (MBC).
+
+In hover every blade sits at the same constant angles in its rotating frame, so for an
+isotropic rotor (Nb >= 3) the perturbation equations in multiblade coordinates are
+time-invariant (checked at a second azimuth, as in :mod:`analytic.modes`). With the
+rotating-to-fixed transformation q = T(psi) y of the blade coordinates (the Peters-He states
+are fixed-frame already) the first-order system for (y, y', s) is
+
+    y''  = -Mt^-1 (Kt y + Ct y' + Gt s),   Mt = T^-1 M T, Ct = T^-1 (2 M T' + C T),
+                                            Kt = T^-1 (M T'' + C T' + K T), Gt = T^-1 G
+    s'   = -M_in^-1 (R_q T y + R_q' (T' y + T y') + R_s s)
+
+with M, C, K the structural matrices less the aerodynamic derivatives and G the inflow's
+coupling (:meth:`analytic.aeroelastic.AeroelasticSystem.linearize`). Labels as in vacuo, plus
+``inflow`` for modes dominated by the inflow states.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from analytic import mbc
+from analytic.aeroelastic import AeroelasticSystem, HoverTrim
+from analytic.modes import (
+    ModeSet,
+    PeriodicSystemError,
+    _content,
+    coordinates_and_labels,
+    labelled_modes,
+)
+
+
+def _fixed_frame_system(system: AeroelasticSystem, trim: HoverTrim, tau: np.ndarray):
+    s = system.structure
+    n, ns = s.n_dofs, system.n_inflow
+    lin, coupling, inflow_rows = system.linearize(trim, tau)
+    psi = s.azimuths(tau)
+    kinds, nbody, omega = s.model.dof_kinds, s.body_dofs, s.params.rotor_speed
+    t0 = mbc.transformation(psi, kinds, nbody, 0)
+    t1 = omega * mbc.transformation(psi, kinds, nbody, 1)
+    t2 = omega**2 * mbc.transformation(psi, kinds, nbody, 2)
+    inv = mbc.inverse_transformation(psi, kinds, nbody)
+    m, c, k = lin.mass, lin.damping, lin.stiffness
+    mt, ct, kt = inv @ m @ t0, inv @ (2 * m @ t1 + c @ t0), inv @ (m @ t2 + c @ t1 + k @ t0)
+    gt = inv @ coupling
+    size = 2 * n + ns
+    a = np.zeros((tau.size, size, size))
+    a[:, :n, n : 2 * n] = np.eye(n)
+    a[:, n : 2 * n, :] = -np.linalg.solve(mt, np.concatenate([kt, ct, gt], axis=-1))
+    if ns:
+        r_q, r_qd, r_s = (
+            inflow_rows[..., :n],
+            inflow_rows[..., n : 2 * n],
+            inflow_rows[..., 2 * n :],
+        )
+        rows = np.concatenate([r_q @ t0 + r_qd @ t1, r_qd @ t0, r_s], axis=-1)
+        a[:, 2 * n :, :] = -np.linalg.solve(system.inflow_mass(), rows)
+    energy = np.swapaxes(t0, -1, -2) @ m @ t0
+    return a, energy
+
+
+def hover_modes(system: AeroelasticSystem, trim: HoverTrim | None = None) -> ModeSet:
+    """Labelled modes about the hover trim (computed if not given), per rev."""
+    s = system.structure
+    if trim is None:
+        trim = system.hover_trim()
+    probe = 0.6180339887 / s.params.rotor_speed
+    a, energy = _fixed_frame_system(system, trim, np.array([0.0, probe]))
+    drift = np.abs(a[0] - a[1]).max()
+    if drift > 1e-8 * max(np.abs(a[0]).max(), 1.0):
+        raise PeriodicSystemError(
+            f"the multiblade equations about the trim vary with azimuth (change {drift:.3g}): "
+            "hover modes need an isotropic rotor with n_blades >= 3 (valid), else Floquet"
+        )
+    n, ns = s.n_dofs, system.n_inflow
+    values, vectors = np.linalg.eig(a[0])
+    keep = values.imag >= -1e-10 * np.maximum(1.0, np.abs(values))
+    values, vectors = values[keep], vectors[:, keep]
+    shapes = np.concatenate([vectors[:n], vectors[2 * n :]], axis=0)
+    coords, labels = coordinates_and_labels(s, ns)
+    weights = np.concatenate([np.real(np.diag(energy[0])), np.diag(system.inflow_mass())])
+    content = np.array(
+        [
+            _content(shapes[:, j], values[j], coords, weights, labels, s.params.rotor_speed)
+            for j in range(values.size)
+        ]
+    )
+    return labelled_modes(s, values, shapes, content, "mbc", weights, inflow=ns)
