@@ -158,8 +158,9 @@ class AeroelasticSystem:
         q, qd = np.asarray(q), np.asarray(qd)
         states = np.asarray(states)
         nb, nd = s.n_blades, s.blade_dofs
-        psi = s.azimuths(np.asarray(tau, dtype=float))  # (Nb,)
-        psi = np.broadcast_to(psi, (*q.shape[:-1], nb))
+        psi = s.azimuths(np.asarray(tau, dtype=float))  # (..., Nb)
+        batch = np.broadcast_shapes(q.shape[:-1], qd.shape[:-1], states.shape[:-1], psi.shape[:-1])
+        psi = np.broadcast_to(psi, (*batch, nb))
         names = s.model.dof_names
         body_names = s.body_names
 
@@ -350,24 +351,22 @@ class AeroelasticSystem:
         q = trim.q + kick[:, :n]
         qd = kick[:, n : 2 * n]
         states = trim.inflow_states + kick[:, 2 * n :]
-        stiffness, damping, mass = [], [], []
-        coupling, inflow_rows = [], []
-        for t in tau:
-            q_aero, tau_c, tau_s, _ = self.loads(t, q, qd, states, trim.controls, lam)
-            jac = q_aero.imag.T / step  # (n, count)
-            stiffness.append(structural.stiffness[len(stiffness)] - jac[:, :n])
-            damping.append(structural.damping[len(damping)] - jac[:, n : 2 * n])
-            mass.append(structural.mass[len(mass)])
-            coupling.append(-jac[:, 2 * n :])
-            if ns:
-                r_in = self.inflow_residual(np.zeros((count, ns)), states, tau_c, tau_s, v_c, v_s)
-                inflow_rows.append(r_in.imag.T / step)  # (S, count)
-        lin = LinearSystem(np.array(mass), np.array(damping), np.array(stiffness))
-        return (
-            lin,
-            np.array(coupling),
-            np.array(inflow_rows) if ns else np.zeros((tau.size, 0, count)),
+        # one call for every time and perturbation: axes (time, perturbation, ...)
+        q_aero, tau_c, tau_s, _ = self.loads(tau[:, None], q, qd, states, trim.controls, lam)
+        jac = np.swapaxes(q_aero.imag, -1, -2) / step  # (k, n, count)
+        lin = LinearSystem(
+            structural.mass,
+            structural.damping - jac[..., n : 2 * n],
+            structural.stiffness - jac[..., :n],
         )
+        coupling = -jac[..., 2 * n :]
+        if ns:
+            zero = np.zeros((count, ns))
+            r_in = self.inflow_residual(zero, states, tau_c, tau_s, v_c, v_s)
+            inflow_rows = np.swapaxes(r_in.imag, -1, -2) / step  # (k, S, count)
+        else:
+            inflow_rows = np.zeros((tau.size, 0, count))
+        return lin, coupling, inflow_rows
 
     def inflow_mass(self) -> np.ndarray:
         """Block-diagonal apparent mass of the inflow states (cosine, sine)."""

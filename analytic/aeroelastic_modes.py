@@ -86,3 +86,24 @@ def hover_modes(system: AeroelasticSystem, trim: HoverTrim | None = None) -> Mod
         ]
     )
     return labelled_modes(s, values, shapes, content, "mbc", weights, inflow=ns)
+
+
+def trim_floquet_modes(
+    system: AeroelasticSystem, trim: HoverTrim | None = None, steps: int | None = None
+) -> ModeSet:
+    """Floquet modes about the trim (any rotor the trim supports, any inflow truncation)."""
+    from analytic.floquet_modes import periodic_modes
+
+    s = system.structure
+    if trim is None:
+        trim = system.hover_trim()
+    n = s.n_dofs
+    zero = np.zeros(n)
+    return periodic_modes(
+        s,
+        lambda t: system.state_matrix(trim, t),
+        lambda t: s.linearize(t, trim.q, zero, zero).mass,
+        extra_states=system.n_inflow,
+        extra_weights=np.diag(system.inflow_mass()),
+        steps=steps,
+    )

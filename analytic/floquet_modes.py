@@ -29,7 +29,7 @@ import numpy as np
 
 from analytic import mbc
 from analytic.floquet import step_sequence, transition_matrices
-from analytic.modes import ModeSet, _body_names, _content, labelled_modes, mode_labels
+from analytic.modes import ModeSet, _content, coordinates_and_labels, labelled_modes
 from analytic.system import RotorBodySystem
 
 
@@ -50,10 +50,30 @@ def floquet_modes(system: RotorBodySystem, steps: int | None = None) -> ModeSet:
         One mode per exponent pair (Im s >= 0 after the ambiguity is resolved), with
         ``method = "floquet"``; ``shape`` is the dominant harmonic's multiblade vector.
     """
+    linear = system.periodic_linearization()
+    return periodic_modes(
+        system, linear.state_matrix, lambda t: linear.linear_system(t).mass, steps=steps
+    )
+
+
+def periodic_modes(
+    system: RotorBodySystem,
+    state_matrix,
+    mass,
+    extra_states: int = 0,
+    extra_weights: np.ndarray | None = None,
+    steps: int | None = None,
+) -> ModeSet:
+    """Floquet modes of any periodic linearisation of the rotor-body system.
+
+    ``state_matrix(tau)`` gives A for x = (q, q', s) with ``extra_states`` fixed-frame states
+    s after the structure's (the Peters-He inflow), vectorised over an array of times;
+    ``mass(tau)`` the structural mass matrices (energy weights of the blade and body
+    coordinates); ``extra_weights`` the weights of the extra states (labelled ``inflow``).
+    """
     omega = system.params.rotor_speed
     period = 2.0 * math.pi / omega
-    linear = system.periodic_linearization()
-    propagators = step_sequence(linear.state_matrix, period, steps)
+    propagators = step_sequence(state_matrix, period, steps)
     count = propagators.shape[0]
     phis = transition_matrices(propagators)  # Phi(t_k, 0), k = 0 .. N - 1
     monodromy = propagators[-1] @ phis[-1]
@@ -67,10 +87,14 @@ def floquet_modes(system: RotorBodySystem, steps: int | None = None) -> ModeSet:
     psi = system.azimuths(times)
     transforms = mbc.transformation(psi, kinds, n_body)  # (N, n, n)
     y = mbc.inverse_transformation(psi, kinds, n_body) @ periodic[:, :n, :]  # multiblade
+    if extra_states:
+        y = np.concatenate([y, periodic[:, 2 * n :, :]], axis=1)
     harmonics = np.fft.fft(y, axis=0) / count  # y_k = sum_m c_m exp(2 pi i m k / N)
     orders = np.rint(np.fft.fftfreq(count, 1.0 / count)).astype(int)
-    mass = linear.linear_system(times).mass
-    weights = np.einsum("kij,kil,klj->j", transforms, mass, transforms).real / count
+    weights = np.einsum("kij,kil,klj->j", transforms, mass(times), transforms).real / count
+    if extra_states:
+        extra = np.ones(extra_states) if extra_weights is None else extra_weights
+        weights = np.concatenate([weights, extra])
     for cluster in _clusters(multipliers):
         harmonics[:, :, cluster] = _pure_harmonics(harmonics[:, :, cluster], weights)
     energy = np.einsum("i,mij->mj", weights, np.abs(harmonics) ** 2)  # (harmonic, mode)
@@ -78,8 +102,7 @@ def floquet_modes(system: RotorBodySystem, steps: int | None = None) -> ModeSet:
     identified = exponents + 1j * dominant * omega
 
     keep = identified.imag >= -1e-10 * np.maximum(1.0, np.abs(identified))
-    coords = mbc.coordinates(system.n_blades, kinds, _body_names(system))
-    labels = mode_labels(system.n_blades, kinds, _body_names(system))
+    coords, labels = coordinates_and_labels(system, extra_states)
     shapes, content = [], []
     for j in np.flatnonzero(keep):
         share = np.zeros(len(labels))
@@ -98,6 +121,7 @@ def floquet_modes(system: RotorBodySystem, steps: int | None = None) -> ModeSet:
         "floquet",
         weights,
         real_solutions=np.abs(multipliers.imag[keep]) <= 1e-10 * np.abs(multipliers[keep]),
+        inflow=extra_states,
     )
 
 

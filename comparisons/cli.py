@@ -68,6 +68,21 @@ def _parser() -> argparse.ArgumentParser:
     )
     modes.add_argument("--ordering", choices=("eps2", "exact"), default="eps2")
     modes.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    trim = commands.add_parser(
+        "trim",
+        help="the trimmed state (hover for now)",
+        description="Trim with aerodynamics and inflow: hover, every blade at the same angles; "
+        "forward flight is not implemented yet and is refused.",
+    )
+    trim.add_argument("--condition", choices=("clamped", "ground", "hub"), default="ground")
+    trim.add_argument("--inflow", choices=("peters-he", "uniform"), default="peters-he")
+    for name, options in (
+        ("--set", dict(dest="assignments", action="append", default=[], metavar="NAME=VALUE")),
+        ("--config", dict(metavar="FILE.toml")),
+        ("--preset", dict(choices=sorted(PRESETS))),
+        ("--json", dict(action="store_true")),
+    ):
+        trim.add_argument(name, **options)
     return parser
 
 
@@ -79,8 +94,9 @@ def _parameters(args: argparse.Namespace) -> RotorBodyParameters:
 
 
 def _table(result) -> str:
+    state = "in vacuo, zero state" if result.parameters.lock_number == 0 else "hover trim"
     lines = [
-        f"rotor-body modes, condition {result.condition}, in vacuo, zero state, "
+        f"rotor-body modes, condition {result.condition}, {state}, "
         f"method {result.method} "
         "(frequencies fixed-frame, per rev; real part > 0 unstable)",
         f"{'mode':<24}{'frequency':>11}{'real part':>13}{'damping ratio':>15}  content",
@@ -100,19 +116,81 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         params = _parameters(args)
         if args.command == "modes":
-            from analytic.modes import in_vacuo_modes
+            from analytic.stability import modes
 
-            result = in_vacuo_modes(
-                params, args.condition, ordering=args.ordering, method=args.method
-            )
+            result = modes(params, args.condition, method=args.method, ordering=args.ordering)
+        elif args.command == "trim":
+            result = _trim(params, args)
     except (ParameterError, ValueError, OSError) as error:
         print(f"rotorbody: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
     if args.json:
         print(json.dumps(result.to_dict(), indent=2))
     else:
-        print(_table(result))
+        print(_table(result) if args.command == "modes" else _trim_table(result))
     return 0
+
+
+class _TrimResult:
+    """The hover trim with the parameters that produced it, for printing."""
+
+    def __init__(self, params, condition, trim, system) -> None:
+        self.params, self.condition, self.trim, self.system = params, condition, trim, system
+
+    def to_dict(self) -> dict:
+        s = self.system.structure
+        nd, nb = s.blade_dofs, s.n_blades
+        blades = {
+            name: [float(self.trim.q[k * nd + d]) for k in range(nb)]
+            for d, name in enumerate(s.model.dof_names)
+        }
+        body = {name: float(self.trim.q[nb * nd + i]) for i, name in enumerate(s.body_names)}
+        c = self.trim.controls
+        return {
+            "parameters": self.params.as_dict(),
+            "condition": self.condition,
+            "flight": "hover",
+            "controls": {
+                "collective": float(c.collective),
+                "cos_cyclic": float(c.cos_cyclic),
+                "sin_cyclic": float(c.sin_cyclic),
+            },
+            "blades": blades,
+            "body": body,
+            "inflow_states": [float(x) for x in self.trim.inflow_states],
+            "thrust_coefficient": float(self.trim.thrust_coefficient),
+            "momentum_inflow": float(self.trim.uniform_inflow),
+            "iterations": len(self.trim.history),
+        }
+
+
+def _trim(params, args):
+    from analytic.aeroelastic import AeroelasticSystem
+
+    if params.lock_number <= 0.0:
+        raise ParameterError("lock_number", params.lock_number, "> 0 (a trim needs aerodynamics)")
+    if params.advance_ratio != 0.0:
+        raise ParameterError(
+            "advance_ratio",
+            params.advance_ratio,
+            "0 (hover): the forward-flight propulsive trim is not implemented yet",
+        )
+    system = AeroelasticSystem(params, args.condition, inflow=args.inflow)
+    return _TrimResult(params, args.condition, system.hover_trim(), system)
+
+
+def _trim_table(result: _TrimResult) -> str:
+    d = result.to_dict()
+    lines = [
+        f"hover trim, condition {d['condition']}, C_T = {d['thrust_coefficient']:.6g}, "
+        f"momentum inflow {d['momentum_inflow']:.6f} (angles in rad)",
+        f"collective {d['controls']['collective']:.6f}",
+    ]
+    lines += [f"{name} {values[0]:.6f} (every blade)" for name, values in d["blades"].items()]
+    lines += [f"{name} {value:.6f}" for name, value in d["body"].items()]
+    if d["inflow_states"]:
+        lines.append("inflow states " + " ".join(f"{x:.6f}" for x in d["inflow_states"]))
+    return "\n".join(lines)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -43,7 +43,8 @@ def test_modes_config_file(tmp_path, capsys):
 @pytest.mark.parametrize(
     "argv, fragment",
     [
-        (["modes"], "lock_number"),  # aerodynamics not yet available
+        (["modes", "--set", "advance_ratio=0.2"], "advance_ratio"),  # forward flight: not yet
+        (["trim", "--set", "lock_number=0"], "lock_number"),
         (["modes", "--set", "lock_number=0", "--set", "n_blades=1"], "n_blades"),
         (["modes", "--set", "lock_number=0", "--set", "omega_h=1"], "omega_h"),
         (["modes", "--set", "lock_number=0", "--set", "lag_frequency=nan"], "lag_frequency"),
@@ -94,3 +95,18 @@ def test_preset_config_and_set_apply_in_order(tmp_path, capsys):
     assert {"hub x", "hub y"} <= {m["label"] for m in data["modes"]}
     # Hammond's one-damper-inoperative instability at 25 rad/s (tests/test_ground_resonance.py)
     assert max(m["real"] for m in data["modes"]) > 0.0
+
+
+def test_modes_and_trim_with_aerodynamics(capsys):
+    # hover trim and modes of the paper's baseline (tests/test_aerodynamics.py for the physics)
+    assert main(["trim", "--json"]) == 0
+    trim = json.loads(capsys.readouterr().out)
+    assert trim["flight"] == "hover" and trim["thrust_coefficient"] == pytest.approx(0.008)
+    assert len(trim["blades"]["beta"]) == 3 and len(trim["inflow_states"]) == 3
+    assert main(["modes", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    labels = [m["label"] for m in data["modes"]]
+    assert "inflow" in labels and "lag regressive" in labels
+    lag = next(m for m in data["modes"] if m["label"] == "lag regressive")
+    assert lag["real"] > 0  # the paper: unstable at omega_h = 0 with thrust
+    assert main(["trim"]) == 0 and "hover trim" in capsys.readouterr().out

@@ -1,0 +1,46 @@
+"""One entry point for the modes of a configuration: in vacuo, or about its trim with aerodynamics.
+
+``lock_number = 0``: the in-vacuo modes about the zero state (:mod:`analytic.modes`).
+``lock_number > 0``: trim, then the modes of the perturbation equations with aerodynamics and
+Peters-He inflow (:mod:`analytic.aeroelastic_modes`): hover only for now (forward-flight trim is
+not implemented yet and is refused, never approximated).
+"""
+
+from __future__ import annotations
+
+from analytic.modes import METHODS, ModeSet, PeriodicSystemError, in_vacuo_modes
+from analytic.params import RotorBodyParameters
+
+
+def modes(
+    params: RotorBodyParameters,
+    condition: str = "ground",
+    method: str = "auto",
+    ordering: str = "eps2",
+    blade_model: str = "rigid",
+    span_points: int = 8,
+) -> ModeSet:
+    """Labelled modes (see the module docstring); ``method`` as in :func:`in_vacuo_modes`."""
+    if method not in METHODS:
+        raise ValueError(f"method={method!r} is unknown: valid are {', '.join(METHODS)}")
+    if params.lock_number == 0.0:
+        return in_vacuo_modes(params, condition, ordering, blade_model, method)
+    from analytic.aeroelastic import AeroelasticSystem
+    from analytic.aeroelastic_modes import hover_modes, trim_floquet_modes
+
+    if params.advance_ratio != 0.0:
+        raise ValueError(
+            f"parameter advance_ratio={params.advance_ratio!r} with aerodynamics needs the "
+            "forward-flight trim, which is not implemented yet: valid range is advance_ratio = 0 "
+            "(hover), or lock_number = 0 (in vacuo)"
+        )
+    system = AeroelasticSystem(params, condition, blade_model, ordering, span_points)
+    trim = system.hover_trim()
+    if method == "floquet":
+        return trim_floquet_modes(system, trim)
+    try:
+        return hover_modes(system, trim)
+    except PeriodicSystemError:
+        if method == "mbc":
+            raise
+        return trim_floquet_modes(system, trim)

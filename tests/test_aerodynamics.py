@@ -1,0 +1,118 @@
+"""Aerodynamics, hover trim and ground resonance with thrust.
+
+References:
+- Quasi-steady strip theory (Johnson, *Helicopter Theory*, 1980, secs. 5.2, 5.5): normal
+  force ``(theta U_T^2 - U_P U_T) / 2``, in-plane force ``(theta U_T U_P - U_P^2) / 2 +
+  (C_d0/a) U_T^2 / 2`` per rho a c (Omega R)^2, reverse flow by |U_T|.
+- Hover momentum theory (Johnson sec. 2.3): lambda = sqrt(C_T / 2).
+- Blade-element theory with uniform inflow, exact for a rigid blade with e = 0 coned at beta_0
+  (section normal velocity lambda cos(beta_0), tangential r cos(beta_0), thrust along the shaft
+  a further cos(beta_0)): C_T = (sigma a / 2) cos^3(beta_0) [theta_0 / 3 - (1 + C_d0/a) lambda / 2],
+  the classical theta_0 = 6 C_T / (sigma a) + 3 lambda / 2 at beta_0 = 0, C_d0 = 0
+  (Johnson sec. 2.4). Flap equilibrium of the same blade: K_beta beta + sin(beta) cos(beta) =
+  (gamma / 2) cos^2(beta) [theta_0 / 4 - (1 + C_d0/a) lambda / 3].
+- The paper ("Ground Resonance / Rotor Speed"): baseline, C_T = 0.008, 100 % rotor speed, in
+  ground contact: the lag regressive mode is unstable at omega_h = 0 and stable above about 0.38.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from analytic.aerodynamics import sectional_force, span_quadrature
+from analytic.aeroelastic import AeroelasticSystem, TrimError
+from analytic.aeroelastic_modes import hover_modes, trim_floquet_modes
+from analytic.params import RotorBodyParameters
+
+BASE = RotorBodyParameters()  # Table 1: gamma = 7, sigma = 0.08, C_T / sigma = 0.1
+
+
+def test_sectional_force_forward_and_reverse_flow():
+    theta, u_p, drag = 0.15, 0.05, 0.002
+    for u_t in (0.7, -0.3):
+        f_lead, f_normal, lift = sectional_force(u_t, u_p, theta, drag)
+        a = abs(u_t)
+        assert lift == pytest.approx(0.5 * a * (theta * u_t - u_p))
+        assert f_normal == pytest.approx(0.5 * a * (theta * u_t - u_p) - 0.5 * drag * a * u_p)
+        sign = math.copysign(1.0, u_t)
+        expected = -0.5 * sign * (theta * u_t - u_p) * u_p - 0.5 * drag * a * u_t
+        assert f_lead == pytest.approx(expected)
+    # reverse flow: a positive pitch gives negative lift where U_T < 0
+    assert sectional_force(-0.3, 0.0, 0.1, 0.0)[2] < 0 < sectional_force(0.3, 0.0, 0.1, 0.0)[2]
+    # the complex step sees the same derivative as the formula
+    h = 1e-30
+    d = np.imag(sectional_force(0.7 + 1j * h, u_p, theta, drag)[1]) / h
+    assert d == pytest.approx(0.5 * (2 * theta * 0.7 - u_p) - 0.5 * drag * u_p, rel=1e-12)
+
+
+def test_hover_uniform_inflow_is_momentum_and_blade_element_theory():
+    # exact ordering: the closed forms keep sin(beta) cos(beta), which eps^2 truncates
+    system = AeroelasticSystem(BASE, "clamped", ordering="exact", inflow="uniform")
+    trim = system.hover_trim()
+    ct = BASE.blade_loading * BASE.solidity
+    assert trim.uniform_inflow == pytest.approx(math.sqrt(ct / 2), rel=1e-12)
+    assert trim.thrust_coefficient == pytest.approx(ct)
+    beta = trim.q[0]
+    lam, delta = trim.uniform_inflow, BASE.drag_coefficient / BASE.lift_slope
+    sa = BASE.solidity * BASE.lift_slope
+    exact = 6 * ct / (sa * math.cos(beta) ** 3) + 1.5 * lam * (1 + delta)
+    assert trim.controls.collective == pytest.approx(exact, rel=1e-10)
+    classical = 6 * ct / sa + 1.5 * lam
+    difference = trim.controls.collective / classical - 1
+    theta = trim.controls.collective
+    print(f"theta_0 {theta:.6f} vs classical BEM {classical:.6f} ({difference:.2%})")
+    assert 0 < difference < 0.01  # coning (cos^3 = 0.989) and the drag's normal force
+    flap = BASE.flap_root_stiffness * beta + math.sin(beta) * math.cos(beta)
+    moment = BASE.lock_number / 2 * math.cos(beta) ** 2 * (theta / 4 - (1 + delta) * lam / 3)
+    assert flap == pytest.approx(moment, rel=1e-10)
+
+
+@pytest.mark.parametrize("inflow", ["uniform", "peters-he"])
+def test_span_quadrature_converges(inflow):
+    # In hover every spanwise integrand is a polynomial in x of degree <= 4 (and the Peters-He
+    # shapes are polynomials), so Gauss quadrature is exact from 3 points on.
+    values = []
+    for points in (3, 6, 12):
+        system = AeroelasticSystem(BASE, "ground", span_points=points, inflow=inflow)
+        trim = system.hover_trim()
+        values.append((trim.controls.collective, hover_modes(system, trim)["lag regressive"].real))
+    np.testing.assert_allclose(values[0], values[2], rtol=1e-10)
+    np.testing.assert_allclose(values[1], values[2], rtol=1e-10)
+    assert span_quadrature(3, 0.0).weights.sum() == pytest.approx(1.0)
+
+
+def _lag_regressive_real(omega_h: float) -> float:
+    system = AeroelasticSystem(BASE.replace(interblade_stiffness=omega_h), "ground")
+    return hover_modes(system)["lag regressive"].real
+
+
+def test_paper_ground_resonance_with_thrust():
+    assert _lag_regressive_real(0.0) > 0.01  # unstable without interblade elements
+    for omega_h in (0.38, 0.5, 1.0, 2.0):  # stable above the paper's threshold
+        assert _lag_regressive_real(omega_h) < 0.0, omega_h
+    low, high = 0.0, 0.38
+    while high - low > 1e-4:
+        mid = 0.5 * (low + high)
+        low, high = (mid, high) if _lag_regressive_real(mid) > 0 else (low, mid)
+    print(f"ground-resonance threshold with thrust: omega_h = {high:.4f} (paper: about 0.38)")
+
+
+def test_floquet_about_the_hover_trim_equals_mbc():
+    system = AeroelasticSystem(
+        BASE.replace(interblade_stiffness=0.1, hinge_offset=0.03, flap_frequency=1.1), "ground"
+    )
+    trim = system.hover_trim()
+    mbc, floquet = hover_modes(system, trim), trim_floquet_modes(system, trim)
+    a = np.sort_complex(np.array([m.eigenvalue for m in mbc.modes]))
+    b = np.sort_complex(np.array([m.eigenvalue for m in floquet.modes]))
+    np.testing.assert_allclose(a, b, atol=1e-8)
+    assert floquet["lag regressive"].real == pytest.approx(mbc["lag regressive"].real, abs=1e-8)
+
+
+def test_hover_trim_refuses_forward_flight_and_reports_failure():
+    with pytest.raises(ValueError, match="advance_ratio"):
+        AeroelasticSystem(BASE.replace(advance_ratio=0.2), "ground").hover_trim()
+    with pytest.raises(TrimError) as info:  # an unreachable thrust for this rotor
+        AeroelasticSystem(BASE, "clamped").hover_trim(thrust_coefficient=5.0)
+    assert info.value.history
