@@ -173,8 +173,9 @@ def in_vacuo_modes(
     ----------
     params : RotorBodyParameters
         Configuration; ``lock_number`` must be 0 (aerodynamics come with trim).
-    condition : {"clamped", "ground", "hub"}
-        Body fixed, on its ground springs, or the translating hub of Coleman & Feingold.
+    condition : {"clamped", "ground", "air", "hub"}
+        Body fixed, on its ground springs, free in flight, or the translating hub of Coleman &
+        Feingold.
     ordering : {"eps2", "exact"}
         Both give the same linearisation about the zero state.
     method : {"auto", "mbc", "floquet"}

@@ -28,9 +28,14 @@ from analytic.blades import get_blade_model
 from analytic.codegen import GeneratedModel, load_model
 from analytic.params import RotorBodyParameters
 
-Condition = Literal["clamped", "ground", "hub"]
-CONDITIONS: tuple[str, ...] = ("clamped", "ground", "hub")
-BODY_COORDINATES = {"clamped": (), "ground": ("alpha_p", "alpha_r"), "hub": ("x_h", "y_h")}
+Condition = Literal["clamped", "ground", "air", "hub"]
+CONDITIONS: tuple[str, ...] = ("clamped", "ground", "air", "hub")
+BODY_COORDINATES = {
+    "clamped": (),
+    "ground": ("alpha_p", "alpha_r"),
+    "air": ("alpha_p", "alpha_r"),
+    "hub": ("x_h", "y_h"),
+}
 _STEP = 1e-30
 
 
@@ -66,9 +71,9 @@ class RotorBodySystem:
         The configuration. This is the structural and inertial model: the aerodynamic loads
         and the inflow are added by :mod:`analytic.aeroelastic` (``lock_number`` is not read
         here).
-    condition : {"clamped", "ground", "hub"}
+    condition : {"clamped", "ground", "air", "hub"}
         ``clamped``: isolated rotor, body fixed. ``ground``: body pitching and rolling on its
-        ground springs. ``hub``: a hub translating in its plane on springs and dampers
+        ground springs. ``air``: the same body free in flight (no springs or dampers). ``hub``: a hub translating in its plane on springs and dampers
         (Coleman & Feingold, NACA Report 1351; ``hub_*`` parameters).
     blade_model : str
         A registered blade model (:func:`analytic.blades.registered_models`).
@@ -155,6 +160,9 @@ class RotorBodySystem:
         else:
             views = [p]
         rows = [self._values(view, self.model) for view in views]
+        if self.condition == "air":  # in flight the ground springs and dampers are absent
+            for row in rows:
+                row.update(K_p=0.0, K_r=0.0, C_p=0.0, C_r=0.0)
         return tuple(
             np.array([row[name] for row in rows], dtype=float)
             for name in self.generated.parameters(component)
@@ -312,6 +320,9 @@ class RotorBodySystem:
                     f"n_blades={self.n_blades} (valid: no blade[k]/element[k] overrides)"
                 )
         values = [self._values(p, self.model) for p in sets]
+        if self.condition == "air":
+            for row in values:
+                row.update(K_p=0.0, K_r=0.0, C_p=0.0, C_r=0.0)
         speeds = np.array([p.rotor_speed for p in sets])
         phase = 2.0 * math.pi * np.arange(self.n_blades) / self.n_blades
         psi = speeds[:, None] * tau + phase  # (points, Nb)
