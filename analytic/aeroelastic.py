@@ -176,19 +176,19 @@ class AeroelasticSystem:
         x += [psi[..., None], self.quadrature.stations]
         k = len(self._section_coords)
         shape = np.broadcast_shapes(*(np.shape(a) for a in x))
-        out = np.zeros((*shape, 12 + 3 * k), dtype=np.result_type(q, qd, states, float))
+        out = np.zeros((*shape, 15 + 3 * k), dtype=np.result_type(q, qd, states, float))
         self._section(out, x, self._section_params)
         axes = out[..., :9].reshape(*shape, 3, 3).swapaxes(-1, -2)  # columns span, lead, normal
         velocity = out[..., 9:12]
-        partial = out[..., 12:].reshape(*shape, k, 3)
+        partial = out[..., 12 : 12 + 3 * k].reshape(*shape, k, 3)
         shaft = self._shaft_axis(q)  # (..., 3)
         lam = self._inflow(states, psi, uniform_inflow)  # (..., Nb, P)
         free = np.array([p.advance_ratio, 0.0, 0.0])
         air = free - lam[..., None] * shaft[..., None, None, :]
         theta = (
-            controls.collective
-            + controls.cos_cyclic * np.cos(psi)
-            + controls.sin_cyclic * np.sin(psi)
+            np.asarray(controls.collective)[..., None]
+            + np.asarray(controls.cos_cyclic)[..., None] * np.cos(psi)
+            + np.asarray(controls.sin_cyclic)[..., None] * np.sin(psi)
         )[..., None] * np.ones_like(self.quadrature.stations)
         forces, lift, section_force = generalized_forces(
             axes,
@@ -207,11 +207,39 @@ class AeroelasticSystem:
             if name in body_names:
                 total[..., nb * nd + body_names.index(name)] += forces[..., nd + b].sum(axis=-1)
         w = self.quadrature.weights
-        vertical = np.einsum("...bpi,...i,p->...", section_force, shaft, w)
-        thrust = p.lift_slope * p.solidity / nb * vertical
+        force = p.lift_slope * p.solidity / nb * np.einsum("...bpi,p->...i", section_force, w)
+        thrust = np.sum(force * shaft, axis=-1)
         lbar = p.lift_slope * math.pi * p.solidity / nb * lift  # L / (rho Omega^2 R^3)
         tau_c, tau_s = self._pressure(lbar, psi)
+        self.last_force = force  # rotor force coefficients (inertial), for the trim
         return total, tau_c, tau_s, thrust
+
+    def stations(self, tau, q, qd, x):
+        """Inertial position and velocity of every blade's section at distance x from its
+        hinge, ``(position, velocity)`` each (..., Nb, 3) (exact kinematics)."""
+        s = self.structure
+        q, qd = np.asarray(q, dtype=float), np.asarray(qd, dtype=float)
+        nb, nd = s.n_blades, s.blade_dofs
+        psi = s.azimuths(np.asarray(tau, dtype=float))
+        batch = np.broadcast_shapes(q.shape[:-1], psi.shape[:-1])
+        psi = np.broadcast_to(psi, (*batch, nb))
+        names, body_names = s.model.dof_names, s.body_names
+
+        def coordinate(v, name):
+            if name in names:
+                return v[..., np.arange(nb) * nd + names.index(name)][..., None]
+            if name in body_names:
+                return v[..., nb * nd + body_names.index(name)][..., None, None]
+            return np.zeros(v.shape[:-1] + (1, 1))
+
+        args = [coordinate(q, c) for c in self._section_coords]
+        args += [coordinate(qd, c) for c in self._section_coords]
+        args += [psi[..., None], np.atleast_1d(float(x))]
+        k = len(self._section_coords)
+        shape = np.broadcast_shapes(*(np.shape(a) for a in args))
+        out = np.zeros((*shape, 15 + 3 * k))
+        self._section(out, args, self._section_params)
+        return out[..., 0, -3:], out[..., 0, 9:12]
 
     def _pressure(self, lbar, psi):
         w = self.quadrature.weights
@@ -237,7 +265,7 @@ class AeroelasticSystem:
 
     # ------------------------------------------------------------------ inflow
     def mass_flow(self, thrust_coefficient: float, disk_inflow: float = 0.0):
-        """Momentum inflow lambda_m and the mass-flow matrices V_c, V_s at a thrust.
+        """Momentum inflow lambda_m and the diagonals of the mass-flow matrices V_c, V_s.
 
         ``disk_inflow``: the free stream's component down through the disk (mu tan of the
         disk's forward tilt), 0 in hover. Solves lambda_m = C_T / (2 sqrt(mu^2 + lambda_T^2)),
@@ -255,17 +283,20 @@ class AeroelasticSystem:
             if abs(step) < 1e-15:
                 break
         v_c, v_s = ph.mass_flow_matrices(self.matrices, mu, lam + disk_inflow, lam)
-        return lam, v_c, v_s
+        return lam, np.diag(v_c), np.diag(v_s)
 
     def inflow_residual(self, states_dot, states, tau_c, tau_s, v_c, v_s):
-        """M s' + V L^-1 s - tau / 2 (Peters-He), cosine then sine rows."""
+        """M s' + V L^-1 s - tau / 2 (Peters-He), cosine then sine rows.
+
+        ``v_c``, ``v_s``: the diagonals of the mass-flow matrices, (S_c,) and (S_s,) or one per
+        trajectory of a batch, (..., S_c) and (..., S_s).
+        """
         m = self.matrices
         nc = len(m.cos_states)
         a, b = states[..., :nc], states[..., nc:]
         ad, bd = states_dot[..., :nc], states_dot[..., nc:]
-        rc = ad @ m.M_cos.T + (a @ np.linalg.solve(m.L_cos, np.eye(nc)).T) @ v_c.T - tau_c / 2
-        ns = len(m.sin_states)
-        rs = bd @ m.M_sin.T + (b @ np.linalg.solve(m.L_sin, np.eye(ns)).T) @ v_s.T - tau_s / 2
+        rc = ad @ m.M_cos.T + (a @ np.linalg.inv(m.L_cos).T) * v_c - tau_c / 2
+        rs = bd @ m.M_sin.T + (b @ np.linalg.inv(m.L_sin).T) * v_s - tau_s / 2
         return np.concatenate([rc, rs], axis=-1)
 
     # -------------------------------------------------------------------- hover

@@ -277,9 +277,9 @@ class SectionKinematics:
 
     ``outputs`` (all inertial components, lengths per R, velocities per Omega R): the section
     axes before pitch (span, lead, normal: 9 entries, column-major), the section's velocity
-    (3), and its partial velocities d v / d q'_k for each coordinate (3 per coordinate, in the
+    (3), its partial velocities d v / d q'_k for each coordinate (3 per coordinate, in the
     order of ``coords``), so that a sectional force F does the virtual work
-    ``sum_k (F . dv/dq'_k) dq_k``.
+    ``sum_k (F . dv/dq'_k) dq_k``, and its position (3).
     """
 
     name: str
@@ -308,7 +308,7 @@ def section_kinematics(model: BladeModel, hub: bool = False) -> SectionKinematic
     velocity = position.applyfunc(lambda e: time_derivative(e, coords, clock))
     axes = frame.rotation * model.section_axes(q, p, station)
     partial = [velocity.diff(c.qd) for c in coords]
-    outputs = [*axes.T, *velocity, *(e for column in partial for e in column)]  # axes by column
+    outputs = [*axes.T, *velocity, *(e for column in partial for e in column), *position]
     return SectionKinematics(
         "section_hub" if hub else "section",
         coords,

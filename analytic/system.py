@@ -73,8 +73,9 @@ class RotorBodySystem:
         here).
     condition : {"clamped", "ground", "air", "hub"}
         ``clamped``: isolated rotor, body fixed. ``ground``: body pitching and rolling on its
-        ground springs. ``air``: the same body free in flight (no springs or dampers). ``hub``: a hub translating in its plane on springs and dampers
-        (Coleman & Feingold, NACA Report 1351; ``hub_*`` parameters).
+        ground springs. ``air``: the same body free in flight (no springs or dampers).
+        ``hub``: a hub translating in its plane on springs and dampers (Coleman & Feingold,
+        NACA Report 1351; ``hub_*`` parameters).
     blade_model : str
         A registered blade model (:func:`analytic.blades.registered_models`).
     ordering : {"eps2", "exact"}

@@ -1,0 +1,237 @@
+"""Propulsive trim in forward flight by periodic shooting, and the periodic response.
+
+The helicopter flies at advance ratio mu with its body held at the trim attitude (alpha_p,
+alpha_r) while the rotor settles into its periodic response; the trim then asks that, averaged
+over a revolution,
+
+* the rotor force balances the weight and the fuselage drag: ``F_z = C_T`` (the weight
+  coefficient, the given thrust), ``F_x = -mu^2 f / 2`` (f the flat-plate area per pi R^2;
+  x points aft, the air flows along +x), ``F_y = 0``;
+* the moments about the c.g. balance: the body rows of the equations of motion, which hold the
+  rotor's inertial and aerodynamic moments about the c.g. (hub h_f above it, X_cg ahead),
+  average to zero (weight and drag act at the c.g.).
+
+Unknowns: collective, longitudinal and lateral cyclic (theta_0, theta_1c, theta_1s), body pitch
+and roll, and the rotor's periodic state (blade angles and rates, inflow states) at psi = 0.
+
+**Newton periodic shooting.** The equations are marched over one revolution (classical RK4, a
+fixed number of steps per rev; q'' from the residual, which is linear in q'': one evaluation
+with the unit accelerations gives the mass matrix exactly) and Newton's method drives
+``[x(T) - x(0), mean loads - targets]`` to zero, with the Jacobian from one batched march of
+forward-difference perturbations. Non-convergence raises :class:`~analytic.aeroelastic.TrimError`
+with the residual history.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from analytic.aeroelastic import AeroelasticSystem, Controls, TrimError
+from analytic.params import RotorBodyParameters
+
+
+@dataclass(frozen=True)
+class PeriodicTrim:
+    """A trimmed periodic state over one revolution.
+
+    Attributes
+    ----------
+    azimuth : ndarray, (N,)
+        tau at the steps (one period, psi = Omega_R tau of blade 1, end excluded).
+    q, qd : ndarray, (N, n)
+        Rotating-coordinate displacements and rates (body at its trim attitude, rates 0).
+    inflow_states : ndarray, (N, S)
+    controls : Controls
+    attitude : tuple of float
+        Body pitch and roll (rad).
+    force : ndarray, (3,)
+        Mean rotor force coefficients (inertial x aft, y starboard, z up).
+    history : list of float
+        Newton residual norms.
+    """
+
+    params: RotorBodyParameters
+    condition: str
+    azimuth: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    inflow_states: np.ndarray
+    controls: Controls
+    attitude: tuple[float, float]
+    force: np.ndarray
+    thrust_coefficient: float
+    history: list[float] = field(default_factory=list)
+
+
+class _Marcher:
+    """March a batch of trajectories over one revolution (RK4), with the mean loads."""
+
+    def __init__(self, system: AeroelasticSystem, steps: int, target: float) -> None:
+        self.system, self.steps, self.target = system, steps, target
+        s = system.structure
+        self.nb_dofs = s.n_blades * s.blade_dofs
+        self.n = s.n_dofs
+        self.ns = system.n_inflow
+        self.period = 2.0 * math.pi / system.params.rotor_speed
+        self.size = 2 * self.nb_dofs + self.ns
+
+    def _full(self, x, u):
+        """Full q, qd from the blade states and the attitude (body rates 0)."""
+        batch = x.shape[:-1]
+        q = np.zeros((*batch, self.n))
+        qd = np.zeros((*batch, self.n))
+        q[..., : self.nb_dofs] = x[..., : self.nb_dofs]
+        qd[..., : self.nb_dofs] = x[..., self.nb_dofs : 2 * self.nb_dofs]
+        if self.n > self.nb_dofs:
+            q[..., self.nb_dofs :] = u[..., 3:5]
+        return q, qd
+
+    def rhs(self, tau, x, u):
+        """x' and the diagnostics (force coefficients, body-row residuals)."""
+        system, s = self.system, self.system.structure
+        q, qd = self._full(x, u)
+        states = x[..., 2 * self.nb_dofs :]
+        controls = Controls(u[..., 0], u[..., 1], u[..., 2])
+        mu = system.params.advance_ratio
+        disk = mu * np.sin(u[..., 3]) if self.n > self.nb_dofs else np.zeros(x.shape[:-1])
+        flows = [system.mass_flow(self.target, float(d)) for d in np.ravel(disk)]
+        lam = np.array([f[0] for f in flows]).reshape(disk.shape)
+        v_c = np.array([f[1] for f in flows]).reshape(*disk.shape, -1)
+        v_s = np.array([f[2] for f in flows]).reshape(*disk.shape, -1)
+        q_aero, tau_c, tau_s, _ = system.loads(tau, q, qd, states, controls, lam)
+        force = system.last_force
+        # residual at q'' = 0 and at each unit blade acceleration: F is linear in q''
+        nb = self.nb_dofs
+        unit = np.zeros((nb + 1, self.n))
+        unit[1:, :nb] = np.eye(nb)
+        f = s.residual(tau, q[..., None, :], qd[..., None, :], unit)  # (..., nb + 1, n)
+        f0 = f[..., 0, :]
+        mass = np.swapaxes(f[..., 1:, :nb] - f0[..., None, :nb], -1, -2)  # (..., nb, nb)
+        qdd_b = np.linalg.solve(mass, (q_aero - f0)[..., :nb, None])[..., 0]
+        coupling = f[..., 1:, nb:] - f0[..., None, nb:]  # body rows per unit blade acceleration
+        body = f0[..., nb:] + np.einsum("...k,...kj->...j", qdd_b, coupling) - q_aero[..., nb:]
+        out = np.empty_like(x)
+        out[..., :nb] = x[..., nb : 2 * nb]
+        out[..., nb : 2 * nb] = qdd_b
+        if self.ns:
+            r = system.inflow_residual(np.zeros_like(states), states, tau_c, tau_s, v_c, v_s)
+            out[..., 2 * nb :] = -np.linalg.solve(system.inflow_mass(), r[..., None])[..., 0]
+        return out, force, body
+
+    def march(self, x0, u):
+        """x(T), the states at the steps and the mean force and body residuals."""
+        h = self.period / self.steps
+        x = np.array(x0, dtype=float)
+        history, forces, bodies = [], [], []
+        for k in range(self.steps):
+            t = k * h
+            k1, force, body = self.rhs(t, x, u)
+            history.append(x)
+            forces.append(force)
+            bodies.append(body)
+            k2 = self.rhs(t + h / 2, x + h / 2 * k1, u)[0]
+            k3 = self.rhs(t + h / 2, x + h / 2 * k2, u)[0]
+            k4 = self.rhs(t + h, x + h * k3, u)[0]
+            x = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        mean_force = np.mean(forces, axis=0)  # periodic: the step average is spectrally exact
+        mean_body = np.mean(bodies, axis=0)
+        return x, np.array(history), mean_force, mean_body
+
+
+def propulsive_trim(
+    params: RotorBodyParameters,
+    condition: str = "air",
+    steps: int = 72,
+    span_points: int = 8,
+    tol: float = 1e-10,
+    max_iterations: int = 25,
+    inflow: str = "peters-he",
+) -> PeriodicTrim:
+    """The propulsive trim at ``params.advance_ratio`` (module docstring), Newton shooting."""
+    if condition not in ("air", "clamped"):
+        raise ValueError(
+            f"condition={condition!r} for a propulsive trim: valid are air (free flight) and "
+            "clamped (the body held level; cyclics trim the force only)"
+        )
+    if params.lock_number <= 0.0:
+        raise ValueError(f"parameter lock_number={params.lock_number!r}: valid range is > 0")
+    if not params.is_isotropic:
+        raise ValueError("propulsive_trim needs an isotropic rotor (no overrides)")
+    system = AeroelasticSystem(params, condition, span_points=span_points, inflow=inflow)
+    target = params.blade_loading * params.solidity
+    marcher = _Marcher(system, steps, target)
+    free_body = condition == "air"
+    mu, drag = params.advance_ratio, params.fuselage_drag
+    goal_force = np.array([-0.5 * mu**2 * drag, 0.0, target])
+
+    def residual(z):
+        """[x(T) - x0, force - goal, body moments] for a batch of unknowns z (..., m)."""
+        x0, u = z[..., : marcher.size], _controls(z[..., marcher.size :], free_body)
+        x_end, _, force, body = marcher.march(x0, u)
+        parts = [x_end - x0, force - goal_force]
+        if free_body:
+            parts.append(body)
+        return np.concatenate(parts, axis=-1)
+
+    hover = AeroelasticSystem(params.replace(advance_ratio=0.0), "clamped", inflow=inflow)
+    start = hover.hover_trim(target)
+    nb = marcher.nb_dofs
+    z = np.zeros(marcher.size + (5 if free_body else 3))
+    z[:nb] = start.q[:nb]
+    z[2 * nb : 2 * nb + marcher.ns] = start.inflow_states
+    z[marcher.size] = start.controls.collective
+    if free_body:
+        z[marcher.size + 3] = math.atan2(0.5 * mu**2 * drag, target)  # drag tilts the disk
+    history: list[float] = []
+    for _ in range(max_iterations):
+        delta = 1e-7
+        batch = np.vstack([z, z + delta * np.eye(z.size)])
+        values = residual(batch)
+        g = values[0]
+        history.append(float(np.linalg.norm(g)))
+        if history[-1] < tol:
+            break
+        jacobian = (values[1:] - g).T / delta
+        step = np.linalg.solve(jacobian, -g)
+        # damped Newton: halve the step until the residual decreases
+        for _ in range(8):
+            trial = residual(z + step)
+            if np.linalg.norm(trial) < history[-1]:
+                break
+            step = 0.5 * step
+        z = z + step
+    else:
+        raise TrimError(
+            f"propulsive trim at advance_ratio={mu} did not converge in {max_iterations} "
+            "Newton iterations",
+            history,
+        )
+    u = _controls(z[marcher.size :], free_body)
+    x_end, states, force, _ = marcher.march(z[: marcher.size], u)
+    q, qd = marcher._full(states, np.broadcast_to(u, (states.shape[0], 5)))
+    tau = marcher.period * np.arange(steps) / steps
+    return PeriodicTrim(
+        params,
+        condition,
+        tau,
+        q,
+        qd,
+        states[:, 2 * nb :],
+        Controls(float(u[0]), float(u[1]), float(u[2])),
+        (float(u[3]), float(u[4])),
+        force,
+        target,
+        history,
+    )
+
+
+def _controls(values, free_body: bool):
+    """(theta_0, theta_1c, theta_1s, alpha_p, alpha_r) from the unknowns."""
+    values = np.asarray(values)
+    if free_body:
+        return values
+    zeros = np.zeros((*values.shape[:-1], 2))
+    return np.concatenate([values, zeros], axis=-1)
