@@ -147,22 +147,19 @@ class AeroelasticSystem:
             )
         return total
 
-    def loads(self, tau, q, qd, states, controls: Controls, uniform_inflow=0.0):
-        """Generalised aerodynamic forces and the inflow forcing at time tau.
-
-        Returns ``(Q, tau_cos, tau_sin, thrust_coefficient)``: Q (..., n) per I_b Omega^2,
-        the Peters-He pressure coefficients, and C_T. Leading axes of q, qd, states broadcast
-        (one per complex-step perturbation, for instance).
+    def section_state(self, tau, q, qd, stations, batch_extra=()):
+        """Exact kinematics of every blade's sections at ``stations`` (distances from the
+        hinges): ``(psi, axes, velocity, partial, position)`` with shapes (..., Nb),
+        (..., Nb, P, 3, 3) (columns span, lead, normal), (..., Nb, P, 3), (..., Nb, P, K, 3),
+        (..., Nb, P, 3). Leading axes of tau, q, qd (and ``batch_extra``) broadcast.
         """
-        p, s = self.params, self.structure
+        s = self.structure
         q, qd = np.asarray(q), np.asarray(qd)
-        states = np.asarray(states)
         nb, nd = s.n_blades, s.blade_dofs
         psi = s.azimuths(np.asarray(tau, dtype=float))  # (..., Nb)
-        batch = np.broadcast_shapes(q.shape[:-1], qd.shape[:-1], states.shape[:-1], psi.shape[:-1])
+        batch = np.broadcast_shapes(q.shape[:-1], qd.shape[:-1], psi.shape[:-1], batch_extra)
         psi = np.broadcast_to(psi, (*batch, nb))
-        names = s.model.dof_names
-        body_names = s.body_names
+        names, body_names = s.model.dof_names, s.body_names
 
         def coordinate(v, name):
             if name in names:
@@ -173,14 +170,29 @@ class AeroelasticSystem:
 
         x = [coordinate(q, c) for c in self._section_coords]
         x += [coordinate(qd, c) for c in self._section_coords]
-        x += [psi[..., None], self.quadrature.stations]
+        x += [psi[..., None], np.atleast_1d(np.asarray(stations, dtype=float))]
         k = len(self._section_coords)
         shape = np.broadcast_shapes(*(np.shape(a) for a in x))
-        out = np.zeros((*shape, 15 + 3 * k), dtype=np.result_type(q, qd, states, float))
+        out = np.zeros((*shape, 15 + 3 * k), dtype=np.result_type(q, qd, float))
         self._section(out, x, self._section_params)
-        axes = out[..., :9].reshape(*shape, 3, 3).swapaxes(-1, -2)  # columns span, lead, normal
-        velocity = out[..., 9:12]
+        axes = out[..., :9].reshape(*shape, 3, 3).swapaxes(-1, -2)
         partial = out[..., 12 : 12 + 3 * k].reshape(*shape, k, 3)
+        return psi, axes, out[..., 9:12], partial, out[..., -3:]
+
+    def loads(self, tau, q, qd, states, controls: Controls, uniform_inflow=0.0):
+        """Generalised aerodynamic forces and the inflow forcing at time tau.
+
+        Returns ``(Q, tau_cos, tau_sin, thrust_coefficient)``: Q (..., n) per I_b Omega^2,
+        the Peters-He pressure coefficients, and C_T. Leading axes of q, qd, states broadcast
+        (one per complex-step perturbation, for instance).
+        """
+        p, s = self.params, self.structure
+        q, qd, states = np.asarray(q), np.asarray(qd), np.asarray(states)
+        nb, nd = s.n_blades, s.blade_dofs
+        body_names = s.body_names
+        psi, axes, velocity, partial, _ = self.section_state(
+            tau, q, qd, self.quadrature.stations, batch_extra=states.shape[:-1]
+        )
         shaft = self._shaft_axis(q)  # (..., 3)
         lam = self._inflow(states, psi, uniform_inflow)  # (..., Nb, P)
         free = np.array([p.advance_ratio, 0.0, 0.0])
@@ -217,29 +229,8 @@ class AeroelasticSystem:
     def stations(self, tau, q, qd, x):
         """Inertial position and velocity of every blade's section at distance x from its
         hinge, ``(position, velocity)`` each (..., Nb, 3) (exact kinematics)."""
-        s = self.structure
-        q, qd = np.asarray(q, dtype=float), np.asarray(qd, dtype=float)
-        nb, nd = s.n_blades, s.blade_dofs
-        psi = s.azimuths(np.asarray(tau, dtype=float))
-        batch = np.broadcast_shapes(q.shape[:-1], psi.shape[:-1])
-        psi = np.broadcast_to(psi, (*batch, nb))
-        names, body_names = s.model.dof_names, s.body_names
-
-        def coordinate(v, name):
-            if name in names:
-                return v[..., np.arange(nb) * nd + names.index(name)][..., None]
-            if name in body_names:
-                return v[..., nb * nd + body_names.index(name)][..., None, None]
-            return np.zeros(v.shape[:-1] + (1, 1))
-
-        args = [coordinate(q, c) for c in self._section_coords]
-        args += [coordinate(qd, c) for c in self._section_coords]
-        args += [psi[..., None], np.atleast_1d(float(x))]
-        k = len(self._section_coords)
-        shape = np.broadcast_shapes(*(np.shape(a) for a in args))
-        out = np.zeros((*shape, 15 + 3 * k))
-        self._section(out, args, self._section_params)
-        return out[..., 0, -3:], out[..., 0, 9:12]
+        _, _, velocity, _, position = self.section_state(tau, q, qd, float(x))
+        return position[..., 0, :], velocity[..., 0, :]
 
     def _pressure(self, lbar, psi):
         w = self.quadrature.weights

@@ -64,6 +64,8 @@ class PeriodicTrim:
     force: np.ndarray
     thrust_coefficient: float
     history: list[float] = field(default_factory=list)
+    ordering: str = "eps2"
+    steps_per_rev: int = 72
 
 
 class _Marcher:
@@ -141,16 +143,51 @@ class _Marcher:
         return x, np.array(history), mean_force, mean_body
 
 
-def propulsive_trim(
-    params: RotorBodyParameters,
-    condition: str = "air",
-    steps: int = 72,
-    span_points: int = 8,
-    tol: float = 1e-10,
-    max_iterations: int = 25,
-    inflow: str = "peters-he",
-) -> PeriodicTrim:
-    """The propulsive trim at ``params.advance_ratio`` (module docstring), Newton shooting."""
+@dataclass(frozen=True)
+class _Problem:
+    """What both trim methods share: the system, the marcher, targets and the hover start."""
+
+    system: AeroelasticSystem
+    marcher: _Marcher
+    free_body: bool
+    goal: np.ndarray
+    start: np.ndarray  # the rotor state at psi = 0 from the hover trim
+    collective: float
+    ordering: str
+
+    def errors(self, force, body):
+        """Mean force minus its goal, and (free body) the mean c.g. moments."""
+        return (
+            np.concatenate([force - self.goal, body], axis=-1)
+            if self.free_body
+            else force - self.goal
+        )
+
+    def result(self, x0, u, history) -> PeriodicTrim:
+        """March the converged trim once more from x0 and package it."""
+        m = self.marcher
+        uu = _controls(u, self.free_body)
+        _, states, force, _ = m.march(x0, uu)
+        q, qd = m._full(states, np.broadcast_to(uu, (states.shape[0], 5)))
+        p = self.system.params
+        return PeriodicTrim(
+            p,
+            "air" if self.free_body else "clamped",
+            m.period * np.arange(m.steps) / m.steps,
+            q,
+            qd,
+            states[:, 2 * m.nb_dofs :],
+            Controls(float(uu[0]), float(uu[1]), float(uu[2])),
+            (float(uu[3]), float(uu[4])),
+            force,
+            m.target,
+            history,
+            self.ordering,
+            m.steps,
+        )
+
+
+def _problem(params, condition, steps, span_points, inflow, ordering) -> _Problem:
     if condition not in ("air", "clamped"):
         raise ValueError(
             f"condition={condition!r} for a propulsive trim: valid are air (free flight) and "
@@ -159,73 +196,127 @@ def propulsive_trim(
     if params.lock_number <= 0.0:
         raise ValueError(f"parameter lock_number={params.lock_number!r}: valid range is > 0")
     if not params.is_isotropic:
-        raise ValueError("propulsive_trim needs an isotropic rotor (no overrides)")
-    system = AeroelasticSystem(params, condition, span_points=span_points, inflow=inflow)
+        raise ValueError("a propulsive trim needs an isotropic rotor (no overrides)")
+    system = AeroelasticSystem(
+        params, condition, ordering=ordering, span_points=span_points, inflow=inflow
+    )
     target = params.blade_loading * params.solidity
     marcher = _Marcher(system, steps, target)
-    free_body = condition == "air"
     mu, drag = params.advance_ratio, params.fuselage_drag
-    goal_force = np.array([-0.5 * mu**2 * drag, 0.0, target])
+    hover = AeroelasticSystem(params.replace(advance_ratio=0.0), "clamped", inflow=inflow)
+    trim = hover.hover_trim(target)
+    nb = marcher.nb_dofs
+    start = np.zeros(marcher.size)
+    start[:nb] = trim.q[:nb]
+    start[2 * nb : 2 * nb + marcher.ns] = trim.inflow_states
+    goal = np.array([-0.5 * mu**2 * drag, 0.0, target])
+    return _Problem(
+        system, marcher, condition == "air", goal, start, trim.controls.collective, ordering
+    )
+
+
+def propulsive_trim(
+    params: RotorBodyParameters,
+    condition: str = "air",
+    steps: int = 72,
+    span_points: int = 8,
+    tol: float = 1e-10,
+    max_iterations: int = 25,
+    inflow: str = "peters-he",
+    ordering: str = "eps2",
+) -> PeriodicTrim:
+    """The propulsive trim at ``params.advance_ratio`` (module docstring), Newton shooting.
+
+    ``condition`` "air" trims the five variables of the module docstring; "clamped" holds the
+    body level and trims the collective and cyclics to the force alone.
+    """
+    problem = _problem(params, condition, steps, span_points, inflow, ordering)
+    marcher, size = problem.marcher, problem.marcher.size
 
     def residual(z):
-        """[x(T) - x0, force - goal, body moments] for a batch of unknowns z (..., m)."""
-        x0, u = z[..., : marcher.size], _controls(z[..., marcher.size :], free_body)
+        """[x(T) - x0, load errors] for a batch of unknowns z (..., m)."""
+        x0, u = z[..., :size], _controls(z[..., size:], problem.free_body)
         x_end, _, force, body = marcher.march(x0, u)
-        parts = [x_end - x0, force - goal_force]
-        if free_body:
-            parts.append(body)
-        return np.concatenate(parts, axis=-1)
+        return np.concatenate([x_end - x0, problem.errors(force, body)], axis=-1)
 
-    hover = AeroelasticSystem(params.replace(advance_ratio=0.0), "clamped", inflow=inflow)
-    start = hover.hover_trim(target)
-    nb = marcher.nb_dofs
-    z = np.zeros(marcher.size + (5 if free_body else 3))
-    z[:nb] = start.q[:nb]
-    z[2 * nb : 2 * nb + marcher.ns] = start.inflow_states
-    z[marcher.size] = start.controls.collective
-    if free_body:
-        z[marcher.size + 3] = math.atan2(0.5 * mu**2 * drag, target)  # drag tilts the disk
+    z = np.zeros(size + (5 if problem.free_body else 3))
+    z[:size] = problem.start
+    z[size] = problem.collective
+    if problem.free_body:  # the drag tilts the disk forward
+        z[size + 3] = math.atan2(-problem.goal[0], problem.goal[2])
     history: list[float] = []
     for _ in range(max_iterations):
         delta = 1e-7
-        batch = np.vstack([z, z + delta * np.eye(z.size)])
-        values = residual(batch)
+        values = residual(np.vstack([z, z + delta * np.eye(z.size)]))
         g = values[0]
         history.append(float(np.linalg.norm(g)))
         if history[-1] < tol:
             break
-        jacobian = (values[1:] - g).T / delta
-        step = np.linalg.solve(jacobian, -g)
-        # damped Newton: halve the step until the residual decreases
-        for _ in range(8):
-            trial = residual(z + step)
-            if np.linalg.norm(trial) < history[-1]:
+        step = np.linalg.solve((values[1:] - g).T / delta, -g)
+        for _ in range(8):  # damped Newton: halve the step until the residual decreases
+            if np.linalg.norm(residual(z + step)) < history[-1]:
                 break
             step = 0.5 * step
         z = z + step
     else:
         raise TrimError(
-            f"propulsive trim at advance_ratio={mu} did not converge in {max_iterations} "
-            "Newton iterations",
+            f"propulsive trim at advance_ratio={params.advance_ratio} did not converge in "
+            f"{max_iterations} Newton iterations",
             history,
         )
-    u = _controls(z[marcher.size :], free_body)
-    x_end, states, force, _ = marcher.march(z[: marcher.size], u)
-    q, qd = marcher._full(states, np.broadcast_to(u, (states.shape[0], 5)))
-    tau = marcher.period * np.arange(steps) / steps
-    return PeriodicTrim(
-        params,
-        condition,
-        tau,
-        q,
-        qd,
-        states[:, 2 * nb :],
-        Controls(float(u[0]), float(u[1]), float(u[2])),
-        (float(u[3]), float(u[4])),
-        force,
-        target,
-        history,
-    )
+    return problem.result(z[:size], z[size:], history)
+
+
+def autopilot_trim(
+    params: RotorBodyParameters,
+    condition: str = "air",
+    steps: int = 72,
+    span_points: int = 8,
+    tol: float = 1e-9,
+    max_revolutions: int = 2000,
+    gain: float = 0.7,
+    inflow: str = "peters-he",
+    ordering: str = "eps2",
+) -> PeriodicTrim:
+    """The same propulsive trim by the autopilot method (Peters, Kim & Chen, "Calculation of
+    trim settings for a helicopter rotor by an optimized automatic controller", J. Guidance
+    7(5), 1984): the equations are marched in time while a controller moves the trim
+    variables, revolution by revolution, ``u <- u - g G (mean loads - targets)``. Its gain
+    matrix G is the inverse sensitivity of the one-revolution mean loads to the trim
+    variables, computed once at the start from the uniform-inflow model (the "simpler model";
+    the method needs only an approximate G). It stops when the loads are within ``tol`` of
+    their targets and the state repeats after a revolution within ``tol``; it is slow where
+    the lag mode is lightly damped (the transient decays at the lag mode's rate).
+    """
+    problem = _problem(params, condition, steps, span_points, inflow, ordering)
+    simple = _problem(params, condition, steps, span_points, "uniform", ordering)
+    m = 5 if problem.free_body else 3
+    u = np.zeros(m)
+    u[0] = problem.collective
+    # the gain matrix, once, from the uniform-inflow model's one-revolution response
+    delta = 1e-6
+    batch = np.vstack([u, u + delta * np.eye(m)])
+    x_simple = np.broadcast_to(simple.start, (m + 1, simple.start.size))
+    _, _, force, body = simple.marcher.march(x_simple, _controls(batch, problem.free_body))
+    e = simple.errors(force, body)
+    controller = np.linalg.inv(((e[1:] - e[0]) / delta).T)
+    x = problem.start.copy()
+    history: list[float] = []
+    for _ in range(max_revolutions):
+        x_end, _, force, body = problem.marcher.march(x, _controls(u, problem.free_body))
+        error = problem.errors(force, body)
+        history.append(max(float(np.abs(error).max()), float(np.abs(x_end - x).max())))
+        if history[-1] < tol:
+            break
+        u = u - gain * controller @ error
+        x = x_end
+    else:
+        raise TrimError(
+            f"autopilot trim at advance_ratio={params.advance_ratio} did not converge in "
+            f"{max_revolutions} revolutions",
+            history,
+        )
+    return problem.result(x, u, history)
 
 
 def _controls(values, free_body: bool):

@@ -21,6 +21,8 @@ import json
 import sys
 from collections.abc import Sequence
 
+import numpy as np
+
 from analytic.params import FIELD_SPECS, ParameterError, RotorBodyParameters
 from analytic.presets import PRESETS, preset
 
@@ -74,15 +76,28 @@ def _parser() -> argparse.ArgumentParser:
         description="Trim with aerodynamics and inflow: hover, every blade at the same angles; "
         "forward flight is not implemented yet and is refused.",
     )
-    trim.add_argument("--condition", choices=("clamped", "ground", "hub"), default="ground")
+    trim.add_argument("--condition", choices=("clamped", "ground", "air", "hub"), default="ground")
     trim.add_argument("--inflow", choices=("peters-he", "uniform"), default="peters-he")
-    for name, options in (
-        ("--set", dict(dest="assignments", action="append", default=[], metavar="NAME=VALUE")),
-        ("--config", dict(metavar="FILE.toml")),
-        ("--preset", dict(choices=sorted(PRESETS))),
-        ("--json", dict(action="store_true")),
-    ):
-        trim.add_argument(name, **options)
+    trim.add_argument(
+        "--method",
+        choices=("newton", "autopilot"),
+        default="newton",
+        help="condition air: Newton periodic shooting (default) or the autopilot",
+    )
+    loads = commands.add_parser(
+        "loads",
+        help="root moments and interblade force over a revolution (propulsive trim, air)",
+    )
+    for command in (trim, loads):
+        for name, options in (
+            ("--set", dict(dest="assignments", action="append", default=[], metavar="NAME=VALUE")),
+            ("--config", dict(metavar="FILE.toml")),
+            ("--preset", dict(choices=sorted(PRESETS))),
+            ("--json", dict(action="store_true")),
+        ):
+            command.add_argument(name, **options)
+    loads.add_argument("--csv", action="store_true", help="print CSV instead of a table")
+    loads.add_argument("--plot", metavar="FILE.png", help="write a figure of the loads")
     return parser
 
 
@@ -121,14 +136,48 @@ def main(argv: Sequence[str] | None = None) -> int:
             result = modes(params, args.condition, method=args.method, ordering=args.ordering)
         elif args.command == "trim":
             result = _trim(params, args)
+        elif args.command == "loads":
+            result = _loads(params, args)
     except (ParameterError, ValueError, OSError) as error:
         print(f"rotorbody: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    if args.command == "loads":
+        if args.plot:
+            from comparisons.plots import plot_loads
+
+            plot_loads(result.loads, args.plot, result.params)
+        if args.json:
+            print(json.dumps(result.to_dict(), indent=2))
+        elif args.csv:
+            print(result.csv())
+        elif not args.plot:
+            print(result.table())
+        return 0
     if args.json:
         print(json.dumps(result.to_dict(), indent=2))
+    elif args.command == "modes":
+        print(_table(result))
+    elif isinstance(result, _PeriodicTrimResult):
+        print(_periodic_trim_table(result))
     else:
-        print(_table(result) if args.command == "modes" else _trim_table(result))
+        print(_trim_table(result))
     return 0
+
+
+def _periodic_trim_table(result) -> str:
+    d = result.to_dict()
+    c, a, f = d["controls"], d["attitude"], d["rotor_force"]
+    return "\n".join(
+        [
+            f"propulsive trim, condition air, advance ratio {d['parameters']['advance_ratio']:g}, "
+            f"C_T = {d['thrust_coefficient']:.6g} (angles in rad; {d['iterations']} Newton "
+            "iterations)",
+            f"collective {c['collective']:.6f}  cos cyclic {c['cos_cyclic']:.6f}  "
+            f"sin cyclic {c['sin_cyclic']:.6f}",
+            f"body pitch {a['alpha_p']:.6f}  body roll {a['alpha_r']:.6f}",
+            f"mean rotor force coefficients x {f['x']:.3e}  y {f['y']:.3e}  z {f['z']:.6f}",
+        ]
+    )
 
 
 class _TrimResult:
@@ -164,19 +213,97 @@ class _TrimResult:
         }
 
 
-def _trim(params, args):
-    from analytic.aeroelastic import AeroelasticSystem
+class _PeriodicTrimResult:
+    """A propulsive (forward-flight) trim, for printing."""
 
+    def __init__(self, trim) -> None:
+        self.trim = trim
+
+    def to_dict(self) -> dict:
+        t = self.trim
+        c = t.controls
+        return {
+            "parameters": t.params.as_dict(),
+            "condition": t.condition,
+            "flight": "forward" if t.params.advance_ratio else "hover",
+            "controls": {
+                "collective": c.collective,
+                "cos_cyclic": c.cos_cyclic,
+                "sin_cyclic": c.sin_cyclic,
+            },
+            "attitude": {"alpha_p": t.attitude[0], "alpha_r": t.attitude[1]},
+            "rotor_force": dict(zip(("x", "y", "z"), map(float, t.force), strict=True)),
+            "thrust_coefficient": t.thrust_coefficient,
+            "azimuth": (t.params.rotor_speed * t.azimuth).tolist(),
+            "flap_angle": t.q[:, 0].tolist(),
+            "lag_angle": t.q[:, 1].tolist(),
+            "iterations": len(t.history),
+        }
+
+
+def _trim(params, args):
     if params.lock_number <= 0.0:
         raise ParameterError("lock_number", params.lock_number, "> 0 (a trim needs aerodynamics)")
+    if args.condition == "air":
+        from analytic.trim import autopilot_trim, propulsive_trim
+
+        solver = autopilot_trim if args.method == "autopilot" else propulsive_trim
+        return _PeriodicTrimResult(solver(params, "air", inflow=args.inflow))
+    from analytic.aeroelastic import AeroelasticSystem
+
     if params.advance_ratio != 0.0:
         raise ParameterError(
             "advance_ratio",
             params.advance_ratio,
-            "0 (hover): the forward-flight propulsive trim is not implemented yet",
+            f"0 (hover) in condition {args.condition!r}: forward flight is trimmed in the "
+            "condition 'air'",
         )
     system = AeroelasticSystem(params, args.condition, inflow=args.inflow)
     return _TrimResult(params, args.condition, system.hover_trim(), system)
+
+
+def _loads(params, args):
+    from analytic.loads import root_loads
+    from analytic.trim import propulsive_trim
+
+    if params.lock_number <= 0.0:
+        raise ParameterError("lock_number", params.lock_number, "> 0 (loads need aerodynamics)")
+    trim = propulsive_trim(params, "air")
+    return _LoadsResult(params, root_loads(trim))
+
+
+class _LoadsResult:
+    def __init__(self, params, loads) -> None:
+        self.params, self.loads = params, loads
+
+    def to_dict(self) -> dict:
+        return {"parameters": self.params.as_dict(), "condition": "air", **self.loads.to_dict()}
+
+    def csv(self) -> str:
+        rows = ["azimuth,flap_root_moment,lag_root_moment,interblade_force"]
+        x = self.loads
+        for row in zip(
+            x.azimuth, x.flap_root_moment, x.lag_root_moment, x.interblade_force, strict=True
+        ):
+            rows.append(",".join(f"{v:.10g}" for v in row))
+        return "\n".join(rows)
+
+    def table(self) -> str:
+        x = self.loads
+        lines = [
+            f"loads over one revolution, advance ratio {self.params.advance_ratio:g} "
+            "(blade 1, element 1; moments per I_b Omega^2, force per rho pi R^4 Omega^2)",
+            f"{'azimuth deg':>12}{'flap root':>14}{'lag root':>14}{'interblade':>14}",
+        ]
+        for row in zip(
+            np.degrees(x.azimuth),
+            x.flap_root_moment,
+            x.lag_root_moment,
+            x.interblade_force,
+            strict=True,
+        ):
+            lines.append(f"{row[0]:>12.1f}{row[1]:>14.6f}{row[2]:>14.6f}{row[3]:>14.3e}")
+        return "\n".join(lines)
 
 
 def _trim_table(result: _TrimResult) -> str:

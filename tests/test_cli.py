@@ -110,3 +110,19 @@ def test_modes_and_trim_with_aerodynamics(capsys):
     lag = next(m for m in data["modes"] if m["label"] == "lag regressive")
     assert lag["real"] > 0  # the paper: unstable at omega_h = 0 with thrust
     assert main(["trim"]) == 0 and "hover trim" in capsys.readouterr().out
+
+
+def test_forward_flight_trim_and_loads(tmp_path, capsys):
+    argv = ["--set", "advance_ratio=0.2", "--set", "interblade_stiffness=1.0", "--json"]
+    assert main(["trim", "--condition", "air", *argv]) == 0
+    trim = json.loads(capsys.readouterr().out)
+    assert trim["flight"] == "forward" and trim["rotor_force"]["z"] == pytest.approx(0.008)
+    figure = tmp_path / "loads.png"
+    assert main(["loads", *argv, "--plot", str(figure)]) == 0
+    loads = json.loads(capsys.readouterr().out)
+    for key in ("azimuth", "flap_root_moment", "lag_root_moment", "interblade_force"):
+        assert len(loads[key]) == len(loads["azimuth"]) > 10
+    assert loads["azimuth"][0] == 0.0 and loads["azimuth"][-1] < 2 * 3.141593
+    assert figure.stat().st_size > 10_000
+    assert main(["loads", "--set", "advance_ratio=0.2", "--csv"]) == 0
+    assert capsys.readouterr().out.startswith("azimuth,flap_root_moment")

@@ -1,0 +1,30 @@
+"""Plots of results (the only place, with comparisons/figures, that imports matplotlib)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def plot_loads(loads, path: str, params=None):
+    """Flap and lag root moments and the interblade force vs azimuth (one revolution)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(3, 1, figsize=(6.4, 7.2), sharex=True, constrained_layout=True)
+    psi = np.degrees(loads.azimuth)
+    for ax, values, label in (
+        (axes[0], loads.flap_root_moment, "flap root moment / I_b Omega^2"),
+        (axes[1], loads.lag_root_moment, "lag root moment / I_b Omega^2"),
+        (axes[2], loads.interblade_force, "F_IB / rho pi R^4 Omega^2"),
+    ):
+        ax.plot(psi, values)
+        ax.set_ylabel(label, fontsize="small")
+    axes[2].set_xlabel("azimuth of blade 1, deg")
+    if params is not None:
+        fig.suptitle(
+            f"advance ratio {params.advance_ratio:g}, omega_h {params.interblade_stiffness:g}"
+        )
+    fig.savefig(path, dpi=110)
+    return fig

@@ -1,0 +1,130 @@
+"""Propulsive trim, periodic response and loads in forward flight.
+
+References:
+- Trim equilibrium (the trim's own conditions, checked on the converged state): mean rotor
+  force = (-mu^2 f / 2, 0, C_T), mean c.g. moments zero; hover in flight equals the hover
+  trim of tests/test_aerodynamics.py (two independent solvers: a steady Newton solve and
+  periodic shooting).
+- The collective's "power bucket" over advance ratio and the disk's forward tilt growing with
+  the fuselage drag (Johnson, *Helicopter Theory*, 1980, secs. 5.3-5.4): qualitative.
+- Autopilot (Peters, Kim & Chen, J. Guidance 7(5), 1984) and Newton shooting converge to the
+  same periodic trim (the issue: to 1e-6).
+- The paper's response claims ("Flap Response", "Lag Response", "Interblade Element Force",
+  "Lag Moment Distribution"): in hover the element force is constant over azimuth; at
+  mu = 0.2 the 1/rev lag root moment changes phase by about 180 deg between omega_h = 0.8
+  and 1.2; for 0.8 <= omega_h <= 1.2 the lag moment near the attachment point exceeds the root
+  lag moment.
+- Blade equilibrium: the lag moment by force summation at the hinge equals the hinge spring
+  and damper moment.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from analytic.aeroelastic import AeroelasticSystem
+from analytic.loads import lag_moment_distribution, root_loads
+from analytic.params import RotorBodyParameters
+from analytic.trim import autopilot_trim, propulsive_trim
+
+STEPS = 48
+
+
+@pytest.fixture(scope="module")
+def sweep():
+    return {
+        mu: propulsive_trim(RotorBodyParameters(advance_ratio=mu), steps=STEPS)
+        for mu in (0.0, 0.1, 0.2, 0.3, 0.4)
+    }
+
+
+def test_trim_converges_from_hover_to_mu_0_4(sweep):
+    for mu, trim in sweep.items():
+        assert trim.history[-1] < 1e-9, mu
+        goal = np.array([-0.5 * mu**2 * trim.params.fuselage_drag, 0.0, trim.thrust_coefficient])
+        np.testing.assert_allclose(trim.force, goal, atol=1e-9)
+    collective = [sweep[mu].controls.collective for mu in sweep]
+    tilt = [sweep[mu].attitude[0] for mu in sweep]
+    assert collective[2] < collective[0] and collective[4] > collective[2]  # the bucket
+    assert np.all(np.diff(tilt) > 0)  # the disk tilts forward as the drag grows
+
+
+def test_hover_in_flight_equals_the_hover_trim(sweep):
+    hover = AeroelasticSystem(RotorBodyParameters(), "clamped").hover_trim()
+    trim = sweep[0.0]
+    assert trim.controls.collective == pytest.approx(hover.controls.collective, abs=1e-9)
+    assert abs(trim.controls.cos_cyclic) < 1e-9 and abs(trim.controls.sin_cyclic) < 1e-9
+    np.testing.assert_allclose(trim.q[:, :6], np.broadcast_to(hover.q[:6], (STEPS, 6)), atol=1e-9)
+
+
+def test_autopilot_and_newton_reach_the_same_trim():
+    p = RotorBodyParameters(advance_ratio=0.2)
+    newton = propulsive_trim(p, steps=24)
+    autopilot = autopilot_trim(p, steps=24, tol=1e-7)
+    print(f"autopilot: {len(autopilot.history)} revolutions; Newton: {len(newton.history)} steps")
+    a, b = autopilot.controls, newton.controls
+    for x, y in ((a.collective, b.collective), (a.cos_cyclic, b.cos_cyclic)):
+        assert x == pytest.approx(y, abs=1e-6)
+    assert a.sin_cyclic == pytest.approx(b.sin_cyclic, abs=1e-6)
+    np.testing.assert_allclose(autopilot.attitude, newton.attitude, atol=1e-6)
+    np.testing.assert_allclose(autopilot.q, newton.q, atol=1e-6)
+
+
+def test_hover_element_force_is_constant_over_azimuth():
+    trim = propulsive_trim(RotorBodyParameters(interblade_stiffness=0.5), steps=STEPS)
+    force = root_loads(trim).interblade_force
+    assert abs(force.mean()) > 1e-6  # the coned blades compress the element
+    assert np.ptp(force) < 1e-9 * abs(force.mean()) + 1e-14
+
+
+@pytest.fixture(scope="module")
+def stiff():
+    out = {}
+    for omega_h in (0.8, 1.2):
+        p = RotorBodyParameters(advance_ratio=0.2, interblade_stiffness=omega_h)
+        out[omega_h] = propulsive_trim(p, steps=STEPS)
+    return out
+
+
+def test_lag_one_per_rev_changes_phase_across_the_regressive_resonance(stiff):
+    phases = {}
+    for omega_h, trim in stiff.items():
+        lag = root_loads(trim).lag_root_moment
+        phases[omega_h] = np.angle(np.fft.fft(lag)[1])
+    change = abs(math.degrees(phases[1.2] - phases[0.8])) % 360
+    change = min(change, 360 - change)
+    print(f"1/rev lag root moment phase change between omega_h 0.8 and 1.2: {change:.1f} deg")
+    assert 150 < change <= 180
+
+
+def test_lag_moment_near_the_attachment_exceeds_the_root(stiff):
+    h = RotorBodyParameters().interblade_attachment
+    for omega_h, trim in stiff.items():
+        moments = lag_moment_distribution(trim, np.array([0.0, h]))
+        ratio = np.abs(moments[:, 1]).max() / np.abs(moments[:, 0]).max()
+        print(f"omega_h {omega_h}: max lag moment at the pins / at the root = {ratio:.2f}")
+        assert ratio > 1.1
+
+
+def test_force_summation_at_the_hinge_is_the_hinge_moment():
+    p = RotorBodyParameters(advance_ratio=0.2, interblade_stiffness=1.0)
+    trim = propulsive_trim(p, steps=STEPS, ordering="exact", span_points=24)
+    root = root_loads(trim).lag_root_moment
+    summed = lag_moment_distribution(trim, np.array([0.0]), span_points=24)[:, 0]
+    assert np.abs(summed - root).max() < 0.01 * np.abs(root).max()
+
+
+def test_loads_converge_with_span_points_and_steps():
+    p = RotorBodyParameters(advance_ratio=0.2, interblade_stiffness=1.0)
+
+    def one_per_rev(**kwargs):
+        lag = root_loads(propulsive_trim(p, **kwargs)).lag_root_moment
+        return abs(np.fft.fft(lag)[1]) * 2 / lag.size
+
+    span = [one_per_rev(steps=24, span_points=n) for n in (4, 8, 16)]
+    steps = [one_per_rev(steps=n, span_points=8) for n in (24, 48)]
+    print(f"1/rev lag root moment: span 4/8/16 {span}; steps 24/48 {steps}")
+    assert abs(span[1] - span[2]) < 0.5 * abs(span[0] - span[2])
+    assert abs(span[1] - span[2]) < 1e-2 * span[2]
+    assert abs(steps[0] - steps[1]) < 1e-3 * steps[1]
