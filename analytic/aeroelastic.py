@@ -354,25 +354,50 @@ class AeroelasticSystem:
         return HoverTrim(controls, q, states, target, lam, history)
 
     # ----------------------------------------------------------------- linearise
-    def linearize(self, trim: HoverTrim, tau) -> tuple[LinearSystem, np.ndarray, np.ndarray]:
-        """Perturbation equations about a trim at times tau (array of k).
+    def trim_state(self, trim, tau):
+        """q, q', q'' and the inflow states of a trim at the times tau (k,): constant for the
+        hover trim; for a periodic trim (:class:`analytic.trim.PeriodicTrim`) the
+        trigonometric interpolant of its samples over the revolution, differentiated
+        spectrally for q''."""
+        tau = np.atleast_1d(np.asarray(tau, dtype=float))
+        n = self.structure.n_dofs
+        if isinstance(trim, HoverTrim):
+            q = np.broadcast_to(trim.q, (tau.size, n))
+            zero = np.zeros((tau.size, n))
+            states = np.broadcast_to(trim.inflow_states, (tau.size, self.n_inflow))
+            return q, zero, zero, states
+        period = 2.0 * math.pi / self.params.rotor_speed
+        samples = np.concatenate([trim.q, trim.qd, trim.inflow_states], axis=1)
+        values, rates = _trigonometric(samples, period, tau)
+        q, qd = values[:, :n], values[:, n : 2 * n]
+        return q, qd, rates[:, n : 2 * n], values[:, 2 * n :]
+
+    def _trim_flow(self, trim):
+        """Momentum inflow and mass flow of a trim (the disk tilted by the body pitch)."""
+        pitch = trim.attitude[0] if hasattr(trim, "attitude") else 0.0
+        disk = self.params.advance_ratio * math.sin(pitch)
+        return self.mass_flow(trim.thrust_coefficient, disk)
+
+    def linearize(self, trim, tau) -> tuple[LinearSystem, np.ndarray, np.ndarray]:
+        """Perturbation equations about a trim (hover or periodic) at times tau (array of k).
 
         Returns the second-order structural-aerodynamic matrices (M, C - dQ/dq', K - dQ/dq)
         (k, n, n), the coupling of the inflow states into the structure ``-dQ/ds`` (k, n, S)
-        and the inflow's first-order system (dR_in/dq, dR_in/dq', dR_in/ds, M_in) stacked as
-        (k, S, 2n + S) plus the apparent mass (S, S): everything by complex step.
+        and the inflow rows (dR_in/dq, dR_in/dq', dR_in/ds) stacked as (k, S, 2n + S):
+        everything by complex step, the mass-flow parameters held at their trim values.
         """
         s = self.structure
         tau = np.atleast_1d(np.asarray(tau, dtype=float))
         n, ns = s.n_dofs, self.n_inflow
-        lam, v_c, v_s = self.mass_flow(trim.thrust_coefficient)
-        structural = s.linearize(tau, trim.q, np.zeros(n), np.zeros(n))
+        lam, v_c, v_s = self._trim_flow(trim)
+        q0, qd0, qdd0, states0 = self.trim_state(trim, tau)
+        structural = s.linearize(tau, q0, qd0, qdd0)
         count = 2 * n + ns
         step = 1e-30
         kick = np.eye(count) * (1j * step)
-        q = trim.q + kick[:, :n]
-        qd = kick[:, n : 2 * n]
-        states = trim.inflow_states + kick[:, 2 * n :]
+        q = q0[:, None, :] + kick[:, :n]
+        qd = qd0[:, None, :] + kick[:, n : 2 * n]
+        states = states0[:, None, :] + kick[:, 2 * n :]
         # one call for every time and perturbation: axes (time, perturbation, ...)
         q_aero, tau_c, tau_s, _ = self.loads(tau[:, None], q, qd, states, trim.controls, lam)
         jac = np.swapaxes(q_aero.imag, -1, -2) / step  # (k, n, count)
@@ -383,7 +408,7 @@ class AeroelasticSystem:
         )
         coupling = -jac[..., 2 * n :]
         if ns:
-            zero = np.zeros((count, ns))
+            zero = np.zeros((tau.size, count, ns))
             r_in = self.inflow_residual(zero, states, tau_c, tau_s, v_c, v_s)
             inflow_rows = np.swapaxes(r_in.imag, -1, -2) / step  # (k, S, count)
         else:
@@ -410,3 +435,22 @@ class AeroelasticSystem:
         if ns:
             a[:, 2 * n :, :] = -np.linalg.solve(self.inflow_mass(), inflow_rows)
         return a
+
+
+def _trigonometric(samples: np.ndarray, period: float, tau: np.ndarray):
+    """The trigonometric interpolant of N equally spaced samples over a period, and its
+    derivative, at the times tau: values and rates (k, dim)."""
+    count = samples.shape[0]
+    spectrum = np.fft.fft(samples, axis=0) / count
+    orders = np.fft.fftfreq(count, 1.0 / count)
+    if count % 2 == 0:  # split the Nyquist term evenly between +/- N/2 (real interpolant)
+        spectrum = np.concatenate([spectrum, spectrum[count // 2 : count // 2 + 1]])
+        spectrum[count // 2] *= 0.5
+        spectrum[-1] *= 0.5
+        orders = np.concatenate([orders, [count // 2]])
+        orders[count // 2] = -count // 2
+    omega = 2.0 * math.pi / period
+    phase = np.exp(1j * omega * np.outer(tau, orders))  # (k, N)
+    values = np.real(phase @ spectrum)
+    rates = np.real((phase * (1j * omega * orders)) @ spectrum)
+    return values, rates

@@ -88,21 +88,27 @@ def hover_modes(system: AeroelasticSystem, trim: HoverTrim | None = None) -> Mod
     return labelled_modes(s, values, shapes, content, "mbc", weights, inflow=ns)
 
 
-def trim_floquet_modes(
-    system: AeroelasticSystem, trim: HoverTrim | None = None, steps: int | None = None
-) -> ModeSet:
-    """Floquet modes about the trim (any rotor the trim supports, any inflow truncation)."""
+def trim_floquet_modes(system: AeroelasticSystem, trim=None, steps: int | None = None) -> ModeSet:
+    """Floquet modes about a trim: the hover trim (computed if None) or a periodic
+    forward-flight trim (:func:`analytic.trim.propulsive_trim`), any inflow truncation."""
     from analytic.floquet_modes import periodic_modes
 
     s = system.structure
     if trim is None:
         trim = system.hover_trim()
-    n = s.n_dofs
-    zero = np.zeros(n)
+    if steps is None and not isinstance(trim, HoverTrim):
+        # reverse flow makes A(tau) only piecewise smooth in forward flight, so the step
+        # doubling would not reach 1e-10: twice the trim's own azimuth steps
+        steps = 2 * trim.steps_per_rev
+
+    def mass(t):
+        q, qd, qdd, _ = system.trim_state(trim, t)
+        return s.linearize(t, q, qd, qdd).mass
+
     return periodic_modes(
         s,
         lambda t: system.state_matrix(trim, t),
-        lambda t: s.linearize(t, trim.q, zero, zero).mass,
+        mass,
         extra_states=system.n_inflow,
         extra_weights=np.diag(system.inflow_mass()),
         steps=steps,

@@ -222,7 +222,7 @@ def step_sequence(
         estimate = np.abs(current - previous).max() / 63.0
         if estimate <= _TOLERANCE * scale:
             return sequence
-        if n_steps >= 1 << 16:
+        if n_steps >= 1 << 12:
             raise RuntimeError(
                 f"monodromy did not converge to {_TOLERANCE:g} with {n_steps} steps "
                 f"(estimated error {estimate / scale:.3g})"

@@ -2,8 +2,9 @@
 
 ``lock_number = 0``: the in-vacuo modes about the zero state (:mod:`analytic.modes`).
 ``lock_number > 0``: trim, then the modes of the perturbation equations with aerodynamics and
-Peters-He inflow (:mod:`analytic.aeroelastic_modes`): hover only for now (forward-flight trim is
-not implemented yet and is refused, never approximated).
+Peters-He inflow (:mod:`analytic.aeroelastic_modes`): in hover the axisymmetric hover trim
+(MBC where time-invariant, else Floquet); in forward flight (condition ``air``) the
+propulsive trim of :mod:`analytic.trim` and a Floquet analysis about its periodic state.
 """
 
 from __future__ import annotations
@@ -29,11 +30,21 @@ def modes(
     from analytic.aeroelastic_modes import hover_modes, trim_floquet_modes
 
     if params.advance_ratio != 0.0:
-        raise ValueError(
-            f"parameter advance_ratio={params.advance_ratio!r} with aerodynamics needs the "
-            "forward-flight trim, which is not implemented yet: valid range is advance_ratio = 0 "
-            "(hover), or lock_number = 0 (in vacuo)"
-        )
+        if condition != "air":
+            raise ValueError(
+                f"parameter advance_ratio={params.advance_ratio!r} in condition {condition!r}: "
+                "forward flight is analysed in the condition 'air' (valid: advance_ratio = 0 "
+                "elsewhere)"
+            )
+        if method == "mbc":
+            raise PeriodicSystemError(
+                "forward flight has periodic equations: method 'floquet' or 'auto' (valid)"
+            )
+        from analytic.trim import propulsive_trim
+
+        trim = propulsive_trim(params, "air", span_points=span_points, ordering=ordering)
+        system = AeroelasticSystem(params, "air", blade_model, ordering, span_points)
+        return trim_floquet_modes(system, trim)
     system = AeroelasticSystem(params, condition, blade_model, ordering, span_points)
     trim = system.hover_trim()
     if method == "floquet":

@@ -46,7 +46,7 @@ def _parser() -> argparse.ArgumentParser:
         "label the modes (CONVENTIONS.md). Parameters: "
         + ", ".join(f"{k} ({v.symbol})" for k, v in FIELD_SPECS.items()),
     )
-    modes.add_argument("--condition", choices=("clamped", "ground", "hub"), default="ground")
+    modes.add_argument("--condition", choices=("clamped", "ground", "air", "hub"), default="ground")
     modes.add_argument(
         "--method",
         choices=("auto", "mbc", "floquet"),
@@ -109,7 +109,10 @@ def _parameters(args: argparse.Namespace) -> RotorBodyParameters:
 
 
 def _table(result) -> str:
-    state = "in vacuo, zero state" if result.parameters.lock_number == 0 else "hover trim"
+    p = result.parameters
+    state = "in vacuo, zero state" if p.lock_number == 0 else "hover trim"
+    if p.lock_number and p.advance_ratio:
+        state = f"propulsive trim at advance ratio {p.advance_ratio:g}"
     lines = [
         f"rotor-body modes, condition {result.condition}, {state}, "
         f"method {result.method} "

@@ -128,3 +128,37 @@ def test_loads_converge_with_span_points_and_steps():
     assert abs(span[1] - span[2]) < 0.5 * abs(span[0] - span[2])
     assert abs(span[1] - span[2]) < 1e-2 * span[2]
     assert abs(steps[0] - steps[1]) < 1e-3 * steps[1]
+
+
+def test_floquet_about_the_periodic_trim(sweep):
+    # Hover in flight: the periodic trim is constant in the rotating frame, so the Floquet
+    # analysis about it equals the MBC analysis about the hover trim (tests/test_aerodynamics).
+    from analytic.aeroelastic_modes import hover_modes, trim_floquet_modes
+
+    system = AeroelasticSystem(RotorBodyParameters(), "air")
+    mbc = hover_modes(system, system.hover_trim())
+    floquet = trim_floquet_modes(system, sweep[0.0])
+    a = np.sort_complex(np.array([m.eigenvalue for m in mbc.modes]))
+    b = np.sort_complex(np.array([m.eigenvalue for m in floquet.modes]))
+    np.testing.assert_allclose(a, b, atol=1e-7)
+    # Forward flight: the lag regressive damping converges with the Floquet steps.
+    forward = AeroelasticSystem(RotorBodyParameters(advance_ratio=0.2), "air")
+    coarse = trim_floquet_modes(forward, sweep[0.2], steps=96)["lag regressive"]
+    fine = trim_floquet_modes(forward, sweep[0.2], steps=192)["lag regressive"]
+    print(f"mu 0.2 lag regressive: {coarse.eigenvalue:.6f} (96 steps), {fine.eigenvalue:.6f} (192)")
+    assert fine.real < 0 and abs(coarse.real - fine.real) < 0.05 * abs(fine.real)
+    assert abs(coarse.frequency - fine.frequency) < 1e-3
+
+
+def test_damping_converges_with_inflow_states():
+    # Peters-He truncation 1, 2, 3 (3, 6, 10 states), ground contact in hover (the paper's
+    # ground-resonance case at omega_h = 0): the lag regressive damping settles.
+    from analytic.stability import modes
+
+    values = [
+        modes(RotorBodyParameters(inflow_power=k), "ground")["lag regressive"].real
+        for k in (1, 2, 3)
+    ]
+    print(f"lag regressive real part with 3, 6, 10 inflow states: {values}")
+    assert abs(values[2] - values[1]) < abs(values[1] - values[0])
+    assert all(v > 0 for v in values)  # unstable for every truncation (the paper's claim)
