@@ -49,7 +49,7 @@ def test_modes_config_file(tmp_path, capsys):
         (["modes", "--set", "lock_number=0", "--set", "omega_h=1"], "omega_h"),
         (["modes", "--set", "lock_number=0", "--set", "lag_frequency=nan"], "lag_frequency"),
         (["modes", "--set", "lock_number"], "name=value"),
-        (["modes", "--condition", "air"], "condition"),
+        (["modes", "--condition", "sky"], "condition"),
         (["modes", "--config", "/nonexistent.toml"], "nonexistent"),
         (["modes", "--set", "lock_number=0", "--set", "n_blades=2", "--method", "mbc"], "Floquet"),
         (["modes", "--set", "lock_number=0", "--set", "blade[4].lag_damping=0"], "blade[4]"),
