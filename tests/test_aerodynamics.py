@@ -116,3 +116,20 @@ def test_hover_trim_refuses_forward_flight_and_reports_failure():
     with pytest.raises(TrimError) as info:  # an unreachable thrust for this rotor
         AeroelasticSystem(BASE, "clamped").hover_trim(thrust_coefficient=5.0)
     assert info.value.history
+
+
+def test_flap_root_moment_falls_with_interblade_stiffness_in_hover():
+    # The paper ("Flap Response"): the flap root moment decreases as omega_h increases. In hover
+    # the coned blades shorten the element (by h sin(pi/Nb) beta^2), whose compression then
+    # pushes the pins outward, above the hinge: a flap-down moment of order K_IB h^2 beta^3,
+    # third order in the paper's ordering. The exact equations show the claim; the eps^2 ones
+    # drop the term and leave the flap moment independent of omega_h.
+    def flap_moment(omega_h, ordering):
+        p = BASE.replace(interblade_stiffness=omega_h)
+        trim = AeroelasticSystem(p, "ground", ordering=ordering).hover_trim()
+        return p.flap_root_stiffness * trim.q[0]
+
+    exact = [flap_moment(w, "exact") for w in (0.0, 0.8, 1.2, 2.0)]
+    assert np.all(np.diff(exact) < 0)
+    ordered = [flap_moment(w, "eps2") for w in (0.0, 2.0)]
+    assert ordered[1] == pytest.approx(ordered[0], rel=1e-9)
