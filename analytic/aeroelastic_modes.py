@@ -17,6 +17,8 @@ coupling (:meth:`analytic.aeroelastic.AeroelasticSystem.linearize`). Labels as i
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from analytic import mbc
@@ -105,11 +107,42 @@ def trim_floquet_modes(system: AeroelasticSystem, trim=None, steps: int | None =
         q, qd, qdd, _ = system.trim_state(trim, t)
         return s.linearize(t, q, qd, qdd).mass
 
+    period = 2.0 * math.pi / s.params.rotor_speed
+    state_matrix = _trigonometric_sampling(lambda t: system.state_matrix(trim, t), period)
     return periodic_modes(
         s,
-        lambda t: system.state_matrix(trim, t),
+        state_matrix,
         mass,
         extra_states=system.n_inflow,
         extra_weights=np.diag(system.inflow_mass()),
         steps=steps,
     )
+
+
+def _trigonometric_sampling(state_matrix, period: float, harmonics=(4, 8)):
+    """A(tau) as a trigonometric polynomial when it is one (the hover trim: every coefficient
+    a low-degree polynomial in the azimuth's sine and cosine), else A itself.
+
+    A is sampled at 2H + 1 equally spaced times and checked at an off-grid time; on agreement
+    to 1e-10 relative the interpolant replaces A at the Magnus Gauss points (a few products
+    instead of a linearisation each). Reverse flow in forward flight is not smooth, fails the
+    check and keeps the direct evaluation.
+    """
+    probe = 0.6180339887498949 * period
+    for h in harmonics:
+        count = 2 * h + 1
+        times = np.append(period * np.arange(count) / count, probe)
+        values = state_matrix(times)
+        spectrum = np.fft.fft(values[:count], axis=0) / count
+        orders = np.fft.fftfreq(count, 1.0 / count)
+        omega = 2.0 * math.pi / period
+
+        def interpolant(t, spectrum=spectrum, orders=orders, omega=omega):
+            t = np.atleast_1d(np.asarray(t, dtype=float))
+            phase = np.exp(1j * omega * np.outer(t, orders))
+            return np.real(np.einsum("kb,bij->kij", phase, spectrum))
+
+        scale = max(np.abs(values[count]).max(), 1.0)
+        if np.abs(interpolant(probe)[0] - values[count]).max() <= 1e-10 * scale:
+            return interpolant
+    return state_matrix

@@ -16,10 +16,11 @@ and roll, and the rotor's periodic state (blade angles and rates, inflow states)
 
 **Newton periodic shooting.** The equations are marched over one revolution (classical RK4, a
 fixed number of steps per rev; q'' from the residual, which is linear in q'': one evaluation
-with the unit accelerations gives the mass matrix exactly) and Newton's method drives
-``[x(T) - x(0), mean loads - targets]`` to zero, with the Jacobian from one batched march of
-forward-difference perturbations. Non-convergence raises :class:`~analytic.aeroelastic.TrimError`
-with the residual history.
+with the unit accelerations gives the mass matrix exactly) and a Newton iteration drives
+``[x(T) - x(0), mean loads - targets]`` to zero: residual and forward-difference Jacobian from
+one batched march (a batch costs little more than one trajectory), the step halved when it
+overshoots. Non-convergence raises :class:`~analytic.aeroelastic.TrimError` with the
+residual history.
 """
 
 from __future__ import annotations
@@ -91,18 +92,23 @@ class _Marcher:
             q[..., self.nb_dofs :] = u[..., 3:5]
         return q, qd
 
-    def rhs(self, tau, x, u):
+    def flows(self, u):
+        """Momentum inflow and mass-flow diagonals per trajectory (they depend on u only)."""
+        mu = self.system.params.advance_ratio
+        disk = mu * np.sin(u[..., 3]) if self.n > self.nb_dofs else np.zeros(u.shape[:-1])
+        flows = [self.system.mass_flow(self.target, float(d)) for d in np.ravel(disk)]
+        lam = np.array([f[0] for f in flows]).reshape(disk.shape)
+        v_c = np.array([f[1] for f in flows]).reshape(*disk.shape, -1)
+        v_s = np.array([f[2] for f in flows]).reshape(*disk.shape, -1)
+        return lam, v_c, v_s
+
+    def rhs(self, tau, x, u, flows=None):
         """x' and the diagnostics (force coefficients, body-row residuals)."""
         system, s = self.system, self.system.structure
         q, qd = self._full(x, u)
         states = x[..., 2 * self.nb_dofs :]
         controls = Controls(u[..., 0], u[..., 1], u[..., 2])
-        mu = system.params.advance_ratio
-        disk = mu * np.sin(u[..., 3]) if self.n > self.nb_dofs else np.zeros(x.shape[:-1])
-        flows = [system.mass_flow(self.target, float(d)) for d in np.ravel(disk)]
-        lam = np.array([f[0] for f in flows]).reshape(disk.shape)
-        v_c = np.array([f[1] for f in flows]).reshape(*disk.shape, -1)
-        v_s = np.array([f[2] for f in flows]).reshape(*disk.shape, -1)
+        lam, v_c, v_s = self.flows(u) if flows is None else flows
         q_aero, tau_c, tau_s, _ = system.loads(tau, q, qd, states, controls, lam)
         force = system.last_force
         # residual at q'' = 0 and at each unit blade acceleration: F is linear in q''
@@ -127,16 +133,17 @@ class _Marcher:
         """x(T), the states at the steps and the mean force and body residuals."""
         h = self.period / self.steps
         x = np.array(x0, dtype=float)
+        flows = self.flows(np.asarray(u))
         history, forces, bodies = [], [], []
         for k in range(self.steps):
             t = k * h
-            k1, force, body = self.rhs(t, x, u)
+            k1, force, body = self.rhs(t, x, u, flows)
             history.append(x)
             forces.append(force)
             bodies.append(body)
-            k2 = self.rhs(t + h / 2, x + h / 2 * k1, u)[0]
-            k3 = self.rhs(t + h / 2, x + h / 2 * k2, u)[0]
-            k4 = self.rhs(t + h, x + h * k3, u)[0]
+            k2 = self.rhs(t + h / 2, x + h / 2 * k1, u, flows)[0]
+            k3 = self.rhs(t + h / 2, x + h / 2 * k2, u, flows)[0]
+            k4 = self.rhs(t + h, x + h * k3, u, flows)[0]
             x = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
         mean_force = np.mean(forces, axis=0)  # periodic: the step average is spectrally exact
         mean_body = np.mean(bodies, axis=0)
@@ -245,23 +252,25 @@ def propulsive_trim(
     if problem.free_body:  # the drag tilts the disk forward
         z[size + 3] = math.atan2(-problem.goal[0], problem.goal[2])
     history: list[float] = []
+    step = np.zeros_like(z)
     for _ in range(max_iterations):
-        delta = 1e-7
+        delta = 1e-7  # the residual and its forward differences in one batched march
         values = residual(np.vstack([z, z + delta * np.eye(z.size)]))
         g = values[0]
-        history.append(float(np.linalg.norm(g)))
-        if history[-1] < tol:
+        norm = float(np.linalg.norm(g))
+        if history and norm >= history[-1]:  # the last full step overshot: take half of it
+            step = 0.5 * step
+            z = z - step
+            continue
+        history.append(norm)
+        if norm < tol:
             break
         step = np.linalg.solve((values[1:] - g).T / delta, -g)
-        for _ in range(8):  # damped Newton: halve the step until the residual decreases
-            if np.linalg.norm(residual(z + step)) < history[-1]:
-                break
-            step = 0.5 * step
         z = z + step
     else:
         raise TrimError(
             f"propulsive trim at advance_ratio={params.advance_ratio} did not converge in "
-            f"{max_iterations} Newton iterations",
+            f"{max_iterations} iterations",
             history,
         )
     return problem.result(z[:size], z[size:], history)
