@@ -53,6 +53,30 @@ class Controls:
 
 
 @dataclass(frozen=True)
+class AeroLoads:
+    """The aerodynamic loads of one evaluation (leading axes as the states').
+
+    Attributes
+    ----------
+    generalized : ndarray, (..., n)
+        Generalised aerodynamic forces per I_b Omega^2, rotating blade coordinates then body.
+    tau_cos, tau_sin : ndarray
+        Peters-He pressure coefficients (cosine, sine states).
+    thrust : ndarray
+        C_T, the rotor force along the shaft.
+    rotor_force : ndarray, (..., 3)
+        Rotor force coefficients, inertial axes (x aft, y starboard, z up), per rho pi R^2
+        (Omega R)^2.
+    """
+
+    generalized: np.ndarray
+    tau_cos: np.ndarray
+    tau_sin: np.ndarray
+    thrust: np.ndarray
+    rotor_force: np.ndarray
+
+
+@dataclass(frozen=True)
 class HoverTrim:
     """The axisymmetric hover equilibrium (every blade at the same constant angles).
 
@@ -179,12 +203,11 @@ class AeroelasticSystem:
         partial = out[..., 12 : 12 + 3 * k].reshape(*shape, k, 3)
         return psi, axes, out[..., 9:12], partial, out[..., -3:]
 
-    def loads(self, tau, q, qd, states, controls: Controls, uniform_inflow=0.0):
+    def loads(self, tau, q, qd, states, controls: Controls, uniform_inflow=0.0) -> AeroLoads:
         """Generalised aerodynamic forces and the inflow forcing at time tau.
 
-        Returns ``(Q, tau_cos, tau_sin, thrust_coefficient)``: Q (..., n) per I_b Omega^2,
-        the Peters-He pressure coefficients, and C_T. Leading axes of q, qd, states broadcast
-        (one per complex-step perturbation, for instance).
+        Returns :class:`AeroLoads`. Leading axes of tau, q, qd and states broadcast (one per
+        time and complex-step perturbation, for instance).
         """
         p, s = self.params, self.structure
         q, qd, states = np.asarray(q), np.asarray(qd), np.asarray(states)
@@ -223,8 +246,7 @@ class AeroelasticSystem:
         thrust = np.sum(force * shaft, axis=-1)
         lbar = p.lift_slope * math.pi * p.solidity / nb * lift  # L / (rho Omega^2 R^3)
         tau_c, tau_s = self._pressure(lbar, psi)
-        self.last_force = force  # rotor force coefficients (inertial), for the trim
-        return total, tau_c, tau_s, thrust
+        return AeroLoads(total, tau_c, tau_s, thrust, force)
 
     def stations(self, tau, q, qd, x):
         """Inertial position and velocity of every blade's section at distance x from its
@@ -331,7 +353,8 @@ class AeroelasticSystem:
         def residual(u):
             q, controls, states = unpack(u)
             structural = s.residual(0.0, q, zero, zero)
-            q_aero, tau_c, tau_s, ct = self.loads(0.0, q, zero, states, controls, lam)
+            a = self.loads(0.0, q, zero, states, controls, lam)
+            q_aero, tau_c, tau_s, ct = a.generalized, a.tau_cos, a.tau_sin, a.thrust
             eq = structural - q_aero
             rows = [eq[:nd], eq[nb * nd :], [ct - target]]
             if self.n_inflow:
@@ -399,7 +422,8 @@ class AeroelasticSystem:
         qd = qd0[:, None, :] + kick[:, n : 2 * n]
         states = states0[:, None, :] + kick[:, 2 * n :]
         # one call for every time and perturbation: axes (time, perturbation, ...)
-        q_aero, tau_c, tau_s, _ = self.loads(tau[:, None], q, qd, states, trim.controls, lam)
+        a = self.loads(tau[:, None], q, qd, states, trim.controls, lam)
+        q_aero, tau_c, tau_s = a.generalized, a.tau_cos, a.tau_sin
         jac = np.swapaxes(q_aero.imag, -1, -2) / step  # (k, n, count)
         lin = LinearSystem(
             structural.mass,

@@ -109,8 +109,8 @@ class _Marcher:
         states = x[..., 2 * self.nb_dofs :]
         controls = Controls(u[..., 0], u[..., 1], u[..., 2])
         lam, v_c, v_s = self.flows(u) if flows is None else flows
-        q_aero, tau_c, tau_s, _ = system.loads(tau, q, qd, states, controls, lam)
-        force = system.last_force
+        a = system.loads(tau, q, qd, states, controls, lam)
+        q_aero, tau_c, tau_s, force = a.generalized, a.tau_cos, a.tau_sin, a.rotor_force
         # residual at q'' = 0 and at each unit blade acceleration: F is linear in q''
         nb = self.nb_dofs
         unit = np.zeros((nb + 1, self.n))
