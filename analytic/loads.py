@@ -13,7 +13,7 @@ rho pi R^4 Omega^2 (the paper's) = (a sigma / (Nb gamma)) times the force per I_
   x0 of the aerodynamic forces, the inertial forces -m a (accelerations by spectral
   differentiation of the periodic section velocities) and, outboard of the pins, the two
   element forces, resolved on the section's normal axis (in-plane bending). At the root it
-  equals the lag hinge moment, which :mod:`tests.test_loads` checks.
+  equals the lag hinge moment, which tests/test_trim.py checks.
 """
 
 from __future__ import annotations
