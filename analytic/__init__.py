@@ -1,7 +1,11 @@
 """The reduced-order rotor-body model of the paper, derived symbolically.
 
-Physics (:mod:`analytic.params`, :mod:`analytic.kinematics`, :mod:`analytic.blades`,
-:mod:`analytic.derive`), numerics (:mod:`analytic.codegen`, :mod:`analytic.system`,
-:mod:`analytic.mbc`, :mod:`analytic.modes`). Nondimensional conventions: CONVENTIONS.md,
-restated in :mod:`analytic.params`.
+Physics (:mod:`analytic.params`, :mod:`analytic.presets`, :mod:`analytic.kinematics`,
+:mod:`analytic.blades`, :mod:`analytic.derive`, :mod:`analytic.aerodynamics`,
+:mod:`analytic.inflow`), numerics (:mod:`analytic.codegen`, :mod:`analytic.system`,
+:mod:`analytic.aeroelastic`, :mod:`analytic.trim`, :mod:`analytic.floquet`), analyses
+(:mod:`analytic.mbc`, :mod:`analytic.modes`, :mod:`analytic.floquet_modes`,
+:mod:`analytic.aeroelastic_modes`, :mod:`analytic.stability`, :mod:`analytic.tracking`,
+:mod:`analytic.stability_map`, :mod:`analytic.loads`). Nondimensional conventions:
+CONVENTIONS.md, restated in :mod:`analytic.params`.
 """
