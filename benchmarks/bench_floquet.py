@@ -22,15 +22,16 @@ point and >= 50x.
 from __future__ import annotations
 
 import math
-import statistics
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from timing import median_seconds  # noqa: E402
 
 from analytic.floquet import monodromy  # noqa: E402
 from analytic.floquet_modes import floquet_modes  # noqa: E402
@@ -38,15 +39,6 @@ from analytic.params import RotorBodyParameters  # noqa: E402
 from analytic.system import RotorBodySystem  # noqa: E402
 
 STEP_COUNTS = (8, 12, 16, 24, 32, 48, 64, 96, 128, 256)
-
-
-def _median_seconds(f, repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        f()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def _reference(a, period, n):
@@ -94,9 +86,9 @@ def rotor_body() -> None:
         return monodromy(lin.state_matrix, period, steps=steps)
 
     steps, error = _matched(point, multipliers)
-    t_point = _median_seconds(lambda: np.linalg.eigvals(point(steps)), 50)
-    t_modes = _median_seconds(lambda: floquet_modes(system, steps=steps), 20)
-    t_ivp = _median_seconds(reference, 3)
+    t_point = median_seconds(lambda: np.linalg.eigvals(point(steps)), 50)
+    t_modes = median_seconds(lambda: floquet_modes(system, steps=steps), 20)
+    t_ivp = median_seconds(reference, 3)
     print(
         f"rotor-body Floquet point (Nb = 3, ground, {n} states): {steps} Magnus-6 steps, "
         f"{t_point * 1e3:.2f} ms median (multipliers within {error:.1e} of the reference; "
@@ -119,8 +111,8 @@ def generic() -> None:
     reference = _reference(a, period, n)
     multipliers = np.linalg.eigvals(reference())
     steps, error = _matched(lambda s: monodromy(a, period, steps=s), multipliers)
-    t_magnus = _median_seconds(lambda: monodromy(a, period, steps=steps), 50)
-    t_ivp = _median_seconds(reference, 3)
+    t_magnus = median_seconds(lambda: monodromy(a, period, steps=steps), 50)
+    t_ivp = median_seconds(reference, 3)
     print(
         f"generic smooth periodic system ({n} states): {steps} Magnus-6 steps, "
         f"{t_magnus * 1e3:.2f} ms median (multipliers within {error:.1e}); solve_ivp RK45 "

@@ -13,28 +13,20 @@ time marching repeats), so the figures can be read as multiples of it.
 
 from __future__ import annotations
 
-import statistics
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from timing import median_seconds  # noqa: E402
 
 from analytic.aeroelastic import AeroelasticSystem  # noqa: E402
 from analytic.aeroelastic_modes import hover_modes, trim_floquet_modes  # noqa: E402
 from analytic.params import RotorBodyParameters  # noqa: E402
 from analytic.trim import _Marcher, propulsive_trim  # noqa: E402
-
-
-def _median(f, repeat):
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        f()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def main() -> None:
@@ -43,9 +35,9 @@ def main() -> None:
     marcher = _Marcher(AeroelasticSystem(p, "air"), 48, 0.008)
     x = np.zeros(marcher.size)
     u = np.array([0.15, 0.02, -0.07, 0.03, 0.0])
-    t_rhs = _median(lambda: marcher.rhs(0.3, x, u), 50)
-    t48 = _median(lambda: propulsive_trim(p, steps=48), 3)
-    t72 = _median(lambda: propulsive_trim(p, steps=72), 3)
+    t_rhs = median_seconds(lambda: marcher.rhs(0.3, x, u), 50)
+    t48 = median_seconds(lambda: propulsive_trim(p, steps=48), 3)
+    t72 = median_seconds(lambda: propulsive_trim(p, steps=72), 3)
     print(
         f"propulsive trim mu = 0.2: {t48:.2f} s (48 steps/rev), {t72:.2f} s (72 steps/rev), "
         f"target <= 2 s; one right-hand side {t_rhs * 1e3:.2f} ms (trim = "
@@ -53,11 +45,11 @@ def main() -> None:
     )
     ground = AeroelasticSystem(RotorBodyParameters(), "ground")
     hover = ground.hover_trim()
-    t_mbc = _median(lambda: hover_modes(ground, hover), 10)
-    t_hover = _median(lambda: trim_floquet_modes(ground, hover), 3)
+    t_mbc = median_seconds(lambda: hover_modes(ground, hover), 10)
+    t_hover = median_seconds(lambda: trim_floquet_modes(ground, hover), 3)
     trim = propulsive_trim(p, steps=48)
     air = AeroelasticSystem(p, "air")
-    t_forward = _median(lambda: trim_floquet_modes(air, trim), 3)
+    t_forward = median_seconds(lambda: trim_floquet_modes(air, trim), 3)
     print(
         f"modes about the trim: hover MBC {t_mbc * 1e3:.0f} ms, hover Floquet "
         f"{t_hover * 1e3:.0f} ms, mu = 0.2 Floquet {t_forward * 1e3:.0f} ms (target <= 20 ms)"
