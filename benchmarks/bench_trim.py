@@ -3,7 +3,8 @@
 Run: ``python3 benchmarks/bench_trim.py``. Warm (generated code loaded, one trim already run).
 
 1. Propulsive trim at mu = 0.2 (Nb = 3, 3 Peters-He states), Newton periodic shooting with
-   48 and 72 RK4 steps per revolution. Target: <= 2 s warm.
+   24, 48 and 72 RK4 steps per revolution (and how much the trim moves between 24 and 72).
+   Target: <= 2 s warm.
 2. Floquet analysis about the trimmed state: in hover (MBC and Floquet about the hover trim,
    ground contact) and at mu = 0.2 (Floquet about the periodic trim, 96 Magnus steps).
    Target: <= 20 ms.
@@ -36,11 +37,15 @@ def main() -> None:
     x = np.zeros(marcher.size)
     u = np.array([0.15, 0.02, -0.07, 0.03, 0.0])
     t_rhs = median_seconds(lambda: marcher.rhs(0.3, x, u), 50)
+    t24 = median_seconds(lambda: propulsive_trim(p, steps=24), 3)
     t48 = median_seconds(lambda: propulsive_trim(p, steps=48), 3)
     t72 = median_seconds(lambda: propulsive_trim(p, steps=72), 3)
+    coarse, fine = propulsive_trim(p, steps=24), propulsive_trim(p, steps=72)
+    change = abs(coarse.controls.collective - fine.controls.collective)
     print(
-        f"propulsive trim mu = 0.2: {t48:.2f} s (48 steps/rev), {t72:.2f} s (72 steps/rev), "
-        f"target <= 2 s; one right-hand side {t_rhs * 1e3:.2f} ms (trim = "
+        f"propulsive trim mu = 0.2: {t24:.2f} s (24 steps/rev), {t48:.2f} s (48), "
+        f"{t72:.2f} s (72), target <= 2 s; collective 24 vs 72 steps differs by {change:.1e} "
+        f"rad; one right-hand side {t_rhs * 1e3:.2f} ms (48-step trim = "
         f"{t48 / t_rhs:.0f} right-hand sides)"
     )
     ground = AeroelasticSystem(RotorBodyParameters(), "ground")
