@@ -140,7 +140,8 @@ def _trigonometric_sampling(state_matrix, period: float, harmonics=(4, 8)):
         def interpolant(t, spectrum=spectrum, orders=orders, omega=omega):
             t = np.atleast_1d(np.asarray(t, dtype=float))
             phase = np.exp(1j * omega * np.outer(t, orders))
-            return np.real(np.einsum("kb,bij->kij", phase, spectrum))
+            flat = (phase @ spectrum.reshape(spectrum.shape[0], -1)).real
+            return flat.reshape(t.size, *spectrum.shape[1:])
 
         scale = max(np.abs(values[count]).max(), 1.0)
         if np.abs(interpolant(probe)[0] - values[count]).max() <= 1e-10 * scale:

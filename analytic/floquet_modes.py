@@ -91,7 +91,14 @@ def periodic_modes(
         y = np.concatenate([y, periodic[:, 2 * n :, :]], axis=1)
     harmonics = np.fft.fft(y, axis=0) / count  # y_k = sum_m c_m exp(2 pi i m k / N)
     orders = np.rint(np.fft.fftfreq(count, 1.0 / count)).astype(int)
-    weights = np.einsum("kij,kil,klj->j", transforms, mass(times), transforms).real / count
+    # energy weights, the mean of diag(T^T M T) over the revolution (16 samples suffice for a
+    # weighting of the labels' content)
+    stride = max(1, count // 16)
+    sample = slice(None, None, stride)
+    energy_matrices = mass(times[sample])
+    weights = np.einsum(
+        "kij,kil,klj->j", transforms[sample], energy_matrices, transforms[sample]
+    ).real / len(times[sample])
     if extra_states:
         extra = np.ones(extra_states) if extra_weights is None else extra_weights
         weights = np.concatenate([weights, extra])

@@ -6,8 +6,9 @@ Run: ``python3 benchmarks/bench_trim.py``. Warm (generated code loaded, one trim
    24, 48 and 72 RK4 steps per revolution (and how much the trim moves between 24 and 72).
    Target: <= 2 s warm.
 2. Floquet analysis about the trimmed state: in hover (MBC and Floquet about the hover trim,
-   ground contact) and at mu = 0.2 (Floquet about the periodic trim, 96 Magnus steps).
-   Target: <= 20 ms.
+   ground contact; Floquet with the default 1e-10 step control and with the fewest steps whose
+   exponents are within 1e-8 of the MBC ones) and at mu = 0.2 (Floquet about the periodic
+   trim, 96 Magnus steps). Target: <= 20 ms.
 In-run baseline: one evaluation of the aeroelastic equations' right-hand side (the unit the
 time marching repeats), so the figures can be read as multiples of it.
 """
@@ -52,12 +53,22 @@ def main() -> None:
     hover = ground.hover_trim()
     t_mbc = median_seconds(lambda: hover_modes(ground, hover), 10)
     t_hover = median_seconds(lambda: trim_floquet_modes(ground, hover), 3)
+    exact = np.sort_complex(np.array([m.eigenvalue for m in hover_modes(ground, hover).modes]))
+    for steps in (16, 24, 32, 48, 64, 96):
+        modes = trim_floquet_modes(ground, hover, steps=steps)
+        values = np.sort_complex(np.array([m.eigenvalue for m in modes.modes]))
+        error = np.abs(values - exact).max()
+        if error < 1e-8:
+            break
+    t_matched = median_seconds(lambda: trim_floquet_modes(ground, hover, steps=steps), 5)
     trim = propulsive_trim(p, steps=48)
     air = AeroelasticSystem(p, "air")
     t_forward = median_seconds(lambda: trim_floquet_modes(air, trim), 3)
     print(
-        f"modes about the trim: hover MBC {t_mbc * 1e3:.0f} ms, hover Floquet "
-        f"{t_hover * 1e3:.0f} ms, mu = 0.2 Floquet {t_forward * 1e3:.0f} ms (target <= 20 ms)"
+        f"modes about the trim: hover MBC {t_mbc * 1e3:.0f} ms; hover Floquet "
+        f"{t_hover * 1e3:.0f} ms (1e-10 step control), {t_matched * 1e3:.0f} ms with {steps} "
+        f"steps (exponents within {error:.1e} of MBC); mu = 0.2 Floquet "
+        f"{t_forward * 1e3:.0f} ms; target <= 20 ms"
     )
 
 
