@@ -108,7 +108,9 @@ def trim_floquet_modes(system: AeroelasticSystem, trim=None, steps: int | None =
         return s.linearize(t, q, qd, qdd).mass
 
     period = 2.0 * math.pi / s.params.rotor_speed
-    state_matrix = _trigonometric_sampling(lambda t: system.state_matrix(trim, t), period)
+    state_matrix = lambda t: system.state_matrix(trim, t)  # noqa: E731
+    if isinstance(trim, HoverTrim):  # smooth: a trigonometric polynomial in the azimuth
+        state_matrix = _trigonometric_sampling(state_matrix, period)
     return periodic_modes(
         s,
         state_matrix,
