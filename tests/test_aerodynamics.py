@@ -133,3 +133,24 @@ def test_flap_root_moment_falls_with_interblade_stiffness_in_hover():
     assert np.all(np.diff(exact) < 0)
     ordered = [flap_moment(w, "eps2") for w in (0.0, 2.0)]
     assert ordered[1] == pytest.approx(ordered[0], rel=1e-9)
+
+
+def test_interblade_damping_lowers_the_ground_resonance_threshold():
+    # The paper (Fig. 7c): with zeta_IB = 4 % the lag regressive mode becomes stable at a
+    # lower omega_h than with 0 %, and is better damped for omega_h > 0.38.
+    def real(omega_h, zeta):
+        p = BASE.replace(interblade_stiffness=omega_h, interblade_damping=zeta)
+        return hover_modes(AeroelasticSystem(p, "ground"))["lag regressive"].real
+
+    def threshold(zeta):
+        low, high = 0.0, 0.38
+        while high - low > 1e-3:
+            mid = 0.5 * (low + high)
+            low, high = (mid, high) if real(mid, zeta) > 0 else (low, mid)
+        return high
+
+    undamped, damped = threshold(0.0), threshold(0.04)
+    print(f"ground-resonance threshold: zeta_IB 0 -> {undamped:.3f}, 4 % -> {damped:.3f}")
+    assert damped < undamped
+    for omega_h in (0.5, 1.0):
+        assert real(omega_h, 0.04) < real(omega_h, 0.0)
