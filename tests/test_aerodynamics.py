@@ -154,3 +154,22 @@ def test_interblade_damping_lowers_the_ground_resonance_threshold():
     assert damped < undamped
     for omega_h in (0.5, 1.0):
         assert real(omega_h, 0.04) < real(omega_h, 0.0)
+
+
+@pytest.mark.parametrize("n_blades", [3, 6])
+def test_interblade_dampers_against_hub_dampers_in_hover(n_blades):
+    # The paper ("Effectiveness of Interblade Dampers", Fig. 13): with the equivalent hub
+    # damper zeta_IB cos^2(pi/Nb), the interconnected damper gives substantially more lag
+    # regressive damping for Nb = 3 and the same for Nb = 6. The ratio of the damping
+    # increments is the modal factor 4 sin^2(pi/Nb) of tests/test_modes.py (3 for Nb = 3,
+    # 1 for Nb = 6); with thrust and inflow coupling it holds to a few per cent.
+    from analytic.stability import modes
+
+    p = BASE.replace(n_blades=n_blades)
+    zeta = 0.04
+    none = modes(p, "air")["lag regressive"].real
+    interblade = modes(p.replace(interblade_damping=zeta), "air")["lag regressive"].real
+    hub_zeta = zeta * math.cos(math.pi / n_blades) ** 2
+    hub = modes(p.replace(lag_damping=hub_zeta), "air")["lag regressive"].real
+    ratio = (interblade - none) / (hub - none)
+    assert ratio == pytest.approx(4 * math.sin(math.pi / n_blades) ** 2, rel=0.03)
