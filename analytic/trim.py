@@ -8,7 +8,7 @@ over a revolution,
   coefficient, the given thrust), ``F_x = -mu^2 f / 2`` (f the flat-plate area per pi R^2;
   x points aft, the air flows along +x), ``F_y = 0``;
 * the moments about the c.g. balance: the body rows of the equations of motion, which hold the
-  rotor's inertial and aerodynamic moments about the c.g. (hub h_f above it, X_cg ahead),
+  rotor's inertial and aerodynamic moments about the c.g. (the hub h_f above it and X_cg ahead),
   average to zero (weight and drag act at the c.g.).
 
 Unknowns: collective, longitudinal and lateral cyclic (theta_0, theta_1c, theta_1s), body pitch
