@@ -24,6 +24,7 @@ import numpy as np
 from analytic import mbc
 from analytic.aeroelastic import AeroelasticSystem, HoverTrim
 from analytic.modes import (
+    BladeModeBasis,
     ModeSet,
     PeriodicSystemError,
     _content,
@@ -81,9 +82,13 @@ def hover_modes(system: AeroelasticSystem, trim: HoverTrim | None = None) -> Mod
     shapes = np.concatenate([vectors[:n], vectors[2 * n :]], axis=0)
     coords, labels = coordinates_and_labels(s, ns)
     weights = np.concatenate([np.real(np.diag(energy[0])), np.diag(system.inflow_mass())])
+    measured, measure = shapes, weights
+    basis = BladeModeBasis.of(s)  # an elastic blade's content in its own modes
+    if basis is not None:
+        measured, measure = basis.transform(shapes, weights)
     content = np.array(
         [
-            _content(shapes[:, j], values[j], coords, weights, labels, s.params.rotor_speed)
+            _content(measured[:, j], values[j], coords, measure, labels, s.params.rotor_speed)
             for j in range(values.size)
         ]
     )

@@ -29,7 +29,13 @@ import numpy as np
 
 from analytic import mbc
 from analytic.floquet import step_sequence, transition_matrices
-from analytic.modes import ModeSet, _content, coordinates_and_labels, labelled_modes
+from analytic.modes import (
+    BladeModeBasis,
+    ModeSet,
+    _content,
+    coordinates_and_labels,
+    labelled_modes,
+)
 from analytic.system import RotorBodySystem
 
 
@@ -110,13 +116,17 @@ def periodic_modes(
 
     keep = identified.imag >= -1e-10 * np.maximum(1.0, np.abs(identified))
     coords, labels = coordinates_and_labels(system, extra_states)
+    measured, measure = harmonics, weights
+    basis = BladeModeBasis.of(system)  # an elastic blade's content in its own modes
+    if basis is not None:
+        measured, measure = basis.transform(harmonics, weights)
     shapes, content = [], []
     for j in np.flatnonzero(keep):
         share = np.zeros(len(labels))
         for m in np.flatnonzero(energy[:, j] > 1e-14 * energy[:, j].max()):
             value = exponents[j] + 1j * orders[m] * omega
             share += _content(
-                harmonics[m, :, j], value, coords, weights, labels, omega, normalize=False
+                measured[m, :, j], value, coords, measure, labels, omega, normalize=False
             )
         content.append(share / share.sum())
         shapes.append(harmonics[np.flatnonzero(orders == dominant[j])[0], :, j])

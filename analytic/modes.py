@@ -17,13 +17,21 @@ components, ``y_c + i y_s = A e^{i w t} + B e^{-i w t}``. A whirl of signed fixe
 frequency w on harmonic n is progressive if ``w > n Omega_R`` and regressive otherwise (the
 rotating frequency nu = |w - n Omega_R|, regressive at |n Omega_R - nu|, progressive at
 n Omega_R + nu). Each label then goes to one eigenvalue pair by a maximum-content assignment.
+
+A blade model with several coordinates of a kind (an elastic blade's hinge rotation and
+bending modes, coupled through the mass) is labelled in the isolated rotating blade's normal
+modes instead (:class:`BladeModeBasis`): ``flap`` is the blade's lowest flap mode, ``flap 2``
+its second, and a mode's content is measured in those, not in coordinates that share the
+motion (the hinge and the first bending coordinate of a hinged blade move together).
 """
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.linalg import eig
 from scipy.optimize import linear_sum_assignment
 
 from analytic import mbc
@@ -117,6 +125,80 @@ class ModeSet:
             "method": self.method,
             "modes": [m.to_dict() for m in self.modes],
         }
+
+
+@dataclass(frozen=True)
+class BladeModeBasis:
+    """The isolated blade's normal modes as the coordinates in which content is measured.
+
+    ``shapes`` (nd, nd): column d is the rotating isolated blade's mode that names family d
+    (the blade's coordinates of a kind get that kind's modes, ascending in frequency);
+    ``frequencies`` their rotating frequencies, per rev. In multiblade coordinates (family-
+    major, :func:`analytic.mbc.coordinates`) eta = (Phi^-1 kron I_Nb) y on the blade part.
+    """
+
+    shapes: np.ndarray
+    frequencies: np.ndarray
+    n_blades: int
+    modal_masses: np.ndarray  # phi_d^T M_b phi_d
+    blade_masses: np.ndarray  # diag(M_b)
+
+    @classmethod
+    def of(cls, system: RotorBodySystem) -> BladeModeBasis | None:
+        """The basis of a system's blade model; None when every coordinate has its own kind
+        (the rigid blade: the coordinates are the paper's names)."""
+        kinds = system.model.dof_kinds
+        if len(set(kinds)) == len(kinds):
+            return None
+        isolated = dataclasses.replace(
+            system.params.replace(
+                lock_number=0.0,
+                interblade_stiffness=0.0,
+                interblade_damping=0.0,
+                interblade_mass=0.0,
+            ),
+            element_overrides=(),
+        )
+        lin = RotorBodySystem(isolated, "clamped", blade_model=system.model).linearize()
+        nd = len(kinds)
+        mass, stiffness = lin.mass[:nd, :nd], lin.stiffness[:nd, :nd]
+        values, vectors = eig(stiffness, mass)
+        vectors = np.real(vectors)
+        frequencies = np.sqrt(np.abs(values.real))
+        energy = np.diag(mass)[:, None] * vectors**2
+        share = {k: energy[[i for i in range(nd) if kinds[i] == k]].sum(0) for k in set(kinds)}
+        total = energy.sum(0)
+        # each mode to a slot of the kind it is most of (maximum total share), then within a
+        # kind the slots take its modes in ascending frequency
+        rows, cols = linear_sum_assignment(
+            -np.array([[share[kinds[d]][j] / total[j] for d in range(nd)] for j in range(nd)])
+        )
+        chosen = dict(zip(cols, rows, strict=True))  # slot -> mode
+        order = np.empty(nd, dtype=int)
+        for kind in set(kinds):
+            slots = [d for d in range(nd) if kinds[d] == kind]
+            modes = sorted((chosen[d] for d in slots), key=lambda j: frequencies[j])
+            order[slots] = modes
+        shapes = vectors[:, order]
+        return cls(
+            shapes,
+            frequencies[order],
+            system.n_blades,
+            np.einsum("id,ij,jd->d", shapes, mass, shapes),
+            np.diag(mass).copy(),
+        )
+
+    def transform(self, vectors: np.ndarray, weights: np.ndarray):
+        """Multiblade eigenvectors (rows: blade part, then body and any extra states, along
+        axis -2) and their coordinates' weights diag(T^T M T) in the modal coordinates."""
+        nd, nb = self.shapes.shape[0], self.n_blades
+        blade = nd * nb
+        inverse = np.kron(np.linalg.inv(self.shapes), np.eye(nb))
+        out = np.array(vectors, dtype=complex)
+        out[..., :blade, :] = inverse @ out[..., :blade, :]
+        factor = np.ones_like(weights)
+        factor[:blade] = np.repeat(self.modal_masses / self.blade_masses, nb)
+        return out, weights * factor
 
 
 def mode_labels(n_blades: int, blade_kinds: tuple[str, ...], body: tuple[str, ...]) -> list[str]:
@@ -235,9 +317,13 @@ def mbc_modes(system: RotorBodySystem) -> ModeSet:
     coords = mbc.coordinates(system.n_blades, system.model.dof_kinds, _body_names(system))
     labels = mode_labels(system.n_blades, system.model.dof_kinds, _body_names(system))
     weights = np.real(np.diag(energy))
+    measured, measure = shapes, weights
+    basis = BladeModeBasis.of(system)
+    if basis is not None:
+        measured, measure = basis.transform(shapes, weights)
     content = np.array(
         [
-            _content(shapes[:, j], values[j], coords, weights, labels, system.params.rotor_speed)
+            _content(measured[:, j], values[j], coords, measure, labels, system.params.rotor_speed)
             for j in range(values.size)
         ]
     )

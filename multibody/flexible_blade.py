@@ -15,8 +15,11 @@ frequencies.
 Inputs are numbers, the blade's data (hub radius, uniform mass, the bending stiffnesses
 EI* = EI / (I_b Omega^2 R) and the root springs per I_b Omega^2), so that this module imports
 only the shared parameters of ``analytic`` (the comparisons layer takes the numbers from the
-analytic blade file). Isolated blade only (no body, no interblade elements): the coupled
-rotor-body model with elastic blades is not built here yet.
+analytic blade file). The rotor of chains, with the interblade elements pinned at h on the
+bending blades and the body of :func:`multibody.tree.build_tree`, is linearised the same way:
+in the clamped condition its rotating-frame eigenvalues (:func:`coupled_eigenvalues`), with a
+moving body in multiblade coordinates, every chain coordinate its own family
+(:func:`multiblade_exponents`). In vacuo: the chain carries no aerodynamics yet.
 """
 
 from __future__ import annotations
@@ -122,6 +125,14 @@ def _eigen(model, scales: Scales):
     return values / omega, vectors[:size], keep
 
 
+def _require_vacuum(params: RotorBodyParameters) -> None:
+    if params.lock_number != 0.0:
+        raise ValueError(
+            f"parameter lock_number={params.lock_number!r}: the segmented blades are "
+            "linearised in vacuo (valid: 0)"
+        )
+
+
 def coupled_eigenvalues(
     params: RotorBodyParameters,
     blade: SegmentedBlade,
@@ -134,16 +145,64 @@ def coupled_eigenvalues(
     :func:`multibody.tree.build_tree`, in vacuo (``params.lock_number`` must be 0)."""
     from multibody.tree import build_tree
 
-    if params.lock_number != 0.0:
-        raise ValueError(
-            f"parameter lock_number={params.lock_number!r}: the segmented blades are "
-            "linearised in vacuo (valid: 0)"
-        )
+    _require_vacuum(params)
     model = build_tree(
         params.replace(blade_model="rigid"), condition, scales, segmented=(blade, segments)
     )
     values, _, _ = _eigen(model, scales)
     return np.sort_complex(values[values.imag >= 0.0])
+
+
+def _tree_matrices(model, azimuth: float):
+    """The tree's M, D, K at its initial state, the hub removed, blade by blade (each chain
+    root out) then the body, in the paper's normalisation (per I_b, I_b Omega, I_b Omega^2)."""
+    from multibody.tree import _DIFFERENTIATION_STEP
+
+    settings = quiet_settings()
+    settings.staticSolver.newton.numericalDifferentiation.relativeEpsilon = _DIFFERENTIATION_STEP
+    mass, stiffness, damping = model.mbs.ComputeLinearizedSystem(settings)
+    order = [i for chain in model.chains for i in chain] + [i for i, _, _ in model.body]
+    scales = model.scales
+    return tuple(
+        np.asarray(a)[np.ix_(order, order)] / unit
+        for a, unit in (
+            (mass, scales.flap_inertia),
+            (damping, scales.rotational_damping),
+            (stiffness, scales.moment),
+        )
+    )
+
+
+def multiblade_exponents(
+    params: RotorBodyParameters,
+    blade: SegmentedBlade,
+    segments: int = 40,
+    condition: str = "ground",
+    scales: Scales = DEFAULT_SCALES,
+) -> np.ndarray:
+    """Characteristic exponents (per rev, Im >= 0, sorted) of the rotor-body system with every
+    blade a segment chain, in vacuo, from Exudyn's linearisation at two hub azimuths put in
+    multiblade coordinates (:func:`multibody.multiblade.fixed_frame`: each of a chain's 2N
+    joint coordinates its own multiblade family). Raises
+    :class:`~multibody.multiblade.NotTimeInvariantError` for a rotor that needs Floquet
+    (Nb = 2 on a moving body)."""
+    from multibody.multiblade import PROBE_AZIMUTH, fixed_frame, invariant_exponents
+    from multibody.tree import build_tree
+
+    _require_vacuum(params)
+    nb, p = params.n_blades, params.replace(blade_model="rigid")
+    frames = []
+    for azimuth in (0.0, PROBE_AZIMUTH):
+        model = build_tree(p, condition, scales, azimuth, segmented=(blade, segments))
+        mass, damping, stiffness = _tree_matrices(model, azimuth)
+        per_blade = len(model.chains[0])
+        frames.append(
+            fixed_frame(mass, damping, stiffness, azimuth, nb, params.rotor_speed, per_blade)
+        )
+    values, _ = invariant_exponents(
+        *frames, f"n_blades={nb} with {segments}-segment blades in condition {condition!r}"
+    )
+    return np.sort_complex(values)
 
 
 def isolated_frequencies(

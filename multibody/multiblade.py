@@ -28,6 +28,7 @@ from multibody.tree import linearize
 # The tree's Jacobians are forward differences (about 5e-8 of the matrices' scale), so the
 # psi-invariance is checked to that accuracy, not to round-off.
 _INVARIANCE = 1e-6
+PROBE_AZIMUTH = 0.6180339887  # a generic second hub azimuth (rad) for the invariance check
 
 
 class NotTimeInvariantError(ValueError):
@@ -73,11 +74,14 @@ def multiblade_names(n_blades: int, body: tuple[str, ...] = ()) -> tuple[str, ..
     return (*names, *body)
 
 
-def transformation(hub_azimuth: float, n_blades: int, n_body: int, order: int = 0) -> np.ndarray:
-    """d^order T / d psi^order at the hub azimuth: rotating (beta_1, xi_1, ..., body) from
-    multiblade coordinates (:func:`multiblade_names`)."""
+def transformation(
+    hub_azimuth: float, n_blades: int, n_body: int, order: int = 0, per_blade: int = 2
+) -> np.ndarray:
+    """d^order T / d psi^order at the hub azimuth: rotating (q_1,1 .. q_1,c, q_2,1, ..., body)
+    from multiblade coordinates, c = ``per_blade`` coordinates per blade (the rigid blade's
+    beta, xi: :func:`multiblade_names`), each its own family of columns y_0, y_nc, y_ns, y_d."""
     columns_per_family = 1 + 2 * len(_harmonics(n_blades)) + (n_blades % 2 == 0)
-    size = 2 * n_blades + n_body
+    size = per_blade * n_blades + n_body
     t = np.zeros((size, size))
     for k in range(n_blades):
         psi = hub_azimuth + 2.0 * math.pi * k / n_blades
@@ -88,10 +92,11 @@ def transformation(hub_azimuth: float, n_blades: int, n_body: int, order: int = 
             row.append(n**order * math.sin(n * psi + order * math.pi / 2.0))
         if n_blades % 2 == 0:
             row.append((-1.0) ** k if order == 0 else 0.0)
-        for family in range(2):  # beta then xi
-            t[2 * k + family, family * columns_per_family : (family + 1) * columns_per_family] = row
+        for family in range(per_blade):
+            columns = slice(family * columns_per_family, (family + 1) * columns_per_family)
+            t[per_blade * k + family, columns] = row
     if n_body and order == 0:
-        t[2 * n_blades :, 2 * n_blades :] = np.eye(n_body)
+        t[per_blade * n_blades :, per_blade * n_blades :] = np.eye(n_body)
     return t
 
 
@@ -99,19 +104,42 @@ def _body_names(params: RotorBodyParameters, condition: str) -> tuple[str, ...]:
     return {"clamped": (), "hub": ("x_h", "y_h")}.get(condition, ("alpha_p", "alpha_r"))
 
 
-def _fixed_frame(lin, n_blades: int, rotor_speed: float):
-    body = len(lin.names) - 2 * n_blades
-    t0 = transformation(lin.azimuth, n_blades, body, 0)
-    t1 = rotor_speed * transformation(lin.azimuth, n_blades, body, 1)
-    t2 = rotor_speed**2 * transformation(lin.azimuth, n_blades, body, 2)
-    inverse = np.linalg.inv(t0)
-    m, d, k = lin.mass, lin.damping, lin.stiffness
-    return (
-        inverse @ m @ t0,
-        inverse @ (2.0 * m @ t1 + d @ t0),
-        inverse @ (m @ t2 + d @ t1 + k @ t0),
-        t0.T @ m @ t0,
+def fixed_frame(mass, damping, stiffness, azimuth, n_blades, rotor_speed, per_blade=2):
+    """M, D, K of rotating coordinates (blade by blade, ``per_blade`` each, then the body's)
+    in multiblade coordinates (module docstring), and diag(T^T M T)'s matrix T^T M T."""
+    body = mass.shape[0] - per_blade * n_blades
+    t0, t1, t2 = (
+        rotor_speed**order * transformation(azimuth, n_blades, body, order, per_blade)
+        for order in (0, 1, 2)
     )
+    inverse = np.linalg.inv(t0)
+    return (
+        inverse @ mass @ t0,
+        inverse @ (2.0 * mass @ t1 + damping @ t0),
+        inverse @ (mass @ t2 + damping @ t1 + stiffness @ t0),
+        t0.T @ mass @ t0,
+    )
+
+
+def invariant_exponents(first, second, what: str):
+    """Characteristic exponents (per rev) and displacement eigenvectors of the multiblade
+    matrices ``first`` = (M, D, K, energy) at one azimuth, after checking that ``second``, at
+    another, is the same (else :class:`NotTimeInvariantError`, ``what`` naming the case)."""
+    scale = max(np.abs(first[2]).max(), np.abs(first[0]).max(), 1.0)
+    drift = max(np.abs(a - b).max() for a, b in zip(first[:3], second[:3], strict=True))
+    if drift > _INVARIANCE * scale:
+        raise NotTimeInvariantError(
+            f"the multiblade equations of the multibody model vary with azimuth (change "
+            f"{drift:.3g}) for {what}: valid for multiblade modes are isotropic rotors with "
+            "n_blades >= 3, or the clamped condition (else Floquet)"
+        )
+    mass, damping, stiffness, _ = first
+    n = mass.shape[0]
+    minv = np.linalg.inv(mass)
+    state = np.block([[np.zeros((n, n)), np.eye(n)], [-minv @ stiffness, -minv @ damping]])
+    values, vectors = np.linalg.eig(state)
+    keep = values.imag >= -1e-10 * np.maximum(1.0, np.abs(values))
+    return values[keep], vectors[:n, keep]
 
 
 def multiblade_modes(
@@ -132,28 +160,14 @@ def multiblade_modes(
     nb = params.n_blades
     if linearization is None:
         linearization = lambda psi: linearize(params, condition, psi, scales)  # noqa: E731
-    probe = 0.6180339887
     first, second = (
-        _fixed_frame(lin, nb, params.rotor_speed)
-        for lin in (linearization(psi) for psi in (0.0, probe))
+        fixed_frame(lin.mass, lin.damping, lin.stiffness, lin.azimuth, nb, params.rotor_speed)
+        for lin in (linearization(psi) for psi in (0.0, PROBE_AZIMUTH))
     )
-    scale = max(np.abs(first[2]).max(), np.abs(first[0]).max(), 1.0)
-    drift = max(np.abs(a - b).max() for a, b in zip(first[:3], second[:3], strict=True))
-    if drift > _INVARIANCE * scale:
-        raise NotTimeInvariantError(
-            f"the multiblade equations of the multibody model vary with azimuth (change "
-            f"{drift:.3g}) for n_blades={nb} in condition {condition!r}: valid for multiblade "
-            "modes are isotropic rotors with n_blades >= 3, or the clamped condition (else Floquet)"
-        )
-    mass, damping, stiffness, energy = first
-    n = mass.shape[0]
-    minv = np.linalg.inv(mass)
-    state = np.block([[np.zeros((n, n)), np.eye(n)], [-minv @ stiffness, -minv @ damping]])
-    values, vectors = np.linalg.eig(state)
-    keep = values.imag >= -1e-10 * np.maximum(1.0, np.abs(values))
+    values, shapes = invariant_exponents(first, second, f"n_blades={nb} in condition {condition!r}")
     return MultibodyModes(
-        values[keep],
-        vectors[:n, keep],
+        values,
+        shapes,
         multiblade_names(nb, _body_names(params, condition)),
-        np.real(np.diag(energy)),
+        np.real(np.diag(first[3])),
     )

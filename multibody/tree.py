@@ -106,6 +106,7 @@ class TreeModel:
     body: tuple[tuple[int, str, float], ...]
     user_functions: tuple = ()  # kept alive while Exudyn holds them
     chain_flaps: tuple[int, ...] = ()  # every flap link of segmented (elastic) blades
+    chains: tuple[tuple[int, ...], ...] = ()  # per segmented blade its coordinates, root out
     n_coordinates: int = 0  # the tree's coordinates, if more than the rigid blades' (chains)
 
     def to_shared(self) -> np.ndarray:
@@ -256,14 +257,16 @@ def build_tree(
         body.sort(key=lambda b: b[1])  # x_h, y_h
         hub_parent = parent
     hub = add(exu.JointType.RevoluteZ, hub_parent, identity, hub_offset)
-    flaps, lags, pins, chain_flaps = [], [], [], []
+    flaps, lags, pins, chain_flaps, chains = [], [], [], [], []
     for k in range(nb):
         b = params.blade(k + 1)
         if segmented is not None:
             from multibody.flexible_blade import add_chain
 
             turn = _rotation_z(2.0 * math.pi * k / nb)
+            first = len(links)
             root_lag, root_flap, pin, chain = add_chain(add, hub, turn, b, scales, *segmented)
+            chains.append(tuple(range(first, len(links))))
             lags.append(root_lag)
             flaps.append(root_flap)
             pins.append(pin)
@@ -342,6 +345,7 @@ def build_tree(
         sc, mbs, params, condition, scales, tree, node, hub, tuple(flaps), tuple(lags), tuple(body)
     )
     model.chain_flaps, model.n_coordinates = tuple(chain_flaps), n
+    model.chains = tuple(chains)
     if any(params.element(k + 1).interblade_mass > 0.0 for k in range(params.n_elements)):
         # the elements' rods act on the tree's coordinates (multibody.element_mass)
         from multibody.element_mass import ElementMass

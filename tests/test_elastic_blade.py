@@ -196,6 +196,48 @@ def test_mode_labels_follow_the_bending_families():
     assert found["lag 2 progressive"].frequency == pytest.approx(lag[1] + 1.0, rel=1e-9)
 
 
+def test_hinged_blade_labels_name_the_isolated_blade_modes():
+    # The hinged blade's coordinates (hinge rotation, then cantilever bending shapes) share
+    # the motion through the mass, so labels are measured in the isolated rotating blade's
+    # normal modes (analytic.modes.BladeModeBasis): "flap k" / "lag k" collective is the k-th
+    # rotating frequency of that kind of the blade's Ritz model (hinge rotation r plus the
+    # bending shapes), the cyclic families at |nu - 1| and nu + 1 (Johnson, Helicopter
+    # Theory, 1980, sec. 8.4). Free in flight, Nb = 4, with interblade elements: the
+    # body-coupled flap regressive mode near 0.18 per rev is named "flap regressive" (the
+    # coordinates' content had called it "flap 3 regressive").
+    from analytic.blades.elastic_hinged import hinged_calibration, hinged_variant
+    from analytic.modes import in_vacuo_modes
+
+    model = hinged_variant(2)((3.0, 5.0))
+    p = RotorBodyParameters(lock_number=0.0, n_blades=4)
+    found = in_vacuo_modes(p, "clamped", blade_model=model)
+    ei_f, ei_l, k_b, k_x = hinged_calibration(2, 0.0, 1.05, 0.35, (3.0, 5.0))
+    ritz = ritz_matrices(2, 0.0, UNIFORM, hinge=True)
+    root = np.zeros_like(ritz.mass)
+    root[0, 0] = 1.0
+    flap = np.sqrt(
+        eigh(k_b * root + ei_f * ritz.flap_bending + ritz.tension, ritz.mass, eigvals_only=True)
+    )
+    lag = np.sqrt(
+        eigh(
+            k_x * root + ei_l * ritz.lag_bending + ritz.tension - ritz.mass,
+            ritz.mass,
+            eigvals_only=True,
+        )
+    )
+    for kind, frequencies in (("flap", flap), ("lag", lag)):
+        for k, nu in enumerate(frequencies):
+            family = kind if k == 0 else f"{kind} {k + 1}"
+            assert found[f"{family} collective"].frequency == pytest.approx(nu, rel=1e-8)
+            assert found[f"{family} regressive"].frequency == pytest.approx(abs(nu - 1), rel=1e-8)
+            assert found[f"{family} progressive"].frequency == pytest.approx(nu + 1, rel=1e-8)
+    flight = in_vacuo_modes(
+        p.replace(interblade_stiffness=0.8, interblade_damping=0.016), "air", blade_model=model
+    )
+    low = [m for m in flight.modes if 0.1 < m.frequency < 0.3 and "lag" not in m.label]
+    assert [m.label for m in low] == ["flap regressive"]
+
+
 STIFF_LABELS = (
     "lag collective",
     "lag regressive",

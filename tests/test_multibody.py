@@ -512,45 +512,129 @@ def test_segmented_exudyn_blade_gives_the_southwell_coefficients():
         isolated_frequencies(p, blade, 1)
 
 
-def _coupled_rotor_errors(modes_list, segments=40):
-    from analytic.blades.elastic_hinged import hinged_calibration, hinged_variant
-    from multibody.flexible_blade import SegmentedBlade, coupled_eigenvalues
+def _ritz_element_mode(modes, data, stiffness=0.8, attachment=0.1, n_blades=3):
+    """The cyclic-1 lag frequency (per rev, rotating frame) of the clamped rotor of hinged
+    elastic blades joined by interblade springs, from the blade's Ritz matrices alone: the
+    rigid blade's element term 4 omega_h^2 cos^2(pi/Nb) sin^2(pi/Nb) for the pin's in-plane
+    displacement h xi (the modal factor, tests/test_modes.py) with h xi replaced by the
+    elastic pin displacement g.q = h xi + sum_i phi_i(h) v_i, so (omega_h / h)^2 4 c^2 s^2
+    g g^T. In vacuo about the zero state the lag equations do not couple with flap."""
+    from scipy.linalg import eigh
 
-    p = VACUUM.replace(interblade_stiffness=0.8, interblade_damping=0.02)
-    errors = []
-    for modes in modes_list:
+    from analytic.blades.elastic_hingeless import UNIFORM, modal_basis, ritz_matrices
+
+    ei_l, k_x = data.lag_stiffness, data.root_lag_spring
+    ritz = ritz_matrices(modes, 0.0, UNIFORM, hinge=True)
+    stiff = ei_l * ritz.lag_bending + ritz.tension - ritz.mass
+    stiff[0, 0] += k_x
+    shapes = np.array(modal_basis(modes), dtype=float)
+    g = np.concatenate([[attachment], shapes @ attachment ** np.arange(2, modes + 2)])
+    factor = 4 * math.cos(math.pi / n_blades) ** 2 * math.sin(math.pi / n_blades) ** 2
+    element = (stiffness / attachment) ** 2 * factor * np.outer(g, g)
+    return math.sqrt(eigh(stiff + element, ritz.mass, eigvals_only=True)[0])
+
+
+def _hinged_data(modes):
+    from analytic.blades.elastic_hinged import hinged_calibration
+    from multibody.flexible_blade import SegmentedBlade
+
+    return SegmentedBlade(*hinged_calibration(modes, 0.0, 1.05, 0.35, (3.0, 5.0)))
+
+
+def _lag_cyclic(values, near):
+    return values[np.argmin(np.abs(values.imag - near))]
+
+
+def test_ritz_element_model_is_the_derived_hinged_elastic_blade():
+    # the reference model of _ritz_element_mode equals the SymPy-derived hinged elastic blade
+    # (1 and 2 bending modes, each on its own calibration) in the element-coupled lag mode
+    from analytic.blades.elastic_hinged import hinged_variant
+
+    p = VACUUM.replace(interblade_stiffness=0.8)
+    for modes in (1, 2):
         model = hinged_variant(modes)((3.0, 5.0))
         lin = RotorBodySystem(p, "clamped", blade_model=model).linearize()
         n = lin.mass.shape[0]
-        minv = np.linalg.inv(lin.mass)
         state = np.block(
-            [[np.zeros((n, n)), np.eye(n)], [-minv @ lin.stiffness, -minv @ lin.damping]]
+            [
+                [np.zeros((n, n)), np.eye(n)],
+                [-np.linalg.solve(lin.mass, lin.stiffness), np.zeros((n, n))],
+            ]
         )
-        analytic = np.linalg.eigvals(state)
-        low = analytic[(analytic.imag >= 0) & (np.abs(analytic) < 2.0)]
-        data = SegmentedBlade(*hinged_calibration(modes, 0.0, 1.05, 0.35, (3.0, 5.0)))
-        chain = coupled_eigenvalues(p, data, segments, "clamped")
-        errors.append(max(np.min(np.abs(chain - s)) for s in low))
-    return errors
+        reference = _ritz_element_mode(modes, _hinged_data(modes))
+        derived = _lag_cyclic(np.linalg.eigvals(state), reference).imag
+        assert derived == pytest.approx(reference, rel=1e-9)
 
 
-def test_segmented_exudyn_rotor_with_interblade_elements_agrees():
-    # The elastic blades joined by interblade spring-dampers pinned at h on the bending blade,
-    # isolated rotor (clamped body: time-invariant in the rotating frame), in vacuo: the
-    # Exudyn chains' eigenvalues (the lag, flap and element-coupled modes below 2 per rev)
-    # against the analytic hinged elastic blade's. The elements' point loads bend the blade
-    # locally, so the analytic side converges with its modes: 1 bending mode each way is off
-    # by 4.1e-3 per rev, 2 by 4.6e-4; 3 (the slow case, 80 segments) by 4.4e-4: a residual
-    # of about 4e-4 per rev stays, not resolved here (polynomial modes under point loads, or
-    # the chain's lumped root joint).
-    errors = _coupled_rotor_errors((1, 2))
-    print(f"coupled rotor, analytic 1 and 2 bending modes vs the Exudyn chain: {errors} per rev")
-    assert errors[1] < errors[0] / 5 and errors[1] < 1e-3
+def test_element_coupled_lag_mode_converges_to_the_exudyn_chain():
+    # The interblade elements' point loads at h bend the blade locally (a jump in shear), which
+    # smooth assumed modes resolve slowly: on fixed blade data the analytic element-coupled lag
+    # mode falls monotonically with the modes, 1..6 (Ritz bound from above, nested polynomial
+    # spaces), towards the Exudyn chain's, which converges as 1/N^2 (N = 20, 40, 80). Measured:
+    # 2.6e-3, 4.4e-4, 4.4e-4, 2.1e-4, 9.6e-5, 3.7e-5 per rev above the chain at N = 80: the
+    # ~4e-4 per rev difference of the 2-mode analytic blade is the assumed-mode truncation.
+    from multibody.flexible_blade import coupled_eigenvalues
+
+    data = _hinged_data(6)
+    ritz = np.array([_ritz_element_mode(n, data) for n in range(1, 7)])
+    p = VACUUM.replace(interblade_stiffness=0.8)
+    chain = np.array(
+        [
+            _lag_cyclic(coupled_eigenvalues(p, data, n, "clamped"), ritz[-1]).imag
+            for n in (20, 40, 80)
+        ]
+    )
+    print(f"Ritz 1..6 modes minus the chain at N = 80: {ritz - chain[-1]}; chain {chain}")
+    assert (chain[1] - chain[0]) / (chain[2] - chain[1]) == pytest.approx(4.0, rel=0.1)
+    limit = chain[2] + (chain[2] - chain[1]) / 3.0  # Richardson, 1/N^2
+    assert np.all(np.diff(ritz) <= 1e-12) and np.all(ritz > limit)
+    assert ritz[1] - limit > 3e-4 and ritz[-1] - limit < 5e-5
 
 
-@pytest.mark.slow
-def test_segmented_exudyn_rotor_agrees_with_three_modes():
-    # as above with 3 bending modes each way (derivation about 5.5 min) and 80 segments
-    errors = _coupled_rotor_errors((3,), segments=80)
-    print(f"coupled rotor, analytic 3 bending modes vs the Exudyn chain (80): {errors} per rev")
-    assert errors[0] < 6e-4
+@pytest.mark.parametrize(
+    "condition, n_blades, interblade",
+    [("ground", 3, 0.0), ("ground", 3, 0.8), ("air", 4, 0.8), ("ground", 5, 0.8)],
+)
+def test_segmented_exudyn_rotor_body_modes_agree(condition, n_blades, interblade):
+    # Rotor-body modes with every blade elastic, in vacuo: the Exudyn chains (40 segments,
+    # moving body, put in multiblade coordinates with every chain coordinate its own family)
+    # against the analytic hinged elastic blade with 2 bending modes each way, every labelled
+    # mode below 2.5 per rev. Without elements (ground, Nb = 3) the baseline's ground
+    # resonance: lag regressive unstable in both, the same exponent. The modes the elements do
+    # not load agree to the analytic blade's assumed-mode truncation: measured 9e-6 per rev
+    # (1e-6 with 3 modes), the body-coupled flap regressive in flight, which hub moments load
+    # at the root, 2.7e-5 (1.0e-5 with 3 modes; 20, 40, 80 segments change it by < 4e-6).
+    # The element-coupled lag cyclic modes differ by the point-load truncation of the test
+    # above: measured 4.6e-4, 7.4e-4 at Nb = 4, 2.1e-3 in its differential mode.
+    from analytic.blades.elastic_hinged import hinged_variant
+    from analytic.modes import mbc_modes
+    from multibody.flexible_blade import multiblade_exponents
+
+    p = VACUUM.replace(
+        n_blades=n_blades, interblade_stiffness=interblade, interblade_damping=0.02 * interblade
+    )
+    analytic = mbc_modes(RotorBodySystem(p, condition, blade_model=hinged_variant(2)((3.0, 5.0))))
+    chain = multiblade_exponents(p, _hinged_data(2), 40, condition)
+    compared = 0
+    for mode in analytic.modes:
+        if mode.frequency > 2.5:
+            continue
+        error = np.min(np.abs(chain - mode.eigenvalue))
+        coupled = interblade > 0 and mode.label.startswith("lag") and "collective" not in mode.label
+        print(f"{mode.label:18s} {mode.eigenvalue:.5f} error {error:.1e}")
+        assert error < (3e-3 if coupled else 4e-5), mode.label
+        compared += 1
+    assert compared >= 2 * (2 + n_blades // 2)  # flap and lag families and the body
+    if interblade == 0.0:
+        # coalesced with body pitch (equal frequencies, opposite real parts): the largest
+        assert analytic.max_real == analytic["lag regressive"].real > 0.03
+        assert chain.real.max() == pytest.approx(analytic.max_real, abs=2e-5)
+
+
+def test_segmented_multiblade_route_refuses_periodic_rotors():
+    from multibody.flexible_blade import multiblade_exponents
+
+    with pytest.raises(NotTimeInvariantError, match="n_blades=2"):
+        multiblade_exponents(VACUUM.replace(n_blades=2), _hinged_data(1), 10, "ground")
+    with pytest.raises(ValueError, match="lock_number"):
+        multiblade_exponents(RotorBodyParameters(), _hinged_data(1), 10, "ground")
