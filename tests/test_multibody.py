@@ -438,6 +438,9 @@ def test_multibody_routes_write_no_files(tmp_path, monkeypatch):
     residual(p, "ground", np.zeros(2 * p.n_blades + 2), np.zeros(2 * p.n_blades + 2))
     StateEvaluator(build_tree(p, "ground"))
     simulate(p, "ground", revolutions=0.1, steps_per_rev=20)
+    from multibody.ancf_blade import _tip_response
+
+    _tip_response(p, 1.0, 2, 0.1, 100, Scales())
     assert list(tmp_path.iterdir()) == []
 
 
@@ -638,3 +641,53 @@ def test_segmented_multiblade_route_refuses_periodic_rotors():
         multiblade_exponents(VACUUM.replace(n_blades=2), _hinged_data(1), 10, "ground")
     with pytest.raises(ValueError, match="lock_number"):
         multiblade_exponents(RotorBodyParameters(), _hinged_data(1), 10, "ground")
+
+
+def _ancf_errors(elements, steps_per_rev=400, hinge_offset=0.0):
+    from analytic.blades.elastic_hingeless import UNIFORM, calibration
+    from multibody.ancf_blade import rotating_frequencies
+
+    p = RotorBodyParameters(
+        lock_number=0.0, flap_frequency=1.15, lag_frequency=0.7, hinge_offset=hinge_offset
+    )
+    ei_f, ei_l, _, _ = calibration(6, hinge_offset, 1.15, 0.7, UNIFORM)
+    found = rotating_frequencies(p, ei_f, ei_l, elements, steps_per_rev=steps_per_rev)
+    assert abs(found.flap_exponent.real) < 1e-4 and abs(found.lag_exponent.real) < 1e-4
+    return found.flap / 1.15 - 1.0, found.lag / 0.7 - 1.0
+
+
+def test_ancf_cable_blade_converges_to_the_analytic_elastic_blade():
+    # The hingeless blade in Exudyn's own ANCF cable elements on a rotating clamp
+    # (multibody.ancf_blade: centrifugal stiffening from the cable's nonlinear strain), its
+    # first rotating flap and lag frequencies identified from a kicked free response, against
+    # the analytic blade whose 6-mode calibration puts them at 1.15 and 0.7 per rev. Cubic
+    # elements: the error falls ~h^4 (measured 2.0e-3 / 3.2e-3 with 4 elements, 1.8e-4 /
+    # 1.7e-4 with 8; 1.2e-5 with 16 in the slow case).
+    coarse = np.abs(_ancf_errors(4))
+    fine = np.abs(_ancf_errors(8))
+    print(f"ANCF blade relative errors (flap, lag): 4 elements {coarse}, 8 elements {fine}")
+    assert np.all(fine < 3e-4)
+    assert np.all(coarse / fine > 8.0)
+
+
+@pytest.mark.slow
+def test_ancf_cable_blade_with_sixteen_elements():
+    # as above, 16 elements and 800 steps per rev (about 65 s), and with a hinge offset
+    errors = np.abs(_ancf_errors(16, 800))
+    print(f"ANCF blade, 16 elements: relative errors {errors}")
+    assert np.all(errors < 3e-5)
+    assert np.all(np.abs(_ancf_errors(8, hinge_offset=0.05)) < 5e-4)
+
+
+def test_ancf_blade_refuses_bad_input():
+    from multibody.ancf_blade import rotating_frequencies
+
+    for kwargs, name in (
+        (dict(flap_stiffness=-1.0, lag_stiffness=1.0), "flap_stiffness"),
+        (dict(flap_stiffness=1.0, lag_stiffness=math.nan), "lag_stiffness"),
+        (dict(flap_stiffness=1.0, lag_stiffness=1.0, elements=0), "elements"),
+        (dict(flap_stiffness=1.0, lag_stiffness=1.0, steps_per_rev=20), "steps_per_rev"),
+        (dict(flap_stiffness=1.0, lag_stiffness=1.0, revolutions=1.0), "revolutions"),
+    ):
+        with pytest.raises(ValueError, match=name):
+            rotating_frequencies(VACUUM, **kwargs)
