@@ -13,6 +13,12 @@ axis. A point at distance x from blade k's hinge,
 has the Jacobian column a_j x (p - o_j) for each revolute joint j on its path (axis a_j
 through o_j) and a_j for each prismatic one; v = J q' and, by the complex step of v along q',
 the bias acceleration J' q' exactly.
+
+An elastic blade built as a segment chain (:mod:`multibody.flexible_blade`) is N straight
+segments of length d from the hinge, each turned by its lag joint (about the previous
+segment's normal) and then its flap joint (about the lagged lead axis); a point at x lies on
+segment j = floor(x / d), at o_j + (x - j d) times its span axis, and its section axes are
+that segment's.
 """
 
 from __future__ import annotations
@@ -45,7 +51,10 @@ class BladeChain:
     def __init__(self, model) -> None:
         p, scales = model.params, model.scales
         self.model = model
-        self.n = len(model.flap) + len(model.lag) + 1 + len(model.body)
+        self.n = max(model.n_coordinates, len(model.flap) + len(model.lag) + 1 + len(model.body))
+        self.chains = model.chains  # per segmented blade its (lag, flap) joint pairs, root out
+        if self.chains:
+            self.segment = (1.0 - p.hinge_offset) * scales.radius / (len(self.chains[0]) // 2)
         self.hinge = p.hinge_offset * scales.radius
         self.phase = [2.0 * math.pi * k / p.n_blades for k in range(p.n_blades)]
         self.hub_offset = np.array([-p.cg_offset, 0.0, p.hub_height]) * scales.radius
@@ -60,9 +69,9 @@ class BladeChain:
         return (_rx(q[self.roll]) @ _ry(q[self.pitch]))[:, 2]
 
     def points(self, q, qd, stations):
-        """At distances ``stations`` (m, (P,)) from every hinge: blade axes (Nb, 3, 3) (columns
-        span, lead, normal), positions (Nb, P, 3), velocities (Nb, P, 3) (None without qd)
-        and Jacobians (Nb, P, 3, n)."""
+        """At distances ``stations`` (m, (P,)) from every hinge: section axes (Nb, P, 3, 3)
+        (columns span, lead, normal), positions (Nb, P, 3), velocities (Nb, P, 3) (None
+        without qd) and Jacobians (Nb, P, 3, n)."""
         m = self.model
         stations = np.asarray(stations, dtype=float)
         dtype = np.result_type(q, float)
@@ -79,22 +88,37 @@ class BladeChain:
             origin = np.array([q[self.x], q[self.y], 0.0], dtype=dtype)
             joints[self.x] = ("prismatic", identity[:, 0], None)
             joints[self.y] = ("prismatic", identity[:, 1], None)
-        up = body[:, 2]
-        joints[m.hub] = ("revolute", up, origin)
+        joints[m.hub] = ("revolute", body[:, 2], origin)
         axes, positions, jacobians = [], [], []
         for k, phase in enumerate(self.phase):
-            turn = _rz(q[m.hub] + phase)
-            hinge = origin + body @ turn @ np.array([self.hinge, 0.0, 0.0])
-            lag = body @ turn @ _rz(q[m.lag[k]])
-            blade = lag @ _ry(q[m.flap[k]])
-            point = hinge + stations[:, None] * blade[:, 0]  # (P, 3)
-            own = dict(joints)
-            own[m.lag[k]] = ("revolute", up, hinge)
-            own[m.flap[k]] = ("revolute", lag[:, 1], hinge)
+            frame = body @ _rz(q[m.hub] + phase)
+            hinge = origin + frame @ np.array([self.hinge, 0.0, 0.0])
+            pairs = self.chains[k] if self.chains else (m.lag[k], m.flap[k])
+            count = len(pairs) // 2
+            length = self.segment if self.chains else math.inf
+            # each segment (the rigid blade: one, unbounded): its frame, origin and joints
+            frames, origins, blade_joints = [], [], []
+            at = hinge
+            for j in range(count):
+                lag, flap = pairs[2 * j], pairs[2 * j + 1]
+                lag_axis = frame[:, 2]
+                frame = frame @ _rz(q[lag])
+                blade_joints += [(j, lag, lag_axis, at), (j, flap, frame[:, 1], at)]
+                frame = frame @ _ry(q[flap])
+                frames.append(frame)
+                origins.append(at)
+                at = at + length * frame[:, 0] if j + 1 < count else at
+            segment = np.minimum((stations // length).astype(int), count - 1)
+            local = stations - segment * (0.0 if not self.chains else length)
+            section = np.array([frames[j] for j in segment])  # (P, 3, 3)
+            point = np.array(origins)[segment] + local[:, None] * section[:, :, 0]
             jac = np.zeros((stations.size, 3, self.n), dtype=dtype)
-            for index, (kind, axis, at) in own.items():
-                jac[:, :, index] = axis if kind == "prismatic" else np.cross(axis, point - at)
-            axes.append(blade)
+            for index, (kind, axis, joint_at) in joints.items():
+                jac[:, :, index] = axis if kind == "prismatic" else np.cross(axis, point - joint_at)
+            for j, index, axis, joint_at in blade_joints:  # moves the points outboard of it
+                outboard = segment >= j
+                jac[outboard, :, index] = np.cross(axis, point[outboard] - joint_at)
+            axes.append(section)
             positions.append(point)
             jacobians.append(jac)
         axes, positions, jacobians = np.array(axes), np.array(positions), np.array(jacobians)

@@ -234,3 +234,114 @@ def isolated_frequencies(
     flap = np.sort(frequencies[share > 0.5])[::nb]  # each blade's copy once
     lag = np.sort(frequencies[share <= 0.5])[::nb]
     return flap, lag
+
+
+@dataclass(frozen=True)
+class ChainHover:
+    """The rotor of segment chains about its own hover equilibrium, with aerodynamics.
+
+    ``exponents``: characteristic exponents per rev (Im >= 0, sorted), multiblade coordinates;
+    ``root_flap``, ``root_lag``: the equilibrium's root joint angles of blade 1 (rad, beta up,
+    xi lead: the coning and lag of the chain's first segment); ``tip_flap``: the blade 1 tip's
+    height above the hub plane per R (the bent blade's coning at the tip).
+    """
+
+    exponents: np.ndarray
+    root_flap: float
+    root_lag: float
+    tip_flap: float
+
+
+def _steady_state(evaluator, q, free, tolerance=1e-11, iterations=20):
+    """Newton on f(q, q'_hub) = 0 over the ``free`` coordinates (the rotating-frame steady
+    state of the tree with its hub turning), forward-difference Jacobian."""
+    model = evaluator.model
+    qd = np.zeros_like(q)
+    qd[model.hub] = model.params.rotor_speed * model.scales.rotor_speed
+    step = 1e-7
+    for _ in range(iterations):
+        f = evaluator.rhs(q, qd)[free]
+        jac = np.empty((free.size, free.size))
+        for column, i in enumerate(free):
+            moved = q.copy()
+            moved[i] += step
+            jac[:, column] = (evaluator.rhs(moved, qd)[free] - f) / step
+        delta = np.linalg.solve(jac, -f)
+        q = q.copy()
+        q[free] += delta
+        if np.abs(delta).max() < tolerance:
+            return q, qd
+    raise RuntimeError(
+        f"the chain rotor's hover equilibrium did not converge in {iterations} Newton steps "
+        f"(last change {np.abs(delta).max():.3g} rad)"
+    )
+
+
+def hover_exponents(
+    params: RotorBodyParameters,
+    blade: SegmentedBlade,
+    collective: float,
+    inflow: float,
+    segments: int = 20,
+    condition: str = "ground",
+    span_points: int = 8,
+    scales: Scales = DEFAULT_SCALES,
+) -> ChainHover:
+    """The chain rotor in hover with the shared sectional aerodynamics (collective pitch
+    ``collective``, rad; uniform inflow ``inflow`` per Omega R, held): its own steady
+    equilibrium (Newton on Exudyn's residual with the aerodynamic user function), then its
+    linearisation there (central differences of the residual, the aerodynamics' rate terms
+    included) at two hub azimuths in multiblade coordinates, as :func:`multiblade_exponents`.
+    The body's equilibrium is solved with the blades' (hover: level)."""
+    from multibody.chain import BladeChain
+    from multibody.flight import FlightInputs, attach_aerodynamics
+    from multibody.multiblade import PROBE_AZIMUTH, fixed_frame, invariant_exponents
+    from multibody.tree import StateEvaluator, build_tree
+
+    if params.lock_number <= 0.0:
+        raise ValueError(f"parameter lock_number={params.lock_number!r}: valid range is > 0")
+    inputs = FlightInputs(
+        float(collective),
+        0.0,
+        0.0,
+        np.zeros(3),
+        lambda tau, radius, azimuths: np.full((azimuths.size, radius.size), inflow),
+    )
+    model = build_tree(
+        params.replace(blade_model="rigid"), condition, scales, segmented=(blade, segments)
+    )
+    attach_aerodynamics(model, inputs, span_points)
+    model.mbs.Assemble()
+    evaluator = StateEvaluator(model)
+    free = np.array([i for i in range(evaluator.n) if i != model.hub])
+    q, qd = _steady_state(evaluator, np.zeros(evaluator.n), free)
+    order = [i for chain in model.chains for i in chain] + [i for i, _, _ in model.body]
+    nb, per_blade = params.n_blades, len(model.chains[0])
+    frames = []
+    for azimuth in (0.0, PROBE_AZIMUTH):
+        q_at = q.copy()
+        q_at[model.hub] = azimuth  # hover: the same state at every hub azimuth
+        mass, damping, stiffness = evaluator.tree_matrices(q_at, qd, np.zeros_like(q))
+        mass, damping, stiffness = (
+            a[np.ix_(order, order)] / unit
+            for a, unit in (
+                (mass, scales.flap_inertia),
+                (damping, scales.rotational_damping),
+                (stiffness, scales.moment),
+            )
+        )
+        frames.append(
+            fixed_frame(mass, damping, stiffness, azimuth, nb, params.rotor_speed, per_blade)
+        )
+    values, _ = invariant_exponents(
+        *frames, f"n_blades={nb} with {segments}-segment blades in hover, {condition!r}"
+    )
+    chain = model.chains[0]
+    tip = np.array([(1.0 - params.hinge_offset) * scales.radius])
+    _, positions, _, _ = BladeChain(model).points(q, None, tip)
+    return ChainHover(
+        np.sort_complex(values),
+        float(-q[chain[1]]),
+        float(q[chain[0]]),
+        float(positions[0, 0, 2] / scales.radius - params.hub_height),
+    )

@@ -104,7 +104,7 @@ class _AerodynamicForce:
         tau = q[self.model.hub] / p.rotor_speed  # the hub azimuth is Omega_R tau
         lam = c.inflow(tau, quad.radius, psi)  # (Nb, P)
         air = c.free_stream - lam[..., None] * self.chain.shaft(q)
-        section_axes = np.broadcast_to(axes[:, None], (p.n_blades, quad.stations.size, 3, 3))
+        section_axes = axes  # (Nb, P, 3, 3): a segmented blade's turn along the span
         u_t, u_p, _ = section_velocities(air - velocity, section_axes)
         theta = c.collective + c.cos_cyclic * np.cos(psi) + c.sin_cyclic * np.sin(psi)
         f_lead, f_normal, _ = sectional_force(

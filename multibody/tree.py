@@ -500,12 +500,11 @@ class StateEvaluator:
         self.solver.ComputeMassMatrix(self.model.mbs)
         return np.array(self.solver.GetSystemMassMatrix())[: self.n, : self.n]
 
-    def linearize(self, q, qd, qdd, azimuth: float) -> LinearizedModel:
-        """(M, D, K) of the residual about (q, q', q'') in the tree's SI coordinates, returned
-        in the shared coordinates and the paper's normalisation, the hub removed."""
+    def tree_matrices(self, q, qd, qdd):
+        """(M, D, K) of the residual M(q) q'' - f(q, q') about (q, q', q''), central
+        differences, in the tree's own SI coordinates (every coordinate, the hub's too)."""
         q, qd, qdd = (np.asarray(v, dtype=float) for v in (q, qd, qdd))
-        scales = self.model.scales
-        step_q, step_v = 1e-6, 1e-6 * scales.rotor_speed
+        step_q, step_v = 1e-6, 1e-6 * self.model.scales.rotor_speed
 
         def residual(a, b):
             return self.mass(a) @ qdd - self.rhs(a, b)
@@ -523,7 +522,13 @@ class StateEvaluator:
                 for e in eye
             ]
         )
-        mass = self.mass(q)
+        return self.mass(q), damping, stiffness
+
+    def linearize(self, q, qd, qdd, azimuth: float) -> LinearizedModel:
+        """(M, D, K) of the residual about (q, q', q'') in the tree's SI coordinates, returned
+        in the shared coordinates and the paper's normalisation, the hub removed."""
+        mass, damping, stiffness = self.tree_matrices(q, qd, qdd)
+        scales = self.model.scales
         s = self.model.to_shared()
         return LinearizedModel(
             s.T @ mass @ s / scales.flap_inertia,

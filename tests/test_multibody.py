@@ -691,3 +691,46 @@ def test_ancf_blade_refuses_bad_input():
     ):
         with pytest.raises(ValueError, match=name):
             rotating_frequencies(VACUUM, **kwargs)
+
+
+@pytest.mark.parametrize("interblade", [0.0, 0.6])
+def test_segmented_exudyn_rotor_hover_modes_with_thrust_agree(interblade):
+    # Ground resonance with aerodynamics and elastic blades: the Exudyn chains (20 segments)
+    # carry the shared sectional aerodynamics (multibody.flight's user function on the bent
+    # chain: section axes and Jacobians per segment) at the analytic hover trim's collective
+    # and uniform inflow (held); each model about its own hover equilibrium (the chain's by
+    # Newton on Exudyn's residual), in multiblade coordinates, against the analytic
+    # elastic-hinged-2 blade (exact ordering: the eps2 ordering alone moves the flap modes by
+    # 8e-3 per rev at this coning). Measured: every mode below 2.5 per rev within 4e-5 per rev
+    # without elements (the lag regressive ground resonance +0.04378 / +0.04379), the
+    # element-coupled lag modes with omega_h = 0.6 within 2.2e-4 (the assumed modes' point-load
+    # truncation, test_element_coupled_lag_mode_converges_to_the_exudyn_chain).
+    from analytic.aeroelastic import AeroelasticSystem
+    from analytic.aeroelastic_modes import hover_modes
+    from analytic.blades.elastic_hinged import hinged_variant
+    from multibody.flexible_blade import hover_exponents
+
+    p = RotorBodyParameters(interblade_stiffness=interblade, interblade_damping=0.02 * interblade)
+    model = hinged_variant(2)((3.0, 5.0))
+    system = AeroelasticSystem(p, "ground", blade_model=model, ordering="exact", inflow="uniform")
+    trim = system.hover_trim()
+    analytic = hover_modes(system, trim)
+    chain = hover_exponents(p, _hinged_data(2), trim.controls.collective, trim.uniform_inflow)
+    compared = 0
+    for mode in analytic.modes:
+        if mode.frequency > 2.5:
+            continue
+        error = np.min(np.abs(chain.exponents - mode.eigenvalue))
+        coupled = interblade > 0 and mode.label in ("lag regressive", "lag progressive")
+        print(f"{mode.label:18s} {mode.eigenvalue:.5f} error {error:.1e}")
+        assert error < (5e-4 if coupled else 1e-4), mode.label
+        compared += 1
+    assert compared == 8
+    # the steady state: the chain's root joints against the hinge angles (the chain's first
+    # joint also carries the root's half segment of bending: differs at O(1 / N))
+    assert chain.root_flap == pytest.approx(trim.q[0], abs=3e-4)
+    assert chain.root_lag == pytest.approx(trim.q[3], abs=3e-4)
+    lag_regressive = analytic["lag regressive"]
+    nearest = chain.exponents[np.argmin(np.abs(chain.exponents - lag_regressive.eigenvalue))]
+    assert nearest.real == pytest.approx(lag_regressive.real, abs=3e-5)
+    assert (lag_regressive.real > 0.04) == (interblade == 0.0)  # unstable without elements
