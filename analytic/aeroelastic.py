@@ -256,7 +256,7 @@ class AeroelasticSystem:
             tau, q, qd, self.quadrature.stations, batch_extra=states.shape[:-1]
         )
         blades = self._blade_loads(
-            kinematics, self._shaft_axis(q), states, controls, uniform_inflow
+            kinematics, self._shaft_axis(q), states, controls, uniform_inflow, self._pitch_lag(q)
         )
         return AeroLoads(
             self._assemble(blades.generalized),
@@ -266,10 +266,25 @@ class AeroelasticSystem:
             blades.rotor_force.sum(axis=-2),
         )
 
-    def _blade_loads(self, kinematics, shaft, states, controls, uniform_inflow) -> AeroLoads:
+    def _pitch_lag(self, q):
+        """Each blade's pitch change from pitch-lag coupling, K_pxi x its lead angle
+        (``pitch_lag_coupling``; the blade model's lag_angle_weights), (..., Nb) rad."""
+        s, coupling = self.structure, self.params.pitch_lag_coupling
+        if coupling == 0.0:
+            return 0.0
+        q = np.asarray(q)
+        blades = q[..., : s.n_blades * s.blade_dofs].reshape(
+            *q.shape[:-1], s.n_blades, s.blade_dofs
+        )
+        return coupling * (blades @ s.model.lag_angle_weights(self.params))
+
+    def _blade_loads(
+        self, kinematics, shaft, states, controls, uniform_inflow, pitch_change=0.0
+    ) -> AeroLoads:
         """The loads of each blade apart (before the sums over the blades): generalised forces
         (..., Nb, K) in the section coordinates, pressure coefficients (..., Nb, S), thrust
-        (..., Nb) and rotor force (..., Nb, 3)."""
+        (..., Nb) and rotor force (..., Nb, 3). ``pitch_change`` (..., Nb): the pitch-lag
+        coupling's addition to the control pitch (:meth:`_pitch_lag`)."""
         p = self.params
         nb = self.structure.n_blades
         psi, axes, velocity, partial, _ = kinematics
@@ -280,6 +295,7 @@ class AeroelasticSystem:
             np.asarray(controls.collective)[..., None]
             + np.asarray(controls.cos_cyclic)[..., None] * np.cos(psi)
             + np.asarray(controls.sin_cyclic)[..., None] * np.sin(psi)
+            + pitch_change
         )[..., None] * np.ones_like(self.quadrature.stations)
         forces, lift, section_force = generalized_forces(
             axes,
@@ -529,7 +545,12 @@ class AeroelasticSystem:
         q_moved = q0[:, None, :] + h * kick  # (k, colours, n)
         moved = self.section_state(tau[:, None], q_moved, qd0[:, None, :], stations)
         loads_q = self._blade_loads(
-            moved, self._shaft_axis(q_moved), states0[:, None], controls, lam
+            moved,
+            self._shaft_axis(q_moved),
+            states0[:, None],
+            controls,
+            lam,
+            self._pitch_lag(q_moved),
         )
         # q' perturbations move the velocity along the partial velocities; the inflow
         # perturbations keep it. Both share the trim state's axes (broadcast, not copied).
@@ -542,7 +563,11 @@ class AeroelasticSystem:
         states = np.repeat(states0[:, None, :].astype(complex), colours + ns, axis=1)
         states[:, colours:] += h * np.eye(ns)
         shared = (psi[:, None], axes[:, None], velocities, partial[:, None], None)
-        loads_rest = self._blade_loads(shared, self._shaft_axis(q0)[:, None], states, controls, lam)
+        pitch0 = self._pitch_lag(q0)
+        pitch0 = pitch0 if np.isscalar(pitch0) else pitch0[:, None]
+        loads_rest = self._blade_loads(
+            shared, self._shaft_axis(q0)[:, None], states, controls, lam, pitch0
+        )
         # per perturbation (k, 2 colours + S, ...): q, then q', then the inflow states
         join = lambda a, b: np.concatenate([a, b], axis=1).imag / step  # noqa: E731
         forces = join(loads_q.generalized, loads_rest.generalized)  # (k, count, Nb, K)

@@ -111,6 +111,16 @@ FIELD_SPECS: dict[str, FieldSpec] = {
         0.0,
         1.0,
     ),
+    "pitch_lag_coupling": FieldSpec(
+        "K_pxi",
+        "pitch-lag coupling: blade pitch change per lag-back angle, theta = theta_control - "
+        "K_pxi zeta with zeta = -xi (Johnson, Helicopter Theory, sec. 12.2; positive: lag back, "
+        "pitch down); the lag angle is the blade model's (the hinge lag xi, or a hingeless "
+        "blade's tip lag deflection per length)",
+        "-1 <= K_pxi <= 1",
+        -1.0,
+        1.0,
+    ),
     "blade_mass": FieldSpec(
         "M_b*",
         "blade mass M_b R^2 / I_b; None: the uniform blade from hinge to tip, 3 / (1 - e)^2",
@@ -304,6 +314,10 @@ class RotorBodyParameters:
     flap_lag_coupling : float
         Structural flap-lag coupling R_e (Ormiston & Hodges, NASA TN D-6753, 1972): the
         fraction of the root flexibility outboard of the pitch bearing.
+    pitch_lag_coupling : float
+        Pitch-lag coupling K_pxi: the aerodynamics see the pitch theta_control + K_pxi x the
+        blade's lead angle (:meth:`analytic.blades.base.BladeModel.lag_angle_weights`), i.e.
+        theta = theta_control - K_pxi zeta with zeta the lag-back angle (Johnson 1980).
     blade_mass, blade_first_moment : float or None
         Blade mass M_b R^2 / I_b and first moment S R / I_b about the hinge (the inertia about
         the hinge is I_b, the unit); None: the uniform blade from hinge to tip.
@@ -348,6 +362,7 @@ class RotorBodyParameters:
     lag_damping: float = 0.0
     lag_damper: float | None = None
     flap_lag_coupling: float = 0.0
+    pitch_lag_coupling: float = 0.0
     blade_mass: float | None = None
     blade_first_moment: float | None = None
     interblade_stiffness: float = 0.0

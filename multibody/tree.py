@@ -140,6 +140,11 @@ def _check(params: RotorBodyParameters, condition: str) -> None:
             f"parameter flap_lag_coupling={params.flap_lag_coupling!r}: the multibody model has "
             "uncoupled root springs only (valid: 0)"
         )
+    if params.pitch_lag_coupling != 0.0:
+        raise ValueError(
+            f"parameter pitch_lag_coupling={params.pitch_lag_coupling!r}: the multibody model's "
+            "aerodynamics see the control pitch only (valid: 0)"
+        )
     if params.blade_model != "rigid":
         raise ValueError(
             f"parameter blade_model={params.blade_model!r}: the multibody model has the rigid "

@@ -200,3 +200,55 @@ def test_peters_he_mean_hover_inflow_tends_to_momentum_theory():
     assert ratios[0] == pytest.approx(9.0 / 8.0, rel=0.01)
     assert ratios[0] > ratios[1] > ratios[2] > 1.0
     assert ratios[2] < 1.03
+
+
+def test_pitch_lag_coupling_is_the_flap_moment_of_the_pitch_change():
+    # Quasi-steady strip theory at zero pitch, inflow and rates (Johnson sec. 5.2): the flap
+    # moment of pitch theta is gamma theta / 8 for a rigid blade with e = 0, and pitch-lag
+    # coupling makes theta = K_pxi xi (lead angle): d M_beta / d xi = gamma K_pxi / 8. A
+    # hingeless blade's lead angle is its tip lag deflection per length, so d Q_wj / d v_i =
+    # gamma K_pxi int_0^1 phi_j r^2 / 2 dr = gamma K_pxi sum_k C_jk / (2 (k + 5)) for the shapes
+    # phi_j = sum_k C_jk r^(k+2) (analytic.blades.elastic_hingeless.modal_basis).
+    from analytic.aeroelastic import Controls
+    from analytic.blades.elastic_hingeless import modal_basis
+
+    coupling, h = 0.4, 1e-30
+    for blade_model in ("rigid", "elastic"):
+        p = BASE.replace(pitch_lag_coupling=coupling, flap_frequency=1.15, lag_frequency=0.7)
+        # the eps2 and exact orderings share the derivatives at the zero state
+        system = AeroelasticSystem(p, "clamped", blade_model=blade_model, inflow="uniform")
+        names = system.structure.model.dof_names
+        lag = [i for i, n in enumerate(names) if n in ("xi", "v_1")][0]
+        q = np.zeros(system.n_dofs, dtype=complex)
+        q[lag] = 1j * h
+        zero = np.zeros(system.n_dofs)
+        forces = system.loads(0.0, q, zero, np.zeros(0), Controls(), 0.0).generalized.imag / h
+        if blade_model == "rigid":
+            assert forces[0] == pytest.approx(p.lock_number * coupling / 8, rel=1e-12)
+        else:
+            c = np.array(modal_basis(system.structure.model.modes), dtype=float)
+            k = np.arange(c.shape[1])
+            expected = p.lock_number * coupling * (c @ (1.0 / (2.0 * (k + 5))))
+            np.testing.assert_allclose(forces[: c.shape[0]], expected, rtol=1e-10)
+        # without the coupling the lag coordinate does not load the flap at this state
+        plain = AeroelasticSystem(
+            p.replace(pitch_lag_coupling=0.0), "clamped", blade_model=blade_model, inflow="uniform"
+        )
+        loads = plain.loads(0.0, q, zero, np.zeros(0), Controls(), 0.0).generalized
+        assert np.abs(loads.imag / h).max() < 1e-12
+
+
+def test_pitch_lag_coupling_enters_the_hover_trim():
+    # The hover trim holds the thrust: with pitch-lag coupling the aerodynamic pitch is
+    # theta_0 + K_pxi xi_0, so the trimmed state is the uncoupled one and the collective is
+    # lower by exactly K_pxi xi_0 (xi_0 < 0, the steady lag back from drag).
+    plain = AeroelasticSystem(BASE, "ground", ordering="exact", inflow="uniform").hover_trim()
+    coupled = AeroelasticSystem(
+        BASE.replace(pitch_lag_coupling=0.3), "ground", ordering="exact", inflow="uniform"
+    ).hover_trim()
+    xi0 = coupled.q[1]
+    assert xi0 < 0
+    np.testing.assert_allclose(coupled.q, plain.q, atol=1e-11)
+    assert coupled.controls.collective + 0.3 * xi0 == pytest.approx(
+        plain.controls.collective, abs=1e-11
+    )

@@ -113,6 +113,8 @@ def test_anisotropic_rotor_and_bad_input_are_refused():
         multiblade_modes(VACUUM.with_overrides(["blade[1].lag_frequency=0.5"]), "ground")
     with pytest.raises(ValueError, match="flap_lag_coupling"):
         linearize(VACUUM.replace(flap_lag_coupling=0.5))
+    with pytest.raises(ValueError, match="pitch_lag_coupling"):
+        linearize(VACUUM.replace(pitch_lag_coupling=0.2))
     with pytest.raises(ValueError, match="lock_number"):
         linearize(RotorBodyParameters())
     with pytest.raises(ValueError, match="condition"):

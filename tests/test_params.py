@@ -70,6 +70,7 @@ def test_derived_quantities_follow_conventions():
         ({"lag_damping": -0.01}, "lag_damping"),
         ({"flap_damping": -0.01}, "flap_damping"),
         ({"flap_lag_coupling": 1.5}, "flap_lag_coupling"),
+        ({"pitch_lag_coupling": -1.5}, "pitch_lag_coupling"),
         ({"interblade_stiffness": -1.0}, "interblade_stiffness"),
         ({"interblade_damping": -0.01}, "interblade_damping"),
         ({"interblade_mass": -0.1}, "interblade_mass"),

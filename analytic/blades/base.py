@@ -85,10 +85,30 @@ class BladeModel(ABC):
     ) -> tuple[np.ndarray | float, ...]:
         """Numerical values of ``parameter_names`` for a parameter set and blade pitch (rad)."""
 
+    def lag_angle_weights(self, params: RotorBodyParameters) -> np.ndarray:
+        """Weights w with the blade's lead angle = w . q (its coordinates, linear): the angle
+        that pitch-lag coupling turns into pitch (``pitch_lag_coupling``). Default: the
+        coordinate named ``xi`` (a lag hinge); a model without one overrides this."""
+        import numpy as np
+
+        if "xi" not in self.dof_names:
+            raise NotImplementedError(
+                f"blade model {self.name!r} has no coordinate 'xi': it must define "
+                "lag_angle_weights for pitch_lag_coupling"
+            )
+        return np.array([1.0 if name == "xi" else 0.0 for name in self.dof_names])
+
     @classmethod
     def definition_files(cls) -> tuple[Path, ...]:
-        """Files whose text defines the model (hashed to key the generated-code cache)."""
-        return (Path(inspect.getfile(cls)),)
+        """Files whose text defines the model (hashed to key the generated-code cache): the
+        files of every blade-model class it derives from (a hinged elastic blade's equations
+        come from the hingeless file's methods too), each once."""
+        files = [
+            Path(inspect.getfile(c))
+            for c in cls.__mro__
+            if isinstance(c, type) and issubclass(c, BladeModel) and c is not BladeModel
+        ]
+        return tuple(dict.fromkeys(files))
 
 
 _REGISTRY: dict[str, type[BladeModel]] = {}

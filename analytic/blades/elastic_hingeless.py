@@ -332,6 +332,15 @@ class ElasticHinglessBlade(BladeModel):
         return self._quadratic(a, a, p, "C_ww", True) + self._quadratic(b, b, p, "C_vv", True)
 
     # ------------------------------------------------------------------ numbers
+    def lag_angle_weights(self, params: RotorBodyParameters) -> np.ndarray:
+        """The lead angle that pitch-lag coupling sees: a hinge's xi if the model has one,
+        else the tip's lag deflection per blade length, v(L) / L = sum_j v_j / (1 - e)
+        (every shape is 1 at the tip)."""
+        if "xi" in self.dof_names:
+            return super().lag_angle_weights(params)
+        tip = 1.0 / (1.0 - params.hinge_offset)
+        return np.array([tip if n.startswith("v_") else 0.0 for n in self.dof_names])
+
     def parameter_values(self, params: RotorBodyParameters, pitch=0.0):
         if params.lag_damper is not None:
             raise ParameterError(
