@@ -28,7 +28,7 @@ from scipy.optimize import root
 
 from analytic import inflow as ph
 from analytic.aerodynamics import generalized_forces, span_quadrature
-from analytic.params import RotorBodyParameters
+from analytic.params import ParameterError, RotorBodyParameters
 from analytic.system import LinearSystem, RotorBodySystem
 
 INFLOW_MODELS = ("peters-he", "uniform")
@@ -168,6 +168,16 @@ class AeroelasticSystem:
     ) -> None:
         if inflow not in INFLOW_MODELS:
             raise ValueError(f"inflow={inflow!r} is unknown: valid are {', '.join(INFLOW_MODELS)}")
+        couplings = [params.blade(k + 1).flap_lag_coupling for k in range(params.n_blades)]
+        if any(c != 0.0 for c in couplings):
+            # R_e acts through the blade pitch at the root (Ormiston-Hodges), which the
+            # structure takes at zero pitch: refused rather than silently without effect
+            raise ParameterError(
+                "flap_lag_coupling",
+                next(c for c in couplings if c != 0.0),
+                "0 with aerodynamics (the trimmed pitch does not reach the root springs yet; "
+                "in vacuo, at zero pitch, R_e has no effect)",
+            )
         self.params = params
         self.structure = RotorBodySystem(params, condition, blade_model, ordering)
         self.inflow_model = inflow

@@ -2,7 +2,16 @@
 
 from importlib import import_module
 
-MODULES = ("fig2_4", "fig5_7", "fig8_9", "fig10_12", "fig13", "fig14", "cross_models")
+MODULES = (
+    "fig2_4",
+    "fig5_7",
+    "fig8_9",
+    "fig10_12",
+    "fig13",
+    "fig14",
+    "cross_models",
+    "cross_elastic",
+)
 
 
 def registry() -> dict:
