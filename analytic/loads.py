@@ -5,15 +5,17 @@ rho pi R^4 Omega^2 (the paper's) = (a sigma / (Nb gamma)) times the force per I_
 
 * Root moments of blade k (the rigid blade's hinge springs and dampers, Ormiston-Hodges
   coupling included): ``M_beta = K_bb beta + K_bx xi + C_beta beta'``,
-  ``M_xi = K_bx beta + K_xx xi + C_xi xi'``.
+  ``M_xi = K_bx beta + K_xx xi + C_xi xi'``; a clamped elastic blade's are its root bending
+  moments by force summation (:func:`bending_moments` at the root).
 * Element k (blades k and k + 1): ``F = K_IB (L - L0) + C_IB L'`` on the exact pin distance,
   positive in tension.
-* Lag bending moment at distance x0 from the hinge, by force summation over the blade outboard
-  of x0 (uniform blade, mass M_b / (1 - e) per unit length): the moment about the section at
-  x0 of the aerodynamic forces, the inertial forces -m a (accelerations by spectral
-  differentiation of the periodic section velocities) and, outboard of the pins, the two
-  element forces, resolved on the section's normal axis (in-plane bending). At the root it
-  equals the lag hinge moment, which tests/test_trim.py checks.
+* Flap and lag bending moments at distance x0 from the hinge, by force summation over the
+  blade outboard of x0 (uniform blade, mass M_b / (1 - e) per unit length): the moment about
+  the section at x0 of the aerodynamic forces, the inertial forces -m a (accelerations by
+  spectral differentiation of the periodic section velocities) and, outboard of the pins, the
+  two element forces, resolved on the section's normal axis (lag, in-plane bending) and on
+  minus its lead axis (flap). At a hinge they equal the hinge moments, which
+  tests/test_trim.py checks.
 """
 
 from __future__ import annotations
@@ -61,19 +63,30 @@ def root_loads(trim: PeriodicTrim) -> RotorLoads:
     p = trim.params
     nb, nd = s.n_blades, s.blade_dofs
     names, model = s.model.dof_names, s.model
-    if not {"beta", "xi"} <= set(names) or "K_bb" not in model.parameter_names:
-        raise ValueError(
-            f"root_loads needs a blade with a root hinge and springs (rigid, elastic-hinged), "
-            f"not {model.name!r} (a clamped blade's root moment is its bending moment)"
+    if {"beta", "xi"} <= set(names) and "K_bb" in model.parameter_names:
+        k_b, k_bx, k_x, c_b, c_x = (
+            s._values(p.blade(1), model)[n] for n in ("K_bb", "K_bx", "K_xx", "C_b", "C_x")
         )
-    k_b, k_bx, k_x, c_b, c_x = (
-        s._values(p.blade(1), model)[n] for n in ("K_bb", "K_bx", "K_xx", "C_b", "C_x")
-    )
-    ib, ix = names.index("beta"), names.index("xi")
-    beta, xi = trim.q[:, ib : nb * nd : nd], trim.q[:, ix : nb * nd : nd]
-    beta_d, xi_d = trim.qd[:, ib], trim.qd[:, ix]
-    flap = k_b * beta[:, 0] + k_bx * xi[:, 0] + c_b * beta_d
-    lag = k_bx * beta[:, 0] + k_x * xi[:, 0] + c_x * xi_d
+        ib, ix = names.index("beta"), names.index("xi")
+        beta, xi = trim.q[:, ib : nb * nd : nd], trim.q[:, ix : nb * nd : nd]
+        beta_d, xi_d = trim.qd[:, ib], trim.qd[:, ix]
+        flap = k_b * beta[:, 0] + k_bx * xi[:, 0] + c_b * beta_d
+        lag = k_bx * beta[:, 0] + k_x * xi[:, 0] + c_x * xi_d
+    elif "xi" not in names and hasattr(model, "lag_angle_weights"):
+        # a clamped blade: its root bending moments by force summation (the modal, curvature,
+        # method converges far slower: off by 86 % and 36 % of the summed lag moment's peak
+        # with 1 and 2 modes each way); the angles are the tip deflections per blade length
+        flap, lag = bending_moments(trim, np.array([0.0]), span_points=24)
+        flap, lag = flap[:, 0], lag[:, 0]
+        lag_weights = model.lag_angle_weights(p)
+        flap_weights = np.roll(lag_weights, -nd // 2)  # w_j before v_j, the same shapes
+        blades = trim.q[:, : nb * nd].reshape(-1, nb, nd)
+        beta, xi = blades @ flap_weights, blades @ lag_weights
+    else:
+        raise ValueError(
+            f"root_loads needs a blade with a root hinge and springs (rigid, elastic-hinged) "
+            f"or a clamped root with lag_angle_weights (elastic), not {model.name!r}"
+        )
     force = element_force(system, trim)[:, 0] * p.lift_slope * p.solidity / (nb * p.lock_number)
     psi = p.rotor_speed * trim.azimuth
     return RotorLoads(psi, beta, xi, flap, lag, force)
@@ -100,6 +113,16 @@ def lag_moment_distribution(
 ) -> np.ndarray:
     """Lag (in-plane) bending moment of one blade at distances ``stations`` from the hinge,
     (N, stations), per I_b Omega^2, by force summation (module docstring)."""
+    return bending_moments(trim, stations, blade, span_points)[1]
+
+
+def bending_moments(
+    trim: PeriodicTrim, stations: np.ndarray, blade: int = 1, span_points: int = 24
+) -> tuple[np.ndarray, np.ndarray]:
+    """Flap and lag bending moments of one blade at distances ``stations`` from the hinge,
+    each (N, stations), per I_b Omega^2, by force summation (module docstring): the moment
+    of the loads outboard of the section resolved on the section's normal axis (lag, positive
+    leading) and on minus its lead axis (flap, positive up: a hinge's K beta)."""
     p = trim.params
     if p.blade_mass is not None or p.blade_first_moment is not None:
         raise ValueError("the spanwise moment needs the uniform blade (blade_mass=None)")
@@ -123,18 +146,20 @@ def lag_moment_distribution(
     h = p.interblade_attachment
     pin, _ = system.stations(tau, trim.q, trim.qd, h)
     force = element_force(system, trim)  # (N, elements)
-    out = np.zeros((tau.size, len(stations)))
+    flap = np.zeros((tau.size, len(stations)))
+    lag = np.zeros((tau.size, len(stations)))
     for j, x0 in enumerate(stations):
         origin, _ = system.stations(tau, trim.q, trim.qd, float(x0))
         origin = origin[:, k]
-        normal = _normal_axis(system, trim, float(x0), k)
+        axes = _section_axes(system, trim, float(x0), k)
         outboard = quad.stations >= x0
         lever = pos[:, outboard] - origin[:, None]
         moment = np.einsum("npi,p->ni", np.cross(lever, load[:, outboard]), quad.weights[outboard])
         if h >= x0:
             moment += _element_moment(system, trim, pin, force, k, origin)
-        out[:, j] = np.sum(moment * normal, axis=-1)
-    return out
+        lag[:, j] = np.sum(moment * axes[..., 2], axis=-1)
+        flap[:, j] = -np.sum(moment * axes[..., 1], axis=-1)
+    return flap, lag
 
 
 def _element_moment(system, trim, pin, force, k, origin):
@@ -154,10 +179,11 @@ def _element_moment(system, trim, pin, force, k, origin):
     return total
 
 
-def _normal_axis(system, trim, x0, k):
-    """The section's normal axis (before pitch) at x0 of blade k, (N, 3)."""
+def _section_axes(system, trim, x0, k):
+    """The section's axes (before pitch) at x0 of blade k, (N, 3, 3), columns span, lead,
+    normal: [..., 1] is the lead axis, [..., 2] the normal (each (N, 3))."""
     _, axes, *_ = system.section_state(trim.azimuth, trim.q, trim.qd, x0)
-    return axes[:, k, 0, :, 2]
+    return axes[:, k, 0]
 
 
 def _aero_forces(system, trim, quad, k):
@@ -172,7 +198,10 @@ def _aero_forces(system, trim, quad, k):
     air = np.array([p.advance_ratio, 0.0, 0.0]) - lam[..., None] * shaft[:, None, :]
     u_t, u_p, _ = section_velocities(air - velocity, axes)
     c = trim.controls
-    theta = (c.collective + c.cos_cyclic * np.cos(psi) + c.sin_cyclic * np.sin(psi))[:, None]
+    pitch_lag = np.broadcast_to(system._pitch_lag(trim.q), psi.shape[:1] + (p.n_blades,))[:, k]
+    theta = (c.collective + c.cos_cyclic * np.cos(psi) + c.sin_cyclic * np.sin(psi) + pitch_lag)[
+        :, None
+    ]
     f_lead, f_normal, _ = sectional_force(u_t, u_p, theta, p.drag_coefficient / p.lift_slope)
     return p.lock_number * (
         f_lead[..., None] * axes[..., :, 1] + f_normal[..., None] * axes[..., :, 2]

@@ -343,3 +343,33 @@ def test_trim_steps_respect_rk4_stability():
     need = math.ceil(nu * 2 * math.pi / STABLE_STEP)
     with pytest.raises(ValueError, match=f"steps=24 .* valid >= {need}"):
         propulsive_trim(elastic, steps=24)
+
+
+def test_clamped_blade_root_moments_are_the_converged_bending_moments():
+    # The clamped blade's root moments (analytic.loads.root_loads: force summation over the
+    # span, the method whose hinge values equal the hinge moments, tests/test_trim.py) against
+    # the modal (curvature) method EI v''(0) = EI* sum_j 2 C_j0 v_j, trimmed at mu = 0.2 with
+    # elements: the curvature method converges slowly (Bisplinghoff, Ashley & Halfman,
+    # Aeroelasticity, 1955, sec. 9), but towards the summed moment: the difference falls
+    # from 1 to 2 modes each way (measured 86 % and 36 % of the summed peak).
+    from analytic.blades.elastic_hingeless import modal_basis
+    from analytic.loads import root_loads
+    from analytic.trim import propulsive_trim
+
+    p = ELASTIC.replace(
+        lock_number=7.0, advance_ratio=0.2, interblade_stiffness=0.8, flap_frequency=1.2
+    )
+    gaps = []
+    for blade_model in ("elastic-1", "elastic"):
+        trim = propulsive_trim(p.replace(blade_model=blade_model), span_points=24)
+        loads = root_loads(trim)
+        n = get_blade_model(blade_model).modes
+        _, ei_l, _, _ = calibration(n, 0.0, p.flap_frequency, p.lag_frequency, UNIFORM)
+        curvature = 2.0 * np.array(modal_basis(n), dtype=float)[:, 0]
+        modal = ei_l * trim.q[:, n : 2 * n] @ curvature
+        summed = loads.lag_root_moment
+        gaps.append(np.abs(modal - summed).max() / np.abs(summed).max())
+        assert np.all(np.isfinite(loads.flap_root_moment)) and loads.flap_angle.shape[1] == 3
+        assert loads.flap_root_moment.mean() > 0  # lift bends the blade up at the root
+    print(f"root lag moment, curvature method vs force summation (relative): {gaps}")
+    assert gaps[1] < 0.5 * gaps[0]

@@ -24,7 +24,7 @@ import numpy as np
 import pytest
 
 from analytic.aeroelastic import AeroelasticSystem
-from analytic.loads import lag_moment_distribution, root_loads
+from analytic.loads import bending_moments, lag_moment_distribution, root_loads
 from analytic.params import RotorBodyParameters
 from analytic.trim import autopilot_trim, propulsive_trim
 
@@ -113,6 +113,10 @@ def test_force_summation_at_the_hinge_is_the_hinge_moment():
     root = root_loads(trim).lag_root_moment
     summed = lag_moment_distribution(trim, np.array([0.0]), span_points=24)[:, 0]
     assert np.abs(summed - root).max() < 0.01 * np.abs(root).max()
+    # the flap moment likewise (flap spring K_beta beta, positive up)
+    flap = root_loads(trim).flap_root_moment
+    summed_flap = bending_moments(trim, np.array([0.0]), span_points=24)[0][:, 0]
+    assert np.abs(summed_flap - flap).max() < 0.01 * np.abs(flap).max()
 
 
 def test_loads_converge_with_span_points_and_steps():

@@ -334,12 +334,14 @@ class ElasticHinglessBlade(BladeModel):
     # ------------------------------------------------------------------ numbers
     def lag_angle_weights(self, params: RotorBodyParameters) -> np.ndarray:
         """The lead angle that pitch-lag coupling sees: a hinge's xi if the model has one,
-        else the tip's lag deflection per blade length, v(L) / L = sum_j v_j / (1 - e)
-        (every shape is 1 at the tip)."""
+        else the tip's lag deflection per blade length, v(L) / L = sum_j phi_j(L) v_j / L,
+        L = 1 - e (the shapes are polynomials in the distance r from the root, 1 at r = 1)."""
         if "xi" in self.dof_names:
             return super().lag_angle_weights(params)
-        tip = 1.0 / (1.0 - params.hinge_offset)
-        return np.array([tip if n.startswith("v_") else 0.0 for n in self.dof_names])
+        length = 1.0 - params.hinge_offset
+        c = np.array(modal_basis(self.modes), dtype=float)
+        tip = c @ length ** np.arange(2, self.modes + 2) / length  # phi_j(L) / L
+        return np.concatenate([np.zeros(self.modes), tip])
 
     def parameter_values(self, params: RotorBodyParameters, pitch=0.0):
         if params.lag_damper is not None:
