@@ -31,6 +31,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from analytic.aeroelastic import AeroelasticSystem, Controls, MassFlow, TrimError, stack_flows
+from analytic.blades import get_blade_model
 from analytic.params import RotorBodyParameters
 
 
@@ -175,7 +176,12 @@ class _Problem:
         x_end, states, force, body = m.march(x0, uu)
         residual = float(np.linalg.norm(np.concatenate([x_end - x0, self.errors(force, body)])))
         q, qd = m._full(states, np.broadcast_to(uu, (states.shape[0], 5)))
-        p = self.system.params
+        # the trim carries its blade model in its parameters, so that the loads rebuilt from
+        # it (analytic.loads) see the same model when it came as the blade_model argument (a
+        # configured instance other than the registered one cannot be named: left as is)
+        p, model = self.system.params, self.system.structure.model
+        if repr(get_blade_model(model.name)) == repr(model):
+            p = p.replace(blade_model=model.name)
         return PeriodicTrim(
             p,
             "air" if self.free_body else "clamped",

@@ -222,3 +222,14 @@ def test_damping_converges_with_inflow_states():
     print(f"lag regressive real part with 3, 6, 10 inflow states: {values}")
     assert abs(values[2] - values[1]) < abs(values[1] - values[0])
     assert all(v > 0 for v in values)  # unstable for every truncation (the paper's claim)
+
+
+def test_loads_of_a_trim_with_a_blade_model_argument():
+    # a trim computed with blade_model= (not the parameter) carries the model in its
+    # parameters, so its loads are rebuilt with the same blade
+    trim = propulsive_trim(
+        RotorBodyParameters(advance_ratio=0.2), steps=64, blade_model="elastic-hinged"
+    )
+    assert trim.params.blade_model == "elastic-hinged"
+    loads = root_loads(trim)
+    assert loads.flap_angle.shape == (64, 3) and np.all(np.isfinite(loads.flap_root_moment))

@@ -71,7 +71,9 @@ def _mode_case(stiffness: float, aerodynamics: bool):
         p = RotorBodyParameters(
             lock_number=0.0, interblade_stiffness=stiffness, interblade_damping=damping
         )
-        analytic = mbc_modes(RotorBodySystem(p, "ground", blade_model=model))
+        # the exact ordering, as with aerodynamics (one derivation; about the zero state the
+        # eps2 ordering's linearisation is the same)
+        analytic = mbc_modes(RotorBodySystem(p, "ground", blade_model=model, ordering="exact"))
         chain = multiblade_exponents(p, _chain_data(MODES), 40, "ground")
     rows = []
     for mode in analytic.modes:
