@@ -159,7 +159,10 @@ class BladeModeBasis:
             ),
             element_overrides=(),
         )
-        lin = RotorBodySystem(isolated, "clamped", blade_model=system.model).linearize()
+        # the system's own ordering (one derivation; about the zero state both are the same)
+        lin = RotorBodySystem(
+            isolated, "clamped", blade_model=system.model, ordering=system.generated.ordering
+        ).linearize()
         nd = len(kinds)
         mass, stiffness = lin.mass[:nd, :nd], lin.stiffness[:nd, :nd]
         values, vectors = eig(stiffness, mass)

@@ -300,6 +300,11 @@ def hover_exponents(
 
     if params.lock_number <= 0.0:
         raise ValueError(f"parameter lock_number={params.lock_number!r}: valid range is > 0")
+    if params.advance_ratio != 0.0:
+        raise ValueError(
+            f"parameter advance_ratio={params.advance_ratio!r}: the chains' equilibrium is "
+            "the hover's (valid: 0)"
+        )
     inputs = FlightInputs(
         float(collective),
         0.0,

@@ -643,6 +643,12 @@ def test_segmented_multiblade_route_refuses_periodic_rotors():
         multiblade_exponents(VACUUM.replace(n_blades=2), _hinged_data(1), 10, "ground")
     with pytest.raises(ValueError, match="lock_number"):
         multiblade_exponents(RotorBodyParameters(), _hinged_data(1), 10, "ground")
+    from multibody.flexible_blade import hover_exponents
+
+    with pytest.raises(ValueError, match="advance_ratio"):
+        hover_exponents(RotorBodyParameters(advance_ratio=0.1), _hinged_data(1), 0.1, 0.05)
+    with pytest.raises(ValueError, match="lock_number"):
+        hover_exponents(VACUUM, _hinged_data(1), 0.1, 0.05)
 
 
 def _ancf_errors(elements, steps_per_rev=400, hinge_offset=0.0):
