@@ -168,15 +168,16 @@ class AeroelasticSystem:
     ) -> None:
         if inflow not in INFLOW_MODELS:
             raise ValueError(f"inflow={inflow!r} is unknown: valid are {', '.join(INFLOW_MODELS)}")
-        couplings = [params.blade(k + 1).flap_lag_coupling for k in range(params.n_blades)]
-        if any(c != 0.0 for c in couplings):
-            # R_e acts through the blade pitch at the root (Ormiston-Hodges), which the
-            # structure takes at zero pitch: refused rather than silently without effect
+        if params.pitch_lag_coupling != 0.0 and any(
+            params.blade(k + 1).flap_lag_coupling != 0.0 for k in range(params.n_blades)
+        ):
+            # the root springs turn with the control pitch (structural_pitch); the lead angle's
+            # pitch from pitch-lag coupling would make them depend on the state: not modelled
             raise ParameterError(
-                "flap_lag_coupling",
-                next(c for c in couplings if c != 0.0),
-                "0 with aerodynamics (the trimmed pitch does not reach the root springs yet; "
-                "in vacuo, at zero pitch, R_e has no effect)",
+                "pitch_lag_coupling",
+                params.pitch_lag_coupling,
+                "0 with structural flap-lag coupling (flap_lag_coupling != 0): the root springs "
+                "turn with the control pitch only",
             )
         self.params = params
         self.structure = RotorBodySystem(params, condition, blade_model, ordering)
@@ -276,6 +277,15 @@ class AeroelasticSystem:
             blades.rotor_force.sum(axis=-2),
         )
 
+    def structural_pitch(self, tau, controls: Controls) -> np.ndarray:
+        """The blades' control pitch at the times tau, (..., Nb) rad: the pitch at which the
+        root springs are taken (structural flap-lag coupling R_e, Ormiston & Hodges, NASA TN
+        D-6753, 1972: the springs outboard of the pitch bearing turn with the whole pitch,
+        collective and cyclic). The pitch-lag coupling's part is excluded (refused together
+        with R_e). Controls may carry a batch, broadcasting against tau's axes."""
+        psi = self.structure.azimuths(np.asarray(tau, dtype=float))
+        return control_pitch(controls, psi)
+
     def _pitch_lag(self, q):
         """Each blade's pitch change from pitch-lag coupling, K_pxi x its lead angle
         (``pitch_lag_coupling``; the blade model's lag_angle_weights), (..., Nb) rad."""
@@ -301,12 +311,9 @@ class AeroelasticSystem:
         lam = self._inflow(states, psi, uniform_inflow)  # (..., Nb, P)
         free = np.array([p.advance_ratio, 0.0, 0.0])
         air = free - lam[..., None] * shaft[..., None, None, :]
-        theta = (
-            np.asarray(controls.collective)[..., None]
-            + np.asarray(controls.cos_cyclic)[..., None] * np.cos(psi)
-            + np.asarray(controls.sin_cyclic)[..., None] * np.sin(psi)
-            + pitch_change
-        )[..., None] * np.ones_like(self.quadrature.stations)
+        theta = (control_pitch(controls, psi) + pitch_change)[..., None] * np.ones_like(
+            self.quadrature.stations
+        )
         forces, lift, section_force = generalized_forces(
             axes,
             velocity,
@@ -467,7 +474,7 @@ class AeroelasticSystem:
 
         def residual(u):
             q, controls, states = unpack(u)
-            structural = s.residual(0.0, q, zero, zero)
+            structural = s.residual(0.0, q, zero, zero, self.structural_pitch(0.0, controls))
             a = self.loads(0.0, q, zero, states, controls, lam)
             q_aero, tau_c, tau_s, ct = a.generalized, a.tau_cos, a.tau_sin, a.thrust
             eq = structural - q_aero
@@ -542,7 +549,7 @@ class AeroelasticSystem:
         flow = self._trim_flow(trim)
         lam = flow.uniform_inflow
         q0, qd0, qdd0, states0 = self.trim_state(trim, tau)
-        structural = s.linearize(tau, q0, qd0, qdd0)
+        structural = s.linearize(tau, q0, qd0, qdd0, self.structural_pitch(tau, trim.controls))
         step = 1e-30
         blade_index = np.arange(nb) * nd
         body = n - nb * nd
@@ -645,6 +652,16 @@ class AeroelasticSystem:
         if ns:
             a[:, 2 * n :, :] = -np.linalg.solve(self.inflow_mass(), inflow_rows)
         return a
+
+
+def control_pitch(controls: Controls, psi) -> np.ndarray:
+    """theta = theta_0 + theta_1c cos psi + theta_1s sin psi at the blade azimuths psi
+    (..., Nb); the controls' own axes (a batch) lead."""
+    return (
+        np.asarray(controls.collective)[..., None]
+        + np.asarray(controls.cos_cyclic)[..., None] * np.cos(psi)
+        + np.asarray(controls.sin_cyclic)[..., None] * np.sin(psi)
+    )
 
 
 def _trigonometric(samples: np.ndarray, period: float, tau: np.ndarray):

@@ -4,7 +4,7 @@ Normalisation (CONVENTIONS.md): moments per I_b Omega^2; the interblade element 
 rho pi R^4 Omega^2 (the paper's) = (a sigma / (Nb gamma)) times the force per I_b Omega^2 / R.
 
 * Root moments of blade k (the rigid blade's hinge springs and dampers, Ormiston-Hodges
-  coupling included): ``M_beta = K_bb beta + K_bx xi + C_beta beta'``,
+  coupling at the blade's control pitch included): ``M_beta = K_bb beta + K_bx xi + C_beta beta'``,
   ``M_xi = K_bx beta + K_xx xi + C_xi xi'``; a clamped elastic blade's are its root bending
   moments by force summation (:func:`bending_moments` at the root).
 * Element k (blades k and k + 1): ``F = K_IB (L - L0) + C_IB L'`` on the exact pin distance,
@@ -64,9 +64,10 @@ def root_loads(trim: PeriodicTrim) -> RotorLoads:
     nb, nd = s.n_blades, s.blade_dofs
     names, model = s.model.dof_names, s.model
     if {"beta", "xi"} <= set(names) and "K_bb" in model.parameter_names:
-        k_b, k_bx, k_x, c_b, c_x = (
-            s._values(p.blade(1), model)[n] for n in ("K_bb", "K_bx", "K_xx", "C_b", "C_x")
-        )
+        # the root springs at blade 1's control pitch over the revolution (R_e turns them)
+        pitch = system.structural_pitch(trim.azimuth, trim.controls)[:, 0]
+        values = s._values(p.blade(1), model, pitch)
+        k_b, k_bx, k_x, c_b, c_x = (values[n] for n in ("K_bb", "K_bx", "K_xx", "C_b", "C_x"))
         ib, ix = names.index("beta"), names.index("xi")
         beta, xi = trim.q[:, ib : nb * nd : nd], trim.q[:, ix : nb * nd : nd]
         beta_d, xi_d = trim.qd[:, ib], trim.qd[:, ix]

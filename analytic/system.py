@@ -82,6 +82,12 @@ class RotorBodySystem:
         None: ``params.blade_model``.
     ordering : {"eps2", "exact"}
         The paper's second-order equations or the unordered ones.
+    collective_pitch : float
+        Blade pitch (rad) at which the root springs are taken where a call gives no ``pitch``.
+        It matters only for a blade whose structure turns with the pitch: structural flap-lag
+        coupling ``flap_lag_coupling`` R_e != 0 (Ormiston & Hodges, NASA TN D-6753, 1972);
+        at zero pitch R_e has no effect. With aerodynamics the trim's control pitch is
+        passed per call instead (:mod:`analytic.aeroelastic`).
     """
 
     def __init__(
@@ -90,12 +96,18 @@ class RotorBodySystem:
         condition: Condition = "ground",
         blade_model: str | BladeModel | None = None,
         ordering: str = "eps2",
+        collective_pitch: float = 0.0,
     ) -> None:
         if condition not in CONDITIONS:
             raise ValueError(
                 f"condition={condition!r} is unknown: valid are {', '.join(CONDITIONS)}"
             )
+        if not math.isfinite(collective_pitch) or abs(collective_pitch) >= math.pi / 2:
+            raise ValueError(
+                f"collective_pitch={collective_pitch!r} rad: valid range is |pitch| < pi/2"
+            )
         self.params = params
+        self.collective_pitch = float(collective_pitch)
         self.condition = condition
         if blade_model is None:
             blade_model = params.blade_model
@@ -119,9 +131,10 @@ class RotorBodySystem:
 
     # -------------------------------------------------------------------- parameters
     @staticmethod
-    def _values(p: RotorBodyParameters, model) -> dict[str, float]:
-        """Every symbolic parameter's value for one blade's or element's view ``p``."""
-        values = dict(zip(model.parameter_names, model.parameter_values(p), strict=True))
+    def _values(p: RotorBodyParameters, model, pitch=0.0) -> dict[str, float]:
+        """Every symbolic parameter's value for one blade's or element's view ``p`` (the blade
+        model's at blade pitch ``pitch``)."""
+        values = dict(zip(model.parameter_names, model.parameter_values(p, pitch), strict=True))
         values.update(h_f=p.hub_height, X_cg=p.cg_offset, Omega_R=p.rotor_speed)
         values.update(
             h=p.interblade_attachment,
@@ -164,7 +177,8 @@ class RotorBodySystem:
             views = [p.element(k + 1) for k in range(p.n_elements)]
         else:
             views = [p]
-        rows = [self._values(view, self.model) for view in views]
+        pitch = self.collective_pitch if component in ("blade", "blade_hub") else 0.0
+        rows = [self._values(view, self.model, pitch) for view in views]
         if self.condition == "air":  # in flight the ground springs and dampers are absent
             for row in rows:
                 row.update(K_p=0.0, K_r=0.0, C_p=0.0, C_r=0.0)
@@ -223,11 +237,53 @@ class RotorBodySystem:
             active.append((names["body"], self._parameters(names["body"])))
         return active
 
+    @cached_property
+    def _pitch_dependent(self) -> frozenset[str]:
+        """The blade parameters whose values turn with the blade pitch (none without
+        structural flap-lag coupling), found by evaluating each blade's at two pitches."""
+        changed: set[str] = set()
+        for k in range(self.n_blades):
+            view = self.params.blade(k + 1)
+            flat, pitched = self._values(view, self.model), self._values(view, self.model, 0.3)
+            changed |= {n for n in flat if np.any(np.asarray(flat[n]) != pitched[n])}
+        return frozenset(changed)
+
+    def _pitched(self, name: str, par: tuple, pitch) -> tuple:
+        """Component ``name``'s parameter arrays at the blades' pitch ``pitch`` (..., Nb), rad:
+        ``par`` itself unless it is the blade component and the blade model turns with the
+        pitch (:attr:`_pitch_dependent`); then those parameters are (..., Nb) arrays."""
+        if pitch is None or name != self.components["blade"]:
+            return par
+        pitch = np.asarray(pitch, dtype=float)
+        if pitch.shape[-1:] != (self.n_blades,) or not np.all(np.isfinite(pitch)):
+            raise ValueError(
+                f"pitch of shape {pitch.shape}: valid is finite, one value per blade (..., "
+                f"{self.n_blades}), rad"
+            )
+        if not self._pitch_dependent:
+            return par
+        if self.params.is_isotropic:  # one vectorised call for every blade and instant
+            values = self._values(self.params, self.model, pitch)
+        else:
+            rows = [
+                self._values(self.params.blade(k + 1), self.model, pitch[..., k])
+                for k in range(self.n_blades)
+            ]
+            values = {n: np.stack([row[n] for row in rows], axis=-1) for n in rows[0]}
+        return tuple(
+            np.asarray(values[n], dtype=float) * np.ones(pitch.shape)
+            if n in self._pitch_dependent
+            else array
+            for n, array in zip(self.generated.parameters(name), par, strict=True)
+        )
+
     # ------------------------------------------------------------------ evaluation
-    def residual(self, tau, q, qd, qdd) -> np.ndarray:
+    def residual(self, tau, q, qd, qdd, pitch=None) -> np.ndarray:
         """F(tau, q, q', q''), shape (..., n_dofs); zero on a solution of the equations.
 
-        ``tau`` broadcasts against the leading axes of the states.
+        ``tau`` broadcasts against the leading axes of the states. ``pitch``: the blades'
+        pitch angles (..., Nb) rad broadcasting against them, at which the root springs are
+        taken (structural flap-lag coupling); None: ``collective_pitch``.
         """
         q, qd, qdd = (np.asarray(v) for v in (q, qd, qdd))
         batch = np.broadcast_shapes(q.shape[:-1], qd.shape[:-1], qdd.shape[:-1], np.shape(tau))
@@ -237,6 +293,7 @@ class RotorBodySystem:
         spacing = 2.0 * math.pi / self.n_blades
         total = np.zeros((*batch, self.n_dofs + 1), dtype=dtype)  # last slot absorbs -1
         for name, par in self._active_components:
+            par = self._pitched(name, par, pitch)
             index, blade = self._layout[name]
             x = [v[..., index[:, j]] for v in extended for j in range(index.shape[1])]
             for argument in self.generated.arguments(name)[3 * index.shape[1] :]:
@@ -270,10 +327,11 @@ class RotorBodySystem:
         f = self.residual(tau[..., None], q[..., None, :], np.zeros(n), unit)  # (..., n + 1, n)
         return np.swapaxes(f[..., 1:, :] - f[..., :1, :], -1, -2)
 
-    def linearize(self, tau=0.0, q=None, qd=None, qdd=None) -> LinearSystem:
+    def linearize(self, tau=0.0, q=None, qd=None, qdd=None, pitch=None) -> LinearSystem:
         """Mass, damping and stiffness matrices about a state (the zero state by default).
 
-        ``tau`` may be an array of k times: the matrices then have shape (k, n, n). Each
+        ``tau`` may be an array of k times: the matrices then have shape (k, n, n); ``pitch``
+        as in :meth:`residual`, (k, Nb) or (Nb,) (the pitch is an input, not a state). Each
         component is differentiated by the complex step in its own 3 n_c arguments only (all
         perturbations in one vectorised call) and its Jacobian scattered into the system's.
         """
@@ -287,6 +345,7 @@ class RotorBodySystem:
         psi = self.azimuths(tau)
         total = np.zeros((*batch, 3, (n + 1) * (n + 1)))
         for name, par in self._active_components:
+            par = self._pitched(name, par, pitch)
             if steady and self.generated.jacobian(name) is not None:
                 self._add_zero_state_jacobian(total, name, par, psi)
             elif steady and "psi" not in self.generated.arguments(name):
@@ -377,6 +436,7 @@ class RotorBodySystem:
         for a, (v, j) in enumerate((v, j) for v in extended for j in range(nc)):
             x.append(v[..., None, index[:, j]] + kick[:, a, None])  # (..., P, rows)
         x += self._inputs(name, perturbations, psi, blade, axis=(None,))
+        par = tuple(np.expand_dims(v, -2) if np.ndim(v) > 1 else v for v in par)  # (.., 1, rows)
         out = np.zeros((*batch, perturbations, rows, nc), dtype=complex)
         self.generated.function(name)(out, x, par)
         jac = out.imag.reshape(*batch, 3, nc, rows, nc) / _STEP  # (.., kind, col, row, eq)

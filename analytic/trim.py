@@ -113,7 +113,8 @@ class _Marcher:
         nb = self.nb_dofs
         unit = np.zeros((nb + 1, self.n))
         unit[1:, :nb] = np.eye(nb)
-        f = s.residual(tau, q[..., None, :], qd[..., None, :], unit)  # (..., nb + 1, n)
+        pitch = system.structural_pitch(tau, controls)[..., None, :]  # the root springs'
+        f = s.residual(tau, q[..., None, :], qd[..., None, :], unit, pitch)  # (..., nb + 1, n)
         f0 = f[..., 0, :]
         mass = np.swapaxes(f[..., 1:, :nb] - f0[..., None, :nb], -1, -2)  # (..., nb, nb)
         qdd_b = np.linalg.solve(mass, (q_aero - f0)[..., :nb, None])[..., 0]

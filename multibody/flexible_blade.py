@@ -179,13 +179,15 @@ def multiblade_exponents(
     segments: int = 40,
     condition: str = "ground",
     scales: Scales = DEFAULT_SCALES,
+    structural_pitch: float = 0.0,
 ) -> np.ndarray:
     """Characteristic exponents (per rev, Im >= 0, sorted) of the rotor-body system with every
     blade a segment chain, in vacuo, from Exudyn's linearisation at two hub azimuths put in
     multiblade coordinates (:func:`multibody.multiblade.fixed_frame`: each of a chain's 2N
     joint coordinates its own multiblade family). Raises
     :class:`~multibody.multiblade.NotTimeInvariantError` for a rotor that needs Floquet
-    (Nb = 2 on a moving body)."""
+    (Nb = 2 on a moving body). ``structural_pitch``: the pitch every joint of a chain with
+    ``flap_lag_coupling`` 1 turns with (:func:`multibody.tree.build_tree`)."""
     from multibody.multiblade import PROBE_AZIMUTH, fixed_frame, invariant_exponents
     from multibody.tree import build_tree
 
@@ -193,7 +195,14 @@ def multiblade_exponents(
     nb, p = params.n_blades, params.replace(blade_model="rigid")
     frames = []
     for azimuth in (0.0, PROBE_AZIMUTH):
-        model = build_tree(p, condition, scales, azimuth, segmented=(blade, segments))
+        model = build_tree(
+            p,
+            condition,
+            scales,
+            azimuth,
+            segmented=(blade, segments),
+            structural_pitch=structural_pitch,
+        )
         mass, damping, stiffness = _tree_matrices(model, azimuth)
         per_blade = len(model.chains[0])
         frames.append(

@@ -147,19 +147,25 @@ def multiblade_modes(
     condition: str = "ground",
     scales: Scales = DEFAULT_SCALES,
     linearization=None,
+    structural_pitch: float = 0.0,
 ) -> MultibodyModes:
     """Eigen-solution of the tree's linearisation in multiblade coordinates (module docstring).
 
     ``linearization(azimuth)``: the :class:`~multibody.tree.LinearizedModel` at a hub azimuth;
     default the tree in vacuo (:func:`multibody.tree.linearize`), or with aerodynamics about
     the hover trim (:func:`multibody.flight.linearize_with_aerodynamics`).
+    ``structural_pitch``: the pitch the hinges of a blade with ``flap_lag_coupling`` 1 turn
+    with (:func:`multibody.tree.build_tree`), for the default linearisation.
 
     Raises :class:`NotTimeInvariantError` when the multiblade matrices at a second azimuth
     differ (anisotropic rotors, Nb = 2 with a moving body): route (b), Floquet, applies there.
     """
     nb = params.n_blades
     if linearization is None:
-        linearization = lambda psi: linearize(params, condition, psi, scales)  # noqa: E731
+
+        def linearization(psi):
+            return linearize(params, condition, psi, scales, structural_pitch)
+
     first, second = (
         fixed_frame(lin.mass, lin.damping, lin.stiffness, lin.azimuth, nb, params.rotor_speed)
         for lin in (linearization(psi) for psi in (0.0, PROBE_AZIMUTH))

@@ -105,6 +105,7 @@ class TreeModel:
     lag: tuple[int, ...]
     body: tuple[tuple[int, str, float], ...]
     user_functions: tuple = ()  # kept alive while Exudyn holds them
+    hinge_pitch: tuple[float, ...] = ()  # per blade, the angle its hinges turn about the span
     chain_flaps: tuple[int, ...] = ()  # every flap link of segmented (elastic) blades
     chains: tuple[tuple[int, ...], ...] = ()  # per segmented blade its coordinates, root out
     n_coordinates: int = 0  # the tree's coordinates, if more than the rigid blades' (chains)
@@ -115,9 +116,14 @@ class TreeModel:
         n_shared = 2 * nb + len(self.body)
         n_tree = max(self.n_coordinates, len(self.flap) + len(self.lag) + 1 + len(self.body))
         s = np.zeros((n_tree, n_shared))
+        pitch = self.hinge_pitch or (0.0,) * nb
         for k in range(nb):
-            s[self.flap[k], 2 * k] = -1.0  # the tree's flap rotation is about +y: -beta
-            s[self.lag[k], 2 * k + 1] = 1.0
+            # the hinges' small rotation (0, phi_flap, phi_lag) about axes turned by the pitch
+            # theta about the span is R_x(-theta) (0, -beta, xi) (the tree's flap rotation is
+            # about +y: -beta at zero pitch)
+            c, sn = math.cos(pitch[k]), math.sin(pitch[k])
+            s[self.flap[k], 2 * k], s[self.flap[k], 2 * k + 1] = -c, sn
+            s[self.lag[k], 2 * k], s[self.lag[k], 2 * k + 1] = sn, c
         for j, (index, _, factor) in enumerate(self.body):
             s[index, 2 * nb + j] = factor
         return s
@@ -135,11 +141,19 @@ def _check(params: RotorBodyParameters, condition: str) -> None:
             f"condition={condition!r} is unknown for the multibody model: valid are "
             f"{', '.join(CONDITIONS)}"
         )
-    if params.flap_lag_coupling != 0.0:
-        raise ValueError(
-            f"parameter flap_lag_coupling={params.flap_lag_coupling!r}: the multibody model has "
-            "uncoupled root springs only (valid: 0)"
-        )
+    for k in range(params.n_blades):
+        coupling = params.blade(k + 1).flap_lag_coupling
+        if coupling not in (0.0, 1.0):
+            raise ValueError(
+                f"parameter flap_lag_coupling={coupling!r}: the multibody model turns its "
+                "hinges with the pitch as a whole or not at all (valid: 0 or 1)"
+            )
+        if coupling != 0.0 and params.lock_number != 0.0:
+            raise ValueError(
+                f"parameter flap_lag_coupling={coupling!r} with lock_number="
+                f"{params.lock_number!r}: the multibody model's pitched hinges are in vacuo "
+                "only (valid: flap_lag_coupling 0 with aerodynamics, or lock_number 0)"
+            )
     if params.pitch_lag_coupling != 0.0:
         raise ValueError(
             f"parameter pitch_lag_coupling={params.pitch_lag_coupling!r}: the multibody model's "
@@ -160,8 +174,14 @@ def build_tree(
     rates: np.ndarray | None = None,
     displacements: np.ndarray | None = None,
     segmented=None,
+    structural_pitch: float = 0.0,
 ) -> TreeModel:
     """Assemble the kinematic tree at hub azimuth ``azimuth`` (rad), rotating at Omega_R.
+
+    ``structural_pitch`` (rad): the blade pitch of a blade with ``flap_lag_coupling`` 1, whose
+    flap and lag hinges (and a segmented blade's bending joints) then turn with it about the
+    span: the geometric form of Ormiston & Hodges' structural coupling R_e = 1 (NASA TN
+    D-6753, 1972), in vacuo (the analytic model's ``collective_pitch``).
 
     ``displacements`` / ``rates``: optional initial shared coordinates (rad) and their rates
     (per Omega), in the order of :class:`LinearizedModel`. ``segmented``: a pair
@@ -171,6 +191,14 @@ def build_tree(
     use its eigenvalues: :func:`multibody.flexible_blade.coupled_eigenvalues`).
     """
     _check(params, condition)
+    if not math.isfinite(structural_pitch) or abs(structural_pitch) >= math.pi / 2:
+        raise ValueError(
+            f"structural_pitch={structural_pitch!r} rad: valid range is |pitch| < pi/2"
+        )
+    hinge_pitch = tuple(
+        params.blade(k + 1).flap_lag_coupling * float(structural_pitch)
+        for k in range(params.n_blades)
+    )
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
     radius, omega, inertia = scales.radius, scales.rotor_speed, scales.flap_inertia
@@ -268,7 +296,7 @@ def build_tree(
         if segmented is not None:
             from multibody.flexible_blade import add_chain
 
-            turn = _rotation_z(2.0 * math.pi * k / nb)
+            turn = _rotation_z(2.0 * math.pi * k / nb) @ _rotation_x(hinge_pitch[k])
             first = len(links)
             root_lag, root_flap, pin, chain = add_chain(add, hub, turn, b, scales, *segmented)
             chains.append(tuple(range(first, len(links))))
@@ -277,6 +305,13 @@ def build_tree(
             pins.append(pin)
             chain_flaps += chain
             continue
+        if hinge_pitch[k] != 0.0 and (b.flap_root_damping or b.lag_root_damping):
+            raise ValueError(
+                f"blade {k + 1}: root dampers (flap {b.flap_root_damping:.4g}, lag "
+                f"{b.lag_root_damping:.4g}) with structural_pitch={structural_pitch!r} and "
+                "flap_lag_coupling 1: the pitched hinges would turn the dampers, the analytic "
+                "model's stay on the unpitched axes (valid: zero root damping, or zero pitch)"
+            )
         mass = b.effective_blade_mass * scales.mass
         centre = b.effective_blade_first_moment * inertia / radius / mass  # S / M
         about_centre = inertia - mass * centre**2
@@ -286,7 +321,7 @@ def build_tree(
             add(
                 exu.JointType.RevoluteZ,
                 hub,
-                turn,
+                turn @ _rotation_x(hinge_pitch[k]),  # the hinges turned with the pitch
                 turn @ [b.hinge_offset * radius, 0, 0],
                 b.lag_root_stiffness * scales.moment,
                 b.lag_root_damping * scales.rotational_damping,
@@ -311,7 +346,7 @@ def build_tree(
     model_shell = TreeModel(
         sc, mbs, params, condition, scales, -1, -1, hub, tuple(flaps), tuple(lags), tuple(body)
     )
-    model_shell.n_coordinates = n
+    model_shell.n_coordinates, model_shell.hinge_pitch = n, hinge_pitch
     s = model_shell.to_shared()
     if displacements is not None:
         q0 += s @ np.asarray(displacements, dtype=float)
@@ -350,6 +385,7 @@ def build_tree(
         sc, mbs, params, condition, scales, tree, node, hub, tuple(flaps), tuple(lags), tuple(body)
     )
     model.chain_flaps, model.n_coordinates = tuple(chain_flaps), n
+    model.hinge_pitch = hinge_pitch
     model.chains = tuple(chains)
     if any(params.element(k + 1).interblade_mass > 0.0 for k in range(params.n_elements)):
         # the elements' rods act on the tree's coordinates (multibody.element_mass)
@@ -416,22 +452,30 @@ def _rotation_z(angle: float) -> np.ndarray:
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
+def _rotation_x(angle: float) -> np.ndarray:
+    c, s = math.cos(angle), math.sin(angle)
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+
+
 def linearize(
     params: RotorBodyParameters,
     condition: str = "ground",
     azimuth: float = 0.0,
     scales: Scales = DEFAULT_SCALES,
+    structural_pitch: float = 0.0,
 ) -> LinearizedModel:
     """M, D, K of the tree about the steady rotating state at hub azimuth ``azimuth`` (rad),
     the hub coordinate removed (its speed is prescribed), in the shared coordinates and the
     paper's normalisation (:class:`LinearizedModel`). In vacuo; with aerodynamics see
-    :func:`multibody.flight.linearize_with_aerodynamics`."""
+    :func:`multibody.flight.linearize_with_aerodynamics`. ``structural_pitch``: as in
+    :func:`build_tree`."""
     if params.lock_number != 0.0:
         raise ValueError(
             f"parameter lock_number={params.lock_number!r}: the tree alone is linearised in "
             "vacuo (valid: 0); with aerodynamics use multibody.flight.linearize_with_aerodynamics"
         )
-    return linearized(build_tree(params, condition, scales, azimuth), azimuth)
+    model = build_tree(params, condition, scales, azimuth, structural_pitch=structural_pitch)
+    return linearized(model, azimuth)
 
 
 def linearized(model: TreeModel, azimuth: float) -> LinearizedModel:

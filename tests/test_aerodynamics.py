@@ -252,16 +252,3 @@ def test_pitch_lag_coupling_enters_the_hover_trim():
     assert coupled.controls.collective + 0.3 * xi0 == pytest.approx(
         plain.controls.collective, abs=1e-11
     )
-
-
-def test_structural_coupling_without_the_pitch_is_refused():
-    # R_e couples flap and lag through the blade pitch at the root (Ormiston-Hodges), which
-    # the structure takes at zero pitch: with aerodynamics it is refused, naming the parameter
-    from analytic.params import ParameterError
-
-    for p in (
-        BASE.replace(flap_lag_coupling=0.5),
-        BASE.with_overrides(["blade[2].flap_lag_coupling=1"]),
-    ):
-        with pytest.raises(ParameterError, match="flap_lag_coupling"):
-            AeroelasticSystem(p, "ground")

@@ -742,3 +742,70 @@ def test_segmented_exudyn_rotor_hover_modes_with_thrust_agree(interblade):
     nearest = chain.exponents[np.argmin(np.abs(chain.exponents - lag_regressive.eigenvalue))]
     assert nearest.real == pytest.approx(lag_regressive.real, abs=3e-5)
     assert (lag_regressive.real > 0.04) == (interblade == 0.0)  # unstable without elements
+
+
+@pytest.mark.parametrize("condition", ["clamped", "ground"])
+def test_pitched_hinges_are_the_ormiston_hodges_springs(condition):
+    # Structural flap-lag coupling R_e = 1 two ways: the analytic blade's root springs turned
+    # by the pitch in closed form (Ormiston & Hodges, NASA TN D-6753, 1972: K = Q^T K_0 Q),
+    # and Exudyn's hinges themselves turned by the pitch about the span (geometry, no formula).
+    # Their linearised rotor-body matrices agree to the tree's differentiation error, with a
+    # flap-lag stiffness K_bx = 0.047 at 0.3 rad (root dampers zero: the pitched hinges would
+    # turn them, the analytic ones stay put).
+    p = VACUUM.replace(
+        flap_frequency=1.15,
+        lag_frequency=0.7,
+        flap_lag_coupling=1.0,
+        interblade_stiffness=0.6,
+        interblade_damping=0.03,
+    )
+    theta = 0.3
+    analytic = RotorBodySystem(p, condition, ordering="exact", collective_pitch=theta)
+    for psi in (0.0, 1.1):
+        mb = linearize(p, condition, psi, structural_pitch=theta)
+        an = analytic.linearize(psi / p.rotor_speed)
+        assert abs(an.stiffness[0, 1]) > 0.04  # the coupling is there to be found
+        np.testing.assert_allclose(mb.mass, an.mass, atol=1e-12)
+        np.testing.assert_allclose(mb.damping, an.damping, atol=2e-7)
+        np.testing.assert_allclose(mb.stiffness, an.stiffness, atol=2e-7)
+
+
+def test_pitched_segmented_blades_agree_with_the_elastic_blade():
+    # The elastic hinged blade with R_e = 1 (its bending axes and hinge springs turned by the
+    # pitch) against Exudyn's chains whose every joint turns with the pitch: ground, Nb = 3,
+    # every mode below 2.5 per rev within the 2-mode truncation of the uncoupled case
+    # (measured <= 1.4e-5), while the pitch moves them by far more (lag collective 0.35 ->
+    # 0.34745, the ground resonance's growth 0.04088 -> 0.04211 per rev)
+    from analytic.blades.elastic_hinged import hinged_variant
+    from analytic.modes import mbc_modes
+    from multibody.flexible_blade import multiblade_exponents
+
+    p = VACUUM.replace(flap_lag_coupling=1.0)
+    model = hinged_variant(2)((3.0, 5.0))
+    theta = 0.3
+    analytic = mbc_modes(RotorBodySystem(p, "ground", blade_model=model, collective_pitch=theta))
+    flat = mbc_modes(RotorBodySystem(p, "ground", blade_model=model))
+    chain = multiblade_exponents(p, _hinged_data(2), 40, "ground", structural_pitch=theta)
+    compared = 0
+    for mode in analytic.modes:
+        if mode.frequency > 2.5:
+            continue
+        error = np.min(np.abs(chain - mode.eigenvalue))
+        print(f"{mode.label:18s} {mode.eigenvalue:.5f} error {error:.1e}")
+        assert error < 4e-5, mode.label
+        compared += 1
+    assert compared == 8
+    shift = abs(analytic["lag collective"].eigenvalue - flat["lag collective"].eigenvalue)
+    assert shift > 1e-3
+
+
+def test_pitched_hinges_refuse_what_they_cannot_represent():
+    coupled = VACUUM.replace(flap_lag_coupling=1.0)
+    from multibody.tree import build_tree
+
+    with pytest.raises(ValueError, match="flap_lag_coupling"):
+        build_tree(coupled.replace(lock_number=5.0), "clamped")  # in vacuo only
+    with pytest.raises(ValueError, match="root dampers"):
+        linearize(coupled.replace(lag_damping=0.02), "clamped", structural_pitch=0.2)
+    with pytest.raises(ValueError, match="structural_pitch"):
+        linearize(coupled, "clamped", structural_pitch=2.0)

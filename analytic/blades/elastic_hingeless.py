@@ -121,8 +121,15 @@ class RitzMatrices:
     tension: np.ndarray
 
 
+@cache
+def _legendre(points: int) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss-Legendre nodes and weights on [-1, 1], once per count (the numbers are asked
+    for at every evaluation of a pitch-dependent blade: computing them each time dominated)."""
+    return np.polynomial.legendre.leggauss(points)
+
+
 def _gauss(points: int, start: float, stop: float) -> tuple[np.ndarray, np.ndarray]:
-    nodes, weights = np.polynomial.legendre.leggauss(points)
+    nodes, weights = _legendre(points)
     half = 0.5 * (stop - start)
     return start + half * (nodes + 1.0), half * weights
 
