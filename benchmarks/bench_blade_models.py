@@ -1,8 +1,8 @@
 """Blade-model benchmarks (issue 7): derivation time and Floquet time per point.
 
 Run: ``python3 benchmarks/bench_blade_models.py``. For the rigid blade (the in-run baseline)
-and the elastic hingeless blade with 2 assumed modes (1 flap + 1 lag, ``elastic-1``) and 4
-(2 + 2, ``elastic``):
+and the elastic hingeless blade with 2 assumed modes (1 flap + 1 lag, ``elastic-1``), 4
+(2 + 2, ``elastic``) and 8 (4 + 4, ``elastic-4``):
 
 1. Derivation: the eps^2 equations of every component derived and printed into a fresh
    cache (a subprocess with an empty ``XDG_CACHE_HOME``), wall time.
@@ -30,7 +30,12 @@ from analytic.aeroelastic_modes import hover_modes, trim_floquet_modes  # noqa: 
 from analytic.params import RotorBodyParameters  # noqa: E402
 from analytic.trim import propulsive_trim  # noqa: E402
 
-MODELS = (("rigid", "rigid"), ("elastic-1", "elastic, 2 modes"), ("elastic", "elastic, 4 modes"))
+MODELS = (
+    ("rigid", "rigid"),
+    ("elastic-1", "elastic, 2 modes"),
+    ("elastic", "elastic, 4 modes"),
+    ("elastic-4", "elastic, 8 modes"),
+)
 ROOT = Path(__file__).resolve().parents[1]
 
 

@@ -109,8 +109,10 @@ def _nonrotating(bending, mass) -> float:
 
 def test_unattainable_frequencies_are_refused_with_the_valid_range():
     # A clamped blade cannot be softer in flap than its zero-stiffness (string) limit
-    with pytest.raises(ParameterError, match=r"flap_frequency=1.05 .* > 1\.07"):
+    with pytest.raises(ParameterError, match=r"flap_frequency=1.05 .* > 1\.07.*elastic-4"):
         get_blade_model("elastic").parameter_values(RotorBodyParameters())
+    # which 4 modes reach (the paper's soft rotor, flap 1.05 and lag 0.35 per rev)
+    assert len(get_blade_model("elastic-4").parameter_values(RotorBodyParameters())) > 0
     with pytest.raises(ParameterError, match="lag_damper"):
         get_blade_model("elastic").parameter_values(ELASTIC.replace(lag_damper=0.1))
     with pytest.raises(ValueError, match="1..8"):

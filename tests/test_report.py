@@ -115,3 +115,31 @@ def test_report_with_another_blade_model(tmp_path):
     bad = ["report", "--quick", "--out", str(out), "--set"]
     assert main([*bad, "lock_number=3"]) == 2
     assert main([*bad, "blade_model=wooden"]) == 2
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "model, only",
+    [("elastic-hinged", None), ("elastic-4", "fig14")],
+)
+def test_paper_figures_with_the_elastic_blades(tmp_path, model, only):
+    # Every paper figure with the hinged elastic blade (measured: the whole quick report in
+    # 8 min 17 s, 37 claim rows: 30 reproduced, 7 partly, the multibody section skipped), and
+    # a figure with the clamped hingeless blade, which needs 4 assumed modes to reach the
+    # paper's soft rotor (flap 1.05 and lag 0.35 per rev are below the 2-mode blade's
+    # zero-stiffness frequencies, 1.0726 and 0.388: `elastic` is refused, naming elastic-4)
+    out = tmp_path / model
+    args = ["report", "--quick", "--out", str(out), "--set", f"blade_model={model}"]
+    assert main(args + (["--only", only] if only else [])) == 0
+    manifest = json.loads((out / "manifest.json").read_text())
+    names = [only] if only else list(registry())
+    for name in names:
+        entry = manifest["figures"][name]
+        if "skipped" in entry:
+            assert entry["skipped"] == "rigid blade only"
+            continue
+        data = xr.load_dataset(out / "data" / f"{name}.nc", engine="scipy")
+        if getattr(registry()[name], "BASE", None) is not None:  # a paper figure's rotor
+            assert json.loads(data.attrs["parameters"])["blade_model"] == model
+    rows = json.loads((out / "claims.json").read_text())
+    assert rows and all(row["verdict"] in VERDICTS for row in rows)

@@ -133,7 +133,7 @@ class ElasticHingedBlade(ElasticHinglessBlade):
         import sympy as sp
 
         _, _, bending = self._split(q)
-        v, w, _, _, short = self._deflections(bending, station)
+        v, w, _, _, short = self._deflections(bending, station, p)
         return sp.Matrix([p["e"], 0, 0]) + self._hinge(q) * sp.Matrix([station - short, v, w])
 
     def section_axes(self, q, p, station):

@@ -208,7 +208,8 @@ def bending_stiffness(
             name,
             target,
             f"> {math.sqrt(max(floor, 0.0)):.4f} for this elastic blade (its first rotating "
-            "frequency with zero bending stiffness)",
+            "frequency with zero bending stiffness; more assumed modes lower it, e.g. "
+            "blade_model=elastic-4, and elastic-hinged has a root hinge)",
         )
 
     def gap(log_stiffness: float) -> float:
@@ -261,17 +262,40 @@ class ElasticHinglessBlade(BladeModel):
             *(f"K_vw_{i}_{j}" for i in range(1, n + 1) for j in range(1, n + 1)),
             *(f"C_ww_{i}_{j}" for i, j in pairs),
             *(f"C_vv_{i}_{j}" for i, j in pairs),
+            # the shapes and the foreshortening integrals at the quadrature stations, as
+            # numbers: the Ritz basis's polynomials in x_k would multiply every term of the
+            # derivation (8 coordinates: code too deep to compile; see _deflections)
+            *(f"phi_{k}_{j}" for k in range(1, cls.stations + 1) for j in range(1, n + 1)),
+            *(f"G_{k}_{i}_{j}" for k in range(1, cls.stations + 1) for i, j in pairs),
+            # the same at the interblade pins (the derivation's station symbol h)
+            *(f"phi_h_{j}" for j in range(1, n + 1)),
+            *(f"G_h_{i}_{j}" for i, j in pairs),
         )
 
     # ------------------------------------------------------------------ kinematics
-    def _deflections(self, q: Sequence[Coordinate], station):
-        """(v, w, v', w', foreshortening) at ``station`` r from the root (exact polynomials in
-        the shapes of :func:`modal_basis`)."""
+    def _deflections(self, q: Sequence[Coordinate], station, p=None):
+        """(v, w, v', w', foreshortening) at ``station`` r from the root: exact polynomials in
+        the shapes of :func:`modal_basis`, or at a quadrature station (the symbol ``x_k`` of
+        ``p``) or the interblade pins (``h``) its shape values ``phi_k_j`` and integrals
+        ``G_k_i_j`` (numbers in :meth:`parameter_values`; the slopes, not needed there, are
+        then None)."""
         import sympy as sp
 
         n = self.modes
-        c = [[sp.Rational(x) for x in row] for row in modal_basis(n)]
         a, b = [x.q for x in q[:n]], [x.q for x in q[n:]]
+        name = getattr(station, "name", "")
+        k = name.removeprefix("x_")
+        if p is not None and p.get(name) is station and f"phi_{k}_1" in p:
+            phi = [p[f"phi_{k}_{j}"] for j in range(1, n + 1)]
+            short = sp.Integer(0)
+            for i in range(n):
+                for j in range(n):
+                    lo, hi = min(i, j) + 1, max(i, j) + 1
+                    short += p[f"G_{k}_{lo}_{hi}"] * (a[i] * a[j] + b[i] * b[j])
+            w = sum(a[i] * phi[i] for i in range(n))
+            v = sum(b[i] * phi[i] for i in range(n))
+            return v, w, None, None, short
+        c = [[sp.Rational(x) for x in row] for row in modal_basis(n)]
         shape = [sum(c[i][k] * station ** (k + 2) for k in range(n)) for i in range(n)]
         slope = [sum(c[i][k] * (k + 2) * station ** (k + 1) for k in range(n)) for i in range(n)]
         w = sum(a[i] * shape[i] for i in range(n))
@@ -296,7 +320,7 @@ class ElasticHinglessBlade(BladeModel):
     def attachment_point(self, q, p, station):
         import sympy as sp
 
-        v, w, _, _, short = self._deflections(q, station)
+        v, w, _, _, short = self._deflections(q, station, p)
         return sp.Matrix([p["e"] + station - short, v, w])
 
     def section_axes(self, q, p, station):
@@ -392,7 +416,26 @@ class ElasticHinglessBlade(BladeModel):
             *(k_vw[i, j] for i, j in full),
             *(c_ww[i, j] for i, j in upper),
             *(c_vv[i, j] for i, j in upper),
+            *station_shapes(n, x),
+            *station_shapes(n, [params.interblade_attachment]),
         )
+
+
+def station_shapes(modes: int, stations: np.ndarray) -> list[float]:
+    """The shapes phi_j(x_k) and the foreshortening integrals G_ij(x_k) = int_0^x_k phi_i'
+    phi_j' / 2 (i <= j) at the stations, in the order of the ``phi_k_j``, ``G_k_i_j``
+    parameters (the same polynomials as :meth:`ElasticHinglessBlade._deflections`)."""
+    c = np.array(modal_basis(modes), dtype=float)
+    powers = np.arange(2, modes + 2)
+    phi = [c[j] @ x**powers for x in stations for j in range(modes)]
+    g = powers[:, None] * powers[None, :] / (2.0 * (powers[:, None] + powers[None, :] - 1))
+    integrals = [
+        c[i] @ (g * x ** (powers[:, None] + powers[None, :] - 1)) @ c[j]
+        for x in stations
+        for i in range(modes)
+        for j in range(i, modes)
+    ]
+    return [*phi, *integrals]
 
 
 def elastic_blade(modes: int) -> type[ElasticHinglessBlade]:

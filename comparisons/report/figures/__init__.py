@@ -11,6 +11,7 @@ MODULES = (
     "fig14",
     "cross_models",
     "cross_elastic",
+    "structural_coupling",
 )
 
 
