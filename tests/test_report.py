@@ -123,8 +123,9 @@ def test_report_with_another_blade_model(tmp_path):
     [("elastic-hinged", None), ("elastic-4", "fig14")],
 )
 def test_paper_figures_with_the_elastic_blades(tmp_path, model, only):
-    # Every paper figure with the hinged elastic blade (measured: the whole quick report in
-    # 8 min 17 s, 37 claim rows: 30 reproduced, 7 partly, the multibody section skipped), and
+    # Every paper figure with the hinged elastic blade (measured before the structural-coupling
+    # section: the whole quick report in 8 min 17 s, 37 claim rows: 30 reproduced, 7 partly,
+    # the multibody section skipped), and
     # a figure with the clamped hingeless blade, which needs 4 assumed modes to reach the
     # paper's soft rotor (flap 1.05 and lag 0.35 per rev are below the 2-mode blade's
     # zero-stiffness frequencies, 1.0726 and 0.388: `elastic` is refused, naming elastic-4)
