@@ -23,13 +23,14 @@ import numpy as np
 
 from analytic import mbc
 from analytic.aeroelastic import AeroelasticSystem, HoverTrim
+from analytic.floquet_modes import periodic_modes
 from analytic.modes import (
-    BladeModeBasis,
     ModeSet,
     PeriodicSystemError,
-    _content,
-    coordinates_and_labels,
     labelled_modes,
+    modal_content,
+    system_layout,
+    upper_eigenpairs,
 )
 
 
@@ -37,15 +38,11 @@ def _fixed_frame_system(system: AeroelasticSystem, trim: HoverTrim, tau: np.ndar
     s = system.structure
     n, ns = s.n_dofs, system.n_inflow
     lin, coupling, inflow_rows = system.linearize(trim, tau)
-    psi = s.azimuths(tau)
-    kinds, nbody, omega = s.model.dof_kinds, s.body_dofs, s.params.rotor_speed
-    t0 = mbc.transformation(psi, kinds, nbody, 0)
-    t1 = omega * mbc.transformation(psi, kinds, nbody, 1)
-    t2 = omega**2 * mbc.transformation(psi, kinds, nbody, 2)
-    inv = mbc.inverse_transformation(psi, kinds, nbody)
-    m, c, k = lin.mass, lin.damping, lin.stiffness
-    mt, ct, kt = inv @ m @ t0, inv @ (2 * m @ t1 + c @ t0), inv @ (m @ t2 + c @ t1 + k @ t0)
-    gt = inv @ coupling
+    transform = mbc.SecondOrderTransform.at(
+        s.azimuths(tau), s.model.dof_kinds, s.body_dofs, s.params.rotor_speed
+    )
+    mt, ct, kt = transform.matrices(lin.mass, lin.damping, lin.stiffness)
+    gt = transform.inverse @ coupling
     size = 2 * n + ns
     a = np.zeros((tau.size, size, size))
     a[:, :n, n : 2 * n] = np.eye(n)
@@ -56,10 +53,10 @@ def _fixed_frame_system(system: AeroelasticSystem, trim: HoverTrim, tau: np.ndar
             inflow_rows[..., n : 2 * n],
             inflow_rows[..., 2 * n :],
         )
+        t0, t1 = transform.t0, transform.t1
         rows = np.concatenate([r_q @ t0 + r_qd @ t1, r_qd @ t0, r_s], axis=-1)
         a[:, 2 * n :, :] = -np.linalg.solve(system.inflow_mass(), rows)
-    energy = np.swapaxes(t0, -1, -2) @ m @ t0
-    return a, energy
+    return a, transform.energy_weights(lin.mass)
 
 
 def hover_modes(system: AeroelasticSystem, trim: HoverTrim | None = None) -> ModeSet:
@@ -67,7 +64,7 @@ def hover_modes(system: AeroelasticSystem, trim: HoverTrim | None = None) -> Mod
     s = system.structure
     if trim is None:
         trim = system.hover_trim()
-    probe = 0.6180339887 / s.params.rotor_speed
+    probe = mbc.PROBE_AZIMUTH / s.params.rotor_speed
     a, energy = _fixed_frame_system(system, trim, np.array([0.0, probe]))
     drift = np.abs(a[0] - a[1]).max()
     if drift > 1e-8 * max(np.abs(a[0]).max(), 1.0):
@@ -76,30 +73,19 @@ def hover_modes(system: AeroelasticSystem, trim: HoverTrim | None = None) -> Mod
             "hover modes need an isotropic rotor with n_blades >= 3 (valid), else Floquet"
         )
     n, ns = s.n_dofs, system.n_inflow
-    values, vectors = np.linalg.eig(a[0])
-    keep = values.imag >= -1e-10 * np.maximum(1.0, np.abs(values))
-    values, vectors = values[keep], vectors[:, keep]
+    values, vectors = upper_eigenpairs(a[0])
     shapes = np.concatenate([vectors[:n], vectors[2 * n :]], axis=0)
-    coords, labels = coordinates_and_labels(s, ns)
+    coords, labels = system_layout(s, ns)
     weights = np.concatenate([np.real(np.diag(energy[0])), np.diag(system.inflow_mass())])
-    measured, measure = shapes, weights
-    basis = BladeModeBasis.of(s)  # an elastic blade's content in its own modes
-    if basis is not None:
-        measured, measure = basis.transform(shapes, weights)
-    content = np.array(
-        [
-            _content(measured[:, j], values[j], coords, measure, labels, s.params.rotor_speed)
-            for j in range(values.size)
-        ]
+    content = modal_content(s, values, shapes, weights, coords, labels)
+    return labelled_modes(
+        s.params, s.condition, coords, labels, values, shapes, content, "mbc", weights
     )
-    return labelled_modes(s, values, shapes, content, "mbc", weights, inflow=ns)
 
 
 def trim_floquet_modes(system: AeroelasticSystem, trim=None, steps: int | None = None) -> ModeSet:
     """Floquet modes about a trim: the hover trim (computed if None) or a periodic
     forward-flight trim (:func:`analytic.trim.propulsive_trim`), any inflow truncation."""
-    from analytic.floquet_modes import periodic_modes
-
     s = system.structure
     if trim is None:
         trim = system.hover_trim()
@@ -138,7 +124,7 @@ def _trigonometric_sampling(state_matrix, period: float, harmonics=(4, 8)):
     instead of a linearisation each). Reverse flow in forward flight is not smooth, fails the
     check and keeps the direct evaluation.
     """
-    probe = 0.6180339887498949 * period
+    probe = mbc.PROBE_AZIMUTH * period
     for h in harmonics:
         count = 2 * h + 1
         times = np.append(period * np.arange(count) / count, probe)

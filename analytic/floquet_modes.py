@@ -18,7 +18,7 @@ JAHS 46(3), 2001). For an isotropic rotor the multiblade response is a single ha
 the identified exponents are the MBC eigenvalues.
 
 **Labels** come from the content of every harmonic, each split into forward and backward
-whirl at its own frequency, and the assignment of :mod:`analytic.modes`.
+whirl at its own frequency, and the assignment of :mod:`analytic.labels`.
 """
 
 from __future__ import annotations
@@ -27,15 +27,10 @@ import math
 
 import numpy as np
 
+from analytic import labels as labelling
 from analytic import mbc
 from analytic.floquet import step_sequence, transition_matrices
-from analytic.modes import (
-    BladeModeBasis,
-    ModeSet,
-    _content,
-    coordinates_and_labels,
-    labelled_modes,
-)
+from analytic.modes import BladeModeBasis, ModeSet, labelled_modes, system_layout
 from analytic.system import RotorBodySystem
 
 
@@ -115,7 +110,7 @@ def periodic_modes(
     identified = exponents + 1j * dominant * omega
 
     keep = identified.imag >= -1e-10 * np.maximum(1.0, np.abs(identified))
-    coords, labels = coordinates_and_labels(system, extra_states)
+    coords, labels = system_layout(system, extra_states)
     measured, measure = harmonics, weights
     basis = BladeModeBasis.of(system)  # an elastic blade's content in its own modes
     if basis is not None:
@@ -125,20 +120,22 @@ def periodic_modes(
         share = np.zeros(len(labels))
         for m in np.flatnonzero(energy[:, j] > 1e-14 * energy[:, j].max()):
             value = exponents[j] + 1j * orders[m] * omega
-            share += _content(
+            share += labelling.content(
                 measured[m, :, j], value, coords, measure, labels, omega, normalize=False
             )
         content.append(share / share.sum())
         shapes.append(harmonics[np.flatnonzero(orders == dominant[j])[0], :, j])
     return labelled_modes(
-        system,
+        system.params,
+        system.condition,
+        coords,
+        labels,
         identified[keep],
         np.array(shapes).T,
         np.array(content),
         "floquet",
         weights,
         real_solutions=np.abs(multipliers.imag[keep]) <= 1e-10 * np.abs(multipliers[keep]),
-        inflow=extra_states,
     )
 
 

@@ -127,3 +127,51 @@ def _assemble(per_family, nd: int, n_body: int, identity: bool, inverse: bool = 
     if n_body and identity:
         t[..., nb * nd :, nb * nd :] = np.eye(n_body)
     return t
+
+
+# A generic azimuth (rad), off every equally spaced grid (the golden-ratio fraction of a
+# revolution's radian): where time invariance and interpolants are checked.
+PROBE_AZIMUTH = 0.6180339887498949
+
+
+@dataclass(frozen=True)
+class SecondOrderTransform:
+    """The multiblade transformation of second-order equations at a stack of instants.
+
+    ``q = T y`` in ``M q'' + C q' + K q = f`` with ``T' = dT/dtau = Omega_R dT/dpsi``::
+
+        M T y'' + (2 M T' + C T) y' + (M T'' + C T' + K T) y = f
+
+    premultiplied by ``T^-1`` (:meth:`matrices`). Attributes (..., n, n): ``t0`` = T,
+    ``t1`` = T', ``t2`` = T'' (time derivatives) and ``inverse`` = T^-1.
+    """
+
+    t0: np.ndarray
+    t1: np.ndarray
+    t2: np.ndarray
+    inverse: np.ndarray
+
+    @classmethod
+    def at(
+        cls, azimuths: np.ndarray, blade_kinds: tuple[str, ...], n_body: int, rotor_speed: float
+    ) -> SecondOrderTransform:
+        """The transform at the blade azimuths (..., Nb) of a rotor turning at ``rotor_speed``."""
+        return cls(
+            transformation(azimuths, blade_kinds, n_body, 0),
+            rotor_speed * transformation(azimuths, blade_kinds, n_body, 1),
+            rotor_speed**2 * transformation(azimuths, blade_kinds, n_body, 2),
+            inverse_transformation(azimuths, blade_kinds, n_body),
+        )
+
+    def matrices(self, mass, damping, stiffness):
+        """``(T^-1 M T, T^-1 (2 M T' + C T), T^-1 (M T'' + C T' + K T))``."""
+        inv, t0, t1, t2 = self.inverse, self.t0, self.t1, self.t2
+        return (
+            inv @ mass @ t0,
+            inv @ (2.0 * mass @ t1 + damping @ t0),
+            inv @ (mass @ t2 + damping @ t1 + stiffness @ t0),
+        )
+
+    def energy_weights(self, mass) -> np.ndarray:
+        """``T^T M T``, whose diagonal weighs the multiblade coordinates' kinetic energy."""
+        return np.swapaxes(self.t0, -1, -2) @ mass @ self.t0

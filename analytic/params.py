@@ -28,22 +28,8 @@ from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
 
-
-class ParameterError(ValueError):
-    """A parameter is unknown, not finite, or outside its valid range.
-
-    The message always names the parameter, the offending value and the valid range.
-    """
-
-    def __init__(self, name: str, value: Any, valid: str, unknown: bool = False) -> None:
-        self.name = name
-        self.value = value
-        self.valid = valid
-        if unknown:
-            message = f"parameter {name!r} is unknown: valid names are {valid}"
-        else:
-            message = f"parameter {name}={value!r} is invalid: valid range is {valid}"
-        super().__init__(message)
+from analytic.blades import get_blade_model, registered_models
+from analytic.errors import ParameterError
 
 
 @dataclass(frozen=True)
@@ -603,8 +589,6 @@ def _coerce(name: str, value: Any) -> Any:
 
 def _validate_name(name: str, value: Any, spec: FieldSpec) -> None:
     if name == "blade_model":
-        from analytic.blades import get_blade_model, registered_models
-
         if not isinstance(value, str):
             raise ParameterError(name, value, ", ".join(registered_models()))
         try:

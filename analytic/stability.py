@@ -9,8 +9,56 @@ propulsive trim of :mod:`analytic.trim` and a Floquet analysis about its periodi
 
 from __future__ import annotations
 
-from analytic.modes import METHODS, ModeSet, PeriodicSystemError, in_vacuo_modes
+from analytic.floquet_modes import floquet_modes
+from analytic.modes import ModeSet, PeriodicSystemError, mbc_modes
 from analytic.params import RotorBodyParameters
+from analytic.system import RotorBodySystem, require_vacuum
+
+METHODS: tuple[str, ...] = ("auto", "mbc", "floquet")
+
+
+def in_vacuo_modes(
+    params: RotorBodyParameters,
+    condition: str = "ground",
+    ordering: str = "eps2",
+    blade_model: str | None = None,
+    method: str = "auto",
+) -> ModeSet:
+    """Labelled modes of the linearised in-vacuo system about the zero state.
+
+    Parameters
+    ----------
+    params : RotorBodyParameters
+        Configuration; ``lock_number`` must be 0 (aerodynamics come with trim).
+    condition : {"clamped", "ground", "air", "hub"}
+        Body fixed, on its ground springs, free in flight, or the translating hub of Coleman &
+        Feingold.
+    ordering : {"eps2", "exact"}
+        Both give the same linearisation about the zero state.
+    method : {"auto", "mbc", "floquet"}
+        ``mbc``: eigenvalues of the time-invariant multiblade system (refused with
+        :class:`PeriodicSystemError` when it is periodic); ``floquet``: the Floquet analysis
+        of :mod:`analytic.floquet_modes`; ``auto``: MBC where the multiblade system is
+        time-invariant, Floquet otherwise.
+    """
+    require_vacuum(params, "the in-vacuo mode analysis")
+    system = RotorBodySystem(params, condition, blade_model=blade_model, ordering=ordering)
+    return modes_of(system, method)
+
+
+def modes_of(system: RotorBodySystem, method: str = "auto") -> ModeSet:
+    """Modes of an assembled system about its zero state by ``method`` (see in_vacuo_modes)."""
+    if method not in METHODS:
+        raise ValueError(f"method={method!r} is unknown: valid are {', '.join(METHODS)}")
+    require_vacuum(system.params, "the in-vacuo mode analysis")
+    if method == "floquet":
+        return floquet_modes(system)
+    try:
+        return mbc_modes(system)
+    except PeriodicSystemError:
+        if method == "mbc":
+            raise
+        return floquet_modes(system)
 
 
 def modes(

@@ -5,7 +5,7 @@ zero state are time-invariant (:mod:`analytic.modes`), so each grid point's stab
 largest real part of one eigenvalue problem. All points are linearised in one batched call
 (:meth:`analytic.system.RotorBodySystem.linearize_many`), transformed to multiblade
 coordinates together and solved by one batched ``numpy.linalg.eigvals``. No labels are
-assigned (that is :func:`analytic.modes.in_vacuo_modes`'s job): a map answers "stable or
+assigned (that is :func:`analytic.stability.in_vacuo_modes`'s job): a map answers "stable or
 not, and by how much".
 """
 

@@ -58,8 +58,8 @@ def main() -> None:
     sys.path.insert(0, str(ROOT))
     import numpy as np
 
-    from analytic.modes import in_vacuo_modes
     from analytic.params import RotorBodyParameters
+    from analytic.stability import in_vacuo_modes
 
     p = RotorBodyParameters(lock_number=0.0)
     in_vacuo_modes(p, "ground")  # load

@@ -23,8 +23,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from timing import median_seconds  # noqa: E402
 
-from analytic.modes import in_vacuo_modes  # noqa: E402
 from analytic.params import RotorBodyParameters  # noqa: E402
+from analytic.stability import in_vacuo_modes  # noqa: E402
 from comparisons.compare import compare_modes  # noqa: E402
 from multibody.flight import FlightInputs, simulate_flight  # noqa: E402
 from multibody.simulate import simulate  # noqa: E402

@@ -76,7 +76,8 @@ def _walk(a, b, where, worst):
     """Largest relative difference between two JSON values; raises on a structural change."""
     if isinstance(a, dict):
         if not isinstance(b, dict) or set(a) != set(b):
-            raise ValueError(f"{where}: keys differ {sorted(a)} vs {sorted(b) if isinstance(b, dict) else b}")
+            other = sorted(b) if isinstance(b, dict) else b
+            raise ValueError(f"{where}: keys differ {sorted(a)} vs {other}")
         for k in a:
             worst = _walk(a[k], b[k], f"{where}.{k}", worst)
         return worst

@@ -1,7 +1,7 @@
 """Cross-model verification: the analytic model against the Exudyn multibody model.
 
 In vacuo, about the steady rotating state: for isotropic rotors (route (a) of the multibody
-model) the analytic modes (:func:`analytic.modes.in_vacuo_modes`, MBC of the SymPy-derived
+model) the analytic modes (:func:`analytic.stability.in_vacuo_modes`, MBC of the SymPy-derived
 equations) against the multiblade modes of Exudyn's own linearisation
 (:func:`multibody.multiblade.multiblade_modes`); for anisotropic rotors (route (b),
 :func:`compare_floquet`) the analytic Floquet modes against the multibody model's Floquet
@@ -20,9 +20,12 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from analytic.modes import _content, coordinates_and_labels, in_vacuo_modes, labelled_modes
+from analytic import labels as labelling
+from analytic.blades import get_blade_model
+from analytic.modes import labelled_modes
 from analytic.params import RotorBodyParameters
-from analytic.system import RotorBodySystem
+from analytic.stability import in_vacuo_modes
+from analytic.system import BODY_COORDINATES, RotorBodySystem
 from multibody.multiblade import multiblade_modes
 from multibody.scales import DEFAULT_SCALES, Scales
 
@@ -52,8 +55,8 @@ def multibody_mode_set(
 ):
     """The multibody model's modes, labelled like the analytic ones (a ModeSet); in vacuo, or
     about a trim with ``linearization`` (:func:`multibody.multiblade.multiblade_modes`)."""
-    system = RotorBodySystem(params, condition)  # the layout and the labels only
-    coords, labels = coordinates_and_labels(system)
+    kinds = get_blade_model("rigid").dof_kinds
+    coords, labels = labelling.layout(params.n_blades, kinds, BODY_COORDINATES[condition])
     solution = multiblade_modes(params, condition, scales, linearization)
     expected = tuple(c.name if c.kind != "body" else _BODY_SYMBOL[c.family] for c in coords)
     if solution.coordinates != expected:
@@ -62,7 +65,7 @@ def multibody_mode_set(
         )
     content = np.array(
         [
-            _content(
+            labelling.content(
                 solution.shapes[:, j],
                 solution.eigenvalues[j],
                 coords,
@@ -74,7 +77,15 @@ def multibody_mode_set(
         ]
     )
     return labelled_modes(
-        system, solution.eigenvalues, solution.shapes, content, "multibody", solution.weights
+        params,
+        condition,
+        coords,
+        labels,
+        solution.eigenvalues,
+        solution.shapes,
+        content,
+        "multibody",
+        solution.weights,
     )
 
 

@@ -208,9 +208,9 @@ def test_pitch_lag_coupling_is_the_flap_moment_of_the_pitch_change():
     # coupling makes theta = K_pxi xi (lead angle): d M_beta / d xi = gamma K_pxi / 8. A
     # hingeless blade's lead angle is its tip lag deflection per length, so d Q_wj / d v_i =
     # gamma K_pxi int_0^1 phi_j r^2 / 2 dr = gamma K_pxi sum_k C_jk / (2 (k + 5)) for the shapes
-    # phi_j = sum_k C_jk r^(k+2) (analytic.blades.elastic_hingeless.modal_basis).
+    # phi_j = sum_k C_jk r^(k+2) (analytic.blades.ritz.modal_basis).
     from analytic.aeroelastic import Controls
-    from analytic.blades.elastic_hingeless import modal_basis
+    from analytic.blades.ritz import modal_basis
 
     coupling, h = 0.4, 1e-30
     for blade_model in ("rigid", "elastic"):

@@ -17,7 +17,7 @@ import pytest
 from scipy.linalg import eigh
 
 from analytic.blades import get_blade_model
-from analytic.blades.elastic_hingeless import (
+from analytic.blades.ritz import (
     UNIFORM,
     BladeProperties,
     calibration,
@@ -179,7 +179,7 @@ def test_mode_labels_follow_the_bending_families():
     # carries the paper's names: in vacuo, clamped body, the "lag collective" mode is at
     # lag_frequency (its definition) and "lag 2 collective" at the second rotating lag
     # frequency of the Ritz model; likewise for flap.
-    from analytic.modes import in_vacuo_modes
+    from analytic.stability import in_vacuo_modes
 
     n = get_blade_model("elastic").modes
     found = in_vacuo_modes(ELASTIC, "clamped", blade_model="elastic")
@@ -208,7 +208,7 @@ def test_hinged_blade_labels_name_the_isolated_blade_modes():
     # body-coupled flap regressive mode near 0.18 per rev is named "flap regressive" (the
     # coordinates' content had called it "flap 3 regressive").
     from analytic.blades.elastic_hinged import hinged_calibration, hinged_variant
-    from analytic.modes import in_vacuo_modes
+    from analytic.stability import in_vacuo_modes
 
     model = hinged_variant(2)((3.0, 5.0))
     p = RotorBodyParameters(lock_number=0.0, n_blades=4)
@@ -259,7 +259,7 @@ def test_stiff_blade_limit_recovers_the_rigid_blade():
     # elements, in vacuo) approach the rigid blade's with the root springs of CONVENTIONS.md,
     # the error falling as 1/f^2 (the bending flexibility).
     from analytic.blades.elastic_hinged import ElasticHingedBlade1, hinged_calibration
-    from analytic.modes import in_vacuo_modes
+    from analytic.stability import in_vacuo_modes
 
     p = RotorBodyParameters(
         lock_number=0.0,
@@ -354,7 +354,7 @@ def test_clamped_blade_root_moments_are_the_converged_bending_moments():
     # elements: the curvature method converges slowly (Bisplinghoff, Ashley & Halfman,
     # Aeroelasticity, 1955, sec. 9), but towards the summed moment: the difference falls
     # from 1 to 2 modes each way (measured 86 % and 36 % of the summed peak).
-    from analytic.blades.elastic_hingeless import modal_basis
+    from analytic.blades.ritz import modal_basis
     from analytic.loads import root_loads
     from analytic.trim import propulsive_trim
 

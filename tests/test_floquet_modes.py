@@ -18,8 +18,9 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from analytic.floquet_modes import floquet_modes
-from analytic.modes import PeriodicSystemError, in_vacuo_modes, mbc_modes, modes_of
+from analytic.modes import PeriodicSystemError, mbc_modes
 from analytic.params import RotorBodyParameters
+from analytic.stability import in_vacuo_modes, modes_of
 from analytic.system import RotorBodySystem
 
 RICH = RotorBodyParameters(

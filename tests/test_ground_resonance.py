@@ -27,9 +27,10 @@ import math
 import numpy as np
 import pytest
 
-from analytic.modes import PeriodicSystemError, in_vacuo_modes
+from analytic.modes import PeriodicSystemError
 from analytic.params import RotorBodyParameters
 from analytic.presets import hammond1974
+from analytic.stability import in_vacuo_modes
 
 COUPLED = ("lag regressive", "lag progressive", "hub x", "hub y")
 

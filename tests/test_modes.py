@@ -21,8 +21,9 @@ import math
 import numpy as np
 import pytest
 
-from analytic.modes import PeriodicSystemError, in_vacuo_modes
+from analytic.modes import PeriodicSystemError
 from analytic.params import RotorBodyParameters
+from analytic.stability import in_vacuo_modes
 from analytic.system import RotorBodySystem
 
 VACUUM = RotorBodyParameters(lock_number=0.0)

@@ -213,7 +213,7 @@ def test_time_domain_identification_agrees_and_converges():
     # trapezoidal rule, the response in multiblade coordinates, ERA. Against the analytic
     # lag regressive exponent: the issue's 0.5 % and 5e-4 per rev, and second-order
     # convergence in the step (halving it divides the frequency error by about 4).
-    from analytic.modes import in_vacuo_modes
+    from analytic.stability import in_vacuo_modes
     from multibody.simulate import era, simulate
 
     p = VACUUM.replace(
@@ -387,7 +387,7 @@ def test_time_domain_route_over_the_in_vacuo_cases(condition, n_blades, interbla
     # Route (c) for the in-vacuo cases of the issue: a cyclic lag-rate kick, 12 revolutions
     # at 100 steps per rev, ERA; the lag regressive and progressive exponents against the
     # analytic ones within 0.5 % (frequency) and 5e-4 per rev (real part).
-    from analytic.modes import in_vacuo_modes
+    from analytic.stability import in_vacuo_modes
     from multibody.simulate import era, simulate
 
     stiffness, damping = interblade
@@ -451,7 +451,7 @@ def _ritz_frequencies(modes, ei_f, ei_l, springs=None):
     equations equal: tests/test_elastic_blade.py), flap and lag, per rev."""
     from scipy.linalg import eigh
 
-    from analytic.blades.elastic_hingeless import UNIFORM, ritz_matrices
+    from analytic.blades.ritz import UNIFORM, ritz_matrices
 
     ritz = ritz_matrices(modes, 0.0, UNIFORM, hinge=springs is not None)
     root = np.zeros_like(ritz.mass)
@@ -472,7 +472,7 @@ def test_segmented_exudyn_blade_converges_to_the_analytic_elastic_blade():
     # (multibody.flexible_blade): its rotating frequencies converge to the analytic assumed-
     # mode blade's as 1/N^2 (N segments), clamped (soft-inplane hingeless) and hinged.
     from analytic.blades.elastic_hinged import hinged_calibration
-    from analytic.blades.elastic_hingeless import UNIFORM, calibration
+    from analytic.blades.ritz import UNIFORM, calibration
     from multibody.flexible_blade import SegmentedBlade, isolated_frequencies
 
     hingeless = RotorBodyParameters(lock_number=0.0, flap_frequency=1.15, lag_frequency=0.7)
@@ -500,7 +500,7 @@ def test_segmented_exudyn_blade_gives_the_southwell_coefficients():
     # Southwell coefficients of the uniform cantilever from the Exudyn chain alone
     # (reference 1.193 flap, 0.193 lag: Bramwell 2001; Wright et al. 1982), nu^2 Omega^2 at
     # two small rotor speeds: centrifugal stiffening out of the multibody dynamics.
-    from analytic.blades.elastic_hingeless import UNIFORM, calibration
+    from analytic.blades.ritz import UNIFORM, calibration
     from multibody.flexible_blade import SegmentedBlade, isolated_frequencies
 
     p = RotorBodyParameters(lock_number=0.0, flap_frequency=1.15, lag_frequency=0.7)
@@ -526,7 +526,7 @@ def _ritz_element_mode(modes, data, stiffness=0.8, attachment=0.1, n_blades=3):
     g g^T. In vacuo about the zero state the lag equations do not couple with flap."""
     from scipy.linalg import eigh
 
-    from analytic.blades.elastic_hingeless import UNIFORM, modal_basis, ritz_matrices
+    from analytic.blades.ritz import UNIFORM, modal_basis, ritz_matrices
 
     ei_l, k_x = data.lag_stiffness, data.root_lag_spring
     ritz = ritz_matrices(modes, 0.0, UNIFORM, hinge=True)
@@ -652,7 +652,7 @@ def test_segmented_multiblade_route_refuses_periodic_rotors():
 
 
 def _ancf_errors(elements, steps_per_rev=400, hinge_offset=0.0):
-    from analytic.blades.elastic_hingeless import UNIFORM, calibration
+    from analytic.blades.ritz import UNIFORM, calibration
     from multibody.ancf_blade import rotating_frequencies
 
     p = RotorBodyParameters(

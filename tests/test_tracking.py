@@ -10,8 +10,8 @@ tracked branch has no jump larger than its neighbours' steps.
 import numpy as np
 import pytest
 
-from analytic.modes import in_vacuo_modes
 from analytic.params import RotorBodyParameters
+from analytic.stability import in_vacuo_modes
 from analytic.tracking import track
 
 STIFFNESS = np.linspace(0.0, 0.8, 81)  # omega_h, step 0.01

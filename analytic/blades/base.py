@@ -151,13 +151,16 @@ def get_blade_model(name: str | BladeModel) -> BladeModel:
         return name
     _load_builtin_models()
     if name not in _REGISTRY:
-        prefix, _, suffix = str(name).partition("-")
-        factory = _FAMILIES.get(prefix)
-        if factory is not None and suffix:
-            try:
-                factory(suffix)
-            except ValueError as error:
-                raise ValueError(f"blade_model={name!r}: {error}") from None
+        # the longest registered family prefix that the name extends ("elastic-hinged-3"
+        # belongs to "elastic-hinged", "elastic-3" to "elastic")
+        for prefix in sorted(_FAMILIES, key=len, reverse=True):
+            suffix = str(name).removeprefix(prefix + "-")
+            if suffix != str(name) and suffix:
+                try:
+                    _FAMILIES[prefix](suffix)
+                except ValueError as error:
+                    raise ValueError(f"blade_model={name!r}: {error}") from None
+                break
     try:
         return _REGISTRY[name]()
     except KeyError:
@@ -178,16 +181,14 @@ _SCANNED = False
 
 
 def _load_builtin_models() -> None:
-    # Importing a model file registers it; every module in this folder but base.py is a model.
+    # Importing a model file registers it (ritz.py, the elastic blades' numerics, registers none).
     global _SCANNED
     if _SCANNED:
         return
     import importlib
     import pkgutil
 
-    import analytic.blades as package
-
-    for info in pkgutil.iter_modules(package.__path__):
+    for info in pkgutil.iter_modules([str(Path(__file__).parent)]):
         if info.name != "base":
-            importlib.import_module(f"{package.__name__}.{info.name}")
+            importlib.import_module(f"{__package__}.{info.name}")
     _SCANNED = True

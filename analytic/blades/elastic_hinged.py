@@ -31,16 +31,11 @@ from functools import cache, lru_cache
 import numpy as np
 from scipy.optimize import brentq
 
-from analytic.blades.elastic_hingeless import (
-    UNIFORM,
-    BladeProperties,
-    ElasticHinglessBlade,
-    _lowest,
-    register_variant,
-    ritz_matrices,
-)
+from analytic.blades.base import register_family
+from analytic.blades.elastic_hingeless import ElasticHinglessBlade, register_variant
 from analytic.blades.rigid_flap_lag import root_stiffness_matrix
-from analytic.params import ParameterError
+from analytic.blades.ritz import UNIFORM, BladeProperties, lowest_eigenvalue, ritz_matrices
+from analytic.errors import ParameterError
 
 
 def _root_spring(target: float, stiffness: np.ndarray, mass: np.ndarray, name: str) -> float:
@@ -50,14 +45,14 @@ def _root_spring(target: float, stiffness: np.ndarray, mass: np.ndarray, name: s
     unit[0, 0] = 1.0
 
     def gap(k: float) -> float:
-        return _lowest(k * unit + stiffness, mass) - target**2
+        return lowest_eigenvalue(k * unit + stiffness, mass) - target**2
 
     if gap(0.0) > 0.0:
         raise ParameterError(
             name,
             target,
-            f"> {math.sqrt(_lowest(stiffness, mass)):.4f} for this hinged elastic blade (its "
-            "first rotating frequency with no root spring; soften its bending_frequencies)",
+            f"> {math.sqrt(lowest_eigenvalue(stiffness, mass)):.4f} for this hinged elastic blade "
+            "(its first rotating frequency with no root spring; soften its bending_frequencies)",
         )
     high = 1.0
     while gap(high) < 0.0:
@@ -78,8 +73,8 @@ def hinged_calibration(
     cantilever frequencies, and the root springs that put the first rotating frequencies at
     ``flap`` and ``lag``."""
     clamped = ritz_matrices(modes, hinge_offset, properties)
-    ei_f = bending[0] ** 2 / _lowest(clamped.flap_bending, clamped.mass)
-    ei_l = bending[1] ** 2 / _lowest(clamped.lag_bending, clamped.mass)
+    ei_f = bending[0] ** 2 / lowest_eigenvalue(clamped.flap_bending, clamped.mass)
+    ei_l = bending[1] ** 2 / lowest_eigenvalue(clamped.lag_bending, clamped.mass)
     ritz = ritz_matrices(modes, hinge_offset, properties, hinge=True)
     m, g = ritz.mass, ritz.tension
     k_flap = _root_spring(flap, ei_f * ritz.flap_bending + g, m, "flap_frequency")
@@ -194,3 +189,9 @@ def hinged_variant(modes: int) -> type[ElasticHingedBlade]:
 
 
 ElasticHingedBlade1 = hinged_variant(1)  # "elastic-hinged"; the contract test runs over it
+
+
+@register_family("elastic-hinged")
+def _family(suffix: str) -> type[ElasticHingedBlade] | None:
+    """``elastic-hinged-N``: the hinged blade with N bending modes each way."""
+    return hinged_variant(int(suffix)) if suffix.isdigit() else None

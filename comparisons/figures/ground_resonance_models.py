@@ -22,8 +22,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from analytic.modes import in_vacuo_modes
 from analytic.params import RotorBodyParameters
+from analytic.stability import in_vacuo_modes
 from comparisons.compare import analytic_hover_modes, multibody_hover_modes, multibody_mode_set
 
 BASELINE = RotorBodyParameters(lock_number=0.0)

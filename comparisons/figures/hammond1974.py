@@ -23,9 +23,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from analytic.modes import in_vacuo_modes
 from analytic.params import RotorBodyParameters
 from analytic.presets import hammond1974
+from analytic.stability import in_vacuo_modes
 from analytic.tracking import TrackedModes, track
 
 SPEEDS = np.linspace(5.0, 40.0, 57)

@@ -25,7 +25,7 @@ import xarray as xr
 from analytic.aeroelastic import AeroelasticSystem
 from analytic.aeroelastic_modes import hover_modes
 from analytic.blades.elastic_hinged import hinged_calibration, hinged_variant
-from analytic.blades.elastic_hingeless import UNIFORM, calibration, modal_basis, ritz_matrices
+from analytic.blades.ritz import UNIFORM, calibration, modal_basis, ritz_matrices
 from analytic.modes import mbc_modes
 from analytic.params import RotorBodyParameters
 from analytic.system import RotorBodySystem
