@@ -193,7 +193,7 @@ def rotating_frequencies(
 ) -> CableFrequencies:
     """First rotating flap and lag frequencies (per rev) of the clamped uniform blade of
     bending stiffnesses EI* = EI / (I_b Omega^2 R) (``flap_stiffness``, ``lag_stiffness``, as
-    :func:`analytic.blades.elastic_hingeless.calibration` gives them), at the hinge offset and
+    :func:`analytic.blades.ritz.calibration` gives them), at the hinge offset and
     rotor speed of ``params``, from ``elements`` ANCF cables over ``revolutions`` of free
     response at ``steps_per_rev`` (module docstring)."""
     for name, value in (("flap_stiffness", flap_stiffness), ("lag_stiffness", lag_stiffness)):

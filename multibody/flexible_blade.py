@@ -24,88 +24,17 @@ moving body in multiblade coordinates, every chain coordinate its own family
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
-import exudyn as exu
 import numpy as np
 
 from analytic.params import RotorBodyParameters
+from multibody.chain import BladeChain
+from multibody.flight import FlightInputs, attach_aerodynamics
+from multibody.multiblade import PROBE_AZIMUTH, fixed_frame, invariant_exponents
 from multibody.scales import DEFAULT_SCALES, Scales
-from multibody.tree import quiet_settings
-
-
-@dataclass(frozen=True)
-class SegmentedBlade:
-    """A blade's data for the segment chain, nondimensional (CONVENTIONS.md).
-
-    ``flap_stiffness``, ``lag_stiffness``: EI* = EI / (I_b Omega^2 R) (uniform blade);
-    ``root_flap_spring``, ``root_lag_spring``: K / (I_b Omega^2) of a root hinge, None for a
-    clamped root. The mass is uniform with I_b = int_0^L m r^2 dr (the normalisation).
-    """
-
-    flap_stiffness: float
-    lag_stiffness: float
-    root_flap_spring: float | None = None
-    root_lag_spring: float | None = None
-
-    def __post_init__(self) -> None:
-        for name in ("flap_stiffness", "lag_stiffness"):
-            value = getattr(self, name)
-            if not (math.isfinite(value) and value > 0.0):
-                raise ValueError(f"SegmentedBlade.{name}={value!r}: valid range is > 0")
-        for name in ("root_flap_spring", "root_lag_spring"):
-            value = getattr(self, name)
-            if value is not None and not (math.isfinite(value) and value > 0.0):
-                raise ValueError(f"SegmentedBlade.{name}={value!r}: valid is None or > 0")
-
-
-def add_chain(add, hub: int, turn: np.ndarray, params, scales: Scales, blade, segments: int):
-    """Add one blade's segment chain to a kinematic tree under construction (``add`` as in
-    :func:`multibody.tree.build_tree`), its root at the hub radius along ``turn``'s x axis.
-
-    Returns the root lag and flap links, the interblade pin (link, distance along its x, m)
-    and every flap link (to tell flap from lag motion in a mode).
-    """
-    if not isinstance(segments, int) or segments < 2:
-        raise ValueError(f"segments={segments!r}: valid is an integer >= 2")
-    radius, inertia, moment = scales.radius, scales.flap_inertia, scales.moment
-    e = params.hinge_offset
-    length = (1.0 - e) * radius
-    d = length / segments
-    m = inertia / (length**3 / 3.0) * d  # uniform, I_b = m L^3 / 3
-    flap_ei = blade.flap_stiffness * moment * radius
-    lag_ei = blade.lag_stiffness * moment * radius
-
-    def series(root: float | None, bending: float) -> float:
-        return bending if root is None else 1.0 / (1.0 / (root * moment) + 1.0 / bending)
-
-    inertia_com = np.diag([0.0, m * d**2 / 12.0, m * d**2 / 12.0])
-    parent, rotation, offset = hub, turn, turn @ np.array([e * radius, 0.0, 0.0])
-    h = params.interblade_attachment * radius
-    flaps, pin = [], None
-    for j in range(segments):
-        root = j == 0
-        k_lag = series(blade.root_lag_spring, 2.0 * lag_ei / d) if root else lag_ei / d
-        k_flap = series(blade.root_flap_spring, 2.0 * flap_ei / d) if root else flap_ei / d
-        lag = add(exu.JointType.RevoluteZ, parent, rotation, offset, k_lag)
-        flap = add(
-            exu.JointType.RevoluteY,
-            lag,
-            np.eye(3),
-            [0, 0, 0],
-            k_flap,
-            mass=m,
-            com=[d / 2.0, 0.0, 0.0],
-            inertia_com=inertia_com,
-        )
-        if root:
-            root_lag, root_flap = lag, flap
-        if pin is None and (h <= (j + 1) * d or j == segments - 1):
-            pin = (flap, h - j * d)
-        flaps.append(flap)
-        parent, rotation, offset = flap, np.eye(3), [d, 0.0, 0.0]
-    return root_lag, root_flap, pin, flaps
+from multibody.segmented_blade import SegmentedBlade
+from multibody.tree import DIFFERENTIATION_STEP, StateEvaluator, build_tree, quiet_settings
 
 
 def _eigen(model, scales: Scales):
@@ -143,7 +72,6 @@ def coupled_eigenvalues(
     """Eigenvalues (per rev, rotating-frame blade coordinates, Im >= 0) of the rotor-body
     system with every blade a segment chain: body, hub and interblade elements as in
     :func:`multibody.tree.build_tree`, in vacuo (``params.lock_number`` must be 0)."""
-    from multibody.tree import build_tree
 
     _require_vacuum(params)
     model = build_tree(
@@ -156,10 +84,9 @@ def coupled_eigenvalues(
 def _tree_matrices(model, azimuth: float):
     """The tree's M, D, K at its initial state, the hub removed, blade by blade (each chain
     root out) then the body, in the paper's normalisation (per I_b, I_b Omega, I_b Omega^2)."""
-    from multibody.tree import _DIFFERENTIATION_STEP
 
     settings = quiet_settings()
-    settings.staticSolver.newton.numericalDifferentiation.relativeEpsilon = _DIFFERENTIATION_STEP
+    settings.staticSolver.newton.numericalDifferentiation.relativeEpsilon = DIFFERENTIATION_STEP
     mass, stiffness, damping = model.mbs.ComputeLinearizedSystem(settings)
     order = [i for chain in model.chains for i in chain] + [i for i, _, _ in model.body]
     scales = model.scales
@@ -188,8 +115,6 @@ def multiblade_exponents(
     :class:`~multibody.multiblade.NotTimeInvariantError` for a rotor that needs Floquet
     (Nb = 2 on a moving body). ``structural_pitch``: the pitch every joint of a chain with
     ``flap_lag_coupling`` 1 turns with (:func:`multibody.tree.build_tree`)."""
-    from multibody.multiblade import PROBE_AZIMUTH, fixed_frame, invariant_exponents
-    from multibody.tree import build_tree
 
     _require_vacuum(params)
     nb, p = params.n_blades, params.replace(blade_model="rigid")
@@ -223,7 +148,6 @@ def isolated_frequencies(
     """Rotating flap and lag frequencies of the isolated segmented blade (per rev, sorted
     ascending, each once), from Exudyn's linearisation at Omega_R = ``params.rotor_speed``:
     the clamped-body rotor of ``params.n_blades`` chains without interblade elements."""
-    from multibody.tree import build_tree
 
     if not isinstance(segments, int) or segments < 2:
         raise ValueError(f"segments={segments!r}: valid is an integer >= 2")
@@ -302,10 +226,6 @@ def hover_exponents(
     linearisation there (central differences of the residual, the aerodynamics' rate terms
     included) at two hub azimuths in multiblade coordinates, as :func:`multiblade_exponents`.
     The body's equilibrium is solved with the blades' (hover: level)."""
-    from multibody.chain import BladeChain
-    from multibody.flight import FlightInputs, attach_aerodynamics
-    from multibody.multiblade import PROBE_AZIMUTH, fixed_frame, invariant_exponents
-    from multibody.tree import StateEvaluator, build_tree
 
     if params.lock_number <= 0.0:
         raise ValueError(f"parameter lock_number={params.lock_number!r}: valid range is > 0")

@@ -48,6 +48,7 @@ from exudyn.itemInterface import (
 
 from analytic.params import RotorBodyParameters
 from multibody.scales import DEFAULT_SCALES, Scales
+from multibody.segmented_blade import add_chain
 
 CONDITIONS = ("clamped", "ground", "air", "hub")
 
@@ -56,7 +57,7 @@ CONDITIONS = ("clamped", "ground", "air", "hub")
 # limits small steps and truncation large ones; 1e-5 gives damping and stiffness matrices
 # within 4e-8 and 2e-8 (per I_b Omega, I_b Omega^2) of exact ones (measured against the
 # exact-ordering analytic matrices; 1e-7, the default: 2e-6).
-_DIFFERENTIATION_STEP = 1e-5
+DIFFERENTIATION_STEP = 1e-5
 
 
 def quiet_settings() -> exu.SimulationSettings:
@@ -185,7 +186,7 @@ def build_tree(
 
     ``displacements`` / ``rates``: optional initial shared coordinates (rad) and their rates
     (per Omega), in the order of :class:`LinearizedModel`. ``segmented``: a pair
-    (:class:`multibody.flexible_blade.SegmentedBlade`, N) builds every blade as an elastic
+    (:class:`multibody.segmented_blade.SegmentedBlade`, N) builds every blade as an elastic
     chain of N segments instead (its root joints stand for beta and xi in
     :meth:`TreeModel.to_shared`; the chain's other coordinates have no shared counterpart, so
     use its eigenvalues: :func:`multibody.flexible_blade.coupled_eigenvalues`).
@@ -294,8 +295,6 @@ def build_tree(
     for k in range(nb):
         b = params.blade(k + 1)
         if segmented is not None:
-            from multibody.flexible_blade import add_chain
-
             turn = _rotation_z(2.0 * math.pi * k / nb) @ _rotation_x(hinge_pitch[k])
             first = len(links)
             root_lag, root_flap, pin, chain = add_chain(add, hub, turn, b, scales, *segmented)
@@ -483,7 +482,7 @@ def linearized(model: TreeModel, azimuth: float) -> LinearizedModel:
     and column removed, in the shared coordinates and the paper's normalisation."""
     scales = model.scales
     settings = quiet_settings()
-    settings.staticSolver.newton.numericalDifferentiation.relativeEpsilon = _DIFFERENTIATION_STEP
+    settings.staticSolver.newton.numericalDifferentiation.relativeEpsilon = DIFFERENTIATION_STEP
     mass, stiffness, damping = model.mbs.ComputeLinearizedSystem(settings)
     s = model.to_shared()
     n_tree = s.shape[0]

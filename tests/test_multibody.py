@@ -144,24 +144,29 @@ def test_ground_resonance_sweep_same_band_in_both_models():
     # The baseline's ground-resonance band over omega_h = 0..2 (the paper, "Ground Resonance"),
     # in vacuo and with thrust (hover trim, C_T = 0.008): both models' lag regressive damping
     # curves and the band's upper edge.
-    from comparisons.figures import ground_resonance_models as figure
+    from comparisons.report.figures import cross_models as section
 
-    for case, data in figure.DATA.items():
+    stiffness = np.union1d(np.linspace(0.0, 2.0, 41), np.linspace(0.0, 0.25, 26))
+    thrust = RotorBodyParameters()  # Table 1 with aerodynamics: gamma 7, C_T / sigma = 0.1
+    # the band edges this suite publishes (docs/multibody.md, README): 0.189103 in vacuo and
+    # 0.250724 with thrust and the momentum inflow held; a change is a change of physics
+    published = {"in vacuo": 0.189103, "with thrust": 0.250724}
+    for case, base in (("in vacuo", thrust.replace(lock_number=0.0)), ("with thrust", thrust)):
+        data = section.ground_resonance_sweep(stiffness, base)
         print(
             f"ground-resonance threshold {case}: analytic {data.analytic_threshold:.6f}, "
             f"multibody {data.multibody_threshold:.6f}"
         )
         assert abs(data.analytic_threshold - data.multibody_threshold) < 1e-5
+        assert abs(data.analytic_threshold - published[case]) < 2e-6  # bisection tol 1e-6
         np.testing.assert_allclose(data.multibody, data.analytic, atol=1e-6)
         for model, edge in (
             (data.analytic, data.analytic_threshold),
             (data.multibody, data.multibody_threshold),
         ):
-            unstable = model > figure.NEUTRAL
+            unstable = model > section.NEUTRAL
             np.testing.assert_array_equal(unstable, data.stiffness < edge)
         assert data.analytic[0] > 0.01  # unstable without interblade stiffness
-    fig = figure.plot()
-    assert fig.axes[-1].get_xlabel().startswith("interblade stiffness")
 
 
 @pytest.mark.parametrize("n_blades", [3, 4, 6])

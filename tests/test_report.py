@@ -6,6 +6,7 @@ NetCDF data with the parameters as attributes, a manifest, a cached re-run).
 """
 
 import json
+from pathlib import Path
 
 import pytest
 import xarray as xr
@@ -44,6 +45,18 @@ def test_quick_report_writes_every_figure_and_the_claims(report):
     assert manifest["packages"]["exudyn"] != "not installed" and manifest["git_commit"]
 
 
+def test_claim_verdicts_are_pinned(report):
+    # scikit-fem pins its examples' numbers; we pin every claim row's verdict (the file says
+    # why): a claim flipping from reproduced, or a row lost, fails here
+    pinned = json.loads((Path(__file__).parent / "data" / "quick_report_verdicts.json").read_text())
+    expected = {(r["figure"], r["claim"]): r["verdict"] for r in pinned["verdicts"]}
+    rows = json.loads((report / "claims.json").read_text())
+    got = {(r["figure"], r["claim"]): r["verdict"] for r in rows}
+    assert set(got) == set(expected), set(got) ^ set(expected)
+    changed = {k: (expected[k], v) for k, v in got.items() if v != expected[k]}
+    assert not changed, changed
+
+
 def test_rerun_uses_the_cache(report, capsys):
     assert main(["report", "--quick", "--out", str(report), "--only", "fig13"]) == 0
     manifest = json.loads((report / "manifest.json").read_text())
@@ -67,7 +80,7 @@ def test_each_figure_names_the_paper_figure_and_labels_its_axes(report):
         ds = xr.load_dataset(report / "data" / f"{name}.nc", engine="scipy")
         fig = module.plot(ds)
         title = fig._suptitle.get_text() if fig._suptitle else ""
-        assert "Fig" in title or "model" in title, name
+        assert any(source in title for source in ("Fig", "model", "Hammond")), name
         for ax in fig.axes:
             if ax.has_data():
                 assert ax.get_xlabel() and ax.get_ylabel(), (name, ax.get_title())
@@ -140,7 +153,7 @@ def test_paper_figures_with_the_elastic_blades(tmp_path, model, only):
             assert entry["skipped"] == "rigid blade only"
             continue
         data = xr.load_dataset(out / "data" / f"{name}.nc", engine="scipy")
-        if getattr(registry()[name], "BASE", None) is not None:  # a paper figure's rotor
+        if name.startswith("fig"):  # a paper figure's rotor
             assert json.loads(data.attrs["parameters"])["blade_model"] == model
     rows = json.loads((out / "claims.json").read_text())
     assert rows and all(row["verdict"] in VERDICTS for row in rows)

@@ -29,12 +29,12 @@ import sys
 import tempfile
 import time
 from collections.abc import Callable, Sequence
-from contextlib import contextmanager
 from importlib import metadata
 from pathlib import Path
 
 import xarray as xr
 
+from analytic.params import RotorBodyParameters
 from comparisons.report.figures import registry
 
 PACKAGES = ("rotorbody", "numpy", "scipy", "sympy", "exudyn", "xarray", "matplotlib")
@@ -60,23 +60,8 @@ def _model_version(blade_model: str = "rigid") -> str:
     return "-".join(model_hash(model, ordering)[:12] for ordering in ("eps2", "exact"))
 
 
-@contextmanager
-def _with_blade_model(module, blade_model: str):
-    """The figure module's parameters (``BASE``) with ``blade_model``, for the block."""
-    base = getattr(module, "BASE", None)
-    if base is None or base.blade_model == blade_model:
-        yield
-        return
-    module.BASE = base.replace(blade_model=blade_model)
-    try:
-        yield
-    finally:
-        module.BASE = base
-
-
-def _cache_key(module, quick: bool, model_version: str) -> str:
-    base = getattr(module, "BASE", None)
-    parameters = json.dumps(base.as_dict(), sort_keys=True) if base is not None else ""
+def _cache_key(module, base: RotorBodyParameters, quick: bool, model_version: str) -> str:
+    parameters = json.dumps(base.as_dict(), sort_keys=True)
     parts = [
         module.NAME,
         str(quick),
@@ -88,12 +73,14 @@ def _cache_key(module, quick: bool, model_version: str) -> str:
     return hashlib.sha256("\n".join(parts).encode()).hexdigest()
 
 
-def _dataset(module, path: Path, key: str, quick: bool, force: bool) -> tuple[xr.Dataset, bool]:
+def _dataset(
+    module, base: RotorBodyParameters, path: Path, key: str, quick: bool, force: bool
+) -> tuple[xr.Dataset, bool]:
     if path.exists() and not force:
         cached = xr.load_dataset(path, engine="scipy")
         if cached.attrs.get("cache_key") == key:
             return cached, True
-    ds = module.compute(quick=quick)
+    ds = module.compute(base, quick=quick)
     ds.attrs["cache_key"] = key
     ds.attrs["figure"] = module.NAME
     ds.attrs["quick"] = int(quick)
@@ -151,6 +138,7 @@ def build_report(
     (out / "data").mkdir(parents=True, exist_ok=True)
     (out / "figures").mkdir(parents=True, exist_ok=True)
     version = _model_version(blade_model)  # ValueError naming the valid models
+    base = RotorBodyParameters(blade_model=blade_model)  # the paper's Table 1
     sections, all_claims, manifest_figures = [], [], {}
     start = time.perf_counter()
     for index, name in enumerate(names, 1):
@@ -161,17 +149,16 @@ def build_report(
             manifest_figures[name] = {"title": module.TITLE, "skipped": "rigid blade only"}
             continue
         say(f"[{index}/{len(names)}] {name}: {module.TITLE} ...")
-        with _with_blade_model(module, blade_model):
-            key = _cache_key(module, quick, version)
-            ds, cached = _dataset(module, out / "data" / f"{name}.nc", key, quick, force)
-            fig = module.plot(ds)
-            png = out / "figures" / f"{name}.png"
-            handle, temporary = tempfile.mkstemp(dir=png.parent, suffix=".png")
-            os.close(handle)
-            fig.savefig(temporary, dpi=110)
-            os.replace(temporary, png)
-            plt.close(fig)
-            claims = module.claims(ds)
+        key = _cache_key(module, base, quick, version)
+        ds, cached = _dataset(module, base, out / "data" / f"{name}.nc", key, quick, force)
+        fig = module.plot(ds)
+        png = out / "figures" / f"{name}.png"
+        handle, temporary = tempfile.mkstemp(dir=png.parent, suffix=".png")
+        os.close(handle)
+        fig.savefig(temporary, dpi=110)
+        os.replace(temporary, png)
+        plt.close(fig)
+        claims = module.claims(ds)
         all_claims += claims
         seconds = time.perf_counter() - t0
         say(

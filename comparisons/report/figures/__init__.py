@@ -1,4 +1,10 @@
-"""The report's figure modules, in report order (each: NAME, TITLE, compute, plot, claims)."""
+"""The report's figure modules, in report order.
+
+Each module has ``NAME``, ``TITLE``, ``compute(params, quick) -> xarray.Dataset`` (``params``:
+the base parameters, the paper's Table 1 with the report's blade model; nothing is computed
+on import), ``plot(dataset) -> Figure`` and ``claims(dataset) -> list[Claim]``; ``RIGID_ONLY``
+marks a section that needs the rigid blade (the multibody model's, or a published case).
+"""
 
 from importlib import import_module
 
@@ -12,6 +18,7 @@ MODULES = (
     "cross_models",
     "cross_elastic",
     "structural_coupling",
+    "hammond1974",
 )
 
 

@@ -107,7 +107,7 @@ def _element_convergence(segments: int):
     return np.array(ritz), chain
 
 
-def compute(quick: bool = False) -> xr.Dataset:
+def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
     from multibody.ancf_blade import rotating_frequencies
 
     labels, analytic, chain, case_index = [], [], [], []

@@ -1,20 +1,36 @@
 """Cross-model sections: the Exudyn multibody model overlaid on the analytic results.
 
-In-vacuo and aerodynamic ground resonance of the baseline (both models' lag regressive damping
-over omega_h, :mod:`comparisons.figures.ground_resonance_models`) and the loads of the trimmed
-rotor at mu = 0.2 (:func:`comparisons.compare.compare_loads`), with the agreement table of
+In-vacuo and aerodynamic ground resonance of the baseline (Table 1) in ground contact, swept
+over omega_h from 0 to 2, in vacuo and with thrust (hover trim at C_T = 0.008, the paper's
+"Ground Resonance" case): the real part of the lag regressive exponent from the analytic
+model (MBC of the SymPy-derived equations, exact ordering with thrust, the momentum inflow
+held in the perturbation) and from the Exudyn multibody model (MBC of Exudyn's linearisation
+of its kinematic tree, with the same sectional aerodynamics, collective and inflow), each mode
+labelled by each model's own eigenvectors. Ground resonance (lag regressive coalescing with
+body pitch) is the band of positive real part at low omega_h; both models put its upper edge
+at the same omega_h (:func:`threshold`). Then the loads of the trimmed rotor at mu = 0.2
+(:func:`comparisons.compare.compare_loads`, the paper's Figs. 2 and 3 quantities, omega_h 0.8
+and 1.2 either side of the lag regressive resonance), with the agreement table of
 :func:`comparisons.compare.compare_modes` and the load cases.
 """
 
 from __future__ import annotations
 
 import json
+from dataclasses import dataclass
 
 import numpy as np
 import xarray as xr
 
 from analytic.params import RotorBodyParameters
-from comparisons.compare import compare_loads, compare_modes
+from analytic.stability import in_vacuo_modes
+from comparisons.compare import (
+    analytic_hover_modes,
+    compare_loads,
+    compare_modes,
+    multibody_hover_modes,
+    multibody_mode_set,
+)
 from comparisons.report.claims import Claim
 
 RIGID_ONLY = True  # the multibody model has the rigid blade only
@@ -22,24 +38,90 @@ NAME = "cross-models"
 TITLE = "Cross-model: the Exudyn multibody model against the analytic model"
 
 
-def compute(quick: bool = False) -> xr.Dataset:
-    from comparisons.figures import ground_resonance_models as gr
+LABEL = "lag regressive"
 
+
+def analytic_real(omega_h: float, base: RotorBodyParameters) -> float:
+    """Re s of the lag regressive mode, analytic model, per rev."""
+    p = base.replace(interblade_stiffness=omega_h)
+    if p.lock_number > 0:
+        return analytic_hover_modes(p)[LABEL].real
+    return in_vacuo_modes(p, "ground")[LABEL].real
+
+
+def multibody_real(omega_h: float, base: RotorBodyParameters) -> float:
+    """Re s of the lag regressive mode, Exudyn model, per rev."""
+    p = base.replace(interblade_stiffness=omega_h)
+    if p.lock_number > 0:
+        return multibody_hover_modes(p)[LABEL].real
+    return multibody_mode_set(p, "ground")[LABEL].real
+
+
+NEUTRAL = 1e-6
+"""Re s below which a mode counts as neutral: above the multibody model's Jacobian noise
+(~1e-8 per rev); near the threshold Re s grows like sqrt(omega_h,c - omega_h), so the cut moves
+the threshold by ~(NEUTRAL / 0.05)^2 = 4e-10."""
+
+
+def threshold(real, low: float = 0.0, high: float = 0.38, tol: float = 1e-6) -> float:
+    """The omega_h above which ``real(omega_h) <= NEUTRAL`` (bisection; unstable at ``low``)."""
+    if real(low) <= NEUTRAL or real(high) > NEUTRAL:
+        raise ValueError(f"no stability threshold between omega_h = {low} and {high}")
+    while high - low > tol:
+        mid = 0.5 * (low + high)
+        low, high = (mid, high) if real(mid) > NEUTRAL else (low, mid)
+    return high
+
+
+@dataclass(frozen=True)
+class GroundResonanceModels:
+    """Both models' lag regressive real part along ``stiffness`` and their thresholds."""
+
+    stiffness: np.ndarray
+    analytic: np.ndarray
+    multibody: np.ndarray
+    analytic_threshold: float
+    multibody_threshold: float
+    parameters: RotorBodyParameters
+
+
+def ground_resonance_sweep(
+    stiffness: np.ndarray, base: RotorBodyParameters
+) -> GroundResonanceModels:
+    """Both models' lag regressive real part over ``stiffness`` (omega_h) and both band edges,
+    in vacuo (``base.lock_number == 0``) or about the hover trim with thrust."""
+    def a(w):
+        return analytic_real(w, base)
+
+    def m(w):
+        return multibody_real(w, base)
+
+    return GroundResonanceModels(
+        stiffness,
+        np.array([a(float(w)) for w in stiffness]),
+        np.array([m(float(w)) for w in stiffness]),
+        threshold(a),
+        threshold(m),
+        base,
+    )
+
+
+def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
     stiffness = np.linspace(0.0, 2.0, 11 if quick else 41)
     sweeps = {
-        "vacuo": gr.compute(stiffness, gr.BASELINE),
-        "thrust": gr.compute(stiffness, gr.THRUST),
+        "vacuo": ground_resonance_sweep(stiffness, params.replace(lock_number=0.0)),
+        "thrust": ground_resonance_sweep(stiffness, params),
     }
     loads = {}
     cases = []
     for w in (0.8, 1.2):
         load_cases, analytic, multibody = compare_loads(
-            RotorBodyParameters(advance_ratio=0.2, interblade_stiffness=w)
+            params.replace(advance_ratio=0.2, interblade_stiffness=w)
         )
         stride = multibody.azimuth.size // analytic.azimuth.size
         loads[w] = (analytic, multibody, stride)
         cases += load_cases
-    cases += compare_modes(RotorBodyParameters(lock_number=0.0, interblade_stiffness=0.5))
+    cases += compare_modes(params.replace(lock_number=0.0, interblade_stiffness=0.5))
     azimuth = next(iter(loads.values()))[0].azimuth
     names = ("flap_root_moment", "lag_root_moment", "interblade_force")
     data = {}
@@ -63,7 +145,7 @@ def compute(quick: bool = False) -> xr.Dataset:
             "azimuth": azimuth,
         },
         attrs={
-            "parameters": json.dumps(RotorBodyParameters().as_dict()),
+            "parameters": json.dumps(params.as_dict()),
             "thresholds": json.dumps(
                 {k: [s.analytic_threshold, s.multibody_threshold] for k, s in sweeps.items()}
             ),

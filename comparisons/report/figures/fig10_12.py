@@ -22,7 +22,6 @@ from comparisons.report.figures._sweep import AnchoredSweep
 
 NAME = "fig10-12"
 TITLE = "Figs. 10-12: lag and body modes in flight (hover and forward flight)"
-BASE = RotorBodyParameters()
 LAG = ("lag collective", "lag regressive", "lag progressive")
 LABELS = (*LAG, "body pitch", "body roll")
 
@@ -36,23 +35,23 @@ def _tracked(base: RotorBodyParameters, stiffness: np.ndarray):
     return AnchoredSweep(parallel_map(_air_modes, points), stiffness)
 
 
-def compute(quick: bool = False) -> xr.Dataset:
+def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
     hover_w = np.linspace(0.0, 2.0, 11 if quick else 41)
     flight_w = np.linspace(0.0, 2.0, 6 if quick else 21)
     mus = np.array([0.2]) if quick else np.array([0.1, 0.2, 0.3, 0.4])
     blades = np.array([3]) if quick else np.array([3, 4])
-    hover = _tracked(BASE, hover_w)
+    hover = _tracked(params, hover_w)
     hover_f = np.array([hover.frequency(lab) for lab in LABELS]).T
     hover_r = np.array([hover.real(lab) for lab in LABELS]).T
     flight = np.zeros((mus.size, flight_w.size, len(LABELS)))
     for i, mu in enumerate(mus):
-        tracked = _tracked(BASE.replace(advance_ratio=float(mu)), flight_w)
+        tracked = _tracked(params.replace(advance_ratio=float(mu)), flight_w)
         flight[i] = np.array([tracked.real(lab) for lab in LABELS]).T
     damped = np.zeros((blades.size, 2, flight_w.size, len(LAG)))
     differential = np.full((2, flight_w.size), np.nan)  # Nb = 4's lag differential mode
     for i, nb in enumerate(blades):
         for j, zeta in enumerate((0.0, 0.04)):
-            base = BASE.replace(n_blades=int(nb), advance_ratio=0.2, interblade_damping=zeta)
+            base = params.replace(n_blades=int(nb), advance_ratio=0.2, interblade_damping=zeta)
             tracked = _tracked(base, flight_w)
             damped[i, j] = np.array([tracked.real(lab) for lab in LAG]).T
             if nb == 4:
@@ -75,7 +74,7 @@ def compute(quick: bool = False) -> xr.Dataset:
             "lag_mode": list(LAG),
         },
         attrs={
-            "parameters": json.dumps(BASE.as_dict()),
+            "parameters": json.dumps(params.as_dict()),
             "condition": "air (free body): hover trim and propulsive trim",
             "units": "frequencies per rev (fixed frame); Re s per rev",
         },

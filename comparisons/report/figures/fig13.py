@@ -24,16 +24,17 @@ NAME = "fig13"
 TITLE = "Fig. 13: lag regressive damping, interblade vs hub dampers (hover, mu = 0.1-0.4)"
 ADVANCE_RATIOS = (0.0, 0.1, 0.2, 0.3, 0.4)
 QUICK_ADVANCE_RATIOS = (0.0, 0.2)
-BASE = RotorBodyParameters()
 
 
 def _real(p: RotorBodyParameters) -> float:
     return modes(p, "air")["lag regressive"].real
 
 
-def _row(nb: int, mu: float, zetas: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _row(
+    base: RotorBodyParameters, nb: int, mu: float, zetas: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """The lag regressive real part over zeta_IB with interblade and with hub dampers."""
-    p = BASE.replace(n_blades=nb, advance_ratio=mu)
+    p = base.replace(n_blades=nb, advance_ratio=mu)
     interblade = np.array([_real(p.replace(interblade_damping=float(z))) for z in zetas])
     hub = np.array(
         [interblade[0]]
@@ -42,11 +43,11 @@ def _row(nb: int, mu: float, zetas: np.ndarray) -> tuple[np.ndarray, np.ndarray]
     return interblade, hub
 
 
-def compute(quick: bool = False) -> xr.Dataset:
+def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
     blades = np.array([3, 6]) if quick else np.array([3, 4, 5, 6])
     zetas = np.array([0.0, 0.04]) if quick else np.linspace(0.0, 0.04, 5)
     mus = np.array(QUICK_ADVANCE_RATIOS if quick else ADVANCE_RATIOS)
-    jobs = [(int(nb), float(mu), zetas) for mu in mus for nb in blades]
+    jobs = [(params, int(nb), float(mu), zetas) for mu in mus for nb in blades]
     rows = parallel_map(_row, jobs)
     interblade = np.array([r[0] for r in rows]).reshape(mus.size, blades.size, zetas.size)
     hub = np.array([r[1] for r in rows]).reshape(mus.size, blades.size, zetas.size)
@@ -57,7 +58,7 @@ def compute(quick: bool = False) -> xr.Dataset:
         },
         coords={"advance_ratio": mus, "n_blades": blades, "zeta": zetas},
         attrs={
-            "parameters": json.dumps(BASE.as_dict()),
+            "parameters": json.dumps(params.as_dict()),
             "condition": "air: hover trim and propulsive trim",
             "units": "lag regressive Re s per rev; zeta_IB fraction of critical",
         },

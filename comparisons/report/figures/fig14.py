@@ -21,7 +21,6 @@ from comparisons.report.claims import Claim
 
 NAME = "fig14"
 TITLE = "Fig. 14: lag regressive damping, interconnected vs equivalent system"
-BASE = RotorBodyParameters()
 
 
 def equivalent(params: RotorBodyParameters) -> RotorBodyParameters:
@@ -32,13 +31,13 @@ def equivalent(params: RotorBodyParameters) -> RotorBodyParameters:
     return params.replace(interblade_stiffness=0.0, lag_frequency=frequency)
 
 
-def compute(quick: bool = False) -> xr.Dataset:
+def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
     stiffness = np.linspace(0.0, 2.0, 11 if quick else 41)
     conditions = ("ground", "air")
     real = np.zeros((len(conditions), 2, stiffness.size))
     for i, condition in enumerate(conditions):
         for k, w in enumerate(stiffness):
-            p = BASE.replace(interblade_stiffness=float(w))
+            p = params.replace(interblade_stiffness=float(w))
             real[i, 0, k] = modes(p, condition)["lag regressive"].real
             real[i, 1, k] = modes(equivalent(p), condition)["lag regressive"].real
     return xr.Dataset(
@@ -49,7 +48,7 @@ def compute(quick: bool = False) -> xr.Dataset:
             "interblade_stiffness": stiffness,
         },
         attrs={
-            "parameters": json.dumps(BASE.as_dict()),
+            "parameters": json.dumps(params.as_dict()),
             "units": "lag regressive Re s per rev, hover trim",
         },
     )

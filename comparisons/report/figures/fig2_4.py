@@ -23,31 +23,31 @@ from comparisons.report.claims import Claim
 
 NAME = "fig2-4"
 TITLE = "Figs. 2-4: flap and lag root moments, element force, spanwise lag moment"
-BASE = RotorBodyParameters()
-SPAN = np.linspace(0.0, 1.0 - BASE.hinge_offset, 21)
+SPAN_POINTS = 21  # stations of the spanwise lag moment, hinge to tip
 AZIMUTHS_DEG = (0, 90, 180, 270)
 DAMPED_STIFFNESS, DAMPED_ZETA = 1.2, 0.04  # element damping check at mu = 0.2 (Fig. 3 text)
 
 
-def compute(quick: bool = False) -> xr.Dataset:
+def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
+    span_stations = np.linspace(0.0, 1.0 - params.hinge_offset, SPAN_POINTS)
     mus = np.array([0.0, 0.2]) if quick else np.array([0.0, 0.1, 0.2, 0.3, 0.4])
     stiffness = np.array([0.0, 0.8, 1.2]) if quick else np.array([0.0, 0.4, 0.8, 1.2, 2.0])
     # RK4 steps per rev: 24 for the rigid blade, more for a blade model with higher
     # frequencies (the largest any case needs, so every case shares the azimuths)
     steps = max(
-        stable_steps(RotorBodySystem(BASE.replace(interblade_stiffness=float(w)), "air"))
+        stable_steps(RotorBodySystem(params.replace(interblade_stiffness=float(w)), "air"))
         for w in stiffness
     )
     azimuth = 2 * math.pi * np.arange(steps) / steps
     shape = (mus.size, stiffness.size, steps)
     flap, lag, force = np.zeros(shape), np.zeros(shape), np.zeros(shape)
-    span = np.zeros((stiffness.size, len(AZIMUTHS_DEG), SPAN.size))
+    span = np.zeros((stiffness.size, len(AZIMUTHS_DEG), span_stations.size))
     span_hover = np.zeros_like(span)
     pick = [round(a / 360 * steps) for a in AZIMUTHS_DEG]
     for i, mu in enumerate(mus):
         for j, w in enumerate(stiffness):
             trim = propulsive_trim(
-                BASE.replace(advance_ratio=float(mu), interblade_stiffness=float(w)), steps=steps
+                params.replace(advance_ratio=float(mu), interblade_stiffness=float(w)), steps=steps
             )
             loads = root_loads(trim)
             flap[i, j], lag[i, j], force[i, j] = (
@@ -56,15 +56,15 @@ def compute(quick: bool = False) -> xr.Dataset:
                 loads.interblade_force,
             )
             if math.isclose(mu, 0.2):
-                span[j] = lag_moment_distribution(trim, SPAN)[pick]
+                span[j] = lag_moment_distribution(trim, span_stations)[pick]
             if mu == 0.0:
-                span_hover[j] = lag_moment_distribution(trim, SPAN)[pick]
+                span_hover[j] = lag_moment_distribution(trim, span_stations)[pick]
     exact = [
         float(
             np.mean(
                 root_loads(
                     propulsive_trim(
-                        BASE.replace(interblade_stiffness=float(w)), steps=steps, ordering="exact"
+                        params.replace(interblade_stiffness=float(w)), steps=steps, ordering="exact"
                     )
                 ).flap_root_moment
             )
@@ -74,7 +74,7 @@ def compute(quick: bool = False) -> xr.Dataset:
     damped = {
         zeta: root_loads(
             propulsive_trim(
-                BASE.replace(
+                params.replace(
                     advance_ratio=0.2,
                     interblade_stiffness=DAMPED_STIFFNESS,
                     interblade_damping=zeta,
@@ -103,10 +103,10 @@ def compute(quick: bool = False) -> xr.Dataset:
             "azimuth": azimuth,
             "station_azimuth": np.radians(AZIMUTHS_DEG),
             "zeta": [0.0, DAMPED_ZETA],
-            "span": SPAN,
+            "span": span_stations,
         },
         attrs={
-            "parameters": json.dumps(BASE.as_dict()),
+            "parameters": json.dumps(params.as_dict()),
             "condition": "air (propulsive trim)",
             "units": "moments per I_b Omega^2; force F / (rho pi R^4 Omega^2); span x from the "
             "hinge per R; azimuth of blade 1, rad",
@@ -148,7 +148,7 @@ def plot(ds: xr.Dataset):
                 ds.lag_moment_span.sel(interblade_stiffness=w, station_azimuth=a),
                 label=f"psi = {np.degrees(a):.0f} deg",
             )
-        ax.axvline(BASE.interblade_attachment, color="k", lw=0.6, ls=":")
+        ax.axvline(_attachment(ds), color="k", lw=0.6, ls=":")
         ax.set_title(f"Fig. 4: mu = 0.2, omega_h = {w:g}", fontsize="small")
         ax.set_xlabel("x from the hinge (per R)", fontsize="small")
         ax.set_ylabel("lag moment / I_b Omega^2", fontsize="x-small")
@@ -157,6 +157,11 @@ def plot(ds: xr.Dataset):
         ax.axis("off")
     fig.suptitle(TITLE, fontsize="medium")
     return fig
+
+
+def _attachment(ds: xr.Dataset) -> float:
+    """The interblade pins' distance h from the hinge, from the parameters that made ds."""
+    return json.loads(ds.attrs["parameters"])["interblade_attachment"]
 
 
 def _one_per_rev(values: np.ndarray) -> complex:
@@ -174,7 +179,7 @@ def claims(ds: xr.Dataset) -> list[Claim]:
     }
     change = abs(math.degrees(phase[1.2] - phase[0.8])) % 360
     change = min(change, 360 - change)
-    attachment = int(np.argmin(np.abs(ds.span.values - BASE.interblade_attachment)))
+    attachment = int(np.argmin(np.abs(ds.span.values - _attachment(ds))))
     ratios = {
         w: float(
             np.abs(ds.lag_moment_span.sel(interblade_stiffness=w).values[:, attachment]).max()
@@ -204,7 +209,7 @@ def claims(ds: xr.Dataset) -> list[Claim]:
         )
         for w in (0.8, 1.2)
     }
-    peaked = all(abs(x - BASE.interblade_attachment) <= 0.051 for x in peaks.values())
+    peaked = all(abs(x - _attachment(ds)) <= 0.051 for x in peaks.values())
     f_phase = {
         w: np.angle(_one_per_rev(forward.interblade_force.sel(interblade_stiffness=w).values))
         for w in (0.8, 1.2)
@@ -252,7 +257,7 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             "drops steeply inboard of it",
             "Fig. 4",
             "station of the largest |lag moment| at mu = 0.2 (grid 0.05 R; h = "
-            f"{BASE.interblade_attachment:g} R)",
+            f"{_attachment(ds):g} R)",
             ", ".join(f"omega_h {w:g}: x = {x:.2f}" for w, x in peaks.items()),
             "reproduced" if peaked else "not reproduced",
             "" if peaked else "the peak is not at the attachment station",

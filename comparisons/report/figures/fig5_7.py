@@ -33,7 +33,6 @@ LABELS = (
     "body pitch",
     "body roll",
 )
-BASE = RotorBodyParameters()
 
 
 def _sweep(base: RotorBodyParameters, stiffness: np.ndarray):
@@ -51,11 +50,11 @@ def _threshold(base: RotorBodyParameters, low=0.0, high=0.6, tol=1e-4) -> float:
     return high
 
 
-def _onset_speed(low=0.9, high=1.0, tol=1e-3) -> float:
+def _onset_speed(base: RotorBodyParameters, low=0.9, high=1.0, tol=1e-3) -> float:
     """The lowest rotor speed with the lag regressive mode unstable at omega_h = 0."""
 
     def real(speed):
-        return modes(BASE.replace(rotor_speed=speed), "ground")["lag regressive"].real
+        return modes(base.replace(rotor_speed=speed), "ground")["lag regressive"].real
 
     while high - low > tol:
         mid = 0.5 * (low + high)
@@ -63,17 +62,17 @@ def _onset_speed(low=0.9, high=1.0, tol=1e-3) -> float:
     return high
 
 
-def compute(quick: bool = False) -> xr.Dataset:
+def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
     speeds = np.array([0.9, 1.0]) if quick else np.array([0.7, 0.8, 0.9, 1.0, 1.1])
     stiffness = np.linspace(0.0, 2.0, 11 if quick else 41)
     frequency = np.zeros((speeds.size, stiffness.size, len(LABELS)))
     real = np.zeros_like(frequency)
     for i, speed in enumerate(speeds):
-        tracked = _sweep(BASE.replace(rotor_speed=float(speed)), stiffness)
+        tracked = _sweep(params.replace(rotor_speed=float(speed)), stiffness)
         for j, label in enumerate(LABELS):
             frequency[i, :, j] = tracked.frequency(label)
             real[i, :, j] = tracked.real(label)
-    damped = _sweep(BASE.replace(interblade_damping=0.04), stiffness)
+    damped = _sweep(params.replace(interblade_damping=0.04), stiffness)
     return xr.Dataset(
         {
             "frequency": (("rotor_speed", "interblade_stiffness", "mode"), frequency),
@@ -89,11 +88,11 @@ def compute(quick: bool = False) -> xr.Dataset:
         },
         coords={"rotor_speed": speeds, "interblade_stiffness": stiffness, "mode": list(LABELS)},
         attrs={
-            "parameters": json.dumps(BASE.as_dict()),
+            "parameters": json.dumps(params.as_dict()),
             "condition": "ground",
-            "threshold": _threshold(BASE),
-            "threshold_damped": _threshold(BASE.replace(interblade_damping=0.04)),
-            "band_onset_speed": _onset_speed(),
+            "threshold": _threshold(params),
+            "threshold_damped": _threshold(params.replace(interblade_damping=0.04)),
+            "band_onset_speed": _onset_speed(params),
             "units": "frequencies fixed-frame per rev; real part of the exponent per rev",
         },
     )

@@ -31,8 +31,7 @@ from comparisons.report.figures._parallel import parallel_map
 
 NAME = "fig8-9"
 TITLE = "Figs. 8-9: ground-resonance stability boundaries (ground contact, hover trim)"
-BASE = RotorBodyParameters()
-LOW_THRUST = 0.001 / BASE.solidity  # C_T = 0.001 as blade loading C_T / sigma
+LOW_THRUST_COEFFICIENT = 0.001  # Fig. 8: C_T = 0.001
 
 
 def _least_stable(p: RotorBodyParameters) -> float:
@@ -90,18 +89,19 @@ def _call(function, *arguments):
     return function(*arguments)
 
 
-def compute(quick: bool = False) -> xr.Dataset:
+def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
     x = np.linspace(0.0, 2.0, 9 if quick else 21)
     roll = np.linspace(0.25, 0.75, 5 if quick else 11)
     lag = np.linspace(0.1, 0.9, 5 if quick else 17)
     pitches = (0.7,) if quick else (0.15, 0.4, 0.7)
     panels9 = (PANELS9[2],) if quick else PANELS9
+    low_thrust = LOW_THRUST_COEFFICIENT / params.solidity  # as blade loading C_T / sigma
     bases9 = [
-        BASE.replace(n_blades=nb, pitch_frequency=wp, roll_frequency=wr, blade_loading=LOW_THRUST)
+        params.replace(n_blades=nb, pitch_frequency=wp, roll_frequency=wr, blade_loading=low_thrust)
         for _, nb, wp, wr in panels9
     ]
     jobs = [
-        (_boundary, BASE.replace(pitch_frequency=wp), "roll_frequency", x, roll) for wp in pitches
+        (_boundary, params.replace(pitch_frequency=wp), "roll_frequency", x, roll) for wp in pitches
     ]
     jobs += [(_panel9, base, x, lag) for base in bases9]
     results = parallel_map(_call, jobs)  # one pool for both figures: the cores stay busy
@@ -128,7 +128,7 @@ def compute(quick: bool = False) -> xr.Dataset:
         data,
         coords={"interblade_stiffness": x, "roll_frequency": roll, "lag_frequency": lag},
         attrs={
-            "parameters": json.dumps(BASE.as_dict()),
+            "parameters": json.dumps(params.as_dict()),
             "panels": json.dumps(attrs),
             "units": "least stable Re s per rev; frequencies per rev",
         },

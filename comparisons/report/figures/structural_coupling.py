@@ -41,7 +41,7 @@ def _frequencies(lin, n_blades: int) -> np.ndarray:
     return np.sqrt(np.sort(values)[::n_blades])
 
 
-def compute(quick: bool = False) -> xr.Dataset:
+def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
     from multibody.tree import linearize
 
     pitch = np.linspace(0.0, 0.5, 6 if quick else 26)

@@ -1,1 +1,0 @@
-"""Figure modules: each computes its data on import and plots it in one function."""

@@ -1,0 +1,122 @@
+"""Hammond (1974): ground resonance with one lag damper inoperative, by Floquet analysis.
+
+The four-bladed articulated rotor of C. E. Hammond, "An application of Floquet theory to
+prediction of mechanical instability", JAHS 19(4), 1974 (:func:`analytic.presets.hammond1974`),
+on its translating hub, in vacuo, swept over rotor speed. With all four lag dampers the rotor
+is stable at every speed; with the damper of blade 1 inoperative the multiblade equations are
+periodic, MBC no longer applies, and the Floquet analysis shows an instability band where the
+lag regressive mode crosses the lateral (y) hub mode.
+
+:func:`plot` draws the damping (real part of the tracked exponent, 1/s since the preset's
+nominal speed is 1 rad/s) of the lag and hub modes against rotor speed, one panel per rotor.
+Each curve is one tracked branch (:mod:`analytic.tracking`) named by its label at the lowest
+speed: with these large dampers the lag regressive and hub modes veer rather than cross, so
+the branch that starts as lag regressive ends near the hub x frequency.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import xarray as xr
+
+from analytic.params import RotorBodyParameters
+from analytic.presets import hammond1974
+from analytic.stability import in_vacuo_modes
+from analytic.tracking import track
+from comparisons.report.claims import Claim
+
+RIGID_ONLY = True  # a published case of the rigid articulated blade
+NAME = "hammond1974"
+TITLE = "Hammond (1974): one lag damper inoperative, Floquet analysis on the translating hub"
+SPEED_RANGE = (5.0, 40.0)  # rad/s (our choice of range: it holds both hub-mode crossings)
+COUPLED = (
+    "lag collective",
+    "lag regressive",
+    "lag progressive",
+    "lag differential",
+    "hub x",
+    "hub y",
+)
+"""The branches drawn: every mode that couples with the hub (and, anisotropic, each other)."""
+CASES = ("healthy", "inoperative")
+
+
+def _tracked_real(base: RotorBodyParameters, speeds: np.ndarray) -> np.ndarray:
+    """Re s of the COUPLED branches along the speeds, (speed, branch), 1/s."""
+    sets = [in_vacuo_modes(base.replace(rotor_speed=float(w)), "hub") for w in speeds]
+    tracked = track(sets, speeds, "rotor_speed")
+    return np.array([tracked.real(label) for label in COUPLED]).T
+
+
+def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
+    """Both sweeps (Floquet for the anisotropic rotor, MBC for the healthy one). ``params``
+    is not used: the rotor is Hammond's (the preset), not the paper's Table 1."""
+    speeds = np.linspace(*SPEED_RANGE, 15 if quick else 57)
+    healthy = hammond1974()
+    inoperative = healthy.with_overrides(["blade[1].lag_damper=0"])
+    real = np.stack([_tracked_real(p, speeds) for p in (healthy, inoperative)])
+    return xr.Dataset(
+        {"real_part": (("case", "rotor_speed", "mode"), real)},
+        coords={"case": list(CASES), "rotor_speed": speeds, "mode": list(COUPLED)},
+        attrs={
+            "parameters": json.dumps(healthy.as_dict()),
+            "condition": "hub",
+            "units": "rotor speed rad/s; real part of the exponent 1/s (nominal speed 1 rad/s)",
+        },
+    )
+
+
+def least_stable(ds: xr.Dataset, case: str) -> np.ndarray:
+    """Largest real part over the lag and hub branches at each speed (flap is uncoupled)."""
+    return ds.real_part.sel(case=case).values.max(axis=-1)
+
+
+def unstable_speeds(ds: xr.Dataset) -> np.ndarray:
+    """Speeds where the inoperative-damper rotor has an unstable lag or hub mode."""
+    return ds.rotor_speed.values[least_stable(ds, "inoperative") > 0.0]
+
+
+def plot(ds: xr.Dataset):
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(2, 1, figsize=(6.4, 6.6), sharex=True, constrained_layout=True)
+    panels = (
+        ("healthy", "all four lag dampers (MBC)"),
+        ("inoperative", "blade 1 lag damper inoperative (Floquet)"),
+    )
+    speeds = ds.rotor_speed.values
+    for ax, (case, title) in zip(axes, panels, strict=True):
+        for label in COUPLED:
+            ax.plot(speeds, ds.real_part.sel(case=case, mode=label), label=label)
+        ax.axhline(0.0, color="k", lw=0.8)
+        ax.set_ylabel("Re s, 1/s (> 0 unstable)")
+        ax.set_xlabel("rotor speed, rad/s")
+        ax.set_title(title, fontsize="medium")
+    unstable = unstable_speeds(ds)
+    if unstable.size:
+        axes[1].axvspan(unstable.min(), unstable.max(), color="tab:red", alpha=0.12)
+    axes[0].legend(fontsize="small", ncol=2)
+    fig.suptitle("Hammond (1974) rotor on its translating hub, in vacuo")
+    return fig
+
+
+def claims(ds: xr.Dataset) -> list[Claim]:
+    healthy_stable = bool(np.all(least_stable(ds, "healthy") < 0.0))
+    band = unstable_speeds(ds)
+    inside = band.size > 0 and ds.rotor_speed.values[0] < band.min()
+    inside = inside and band.max() < ds.rotor_speed.values[-1]
+    where = f"{band.min():.1f} to {band.max():.1f} rad/s" if band.size else "none"
+    return [
+        Claim(
+            "(Hammond 1974) The rotor with all four lag dampers is free of ground resonance; "
+            "with one damper inoperative an instability band appears that the "
+            "constant-coefficient (MBC) analysis cannot see",
+            "Hammond (1974)",
+            "largest Re s of the lag and hub modes, healthy; unstable speeds, one damper off",
+            f"healthy: {least_stable(ds, 'healthy').max():.3g} 1/s; band: {where}",
+            "reproduced" if healthy_stable and inside else "not reproduced",
+            "" if healthy_stable and inside else "no bounded instability band was found",
+        )
+    ]

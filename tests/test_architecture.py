@@ -1,0 +1,157 @@
+"""The house's rules, read from the source: imports run one way and close no cycle.
+
+Every ``import`` and ``from ... import`` statement counts, at module level or inside a function
+(a function-level import hides a cycle from Python's import machinery, not from a reader).
+Imports under ``if TYPE_CHECKING:`` are not counted: they are never executed and name types
+for annotations only (a blade model annotates its argument as ``RotorBodyParameters`` while
+the parameter table looks blade models up by name).
+"""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+PACKAGES = ("analytic", "multibody", "comparisons")
+# the rooms, lowest first: a module may import its own room and the rooms below it
+ORDER = {name: rank for rank, name in enumerate(PACKAGES)}
+
+
+def _module_name(path: Path) -> str:
+    parts = list(path.relative_to(ROOT).with_suffix("").parts)
+    if parts[-1] == "__init__":
+        parts.pop()
+    return ".".join(parts)
+
+
+def _modules() -> dict[str, Path]:
+    return {
+        _module_name(p): p for package in PACKAGES for p in sorted((ROOT / package).rglob("*.py"))
+    }
+
+
+def _imports(name: str, path: Path, known: set[str]) -> set[str]:
+    """The project modules that ``name`` imports anywhere in its source."""
+    tree = ast.parse(path.read_text(), filename=str(path))
+    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    found: set[str] = set()
+
+    def add(target: str) -> None:
+        # the longest project module that the dotted target names
+        while target and target not in known:
+            target = target.rpartition(".")[0]
+        if target and target != name:
+            found.add(target)
+
+    for node in _executed(tree):
+        if isinstance(node, ast.Import):
+            for alias in node.names:
+                add(alias.name)
+        elif isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:
+                anchor = package.split(".")
+                anchor = anchor[: len(anchor) - node.level + 1]
+                base = ".".join([*anchor, base] if base else anchor)
+            for alias in node.names:
+                full = f"{base}.{alias.name}"
+                add(full if full in known else base)
+    return found
+
+
+def _executed(tree: ast.AST):
+    """Every node of the tree outside ``if TYPE_CHECKING:`` blocks."""
+    for node in ast.iter_child_nodes(tree):
+        if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test):
+            yield from (n for child in node.orelse for n in [child, *_executed(child)])
+            continue
+        yield node
+        yield from _executed(node)
+
+
+def _graph() -> dict[str, set[str]]:
+    modules = _modules()
+    known = set(modules)
+    return {name: _imports(name, path, known) for name, path in modules.items()}
+
+
+def _cycle(graph: dict[str, set[str]]) -> list[str] | None:
+    """One import cycle (as a path that returns to its start), or None."""
+    state: dict[str, int] = {}
+    stack: list[str] = []
+
+    def visit(node: str) -> list[str] | None:
+        state[node] = 1
+        stack.append(node)
+        for target in sorted(graph[node]):
+            if state.get(target) == 1:
+                return stack[stack.index(target) :] + [target]
+            if target not in state:
+                found = visit(target)
+                if found:
+                    return found
+        stack.pop()
+        state[node] = 2
+        return None
+
+    for node in sorted(graph):
+        if node not in state:
+            found = visit(node)
+            if found:
+                return found
+    return None
+
+
+def test_the_graph_is_read():
+    # the checker itself: it sees function-level imports and relative imports
+    graph = _graph()
+    assert "analytic.params" in graph["analytic.system"]
+    assert any(t.startswith("analytic") for t in graph["comparisons.cli"])
+
+
+def test_type_checking_imports_are_not_counted():
+    source = "from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    import x\nimport y\n"
+    tree = ast.parse(source)
+    names = [a.name for n in _executed(tree) if isinstance(n, ast.Import) for a in n.names]
+    assert names == ["y"]
+
+
+def test_the_cycle_finder_finds_a_planted_cycle():
+    assert _cycle({"a": {"b"}, "b": {"c"}, "c": {"a"}}) == ["a", "b", "c", "a"]
+    assert _cycle({"a": {"b"}, "b": set()}) is None
+
+
+def test_no_import_cycle_counting_imports_inside_functions():
+    cycle = _cycle(_graph())
+    assert cycle is None, "import cycle: " + " -> ".join(cycle)
+
+
+@pytest.mark.parametrize("package", PACKAGES)
+def test_imports_run_one_way(package):
+    graph = _graph()
+    upward = sorted(
+        f"{source} -> {target}"
+        for source, targets in graph.items()
+        if source.split(".")[0] == package
+        for target in targets
+        if ORDER[target.split(".")[0]] > ORDER[package]
+    )
+    assert not upward, "imports that run back up: " + ", ".join(upward)
+
+
+def test_only_plotting_modules_import_matplotlib():
+    offenders = []
+    for name, path in _modules().items():
+        tree = ast.parse(path.read_text())
+        uses = any(
+            (isinstance(n, ast.Import) and any(a.name.startswith("matplotlib") for a in n.names))
+            or (isinstance(n, ast.ImportFrom) and (n.module or "").startswith("matplotlib"))
+            for n in ast.walk(tree)
+        )
+        plotting = name == "comparisons.plots" or name.startswith("comparisons.report.")
+        if uses and not plotting:
+            offenders.append(name)
+    assert not offenders, "matplotlib outside the plotting modules: " + ", ".join(offenders)
