@@ -21,6 +21,12 @@ span (x from the hinge to the tip), by Gauss-Legendre quadrature: per I_b Omega^
 rho a c (Omega R)^2 R^2 = gamma I_b Omega^2. The sign is taken on the real part, so the
 complex step differentiates these loads exactly.
 
+Blade pitch ``theta = theta_0 + theta_1c cos psi + theta_1s sin psi`` (rad, :class:`Controls`)
+plus the pitch-lag coupling's K_pxi times the lead angle; air velocity at a section (inertial,
+per Omega R): the free stream (mu, 0, 0) (flying toward -x, CONVENTIONS.md) and the induced
+inflow lambda(r, psi) down the shaft. Thrust coefficient ``C_T = (a sigma / Nb) sum_blades
+int F . z_shaft dx``.
+
 Evaluated numerically (not in the symbolic derivation): the loads need reverse flow (a sign),
 any inflow model and quadrature; the exact section kinematics come from generated code
 (:func:`analytic.derive.section_kinematics`), so only the force evaluation is numerical.
@@ -28,9 +34,36 @@ any inflow model and quadrature; the exact section kinematics come from generate
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
+
+
+@dataclass(frozen=True)
+class Controls:
+    """Blade pitch theta = collective + cos_cyclic cos psi + sin_cyclic sin psi, rad."""
+
+    collective: float = 0.0
+    cos_cyclic: float = 0.0
+    sin_cyclic: float = 0.0
+
+    def to_dict(self) -> dict:
+        return {
+            "collective": float(self.collective),
+            "cos_cyclic": float(self.cos_cyclic),
+            "sin_cyclic": float(self.sin_cyclic),
+        }
+
+
+def control_pitch(controls: Controls, psi) -> np.ndarray:
+    """theta = theta_0 + theta_1c cos psi + theta_1s sin psi at the blade azimuths psi
+    (..., Nb); the controls' own axes (a batch) lead."""
+    return (
+        np.asarray(controls.collective)[..., None]
+        + np.asarray(controls.cos_cyclic)[..., None] * np.cos(psi)
+        + np.asarray(controls.sin_cyclic)[..., None] * np.sin(psi)
+    )
 
 
 @dataclass(frozen=True)
@@ -83,6 +116,22 @@ def sectional_force(u_t, u_p, pitch, drag_ratio):
     return f_lead, f_normal, lift
 
 
+def air_velocity(advance_ratio: float, inflow, shaft) -> np.ndarray:
+    """The air at the sections, inertial per Omega R: the free stream (mu, 0, 0) less the
+    induced inflow ``inflow`` (positive down the shaft) along the shaft direction ``shaft``
+    (broadcast to the inflow's axes and a last axis of 3)."""
+    return np.array([advance_ratio, 0.0, 0.0]) - inflow[..., None] * shaft
+
+
+def section_forces(axes, velocity, air, pitch, drag_ratio):
+    """The sectional force vectors (inertial, per rho a c (Omega R)^2, (..., P, 3)) and the
+    circulatory lift (..., P) of sections with ``axes`` moving at ``velocity`` in ``air``."""
+    u_t, u_p, _ = section_velocities(air - velocity, axes)
+    f_lead, f_normal, lift = sectional_force(u_t, u_p, pitch, drag_ratio)
+    force = f_lead[..., None] * axes[..., :, 1] + f_normal[..., None] * axes[..., :, 2]
+    return force, lift
+
+
 def generalized_forces(axes, velocity, partial, air, pitch, drag_ratio, weights, lock_number):
     """Generalised aerodynamic forces of one blade by virtual work, and the sectional lift.
 
@@ -114,8 +163,59 @@ def generalized_forces(axes, velocity, partial, air, pitch, drag_ratio, weights,
     section_force : (..., P, 3)
         The sectional force vectors, inertial, per rho a c (Omega R)^2 (for hub loads).
     """
-    u_t, u_p, _ = section_velocities(air - velocity, axes)
-    f_lead, f_normal, lift = sectional_force(u_t, u_p, pitch, drag_ratio)
-    force = f_lead[..., None] * axes[..., :, 1] + f_normal[..., None] * axes[..., :, 2]
+    force, lift = section_forces(axes, velocity, air, pitch, drag_ratio)
     work = (partial @ force[..., None])[..., 0]  # (..., P, K)
     return lock_number * (work.swapaxes(-1, -2) @ weights), lift, force
+
+
+@dataclass(frozen=True)
+class BladeLoads:
+    """The aerodynamic loads of each blade apart (before the sums over the blades).
+
+    Attributes
+    ----------
+    generalized : ndarray, (..., Nb, K)
+        Generalised forces per I_b Omega^2 in the section kinematics' coordinates.
+    lift : ndarray, (..., Nb, P)
+        Circulatory lift L / (rho Omega^2 R^3) at the quadrature points (the inflow's input).
+    thrust : ndarray, (..., Nb)
+        Each blade's C_T, the force along the shaft.
+    rotor_force : ndarray, (..., Nb, 3)
+        Each blade's force coefficients, inertial axes, per rho pi R^2 (Omega R)^2.
+    """
+
+    generalized: np.ndarray
+    lift: np.ndarray
+    thrust: np.ndarray
+    rotor_force: np.ndarray
+
+
+def blade_loads(params, quadrature, kinematics, inflow, shaft, controls, pitch_change=0.0):
+    """The loads of every blade from its section kinematics (module docstring).
+
+    ``kinematics``: ``(psi, axes, velocity, partial, position)`` of the sections (as
+    :meth:`analytic.sections.BladeSections.state`); ``inflow`` lambda (..., Nb, P); ``shaft``
+    the shaft direction (..., 3); ``pitch_change`` (..., Nb) the pitch-lag coupling's
+    addition to the control pitch. Returns :class:`BladeLoads`.
+    """
+    p, nb = params, params.n_blades
+    psi, axes, velocity, partial, _ = kinematics
+    air = air_velocity(p.advance_ratio, inflow, shaft[..., None, None, :])
+    theta = (control_pitch(controls, psi) + pitch_change)[..., None] * np.ones_like(
+        quadrature.stations
+    )
+    forces, lift, section_force = generalized_forces(
+        axes,
+        velocity,
+        partial,
+        air,
+        theta,
+        p.drag_coefficient / p.lift_slope,
+        quadrature.weights,
+        p.lock_number,
+    )
+    w = quadrature.weights
+    force = p.lift_slope * p.solidity / nb * np.einsum("...bpi,p->...bi", section_force, w)
+    thrust = np.sum(force * shaft[..., None, :], axis=-1)
+    lbar = p.lift_slope * math.pi * p.solidity / nb * lift  # L / (rho Omega^2 R^3)
+    return BladeLoads(forces, lbar, thrust, force)

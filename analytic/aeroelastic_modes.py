@@ -11,7 +11,7 @@ are fixed-frame already) the first-order system for (y, y', s) is
     s'   = -M_in^-1 (R_q T y + R_q' (T' y + T y') + R_s s)
 
 with M, C, K the structural matrices less the aerodynamic derivatives and G the inflow's
-coupling (:meth:`analytic.aeroelastic.AeroelasticSystem.linearize`). Labels as in vacuo, plus
+coupling (:func:`analytic.aeroelastic.linearize`). Labels as in vacuo, plus
 ``inflow`` for modes dominated by the inflow states.
 """
 
@@ -22,7 +22,8 @@ import math
 import numpy as np
 
 from analytic import mbc
-from analytic.aeroelastic import AeroelasticSystem, HoverTrim
+from analytic.aeroelastic import linearize, state_matrix
+from analytic.aeroelastic_system import AeroelasticSystem
 from analytic.floquet_modes import periodic_modes
 from analytic.modes import (
     ModeSet,
@@ -32,12 +33,15 @@ from analytic.modes import (
     system_layout,
     upper_eigenpairs,
 )
+from analytic.periodic import TrigonometricInterpolant
+from analytic.trim import hover_trim
+from analytic.trim_state import Trim
 
 
-def _fixed_frame_system(system: AeroelasticSystem, trim: HoverTrim, tau: np.ndarray):
+def _fixed_frame_system(system: AeroelasticSystem, trim: Trim, tau: np.ndarray):
     s = system.structure
     n, ns = s.n_dofs, system.n_inflow
-    lin, coupling, inflow_rows = system.linearize(trim, tau)
+    lin, coupling, inflow_rows = linearize(system, trim, tau)
     transform = mbc.SecondOrderTransform.at(
         s.azimuths(tau), s.model.dof_kinds, s.body_dofs, s.params.rotor_speed
     )
@@ -59,11 +63,11 @@ def _fixed_frame_system(system: AeroelasticSystem, trim: HoverTrim, tau: np.ndar
     return a, transform.energy_weights(lin.mass)
 
 
-def hover_modes(system: AeroelasticSystem, trim: HoverTrim | None = None) -> ModeSet:
+def hover_modes(system: AeroelasticSystem, trim: Trim | None = None) -> ModeSet:
     """Labelled modes about the hover trim (computed if not given), per rev."""
     s = system.structure
     if trim is None:
-        trim = system.hover_trim()
+        trim = hover_trim(system)
     probe = mbc.PROBE_AZIMUTH / s.params.rotor_speed
     a, energy = _fixed_frame_system(system, trim, np.array([0.0, probe]))
     drift = np.abs(a[0] - a[1]).max()
@@ -83,13 +87,15 @@ def hover_modes(system: AeroelasticSystem, trim: HoverTrim | None = None) -> Mod
     )
 
 
-def trim_floquet_modes(system: AeroelasticSystem, trim=None, steps: int | None = None) -> ModeSet:
+def trim_floquet_modes(
+    system: AeroelasticSystem, trim: Trim | None = None, steps: int | None = None
+) -> ModeSet:
     """Floquet modes about a trim: the hover trim (computed if None) or a periodic
     forward-flight trim (:func:`analytic.trim.propulsive_trim`), any inflow truncation."""
     s = system.structure
     if trim is None:
-        trim = system.hover_trim()
-    smooth = isinstance(trim, HoverTrim) or s.params.advance_ratio == 0.0  # no reverse flow
+        trim = hover_trim(system)
+    smooth = not trim.periodic or s.params.advance_ratio == 0.0  # no reverse flow
     if steps is None and not smooth:
         # Reverse flow makes A(tau) only piecewise smooth in forward flight, so the sixth-order
         # step doubling would not reach 1e-10; and the trim is known at its own azimuth steps
@@ -99,15 +105,15 @@ def trim_floquet_modes(system: AeroelasticSystem, trim=None, steps: int | None =
         steps = max(trim.steps_per_rev // 2, 4)
 
     def mass(t):
-        return s.mass_matrix(t, system.trim_state(trim, t)[0])
+        return s.mass_matrix(t, trim.state_at(t)[0])
 
     period = 2.0 * math.pi / s.params.rotor_speed
-    state_matrix = lambda t: system.state_matrix(trim, t)  # noqa: E731
+    a = lambda t: state_matrix(system, trim, t)  # noqa: E731
     if smooth:  # a trigonometric polynomial in the azimuth
-        state_matrix = _trigonometric_sampling(state_matrix, period)
+        a = _trigonometric_sampling(a, period)
     return periodic_modes(
         s,
-        state_matrix,
+        a,
         mass,
         extra_states=system.n_inflow,
         extra_weights=np.diag(system.inflow_mass()),
@@ -129,17 +135,8 @@ def _trigonometric_sampling(state_matrix, period: float, harmonics=(4, 8)):
         count = 2 * h + 1
         times = np.append(period * np.arange(count) / count, probe)
         values = state_matrix(times)
-        spectrum = np.fft.fft(values[:count], axis=0) / count
-        orders = np.fft.fftfreq(count, 1.0 / count)
-        omega = 2.0 * math.pi / period
-
-        def interpolant(t, spectrum=spectrum, orders=orders, omega=omega):
-            t = np.atleast_1d(np.asarray(t, dtype=float))
-            phase = np.exp(1j * omega * np.outer(t, orders))
-            flat = (phase @ spectrum.reshape(spectrum.shape[0], -1)).real
-            return flat.reshape(t.size, *spectrum.shape[1:])
-
+        interpolant = TrigonometricInterpolant.through(values[:count], 2.0 * math.pi / period)
         scale = max(np.abs(values[count]).max(), 1.0)
-        if np.abs(interpolant(probe)[0] - values[count]).max() <= 1e-10 * scale:
-            return interpolant
+        if np.abs(interpolant(probe) - values[count]).max() <= 1e-10 * scale:
+            return lambda t, f=interpolant: f(np.atleast_1d(np.asarray(t, dtype=float)))
     return state_matrix

@@ -181,40 +181,177 @@ def mass_flow_matrices(
     return np.diag(cos), np.diag(sin)
 
 
-def pressure_coefficients(
-    matrices: PetersHeMatrices,
-    lift: np.ndarray,
-    radius: np.ndarray,
-    weights: np.ndarray,
-    azimuths: np.ndarray,
-) -> tuple[np.ndarray, np.ndarray]:
-    """tau^c, tau^s from the blades' sectional circulatory lift (the paper's equations).
+@dataclass(frozen=True)
+class InflowField:
+    """The Peters-He inflow on a rotor's span quadrature: lambda at the blades' sections and
+    the blades' pressure coefficients (the paper's equations), the one implementation.
 
-    ``lift`` (Nb, points): L_i / (rho Omega^2 R^3) at the span quadrature points ``radius``
-    with ``weights``; ``azimuths`` (Nb,). ``tau_n^0c = (1/2pi) sum_i int L_i phi_n^0 dr``,
-    ``tau_n^mc = (1/pi) sum_i int L_i phi_n^m cos(m psi_i) dr``, likewise sine.
+    ``shapes_cos``, ``shapes_sin`` (S_c, P), (S_s, P): phi_n^m at the quadrature radii.
     """
-    lift = np.asarray(lift, dtype=float)
-    azimuths = np.asarray(azimuths, dtype=float)
-    tau_c, tau_s = [], []
-    for m, n in matrices.cos_states:
-        integral = (lift * shape_function(m, n, radius)) @ weights  # (Nb,)
-        scale = 1.0 / (2.0 * math.pi) if m == 0 else 1.0 / math.pi
-        tau_c.append(scale * np.sum(integral * np.cos(m * azimuths)))
-    for m, n in matrices.sin_states:
-        integral = (lift * shape_function(m, n, radius)) @ weights
-        tau_s.append(np.sum(integral * np.sin(m * azimuths)) / math.pi)
-    return np.array(tau_c), np.array(tau_s)
+
+    matrices: PetersHeMatrices
+    weights: np.ndarray
+    shapes_cos: np.ndarray
+    shapes_sin: np.ndarray
+
+    @classmethod
+    def on(cls, matrices: PetersHeMatrices, radius, weights=None) -> InflowField:
+        """The field at the radii (P,) with quadrature ``weights`` (needed for pressures)."""
+        radius = np.atleast_1d(np.asarray(radius, dtype=float))
+        return cls(
+            matrices,
+            np.zeros_like(radius) if weights is None else np.asarray(weights, dtype=float),
+            np.array([shape_function(m, n, radius) for m, n in matrices.cos_states]),
+            np.array([shape_function(m, n, radius) for m, n in matrices.sin_states]),
+        )
+
+    def at(self, states, psi) -> np.ndarray:
+        """lambda(r, psi) at (..., Nb, P) from the states (..., S), cosine then sine, at the
+        blade azimuths psi (..., Nb): induced inflow, positive down through the disk."""
+        states = np.asarray(states)
+        nc = len(self.matrices.cos_states)
+        total = 0.0
+        for i, (m, _) in enumerate(self.matrices.cos_states):
+            total = (
+                total + states[..., i, None, None] * np.cos(m * psi)[..., None] * self.shapes_cos[i]
+            )
+        for i, (m, _) in enumerate(self.matrices.sin_states):
+            total = (
+                total
+                + states[..., nc + i, None, None] * np.sin(m * psi)[..., None] * self.shapes_sin[i]
+            )
+        return total
+
+    def blade_pressures(self, lift, psi) -> tuple[np.ndarray, np.ndarray]:
+        """Each blade's part of tau^c, tau^s, (..., Nb, S_c) and (..., Nb, S_s), from its
+        circulatory lift ``lift`` (..., Nb, P), L / (rho Omega^2 R^3) at the quadrature points:
+        ``tau_n^0c = (1/2pi) sum_i int L_i phi_n^0 dr``, ``tau_n^mc = (1/pi) sum_i int L_i
+        phi_n^m cos(m psi_i) dr``, likewise sine (the sums over the blades are tau)."""
+        w = self.weights
+        tau_c = []
+        for i, (m, _) in enumerate(self.matrices.cos_states):
+            integral = np.einsum("...bp,p->...b", lift, w * self.shapes_cos[i])
+            scale = 1.0 / (2.0 * math.pi) if m == 0 else 1.0 / math.pi
+            tau_c.append(scale * integral * np.cos(m * psi))
+        tau_s = []
+        for i, (m, _) in enumerate(self.matrices.sin_states):
+            integral = np.einsum("...bp,p->...b", lift, w * self.shapes_sin[i])
+            tau_s.append(integral * np.sin(m * psi) / math.pi)
+        empty = np.zeros((*np.shape(psi), 0))
+        return (
+            np.stack(tau_c, axis=-1) if tau_c else empty,
+            np.stack(tau_s, axis=-1) if tau_s else empty,
+        )
 
 
-def inflow_at(
-    matrices: PetersHeMatrices, alpha: np.ndarray, beta: np.ndarray, radius, psi
+@dataclass(frozen=True)
+class MassFlow:
+    """The wake's flow state at one thrust and disk attitude (Peters & He 1995).
+
+    Attributes
+    ----------
+    uniform_inflow : float or ndarray
+        Momentum inflow lambda_m = C_T / (2 V_T), per Omega R.
+    skew_angle : float or ndarray
+        Wake skew chi = atan(mu / lambda_T), rad (0 in hover, toward pi/2 in fast flight).
+    v_cos, v_sin : ndarray
+        Diagonals of the mass-flow matrices V_c, V_s.
+    damping_cos, damping_sin : ndarray
+        V_c L_c^-1 and V_s L_s^-1 at the skew angle, the matrices on the states.
+    """
+
+    uniform_inflow: float | np.ndarray
+    skew_angle: float | np.ndarray
+    v_cos: np.ndarray
+    v_sin: np.ndarray
+    damping_cos: np.ndarray
+    damping_sin: np.ndarray
+
+
+def mass_flow(
+    matrices: PetersHeMatrices,
+    advance_ratio: float,
+    thrust_coefficient: float,
+    disk_inflow: float = 0.0,
+) -> MassFlow:
+    """The flow state of the wake at a thrust: momentum inflow, wake skew, V L^-1.
+
+    ``matrices``: the truncation's matrices (any skew: they are rebuilt at the wake's skew
+    angle when it differs). ``disk_inflow``: the free stream's component down through the disk
+    (mu tan of the disk's forward tilt), 0 in hover. Solves lambda_m = C_T / (2 sqrt(mu^2 +
+    lambda_T^2)), lambda_T = lambda_m + disk_inflow, by Newton's method; the wake skew angle is
+    chi = atan(mu / lambda_T) (Peters & He 1995), which sets the influence matrices L.
+    """
+    mu = advance_ratio
+    lam = math.sqrt(max(thrust_coefficient, 1e-12) / 2.0)
+    for _ in range(100):
+        lt = lam + disk_inflow
+        v_t = math.hypot(mu, lt)
+        f = lam - thrust_coefficient / (2.0 * v_t)
+        df = 1.0 + thrust_coefficient * lt / (2.0 * v_t**3)
+        step = f / df
+        lam -= step
+        if abs(step) < 1e-15:
+            break
+    total = lam + disk_inflow
+    if total <= 0.0:
+        raise ValueError(
+            f"the total inflow lambda_T = {total:.4g} through the disk is not positive (the "
+            "wake does not leave the disk downward): valid range is lambda_T > 0"
+        )
+    skew = math.atan2(mu, total)
+    if skew != matrices.skew_angle:
+        matrices = peters_he_matrices(matrices.highest_power, skew)
+    v_c, v_s = mass_flow_matrices(matrices, mu, total, lam)
+    return MassFlow(
+        lam,
+        skew,
+        np.diag(v_c),
+        np.diag(v_s),
+        v_c @ np.linalg.inv(matrices.L_cos),
+        v_s @ np.linalg.inv(matrices.L_sin),
+    )
+
+
+def stack_flows(flows: list[MassFlow], shape: tuple[int, ...]) -> MassFlow:
+    """Flow states of a batch of trajectories, arrays with leading axes ``shape``."""
+
+    def stacked(name, trailing):
+        values = np.array([getattr(f, name) for f in flows])
+        return values.reshape((*shape, *trailing))
+
+    first = flows[0]
+    return MassFlow(
+        stacked("uniform_inflow", ()),
+        stacked("skew_angle", ()),
+        stacked("v_cos", first.v_cos.shape),
+        stacked("v_sin", first.v_sin.shape),
+        stacked("damping_cos", first.damping_cos.shape),
+        stacked("damping_sin", first.damping_sin.shape),
+    )
+
+
+def inflow_residual(
+    matrices: PetersHeMatrices, states_dot, states, tau_c, tau_s, flow: MassFlow
 ) -> np.ndarray:
-    """lambda(r, psi) from the state values (induced inflow, positive down through the disk)."""
-    radius, psi = np.asarray(radius, dtype=float), np.asarray(psi, dtype=float)
-    total = np.zeros(np.broadcast_shapes(radius.shape, psi.shape))
-    for value, (m, n) in zip(alpha, matrices.cos_states, strict=True):
-        total = total + value * shape_function(m, n, radius) * np.cos(m * psi)
-    for value, (m, n) in zip(beta, matrices.sin_states, strict=True):
-        total = total + value * shape_function(m, n, radius) * np.sin(m * psi)
-    return total
+    """M s' + V L^-1 s - tau / 2 (Peters-He), cosine then sine rows.
+
+    ``flow``: a :class:`MassFlow`, or one per trajectory of a batch stacked by
+    :func:`stack_flows` (its matrices (..., S, S) broadcast against the states).
+    """
+    m = matrices
+    nc = len(m.cos_states)
+    a, b = states[..., :nc], states[..., nc:]
+    ad, bd = states_dot[..., :nc], states_dot[..., nc:]
+    rc = ad @ m.M_cos.T + (flow.damping_cos @ a[..., None])[..., 0] - tau_c / 2
+    rs = bd @ m.M_sin.T + (flow.damping_sin @ b[..., None])[..., 0] - tau_s / 2
+    return np.concatenate([rc, rs], axis=-1)
+
+
+def apparent_mass(matrices: PetersHeMatrices) -> np.ndarray:
+    """Block-diagonal apparent mass of the states (cosine, sine)."""
+    m = matrices
+    nc, ns = len(m.cos_states), len(m.sin_states)
+    out = np.zeros((nc + ns, nc + ns))
+    out[:nc, :nc], out[nc:, nc:] = m.M_cos, m.M_sin
+    return out

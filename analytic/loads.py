@@ -20,29 +20,55 @@ rho pi R^4 Omega^2 (the paper's) = (a sigma / (Nb gamma)) times the force per I_
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from analytic.aerodynamics import section_velocities, sectional_force, span_quadrature
-from analytic.aeroelastic import AeroelasticSystem
-from analytic.trim import PeriodicTrim
+from analytic.aerodynamics import (
+    air_velocity,
+    control_pitch,
+    section_forces,
+    span_quadrature,
+)
+from analytic.aeroelastic_system import AeroelasticSystem, system_of
+from analytic.inflow import InflowField
+from analytic.periodic import TrigonometricInterpolant
+from analytic.trim_state import Trim
 
 
 @dataclass(frozen=True)
 class RotorLoads:
-    """Loads over one revolution (blade 1 and element 1 unless stated), paper normalisation."""
+    """Loads over one revolution (blade 1 and element 1 unless stated), paper normalisation.
 
-    azimuth: np.ndarray  # psi of blade 1, rad, one period
-    flap_angle: np.ndarray  # (N, Nb)
-    lag_angle: np.ndarray  # (N, Nb)
-    flap_root_moment: np.ndarray  # (N,), per I_b Omega^2
-    lag_root_moment: np.ndarray  # (N,)
-    interblade_force: np.ndarray  # (N,), F / (rho pi R^4 Omega^2), element 1 (blades 1-2)
+    Attributes
+    ----------
+    azimuth : ndarray, (N,)
+        psi of blade 1, rad, one period.
+    flap_angle, lag_angle : ndarray, (N, Nb)
+        Every blade's flap and lead angle (rad; a clamped blade's tip deflection per length).
+    flap_root_moment, lag_root_moment : ndarray, (N,)
+        Blade 1's root moments per I_b Omega^2.
+    interblade_force : ndarray, (N,)
+        Element 1's (blades 1-2) force per rho pi R^4 Omega^2, tension positive.
+    trim : Trim
+        The trim the loads were computed about (its parameters and settings).
+    """
+
+    azimuth: np.ndarray
+    flap_angle: np.ndarray
+    lag_angle: np.ndarray
+    flap_root_moment: np.ndarray
+    lag_root_moment: np.ndarray
+    interblade_force: np.ndarray
+    trim: Trim | None = None
 
     def to_dict(self) -> dict:
+        """What ``rotorbody loads --json`` prints (with the parameters and the condition)."""
+        head = {}
+        if self.trim is not None:
+            head = {"parameters": self.trim.params.as_dict(), "condition": self.trim.condition}
         return {
+            **head,
             "azimuth": self.azimuth.tolist(),
             "flap_root_moment": self.flap_root_moment.tolist(),
             "lag_root_moment": self.lag_root_moment.tolist(),
@@ -51,53 +77,95 @@ class RotorLoads:
             "lag_angle": self.lag_angle.tolist(),
         }
 
+    def to_xarray(self):
+        """The loads as an ``xarray.Dataset`` over the azimuth (and the blade for the angles),
+        units and descriptions in attrs, the trim's parameters and settings as JSON."""
+        import json
 
-def _system(trim: PeriodicTrim) -> AeroelasticSystem:
-    return AeroelasticSystem(trim.params, trim.condition, ordering=trim.ordering)
+        import xarray as xr
+
+        attrs = {}
+        if self.trim is not None:
+            attrs = {
+                "parameters": json.dumps(self.trim.params.as_dict()),
+                "settings": json.dumps(self.trim.settings.to_dict()),
+            }
+        blade = np.arange(1, self.flap_angle.shape[1] + 1)
+        return xr.Dataset(
+            {
+                "flap_root_moment": (
+                    "azimuth",
+                    self.flap_root_moment,
+                    {"units": "I_b Omega^2", "description": "blade 1"},
+                ),
+                "lag_root_moment": (
+                    "azimuth",
+                    self.lag_root_moment,
+                    {"units": "I_b Omega^2", "description": "blade 1"},
+                ),
+                "interblade_force": (
+                    "azimuth",
+                    self.interblade_force,
+                    {
+                        "units": "rho pi R^4 Omega^2",
+                        "description": "element 1 (blades 1-2), tension > 0",
+                    },
+                ),
+                "flap_angle": (("azimuth", "blade"), self.flap_angle, {"units": "rad"}),
+                "lag_angle": (
+                    ("azimuth", "blade"),
+                    self.lag_angle,
+                    {"units": "rad", "description": "lead positive"},
+                ),
+            },
+            coords={
+                "azimuth": (
+                    "azimuth",
+                    self.azimuth,
+                    {"units": "rad", "description": "psi of blade 1"},
+                ),
+                "blade": blade,
+            },
+            attrs=attrs,
+        )
 
 
-def root_loads(trim: PeriodicTrim) -> RotorLoads:
-    """Root moments and the element force over the trimmed revolution."""
-    system = _system(trim)
+def root_loads(trim: Trim) -> RotorLoads:
+    """Root moments and the element force over the trimmed revolution (module docstring):
+    at a root hinge its springs and dampers at blade 1's control pitch (the blade model's
+    :meth:`~analytic.blades.base.BladeModel.root_hinge`), else the root bending moments by
+    force summation."""
+    system = system_of(trim)
     s = system.structure
-    p = trim.params
+    p, model = trim.params, s.model
     nb, nd = s.n_blades, s.blade_dofs
-    names, model = s.model.dof_names, s.model
-    if {"beta", "xi"} <= set(names) and "K_bb" in model.parameter_names:
-        # the root springs at blade 1's control pitch over the revolution (R_e turns them)
-        pitch = system.structural_pitch(trim.azimuth, trim.controls)[:, 0]
-        values = s._values(p.blade(1), model, pitch)
-        k_b, k_bx, k_x, c_b, c_x = (values[n] for n in ("K_bb", "K_bx", "K_xx", "C_b", "C_x"))
-        ib, ix = names.index("beta"), names.index("xi")
-        beta, xi = trim.q[:, ib : nb * nd : nd], trim.q[:, ix : nb * nd : nd]
-        beta_d, xi_d = trim.qd[:, ib], trim.qd[:, ix]
-        flap = k_b * beta[:, 0] + k_bx * xi[:, 0] + c_b * beta_d
-        lag = k_bx * beta[:, 0] + k_x * xi[:, 0] + c_x * xi_d
-    elif "xi" not in names and hasattr(model, "lag_angle_weights"):
+    # the root springs at blade 1's control pitch over the revolution (R_e turns them)
+    pitch = system.structural_pitch(trim.azimuth, trim.controls)[:, 0]
+    hinge = model.root_hinge(p.blade(1), pitch)
+    blades = trim.q[:, : nb * nd].reshape(-1, nb, nd)
+    if hinge is not None:
+        beta, xi = blades[..., hinge.flap], blades[..., hinge.lag]
+        beta_d, xi_d = trim.qd[:, hinge.flap], trim.qd[:, hinge.lag]
+        flap = hinge.K_bb * beta[:, 0] + hinge.K_bx * xi[:, 0] + hinge.C_b * beta_d
+        lag = hinge.K_bx * beta[:, 0] + hinge.K_xx * xi[:, 0] + hinge.C_x * xi_d
+    else:
         # a clamped blade: its root bending moments by force summation (the modal, curvature,
         # method converges far slower: off by 86 % and 36 % of the summed lag moment's peak
         # with 1 and 2 modes each way); the angles are the tip deflections per blade length
         flap, lag = bending_moments(trim, np.array([0.0]), span_points=24)
         flap, lag = flap[:, 0], lag[:, 0]
-        lag_weights = model.lag_angle_weights(p)
-        flap_weights = np.roll(lag_weights, -nd // 2)  # w_j before v_j, the same shapes
-        blades = trim.q[:, : nb * nd].reshape(-1, nb, nd)
-        beta, xi = blades @ flap_weights, blades @ lag_weights
-    else:
-        raise ValueError(
-            f"root_loads needs a blade with a root hinge and springs (rigid, elastic-hinged) "
-            f"or a clamped root with lag_angle_weights (elastic), not {model.name!r}"
-        )
+        beta = blades @ model.flap_angle_weights(p)
+        xi = blades @ model.lag_angle_weights(p)
     force = element_force(system, trim)[:, 0] * p.lift_slope * p.solidity / (nb * p.lock_number)
     psi = p.rotor_speed * trim.azimuth
-    return RotorLoads(psi, beta, xi, flap, lag, force)
+    return RotorLoads(psi, beta, xi, flap, lag, force, trim)
 
 
-def element_force(system: AeroelasticSystem, trim: PeriodicTrim) -> np.ndarray:
+def element_force(system: AeroelasticSystem, trim: Trim) -> np.ndarray:
     """Axial force of every element (tension > 0), (N, elements), per I_b Omega^2 / R."""
     p = trim.params
     h = p.interblade_attachment
-    pos, vel = system.stations(trim.azimuth, trim.q, trim.qd, h)  # (N, Nb, 3)
+    pos, vel = system.sections.stations(trim.azimuth, trim.q, trim.qd, h)  # (N, Nb, 3)
     first = np.arange(p.n_elements)
     second = (first + 1) % p.n_blades
     d = pos[:, first] - pos[:, second]
@@ -110,7 +178,7 @@ def element_force(system: AeroelasticSystem, trim: PeriodicTrim) -> np.ndarray:
 
 
 def lag_moment_distribution(
-    trim: PeriodicTrim, stations: np.ndarray, blade: int = 1, span_points: int = 24
+    trim: Trim, stations: np.ndarray, blade: int = 1, span_points: int = 24
 ) -> np.ndarray:
     """Lag (in-plane) bending moment of one blade at distances ``stations`` from the hinge,
     (N, stations), per I_b Omega^2, by force summation (module docstring)."""
@@ -118,7 +186,7 @@ def lag_moment_distribution(
 
 
 def bending_moments(
-    trim: PeriodicTrim, stations: np.ndarray, blade: int = 1, span_points: int = 24
+    trim: Trim, stations: np.ndarray, blade: int = 1, span_points: int = 24
 ) -> tuple[np.ndarray, np.ndarray]:
     """Flap and lag bending moments of one blade at distances ``stations`` from the hinge,
     each (N, stations), per I_b Omega^2, by force summation (module docstring): the moment
@@ -127,7 +195,7 @@ def bending_moments(
     p = trim.params
     if p.blade_mass is not None or p.blade_first_moment is not None:
         raise ValueError("the spanwise moment needs the uniform blade (blade_mass=None)")
-    system = _system(trim)
+    system = system_of(trim)
     if system.inflow_model != "peters-he":
         raise ValueError("the spanwise moment is computed for the Peters-He inflow")
     k = blade - 1
@@ -135,22 +203,22 @@ def bending_moments(
     tau = trim.azimuth
     positions, velocities = [], []
     for x in quad.stations:
-        pos, vel = system.stations(tau, trim.q, trim.qd, float(x))
+        pos, vel = system.sections.stations(tau, trim.q, trim.qd, float(x))
         positions.append(pos[:, k])
         velocities.append(vel[:, k])
     pos, vel = np.stack(positions, axis=1), np.stack(velocities, axis=1)  # (N, P, 3)
-    acc = _periodic_derivative(vel, 2.0 * math.pi / p.rotor_speed)
+    acc = TrigonometricInterpolant.through(vel, p.rotor_speed).derivative(tau)  # spectral
     mass = p.effective_blade_mass / (1.0 - p.hinge_offset)
     aero = _aero_forces(system, trim, quad, k)  # (N, P, 3) per I_b Omega^2 / R^2 per length
     load = aero - mass * acc
     # the section axes at each station x0 and the element pins
     h = p.interblade_attachment
-    pin, _ = system.stations(tau, trim.q, trim.qd, h)
+    pin, _ = system.sections.stations(tau, trim.q, trim.qd, h)
     force = element_force(system, trim)  # (N, elements)
     flap = np.zeros((tau.size, len(stations)))
     lag = np.zeros((tau.size, len(stations)))
     for j, x0 in enumerate(stations):
-        origin, _ = system.stations(tau, trim.q, trim.qd, float(x0))
+        origin, _ = system.sections.stations(tau, trim.q, trim.qd, float(x0))
         origin = origin[:, k]
         axes = _section_axes(system, trim, float(x0), k)
         outboard = quad.stations >= x0
@@ -183,7 +251,7 @@ def _element_moment(system, trim, pin, force, k, origin):
 def _section_axes(system, trim, x0, k):
     """The section's axes (before pitch) at x0 of blade k, (N, 3, 3), columns span, lead,
     normal: [..., 1] is the lead axis, [..., 2] the normal (each (N, 3))."""
-    _, axes, *_ = system.section_state(trim.azimuth, trim.q, trim.qd, x0)
+    _, axes, *_ = system.sections.state(trim.azimuth, trim.q, trim.qd, x0)
     return axes[:, k, 0]
 
 
@@ -191,45 +259,14 @@ def _aero_forces(system, trim, quad, k):
     """Aerodynamic force per unit length on blade k at the quadrature stations, (N, P, 3),
     per I_b Omega^2 / R^2 (gamma times the sectional force)."""
     p = trim.params
-    _, axes, velocity, _, _ = system.section_state(trim.azimuth, trim.q, trim.qd, quad.stations)
-    axes, velocity = axes[:, k], velocity[:, k]
-    psi = system.structure.azimuths(trim.azimuth)[:, k]
-    lam = _inflow_at(system, trim.inflow_states, psi, quad.radius)
-    shaft = system._shaft_axis(trim.q)
-    air = np.array([p.advance_ratio, 0.0, 0.0]) - lam[..., None] * shaft[:, None, :]
-    u_t, u_p, _ = section_velocities(air - velocity, axes)
-    c = trim.controls
-    pitch_lag = np.broadcast_to(system._pitch_lag(trim.q), psi.shape[:1] + (p.n_blades,))[:, k]
-    theta = (c.collective + c.cos_cyclic * np.cos(psi) + c.sin_cyclic * np.sin(psi) + pitch_lag)[
-        :, None
-    ]
-    f_lead, f_normal, _ = sectional_force(u_t, u_p, theta, p.drag_coefficient / p.lift_slope)
-    return p.lock_number * (
-        f_lead[..., None] * axes[..., :, 1] + f_normal[..., None] * axes[..., :, 2]
+    psi_all, axes, velocity, _, _ = system.sections.state(
+        trim.azimuth, trim.q, trim.qd, quad.stations
     )
-
-
-def _inflow_at(system, states, psi, radius):
-    from analytic import inflow as ph
-
-    m = system.matrices
-    nc = len(m.cos_states)
-    total = np.zeros((psi.size, radius.size))
-    for i, (mm, n) in enumerate(m.cos_states):
-        total += states[:, i, None] * np.cos(mm * psi)[:, None] * ph.shape_function(mm, n, radius)
-    for i, (mm, n) in enumerate(m.sin_states):
-        total += (
-            states[:, nc + i, None] * np.sin(mm * psi)[:, None] * ph.shape_function(mm, n, radius)
-        )
-    return total
-
-
-def _periodic_derivative(values: np.ndarray, period: float) -> np.ndarray:
-    """d/dtau of samples over one period along axis 0 (spectral, exact for band-limited data)."""
-    n = values.shape[0]
-    freq = np.fft.fftfreq(n, d=period / n) * 2.0 * math.pi
-    spectrum = np.fft.fft(values, axis=0)
-    if n % 2 == 0:
-        freq[n // 2] = 0.0  # the Nyquist term has no derivative of a real signal
-    shape = (n,) + (1,) * (values.ndim - 1)
-    return np.real(np.fft.ifft(1j * freq.reshape(shape) * spectrum, axis=0))
+    axes, velocity, psi = axes[:, k], velocity[:, k], psi_all[:, k]
+    field = InflowField.on(system.matrices, quad.radius)
+    lam = field.at(trim.inflow_states, psi_all)[:, k]  # (N, P)
+    air = air_velocity(p.advance_ratio, lam, system.sections.shaft_axis(trim.q)[:, None, :])
+    pitch_lag = np.broadcast_to(system.sections.pitch_lag(trim.q), psi.shape[:1] + (p.n_blades,))
+    theta = (control_pitch(trim.controls, psi_all) + pitch_lag)[:, k, None]
+    force, _ = section_forces(axes, velocity, air, theta, p.drag_coefficient / p.lift_slope)
+    return p.lock_number * force

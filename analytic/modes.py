@@ -113,12 +113,68 @@ class ModeSet:
         return max(m.real for m in self.modes)
 
     def to_dict(self) -> dict:
+        """What ``rotorbody modes --json`` prints."""
         return {
             "parameters": self.parameters.as_dict(),
             "condition": self.condition,
             "method": self.method,
             "modes": [m.to_dict() for m in self.modes],
         }
+
+    def to_xarray(self):
+        """The modes as an ``xarray.Dataset`` with a ``mode`` dimension (the labels):
+        frequency, real part, damping ratio, the content by label (``mode`` x ``label``) and
+        the eigenvectors in multiblade coordinates (real and imaginary parts, ``mode`` x
+        ``coordinate``; NetCDF holds no complex numbers); units and descriptions in attrs, the
+        parameters as JSON. Round-trips through NetCDF."""
+        import json
+
+        import xarray as xr
+
+        labels = list(self.labels)
+        content_labels = sorted({k for m in self.modes for k in m.content})
+        content = np.array([[m.content.get(k, 0.0) for k in content_labels] for m in self.modes])
+        names = [c.name for c in self.coordinates]
+        shapes = np.array([m.shape for m in self.modes]).reshape(len(self.modes), -1)
+        if shapes.shape[1] != len(names):
+            names = [f"y{i}" for i in range(shapes.shape[1])]
+        return xr.Dataset(
+            {
+                "frequency": (
+                    "mode",
+                    [m.frequency for m in self.modes],
+                    {"units": "per rev", "description": "fixed-frame |Im s|"},
+                ),
+                "real_part": (
+                    "mode",
+                    [m.real for m in self.modes],
+                    {"units": "per rev", "description": "Re s, > 0 unstable"},
+                ),
+                "damping_ratio": (
+                    "mode",
+                    [m.damping_ratio for m in self.modes],
+                    {"units": "1", "description": "-Re s / |s|"},
+                ),
+                "real_solution": (
+                    "mode",
+                    np.array([m.real_solution for m in self.modes], int),
+                    {"description": "1: the exponent alone is a real solution"},
+                ),
+                "content": (
+                    ("mode", "label"),
+                    content,
+                    {"units": "1", "description": "energy-weighted content by label"},
+                ),
+                "shape_real": (("mode", "coordinate"), shapes.real),
+                "shape_imag": (("mode", "coordinate"), shapes.imag),
+            },
+            coords={"mode": labels, "label": content_labels, "coordinate": names},
+            attrs={
+                "parameters": json.dumps(self.parameters.as_dict()),
+                "condition": self.condition,
+                "method": self.method,
+            },
+        )
 
 
 @dataclass(frozen=True)

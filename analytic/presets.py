@@ -79,29 +79,7 @@ def from_dimensional(
     **nondimensional
         Further :class:`RotorBodyParameters` fields, already nondimensional.
     """
-    dimensional = {
-        "radius": radius,
-        "nominal_rotor_speed": nominal_rotor_speed,
-        "blade_mass": blade_mass,
-        "blade_first_moment": blade_first_moment,
-        "blade_inertia": blade_inertia,
-        "hub_mass_x": hub_mass_x,
-        "hub_mass_y": hub_mass_y,
-        "hub_stiffness_x": hub_stiffness_x,
-        "hub_stiffness_y": hub_stiffness_y,
-    }
-    for name, value in dimensional.items():
-        if not (math.isfinite(value) and value > 0):
-            raise ParameterError(name, value, "finite and > 0 (SI units)")
-    for name, value in {
-        "hinge_offset": hinge_offset,
-        "lag_spring": lag_spring,
-        "lag_damper": lag_damper,
-        "hub_damping_x": hub_damping_x,
-        "hub_damping_y": hub_damping_y,
-    }.items():
-        if not (math.isfinite(value) and value >= 0):
-            raise ParameterError(name, value, "finite and >= 0 (SI units)")
+    _require_si(locals())
     r, omega, inertia = radius, nominal_rotor_speed, blade_inertia
     e = hinge_offset / r
     first_moment = blade_first_moment * r / inertia
@@ -123,6 +101,30 @@ def from_dimensional(
         hub_damping_y=hub_damping_y / (2.0 * math.sqrt(hub_stiffness_y * hub_mass_y)),
         **{"lock_number": 0.0, **nondimensional},
     )
+
+
+_POSITIVE_SI = (
+    "radius",
+    "nominal_rotor_speed",
+    "blade_mass",
+    "blade_first_moment",
+    "blade_inertia",
+    "hub_mass_x",
+    "hub_mass_y",
+    "hub_stiffness_x",
+    "hub_stiffness_y",
+)
+_NON_NEGATIVE_SI = ("hinge_offset", "lag_spring", "lag_damper", "hub_damping_x", "hub_damping_y")
+
+
+def _require_si(values: dict[str, Any]) -> None:
+    """ParameterError naming the first SI quantity that is not finite and > 0 (or >= 0)."""
+    for name in _POSITIVE_SI:
+        if not (math.isfinite(values[name]) and values[name] > 0):
+            raise ParameterError(name, values[name], "finite and > 0 (SI units)")
+    for name in _NON_NEGATIVE_SI:
+        if not (math.isfinite(values[name]) and values[name] >= 0):
+            raise ParameterError(name, values[name], "finite and >= 0 (SI units)")
 
 
 HAMMOND_1974 = {

@@ -9,10 +9,13 @@ propulsive trim of :mod:`analytic.trim` and a Floquet analysis about its periodi
 
 from __future__ import annotations
 
+from analytic.aeroelastic_modes import hover_modes, trim_floquet_modes
+from analytic.aeroelastic_system import aeroelastic_system, system_of
 from analytic.floquet_modes import floquet_modes
 from analytic.modes import ModeSet, PeriodicSystemError, mbc_modes
 from analytic.params import RotorBodyParameters
 from analytic.system import RotorBodySystem, require_vacuum
+from analytic.trim import hover_trim, propulsive_trim
 
 METHODS: tuple[str, ...] = ("auto", "mbc", "floquet")
 
@@ -69,14 +72,16 @@ def modes(
     blade_model: str | None = None,
     span_points: int = 8,
 ) -> ModeSet:
-    """Labelled modes (see the module docstring); ``method`` as in :func:`in_vacuo_modes`."""
+    """Labelled modes (see the module docstring); ``method`` as in :func:`in_vacuo_modes`.
+
+    The one place that chooses the analysis: in vacuo (``lock_number = 0``), about the hover
+    trim (``advance_ratio = 0``), or about the propulsive trim in forward flight (condition
+    ``air``); each analysis builds its system once (:func:`aeroelastic_system`).
+    """
     if method not in METHODS:
         raise ValueError(f"method={method!r} is unknown: valid are {', '.join(METHODS)}")
     if params.lock_number == 0.0:
         return in_vacuo_modes(params, condition, ordering, blade_model, method)
-    from analytic.aeroelastic import AeroelasticSystem
-    from analytic.aeroelastic_modes import hover_modes, trim_floquet_modes
-
     if params.advance_ratio != 0.0:
         if condition != "air":
             raise ValueError(
@@ -88,15 +93,12 @@ def modes(
             raise PeriodicSystemError(
                 "forward flight has periodic equations: method 'floquet' or 'auto' (valid)"
             )
-        from analytic.trim import propulsive_trim
-
         trim = propulsive_trim(
             params, "air", span_points=span_points, ordering=ordering, blade_model=blade_model
         )
-        system = AeroelasticSystem(params, "air", blade_model, ordering, span_points)
-        return trim_floquet_modes(system, trim)
-    system = AeroelasticSystem(params, condition, blade_model, ordering, span_points)
-    trim = system.hover_trim()
+        return trim_floquet_modes(system_of(trim), trim)
+    system = aeroelastic_system(params, condition, blade_model, ordering, span_points)
+    trim = hover_trim(system)
     if method == "floquet":
         return trim_floquet_modes(system, trim)
     try:

@@ -26,7 +26,9 @@ import numpy as np
 
 from analytic.blades import BladeModel, get_blade_model
 from analytic.codegen import GeneratedModel, load_model
+from analytic.mbc import PROBE_AZIMUTH
 from analytic.params import RotorBodyParameters
+from analytic.periodic import TrigonometricInterpolant
 
 Condition = Literal["clamped", "ground", "air", "hub"]
 CONDITIONS: tuple[str, ...] = ("clamped", "ground", "air", "hub")
@@ -131,10 +133,10 @@ class RotorBodySystem:
 
     # -------------------------------------------------------------------- parameters
     @staticmethod
-    def _values(p: RotorBodyParameters, model, pitch=0.0) -> dict[str, float]:
+    def symbol_values(p: RotorBodyParameters, model, pitch=0.0) -> dict[str, float]:
         """Every symbolic parameter's value for one blade's or element's view ``p`` (the blade
         model's at blade pitch ``pitch``)."""
-        values = dict(zip(model.parameter_names, model.parameter_values(p, pitch), strict=True))
+        values = dict(model.parameter_values(p, pitch))
         values.update(h_f=p.hub_height, X_cg=p.cg_offset, Omega_R=p.rotor_speed)
         values.update(
             h=p.interblade_attachment,
@@ -178,7 +180,7 @@ class RotorBodySystem:
         else:
             views = [p]
         pitch = self.collective_pitch if component in ("blade", "blade_hub") else 0.0
-        rows = [self._values(view, self.model, pitch) for view in views]
+        rows = [self.symbol_values(view, self.model, pitch) for view in views]
         if self.condition == "air":  # in flight the ground springs and dampers are absent
             for row in rows:
                 row.update(K_p=0.0, K_r=0.0, C_p=0.0, C_r=0.0)
@@ -244,7 +246,8 @@ class RotorBodySystem:
         changed: set[str] = set()
         for k in range(self.n_blades):
             view = self.params.blade(k + 1)
-            flat, pitched = self._values(view, self.model), self._values(view, self.model, 0.3)
+            flat = self.symbol_values(view, self.model)
+            pitched = self.symbol_values(view, self.model, 0.3)
             changed |= {n for n in flat if np.any(np.asarray(flat[n]) != pitched[n])}
         return frozenset(changed)
 
@@ -263,10 +266,10 @@ class RotorBodySystem:
         if not self._pitch_dependent:
             return par
         if self.params.is_isotropic:  # one vectorised call for every blade and instant
-            values = self._values(self.params, self.model, pitch)
+            values = self.symbol_values(self.params, self.model, pitch)
         else:
             rows = [
-                self._values(self.params.blade(k + 1), self.model, pitch[..., k])
+                self.symbol_values(self.params.blade(k + 1), self.model, pitch[..., k])
                 for k in range(self.n_blades)
             ]
             values = {n: np.stack([row[n] for row in rows], axis=-1) for n in rows[0]}
@@ -397,7 +400,7 @@ class RotorBodySystem:
                     "linearize_many: every parameter set must be isotropic with "
                     f"n_blades={self.n_blades} (valid: no blade[k]/element[k] overrides)"
                 )
-        values = [self._values(p, self.model) for p in sets]
+        values = [self.symbol_values(p, self.model) for p in sets]
         if self.condition == "air":
             for row in values:
                 row.update(K_p=0.0, K_r=0.0, C_p=0.0, C_r=0.0)
@@ -463,19 +466,14 @@ class RotorBodySystem:
         analysis then costs a few products instead of a linearisation each.
         """
         omega = self.params.rotor_speed
-        probe = 0.6180339887498949 * 2.0 * math.pi  # an azimuth off every grid
+        probe = PROBE_AZIMUTH * 2.0 * math.pi  # an azimuth off every grid
         for harmonics in (2, 4, 8, 16):
             count = 2 * harmonics + 1
             theta = np.append(2.0 * math.pi * np.arange(count) / count, probe)
             lin = self.linearize(theta / omega)  # one call: the grid and the probe
             samples = np.stack([lin.stiffness, lin.damping, lin.mass], axis=1)  # (N+1, 3, n, n)
-            basis = _trig_basis(theta[:count], harmonics)  # (N, 2H + 1)
-            weights = np.full(2 * harmonics + 1, 2.0 / count)
-            weights[0] = 1.0 / count
-            coefficients = np.einsum("jb,j...->b...", basis, samples[:count])
-            result = PeriodicLinearization(
-                omega, harmonics, coefficients * weights[:, None, None, None]
-            )
+            interpolant = TrigonometricInterpolant.through(samples[:count], omega)
+            result = PeriodicLinearization(interpolant)
             exact = samples[count]
             error = np.abs(result.coefficients_at(probe / omega) - exact).max()
             scale = max(np.abs(exact).max(), 1.0)
@@ -485,17 +483,6 @@ class RotorBodySystem:
             f"the zero-state linearisation is not a trigonometric polynomial of degree <= 16 in "
             f"the azimuth (interpolation error {error / scale:.3g}); use state_matrix directly"
         )
-
-
-def _trig_basis(theta: np.ndarray, harmonics: int) -> np.ndarray:
-    """[1, cos theta, sin theta, cos 2 theta, sin 2 theta, ...], shape (..., 2H + 1)."""
-    m = np.arange(1, harmonics + 1)
-    angles = np.asarray(theta)[..., None] * m
-    out = np.empty((*np.shape(theta), 2 * harmonics + 1))
-    out[..., 0] = 1.0
-    out[..., 1::2] = np.cos(angles)
-    out[..., 2::2] = np.sin(angles)
-    return out
 
 
 def first_order(lin: LinearSystem) -> np.ndarray:
@@ -512,18 +499,15 @@ def first_order(lin: LinearSystem) -> np.ndarray:
 class PeriodicLinearization:
     """M, C, K about the zero state as trigonometric polynomials in theta = Omega_R tau.
 
-    ``coefficients[b, kind]`` multiplies basis function b of ``[1, cos theta, sin theta,
-    cos 2 theta, ...]``; kind 0, 1, 2 = stiffness, damping, mass.
+    ``interpolant`` (:class:`analytic.periodic.TrigonometricInterpolant` over tau) gives the
+    stack (stiffness, damping, mass), shape (3, n, n), at any time.
     """
 
-    rotor_speed: float
-    harmonics: int
-    coefficients: np.ndarray
+    interpolant: TrigonometricInterpolant
 
     def coefficients_at(self, tau) -> np.ndarray:
         """(..., 3, n, n): stiffness, damping, mass at the times tau."""
-        basis = _trig_basis(self.rotor_speed * np.asarray(tau, dtype=float), self.harmonics)
-        return np.einsum("...b,bkij->...kij", basis, self.coefficients)
+        return self.interpolant(tau)
 
     def linear_system(self, tau) -> LinearSystem:
         values = self.coefficients_at(tau)

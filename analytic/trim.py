@@ -1,4 +1,9 @@
-"""Propulsive trim in forward flight by periodic shooting, and the periodic response.
+"""The trims: the hover equilibrium, and the propulsive trim in forward flight by periodic shooting.
+
+**Hover** (:func:`hover_trim`): every blade at the same constant angles, Newton's method on
+the blades' and the body's equations at rest, the uniform inflow equation and the thrust.
+
+**Forward flight** (:func:`propulsive_trim`, :func:`autopilot_trim`):
 
 The helicopter flies at advance ratio mu with its body held at the trim attitude (alpha_p,
 alpha_r) while the rotor settles into its periodic response; the trim then asks that, averaged
@@ -21,53 +26,141 @@ with the unit accelerations gives the mass matrix exactly) and a Newton iteratio
 one batched march (a batch costs little more than one trajectory), the step halved when it
 overshoots. Non-convergence raises :class:`~analytic.aeroelastic.TrimError` with the
 residual history.
+
+Every trim returns a :class:`~analytic.trim_state.Trim` carrying its settings.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
+from scipy.optimize import root
 
-from analytic.aeroelastic import AeroelasticSystem, Controls, MassFlow, TrimError, stack_flows
-from analytic.blades import get_blade_model
+from analytic.aerodynamics import Controls
+from analytic.aeroelastic_system import AeroelasticSystem, aeroelastic_system
+from analytic.inflow import MassFlow, stack_flows
 from analytic.params import RotorBodyParameters
+from analytic.trim_state import Trim, TrimError, TrimSettings
 
 
-@dataclass(frozen=True)
-class PeriodicTrim:
-    """A trimmed periodic state over one revolution.
+def hover_trim(
+    system: AeroelasticSystem, thrust_coefficient: float | None = None, tol: float = 1e-12
+) -> Trim:
+    """The hover equilibrium of ``system`` at C_T (default ``blade_loading * solidity``).
 
-    Attributes
-    ----------
-    azimuth : ndarray, (N,)
-        tau at the steps (one period, psi = Omega_R tau of blade 1, end excluded).
-    q, qd : ndarray, (N, n)
-        Rotating-coordinate displacements and rates (body at its trim attitude, rates 0).
-    inflow_states : ndarray, (N, S)
-    controls : Controls
-    attitude : tuple of float
-        Body pitch and roll (rad).
-    force : ndarray, (3,)
-        Mean rotor force coefficients (inertial x aft, y starboard, z up).
-    history : list of float
-        Newton residual norms.
+    Unknowns: the blades' constant flap and lag angles (equal on every blade), the body
+    angles (ground contact), the collective and the uniform Peters-He state; the other
+    states vanish in hover. Conditions: each blade's and the body's equations at rest,
+    the uniform inflow equation and the thrust. Newton's method (scipy's hybrid
+    Powell); non-convergence raises :class:`TrimError` with the residual history.
     """
+    p, s = system.params, system.structure
+    if p.advance_ratio != 0.0:
+        raise ValueError(
+            f"parameter advance_ratio={p.advance_ratio!r}: the hover trim needs 0 (valid range "
+            "for hover); forward flight is trimmed by propulsive_trim in the condition 'air'"
+        )
+    if not p.is_isotropic:
+        raise ValueError(
+            "the hover trim needs an isotropic rotor (no blade[k]/element[k] overrides)"
+        )
+    target = p.blade_loading * p.solidity if thrust_coefficient is None else thrust_coefficient
+    problem = _HoverProblem(system, target)
+    solution = root(problem.residual, problem.start(), method="hybr", tol=tol)
+    final = problem.residual(solution.x)
+    if not solution.success or np.linalg.norm(final) > 1e-9:
+        raise TrimError(f"hover trim did not converge: {solution.message}", problem.history)
+    q, controls, states = problem.unpack(solution.x)
+    lam, zero = problem.flow.uniform_inflow, np.zeros(s.n_dofs)
+    force = system.loads(0.0, q, zero, states, controls, lam).rotor_force
+    settings = TrimSettings(
+        s.condition,
+        _model_argument(system),
+        s.generated.ordering,
+        system.span_points,
+        system.inflow_model,
+    )
+    return Trim(
+        p,
+        settings,
+        controls,
+        (0.0, 0.0),
+        np.zeros(1),
+        q[None, :],
+        np.zeros((1, s.n_dofs)),
+        states[None, :],
+        target,
+        lam,
+        np.asarray(force, dtype=float),
+        tuple(problem.history),
+        s.model.dof_names,
+        s.body_names,
+        *_angle_weights(system),
+    )
 
-    params: RotorBodyParameters
-    condition: str
-    azimuth: np.ndarray
-    q: np.ndarray
-    qd: np.ndarray
-    inflow_states: np.ndarray
-    controls: Controls
-    attitude: tuple[float, float]
-    force: np.ndarray
-    thrust_coefficient: float
-    history: list[float] = field(default_factory=list)
-    ordering: str = "eps2"
-    steps_per_rev: int = 24
+
+class _HoverProblem:
+    """The hover equilibrium's unknowns and conditions (:func:`hover_trim`)."""
+
+    def __init__(self, system: AeroelasticSystem, target: float) -> None:
+        self.system, self.target = system, target
+        self.flow = system.mass_flow(target)
+        s = system.structure
+        self.nd, self.nb, self.nbody = s.blade_dofs, s.n_blades, s.body_dofs
+        self.n, self.ns = s.n_dofs, system.n_inflow
+        self.history: list[float] = []
+
+    def start(self) -> np.ndarray:
+        """Blade angles and body at zero, the collective of blade-element-momentum theory."""
+        p, lam = self.system.params, self.flow.uniform_inflow
+        u0 = np.zeros(self.nd + self.nbody + 1 + (1 if self.ns else 0))
+        u0[self.nd + self.nbody] = 6.0 * self.target / (p.solidity * p.lift_slope) + 1.5 * lam
+        if self.ns:
+            u0[-1] = lam / math.sqrt(3.0)
+        return u0
+
+    def unpack(self, u):
+        nd, nb, nbody = self.nd, self.nb, self.nbody
+        q = np.zeros(self.n)
+        for d in range(nd):
+            q[np.arange(nb) * nd + d] = u[d]
+        q[nb * nd :] = u[nd : nd + nbody]
+        controls = Controls(collective=u[nd + nbody])
+        states = np.zeros(self.ns)
+        if self.ns:
+            states[0] = u[nd + nbody + 1]
+        return q, controls, states
+
+    def residual(self, u):
+        system, s, nd, nb = self.system, self.system.structure, self.nd, self.nb
+        q, controls, states = self.unpack(u)
+        zero = np.zeros(self.n)
+        structural = s.residual(0.0, q, zero, zero, system.structural_pitch(0.0, controls))
+        a = system.loads(0.0, q, zero, states, controls, self.flow.uniform_inflow)
+        eq = structural - a.generalized
+        rows = [eq[:nd], eq[nb * nd :], [a.thrust - self.target]]
+        if self.ns:
+            r_in = system.inflow_residual(
+                np.zeros(self.ns), states, a.tau_cos, a.tau_sin, self.flow
+            )
+            rows.append(r_in[:1])
+        out = np.concatenate(rows)
+        self.history.append(float(np.linalg.norm(out)))
+        return out
+
+
+def _angle_weights(system: AeroelasticSystem) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """The blade model's flap and lead angle weights (the Trim's ``blade_angles``)."""
+    model, p = system.structure.model, system.params
+    flap, lag = model.flap_angle_weights(p), model.lag_angle_weights(p)
+    return tuple(map(float, flap)), tuple(map(float, lag))
+
+
+def _model_argument(system: AeroelasticSystem):
+    """What the system was built with: None (the parameter ``blade_model``) or an instance."""
+    return system.blade_model
 
 
 class _Marcher:
@@ -169,35 +262,46 @@ class _Problem:
             else force - self.goal
         )
 
-    def result(self, x0, u, history) -> tuple[PeriodicTrim, float]:
-        """March the trim once more from x0 and package it, with its residual norm
-        ``|[x(T) - x0, mean loads - targets]|``."""
+    def final_march(self, x0, u):
+        """March the trim once more from x0: the full controls, the states at the steps, the
+        mean force and the residual norm ``|[x(T) - x0, mean loads - targets]|``."""
         m = self.marcher
         uu = _controls(u, self.free_body)
         x_end, states, force, body = m.march(x0, uu)
         residual = float(np.linalg.norm(np.concatenate([x_end - x0, self.errors(force, body)])))
+        return uu, states, force, residual
+
+    def package(self, uu, states, force, history, method) -> Trim:
+        """The Trim of a marched revolution (the settings it was computed with)."""
+        m, system = self.marcher, self.system
         q, qd = m._full(states, np.broadcast_to(uu, (states.shape[0], 5)))
-        # the trim carries its blade model in its parameters, so that the loads rebuilt from
-        # it (analytic.loads) see the same model when it came as the blade_model argument (a
-        # configured instance other than the registered one cannot be named: left as is)
-        p, model = self.system.params, self.system.structure.model
-        if repr(get_blade_model(model.name)) == repr(model):
-            p = p.replace(blade_model=model.name)
-        return PeriodicTrim(
-            p,
+        settings = TrimSettings(
             "air" if self.free_body else "clamped",
+            system.blade_model,
+            self.ordering,
+            system.span_points,
+            system.inflow_model,
+            m.steps,
+            method,
+        )
+        flow = m.flows(np.asarray(uu))
+        return Trim(
+            system.params,
+            settings,
+            Controls(float(uu[0]), float(uu[1]), float(uu[2])),
+            (float(uu[3]), float(uu[4])),
             m.period * np.arange(m.steps) / m.steps,
             q,
             qd,
             states[:, 2 * m.nb_dofs :],
-            Controls(float(uu[0]), float(uu[1]), float(uu[2])),
-            (float(uu[3]), float(uu[4])),
-            force,
             m.target,
-            history,
-            self.ordering,
-            m.steps,
-        ), residual
+            float(flow.uniform_inflow),
+            force,
+            tuple(history),
+            system.structure.model.dof_names,
+            system.structure.body_names,
+            *_angle_weights(system),
+        )
 
 
 STABLE_STEP = 2.0  # nu_max * step (rad): RK4's imaginary-axis limit is 2 sqrt(2), less margin
@@ -230,14 +334,7 @@ def _problem(params, condition, steps, span_points, inflow, ordering, blade_mode
         raise ValueError(f"parameter lock_number={params.lock_number!r}: valid range is > 0")
     if not params.is_isotropic:
         raise ValueError("a propulsive trim needs an isotropic rotor (no overrides)")
-    system = AeroelasticSystem(
-        params,
-        condition,
-        blade_model=blade_model,
-        ordering=ordering,
-        span_points=span_points,
-        inflow=inflow,
-    )
+    system = aeroelastic_system(params, condition, blade_model, ordering, span_points, inflow)
     target = params.blade_loading * params.solidity
     if steps is None:
         steps = stable_steps(system.structure)
@@ -249,14 +346,15 @@ def _problem(params, condition, steps, span_points, inflow, ordering, blade_mode
         )
     marcher = _Marcher(system, steps, target)
     mu, drag = params.advance_ratio, params.fuselage_drag
-    hover = AeroelasticSystem(
-        params.replace(advance_ratio=0.0), "clamped", blade_model=blade_model, inflow=inflow
+    # the start: the hover trim of the isolated rotor at the same thrust (its own system)
+    hover = aeroelastic_system(
+        system.params.replace(advance_ratio=0.0), "clamped", system.blade_model, inflow=inflow
     )
-    trim = hover.hover_trim(target)
+    trim = hover_trim(hover, target)
     nb = marcher.nb_dofs
     start = np.zeros(marcher.size)
-    start[:nb] = trim.q[:nb]
-    start[2 * nb : 2 * nb + marcher.ns] = trim.inflow_states
+    start[:nb] = trim.q[0, :nb]
+    start[2 * nb : 2 * nb + marcher.ns] = trim.inflow_states[0]
     goal = np.array([-0.5 * mu**2 * drag, 0.0, target])
     return _Problem(
         system, marcher, condition == "air", goal, start, trim.controls.collective, ordering
@@ -273,7 +371,7 @@ def propulsive_trim(
     inflow: str = "peters-he",
     ordering: str = "eps2",
     blade_model: str | None = None,
-) -> PeriodicTrim:
+) -> Trim:
     """The propulsive trim at ``params.advance_ratio`` (module docstring), Newton shooting.
 
     ``condition`` "air" trims the five variables of the module docstring; "clamped" holds the
@@ -328,7 +426,7 @@ def propulsive_trim(
             f"{max_iterations} iterations",
             history,
         )
-    trim, final = problem.result(z[:size], z[size:], history)
+    uu, states, force, final = problem.final_march(z[:size], z[size:])
     if final >= tol:
         history.append(final)
         raise TrimError(
@@ -338,7 +436,7 @@ def propulsive_trim(
         )
     if history[-1] >= tol:
         history.append(final)
-    return trim
+    return problem.package(uu, states, force, history, "newton")
 
 
 def autopilot_trim(
@@ -352,7 +450,7 @@ def autopilot_trim(
     inflow: str = "peters-he",
     ordering: str = "eps2",
     blade_model: str | None = None,
-) -> PeriodicTrim:
+) -> Trim:
     """The same propulsive trim by the autopilot method (Peters, Kim & Chen, "Calculation of
     trim settings for a helicopter rotor by an optimized automatic controller", J. Guidance
     7(5), 1984): the equations are marched in time while a controller moves the trim
@@ -391,7 +489,8 @@ def autopilot_trim(
             f"{max_revolutions} revolutions",
             history,
         )
-    return problem.result(x, u, history)[0]
+    uu, states, force, _ = problem.final_march(x, u)
+    return problem.package(uu, states, force, history, "autopilot")
 
 
 def _controls(values, free_body: bool):

@@ -25,10 +25,13 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from timing import median_seconds  # noqa: E402
 
-from analytic.aeroelastic import AeroelasticSystem  # noqa: E402
 from analytic.aeroelastic_modes import hover_modes, trim_floquet_modes  # noqa: E402
+from analytic.aeroelastic_system import AeroelasticSystem  # noqa: E402
 from analytic.params import RotorBodyParameters  # noqa: E402
-from analytic.trim import propulsive_trim  # noqa: E402
+from analytic.trim import (
+    hover_trim,  # noqa: E402
+    propulsive_trim,  # noqa: E402
+)
 
 MODELS = (
     ("rigid", "rigid"),
@@ -55,7 +58,7 @@ def main() -> None:
     for model, label in MODELS:
         derive = derivation_seconds(model)
         hover_system = AeroelasticSystem(p, "ground", blade_model=model)
-        hover = hover_system.hover_trim()
+        hover = hover_trim(hover_system)
         t_hover = median_seconds(lambda s=hover_system, h=hover: hover_modes(s, h), 5)
         system = AeroelasticSystem(flight, "air", blade_model=model)
         trim = propulsive_trim(flight, blade_model=model)

@@ -26,10 +26,14 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from timing import median_seconds  # noqa: E402
 
-from analytic.aeroelastic import AeroelasticSystem  # noqa: E402
 from analytic.aeroelastic_modes import hover_modes, trim_floquet_modes  # noqa: E402
+from analytic.aeroelastic_system import AeroelasticSystem  # noqa: E402
 from analytic.params import RotorBodyParameters  # noqa: E402
-from analytic.trim import _Marcher, propulsive_trim  # noqa: E402
+from analytic.trim import (  # noqa: E402
+    _Marcher,
+    hover_trim,  # noqa: E402
+    propulsive_trim,
+)
 
 
 def main() -> None:
@@ -59,7 +63,7 @@ def main() -> None:
         f"(24-step trim = {t24 / t_rhs:.0f} right-hand sides)"
     )
     ground = AeroelasticSystem(RotorBodyParameters(), "ground")
-    hover = ground.hover_trim()
+    hover = hover_trim(ground)
     t_mbc = median_seconds(lambda: hover_modes(ground, hover), 10)
     t_hover = median_seconds(lambda: trim_floquet_modes(ground, hover), 3)
     exact = np.sort_complex(np.array([m.eigenvalue for m in hover_modes(ground, hover).modes]))

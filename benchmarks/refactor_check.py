@@ -9,7 +9,9 @@ blade model), then compare a later record against it, every number to a toleranc
     python3 benchmarks/refactor_check.py compare before.json after.json [--tol 1e-12]
 
 ``compare`` prints the largest difference per point and exits 1 if any exceeds the tolerance
-(relative to max(1, |value|)), or if a point's structure (keys, labels, lengths) changed.
+(relative to max(1, |value|)), or if a point's structure (keys, labels, lengths) changed. A
+mode's ``damping_ratio`` -Re s / |s| is compared only where |s| > 1e-9: at a neutral rigid-body
+mode (s = 0 to round-off, e.g. the free body's roll in flight) it is the sign of the round-off.
 """
 
 from __future__ import annotations
@@ -75,6 +77,10 @@ def record(path: str) -> None:
 def _walk(a, b, where, worst):
     """Largest relative difference between two JSON values; raises on a structural change."""
     if isinstance(a, dict):
+        if {"frequency", "real", "damping_ratio"} <= set(a) and isinstance(b, dict):
+            if abs(complex(a["real"], a["frequency"])) <= 1e-9:  # ill-defined ratio (doc)
+                a = {k: v for k, v in a.items() if k != "damping_ratio"}
+                b = {k: v for k, v in b.items() if k != "damping_ratio"}
         if not isinstance(b, dict) or set(a) != set(b):
             other = sorted(b) if isinstance(b, dict) else b
             raise ValueError(f"{where}: keys differ {sorted(a)} vs {other}")

@@ -1,17 +1,16 @@
-"""The ``rotorbody`` command.
+"""The ``rotorbody`` command: it parses, calls one analysis, and prints its result.
 
-``rotorbody modes [--condition clamped|ground|hub] [--method auto|mbc|floquet]
-[--set name=value ...] [--config F.toml] [--ordering eps2|exact] [--json]`` prints the labelled
-in-vacuo modes about the zero state: a table by default, or with ``--json`` an object
-``{"parameters": {...}, "condition": ..., "method": ..., "modes": [{"label", "frequency",
-"real", "damping_ratio", "content"}]}``; frequencies are fixed-frame, per rev, one entry per
-conjugate pair, ``real`` the real part of the characteristic exponent per rev (> 0 unstable).
-``--set`` also takes per-blade and per-element overrides, ``blade[2].lag_damping=0`` and
-``element[1].interblade_stiffness=0`` (CONVENTIONS.md); ``--preset hammond1974`` starts from a
-published configuration (:mod:`analytic.presets`).
+``rotorbody modes`` prints the labelled modes (in vacuo about the zero state, about the hover
+trim, or about the propulsive trim in forward flight: :func:`analytic.stability.modes`),
+``trim`` the trimmed state (:class:`analytic.trim_state.Trim`), ``loads`` the loads of the
+propulsive trim (:class:`analytic.loads.RotorLoads`), ``compare`` both models on one case and
+``report`` the comparison report. ``--json`` prints the result's ``to_dict()``; a table
+otherwise. ``--set`` also takes per-blade and per-element overrides, ``blade[2].lag_damping=0``
+and ``element[1].interblade_stiffness=0`` (CONVENTIONS.md); ``--preset hammond1974`` starts
+from a published configuration (:mod:`analytic.presets`).
 
-Bad input (unknown or out-of-range parameter, a malformed ``--set``, aerodynamics asked for
-before they exist) prints one line on stderr and exits with status 2.
+Bad input (unknown or out-of-range parameter, a malformed ``--set``) prints one line on
+stderr and exits with status 2.
 """
 
 from __future__ import annotations
@@ -36,17 +35,58 @@ class _OneLineParser(argparse.ArgumentParser):
         self.exit(EXIT_BAD_INPUT, f"rotorbody: error: {message}\n")
 
 
+CONDITIONS = ("clamped", "ground", "air", "hub")
+CONDITION_HELP = (
+    "clamped: isolated rotor, body fixed; ground: body pitching and rolling on its ground "
+    "springs; air: the same body free in flight; hub: Coleman's translating hub (default "
+    "ground)"
+)
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = _OneLineParser(prog="rotorbody", description=__doc__.splitlines()[0])
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_OneLineParser)
+    _modes_parser(commands)
+    _trim_parser(commands)
+    _loads_parser(commands)
+    _compare_parser(commands)
+    _report_parser(commands)
+    return parser
+
+
+def _add_parameters(command: argparse.ArgumentParser) -> None:
+    """--set, --config, --preset and --json, shared by the analyses."""
+    command.add_argument(
+        "--set",
+        dest="assignments",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="override a parameter by its name, or one blade or element with "
+        "blade[k].NAME=VALUE / element[k].NAME=VALUE (repeatable; README lists the names)",
+    )
+    command.add_argument(
+        "--config", metavar="FILE.toml", help="parameters from a TOML file (same names)"
+    )
+    command.add_argument(
+        "--preset",
+        choices=sorted(PRESETS),
+        help="start from a published configuration (then --config, then --set)",
+    )
+    command.add_argument("--json", action="store_true", help="print JSON instead of a table")
+
+
+def _modes_parser(commands) -> None:
     modes = commands.add_parser(
         "modes",
-        help="labelled in-vacuo modes about the zero state",
-        description="Linearise about the zero state, transform to multiblade coordinates and "
-        "label the modes (CONVENTIONS.md). Parameters: "
+        help="labelled modes: in vacuo, about the hover trim, or about the propulsive trim",
+        description="Labelled modes of the rotor-body system (CONVENTIONS.md): in vacuo about "
+        "the zero state when lock_number = 0; with aerodynamics about the hover trim, or in "
+        "forward flight (condition air, advance_ratio > 0) about the propulsive trim by "
+        "Floquet analysis. Parameters: "
         + ", ".join(f"{k} ({v.symbol})" for k, v in FIELD_SPECS.items()),
     )
-    modes.add_argument("--condition", choices=("clamped", "ground", "air", "hub"), default="ground")
+    modes.add_argument("--condition", choices=CONDITIONS, default="ground", help=CONDITION_HELP)
     modes.add_argument(
         "--method",
         choices=("auto", "mbc", "floquet"),
@@ -55,20 +95,11 @@ def _parser() -> argparse.ArgumentParser:
         "auto: mbc where the multiblade system is time-invariant, floquet otherwise",
     )
     modes.add_argument(
-        "--set",
-        dest="assignments",
-        action="append",
-        default=[],
-        metavar="NAME=VALUE",
-        help="override a parameter (repeatable)",
+        "--ordering",
+        choices=("eps2", "exact"),
+        default="eps2",
+        help="the equations ordered to eps^2 as in the paper (default) or exact",
     )
-    modes.add_argument("--config", metavar="FILE.toml", help="parameters from a TOML file")
-    modes.add_argument(
-        "--preset",
-        choices=sorted(PRESETS),
-        help="start from a published configuration (then --config, then --set)",
-    )
-    modes.add_argument("--ordering", choices=("eps2", "exact"), default="eps2")
     modes.add_argument(
         "--blade-model",
         default=None,
@@ -77,25 +108,46 @@ def _parser() -> argparse.ArgumentParser:
         "elastic (hingeless, 2 + 2 bending modes), elastic-N, elastic-hinged, "
         "elastic-hinged-N; docs/blade-models.md",
     )
-    modes.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    _add_parameters(modes)
+
+
+def _trim_parser(commands) -> None:
     trim = commands.add_parser(
         "trim",
-        help="the trimmed state (hover for now)",
-        description="Trim with aerodynamics and inflow: hover, every blade at the same angles; "
-        "forward flight is not implemented yet and is refused.",
+        help="the trimmed state: hover, or the propulsive trim in forward flight",
+        description="Trim with aerodynamics and inflow: the hover equilibrium (every blade at "
+        "the same angles) in any condition, or with --condition air the propulsive trim at "
+        "any advance ratio (controls, attitude, the periodic blade motion).",
     )
-    trim.add_argument("--condition", choices=("clamped", "ground", "air", "hub"), default="ground")
-    trim.add_argument("--inflow", choices=("peters-he", "uniform"), default="peters-he")
+    trim.add_argument("--condition", choices=CONDITIONS, default="ground", help=CONDITION_HELP)
+    trim.add_argument(
+        "--inflow",
+        choices=("peters-he", "uniform"),
+        default="peters-he",
+        help="Peters-He finite-state inflow (default) or uniform momentum inflow",
+    )
     trim.add_argument(
         "--method",
         choices=("newton", "autopilot"),
         default="newton",
         help="condition air: Newton periodic shooting (default) or the autopilot",
     )
+    _add_parameters(trim)
+
+
+def _loads_parser(commands) -> None:
     loads = commands.add_parser(
         "loads",
         help="root moments and interblade force over a revolution (propulsive trim, air)",
+        description="Blade 1's flap and lag root moments (per I_b Omega^2) and element 1's "
+        "force (per rho pi R^4 Omega^2) over one revolution of the propulsive trim.",
     )
+    _add_parameters(loads)
+    loads.add_argument("--csv", action="store_true", help="print CSV instead of a table")
+    loads.add_argument("--plot", metavar="FILE.png", help="write a figure of the loads")
+
+
+def _compare_parser(commands) -> None:
     compare = commands.add_parser(
         "compare",
         help="cross-model verification: the analytic model against the Exudyn model",
@@ -105,19 +157,14 @@ def _parser() -> argparse.ArgumentParser:
         "coordinates for isotropic rotors, Floquet analysis otherwise. With --condition air "
         "and lock_number > 0 also the loads of the propulsive trim (root flap and lag "
         "moments, interblade force; 3 %% of the peak-to-peak); clamped or ground with "
-        "lock_number > 0 in hover also the modes about the hover trim with aerodynamics.",
+        "lock_number > 0 in hover also the modes about the hover trim with aerodynamics. "
+        "Exit status 1 if a case is out of tolerance.",
     )
-    compare.add_argument(
-        "--condition", choices=("clamped", "ground", "air", "hub"), default="ground"
-    )
-    for command in (trim, loads, compare):
-        for name, options in (
-            ("--set", dict(dest="assignments", action="append", default=[], metavar="NAME=VALUE")),
-            ("--config", dict(metavar="FILE.toml")),
-            ("--preset", dict(choices=sorted(PRESETS))),
-            ("--json", dict(action="store_true")),
-        ):
-            command.add_argument(name, **options)
+    compare.add_argument("--condition", choices=CONDITIONS, default="ground", help=CONDITION_HELP)
+    _add_parameters(compare)
+
+
+def _report_parser(commands) -> None:
     report = commands.add_parser(
         "report",
         help="the comparison report: the paper's figures and claims, both models",
@@ -126,9 +173,11 @@ def _parser() -> argparse.ArgumentParser:
         "figures, NetCDF data, claims.json and manifest.json. Data are cached by parameters "
         "and model version.",
     )
-    report.add_argument("--out", default="rotorbody-report", metavar="DIR")
+    report.add_argument("--out", default="rotorbody-report", metavar="DIR", help="output folder")
     report.add_argument("--quick", action="store_true", help="coarse sweeps, fewer cases")
-    report.add_argument("--only", metavar="NAMES", help="comma-separated figure names")
+    report.add_argument(
+        "--only", metavar="NAMES", help="comma-separated section names (default: all)"
+    )
     report.add_argument("--force", action="store_true", help="recompute cached data")
     report.add_argument(
         "--set",
@@ -139,9 +188,6 @@ def _parser() -> argparse.ArgumentParser:
         help="the analytic blade model of every figure (the figures fix the paper's other "
         "parameters)",
     )
-    loads.add_argument("--csv", action="store_true", help="print CSV instead of a table")
-    loads.add_argument("--plot", metavar="FILE.png", help="write a figure of the loads")
-    return parser
 
 
 def _parameters(args: argparse.Namespace) -> RotorBodyParameters:
@@ -220,19 +266,19 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.plot:
             from comparisons.plots import plot_loads
 
-            plot_loads(result.loads, args.plot, result.params)
+            plot_loads(result, args.plot, result.trim.params)
         if args.json:
             print(json.dumps(result.to_dict(), indent=2))
         elif args.csv:
-            print(result.csv())
+            print(_loads_csv(result))
         elif not args.plot:
-            print(result.table())
+            print(_loads_table(result))
         return 0
     if args.json:
         print(json.dumps(result.to_dict(), indent=2))
     elif args.command == "modes":
         print(_table(result))
-    elif isinstance(result, _PeriodicTrimResult):
+    elif result.periodic:
         print(_periodic_trim_table(result))
     else:
         print(_trim_table(result))
@@ -314,77 +360,15 @@ def _periodic_trim_table(result) -> str:
     )
 
 
-class _TrimResult:
-    """The hover trim with the parameters that produced it, for printing."""
-
-    def __init__(self, params, condition, trim, system) -> None:
-        self.params, self.condition, self.trim, self.system = params, condition, trim, system
-
-    def to_dict(self) -> dict:
-        s = self.system.structure
-        nd, nb = s.blade_dofs, s.n_blades
-        blades = {
-            name: [float(self.trim.q[k * nd + d]) for k in range(nb)]
-            for d, name in enumerate(s.model.dof_names)
-        }
-        body = {name: float(self.trim.q[nb * nd + i]) for i, name in enumerate(s.body_names)}
-        c = self.trim.controls
-        return {
-            "parameters": self.params.as_dict(),
-            "condition": self.condition,
-            "flight": "hover",
-            "controls": {
-                "collective": float(c.collective),
-                "cos_cyclic": float(c.cos_cyclic),
-                "sin_cyclic": float(c.sin_cyclic),
-            },
-            "blades": blades,
-            "body": body,
-            "inflow_states": [float(x) for x in self.trim.inflow_states],
-            "thrust_coefficient": float(self.trim.thrust_coefficient),
-            "momentum_inflow": float(self.trim.uniform_inflow),
-            "iterations": len(self.trim.history),
-        }
-
-
-class _PeriodicTrimResult:
-    """A propulsive (forward-flight) trim, for printing."""
-
-    def __init__(self, trim) -> None:
-        self.trim = trim
-
-    def to_dict(self) -> dict:
-        t = self.trim
-        c = t.controls
-        return {
-            "parameters": t.params.as_dict(),
-            "condition": t.condition,
-            "flight": "forward" if t.params.advance_ratio else "hover",
-            "controls": {
-                "collective": c.collective,
-                "cos_cyclic": c.cos_cyclic,
-                "sin_cyclic": c.sin_cyclic,
-            },
-            "attitude": {"alpha_p": t.attitude[0], "alpha_r": t.attitude[1]},
-            "rotor_force": dict(zip(("x", "y", "z"), map(float, t.force), strict=True)),
-            "thrust_coefficient": t.thrust_coefficient,
-            "azimuth": (t.params.rotor_speed * t.azimuth).tolist(),
-            "flap_angle": t.q[:, 0].tolist(),
-            "lag_angle": t.q[:, 1].tolist(),
-            "iterations": len(t.history),
-        }
-
-
 def _trim(params, args):
+    from analytic.aeroelastic_system import aeroelastic_system
+    from analytic.trim import autopilot_trim, hover_trim, propulsive_trim
+
     if params.lock_number <= 0.0:
         raise ParameterError("lock_number", params.lock_number, "> 0 (a trim needs aerodynamics)")
     if args.condition == "air":
-        from analytic.trim import autopilot_trim, propulsive_trim
-
         solver = autopilot_trim if args.method == "autopilot" else propulsive_trim
-        return _PeriodicTrimResult(solver(params, "air", inflow=args.inflow))
-    from analytic.aeroelastic import AeroelasticSystem
-
+        return solver(params, "air", inflow=args.inflow)
     if params.advance_ratio != 0.0:
         raise ParameterError(
             "advance_ratio",
@@ -392,8 +376,7 @@ def _trim(params, args):
             f"0 (hover) in condition {args.condition!r}: forward flight is trimmed in the "
             "condition 'air'",
         )
-    system = AeroelasticSystem(params, args.condition, inflow=args.inflow)
-    return _TrimResult(params, args.condition, system.hover_trim(), system)
+    return hover_trim(aeroelastic_system(params, args.condition, inflow=args.inflow))
 
 
 def _loads(params, args):
@@ -402,45 +385,40 @@ def _loads(params, args):
 
     if params.lock_number <= 0.0:
         raise ParameterError("lock_number", params.lock_number, "> 0 (loads need aerodynamics)")
-    trim = propulsive_trim(params, "air")
-    return _LoadsResult(params, root_loads(trim))
+    return root_loads(propulsive_trim(params, "air"))
 
 
-class _LoadsResult:
-    def __init__(self, params, loads) -> None:
-        self.params, self.loads = params, loads
-
-    def to_dict(self) -> dict:
-        return {"parameters": self.params.as_dict(), "condition": "air", **self.loads.to_dict()}
-
-    def csv(self) -> str:
-        rows = ["azimuth,flap_root_moment,lag_root_moment,interblade_force"]
-        x = self.loads
-        for row in zip(
-            x.azimuth, x.flap_root_moment, x.lag_root_moment, x.interblade_force, strict=True
-        ):
-            rows.append(",".join(f"{v:.10g}" for v in row))
-        return "\n".join(rows)
-
-    def table(self) -> str:
-        x = self.loads
-        lines = [
-            f"loads over one revolution, advance ratio {self.params.advance_ratio:g} "
-            "(blade 1, element 1; moments per I_b Omega^2, force per rho pi R^4 Omega^2)",
-            f"{'azimuth deg':>12}{'flap root':>14}{'lag root':>14}{'interblade':>14}",
-        ]
-        for row in zip(
-            np.degrees(x.azimuth),
-            x.flap_root_moment,
-            x.lag_root_moment,
-            x.interblade_force,
-            strict=True,
-        ):
-            lines.append(f"{row[0]:>12.1f}{row[1]:>14.6f}{row[2]:>14.6f}{row[3]:>14.3e}")
-        return "\n".join(lines)
+def _loads_csv(loads) -> str:
+    rows = ["azimuth,flap_root_moment,lag_root_moment,interblade_force"]
+    for row in zip(
+        loads.azimuth,
+        loads.flap_root_moment,
+        loads.lag_root_moment,
+        loads.interblade_force,
+        strict=True,
+    ):
+        rows.append(",".join(f"{v:.10g}" for v in row))
+    return "\n".join(rows)
 
 
-def _trim_table(result: _TrimResult) -> str:
+def _loads_table(loads) -> str:
+    lines = [
+        f"loads over one revolution, advance ratio {loads.trim.params.advance_ratio:g} "
+        "(blade 1, element 1; moments per I_b Omega^2, force per rho pi R^4 Omega^2)",
+        f"{'azimuth deg':>12}{'flap root':>14}{'lag root':>14}{'interblade':>14}",
+    ]
+    for row in zip(
+        np.degrees(loads.azimuth),
+        loads.flap_root_moment,
+        loads.lag_root_moment,
+        loads.interblade_force,
+        strict=True,
+    ):
+        lines.append(f"{row[0]:>12.1f}{row[1]:>14.6f}{row[2]:>14.6f}{row[3]:>14.3e}")
+    return "\n".join(lines)
+
+
+def _trim_table(result) -> str:
     d = result.to_dict()
     lines = [
         f"hover trim, condition {d['condition']}, C_T = {d['thrust_coefficient']:.6g}, "

@@ -232,16 +232,16 @@ def compare_flight_floquet(
     Exudyn's equations with the shared sectional aerodynamics, linearised along the analytic
     trim's revolution (:class:`multibody.flight.TrajectoryLinearization`).
     Returns ``(cases, analytic ModeSet, multibody exponents)``."""
-    from analytic.aeroelastic import AeroelasticSystem
     from analytic.aeroelastic_modes import trim_floquet_modes
+    from analytic.aeroelastic_system import system_of
     from analytic.trim import propulsive_trim
     from multibody.flight import FlightInputs, TrajectoryLinearization
     from multibody.floquet import characteristic_exponents
 
-    system = AeroelasticSystem(params, "air", ordering="exact", inflow="uniform")
     trim = propulsive_trim(params, "air", ordering="exact", inflow="uniform")
+    system = system_of(trim)
     analytic = trim_floquet_modes(system, trim, steps=2 * trim.steps_per_rev)
-    lam = system._trim_flow(trim).uniform_inflow
+    lam = system.trim_flow(trim).uniform_inflow
     c = trim.controls
     inputs = FlightInputs(
         float(c.collective),
@@ -252,7 +252,7 @@ def compare_flight_floquet(
     )
 
     def state(tau):
-        q, qd, qdd, _ = system.trim_state(trim, tau)
+        q, qd, qdd, _ = trim.state_at(tau)
         return q[0], qd[0], qdd[0]
 
     linearization = TrajectoryLinearization(params, "air", inputs, state, scales=scales)
@@ -267,14 +267,12 @@ LOADS = ("flap_root_moment", "lag_root_moment", "interblade_force")
 def flight_inputs(trim):
     """The multibody rotor's inputs from an analytic periodic trim: the controls, the free
     stream in the shaft frame and the trim's Peters-He inflow, interpolated in time."""
-    from analytic.aeroelastic import AeroelasticSystem, _trigonometric
-    from analytic.inflow import inflow_at
+    from analytic.aeroelastic_system import system_of
+    from analytic.inflow import InflowField
     from multibody.flight import FlightInputs
 
     p = trim.params
-    system = AeroelasticSystem(p, trim.condition)
-    matrices, nc = system.matrices, len(system.matrices.cos_states)
-    period = 2.0 * np.pi / p.rotor_speed
+    matrices = system_of(trim).matrices
     pitch, roll = trim.attitude
     cp, sp, cr, sr = np.cos(pitch), np.sin(pitch), np.cos(roll), np.sin(roll)
     body = np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]]) @ np.array(
@@ -283,8 +281,8 @@ def flight_inputs(trim):
     free = body.T @ np.array([p.advance_ratio, 0.0, 0.0])
 
     def inflow(tau, radius, azimuths):
-        states = _trigonometric(trim.inflow_states, period, np.array([tau]))[0][0]
-        return inflow_at(matrices, states[:nc], states[nc:], radius[None, :], azimuths[:, None])
+        states = trim.state_at(tau)[3][0]
+        return InflowField.on(matrices, radius).at(states, azimuths)
 
     c = trim.controls
     return FlightInputs(c.collective, c.cos_cyclic, c.sin_cyclic, free, inflow)
@@ -343,10 +341,11 @@ def compare_loads(params: RotorBodyParameters, steps: int = 24, multibody_steps:
 
 
 def _hover_trim(params: RotorBodyParameters, condition: str):
-    from analytic.aeroelastic import AeroelasticSystem
+    from analytic.aeroelastic_system import aeroelastic_system
+    from analytic.trim import hover_trim
 
-    system = AeroelasticSystem(params, condition, ordering="exact", inflow="uniform")
-    return system, system.hover_trim()
+    system = aeroelastic_system(params, condition, ordering="exact", inflow="uniform")
+    return system, hover_trim(system)
 
 
 def analytic_hover_modes(params: RotorBodyParameters, condition: str = "ground"):
@@ -379,7 +378,7 @@ def multibody_hover_modes(
         condition,
         scales,
         lambda psi: linearize_with_aerodynamics(
-            params, condition, inputs, trim.q, psi, scales=scales
+            params, condition, inputs, trim.q[0], psi, scales=scales
         ),
     )
 

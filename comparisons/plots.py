@@ -1,4 +1,4 @@
-"""Plots of results (the only place, with comparisons/figures, that imports matplotlib)."""
+"""Plots of the CLI's results (the report's figures plot in comparisons/report/figures)."""
 
 from __future__ import annotations
 

@@ -77,6 +77,35 @@ def _dominant_exponent(signal: np.ndarray, dt: float, order: int = 8) -> complex
     return complex(exponents[np.argmax(share)])
 
 
+def _clamp_rotating_root(mbs, root_node: int, e: float, omega: float) -> None:
+    """Clamp the cable's root node to the hub turning at omega (rad/s), at radius e (m)."""
+    ground = mbs.AddMarker(
+        MarkerNodeCoordinate(nodeNumber=mbs.AddNode(NodePointGround()), coordinate=0)
+    )
+    # root displacement (e (cos psi - 1), e sin psi, 0) and slope (cos psi - 1, sin psi, 0)
+    prescribed = {
+        0: lambda m, t, i, o: e * (math.cos(omega * t) - 1.0),
+        1: lambda m, t, i, o: e * math.sin(omega * t),
+        3: lambda m, t, i, o: math.cos(omega * t) - 1.0,
+        4: lambda m, t, i, o: math.sin(omega * t),
+    }
+    rates = {
+        0: lambda m, t, i, o: -e * omega * math.sin(omega * t),
+        1: lambda m, t, i, o: e * omega * math.cos(omega * t),
+        3: lambda m, t, i, o: -omega * math.sin(omega * t),
+        4: lambda m, t, i, o: omega * math.cos(omega * t),
+    }
+    for coordinate in range(6):
+        root = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=root_node, coordinate=coordinate))
+        extra = {}
+        if coordinate in prescribed:  # q_root - q_ground = offset(t)
+            extra = dict(
+                offsetUserFunction=prescribed[coordinate],
+                offsetUserFunction_t=rates[coordinate],
+            )
+        mbs.AddObject(CoordinateConstraint(markerNumbers=[ground, root], **extra))
+
+
 def _tip_response(
     params: RotorBodyParameters,
     bending_stiffness: float,
@@ -132,31 +161,7 @@ def _tip_response(
                 axialDamping=2.0 * _AXIAL_DAMPING_RATIO * axial / first_axial,
             )
         )
-    ground = mbs.AddMarker(
-        MarkerNodeCoordinate(nodeNumber=mbs.AddNode(NodePointGround()), coordinate=0)
-    )
-    # root displacement (e (cos psi - 1), e sin psi, 0) and slope (cos psi - 1, sin psi, 0)
-    prescribed = {
-        0: lambda m, t, i, o: e * (math.cos(omega * t) - 1.0),
-        1: lambda m, t, i, o: e * math.sin(omega * t),
-        3: lambda m, t, i, o: math.cos(omega * t) - 1.0,
-        4: lambda m, t, i, o: math.sin(omega * t),
-    }
-    rates = {
-        0: lambda m, t, i, o: -e * omega * math.sin(omega * t),
-        1: lambda m, t, i, o: e * omega * math.cos(omega * t),
-        3: lambda m, t, i, o: -omega * math.sin(omega * t),
-        4: lambda m, t, i, o: omega * math.cos(omega * t),
-    }
-    for coordinate in range(6):
-        root = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=nodes[0], coordinate=coordinate))
-        extra = {}
-        if coordinate in prescribed:  # q_root - q_ground = offset(t)
-            extra = dict(
-                offsetUserFunction=prescribed[coordinate],
-                offsetUserFunction_t=rates[coordinate],
-            )
-        mbs.AddObject(CoordinateConstraint(markerNumbers=[ground, root], **extra))
+    _clamp_rotating_root(mbs, nodes[0], e, omega)
     tip = mbs.AddSensor(
         SensorNode(
             nodeNumber=nodes[-1],

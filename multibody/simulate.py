@@ -11,7 +11,7 @@ sampled response, a truncated SVD (numpy), the discrete-time state matrix, its e
 z and s = log(z) / dt. In multiblade coordinates the isotropic rotor's response is a sum of
 exponentials, which ERA fits exactly up to the integrator's error; the trapezoidal rule
 shifts frequencies by O((omega h)^2), so the steps per rev are chosen by a convergence study
-(``tests/test_multibody.py``).
+(``tests/test_multibody_tree.py``).
 """
 
 from __future__ import annotations

@@ -47,6 +47,7 @@ from exudyn.itemInterface import (
 )
 
 from analytic.params import RotorBodyParameters
+from multibody.element_mass import ElementMass
 from multibody.scales import DEFAULT_SCALES, Scales
 from multibody.segmented_blade import add_chain
 
@@ -167,6 +168,48 @@ def _check(params: RotorBodyParameters, condition: str) -> None:
         )
 
 
+class _Links:
+    """The kinematic tree's links under construction: one joint each, in creation order."""
+
+    def __init__(self) -> None:
+        self.links: list[dict] = []
+
+    def __len__(self) -> int:
+        return len(self.links)
+
+    def add(
+        self,
+        joint,
+        parent,
+        transformation,
+        offset,
+        kp=0.0,
+        kd=0.0,
+        mass=0.0,
+        com=None,
+        inertia_com=None,
+    ) -> int:
+        """Add a link (joint type, parent link, joint transformation and offset, joint spring
+        ``kp`` and damper ``kd``, mass, centre and inertia about it); its index."""
+        self.links.append(
+            dict(
+                joint=joint,
+                parent=parent,
+                transformation=np.asarray(transformation, dtype=float),
+                offset=list(map(float, offset)),
+                kp=float(kp),
+                kd=float(kd),
+                mass=float(mass),
+                com=[0.0, 0.0, 0.0] if com is None else list(map(float, com)),
+                inertia=np.zeros((3, 3)) if inertia_com is None else np.asarray(inertia_com),
+            )
+        )
+        return len(self.links) - 1
+
+    def column(self, key: str) -> list:
+        return [link[key] for link in self.links]
+
+
 def build_tree(
     params: RotorBodyParameters,
     condition: str = "ground",
@@ -190,6 +233,11 @@ def build_tree(
     chain of N segments instead (its root joints stand for beta and xi in
     :meth:`TreeModel.to_shared`; the chain's other coordinates have no shared counterpart, so
     use its eigenvalues: :func:`multibody.flexible_blade.coupled_eigenvalues`).
+
+    The pieces, in the order they are added: the body (:func:`_add_body`), the hub joint,
+    the blades (:func:`_add_blades`), the tree object with its initial state
+    (:func:`_add_tree_object`), the interblade elements (:func:`_add_interblade_elements`)
+    and their mass (:func:`_add_element_mass`), and the hub's speed (:func:`_drive_hub`).
     """
     _check(params, condition)
     if not math.isfinite(structural_pitch) or abs(structural_pitch) >= math.pi / 2:
@@ -202,39 +250,55 @@ def build_tree(
     )
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
+    links = _Links()
+    hub_parent, hub_offset, body = _add_body(links, params, condition, scales)
+    hub = links.add(exu.JointType.RevoluteZ, hub_parent, np.eye(3), hub_offset)
+    flaps, lags, pins, chain_flaps, chains = _add_blades(
+        links, hub, params, scales, segmented, hinge_pitch, structural_pitch
+    )
+    n = len(links)
+    omega = scales.rotor_speed
+    q0, v0 = np.zeros(n), np.zeros(n)
+    q0[hub], v0[hub] = azimuth, params.rotor_speed * omega
+    model_shell = TreeModel(
+        sc, mbs, params, condition, scales, -1, -1, hub, tuple(flaps), tuple(lags), tuple(body)
+    )
+    model_shell.n_coordinates, model_shell.hinge_pitch = n, hinge_pitch
+    s = model_shell.to_shared()
+    if displacements is not None:
+        q0 += s @ np.asarray(displacements, dtype=float)
+    if rates is not None:
+        v0 += s @ (np.asarray(rates, dtype=float) * omega)
+    node, tree = _add_tree_object(mbs, links, q0, v0)
+    if not pins:  # the rigid blade: the pin on the flap link at h from the hinge
+        pins = [(f, params.interblade_attachment * scales.radius) for f in flaps]
+    _add_interblade_elements(mbs, params, scales, tree, pins)
+    model = TreeModel(
+        sc, mbs, params, condition, scales, tree, node, hub, tuple(flaps), tuple(lags), tuple(body)
+    )
+    model.chain_flaps, model.n_coordinates = tuple(chain_flaps), n
+    model.hinge_pitch = hinge_pitch
+    model.chains = tuple(chains)
+    _add_element_mass(model, mbs, node, n)
+    _drive_hub(mbs, node, hub, params.rotor_speed * omega)
+    mbs.Assemble()
+    return model
+
+
+def _add_body(links: _Links, params, condition: str, scales: Scales):
+    """The body's links: the fuselage pitching and rolling about its c.g. (ground springs, or
+    free in air), or Coleman's translating hub; ``(hub parent, hub offset, body)`` with body
+    ``[(link, shared name, scale)]`` (none when clamped)."""
+    identity, p = np.eye(3), params
     radius, omega, inertia = scales.radius, scales.rotor_speed, scales.flap_inertia
-    nb = params.n_blades
-    links: list[dict] = []
-
-    def add(
-        joint, parent, transformation, offset, kp=0.0, kd=0.0, mass=0.0, com=None, inertia_com=None
-    ):
-        links.append(
-            dict(
-                joint=joint,
-                parent=parent,
-                transformation=np.asarray(transformation, dtype=float),
-                offset=list(map(float, offset)),
-                kp=float(kp),
-                kd=float(kd),
-                mass=float(mass),
-                com=[0.0, 0.0, 0.0] if com is None else list(map(float, com)),
-                inertia=np.zeros((3, 3)) if inertia_com is None else np.asarray(inertia_com),
-            )
-        )
-        return len(links) - 1
-
-    identity = np.eye(3)
     body: list[tuple[int, str, float]] = []
-    hub_parent, hub_offset = -1, [0.0, 0.0, 0.0]
-    p = params
     if condition in ("ground", "air"):
         springs = condition == "ground"
         k_r = p.roll_frequency**2 * p.roll_inertia if springs else 0.0
         k_p = p.pitch_frequency**2 * p.pitch_inertia if springs else 0.0
         c_r = 2.0 * p.roll_damping * p.roll_frequency * p.roll_inertia if springs else 0.0
         c_p = 2.0 * p.pitch_damping * p.pitch_frequency * p.pitch_inertia if springs else 0.0
-        roll = add(
+        roll = links.add(
             exu.JointType.RevoluteX,
             -1,
             identity,
@@ -250,7 +314,7 @@ def build_tree(
             ]
         )
         # the fuselage mass is immaterial (its c.g. is the fixed joint point): unit mass
-        pitch = add(
+        pitch = links.add(
             exu.JointType.RevoluteY,
             roll,
             identity,
@@ -261,9 +325,8 @@ def build_tree(
             inertia_com=body_inertia,
         )
         body = [(pitch, "alpha_p", -1.0), (roll, "alpha_r", 1.0)]
-        hub_parent = pitch
-        hub_offset = [-p.cg_offset * radius, 0.0, p.hub_height * radius]
-    elif condition == "hub":
+        return pitch, [-p.cg_offset * radius, 0.0, p.hub_height * radius], body
+    if condition == "hub":
         # Coleman's translating hub: two prismatic links, the outer carrying the larger
         # effective mass less the inner's (x moves both links, y the inner only, or the
         # reverse), springs and dampers per direction
@@ -278,7 +341,7 @@ def build_tree(
         for name in (outer, inner):
             joint, mass, frequency, ratio = axes[name]
             own = mass - (axes[inner][1] if name == outer else 0.0)
-            parent = add(
+            parent = links.add(
                 joint,
                 parent,
                 identity,
@@ -289,15 +352,21 @@ def build_tree(
             )
             body.append((parent, f"{name}_h", radius))
         body.sort(key=lambda b: b[1])  # x_h, y_h
-        hub_parent = parent
-    hub = add(exu.JointType.RevoluteZ, hub_parent, identity, hub_offset)
+        return parent, [0.0, 0.0, 0.0], body
+    return -1, [0.0, 0.0, 0.0], body
+
+
+def _add_blades(links: _Links, hub: int, params, scales, segmented, hinge_pitch, pitch):
+    """Every blade on the hub: a rigid blade's lag and flap hinges (turned by the structural
+    pitch), or a segmented blade's chain; ``(flaps, lags, pins, chain flaps, chains)``."""
+    radius, inertia, nb = scales.radius, scales.flap_inertia, params.n_blades
     flaps, lags, pins, chain_flaps, chains = [], [], [], [], []
     for k in range(nb):
         b = params.blade(k + 1)
         if segmented is not None:
             turn = _rotation_z(2.0 * math.pi * k / nb) @ _rotation_x(hinge_pitch[k])
             first = len(links)
-            root_lag, root_flap, pin, chain = add_chain(add, hub, turn, b, scales, *segmented)
+            root_lag, root_flap, pin, chain = add_chain(links.add, hub, turn, b, scales, *segmented)
             chains.append(tuple(range(first, len(links))))
             lags.append(root_lag)
             flaps.append(root_flap)
@@ -307,17 +376,16 @@ def build_tree(
         if hinge_pitch[k] != 0.0 and (b.flap_root_damping or b.lag_root_damping):
             raise ValueError(
                 f"blade {k + 1}: root dampers (flap {b.flap_root_damping:.4g}, lag "
-                f"{b.lag_root_damping:.4g}) with structural_pitch={structural_pitch!r} and "
+                f"{b.lag_root_damping:.4g}) with structural_pitch={pitch!r} and "
                 "flap_lag_coupling 1: the pitched hinges would turn the dampers, the analytic "
                 "model's stay on the unpitched axes (valid: zero root damping, or zero pitch)"
             )
         mass = b.effective_blade_mass * scales.mass
         centre = b.effective_blade_first_moment * inertia / radius / mass  # S / M
         about_centre = inertia - mass * centre**2
-        phase = 2.0 * math.pi * k / nb
-        turn = _rotation_z(phase)
+        turn = _rotation_z(2.0 * math.pi * k / nb)
         lags.append(
-            add(
+            links.add(
                 exu.JointType.RevoluteZ,
                 hub,
                 turn @ _rotation_x(hinge_pitch[k]),  # the hinges turned with the pitch
@@ -327,10 +395,10 @@ def build_tree(
             )
         )
         flaps.append(
-            add(
+            links.add(
                 exu.JointType.RevoluteY,
                 lags[-1],
-                identity,
+                np.eye(3),
                 [0, 0, 0],
                 b.flap_root_stiffness * scales.moment,
                 b.flap_root_damping * scales.rotational_damping,
@@ -339,18 +407,12 @@ def build_tree(
                 inertia_com=np.diag([0.0, about_centre, about_centre]),
             )
         )
+    return flaps, lags, pins, chain_flaps, chains
+
+
+def _add_tree_object(mbs, links: _Links, q0: np.ndarray, v0: np.ndarray):
+    """The node of the tree's coordinates (initial state q0, v0) and the kinematic tree."""
     n = len(links)
-    q0, v0 = np.zeros(n), np.zeros(n)
-    q0[hub], v0[hub] = azimuth, params.rotor_speed * omega
-    model_shell = TreeModel(
-        sc, mbs, params, condition, scales, -1, -1, hub, tuple(flaps), tuple(lags), tuple(body)
-    )
-    model_shell.n_coordinates, model_shell.hinge_pitch = n, hinge_pitch
-    s = model_shell.to_shared()
-    if displacements is not None:
-        q0 += s @ np.asarray(displacements, dtype=float)
-    if rates is not None:
-        v0 += s @ (np.asarray(rates, dtype=float) * omega)
     node = mbs.AddNode(
         NodeGenericODE2(
             referenceCoordinates=[0.0] * n,
@@ -362,57 +424,51 @@ def build_tree(
     tree = mbs.AddObject(
         ObjectKinematicTree(
             nodeNumber=node,
-            jointTypes=[link["joint"] for link in links],
-            linkParents=[link["parent"] for link in links],
-            jointTransformations=exu.Matrix3DList([link["transformation"] for link in links]),
-            jointOffsets=exu.Vector3DList([link["offset"] for link in links]),
-            linkInertiasCOM=exu.Matrix3DList([link["inertia"] for link in links]),
-            linkCOMs=exu.Vector3DList([link["com"] for link in links]),
-            linkMasses=[link["mass"] for link in links],
+            jointTypes=links.column("joint"),
+            linkParents=links.column("parent"),
+            jointTransformations=exu.Matrix3DList(links.column("transformation")),
+            jointOffsets=exu.Vector3DList(links.column("offset")),
+            linkInertiasCOM=exu.Matrix3DList(links.column("inertia")),
+            linkCOMs=exu.Vector3DList(links.column("com")),
+            linkMasses=links.column("mass"),
             baseOffset=[0.0, 0.0, 0.0],
             gravity=[0.0, 0.0, 0.0],
-            jointPControlVector=[link["kp"] for link in links],
-            jointDControlVector=[link["kd"] for link in links],
+            jointPControlVector=links.column("kp"),
+            jointDControlVector=links.column("kd"),
             jointPositionOffsetVector=[0.0] * n,
             jointVelocityOffsetVector=[0.0] * n,
         )
     )
-    if not pins:  # the rigid blade: the pin on the flap link at h from the hinge
-        pins = [(f, params.interblade_attachment * radius) for f in flaps]
-    _add_interblade_elements(mbs, params, scales, tree, pins)
-    model = TreeModel(
-        sc, mbs, params, condition, scales, tree, node, hub, tuple(flaps), tuple(lags), tuple(body)
-    )
-    model.chain_flaps, model.n_coordinates = tuple(chain_flaps), n
-    model.hinge_pitch = hinge_pitch
-    model.chains = tuple(chains)
-    if any(params.element(k + 1).interblade_mass > 0.0 for k in range(params.n_elements)):
-        # the elements' rods act on the tree's coordinates (multibody.element_mass)
-        from multibody.element_mass import ElementMass
+    return node, tree
 
-        rods = ElementMass(model)
-        model.user_functions = (rods,)
-        mbs.AddObject(
-            ObjectGenericODE2(
-                nodeNumbers=[node],
-                massMatrix=np.zeros((n, n)),
-                forceUserFunction=rods.force,
-                massMatrixUserFunction=rods.mass_matrix,
-            )
+
+def _add_element_mass(model: TreeModel, mbs, node: int, n: int) -> None:
+    """The interblade elements' rods (``interblade_mass`` > 0) acting on the tree's
+    coordinates (:mod:`multibody.element_mass`)."""
+    params = model.params
+    if not any(params.element(k + 1).interblade_mass > 0.0 for k in range(params.n_elements)):
+        return
+    rods = ElementMass(model)
+    model.user_functions = (rods,)
+    mbs.AddObject(
+        ObjectGenericODE2(
+            nodeNumbers=[node],
+            massMatrix=np.zeros((n, n)),
+            forceUserFunction=rods.force,
+            massMatrixUserFunction=rods.mass_matrix,
         )
+    )
+
+
+def _drive_hub(mbs, node: int, hub: int, speed: float) -> None:
+    """The hub turns at ``speed`` (rad/s): a velocity-level coordinate constraint."""
     ground = mbs.AddMarker(
         MarkerNodeCoordinate(nodeNumber=mbs.AddNode(NodePointGround()), coordinate=0)
     )
     hub_marker = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=hub))
     mbs.AddObject(
-        CoordinateConstraint(
-            markerNumbers=[ground, hub_marker],
-            offset=params.rotor_speed * omega,
-            velocityLevel=True,
-        )
+        CoordinateConstraint(markerNumbers=[ground, hub_marker], offset=speed, velocityLevel=True)
     )
-    mbs.Assemble()
-    return model
 
 
 def _add_interblade_elements(mbs, params, scales, tree, pins) -> None:

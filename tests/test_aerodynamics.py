@@ -21,9 +21,11 @@ import numpy as np
 import pytest
 
 from analytic.aerodynamics import sectional_force, span_quadrature
-from analytic.aeroelastic import AeroelasticSystem, TrimError
 from analytic.aeroelastic_modes import hover_modes, trim_floquet_modes
+from analytic.aeroelastic_system import AeroelasticSystem
 from analytic.params import RotorBodyParameters
+from analytic.trim import hover_trim
+from analytic.trim_state import TrimError
 
 BASE = RotorBodyParameters()  # Table 1: gamma = 7, sigma = 0.08, C_T / sigma = 0.1
 
@@ -49,11 +51,11 @@ def test_sectional_force_forward_and_reverse_flow():
 def test_hover_uniform_inflow_is_momentum_and_blade_element_theory():
     # exact ordering: the closed forms keep sin(beta) cos(beta), which eps^2 truncates
     system = AeroelasticSystem(BASE, "clamped", ordering="exact", inflow="uniform")
-    trim = system.hover_trim()
+    trim = hover_trim(system)
     ct = BASE.blade_loading * BASE.solidity
     assert trim.uniform_inflow == pytest.approx(math.sqrt(ct / 2), rel=1e-12)
     assert trim.thrust_coefficient == pytest.approx(ct)
-    beta = trim.q[0]
+    beta = trim.q[0, 0]
     lam, delta = trim.uniform_inflow, BASE.drag_coefficient / BASE.lift_slope
     sa = BASE.solidity * BASE.lift_slope
     exact = 6 * ct / (sa * math.cos(beta) ** 3) + 1.5 * lam * (1 + delta)
@@ -75,7 +77,7 @@ def test_span_quadrature_converges(inflow):
     values = []
     for points in (3, 6, 12):
         system = AeroelasticSystem(BASE, "ground", span_points=points, inflow=inflow)
-        trim = system.hover_trim()
+        trim = hover_trim(system)
         values.append((trim.controls.collective, hover_modes(system, trim)["lag regressive"].real))
     np.testing.assert_allclose(values[0], values[2], rtol=1e-10)
     np.testing.assert_allclose(values[1], values[2], rtol=1e-10)
@@ -96,13 +98,16 @@ def test_paper_ground_resonance_with_thrust():
         mid = 0.5 * (low + high)
         low, high = (mid, high) if _lag_regressive_real(mid) > 0 else (low, mid)
     print(f"ground-resonance threshold with thrust: omega_h = {high:.4f} (paper: about 0.38)")
+    # the value this suite publishes (docs/flight.md: 0.270, README); the paper's 0.38 is
+    # not reproduced and explained there; a change here is a change of physics
+    assert abs(high - 0.270) < 1e-3
 
 
 def test_floquet_about_the_hover_trim_equals_mbc():
     system = AeroelasticSystem(
         BASE.replace(interblade_stiffness=0.1, hinge_offset=0.03, flap_frequency=1.1), "ground"
     )
-    trim = system.hover_trim()
+    trim = hover_trim(system)
     mbc, floquet = hover_modes(system, trim), trim_floquet_modes(system, trim)
     a = np.sort_complex(np.array([m.eigenvalue for m in mbc.modes]))
     b = np.sort_complex(np.array([m.eigenvalue for m in floquet.modes]))
@@ -112,9 +117,9 @@ def test_floquet_about_the_hover_trim_equals_mbc():
 
 def test_hover_trim_refuses_forward_flight_and_reports_failure():
     with pytest.raises(ValueError, match="advance_ratio"):
-        AeroelasticSystem(BASE.replace(advance_ratio=0.2), "ground").hover_trim()
+        hover_trim(AeroelasticSystem(BASE.replace(advance_ratio=0.2), "ground"))
     with pytest.raises(TrimError) as info:  # an unreachable thrust for this rotor
-        AeroelasticSystem(BASE, "clamped").hover_trim(thrust_coefficient=5.0)
+        hover_trim(AeroelasticSystem(BASE, "clamped"), thrust_coefficient=5.0)
     assert info.value.history
 
 
@@ -126,8 +131,8 @@ def test_flap_root_moment_falls_with_interblade_stiffness_in_hover():
     # drop the term and leave the flap moment independent of omega_h.
     def flap_moment(omega_h, ordering):
         p = BASE.replace(interblade_stiffness=omega_h)
-        trim = AeroelasticSystem(p, "ground", ordering=ordering).hover_trim()
-        return p.flap_root_stiffness * trim.q[0]
+        trim = hover_trim(AeroelasticSystem(p, "ground", ordering=ordering))
+        return p.flap_root_stiffness * trim.q[0, 0]
 
     exact = [flap_moment(w, "exact") for w in (0.0, 0.8, 1.2, 2.0)]
     assert np.all(np.diff(exact) < 0)
@@ -189,10 +194,12 @@ def test_peters_he_mean_hover_inflow_tends_to_momentum_theory():
     ratios = []
     for power in (1, 2, 4):
         system = AeroelasticSystem(BASE.replace(inflow_power=power), "clamped")
-        trim = system.hover_trim()
+        trim = hover_trim(system)
         lam = sum(
             value * shape_function(m, n, r)
-            for value, (m, n) in zip(trim.inflow_states, system.matrices.cos_states, strict=False)
+            for value, (m, n) in zip(
+                trim.inflow_states[0], system.matrices.cos_states, strict=False
+            )
             if m == 0
         )
         ratios.append(np.trapezoid(lam * 2.0 * r, r) / trim.uniform_inflow)
@@ -209,7 +216,7 @@ def test_pitch_lag_coupling_is_the_flap_moment_of_the_pitch_change():
     # hingeless blade's lead angle is its tip lag deflection per length, so d Q_wj / d v_i =
     # gamma K_pxi int_0^1 phi_j r^2 / 2 dr = gamma K_pxi sum_k C_jk / (2 (k + 5)) for the shapes
     # phi_j = sum_k C_jk r^(k+2) (analytic.blades.ritz.modal_basis).
-    from analytic.aeroelastic import Controls
+    from analytic.aerodynamics import Controls
     from analytic.blades.ritz import modal_basis
 
     coupling, h = 0.4, 1e-30
@@ -242,11 +249,13 @@ def test_pitch_lag_coupling_enters_the_hover_trim():
     # The hover trim holds the thrust: with pitch-lag coupling the aerodynamic pitch is
     # theta_0 + K_pxi xi_0, so the trimmed state is the uncoupled one and the collective is
     # lower by exactly K_pxi xi_0 (xi_0 < 0, the steady lag back from drag).
-    plain = AeroelasticSystem(BASE, "ground", ordering="exact", inflow="uniform").hover_trim()
-    coupled = AeroelasticSystem(
-        BASE.replace(pitch_lag_coupling=0.3), "ground", ordering="exact", inflow="uniform"
-    ).hover_trim()
-    xi0 = coupled.q[1]
+    plain = hover_trim(AeroelasticSystem(BASE, "ground", ordering="exact", inflow="uniform"))
+    coupled = hover_trim(
+        AeroelasticSystem(
+            BASE.replace(pitch_lag_coupling=0.3), "ground", ordering="exact", inflow="uniform"
+        )
+    )
+    xi0 = coupled.q[0, 1]
     assert xi0 < 0
     np.testing.assert_allclose(coupled.q, plain.q, atol=1e-11)
     assert coupled.controls.collective + 0.3 * xi0 == pytest.approx(

@@ -155,3 +155,30 @@ def test_only_plotting_modules_import_matplotlib():
         if uses and not plotting:
             offenders.append(name)
     assert not offenders, "matplotlib outside the plotting modules: " + ", ".join(offenders)
+
+
+def _lines(path: Path) -> int:
+    return len(path.read_text().splitlines())
+
+
+def test_module_sizes():
+    # one process per module: no analytic module over 600 lines but the parameter table,
+    # and aeroelastic.py the thin linearisation about a trim
+    sizes = {name: _lines(path) for name, path in _modules().items()}
+    large = {n: k for n, k in sizes.items() if n.startswith("analytic") and k > 600}
+    assert set(large) <= {"analytic.params"}, large
+    assert sizes["analytic.aeroelastic"] <= 250
+
+
+@pytest.mark.parametrize("package", PACKAGES)
+def test_no_function_over_80_lines(package):
+    long = []
+    for name, path in _modules().items():
+        if not name.startswith(package):
+            continue
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
+                length = node.end_lineno - node.lineno + 1
+                if length > 80:
+                    long.append(f"{name}.{node.name}: {length}")
+    assert not long, long

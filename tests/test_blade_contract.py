@@ -81,3 +81,58 @@ def test_centrifugal_stiffening_vanishes_with_rotor_speed(model):
     if model == "rigid":
         expected = [p.flap_root_stiffness] * 3 + [p.lag_root_stiffness] * 3
         np.testing.assert_allclose(measured, expected, atol=1e-5)
+
+
+@pytest.mark.parametrize("model", registered_models())
+def test_registration_and_parameter_mapping(model):
+    blade = get_blade_model(model)
+    assert blade.name == model and type(get_blade_model(model)) is type(blade)
+    assert all(path.exists() for path in blade.definition_files())
+    values = blade.parameter_values(BASE)
+    assert tuple(values) == blade.parameter_names  # a mapping, in the declared order
+    assert all(np.all(np.isfinite(v)) for v in values.values())
+
+
+@pytest.mark.parametrize("model", registered_models())
+def test_section_axes_are_rotations(model):
+    # the aerodynamics resolve the air on the section axes: at any state a proper rotation
+    # (columns span, lead, normal), at the zero state the hub-frame axes turned to the blade
+    from analytic.sections import BladeSections
+
+    rng = np.random.default_rng(3)
+    system = RotorBodySystem(BASE, "ground", blade_model=model, ordering="exact")
+    sections = BladeSections(system, BASE)
+    stations = np.array([0.1, 0.5, 0.9])
+    zero = np.zeros(system.n_dofs)
+    _, axes0, *_ = sections.state(0.0, zero, zero, stations)
+    np.testing.assert_allclose(axes0[0, 0], np.eye(3), atol=1e-14)  # blade 1 at psi = 0
+    q = rng.uniform(-0.05, 0.05, system.n_dofs)
+    _, axes, *_ = sections.state(0.3, q, zero, stations)
+    gram = np.swapaxes(axes, -1, -2) @ axes
+    np.testing.assert_allclose(gram, np.broadcast_to(np.eye(3), gram.shape), atol=1e-12)
+    assert np.all(np.linalg.det(axes) > 0)
+
+
+@pytest.mark.parametrize("model", registered_models())
+def test_root_hinge_and_angle_weights(model):
+    # the loads' interface: a hinge's springs and dampers are the structure's own at the hinge
+    # (centrifugal stiffening ~ Omega_R^2 removed by a slow rotor); without a hinge, the flap
+    # and lead angles are combinations of the coordinates of their own kind
+    blade = get_blade_model(model)
+    kinds = np.array(blade.dof_kinds)
+    flap, lag = blade.flap_angle_weights(BASE), blade.lag_angle_weights(BASE)
+    assert flap.shape == lag.shape == kinds.shape
+    assert np.all(flap[kinds != "flap"] == 0) and np.any(flap[kinds == "flap"] != 0)
+    assert np.all(lag[kinds != "lag"] == 0) and np.any(lag[kinds == "lag"] != 0)
+    hinge = blade.root_hinge(BASE)
+    if hinge is None:
+        assert "beta" not in blade.dof_names
+        return
+    slow = BASE.replace(rotor_speed=1e-4, interblade_stiffness=0.0)
+    lin = RotorBodySystem(slow, "clamped", blade_model=model).linearize()
+    b, x = hinge.flap, hinge.lag
+    k, c = lin.stiffness, lin.damping
+    np.testing.assert_allclose(
+        [k[b, b], k[b, x], k[x, x]], [hinge.K_bb, hinge.K_bx, hinge.K_xx], atol=1e-6
+    )
+    np.testing.assert_allclose([c[b, b], c[x, x]], [hinge.C_b, hinge.C_x], atol=1e-6)

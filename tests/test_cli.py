@@ -1,5 +1,6 @@
 """The rotorbody command: table, JSON, config files, and one-line errors with status 2."""
 
+import argparse
 import json
 
 import pytest
@@ -126,3 +127,19 @@ def test_forward_flight_trim_and_loads(tmp_path, capsys):
     assert figure.stat().st_size > 10_000
     assert main(["loads", "--set", "advance_ratio=0.2", "--csv"]) == 0
     assert capsys.readouterr().out.startswith("azimuth,flap_root_moment")
+
+
+def test_every_option_of_every_command_has_help_text():
+    # python-control's meta-test that every parameter is documented, for the CLI
+    from comparisons.cli import _parser
+
+    parser = _parser()
+    (subcommands,) = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+    missing = [
+        f"{name} {'/'.join(action.option_strings)}"
+        for name, command in subcommands.choices.items()
+        for action in command._actions
+        if action.option_strings and action.dest != "help" and not (action.help or "").strip()
+    ]
+    assert not missing, missing
+    assert all(c.description for c in subcommands.choices.values())

@@ -146,17 +146,16 @@ def test_pitch_couples_flap_and_lag_through_the_principal_axes():
     # the coupling block is -(EI_f - EI_l) sin cos (same sign as the rigid blade's
     # Ormiston-Hodges matrix), zero at theta = 0 or R_e = 0.
     model = get_blade_model("elastic")
-    names = model.parameter_names
     p = ELASTIC.replace(flap_lag_coupling=1.0)
     theta = 0.2
-    values = dict(zip(names, model.parameter_values(p, theta), strict=True))
-    flat = dict(zip(names, model.parameter_values(p, 0.0), strict=True))
+    values = model.parameter_values(p, theta)
+    flat = model.parameter_values(p, 0.0)
     ww0, vv0 = flat["K_ww_1_1"], flat["K_vv_1_1"]
     assert values["K_vw_1_1"] == pytest.approx(-(ww0 - vv0) * math.sin(theta) * math.cos(theta))
     assert values["K_ww_1_1"] == pytest.approx(
         ww0 * math.cos(theta) ** 2 + vv0 * math.sin(theta) ** 2
     )
-    uncoupled = dict(zip(names, model.parameter_values(ELASTIC, theta), strict=True))
+    uncoupled = model.parameter_values(ELASTIC, theta)
     assert uncoupled["K_vw_1_1"] == 0.0
 
 

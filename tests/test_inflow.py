@@ -12,10 +12,9 @@ import numpy as np
 import pytest
 
 from analytic.inflow import (
-    inflow_at,
+    InflowField,
     normalized_legendre,
     peters_he_matrices,
-    pressure_coefficients,
     shape_function,
     states,
 )
@@ -104,10 +103,14 @@ def test_pressure_coefficients_of_uniform_lift():
     m = peters_he_matrices(1, 0.0)
     r, w = NU, W
     lift = np.full((4, r.size), 0.2)
-    tau_c, tau_s = pressure_coefficients(m, lift, r, w, np.arange(4) * math.pi / 2 + 0.3)
+    field = InflowField.on(m, r, w)
+    blade_c, blade_s = field.blade_pressures(lift, np.arange(4) * math.pi / 2 + 0.3)
+    tau_c, tau_s = blade_c.sum(axis=-2), blade_s.sum(axis=-2)
     assert tau_c[0] == pytest.approx(math.sqrt(3) * 4 * 0.2 / (2 * math.pi), rel=1e-12)
     assert abs(tau_c[1]) < 1e-14 and abs(tau_s[0]) < 1e-14
-    assert inflow_at(m, [1.0, 0.0], [0.0], 0.5, 0.0) == pytest.approx(math.sqrt(3))
+    # phi_1^0 = sqrt(3) everywhere (the uniform state's shape)
+    at = InflowField.on(m, [0.5]).at(np.array([1.0, 0.0, 0.0]), np.array([0.0]))
+    assert at[0, 0] == pytest.approx(math.sqrt(3))
 
 
 @pytest.mark.parametrize(
@@ -200,8 +203,8 @@ def test_thrust_in_edgewise_flow_gives_more_inflow_at_the_rear():
         mats = peters_he_matrices(1, chi)
         alpha = mats.L_cos[:, 0] * 0.01 / 2  # V = 1
         beta = np.zeros(len(mats.sin_states))
-        rear = inflow_at(mats, alpha, beta, 0.8, 0.0)
-        front = inflow_at(mats, alpha, beta, 0.8, math.pi)
+        field = InflowField.on(mats, [0.8])
+        rear, front = field.at(np.concatenate([alpha, beta]), np.array([0.0, math.pi]))[:, 0]
         assert rear > front
         gradients.append(float((rear - front) / (rear + front)) / math.tan(chi / 2))
     np.testing.assert_allclose(gradients, gradients[0], rtol=1e-12)  # linear in tan(chi/2)

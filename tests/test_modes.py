@@ -130,6 +130,8 @@ def test_ground_resonance_and_interblade_stiffness():
         mid = 0.5 * (low + high)
         low, high = (mid, high) if _unstable(mid) else (low, mid)
     print(f"in-vacuo ground-resonance threshold omega_h = {high:.4f}")
+    # both models' band edge 0.189103 (tests/test_multibody_tree.py, docs/multibody.md)
+    assert abs(high - 0.189103) < 2e-4
     # ... and above it (in particular above the paper's 0.38) the system stays stable to 2
     for wh in np.linspace(high + 1e-3, 2.0, 40):
         assert not _unstable(wh), wh

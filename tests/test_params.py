@@ -2,6 +2,7 @@
 
 import math
 
+import numpy as np
 import pytest
 
 from analytic.glossary import GLOSSARY
@@ -48,13 +49,34 @@ def test_every_field_has_a_spec_and_a_glossary_entry():
     assert set(GLOSSARY) == set(names)
 
 
-def test_derived_quantities_follow_conventions():
-    p = RotorBodyParameters(hinge_offset=0.05)
-    assert p.effective_blade_mass == pytest.approx(3 / 0.95**2)
-    assert p.effective_blade_first_moment == pytest.approx(1.5 / 0.95)
-    assert p.flap_root_stiffness == pytest.approx(1.05**2 - 1 - 0.05 * 1.5 / 0.95)
-    assert p.lag_root_stiffness == pytest.approx(0.35**2 - 0.05 * 1.5 / 0.95)
-    assert p.interblade_length == pytest.approx(2 * 0.15 * math.sin(math.pi / 3))
+def test_derived_quantities_against_independent_routes():
+    # CONVENTIONS.md's derived quantities, each by a route that does not retype its formula
+    from scipy.integrate import quad
+
+    from analytic.stability import in_vacuo_modes
+
+    e = 0.05
+    p = RotorBodyParameters(
+        hinge_offset=e,
+        lock_number=0.0,
+        flap_damping=0.0,
+        lag_damping=0.0,
+        interblade_stiffness=0.0,
+    )
+    # the uniform blade: a uniform rod from the hinge to the tip, integrated (per R, I_b)
+    length = 1.0 - e
+    mass, first, inertia = (quad(lambda r, k=k: r**k, 0.0, length)[0] for k in (0, 1, 2))
+    assert p.effective_blade_mass == pytest.approx(mass / inertia, rel=1e-12)
+    assert p.effective_blade_first_moment == pytest.approx(first / inertia, rel=1e-12)
+    # the root springs: the derived equations' isolated rotating blade has the given
+    # frequencies (nu^2 = 1 + e S / I_b + K_beta / (I_b Omega^2), and likewise in lag)
+    modes = in_vacuo_modes(p, "clamped")
+    assert modes["flap collective"].frequency == pytest.approx(p.flap_frequency, rel=1e-10)
+    assert modes["lag collective"].frequency == pytest.approx(p.lag_frequency, rel=1e-10)
+    # the element's undeformed length: the chord between the pins of adjacent blades
+    radius = e + p.interblade_attachment
+    pins = [radius * np.array([math.cos(a), math.sin(a)]) for a in (0.0, 2 * math.pi / 3)]
+    assert p.interblade_length == pytest.approx(np.linalg.norm(pins[1] - pins[0]), rel=1e-12)
 
 
 @pytest.mark.parametrize(

@@ -23,12 +23,12 @@ import math
 import numpy as np
 import pytest
 
-from analytic.aeroelastic import AeroelasticSystem
 from analytic.aeroelastic_modes import hover_modes, trim_floquet_modes
+from analytic.aeroelastic_system import AeroelasticSystem
 from analytic.loads import bending_moments, root_loads
 from analytic.params import ParameterError, RotorBodyParameters
 from analytic.system import RotorBodySystem
-from analytic.trim import propulsive_trim
+from analytic.trim import hover_trim, propulsive_trim
 
 # a stiff in-plane-soft hingeless rotor, where K_beta - K_xi is large enough to matter
 HINGELESS = dict(flap_frequency=1.15, lag_frequency=0.7, flap_lag_coupling=1.0)
@@ -68,19 +68,21 @@ def test_elastic_blades_pitch_turns_the_stiffness_not_its_trace(model):
 def test_hover_trim_is_an_equilibrium_of_the_springs_at_its_collective():
     p = RotorBodyParameters(lock_number=5.0, **HINGELESS)
     system = AeroelasticSystem(p, "clamped")
-    trim = system.hover_trim()
+    trim = hover_trim(system)
     theta = float(trim.controls.collective)
     zero = np.zeros(system.n_dofs)
-    loads = system.loads(0.0, trim.q, zero, trim.inflow_states, trim.controls, trim.uniform_inflow)
+    loads = system.loads(
+        0.0, trim.q[0], zero, trim.inflow_states[0], trim.controls, trim.uniform_inflow
+    )
 
     def imbalance(pitch):
         frozen = RotorBodySystem(p, "clamped", collective_pitch=pitch)
-        return np.abs(frozen.residual(0.0, trim.q, zero, zero) - loads.generalized).max()
+        return np.abs(frozen.residual(0.0, trim.q[0], zero, zero) - loads.generalized).max()
 
     assert imbalance(theta) < 1e-10
     assert imbalance(0.0) > 1e-3  # at zero pitch the same state is far from equilibrium
-    uncoupled = AeroelasticSystem(p.replace(flap_lag_coupling=0.0), "clamped").hover_trim()
-    assert abs(trim.q[1] - uncoupled.q[1]) > 1e-3  # the coupling moves the lag equilibrium
+    uncoupled = hover_trim(AeroelasticSystem(p.replace(flap_lag_coupling=0.0), "clamped"))
+    assert abs(trim.q[0, 1] - uncoupled.q[0, 1]) > 1e-3  # the coupling moves the lag equilibrium
 
 
 def test_forward_flight_root_moments_are_the_springs_at_the_control_pitch():
@@ -94,7 +96,7 @@ def test_forward_flight_root_moments_are_the_springs_at_the_control_pitch():
     assert np.abs(flap - loads.flap_root_moment).max() < 0.01 * np.abs(flap).max()
     assert np.abs(lag - loads.lag_root_moment).max() < 0.01 * np.abs(lag).max()
     frozen = RotorBodySystem(p, "clamped", collective_pitch=trim.controls.collective)
-    k = frozen._values(p, frozen.model, trim.controls.collective)
+    k = frozen.symbol_values(p, frozen.model, trim.controls.collective)
     beta, xi = loads.flap_angle[:, 0], loads.lag_angle[:, 0]
     lag_collective_only = k["K_bx"] * beta + k["K_xx"] * xi
     assert np.abs(lag - lag_collective_only).max() > 0.05 * np.abs(lag).max()
@@ -103,7 +105,7 @@ def test_forward_flight_root_moments_are_the_springs_at_the_control_pitch():
 def test_hover_modes_by_mbc_and_floquet_agree_with_coupling():
     p = RotorBodyParameters(lock_number=5.0, interblade_stiffness=0.5, **HINGELESS)
     system = AeroelasticSystem(p, "ground")
-    trim = system.hover_trim()
+    trim = hover_trim(system)
     mbc = hover_modes(system, trim)
     floquet = trim_floquet_modes(system, trim)
     uncoupled = hover_modes(AeroelasticSystem(p.replace(flap_lag_coupling=0.0), "ground"))

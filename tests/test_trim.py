@@ -23,10 +23,11 @@ import math
 import numpy as np
 import pytest
 
-from analytic.aeroelastic import AeroelasticSystem
+from analytic.aeroelastic import linearize
+from analytic.aeroelastic_system import AeroelasticSystem
 from analytic.loads import bending_moments, lag_moment_distribution, root_loads
 from analytic.params import RotorBodyParameters
-from analytic.trim import autopilot_trim, propulsive_trim
+from analytic.trim import autopilot_trim, hover_trim, propulsive_trim
 
 STEPS = 24
 
@@ -51,11 +52,13 @@ def test_trim_converges_from_hover_to_mu_0_4(sweep):
 
 
 def test_hover_in_flight_equals_the_hover_trim(sweep):
-    hover = AeroelasticSystem(RotorBodyParameters(), "clamped").hover_trim()
+    hover = hover_trim(AeroelasticSystem(RotorBodyParameters(), "clamped"))
     trim = sweep[0.0]
     assert trim.controls.collective == pytest.approx(hover.controls.collective, abs=1e-9)
     assert abs(trim.controls.cos_cyclic) < 1e-9 and abs(trim.controls.sin_cyclic) < 1e-9
-    np.testing.assert_allclose(trim.q[:, :6], np.broadcast_to(hover.q[:6], (STEPS, 6)), atol=1e-9)
+    np.testing.assert_allclose(
+        trim.q[:, :6], np.broadcast_to(hover.q[0, :6], (STEPS, 6)), atol=1e-9
+    )
 
 
 def test_autopilot_and_newton_reach_the_same_trim():
@@ -140,7 +143,7 @@ def test_floquet_about_the_periodic_trim(sweep):
     from analytic.aeroelastic_modes import hover_modes, trim_floquet_modes
 
     system = AeroelasticSystem(RotorBodyParameters(), "air")
-    mbc = hover_modes(system, system.hover_trim())
+    mbc = hover_modes(system, hover_trim(system))
     floquet = trim_floquet_modes(system, sweep[0.0])
     a = np.sort_complex(np.array([m.eigenvalue for m in mbc.modes]))
     b = np.sort_complex(np.array([m.eigenvalue for m in floquet.modes]))
@@ -159,8 +162,8 @@ def _plain_linearization(system, trim, tau):
     """The aerodynamic Jacobian by one complex step per coordinate through loads() (no
     colouring, kinematics recomputed for every perturbation): the reference."""
     n, ns, step = system.n_dofs, system.n_inflow, 1e-30
-    lam = system._trim_flow(trim).uniform_inflow
-    q0, qd0, _, s0 = system.trim_state(trim, tau)
+    lam = system.trim_flow(trim).uniform_inflow
+    q0, qd0, _, s0 = trim.state_at(tau)
     kick = 1j * step * np.eye(2 * n + ns)
     a = system.loads(
         tau[:, None],
@@ -178,7 +181,7 @@ def _plain_linearization(system, trim, tau):
 
 @pytest.mark.parametrize("case", ["forward", "hub", "uniform"])
 def test_coloured_linearization_equals_the_plain_complex_step(sweep, case):
-    # AeroelasticSystem.linearize perturbs coordinate d of every blade at once and reuses the
+    # analytic.aeroelastic.linearize perturbs coordinate d of every blade at once and reuses the
     # trim state's kinematics for the rate and inflow perturbations; it must reproduce the
     # straightforward complex step (Squire & Trapp, SIAM Rev. 40, 1998) to round-off.
     p = RotorBodyParameters(advance_ratio=0.2, interblade_mass=0.01)
@@ -189,10 +192,10 @@ def test_coloured_linearization_equals_the_plain_complex_step(sweep, case):
         inflow = "uniform" if case == "uniform" else "peters-he"
         condition = "hub" if case == "hub" else "ground"
         system = AeroelasticSystem(p.replace(advance_ratio=0.0), condition, inflow=inflow)
-        trim = system.hover_trim()
+        trim = hover_trim(system)
     tau = np.array([0.0, 0.7, 2.9])
-    lin, coupling, inflow_rows = system.linearize(trim, tau)
-    structural = system.structure.linearize(tau, *system.trim_state(trim, tau)[:3])
+    lin, coupling, inflow_rows = linearize(system, trim, tau)
+    structural = system.structure.linearize(tau, *trim.state_at(tau)[:3])
     jac, dtau_c = _plain_linearization(system, trim, tau)
     n = system.n_dofs
     scale = np.abs(jac).max()
@@ -206,7 +209,7 @@ def test_coloured_linearization_equals_the_plain_complex_step(sweep, case):
     if system.n_inflow:  # the thrust row of the inflow equations: V L^-1 s - tau_c / 2
         expected = -dtau_c[:, 0] / 2
         nc = len(system.matrices.cos_states)
-        expected[:, 2 * n : 2 * n + nc] += system._trim_flow(trim).damping_cos[0]
+        expected[:, 2 * n : 2 * n + nc] += system.trim_flow(trim).damping_cos[0]
         np.testing.assert_allclose(inflow_rows[:, 0], expected, atol=1e-12 * scale)
 
 

@@ -14,15 +14,47 @@ from __future__ import annotations
 import inspect
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, ClassVar
 
+import numpy as np
+
 if TYPE_CHECKING:  # SymPy is imported only when deriving, never on a warm start
-    import numpy as np
     import sympy as sp
 
     from analytic.kinematics import Coordinate, Frame
     from analytic.params import RotorBodyParameters
+
+
+@dataclass(frozen=True)
+class RootHinge:
+    """A blade's root hinge: its coordinates and its springs and dampers at a blade pitch.
+
+    ``flap``, ``lag``: indices of the hinge rotations among the blade's coordinates. The root
+    moments are ``M_beta = K_bb beta + K_bx xi + C_b beta'``, ``M_xi = K_bx beta + K_xx xi +
+    C_x xi'`` (per I_b Omega^2; arrays where the pitch is one).
+    """
+
+    flap: int
+    lag: int
+    K_bb: np.ndarray | float
+    K_bx: np.ndarray | float
+    K_xx: np.ndarray | float
+    C_b: np.ndarray | float
+    C_x: np.ndarray | float
+
+    @classmethod
+    def of(cls, model: BladeModel, params: RotorBodyParameters, pitch=0.0) -> RootHinge:
+        """From a model whose coordinates include ``beta`` and ``xi`` and whose parameters
+        include the hinge's ``K_bb, K_bx, K_xx, C_b, C_x`` (the rigid blade's names)."""
+        values = model.parameter_values(params, pitch)
+        names = model.dof_names
+        return cls(
+            names.index("beta"),
+            names.index("xi"),
+            *(values[k] for k in ("K_bb", "K_bx", "K_xx", "C_b", "C_x")),
+        )
 
 
 class BladeModel(ABC):
@@ -31,13 +63,13 @@ class BladeModel(ABC):
     Class attributes
     ----------------
     name : str
-        Registry key (``--set blade_model=NAME`` in a later issue).
+        Registry key (``--set blade_model=NAME``).
     dof_names : tuple of str
         Names of the blade's generalised coordinates, e.g. ``("beta", "xi")``.
     dof_kinds : tuple of str
         ``"flap"`` or ``"lag"`` for each coordinate: which multiblade family it belongs to.
     parameter_names : tuple of str
-        Names of the blade's symbolic parameters, in the order ``parameter_values`` returns them.
+        Names of the blade's symbolic parameters (the keys of ``parameter_values``).
     """
 
     name: ClassVar[str]
@@ -82,15 +114,30 @@ class BladeModel(ABC):
     @abstractmethod
     def parameter_values(
         self, params: RotorBodyParameters, pitch: np.ndarray | float = 0.0
-    ) -> tuple[np.ndarray | float, ...]:
-        """Numerical values of ``parameter_names`` for a parameter set and blade pitch (rad)."""
+    ) -> dict[str, np.ndarray | float]:
+        """Numerical values of the symbols ``parameter_names`` (a mapping, in that order)
+        for a parameter set and blade pitch (rad; arrays where the pitch is one)."""
+
+    def root_hinge(self, params: RotorBodyParameters, pitch=0.0) -> RootHinge | None:
+        """The root hinge's springs and dampers at the blade pitch (rad, may be an array), or
+        None for a clamped (hingeless) root, whose root moments are bending moments
+        (:func:`analytic.loads.bending_moments` at the root). Default: None."""
+        return None
+
+    def flap_angle_weights(self, params: RotorBodyParameters) -> np.ndarray:
+        """Weights w with the blade's flap angle = w . q, as :meth:`lag_angle_weights` for the
+        lead angle (the loads report both). Default: the coordinate named ``beta``."""
+        if "beta" not in self.dof_names:
+            raise NotImplementedError(
+                f"blade model {self.name!r} has no coordinate 'beta': it must define "
+                "flap_angle_weights"
+            )
+        return np.array([1.0 if name == "beta" else 0.0 for name in self.dof_names])
 
     def lag_angle_weights(self, params: RotorBodyParameters) -> np.ndarray:
         """Weights w with the blade's lead angle = w . q (its coordinates, linear): the angle
         that pitch-lag coupling turns into pitch (``pitch_lag_coupling``). Default: the
         coordinate named ``xi`` (a lag hinge); a model without one overrides this."""
-        import numpy as np
-
         if "xi" not in self.dof_names:
             raise NotImplementedError(
                 f"blade model {self.name!r} has no coordinate 'xi': it must define "

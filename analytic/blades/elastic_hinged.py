@@ -31,7 +31,7 @@ from functools import cache, lru_cache
 import numpy as np
 from scipy.optimize import brentq
 
-from analytic.blades.base import register_family
+from analytic.blades.base import BladeModel, RootHinge, register_family
 from analytic.blades.elastic_hingeless import ElasticHinglessBlade, register_variant
 from analytic.blades.rigid_flap_lag import root_stiffness_matrix
 from analytic.blades.ritz import UNIFORM, BladeProperties, lowest_eigenvalue, ritz_matrices
@@ -114,6 +114,18 @@ class ElasticHingedBlade(ElasticHinglessBlade):
         cls.parameter_names = (*cls.parameter_names, "K_bb", "K_bx", "K_xx", "C_b", "C_x")
 
     # ------------------------------------------------------------------ kinematics
+    def root_hinge(self, params, pitch=0.0) -> RootHinge:
+        """The rigid blade's hinge, springs and dampers (the bending outboard of it)."""
+        return RootHinge.of(self, params, pitch)
+
+    def flap_angle_weights(self, params) -> np.ndarray:
+        """The hinge's flap angle beta (the coordinate ``beta``)."""
+        return BladeModel.flap_angle_weights(self, params)
+
+    def lag_angle_weights(self, params) -> np.ndarray:
+        """The hinge's lead angle xi (the coordinate ``xi``), not the tip deflection."""
+        return BladeModel.lag_angle_weights(self, params)
+
     def _split(self, q):
         n = self.modes
         return q[0], q[n + 1], [*q[1 : n + 1], *q[n + 2 :]]
@@ -169,7 +181,7 @@ class ElasticHingedBlade(ElasticHinglessBlade):
         flap, lag = ei_f * clamped.flap_bending, ei_l * clamped.lag_bending
         undamped = np.zeros_like(flap)  # no structural damping in bending
         k_bb, k_bx, k_xx = root_stiffness_matrix(k_flap, k_lag, params.flap_lag_coupling, pitch)
-        return (
+        values = (
             *self.beam_values(params, pitch, flap, lag, undamped, undamped),
             k_bb,
             k_bx,
@@ -177,6 +189,7 @@ class ElasticHingedBlade(ElasticHinglessBlade):
             2.0 * params.flap_damping * math.sqrt(k_flap),
             2.0 * params.lag_damping * math.sqrt(k_lag),
         )
+        return dict(zip(self.parameter_names, values, strict=True))
 
 
 @cache

@@ -204,15 +204,19 @@ class ElasticHinglessBlade(BladeModel):
 
     # ------------------------------------------------------------------ numbers
     def lag_angle_weights(self, params: RotorBodyParameters) -> np.ndarray:
-        """The lead angle that pitch-lag coupling sees: a hinge's xi if the model has one,
-        else the tip's lag deflection per blade length, v(L) / L = sum_j phi_j(L) v_j / L,
-        L = 1 - e (the shapes are polynomials in the distance r from the root, 1 at r = 1)."""
-        if "xi" in self.dof_names:
-            return super().lag_angle_weights(params)
+        """The lead angle that pitch-lag coupling sees: the tip's lag deflection per blade
+        length, v(L) / L = sum_j phi_j(L) v_j / L, L = 1 - e (the shapes are polynomials in
+        the distance r from the root, 1 at r = 1)."""
         length = 1.0 - params.hinge_offset
         c = np.array(modal_basis(self.modes), dtype=float)
         tip = c @ length ** np.arange(2, self.modes + 2) / length  # phi_j(L) / L
         return np.concatenate([np.zeros(self.modes), tip])
+
+    def flap_angle_weights(self, params: RotorBodyParameters) -> np.ndarray:
+        """The tip's flap deflection per blade length, w(L) / L (as :meth:`lag_angle_weights`
+        for the lead)."""
+        lag = self.lag_angle_weights(params)
+        return np.concatenate([lag[self.modes :], np.zeros(self.modes)])
 
     def parameter_values(self, params: RotorBodyParameters, pitch=0.0):
         if params.lag_damper is not None:
@@ -229,7 +233,8 @@ class ElasticHinglessBlade(BladeModel):
         flap, lag = ei_f * ritz.flap_bending, ei_l * ritz.lag_bending
         c_ww = 2.0 * params.flap_damping / nr_f * flap
         c_vv = 2.0 * params.lag_damping / nr_l * lag
-        return self.beam_values(params, pitch, flap, lag, c_ww, c_vv)
+        values = self.beam_values(params, pitch, flap, lag, c_ww, c_vv)
+        return dict(zip(self.parameter_names, values, strict=True))
 
     def beam_values(self, params, pitch, flap, lag, c_ww, c_vv) -> tuple:
         """The beam's part of ``parameter_values``: the hub radius, the stations and their

@@ -26,7 +26,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from analytic.blades.base import BladeModel, register
+from analytic.blades.base import BladeModel, RootHinge, register
 
 if TYPE_CHECKING:
     import sympy as sp
@@ -76,10 +76,14 @@ class RigidFlapLagBlade(BladeModel):
 
         return rot_z(q[1].q) * rot_y(-q[0].q)  # the span vector is its first column
 
+    def root_hinge(self, params: RotorBodyParameters, pitch=0.0) -> RootHinge:
+        """The hinge's springs (Ormiston-Hodges at the pitch) and dampers."""
+        return RootHinge.of(self, params, pitch)
+
     def parameter_values(self, params: RotorBodyParameters, pitch=0.0):
         k_b, k_x = params.flap_root_stiffness, params.lag_root_stiffness
         k_bb, k_bx, k_xx = root_stiffness_matrix(k_b, k_x, params.flap_lag_coupling, pitch)
-        return (
+        values = (
             params.hinge_offset,
             params.effective_blade_mass,
             params.effective_blade_first_moment,
@@ -89,6 +93,7 @@ class RigidFlapLagBlade(BladeModel):
             params.flap_root_damping,
             params.lag_root_damping,
         )
+        return dict(zip(self.parameter_names, values, strict=True))
 
 
 def root_stiffness_matrix(k_flap, k_lag, coupling, pitch):

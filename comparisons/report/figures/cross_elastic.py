@@ -22,13 +22,14 @@ import math
 import numpy as np
 import xarray as xr
 
-from analytic.aeroelastic import AeroelasticSystem
 from analytic.aeroelastic_modes import hover_modes
+from analytic.aeroelastic_system import AeroelasticSystem
 from analytic.blades.elastic_hinged import hinged_calibration, hinged_variant
 from analytic.blades.ritz import UNIFORM, calibration, modal_basis, ritz_matrices
 from analytic.modes import mbc_modes
 from analytic.params import RotorBodyParameters
 from analytic.system import RotorBodySystem
+from analytic.trim import hover_trim
 from comparisons.report.claims import Claim
 
 NAME = "cross-elastic"
@@ -62,7 +63,7 @@ def _mode_case(stiffness: float, aerodynamics: bool):
         system = AeroelasticSystem(
             p, "ground", blade_model=model, ordering="exact", inflow="uniform"
         )
-        trim = system.hover_trim()
+        trim = hover_trim(system)
         analytic = hover_modes(system, trim)
         chain = hover_exponents(
             p, _chain_data(MODES), trim.controls.collective, trim.uniform_inflow, 20

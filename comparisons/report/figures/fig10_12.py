@@ -10,6 +10,7 @@ omega_h = 1 both ways).
 from __future__ import annotations
 
 import json
+from types import SimpleNamespace
 
 import numpy as np
 import xarray as xr
@@ -123,6 +124,12 @@ def plot(ds: xr.Dataset):
 
 
 def claims(ds: xr.Dataset) -> list[Claim]:
+    m = _measures(ds)
+    return [*_claims_1(ds, m), *_claims_2(ds, m)]
+
+
+def _measures(ds: xr.Dataset) -> SimpleNamespace:
+    """The quantities the claims read from the dataset."""
     collective_hover = float(np.ptp(ds.hover_real.sel(mode="lag collective").values))
     mus = ds.advance_ratio.values
     top = float(mus.max())
@@ -165,6 +172,11 @@ def claims(ds: xr.Dataset) -> list[Claim]:
     else:
         lower_somewhere = highest_damped = False
         differential_value = "(quick: Nb = 3 only)"
+    return SimpleNamespace(**{k: v for k, v in locals().items() if k != "ds"})
+
+
+def _claims_1(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
+    """The lag differential, collective and damper rows."""
     return [
         Claim(
             "The lag differential mode of the even-bladed rotor is less damped than the other "
@@ -173,13 +185,13 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             "Fig. 12 (Nb = 4)",
             "Re s of the lag differential mode against the lag collective, regressive and "
             "progressive modes, mu = 0.2",
-            differential_value,
-            "reproduced" if lower_somewhere and highest_damped else "partly",
+            m.differential_value,
+            "reproduced" if m.lower_somewhere and m.highest_damped else "partly",
             ""
-            if lower_somewhere and highest_damped
+            if m.lower_somewhere and m.highest_damped
             else (
                 "the quick run computes Nb = 3 only"
-                if not has_differential
+                if not m.has_differential
                 else "see the counts: the ordering does not hold at every omega_h"
             ),
         ),
@@ -188,9 +200,9 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             "the flap progressive mode)",
             "Fig. 10",
             "local maxima of the lag progressive Re s over omega_h = 0..2",
-            f"{progressive_dips}",
-            "reproduced" if progressive_dips >= 1 else "not reproduced",
-            "" if progressive_dips >= 1 else "no dip on this grid",
+            f"{m.progressive_dips}",
+            "reproduced" if m.progressive_dips >= 1 else "not reproduced",
+            "" if m.progressive_dips >= 1 else "no dip on this grid",
         ),
         Claim(
             "In hover the body mode damping is fairly constant over omega_h except a mild dip "
@@ -198,33 +210,40 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             "Fig. 10",
             "omega_h of the least body damping over omega_h = 0.5..2, and the range of Re s",
             ", ".join(
-                f"{b}: {body_dip[b]:.2f} (range {np.ptp(v[window]):.1e})" for b, v in body.items()
+                f"{b}: {m.body_dip[b]:.2f} (range {np.ptp(v[m.window]):.1e})"
+                for b, v in m.body.items()
             ),
-            "reproduced" if dip_near else "partly",
-            "" if dip_near else "the least body damping is not near omega_h = 1.1",
+            "reproduced" if m.dip_near else "partly",
+            "" if m.dip_near else "the least body damping is not near omega_h = 1.1",
         ),
+    ]
+
+
+def _claims_2(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
+    """The hover and flight trend rows."""
+    return [
         Claim(
             "In hover (flight) the lag regressive mode damping shows two dips with omega_h",
             "Fig. 10",
             "local maxima of the lag regressive Re s over omega_h = 0..2 (dips in damping)",
-            f"{peaks}",
-            "reproduced" if peaks == 2 else "partly",
-            "" if peaks == 2 else f"{peaks} dips here on this grid (see Fig. 10b)",
+            f"{m.peaks}",
+            "reproduced" if m.peaks == 2 else "partly",
+            "" if m.peaks == 2 else f"{m.peaks} dips here on this grid (see Fig. 10b)",
         ),
         Claim(
             "In hover the collective mode damping does not vary with omega_h",
             "Fig. 10",
             "range of the lag collective Re s over omega_h = 0..2, hover, flight",
-            f"{collective_hover:.2e} per rev",
-            "reproduced" if collective_hover < 1e-6 else "not reproduced",
+            f"{m.collective_hover:.2e} per rev",
+            "reproduced" if m.collective_hover < 1e-6 else "not reproduced",
         ),
         Claim(
             "At mu = 0.4 even the collective mode damping is significantly influenced by omega_h",
             "Fig. 11",
-            f"range of the lag collective Re s over omega_h at mu = {top:g} (hover: see Fig. 10)",
-            f"{collective_flight:.2e} per rev",
-            "reproduced" if top >= 0.4 and collective_flight > 1e-4 else "partly",
-            "" if top >= 0.4 else "the quick run stops at mu = 0.2; the full report checks 0.4",
+            f"range of the lag collective Re s over omega_h at mu = {m.top:g} (hover: see Fig. 10)",
+            f"{m.collective_flight:.2e} per rev",
+            "reproduced" if m.top >= 0.4 and m.collective_flight > 1e-4 else "partly",
+            "" if m.top >= 0.4 else "the quick run stops at mu = 0.2; the full report checks 0.4",
         ),
         Claim(
             "With interblade element damping the lag mode dampings bodily move up (more "
@@ -232,10 +251,10 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             "Fig. 12",
             "Re s with zeta_IB = 4 % against 0 at every omega_h, mu = 0.2: regressive and "
             "progressive lower; largest change of the collective",
-            f"cyclic modes all lower: {up} (by at least {cyclic_change:.1e} per rev); "
-            f"largest collective change {collective_change:.1e} per rev "
+            f"cyclic modes all lower: {m.up} (by at least {m.cyclic_change:.1e} per rev); "
+            f"largest collective change {m.collective_change:.1e} per rev "
             f"(Nb {', '.join(str(n) for n in ds.n_blades.values)})",
-            "partly" if up else "not reproduced",
+            "partly" if m.up else "not reproduced",
             "the cyclic lag modes move up as stated; the collective one hardly moves: in "
             "collective lag every pin turns with its blade by the same angle about the shaft, "
             "the element's length does not change (to first order) and its damper has nothing "

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import math
+from types import SimpleNamespace
 
 import numpy as np
 import xarray as xr
@@ -59,31 +60,8 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
                 span[j] = lag_moment_distribution(trim, span_stations)[pick]
             if mu == 0.0:
                 span_hover[j] = lag_moment_distribution(trim, span_stations)[pick]
-    exact = [
-        float(
-            np.mean(
-                root_loads(
-                    propulsive_trim(
-                        params.replace(interblade_stiffness=float(w)), steps=steps, ordering="exact"
-                    )
-                ).flap_root_moment
-            )
-        )
-        for w in stiffness
-    ]
-    damped = {
-        zeta: root_loads(
-            propulsive_trim(
-                params.replace(
-                    advance_ratio=0.2,
-                    interblade_stiffness=DAMPED_STIFFNESS,
-                    interblade_damping=zeta,
-                ),
-                steps=steps,
-            )
-        ).interblade_force
-        for zeta in (0.0, DAMPED_ZETA)
-    }
+    exact = _exact_hover_flap(params, stiffness, steps)
+    damped = _damped_forces(params, steps)
     return xr.Dataset(
         {
             "lag_moment_span_hover": (
@@ -112,6 +90,39 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
             "hinge per R; azimuth of blade 1, rad",
         },
     )
+
+
+def _exact_hover_flap(params: RotorBodyParameters, stiffness, steps: int) -> list[float]:
+    """The mean hover flap root moment with the exact equations, per omega_h (Fig. 2 row)."""
+    return [
+        float(
+            np.mean(
+                root_loads(
+                    propulsive_trim(
+                        params.replace(interblade_stiffness=float(w)), steps=steps, ordering="exact"
+                    )
+                ).flap_root_moment
+            )
+        )
+        for w in stiffness
+    ]
+
+
+def _damped_forces(params: RotorBodyParameters, steps: int) -> dict:
+    """The element force at mu = 0.2 without and with the element damper (Fig. 3 text)."""
+    return {
+        zeta: root_loads(
+            propulsive_trim(
+                params.replace(
+                    advance_ratio=0.2,
+                    interblade_stiffness=DAMPED_STIFFNESS,
+                    interblade_damping=zeta,
+                ),
+                steps=steps,
+            )
+        ).interblade_force
+        for zeta in (0.0, DAMPED_ZETA)
+    }
 
 
 def plot(ds: xr.Dataset):
@@ -169,6 +180,12 @@ def _one_per_rev(values: np.ndarray) -> complex:
 
 
 def claims(ds: xr.Dataset) -> list[Claim]:
+    m = _measures(ds)
+    return [*_claims_first(ds, m), *_claims_second(ds, m)]
+
+
+def _measures(ds: xr.Dataset) -> SimpleNamespace:
+    """The quantities the claims read from the dataset."""
     hover = ds.sel(advance_ratio=0.0)
     force = hover.interblade_force.values  # (omega_h, azimuth)
     variation = float(np.max(np.ptp(force, axis=-1)))
@@ -232,15 +249,20 @@ def claims(ds: xr.Dataset) -> list[Claim]:
     flap_trend = {
         mu: float(np.mean(np.abs(m[-1])) / np.mean(np.abs(m[0]))) for mu, m in forward_flap.items()
     }
+    return SimpleNamespace(**{k: v for k, v in locals().items() if k != "ds"})
+
+
+def _claims_first(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
+    """The hover, spanwise and element-force rows, and the forward flap trend."""
     return [
         Claim(
             "In hover (collective lag response only) the interblade stiffness does not influence "
             "the lag root moments",
             "Fig. 3a",
             "spread over omega_h of the mean hover lag root moment, per its largest magnitude",
-            f"{hover_lag_spread:.1e}",
-            "reproduced" if hover_lag_spread < 1e-3 else "not reproduced",
-            "" if hover_lag_spread < 1e-3 else "the hover lag moment changes with omega_h",
+            f"{m.hover_lag_spread:.1e}",
+            "reproduced" if m.hover_lag_spread < 1e-3 else "not reproduced",
+            "" if m.hover_lag_spread < 1e-3 else "the hover lag moment changes with omega_h",
         ),
         Claim(
             "In hover the lag moment distribution over the span is the same as the baseline's "
@@ -248,9 +270,9 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             "Fig. 4 (text)",
             "largest difference of the hover spanwise lag moment from omega_h = 0's, per its "
             "largest magnitude",
-            f"{span_spread:.1e}",
-            "reproduced" if span_spread < 1e-3 else "not reproduced",
-            "" if span_spread < 1e-3 else "the hover distribution changes with omega_h",
+            f"{m.span_spread:.1e}",
+            "reproduced" if m.span_spread < 1e-3 else "not reproduced",
+            "" if m.span_spread < 1e-3 else "the hover distribution changes with omega_h",
         ),
         Claim(
             "The lag moment rises from the tip to a peak near the element attachment point and "
@@ -258,49 +280,55 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             "Fig. 4",
             "station of the largest |lag moment| at mu = 0.2 (grid 0.05 R; h = "
             f"{_attachment(ds):g} R)",
-            ", ".join(f"omega_h {w:g}: x = {x:.2f}" for w, x in peaks.items()),
-            "reproduced" if peaked else "not reproduced",
-            "" if peaked else "the peak is not at the attachment station",
+            ", ".join(f"omega_h {w:g}: x = {x:.2f}" for w, x in m.peaks.items()),
+            "reproduced" if m.peaked else "not reproduced",
+            "" if m.peaked else "the peak is not at the attachment station",
         ),
         Claim(
             "In forward flight the element force's dynamic amplitude is small at omega_h = 0.4 "
             "against 0.8, and shifts phase by 180 deg from 0.8 to 1.2",
             "Figs. 3g-j",
             "peak-to-peak element force at mu = 0.2; phase change of its 1/rev harmonic",
-            ", ".join(f"omega_h {w:g}: {v:.2e}" for w, v in f_ptp.items())
-            + f"; phase change {f_change:.1f} deg",
-            "reproduced" if small_low and f_change > 150 else "not reproduced",
-            "" if small_low and f_change > 150 else "see the values",
+            ", ".join(f"omega_h {w:g}: {v:.2e}" for w, v in m.f_ptp.items())
+            + f"; phase change {m.f_change:.1f} deg",
+            "reproduced" if m.small_low and m.f_change > 150 else "not reproduced",
+            "" if m.small_low and m.f_change > 150 else "see the values",
         ),
         Claim(
             "The damping of the interblade element does not change the element forces appreciably",
             "Fig. 3 (text)",
             f"largest change of the element force at mu = 0.2, omega_h = {DAMPED_STIFFNESS:g} "
             f"with zeta_IB = {DAMPED_ZETA:.0%}, per its peak-to-peak without",
-            f"{damper_change:.1%}",
-            "reproduced" if damper_change < 0.1 else "not reproduced",
-            "" if damper_change < 0.1 else "the element damper changes the force by over 10 %",
+            f"{m.damper_change:.1%}",
+            "reproduced" if m.damper_change < 0.1 else "not reproduced",
+            "" if m.damper_change < 0.1 else "the element damper changes the force by over 10 %",
         ),
         Claim(
             "In forward flight the flap response follows the baseline's trend with a decreased "
             "magnitude (the flap root moment decreases with omega_h in all flight conditions)",
             "Fig. 2, Conclusions",
             "mean |flap root moment| at the largest omega_h over the baseline's, per mu (eps^2)",
-            ", ".join(f"mu {mu:g}: {r:.4f}" for mu, r in flap_trend.items()),
-            "reproduced" if all(r < 1.0 for r in flap_trend.values()) else "partly",
+            ", ".join(f"mu {mu:g}: {r:.4f}" for mu, r in m.flap_trend.items()),
+            "reproduced" if all(r < 1.0 for r in m.flap_trend.values()) else "partly",
             ""
-            if all(r < 1.0 for r in flap_trend.values())
+            if all(r < 1.0 for r in m.flap_trend.values())
             else "not lower at every mu: as in hover the coning compression is third order "
             "(see the hover flap row)",
         ),
+    ]
+
+
+def _claims_second(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
+    """The forward-flight lag moment rows and the hover force and flap rows."""
+    return [
         Claim(
             "Lag root moments can be significantly higher than the baseline (omega_h = 0) in "
             "certain ranges of omega_h",
             "Figs. 3b-e, Conclusions",
             "peak-to-peak of the lag root moment at mu = 0.2 over the baseline's",
-            ", ".join(f"omega_h {w:g}: x{r:.2f}" for w, r in amplification.items()),
-            "reproduced" if max(amplification.values()) > 1.5 else "not reproduced",
-            "" if max(amplification.values()) > 1.5 else "no amplification above 1.5 here",
+            ", ".join(f"omega_h {w:g}: x{r:.2f}" for w, r in m.amplification.items()),
+            "reproduced" if max(m.amplification.values()) > 1.5 else "not reproduced",
+            "" if max(m.amplification.values()) > 1.5 else "no amplification above 1.5 here",
         ),
         Claim(
             "In hover the interblade element force increases with omega_h",
@@ -308,18 +336,18 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             "|element force| in hover at each omega_h",
             ", ".join(
                 f"{w:g}: {m:.2e}"
-                for w, m in zip(ds.interblade_stiffness.values, magnitude, strict=True)
+                for w, m in zip(ds.interblade_stiffness.values, m.magnitude, strict=True)
             ),
-            "reproduced" if np.all(np.diff(magnitude) > 0) else "not reproduced",
-            "" if np.all(np.diff(magnitude) > 0) else "not monotonic (see the values)",
+            "reproduced" if np.all(np.diff(m.magnitude) > 0) else "not reproduced",
+            "" if np.all(np.diff(m.magnitude) > 0) else "not monotonic (see the values)",
         ),
         Claim(
             "In hover the interblade element force is constant over the azimuth",
             "Fig. 3f",
             "largest peak-to-peak of the element force over azimuth, hover, all omega_h",
-            f"{variation:.1e} (mean up to {float(np.abs(force).max()):.2e})",
+            f"{m.variation:.1e} (mean up to {float(np.abs(m.force).max()):.2e})",
             "reproduced"
-            if variation < 1e-9 * max(float(np.abs(force).max()), 1e-12) + 1e-12
+            if m.variation < 1e-9 * max(float(np.abs(m.force).max()), 1e-12) + 1e-12
             else "not reproduced",
         ),
         Claim(
@@ -327,25 +355,25 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             "0.8 and 1.2",
             "Figs. 3b-e",
             "phase change of the 1/rev harmonic of the lag root moment",
-            f"{change:.1f} deg",
-            "reproduced" if change > 150 else "not reproduced",
+            f"{m.change:.1f} deg",
+            "reproduced" if m.change > 150 else "not reproduced",
         ),
         Claim(
             "The lag moment near the attachment point can be several times the root lag moment",
             "Fig. 4",
             "max |lag moment| at x = h over max |lag moment| at the root, mu = 0.2",
-            ", ".join(f"omega_h {w:g}: {r:.2f}" for w, r in ratios.items()),
-            "reproduced" if max(ratios.values()) > 2.0 else "partly",
+            ", ".join(f"omega_h {w:g}: {r:.2f}" for w, r in m.ratios.items()),
+            "reproduced" if max(m.ratios.values()) > 2.0 else "partly",
         ),
         Claim(
             "In hover the flap root moment decreases as omega_h increases",
             "Fig. 2",
             "mean flap root moment in hover vs omega_h, eps^2 and exact equations",
             "eps^2: "
-            + ", ".join(f"{v:.6f}" for v in ordered)
+            + ", ".join(f"{v:.6f}" for v in m.ordered)
             + "; exact: "
-            + ", ".join(f"{v:.6f}" for v in exact),
-            "partly" if np.all(np.diff(exact) < 0) else "not reproduced",
+            + ", ".join(f"{v:.6f}" for v in m.exact),
+            "partly" if np.all(np.diff(m.exact) < 0) else "not reproduced",
             "the decrease (element compression by coning, a force of order K_IB h^2 beta^3) is "
             "third order in the small angles: the exact equations show it, the paper's eps^2 "
             "ordering drops it (independent of omega_h there)",

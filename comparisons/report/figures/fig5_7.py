@@ -12,6 +12,7 @@ bisection on the lag regressive real part, not read off the grid.
 from __future__ import annotations
 
 import json
+from types import SimpleNamespace
 
 import numpy as np
 import xarray as xr
@@ -153,6 +154,12 @@ def _peak(ds: xr.Dataset, speed: float) -> float:
 
 
 def claims(ds: xr.Dataset) -> list[Claim]:
+    m = _measures(ds)
+    return [*_claims_1(ds, m), *_claims_2(ds, m), *_claims_more(ds, m)]
+
+
+def _measures(ds: xr.Dataset) -> SimpleNamespace:
+    """The quantities the claims read from the dataset."""
     at_100 = ds.sel(rotor_speed=1.0)
     lag_reg = at_100["real_part"].sel(mode="lag regressive").values
     w = ds.interblade_stiffness.values
@@ -165,36 +172,6 @@ def claims(ds: xr.Dataset) -> list[Claim]:
     above = [s for s in ds.rotor_speed.values if s > 1.0]
     stable_below = all(_peak(ds, s) < 0 for s in below)
     stable_above = all(_peak(ds, s) < 0 for s in above)
-    rows = [
-        Claim(
-            "At 100 % rotor speed the lag regressive mode is highly unstable at omega_h = 0 and "
-            "stable above omega_h of about 0.38",
-            "Fig. 7a",
-            "lag regressive Re s at omega_h = 0; stability threshold (bisection)",
-            f"Re s = {lag_reg[0]:+.4f} per rev; stable for omega_h > {threshold:.3f}",
-            "partly" if lag_reg[0] > 0 and np.all(lag_reg[w > 0.38] < 0) else "not reproduced",
-            f"unstable at 0 and stable above 0.38 as stated, but the threshold is {threshold:.3f}:"
-            " not the ordering (exact 0.266), nor the inflow (momentum inflow 0.251), nor an "
-            "omega_h scaling; it moves with the fuselage inertias (I_yy x0.5: 0.300), which the "
-            "paper may define with the rotor (docs/flight.md)",
-        ),
-        Claim(
-            "The collective mode damping is least influenced by the variation of omega_h",
-            "Fig. 6",
-            "range of Re s over omega_h = 0..2 at 100 %",
-            ", ".join(f"{k} {v:.4f}" for k, v in spans.items()),
-            "reproduced"
-            if spans["lag collective"] < min(spans["lag regressive"], spans["lag progressive"])
-            else "not reproduced",
-        ),
-        Claim(
-            "With zeta_IB = 4 % the lag regressive mode becomes stable at a lower omega_h",
-            "Fig. 7c",
-            "stability threshold with zeta_IB = 0 and 4 %",
-            f"{threshold:.3f} and {ds.attrs['threshold_damped']:.3f}",
-            "reproduced" if ds.attrs["threshold_damped"] < threshold else "not reproduced",
-        ),
-    ]
     beyond = lag_reg[w > 0.38]
     peaks = [
         k
@@ -226,15 +203,58 @@ def claims(ds: xr.Dataset) -> list[Claim]:
     last = float(w[coalesced].max()) if coalesced.any() else 0.0
     all_inside = bool(coalesced[inside].all())
     apart = float(gap[(w >= 0.38) & (w <= 1.5)].min())
-    rows += [
+    return SimpleNamespace(**{k: v for k, v in locals().items() if k != "ds"})
+
+
+def _claims_1(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
+    """The threshold, collective and damper rows at 100 %."""
+    return [
+        Claim(
+            "At 100 % rotor speed the lag regressive mode is highly unstable at omega_h = 0 and "
+            "stable above omega_h of about 0.38",
+            "Fig. 7a",
+            "lag regressive Re s at omega_h = 0; stability threshold (bisection)",
+            f"Re s = {m.lag_reg[0]:+.4f} per rev; stable for omega_h > {m.threshold:.3f}",
+            "partly"
+            if m.lag_reg[0] > 0 and np.all(m.lag_reg[m.w > 0.38] < 0)
+            else "not reproduced",
+            "unstable at 0 and stable above 0.38 as stated, but the threshold is "
+            f"{m.threshold:.3f}: not the ordering (exact 0.266), nor the inflow (momentum "
+            "inflow 0.251), nor an "
+            "omega_h scaling; it moves with the fuselage inertias (I_yy x0.5: 0.300), which the "
+            "paper may define with the rotor (docs/flight.md)",
+        ),
+        Claim(
+            "The collective mode damping is least influenced by the variation of omega_h",
+            "Fig. 6",
+            "range of Re s over omega_h = 0..2 at 100 %",
+            ", ".join(f"{k} {v:.4f}" for k, v in m.spans.items()),
+            "reproduced"
+            if m.spans["lag collective"]
+            < min(m.spans["lag regressive"], m.spans["lag progressive"])
+            else "not reproduced",
+        ),
+        Claim(
+            "With zeta_IB = 4 % the lag regressive mode becomes stable at a lower omega_h",
+            "Fig. 7c",
+            "stability threshold with zeta_IB = 0 and 4 %",
+            f"{m.threshold:.3f} and {ds.attrs['threshold_damped']:.3f}",
+            "reproduced" if ds.attrs["threshold_damped"] < m.threshold else "not reproduced",
+        ),
+    ]
+
+
+def _claims_2(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
+    """The body and coupling rows at 100 % and over the rotor speeds."""
+    return [
         Claim(
             "At omega_h = 0 (100 %) the body pitch mode is extremely stable, in contrast to the "
             "lag regressive mode",
             "Fig. 7b",
             "body pitch Re s at omega_h = 0 and its median over omega_h >= 0.38 (100 %)",
-            f"{pitch_100[0]:+.4f} and {pitch_rest:+.4f} per rev",
-            "reproduced" if extreme else "not reproduced",
-            "" if extreme else "the pitch mode is not most damped at omega_h = 0",
+            f"{m.pitch_100[0]:+.4f} and {m.pitch_rest:+.4f} per rev",
+            "reproduced" if m.extreme else "not reproduced",
+            "" if m.extreme else "the pitch mode is not most damped at omega_h = 0",
         ),
         Claim(
             "The lag regressive mode can couple intensely with the body pitch mode for "
@@ -243,15 +263,17 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             "fixed-frame frequency gap, lag regressive to body pitch, at each omega_h < 0.3; "
             "the largest omega_h with the two coalesced (gap < 0.05 per rev); the smallest gap "
             "for 0.38 <= omega_h <= 1.5 (100 %)",
-            ", ".join(f"{x:g}: {g:.3f}" for x, g in zip(w[inside], gap[inside], strict=True))
-            + f"; coalesced up to omega_h {last:g}; apart >= {apart:.3f} per rev",
+            ", ".join(
+                f"{x:g}: {g:.3f}" for x, g in zip(m.w[m.inside], m.gap[m.inside], strict=True)
+            )
+            + f"; coalesced up to omega_h {m.last:g}; apart >= {m.apart:.3f} per rev",
             "reproduced"
-            if all_inside and apart > 0.05
-            else ("partly" if last >= 0.15 and apart > 0.05 else "not reproduced"),
+            if m.all_inside and m.apart > 0.05
+            else ("partly" if m.last >= 0.15 and m.apart > 0.05 else "not reproduced"),
             ""
-            if all_inside
-            else f"coalesced up to omega_h = {last:g} and separating beyond: the coupling "
-            f"region ends near this model's stability threshold {threshold:.3f} (paper 0.38; "
+            if m.all_inside
+            else f"coalesced up to omega_h = {m.last:g} and separating beyond: the coupling "
+            f"region ends near this model's stability threshold {m.threshold:.3f} (paper 0.38; "
             "see the Fig. 7a row)",
         ),
         Claim(
@@ -260,36 +282,42 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             "Fig. 7a",
             "lag regressive Re s over omega_h > 0.38 at 100 %: a local maximum (least damped) "
             "inside the range, followed by a fall (damping rising again)",
-            f"least damped Re s {float(beyond[peak]):+.4f} at omega_h "
-            f"{float(w[w > 0.38][peak]):.2f}, then down to {float(beyond[peak:].min()):+.4f}",
-            "reproduced" if interior else "not reproduced",
-            "" if interior else "the damping does not dip inside the range here",
+            f"least damped Re s {float(m.beyond[m.peak]):+.4f} at omega_h "
+            f"{float(m.w[m.w > 0.38][m.peak]):.2f}, then down to "
+            f"{float(m.beyond[m.peak :].min()):+.4f}",
+            "reproduced" if m.interior else "not reproduced",
+            "" if m.interior else "the damping does not dip inside the range here",
         ),
         Claim(
             "The body pitch mode is stable at all rotor speeds throughout the range of omega_h",
             "Fig. 7b",
             "max body pitch Re s over omega_h at each rotor speed",
-            ", ".join(f"{s:.0%}: {v:+.4f}" for s, v in pitch.items()),
-            "reproduced" if all(v < 0 for v in pitch.values()) else "not reproduced",
+            ", ".join(f"{s:.0%}: {v:+.4f}" for s, v in m.pitch.items()),
+            "reproduced" if all(v < 0 for v in m.pitch.values()) else "not reproduced",
             ""
-            if all(v < 0 for v in pitch.values())
+            if all(v < 0 for v in m.pitch.values())
             else "the pitch branch takes the unstable coalescence where labels swap",
         ),
         Claim(
             "The body roll damping increases steeply for 0 < omega_h < 0.8",
             "Fig. 6",
             "body roll Re s at omega_h = 0 and 0.8 (100 %)",
-            f"{roll_0:+.4f} and {roll_08:+.4f}",
-            "reproduced" if roll_08 < roll_0 else "not reproduced",
-            "" if roll_08 < roll_0 else "the roll damping does not increase here",
+            f"{m.roll_0:+.4f} and {m.roll_08:+.4f}",
+            "reproduced" if m.roll_08 < m.roll_0 else "not reproduced",
+            "" if m.roll_08 < m.roll_0 else "the roll damping does not increase here",
         ),
     ]
-    if below or above:
+
+
+def _claims_more(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
+    """The rotor-speed row (when the sweep has other speeds than 100 %)."""
+    rows = []
+    if m.below or m.above:
         onset = ds.attrs["band_onset_speed"]
         verdict = (
             "reproduced"
-            if stable_below and stable_above
-            else ("partly" if stable_below else "not reproduced")
+            if m.stable_below and m.stable_above
+            else ("partly" if m.stable_below else "not reproduced")
         )
         rows.append(
             Claim(
@@ -297,7 +325,7 @@ def claims(ds: xr.Dataset) -> list[Claim]:
                 "at 100 %",
                 "Fig. 7a",
                 "max lag regressive Re s over omega_h at each rotor speed other than 100 %",
-                ", ".join(f"{s:.0%}: {_peak(ds, s):+.4f}" for s in (*below, *above)),
+                ", ".join(f"{s:.0%}: {_peak(ds, s):+.4f}" for s in (*m.below, *m.above)),
                 verdict,
                 ""
                 if verdict == "reproduced"

@@ -21,10 +21,11 @@ import json
 import numpy as np
 import xarray as xr
 
-from analytic.aeroelastic import AeroelasticSystem
 from analytic.aeroelastic_modes import hover_modes
+from analytic.aeroelastic_system import AeroelasticSystem
 from analytic.params import RotorBodyParameters
 from analytic.system import RotorBodySystem
+from analytic.trim import hover_trim
 from comparisons.report.claims import Claim
 
 NAME = "structural-coupling"
@@ -66,7 +67,7 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
         for j, ct in enumerate(loading):
             p = ROTOR.replace(lock_number=LOCK, blade_loading=float(ct), flap_lag_coupling=coupling)
             system = AeroelasticSystem(p, "clamped")
-            trim = system.hover_trim()
+            trim = hover_trim(system)
             collective[i, j] = trim.controls.collective
             lag[i, j] = hover_modes(system, trim)["lag collective"].eigenvalue
     return xr.Dataset(

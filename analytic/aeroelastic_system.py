@@ -1,0 +1,216 @@
+"""The rotor-body system with aerodynamics and inflow: the loads and the inflow on the structure.
+
+The structural and inertial equations of :class:`~analytic.system.RotorBodySystem`,
+``F(tau, q, q', q'') = Q(tau, q, q', lambda)``, with the generalised aerodynamic forces Q of
+:mod:`analytic.aerodynamics` evaluated on every blade at Gauss points over the span
+(:mod:`analytic.sections` gives the sections' kinematics), and the inflow either
+
+* ``"peters-he"``: the finite-state model of :mod:`analytic.inflow` (``inflow_power``: 1 gives
+  the paper's 3 states), ``M s' + V L^-1 s = tau / 2`` with the pressure coefficients tau from
+  the blades' circulatory lift, the mass-flow parameters V from momentum theory at the trim
+  thrust (lambda_m = C_T / (2 V_T)) and held at their trim values in a perturbation; or
+* ``"uniform"``: momentum theory, lambda = C_T / (2 sqrt(mu^2 + lambda^2)) everywhere on the
+  disk (for checks against blade-element-momentum theory).
+
+The trims are in :mod:`analytic.trim`, the linearisation about a
+:class:`~analytic.trim_state.Trim` in :mod:`analytic.aeroelastic`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from analytic import aerodynamics
+from analytic import inflow as ph
+from analytic.aerodynamics import Controls, control_pitch, span_quadrature
+from analytic.errors import ParameterError
+from analytic.params import RotorBodyParameters
+from analytic.sections import BladeSections
+from analytic.system import RotorBodySystem
+from analytic.trim_state import Trim
+
+INFLOW_MODELS = ("peters-he", "uniform")
+
+
+@dataclass(frozen=True)
+class AeroLoads:
+    """The aerodynamic loads of one evaluation (leading axes as the states').
+
+    Attributes
+    ----------
+    generalized : ndarray, (..., n)
+        Generalised aerodynamic forces per I_b Omega^2, rotating blade coordinates then body.
+    tau_cos, tau_sin : ndarray
+        Peters-He pressure coefficients (cosine, sine states).
+    thrust : ndarray
+        C_T, the rotor force along the shaft.
+    rotor_force : ndarray, (..., 3)
+        Rotor force coefficients, inertial axes (x aft, y starboard, z up), per rho pi R^2
+        (Omega R)^2.
+    """
+
+    generalized: np.ndarray
+    tau_cos: np.ndarray
+    tau_sin: np.ndarray
+    thrust: np.ndarray
+    rotor_force: np.ndarray
+
+
+class AeroelasticSystem:
+    """Aerodynamic loads and inflow on the structural model of one parameter set.
+
+    Parameters
+    ----------
+    params : RotorBodyParameters
+        With ``lock_number`` gamma > 0 (0 gives the in-vacuo system with zero loads).
+    condition : {"clamped", "ground", "air", "hub"}
+    blade_model : str or BladeModel, optional
+        Default: the parameter ``blade_model``.
+    ordering : {"eps2", "exact"}
+    span_points : int
+        Gauss-Legendre points over the blade span.
+    inflow : {"peters-he", "uniform"}
+    """
+
+    def __init__(
+        self,
+        params: RotorBodyParameters,
+        condition: str = "ground",
+        blade_model: str | None = None,
+        ordering: str = "eps2",
+        span_points: int = 8,
+        inflow: str = "peters-he",
+    ) -> None:
+        if inflow not in INFLOW_MODELS:
+            raise ValueError(f"inflow={inflow!r} is unknown: valid are {', '.join(INFLOW_MODELS)}")
+        if params.pitch_lag_coupling != 0.0 and any(
+            params.blade(k + 1).flap_lag_coupling != 0.0 for k in range(params.n_blades)
+        ):
+            # the root springs turn with the control pitch (structural_pitch); the lead angle's
+            # pitch from pitch-lag coupling would make them depend on the state: not modelled
+            raise ParameterError(
+                "pitch_lag_coupling",
+                params.pitch_lag_coupling,
+                "0 with structural flap-lag coupling (flap_lag_coupling != 0): the root springs "
+                "turn with the control pitch only",
+            )
+        self.params = params
+        self.blade_model = blade_model  # as given: None (the parameter), a name or an instance
+        self.structure = RotorBodySystem(params, condition, blade_model, ordering)
+        self.sections = BladeSections(self.structure, params)
+        self.inflow_model = inflow
+        self.span_points = span_points
+        self.quadrature = span_quadrature(span_points, params.hinge_offset)
+        self.matrices = ph.peters_he_matrices(params.inflow_power, 0.0)
+        self.n_inflow = self.matrices.n_states if inflow == "peters-he" else 0
+        q = self.quadrature
+        self.field = ph.InflowField.on(self.matrices, q.radius, q.weights)
+
+    @property
+    def n_dofs(self) -> int:
+        return self.structure.n_dofs
+
+    # ----------------------------------------------------------------------- loads
+    def inflow_at(self, states, psi, uniform) -> np.ndarray:
+        """lambda at the blades' quadrature points (..., Nb, P) from the Peters-He states
+        (..., S), or the momentum value ``uniform`` everywhere for the uniform model."""
+        if self.inflow_model == "uniform":
+            return np.asarray(uniform)[..., None, None] * np.ones(
+                (psi.shape[-1], self.quadrature.stations.size)
+            )
+        return self.field.at(states, psi)
+
+    def loads(self, tau, q, qd, states, controls: Controls, uniform_inflow=0.0) -> AeroLoads:
+        """Generalised aerodynamic forces and the inflow forcing at time tau.
+
+        Returns :class:`AeroLoads`. Leading axes of tau, q, qd and states broadcast (one per
+        time and complex-step perturbation, for instance).
+        """
+        q, qd, states = np.asarray(q), np.asarray(qd), np.asarray(states)
+        kinematics = self.sections.state(
+            tau, q, qd, self.quadrature.stations, batch_extra=states.shape[:-1]
+        )
+        shaft, pitch = self.sections.shaft_axis(q), self.sections.pitch_lag(q)
+        blades = self.blade_loads(kinematics, shaft, states, controls, uniform_inflow, pitch)
+        return AeroLoads(
+            self.sections.assemble(blades.generalized),
+            blades.tau_cos.sum(axis=-2),
+            blades.tau_sin.sum(axis=-2),
+            blades.thrust.sum(axis=-1),
+            blades.rotor_force.sum(axis=-2),
+        )
+
+    def blade_loads(
+        self, kinematics, shaft, states, controls, uniform_inflow, pitch_change=0.0
+    ) -> AeroLoads:
+        """The loads of each blade apart (before the sums over the blades): generalised forces
+        (..., Nb, K) in the section coordinates, pressure coefficients (..., Nb, S), thrust
+        (..., Nb) and rotor force (..., Nb, 3). ``pitch_change`` (..., Nb): the pitch-lag
+        coupling's addition to the control pitch."""
+        psi = kinematics[0]
+        lam = self.inflow_at(states, psi, uniform_inflow)  # (..., Nb, P)
+        blades = aerodynamics.blade_loads(
+            self.params, self.quadrature, kinematics, lam, shaft, controls, pitch_change
+        )
+        tau_c, tau_s = self.field.blade_pressures(blades.lift, psi)
+        return AeroLoads(blades.generalized, tau_c, tau_s, blades.thrust, blades.rotor_force)
+
+    def structural_pitch(self, tau, controls: Controls) -> np.ndarray:
+        """The blades' control pitch at the times tau, (..., Nb) rad: the pitch at which the
+        root springs are taken (structural flap-lag coupling R_e, Ormiston & Hodges, NASA TN
+        D-6753, 1972: the springs outboard of the pitch bearing turn with the whole pitch,
+        collective and cyclic). The pitch-lag coupling's part is excluded (refused together
+        with R_e). Controls may carry a batch, broadcasting against tau's axes."""
+        psi = self.structure.azimuths(np.asarray(tau, dtype=float))
+        return control_pitch(controls, psi)
+
+    # ------------------------------------------------------------------ inflow
+    def mass_flow(self, thrust_coefficient: float, disk_inflow: float = 0.0) -> ph.MassFlow:
+        """The wake's flow state at a thrust (:func:`analytic.inflow.mass_flow`)."""
+        return ph.mass_flow(
+            self.matrices, self.params.advance_ratio, thrust_coefficient, disk_inflow
+        )
+
+    def trim_flow(self, trim: Trim) -> ph.MassFlow:
+        """The wake's flow state at a trim (the disk tilted by the body pitch)."""
+        return self.mass_flow(trim.thrust_coefficient, trim.disk_inflow)
+
+    def inflow_residual(self, states_dot, states, tau_c, tau_s, flow) -> np.ndarray:
+        """M s' + V L^-1 s - tau / 2 (:func:`analytic.inflow.inflow_residual`)."""
+        return ph.inflow_residual(self.matrices, states_dot, states, tau_c, tau_s, flow)
+
+    def inflow_mass(self) -> np.ndarray:
+        """Block-diagonal apparent mass of the inflow states (cosine, sine)."""
+        return ph.apparent_mass(self.matrices)[: self.n_inflow, : self.n_inflow]
+
+
+def aeroelastic_system(
+    params: RotorBodyParameters,
+    condition: str = "ground",
+    blade_model=None,
+    ordering: str = "eps2",
+    span_points: int = 8,
+    inflow: str = "peters-he",
+) -> AeroelasticSystem:
+    """The one :class:`AeroelasticSystem` of these settings (built once, then shared: a trim,
+    its loads, its linearisation and its Floquet analysis use the same system). A blade model
+    given by name becomes the parameter ``blade_model``."""
+    if isinstance(blade_model, str):
+        params, blade_model = params.replace(blade_model=blade_model), None
+    return _shared_system(params, condition, blade_model, ordering, span_points, inflow)
+
+
+@lru_cache(maxsize=16)
+def _shared_system(params, condition, blade_model, ordering, span_points, inflow):
+    return AeroelasticSystem(params, condition, blade_model, ordering, span_points, inflow)
+
+
+def system_of(trim: Trim) -> AeroelasticSystem:
+    """The system a trim was computed with (:func:`aeroelastic_system` of its settings)."""
+    s = trim.settings
+    return aeroelastic_system(
+        trim.params, s.condition, s.blade_model, s.ordering, s.span_points, s.inflow
+    )

@@ -1,0 +1,280 @@
+"""The trimmed state: one result type for the hover and the forward-flight trims.
+
+A :class:`Trim` carries everything a later analysis needs and the settings that made it, so
+that loads, linearisations and Floquet analyses about it rebuild nothing with other settings
+(:func:`analytic.aeroelastic.aeroelastic_system` gives the one system of its settings).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from analytic.aerodynamics import Controls
+from analytic.params import RotorBodyParameters
+from analytic.periodic import TrigonometricInterpolant
+
+
+class TrimError(RuntimeError):
+    """A trim did not converge; ``history`` holds the residual norms of the iterations."""
+
+    def __init__(self, message: str, history: list[float]) -> None:
+        self.history = list(history)
+        tail = ", ".join(f"{h:.3g}" for h in self.history[-5:])
+        super().__init__(f"{message} (last residual norms: {tail})")
+
+
+@dataclass(frozen=True)
+class TrimSettings:
+    """How a trim was computed (and how the analyses about it are set up).
+
+    Attributes
+    ----------
+    condition : {"clamped", "ground", "air", "hub"}
+    blade_model : str or BladeModel
+        The registered name, or the configured instance the trim was computed with.
+    ordering : {"eps2", "exact"}
+    span_points : int
+        Gauss-Legendre points over the span of each blade.
+    inflow : {"peters-he", "uniform"}
+    steps_per_rev : int or None
+        RK4 steps per revolution of a periodic trim; None for the hover equilibrium.
+    method : str
+        ``"hover"`` (Newton on the equilibrium), ``"newton"`` (periodic shooting) or
+        ``"autopilot"``.
+    """
+
+    condition: str
+    blade_model: object
+    ordering: str = "eps2"
+    span_points: int = 8
+    inflow: str = "peters-he"
+    steps_per_rev: int | None = None
+    method: str = "hover"
+
+    def to_dict(self) -> dict:
+        model = self.blade_model
+        return {
+            "condition": self.condition,
+            "blade_model": model if isinstance(model, str) else getattr(model, "name", str(model)),
+            "ordering": self.ordering,
+            "span_points": self.span_points,
+            "inflow": self.inflow,
+            "steps_per_rev": self.steps_per_rev,
+            "method": self.method,
+        }
+
+
+@dataclass(frozen=True)
+class Trim:
+    """A trimmed state: the hover equilibrium (one sample, constant) or a periodic revolution.
+
+    Attributes
+    ----------
+    params : RotorBodyParameters
+        The configuration (``blade_model`` names the trim's model where it is registered).
+    settings : TrimSettings
+    controls : Controls
+        Collective and cyclics (rad; cyclics zero in hover).
+    attitude : tuple of float
+        Body pitch and roll (rad) in forward flight; in hover the body angles are in ``q``.
+    azimuth : ndarray, (N,)
+        tau at the samples (one period, psi = Omega_R tau of blade 1, end excluded); ``[0]``
+        for the hover equilibrium.
+    q, qd : ndarray, (N, n)
+        Rotating-coordinate displacements and rates at the samples.
+    inflow_states : ndarray, (N, S)
+        Peters-He states (cosine then sine), none for uniform inflow.
+    thrust_coefficient : float
+        C_T (the trim target).
+    uniform_inflow : float
+        The momentum inflow lambda_m = C_T / (2 V_T) of the wake's mass flow.
+    force : ndarray, (3,)
+        Mean rotor force coefficients (inertial x aft, y starboard, z up); in hover (0, 0, C_T).
+    history : tuple of float
+        Residual norms of the iterations.
+    blade_coordinates, body_coordinates : tuple of str
+        Names of the columns of q: each blade's coordinates (blade-major), then the body's.
+    flap_weights, lag_weights : tuple of float
+        The blade model's flap and lead angles as combinations of one blade's coordinates
+        (:meth:`~analytic.blades.base.BladeModel.flap_angle_weights`).
+    """
+
+    params: RotorBodyParameters
+    settings: TrimSettings
+    controls: Controls
+    attitude: tuple[float, float]
+    azimuth: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    inflow_states: np.ndarray
+    thrust_coefficient: float
+    uniform_inflow: float
+    force: np.ndarray
+    history: tuple[float, ...] = ()
+    blade_coordinates: tuple[str, ...] = ()
+    body_coordinates: tuple[str, ...] = ()
+    flap_weights: tuple[float, ...] = ()
+    lag_weights: tuple[float, ...] = ()
+
+    @property
+    def periodic(self) -> bool:
+        """A revolution of a periodic trim (forward flight), not the hover equilibrium."""
+        return self.settings.steps_per_rev is not None
+
+    @property
+    def condition(self) -> str:
+        return self.settings.condition
+
+    @property
+    def ordering(self) -> str:
+        return self.settings.ordering
+
+    @property
+    def steps_per_rev(self) -> int | None:
+        return self.settings.steps_per_rev
+
+    @property
+    def period(self) -> float:
+        return 2.0 * math.pi / self.params.rotor_speed
+
+    @property
+    def disk_inflow(self) -> float:
+        """The free stream's component down through the disk, mu sin(alpha_p)."""
+        return self.params.advance_ratio * math.sin(self.attitude[0])
+
+    def state_at(self, tau):
+        """q, q', q'' and the inflow states at the times tau (k,): constant for the hover
+        trim; for a periodic trim the trigonometric interpolant of its samples over the
+        revolution (:mod:`analytic.periodic`), differentiated spectrally for q''."""
+        tau = np.atleast_1d(np.asarray(tau, dtype=float))
+        n = self.q.shape[1]
+        if not self.periodic:
+            q = np.broadcast_to(self.q[0], (tau.size, n))
+            zero = np.zeros((tau.size, n))
+            states = np.broadcast_to(self.inflow_states[0], (tau.size, self.inflow_states.shape[1]))
+            return q, zero, zero, states
+        samples = np.concatenate([self.q, self.qd, self.inflow_states], axis=1)
+        interpolant = TrigonometricInterpolant.through(samples, self.params.rotor_speed)
+        values, rates = interpolant(tau), interpolant.derivative(tau)
+        return values[:, :n], values[:, n : 2 * n], rates[:, n : 2 * n], values[:, 2 * n :]
+
+    # ------------------------------------------------------------------ serialisation
+    def blade_angles(self, blade: int = 1) -> tuple[np.ndarray, np.ndarray]:
+        """One blade's flap and lead angles at the samples (rad; a clamped blade's tip
+        deflections per length), by the blade model's weights."""
+        nd = len(self.flap_weights)
+        q = self.q[:, (blade - 1) * nd : blade * nd]
+        return q @ np.asarray(self.flap_weights), q @ np.asarray(self.lag_weights)
+
+    def coordinate_names(self) -> list[str]:
+        """One name per column of q: ``beta[1]``, ``xi[1]``, ..., then the body's."""
+        nb = self.params.n_blades
+        blades = [f"{c}[{k + 1}]" for k in range(nb) for c in self.blade_coordinates]
+        return [*blades, *self.body_coordinates]
+
+    def to_dict(self) -> dict:
+        """What ``rotorbody trim --json`` prints."""
+        base = {
+            "parameters": self.params.as_dict(),
+            "condition": self.condition,
+            "flight": "forward" if self.params.advance_ratio else "hover",
+            "controls": self.controls.to_dict(),
+        }
+        if not self.periodic:
+            nd, nb = len(self.blade_coordinates), self.params.n_blades
+            blades = {
+                name: [float(x) for x in self.q[0, d : nb * nd : nd]]
+                for d, name in enumerate(self.blade_coordinates)
+            }
+            body = {
+                name: float(self.q[0, nb * nd + i]) for i, name in enumerate(self.body_coordinates)
+            }
+            return {
+                **base,
+                "blades": blades,
+                "body": body,
+                "inflow_states": [float(x) for x in self.inflow_states[0]],
+                "thrust_coefficient": float(self.thrust_coefficient),
+                "momentum_inflow": float(self.uniform_inflow),
+                "iterations": len(self.history),
+            }
+        return {
+            **base,
+            "attitude": {"alpha_p": self.attitude[0], "alpha_r": self.attitude[1]},
+            "rotor_force": dict(zip(("x", "y", "z"), map(float, self.force), strict=True)),
+            "thrust_coefficient": self.thrust_coefficient,
+            "azimuth": (self.params.rotor_speed * self.azimuth).tolist(),
+            "flap_angle": self.blade_angles()[0].tolist(),
+            "lag_angle": self.blade_angles()[1].tolist(),
+            "iterations": len(self.history),
+        }
+
+    def to_xarray(self):
+        """The trim as an ``xarray.Dataset``: q, q', the inflow states over the azimuth of
+        blade 1 (one sample in hover), the controls, attitude and force as variables, units
+        and descriptions in attrs, the parameters and settings as JSON attributes."""
+        import xarray as xr
+
+        names = self.coordinate_names()
+        if len(names) != self.q.shape[1]:
+            names = [f"q{i}" for i in range(self.q.shape[1])]
+        psi = self.params.rotor_speed * self.azimuth
+        ds = xr.Dataset(
+            {
+                "q": (
+                    ("azimuth", "coordinate"),
+                    self.q,
+                    {
+                        "units": "rad (angles), per R (lengths)",
+                        "description": "rotating-coordinate displacements",
+                    },
+                ),
+                "qd": (
+                    ("azimuth", "coordinate"),
+                    self.qd,
+                    {"units": "per rev", "description": "rates d q / d tau"},
+                ),
+                "inflow_states": (
+                    ("azimuth", "inflow_state"),
+                    self.inflow_states,
+                    {"units": "per Omega R", "description": "Peters-He states"},
+                ),
+                "controls": (
+                    ("control",),
+                    [self.controls.collective, self.controls.cos_cyclic, self.controls.sin_cyclic],
+                    {"units": "rad", "description": "blade pitch theta_0, theta_1c, theta_1s"},
+                ),
+                "attitude": (
+                    ("body_angle",),
+                    list(self.attitude),
+                    {"units": "rad", "description": "body pitch alpha_p and roll alpha_r"},
+                ),
+                "rotor_force": (
+                    ("axis",),
+                    np.asarray(self.force, dtype=float),
+                    {
+                        "units": "per rho pi R^2 (Omega R)^2",
+                        "description": "mean rotor force, x aft, y starboard, z up",
+                    },
+                ),
+            },
+            coords={
+                "azimuth": ("azimuth", psi, {"units": "rad", "description": "psi of blade 1"}),
+                "coordinate": names,
+                "control": ["collective", "cos_cyclic", "sin_cyclic"],
+                "body_angle": ["alpha_p", "alpha_r"],
+                "axis": ["x", "y", "z"],
+            },
+            attrs={
+                "parameters": json.dumps(self.params.as_dict()),
+                "settings": json.dumps(self.settings.to_dict()),
+                "thrust_coefficient": float(self.thrust_coefficient),
+                "momentum_inflow": float(self.uniform_inflow),
+                "iterations": len(self.history),
+            },
+        )
+        return ds
