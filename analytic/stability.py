@@ -1,4 +1,4 @@
-"""One entry point for the modes of a configuration: in vacuo, or about its trim with aerodynamics.
+"""One entry point per analysis: modes, trim and loads of a configuration (the only dispatcher).
 
 ``lock_number = 0``: the in-vacuo modes about the zero state (:mod:`analytic.modes`).
 ``lock_number > 0``: trim, then the modes of the perturbation equations with aerodynamics and
@@ -11,11 +11,14 @@ from __future__ import annotations
 
 from analytic.aeroelastic_modes import hover_modes, trim_floquet_modes
 from analytic.aeroelastic_system import aeroelastic_system, system_of
+from analytic.errors import ParameterError
 from analytic.floquet_modes import floquet_modes
+from analytic.loads import RotorLoads, root_loads
 from analytic.modes import ModeSet, PeriodicSystemError, mbc_modes
 from analytic.params import RotorBodyParameters
 from analytic.system import RotorBodySystem, require_vacuum
-from analytic.trim import hover_trim, propulsive_trim
+from analytic.trim import autopilot_trim, hover_trim, propulsive_trim
+from analytic.trim_state import Trim
 
 METHODS: tuple[str, ...] = ("auto", "mbc", "floquet")
 
@@ -83,12 +86,7 @@ def modes(
     if params.lock_number == 0.0:
         return in_vacuo_modes(params, condition, ordering, blade_model, method)
     if params.advance_ratio != 0.0:
-        if condition != "air":
-            raise ValueError(
-                f"parameter advance_ratio={params.advance_ratio!r} in condition {condition!r}: "
-                "forward flight is analysed in the condition 'air' (valid: advance_ratio = 0 "
-                "elsewhere)"
-            )
+        _require_flight_condition(params, condition)
         if method == "mbc":
             raise PeriodicSystemError(
                 "forward flight has periodic equations: method 'floquet' or 'auto' (valid)"
@@ -107,3 +105,48 @@ def modes(
         if method == "mbc":
             raise
         return trim_floquet_modes(system, trim)
+
+
+TRIM_METHODS: tuple[str, ...] = ("newton", "autopilot")
+
+
+def trim(
+    params: RotorBodyParameters,
+    condition: str = "ground",
+    method: str = "newton",
+    inflow: str = "peters-he",
+) -> Trim:
+    """The trimmed state: the hover equilibrium in any condition, or in the condition ``air``
+    the propulsive trim at any advance ratio (``method``: Newton periodic shooting or the
+    autopilot, :mod:`analytic.trim`)."""
+    if method not in TRIM_METHODS:
+        raise ValueError(f"method={method!r} is unknown: valid are {', '.join(TRIM_METHODS)}")
+    _require_aerodynamics(params, "a trim")
+    if condition == "air":
+        solver = autopilot_trim if method == "autopilot" else propulsive_trim
+        return solver(params, "air", inflow=inflow)
+    _require_flight_condition(params, condition)
+    return hover_trim(aeroelastic_system(params, condition, inflow=inflow))
+
+
+def loads(params: RotorBodyParameters) -> RotorLoads:
+    """Blade 1's root moments and element 1's force over a revolution of the propulsive trim
+    in the condition ``air`` (:func:`analytic.loads.root_loads`)."""
+    _require_aerodynamics(params, "loads")
+    return root_loads(propulsive_trim(params, "air"))
+
+
+def _require_aerodynamics(params: RotorBodyParameters, what: str) -> None:
+    if params.lock_number <= 0.0:
+        raise ParameterError("lock_number", params.lock_number, f"> 0 ({what} needs aerodynamics)")
+
+
+def _require_flight_condition(params: RotorBodyParameters, condition: str) -> None:
+    """Forward flight is analysed in the condition 'air' only (the one message)."""
+    if params.advance_ratio != 0.0 and condition != "air":
+        raise ParameterError(
+            "advance_ratio",
+            params.advance_ratio,
+            f"0 (hover) in condition {condition!r}: forward flight is analysed in the "
+            "condition 'air'",
+        )

@@ -254,9 +254,13 @@ def main(argv: Sequence[str] | None = None) -> int:
                 blade_model=args.blade_model,
             )
         elif args.command == "trim":
-            result = _trim(params, args)
+            from analytic.stability import trim
+
+            result = trim(params, args.condition, method=args.method, inflow=args.inflow)
         elif args.command == "loads":
-            result = _loads(params, args)
+            from analytic.stability import loads
+
+            result = loads(params)
         elif args.command == "compare":
             return _compare(params, args)
     except (ParameterError, ValueError, OSError) as error:
@@ -358,34 +362,6 @@ def _periodic_trim_table(result) -> str:
             f"mean rotor force coefficients x {f['x']:.3e}  y {f['y']:.3e}  z {f['z']:.6f}",
         ]
     )
-
-
-def _trim(params, args):
-    from analytic.aeroelastic_system import aeroelastic_system
-    from analytic.trim import autopilot_trim, hover_trim, propulsive_trim
-
-    if params.lock_number <= 0.0:
-        raise ParameterError("lock_number", params.lock_number, "> 0 (a trim needs aerodynamics)")
-    if args.condition == "air":
-        solver = autopilot_trim if args.method == "autopilot" else propulsive_trim
-        return solver(params, "air", inflow=args.inflow)
-    if params.advance_ratio != 0.0:
-        raise ParameterError(
-            "advance_ratio",
-            params.advance_ratio,
-            f"0 (hover) in condition {args.condition!r}: forward flight is trimmed in the "
-            "condition 'air'",
-        )
-    return hover_trim(aeroelastic_system(params, args.condition, inflow=args.inflow))
-
-
-def _loads(params, args):
-    from analytic.loads import root_loads
-    from analytic.trim import propulsive_trim
-
-    if params.lock_number <= 0.0:
-        raise ParameterError("lock_number", params.lock_number, "> 0 (loads need aerodynamics)")
-    return root_loads(propulsive_trim(params, "air"))
 
 
 def _loads_csv(loads) -> str:
