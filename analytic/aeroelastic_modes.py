@@ -25,14 +25,7 @@ from analytic import mbc
 from analytic.aeroelastic import linearize, state_matrix
 from analytic.aeroelastic_system import AeroelasticSystem
 from analytic.floquet_modes import periodic_modes
-from analytic.modes import (
-    ModeSet,
-    PeriodicSystemError,
-    labelled_modes,
-    modal_content,
-    system_layout,
-    upper_eigenpairs,
-)
+from analytic.modes import ModeSet, PeriodicSystemError, state_matrix_modes
 from analytic.periodic import TrigonometricInterpolant
 from analytic.trim import hover_trim
 from analytic.trim_state import Trim
@@ -76,15 +69,7 @@ def hover_modes(system: AeroelasticSystem, trim: Trim | None = None) -> ModeSet:
             f"the multiblade equations about the trim vary with azimuth (change {drift:.3g}): "
             "hover modes need an isotropic rotor with n_blades >= 3 (valid), else Floquet"
         )
-    n, ns = s.n_dofs, system.n_inflow
-    values, vectors = upper_eigenpairs(a[0])
-    shapes = np.concatenate([vectors[:n], vectors[2 * n :]], axis=0)
-    coords, labels = system_layout(s, ns)
-    weights = np.concatenate([np.real(np.diag(energy[0])), np.diag(system.inflow_mass())])
-    content = modal_content(s, values, shapes, weights, coords, labels)
-    return labelled_modes(
-        s.params, s.condition, coords, labels, values, shapes, content, "mbc", weights
-    )
+    return state_matrix_modes(s, a[0], energy[0], np.diag(system.inflow_mass()))
 
 
 def trim_floquet_modes(

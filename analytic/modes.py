@@ -315,10 +315,27 @@ def mbc_modes(system: RotorBodySystem) -> ModeSet:
     n = system.n_dofs
     minv = np.linalg.inv(mass)
     state = np.block([[np.zeros((n, n)), np.eye(n)], [-minv @ stiffness, -minv @ damping]])
+    return state_matrix_modes(system, state, energy)
+
+
+def state_matrix_modes(
+    system: RotorBodySystem, state: np.ndarray, energy: np.ndarray, extra_weights=None
+) -> ModeSet:
+    """Labelled modes of a time-invariant first-order system in multiblade coordinates
+    (shared by the in-vacuo MBC modes and the modes about the hover trim).
+
+    ``state`` is A for x = (y, y', s): the multiblade coordinates, their rates, then the extra
+    states s (the inflow, labelled ``inflow``) whose energy weights are ``extra_weights``;
+    ``energy`` is T^T M T (the coordinates' weights on its diagonal).
+    """
+    n = system.n_dofs
+    extra = 0 if extra_weights is None else len(extra_weights)
     values, vectors = upper_eigenpairs(state)
-    shapes = vectors[:n]
-    coords, labels = system_layout(system)
+    shapes = np.concatenate([vectors[:n], vectors[2 * n :]], axis=0) if extra else vectors[:n]
+    coords, labels = system_layout(system, extra)
     weights = np.real(np.diag(energy))
+    if extra:
+        weights = np.concatenate([weights, extra_weights])
     content = modal_content(system, values, shapes, weights, coords, labels)
     return labelled_modes(
         system.params, system.condition, coords, labels, values, shapes, content, "mbc", weights
