@@ -15,16 +15,24 @@ The module is written atomically to the cache folder (``$ROTORBODY_CACHE``, else
 the model definition: the text of the files that define it (kinematics, derivation, this code
 generator, the blade model's own files), the SymPy version and the ordering. Change any of them
 and the next load derives afresh; nothing generated is ever committed.
+
+Nothing on disk is trusted blindly. Each entry's first line carries the SHA-256 of the rest of
+the file and the model hash; a load verifies both and executes exactly the verified text. An
+entry that fails (edited, truncated, empty, garbage, another model's) is derived again, said in
+one line on stderr, and replaced atomically. Concurrent cold starts derive once (a lock file
+beside the entry); a cache folder that cannot be written derives in memory with a one-line
+warning. Entries are created with the user's umask.
 """
 
 from __future__ import annotations
 
+import fcntl
 import hashlib
-import importlib.util
 import os
 import sys
 import tempfile
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from types import ModuleType
@@ -123,7 +131,8 @@ _LOADED: dict[tuple[str, str], GeneratedModel] = {}
 def load_model(blade_model: str = "rigid", ordering: str = "eps2") -> GeneratedModel:
     """The generated functions for ``blade_model`` and ``ordering``, deriving them if needed.
 
-    Memoised in the process; on disk keyed by :func:`model_hash`.
+    Memoised in the process; on disk keyed by :func:`model_hash` and verified on load
+    (module docstring).
     """
     key = (blade_model, ordering)
     if key in _LOADED:
@@ -131,34 +140,109 @@ def load_model(blade_model: str = "rigid", ordering: str = "eps2") -> GeneratedM
     if ordering not in ("eps2", "exact"):
         raise ValueError(f"ordering={ordering!r} is unknown: valid are eps2, exact")
     model = get_blade_model(blade_model)
-    path = cache_dir() / f"rotorbody_{blade_model}_{ordering}_{model_hash(model, ordering)[:20]}.py"
+    expected = model_hash(model, ordering)
+    path = cache_dir() / f"rotorbody_{blade_model}_{ordering}_{expected[:20]}.py"
+    text, problem = _read_entry(path, expected)
     seconds = None
-    if not path.exists():
-        if sys.stderr.isatty():  # progress for a person waiting; scripts see only results
-            print(
-                f"rotorbody: deriving the {ordering} equations of blade model {blade_model!r} "
-                f"(first run only, about 10 s) into {path.parent}",
-                file=sys.stderr,
-            )
-        start = time.perf_counter()
-        source = generate_source(model, ordering)
-        _write_atomic(path, source)
-        seconds = time.perf_counter() - start
-    module = _import(path)
+    if text is None:
+        with _locked(path):
+            text, problem = _read_entry(path, expected)  # another process may have derived it
+            if text is None:
+                _say_deriving(path, blade_model, ordering, problem)
+                start = time.perf_counter()
+                text = _entry(generate_source(model, ordering), expected)
+                seconds = time.perf_counter() - start
+                _store(path, text)
+    module = _module(path, text)
     loaded = GeneratedModel(blade_model, ordering, module, path, seconds)
     _LOADED[key] = loaded
     return loaded
 
 
-def _import(path: Path) -> ModuleType:
+ENTRY_HEADER = "# rotorbody generated code"
+
+
+def _entry(source: str, expected: str) -> str:
+    """The cache entry of a generated module: a header line with the SHA-256 of the rest and
+    the model hash, then the module text."""
+    digest = hashlib.sha256(source.encode()).hexdigest()
+    return f"{ENTRY_HEADER} sha256={digest} model={expected}\n{source}"
+
+
+def _read_entry(path: Path, expected: str) -> tuple[str | None, str | None]:
+    """The verified text of a cache entry, or (None, why it is not usable)."""
+    try:
+        data = path.read_bytes()
+    except (FileNotFoundError, NotADirectoryError):  # not there (yet)
+        return None, None
+    except OSError as error:
+        return None, f"unreadable: {error.strerror or error}"
+    first, _, body = data.partition(b"\n")
+    fields = dict(
+        item.split("=", 1) for item in first.decode("ascii", "replace").split()[4:] if "=" in item
+    )
+    if not first.startswith(ENTRY_HEADER.encode()) or "sha256" not in fields:
+        return None, "no checksum header: truncated, garbage or an older format"
+    if fields.get("model") != expected:
+        return None, "made from another model definition"
+    if hashlib.sha256(body).hexdigest() != fields["sha256"]:
+        return None, "its content does not match its checksum: edited or truncated"
+    return data.decode(), None
+
+
+def _module(path: Path, text: str) -> ModuleType:
+    """The module of a verified entry, executed from that text (not re-read from disk)."""
     name = f"_rotorbody_generated_{path.stem}"
-    spec = importlib.util.spec_from_file_location(name, path)
-    if spec is None or spec.loader is None:  # pragma: no cover - a filesystem failure
-        raise ImportError(f"cannot load generated code {path}")
-    module = importlib.util.module_from_spec(spec)
+    module = ModuleType(name)
+    module.__file__ = str(path)
+    exec(compile(text, str(path), "exec"), module.__dict__)
     sys.modules[name] = module
-    spec.loader.exec_module(module)
     return module
+
+
+def _say_deriving(path: Path, blade_model: str, ordering: str, problem: str | None) -> None:
+    if problem is not None:  # a failed entry is always reported: it is replaced
+        print(
+            f"rotorbody: the cached equations {path} failed their check ({problem}): "
+            "deriving them again",
+            file=sys.stderr,
+        )
+    elif sys.stderr.isatty():  # progress for a person waiting; scripts see only results
+        print(
+            f"rotorbody: deriving the {ordering} equations of blade model {blade_model!r} "
+            f"(first run only, about 10 s) into {path.parent}",
+            file=sys.stderr,
+        )
+
+
+@contextmanager
+def _locked(path: Path):
+    """An exclusive lock beside ``path`` (concurrent cold starts derive once); none where the
+    folder cannot be written (then every process derives in memory)."""
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        handle = open(path.with_name(path.name + ".lock"), "a")  # noqa: SIM115
+    except OSError:
+        yield
+        return
+    try:
+        fcntl.flock(handle, fcntl.LOCK_EX)
+        yield
+    finally:
+        handle.close()
+
+
+def _store(path: Path, text: str) -> None:
+    """Write the entry atomically; an unwritable cache is said once and the run goes on."""
+    try:
+        _write_atomic(path, text)
+    except OSError as error:
+        print(
+            f"rotorbody: warning: cannot write the equations cache in {path.parent} "
+            f"({error.strerror or error}): derived in memory for this run (set "
+            "ROTORBODY_CACHE to a writable folder to keep them)",
+            file=sys.stderr,
+        )
 
 
 def _write_atomic(path: Path, text: str) -> None:
@@ -167,10 +251,17 @@ def _write_atomic(path: Path, text: str) -> None:
     try:
         with os.fdopen(fd, "w") as handle:
             handle.write(text)
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp's 0600 would hide a shared cache
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
 
 
 def generate_source(model: BladeModel, ordering: str) -> str:

@@ -6,6 +6,7 @@ NetCDF data with the parameters as attributes, a manifest, a cached re-run).
 """
 
 import json
+import os
 from pathlib import Path
 
 import pytest
@@ -42,6 +43,10 @@ def test_quick_report_writes_every_figure_and_the_claims(report):
     assert "Claims" in page and (report / "report.md").read_text().count("![") == len(names)
     manifest = json.loads((report / "manifest.json").read_text())
     assert set(manifest["figures"]) == set(names)
+    mask = os.umask(0)
+    os.umask(mask)
+    for written in (report / "claims.json", report / "data" / "fig13.nc", report / "report.html"):
+        assert written.stat().st_mode & 0o777 == 0o666 & ~mask, written  # the user's umask
     assert manifest["packages"]["exudyn"] != "not installed" and manifest["git_commit"]
 
 

@@ -40,13 +40,22 @@ from comparisons.report.figures import registry
 PACKAGES = ("rotorbody", "numpy", "scipy", "sympy", "exudyn", "xarray", "matplotlib")
 
 
+def _publish(temporary: str, path: Path) -> None:
+    """Move a finished temporary file into place, with the user's umask (mkstemp's 0600 would
+    hide a shared report from colleagues)."""
+    mask = os.umask(0)
+    os.umask(mask)
+    os.chmod(temporary, 0o666 & ~mask)
+    os.replace(temporary, path)
+
+
 def _atomic_write(path: Path, data: bytes) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
     try:
         with os.fdopen(handle, "wb") as stream:
             stream.write(data)
-        os.replace(temporary, path)
+        _publish(temporary, path)
     except BaseException:
         Path(temporary).unlink(missing_ok=True)
         raise
@@ -88,7 +97,7 @@ def _dataset(
     os.close(handle)
     try:
         ds.to_netcdf(temporary, engine="scipy")
-        os.replace(temporary, path)
+        _publish(temporary, path)
     except BaseException:
         Path(temporary).unlink(missing_ok=True)
         raise
@@ -156,7 +165,7 @@ def build_report(
         handle, temporary = tempfile.mkstemp(dir=png.parent, suffix=".png")
         os.close(handle)
         fig.savefig(temporary, dpi=110)
-        os.replace(temporary, png)
+        _publish(temporary, png)
         plt.close(fig)
         claims = module.claims(ds)
         all_claims += claims
