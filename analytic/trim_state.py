@@ -2,7 +2,7 @@
 
 A :class:`Trim` carries everything a later analysis needs and the settings that made it, so
 that loads, linearisations and Floquet analyses about it rebuild nothing with other settings
-(:func:`analytic.aeroelastic.aeroelastic_system` gives the one system of its settings).
+(:func:`analytic.aeroelastic_system.system_of` gives the one system of its settings).
 """
 
 from __future__ import annotations
@@ -34,8 +34,9 @@ class TrimSettings:
     Attributes
     ----------
     condition : {"clamped", "ground", "air", "hub"}
-    blade_model : str or BladeModel
-        The registered name, or the configured instance the trim was computed with.
+    blade_model : None or BladeModel
+        None: the parameter ``blade_model`` names the model; or the configured instance the
+        trim was computed with.
     ordering : {"eps2", "exact"}
     span_points : int
         Gauss-Legendre points over the span of each blade.
@@ -75,7 +76,7 @@ class Trim:
     Attributes
     ----------
     params : RotorBodyParameters
-        The configuration (``blade_model`` names the trim's model where it is registered).
+        The configuration (a blade model given by name is its ``blade_model``).
     settings : TrimSettings
     controls : Controls
         Collective and cyclics (rad; cyclics zero in hover).
@@ -93,7 +94,8 @@ class Trim:
     uniform_inflow : float
         The momentum inflow lambda_m = C_T / (2 V_T) of the wake's mass flow.
     force : ndarray, (3,)
-        Mean rotor force coefficients (inertial x aft, y starboard, z up); in hover (0, 0, C_T).
+        Mean rotor force coefficients (inertial x aft, y starboard, z up); in hover the rotor
+        force at the equilibrium.
     history : tuple of float
         Residual norms of the iterations.
     blade_coordinates, body_coordinates : tuple of str
