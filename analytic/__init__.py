@@ -9,3 +9,10 @@ Physics (:mod:`analytic.params`, :mod:`analytic.presets`, :mod:`analytic.kinemat
 :mod:`analytic.stability_map`, :mod:`analytic.loads`). Nondimensional conventions:
 CONVENTIONS.md, restated in :mod:`analytic.params`.
 """
+
+from importlib.metadata import PackageNotFoundError, version
+
+try:
+    __version__ = version("rotorbody")
+except PackageNotFoundError:  # a source tree that is not installed
+    __version__ = "unknown"

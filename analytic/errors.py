@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import difflib
 from typing import Any
 
 
@@ -16,7 +17,18 @@ class ParameterError(ValueError):
         self.value = value
         self.valid = valid
         if unknown:
-            message = f"parameter {name!r} is unknown: valid names are {valid}"
+            message = f"parameter {name!r} is unknown: " + _suggestion(name, valid)
         else:
             message = f"parameter {name}={value!r} is invalid: valid range is {valid}"
         super().__init__(message)
+
+
+def _suggestion(name: str, valid: str) -> str:
+    """The closest valid names (misspelt or miscased, by difflib), else the whole list."""
+    names = [n.strip() for n in valid.split(",") if n.strip()]
+    leaf = name.rpartition(".")[2]  # blade[k].NAME: the property
+    lowered = {n.lower(): n for n in names}
+    close = difflib.get_close_matches(leaf.lower(), list(lowered), n=1, cutoff=0.75)
+    if close:
+        return f"did you mean {lowered[close[0]]}?"
+    return f"valid names are {valid}"

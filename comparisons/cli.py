@@ -22,6 +22,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from analytic import __version__
 from analytic.params import FIELD_SPECS, ParameterError, RotorBodyParameters
 from analytic.presets import PRESETS, preset
 
@@ -45,6 +46,9 @@ CONDITION_HELP = (
 
 def _parser() -> argparse.ArgumentParser:
     parser = _OneLineParser(prog="rotorbody", description=__doc__.splitlines()[0])
+    parser.add_argument(
+        "--version", action="version", version=f"rotorbody {__version__}", help="print the version"
+    )
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_OneLineParser)
     _modes_parser(commands)
     _trim_parser(commands)
@@ -143,7 +147,9 @@ def _loads_parser(commands) -> None:
         "force (per rho pi R^4 Omega^2) over one revolution of the propulsive trim.",
     )
     _add_parameters(loads)
-    loads.add_argument("--csv", action="store_true", help="print CSV instead of a table")
+    loads.add_argument(
+        "--csv", action="store_true", help="print CSV instead of a table (not with --json)"
+    )
     loads.add_argument("--plot", metavar="FILE.png", help="write a figure of the loads")
 
 
@@ -224,7 +230,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         from comparisons.report.build import build_report
 
         try:
-            only = [n.strip() for n in args.only.split(",") if n.strip()] if args.only else None
+            only = None
+            if args.only is not None:
+                only = [n.strip() for n in args.only.split(",") if n.strip()]
+                if not only:
+                    raise ValueError(f"--only {args.only!r} names no section: give NAME[,NAME...]")
             blade_model = "rigid"
             for text in args.assignments:
                 name, _, value = text.partition("=")
@@ -243,6 +253,15 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 0
     try:
         params = _parameters(args)
+        if args.command == "loads" and args.json and args.csv:
+            raise ValueError("--json and --csv: give one of them")
+        if args.command == "modes" and args.blade_model is not None:
+            if params.blade_model not in (args.blade_model, "rigid"):
+                raise ValueError(
+                    f"--blade-model {args.blade_model} conflicts with the parameter blade_model="
+                    f"{params.blade_model}: give one of them"
+                )
+            params = params.replace(blade_model=args.blade_model)  # one source of truth
         if args.command == "modes":
             from analytic.stability import modes
 
@@ -251,7 +270,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 args.condition,
                 method=args.method,
                 ordering=args.ordering,
-                blade_model=args.blade_model,
+                blade_model=None,  # the parameter blade_model (the JSON names the model used)
             )
         elif args.command == "trim":
             from analytic.stability import trim

@@ -5,3 +5,10 @@ the sectional aerodynamics of :mod:`analytic`. ``tree``: the kinematic-tree mode
 linearisation; ``multiblade``: its modes in multiblade coordinates; ``scales``: the
 dimensional realisation. See ``docs/multibody.md``.
 """
+
+from importlib.metadata import PackageNotFoundError, version
+
+try:
+    __version__ = version("rotorbody")
+except PackageNotFoundError:  # a source tree that is not installed
+    __version__ = "unknown"

@@ -143,3 +143,33 @@ def test_every_option_of_every_command_has_help_text():
     ]
     assert not missing, missing
     assert all(c.description for c in subcommands.choices.values())
+
+
+@pytest.mark.parametrize(
+    "argv, fragment",
+    [
+        (["loads", "--json", "--csv"], "--json and --csv"),
+        (["report", "--only", ","], "names no section"),
+        (["modes", "--blade-model", "rigid", "--set", "blade_model=elastic-hinged"], "conflicts"),
+        (["modes", "--set", "lag_frequncy=0.3"], "did you mean lag_frequency?"),
+        (["modes", "--set", "Lock_Number=0"], "did you mean lock_number?"),
+    ],
+)
+def test_conflicting_or_misspelt_input_is_one_line_exit_2(argv, fragment, capsys):
+    # issue 17: no silent winner between conflicting options, the closest name suggested
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and fragment in err, err
+
+
+def test_version_and_the_blade_model_option_is_the_parameter(capsys):
+    from analytic import __version__
+
+    with pytest.raises(SystemExit) as info:
+        main(["--version"])
+    assert info.value.code == 0 and capsys.readouterr().out.strip() == f"rotorbody {__version__}"
+    argv = ["modes", "--set", "lock_number=0", "--blade-model", "elastic-hinged", "--json"]
+    assert main(argv) == 0
+    document = json.loads(capsys.readouterr().out)
+    assert document["parameters"]["blade_model"] == "elastic-hinged"  # the model it used
+    assert any(m["label"] == "flap 2 collective" for m in document["modes"])
