@@ -227,51 +227,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``rotorbody`` console script; returns the exit status."""
     args = _parser().parse_args(argv)
     if args.command == "report":
-        from comparisons.report.build import build_report
-
-        try:
-            only = None
-            if args.only is not None:
-                only = [n.strip() for n in args.only.split(",") if n.strip()]
-                if not only:
-                    raise ValueError(f"--only {args.only!r} names no section: give NAME[,NAME...]")
-            blade_model = "rigid"
-            for text in args.assignments:
-                name, _, value = text.partition("=")
-                if name.strip() != "blade_model" or not value.strip():
-                    raise ValueError(
-                        f"--set {text!r}: the report takes blade_model=NAME only (the figures "
-                        "fix the paper's other parameters)"
-                    )
-                blade_model = value.strip()
-            build_report(
-                args.out, quick=args.quick, only=only, force=args.force, blade_model=blade_model
-            )
-        except (ValueError, OSError) as error:
-            print(f"rotorbody: error: {error}", file=sys.stderr)
-            return EXIT_BAD_INPUT
-        return 0
+        return _report(args)
     try:
-        params = _parameters(args)
-        if args.command == "loads" and args.json and args.csv:
-            raise ValueError("--json and --csv: give one of them")
-        if args.command == "modes" and args.blade_model is not None:
-            if params.blade_model not in (args.blade_model, "rigid"):
-                raise ValueError(
-                    f"--blade-model {args.blade_model} conflicts with the parameter blade_model="
-                    f"{params.blade_model}: give one of them"
-                )
-            params = params.replace(blade_model=args.blade_model)  # one source of truth
+        params = _consistent(args, _parameters(args))
         if args.command == "modes":
             from analytic.stability import modes
 
-            result = modes(
-                params,
-                args.condition,
-                method=args.method,
-                ordering=args.ordering,
-                blade_model=None,  # the parameter blade_model (the JSON names the model used)
-            )
+            result = modes(params, args.condition, method=args.method, ordering=args.ordering)
         elif args.command == "trim":
             from analytic.stability import trim
 
@@ -285,6 +247,27 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (ParameterError, ValueError, OSError) as error:
         print(f"rotorbody: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    _print(args, result)
+    return 0
+
+
+def _consistent(args: argparse.Namespace, params: RotorBodyParameters) -> RotorBodyParameters:
+    """Refuse options that contradict each other; ``--blade-model`` becomes the parameter
+    (one source of truth: the JSON names the model used)."""
+    if args.command == "loads" and args.json and args.csv:
+        raise ValueError("--json and --csv: give one of them")
+    if args.command == "modes" and args.blade_model is not None:
+        if params.blade_model not in (args.blade_model, "rigid"):
+            raise ValueError(
+                f"--blade-model {args.blade_model} conflicts with the parameter blade_model="
+                f"{params.blade_model}: give one of them"
+            )
+        params = params.replace(blade_model=args.blade_model)
+    return params
+
+
+def _print(args: argparse.Namespace, result) -> None:
+    """Print a result: its ``to_dict()`` as JSON, or a table (CSV or a figure for loads)."""
     if args.command == "loads":
         if args.plot:
             from comparisons.plots import plot_loads
@@ -296,8 +279,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(_loads_csv(result))
         elif not args.plot:
             print(_loads_table(result))
-        return 0
-    if args.json:
+    elif args.json:
         print(json.dumps(result.to_dict(), indent=2))
     elif args.command == "modes":
         print(_table(result))
@@ -305,6 +287,33 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(_periodic_trim_table(result))
     else:
         print(_trim_table(result))
+
+
+def _report(args: argparse.Namespace) -> int:
+    """``rotorbody report``: exit status 0, or 2 with one line for bad options."""
+    from comparisons.report.build import build_report
+
+    try:
+        only = None
+        if args.only is not None:
+            only = [n.strip() for n in args.only.split(",") if n.strip()]
+            if not only:
+                raise ValueError(f"--only {args.only!r} names no section: give NAME[,NAME...]")
+        blade_model = "rigid"
+        for text in args.assignments:
+            name, _, value = text.partition("=")
+            if name.strip() != "blade_model" or not value.strip():
+                raise ValueError(
+                    f"--set {text!r}: the report takes blade_model=NAME only (the figures "
+                    "fix the paper's other parameters)"
+                )
+            blade_model = value.strip()
+        build_report(
+            args.out, quick=args.quick, only=only, force=args.force, blade_model=blade_model
+        )
+    except (ValueError, OSError) as error:
+        print(f"rotorbody: error: {error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
     return 0
 
 
