@@ -31,13 +31,13 @@ def linearize(
     complex steps (:mod:`analytic.linearize_aero`, arranged so that the costly parts run
     on few perturbations).
     """
-    from_trim = aerodynamic_jacobians(system, trim, tau)
     tau = np.atleast_1d(np.asarray(tau, dtype=float))
     n, ns = system.n_dofs, system.n_inflow
-    q0, qd0, qdd0, _ = trim.state_at(tau)
+    state, flow = trim.state_at(tau), system.trim_flow(trim)  # once, for both parts
+    q0, qd0, qdd0, _ = state
     pitch = system.structural_pitch(tau, trim.controls)
     structural = system.structure.linearize(tau, q0, qd0, qdd0, pitch)
-    jac, tau_c, tau_s = from_trim
+    jac, tau_c, tau_s = aerodynamic_jacobians(system, trim, tau, state, flow)
     lin = LinearSystem(
         structural.mass,
         structural.damping - jac[..., n : 2 * n],
@@ -48,7 +48,6 @@ def linearize(
     if ns:  # the inflow equations are linear in the states and the pressure coefficients
         d_states = np.zeros((tau.size, count, ns))
         d_states[:, 2 * n :] = np.eye(ns)
-        flow = system.trim_flow(trim)
         r_in = system.inflow_residual(np.zeros_like(d_states), d_states, tau_c, tau_s, flow)
         inflow_rows = np.swapaxes(r_in, -1, -2)  # (k, S, 2n + S)
     else:
@@ -70,7 +69,7 @@ def state_matrix(system: AeroelasticSystem, trim: Trim, tau) -> np.ndarray:
     return a
 
 
-def aerodynamic_jacobians(system: AeroelasticSystem, trim: Trim, tau):
+def aerodynamic_jacobians(system: AeroelasticSystem, trim: Trim, tau, state=None, flow=None):
     """The aerodynamic derivatives about a trim at the times tau (k,), by complex steps:
     ``(jac, tau_c, tau_s)``, jac (k, n, 2n + S) = dQ/d(q, q', s) and the pressure
     coefficients' derivatives (k, 2n + S, S_c), (k, 2n + S, S_s).
@@ -85,12 +84,16 @@ def aerodynamic_jacobians(system: AeroelasticSystem, trim: Trim, tau):
       q' and the inflow states leave the section axes alone: their perturbations reuse the
       kinematics of the trim state, only the section kinematics of the q perturbations are
       evaluated.
+
+    ``state`` (``trim.state_at(tau)``) and ``flow`` (``system.trim_flow(trim)``) may be given
+    by a caller that has them already.
     """
     s, sections = system.structure, system.sections
     tau = np.atleast_1d(np.asarray(tau, dtype=float))
     n, ns, nb, nd = s.n_dofs, system.n_inflow, s.n_blades, s.blade_dofs
-    lam = system.trim_flow(trim).uniform_inflow
-    q0, qd0, _, states0 = trim.state_at(tau)
+    state = trim.state_at(tau) if state is None else state  # linearize passes its own
+    lam = (system.trim_flow(trim) if flow is None else flow).uniform_inflow
+    q0, qd0, _, states0 = state
     colours = nd + n - nb * nd  # perturbations of q (and of q'): coloured blade dofs, then body
     kick = _colour_kicks(nb, nd, n)
     stations, controls, h = system.quadrature.stations, trim.controls, 1j * COMPLEX_STEP

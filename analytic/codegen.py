@@ -148,6 +148,8 @@ def load_model(blade_model: str = "rigid", ordering: str = "eps2") -> GeneratedM
         with _locked(path):
             text, problem = _read_entry(path, expected)  # another process may have derived it
             if text is None:
+                for stale in path.parent.glob(path.name + "*.tmp"):  # a write killed midway
+                    stale.unlink(missing_ok=True)
                 _say_deriving(path, blade_model, ordering, problem)
                 start = time.perf_counter()
                 text = _entry(generate_source(model, ordering), expected)

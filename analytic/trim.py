@@ -77,7 +77,7 @@ def hover_trim(
     force = system.loads(0.0, q, zero, states, controls, lam).rotor_force
     settings = TrimSettings(
         s.condition,
-        _model_argument(system),
+        system.blade_model,
         s.generated.ordering,
         system.span_points,
         system.inflow_model,
@@ -156,11 +156,6 @@ def _angle_weights(system: AeroelasticSystem) -> tuple[tuple[float, ...], tuple[
     model, p = system.structure.model, system.params
     flap, lag = model.flap_angle_weights(p), model.lag_angle_weights(p)
     return tuple(map(float, flap)), tuple(map(float, lag))
-
-
-def _model_argument(system: AeroelasticSystem):
-    """What the system was built with: None (the parameter ``blade_model``) or an instance."""
-    return system.blade_model
 
 
 class _Marcher:

@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -148,6 +149,12 @@ class Trim:
         """The free stream's component down through the disk, mu sin(alpha_p)."""
         return self.params.advance_ratio * math.sin(self.attitude[0])
 
+    @cached_property
+    def _interpolant(self) -> TrigonometricInterpolant:
+        """The periodic state's interpolant (q, q', the inflow states), built once per trim."""
+        samples = np.concatenate([self.q, self.qd, self.inflow_states], axis=1)
+        return TrigonometricInterpolant.through(samples, self.params.rotor_speed)
+
     def state_at(self, tau):
         """q, q', q'' and the inflow states at the times tau (k,): constant for the hover
         trim; for a periodic trim the trigonometric interpolant of its samples over the
@@ -159,8 +166,7 @@ class Trim:
             zero = np.zeros((tau.size, n))
             states = np.broadcast_to(self.inflow_states[0], (tau.size, self.inflow_states.shape[1]))
             return q, zero, zero, states
-        samples = np.concatenate([self.q, self.qd, self.inflow_states], axis=1)
-        interpolant = TrigonometricInterpolant.through(samples, self.params.rotor_speed)
+        interpolant = self._interpolant
         values, rates = interpolant(tau), interpolant.derivative(tau)
         return values[:, :n], values[:, n : 2 * n], rates[:, n : 2 * n], values[:, 2 * n :]
 
@@ -204,14 +210,15 @@ class Trim:
                 "momentum_inflow": float(self.uniform_inflow),
                 "iterations": len(self.history),
             }
+        flap, lag = self.blade_angles()
         return {
             **base,
             "attitude": {"alpha_p": self.attitude[0], "alpha_r": self.attitude[1]},
             "rotor_force": dict(zip(("x", "y", "z"), map(float, self.force), strict=True)),
             "thrust_coefficient": self.thrust_coefficient,
             "azimuth": (self.params.rotor_speed * self.azimuth).tolist(),
-            "flap_angle": self.blade_angles()[0].tolist(),
-            "lag_angle": self.blade_angles()[1].tolist(),
+            "flap_angle": flap.tolist(),
+            "lag_angle": lag.tolist(),
             "iterations": len(self.history),
         }
 

@@ -67,11 +67,14 @@ def test_a_corrupt_entry_is_derived_again(reference, tmp_path, kind):
     shutil.copytree(cache, tmp_path / "cache")
     target = tmp_path / "cache" / entry.name
     _corrupt(target, kind)
+    stale = target.with_name(target.name + "killed.tmp")  # a write killed by kill -9
+    stale.write_text("half a module")
     done = _run(tmp_path / "cache")
     assert done.returncode == 0, done.stderr
     assert json.loads(done.stdout) == expected  # the right answer, not the corrupt one
     lines = done.stderr.strip().splitlines()
     assert len(lines) == 1 and "failed their check" in lines[0], done.stderr
+    assert not stale.exists()  # removed under the lock before the entry is written again
     again = _run(tmp_path / "cache")  # replaced: the next run trusts it, silently
     assert again.returncode == 0 and again.stderr == "" and json.loads(again.stdout) == expected
 
