@@ -12,13 +12,20 @@
 
 Data are reused when ``data/NAME.nc`` carries the same cache key: a hash of the figure's name,
 the quick flag, its parameters, the figure module's source, the derived model's hash and the
-package version; ``force`` recomputes. Every file is written atomically (a temporary file,
-then a rename).
+package version; ``force`` recomputes, and an unreadable file is recomputed with a notice.
+The report shows every figure whose data are present and current, so ``only`` adds to an
+earlier report. Under faults (docs/reliability.md): every file is written atomically (a
+temporary ``.NAME.XXXX.tmp``, then a rename) and the temporaries a killed run left are removed
+by the next; the manifest is rewritten after every figure; ``out/.lock`` (an advisory lock
+held for the run) refuses a second report into the same folder; the sweeps run on Dask
+workers that die with the report (:mod:`comparisons.report.figures._parallel`).
 """
 
 from __future__ import annotations
 
 import base64
+import contextlib
+import fcntl
 import hashlib
 import html
 import inspect
@@ -28,7 +35,7 @@ import subprocess
 import sys
 import tempfile
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from importlib import metadata
 from pathlib import Path
 
@@ -36,6 +43,7 @@ import xarray as xr
 
 from analytic.params import RotorBodyParameters
 from comparisons.report.figures import registry
+from comparisons.report.figures._parallel import dask_session
 
 PACKAGES = ("rotorbody", "numpy", "scipy", "sympy", "exudyn", "xarray", "matplotlib")
 
@@ -51,9 +59,9 @@ def _publish(temporary: str, path: Path) -> None:
 
 def _atomic_write(path: Path, data: bytes) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
+    temporary = _temporary(path.parent, path.name)
     try:
-        with os.fdopen(handle, "wb") as stream:
+        with open(temporary, "wb") as stream:
             stream.write(data)
         _publish(temporary, path)
     except BaseException:
@@ -82,19 +90,52 @@ def _cache_key(module, base: RotorBodyParameters, quick: bool, model_version: st
     return hashlib.sha256("\n".join(parts).encode()).hexdigest()
 
 
-def _dataset(
-    module, base: RotorBodyParameters, path: Path, key: str, quick: bool, force: bool
-) -> tuple[xr.Dataset, bool]:
-    if path.exists() and not force:
+def _temporary(directory: Path, name: str) -> str:
+    """A new temporary file for ``name`` in ``directory``: ``.NAME.XXXX.tmp``, the pattern
+    :func:`_remove_temporaries` recognises as left behind by a killed run."""
+    handle, temporary = tempfile.mkstemp(dir=directory, prefix=f".{name}.", suffix=".tmp")
+    os.close(handle)
+    return temporary
+
+
+def _remove_temporaries(out: Path) -> list[Path]:
+    """Delete the temporary files a killed run left in ``out`` (called under the output lock,
+    so none of them belongs to a running report). ``tmp*.nc``/``tmp*.png``: older versions'
+    names."""
+    stale = []
+    for folder in (out, out / "data", out / "figures"):
+        for pattern in (".*.tmp", "tmp*.nc", "tmp*.png"):
+            stale += folder.glob(pattern)
+    for path in stale:
+        path.unlink(missing_ok=True)
+    return stale
+
+
+def _cached(path: Path, key: str, say: Callable[[str], None]) -> xr.Dataset | None:
+    """The dataset at ``path`` if it is readable and carries ``key``; an unreadable file
+    (truncated, empty, not NetCDF) is reported in one line and recomputed."""
+    if not path.exists():
+        return None
+    try:
         cached = xr.load_dataset(path, engine="scipy")
-        if cached.attrs.get("cache_key") == key:
-            return cached, True
+    except Exception as error:  # noqa: BLE001 - any decoder failure means "recompute"
+        reason = str(error).splitlines()[0] if str(error) else type(error).__name__
+        say(f"{path} is unreadable ({reason}): computing it again")
+        return None
+    return cached if cached.attrs.get("cache_key") == key else None
+
+
+def _dataset(
+    module, base: RotorBodyParameters, path: Path, key: str, quick: bool, force: bool, say
+) -> tuple[xr.Dataset, bool]:
+    cached = None if force else _cached(path, key, say)
+    if cached is not None:
+        return cached, True
     ds = module.compute(base, quick=quick)
     ds.attrs["cache_key"] = key
     ds.attrs["figure"] = module.NAME
     ds.attrs["quick"] = int(quick)
-    handle, temporary = tempfile.mkstemp(dir=path.parent, suffix=".nc")
-    os.close(handle)
+    temporary = _temporary(path.parent, path.name)
     try:
         ds.to_netcdf(temporary, engine="scipy")
         _publish(temporary, path)
@@ -102,6 +143,34 @@ def _dataset(
         Path(temporary).unlink(missing_ok=True)
         raise
     return ds, False
+
+
+class ReportBusy(OSError):
+    """Another report is writing into the same output directory."""
+
+
+@contextlib.contextmanager
+def _output_lock(out: Path) -> Iterator[None]:
+    """Hold ``out/.lock`` for the whole run: a second report into the same directory is
+    refused at once (the first would otherwise be overwritten by whichever finishes last)."""
+    handle = open(out / ".lock", "a+")  # noqa: SIM115 - held open for the duration
+    try:
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            handle.seek(0)
+            owner = handle.read().strip() or "unknown"
+            raise ReportBusy(
+                f"--out {out} is in use by another report (process {owner}): wait for it to "
+                "finish or choose another --out"
+            ) from None
+        handle.seek(0)
+        handle.truncate()
+        handle.write(str(os.getpid()))
+        handle.flush()
+        yield
+    finally:
+        handle.close()  # releases the lock
 
 
 def _git_commit() -> str:
@@ -131,11 +200,14 @@ def build_report(
 
     ``blade_model``: the analytic blade model of every figure (docs/blade-models.md); the
     figures that need the multibody model (rigid blade only) are skipped for another one.
+    The report shows every figure whose data in ``out/data`` are present and current for
+    these options, so ``only`` adds to an earlier report instead of replacing it; the manifest
+    is rewritten after every figure. A second report into the same ``out`` while this one runs
+    raises :class:`ReportBusy`.
     """
     import matplotlib
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
 
     say = progress or (lambda message: print(message, file=sys.stderr, flush=True))
     figures = registry()
@@ -148,54 +220,124 @@ def build_report(
     (out / "figures").mkdir(parents=True, exist_ok=True)
     version = _model_version(blade_model)  # ValueError naming the valid models
     base = RotorBodyParameters(blade_model=blade_model)  # the paper's Table 1
-    sections, all_claims, manifest_figures = [], [], {}
-    start = time.perf_counter()
-    for index, name in enumerate(names, 1):
-        module = figures[name]
-        t0 = time.perf_counter()
-        if blade_model != "rigid" and getattr(module, "RIGID_ONLY", False):
-            say(f"[{index}/{len(names)}] {name}: skipped (needs the rigid blade: {blade_model})")
-            manifest_figures[name] = {"title": module.TITLE, "skipped": "rigid blade only"}
-            continue
-        say(f"[{index}/{len(names)}] {name}: {module.TITLE} ...")
-        key = _cache_key(module, base, quick, version)
-        ds, cached = _dataset(module, base, out / "data" / f"{name}.nc", key, quick, force)
-        fig = module.plot(ds)
-        png = out / "figures" / f"{name}.png"
-        handle, temporary = tempfile.mkstemp(dir=png.parent, suffix=".png")
-        os.close(handle)
-        fig.savefig(temporary, dpi=110)
+    options = {"quick": quick, "only": names, "force": force, "blade_model": blade_model}
+    with _output_lock(out), dask_session():
+        stale = _remove_temporaries(out)
+        if stale:
+            say(f"removed {len(stale)} temporary file(s) left in {out} by an interrupted run")
+        start = time.perf_counter()
+        keys = {n: _cache_key(m, base, quick, version) for n, m in figures.items()}
+        sections = _kept_sections(out, figures, names, keys, blade_model)
+        manifest = _manifest(options, version, _previous_entries(out, sections))
+        for index, name in enumerate(names, 1):
+            tag = f"[{index}/{len(names)}] {name}"
+            entry, section = _figure(out, figures[name], base, keys[name], options, tag, say)
+            manifest["figures"][name] = entry
+            if section is not None:
+                sections[name] = section
+            manifest["seconds"] = round(time.perf_counter() - start, 3)
+            _atomic_write(out / "manifest.json", json.dumps(manifest, indent=2).encode())
+        return _write_documents(out, figures, sections, manifest, say)
+
+
+def _figure(out: Path, module, base, key: str, options: dict, tag: str, say):
+    """Compute (or reuse) one figure's data, draw it and evaluate its claims: its manifest
+    entry and its report section (None when skipped)."""
+    if options["blade_model"] != "rigid" and getattr(module, "RIGID_ONLY", False):
+        say(f"{tag}: skipped (needs the rigid blade: {options['blade_model']})")
+        return {"title": module.TITLE, "skipped": "rigid blade only"}, None
+    say(f"{tag}: {module.TITLE} ...")
+    t0 = time.perf_counter()
+    path = out / "data" / f"{module.NAME}.nc"
+    ds, cached = _dataset(module, base, path, key, options["quick"], options["force"], say)
+    png = _draw(module, ds, out)
+    claims = module.claims(ds)
+    seconds = time.perf_counter() - t0
+    say(f"{tag}: {'cached' if cached else 'computed'} in {seconds:.1f} s, {len(claims)} claims")
+    entry = {
+        "title": module.TITLE,
+        "parameters": json.loads(ds.attrs.get("parameters", "{}")),
+        "cache_key": key,
+        "cached": cached,
+        "seconds": round(seconds, 3),
+    }
+    return entry, (module, ds, png, claims)
+
+
+def _draw(module, ds: xr.Dataset, out: Path) -> Path:
+    import matplotlib.pyplot as plt
+
+    fig = module.plot(ds)
+    png = out / "figures" / f"{module.NAME}.png"
+    temporary = _temporary(png.parent, png.name)
+    try:
+        fig.savefig(temporary, dpi=110, format="png")
         _publish(temporary, png)
+    except BaseException:
+        Path(temporary).unlink(missing_ok=True)
+        raise
+    finally:
         plt.close(fig)
-        claims = module.claims(ds)
-        all_claims += claims
-        seconds = time.perf_counter() - t0
-        say(
-            f"[{index}/{len(names)}] {name}: {'cached' if cached else 'computed'} "
-            f"in {seconds:.1f} s, {len(claims)} claims"
-        )
-        manifest_figures[name] = {
-            "title": module.TITLE,
-            "parameters": json.loads(ds.attrs.get("parameters", "{}")),
-            "cache_key": key,
-            "cached": cached,
-            "seconds": round(seconds, 3),
-        }
-        sections.append((module, ds, png, claims))
-    claims_json = [c.to_dict() for c in all_claims]
-    _atomic_write(out / "claims.json", json.dumps(claims_json, indent=2).encode())
-    manifest = {
-        "options": {"quick": quick, "only": names, "force": force, "blade_model": blade_model},
+    return png
+
+
+def _kept_sections(out: Path, figures: dict, names: list, keys: dict, blade_model: str) -> dict:
+    """The sections of the figures not run now whose data and picture in ``out`` are current
+    (the same cache key: the same options, parameters, sources and model)."""
+    kept = {}
+    for name, module in figures.items():
+        png = out / "figures" / f"{name}.png"
+        if name in names or not png.exists():
+            continue
+        if blade_model != "rigid" and getattr(module, "RIGID_ONLY", False):
+            continue
+        ds = _cached(out / "data" / f"{name}.nc", keys[name], lambda message: None)
+        if ds is not None:
+            kept[name] = (module, ds, png, module.claims(ds))
+    return kept
+
+
+def _previous_entries(out: Path, sections: dict) -> dict:
+    """The earlier manifest's entries of the kept figures (a fresh entry when the earlier
+    manifest is missing or unreadable)."""
+    try:
+        previous = json.loads((out / "manifest.json").read_text())["figures"]
+    except (OSError, ValueError, KeyError, TypeError):
+        previous = {}
+    entries = {}
+    for name, (module, ds, _, _) in sections.items():
+        entry = previous.get(name) if isinstance(previous, dict) else None
+        if not isinstance(entry, dict) or entry.get("cache_key") != ds.attrs.get("cache_key"):
+            entry = {"title": module.TITLE, "cache_key": ds.attrs.get("cache_key")}
+        entries[name] = {**entry, "kept": True}
+    return entries
+
+
+def _manifest(options: dict, version: str, figures: dict) -> dict:
+    return {
+        "options": options,
         "git_commit": _git_commit(),
         "model_version": version,
         "packages": {p: _version(p) for p in PACKAGES},
         "python": sys.version.split()[0],
-        "figures": manifest_figures,
-        "seconds": round(time.perf_counter() - start, 3),
+        "figures": figures,
+        "seconds": 0.0,
     }
+
+
+def _write_documents(out: Path, figures: dict, sections: dict, manifest: dict, say) -> Path:
+    """claims.json, the manifest, report.md and report.html, the figures in registry order."""
+    ordered = [sections[name] for name in figures if name in sections]
+    order = list(figures)
+    manifest["figures"] = dict(
+        sorted(manifest["figures"].items(), key=lambda item: order.index(item[0]))
+    )
+    all_claims = [claim for section in ordered for claim in section[3]]
+    claims_json = [c.to_dict() for c in all_claims]
+    _atomic_write(out / "claims.json", json.dumps(claims_json, indent=2).encode())
     _atomic_write(out / "manifest.json", json.dumps(manifest, indent=2).encode())
-    _atomic_write(out / "report.md", _markdown(sections, all_claims, manifest).encode())
-    _atomic_write(out / "report.html", _html(sections, all_claims, manifest).encode())
+    _atomic_write(out / "report.md", _markdown(ordered, all_claims, manifest).encode())
+    _atomic_write(out / "report.html", _html(ordered, all_claims, manifest).encode())
     say(f"report written to {out / 'report.html'} ({manifest['seconds']:.1f} s)")
     return out / "report.html"
 

@@ -1,16 +1,23 @@
-"""Independent pieces of a figure's computation on every core.
+"""Independent pieces of a figure's computation on every core, through Dask.
 
 The report's sweeps are many independent eigenvalue problems; :func:`parallel_map` spreads
-them over processes (one per core, at most one per item). ``function`` must be a module-level
-function and its arguments picklable. ``ROTORBODY_WORKERS=1`` runs everything in this process
-(for profiling and debugging).
+them over the worker processes of a Dask cluster (``dask.distributed``): the default client
+when there is one (a notebook's, or a cluster's), else the cluster of the enclosing
+:func:`dask_session`, else a ``LocalCluster`` for this call alone. A ``LocalCluster``
+listens on 127.0.0.1 only, and its workers exit when their parent dies, even by ``kill -9``
+(each watches a pipe from the parent; tests/test_report_faults.py checks it).
+
+``function`` must be a module-level function and its arguments picklable.
+``ROTORBODY_WORKERS=1`` runs everything in this process (for profiling and debugging).
 """
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
+import logging
 import os
-from collections.abc import Callable, Iterable, Sequence
-from concurrent.futures import ProcessPoolExecutor
+from collections.abc import Callable, Iterable, Iterator, Sequence
 
 
 def workers() -> int:
@@ -24,12 +31,88 @@ def workers() -> int:
     return int(value)
 
 
+def _local_cluster(count: int):
+    from distributed import LocalCluster
+
+    return LocalCluster(
+        n_workers=count,
+        threads_per_worker=1,  # the work is NumPy in Python loops: processes, not threads
+        processes=True,
+        host="127.0.0.1",
+        dashboard_address=None,
+        silence_logs=logging.ERROR,
+    )
+
+
+class _Session:
+    """A cluster started on first use and closed with the session."""
+
+    def __init__(self) -> None:
+        self._cluster = None
+        self._client = None
+
+    def client(self, count: int):
+        if self._client is None:
+            from distributed import Client
+
+            self._cluster = _local_cluster(count)
+            self._client = Client(self._cluster, set_as_default=False)
+        return self._client
+
+    def close(self) -> None:
+        if self._client is not None:
+            self._client.close()
+            self._cluster.close()
+        self._client = self._cluster = None
+
+
+_SESSION: contextvars.ContextVar[_Session | None] = contextvars.ContextVar(
+    "rotorbody_dask_session", default=None
+)
+
+
+@contextlib.contextmanager
+def dask_session() -> Iterator[None]:
+    """Share one local cluster among the :func:`parallel_map` calls inside the block (the
+    report: the workers start once, and only if a figure is computed)."""
+    session = _Session()
+    token = _SESSION.set(session)
+    try:
+        yield
+    finally:
+        _SESSION.reset(token)
+        session.close()
+
+
+def _default_client():
+    try:
+        from distributed import default_client
+
+        return default_client()
+    except ValueError:  # no client in this process
+        return None
+
+
 def parallel_map(function: Callable, arguments: Iterable[Sequence]) -> list:
-    """``[function(*a) for a in arguments]``, in order, computed on :func:`workers` processes."""
+    """``[function(*a) for a in arguments]``, in order, computed on the Dask workers."""
     arguments = list(arguments)
     count = min(workers(), len(arguments))
     if count <= 1:
         return [function(*a) for a in arguments]
-    with ProcessPoolExecutor(max_workers=count) as pool:
-        futures = [pool.submit(function, *a) for a in arguments]
-        return [future.result() for future in futures]
+    client = _default_client()
+    if client is not None:
+        return _gather(client, function, arguments)
+    session = _SESSION.get()
+    if session is not None:
+        return _gather(session.client(workers()), function, arguments)
+    with contextlib.ExitStack() as stack:
+        from distributed import Client
+
+        cluster = stack.enter_context(_local_cluster(count))
+        client = stack.enter_context(Client(cluster, set_as_default=False))
+        return _gather(client, function, arguments)
+
+
+def _gather(client, function: Callable, arguments: list) -> list:
+    futures = [client.submit(function, *a, pure=False) for a in arguments]
+    return client.gather(futures)
