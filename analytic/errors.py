@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import difflib
+import math
 from typing import Any
 
 
@@ -32,3 +33,38 @@ def _suggestion(name: str, valid: str) -> str:
     if close:
         return f"did you mean {lowered[close[0]]}?"
     return f"valid names are {valid}"
+
+
+class ConvergenceError(RuntimeError):
+    """A numerical method did not converge (the CLI's exit status 3).
+
+    The message says what failed, its diagnostics (residuals, steps, iterations) and what to
+    change: ``advice``, often the parameters far from the paper's Table 1
+    (:func:`departures`).
+    """
+
+    def __init__(self, message: str, advice: str = "") -> None:
+        self.advice = advice
+        super().__init__(f"{message}; {advice}" if advice else message)
+
+
+def departures(values: dict[str, Any], table1: dict[str, Any], factor: float = 10.0) -> str:
+    """The parameters whose value differs from Table 1's by more than ``factor`` (either way),
+    as ``"lock_number=1e+10 (Table 1: 7)"``; parameters that are 0 in Table 1 are named when
+    they exceed 1 (advance_ratio: 0.5); a value 0 (a process switched off) is not named.
+    Empty when none is far."""
+    named = []
+    for name, reference in table1.items():
+        value = values.get(name)
+        if not isinstance(value, (int, float)) or not isinstance(reference, (int, float)):
+            continue
+        if isinstance(value, bool) or value == reference or value == 0:
+            continue  # 0 switches a process off (lock_number=0: in vacuo): a choice, not far
+        if reference == 0:
+            far = abs(value) > (0.5 if name == "advance_ratio" else 1.0)
+        else:
+            ratio = abs(value / reference) if value != 0 else math.inf
+            far = ratio > factor or ratio < 1.0 / factor
+        if far:
+            named.append(f"{name}={value:g} (Table 1: {reference:g})")
+    return ", ".join(named)

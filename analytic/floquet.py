@@ -29,6 +29,8 @@ from collections.abc import Callable
 
 import numpy as np
 
+from analytic.errors import ConvergenceError
+
 _GAUSS = np.array([0.5 - np.sqrt(15.0) / 10.0, 0.5, 0.5 + np.sqrt(15.0) / 10.0])
 _TOLERANCE = 1e-10
 
@@ -212,6 +214,12 @@ def step_sequence(
         if int(steps) != steps or steps < 1:
             raise ValueError(f"steps={steps!r} is invalid: valid range is an integer >= 1")
         return _propagators(a, period, int(steps), t0)
+    with np.errstate(over="ignore", invalid="ignore"):  # a coarse product may overflow
+        return _converged_sequence(a, period, t0)
+
+
+def _converged_sequence(a, period: float, t0: float) -> np.ndarray:
+    """Double the steps from 16 until the product changes by less than the tolerance."""
     n_steps = 16
     previous = ordered_product(_propagators(a, period, n_steps, t0))
     while True:
@@ -223,9 +231,13 @@ def step_sequence(
         if estimate <= _TOLERANCE * scale:
             return sequence
         if n_steps >= 1 << 12:
-            raise RuntimeError(
+            cycles = np.abs(np.linalg.eigvals(a(t0))).max() * period / (2.0 * np.pi)
+            raise ConvergenceError(
                 f"monodromy did not converge to {_TOLERANCE:g} with {n_steps} steps "
-                f"(estimated error {estimate / scale:.3g})"
+                f"(estimated error {estimate / scale:.3g}; the fastest motion makes about "
+                f"{cycles:.3g} cycles per period)",
+                "give steps= explicitly (more than 20 per cycle), or for a time-invariant "
+                "system the MBC method (--method mbc)",
             )
         previous = current
 

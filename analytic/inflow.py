@@ -268,6 +268,10 @@ class MassFlow:
     damping_sin: np.ndarray
 
 
+class InflowRangeError(ValueError):
+    """The free stream flows up through the disk (lambda_T <= 0): outside momentum theory."""
+
+
 def mass_flow(
     matrices: PetersHeMatrices,
     advance_ratio: float,
@@ -295,7 +299,7 @@ def mass_flow(
             break
     total = lam + disk_inflow
     if total <= 0.0:
-        raise ValueError(
+        raise InflowRangeError(
             f"the total inflow lambda_T = {total:.4g} through the disk is not positive (the "
             "wake does not leave the disk downward): valid range is lambda_T > 0"
         )

@@ -66,7 +66,12 @@ class RotorLoads:
         """What ``rotorbody loads --json`` prints (with the parameters and the condition)."""
         head = {}
         if self.trim is not None:
-            head = {"parameters": self.trim.params.as_dict(), "condition": self.trim.condition}
+            trim = self.trim
+            head = {
+                "parameters": trim.params.as_dict(),
+                "condition": trim.condition,
+                "settings": trim.settings.to_dict(),
+            }
         return {
             **head,
             "azimuth": self.azimuth.tolist(),

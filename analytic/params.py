@@ -435,7 +435,14 @@ class RotorBodyParameters:
             name, sep, value = text.partition("=")
             name = name.strip()
             if not sep:
-                raise ParameterError(text, None, "an assignment name=value")
+                raise ValueError(
+                    f"--set {text!r} has no value: give NAME=VALUE, such as n_blades=4"
+                )
+            if "[" in name and not _OVERRIDE.match(name):
+                raise ValueError(
+                    f"--set {text!r}: {name!r} is not blade[k].NAME or element[k].NAME with an "
+                    "integer k (1-based, CONVENTIONS.md)"
+                )
             match = _OVERRIDE.match(name)
             if match:
                 kind, index, prop = match.group(1), int(match.group(2)), match.group(3)

@@ -11,14 +11,14 @@ from __future__ import annotations
 
 from analytic.aeroelastic_modes import hover_modes, trim_floquet_modes
 from analytic.aeroelastic_system import aeroelastic_system, system_of
-from analytic.errors import ParameterError
+from analytic.errors import ConvergenceError, ParameterError, departures
 from analytic.floquet_modes import floquet_modes
 from analytic.loads import RotorLoads, root_loads
 from analytic.modes import ModeSet, PeriodicSystemError, mbc_modes
 from analytic.params import RotorBodyParameters
 from analytic.system import RotorBodySystem, require_vacuum
 from analytic.trim import autopilot_trim, hover_trim, propulsive_trim
-from analytic.trim_state import Trim
+from analytic.trim_state import Trim, TrimError
 
 METHODS: tuple[str, ...] = ("auto", "mbc", "floquet")
 
@@ -83,6 +83,18 @@ def modes(
     """
     if method not in METHODS:
         raise ValueError(f"method={method!r} is unknown: valid are {', '.join(METHODS)}")
+    try:
+        return _modes(params, condition, method, ordering, blade_model, span_points)
+    except TrimError:
+        raise
+    except ConvergenceError as error:  # say which parameters make the problem hard
+        far = departures(params.as_dict(), RotorBodyParameters().as_dict())
+        if not far:
+            raise
+        raise ConvergenceError(f"{error}; or change {far}, far from the paper's values") from None
+
+
+def _modes(params, condition, method, ordering, blade_model, span_points) -> ModeSet:
     if params.lock_number == 0.0:
         return in_vacuo_modes(params, condition, ordering, blade_model, method)
     if params.advance_ratio != 0.0:
@@ -115,25 +127,28 @@ def trim(
     condition: str = "ground",
     method: str = "newton",
     inflow: str = "peters-he",
+    ordering: str = "eps2",
 ) -> Trim:
     """The trimmed state: the hover equilibrium in any condition, or in the condition ``air``
     the propulsive trim at any advance ratio (``method``: Newton periodic shooting or the
-    autopilot, :mod:`analytic.trim`)."""
+    autopilot, :mod:`analytic.trim`); ``ordering``: the equations to eps^2 (the paper's) or
+    exact."""
     if method not in TRIM_METHODS:
         raise ValueError(f"method={method!r} is unknown: valid are {', '.join(TRIM_METHODS)}")
     _require_aerodynamics(params, "a trim")
     if condition == "air":
         solver = autopilot_trim if method == "autopilot" else propulsive_trim
-        return solver(params, "air", inflow=inflow)
+        return solver(params, "air", inflow=inflow, ordering=ordering)
     _require_flight_condition(params, condition)
-    return hover_trim(aeroelastic_system(params, condition, inflow=inflow))
+    return hover_trim(aeroelastic_system(params, condition, ordering=ordering, inflow=inflow))
 
 
-def loads(params: RotorBodyParameters) -> RotorLoads:
+def loads(params: RotorBodyParameters, ordering: str = "eps2") -> RotorLoads:
     """Blade 1's root moments and element 1's force over a revolution of the propulsive trim
-    in the condition ``air`` (:func:`analytic.loads.root_loads`)."""
+    in the condition ``air`` (:func:`analytic.loads.root_loads`); ``ordering`` "exact" keeps
+    the terms the paper's eps^2 ordering drops (its flap-moment claim shows only then)."""
     _require_aerodynamics(params, "loads")
-    return root_loads(propulsive_trim(params, "air"))
+    return root_loads(propulsive_trim(params, "air", ordering=ordering))
 
 
 def _require_aerodynamics(params: RotorBodyParameters, what: str) -> None:

@@ -11,7 +11,7 @@ not, and by how much".
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -89,3 +89,23 @@ def stability_map(
     exponents = np.linalg.eigvals(first_order(fixed))
     max_real = exponents.real.max(axis=-1).reshape(y.size, x.size)
     return StabilityMap(base, condition, x_name, x, y_name, y, max_real)
+
+
+def stability_boundaries(
+    margin: Callable[[float], float], grid: Sequence[float], xtol: float = 1e-6
+) -> np.ndarray:
+    """Where the stability margin changes sign along one parameter, by root finding.
+
+    ``margin(x)``: the largest real part at ``x`` (> 0 unstable), continuous in x. Every sign
+    change between neighbours of ``grid`` is refined by Brent's method (scipy's ``brentq``)
+    to ``xtol``, so a boundary does not depend on the grid's spacing, only on it resolving
+    each band. Returns the boundaries, ascending.
+    """
+    from scipy.optimize import brentq
+
+    grid = np.asarray(grid, dtype=float)
+    values = np.array([margin(float(x)) for x in grid])
+    edges = []
+    for k in np.flatnonzero(np.sign(values[:-1]) * np.sign(values[1:]) < 0):
+        edges.append(brentq(margin, grid[k], grid[k + 1], xtol=xtol))
+    return np.array(edges)

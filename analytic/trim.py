@@ -40,7 +40,7 @@ from scipy.optimize import root
 
 from analytic.aerodynamics import Controls
 from analytic.aeroelastic_system import AeroelasticSystem, aeroelastic_system
-from analytic.inflow import MassFlow, stack_flows
+from analytic.inflow import InflowRangeError, MassFlow, stack_flows
 from analytic.params import RotorBodyParameters
 from analytic.trim_state import Trim, TrimError, TrimSettings
 
@@ -64,14 +64,30 @@ def hover_trim(
         )
     if not p.is_isotropic:
         raise ValueError(
-            "the hover trim needs an isotropic rotor (no blade[k]/element[k] overrides)"
+            "the hover trim needs an isotropic rotor (no blade[k]/element[k] overrides): a "
+            "dissimilar rotor is analysed in vacuo (lock_number=0, by MBC or Floquet); its "
+            "trim with thrust is not implemented"
         )
     target = p.blade_loading * p.solidity if thrust_coefficient is None else thrust_coefficient
     problem = _HoverProblem(system, target)
-    solution = root(problem.residual, problem.start(), method="hybr", tol=tol)
-    final = problem.residual(solution.x)
-    if not solution.success or np.linalg.norm(final) > 1e-9:
-        raise TrimError(f"hover trim did not converge: {solution.message}", problem.history)
+    try:
+        with np.errstate(all="ignore"):  # a diverging iterate is caught as _Diverged
+            solution = root(problem.residual, problem.start(), method="hybr", tol=tol)
+            final = float(np.linalg.norm(problem.residual(solution.x)))
+    except _Diverged:
+        raise TrimError(
+            "hover trim diverged: its residual became infinite or NaN after "
+            f"{len(problem.history)} evaluation(s)",
+            problem.history,
+            p,
+        ) from None
+    if not final <= _HOVER_TOLERANCE:  # the residual decides, not the solver's flag
+        raise TrimError(
+            f"hover trim did not converge: residual norm {final:.3g} after "
+            f"{len(problem.history)} evaluations (needs <= {_HOVER_TOLERANCE:g})",
+            problem.history,
+            p,
+        )
     q, controls, states = problem.unpack(solution.x)
     lam, zero = problem.flow.uniform_inflow, np.zeros(s.n_dofs)
     force = system.loads(0.0, q, zero, states, controls, lam).rotor_force
@@ -99,6 +115,13 @@ def hover_trim(
         s.body_names,
         *_angle_weights(system),
     )
+
+
+_HOVER_TOLERANCE = 1e-9  # the residual norm below which the hover equilibrium is accepted
+
+
+class _Diverged(ArithmeticError):
+    """The hover unknowns became non-finite (caught in :func:`hover_trim`)."""
 
 
 class _HoverProblem:
@@ -134,6 +157,8 @@ class _HoverProblem:
         return q, controls, states
 
     def residual(self, u):
+        if not np.all(np.isfinite(u)):
+            raise _Diverged
         system, s, nd, nb = self.system, self.system.structure, self.nd, self.nb
         q, controls, states = self.unpack(u)
         zero = np.zeros(self.n)
@@ -148,6 +173,8 @@ class _HoverProblem:
             rows.append(r_in[:1])
         out = np.concatenate(rows)
         self.history.append(float(np.linalg.norm(out)))
+        if not np.all(np.isfinite(out)):
+            raise _Diverged
         return out
 
 
@@ -395,11 +422,30 @@ def propulsive_trim(
     z[size] = problem.collective
     if problem.free_body:  # the drag tilts the disk forward
         z[size + 3] = math.atan2(-problem.goal[0], problem.goal[2])
+    z, history = _shooting_newton(residual, z, params, tol, max_iterations)
+    uu, states, force, final = problem.final_march(z[:size], z[size:])
+    if final >= tol:
+        history.append(final)
+        raise TrimError(
+            f"propulsive trim at advance_ratio={params.advance_ratio} did not converge: the "
+            f"final residual {final:.3g} is above tol={tol:g}",
+            history,
+            params,
+        )
+    if history[-1] >= tol:
+        history.append(final)
+    return problem.package(uu, states, force, history, "newton")
+
+
+def _shooting_newton(residual, z, params: RotorBodyParameters, tol: float, max_iterations: int):
+    """Newton's method on the shooting residual with forward-difference Jacobians (one
+    batched march per iteration) and step halving on overshoot (:func:`propulsive_trim`).
+    Returns the unknowns and the residual norms."""
     history: list[float] = []
     step = np.zeros_like(z)
     for _ in range(max_iterations):
         delta = 1e-7  # the residual and its forward differences in one batched march
-        values = residual(np.vstack([z, z + delta * np.eye(z.size)]))
+        values = _flight_residual(residual, np.vstack([z, z + delta * np.eye(z.size)]), params)
         g = values[0]
         norm = float(np.linalg.norm(g))
         if history and norm >= history[-1]:  # the last full step overshot: take half of it
@@ -409,7 +455,15 @@ def propulsive_trim(
         history.append(norm)
         if norm < tol:
             break
-        step = np.linalg.solve((values[1:] - g).T / delta, -g)
+        try:
+            step = np.linalg.solve((values[1:] - g).T / delta, -g)
+        except np.linalg.LinAlgError:
+            raise TrimError(
+                f"propulsive trim at advance_ratio={params.advance_ratio}: the Newton Jacobian "
+                f"is singular at iteration {len(history)} (residual norm {norm:.3g})",
+                history,
+                params,
+            ) from None
         z = z + step
         if norm < 1e-6 and np.linalg.norm(step) < 1e-6:
             # quadratic convergence: the next residual is of order norm^2, which the final
@@ -420,18 +474,38 @@ def propulsive_trim(
             f"propulsive trim at advance_ratio={params.advance_ratio} did not converge in "
             f"{max_iterations} iterations",
             history,
+            params,
         )
-    uu, states, force, final = problem.final_march(z[:size], z[size:])
-    if final >= tol:
-        history.append(final)
+    return z, history
+
+
+def _flight_residual(residual, z, params: RotorBodyParameters):
+    """``residual(z)``, a non-finite value or an upward flow through the disk reported as
+    what to change (:class:`TrimError` and ValueError naming the parameters)."""
+    try:
+        with np.errstate(all="ignore"):  # non-finite values are refused below
+            values = residual(z)
+    except np.linalg.LinAlgError:
         raise TrimError(
-            f"propulsive trim at advance_ratio={params.advance_ratio} did not converge: the "
-            f"final residual {final:.3g} is above tol={tol:g}",
-            history,
+            f"propulsive trim at advance_ratio={params.advance_ratio} diverged: the blade "
+            "motion over the revolution left the equations' range (a singular mass matrix)",
+            [],
+            params,
+        ) from None
+    except InflowRangeError as error:
+        raise ValueError(
+            f"the trim at advance_ratio={params.advance_ratio:g}, fuselage_drag="
+            f"{params.fuselage_drag:g} needs the disk tilted so far forward that {error}: lower "
+            "advance_ratio or fuselage_drag"
+        ) from None
+    if not np.all(np.isfinite(values)):
+        raise TrimError(
+            f"propulsive trim at advance_ratio={params.advance_ratio} diverged: its residual "
+            "became infinite or NaN",
+            [],
+            params,
         )
-    if history[-1] >= tol:
-        history.append(final)
-    return problem.package(uu, states, force, history, "newton")
+    return values
 
 
 def autopilot_trim(
@@ -483,6 +557,7 @@ def autopilot_trim(
             f"autopilot trim at advance_ratio={params.advance_ratio} did not converge in "
             f"{max_revolutions} revolutions",
             history,
+            params,
         )
     uu, states, force, _ = problem.final_march(x, u)
     return problem.package(uu, states, force, history, "autopilot")

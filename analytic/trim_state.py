@@ -15,17 +15,32 @@ from functools import cached_property
 import numpy as np
 
 from analytic.aerodynamics import Controls
+from analytic.errors import ConvergenceError, departures
 from analytic.params import RotorBodyParameters
 from analytic.periodic import TrigonometricInterpolant
 
 
-class TrimError(RuntimeError):
-    """A trim did not converge; ``history`` holds the residual norms of the iterations."""
+class TrimError(ConvergenceError):
+    """A trim did not converge; ``history`` holds the residual norms of the iterations and
+    ``advice`` what to change (by default the parameters far from Table 1)."""
 
-    def __init__(self, message: str, history: list[float]) -> None:
+    def __init__(
+        self,
+        message: str,
+        history: list[float],
+        params: RotorBodyParameters | None = None,
+        advice: str | None = None,
+    ) -> None:
         self.history = list(history)
         tail = ", ".join(f"{h:.3g}" for h in self.history[-5:])
-        super().__init__(f"{message} (last residual norms: {tail})")
+        if advice is None and params is not None:
+            far = departures(params.as_dict(), RotorBodyParameters().as_dict())
+            advice = (
+                f"change {far}, far from the paper's values" if far
+                else "the parameters are near the paper's Table 1: please report this case"
+            )
+        diagnostics = f" (last residual norms: {tail})" if tail else ""
+        super().__init__(f"{message}{diagnostics}", advice or "")
 
 
 @dataclass(frozen=True)
@@ -190,6 +205,7 @@ class Trim:
             "parameters": self.params.as_dict(),
             "condition": self.condition,
             "flight": "forward" if self.params.advance_ratio else "hover",
+            "settings": self.settings.to_dict(),
             "controls": self.controls.to_dict(),
         }
         if not self.periodic:

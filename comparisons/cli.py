@@ -9,8 +9,11 @@ otherwise. ``--set`` also takes per-blade and per-element overrides, ``blade[2].
 and ``element[1].interblade_stiffness=0`` (CONVENTIONS.md); ``--preset hammond1974`` starts
 from a published configuration (:mod:`analytic.presets`).
 
-Bad input (unknown or out-of-range parameter, a malformed ``--set``) prints one line on
-stderr and exits with status 2.
+Exit status (docs/reliability.md): 0 done; 1 ``compare`` found a case out of tolerance; 2
+bad input (an unknown or out-of-range parameter, a malformed ``--set``, options that
+contradict each other, an output path that cannot be written, a condition outside the
+model), one line on stderr naming the parameter, the value and the valid range; 3 a
+numerical method did not converge, one line with its diagnostics and what to change.
 """
 
 from __future__ import annotations
@@ -23,10 +26,12 @@ from collections.abc import Sequence
 import numpy as np
 
 from analytic import __version__
+from analytic.errors import ConvergenceError
 from analytic.params import FIELD_SPECS, ParameterError, RotorBodyParameters
 from analytic.presets import PRESETS, preset
 
 EXIT_BAD_INPUT = 2
+EXIT_NOT_CONVERGED = 3
 
 
 class _OneLineParser(argparse.ArgumentParser):
@@ -98,12 +103,7 @@ def _modes_parser(commands) -> None:
         help="mbc: time-invariant multiblade eigenvalues; floquet: Floquet transition matrix; "
         "auto: mbc where the multiblade system is time-invariant, floquet otherwise",
     )
-    modes.add_argument(
-        "--ordering",
-        choices=("eps2", "exact"),
-        default="eps2",
-        help="the equations ordered to eps^2 as in the paper (default) or exact",
-    )
+    _add_ordering(modes)
     modes.add_argument(
         "--blade-model",
         default=None,
@@ -113,6 +113,16 @@ def _modes_parser(commands) -> None:
         "elastic-hinged-N; docs/blade-models.md",
     )
     _add_parameters(modes)
+
+
+def _add_ordering(command: argparse.ArgumentParser, default: str = "eps2") -> None:
+    help_text = {
+        "eps2": "the equations ordered to eps^2 as in the paper (default) or exact",
+        "exact": "the analytic model's equations exact (default: the multibody model is exact) "
+        "or ordered to eps^2 as in the paper (shows the ordering error); in vacuo about the "
+        "zero state both are the same",
+    }[default]
+    command.add_argument("--ordering", choices=("eps2", "exact"), default=default, help=help_text)
 
 
 def _trim_parser(commands) -> None:
@@ -136,6 +146,7 @@ def _trim_parser(commands) -> None:
         default="newton",
         help="condition air: Newton periodic shooting (default) or the autopilot",
     )
+    _add_ordering(trim)
     _add_parameters(trim)
 
 
@@ -146,6 +157,7 @@ def _loads_parser(commands) -> None:
         description="Blade 1's flap and lag root moments (per I_b Omega^2) and element 1's "
         "force (per rho pi R^4 Omega^2) over one revolution of the propulsive trim.",
     )
+    _add_ordering(loads)
     _add_parameters(loads)
     loads.add_argument(
         "--csv", action="store_true", help="print CSV instead of a table (not with --json)"
@@ -167,6 +179,7 @@ def _compare_parser(commands) -> None:
         "Exit status 1 if a case is out of tolerance.",
     )
     compare.add_argument("--condition", choices=CONDITIONS, default="ground", help=CONDITION_HELP)
+    _add_ordering(compare, default="exact")
     _add_parameters(compare)
 
 
@@ -230,6 +243,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _report(args)
     try:
         params = _consistent(args, _parameters(args))
+        if args.command == "loads" and args.plot:
+            from comparisons.plots import check_figure_path
+
+            check_figure_path(args.plot)  # before the work, not after it
         if args.command == "modes":
             from analytic.stability import modes
 
@@ -237,16 +254,26 @@ def main(argv: Sequence[str] | None = None) -> int:
         elif args.command == "trim":
             from analytic.stability import trim
 
-            result = trim(params, args.condition, method=args.method, inflow=args.inflow)
+            result = trim(
+                params, args.condition, args.method, inflow=args.inflow, ordering=args.ordering
+            )
         elif args.command == "loads":
             from analytic.stability import loads
 
-            result = loads(params)
+            result = loads(params, ordering=args.ordering)
         elif args.command == "compare":
             return _compare(params, args)
     except (ParameterError, ValueError, OSError) as error:
         print(f"rotorbody: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except ConvergenceError as error:
+        print(f"rotorbody: not converged: {error}", file=sys.stderr)
+        return EXIT_NOT_CONVERGED
+    if args.command in ("trim", "loads"):
+        from analytic.validity import range_warnings
+
+        for warning in range_warnings(result if args.command == "trim" else result.trim):
+            print(f"rotorbody: warning: {warning}", file=sys.stderr)
     _print(args, result)
     return 0
 
@@ -273,6 +300,7 @@ def _print(args: argparse.Namespace, result) -> None:
             from comparisons.plots import plot_loads
 
             plot_loads(result, args.plot, result.trim.params)
+            print(f"figure written to {args.plot}", file=sys.stderr)
         if args.json:
             print(json.dumps(result.to_dict(), indent=2))
         elif args.csv:
@@ -290,7 +318,8 @@ def _print(args: argparse.Namespace, result) -> None:
 
 
 def _report(args: argparse.Namespace) -> int:
-    """``rotorbody report``: exit status 0, or 2 with one line for bad options."""
+    """``rotorbody report``: exit status 0, 2 with one line for bad options (or an ``--out``
+    in use), 3 if a figure's computation did not converge."""
     from comparisons.report.build import build_report
 
     try:
@@ -314,6 +343,9 @@ def _report(args: argparse.Namespace) -> int:
     except (ValueError, OSError) as error:
         print(f"rotorbody: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except ConvergenceError as error:  # the figures done so far stay (manifest per figure)
+        print(f"rotorbody: not converged: {error}", file=sys.stderr)
+        return EXIT_NOT_CONVERGED
     return 0
 
 
@@ -340,11 +372,11 @@ def _compare(params: RotorBodyParameters, args: argparse.Namespace) -> int:
         and isotropic
     )
     if with_loads:  # the loads of the trimmed rotor
-        cases += compare_loads(params)[0]
+        cases += compare_loads(params, ordering=args.ordering)[0]
     if with_thrust:  # modes about the hover trim, with aerodynamics
         cases += [
             replace(c, label=f"{c.label} (hover trim)")
-            for c in compare_hover_modes(params, args.condition)[0]
+            for c in compare_hover_modes(params, args.condition, ordering=args.ordering)[0]
         ]
     if args.json:
         document = {
@@ -393,9 +425,13 @@ def _periodic_trim_table(result) -> str:
 
 
 def _loads_csv(loads) -> str:
-    rows = ["azimuth,flap_root_moment,lag_root_moment,interblade_force"]
+    """The loads as CSV, the units in the header; azimuth in deg as in the table."""
+    rows = [
+        "azimuth_deg,flap_root_moment_per_Ib_Omega2,lag_root_moment_per_Ib_Omega2,"
+        "interblade_force_per_rho_pi_R4_Omega2"
+    ]
     for row in zip(
-        loads.azimuth,
+        np.degrees(loads.azimuth),
         loads.flap_root_moment,
         loads.lag_root_moment,
         loads.interblade_force,

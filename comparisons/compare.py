@@ -288,7 +288,12 @@ def flight_inputs(trim):
     return FlightInputs(c.collective, c.cos_cyclic, c.sin_cyclic, free, inflow)
 
 
-def compare_loads(params: RotorBodyParameters, steps: int = 24, multibody_steps: int = 192):
+def compare_loads(
+    params: RotorBodyParameters,
+    steps: int = 24,
+    multibody_steps: int = 192,
+    ordering: str = "exact",
+):
     """Loads of the trimmed rotor (propulsive trim, flight, exact ordering) in both models:
     root flap and lag moments of blade 1 and the force of element 1 over a revolution.
 
@@ -297,7 +302,9 @@ def compare_loads(params: RotorBodyParameters, steps: int = 24, multibody_steps:
     compared at the trim's azimuths. A case per load: its measure in each model (the
     peak-to-peak; the magnitude of the mean where the load is steady, as in hover) and the
     largest difference over azimuth against 3 % of the analytic measure.
-    Returns ``(cases, analytic RotorLoads, multibody FlightResponse)``.
+    ``ordering``: the analytic trim's (the multibody model is exact; "eps2" shows what the
+    paper's ordering changes). Returns ``(cases, analytic RotorLoads, multibody
+    FlightResponse)``.
     """
     from analytic.loads import root_loads
     from analytic.trim import propulsive_trim
@@ -305,7 +312,7 @@ def compare_loads(params: RotorBodyParameters, steps: int = 24, multibody_steps:
 
     if multibody_steps % steps:
         raise ValueError(f"multibody_steps={multibody_steps} must be a multiple of steps={steps}")
-    trim = propulsive_trim(params, "air", steps=steps, ordering="exact")
+    trim = propulsive_trim(params, "air", steps=steps, ordering=ordering)
     analytic = root_loads(trim)
     nb = params.n_blades
     response = simulate_flight(
@@ -340,20 +347,22 @@ def compare_loads(params: RotorBodyParameters, steps: int = 24, multibody_steps:
     return cases, analytic, response
 
 
-def _hover_trim(params: RotorBodyParameters, condition: str):
+def _hover_trim(params: RotorBodyParameters, condition: str, ordering: str = "exact"):
     from analytic.aeroelastic_system import aeroelastic_system
     from analytic.trim import hover_trim
 
-    system = aeroelastic_system(params, condition, ordering="exact", inflow="uniform")
+    system = aeroelastic_system(params, condition, ordering=ordering, inflow="uniform")
     return system, hover_trim(system)
 
 
-def analytic_hover_modes(params: RotorBodyParameters, condition: str = "ground"):
-    """The analytic model's modes about its hover trim (exact ordering, the momentum inflow
-    held in the perturbation), for :func:`compare_hover_modes`."""
+def analytic_hover_modes(
+    params: RotorBodyParameters, condition: str = "ground", ordering: str = "exact"
+):
+    """The analytic model's modes about its hover trim (exact ordering by default, the
+    momentum inflow held in the perturbation), for :func:`compare_hover_modes`."""
     from analytic.aeroelastic_modes import hover_modes
 
-    system, trim = _hover_trim(params, condition)
+    system, trim = _hover_trim(params, condition, ordering)
     return hover_modes(system, trim)
 
 
@@ -384,11 +393,15 @@ def multibody_hover_modes(
 
 
 def compare_hover_modes(
-    params: RotorBodyParameters, condition: str = "ground", scales: Scales = DEFAULT_SCALES
+    params: RotorBodyParameters,
+    condition: str = "ground",
+    scales: Scales = DEFAULT_SCALES,
+    ordering: str = "exact",
 ):
     """Modes about the hover trim with aerodynamics in both models (ground resonance with
     thrust): :func:`analytic_hover_modes` against :func:`multibody_hover_modes`, paired as in
-    :func:`compare_modes`. Returns ``(cases, analytic ModeSet, multibody ModeSet)``."""
-    analytic = analytic_hover_modes(params, condition)
+    :func:`compare_modes`; ``ordering`` the analytic side's (the multibody modes are about
+    the exact trim). Returns ``(cases, analytic ModeSet, multibody ModeSet)``."""
+    analytic = analytic_hover_modes(params, condition, ordering)
     multibody = multibody_hover_modes(params, condition, scales)
     return _paired_cases(analytic, multibody), analytic, multibody

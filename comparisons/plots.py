@@ -5,6 +5,29 @@ from __future__ import annotations
 import numpy as np
 
 
+def check_figure_path(path: str) -> None:
+    """Refuse a figure path before any work: its folder must exist and be writable, and its
+    suffix a format matplotlib writes (ValueError naming the valid ones)."""
+    import os
+    from pathlib import Path
+
+    from matplotlib.figure import Figure
+
+    target = Path(path)
+    formats = sorted(Figure().canvas.get_supported_filetypes())
+    suffix = target.suffix.lower().lstrip(".")
+    if suffix not in formats:
+        raise ValueError(
+            f"--plot {path}: the suffix {'.' + suffix if suffix else '(none)'} is not a figure "
+            f"format: valid are {', '.join('.' + f for f in formats)}"
+        )
+    folder = target.parent if str(target.parent) else Path(".")
+    if not folder.is_dir():
+        raise ValueError(f"--plot {path}: the folder {folder} does not exist")
+    if not os.access(folder, os.W_OK):
+        raise ValueError(f"--plot {path}: the folder {folder} is not writable")
+
+
 def plot_loads(loads, path: str, params=None):
     """Flap and lag root moments and the interblade force vs azimuth (one revolution)."""
     import matplotlib

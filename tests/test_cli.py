@@ -49,7 +49,7 @@ def test_modes_config_file(tmp_path, capsys):
         (["modes", "--set", "lock_number=0", "--set", "n_blades=1"], "n_blades"),
         (["modes", "--set", "lock_number=0", "--set", "omega_h=1"], "omega_h"),
         (["modes", "--set", "lock_number=0", "--set", "lag_frequency=nan"], "lag_frequency"),
-        (["modes", "--set", "lock_number"], "name=value"),
+        (["modes", "--set", "lock_number"], "has no value"),
         (["modes", "--condition", "sky"], "condition"),
         (["modes", "--config", "/nonexistent.toml"], "nonexistent"),
         (["modes", "--set", "lock_number=0", "--set", "n_blades=2", "--method", "mbc"], "Floquet"),
@@ -126,7 +126,10 @@ def test_forward_flight_trim_and_loads(tmp_path, capsys):
     assert loads["azimuth"][0] == 0.0 and loads["azimuth"][-1] < 2 * 3.141593
     assert figure.stat().st_size > 10_000
     assert main(["loads", "--set", "advance_ratio=0.2", "--csv"]) == 0
-    assert capsys.readouterr().out.startswith("azimuth,flap_root_moment")
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0].startswith("azimuth_deg,flap_root_moment_per_Ib_Omega2")  # units stated
+    azimuth = [float(line.split(",")[0]) for line in lines[1:]]
+    assert azimuth[1] - azimuth[0] == pytest.approx(360.0 / len(azimuth))  # deg, as the table
 
 
 def test_every_option_of_every_command_has_help_text():

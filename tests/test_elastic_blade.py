@@ -374,3 +374,100 @@ def test_clamped_blade_root_moments_are_the_converged_bending_moments():
         assert loads.flap_root_moment.mean() > 0  # lift bends the blade up at the root
     print(f"root lag moment, curvature method vs force summation (relative): {gaps}")
     assert gaps[1] < 0.5 * gaps[0]
+
+
+def _beam_elements(elements: int = 40, mass: float = 3.0):
+    """The exact uniform rotating beam's reference: Hermite cubic finite elements on [0, 1],
+    clamped at the root (independent of the Ritz polynomials). Bending B (EI* = 1), tension G
+    (T* = m* (1 - x^2) / 2 per Omega^2) and mass M, the root's two freedoms removed."""
+    n = 2 * (elements + 1)
+    bending, tension, inertia = (np.zeros((n, n)) for _ in range(3))
+    nodes, weights = np.polynomial.legendre.leggauss(6)
+    h = 1.0 / elements
+    for e in range(elements):
+        for xi, w in zip((nodes + 1.0) / 2.0, weights / 2.0, strict=True):
+            x = (e + xi) * h
+            shape = [1 - 3 * xi**2 + 2 * xi**3, h * (xi - 2 * xi**2 + xi**3)]
+            shape += [3 * xi**2 - 2 * xi**3, h * (xi**3 - xi**2)]
+            slope = np.array([6 * xi**2 - 6 * xi, h * (1 - 4 * xi + 3 * xi**2)] + [
+                6 * xi - 6 * xi**2, h * (3 * xi**2 - 2 * xi)]) / h
+            curve = np.array([12 * xi - 6, h * (6 * xi - 4), 6 - 12 * xi, h * (6 * xi - 2)]) / h**2
+            block = slice(2 * e, 2 * e + 4)
+            bending[block, block] += w * h * np.outer(curve, curve)
+            tension[block, block] += w * h * mass * (1 - x * x) / 2 * np.outer(slope, slope)
+            inertia[block, block] += w * h * mass * np.outer(shape, shape)
+    keep = slice(2, n)
+    return bending[keep, keep], tension[keep, keep], inertia[keep, keep]
+
+
+def test_the_finite_element_beam_reference_meets_the_closed_forms():
+    bending, tension, inertia = _beam_elements()
+    # nonrotating cantilever: (beta_n L)^2 sqrt(EI / m L^4), beta L = 1.8751, 4.6941 (Euler)
+    nu = np.sqrt(eigh(bending, inertia, eigvals_only=True)[:2])
+    expected = np.array([CANTILEVER_ROOT, 4.6940911330]) ** 2 / math.sqrt(3.0)
+    # 40 elements: the discretisation error (from above, as h^4) is 1e-9 and 1.3e-7
+    assert nu[0] == pytest.approx(expected[0], rel=1e-8)
+    assert nu[1] == pytest.approx(expected[1], rel=1e-6) and nu[1] > expected[1]
+    # Southwell's flap coefficient of the first mode (Bramwell 2001; Wright et al. 1982)
+    _, shapes = eigh(bending, inertia)
+    mode = shapes[:, 0]
+    southwell = mode @ tension @ mode / (mode @ inertia @ mode)
+    assert southwell == pytest.approx(SOUTHWELL_FLAP, rel=1e-3)
+
+
+def _documented_lag_errors():
+    """The table of docs/blade-models.md: (lag_frequency, model) -> {speed: error %}."""
+    from pathlib import Path
+
+    page = (Path(__file__).resolve().parents[1] / "docs" / "blade-models.md").read_text()
+    header = "| lag_frequency | model |"
+    lines = page[page.index(header) :].splitlines()
+    speeds = [float(c) for c in lines[0].strip("|").split("|")[2:]]
+    table = {}
+    for line in lines[2:]:
+        if not line.startswith("|"):
+            break
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        values = [float(c.rstrip(" %")) for c in cells[2:]]
+        table[(float(cells[0]), cells[1].strip("`"))] = dict(zip(speeds, values, strict=True))
+    return table
+
+
+def test_elastic_blade_accuracy_away_from_nominal_speed_is_as_documented():
+    # docs/blade-models.md: the Ritz blade's first lag frequency against the exact rotating
+    # beam, both calibrated to the same nominal frequency (the Ritz numbers are those of the
+    # generated code: test_generated_equations_equal_the_ritz_model_and_give_southwell)
+    from scipy.optimize import brentq
+
+    bending, tension, inertia = _beam_elements()
+
+    def exact(stiffness, speed):
+        k = stiffness * bending + speed**2 * (tension - inertia)
+        return math.sqrt(eigh(k, inertia, eigvals_only=True, subset_by_index=[0, 0])[0])
+
+    table = _documented_lag_errors()
+    assert len(table) == 8
+    for (lag, model), row in table.items():
+        modes = {"elastic": 2, "elastic-4": 4}[model]
+        beam = math.exp(brentq(lambda s, f=lag: exact(math.exp(s), 1.0) - f, -12, 6, xtol=1e-14))
+        ei = calibration(modes, 0.0, 1.15, lag, UNIFORM)[1]
+        ritz = ritz_matrices(modes, 0.0, UNIFORM)
+        for speed, stated in row.items():
+            k = ei * ritz.lag_bending + speed**2 * (ritz.tension - ritz.mass)
+            nu = math.sqrt(eigh(k, ritz.mass, eigvals_only=True)[0])
+            error = 100.0 * (nu - exact(beam, speed)) / exact(beam, speed)
+            assert error == pytest.approx(stated, abs=0.006), (lag, model, speed)
+    # the generated code of the default blade gives the same lag frequency off nominal
+    from analytic.stability import in_vacuo_modes
+
+    p = RotorBodyParameters(
+        blade_model="elastic", flap_frequency=1.15, lag_frequency=0.45, lock_number=0.0,
+        rotor_speed=1.5,
+    )
+    ei = calibration(2, 0.0, 1.15, 0.45, UNIFORM)[1]
+    ritz = ritz_matrices(2, 0.0, UNIFORM)
+    k = ei * ritz.lag_bending + 1.5**2 * (ritz.tension - ritz.mass)
+    expected = math.sqrt(eigh(k, ritz.mass, eigvals_only=True)[0])
+    assert in_vacuo_modes(p, "clamped")["lag collective"].frequency == pytest.approx(
+        expected, rel=1e-9
+    )

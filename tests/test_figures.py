@@ -4,6 +4,9 @@ hammond1974: Hammond, JAHS 19(4), 1974 (see tests/test_ground_resonance.py): sta
 four lag dampers, an instability band with one inoperative, found by Floquet analysis.
 """
 
+import re
+from pathlib import Path
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -24,8 +27,22 @@ def test_hammond_section_data_plot_and_claim():
     # one contiguous band
     steps = np.diff(np.flatnonzero(hammond1974.least_stable(ds, "inoperative") > 0.0))
     assert np.all(steps == 1)
-    # docs/stability.md: about 22.5 to 31.9 rad/s on this 57-point grid
-    assert 21.0 < band.min() < 24.0 and 30.5 < band.max() < 33.0
+    # the band edges by root finding lie between the grid's last stable and first unstable
+    # points, and do not depend on the bracketing grid
+    low, high = hammond1974.instability_band()
+    assert speeds[speeds < band.min()].max() < low < band.min()
+    assert band.max() < high < speeds[speeds > band.max()].min()
+    finer = hammond1974.instability_band(np.arange(5.0, 40.01, 1.25))
+    np.testing.assert_allclose(finer, [low, high], atol=1e-5)
+    inoperative = hammond1974.hammond1974().with_overrides(["blade[1].lag_damper=0"])
+    for edge in (low, high):  # the margin changes sign across each edge
+        before = hammond1974.coupled_margin(inoperative, edge - 1e-3)
+        after = hammond1974.coupled_margin(inoperative, edge + 1e-3)
+        assert before * after < 0.0
+    # docs/stability.md states these edges to 0.01 rad/s
+    text = (Path(__file__).resolve().parents[1] / "docs" / "stability.md").read_text()
+    stated = re.search(r"appears from\s+([\d.]+) to ([\d.]+) rad/s", text)
+    assert stated and (float(stated[1]), float(stated[2])) == (round(low, 2), round(high, 2))
     fig = hammond1974.plot(ds)
     assert len(fig.axes) == 2
     (claim,) = hammond1974.claims(ds)

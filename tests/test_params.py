@@ -138,8 +138,10 @@ def test_overrides_and_their_errors():
     assert p.interblade_stiffness == 0.4 and p.n_blades == 4 and isinstance(p.n_blades, int)
     with pytest.raises(ParameterError, match="n_blades"):
         RotorBodyParameters().with_overrides(["n_blades=four"])
-    with pytest.raises(ParameterError, match="name=value"):
+    with pytest.raises(ValueError, match="has no value: give NAME=VALUE"):
         RotorBodyParameters().with_overrides(["n_blades"])
+    with pytest.raises(ValueError, match="integer k"):
+        RotorBodyParameters().with_overrides(["blade[1.5].lag_frequency=0.3"])
 
 
 def test_toml(tmp_path):

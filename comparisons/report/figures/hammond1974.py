@@ -24,6 +24,7 @@ import xarray as xr
 from analytic.params import RotorBodyParameters
 from analytic.presets import hammond1974
 from analytic.stability import in_vacuo_modes
+from analytic.stability_map import stability_boundaries
 from analytic.tracking import track
 from comparisons.report.claims import Claim
 
@@ -66,6 +67,22 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
             "units": "rotor speed rad/s; real part of the exponent 1/s (nominal speed 1 rad/s)",
         },
     )
+
+
+def coupled_margin(params: RotorBodyParameters, rotor_speed: float) -> float:
+    """The largest real part (1/s) of the lag and hub modes at one rotor speed (rad/s): the
+    flap modes, uncoupled and undamped in vacuo, sit at 0 and are left out."""
+    modes = in_vacuo_modes(params.replace(rotor_speed=float(rotor_speed)), "hub")
+    return max(m.real for m in modes.modes if m.label.startswith(("lag", "hub")))
+
+
+def instability_band(grid: np.ndarray | None = None) -> np.ndarray:
+    """The edges (rad/s) of the one-damper-inoperative instability, bracketed on ``grid``
+    (default 5 to 40 rad/s by 2.5) and found by root finding
+    (:func:`analytic.stability_map.stability_boundaries`, to 1e-6 rad/s)."""
+    inoperative = hammond1974().with_overrides(["blade[1].lag_damper=0"])
+    grid = np.arange(5.0, 40.01, 2.5) if grid is None else grid
+    return stability_boundaries(lambda w: coupled_margin(inoperative, w), grid)
 
 
 def least_stable(ds: xr.Dataset, case: str) -> np.ndarray:
