@@ -11,6 +11,20 @@ frequency w on harmonic n is progressive if ``w > n Omega_R`` and regressive oth
 rotating frequency nu = |w - n Omega_R|, regressive at |n Omega_R - nu|, progressive at
 n Omega_R + nu). Each label then goes to one eigenvalue pair by a maximum-content
 assignment (:func:`assign`).
+
+Labels are unique in every mode set. A coordinate whose motion is overdamped has two real
+exponents: the less stable takes the coordinate's label, the other the same label with
+``(overdamped)``. Each Peters-He inflow state has its own label (:func:`inflow_labels`):
+``inflow collective`` for the uniform (0, 1) state, ``inflow longitudinal`` and ``inflow
+lateral`` for the (1, 2) cosine and sine states (the fore-aft and side-to-side gradients,
+lambda_1c and lambda_1s), a number for the higher radial states (``inflow collective 2``).
+
+The rule, and where a label is not the dominant content: the assignment maximises the total
+content over one-to-one pairings, so a mode's label is its dominant content except where two
+modes share one dominant content (a coalescence, or a strong coupling such as the flap
+regressive mode with the inflow): then one of them gets the label and the other the best
+remaining one. :attr:`analytic.modes.Mode.dominant` is the largest content, and
+``Mode.label_agrees`` says whether the label is it; the JSON carries both.
 """
 
 from __future__ import annotations
@@ -25,7 +39,34 @@ from analytic import mbc
 BODY_LABELS = {"pitch": "body pitch", "roll": "body roll", "x": "hub x", "y": "hub y"}
 # a body coordinate (analytic.system.BODY_COORDINATES) -> its multiblade family
 BODY_FAMILIES = {"alpha_p": "pitch", "alpha_r": "roll", "x_h": "x", "y_h": "y"}
-INFLOW_LABEL = "inflow"
+INFLOW_LABEL = "inflow"  # the family of the inflow states
+OVERDAMPED = " (overdamped)"  # the second real exponent of an overdamped coordinate
+SECOND = " (2)"  # a second oscillating exponent of one coordinate (Floquet, dissimilar blades)
+
+
+def inflow_labels(count: int) -> list[str]:
+    """The labels of ``count`` Peters-He states in their order (cosine states, then sine, each
+    (m, n) m-major, :func:`analytic.inflow.states`); see the module docstring."""
+    from analytic.inflow import states
+
+    power = 1
+    while len(states(power, "cos")) + len(states(power, "sin")) < count:
+        power += 1
+    ordered = [(m, n, "cos") for m, n in states(power, "cos")]
+    ordered += [(m, n, "sin") for m, n in states(power, "sin")]
+    if len(ordered) != count:
+        raise ValueError(f"{count} inflow states: valid is a Peters-He truncation's count")
+    names = []
+    for m, n, kind in ordered:
+        if m == 0:
+            base = "inflow collective"
+        elif m == 1:
+            base = "inflow longitudinal" if kind == "cos" else "inflow lateral"
+        else:
+            base = f"inflow cyclic{m} {kind}"
+        radial = (n - m + 1) // 2  # 1 for the lowest radial state of the harmonic
+        names.append(base if radial == 1 else f"{base} {radial}")
+    return names
 
 
 def mode_labels(n_blades: int, blade_kinds: Sequence[str], body: Sequence[str]) -> list[str]:
@@ -62,14 +103,15 @@ def layout(
     body_coordinates : sequence of str
         The condition's body coordinates (``analytic.system.BODY_COORDINATES``).
     inflow : int
-        Number of inflow states after the structure's, labelled ``inflow``.
+        Number of inflow states after the structure's, one label each (:func:`inflow_labels`).
     """
     body = tuple(BODY_FAMILIES[name] for name in body_coordinates)
     coords = mbc.coordinates(n_blades, tuple(blade_kinds), body)
     labels = mode_labels(n_blades, tuple(blade_kinds), body)
     if inflow:
-        coords += [mbc.MultibladeCoordinate(INFLOW_LABEL, INFLOW_LABEL)] * inflow
-        labels.append(INFLOW_LABEL)
+        names = inflow_labels(inflow)
+        coords += [mbc.MultibladeCoordinate(name, INFLOW_LABEL) for name in names]
+        labels += names
     return coords, labels
 
 
@@ -89,7 +131,7 @@ def content(shape, value, coords, weights, labels, rotor_speed, normalize=True) 
         elif c.kind == "body":
             share[labels.index(BODY_LABELS[c.family])] += energy[i]
         elif c.kind == INFLOW_LABEL:
-            share[labels.index(INFLOW_LABEL)] += energy[i]
+            share[labels.index(c.family)] += energy[i]
         elif c.kind == "cos":
             a, b = shape[i], shape[i + 1]  # the sin partner follows its cos
             pair = energy[i] + energy[i + 1]
@@ -107,8 +149,13 @@ def content(shape, value, coords, weights, labels, rotor_speed, normalize=True) 
     return share / total if normalize and total > 0 else share
 
 
-def assign(content: np.ndarray, labels: list[str], real: np.ndarray) -> list[str]:
-    """One label per eigenvalue pair, maximising the total content (Hungarian algorithm).
+def assign(
+    content: np.ndarray, labels: list[str], real: np.ndarray, real_solutions=None
+) -> list[str]:
+    """One label per eigenvalue pair, maximising the total content (Hungarian algorithm),
+    unique. Where there are more exponents than labels (an overdamped coordinate has two real
+    ones), the exponents left over are assigned again, by content, to the labels' twins:
+    ``LABEL (overdamped)`` for a real exponent (``real_solutions``), ``LABEL (2)`` otherwise.
 
     An undamped coalescence (flutter) gives two eigenvalues with the same frequency, opposite
     real parts and identical content, which no content measure can tell apart; a damped one
@@ -118,9 +165,16 @@ def assign(content: np.ndarray, labels: list[str], real: np.ndarray) -> list[str
     """
     order = np.argsort(-real, kind="stable")  # ties resolve toward the least stable first
     rows, cols = linear_sum_assignment(-content[order])
-    out = [labels[int(np.argmax(content[j]))] for j in range(content.shape[0])]
+    out = [""] * content.shape[0]
     for r, c in zip(rows, cols, strict=True):
         out[order[r]] = labels[c]
+    left = np.array([j for j in order if not out[j]], dtype=int)
+    if left.size:  # more exponents than coordinates: overdamped ones, each a label's twin
+        single = np.zeros(content.shape[0], bool) if real_solutions is None else real_solutions
+        rows, cols = linear_sum_assignment(-content[left])
+        for r, c in zip(rows, cols, strict=True):
+            j = left[r]
+            out[j] = labels[c] + (OVERDAMPED if single[j] else SECOND)
     # Two eigenvalues dominated by the same rotor label (a coalescence: undamped, with
     # identical content, or damped, with the rotor content largest in both): the rotor label
     # goes to the less stable one, as the paper reports ground resonance.
@@ -130,9 +184,9 @@ def assign(content: np.ndarray, labels: list[str], real: np.ndarray) -> list[str
         for j in range(len(out)):
             if not (is_body[i] and not is_body[j]) or real[i] <= real[j] + margin:
                 continue
-            twins = np.abs(content[i] - content[j]).max() < 1e-6
+            identical = np.abs(content[i] - content[j]).max() < 1e-6
             shared = labels[int(np.argmax(content[i]))] == out[j]
-            if twins or shared:
+            if identical or shared:
                 out[i], out[j] = out[j], out[i]
                 is_body[i], is_body[j] = is_body[j], is_body[i]
     return out

@@ -76,6 +76,18 @@ class Mode:
     shape: np.ndarray = field(repr=False)
     real_solution: bool = False
 
+    @property
+    def dominant(self) -> str:
+        """The label of the largest content (the label itself except where two modes share
+        one dominant content: :mod:`analytic.labels`)."""
+        return max(self.content, key=self.content.get) if self.content else self.label
+
+    @property
+    def label_agrees(self) -> bool:
+        """The label is the dominant content's (a twin, ``(overdamped)`` or ``(2)``, counts as
+        its label)."""
+        return self.label.removesuffix(" (overdamped)").removesuffix(" (2)") == self.dominant
+
     def to_dict(self) -> dict:
         return {
             "label": self.label,
@@ -83,6 +95,8 @@ class Mode:
             "real": self.real,
             "damping_ratio": self.damping_ratio,
             "content": dict(self.content),
+            "dominant": self.dominant,
+            "label_agrees": self.label_agrees,
         }
 
 
@@ -96,6 +110,12 @@ class ModeSet:
     coordinates: tuple[mbc.MultibladeCoordinate, ...] = field(repr=False)
     method: str = "mbc"
     weights: np.ndarray | None = field(default=None, repr=False)  # energy weight per coordinate
+
+    def __post_init__(self) -> None:
+        seen = [mode.label for mode in self.modes]
+        repeated = sorted({label for label in seen if seen.count(label) > 1})
+        if repeated:  # the labeller's contract (analytic.labels): one mode per label
+            raise ValueError(f"labels given to more than one mode: {', '.join(repeated)}")
 
     def __getitem__(self, label: str) -> Mode:
         for mode in self.modes:
@@ -363,9 +383,12 @@ def labelled_modes(
     """
     if real_solutions is None:
         real_solutions = np.abs(values.imag) <= 1e-10 * np.maximum(1.0, np.abs(values))
-    label_of = labelling.assign(content, labels, values.real)
+    label_of = labelling.assign(content, labels, values.real, real_solutions)
     modes = []
-    for j in np.argsort([labels.index(label_of[j]) for j in range(values.size)], kind="stable"):
+    rank = {label: k for k, label in enumerate(labels)}
+    for twin in (labelling.OVERDAMPED, labelling.SECOND):
+        rank.update({label + twin: k + 0.5 for k, label in enumerate(labels)})
+    for j in np.argsort([rank[label_of[j]] for j in range(values.size)], kind="stable"):
         s = complex(values[j])
         s = complex(s.real, abs(s.imag))
         modes.append(

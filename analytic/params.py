@@ -151,7 +151,11 @@ FIELD_SPECS: dict[str, FieldSpec] = {
     "lift_slope": FieldSpec("a", "sectional lift-curve slope, per rad", "> 0", 0.0, low_open=True),
     "drag_coefficient": FieldSpec("C_d0", "sectional profile drag coefficient", ">= 0", 0.0),
     "blade_loading": FieldSpec(
-        "C_T/sigma", "thrust coefficient over solidity", "> 0", 0.0, low_open=True
+        "C_T/sigma",
+        "thrust coefficient over solidity at the actual rotor speed",
+        "> 0",
+        0.0,
+        low_open=True,
     ),
     "advance_ratio": FieldSpec(
         "mu", "advance ratio V / (Omega R)", "0 <= mu < 1", 0.0, 1.0, high_open=True
@@ -487,6 +491,14 @@ class RotorBodyParameters:
         _check_index("element", k, self.n_elements)
         own = {n: v for i, n, v in self.element_overrides if i == k}
         return dataclasses.replace(self, blade_overrides=(), element_overrides=(), **own)
+
+    @property
+    def thrust_target(self) -> float:
+        """The trims' thrust in nominal units, T / (rho pi R^2 (Omega R)^2) = C_T Omega_R^2 with
+        C_T = ``blade_loading * solidity`` at the actual rotor speed (CONVENTIONS.md: a
+        rotor-speed sweep at fixed C_T changes the thrust as Omega_R^2, as the paper's Figs.
+        5-7 hold C_T = 0.008 at every speed)."""
+        return self.blade_loading * self.solidity * self.rotor_speed**2
 
     @property
     def is_isotropic(self) -> bool:

@@ -48,7 +48,9 @@ from analytic.trim_state import Trim, TrimError, TrimSettings
 def hover_trim(
     system: AeroelasticSystem, thrust_coefficient: float | None = None, tol: float = 1e-12
 ) -> Trim:
-    """The hover equilibrium of ``system`` at C_T (default ``blade_loading * solidity``).
+    """The hover equilibrium of ``system`` at the thrust ``thrust_coefficient`` in nominal
+    units (default ``params.thrust_target``: C_T = blade_loading * solidity at the actual
+    rotor speed, times Omega_R^2).
 
     Unknowns: the blades' constant flap and lag angles (equal on every blade), the body
     angles (ground contact), the collective and the uniform Peters-He state; the other
@@ -68,7 +70,7 @@ def hover_trim(
             "dissimilar rotor is analysed in vacuo (lock_number=0, by MBC or Floquet); its "
             "trim with thrust is not implemented"
         )
-    target = p.blade_loading * p.solidity if thrust_coefficient is None else thrust_coefficient
+    target = p.thrust_target if thrust_coefficient is None else thrust_coefficient
     problem = _HoverProblem(system, target)
     try:
         with np.errstate(all="ignore"):  # a diverging iterate is caught as _Diverged
@@ -357,7 +359,7 @@ def _problem(params, condition, steps, span_points, inflow, ordering, blade_mode
     if not params.is_isotropic:
         raise ValueError("a propulsive trim needs an isotropic rotor (no overrides)")
     system = aeroelastic_system(params, condition, blade_model, ordering, span_points, inflow)
-    target = params.blade_loading * params.solidity
+    target = params.thrust_target  # C_T at the actual rotor speed, in nominal units
     if steps is None:
         steps = stable_steps(system.structure)
     elif steps < (need := _stability_steps(system.structure)):

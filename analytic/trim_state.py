@@ -106,7 +106,8 @@ class Trim:
     inflow_states : ndarray, (N, S)
         Peters-He states (cosine then sine), none for uniform inflow.
     thrust_coefficient : float
-        C_T (the trim target).
+        The trim target T / (rho pi R^2 (Omega R)^2) in nominal units: C_T Omega_R^2 with C_T
+        at the actual rotor speed (``RotorBodyParameters.thrust_target``).
     uniform_inflow : float
         The momentum inflow lambda_m = C_T / (2 V_T) of the wake's mass flow.
     force : ndarray, (3,)

@@ -50,7 +50,13 @@ CONDITION_HELP = (
 
 
 def _parser() -> argparse.ArgumentParser:
-    parser = _OneLineParser(prog="rotorbody", description=__doc__.splitlines()[0])
+    parser = _OneLineParser(
+        prog="rotorbody",
+        description="Aeromechanics of rotor-body systems with interconnected blades: modes, "
+        "trims and loads of the analytic model, the Exudyn model beside it (compare), and the "
+        "paper's figures and claims (report). Exit status: 0 done, 1 compare out of "
+        "tolerance, 2 bad input, 3 not converged (docs/reliability.md).",
+    )
     parser.add_argument(
         "--version", action="version", version=f"rotorbody {__version__}", help="print the version"
     )
@@ -171,10 +177,10 @@ def _compare_parser(commands) -> None:
         help="cross-model verification: the analytic model against the Exudyn model",
         description="In vacuo about the steady rotating state: each mode's frequency and real "
         "part (per rev) from the analytic model and from the Exudyn multibody model, their "
-        "difference and the tolerance (frequency 0.1 %%, real part 1e-4); multiblade "
+        "difference and the tolerance (frequency 0.1 %, real part 1e-4); multiblade "
         "coordinates for isotropic rotors, Floquet analysis otherwise. With --condition air "
         "and lock_number > 0 also the loads of the propulsive trim (root flap and lag "
-        "moments, interblade force; 3 %% of the peak-to-peak); clamped or ground with "
+        "moments, interblade force; 3 % of the peak-to-peak); clamped or ground with "
         "lock_number > 0 in hover also the modes about the hover trim with aerodynamics. "
         "Exit status 1 if a case is out of tolerance.",
     )

@@ -107,7 +107,8 @@ def test_modes_and_trim_with_aerodynamics(capsys):
     assert main(["modes", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
     labels = [m["label"] for m in data["modes"]]
-    assert "inflow" in labels and "lag regressive" in labels
+    assert "inflow collective" in labels and "lag regressive" in labels
+    assert len(set(labels)) == len(labels)  # one mode per label
     lag = next(m for m in data["modes"] if m["label"] == "lag regressive")
     assert lag["real"] > 0  # the paper: unstable at omega_h = 0 with thrust
     assert main(["trim"]) == 0 and "hover trim" in capsys.readouterr().out

@@ -166,6 +166,7 @@ def test_mode_set_json_shape():
     assert d["parameters"]["n_blades"] == 3
     assert len(d["modes"]) == 8
     for m in d["modes"]:
-        assert set(m) == {"label", "frequency", "real", "damping_ratio", "content"}
+        keys = {"label", "frequency", "real", "damping_ratio", "content", "dominant"}
+        assert set(m) == keys | {"label_agrees"}
         assert m["frequency"] >= 0
         assert sum(m["content"].values()) == pytest.approx(1.0)

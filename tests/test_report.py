@@ -50,6 +50,15 @@ def test_quick_report_writes_every_figure_and_the_claims(report):
     assert manifest["packages"]["exudyn"] != "not installed" and manifest["git_commit"]
 
 
+def test_every_variable_and_coordinate_describes_itself(report):
+    # CF conventions: long_name and units on every name of every dataset (issue 16)
+    for name in registry():
+        ds = xr.load_dataset(report / "data" / f"{name}.nc", engine="scipy")
+        for key in (*ds.data_vars, *ds.coords):
+            attrs = ds[key].attrs
+            assert attrs.get("long_name") and attrs.get("units"), (name, key)
+
+
 def test_claim_verdicts_are_pinned(report):
     # scikit-fem pins its examples' numbers; we pin every claim row's verdict (the file says
     # why): a claim flipping from reproduced, or a row lost, fails here
@@ -102,6 +111,31 @@ def test_parallel_map_keeps_order_and_checks_the_worker_count(monkeypatch):
     monkeypatch.setenv("ROTORBODY_WORKERS", "0")
     with pytest.raises(ValueError, match="ROTORBODY_WORKERS"):
         parallel_map(operator.add, pairs)
+
+
+def test_progress_reports_every_tenth_off_a_terminal_and_redraws_on_one():
+    import io
+
+    from comparisons.report.figures._parallel import Progress
+
+    log = io.StringIO()  # not a terminal: one line per further tenth
+    progress = Progress(20, "sweep", log)
+    for _ in range(20):
+        progress.step()
+    lines = log.getvalue().splitlines()
+    assert len(lines) == 10 and lines[-1].startswith("  sweep [") and "20/20 points" in lines[-1]
+
+    class Terminal(io.StringIO):
+        def isatty(self):
+            return True
+
+    screen = Terminal()
+    progress = Progress(3, "sweep", screen)
+    for _ in range(3):
+        progress.step()
+    drawn = screen.getvalue()  # redrawn in place, one newline at the end
+    assert drawn.startswith("\r") and drawn.endswith("\n") and drawn.count("\n") == 1
+    assert "3/3 points" in drawn.rsplit("\r", 1)[-1]
 
 
 def test_report_with_another_blade_model(tmp_path):

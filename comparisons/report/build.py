@@ -43,6 +43,7 @@ import xarray as xr
 
 from analytic.params import RotorBodyParameters
 from comparisons.report.figures import registry
+from comparisons.report.figures._describe import describe
 from comparisons.report.figures._parallel import dask_session
 
 PACKAGES = ("rotorbody", "numpy", "scipy", "sympy", "exudyn", "xarray", "matplotlib")
@@ -131,7 +132,7 @@ def _dataset(
     cached = None if force else _cached(path, key, say)
     if cached is not None:
         return cached, True
-    ds = module.compute(base, quick=quick)
+    ds = describe(module.compute(base, quick=quick), getattr(module, "DESCRIPTIONS", {}))
     ds.attrs["cache_key"] = key
     ds.attrs["figure"] = module.NAME
     ds.attrs["quick"] = int(quick)

@@ -17,6 +17,8 @@ import contextlib
 import contextvars
 import logging
 import os
+import sys
+import time
 from collections.abc import Callable, Iterable, Iterator, Sequence
 
 
@@ -93,26 +95,74 @@ def _default_client():
         return None
 
 
-def parallel_map(function: Callable, arguments: Iterable[Sequence]) -> list:
-    """``[function(*a) for a in arguments]``, in order, computed on the Dask workers."""
+class Progress:
+    """Points done of a total on stderr: a bar redrawn in place on a terminal (at most four
+    times a second), otherwise a line at every further tenth, with the rate and the time left.
+    """
+
+    def __init__(self, total: int, what: str, stream=None) -> None:
+        self.total, self.what, self.done = total, what, 0
+        self.stream = stream or sys.stderr
+        self.start = self.shown = time.monotonic()
+        self.tty = bool(getattr(self.stream, "isatty", lambda: False)())
+        self.tenth = 0
+
+    def step(self) -> None:
+        self.done += 1
+        now = time.monotonic()
+        tenth = 10 * self.done // self.total
+        if self.tty and (now - self.shown > 0.25 or self.done == self.total):
+            self.stream.write("\r" + self.line(now))
+            if self.done == self.total:
+                self.stream.write("\n")
+        elif not self.tty and tenth > self.tenth:
+            self.stream.write(self.line(now) + "\n")
+        else:
+            return
+        self.tenth, self.shown = tenth, now
+        self.stream.flush()
+
+    def line(self, now: float) -> str:
+        elapsed = max(now - self.start, 1e-9)
+        rate = self.done / elapsed
+        left = (self.total - self.done) / rate if rate > 0 else float("inf")
+        filled = 24 * self.done // self.total
+        return (
+            f"  {self.what} [{'#' * filled}{'.' * (24 - filled)}] {self.done}/{self.total} "
+            f"points, {rate:.1f}/s, {left:.0f} s left"
+        )
+
+
+def parallel_map(function: Callable, arguments: Iterable[Sequence], what: str = "") -> list:
+    """``[function(*a) for a in arguments]``, in order, computed on the Dask workers, with a
+    :class:`Progress` line on stderr for more than one point (``what`` names the work)."""
     arguments = list(arguments)
     count = min(workers(), len(arguments))
+    progress = Progress(len(arguments), what or getattr(function, "__name__", "points"))
     if count <= 1:
-        return [function(*a) for a in arguments]
+        out = []
+        for a in arguments:
+            out.append(function(*a))
+            progress.step()
+        return out
     client = _default_client()
     if client is not None:
-        return _gather(client, function, arguments)
+        return _gather(client, function, arguments, progress)
     session = _SESSION.get()
     if session is not None:
-        return _gather(session.client(workers()), function, arguments)
+        return _gather(session.client(workers()), function, arguments, progress)
     with contextlib.ExitStack() as stack:
         from distributed import Client
 
         cluster = stack.enter_context(_local_cluster(count))
         client = stack.enter_context(Client(cluster, set_as_default=False))
-        return _gather(client, function, arguments)
+        return _gather(client, function, arguments, progress)
 
 
-def _gather(client, function: Callable, arguments: list) -> list:
+def _gather(client, function: Callable, arguments: list, progress: Progress) -> list:
     futures = [client.submit(function, *a, pure=False) for a in arguments]
-    return client.gather(futures)
+    out = []
+    for future in futures:  # in order: the count lags the fastest workers at most a little
+        out.append(future.result())
+        progress.step()
+    return out

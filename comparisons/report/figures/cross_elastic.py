@@ -34,6 +34,21 @@ from comparisons.report.claims import Claim
 
 NAME = "cross-elastic"
 TITLE = "Cross-model, elastic blades: the analytic assumed modes against Exudyn's chains and cables"
+DESCRIPTIONS = {
+    "analytic_real": ("Re s, analytic elastic-hinged-2 model", "per rev"),
+    "analytic_imag": ("Im s, analytic elastic-hinged-2 model", "per rev"),
+    "chain_real": ("Re s, Exudyn segment chains", "per rev"),
+    "chain_imag": ("Im s, Exudyn segment chains", "per rev"),
+    "case": ("index of the case in the attribute cases", "1"),
+    "label": ("mode label (CONVENTIONS.md)", "none"),
+    "mode": ("row: one mode of one case", "1"),
+    "ritz_element_mode": ("element-coupled mode Re s with the analytic modes", "per rev"),
+    "bending_modes": ("bending modes per direction of the analytic blade", "1"),
+    "ancf_flap": ("first flap frequency, Exudyn ANCF cables", "per rev"),
+    "ancf_lag": ("first lag frequency, Exudyn ANCF cables", "per rev"),
+    "elements": ("ANCF elements per blade", "1"),
+}
+"""long_name and units of the dataset's names (:mod:`comparisons.report.figures._describe`)."""
 
 BENDING = (3.0, 5.0)  # first nonrotating bending frequencies of the hinged blade, per rev
 MODES = 2  # analytic bending modes each way

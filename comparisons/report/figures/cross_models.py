@@ -36,6 +36,20 @@ from comparisons.report.claims import Claim
 RIGID_ONLY = True  # the multibody model has the rigid blade only
 NAME = "cross-models"
 TITLE = "Cross-model: the Exudyn multibody model against the analytic model"
+DESCRIPTIONS = {
+    "vacuo_analytic": ("lag regressive Re s in vacuo, analytic model", "per rev"),
+    "vacuo_multibody": ("lag regressive Re s in vacuo, Exudyn model", "per rev"),
+    "thrust_analytic": ("lag regressive Re s about the hover trim, analytic model", "per rev"),
+    "thrust_multibody": ("lag regressive Re s about the hover trim, Exudyn model", "per rev"),
+    "analytic_flap_root_moment": ("flap root moment, analytic model", "I_b Omega^2"),
+    "multibody_flap_root_moment": ("flap root moment, Exudyn model", "I_b Omega^2"),
+    "analytic_lag_root_moment": ("lag root moment, analytic model", "I_b Omega^2"),
+    "multibody_lag_root_moment": ("lag root moment, Exudyn model", "I_b Omega^2"),
+    "analytic_interblade_force": ("element 1 force, analytic model", "rho pi R^4 Omega^2"),
+    "multibody_interblade_force": ("element 1 force, Exudyn model", "rho pi R^4 Omega^2"),
+    "interblade_stiffness_loads": ("interblade stiffness omega_h of the loads cases", "per rev"),
+}
+"""long_name and units of the dataset's names (:mod:`comparisons.report.figures._describe`)."""
 
 
 LABEL = "lag regressive"

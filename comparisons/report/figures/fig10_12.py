@@ -19,12 +19,24 @@ from analytic.params import RotorBodyParameters
 from analytic.stability import modes
 from comparisons.report.claims import Claim
 from comparisons.report.figures._parallel import parallel_map
+from comparisons.report.figures._style import colours, outside_legend, two_way
 from comparisons.report.figures._sweep import AnchoredSweep
 
 NAME = "fig10-12"
 TITLE = "Figs. 10-12: lag and body modes in flight (hover and forward flight)"
 LAG = ("lag collective", "lag regressive", "lag progressive")
 LABELS = (*LAG, "body pitch", "body roll")
+DESCRIPTIONS = {
+    "hover_frequency": ("fixed-frame frequency about the hover trim, free body", "per rev"),
+    "hover_real": ("Re s about the hover trim, free body (> 0 unstable)", "per rev"),
+    "differential_real": ("lag differential Re s, Nb = 4, mu = 0.2", "per rev"),
+    "flight_real": ("Re s about the propulsive trim (> 0 unstable)", "per rev"),
+    "damped_real": ("lag mode Re s about the propulsive trim, mu = 0.2", "per rev"),
+    "stiffness_hover": ("interblade stiffness omega_h of the hover sweep", "per rev"),
+    "stiffness_flight": ("interblade stiffness omega_h of the forward-flight sweeps", "per rev"),
+    "lag_mode": ("lag mode label (CONVENTIONS.md)", "none"),
+}
+"""long_name and units of the dataset's names (:mod:`comparisons.report.figures._describe`)."""
 
 
 def _air_modes(p: RotorBodyParameters):
@@ -33,7 +45,7 @@ def _air_modes(p: RotorBodyParameters):
 
 def _tracked(base: RotorBodyParameters, stiffness: np.ndarray):
     points = [(base.replace(interblade_stiffness=float(w)),) for w in stiffness]
-    return AnchoredSweep(parallel_map(_air_modes, points), stiffness)
+    return AnchoredSweep(parallel_map(_air_modes, points, "fig10-12 sweep"), stiffness)
 
 
 def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
@@ -83,41 +95,61 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
 
 
 def plot(ds: xr.Dataset):
+    """Fig. 10 (hover, colour the mode); Fig. 11 (colour the advance ratio, line style the
+    mode); Fig. 12 one panel per Nb (colour the lag mode, line style zeta_IB); legends
+    outside the axes."""
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(2, 2, figsize=(10, 7.5), constrained_layout=True)
+    nbs = list(ds.n_blades.values)
+    width = max(2, len(nbs))  # every mosaic row as wide: the Nb panels share the last
+    fig, axes = plt.subplot_mosaic(
+        [
+            ["f10a"] * (width // 2) + ["f10b"] * (width - width // 2),
+            ["f11"] * width,
+            [f"f12_{nbs[k * len(nbs) // width]}" for k in range(width)],
+        ],
+        figsize=(11, 12),
+        constrained_layout=True,
+    )
     w = ds.stiffness_hover.values
-    for label in LABELS:
-        axes[0, 0].plot(w, ds.hover_frequency.sel(mode=label), label=label)
-        axes[0, 1].plot(w, ds.hover_real.sel(mode=label), label=label)
-    axes[0, 0].set_title("Fig. 10a: frequencies, hover", fontsize="medium")
-    axes[0, 0].set_ylabel("frequency (per rev, fixed frame)")
-    axes[0, 1].set_title("Fig. 10b: dampings, hover", fontsize="medium")
-    axes[0, 1].set_ylabel("Re s (per rev, > 0 unstable)")
-    axes[0, 0].legend(fontsize="x-small")
+    for label, colour in zip(LABELS, colours(len(LABELS), ordered=False), strict=True):
+        axes["f10a"].plot(w, ds.hover_frequency.sel(mode=label), color=colour, label=label)
+        axes["f10b"].plot(w, ds.hover_real.sel(mode=label), color=colour, label=label)
+    axes["f10a"].set_title("Fig. 10a: frequencies, hover", fontsize="medium")
+    axes["f10a"].set_ylabel("frequency (per rev, fixed frame)")
+    axes["f10b"].set_title("Fig. 10b: dampings, hover", fontsize="medium")
+    axes["f10b"].set_ylabel("Re s (per rev, > 0 unstable)")
+    outside_legend(axes["f10b"])
     wf = ds.stiffness_flight.values
-    for mu in ds.advance_ratio.values:
-        for label in ("lag collective", "lag regressive", "body roll"):
-            axes[1, 0].plot(
-                wf, ds.flight_real.sel(advance_ratio=mu, mode=label), label=f"{label}, mu {mu:g}"
-            )
-    axes[1, 0].set_title("Fig. 11: dampings in forward flight", fontsize="medium")
-    axes[1, 0].set_ylabel("Re s (per rev, > 0 unstable)")
-    axes[1, 0].legend(fontsize="xx-small", ncol=2)
-    for nb in ds.n_blades.values:
-        for zeta, style in ((0.0, "-"), (0.04, "--")):
-            for label in LAG:
-                axes[1, 1].plot(
-                    wf,
-                    ds.damped_real.sel(n_blades=nb, zeta=zeta, lag_mode=label),
-                    style,
-                    label=f"Nb {nb}, zeta_IB {zeta:.0%}, {label}",
-                )
-    axes[1, 1].set_title("Fig. 12: lag dampings, mu = 0.2", fontsize="medium")
-    axes[1, 1].set_ylabel("Re s (per rev, > 0 unstable)")
-    axes[1, 1].legend(fontsize="xx-small", ncol=2)
-    for ax in axes.flat:
-        ax.axhline(0.0, color="k", lw=0.5) if ax is not axes[0, 0] else None
+    mus = [f"mu {mu:g}" for mu in ds.advance_ratio.values]
+    shown = ("lag collective", "lag regressive", "body pitch", "body roll")
+    curves = {
+        (f"mu {mu:g}", label): ds.flight_real.sel(advance_ratio=mu, mode=label)
+        for mu in ds.advance_ratio.values
+        for label in shown
+    }
+    two_way(axes["f11"], wf, curves, mus, list(shown), "advance ratio", "mode")
+    axes["f11"].set_title("Fig. 11: dampings in forward flight", fontsize="medium")
+    axes["f11"].set_ylabel("Re s (per rev, > 0 unstable)")
+    for nb in nbs:
+        ax = axes[f"f12_{nb}"]
+        zetas = [f"{z:.0%}" for z in ds.zeta.values]
+        curves = {
+            (label, f"{z:.0%}"): ds.damped_real.sel(n_blades=nb, zeta=z, lag_mode=label)
+            for z in ds.zeta.values
+            for label in LAG
+        }
+        names = list(LAG)
+        if nb == 4:  # the differential mode exists for an even Nb (a claim is about it)
+            names.append("lag differential")
+            for z in ds.zeta.values:
+                curves[("lag differential", f"{z:.0%}")] = ds.differential_real.sel(zeta=z)
+        two_way(ax, wf, curves, names, zetas, "mode", "zeta_IB", ordered=False)
+        ax.set_title(f"Fig. 12: lag dampings, mu = 0.2, Nb = {nb}", fontsize="medium")
+        ax.set_ylabel("Re s (per rev, > 0 unstable)")
+    for key, ax in axes.items():
+        if key != "f10a":
+            ax.axhline(0.0, color="k", lw=0.5)
         ax.set_xlabel("interblade stiffness omega_h (per rev)")
     fig.suptitle(TITLE, fontsize="medium")
     return fig
@@ -261,4 +293,34 @@ def _claims_2(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
             "to act on (in forward flight the periodic coefficients couple it weakly to the "
             "cyclic modes: the small change above; in hover it is zero, Fig. 10 row)",
         ),
+        _body_in_flight(ds),
     ]
+
+
+def _body_in_flight(ds: xr.Dataset) -> Claim:
+    """The paper: the trends in forward flight are like hover's. Its figures show the lag
+    modes; the free body's pitch and roll about the propulsive trim are measured here."""
+    mus = ds.advance_ratio.values
+    pitch = [float(ds.flight_real.sel(advance_ratio=mu, mode="body pitch").max()) for mu in mus]
+    roll = [float(ds.flight_real.sel(advance_ratio=mu, mode="body roll").max()) for mu in mus]
+    stable = max(pitch) < 0.0 and max(roll) < 0.0
+    return Claim(
+        "In forward flight the trends are like those in hover (the body modes included)",
+        "Fig. 11",
+        "largest Re s over omega_h of body pitch and body roll about the propulsive trim",
+        "; ".join(
+            f"mu {mu:g}: pitch {p:+.4f}, roll {r:+.4f}"
+            for mu, p, r in zip(mus, pitch, roll, strict=True)
+        ),
+        "reproduced" if stable else "partly",
+        ""
+        if stable
+        else "the lag modes follow hover's trends, but the free body is not stable in forward "
+        "flight: the model, like the paper's, has no horizontal tail, so the rotor's "
+        "angle-of-attack instability (its pitching moment grows with the body's nose-up "
+        "attitude, M_w > 0: Padfield, Helicopter Flight Dynamics, 2nd ed., 2007, ch. 4) "
+        "makes body pitch diverge, more with speed; body roll has no restoring moment in free "
+        "flight without gravity (Re s 0 to round-off); a positive roll value at low mu is not "
+        "explained yet (the tracked roll branch near the lag regressive mode's zero "
+        "frequency). The paper does not show the body modes in flight",
+    )

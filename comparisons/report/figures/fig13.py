@@ -19,11 +19,17 @@ from analytic.params import RotorBodyParameters
 from analytic.stability import modes
 from comparisons.report.claims import Claim
 from comparisons.report.figures._parallel import parallel_map
+from comparisons.report.figures._style import two_way
 
 NAME = "fig13"
 TITLE = "Fig. 13: lag regressive damping, interblade vs hub dampers (hover, mu = 0.1-0.4)"
 ADVANCE_RATIOS = (0.0, 0.1, 0.2, 0.3, 0.4)
 QUICK_ADVANCE_RATIOS = (0.0, 0.2)
+DESCRIPTIONS = {
+    "interblade": ("lag regressive Re s with interblade dampers", "per rev"),
+    "hub": ("lag regressive Re s with the equivalent hub dampers", "per rev"),
+}
+"""long_name and units of the dataset's names (:mod:`comparisons.report.figures._describe`)."""
 
 
 def _real(p: RotorBodyParameters) -> float:
@@ -48,7 +54,7 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
     zetas = np.array([0.0, 0.04]) if quick else np.linspace(0.0, 0.04, 5)
     mus = np.array(QUICK_ADVANCE_RATIOS if quick else ADVANCE_RATIOS)
     jobs = [(params, int(nb), float(mu), zetas) for mu in mus for nb in blades]
-    rows = parallel_map(_row, jobs)
+    rows = parallel_map(_row, jobs, "fig13 rows")
     interblade = np.array([r[0] for r in rows]).reshape(mus.size, blades.size, zetas.size)
     hub = np.array([r[1] for r in rows]).reshape(mus.size, blades.size, zetas.size)
     return xr.Dataset(
@@ -72,27 +78,22 @@ def plot(ds: xr.Dataset):
     columns = min(3, mus.size)
     rows = -(-mus.size // columns)
     fig, axes = plt.subplots(
-        rows, columns, figsize=(5.2 * columns, 4.0 * rows), squeeze=False, constrained_layout=True
+        rows, columns, figsize=(6.4 * columns, 4.0 * rows), squeeze=False, constrained_layout=True
     )
     for ax in axes.flat[mus.size :]:
         ax.set_visible(False)
+    nbs = [f"Nb = {nb}" for nb in ds.n_blades.values]
+    dampers = ["interblade", "equivalent hub damper"]
     for ax, mu in zip(axes.flat, mus, strict=False):
+        curves = {}
         for nb in ds.n_blades.values:
             sel = dict(advance_ratio=mu, n_blades=nb)
-            line = ax.plot(
-                ds.zeta * 100, ds.interblade.sel(**sel), "-o", ms=3, label=f"Nb = {nb}, interblade"
-            )[0]
-            ax.plot(
-                ds.zeta * 100,
-                ds.hub.sel(**sel),
-                "--",
-                color=line.get_color(),
-                label=f"Nb = {nb}, equivalent hub damper",
-            )
+            curves[(f"Nb = {nb}", dampers[0])] = ds.interblade.sel(**sel)
+            curves[(f"Nb = {nb}", dampers[1])] = ds.hub.sel(**sel)
+        two_way(ax, ds.zeta * 100, curves, nbs, dampers, "blades", "damper")
         ax.set_xlabel("zeta_IB (% critical)")
         ax.set_ylabel("lag regressive Re s (per rev)")
         ax.set_title("hover" if mu == 0 else f"mu = {mu:g}", fontsize="medium")
-        ax.legend(fontsize="x-small", ncol=2)
     fig.suptitle(TITLE, fontsize="medium")
     return fig
 

@@ -21,6 +21,11 @@ from comparisons.report.claims import Claim
 
 NAME = "fig14"
 TITLE = "Fig. 14: lag regressive damping, interconnected vs equivalent system"
+DESCRIPTIONS = {
+    "real_part": ("lag regressive Re s about the hover trim (> 0 unstable)", "per rev"),
+    "system": ("rotor: interconnected or the equivalent non-interconnected one", "none"),
+}
+"""long_name and units of the dataset's names (:mod:`comparisons.report.figures._describe`)."""
 
 
 def equivalent(params: RotorBodyParameters) -> RotorBodyParameters:

@@ -27,6 +27,18 @@ TITLE = "Figs. 2-4: flap and lag root moments, element force, spanwise lag momen
 SPAN_POINTS = 21  # stations of the spanwise lag moment, hinge to tip
 AZIMUTHS_DEG = (0, 90, 180, 270)
 DAMPED_STIFFNESS, DAMPED_ZETA = 1.2, 0.04  # element damping check at mu = 0.2 (Fig. 3 text)
+DESCRIPTIONS = {
+    "lag_moment_span_hover": ("lag bending moment along blade 1, hover", "I_b Omega^2"),
+    "lag_moment_span": ("lag bending moment along blade 1, forward flight", "I_b Omega^2"),
+    "hover_flap_moment_exact": ("flap root moment in hover, exact ordering", "I_b Omega^2"),
+    "damped_interblade_force": ("element 1 force with interblade damping", "rho pi R^4 Omega^2"),
+    "flap_root_moment": ("blade 1 flap root moment", "I_b Omega^2"),
+    "lag_root_moment": ("blade 1 lag root moment", "I_b Omega^2"),
+    "interblade_force": ("element 1 axial force (tension > 0)", "rho pi R^4 Omega^2"),
+    "span": ("distance from the hinge along blade 1", "R"),
+    "station_azimuth": ("azimuth of blade 1 at the spanwise moment", "rad"),
+}
+"""long_name and units of the dataset's names (:mod:`comparisons.report.figures._describe`)."""
 
 
 def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:

@@ -20,6 +20,7 @@ import xarray as xr
 from analytic.params import RotorBodyParameters
 from analytic.stability import modes
 from comparisons.report.claims import Claim
+from comparisons.report.figures._style import colours, outside_legend, two_way
 from comparisons.report.figures._sweep import AnchoredSweep
 
 NAME = "fig5-7"
@@ -34,6 +35,13 @@ LABELS = (
     "body pitch",
     "body roll",
 )
+DESCRIPTIONS = {
+    "frequency": ("fixed-frame frequency of the mode", "per rev"),
+    "real_part": ("real part of the characteristic exponent (> 0 unstable)", "per rev"),
+    "lag_regressive_real_damped": ("lag regressive Re s, zeta_IB = 4 %, 100 %", "per rev"),
+    "lag_regressive_real_undamped": ("lag regressive Re s, zeta_IB = 0, 100 %", "per rev"),
+}
+"""long_name and units of the dataset's names (:mod:`comparisons.report.figures._describe`)."""
 
 
 def _sweep(base: RotorBodyParameters, stiffness: np.ndarray):
@@ -100,51 +108,59 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
 
 
 def plot(ds: xr.Dataset):
+    """Fig. 5 at every rotor speed (a panel each, colour the mode); Figs. 6 and 7a-b with colour
+    the rotor speed and line style the mode; Fig. 7c; legends outside the axes."""
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(2, 2, figsize=(10, 7.5), constrained_layout=True)
-    w = ds.interblade_stiffness.values
-    at_100 = ds.sel(rotor_speed=1.0)
-    ax = axes[0, 0]
-    for label in LABELS:
-        ax.plot(w, at_100["frequency"].sel(mode=label), label=label)
-    ax.set_title("Fig. 5: frequencies, Omega_R = 100 %", fontsize="medium")
-    ax.set_ylabel("frequency (per rev, fixed frame)")
-    ax.legend(fontsize="x-small", ncol=2)
-    ax = axes[0, 1]
-    for label in ("lag collective", "lag progressive", "body roll"):
-        for speed in ds.rotor_speed.values:
-            ax.plot(
-                w, ds["real_part"].sel(rotor_speed=speed, mode=label), label=f"{label}, {speed:.0%}"
-            )
-    ax.set_title("Fig. 6: lag collective, progressive, body roll", fontsize="medium")
-    ax.set_ylabel("Re s (per rev, > 0 unstable)")
-    ax.legend(fontsize="xx-small", ncol=2)
-    ax = axes[1, 0]
-    for label in ("lag regressive", "body pitch"):
-        for speed in ds.rotor_speed.values:
-            ax.plot(
-                w, ds["real_part"].sel(rotor_speed=speed, mode=label), label=f"{label}, {speed:.0%}"
-            )
-    ax.axhline(0.0, color="k", lw=0.8)
-    ax.axvline(
-        ds.attrs["threshold"],
-        color="tab:red",
-        ls="--",
-        label=f"threshold {ds.attrs['threshold']:.3f} (paper ~0.38)",
+    speeds = list(ds.rotor_speed.values)
+    top = [f"f{k}" for k in range(len(speeds))]
+    fig, axes = plt.subplot_mosaic(
+        [top, ["fig6"] * len(speeds), ["fig7ab"] * len(speeds), ["fig7c"] * len(speeds)],
+        figsize=(11, 14),
+        constrained_layout=True,
+        height_ratios=(1.0, 1.1, 1.1, 0.9),
     )
-    ax.set_title("Fig. 7a-b: lag regressive and body pitch", fontsize="medium")
-    ax.set_ylabel("Re s (per rev, > 0 unstable)")
-    ax.legend(fontsize="xx-small", ncol=2)
-    ax = axes[1, 1]
+    w = ds.interblade_stiffness.values
+    palette = colours(len(LABELS), ordered=False)
+    for k, speed in enumerate(speeds):
+        ax = axes[f"f{k}"]
+        for label, colour in zip(LABELS, palette, strict=True):
+            ax.plot(w, ds["frequency"].sel(rotor_speed=speed, mode=label), color=colour,
+                    label=label)
+        ax.set_title(f"Fig. 5: frequencies, {speed:.0%}", fontsize="small")
+        ax.set_ylabel("frequency (per rev)", fontsize="small")
+    outside_legend(axes[f"f{len(speeds) - 1}"])
+    names = [f"{s:.0%}" for s in speeds]
+    for key, labels, title in (
+        ("fig6", ("lag collective", "lag progressive", "body roll"),
+         "Fig. 6: lag collective, lag progressive, body roll"),
+        ("fig7ab", ("lag regressive", "body pitch"), "Fig. 7a-b: lag regressive and body pitch"),
+    ):
+        curves = {
+            (f"{s:.0%}", label): ds["real_part"].sel(rotor_speed=s, mode=label)
+            for s in speeds
+            for label in labels
+        }
+        two_way(axes[key], w, curves, names, list(labels), "rotor speed", "mode")
+        axes[key].set_title(title + " (C_T = 0.008 at each speed)", fontsize="medium")
+        axes[key].set_ylabel("Re s (per rev, > 0 unstable)")
+        axes[key].axhline(0.0, color="k", lw=0.6)
+    axes["fig7ab"].axvline(ds.attrs["threshold"], color="tab:red", ls="--", lw=0.8)
+    axes["fig7ab"].annotate(
+        f"threshold {ds.attrs['threshold']:.3f} (paper ~0.38)", (ds.attrs["threshold"], 0.0),
+        xytext=(5, 8), textcoords="offset points", fontsize="x-small", color="tab:red",
+    )
+    ax = axes["fig7c"]
     ax.plot(w, ds.lag_regressive_real_undamped, label="zeta_IB = 0")
-    ax.plot(w, ds.lag_regressive_real_damped, label="zeta_IB = 4 %")
-    ax.axhline(0.0, color="k", lw=0.8)
-    ax.set_title("Fig. 7c: lag regressive, interblade damping", fontsize="medium")
+    ax.plot(w, ds.lag_regressive_real_damped, "--", label="zeta_IB = 4 %")
+    ax.axhline(0.0, color="k", lw=0.6)
+    ax.set_title("Fig. 7c: lag regressive, interblade damping, 100 %", fontsize="medium")
     ax.set_ylabel("Re s (per rev, > 0 unstable)")
-    ax.legend(fontsize="small")
-    for ax in axes.flat:
-        ax.set_xlabel("interblade stiffness omega_h (per rev)")
+    outside_legend(ax)
+    for key, ax in axes.items():
+        long = not key.startswith("f") or key.startswith("fig")
+        ax.set_xlabel("interblade stiffness omega_h (per rev)" if long else "omega_h (per rev)",
+                      fontsize="small")
     fig.suptitle(TITLE, fontsize="medium")
     return fig
 
@@ -334,4 +350,26 @@ def _claims_more(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
                 "above 100 %, so speeds above 100 % are unstable at low omega_h",
             )
         )
+    if len(ds.rotor_speed) > 1:
+        rows.append(_collective_trend(ds))
     return rows
+
+
+def _collective_trend(ds: xr.Dataset) -> Claim:
+    """The paper (Figs. 5-7): the collective mode damping increases with rotor speed; C_T is
+    held at the actual rotor speed (CONVENTIONS.md), else the trend reverses."""
+    speeds = ds.rotor_speed.values
+    real = ds["real_part"].sel(mode="lag collective")  # (rotor_speed, interblade_stiffness)
+    mean = real.mean("interblade_stiffness").values
+    rising = bool(np.all(np.diff(real.values, axis=0) < 0.0))  # at every omega_h
+    return Claim(
+        "The collective mode damping increases with rotor speed",
+        "Figs. 6-7",
+        "lag collective Re s (mean over omega_h) at each rotor speed; C_T = 0.008 at the "
+        "actual speed",
+        ", ".join(f"{s:.0%}: {v:+.4f}" for s, v in zip(speeds, mean, strict=True)),
+        "reproduced" if rising else "not reproduced",
+        ""
+        if rising
+        else "the lag collective real part does not fall with rotor speed at every omega_h",
+    )

@@ -31,7 +31,15 @@ from comparisons.report.figures._parallel import parallel_map
 
 NAME = "fig8-9"
 TITLE = "Figs. 8-9: ground-resonance stability boundaries (ground contact, hover trim)"
-LOW_THRUST_COEFFICIENT = 0.001  # Fig. 8: C_T = 0.001
+LOW_THRUST_COEFFICIENT = 0.001  # Fig. 9's panels: C_T = 0.001 (Fig. 8 the baseline's 0.008)
+DESCRIPTIONS = {
+    **{f"fig8_{k}": (f"least stable Re s, Fig. 8 panel {k + 1}", "per rev") for k in range(8)},
+    **{f"fig9_{k}": (f"least stable Re s, Fig. 9 panel {k + 1}", "per rev") for k in range(8)},
+    "roll_frequency": ("body roll frequency omega_r", "per rev"),
+    "lag_frequency": ("isolated-blade lag frequency omega_xi0", "per rev"),
+}
+"""long_name and units of the dataset's names (:mod:`comparisons.report.figures._describe`);
+the panels' own parameters are in the attribute ``panels``."""
 
 
 def _least_stable(p: RotorBodyParameters) -> float:
@@ -104,12 +112,18 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
         (_boundary, params.replace(pitch_frequency=wp), "roll_frequency", x, roll) for wp in pitches
     ]
     jobs += [(_panel9, base, x, lag) for base in bases9]
-    results = parallel_map(_call, jobs)  # one pool for both figures: the cores stay busy
+    results = parallel_map(_call, jobs, "fig8-9 panels")  # one pool for both: cores busy
     results8, results9 = results[: len(pitches)], results[len(pitches) :]
     data, attrs = {}, {}
     for k, (wp, (grid, points)) in enumerate(zip(pitches, results8, strict=True)):
         data[f"fig8_{k}"] = (("interblade_stiffness", "roll_frequency"), grid)
-        attrs[f"fig8_{k}"] = json.dumps({"pitch_frequency": wp, "boundary": points.tolist()})
+        attrs[f"fig8_{k}"] = json.dumps(
+            {
+                "pitch_frequency": wp,
+                "thrust_coefficient": params.blade_loading * params.solidity,
+                "boundary": points.tolist(),
+            }
+        )
     for k, ((label, nb, wp, wr), (grid, points, coincidence)) in enumerate(
         zip(panels9, results9, strict=True)
     ):
@@ -120,6 +134,7 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
                 "n_blades": nb,
                 "pitch_frequency": wp,
                 "roll_frequency": wr,
+                "thrust_coefficient": LOW_THRUST_COEFFICIENT,
                 "boundary": points.tolist(),
                 "coincidence_real": coincidence,
             }
@@ -139,6 +154,8 @@ def plot(ds: xr.Dataset):
     import matplotlib.pyplot as plt
 
     panels = json.loads(ds.attrs["panels"])
+    base = json.loads(ds.attrs["parameters"])
+    baseline_ct = base["blade_loading"] * base["solidity"]
     columns = min(4, len(panels))
     rows = -(-len(panels) // columns)
     fig, axes = plt.subplots(
@@ -160,10 +177,11 @@ def plot(ds: xr.Dataset):
         ax.set_xlabel("omega_h (per rev)", fontsize="small")
         ax.set_ylabel("omega_r" if key.startswith("fig8") else "omega_xi0", fontsize="small")
         label = (
-            f"Fig. 8: omega_p {info['pitch_frequency']:g}"
+            f"Fig. 8: omega_p {info['pitch_frequency']:g}, C_T {baseline_ct:g}"
             if key.startswith("fig8")
-            else f"Fig. {info['panel']}: Nb {info['n_blades']}, "
-            f"omega_p {info['pitch_frequency']:g}, omega_r {info['roll_frequency']:g}"
+            else f"Fig. {info['panel']}: Nb {info['n_blades']}, omega_p "
+            f"{info['pitch_frequency']:g}, omega_r {info['roll_frequency']:g}, "
+            f"C_T {LOW_THRUST_COEFFICIENT:g}"
         )
         ax.set_title(label, fontsize="x-small")
     fig.suptitle(

@@ -21,12 +21,14 @@ import json
 import numpy as np
 import xarray as xr
 
+from analytic.labels import OVERDAMPED, SECOND
 from analytic.params import RotorBodyParameters
 from analytic.presets import hammond1974
 from analytic.stability import in_vacuo_modes
 from analytic.stability_map import stability_boundaries
 from analytic.tracking import track
 from comparisons.report.claims import Claim
+from comparisons.report.figures._style import colours, outside_legend
 
 RIGID_ONLY = True  # a published case of the rigid articulated blade
 NAME = "hammond1974"
@@ -42,13 +44,25 @@ COUPLED = (
 )
 """The branches drawn: every mode that couples with the hub (and, anisotropic, each other)."""
 CASES = ("healthy", "inoperative")
+DESCRIPTIONS = {
+    "real_part": ("Re s of the tracked lag and hub branches (> 0 unstable)", "1/s"),
+    "rotor_speed": ("rotor speed (nominal 1 rad/s in the preset)", "rad/s"),
+    "case": ("rotor: all dampers, or blade 1's lag damper inoperative", "none"),
+}
+"""long_name and units of the dataset's names (:mod:`comparisons.report.figures._describe`)."""
 
 
-def _tracked_real(base: RotorBodyParameters, speeds: np.ndarray) -> np.ndarray:
-    """Re s of the COUPLED branches along the speeds, (speed, branch), 1/s."""
+def _tracked_real(base: RotorBodyParameters, speeds: np.ndarray) -> dict[str, np.ndarray]:
+    """Re s along the speeds (1/s) of every tracked branch that starts as one of COUPLED or
+    its twin (``lag regressive (2)``: with one damper off, the Floquet analysis finds two
+    exponents dominated by the lag regressive content, the lightly damped one blade 1's)."""
     sets = [in_vacuo_modes(base.replace(rotor_speed=float(w)), "hub") for w in speeds]
     tracked = track(sets, speeds, "rotor_speed")
-    return np.array([tracked.real(label) for label in COUPLED]).T
+    return {
+        label: tracked.real(label)
+        for label in tracked.labels
+        if label.removesuffix(SECOND).removesuffix(OVERDAMPED) in COUPLED
+    }
 
 
 def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
@@ -57,10 +71,13 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
     speeds = np.linspace(*SPEED_RANGE, 15 if quick else 57)
     healthy = hammond1974()
     inoperative = healthy.with_overrides(["blade[1].lag_damper=0"])
-    real = np.stack([_tracked_real(p, speeds) for p in (healthy, inoperative)])
+    branches = [_tracked_real(p, speeds) for p in (healthy, inoperative)]
+    names = list(COUPLED) + sorted({n for b in branches for n in b} - set(COUPLED))
+    nan = np.full(speeds.size, np.nan)  # a twin one of the rotors does not have
+    real = np.array([[b.get(n, nan) for n in names] for b in branches]).transpose(0, 2, 1)
     return xr.Dataset(
         {"real_part": (("case", "rotor_speed", "mode"), real)},
-        coords={"case": list(CASES), "rotor_speed": speeds, "mode": list(COUPLED)},
+        coords={"case": list(CASES), "rotor_speed": speeds, "mode": names},
         attrs={
             "parameters": json.dumps(healthy.as_dict()),
             "condition": "hub",
@@ -87,7 +104,7 @@ def instability_band(grid: np.ndarray | None = None) -> np.ndarray:
 
 def least_stable(ds: xr.Dataset, case: str) -> np.ndarray:
     """Largest real part over the lag and hub branches at each speed (flap is uncoupled)."""
-    return ds.real_part.sel(case=case).values.max(axis=-1)
+    return np.nanmax(ds.real_part.sel(case=case).values, axis=-1)
 
 
 def unstable_speeds(ds: xr.Dataset) -> np.ndarray:
@@ -98,15 +115,17 @@ def unstable_speeds(ds: xr.Dataset) -> np.ndarray:
 def plot(ds: xr.Dataset):
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(2, 1, figsize=(6.4, 6.6), sharex=True, constrained_layout=True)
+    fig, axes = plt.subplots(2, 1, figsize=(8.4, 6.6), sharex=True, constrained_layout=True)
     panels = (
         ("healthy", "all four lag dampers (MBC)"),
         ("inoperative", "blade 1 lag damper inoperative (Floquet)"),
     )
     speeds = ds.rotor_speed.values
     for ax, (case, title) in zip(axes, panels, strict=True):
-        for label in COUPLED:
-            ax.plot(speeds, ds.real_part.sel(case=case, mode=label), label=label)
+        for label, colour in zip(ds.mode.values, colours(ds.mode.size, False), strict=True):
+            values = ds.real_part.sel(case=case, mode=label)
+            if np.isfinite(values).any():  # a twin the other rotor has
+                ax.plot(speeds, values, color=colour, label=label)
         ax.axhline(0.0, color="k", lw=0.8)
         ax.set_ylabel("Re s, 1/s (> 0 unstable)")
         ax.set_xlabel("rotor speed, rad/s")
@@ -114,7 +133,7 @@ def plot(ds: xr.Dataset):
     unstable = unstable_speeds(ds)
     if unstable.size:
         axes[1].axvspan(unstable.min(), unstable.max(), color="tab:red", alpha=0.12)
-    axes[0].legend(fontsize="small", ncol=2)
+    outside_legend(axes[0])
     fig.suptitle("Hammond (1974) rotor on its translating hub, in vacuo")
     return fig
 

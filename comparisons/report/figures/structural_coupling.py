@@ -30,6 +30,18 @@ from comparisons.report.claims import Claim
 
 NAME = "structural-coupling"
 TITLE = "Structural flap-lag coupling R_e: the pitch turning the root springs (both models)"
+DESCRIPTIONS = {
+    "exudyn_frequency": ("rotating frequency, Exudyn hinges turned by the pitch", "per rev"),
+    "analytic_frequency": ("rotating frequency, analytic model", "per rev"),
+    "hover_collective": ("hover trim collective pitch", "rad"),
+    "hover_lag_real": ("lag Re s about the hover trim", "per rev"),
+    "hover_lag_imag": ("lag Im s about the hover trim", "per rev"),
+    "pitch": ("collective pitch of the blades", "rad"),
+    "blade_loading": ("blade loading C_T / sigma", "1"),
+    "coupling": ("structural flap-lag coupling R_e", "1"),
+    "kind": ("rotating mode (flap or lag)", "none"),
+}
+"""long_name and units of the dataset's names (:mod:`comparisons.report.figures._describe`)."""
 
 ROTOR = RotorBodyParameters(lock_number=0.0, flap_frequency=1.15, lag_frequency=0.7)
 COUPLINGS = (0.0, 0.5, 1.0)
