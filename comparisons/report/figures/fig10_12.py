@@ -320,7 +320,12 @@ def _body_in_flight(ds: xr.Dataset) -> Claim:
         "angle-of-attack instability (its pitching moment grows with the body's nose-up "
         "attitude, M_w > 0: Padfield, Helicopter Flight Dynamics, 2nd ed., 2007, ch. 4) "
         "makes body pitch diverge, more with speed; body roll has no restoring moment in free "
-        "flight without gravity (Re s 0 to round-off); a positive roll value at low mu is not "
-        "explained yet (the tracked roll branch near the lag regressive mode's zero "
-        "frequency). The paper does not show the body modes in flight",
+        "flight without gravity (Re s 0 to round-off)"
+        + (
+            "; the positive roll value is not explained yet (the roll branch near the lag "
+            "regressive mode's zero frequency)"
+            if max(roll) > 1e-6
+            else ""
+        )
+        + ". The paper does not show the body modes in flight",
     )
