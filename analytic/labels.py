@@ -13,8 +13,10 @@ n Omega_R + nu). Each label then goes to one eigenvalue pair by a maximum-conten
 assignment (:func:`assign`).
 
 Labels are unique in every mode set. A coordinate whose motion is overdamped has two real
-exponents: the less stable takes the coordinate's label, the other the same label with
-``(overdamped)``. Each Peters-He inflow state has its own label (:func:`inflow_labels`):
+exponents, so a set can have more exponents than labels: the plain labels are assigned first,
+over all exponents, and those left over are assigned to the labels' twins, ``(overdamped)``
+for a real exponent, ``(2)`` for an oscillating one (:func:`assign`). Each Peters-He inflow
+state has its own label (:func:`inflow_labels`):
 ``inflow collective`` for the uniform (0, 1) state, ``inflow longitudinal`` and ``inflow
 lateral`` for the (1, 2) cosine and sine states (the fore-aft and side-to-side gradients,
 lambda_1c and lambda_1s), a number for the higher radial states (``inflow collective 2``).
@@ -175,6 +177,8 @@ def assign(
         for r, c in zip(rows, cols, strict=True):
             j = left[r]
             out[j] = labels[c] + (OVERDAMPED if single[j] else SECOND)
+    if not all(out):
+        raise ValueError(f"{content.shape[0]} exponents for {len(labels)} labels and their twins")
     # Two eigenvalues dominated by the same rotor label (a coalescence: undamped, with
     # identical content, or damped, with the rotor content largest in both): the rotor label
     # goes to the less stable one, as the paper reports ground resonance.
