@@ -17,7 +17,7 @@ SHARED: dict[str, tuple[str, str]] = {
     "advance_ratio": ("advance ratio mu = V / (Omega R)", "1"),
     "n_blades": ("number of blades Nb", "1"),
     "zeta": ("interblade damping zeta_IB, fraction of critical", "1"),
-    "azimuth": ("azimuth psi of blade 1", "rad"),
+    "azimuth": ("azimuth psi of blade 1", "deg"),
     "condition": ("body condition (ground contact, free in flight, ...)", "none"),
 }
 

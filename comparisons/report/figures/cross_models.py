@@ -156,7 +156,7 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
         coords={
             "interblade_stiffness": stiffness,
             "interblade_stiffness_loads": list(loads),
-            "azimuth": azimuth,
+            "azimuth": np.degrees(azimuth),  # in the unit the plots use
         },
         attrs={
             "parameters": json.dumps(params.as_dict()),
@@ -195,7 +195,7 @@ def plot(ds: xr.Dataset):
         f"{all(c['ok'] for c in cases)}\nworst difference / tolerance: {worst:.2g}",
         fontsize="small",
     )
-    psi = np.degrees(ds.azimuth.values)
+    psi = ds.azimuth.values  # deg
     for ax, name in zip(
         axes[1], ("flap_root_moment", "lag_root_moment", "interblade_force"), strict=True
     ):

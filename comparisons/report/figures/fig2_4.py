@@ -36,7 +36,7 @@ DESCRIPTIONS = {
     "lag_root_moment": ("blade 1 lag root moment", "I_b Omega^2"),
     "interblade_force": ("element 1 axial force (tension > 0)", "rho pi R^4 Omega^2"),
     "span": ("distance from the hinge along blade 1", "R"),
-    "station_azimuth": ("azimuth of blade 1 at the spanwise moment", "rad"),
+    "station_azimuth": ("azimuth of blade 1 at the spanwise moment", "deg"),
 }
 """long_name and units of the dataset's names (:mod:`comparisons.report.figures._describe`)."""
 
@@ -90,8 +90,8 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
         coords={
             "advance_ratio": mus,
             "interblade_stiffness": stiffness,
-            "azimuth": azimuth,
-            "station_azimuth": np.radians(AZIMUTHS_DEG),
+            "azimuth": np.degrees(azimuth),  # in the unit the plots use
+            "station_azimuth": np.asarray(AZIMUTHS_DEG, dtype=float),
             "zeta": [0.0, DAMPED_ZETA],
             "span": span_stations,
         },
@@ -99,7 +99,7 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
             "parameters": json.dumps(params.as_dict()),
             "condition": "air (propulsive trim)",
             "units": "moments per I_b Omega^2; force F / (rho pi R^4 Omega^2); span x from the "
-            "hinge per R; azimuth of blade 1, rad",
+            "hinge per R; azimuth of blade 1, deg",
         },
     )
 
@@ -144,7 +144,7 @@ def plot(ds: xr.Dataset):
     fig, axes = plt.subplots(
         4, mus.size, figsize=(3.0 * mus.size, 10), squeeze=False, constrained_layout=True
     )
-    psi = np.degrees(ds.azimuth.values)
+    psi = ds.azimuth.values  # deg
     rows = (
         ("flap_root_moment", "Fig. 2: M_beta / I_b Omega^2"),
         ("lag_root_moment", "Fig. 3a-e: M_xi / I_b Omega^2"),
@@ -169,7 +169,7 @@ def plot(ds: xr.Dataset):
             ax.plot(
                 ds.span,
                 ds.lag_moment_span.sel(interblade_stiffness=w, station_azimuth=a),
-                label=f"psi = {np.degrees(a):.0f} deg",
+                label=f"psi = {a:.0f} deg",
             )
         ax.axvline(_attachment(ds), color="k", lw=0.6, ls=":")
         ax.set_title(f"Fig. 4: mu = 0.2, omega_h = {w:g}", fontsize="small")
