@@ -46,6 +46,12 @@ OVERDAMPED = " (overdamped)"  # the second real exponent of an overdamped coordi
 SECOND = " (2)"  # a second oscillating exponent of one coordinate (Floquet, dissimilar blades)
 
 
+def plain(label: str) -> str:
+    """The label without its twin's suffix: ``lag collective (overdamped)`` -> ``lag
+    collective`` (:func:`assign`)."""
+    return label.removesuffix(OVERDAMPED).removesuffix(SECOND)
+
+
 def inflow_labels(count: int) -> list[str]:
     """The labels of ``count`` Peters-He states in their order (cosine states, then sine, each
     (m, n) m-major, :func:`analytic.inflow.states`); see the module docstring."""

@@ -86,7 +86,7 @@ class Mode:
     def label_agrees(self) -> bool:
         """The label is the dominant content's (a twin, ``(overdamped)`` or ``(2)``, counts as
         its label)."""
-        return self.label.removesuffix(" (overdamped)").removesuffix(" (2)") == self.dominant
+        return labelling.plain(self.label) == self.dominant
 
     def to_dict(self) -> dict:
         return {
@@ -385,10 +385,9 @@ def labelled_modes(
         real_solutions = np.abs(values.imag) <= 1e-10 * np.maximum(1.0, np.abs(values))
     label_of = labelling.assign(content, labels, values.real, real_solutions)
     modes = []
-    rank = {label: k for k, label in enumerate(labels)}
-    for twin in (labelling.OVERDAMPED, labelling.SECOND):
-        rank.update({label + twin: k + 0.5 for k, label in enumerate(labels)})
-    for j in np.argsort([rank[label_of[j]] for j in range(values.size)], kind="stable"):
+    rank = {label: k for k, label in enumerate(labels)}  # a twin sorts after its label
+    order = [rank[labelling.plain(label)] + (label not in rank) / 2 for label in label_of]
+    for j in np.argsort(order, kind="stable"):
         s = complex(values[j])
         s = complex(s.real, abs(s.imag))
         modes.append(

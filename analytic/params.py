@@ -29,7 +29,7 @@ from pathlib import Path
 from typing import Any
 
 from analytic.blades import get_blade_model, registered_models
-from analytic.errors import ParameterError
+from analytic.errors import ParameterError, departures
 
 
 @dataclass(frozen=True)
@@ -491,6 +491,12 @@ class RotorBodyParameters:
         _check_index("element", k, self.n_elements)
         own = {n: v for i, n, v in self.element_overrides if i == k}
         return dataclasses.replace(self, blade_overrides=(), element_overrides=(), **own)
+
+    def far_from_table1(self) -> str:
+        """The parameters more than a factor 10 from the paper's Table 1 (the defaults), as
+        ``"lock_number=1e+10 (Table 1: 7)"``; what convergence failures name
+        (:func:`analytic.errors.departures`)."""
+        return departures(self.as_dict(), RotorBodyParameters().as_dict())
 
     @property
     def thrust_target(self) -> float:

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from analytic.aeroelastic_modes import hover_modes, trim_floquet_modes
 from analytic.aeroelastic_system import aeroelastic_system, system_of
-from analytic.errors import ConvergenceError, ParameterError, departures
+from analytic.errors import ConvergenceError, ParameterError
 from analytic.floquet_modes import floquet_modes
 from analytic.loads import RotorLoads, root_loads
 from analytic.modes import ModeSet, PeriodicSystemError, mbc_modes
@@ -88,7 +88,7 @@ def modes(
     except TrimError:
         raise
     except ConvergenceError as error:  # say which parameters make the problem hard
-        far = departures(params.as_dict(), RotorBodyParameters().as_dict())
+        far = params.far_from_table1()
         if not far:
             raise
         raise ConvergenceError(f"{error}; or change {far}, far from the paper's values") from None

@@ -15,7 +15,7 @@ from functools import cached_property
 import numpy as np
 
 from analytic.aerodynamics import Controls
-from analytic.errors import ConvergenceError, departures
+from analytic.errors import ConvergenceError
 from analytic.params import RotorBodyParameters
 from analytic.periodic import TrigonometricInterpolant
 
@@ -34,7 +34,7 @@ class TrimError(ConvergenceError):
         self.history = list(history)
         tail = ", ".join(f"{h:.3g}" for h in self.history[-5:])
         if advice is None and params is not None:
-            far = departures(params.as_dict(), RotorBodyParameters().as_dict())
+            far = params.far_from_table1()
             advice = (
                 f"change {far}, far from the paper's values" if far
                 else "the parameters are near the paper's Table 1: please report this case"

@@ -49,25 +49,29 @@ from comparisons.report.figures._parallel import dask_session
 PACKAGES = ("rotorbody", "numpy", "scipy", "sympy", "exudyn", "xarray", "matplotlib")
 
 
-def _publish(temporary: str, path: Path) -> None:
-    """Move a finished temporary file into place, with the user's umask (mkstemp's 0600 would
-    hide a shared report from colleagues)."""
-    mask = os.umask(0)
-    os.umask(mask)
-    os.chmod(temporary, 0o666 & ~mask)
-    os.replace(temporary, path)
-
-
-def _atomic_write(path: Path, data: bytes) -> None:
+@contextlib.contextmanager
+def _replacing(path: Path) -> Iterator[str]:
+    """Write ``path`` atomically: yield a new temporary ``.NAME.XXXX.tmp`` beside it (the
+    pattern :func:`_remove_temporaries` recognises as left by a killed run), then move it into
+    place with the user's umask (mkstemp's 0600 would hide a shared report from colleagues);
+    on failure the temporary is removed and ``path`` untouched."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    temporary = _temporary(path.parent, path.name)
+    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    os.close(handle)
     try:
-        with open(temporary, "wb") as stream:
-            stream.write(data)
-        _publish(temporary, path)
+        yield temporary
+        mask = os.umask(0)
+        os.umask(mask)
+        os.chmod(temporary, 0o666 & ~mask)
+        os.replace(temporary, path)
     except BaseException:
         Path(temporary).unlink(missing_ok=True)
         raise
+
+
+def _atomic_write(path: Path, data: bytes) -> None:
+    with _replacing(path) as temporary, open(temporary, "wb") as stream:
+        stream.write(data)
 
 
 def _model_version(blade_model: str = "rigid") -> str:
@@ -89,14 +93,6 @@ def _cache_key(module, base: RotorBodyParameters, quick: bool, model_version: st
         metadata.version("rotorbody"),
     ]
     return hashlib.sha256("\n".join(parts).encode()).hexdigest()
-
-
-def _temporary(directory: Path, name: str) -> str:
-    """A new temporary file for ``name`` in ``directory``: ``.NAME.XXXX.tmp``, the pattern
-    :func:`_remove_temporaries` recognises as left behind by a killed run."""
-    handle, temporary = tempfile.mkstemp(dir=directory, prefix=f".{name}.", suffix=".tmp")
-    os.close(handle)
-    return temporary
 
 
 def _remove_temporaries(out: Path) -> list[Path]:
@@ -136,13 +132,8 @@ def _dataset(
     ds.attrs["cache_key"] = key
     ds.attrs["figure"] = module.NAME
     ds.attrs["quick"] = int(quick)
-    temporary = _temporary(path.parent, path.name)
-    try:
+    with _replacing(path) as temporary:
         ds.to_netcdf(temporary, engine="scipy")
-        _publish(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
     return ds, False
 
 
@@ -270,13 +261,9 @@ def _draw(module, ds: xr.Dataset, out: Path) -> Path:
 
     fig = module.plot(ds)
     png = out / "figures" / f"{module.NAME}.png"
-    temporary = _temporary(png.parent, png.name)
     try:
-        fig.savefig(temporary, dpi=110, format="png")
-        _publish(temporary, png)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
+        with _replacing(png) as temporary:
+            fig.savefig(temporary, dpi=110, format="png")
     finally:
         plt.close(fig)
     return png

@@ -21,7 +21,7 @@ import json
 import numpy as np
 import xarray as xr
 
-from analytic.labels import OVERDAMPED, SECOND
+from analytic.labels import plain
 from analytic.params import RotorBodyParameters
 from analytic.presets import hammond1974
 from analytic.stability import in_vacuo_modes
@@ -61,7 +61,7 @@ def _tracked_real(base: RotorBodyParameters, speeds: np.ndarray) -> dict[str, np
     return {
         label: tracked.real(label)
         for label in tracked.labels
-        if label.removesuffix(SECOND).removesuffix(OVERDAMPED) in COUPLED
+        if plain(label) in COUPLED
     }
 
 
