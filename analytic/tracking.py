@@ -12,21 +12,33 @@ with the modal assurance criterion on the energy-weighted multiblade shapes,
 ``MAC_ij = |v_i^H W v_j|^2 / ((v_i^H W v_i) (v_j^H W v_j))`` (Allemang & Brown, "A correlation
 coefficient for modal vector analysis", 1st IMAC, 1982), the eigenvalue predicted by linear
 extrapolation from the two previous points, and delta the typical eigenvalue change per step
-(twice the median over modes of the last step's change, at least 1e-3 per rev; 0.05 per rev at
-the first step). Shapes change smoothly along a branch, so MAC tells crossing modes apart;
-eigenvalues move continuously, so the predictor follows a branch through a veering or an
-exceptional point where the shapes become equal.
+(twice the median over modes of the last step's change, at least 1e-3 per rev, scaled by the
+ratio of the steps; 0.05 per rev at the first step). Shapes change smoothly along a branch, so
+MAC tells crossing modes apart; eigenvalues move continuously, so the predictor follows a
+branch through a veering or an exceptional point where the shapes become equal.
+
+Step refinement: where the pairing is ambiguous (a branch's second-best partner costs less than
+:data:`AMBIGUOUS` more than its partner, e.g. where a lag regressive pair's fixed-frame
+frequency nears 0 beside the free body's real roots), and the caller can compute modes between
+the points (``modes_at``), the step is halved and the branches are followed through the middle,
+up to :data:`REFINEMENTS` times. A repeated root (equal eigenvalues and shapes) is not
+ambiguous: its branches are interchangeable.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
 from analytic.modes import ModeSet
+
+AMBIGUOUS = 0.3
+"""A pairing whose second-best partner costs less than this more than the best is ambiguous."""
+REFINEMENTS = 6
+"""The most halvings of one ambiguous step (the quick report's 0.2 down to 0.003)."""
 
 
 @dataclass(frozen=True)
@@ -55,8 +67,20 @@ class TrackedModes:
     content_labels: np.ndarray
 
     def real(self, label: str) -> np.ndarray:
-        """Re s along the sweep for one tracked mode (> 0 unstable)."""
-        return self.eigenvalues[:, self._column(label)].real
+        """Re s along the sweep for one tracked mode (> 0 unstable).
+
+        Where the branch and its partner ``label'`` are both real (the pair has become
+        overdamped, as where a fixed-frame frequency passes 0), the mode's Re s is the larger
+        of the two: the less stable root, as a complex pair's common real part is.
+        """
+        branch = self.eigenvalues[:, self._column(label)]
+        partner = label + "'"
+        if partner not in self.labels:
+            return branch.real
+        other = self.eigenvalues[:, self._column(partner)]
+        tolerance = 1e-9 * np.maximum(np.abs(branch), 1.0)
+        both_real = (np.abs(branch.imag) < tolerance) & (np.abs(other.imag) < tolerance)
+        return np.where(both_real, np.maximum(branch.real, other.real), branch.real)
 
     def frequency(self, label: str) -> np.ndarray:
         """Fixed-frame frequency |Im s| along the sweep for one tracked mode."""
@@ -105,7 +129,12 @@ def _branches(modes: ModeSet):
 
 
 def track(
-    mode_sets: Sequence[ModeSet], values: Sequence[float], parameter: str = ""
+    mode_sets: Sequence[ModeSet],
+    values: Sequence[float],
+    parameter: str = "",
+    modes_at: Callable[[float], ModeSet] | None = None,
+    refinements: int = REFINEMENTS,
+    finest: float = 0.0,
 ) -> TrackedModes:
     """Follow the modes of a sweep (one ModeSet per parameter value, same configuration family).
 
@@ -117,6 +146,17 @@ def track(
         The swept parameter's values.
     parameter : str
         Its name, for plots and reports.
+    modes_at : callable, optional
+        ``modes_at(value) -> ModeSet`` (or None where it cannot) at any value between two
+        points. Given, a step whose pairing is ambiguous (some branch's second-best match
+        within :data:`AMBIGUOUS` of its best, module docstring) is halved, up to
+        ``refinements`` times, and the branches are followed through the intermediate points
+        (which are not returned).
+    refinements : int
+        The most halvings of one step.
+    finest : float
+        No step narrower than this is halved (a caller tracking again over values that include
+        earlier halvings stops where it stopped before).
     """
     if len(mode_sets) != len(values) or not mode_sets:
         raise ValueError(
@@ -128,7 +168,8 @@ def track(
     count = len(labels)
     eigen = np.empty((len(mode_sets), count), dtype=complex)
     content = np.empty((len(mode_sets), count), dtype=object)
-    eigen[0], shapes, content[0] = branches[0][0], branches[0][1], labels
+    eigen[0], content[0] = branches[0][0], labels
+    state = _State(float(values[0]), branches[0][0], branches[0][1])
     for k in range(1, len(mode_sets)):
         new_values, new_shapes, names = branches[k]
         if new_values.size != count:
@@ -136,19 +177,107 @@ def track(
                 f"point {k} has {new_values.size} eigenvalues, the first {count}: a sweep must "
                 "keep the configuration's degrees of freedom"
             )
-        current = mode_sets[k]
-        weights = current.weights if current.weights is not None else np.ones(shapes.shape[0])
-        if k >= 2:
-            step = np.abs(eigen[k - 1] - eigen[k - 2])
-            predicted = eigen[k - 1] + (eigen[k - 1] - eigen[k - 2])
-            delta = max(2.0 * float(np.median(step)), 1e-3)
-        else:
-            predicted, delta = eigen[0], 0.05
-        cost = 1.0 - _mac(shapes, new_shapes, weights)
-        cost = cost + np.abs(new_values[None, :] - predicted[:, None]) / delta
-        rows, cols = linear_sum_assignment(cost)
-        order = cols[np.argsort(rows)]
+        refine = (modes_at, refinements, finest)
+        order = _advance(state, float(values[k]), mode_sets[k], branches[k], refine)
         eigen[k] = new_values[order]
         content[k] = [names[j] for j in order]
-        shapes = new_shapes[:, order]
     return TrackedModes(parameter, np.asarray(values, dtype=float), labels, eigen, content)
+
+
+@dataclass
+class _State:
+    """Where the tracker stands: the last value, the branches' eigenvalues and shapes there
+    (in the tracked order), and the point before (value and eigenvalues, for the predictor)."""
+
+    value: float
+    eigenvalues: np.ndarray
+    shapes: np.ndarray
+    previous: tuple[float, np.ndarray] | None = None
+
+
+def _advance(state: _State, value, modes, branch, refine) -> np.ndarray:
+    """Pair the branches at ``value`` with the state's, halving an ambiguous step (recursively);
+    move the state there and return the order of ``branch``'s eigenvalues."""
+    new_values, new_shapes, _ = branch
+    order, margin = _pairing(state, value, new_values, new_shapes, modes.weights)
+    modes_at, refinements, finest = refine
+    wide = abs(value - state.value) > 2.0 * finest
+    if margin < AMBIGUOUS and refinements > 0 and modes_at is not None and wide:
+        middle = 0.5 * (state.value + value)
+        inner = modes_at(middle)
+        if inner is not None:  # None: the modes there cannot be computed, the step stays
+            deeper = (modes_at, refinements - 1, finest)
+            _advance(state, middle, inner, _branches(inner), deeper)
+            return _advance(state, value, modes, branch, deeper)
+    state.previous = (state.value, state.eigenvalues)
+    state.value, state.eigenvalues, state.shapes = value, new_values[order], new_shapes[:, order]
+    return order
+
+
+def _pairing(state: _State, value, new_values, new_shapes, weights):
+    """The minimum-cost pairing (module docstring) and its margin: the least, over branches,
+    of the cost of its second-best partner less that of its partner, not counting partners
+    interchangeable with it (equal eigenvalue and shape: a repeated root)."""
+    if weights is None:
+        weights = np.ones(state.shapes.shape[0])
+    last = state.eigenvalues
+    if state.previous is None:
+        predicted, delta = last, 0.05
+    else:
+        before_value, before = state.previous
+        ratio = (value - state.value) / (state.value - before_value)
+        predicted = last + (last - before) * ratio
+        delta = max(2.0 * float(np.median(np.abs(last - before))), 1e-3) * abs(ratio)
+    cost = 1.0 - _mac(state.shapes, new_shapes, weights)
+    cost = cost + np.abs(new_values[None, :] - predicted[:, None]) / delta
+    rows, cols = linear_sum_assignment(cost)
+    order = cols[np.argsort(rows)]
+    scale = max(float(np.abs(new_values).max()), 1.0)
+    same = (np.abs(new_values[:, None] - new_values[None, :]) < 1e-7 * scale) & (
+        _mac(new_shapes, new_shapes, weights) > 1.0 - 1e-6
+    )
+    chosen = cost[np.arange(order.size), order]
+    alternatives = np.where(same[order], np.inf, cost)
+    return order, float((alternatives.min(axis=1) - chosen).min())
+
+
+SPIKE = 2.0
+"""A point stands out of its curve if it is off the line through its neighbours by more than
+this many times the neighbours' own variation (:func:`spikes`)."""
+
+
+def spikes(values: np.ndarray, curve: np.ndarray, multiple: float = SPIKE) -> np.ndarray:
+    """Indices of the interior points that stand out of a sampled curve: a one-point spike.
+
+    Point i is off the line through its neighbours by e_i = |y_i - y_lin(x_i)|; the local
+    variation is v_i, the largest change between the neighbours themselves (y_{i+1} - y_{i-1},
+    y_{i-1} - y_{i-2}, y_{i+2} - y_{i+1}); the point stands out if e_i > multiple v_i + floor,
+    with floor 1 % of the curve's range plus 1e-6. A smooth curve's extremum or a corner (two
+    branches' maximum) is within ``multiple`` = 2 of its variation; a branch jump or a feature
+    narrower than the grid is not.
+
+    Parameters
+    ----------
+    values : ndarray, (points,)
+        The sweep's parameter values, ascending.
+    curve : ndarray, (points,)
+        The sampled curve (real).
+    multiple : float
+        The allowed multiple of the local variation.
+    """
+    x = np.asarray(values, dtype=float)
+    y = np.asarray(curve, dtype=float)
+    n = y.size
+    if n < 3:
+        return np.array([], dtype=int)
+    floor = 0.01 * float(np.ptp(y)) + 1e-6
+    i = np.arange(1, n - 1)
+    t = (x[i] - x[i - 1]) / (x[i + 1] - x[i - 1])
+    off = np.abs(y[i] - (y[i - 1] + t * (y[i + 1] - y[i - 1])))
+    variation = np.abs(y[i + 1] - y[i - 1])
+    left = np.abs(np.diff(y))[np.maximum(i - 2, 0)]  # y_{i-1} - y_{i-2}
+    left[i < 2] = 0.0
+    right = np.abs(np.diff(y))[np.minimum(i + 1, n - 2)]  # y_{i+2} - y_{i+1}
+    right[i + 2 > n - 1] = 0.0
+    variation = np.maximum(variation, np.maximum(left, right))
+    return i[off > multiple * variation + floor]

@@ -9,6 +9,7 @@ import json
 import os
 from pathlib import Path
 
+import numpy as np
 import pytest
 import xarray as xr
 
@@ -32,7 +33,7 @@ def test_quick_report_writes_every_figure_and_the_claims(report):
         assert json.loads(ds.attrs["parameters"])["n_blades"] >= 2
     claims = json.loads((report / "claims.json").read_text())
     assert len(claims) >= 8
-    keys = {"claim", "figure", "quantity", "value", "verdict", "explanation"}
+    keys = {"claim", "figure", "quantity", "value", "verdict", "explanation", "source"}
     for row in claims:
         assert set(row) == keys
         assert row["value"].strip() and row["verdict"] in VERDICTS
@@ -196,3 +197,88 @@ def test_paper_figures_with_the_elastic_blades(tmp_path, model, only):
             assert json.loads(data.attrs["parameters"])["blade_model"] == model
     rows = json.loads((out / "claims.json").read_text())
     assert rows and all(row["verdict"] in VERDICTS for row in rows)
+
+
+def _curves(ds: xr.Dataset, dim: str):
+    """Every 1-D numeric curve of a dataset along ``dim`` (all-NaN slices, a mode one of the
+    cases does not have, left out), with a name saying where it is."""
+    for name, variable in ds.data_vars.items():
+        if dim not in variable.dims or variable.dtype.kind not in "fc":
+            continue
+        others = [d for d in variable.dims if d != dim]
+        stacked = variable.transpose(*others, dim).values.reshape(-1, ds.sizes[dim])
+        index = [()] if not others else list(np.ndindex(*[ds.sizes[d] for d in others]))
+        for where, curve in zip(index, stacked, strict=True):
+            if np.isnan(curve).all():
+                continue
+            selection = {d: ds[d].values[i] for d, i in zip(others, where, strict=True)}
+            yield f"{name} {selection}", ds[dim].values, curve
+
+
+def _stand_out(x, y, multiple=2.5):
+    """Points off the line through their neighbours by more than ``multiple`` times the
+    neighbours' own largest change (any of y[i+1]-y[i-1], y[i-1]-y[i-2], y[i+2]-y[i+1]) plus
+    1 % of the curve's range: the issue's one-point spike, written out point by point."""
+    out, span = [], float(np.ptp(y))
+    for i in range(1, len(y) - 1):
+        t = (x[i] - x[i - 1]) / (x[i + 1] - x[i - 1])
+        off = abs(y[i] - (y[i - 1] + t * (y[i + 1] - y[i - 1])))
+        changes = [abs(y[i + 1] - y[i - 1])]
+        changes += [abs(y[i - 1] - y[i - 2])] if i >= 2 else []
+        changes += [abs(y[i + 2] - y[i + 1])] if i + 2 < len(y) else []
+        if off > multiple * max(changes) + 0.01 * span + 1e-6:
+            out.append(round(float(x[i]), 4))
+    return out
+
+
+def test_no_tracked_curve_has_a_one_point_spike(report):
+    # issue 16: a branch jump, or a feature narrower than the grid (the lag regressive mode
+    # meeting the free body's roll root near omega_h = 1.09 in flight), shows as one point
+    # off its neighbours; the tracked sweeps are resolved until none is (Kato: the eigenvalues
+    # are continuous in the parameter, so a resolved branch has none)
+    checked, spiky = 0, {}
+    for name, module in registry().items():
+        ds = xr.load_dataset(report / "data" / f"{name}.nc", engine="scipy")
+        for dim in getattr(module, "SWEPT", ()):
+            for where, x, y in _curves(ds, dim):
+                assert np.isfinite(y).all(), (name, where)
+                checked += 1
+                if _stand_out(x, y):
+                    spiky[(name, where)] = _stand_out(x, y)
+    assert checked >= 50 and not spiky, spiky
+
+
+def test_the_spike_check_finds_a_spike():
+    # the check above can fail: a smooth curve passes, the same with one point moved does not
+    x = np.linspace(0.0, 2.0, 21)
+    y = np.sin(2.0 * x)
+    assert not _stand_out(x, y) and not _stand_out(x, np.abs(x - 1.0))  # a corner passes
+    y[7] += 0.3
+    assert _stand_out(x, y) == [round(float(x[7]), 4)]
+
+
+def test_claims_stand_when_any_one_grid_point_is_dropped(report):
+    # issue 16: a verdict read off one grid point is not a finding; drop each point of each
+    # swept coordinate in turn and every claim's verdict stays
+    for name, module in registry().items():
+        ds = xr.load_dataset(report / "data" / f"{name}.nc", engine="scipy")
+        expected = [c.verdict for c in module.claims(ds)]
+        for dim in getattr(module, "SWEPT", ()):
+            for i in range(ds.sizes[dim]):
+                got = [c.verdict for c in module.claims(ds.drop_isel({dim: i}))]
+                assert got == expected, (name, dim, float(ds[dim][i]))
+
+
+def test_every_claim_says_where_its_value_comes_from(report):
+    # issue 16: claims.json names, per claim, the data file and the dataset's variables (or
+    # attributes) its value is computed from, so a reader can derive it again
+    names = {module.NAME for module in registry().values()}
+    for row in json.loads((report / "claims.json").read_text()):
+        prefix, _, rest = row["source"].partition(": ")
+        name = prefix.removeprefix("data/").removesuffix(".nc")
+        assert name in names and rest.strip(), row
+        ds = xr.load_dataset(report / prefix, engine="scipy")
+        known = {*ds.data_vars, *ds.coords, *ds.attrs}
+        words = {w.strip(",;:()[]") for w in rest.replace("=", " ").split()}
+        stems = {w.rstrip("*") for w in words if w.endswith("*")}
+        assert words & known or any(k.startswith(tuple(stems)) for k in known), row

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from analytic.params import RotorBodyParameters
-from analytic.stability import in_vacuo_modes
+from analytic.stability import in_vacuo_modes, modes
 from analytic.tracking import track
 
 STIFFNESS = np.linspace(0.0, 0.8, 81)  # omega_h, step 0.01
@@ -72,3 +72,53 @@ def test_bad_sweeps():
         track([sets[0], other], [0.0, 1.0])
     with pytest.raises(KeyError, match="tracked"):
         track(sets, [0.0]).real("hub x")
+
+
+def test_refinement_halves_ambiguous_steps_and_stays_on_the_branch():
+    # The equivalent non-interconnected rotor of Fig. 14 in flight: its lag regressive
+    # frequency falls towards 0 near omega_h = 1.1, beside the free body's real roll roots and
+    # the inflow's slow modes, where the pairing of a 0.1 step is ambiguous. The reference is
+    # the same continuation in steps of 0.0025 (Kato: eigenvalues continuous in the parameter).
+    from comparisons.report.figures.fig14 import equivalent
+
+    base = RotorBodyParameters()
+    asked = []
+
+    def at(w):
+        return modes(equivalent(base.replace(interblade_stiffness=float(w))), "air")
+
+    def between(w):
+        asked.append(w)
+        return at(w)
+
+    fine = np.linspace(1.0, 1.4, 161)
+    reference = track([at(w) for w in fine], fine)
+    coarse = np.linspace(1.0, 1.4, 5)
+    refined = track([at(w) for w in coarse], coarse, modes_at=between)
+    every = [int(round((w - 1.0) / 0.0025)) for w in coarse]
+    label = "lag regressive"
+    want = np.stack([reference.real(label)[every], reference.frequency(label)[every]])
+    got = np.stack([refined.real(label), refined.frequency(label)])
+    assert np.abs(got - want).max() < 1e-9
+    assert asked and all(1.0 < w < 1.4 for w in asked)  # it did halve steps, inside the range
+
+
+def test_a_real_pair_reports_its_less_stable_root():
+    # where a pair is real, real(label) is the larger root (the less stable, as a complex
+    # pair's common real part): a made-up sweep of one pair splitting on the real axis
+    from analytic.tracking import TrackedModes
+
+    eigen = np.array([[-0.1 + 0.2j, -0.1 - 0.2j], [-0.05 + 0j, -0.15 + 0j]])
+    tracked = TrackedModes("x", np.array([0.0, 1.0]), ("m", "m'"), eigen, eigen.astype(object))
+    assert tracked.real("m").tolist() == [-0.1, -0.05]
+    assert tracked.real("m'").tolist() == [-0.1, -0.15]
+
+
+def test_spikes_finds_a_lone_point_and_passes_extrema_and_corners():
+    from analytic.tracking import spikes
+
+    x = np.linspace(0.0, 2.0, 41)
+    assert spikes(x, np.sin(3 * x)).size == 0 and spikes(x, np.abs(x - 1.0)).size == 0
+    y = np.sin(3 * x)
+    y[10] += 0.3
+    assert spikes(x, y).tolist() == [10]

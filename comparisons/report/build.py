@@ -6,7 +6,7 @@
   linking ``figures/*.png``);
 * ``figures/NAME.png`` and ``data/NAME.nc`` (NetCDF, the parameters as attributes);
 * ``claims.json``: a list of ``{"claim", "figure", "quantity", "value", "verdict",
-  "explanation"}``;
+  "explanation", "source"}`` (source: the data file, variables and selection of the value);
 * ``manifest.json``: per figure its parameters, cache key and run time; package versions, the
   git commit, the options.
 
@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import base64
 import contextlib
+import dataclasses
 import fcntl
 import hashlib
 import html
@@ -243,7 +244,7 @@ def _figure(out: Path, module, base, key: str, options: dict, tag: str, say):
     path = out / "data" / f"{module.NAME}.nc"
     ds, cached = _dataset(module, base, path, key, options["quick"], options["force"], say)
     png = _draw(module, ds, out)
-    claims = module.claims(ds)
+    claims = _sourced(module, ds)
     seconds = time.perf_counter() - t0
     say(f"{tag}: {'cached' if cached else 'computed'} in {seconds:.1f} s, {len(claims)} claims")
     entry = {
@@ -281,7 +282,7 @@ def _kept_sections(out: Path, figures: dict, names: list, keys: dict, blade_mode
             continue
         ds = _cached(out / "data" / f"{name}.nc", keys[name], lambda message: None)
         if ds is not None:
-            kept[name] = (module, ds, png, module.claims(ds))
+            kept[name] = (module, ds, png, _sourced(module, ds))
     return kept
 
 
@@ -299,6 +300,14 @@ def _previous_entries(out: Path, sections: dict) -> dict:
             entry = {"title": module.TITLE, "cache_key": ds.attrs.get("cache_key")}
         entries[name] = {**entry, "kept": True}
     return entries
+
+
+def _sourced(module, ds) -> list:
+    """The figure's claims, each source prefixed with the data file it is read from."""
+    return [
+        dataclasses.replace(c, source=f"data/{module.NAME}.nc: {c.source}")
+        for c in module.claims(ds)
+    ]
 
 
 def _manifest(options: dict, version: str, figures: dict) -> dict:
@@ -355,7 +364,9 @@ def _blade_line(manifest) -> str:
 
 
 def _claims_rows(claims) -> list[list[str]]:
-    return [[c.claim, c.figure, c.quantity, c.value, c.verdict, c.explanation] for c in claims]
+    return [
+        [c.claim, c.figure, c.quantity, c.value, c.verdict, c.explanation, c.source] for c in claims
+    ]
 
 
 def _markdown(sections, claims, manifest) -> str:
@@ -365,8 +376,8 @@ def _markdown(sections, claims, manifest) -> str:
     lines += [
         "## Claims",
         "",
-        "| claim | figure | quantity | value | verdict | explanation |",
-        "|---|---|---|---|---|---|",
+        "| claim | figure | quantity | value | verdict | explanation | source |",
+        "|---|---|---|---|---|---|---|",
     ]
     for row in _claims_rows(claims):
         lines.append("| " + " | ".join(cell.replace("|", "/") for cell in row) + " |")
@@ -412,7 +423,7 @@ def _html(sections, claims, manifest) -> str:
         if manifest["options"]["quick"]
         else "",
         "<h2>Claims</h2><table><tr><th>claim</th><th>figure</th><th>quantity</th>"
-        f"<th>value</th><th>verdict</th><th>explanation</th></tr>{rows}</table>",
+        f"<th>value</th><th>verdict</th><th>explanation</th><th>source</th></tr>{rows}</table>",
     ]
     for module, _, png, _ in sections:
         data = base64.b64encode(png.read_bytes()).decode()

@@ -10,8 +10,9 @@ VERDICTS = ("reproduced", "partly", "not reproduced")
 @dataclass(frozen=True)
 class Claim:
     """The claim (the paper's words), its figure, the quantity computed here, its value, the
-    verdict (:data:`VERDICTS`) and, where not reproduced, an explanation grounded in a
-    computation."""
+    verdict (:data:`VERDICTS`), where not reproduced an explanation grounded in a computation,
+    and the value's source: the figure's dataset variables (``data/NAME.nc``) and the selection
+    it is computed from, so that a reader can derive it again."""
 
     claim: str
     figure: str
@@ -19,6 +20,7 @@ class Claim:
     value: str
     verdict: str
     explanation: str = ""
+    source: str = ""
 
     def __post_init__(self) -> None:
         if self.verdict not in VERDICTS:

@@ -31,13 +31,23 @@ def two_way(ax, x, curves, colour_names, style_names, colour_title, style_title,
     by_colour = [Line2D([], [], color=palette[c], lw=2) for c in colour_names]
     by_style = [Line2D([], [], color="0.3", linestyle=style[s]) for s in style_names]
     first = ax.legend(
-        by_colour, colour_names, title=colour_title, fontsize="x-small",
-        title_fontsize="x-small", loc="upper left", bbox_to_anchor=(1.01, 1.0),
+        by_colour,
+        colour_names,
+        title=colour_title,
+        fontsize="x-small",
+        title_fontsize="x-small",
+        loc="upper left",
+        bbox_to_anchor=(1.01, 1.0),
     )
     ax.add_artist(first)
     ax.legend(
-        by_style, style_names, title=style_title, fontsize="x-small", title_fontsize="x-small",
-        loc="lower left", bbox_to_anchor=(1.01, 0.0),
+        by_style,
+        style_names,
+        title=style_title,
+        fontsize="x-small",
+        title_fontsize="x-small",
+        loc="lower left",
+        bbox_to_anchor=(1.01, 0.0),
     )
 
 

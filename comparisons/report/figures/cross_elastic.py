@@ -258,6 +258,10 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             "worst |ds| per rev, modes the elements do not load; element-coupled lag modes",
             f"{unloaded_worst:.1e}; {loaded_worst:.1e}",
             "reproduced" if unloaded_worst < 1e-4 and loaded_worst < 3e-3 else "not reproduced",
+            source=(
+                "analytic_real/imag against chain_real/imag, case, over the modes the elements do "
+                "not load and the element-coupled ones"
+            ),
         ),
         Claim(
             "(cross-model, elastic) Ground resonance with thrust is the same instability",
@@ -267,6 +271,7 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             "reproduced"
             if analytic_gr > 0 and abs(analytic_gr - chain_gr) < 5e-5
             else "not reproduced",
+            source="analytic_real against chain_real for the lag regressive mode in hover",
         ),
         Claim(
             "(cross-model, elastic) The analytic element-coupled mode converges to the chain",
@@ -277,6 +282,10 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             "reproduced"
             if np.all(np.diff(excess) <= 1e-12) and excess[-1] < 0.05 * excess[0]
             else "not reproduced",
+            source=(
+                "ritz_element_mode against attribute chain_element_mode, per number of bending "
+                "modes"
+            ),
         ),
         Claim(
             "(cross-model, elastic) Exudyn's ANCF cable blade gives the analytic frequencies",
@@ -284,5 +293,6 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             f"relative error, {int(ds.elements[-1])} elements (flap, lag worst)",
             f"{ancf:.1e}",
             "reproduced" if ancf < 5e-3 else "not reproduced",
+            source="ancf_flap and ancf_lag against attribute hingeless_targets, per elements",
         ),
     ]

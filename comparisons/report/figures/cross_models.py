@@ -104,6 +104,7 @@ def ground_resonance_sweep(
 ) -> GroundResonanceModels:
     """Both models' lag regressive real part over ``stiffness`` (omega_h) and both band edges,
     in vacuo (``base.lock_number == 0``) or about the hover trim with thrust."""
+
     def a(w):
         return analytic_real(w, base)
 
@@ -242,6 +243,10 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             "reproduced"
             if all(abs(a - m) < 1e-4 for a, m in thresholds.values())
             else "not reproduced",
+            source=(
+                "vacuo_analytic against vacuo_multibody, thrust_analytic against thrust_multibody:"
+                " the band edges"
+            ),
         ),
         Claim(
             "(cross-model) Loads and modes agree between the models within the issue's tolerances",
@@ -249,5 +254,8 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             "cases within tolerance (loads 3 % of peak-to-peak, modes 0.1 % / 1e-4)",
             f"{sum(c['ok'] for c in cases)} of {len(cases)}",
             "reproduced" if all(c["ok"] for c in cases) else "not reproduced",
+            source=(
+                "every analytic_* against its multibody_* (loads and modes); attribute thresholds"
+            ),
         ),
     ]

@@ -10,6 +10,7 @@ omega_h = 1 both ways).
 from __future__ import annotations
 
 import json
+from functools import partial
 from types import SimpleNamespace
 
 import numpy as np
@@ -18,11 +19,12 @@ import xarray as xr
 from analytic.params import RotorBodyParameters
 from analytic.stability import modes
 from comparisons.report.claims import Claim
-from comparisons.report.figures._parallel import parallel_map
 from comparisons.report.figures._style import colours, outside_legend, two_way
-from comparisons.report.figures._sweep import AnchoredSweep
+from comparisons.report.figures._sweep import Sweep, align, failures, local_maxima
 
 NAME = "fig10-12"
+SWEPT = ("stiffness_hover", "stiffness_flight")
+"""The dimensions along which the curves are tracked sweeps (tests/test_report.py)."""
 TITLE = "Figs. 10-12: lag and body modes in flight (hover and forward flight)"
 LAG = ("lag collective", "lag regressive", "lag progressive")
 LABELS = (*LAG, "body pitch", "body roll")
@@ -39,36 +41,42 @@ DESCRIPTIONS = {
 """long_name and units of the dataset's names (:mod:`comparisons.report.figures._describe`)."""
 
 
-def _air_modes(p: RotorBodyParameters):
-    return modes(p, "air")
+def _air_modes(base: RotorBodyParameters, stiffness: float):
+    return modes(base.replace(interblade_stiffness=float(stiffness)), "air")
 
 
-def _tracked(base: RotorBodyParameters, stiffness: np.ndarray):
-    points = [(base.replace(interblade_stiffness=float(w)),) for w in stiffness]
-    return AnchoredSweep(parallel_map(_air_modes, points, "fig10-12 sweep"), stiffness)
+def _tracked(base: RotorBodyParameters, stiffness: np.ndarray, labels=LABELS) -> Sweep:
+    return Sweep(partial(_air_modes, base), stiffness, "fig10-12 sweep", labels=labels)
 
 
 def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
-    hover_w = np.linspace(0.0, 2.0, 11 if quick else 41)
-    flight_w = np.linspace(0.0, 2.0, 6 if quick else 21)
     mus = np.array([0.2]) if quick else np.array([0.1, 0.2, 0.3, 0.4])
     blades = np.array([3]) if quick else np.array([3, 4])
-    hover = _tracked(params, hover_w)
+    hover = _tracked(params, np.linspace(0.0, 2.0, 11 if quick else 41))
+    hover_w = hover.values
     hover_f = np.array([hover.frequency(lab) for lab in LABELS]).T
     hover_r = np.array([hover.real(lab) for lab in LABELS]).T
-    flight = np.zeros((mus.size, flight_w.size, len(LABELS)))
-    for i, mu in enumerate(mus):
-        tracked = _tracked(params.replace(advance_ratio=float(mu)), flight_w)
-        flight[i] = np.array([tracked.real(lab) for lab in LABELS]).T
+    grid = np.linspace(0.0, 2.0, 6 if quick else 21)
+    flights = [_tracked(params.replace(advance_ratio=float(mu)), grid) for mu in mus]
+    cases = [(int(nb), zeta) for nb in blades for zeta in (0.0, 0.04)]
+    lagged = [
+        _tracked(
+            params.replace(n_blades=nb, advance_ratio=0.2, interblade_damping=zeta),
+            grid,
+            LAG + (("lag differential",) if nb == 4 else ()),
+        )
+        for nb, zeta in cases
+    ]
+    flight_w = align([*flights, *lagged])
+    flight = np.array([[tracked.real(lab) for lab in LABELS] for tracked in flights])
+    flight = flight.transpose(0, 2, 1)  # (advance_ratio, stiffness_flight, mode)
     damped = np.zeros((blades.size, 2, flight_w.size, len(LAG)))
     differential = np.full((2, flight_w.size), np.nan)  # Nb = 4's lag differential mode
-    for i, nb in enumerate(blades):
-        for j, zeta in enumerate((0.0, 0.04)):
-            base = params.replace(n_blades=int(nb), advance_ratio=0.2, interblade_damping=zeta)
-            tracked = _tracked(base, flight_w)
-            damped[i, j] = np.array([tracked.real(lab) for lab in LAG]).T
-            if nb == 4:
-                differential[j] = tracked.real("lag differential")
+    for (nb, zeta), tracked in zip(cases, lagged, strict=True):
+        i, j = list(blades).index(nb), (0.0, 0.04).index(zeta)
+        damped[i, j] = np.array([tracked.real(lab) for lab in LAG]).T
+        if nb == 4:
+            differential[j] = tracked.real("lag differential")
     return xr.Dataset(
         {
             "hover_frequency": (("stiffness_hover", "mode"), hover_f),
@@ -90,6 +98,7 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
             "parameters": json.dumps(params.as_dict()),
             "condition": "air (free body): hover trim and propulsive trim",
             "units": "frequencies per rev (fixed frame); Re s per rev",
+            "failures": failures([hover, *flights, *lagged]),
         },
     )
 
@@ -177,11 +186,8 @@ def _measures(ds: xr.Dataset) -> SimpleNamespace:
     )
     cyclic_change = float((zeta0 - zeta4).sel(lag_mode=cyclic).min())
     regressive = ds.hover_real.sel(mode="lag regressive").values
-    peaks = int(np.sum((regressive[1:-1] > regressive[:-2]) & (regressive[1:-1] > regressive[2:])))
-    progressive = ds.hover_real.sel(mode="lag progressive").values
-    progressive_dips = int(
-        np.sum((progressive[1:-1] > progressive[:-2]) & (progressive[1:-1] > progressive[2:]))
-    )
+    peaks = local_maxima(regressive)
+    progressive_dips = local_maxima(ds.hover_real.sel(mode="lag progressive").values)
     w = ds.stiffness_hover.values
     body = {b: ds.hover_real.sel(mode=b).values for b in ("body pitch", "body roll")}
     # "fairly constant except a mild dip around omega_h = 1.1": the body mode's least damping
@@ -226,6 +232,9 @@ def _claims_1(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
                 if not m.has_differential
                 else "see the counts: the ordering does not hold at every omega_h"
             ),
+            source=(
+                "differential_real against damped_real[n_blades=4] per zeta over stiffness_flight"
+            ),
         ),
         Claim(
             "In hover the lag progressive mode damping shows a dip with omega_h (coupling with "
@@ -235,6 +244,10 @@ def _claims_1(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
             f"{m.progressive_dips}",
             "reproduced" if m.progressive_dips >= 1 else "not reproduced",
             "" if m.progressive_dips >= 1 else "no dip on this grid",
+            source=(
+                "hover_real[mode=lag progressive] over stiffness_hover: local maxima (prominence 5"
+                " % of range)"
+            ),
         ),
         Claim(
             "In hover the body mode damping is fairly constant over omega_h except a mild dip "
@@ -247,6 +260,10 @@ def _claims_1(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
             ),
             "reproduced" if m.dip_near else "partly",
             "" if m.dip_near else "the least body damping is not near omega_h = 1.1",
+            source=(
+                "hover_real[mode=body pitch/body roll] over stiffness_hover >= 0.5: where the max "
+                "is, and the range"
+            ),
         ),
     ]
 
@@ -261,6 +278,10 @@ def _claims_2(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
             f"{m.peaks}",
             "reproduced" if m.peaks == 2 else "partly",
             "" if m.peaks == 2 else f"{m.peaks} dips here on this grid (see Fig. 10b)",
+            source=(
+                "hover_real[mode=lag regressive] over stiffness_hover: local maxima (prominence 5 "
+                "% of range)"
+            ),
         ),
         Claim(
             "In hover the collective mode damping does not vary with omega_h",
@@ -268,6 +289,7 @@ def _claims_2(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
             "range of the lag collective Re s over omega_h = 0..2, hover, flight",
             f"{m.collective_hover:.2e} per rev",
             "reproduced" if m.collective_hover < 1e-6 else "not reproduced",
+            source="hover_real[mode=lag collective]: range over stiffness_hover",
         ),
         Claim(
             "At mu = 0.4 even the collective mode damping is significantly influenced by omega_h",
@@ -276,6 +298,10 @@ def _claims_2(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
             f"{m.collective_flight:.2e} per rev",
             "reproduced" if m.top >= 0.4 and m.collective_flight > 1e-4 else "partly",
             "" if m.top >= 0.4 else "the quick run stops at mu = 0.2; the full report checks 0.4",
+            source=(
+                "flight_real[mode=lag collective] at the largest advance_ratio: range over "
+                "stiffness_flight"
+            ),
         ),
         Claim(
             "With interblade element damping the lag mode dampings bodily move up (more "
@@ -292,6 +318,10 @@ def _claims_2(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
             "the element's length does not change (to first order) and its damper has nothing "
             "to act on (in forward flight the periodic coefficients couple it weakly to the "
             "cyclic modes: the small change above; in hover it is zero, Fig. 10 row)",
+            source=(
+                "damped_real at zeta 0.04 against zeta 0, every n_blades, lag_mode and "
+                "stiffness_flight"
+            ),
         ),
         _body_in_flight(ds),
     ]
@@ -328,4 +358,7 @@ def _body_in_flight(ds: xr.Dataset) -> Claim:
             else ""
         )
         + ". The paper does not show the body modes in flight",
+        source=(
+            "flight_real[mode=body pitch/body roll]: max over stiffness_flight per advance_ratio"
+        ),
     )

@@ -121,5 +121,9 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             + ", ".join(f"Nb {nb}: {f:.3f}" for nb, f in factor.items()),
             "reproduced" if more and equal else "not reproduced",
             "" if more and equal else "see the ratios",
+            source=(
+                "interblade and hub at the largest zeta, per n_blades and advance_ratio, less "
+                "their zeta 0 values"
+            ),
         )
     ]

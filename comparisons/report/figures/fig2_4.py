@@ -275,6 +275,7 @@ def _claims_first(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
             f"{m.hover_lag_spread:.1e}",
             "reproduced" if m.hover_lag_spread < 1e-3 else "not reproduced",
             "" if m.hover_lag_spread < 1e-3 else "the hover lag moment changes with omega_h",
+            source="lag_root_moment over azimuth at advance_ratio 0, mean per interblade_stiffness",
         ),
         Claim(
             "In hover the lag moment distribution over the span is the same as the baseline's "
@@ -285,6 +286,7 @@ def _claims_first(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
             f"{m.span_spread:.1e}",
             "reproduced" if m.span_spread < 1e-3 else "not reproduced",
             "" if m.span_spread < 1e-3 else "the hover distribution changes with omega_h",
+            source="lag_moment_span_hover per interblade_stiffness against 0's",
         ),
         Claim(
             "The lag moment rises from the tip to a peak near the element attachment point and "
@@ -295,6 +297,7 @@ def _claims_first(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
             ", ".join(f"omega_h {w:g}: x = {x:.2f}" for w, x in m.peaks.items()),
             "reproduced" if m.peaked else "not reproduced",
             "" if m.peaked else "the peak is not at the attachment station",
+            source="lag_moment_span at advance_ratio 0.2: span of the largest |value|",
         ),
         Claim(
             "In forward flight the element force's dynamic amplitude is small at omega_h = 0.4 "
@@ -305,6 +308,10 @@ def _claims_first(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
             + f"; phase change {m.f_change:.1f} deg",
             "reproduced" if m.small_low and m.f_change > 150 else "not reproduced",
             "" if m.small_low and m.f_change > 150 else "see the values",
+            source=(
+                "interblade_force at advance_ratio 0.2 over azimuth: peak-to-peak and the 1/rev "
+                "harmonic's phase"
+            ),
         ),
         Claim(
             "The damping of the interblade element does not change the element forces appreciably",
@@ -314,6 +321,7 @@ def _claims_first(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
             f"{m.damper_change:.1%}",
             "reproduced" if m.damper_change < 0.1 else "not reproduced",
             "" if m.damper_change < 0.1 else "the element damper changes the force by over 10 %",
+            source="damped_interblade_force (without and with the damper) over azimuth",
         ),
         Claim(
             "In forward flight the flap response follows the baseline's trend with a decreased "
@@ -326,6 +334,10 @@ def _claims_first(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
             if all(r < 1.0 for r in m.flap_trend.values())
             else "not lower at every mu: as in hover the coning compression is third order "
             "(see the hover flap row)",
+            source=(
+                "flap_root_moment over azimuth, per advance_ratio: mean |value| at the largest "
+                "interblade_stiffness over the baseline's"
+            ),
         ),
     ]
 
@@ -341,6 +353,10 @@ def _claims_second(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
             ", ".join(f"omega_h {w:g}: x{r:.2f}" for w, r in m.amplification.items()),
             "reproduced" if max(m.amplification.values()) > 1.5 else "not reproduced",
             "" if max(m.amplification.values()) > 1.5 else "no amplification above 1.5 here",
+            source=(
+                "lag_root_moment at advance_ratio 0.2 over azimuth: peak-to-peak per "
+                "interblade_stiffness"
+            ),
         ),
         Claim(
             "In hover the interblade element force increases with omega_h",
@@ -352,6 +368,7 @@ def _claims_second(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
             ),
             "reproduced" if np.all(np.diff(m.magnitude) > 0) else "not reproduced",
             "" if np.all(np.diff(m.magnitude) > 0) else "not monotonic (see the values)",
+            source="interblade_force at advance_ratio 0 over azimuth, per interblade_stiffness",
         ),
         Claim(
             "In hover the interblade element force is constant over the azimuth",
@@ -361,6 +378,10 @@ def _claims_second(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
             "reproduced"
             if m.variation < 1e-9 * max(float(np.abs(m.force).max()), 1e-12) + 1e-12
             else "not reproduced",
+            source=(
+                "interblade_force at advance_ratio 0 over azimuth: peak-to-peak, all "
+                "interblade_stiffness"
+            ),
         ),
         Claim(
             "At mu = 0.2 the 1/rev lag root moment changes phase by 180 deg between omega_h = "
@@ -369,6 +390,7 @@ def _claims_second(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
             "phase change of the 1/rev harmonic of the lag root moment",
             f"{m.change:.1f} deg",
             "reproduced" if m.change > 150 else "not reproduced",
+            source="lag_root_moment over azimuth: phase of its 1/rev harmonic",
         ),
         Claim(
             "The lag moment near the attachment point can be several times the root lag moment",
@@ -376,6 +398,7 @@ def _claims_second(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
             "max |lag moment| at x = h over max |lag moment| at the root, mu = 0.2",
             ", ".join(f"omega_h {w:g}: {r:.2f}" for w, r in m.ratios.items()),
             "reproduced" if max(m.ratios.values()) > 2.0 else "partly",
+            source="lag_moment_span at advance_ratio 0.2: attachment station over root",
         ),
         Claim(
             "In hover the flap root moment decreases as omega_h increases",
@@ -389,5 +412,9 @@ def _claims_second(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
             "the decrease (element compression by coning, a force of order K_IB h^2 beta^3) is "
             "third order in the small angles: the exact equations show it, the paper's eps^2 "
             "ordering drops it (independent of omega_h there)",
+            source=(
+                "flap_root_moment at advance_ratio 0 (eps^2) and hover_flap_moment_exact, mean "
+                "over azimuth"
+            ),
         ),
     ]

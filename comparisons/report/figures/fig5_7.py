@@ -12,18 +12,22 @@ bisection on the lag regressive real part, not read off the grid.
 from __future__ import annotations
 
 import json
+from functools import partial
 from types import SimpleNamespace
 
 import numpy as np
 import xarray as xr
+from scipy.integrate import trapezoid
 
 from analytic.params import RotorBodyParameters
 from analytic.stability import modes
 from comparisons.report.claims import Claim
 from comparisons.report.figures._style import colours, outside_legend, two_way
-from comparisons.report.figures._sweep import AnchoredSweep
+from comparisons.report.figures._sweep import Sweep, align
 
 NAME = "fig5-7"
+SWEPT = ("interblade_stiffness",)
+"""The dimensions along which the curves are tracked sweeps (tests/test_report.py)."""
 TITLE = "Figs. 5-7: frequencies and dampings with omega_h, ground contact, hover trim"
 LABELS = (
     "lag collective",
@@ -44,9 +48,12 @@ DESCRIPTIONS = {
 """long_name and units of the dataset's names (:mod:`comparisons.report.figures._describe`)."""
 
 
-def _sweep(base: RotorBodyParameters, stiffness: np.ndarray):
-    sets = [modes(base.replace(interblade_stiffness=float(w)), "ground") for w in stiffness]
-    return AnchoredSweep(sets, stiffness)
+def _ground_modes(base: RotorBodyParameters, stiffness: float):
+    return modes(base.replace(interblade_stiffness=float(stiffness)), "ground")
+
+
+def _sweep(base: RotorBodyParameters, stiffness: np.ndarray) -> Sweep:
+    return Sweep(partial(_ground_modes, base), stiffness, "fig5-7 sweep", labels=LABELS)
 
 
 def _threshold(base: RotorBodyParameters, low=0.0, high=0.6, tol=1e-4) -> float:
@@ -73,15 +80,16 @@ def _onset_speed(base: RotorBodyParameters, low=0.9, high=1.0, tol=1e-3) -> floa
 
 def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
     speeds = np.array([0.9, 1.0]) if quick else np.array([0.7, 0.8, 0.9, 1.0, 1.1])
-    stiffness = np.linspace(0.0, 2.0, 11 if quick else 41)
+    grid = np.linspace(0.0, 2.0, 11 if quick else 41)
+    sweeps = [_sweep(params.replace(rotor_speed=float(speed)), grid) for speed in speeds]
+    damped = _sweep(params.replace(interblade_damping=0.04), grid)
+    stiffness = align([*sweeps, damped])
     frequency = np.zeros((speeds.size, stiffness.size, len(LABELS)))
     real = np.zeros_like(frequency)
-    for i, speed in enumerate(speeds):
-        tracked = _sweep(params.replace(rotor_speed=float(speed)), stiffness)
+    for i, tracked in enumerate(sweeps):
         for j, label in enumerate(LABELS):
             frequency[i, :, j] = tracked.frequency(label)
             real[i, :, j] = tracked.real(label)
-    damped = _sweep(params.replace(interblade_damping=0.04), stiffness)
     return xr.Dataset(
         {
             "frequency": (("rotor_speed", "interblade_stiffness", "mode"), frequency),
@@ -125,15 +133,19 @@ def plot(ds: xr.Dataset):
     for k, speed in enumerate(speeds):
         ax = axes[f"f{k}"]
         for label, colour in zip(LABELS, palette, strict=True):
-            ax.plot(w, ds["frequency"].sel(rotor_speed=speed, mode=label), color=colour,
-                    label=label)
+            ax.plot(
+                w, ds["frequency"].sel(rotor_speed=speed, mode=label), color=colour, label=label
+            )
         ax.set_title(f"Fig. 5: frequencies, {speed:.0%}", fontsize="small")
         ax.set_ylabel("frequency (per rev)", fontsize="small")
     outside_legend(axes[f"f{len(speeds) - 1}"])
     names = [f"{s:.0%}" for s in speeds]
     for key, labels, title in (
-        ("fig6", ("lag collective", "lag progressive", "body roll"),
-         "Fig. 6: lag collective, lag progressive, body roll"),
+        (
+            "fig6",
+            ("lag collective", "lag progressive", "body roll"),
+            "Fig. 6: lag collective, lag progressive, body roll",
+        ),
         ("fig7ab", ("lag regressive", "body pitch"), "Fig. 7a-b: lag regressive and body pitch"),
     ):
         curves = {
@@ -147,8 +159,12 @@ def plot(ds: xr.Dataset):
         axes[key].axhline(0.0, color="k", lw=0.6)
     axes["fig7ab"].axvline(ds.attrs["threshold"], color="tab:red", ls="--", lw=0.8)
     axes["fig7ab"].annotate(
-        f"threshold {ds.attrs['threshold']:.3f} (paper ~0.38)", (ds.attrs["threshold"], 0.0),
-        xytext=(5, 8), textcoords="offset points", fontsize="x-small", color="tab:red",
+        f"threshold {ds.attrs['threshold']:.3f} (paper ~0.38)",
+        (ds.attrs["threshold"], 0.0),
+        xytext=(5, 8),
+        textcoords="offset points",
+        fontsize="x-small",
+        color="tab:red",
     )
     ax = axes["fig7c"]
     ax.plot(w, ds.lag_regressive_real_undamped, label="zeta_IB = 0")
@@ -159,8 +175,10 @@ def plot(ds: xr.Dataset):
     outside_legend(ax)
     for key, ax in axes.items():
         long = not key.startswith("f") or key.startswith("fig")
-        ax.set_xlabel("interblade stiffness omega_h (per rev)" if long else "omega_h (per rev)",
-                      fontsize="small")
+        ax.set_xlabel(
+            "interblade stiffness omega_h (per rev)" if long else "omega_h (per rev)",
+            fontsize="small",
+        )
     fig.suptitle(TITLE, fontsize="medium")
     return fig
 
@@ -204,7 +222,7 @@ def _measures(ds: xr.Dataset) -> SimpleNamespace:
     }
     roll = at_100["real_part"].sel(mode="body roll")
     roll_0, roll_08 = (
-        float(roll.sel(interblade_stiffness=0.0)),
+        float(roll.isel(interblade_stiffness=0)),  # the first point, omega_h = 0
         float(roll.interp(interblade_stiffness=0.8)),
     )
     pitch_100 = at_100["real_part"].sel(mode="body pitch").values
@@ -239,6 +257,10 @@ def _claims_1(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
             "inflow 0.251), nor an "
             "omega_h scaling; it moves with the fuselage inertias (I_yy x0.5: 0.300), which the "
             "paper may define with the rotor (docs/flight.md)",
+            source=(
+                "real_part[mode=lag regressive, rotor_speed=1] at the first interblade_stiffness; "
+                "attribute threshold"
+            ),
         ),
         Claim(
             "The collective mode damping is least influenced by the variation of omega_h",
@@ -249,6 +271,10 @@ def _claims_1(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
             if m.spans["lag collective"]
             < min(m.spans["lag regressive"], m.spans["lag progressive"])
             else "not reproduced",
+            source=(
+                "real_part[rotor_speed=1, mode=lag collective/regressive/progressive]: range over "
+                "interblade_stiffness"
+            ),
         ),
         Claim(
             "With zeta_IB = 4 % the lag regressive mode becomes stable at a lower omega_h",
@@ -256,6 +282,9 @@ def _claims_1(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
             "stability threshold with zeta_IB = 0 and 4 %",
             f"{m.threshold:.3f} and {ds.attrs['threshold_damped']:.3f}",
             "reproduced" if ds.attrs["threshold_damped"] < m.threshold else "not reproduced",
+            source=(
+                "attributes threshold and threshold_damped (bisection); lag_regressive_real_damped"
+            ),
         ),
     ]
 
@@ -271,6 +300,10 @@ def _claims_2(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
             f"{m.pitch_100[0]:+.4f} and {m.pitch_rest:+.4f} per rev",
             "reproduced" if m.extreme else "not reproduced",
             "" if m.extreme else "the pitch mode is not most damped at omega_h = 0",
+            source=(
+                "real_part[mode=body pitch, rotor_speed=1]: first interblade_stiffness and median "
+                "over >= 0.38"
+            ),
         ),
         Claim(
             "The lag regressive mode can couple intensely with the body pitch mode for "
@@ -291,6 +324,10 @@ def _claims_2(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
             else f"coalesced up to omega_h = {m.last:g} and separating beyond: the coupling "
             f"region ends near this model's stability threshold {m.threshold:.3f} (paper 0.38; "
             "see the Fig. 7a row)",
+            source=(
+                "frequency[rotor_speed=1, mode=lag regressive] minus frequency[mode=body pitch] "
+                "over interblade_stiffness"
+            ),
         ),
         Claim(
             "Beyond omega_h = 0.38 the lag regressive damping decreases up to a certain omega_h "
@@ -303,6 +340,10 @@ def _claims_2(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
             f"{float(m.beyond[m.peak :].min()):+.4f}",
             "reproduced" if m.interior else "not reproduced",
             "" if m.interior else "the damping does not dip inside the range here",
+            source=(
+                "real_part[mode=lag regressive, rotor_speed=1] over interblade_stiffness > 0.38: "
+                "local maxima"
+            ),
         ),
         Claim(
             "The body pitch mode is stable at all rotor speeds throughout the range of omega_h",
@@ -313,6 +354,7 @@ def _claims_2(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
             ""
             if all(v < 0 for v in m.pitch.values())
             else "the pitch branch takes the unstable coalescence where labels swap",
+            source="real_part[mode=body pitch]: max over interblade_stiffness per rotor_speed",
         ),
         Claim(
             "The body roll damping increases steeply for 0 < omega_h < 0.8",
@@ -321,6 +363,10 @@ def _claims_2(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
             f"{m.roll_0:+.4f} and {m.roll_08:+.4f}",
             "reproduced" if m.roll_08 < m.roll_0 else "not reproduced",
             "" if m.roll_08 < m.roll_0 else "the roll damping does not increase here",
+            source=(
+                "real_part[mode=body roll, rotor_speed=1] at interblade_stiffness 0 and "
+                "interpolated at 0.8"
+            ),
         ),
     ]
 
@@ -348,6 +394,10 @@ def _claims_more(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
                 else f"stable below 100 %; the paper does not list its rotor speeds, and here "
                 f"the ground-resonance band at omega_h = 0 opens at {onset:.1%} and extends "
                 "above 100 %, so speeds above 100 % are unstable at low omega_h",
+                source=(
+                    "real_part[mode=lag regressive]: max over interblade_stiffness per "
+                    "rotor_speed; attribute band_onset_speed"
+                ),
             )
         )
     if len(ds.rotor_speed) > 1:
@@ -360,16 +410,21 @@ def _collective_trend(ds: xr.Dataset) -> Claim:
     held at the actual rotor speed (CONVENTIONS.md), else the trend reverses."""
     speeds = ds.rotor_speed.values
     real = ds["real_part"].sel(mode="lag collective")  # (rotor_speed, interblade_stiffness)
-    mean = real.mean("interblade_stiffness").values
+    w = ds.interblade_stiffness.values  # the sweep's values are not evenly spaced
+    mean = trapezoid(real.values, w, axis=-1) / (w[-1] - w[0])
     rising = bool(np.all(np.diff(real.values, axis=0) < 0.0))  # at every omega_h
     return Claim(
         "The collective mode damping increases with rotor speed",
         "Figs. 6-7",
-        "lag collective Re s (mean over omega_h) at each rotor speed; C_T = 0.008 at the "
-        "actual speed",
+        "lag collective Re s (its mean over omega_h, trapezoidal) at each rotor speed; "
+        "C_T = 0.008 at the actual speed",
         ", ".join(f"{s:.0%}: {v:+.4f}" for s, v in zip(speeds, mean, strict=True)),
         "reproduced" if rising else "not reproduced",
         ""
         if rising
         else "the lag collective real part does not fall with rotor speed at every omega_h",
+        source=(
+            "real_part[mode=lag collective]: per rotor_speed at every interblade_stiffness, and "
+            "its mean"
+        ),
     )

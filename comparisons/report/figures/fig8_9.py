@@ -224,6 +224,10 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             ),
             "reproduced" if removed else "partly",
             "" if removed else "some map stays unstable up to omega_h = 2",
+            source=(
+                "fig8_* and fig9_* (least stable Re s maps): fraction > 0; the largest "
+                "interblade_stiffness with a value > 0"
+            ),
         ),
         Claim(
             "The regions of instability arise from the coupling between the lag regressive "
@@ -238,6 +242,7 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             ""
             if coupled
             else "some coincidence of the regressive lag and a body frequency is stable",
+            source="attribute panels: coincidence_real of each Fig. 9 panel",
         ),
         Claim(
             "For Nb = 3, 4, 5 (omega_r = 0.75, omega_p = 0.45) the regions of instability "
@@ -248,6 +253,7 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             ", ".join(f"Nb {nb}: {v:.0%}" for nb, v in disagree.items()) or "(quick: Nb 3 only)",
             "reproduced" if differ else "partly",
             "" if differ else "the quick run computes Nb = 3 only",
+            source="fig9_* of the Fig. 9g panels (Nb 3, 4, 5): sign agreement over the map",
         ),
     ]
 

@@ -32,6 +32,8 @@ from comparisons.report.figures._style import colours, outside_legend
 
 RIGID_ONLY = True  # a published case of the rigid articulated blade
 NAME = "hammond1974"
+SWEPT = ("rotor_speed",)
+"""The dimensions along which the curves are tracked sweeps (tests/test_report.py)."""
 TITLE = "Hammond (1974): one lag damper inoperative, Floquet analysis on the translating hub"
 SPEED_RANGE = (5.0, 40.0)  # rad/s (our choice of range: it holds both hub-mode crossings)
 COUPLED = (
@@ -58,11 +60,7 @@ def _tracked_real(base: RotorBodyParameters, speeds: np.ndarray) -> dict[str, np
     exponents dominated by the lag regressive content, the lightly damped one blade 1's)."""
     sets = [in_vacuo_modes(base.replace(rotor_speed=float(w)), "hub") for w in speeds]
     tracked = track(sets, speeds, "rotor_speed")
-    return {
-        label: tracked.real(label)
-        for label in tracked.labels
-        if plain(label) in COUPLED
-    }
+    return {label: tracked.real(label) for label in tracked.labels if plain(label) in COUPLED}
 
 
 def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
@@ -154,5 +152,9 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             f"healthy: {least_stable(ds, 'healthy').max():.3g} 1/s; band: {where}",
             "reproduced" if healthy_stable and inside else "not reproduced",
             "" if healthy_stable and inside else "no bounded instability band was found",
+            source=(
+                "real_part[case=healthy] max over the lag and hub modes per rotor_speed; "
+                "real_part[case=inoperative] > 0"
+            ),
         )
     ]

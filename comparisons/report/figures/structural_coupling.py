@@ -164,6 +164,7 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             "worst frequency difference over the pitch (per rev); largest shift the pitch makes",
             f"{models:.1e}; {moved:.3f}",
             "reproduced" if models < 1e-6 and moved > 1e-2 else "not reproduced",
+            source="exudyn_frequency against analytic_frequency over the collective pitch",
         ),
         Claim(
             "(structural coupling) The pitch turns the springs, not their trace: with R_e = 1 "
@@ -172,5 +173,6 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             "worst |sum nu^2 - (1 + K_beta + K_xi)| (R_e = 1); largest shift with R_e = 0",
             f"{trace:.1e}; {still:.1e}",
             "reproduced" if trace < 1e-10 and still < 1e-12 else "not reproduced",
+            source="attribute spring_trace; analytic_frequency",
         ),
     ]
