@@ -263,7 +263,7 @@ def test_claims_stand_when_any_one_grid_point_is_dropped(report):
     for name, module in registry().items():
         ds = xr.load_dataset(report / "data" / f"{name}.nc", engine="scipy")
         expected = [c.verdict for c in module.claims(ds)]
-        for dim in getattr(module, "SWEPT", ()):
+        for dim in (*getattr(module, "SWEPT", ()), *getattr(module, "GRIDS", ())):
             for i in range(ds.sizes[dim]):
                 got = [c.verdict for c in module.claims(ds.drop_isel({dim: i}))]
                 assert got == expected, (name, dim, float(ds[dim][i]))

@@ -8,7 +8,15 @@ omega_r = 0.75, 9d-f omega_r varied with omega_p = 0.25 (Nb = 3), 9g Nb = 3, 4, 
 omega_r = 0.75, omega_p = 0.45. The paper does not list the pitch and roll frequencies of 9a-f;
 the values here (:data:`PANELS9`) are chosen so that 9c is the Nb = 3 panel of 9g.
 The boundary is the zero contour of the least stable real part: located between grid points
-where it changes sign and refined by root finding (scipy's brentq) to 1e-4.
+where it changes sign and refined by root finding (scipy's brentq) to 1e-4. The plot shades and
+draws it through the grid and the refined points together (a triangulation in which the refined
+points are zeros), so the edge passes through them.
+
+Data: ``fig8_least_stable_real`` (one map per ``fig8_pitch_frequency``) and
+``fig9_least_stable_real`` (one per ``fig9_panel``, whose Nb, omega_p and omega_r are the
+coordinates ``fig9_n_blades``, ``fig9_pitch_frequency``, ``fig9_roll_frequency``); the refined
+boundary points ``fig8_boundary_*`` and ``fig9_boundary_*`` (NaN past a panel's last point);
+``fig9_coincidence_real``; the thrust coefficients of the two figures as attributes.
 
 Coleman's coincidence (Coleman and Feingold, NACA Report 1351, 1958): in ground contact the
 regressive lag mode, at 1 - omega_xi0 per rev in the fixed frame without interblade stiffness,
@@ -30,16 +38,36 @@ from comparisons.report.claims import Claim
 from comparisons.report.figures._parallel import parallel_map
 
 NAME = "fig8-9"
+GRIDS = ("interblade_stiffness", "roll_frequency", "lag_frequency")
+"""The map grids whose points the claims read (tests/test_report.py drops each in turn)."""
 TITLE = "Figs. 8-9: ground-resonance stability boundaries (ground contact, hover trim)"
 LOW_THRUST_COEFFICIENT = 0.001  # Fig. 9's panels: C_T = 0.001 (Fig. 8 the baseline's 0.008)
 DESCRIPTIONS = {
-    **{f"fig8_{k}": (f"least stable Re s, Fig. 8 panel {k + 1}", "per rev") for k in range(8)},
-    **{f"fig9_{k}": (f"least stable Re s, Fig. 9 panel {k + 1}", "per rev") for k in range(8)},
+    "fig8_least_stable_real": ("least stable Re s, Fig. 8 (C_T = 0.008)", "per rev"),
+    "fig9_least_stable_real": ("least stable Re s, Fig. 9 (C_T = 0.001)", "per rev"),
+    "fig8_boundary_stiffness": ("omega_h of the refined boundary points, Fig. 8", "per rev"),
+    "fig8_boundary_roll_frequency": ("omega_r of the refined boundary points", "per rev"),
+    "fig9_boundary_stiffness": ("omega_h of the refined boundary points, Fig. 9", "per rev"),
+    "fig9_boundary_lag_frequency": ("omega_xi0 of the refined boundary points", "per rev"),
+    "fig9_coincidence_real": (
+        "least stable Re s at omega_h = 0, omega_xi0 = 1 - omega_p or 1 - omega_r",
+        "per rev",
+    ),
+    "fig8_pitch_frequency": ("body pitch frequency omega_p of the Fig. 8 panel", "per rev"),
+    "fig9_panel": ("the paper's panel (9g: with its Nb)", "none"),
+    "fig9_n_blades": ("number of blades Nb of the Fig. 9 panel", "none"),
+    "fig9_pitch_frequency": ("body pitch frequency omega_p of the Fig. 9 panel", "per rev"),
+    "fig9_roll_frequency": ("body roll frequency omega_r of the Fig. 9 panel", "per rev"),
+    "body": ("the body mode whose frequency the regressive lag frequency meets", "none"),
+    "fig8_boundary_point": ("index of a refined boundary point (NaN past a panel's last)", "none"),
+    "fig9_boundary_point": ("index of a refined boundary point (NaN past a panel's last)", "none"),
     "roll_frequency": ("body roll frequency omega_r", "per rev"),
     "lag_frequency": ("isolated-blade lag frequency omega_xi0", "per rev"),
 }
-"""long_name and units of the dataset's names (:mod:`comparisons.report.figures._describe`);
-the panels' own parameters are in the attribute ``panels``."""
+"""long_name and units of the dataset's names (:mod:`comparisons.report.figures._describe`).
+Each panel's own parameters are coordinates along ``fig8_pitch_frequency`` and ``fig9_panel``;
+the thrust coefficients are the attributes ``fig8_thrust_coefficient`` and
+``fig9_thrust_coefficient``."""
 
 
 def _least_stable(p: RotorBodyParameters) -> float:
@@ -97,6 +125,16 @@ def _call(function, *arguments):
     return function(*arguments)
 
 
+def _padded(points: list[np.ndarray]) -> np.ndarray:
+    """The panels' boundary points (n_i, 2) as one (panels, most, 2) array, NaN past each
+    panel's last point (the panels have different numbers of points)."""
+    most = max([len(p) for p in points] + [1])
+    out = np.full((len(points), most, 2), np.nan)
+    for k, p in enumerate(points):
+        out[k, : len(p)] = p
+    return out
+
+
 def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
     x = np.linspace(0.0, 2.0, 9 if quick else 21)
     roll = np.linspace(0.25, 0.75, 5 if quick else 11)
@@ -114,48 +152,95 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
     jobs += [(_panel9, base, x, lag) for base in bases9]
     results = parallel_map(_call, jobs, "fig8-9 panels")  # one pool for both: cores busy
     results8, results9 = results[: len(pitches)], results[len(pitches) :]
-    data, attrs = {}, {}
-    for k, (wp, (grid, points)) in enumerate(zip(pitches, results8, strict=True)):
-        data[f"fig8_{k}"] = (("interblade_stiffness", "roll_frequency"), grid)
-        attrs[f"fig8_{k}"] = json.dumps(
-            {
-                "pitch_frequency": wp,
-                "thrust_coefficient": params.blade_loading * params.solidity,
-                "boundary": points.tolist(),
-            }
-        )
-    for k, ((label, nb, wp, wr), (grid, points, coincidence)) in enumerate(
-        zip(panels9, results9, strict=True)
-    ):
-        data[f"fig9_{k}"] = (("interblade_stiffness", "lag_frequency"), grid)
-        attrs[f"fig9_{k}"] = json.dumps(
-            {
-                "panel": label,
-                "n_blades": nb,
-                "pitch_frequency": wp,
-                "roll_frequency": wr,
-                "thrust_coefficient": LOW_THRUST_COEFFICIENT,
-                "boundary": points.tolist(),
-                "coincidence_real": coincidence,
-            }
-        )
+    boundary8 = _padded([points for _, points in results8])
+    boundary9 = _padded([points for _, points, _ in results9])
+    eight, nine = (
+        ("fig8_pitch_frequency", "fig8_boundary_point"),
+        ("fig9_panel", "fig9_boundary_point"),
+    )
+    panel_names = [label if label != "9g" else f"9g Nb {nb}" for label, nb, _, _ in panels9]
     return xr.Dataset(
-        data,
-        coords={"interblade_stiffness": x, "roll_frequency": roll, "lag_frequency": lag},
+        {
+            "fig8_least_stable_real": (
+                ("fig8_pitch_frequency", "interblade_stiffness", "roll_frequency"),
+                np.array([grid for grid, _ in results8]),
+            ),
+            "fig9_least_stable_real": (
+                ("fig9_panel", "interblade_stiffness", "lag_frequency"),
+                np.array([grid for grid, _, _ in results9]),
+            ),
+            "fig8_boundary_stiffness": (eight, boundary8[..., 0]),
+            "fig8_boundary_roll_frequency": (eight, boundary8[..., 1]),
+            "fig9_boundary_stiffness": (nine, boundary9[..., 0]),
+            "fig9_boundary_lag_frequency": (nine, boundary9[..., 1]),
+            "fig9_coincidence_real": (
+                ("fig9_panel", "body"),
+                np.array([[c["pitch"], c["roll"]] for _, _, c in results9]),
+            ),
+        },
+        coords={
+            "interblade_stiffness": x,
+            "roll_frequency": roll,
+            "lag_frequency": lag,
+            "fig8_pitch_frequency": list(pitches),
+            "fig9_panel": panel_names,
+            "fig9_n_blades": ("fig9_panel", [nb for _, nb, _, _ in panels9]),
+            "fig9_pitch_frequency": ("fig9_panel", [wp for _, _, wp, _ in panels9]),
+            "fig9_roll_frequency": ("fig9_panel", [wr for _, _, _, wr in panels9]),
+            "body": ["pitch", "roll"],
+            "fig8_boundary_point": np.arange(boundary8.shape[1]),
+            "fig9_boundary_point": np.arange(boundary9.shape[1]),
+        },
         attrs={
             "parameters": json.dumps(params.as_dict()),
-            "panels": json.dumps(attrs),
+            "fig8_thrust_coefficient": params.blade_loading * params.solidity,
+            "fig9_thrust_coefficient": LOW_THRUST_COEFFICIENT,
             "units": "least stable Re s per rev; frequencies per rev",
         },
     )
 
 
-def plot(ds: xr.Dataset):
-    import matplotlib.pyplot as plt
+def _panels(ds: xr.Dataset):
+    """(title, map (omega_h, y), y name, y values, boundary x, boundary y) for every panel."""
+    out = []
+    ct8, ct9 = ds.attrs["fig8_thrust_coefficient"], ds.attrs["fig9_thrust_coefficient"]
+    for wp in ds.fig8_pitch_frequency.values:
+        pick = {"fig8_pitch_frequency": wp}
+        out.append(
+            (
+                f"Fig. 8: omega_p {wp:g}, C_T {ct8:g}",
+                ds.fig8_least_stable_real.sel(pick).values,
+                "omega_r",
+                ds.roll_frequency.values,
+                ds.fig8_boundary_stiffness.sel(pick).values,
+                ds.fig8_boundary_roll_frequency.sel(pick).values,
+            )
+        )
+    for panel in ds.fig9_panel.values:
+        one = ds.sel(fig9_panel=panel)
+        out.append(
+            (
+                f"Fig. {str(panel).split()[0]}: Nb {int(one.fig9_n_blades)}, omega_p "
+                f"{float(one.fig9_pitch_frequency):g}, omega_r {float(one.fig9_roll_frequency):g}, "
+                f"C_T {ct9:g}",
+                one.fig9_least_stable_real.values,
+                "omega_xi0",
+                ds.lag_frequency.values,
+                one.fig9_boundary_stiffness.values,
+                one.fig9_boundary_lag_frequency.values,
+            )
+        )
+    return out
 
-    panels = json.loads(ds.attrs["panels"])
-    base = json.loads(ds.attrs["parameters"])
-    baseline_ct = base["blade_loading"] * base["solidity"]
+
+def plot(ds: xr.Dataset):
+    """One panel per map: shaded where unstable and the boundary drawn through the grid and the
+    refined boundary points together (a triangulation in which the refined points are zeros),
+    so that the shading's edge passes through the refined points."""
+    import matplotlib.pyplot as plt
+    from matplotlib.tri import Triangulation
+
+    panels = _panels(ds)
     columns = min(4, len(panels))
     rows = -(-len(panels) // columns)
     fig, axes = plt.subplots(
@@ -163,27 +248,21 @@ def plot(ds: xr.Dataset):
     )
     for ax in axes.flat[len(panels) :]:
         ax.set_visible(False)
-    for ax, (key, info) in zip(axes.flat, panels.items(), strict=False):
-        info = json.loads(info)
-        y_name = "roll_frequency" if key.startswith("fig8") else "lag_frequency"
-        grid = ds[key].values
-        if (grid > 0).any():  # the zero contour of the least stable real part, interpolated
-            xy = (ds.interblade_stiffness, ds[y_name], grid.T)
-            ax.contourf(*xy, levels=[0.0, grid.max()], colors=["tab:red"], alpha=0.25)
-            ax.contour(*xy, levels=[0.0], colors=["tab:red"], linewidths=0.8)
-        b = np.array(info["boundary"]).reshape(-1, 2)
-        if b.size:
-            ax.plot(b[:, 0], b[:, 1], "k.", ms=3)
+    w = ds.interblade_stiffness.values
+    for ax, (title, grid, y_label, y, bx, by) in zip(axes.flat, panels, strict=False):
+        keep = np.isfinite(bx)
+        gx, gy = np.meshgrid(w, y, indexing="ij")
+        px = np.concatenate([gx.ravel(), bx[keep]])
+        py = np.concatenate([gy.ravel(), by[keep]])
+        pz = np.concatenate([grid.ravel(), np.zeros(keep.sum())])
+        if (pz > 0).any():
+            tri = Triangulation(px, py)
+            ax.tricontourf(tri, pz, levels=[0.0, pz.max()], colors=["tab:red"], alpha=0.25)
+            ax.tricontour(tri, pz, levels=[0.0], colors=["tab:red"], linewidths=0.8)
+        ax.plot(bx[keep], by[keep], "k.", ms=3)
         ax.set_xlabel("omega_h (per rev)", fontsize="small")
-        ax.set_ylabel("omega_r" if key.startswith("fig8") else "omega_xi0", fontsize="small")
-        label = (
-            f"Fig. 8: omega_p {info['pitch_frequency']:g}, C_T {baseline_ct:g}"
-            if key.startswith("fig8")
-            else f"Fig. {info['panel']}: Nb {info['n_blades']}, omega_p "
-            f"{info['pitch_frequency']:g}, omega_r {info['roll_frequency']:g}, "
-            f"C_T {LOW_THRUST_COEFFICIENT:g}"
-        )
-        ax.set_title(label, fontsize="x-small")
+        ax.set_ylabel(y_label, fontsize="small")
+        ax.set_title(title, fontsize="x-small")
     fig.suptitle(
         "Figs. 8-9: stability boundaries, ground contact (shaded: unstable; dots: "
         "boundary refined by root finding)",
@@ -193,22 +272,22 @@ def plot(ds: xr.Dataset):
 
 
 def claims(ds: xr.Dataset) -> list[Claim]:
-    panels = {k: json.loads(v) for k, v in json.loads(ds.attrs["panels"]).items()}
-    unstable = {k: float((ds[k].values > 0).mean()) for k in panels}
-    nine = [k for k in panels if k.startswith("fig9")]
-    maps = {
-        panels[k]["n_blades"]: ds[k].values > 0
-        for k in nine
-        if panels[k]["pitch_frequency"] == 0.45 and panels[k]["roll_frequency"] == 0.75
+    maps = {title: grid for title, grid, *_ in _panels(ds)}
+    unstable = {title: float((grid > 0).mean()) for title, grid in maps.items()}
+    last = {title: _last_unstable(ds.interblade_stiffness.values, g) for title, g in maps.items()}
+    nine = ds.fig9_least_stable_real
+    g = (ds.fig9_pitch_frequency == 0.45) & (ds.fig9_roll_frequency == 0.75)
+    by_blades = {
+        int(nb): nine.values[k] > 0 for k, nb in enumerate(ds.fig9_n_blades.values) if g[k]
     }
-    reference = maps.get(3)
-    disagree = {nb: float((m != reference).mean()) for nb, m in maps.items() if nb != 3}
+    reference = by_blades.get(3)
+    disagree = {nb: float((m != reference).mean()) for nb, m in by_blades.items() if nb != 3}
     differ = bool(disagree) and min(disagree.values()) > 0.0
-    removed = all(_last_unstable(ds, k) < 2.0 for k in panels)
+    removed = all(x < 2.0 for x in last.values())
     coincidences = [
-        (panels[k]["panel"], panels[k]["n_blades"], body, real)
-        for k in nine
-        for body, real in panels[k]["coincidence_real"].items()
+        (str(panel), int(ds.fig9_n_blades.values[k]), str(body), float(real))
+        for k, panel in enumerate(ds.fig9_panel.values)
+        for body, real in zip(ds.body.values, ds.fig9_coincidence_real.values[k], strict=True)
     ]
     coupled = all(real > 0.0 for *_, real in coincidences)
     return [
@@ -218,16 +297,14 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             "Figs. 8-9",
             "unstable fraction of each (omega_h, frequency) map; largest omega_h still unstable",
             ", ".join(
-                f"{_label(panels[k])}: {unstable[k]:.0%} (up to omega_h "
-                f"{_last_unstable(ds, k):.2f})"
-                for k in panels
+                f"{title.split(':')[0]} ({title.split(': ')[1].split(',')[0]}): "
+                f"{unstable[title]:.0%} (up to omega_h {last[title]:.2f})"
+                for title in maps
             ),
             "reproduced" if removed else "partly",
             "" if removed else "some map stays unstable up to omega_h = 2",
-            source=(
-                "fig8_* and fig9_* (least stable Re s maps): fraction > 0; the largest "
-                "interblade_stiffness with a value > 0"
-            ),
+            source="fig8_least_stable_real and fig9_least_stable_real: fraction > 0 per panel; "
+            "the largest interblade_stiffness with a value > 0",
         ),
         Claim(
             "The regions of instability arise from the coupling between the lag regressive "
@@ -242,7 +319,7 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             ""
             if coupled
             else "some coincidence of the regressive lag and a body frequency is stable",
-            source="attribute panels: coincidence_real of each Fig. 9 panel",
+            source="fig9_coincidence_real, every fig9_panel and body",
         ),
         Claim(
             "For Nb = 3, 4, 5 (omega_r = 0.75, omega_p = 0.45) the regions of instability "
@@ -253,18 +330,12 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             ", ".join(f"Nb {nb}: {v:.0%}" for nb, v in disagree.items()) or "(quick: Nb 3 only)",
             "reproduced" if differ else "partly",
             "" if differ else "the quick run computes Nb = 3 only",
-            source="fig9_* of the Fig. 9g panels (Nb 3, 4, 5): sign agreement over the map",
+            source="fig9_least_stable_real of the fig9_panel with fig9_pitch_frequency 0.45 and "
+            "fig9_roll_frequency 0.75: sign agreement with Nb 3's",
         ),
     ]
 
 
-def _label(info: dict) -> str:
-    if "panel" in info:
-        return f"Fig. {info['panel']} (Nb {info['n_blades']})"
-    return f"Fig. 8 (omega_p {info['pitch_frequency']:g})"
-
-
-def _last_unstable(ds: xr.Dataset, key: str) -> float:
-    grid = ds[key].values > 0
-    rows = np.flatnonzero(grid.any(axis=1))
-    return float(ds.interblade_stiffness.values[rows[-1]]) if rows.size else 0.0
+def _last_unstable(stiffness: np.ndarray, grid: np.ndarray) -> float:
+    rows = np.flatnonzero((grid > 0).any(axis=1))
+    return float(stiffness[rows[-1]]) if rows.size else 0.0
