@@ -148,7 +148,7 @@ def test_report_with_another_blade_model(tmp_path):
             "report",
             "--quick",
             "--only",
-            "fig14,cross-models",
+            "fig5-7,cross-models",  # one cheap figure (about the hover trim)
             "--out",
             str(out),
             "--set",
@@ -162,7 +162,7 @@ def test_report_with_another_blade_model(tmp_path):
         "title": manifest["figures"]["cross-models"]["title"],
         "skipped": "rigid blade only",
     }
-    data = xr.load_dataset(out / "data" / "fig14.nc")
+    data = xr.load_dataset(out / "data" / "fig5-7.nc")
     assert json.loads(data.attrs["parameters"])["blade_model"] == "elastic-hinged"
     assert "Blade model: elastic-hinged" in (out / "report.md").read_text()
     bad = ["report", "--quick", "--out", str(out), "--set"]
