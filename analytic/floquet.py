@@ -17,7 +17,8 @@ tree of batched matrix products. No per-column ODE solve.
 
 Step count: with ``steps=None`` the steps double from 16; the error of the finer of two
 results is estimated as ``|Phi_2N - Phi_N| / 63`` (sixth order: halving h divides the error by
-64) and accepted below 1e-10 relative.
+64) and accepted below ``rtol`` relative to max(1, |Phi|) (default 1e-10); for multipliers that
+are not defective this bounds their error relative to max(1, |lambda|) by the same order.
 
 The characteristic exponents are ``log(lambda) / T`` of its eigenvalues (principal
 logarithm: the imaginary parts are known modulo 2 pi / T, Floquet's frequency ambiguity).
@@ -33,6 +34,7 @@ from analytic.errors import ConvergenceError
 
 _GAUSS = np.array([0.5 - np.sqrt(15.0) / 10.0, 0.5, 0.5 + np.sqrt(15.0) / 10.0])
 _TOLERANCE = 1e-10
+"""The default ``rtol`` of :func:`monodromy` and :func:`step_sequence`."""
 
 
 def _evaluate(a: Callable, times: np.ndarray) -> np.ndarray:
@@ -177,6 +179,7 @@ def monodromy(
     period: float,
     steps: int | None = None,
     t0: float = 0.0,
+    rtol: float = _TOLERANCE,
 ) -> np.ndarray:
     """Floquet transition matrix Phi(t0 + T, t0) of x' = A(t) x.
 
@@ -189,11 +192,13 @@ def monodromy(
         The period T (> 0).
     steps : int, optional
         Magnus steps over the period. ``None`` doubles from 16 until the estimated error of
-        the finer result, ``|Phi_2N - Phi_N| / 63``, is below 1e-10 relative.
+        the finer result, ``|Phi_2N - Phi_N| / 63``, is below ``rtol`` relative.
     t0 : float
         Start of the period.
+    rtol : float
+        The relative error accepted with ``steps=None`` (1e-14 <= rtol < 1; module docstring).
     """
-    return ordered_product(step_sequence(a, period, steps, t0))
+    return ordered_product(step_sequence(a, period, steps, t0, rtol))
 
 
 def step_sequence(
@@ -201,6 +206,7 @@ def step_sequence(
     period: float,
     steps: int | None = None,
     t0: float = 0.0,
+    rtol: float = _TOLERANCE,
 ) -> np.ndarray:
     """The Magnus step propagators Phi(t_k+1, t_k) over one period, (N, n, n).
 
@@ -214,11 +220,13 @@ def step_sequence(
         if int(steps) != steps or steps < 1:
             raise ValueError(f"steps={steps!r} is invalid: valid range is an integer >= 1")
         return _propagators(a, period, int(steps), t0)
+    if not (1e-14 <= rtol < 1.0):
+        raise ValueError(f"rtol={rtol!r} is invalid: valid range is 1e-14 <= rtol < 1")
     with np.errstate(over="ignore", invalid="ignore"):  # a coarse product may overflow
-        return _converged_sequence(a, period, t0)
+        return _converged_sequence(a, period, t0, rtol)
 
 
-def _converged_sequence(a, period: float, t0: float) -> np.ndarray:
+def _converged_sequence(a, period: float, t0: float, rtol: float) -> np.ndarray:
     """Double the steps from 16 until the product changes by less than the tolerance."""
     n_steps = 16
     previous = ordered_product(_propagators(a, period, n_steps, t0))
@@ -228,12 +236,12 @@ def _converged_sequence(a, period: float, t0: float) -> np.ndarray:
         current = ordered_product(sequence)
         scale = max(np.abs(current).max(), 1.0)
         estimate = np.abs(current - previous).max() / 63.0
-        if estimate <= _TOLERANCE * scale:
+        if estimate <= rtol * scale:
             return sequence
         if n_steps >= 1 << 12:
             cycles = np.abs(np.linalg.eigvals(a(t0))).max() * period / (2.0 * np.pi)
             raise ConvergenceError(
-                f"monodromy did not converge to {_TOLERANCE:g} with {n_steps} steps "
+                f"monodromy did not converge to rtol={rtol:g} with {n_steps} steps "
                 f"(estimated error {estimate / scale:.3g}; the fastest motion makes about "
                 f"{cycles:.3g} cycles per period)",
                 "give steps= explicitly (more than 20 per cycle), or for a time-invariant "

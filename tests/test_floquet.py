@@ -102,3 +102,47 @@ def test_batched_exponential_equals_scipy(scale):
     for x, y in zip(stack, ours, strict=True):
         reference = expm(x)
         assert np.abs(y - reference).max() <= 1e-12 * max(1.0, np.abs(reference).max())
+
+
+def _periodic_16(t):
+    """A smooth random 16-state periodic system (seeded), A(t) = A0 + A1 cos t + B1 sin t +
+    A2 cos 2t, batched over an array of times."""
+    a0, a1, b1, a2 = np.random.default_rng(11).standard_normal((4, 16, 16)) * 0.25
+    t = np.asarray(t, dtype=float)[..., None, None]
+    return a0 + a1 * np.cos(t) + b1 * np.sin(t) + a2 * np.cos(2 * t)
+
+
+def _reference_multipliers(a, period, n):
+    """Multipliers by scipy's DOP853 (rtol 1e-13) on all n columns of the identity: an
+    independent integrator."""
+    from scipy.integrate import solve_ivp
+
+    def rhs(t, y):
+        return (a(t) @ y.reshape(n, n)).ravel()
+
+    sol = solve_ivp(rhs, (0.0, period), np.eye(n).ravel(), method="DOP853", rtol=1e-13, atol=1e-15)
+    return np.linalg.eigvals(sol.y[:, -1].reshape(n, n))
+
+
+@pytest.mark.parametrize(
+    "system, period, n",
+    [(mathieu(2.3, 1.1), math.pi, 2), (_periodic_16, 2 * math.pi, 16)],
+    ids=["mathieu", "random-16"],
+)
+@pytest.mark.parametrize("rtol", [1e-6, 1e-8, 1e-10])
+def test_monodromy_meets_its_rtol(system, period, n, rtol):
+    # the multipliers to rtol relative to max(1, |lambda|), against an independent integrator;
+    # a looser rtol takes no more steps
+    from analytic.floquet import step_sequence
+
+    reference = _reference_multipliers(system, period, n)
+    got = np.linalg.eigvals(monodromy(system, period, rtol=rtol))
+    error = np.abs(got[:, None] - reference[None, :]) / np.maximum(1.0, np.abs(reference))
+    assert error.min(axis=1).max() <= rtol
+    finer = len(step_sequence(system, period, rtol=rtol / 100))
+    assert len(step_sequence(system, period, rtol=rtol)) <= finer
+
+
+def test_monodromy_refuses_a_bad_rtol():
+    with pytest.raises(ValueError, match="rtol"):
+        monodromy(mathieu(1.0, 1.0), math.pi, rtol=0.0)
