@@ -57,17 +57,16 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
     hover_f = np.array([hover.frequency(lab) for lab in LABELS]).T
     hover_r = np.array([hover.real(lab) for lab in LABELS]).T
     grid = np.linspace(0.0, 2.0, 6 if quick else 21)
-    flights = [_tracked(params.replace(advance_ratio=float(mu)), grid) for mu in mus]
+    bases = [params.replace(advance_ratio=float(mu)) for mu in mus]
+    flights = [_tracked(base, grid) for base in bases]
+    known = dict(zip(bases, flights, strict=True))  # Fig. 12's Nb 3, zeta 0 is Fig. 11's mu 0.2
     cases = [(int(nb), zeta) for nb in blades for zeta in (0.0, 0.04)]
-    lagged = [
-        _tracked(
-            params.replace(n_blades=nb, advance_ratio=0.2, interblade_damping=zeta),
-            grid,
-            LAG + (("lag differential",) if nb == 4 else ()),
-        )
-        for nb, zeta in cases
-    ]
-    flight_w = align([*flights, *lagged])
+    lagged = []
+    for nb, zeta in cases:
+        case = params.replace(n_blades=nb, advance_ratio=0.2, interblade_damping=zeta)
+        labels = LAG + (("lag differential",) if nb == 4 else ())
+        lagged.append(known.get(case) or _tracked(case, grid, labels))
+    flight_w = align(list({id(s): s for s in (*flights, *lagged)}.values()))
     flight = np.array([[tracked.real(lab) for lab in LABELS] for tracked in flights])
     flight = flight.transpose(0, 2, 1)  # (advance_ratio, stiffness_flight, mode)
     damped = np.zeros((blades.size, 2, flight_w.size, len(LAG)))

@@ -4,7 +4,7 @@ Baseline in flight, about the hover trim and the propulsive trim at mu = 0.1 to 
 paper's "various flight conditions"), the lag regressive damping without dampers, with an
 interblade damper zeta_IB and with the paper's equivalent hub damper zeta_IB cos^2(pi / Nb)
 (CONVENTIONS.md), over zeta_IB; the ratio of the damping increments against the modal factor
-4 sin^2(pi / Nb).
+4 sin^2(pi / Nb). Each row is tracked over zeta_IB from zeta_IB = 0 (:mod:`analytic.tracking`).
 """
 
 from __future__ import annotations
@@ -17,6 +17,7 @@ import xarray as xr
 
 from analytic.params import RotorBodyParameters
 from analytic.stability import modes
+from analytic.tracking import track
 from comparisons.report.claims import Claim
 from comparisons.report.figures._parallel import parallel_map
 from comparisons.report.figures._style import two_way
@@ -32,8 +33,12 @@ DESCRIPTIONS = {
 """long_name and units of the dataset's names (:mod:`comparisons.report.figures._describe`)."""
 
 
-def _real(p: RotorBodyParameters) -> float:
-    return modes(p, "air")["lag regressive"].real
+def _tracked_real(at, zetas: np.ndarray) -> np.ndarray:
+    """The lag regressive Re s along zeta, tracked from zeta = 0 (:func:`analytic.tracking.
+    track`, halving ambiguous steps): a label read point by point can land on another branch
+    where the dampers move the modes."""
+    sets = [at(float(z)) for z in zetas]
+    return track(sets, zetas, "zeta", modes_at=at).real("lag regressive")
 
 
 def _row(
@@ -41,12 +46,15 @@ def _row(
 ) -> tuple[np.ndarray, np.ndarray]:
     """The lag regressive real part over zeta_IB with interblade and with hub dampers."""
     p = base.replace(n_blades=nb, advance_ratio=mu)
-    interblade = np.array([_real(p.replace(interblade_damping=float(z))) for z in zetas])
-    hub = np.array(
-        [interblade[0]]
-        + [_real(p.replace(lag_damping=float(z) * math.cos(math.pi / nb) ** 2)) for z in zetas[1:]]
-    )
-    return interblade, hub
+    factor = math.cos(math.pi / nb) ** 2
+
+    def interblade(z):
+        return modes(p.replace(interblade_damping=z), "air")
+
+    def hub(z):
+        return modes(p.replace(lag_damping=z * factor), "air")
+
+    return _tracked_real(interblade, zetas), _tracked_real(hub, zetas)
 
 
 def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
