@@ -205,9 +205,12 @@ def _advance(state: _State, value, modes, branch, refine) -> np.ndarray:
     if margin < AMBIGUOUS and refinements > 0 and modes_at is not None and wide:
         middle = 0.5 * (state.value + value)
         inner = modes_at(middle)
-        if inner is not None:  # None: the modes there cannot be computed, the step stays
+        inner_branches = None if inner is None else _branches(inner)
+        if inner_branches is not None and inner_branches[0].size != state.eigenvalues.size:
+            inner_branches = None  # another count of exponents there: not a point of this sweep
+        if inner_branches is not None:  # None: the modes there cannot be used, the step stays
             deeper = (modes_at, refinements - 1, finest)
-            _advance(state, middle, inner, _branches(inner), deeper)
+            _advance(state, middle, inner, inner_branches, deeper)
             return _advance(state, value, modes, branch, deeper)
     state.previous = (state.value, state.eigenvalues)
     state.value, state.eigenvalues, state.shapes = value, new_values[order], new_shapes[:, order]

@@ -120,11 +120,29 @@ class Sweep:
                     self.failures[value] = result
                 else:
                     self._sets[value] = result
+        self._drop_other_counts()
         self._between: dict[float, ModeSet] = {}
         self._track(self._modes_between)
         if self._between:  # the half steps the tracker computed join the sweep
             self._sets.update(self._between)
+            self._drop_other_counts()
             self._track(None)  # the same pairings, now between the sweep's own points
+
+    def _drop_other_counts(self) -> None:
+        """Leave out the values whose analysis gives another number of exponents than most
+        (a Floquet multiplier on the real axis counted once where its neighbours' pair counts
+        twice): the tracker follows a fixed set of branches."""
+        counts = {v: _count(m) for v, m in self._sets.items()}
+        if len(set(counts.values())) <= 1:
+            return
+        usual = max(set(counts.values()), key=list(counts.values()).count)
+        for value, count in counts.items():
+            if count != usual:
+                del self._sets[value]
+                self.failures[value] = (
+                    f"the analysis gives {count} exponents (with conjugates) where the sweep has "
+                    f"{usual}"
+                )
 
     def keep(self, values: Iterable[float]) -> None:
         """Drop every value not in ``values`` and track again."""
@@ -204,6 +222,11 @@ def failures(sweeps: Sequence[Sweep]) -> str:
     """The sweeps' failed values and errors, one line each (for a dataset's attributes)."""
     lines = {f"{value:.6g}: {message}" for s in sweeps for value, message in s.failures.items()}
     return "\n".join(sorted(lines))
+
+
+def _count(modes: ModeSet) -> int:
+    """The number of exponents with their conjugates (:func:`analytic.tracking.track`'s)."""
+    return sum(1 if m.real_solution else 2 for m in modes.modes)
 
 
 def _attempt(function: Callable[[float], ModeSet], value: float) -> ModeSet | str:
