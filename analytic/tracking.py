@@ -155,8 +155,8 @@ def track(
     refinements : int
         The most halvings of one step.
     finest : float
-        No step narrower than this is halved (a caller tracking again over values that include
-        earlier halvings stops where it stopped before).
+        No halving makes a step narrower than this (a caller tracking again over values that
+        include earlier halvings stops where it stopped before).
     """
     if len(mode_sets) != len(values) or not mode_sets:
         raise ValueError(
