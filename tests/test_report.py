@@ -282,3 +282,22 @@ def test_every_claim_says_where_its_value_comes_from(report):
         words = {w.strip(",;:()[]") for w in rest.replace("=", " ").split()}
         stems = {w.rstrip("*") for w in words if w.endswith("*")}
         assert words & known or any(k.startswith(tuple(stems)) for k in known), row
+
+
+def test_the_cache_key_follows_the_code_the_numbers_depend_on(tmp_path, monkeypatch):
+    # a change to analytic/ (the tracker, a trim) invalidates the cached figures as a change to
+    # the figure module does: the key hashes those sources
+    from analytic.params import RotorBodyParameters
+    from comparisons.report import build
+    from comparisons.report.figures import fig13
+
+    (tmp_path / "a.py").write_text("x = 1\n")
+    before = build.code_version((tmp_path,))
+    (tmp_path / "a.py").write_text("x = 2\n")
+    assert build.code_version((tmp_path,)) != before
+    base = RotorBodyParameters()
+    keys = []
+    for version in ("one", "two"):
+        monkeypatch.setattr(build, "code_version", lambda version=version: version)
+        keys.append(build._cache_key(fig13, base, True, "model"))
+    assert keys[0] != keys[1]

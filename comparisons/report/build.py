@@ -83,6 +83,22 @@ def _model_version(blade_model: str = "rigid") -> str:
     return "-".join(model_hash(model, ordering)[:12] for ordering in ("eps2", "exact"))
 
 
+_CODE_ROOTS = ("analytic", "multibody", "comparisons/report/figures")
+
+
+def code_version(roots: tuple[Path, ...] | None = None) -> str:
+    """A hash of the Python sources a figure's numbers depend on (``analytic/``,
+    ``multibody/``, the figure helpers), so that editing the tracker or a trim invalidates the
+    cached data as editing the figure module does."""
+    package = Path(__file__).resolve().parents[2]
+    roots = roots or tuple(package / r for r in _CODE_ROOTS)
+    digest = hashlib.sha256()
+    for root in roots:
+        for path in sorted(Path(root).rglob("*.py")):
+            digest.update(str(path.relative_to(root)).encode() + b"\0" + path.read_bytes())
+    return digest.hexdigest()
+
+
 def _cache_key(module, base: RotorBodyParameters, quick: bool, model_version: str) -> str:
     parameters = json.dumps(base.as_dict(), sort_keys=True)
     parts = [
@@ -92,6 +108,7 @@ def _cache_key(module, base: RotorBodyParameters, quick: bool, model_version: st
         inspect.getsource(module),
         model_version,
         metadata.version("rotorbody"),
+        code_version(),
     ]
     return hashlib.sha256("\n".join(parts).encode()).hexdigest()
 
