@@ -1,0 +1,95 @@
+"""Issue 18's table: each row's time now against its goal, measured in one run.
+
+Run: ``python3 benchmarks/bench_speed.py [--all]`` (``--all`` adds the elastic-4 trim, about
+3 minutes). Warm: the generated code loaded and each case run once before it is timed.
+Medians of a few calls; read them as ratios on a shared machine.
+
+Rows:
+1. propulsive trim, mu = 0.2, rigid blade (Newton shooting, 24 RK4 steps per rev);
+2. trim + Floquet modes at mu = 0.2 (one point of Figs. 10-12: ``modes(p, "air")``);
+3. modes about the hover trim with thrust (one point of Figs. 5-9, 13-14);
+4. (``--all``) the elastic-4 propulsive trim at mu = 0.2;
+5. the generic ``analytic.floquet.monodromy`` on a smooth random 16-state periodic system at
+   rtol 1e-8, against scipy's ``solve_ivp`` (RK45, rtol 1e-10, atol 1e-12) in the same run,
+   with the multipliers' distance to a DOP853 reference at rtol 1e-13.
+The report and CI rows of the issue are whole commands: docs/report.md and README.md give
+their measured times.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from timing import median_seconds  # noqa: E402
+
+from analytic.floquet import monodromy  # noqa: E402
+from analytic.params import RotorBodyParameters  # noqa: E402
+from analytic.stability import modes  # noqa: E402
+from analytic.trim import propulsive_trim  # noqa: E402
+
+
+def _periodic_16(t):
+    a0, a1, b1, a2 = np.random.default_rng(11).standard_normal((4, 16, 16)) * 0.25
+    t = np.asarray(t, dtype=float)[..., None, None]
+    return a0 + a1 * np.cos(t) + b1 * np.sin(t) + a2 * np.cos(2 * t)
+
+
+def _integrate(a, period, n, method, rtol, atol):
+    def rhs(t, y):
+        return (a(t) @ y.reshape(n, n)).ravel()
+
+    sol = solve_ivp(rhs, (0.0, period), np.eye(n).ravel(), method=method, rtol=rtol, atol=atol)
+    return sol.y[:, -1].reshape(n, n)
+
+
+def _row(name: str, seconds: float, goal: float) -> None:
+    print(
+        f"{name:<52} {seconds * 1e3:10.1f} ms   goal {goal * 1e3:8.1f} ms   "
+        f"now/goal {seconds / goal:6.1f}"
+    )
+
+
+def main(everything: bool = False) -> None:
+    flight = RotorBodyParameters(advance_ratio=0.2)
+    hover = RotorBodyParameters()
+    propulsive_trim(flight), modes(flight, "air"), modes(hover, "ground")  # warm
+    _row(
+        "propulsive trim, mu 0.2, rigid", median_seconds(lambda: propulsive_trim(flight), 3), 0.150
+    )
+    _row("trim + Floquet modes, mu 0.2", median_seconds(lambda: modes(flight, "air"), 3), 0.200)
+    _row(
+        "modes about the hover trim with thrust",
+        median_seconds(lambda: modes(hover, "ground"), 5),
+        0.010,
+    )
+    if everything:
+        elastic = flight.replace(blade_model="elastic-4")
+        _row(
+            "elastic-4 propulsive trim, mu 0.2",
+            median_seconds(lambda: propulsive_trim(elastic), 1),
+            10.0,
+        )
+    period = 2 * math.pi
+    reference = np.linalg.eigvals(_integrate(_periodic_16, period, 16, "DOP853", 1e-13, 1e-15))
+    fast = median_seconds(lambda: monodromy(_periodic_16, period, rtol=1e-8), 5)
+    slow = median_seconds(lambda: _integrate(_periodic_16, period, 16, "RK45", 1e-10, 1e-12), 3)
+    got = np.linalg.eigvals(monodromy(_periodic_16, period, rtol=1e-8))
+    error = np.abs(got[:, None] - reference[None, :]) / np.maximum(1.0, np.abs(reference))
+    _row("generic monodromy, 16 states, rtol 1e-8", fast, 0.005)
+    print(
+        f"{'  solve_ivp RK45 rtol 1e-10 (baseline)':<52} {slow * 1e3:10.1f} ms   "
+        f"ratio {slow / fast:.1f}x (goal >= 50x); multipliers within "
+        f"{error.min(axis=1).max():.1e} of DOP853"
+    )
+
+
+if __name__ == "__main__":
+    main("--all" in sys.argv[1:])
