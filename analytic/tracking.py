@@ -103,6 +103,12 @@ def _mac(a: np.ndarray, b: np.ndarray, weights: np.ndarray) -> np.ndarray:
     return cross / np.where(norms > 0, norms, 1.0)
 
 
+def exponent_count(modes: ModeSet) -> int:
+    """The exponents a ModeSet stands for, conjugates included (the branches :func:`track`
+    follows): two per oscillating mode, one per real solution."""
+    return sum(1 if m.real_solution else 2 for m in modes.modes)
+
+
 def _branches(modes: ModeSet):
     """Every eigenvalue of a ModeSet, conjugates included, with unique names.
 

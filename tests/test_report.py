@@ -284,7 +284,7 @@ def test_every_claim_says_where_its_value_comes_from(report):
         assert words & known or any(k.startswith(tuple(stems)) for k in known), row
 
 
-def test_the_cache_key_follows_the_code_the_numbers_depend_on(tmp_path, monkeypatch):
+def test_the_cache_key_follows_the_code_the_numbers_depend_on(tmp_path):
     # a change to analytic/ (the tracker, a trim) invalidates the cached figures as a change to
     # the figure module does: the key hashes those sources
     from analytic.params import RotorBodyParameters
@@ -296,8 +296,5 @@ def test_the_cache_key_follows_the_code_the_numbers_depend_on(tmp_path, monkeypa
     (tmp_path / "a.py").write_text("x = 2\n")
     assert build.code_version((tmp_path,)) != before
     base = RotorBodyParameters()
-    keys = []
-    for version in ("one", "two"):
-        monkeypatch.setattr(build, "code_version", lambda version=version: version)
-        keys.append(build._cache_key(fig13, base, True, "model"))
+    keys = [build._cache_key(fig13, base, True, "model", code) for code in ("one", "two")]
     assert keys[0] != keys[1]

@@ -99,7 +99,9 @@ def code_version(roots: tuple[Path, ...] | None = None) -> str:
     return digest.hexdigest()
 
 
-def _cache_key(module, base: RotorBodyParameters, quick: bool, model_version: str) -> str:
+def _cache_key(
+    module, base: RotorBodyParameters, quick: bool, model_version: str, code: str
+) -> str:
     parameters = json.dumps(base.as_dict(), sort_keys=True)
     parts = [
         module.NAME,
@@ -108,7 +110,7 @@ def _cache_key(module, base: RotorBodyParameters, quick: bool, model_version: st
         inspect.getsource(module),
         model_version,
         metadata.version("rotorbody"),
-        code_version(),
+        code,
     ]
     return hashlib.sha256("\n".join(parts).encode()).hexdigest()
 
@@ -236,7 +238,8 @@ def build_report(
         if stale:
             say(f"removed {len(stale)} temporary file(s) left in {out} by an interrupted run")
         start = time.perf_counter()
-        keys = {n: _cache_key(m, base, quick, version) for n, m in figures.items()}
+        code = code_version()  # the sources read once for every figure's key
+        keys = {n: _cache_key(m, base, quick, version, code) for n, m in figures.items()}
         sections = _kept_sections(out, figures, names, keys, blade_model)
         manifest = _manifest(options, version, _previous_entries(out, sections))
         for index, name in enumerate(names, 1):

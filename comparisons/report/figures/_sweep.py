@@ -34,7 +34,7 @@ import numpy as np
 from analytic.errors import ConvergenceError
 from analytic.labels import plain
 from analytic.modes import ModeSet
-from analytic.tracking import REFINEMENTS, TrackedModes, spikes, track
+from analytic.tracking import REFINEMENTS, TrackedModes, exponent_count, spikes, track
 from comparisons.report.figures._parallel import parallel_map
 
 PASSES = 6
@@ -97,7 +97,8 @@ class Sweep:
             for label in self._labels or self._up.labels:
                 if label.endswith("'"):
                     continue
-                for curve in (self.real(label), self.frequency(label)):
+                both = self._values(label)  # frequency + 1j * real, computed once
+                for curve in (both.imag, both.real):
                     lone.update(int(i) for i in spikes(x, curve))
             if not lone:
                 return
@@ -132,7 +133,7 @@ class Sweep:
         """Leave out the values whose analysis gives another number of exponents than most
         (a Floquet multiplier on the real axis counted once where its neighbours' pair counts
         twice): the tracker follows a fixed set of branches."""
-        counts = {v: _count(m) for v, m in self._sets.items()}
+        counts = {v: exponent_count(m) for v, m in self._sets.items()}
         if len(set(counts.values())) <= 1:
             return
         usual = max(set(counts.values()), key=list(counts.values()).count)
@@ -199,19 +200,17 @@ class Sweep:
 def align(sweeps: Sequence[Sweep], rounds: int = 3) -> np.ndarray:
     """Give every sweep the same values: the union of theirs less any value where one of them
     failed (each extended and resolved again); returns the common values."""
-    for _ in range(rounds):
+    for last in [False] * rounds + [True]:
         failed = set().union(*(set(s.failures) for s in sweeps))
         union = set().union(*(set(s.values) for s in sweeps)) - failed
         if all(set(s.values) == union for s in sweeps):
             return np.array(sorted(union))
         for s in sweeps:
             s.extend(union)
+            if last:  # no more resolving: what every sweep has in the end
+                continue
             s.keep(union)
             s.resolve()
-    failed = set().union(*(set(s.failures) for s in sweeps))
-    union = set().union(*(set(s.values) for s in sweeps)) - failed
-    for s in sweeps:
-        s.extend(union)
     common = set.intersection(*(set(s.values) for s in sweeps))
     for s in sweeps:
         s.keep(common)
@@ -222,11 +221,6 @@ def failures(sweeps: Sequence[Sweep]) -> str:
     """The sweeps' failed values and errors, one line each (for a dataset's attributes)."""
     lines = {f"{value:.6g}: {message}" for s in sweeps for value, message in s.failures.items()}
     return "\n".join(sorted(lines))
-
-
-def _count(modes: ModeSet) -> int:
-    """The number of exponents with their conjugates (:func:`analytic.tracking.track`'s)."""
-    return sum(1 if m.real_solution else 2 for m in modes.modes)
 
 
 def _attempt(function: Callable[[float], ModeSet], value: float) -> ModeSet | str:
