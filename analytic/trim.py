@@ -27,6 +27,18 @@ one batched march (a batch costs little more than one trajectory), the step halv
 overshoots. Non-convergence raises :class:`~analytic.aeroelastic.TrimError` with the
 residual history.
 
+**Cyclic symmetry.** An isotropic rotor of Nb >= 3 blades in a closed ring of elements is
+unchanged by moving every blade one place on (blade k to the azimuth of blade k + 1), and so
+is the periodic trim: blade k at psi = 2 pi / Nb repeats blade k + 1 at psi = 0, the body and
+the fixed-frame inflow states repeat, and the mean loads over 1/Nb rev are those over the
+revolution (they are Nb/rev periodic). Where the steps per revolution are a multiple of Nb
+the shooting therefore marches 1/Nb rev (Nb times fewer right-hand sides) to the condition
+``x(T / Nb) = S x(0)``, S the shift by one blade, and builds the revolution's samples from
+the segment's. The discrete RK4 orbit has the same symmetry (the right-hand side at tau + T/Nb
+of S x is S times that at tau of x), so this is the full revolution's trim to its tolerance
+(``symmetry=False`` marches the revolution, tested against it to 1e-10). The autopilot
+trim marches whole revolutions (its controller acts once per revolution).
+
 Every trim returns a :class:`~analytic.trim_state.Trim` carrying its settings.
 """
 
@@ -190,7 +202,9 @@ def _angle_weights(system: AeroelasticSystem) -> tuple[tuple[float, ...], tuple[
 class _Marcher:
     """March a batch of trajectories over one revolution (RK4), with the mean loads."""
 
-    def __init__(self, system: AeroelasticSystem, steps: int, target: float) -> None:
+    def __init__(
+        self, system: AeroelasticSystem, steps: int, target: float, symmetry: bool = True
+    ) -> None:
         self.system, self.steps, self.target = system, steps, target
         s = system.structure
         self.nb_dofs = s.n_blades * s.blade_dofs
@@ -198,6 +212,34 @@ class _Marcher:
         self.ns = system.n_inflow
         self.period = 2.0 * math.pi / system.params.rotor_speed
         self.size = 2 * self.nb_dofs + self.ns
+        nb, nd = s.n_blades, s.blade_dofs
+        # Cyclic symmetry (isotropic rotor, Nb >= 3 in a closed ring of elements): the
+        # periodic response repeats every 1/Nb rev with the blades shifted by one, so the
+        # shooting marches steps / Nb steps (module docstring, "Cyclic symmetry").
+        self.symmetric = symmetry and nb >= 3 and steps % nb == 0 and system.params.is_isotropic
+        self.segment = steps // nb if self.symmetric else steps
+        # x(T / Nb)[blade k] = x(0)[blade k + 1]: the state at psi = 0 that x_end must equal
+        blades = (np.arange(nb)[:, None] + 1) % nb * nd + np.arange(nd)
+        rotor = np.concatenate([blades.ravel(), self.nb_dofs + blades.ravel()])
+        self.shift = np.concatenate([rotor, 2 * self.nb_dofs + np.arange(self.ns)])
+        if not self.symmetric:
+            self.shift = np.arange(self.size)
+
+    def target_state(self, x0):
+        """What the end of the marched segment must equal for a periodic trim: ``x0`` itself
+        over a full revolution, ``x0`` with the blades shifted by one over 1/Nb rev."""
+        return x0[..., self.shift]
+
+    def revolution(self, history):
+        """The states at every step of the revolution from those of the marched segment:
+        segment m is the first with blade k taking blade k + m's values."""
+        if not self.symmetric:
+            return history
+        nb, blocks, index = self.system.structure.n_blades, [], np.arange(self.size)
+        for _ in range(nb):
+            blocks.append(history[..., index])
+            index = index[self.shift]
+        return np.concatenate(blocks, axis=0)
 
     def _full(self, x, u):
         """Full q, qd from the blade states and the attitude (body rates 0)."""
@@ -245,13 +287,16 @@ class _Marcher:
             out[..., 2 * nb :] = -np.linalg.solve(system.inflow_mass(), r[..., None])[..., 0]
         return out, force, body
 
-    def march(self, x0, u):
-        """x(T), the states at the steps and the mean force and body residuals."""
+    def march(self, x0, u, steps: int | None = None):
+        """x at the end of the marched segment (one revolution, or 1/Nb of one where the
+        rotor is cyclically symmetric), the states at its steps and the mean force and body
+        residuals (over a 1/Nb segment the same as over the revolution: they are Nb/rev
+        periodic). ``steps``: march that many steps instead (the autopilot's revolution)."""
         h = self.period / self.steps
         x = np.array(x0, dtype=float)
         flows = self.flows(np.asarray(u))
         history, forces, bodies = [], [], []
-        for k in range(self.steps):
+        for k in range(self.segment if steps is None else steps):
             t = k * h
             k1, force, body = self.rhs(t, x, u, flows)
             history.append(x)
@@ -292,8 +337,9 @@ class _Problem:
         m = self.marcher
         uu = _controls(u, self.free_body)
         x_end, states, force, body = m.march(x0, uu)
-        residual = float(np.linalg.norm(np.concatenate([x_end - x0, self.errors(force, body)])))
-        return uu, states, force, residual
+        gap = x_end - m.target_state(x0)
+        residual = float(np.linalg.norm(np.concatenate([gap, self.errors(force, body)])))
+        return uu, m.revolution(states), force, residual
 
     def package(self, uu, states, force, history, method) -> Trim:
         """The Trim of a marched revolution (the settings it was computed with)."""
@@ -348,7 +394,9 @@ def _stability_steps(structure) -> int:
     return math.ceil(nu * period / STABLE_STEP)
 
 
-def _problem(params, condition, steps, span_points, inflow, ordering, blade_model=None) -> _Problem:
+def _problem(
+    params, condition, steps, span_points, inflow, ordering, blade_model=None, symmetry=True
+) -> _Problem:
     if condition not in ("air", "clamped"):
         raise ValueError(
             f"condition={condition!r} for a propulsive trim: valid are air (free flight) and "
@@ -368,7 +416,7 @@ def _problem(params, condition, steps, span_points, inflow, ordering, blade_mode
             "(its highest structural frequency times the step must stay inside RK4's stability "
             "limit); None chooses it"
         )
-    marcher = _Marcher(system, steps, target)
+    marcher = _Marcher(system, steps, target, symmetry)
     mu, drag = params.advance_ratio, params.fuselage_drag
     # the start: the hover trim of the isolated rotor at the same thrust (its own system)
     hover = aeroelastic_system(
@@ -395,6 +443,7 @@ def propulsive_trim(
     inflow: str = "peters-he",
     ordering: str = "eps2",
     blade_model: str | None = None,
+    symmetry: bool = True,
 ) -> Trim:
     """The propulsive trim at ``params.advance_ratio`` (module docstring), Newton shooting.
 
@@ -409,15 +458,22 @@ def propulsive_trim(
     rad of those with 192 (3.7e-5 with 72), which is why 24 is the default. Newton stops when
     its residual is below ``tol``, or when residual and step are below 1e-6 (quadratic
     convergence), the final march confirming the residual below ``tol``.
+
+    ``symmetry``: shoot over 1/Nb rev where the rotor's cyclic symmetry allows it (module
+    docstring, "Cyclic symmetry"); False marches the whole revolution (the same trim, Nb
+    times the work; a check).
     """
-    problem = _problem(params, condition, steps, span_points, inflow, ordering, blade_model)
+    problem = _problem(
+        params, condition, steps, span_points, inflow, ordering, blade_model, symmetry
+    )
     marcher, size = problem.marcher, problem.marcher.size
 
     def residual(z):
         """[x(T) - x0, load errors] for a batch of unknowns z (..., m)."""
         x0, u = z[..., :size], _controls(z[..., size:], problem.free_body)
         x_end, _, force, body = marcher.march(x0, u)
-        return np.concatenate([x_end - x0, problem.errors(force, body)], axis=-1)
+        gap = x_end - marcher.target_state(x0)
+        return np.concatenate([gap, problem.errors(force, body)], axis=-1)
 
     z = np.zeros(size + (5 if problem.free_body else 3))
     z[:size] = problem.start
@@ -541,13 +597,17 @@ def autopilot_trim(
     delta = 1e-6
     batch = np.vstack([u, u + delta * np.eye(m)])
     x_simple = np.broadcast_to(simple.start, (m + 1, simple.start.size))
-    _, _, force, body = simple.marcher.march(x_simple, _controls(batch, problem.free_body))
+    u_batch = _controls(batch, problem.free_body)
+    _, _, force, body = simple.marcher.march(x_simple, u_batch, simple.marcher.steps)
     e = simple.errors(force, body)
     controller = np.linalg.inv(((e[1:] - e[0]) / delta).T)
     x = problem.start.copy()
     history: list[float] = []
     for _ in range(max_revolutions):
-        x_end, _, force, body = problem.marcher.march(x, _controls(u, problem.free_body))
+        revolution = problem.marcher.steps  # the controller acts once per revolution
+        x_end, _, force, body = problem.marcher.march(
+            x, _controls(u, problem.free_body), revolution
+        )
         error = problem.errors(force, body)
         history.append(max(float(np.abs(error).max()), float(np.abs(x_end - x).max())))
         if history[-1] < tol:

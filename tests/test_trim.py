@@ -16,6 +16,9 @@ References:
   lag moment.
 - Blade equilibrium: the lag moment by force summation at the hinge equals the hinge spring
   and damper moment.
+- Cyclic symmetry (the rotor unchanged by moving each blade one place on): shooting over
+  1/Nb rev gives the trim of the whole revolution; each blade's samples are the next blade's
+  shifted by 1/Nb rev.
 """
 
 import math
@@ -49,6 +52,33 @@ def test_trim_converges_from_hover_to_mu_0_4(sweep):
     tilt = [sweep[mu].attitude[0] for mu in sweep]
     assert collective[2] < collective[0] and collective[4] > collective[2]  # the bucket
     assert np.all(np.diff(tilt) > 0)  # the disk tilts forward as the drag grows
+
+
+@pytest.mark.parametrize(
+    ("n_blades", "advance_ratio", "condition"),
+    [(3, 0.3, "air"), (4, 0.2, "air"), (4, 0.1, "clamped"), (6, 0.2, "air")],
+)
+def test_one_nb_th_of_a_revolution_gives_the_revolutions_trim(n_blades, advance_ratio, condition):
+    params = RotorBodyParameters(n_blades=n_blades, advance_ratio=advance_ratio)
+    fast = propulsive_trim(params, condition)
+    full = propulsive_trim(params, condition, symmetry=False)
+    scale = max(1.0, float(np.abs(full.q).max()))
+    np.testing.assert_allclose(fast.q, full.q, rtol=0, atol=1e-10 * scale)
+    np.testing.assert_allclose(fast.qd, full.qd, rtol=0, atol=1e-10 * scale)
+    np.testing.assert_allclose(fast.inflow_states, full.inflow_states, rtol=0, atol=1e-10)
+    np.testing.assert_allclose(fast.force, full.force, rtol=0, atol=1e-12)
+    for a, b in [
+        (fast.controls.collective, full.controls.collective),
+        (fast.controls.cos_cyclic, full.controls.cos_cyclic),
+        (fast.controls.sin_cyclic, full.controls.sin_cyclic),
+        *zip(fast.attitude, full.attitude, strict=True),
+    ]:
+        assert a == pytest.approx(b, abs=1e-10)
+    # the symmetry itself, in the full revolution's own samples: blade 2 lags blade 1 by 1/Nb
+    nd, shift = len(full.blade_coordinates), full.q.shape[0] // n_blades
+    np.testing.assert_allclose(
+        np.roll(full.q[:, :nd], -shift, axis=0), full.q[:, nd : 2 * nd], atol=1e-9
+    )
 
 
 def test_hover_in_flight_equals_the_hover_trim(sweep):
