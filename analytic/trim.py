@@ -48,7 +48,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import root
 
 from analytic.aerodynamics import Controls
 from analytic.aeroelastic_system import AeroelasticSystem, aeroelastic_system
@@ -67,8 +66,11 @@ def hover_trim(
     Unknowns: the blades' constant flap and lag angles (equal on every blade), the body
     angles (ground contact), the collective and the uniform Peters-He state; the other
     states vanish in hover. Conditions: each blade's and the body's equations at rest,
-    the uniform inflow equation and the thrust. Newton's method (scipy's hybrid
-    Powell); non-convergence raises :class:`TrimError` with the residual history.
+    the uniform inflow equation and the thrust. Newton's method with a forward-difference
+    Jacobian, the residual and its differences in one batched evaluation per iteration
+    (:func:`_hover_newton`); it stops when the step is below ``tol`` (relative to the
+    unknowns) and the residual below 1e-9. Non-convergence raises :class:`TrimError` with the
+    residual history.
     """
     p, s = system.params, system.structure
     if p.advance_ratio != 0.0:
@@ -86,8 +88,7 @@ def hover_trim(
     problem = _HoverProblem(system, target)
     try:
         with np.errstate(all="ignore"):  # a diverging iterate is caught as _Diverged
-            solution = root(problem.residual, problem.start(), method="hybr", tol=tol)
-            final = float(np.linalg.norm(problem.residual(solution.x)))
+            solution, final = _hover_newton(problem, tol)
     except _Diverged:
         raise TrimError(
             "hover trim diverged: its residual became infinite or NaN after "
@@ -102,7 +103,7 @@ def hover_trim(
             problem.history,
             p,
         )
-    q, controls, states = problem.unpack(solution.x)
+    q, controls, states = problem.unpack(solution)
     lam, zero = problem.flow.uniform_inflow, np.zeros(s.n_dofs)
     force = system.loads(0.0, q, zero, states, controls, lam).rotor_force
     settings = TrimSettings(
@@ -132,6 +133,46 @@ def hover_trim(
 
 
 _HOVER_TOLERANCE = 1e-9  # the residual norm below which the hover equilibrium is accepted
+_HOVER_ITERATIONS = 40
+_ROUND_OFF = 1e-13  # a hover residual norm at which Newton stops: no step can improve it
+_RANK_TOLERANCE = 1e-9  # relative singular value below which a Newton direction is dropped
+
+
+def _hover_newton(problem: _HoverProblem, tol: float) -> tuple[np.ndarray, float]:
+    """Newton's method on the hover equilibrium: the residual at the iterate and at its
+    forward differences (step 1e-7) in one batched evaluation, the step halved while the
+    residual grows; the step is the least-squares one (a rank-deficient Jacobian leaves the
+    undetermined directions alone). Returns the unknowns and the final residual norm (the
+    caller decides whether it is converged); stops at a residual of round-off (1e-13),
+    after a step below ``tol`` (relative), when the residual stops decreasing below the
+    acceptance tolerance, or after 40 iterations."""
+    z = problem.start()
+    delta, best, step = 1e-7, math.inf, np.zeros_like(z)
+    for _ in range(_HOVER_ITERATIONS):
+        values = problem.residual(np.vstack([z, z + delta * np.eye(z.size)]))
+        g = values[0]
+        norm = float(np.linalg.norm(g))
+        if not math.isfinite(norm):  # finite values whose norm overflows
+            raise _Diverged
+        if norm >= best:  # the last step overshot (or round-off is reached)
+            if best <= _HOVER_TOLERANCE:
+                return z - step, best
+            step = 0.5 * step
+            z = z - step
+            continue
+        best = norm
+        if norm <= _ROUND_OFF:
+            return z, norm
+        # the least-squares (minimum-norm) step: in free-flight hover the body's roll enters
+        # no equation and its pitch equation is void, so the Jacobian is rank deficient and
+        # those directions (singular values below 1e-9 of the largest) are left unchanged
+        jacobian = (values[1:] - g).T / delta
+        step = np.linalg.lstsq(jacobian, -g, rcond=_RANK_TOLERANCE)[0]
+        z = z + step
+        if np.linalg.norm(step) <= tol * max(1.0, float(np.linalg.norm(z))):
+            final = float(np.linalg.norm(problem.residual(z)))
+            return (z, final) if final <= norm else (z - step, norm)
+    return z, best
 
 
 class _Diverged(ArithmeticError):
@@ -159,18 +200,21 @@ class _HoverProblem:
         return u0
 
     def unpack(self, u):
+        """q, the controls and the inflow states of the unknowns u (..., m)."""
         nd, nb, nbody = self.nd, self.nb, self.nbody
-        q = np.zeros(self.n)
+        u = np.asarray(u, dtype=float)
+        q = np.zeros((*u.shape[:-1], self.n))
         for d in range(nd):
-            q[np.arange(nb) * nd + d] = u[d]
-        q[nb * nd :] = u[nd : nd + nbody]
-        controls = Controls(collective=u[nd + nbody])
-        states = np.zeros(self.ns)
+            q[..., np.arange(nb) * nd + d] = u[..., d, None]
+        q[..., nb * nd :] = u[..., nd : nd + nbody]
+        controls = Controls(collective=u[..., nd + nbody])
+        states = np.zeros((*u.shape[:-1], self.ns))
         if self.ns:
-            states[0] = u[nd + nbody + 1]
+            states[..., 0] = u[..., nd + nbody + 1]
         return q, controls, states
 
     def residual(self, u):
+        """The conditions at the unknowns u (..., m); the history records the first's norm."""
         if not np.all(np.isfinite(u)):
             raise _Diverged
         system, s, nd, nb = self.system, self.system.structure, self.nd, self.nb
@@ -179,14 +223,14 @@ class _HoverProblem:
         structural = s.residual(0.0, q, zero, zero, system.structural_pitch(0.0, controls))
         a = system.loads(0.0, q, zero, states, controls, self.flow.uniform_inflow)
         eq = structural - a.generalized
-        rows = [eq[:nd], eq[nb * nd :], [a.thrust - self.target]]
+        rows = [eq[..., :nd], eq[..., nb * nd :], (a.thrust - self.target)[..., None]]
         if self.ns:
             r_in = system.inflow_residual(
                 np.zeros(self.ns), states, a.tau_cos, a.tau_sin, self.flow
             )
-            rows.append(r_in[:1])
-        out = np.concatenate(rows)
-        self.history.append(float(np.linalg.norm(out)))
+            rows.append(r_in[..., :1])
+        out = np.concatenate(rows, axis=-1)
+        self.history.append(float(np.linalg.norm(out.reshape(-1, out.shape[-1])[0])))
         if not np.all(np.isfinite(out)):
             raise _Diverged
         return out
@@ -495,15 +539,33 @@ def propulsive_trim(
     return problem.package(uu, states, force, history, "newton")
 
 
+_HALVINGS = 8  # step halvings in a row after an iterate outside the equations' range
+
+
 def _shooting_newton(residual, z, params: RotorBodyParameters, tol: float, max_iterations: int):
     """Newton's method on the shooting residual with forward-difference Jacobians (one
     batched march per iteration) and step halving on overshoot (:func:`propulsive_trim`).
+    An iterate that leaves the equations' range (an upward flow through the disk, a singular
+    mass matrix, a non-finite residual) also counts as an overshoot, up to
+    :data:`_HALVINGS` times in a row; the start's own failure, or the last one, is raised,
+    and so is the last such failure when the iterations do not converge (it is the reason).
     Returns the unknowns and the residual norms."""
     history: list[float] = []
     step = np.zeros_like(z)
+    failed, outside = 0, None
     for _ in range(max_iterations):
         delta = 1e-7  # the residual and its forward differences in one batched march
-        values = _flight_residual(residual, np.vstack([z, z + delta * np.eye(z.size)]), params)
+        try:
+            batch = np.vstack([z, z + delta * np.eye(z.size)])
+            values = _flight_residual(residual, batch, params)
+        except (TrimError, ValueError) as error:
+            failed, outside = failed + 1, error
+            if not history or failed > _HALVINGS:
+                raise
+            step = 0.5 * step  # outside the range: back to halfway
+            z = z - step
+            continue
+        failed = 0
         g = values[0]
         norm = float(np.linalg.norm(g))
         if history and norm >= history[-1]:  # the last full step overshot: take half of it
@@ -528,6 +590,8 @@ def _shooting_newton(residual, z, params: RotorBodyParameters, tol: float, max_i
             # march below checks (one trajectory instead of the Jacobian's batch)
             break
     else:
+        if outside is not None:  # the iterations kept leaving the range: that is the reason
+            raise outside
         raise TrimError(
             f"propulsive trim at advance_ratio={params.advance_ratio} did not converge in "
             f"{max_iterations} iterations",

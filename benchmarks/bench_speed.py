@@ -5,9 +5,12 @@ Run: ``python3 benchmarks/bench_speed.py [--all]`` (``--all`` adds the elastic-4
 Medians of a few calls; read them as ratios on a shared machine.
 
 Rows:
-1. propulsive trim, mu = 0.2, rigid blade (Newton shooting, 24 RK4 steps per rev);
+1. propulsive trim, mu = 0.2, rigid blade (Newton shooting, 24 RK4 steps per rev, over 1/Nb
+   rev by the cyclic symmetry), against the same shooting over the whole revolution
+   (``symmetry=False``, the previous algorithm) in the same run, with the controls' distance;
 2. trim + Floquet modes at mu = 0.2 (one point of Figs. 10-12: ``modes(p, "air")``);
-3. modes about the hover trim with thrust (one point of Figs. 5-9, 13-14);
+3. modes about the hover trim with thrust (one point of Figs. 5-9, 13-14), and the hover trim
+   alone against scipy's hybrid Powell (the previous solver) on the same equations;
 4. (``--all``) the elastic-4 propulsive trim at mu = 0.2;
 5. the generic ``analytic.floquet.monodromy`` on a smooth random 16-state periodic system at
    rtol 1e-8, against scipy's ``solve_ivp`` (RK45, rtol 1e-10, atol 1e-12) in the same run,
@@ -24,16 +27,18 @@ from pathlib import Path
 
 import numpy as np
 from scipy.integrate import solve_ivp
+from scipy.optimize import root
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from timing import median_seconds  # noqa: E402
 
+from analytic.aeroelastic_system import AeroelasticSystem  # noqa: E402
 from analytic.floquet import monodromy  # noqa: E402
 from analytic.params import RotorBodyParameters  # noqa: E402
 from analytic.stability import modes  # noqa: E402
-from analytic.trim import propulsive_trim  # noqa: E402
+from analytic.trim import _HoverProblem, hover_trim, propulsive_trim  # noqa: E402
 
 
 def _periodic_16(t):
@@ -57,18 +62,50 @@ def _row(name: str, seconds: float, goal: float) -> None:
     )
 
 
+def _baseline(name: str, seconds: float, fast: float, note: str = "") -> None:
+    print(f"{'  ' + name:<52} {seconds * 1e3:10.1f} ms   ratio {seconds / fast:.1f}x{note}")
+
+
+def _controls(trim) -> np.ndarray:
+    return np.array([*trim.controls.to_dict().values(), *trim.attitude], dtype=float)
+
+
+def _hover_by_hybrid_powell(system) -> np.ndarray:
+    """The hover equilibrium by scipy's hybrid Powell (the solver before issue 18)."""
+    problem = _HoverProblem(system, system.params.thrust_target)
+    return root(problem.residual, problem.start(), method="hybr", tol=1e-12).x
+
+
 def main(everything: bool = False) -> None:
     flight = RotorBodyParameters(advance_ratio=0.2)
     hover = RotorBodyParameters()
     propulsive_trim(flight), modes(flight, "air"), modes(hover, "ground")  # warm
-    _row(
-        "propulsive trim, mu 0.2, rigid", median_seconds(lambda: propulsive_trim(flight), 3), 0.150
+    fast = median_seconds(lambda: propulsive_trim(flight), 5)
+    _row("propulsive trim, mu 0.2, rigid", fast, 0.150)
+    full = median_seconds(lambda: propulsive_trim(flight, symmetry=False), 3)
+    gap = np.abs(
+        _controls(propulsive_trim(flight)) - _controls(propulsive_trim(flight, symmetry=False))
+    ).max()
+    _baseline(
+        "whole-revolution shooting (baseline)", full, fast, f"; controls within {gap:.1e} rad"
     )
     _row("trim + Floquet modes, mu 0.2", median_seconds(lambda: modes(flight, "air"), 3), 0.200)
     _row(
         "modes about the hover trim with thrust",
-        median_seconds(lambda: modes(hover, "ground"), 5),
+        median_seconds(lambda: modes(hover, "ground"), 7),
         0.010,
+    )
+    system = AeroelasticSystem(hover, "ground")
+    newton = median_seconds(lambda: hover_trim(system), 7)
+    powell = median_seconds(lambda: _hover_by_hybrid_powell(system), 7)
+    problem = _HoverProblem(system, hover.thrust_target)
+    gap = np.abs(problem.unpack(_hover_by_hybrid_powell(system))[0] - hover_trim(system).q[0])
+    print(f"{'  hover trim alone (batched Newton)':<52} {newton * 1e3:10.1f} ms")
+    _baseline(
+        "hover trim, hybrid Powell (baseline)",
+        powell,
+        newton,
+        f"; angles within {gap.max():.1e} rad",
     )
     if everything:
         elastic = flight.replace(blade_model="elastic-4")
