@@ -17,8 +17,9 @@ tree of batched matrix products. No per-column ODE solve.
 
 Step count: with ``steps=None`` the steps double from 16; the error of the finer of two
 results is estimated as ``|Phi_2N - Phi_N| / 63`` (sixth order: halving h divides the error by
-64) and accepted below ``rtol`` relative to max(1, |Phi|) (default 1e-10); for multipliers that
-are not defective this bounds their error relative to max(1, |lambda|) by the same order.
+64) and accepted below ``rtol`` relative to max(1, |Phi|) (default 1e-8; the package's analyses
+ask for 1e-10, :data:`ANALYSIS_RTOL`); for multipliers that are not defective this bounds their
+error relative to max(1, |lambda|) by the same order.
 
 The characteristic exponents are ``log(lambda) / T`` of its eigenvalues (principal
 logarithm: the imaginary parts are known modulo 2 pi / T, Floquet's frequency ambiguity).
@@ -33,8 +34,11 @@ import numpy as np
 from analytic.errors import ConvergenceError
 
 _GAUSS = np.array([0.5 - np.sqrt(15.0) / 10.0, 0.5, 0.5 + np.sqrt(15.0) / 10.0])
-_TOLERANCE = 1e-10
-"""The default ``rtol`` of :func:`monodromy` and :func:`step_sequence`."""
+_TOLERANCE = 1e-8
+"""The default ``rtol`` of :func:`monodromy` and :func:`step_sequence` for a user's system."""
+ANALYSIS_RTOL = 1e-10
+"""The ``rtol`` the package's own Floquet analyses ask for (:mod:`analytic.floquet_modes`):
+the cross-model tests compare exponents to 1e-10."""
 
 
 def _evaluate(a: Callable, times: np.ndarray) -> np.ndarray:
@@ -196,7 +200,8 @@ def monodromy(
     t0 : float
         Start of the period.
     rtol : float
-        The relative error accepted with ``steps=None`` (1e-14 <= rtol < 1; module docstring).
+        The relative error accepted with ``steps=None`` (1e-14 <= rtol < 1; default 1e-8;
+        module docstring).
     """
     return ordered_product(step_sequence(a, period, steps, t0, rtol))
 

@@ -29,7 +29,7 @@ import numpy as np
 
 from analytic import labels as labelling
 from analytic import mbc
-from analytic.floquet import step_sequence, transition_matrices
+from analytic.floquet import ANALYSIS_RTOL, step_sequence, transition_matrices
 from analytic.modes import BladeModeBasis, ModeSet, labelled_modes, system_layout
 from analytic.system import RotorBodySystem
 
@@ -74,7 +74,7 @@ def periodic_modes(
     """
     omega = system.params.rotor_speed
     period = 2.0 * math.pi / omega
-    propagators = step_sequence(state_matrix, period, steps)
+    propagators = step_sequence(state_matrix, period, steps, rtol=ANALYSIS_RTOL)
     count = propagators.shape[0]
     phis = transition_matrices(propagators)  # Phi(t_k, 0), k = 0 .. N - 1
     monodromy = propagators[-1] @ phis[-1]

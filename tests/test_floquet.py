@@ -32,7 +32,7 @@ def mathieu(a, q):
 def test_trace_at_characteristic_values(m, q):
     values = [mathieu_a(m, q)] + ([mathieu_b(m, q)] if m >= 1 else [])
     for a in values:
-        phi = monodromy(mathieu(a, q), math.pi)
+        phi = monodromy(mathieu(a, q), math.pi, rtol=1e-10)
         assert np.trace(phi) == pytest.approx(2.0 * (-1) ** m, abs=1e-8)
         assert np.linalg.det(phi) == pytest.approx(1.0, abs=1e-10)  # Liouville: tr A = 0
 
@@ -60,7 +60,7 @@ def test_ince_strutt_regions(q):
 
 def test_sixth_order_convergence_and_scalar_callable():
     a, q = 2.3, 1.1
-    exact = monodromy(mathieu(a, q), math.pi)  # converged to 1e-10
+    exact = monodromy(mathieu(a, q), math.pi, rtol=1e-12)  # converged to 1e-12
 
     def scalar_only(t):  # a callable that takes one time: evaluated point by point
         return mathieu(a, q)(float(t))
