@@ -36,9 +36,10 @@ from timing import median_seconds  # noqa: E402
 
 from analytic.aeroelastic_system import AeroelasticSystem  # noqa: E402
 from analytic.floquet import monodromy  # noqa: E402
+from analytic.hover_trim import _HoverProblem, hover_trim  # noqa: E402
 from analytic.params import RotorBodyParameters  # noqa: E402
 from analytic.stability import modes  # noqa: E402
-from analytic.trim import _HoverProblem, hover_trim, propulsive_trim  # noqa: E402
+from analytic.trim import propulsive_trim  # noqa: E402
 
 
 def _periodic_16(t):
