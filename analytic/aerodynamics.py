@@ -120,7 +120,9 @@ def air_velocity(advance_ratio: float, inflow, shaft) -> np.ndarray:
     """The air at the sections, inertial per Omega R: the free stream (mu, 0, 0) less the
     induced inflow ``inflow`` (positive down the shaft) along the shaft direction ``shaft``
     (broadcast to the inflow's axes and a last axis of 3)."""
-    return np.array([advance_ratio, 0.0, 0.0]) - inflow[..., None] * shaft
+    free = np.zeros((*np.shape(advance_ratio), 3))  # an array of advance ratios: a stack
+    free[..., 0] = advance_ratio
+    return free - inflow[..., None] * shaft
 
 
 def section_forces(axes, velocity, air, pitch, drag_ratio):

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from analytic.aeroelastic_modes import hover_modes, trim_floquet_modes
 from analytic.aeroelastic_system import aeroelastic_system, system_of
+from analytic.batched_trim import propulsive_trims
 from analytic.errors import ConvergenceError, ParameterError
 from analytic.floquet_modes import floquet_modes
 from analytic.loads import RotorLoads, root_loads
@@ -117,6 +118,39 @@ def _modes(params, condition, method, ordering, blade_model, span_points) -> Mod
         if method == "mbc":
             raise
         return trim_floquet_modes(system, trim)
+
+
+def modes_many(
+    param_sets, condition: str = "air", ordering: str = "eps2"
+) -> list[ModeSet | Exception]:
+    """:func:`modes` of many parameter sets, in their order: each entry the point's modes, or
+    the exception its :func:`modes` raises (a trim that does not converge, a parameter out of
+    range), so that one failing point does not stop the others. In forward flight the
+    propulsive trims of the points that share a structure are one batch
+    (:func:`analytic.batched_trim.propulsive_trims`); the Floquet analysis about each trim and
+    every other analysis are those of :func:`modes`, point by point."""
+    sets = list(param_sets)
+    results: list[ModeSet | Exception | None] = [None] * len(sets)
+    flight = [
+        i
+        for i, p in enumerate(sets)
+        if p.lock_number != 0.0 and p.advance_ratio != 0.0 and condition == "air"
+    ]
+    trims = propulsive_trims([sets[i] for i in flight], "air", ordering=ordering)
+    for i, trim in zip(flight, trims, strict=True):
+        try:
+            if isinstance(trim, Exception):
+                raise trim
+            results[i] = trim_floquet_modes(system_of(trim), trim)
+        except (ValueError, ConvergenceError) as error:
+            results[i] = error
+    for i, params in enumerate(sets):
+        if results[i] is None:
+            try:
+                results[i] = modes(params, condition, ordering=ordering)
+            except (ValueError, ConvergenceError) as error:
+                results[i] = error
+    return results  # type: ignore[return-value]
 
 
 TRIM_METHODS: tuple[str, ...] = ("newton", "autopilot")

@@ -306,6 +306,46 @@ class RotorBodySystem:
             np.add.at(total, (..., index), out)
         return total[..., : self.n_dofs]
 
+    def residual_and_mass(self, tau, q, qd, pitch=None, columns=None):
+        """F(tau, q, q', 0) and the columns ``columns`` (default all) of the mass matrix
+        dF/dq'': shapes (..., n_dofs) and (..., n_dofs, len(columns)).
+
+        F is linear in q'' (see :meth:`mass_matrix`), so a column is exactly the change of F
+        with a unit acceleration. Each component is evaluated at q'' = 0 and at a unit
+        acceleration of each of its own coordinates among ``columns`` (a blade's 2 for the
+        rigid blade against n + 1 evaluations of the whole system), and the differences are
+        scattered into the matrix. ``pitch`` as in :meth:`residual`.
+        """
+        q, qd = np.asarray(q, dtype=float), np.asarray(qd, dtype=float)
+        n = self.n_dofs
+        batch = np.broadcast_shapes(q.shape[:-1], qd.shape[:-1], np.shape(tau))
+        columns = np.arange(n) if columns is None else np.asarray(columns)
+        slot_of = np.full(n + 1, columns.size)  # a coordinate's column (the last: not wanted)
+        slot_of[columns] = np.arange(columns.size)
+        extended = self._extended(batch, q, qd, np.zeros(n))
+        psi = self.azimuths(np.broadcast_to(tau, batch))
+        pitch = None if pitch is None else np.asarray(pitch, dtype=float)[..., None, :]
+        total = np.zeros((*batch, n + 1))
+        mass = np.zeros((*batch, n + 1, columns.size + 1))
+        for name, par in self._active_components:
+            par = self._pitched(name, par, pitch)
+            index, blade = self._layout[name]
+            rows, nc = index.shape
+            wanted = [j for j in range(nc) if np.any(slot_of[index[:, j]] < columns.size)]
+            kick = np.zeros((len(wanted) + 1, nc))  # row 0: q'' = 0; then one unit each
+            kick[np.arange(1, len(wanted) + 1), wanted] = 1.0
+            x = [v[..., None, index[:, j]] for v in extended[:2] for j in range(nc)]
+            x += [kick[:, j, None] for j in range(nc)]  # (K, 1) against (..., 1, rows)
+            x += self._inputs(name, 3 * nc, psi, blade, axis=(None,))
+            out = np.zeros((*batch, kick.shape[0], rows, nc))
+            self.generated.function(name)(out, x, par)
+            f0 = out[..., 0, :, :]
+            np.add.at(total, (..., index), f0)
+            for a, j in enumerate(wanted, start=1):
+                slots = np.broadcast_to(slot_of[index[:, j]][:, None], index.shape)
+                np.add.at(mass, (..., index, slots), out[..., a, :, :] - f0)
+        return total[..., :n], mass[..., :n, : columns.size]
+
     def _extended(self, batch, *vectors):
         """States broadcast to ``batch`` with a zero appended: index -1 reads a coordinate
         held at zero (the body in the clamped condition)."""

@@ -21,12 +21,14 @@ Unknowns: collective, longitudinal and lateral cyclic (theta_0, theta_1c, theta_
 and roll, and the rotor's periodic state (blade angles and rates, inflow states) at psi = 0.
 
 **Newton periodic shooting.** The equations are marched over one revolution (classical RK4, a
-fixed number of steps per rev; q'' from the residual, which is linear in q'': one evaluation
-with the unit accelerations gives the mass matrix exactly) and a Newton iteration drives
-``[x(T) - x(0), mean loads - targets]`` to zero: residual and forward-difference Jacobian from
-one batched march (a batch costs little more than one trajectory), the step halved when it
-overshoots. Non-convergence raises :class:`~analytic.aeroelastic.TrimError` with the
-residual history.
+fixed number of steps per rev; q'' from the residual, which is linear in q'': its value at
+q'' = 0 and its changes with unit blade accelerations, each component perturbed in its own
+coordinates only, give the mass matrix exactly, :meth:`RotorBodySystem.residual_and_mass`)
+and a Newton iteration drives ``[x(T) - x(0), mean loads - targets]`` to zero: residual and
+forward-difference Jacobian from one batched march (a batch costs little more than one
+trajectory), the step halved when it overshoots. Many parameter sets are trimmed in one batch
+by :func:`analytic.batched_trim.propulsive_trims`. Non-convergence raises
+:class:`~analytic.aeroelastic.TrimError` with the residual history.
 
 **Cyclic symmetry.** An isotropic rotor of Nb >= 3 blades in a closed ring of elements is
 unchanged by moving every blade one place on (blade k to the azimuth of blade k + 1), and so
@@ -111,12 +113,20 @@ class _Marcher:
             q[..., self.nb_dofs :] = u[..., 3:5]
         return q, qd
 
-    def flows(self, u) -> MassFlow:
-        """The wake's flow state per trajectory (it depends on u only: thrust and pitch)."""
+    def flow_list(self, u) -> list[MassFlow]:
+        """The wake's flow state of each trajectory of u (..., 5), flattened (it depends on u
+        only: thrust and pitch)."""
         mu = self.system.params.advance_ratio
         disk = mu * np.sin(u[..., 3]) if self.n > self.nb_dofs else np.zeros(u.shape[:-1])
-        flows = [self.system.mass_flow(self.target, float(d)) for d in np.ravel(disk)]
-        return stack_flows(flows, np.shape(disk))
+        flows: dict[float, MassFlow] = {}  # most trajectories share the body pitch
+        for d in map(float, np.ravel(disk)):
+            if d not in flows:
+                flows[d] = self.system.mass_flow(self.target, d)
+        return [flows[float(d)] for d in np.ravel(disk)]
+
+    def flows(self, u) -> MassFlow:
+        """The wake's flow states per trajectory, arrays with u's leading axes."""
+        return stack_flows(self.flow_list(u), np.shape(u)[:-1])
 
     def rhs(self, tau, x, u, flows=None):
         """x' and the diagnostics (force coefficients, body-row residuals)."""
@@ -127,17 +137,13 @@ class _Marcher:
         flow = self.flows(u) if flows is None else flows
         a = system.loads(tau, q, qd, states, controls, flow.uniform_inflow)
         q_aero, tau_c, tau_s, force = a.generalized, a.tau_cos, a.tau_sin, a.rotor_force
-        # residual at q'' = 0 and at each unit blade acceleration: F is linear in q''
+        # F at q'' = 0 and its columns for the blade accelerations: F is linear in q''
         nb = self.nb_dofs
-        unit = np.zeros((nb + 1, self.n))
-        unit[1:, :nb] = np.eye(nb)
-        pitch = system.structural_pitch(tau, controls)[..., None, :]  # the root springs'
-        f = s.residual(tau, q[..., None, :], qd[..., None, :], unit, pitch)  # (..., nb + 1, n)
-        f0 = f[..., 0, :]
-        mass = np.swapaxes(f[..., 1:, :nb] - f0[..., None, :nb], -1, -2)  # (..., nb, nb)
-        qdd_b = np.linalg.solve(mass, (q_aero - f0)[..., :nb, None])[..., 0]
-        coupling = f[..., 1:, nb:] - f0[..., None, nb:]  # body rows per unit blade acceleration
-        body = f0[..., nb:] + np.einsum("...k,...kj->...j", qdd_b, coupling) - q_aero[..., nb:]
+        pitch = system.structural_pitch(tau, controls)  # the root springs'
+        f0, columns = s.residual_and_mass(tau, q, qd, pitch, np.arange(nb))  # (..., n, nb)
+        qdd_b = np.linalg.solve(columns[..., :nb, :], (q_aero - f0)[..., :nb, None])[..., 0]
+        coupling = columns[..., nb:, :]  # body rows per unit blade acceleration
+        body = f0[..., nb:] + np.einsum("...jk,...k->...j", coupling, qdd_b) - q_aero[..., nb:]
         out = np.empty_like(x)
         out[..., :nb] = x[..., nb : 2 * nb]
         out[..., nb : 2 * nb] = qdd_b
@@ -189,6 +195,17 @@ class _Problem:
             if self.free_body
             else force - self.goal
         )
+
+    def unknowns(self) -> np.ndarray:
+        """The shooting's first unknowns: the hover start, its collective, and (free body)
+        the disk tilted forward by the drag."""
+        size = self.marcher.size
+        z = np.zeros(size + (5 if self.free_body else 3))
+        z[:size] = self.start
+        z[size] = self.collective
+        if self.free_body:  # the drag tilts the disk forward
+            z[size + 3] = math.atan2(-self.goal[0], self.goal[2])
+        return z
 
     def final_march(self, x0, u):
         """March the trim once more from x0: the full controls, the states at the steps, the
@@ -334,12 +351,7 @@ def propulsive_trim(
         gap = x_end - marcher.target_state(x0)
         return np.concatenate([gap, problem.errors(force, body)], axis=-1)
 
-    z = np.zeros(size + (5 if problem.free_body else 3))
-    z[:size] = problem.start
-    z[size] = problem.collective
-    if problem.free_body:  # the drag tilts the disk forward
-        z[size + 3] = math.atan2(-problem.goal[0], problem.goal[2])
-    z, history = _shooting_newton(residual, z, params, tol, max_iterations)
+    z, history = _shooting_newton(residual, problem.unknowns(), params, tol, max_iterations)
     uu, states, force, final = problem.final_march(z[:size], z[size:])
     if final >= tol:
         history.append(final)

@@ -1,0 +1,279 @@
+"""Propulsive trims of many parameter sets at once: one batched march for a group of points.
+
+A sweep or a design study trims the same equations at many parameter points. The time
+marching of :mod:`analytic.trim` costs mostly per call of the generated code, not per
+trajectory, so :func:`propulsive_trims` stacks the points that share a structure along a
+leading axis of the arrays and runs their Newton iterations in lockstep: every iteration is
+one march of all the points' residuals and forward differences, shape (points, unknowns + 1,
+state).
+
+Points are grouped by what fixes the arrays' shapes and the time grid: condition, blade model,
+Nb, steps per rev, the cyclic symmetry, span points, inflow model and power, hinge offset,
+rotor speed and the active structural components. Within a group the points may differ in
+every other parameter (the lag and interblade stiffness and damping, the advance ratio, the
+thrust, the Lock number, the drag, the body...). The per-point numbers enter the generated
+structural and section code as arrays (points, 1, ..., rows) and the aerodynamic coefficients
+as arrays (points, 1, 1, 1); everything else is the one-point code.
+
+Each point follows the update rule of :func:`analytic.trim.propulsive_trim` (Newton with the
+step halved on overshoot, the same stopping tests and final march), so its trim equals the
+one-point trim to round-off (tested to 1e-10). A point that needs more than that rule (an
+iterate outside the equations' range, a singular Jacobian, a non-finite residual, no
+convergence) leaves the batch and is trimmed alone by :func:`~analytic.trim.propulsive_trim`,
+which gives its trim or its error: a failing point fails alone, with its reason. Points with
+structural flap-lag coupling or pitch-lag coupling (their structure turns with the pitch) are
+trimmed alone.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from collections.abc import Iterable
+from types import SimpleNamespace
+
+import numpy as np
+
+from analytic.errors import ConvergenceError
+from analytic.inflow import InflowRangeError, stack_flows
+from analytic.params import RotorBodyParameters
+from analytic.trim import _controls, _Marcher, _Problem, _problem, propulsive_trim
+from analytic.trim_state import Trim
+
+_DELTA = 1e-7  # the forward-difference step of analytic.trim._shooting_newton
+
+
+def propulsive_trims(
+    param_sets: Iterable[RotorBodyParameters],
+    condition: str = "air",
+    steps: int | None = None,
+    span_points: int = 8,
+    tol: float = 1e-10,
+    max_iterations: int = 25,
+    inflow: str = "peters-he",
+    ordering: str = "eps2",
+) -> list[Trim | Exception]:
+    """The propulsive trim of every parameter set (module docstring), in their order.
+
+    The arguments are those of :func:`analytic.trim.propulsive_trim`, for every point. Each
+    entry of the result is that point's :class:`~analytic.trim_state.Trim`, or the exception
+    its one-point trim raises (:class:`~analytic.trim_state.TrimError`, or ValueError for a
+    parameter outside the trim's range), so that one failing point does not stop the others.
+    """
+    sets = list(param_sets)
+    results: list[Trim | Exception | None] = [None] * len(sets)
+    groups: dict[tuple, list[tuple[int, _Problem]]] = {}
+    for i, params in enumerate(sets):
+        try:
+            problem = _problem(params, condition, steps, span_points, inflow, ordering)
+        except (ValueError, ConvergenceError) as error:
+            results[i] = error
+            continue
+        key = _group_key(problem)
+        groups.setdefault(key if key is not None else ("alone", i), []).append((i, problem))
+
+    def alone(i: int) -> Trim | Exception:
+        try:
+            return propulsive_trim(
+                sets[i], condition, steps, span_points, tol, max_iterations, inflow, ordering
+            )
+        except (ValueError, ConvergenceError) as error:
+            return error
+
+    for members in groups.values():
+        if len(members) == 1:
+            results[members[0][0]] = alone(members[0][0])
+            continue
+        trims = _lockstep(members, tol, max_iterations)
+        for (i, _), trim in zip(members, trims, strict=True):
+            results[i] = trim if trim is not None else alone(i)
+    return results  # type: ignore[return-value]
+
+
+def _group_key(problem: _Problem) -> tuple | None:
+    """What must be equal for points to share a batch; None: trim the point alone."""
+    system, m = problem.system, problem.marcher
+    s, p = system.structure, system.params
+    if s._pitch_dependent or p.pitch_lag_coupling != 0.0:
+        return None
+    return (
+        problem.free_body,
+        m.steps,
+        m.symmetric,
+        m.size,
+        s.n_blades,
+        s.model.name,
+        s.generated.ordering,
+        system.span_points,
+        system.inflow_model,
+        p.inflow_power,
+        p.hinge_offset,
+        p.rotor_speed,
+        tuple(name for name, _ in s._active_components),
+    )
+
+
+def _stacked_system(systems):
+    """One system whose parameters are stacks over the points (module docstring): a copy of
+    the first point's with the structure's component parameters (points, 1, 1, rows), the
+    sections' values (points, 1, Nb, 1) and the aerodynamic coefficients (points, 1, 1, 1)."""
+    first = systems[0]
+    structure = copy.copy(first.structure)
+    components = []
+    for k, (name, _) in enumerate(first.structure._active_components):
+        arrays = zip(*(s.structure._active_components[k][1] for s in systems), strict=True)
+        components.append((name, tuple(np.stack(a)[:, None, None, :] for a in arrays)))
+    structure.__dict__["_active_components"] = components  # the cached property, stacked
+    sections = copy.copy(first.sections)
+    sections.structure = structure
+    sections._values = tuple(
+        np.stack(a)[:, None] for a in zip(*(s.sections._values for s in systems), strict=True)
+    )
+
+    def column(name):
+        return np.array([getattr(s.params, name) for s in systems])[:, None, None, None]
+
+    stacked = copy.copy(first)
+    stacked.structure, stacked.sections = structure, sections
+    stacked.params = SimpleNamespace(
+        n_blades=first.params.n_blades,
+        rotor_speed=first.params.rotor_speed,
+        is_isotropic=True,
+        **{
+            name: column(name)
+            for name in ("advance_ratio", "drag_coefficient", "lift_slope", "lock_number")
+        },
+        solidity=column("solidity"),
+    )
+    return stacked
+
+
+class _StackedMarcher(_Marcher):
+    """The marcher of :mod:`analytic.trim` over a stack of points: arrays (points, ...)."""
+
+    def __init__(self, problems: list[_Problem]) -> None:
+        self.problems = problems
+        m = problems[0].marcher
+        systems = [p.system for p in problems]
+        super().__init__(_stacked_system(systems), m.steps, math.nan, m.symmetric)
+        self.failed: set[int] = set()
+
+    def flows(self, u):
+        """Each point's wake flow per trajectory, from its own system and thrust. A point whose
+        disk leaves momentum theory is marked failed and takes the first point's flows, so
+        that the batch goes on."""
+        flows = []
+        for k, problem in enumerate(self.problems):
+            try:
+                flows += problem.marcher.flow_list(u[k])
+            except InflowRangeError:
+                self.failed.add(k)
+                flows += self.problems[0].marcher.flow_list(np.zeros_like(u[k]))
+        return stack_flows(flows, np.shape(u)[:-1])
+
+
+def _lockstep(members, tol: float, max_iterations: int) -> list[Trim | None]:
+    """Newton shooting of a group in lockstep (the rule of analytic.trim._shooting_newton per
+    point); None for a point that must be trimmed alone."""
+    problems = [problem for _, problem in members]
+    marcher = _StackedMarcher(problems)
+    size, free = marcher.size, problems[0].free_body
+    goals = np.array([p.goal for p in problems])
+    count = len(problems)
+    z = np.array([p.unknowns() for p in problems])
+    unknowns = z.shape[1]
+    history: list[list[float]] = [[] for _ in range(count)]
+    step = np.zeros_like(z)
+    state = np.zeros(count, dtype=int)  # 0 iterating, 1 converged, 2 alone
+
+    def evaluate(batch, by=marcher, goal=goals[:, None, :]):
+        x0, u = batch[..., :size], _controls(batch[..., size:], free)
+        x_end, states, force, body = by.march(x0, u)
+        errors = force - goal
+        if free:
+            errors = np.concatenate([errors, body], axis=-1)
+        return np.concatenate([x_end - by.target_state(x0), errors], axis=-1), states, force
+
+    def each_alone(batch):
+        """The points' residuals one by one (after a batch failed): NaN for a failing point."""
+        values = np.full(batch.shape, np.nan)
+        for k in np.flatnonzero(state == 0):
+            try:
+                values[k] = evaluate(batch[k], problems[k].marcher, goals[k])[0]
+            except (np.linalg.LinAlgError, ValueError, ConvergenceError):
+                pass
+        return values
+
+    for _ in range(max_iterations):
+        if not np.any(state == 0):
+            break
+        batch = z[:, None, :] + _DELTA * np.vstack([np.zeros(unknowns), np.eye(unknowns)])
+        marcher.failed.clear()
+        with np.errstate(all="ignore"):
+            try:
+                values = evaluate(batch)[0]
+            except (np.linalg.LinAlgError, ValueError, ConvergenceError):
+                values = each_alone(batch)  # which point broke the batch: each marched alone
+        for k in np.flatnonzero(state == 0):
+            if k in marcher.failed or not np.all(np.isfinite(values[k])):
+                state[k] = 2
+                continue
+            g = values[k, 0]
+            norm = float(np.linalg.norm(g))
+            if history[k] and norm >= history[k][-1]:  # overshoot: half the last step
+                step[k] *= 0.5
+                z[k] -= step[k]
+                continue
+            history[k].append(norm)
+            if norm < tol:
+                state[k] = 1
+                continue
+            try:
+                step[k] = np.linalg.solve((values[k, 1:] - g).T / _DELTA, -g)
+            except np.linalg.LinAlgError:
+                state[k] = 2
+                continue
+            z[k] += step[k]
+            if norm < 1e-6 and np.linalg.norm(step[k]) < 1e-6:
+                state[k] = 1
+    state[state == 0] = 2  # not converged in max_iterations: the one-point trim says why
+    return _finish(problems, z, state, history, evaluate, tol)
+
+
+def _finish(problems, z, state, history, evaluate, tol) -> list[Trim | None]:
+    """The final march of the converged points (one batched march, or one each where the
+    batch fails) and their Trims."""
+    out: list[Trim | None] = [None] * len(problems)
+    size = problems[0].marcher.size
+    done = np.flatnonzero(state == 1)
+    if not done.size:
+        return out
+    subset = _StackedMarcher([problems[k] for k in done])
+    goals = np.array([problems[k].goal for k in done])[:, None, :]
+    with np.errstate(all="ignore"):
+        try:
+            values, states, force = evaluate(z[done, None, :], subset, goals)
+            finals = {
+                k: (values[j, 0], states[:, j, 0], force[j, 0])
+                for j, k in enumerate(done)
+                if j not in subset.failed
+            }
+        except (np.linalg.LinAlgError, ValueError, ConvergenceError):
+            finals = {}
+            for k in done:
+                try:
+                    values, states, force = evaluate(z[k], problems[k].marcher, problems[k].goal)
+                    finals[k] = (values, states, force)
+                except (np.linalg.LinAlgError, ValueError, ConvergenceError):
+                    pass
+    for k, (values, states, force) in finals.items():
+        final = float(np.linalg.norm(values))
+        if not final < tol:
+            continue  # the one-point trim gives its error
+        trail = list(history[k])
+        if trail[-1] >= tol:
+            trail.append(final)
+        uu = _controls(z[k, size:], problems[k].free_body)
+        revolution = problems[k].marcher.revolution(states)
+        out[k] = problems[k].package(uu, revolution, force, trail, "newton")
+    return out

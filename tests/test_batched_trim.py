@@ -1,0 +1,105 @@
+"""Propulsive trims of many parameter sets in one batch (analytic.batched_trim).
+
+Reference: the one-point trim of analytic.trim.propulsive_trim at each point (itself tested
+against the autopilot trim, the hover trim and the multibody model in test_trim.py and
+test_multibody_flight.py). The batch must give the same trims, point by point, to 1e-10; a
+point that fails must fail alone with the one-point trim's error, the others unaffected.
+"""
+
+import numpy as np
+import pytest
+
+from analytic.batched_trim import propulsive_trims
+from analytic.params import RotorBodyParameters
+from analytic.trim import propulsive_trim
+from analytic.trim_state import Trim
+
+MIXED = [  # Table 1's rotor has Nb = 3
+    RotorBodyParameters(advance_ratio=0.0),  # hover, shot as a periodic trim
+    RotorBodyParameters(advance_ratio=0.2),
+    RotorBodyParameters(advance_ratio=0.3, lag_frequency=0.6, lock_number=6.0),
+    RotorBodyParameters(advance_ratio=0.9),  # fails: lambda_T not positive
+    RotorBodyParameters(advance_ratio=0.35, blade_loading=0.08, fuselage_drag=0.02),
+    RotorBodyParameters(n_blades=4, advance_ratio=0.2, interblade_stiffness=0.8),
+    RotorBodyParameters(
+        n_blades=4, advance_ratio=0.3, interblade_stiffness=0.7, interblade_damping=0.04
+    ),
+    RotorBodyParameters(n_blades=5, advance_ratio=0.2),
+]
+
+
+def _one_point(params, condition):
+    try:
+        return propulsive_trim(params, condition)
+    except (ValueError, RuntimeError) as error:
+        return error
+
+
+@pytest.mark.parametrize("condition", ["air", "clamped"])
+def test_a_batch_equals_its_one_point_trims(condition):
+    batched = propulsive_trims(MIXED, condition)
+    assert len(batched) == len(MIXED)
+    for params, got in zip(MIXED, batched, strict=True):
+        expected = _one_point(params, condition)
+        if isinstance(expected, Exception):
+            assert type(got) is type(expected) and str(got) == str(expected), params
+            continue
+        assert isinstance(got, Trim), (params, got)
+        assert got.params == params
+        for name in ("q", "qd", "inflow_states", "force"):
+            np.testing.assert_allclose(
+                getattr(got, name), getattr(expected, name), rtol=0, atol=1e-10, err_msg=name
+            )
+        a = [*got.controls.to_dict().values(), *got.attitude]
+        b = [*expected.controls.to_dict().values(), *expected.attitude]
+        np.testing.assert_allclose(a, b, rtol=0, atol=1e-10)
+        assert got.settings == expected.settings
+
+
+def test_the_failing_point_is_the_only_failure():
+    batched = propulsive_trims(MIXED, "air")
+    failures = [i for i, r in enumerate(batched) if isinstance(r, Exception)]
+    assert failures == [3]
+    assert "lower advance_ratio or fuselage_drag" in str(batched[3])
+
+
+def test_points_that_share_a_structure_are_trimmed_together(monkeypatch):
+    import analytic.batched_trim as batched_trim
+
+    alone = []
+
+    def one_point(params, *args, **kwargs):
+        alone.append(MIXED.index(params))
+        return propulsive_trim(params, *args, **kwargs)
+
+    monkeypatch.setattr(batched_trim, "propulsive_trim", one_point)
+    propulsive_trims(MIXED, "air")
+    # Nb = 3 (five points) and Nb = 4 (two, with elements) are batches; the lambda_T failure
+    # leaves its batch for the one-point trim's error, and Nb = 5 (24 steps, not a multiple
+    # of 5) is alone
+    assert sorted(alone) == [3, 7]
+
+
+def test_modes_many_equals_modes_point_by_point():
+    from analytic.stability import modes, modes_many
+
+    sets = [
+        RotorBodyParameters(advance_ratio=0.2),
+        RotorBodyParameters(advance_ratio=0.25, interblade_stiffness=0.0),
+        RotorBodyParameters(advance_ratio=0.9),  # fails: lambda_T not positive
+        RotorBodyParameters(),  # hover: modes about the hover trim
+        RotorBodyParameters(lock_number=0.0),  # in vacuo
+    ]
+    for params, got in zip(sets, modes_many(sets, "air"), strict=True):
+        try:
+            expected = modes(params, "air")
+        except ValueError as error:
+            assert type(got) is type(error) and str(got) == str(error)
+            continue
+        assert [m.label for m in got.modes] == [m.label for m in expected.modes]
+        np.testing.assert_allclose(
+            [m.eigenvalue for m in got.modes],
+            [m.eigenvalue for m in expected.modes],
+            rtol=0,
+            atol=1e-10,
+        )
