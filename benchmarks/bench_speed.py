@@ -7,8 +7,11 @@ Medians of a few calls; read them as ratios on a shared machine.
 Rows:
 1. propulsive trim, mu = 0.2, rigid blade (Newton shooting, 24 RK4 steps per rev, over 1/Nb
    rev by the cyclic symmetry), against the same shooting over the whole revolution
-   (``symmetry=False``, the previous algorithm) in the same run, with the controls' distance;
-2. trim + Floquet modes at mu = 0.2 (one point of Figs. 10-12: ``modes(p, "air")``);
+   (``symmetry=False``, the previous algorithm) in the same run, with the controls' distance.
+   The same trim per point of a batch of 16 (``analytic.batched_trim.propulsive_trims`` over
+   an omega_h sweep), against those 16 trimmed one by one in the same run;
+2. trim + Floquet modes at mu = 0.2 (one point of Figs. 10-12: ``modes(p, "air")``), and per
+   point of ``modes_many`` over the 16;
 3. modes about the hover trim with thrust (one point of Figs. 5-9, 13-14), and the hover trim
    alone against scipy's hybrid Powell (the previous solver) on the same equations;
 4. (``--all``) the elastic-4 propulsive trim at mu = 0.2;
@@ -35,10 +38,11 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from timing import median_seconds  # noqa: E402
 
 from analytic.aeroelastic_system import AeroelasticSystem  # noqa: E402
+from analytic.batched_trim import propulsive_trims  # noqa: E402
 from analytic.floquet import monodromy  # noqa: E402
 from analytic.hover_trim import _HoverProblem, hover_trim  # noqa: E402
 from analytic.params import RotorBodyParameters  # noqa: E402
-from analytic.stability import modes  # noqa: E402
+from analytic.stability import modes, modes_many  # noqa: E402
 from analytic.trim import propulsive_trim  # noqa: E402
 
 
@@ -90,7 +94,20 @@ def main(everything: bool = False) -> None:
     _baseline(
         "whole-revolution shooting (baseline)", full, fast, f"; controls within {gap:.1e} rad"
     )
+    sweep = [flight.replace(interblade_stiffness=float(w)) for w in np.linspace(0.5, 0.9, 16)]
+    batch = median_seconds(lambda: propulsive_trims(sweep), 1) / len(sweep)
+    _row("  the same, per point of a batch of 16 (omega_h sweep)", batch, 0.150)
+    alone = median_seconds(lambda: [propulsive_trim(p) for p in sweep], 1) / len(sweep)
+    gap = max(
+        np.abs(_controls(a) - _controls(b)).max()
+        for a, b in zip(propulsive_trims(sweep), [propulsive_trim(p) for p in sweep], strict=True)
+    )
+    _baseline(
+        "the 16 points one by one (baseline)", alone, batch, f"; controls within {gap:.1e} rad"
+    )
     _row("trim + Floquet modes, mu 0.2", median_seconds(lambda: modes(flight, "air"), 3), 0.200)
+    many = median_seconds(lambda: modes_many(sweep, "air"), 1) / len(sweep)
+    _row("  the same, per point of modes_many over the 16", many, 0.200)
     _row(
         "modes about the hover trim with thrust",
         median_seconds(lambda: modes(hover, "ground"), 7),

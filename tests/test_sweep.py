@@ -61,3 +61,23 @@ def test_values_that_fail_are_left_out_and_said():
 def test_a_value_with_another_count_of_exponents_is_left_out():
     sweep = Sweep(_one_short, np.linspace(0.0, 1.2, 7), "test", labels=("lag regressive",))
     assert 0.6 not in sweep.values and "exponents" in sweep.failures[0.6]
+
+
+def _many(values):
+    """A batched analysis: the same modes for many values, a failure as its exception."""
+    out = []
+    for w in values:
+        try:
+            out.append(_failing(w))
+        except ConvergenceError as error:
+            out.append(error)
+    return out
+
+
+def test_a_batched_sweep_equals_the_point_by_point_one():
+    grid = np.linspace(0.2, 1.4, 13)
+    alone = Sweep(_failing, grid, "alone", labels=("lag regressive",))
+    batched = Sweep(_failing, grid, "batched", labels=("lag regressive",), many=_many)
+    np.testing.assert_array_equal(batched.values, alone.values)
+    np.testing.assert_array_equal(batched.real("lag regressive"), alone.real("lag regressive"))
+    assert batched.failures == alone.failures and batched.failures

@@ -35,10 +35,14 @@ from analytic.errors import ConvergenceError
 from analytic.labels import plain
 from analytic.modes import ModeSet
 from analytic.tracking import REFINEMENTS, TrackedModes, exponent_count, spikes, track
-from comparisons.report.figures._parallel import parallel_map
+from comparisons.report.figures._parallel import parallel_map, workers
 
 PASSES = 6
 """The most resolution passes (each halves the steps beside every lone point: 1/64 of a step)."""
+
+CHUNK = 6
+"""The most values of one batched task (``many``): a batch of 6 trims costs about twice one,
+and several tasks per worker keep both busy when one chunk holds slow (failing) points."""
 
 _ROTOR, _BODIES = "lag regressive", ("body pitch", "body roll")
 
@@ -59,6 +63,11 @@ class Sweep:
         Where the tracked names are given.
     labels : sequence of str, optional
         The modes whose curves are resolved (default every mode of the anchor's set).
+    many : callable, optional
+        ``many(values) -> list`` of ModeSet or exception, the same modes for many values at
+        once (a batched analysis, e.g. :func:`analytic.stability.modes_many`); the values
+        are then split into contiguous chunks of at most :data:`CHUNK`, at least one per
+        worker. The tracker's half steps use ``function``.
     """
 
     def __init__(
@@ -68,8 +77,10 @@ class Sweep:
         what: str = "sweep",
         anchor: float = 1.0,
         labels: Sequence[str] | None = None,
+        many: Callable[[Sequence[float]], list] | None = None,
     ) -> None:
         self._function, self._what, self._anchor = function, what, anchor
+        self._many = many
         self._sets: dict[float, ModeSet] = {}
         self.failures: dict[float, str] = {}
         """Values whose modes could not be computed, with the error's message."""
@@ -115,8 +126,7 @@ class Sweep:
     def _add(self, values: Iterable[float]) -> None:
         new = sorted({float(v) for v in values} - set(self._sets) - set(self.failures))
         if new:
-            results = parallel_map(_attempt, [(self._function, v) for v in new], self._what)
-            for value, result in zip(new, results, strict=True):
+            for value, result in zip(new, self._compute(new), strict=True):
                 if isinstance(result, str):
                     self.failures[value] = result
                 else:
@@ -128,6 +138,17 @@ class Sweep:
             self._sets.update(self._between)
             self._drop_other_counts()
             self._track(None)  # the same pairings, now between the sweep's own points
+
+    def _compute(self, values: list[float]) -> list:
+        """The modes (or error messages) at ``values``: one task per value, or with ``many``
+        one task per contiguous chunk."""
+        if self._many is None or len(values) == 1:
+            return parallel_map(_attempt, [(self._function, v) for v in values], self._what)
+        count = max(min(workers(), len(values)), -(-len(values) // CHUNK))
+        chunks = np.array_split(np.asarray(values), count)
+        tasks = [(self._many, [float(v) for v in chunk]) for chunk in chunks]
+        results = parallel_map(_attempt_many, tasks, f"{self._what} (batches)")
+        return [r for chunk in results for r in chunk]
 
     def _drop_other_counts(self) -> None:
         """Leave out the values whose analysis gives another number of exponents than most
@@ -221,6 +242,11 @@ def failures(sweeps: Sequence[Sweep]) -> str:
     """The sweeps' failed values and errors, one line each (for a dataset's attributes)."""
     lines = {f"{value:.6g}: {message}" for s in sweeps for value, message in s.failures.items()}
     return "\n".join(sorted(lines))
+
+
+def _attempt_many(many: Callable, values: list[float]) -> list[ModeSet | str]:
+    """``many(values)`` with each failure as its message (as :func:`_attempt`)."""
+    return [f"{type(r).__name__}: {r}" if isinstance(r, Exception) else r for r in many(values)]
 
 
 def _attempt(function: Callable[[float], ModeSet], value: float) -> ModeSet | str:

@@ -17,7 +17,7 @@ import numpy as np
 import xarray as xr
 
 from analytic.params import RotorBodyParameters
-from analytic.stability import modes
+from analytic.stability import modes, modes_many
 from comparisons.report.claims import Claim
 from comparisons.report.figures._style import colours, outside_legend, two_way
 from comparisons.report.figures._sweep import Sweep, align, failures, local_maxima
@@ -45,8 +45,19 @@ def _air_modes(base: RotorBodyParameters, stiffness: float):
     return modes(base.replace(interblade_stiffness=float(stiffness)), "air")
 
 
+def _air_modes_many(base: RotorBodyParameters, stiffnesses):
+    """The modes at many stiffnesses at once (forward flight: one batch of trims)."""
+    return modes_many([base.replace(interblade_stiffness=float(w)) for w in stiffnesses], "air")
+
+
 def _tracked(base: RotorBodyParameters, stiffness: np.ndarray, labels=LABELS) -> Sweep:
-    return Sweep(partial(_air_modes, base), stiffness, "fig10-12 sweep", labels=labels)
+    return Sweep(
+        partial(_air_modes, base),
+        stiffness,
+        "fig10-12 sweep",
+        labels=labels,
+        many=partial(_air_modes_many, base),
+    )
 
 
 def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:

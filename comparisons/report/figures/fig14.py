@@ -22,7 +22,7 @@ import numpy as np
 import xarray as xr
 
 from analytic.params import RotorBodyParameters
-from analytic.stability import modes
+from analytic.stability import modes, modes_many
 from comparisons.report.claims import Claim
 from comparisons.report.figures._sweep import Sweep, align, failures
 
@@ -56,13 +56,21 @@ def _modes(base: RotorBodyParameters, system: str, condition: str, stiffness: fl
     return modes(equivalent(p) if system == "equivalent" else p, condition)
 
 
+def _modes_many(base: RotorBodyParameters, system: str, condition: str, stiffnesses):
+    """:func:`_modes` at many stiffnesses at once (forward flight: one batch of trims)."""
+    sets = [base.replace(interblade_stiffness=float(w)) for w in stiffnesses]
+    return modes_many([equivalent(p) if system == "equivalent" else p for p in sets], condition)
+
+
 def _sweeps(base, condition: str, grid: np.ndarray) -> list[Sweep]:
+    flight = base.advance_ratio != 0.0
     return [
         Sweep(
             partial(_modes, base, system, condition),
             grid,
             f"fig14 {condition} {system}",
             labels=("lag regressive",),
+            many=partial(_modes_many, base, system, condition) if flight else None,
         )
         for system in SYSTEMS
     ]
