@@ -92,7 +92,9 @@ def test_hover_in_flight_equals_the_hover_trim(sweep):
 
 
 def test_autopilot_and_newton_reach_the_same_trim():
-    p = RotorBodyParameters(advance_ratio=0.2)
+    # the autopilot's transient decays at the lag mode's rate: with 4 % lag damping it takes
+    # about 100 revolutions instead of 220 at Table 1's 0.5 % (the same agreement, 3e-9)
+    p = RotorBodyParameters(advance_ratio=0.2, lag_damping=0.04)
     newton = propulsive_trim(p, steps=24)
     autopilot = autopilot_trim(p, steps=24, tol=1e-7)
     print(f"autopilot: {len(autopilot.history)} revolutions; Newton: {len(newton.history)} steps")

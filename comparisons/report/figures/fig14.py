@@ -197,8 +197,14 @@ def _gaps(ds: xr.Dataset):
             real.sel(system="interconnected").values - real.sel(system="equivalent").values
         )
         both = ~np.char.startswith(content.values.astype(str), "inflow").any(axis=0)
-        out[name] = (float(gap[both & (w <= 0.4)].max()), float(gap[both & (w >= 1.0)].max()))
+        out[name] = (_largest(gap[both & (w <= 0.4)]), _largest(gap[both & (w >= 1.0)]))
     return out
+
+
+def _largest(values: np.ndarray) -> float:
+    """The largest value, or NaN where a window has no point to read (in flight the equivalent
+    system's branch becomes an inflow mode just above omega_h = 1)."""
+    return float(values.max()) if values.size else math.nan
 
 
 def claims(ds: xr.Dataset) -> list[Claim]:
@@ -236,7 +242,9 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             ""
             if flight_verdict == "reproduced"
             else (
-                "the quick run computes mu = 0.2 only; the full report compares 0.2 and 0.4"
+                "no point with omega_h >= 1 where neither branch is an inflow mode (nan)"
+                if any(math.isnan(high) for high in speeds)
+                else "the quick run computes mu = 0.2 only; the full report compares 0.2 and 0.4"
                 if len(speeds) == 1 and worse_in_flight
                 else "the difference does not grow with the forward speed here (see the values)"
             ),
