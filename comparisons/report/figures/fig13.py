@@ -16,7 +16,7 @@ import numpy as np
 import xarray as xr
 
 from analytic.params import RotorBodyParameters
-from analytic.stability import modes
+from analytic.stability import modes, modes_many
 from analytic.tracking import track
 from comparisons.report.claims import Claim
 from comparisons.report.figures._parallel import parallel_map
@@ -33,11 +33,15 @@ DESCRIPTIONS = {
 """long_name and units of the dataset's names (:mod:`comparisons.report.figures._describe`)."""
 
 
-def _tracked_real(at, zetas: np.ndarray) -> np.ndarray:
+def _tracked_real(at, params_at, zetas: np.ndarray) -> np.ndarray:
     """The lag regressive Re s along zeta, tracked from zeta = 0 (:func:`analytic.tracking.
     track`, halving ambiguous steps): a label read point by point can land on another branch
-    where the dampers move the modes."""
-    sets = [at(float(z)) for z in zetas]
+    where the dampers move the modes. The grid's modes are one :func:`modes_many` call (the
+    trims in forward flight one batch); the tracker's half steps are ``at``."""
+    sets = modes_many([params_at(float(z)) for z in zetas], "air")
+    for result in sets:
+        if isinstance(result, Exception):
+            raise result
     return track(sets, zetas, "zeta", modes_at=at).real("lag regressive")
 
 
@@ -49,12 +53,14 @@ def _row(
     factor = math.cos(math.pi / nb) ** 2
 
     def interblade(z):
-        return modes(p.replace(interblade_damping=z), "air")
+        return p.replace(interblade_damping=z)
 
     def hub(z):
-        return modes(p.replace(lag_damping=z * factor), "air")
+        return p.replace(lag_damping=z * factor)
 
-    return _tracked_real(interblade, zetas), _tracked_real(hub, zetas)
+    return tuple(
+        _tracked_real(lambda z, at=at: modes(at(z), "air"), at, zetas) for at in (interblade, hub)
+    )
 
 
 def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
