@@ -7,7 +7,8 @@ Medians of a few calls; read them as ratios on a shared machine.
 Rows:
 1. propulsive trim, mu = 0.2, rigid blade (Newton shooting, 24 RK4 steps per rev, over 1/Nb
    rev by the cyclic symmetry), against the same shooting over the whole revolution
-   (``symmetry=False``, the previous algorithm) in the same run, with the controls' distance.
+   (``symmetry=False``, the previous algorithm) in the same run, with the controls' distance,
+   and the default trim's distance to a converged 192-step trim.
    The same trim per point of a batch of 16 (``analytic.batched_trim.propulsive_trims`` over
    an omega_h sweep), against those 16 trimmed one by one in the same run;
 2. trim + Floquet modes at mu = 0.2 (one point of Figs. 10-12: ``modes(p, "air")``), and per
@@ -93,6 +94,12 @@ def main(everything: bool = False) -> None:
     ).max()
     _baseline(
         "whole-revolution shooting (baseline)", full, fast, f"; controls within {gap:.1e} rad"
+    )
+    fine = _controls(propulsive_trim(flight, steps=192))
+    error = np.abs(_controls(propulsive_trim(flight)) - fine).max()
+    print(
+        f"{'  accuracy: 24 steps/rev against a 192-step trim':<52} controls within "
+        f"{error:.1e} rad (goal 1e-6; reverse flow makes the marching first order)"
     )
     sweep = [flight.replace(interblade_stiffness=float(w)) for w in np.linspace(0.5, 0.9, 16)]
     batch = median_seconds(lambda: propulsive_trims(sweep), 1) / len(sweep)
