@@ -3,7 +3,8 @@
 Physics (:mod:`analytic.params`, :mod:`analytic.presets`, :mod:`analytic.kinematics`,
 :mod:`analytic.blades`, :mod:`analytic.derive`, :mod:`analytic.aerodynamics`,
 :mod:`analytic.inflow`), numerics (:mod:`analytic.codegen`, :mod:`analytic.system`,
-:mod:`analytic.aeroelastic`, :mod:`analytic.trim`, :mod:`analytic.floquet`), analyses
+:mod:`analytic.aeroelastic`, :mod:`analytic.hover_trim`, :mod:`analytic.trim`,
+:mod:`analytic.batched_trim`, :mod:`analytic.floquet`), analyses
 (:mod:`analytic.mbc`, :mod:`analytic.modes`, :mod:`analytic.floquet_modes`,
 :mod:`analytic.aeroelastic_modes`, :mod:`analytic.stability`, :mod:`analytic.tracking`,
 :mod:`analytic.stability_map`, :mod:`analytic.loads`). Nondimensional conventions:

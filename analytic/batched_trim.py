@@ -55,7 +55,8 @@ def propulsive_trims(
 ) -> list[Trim | Exception]:
     """The propulsive trim of every parameter set (module docstring), in their order.
 
-    The arguments are those of :func:`analytic.trim.propulsive_trim`, for every point. Each
+    The arguments are those of :func:`analytic.trim.propulsive_trim`, for every point (the
+    blade model is each point's parameter ``blade_model``; the cyclic symmetry is used). Each
     entry of the result is that point's :class:`~analytic.trim_state.Trim`, or the exception
     its one-point trim raises (:class:`~analytic.trim_state.TrimError`, or ValueError for a
     parameter outside the trim's range), so that one failing point does not stop the others.
