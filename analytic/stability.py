@@ -138,12 +138,13 @@ def modes_many(
     ]
     trims = propulsive_trims([sets[i] for i in flight], "air", ordering=ordering)
     for i, trim in zip(flight, trims, strict=True):
+        if isinstance(trim, Exception):
+            results[i] = trim  # what modes() raises for this point
+            continue
         try:
-            if isinstance(trim, Exception):
-                raise trim
             results[i] = trim_floquet_modes(system_of(trim), trim)
-        except (ValueError, ConvergenceError) as error:
-            results[i] = error
+        except (ValueError, ConvergenceError):
+            pass  # modes() below gives this point's error with its advice
     for i, params in enumerate(sets):
         if results[i] is None:
             try:
