@@ -55,6 +55,27 @@ def test_mass_matrix_and_equilibrium(model):
 
 
 @pytest.mark.parametrize("model", registered_models())
+@pytest.mark.parametrize("condition", ["clamped", "air", "hub"])
+def test_residual_and_mass_equal_the_residual_and_its_complex_step(model, condition):
+    # the trim's q'' comes from F at q'' = 0 and the mass matrix's columns, each component
+    # perturbed in its own coordinates (RotorBodySystem.residual_and_mass): they must be F
+    # itself and the complex-step mass matrix of linearize, at a random state with elements
+    rng = np.random.default_rng(2)
+    system = RotorBodySystem(BASE.replace(interblade_mass=0.02), condition, blade_model=model)
+    n = system.n_dofs
+    q, qd = rng.uniform(-0.1, 0.1, (2, 3, n))
+    tau = np.array([0.1, 0.7, 2.0])
+    f0, columns = system.residual_and_mass(tau, q, qd)
+    np.testing.assert_allclose(f0, system.residual(tau, q, qd, np.zeros(n)), rtol=0, atol=1e-12)
+    for k in range(tau.size):
+        mass = system.linearize(tau[k], q[k], qd[k]).mass
+        np.testing.assert_allclose(columns[k], mass, rtol=0, atol=1e-11)
+    blade = np.arange(system.n_blades * system.blade_dofs)
+    _, some = system.residual_and_mass(tau, q, qd, columns=blade)
+    np.testing.assert_allclose(some, columns[..., blade], rtol=0, atol=1e-13)
+
+
+@pytest.mark.parametrize("model", registered_models())
 def test_isolated_rotating_frequencies(model):
     p = BASE.replace(interblade_stiffness=0.0)
     nu2 = _rotating_frequencies_squared(p, model, lowest=True)
