@@ -37,7 +37,15 @@ import numpy as np
 from analytic.errors import ConvergenceError
 from analytic.inflow import InflowRangeError, stack_flows
 from analytic.params import RotorBodyParameters
-from analytic.trim import _controls, _Marcher, _Problem, _problem, propulsive_trim
+from analytic.trim import (
+    _controls,
+    _Marcher,
+    _Problem,
+    _problem,
+    newton_update,
+    propulsive_trim,
+    shooting_residual,
+)
 from analytic.trim_state import Trim
 
 _DELTA = 1e-7  # the forward-difference step of analytic.trim._shooting_newton
@@ -178,7 +186,7 @@ def _lockstep(members, tol: float, max_iterations: int) -> list[Trim | None]:
     point); None for a point that must be trimmed alone."""
     problems = [problem for _, problem in members]
     marcher = _StackedMarcher(problems)
-    size, free = marcher.size, problems[0].free_body
+    free = problems[0].free_body
     goals = np.array([p.goal for p in problems])
     count = len(problems)
     z = np.array([p.unknowns() for p in problems])
@@ -188,12 +196,7 @@ def _lockstep(members, tol: float, max_iterations: int) -> list[Trim | None]:
     state = np.zeros(count, dtype=int)  # 0 iterating, 1 converged, 2 alone
 
     def evaluate(batch, by=marcher, goal=goals[:, None, :]):
-        x0, u = batch[..., :size], _controls(batch[..., size:], free)
-        x_end, states, force, body = by.march(x0, u)
-        errors = force - goal
-        if free:
-            errors = np.concatenate([errors, body], axis=-1)
-        return np.concatenate([x_end - by.target_state(x0), errors], axis=-1), states, force
+        return shooting_residual(by, goal, free, batch)
 
     def each_alone(batch):
         """The points' residuals one by one (after a batch failed): NaN for a failing point."""
@@ -219,24 +222,10 @@ def _lockstep(members, tol: float, max_iterations: int) -> list[Trim | None]:
             if k in marcher.failed or not np.all(np.isfinite(values[k])):
                 state[k] = 2
                 continue
-            g = values[k, 0]
-            norm = float(np.linalg.norm(g))
-            if history[k] and norm >= history[k][-1]:  # overshoot: half the last step
-                step[k] *= 0.5
-                z[k] -= step[k]
-                continue
-            history[k].append(norm)
-            if norm < tol:
-                state[k] = 1
-                continue
-            try:
-                step[k] = np.linalg.solve((values[k, 1:] - g).T / _DELTA, -g)
-            except np.linalg.LinAlgError:
-                state[k] = 2
-                continue
-            z[k] += step[k]
-            if norm < 1e-6 and np.linalg.norm(step[k]) < 1e-6:
-                state[k] = 1
+            z[k], step[k], outcome = newton_update(
+                values[k], history[k], z[k], step[k], tol, _DELTA
+            )
+            state[k] = {"converged": 1, "singular": 2}.get(outcome, 0)
     state[state == 0] = 2  # not converged in max_iterations: the one-point trim says why
     return _finish(problems, z, state, history, evaluate, tol)
 

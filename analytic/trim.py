@@ -190,11 +190,12 @@ class _Problem:
 
     def errors(self, force, body):
         """Mean force minus its goal, and (free body) the mean c.g. moments."""
-        return (
-            np.concatenate([force - self.goal, body], axis=-1)
-            if self.free_body
-            else force - self.goal
-        )
+        return _load_errors(force, body, self.goal, self.free_body)
+
+    def shooting_residual(self, z):
+        """``[x_end - S x0, load errors]`` for unknowns z (..., m), the states at the steps and
+        the mean force (:func:`shooting_residual`)."""
+        return shooting_residual(self.marcher, self.goal, self.free_body, z)
 
     def unknowns(self) -> np.ndarray:
         """The shooting's first unknowns: the hover start, its collective, and (free body)
@@ -207,15 +208,13 @@ class _Problem:
             z[size + 3] = math.atan2(-self.goal[0], self.goal[2])
         return z
 
-    def final_march(self, x0, u):
-        """March the trim once more from x0: the full controls, the states at the steps, the
-        mean force and the residual norm ``|[x(T) - x0, mean loads - targets]|``."""
-        m = self.marcher
-        uu = _controls(u, self.free_body)
-        x_end, states, force, body = m.march(x0, uu)
-        gap = x_end - m.target_state(x0)
-        residual = float(np.linalg.norm(np.concatenate([gap, self.errors(force, body)])))
-        return uu, m.revolution(states), force, residual
+    def final_march(self, z):
+        """March the trim once more at the unknowns z: the full controls, the states at the
+        revolution's steps, the mean force and the residual norm of
+        :meth:`shooting_residual`."""
+        values, states, force = self.shooting_residual(z)
+        uu = _controls(z[self.marcher.size :], self.free_body)
+        return uu, self.marcher.revolution(states), force, float(np.linalg.norm(values))
 
     def package(self, uu, states, force, history, method) -> Trim:
         """The Trim of a marched revolution (the settings it was computed with)."""
@@ -248,6 +247,23 @@ class _Problem:
             system.structure.body_names,
             *trim_angle_weights(system),
         )
+
+
+def _load_errors(force, body, goal, free_body: bool):
+    """Mean force minus its goal, and (free body) the mean c.g. moments."""
+    return np.concatenate([force - goal, body], axis=-1) if free_body else force - goal
+
+
+def shooting_residual(marcher: _Marcher, goal, free_body: bool, z):
+    """The shooting residual ``[x_end - S x0, mean loads - targets]`` for unknowns z (..., m)
+    (state at psi = 0, then the controls), with the marched states at the steps and the mean
+    force; ``goal`` broadcasts against the force (one point's, or a stack's)."""
+    size = marcher.size
+    x0, u = z[..., :size], _controls(z[..., size:], free_body)
+    x_end, states, force, body = marcher.march(x0, u)
+    gap = x_end - marcher.target_state(x0)
+    values = np.concatenate([gap, _load_errors(force, body, goal, free_body)], axis=-1)
+    return values, states, force
 
 
 STABLE_STEP = 2.0  # nu_max * step (rad): RK4's imaginary-axis limit is 2 sqrt(2), less margin
@@ -342,17 +358,12 @@ def propulsive_trim(
     problem = _problem(
         params, condition, steps, span_points, inflow, ordering, blade_model, symmetry
     )
-    marcher, size = problem.marcher, problem.marcher.size
 
     def residual(z):
-        """[x(T) - x0, load errors] for a batch of unknowns z (..., m)."""
-        x0, u = z[..., :size], _controls(z[..., size:], problem.free_body)
-        x_end, _, force, body = marcher.march(x0, u)
-        gap = x_end - marcher.target_state(x0)
-        return np.concatenate([gap, problem.errors(force, body)], axis=-1)
+        return problem.shooting_residual(z)[0]
 
     z, history = _shooting_newton(residual, problem.unknowns(), params, tol, max_iterations)
-    uu, states, force, final = problem.final_march(z[:size], z[size:])
+    uu, states, force, final = problem.final_march(z)
     if final >= tol:
         history.append(final)
         raise TrimError(
@@ -367,6 +378,33 @@ def propulsive_trim(
 
 
 _HALVINGS = 8  # step halvings in a row after an iterate outside the equations' range
+
+
+def newton_update(values, history: list[float], z, step, tol: float, delta: float):
+    """One iteration of the shooting Newton for one point, from the residual at z and at its
+    forward differences (``values`` (m + 1, m), step ``delta``): ``(z, step, outcome)``.
+
+    ``outcome``: "overshoot" (the residual did not decrease: half the last step is taken
+    back), "converged" (the residual is below ``tol``, or residual and step are below 1e-6:
+    quadratic convergence, the next residual of order its square, which the final march
+    checks), "stepped" (the Newton step taken) or "singular" (the Jacobian). ``history``
+    receives the residual norm unless it overshot.
+    """
+    g = values[0]
+    norm = float(np.linalg.norm(g))
+    if history and norm >= history[-1]:  # the last full step overshot: take half of it
+        step = 0.5 * step
+        return z - step, step, "overshoot"
+    history.append(norm)
+    if norm < tol:
+        return z, step, "converged"
+    try:
+        step = np.linalg.solve((values[1:] - g).T / delta, -g)
+    except np.linalg.LinAlgError:
+        return z, step, "singular"
+    z = z + step
+    converged = norm < 1e-6 and np.linalg.norm(step) < 1e-6
+    return z, step, "converged" if converged else "stepped"
 
 
 def _shooting_newton(residual, z, params: RotorBodyParameters, tol: float, max_iterations: int):
@@ -393,29 +431,16 @@ def _shooting_newton(residual, z, params: RotorBodyParameters, tol: float, max_i
             z = z - step
             continue
         failed = 0
-        g = values[0]
-        norm = float(np.linalg.norm(g))
-        if history and norm >= history[-1]:  # the last full step overshot: take half of it
-            step = 0.5 * step
-            z = z - step
-            continue
-        history.append(norm)
-        if norm < tol:
+        z, step, outcome = newton_update(values, history, z, step, tol, delta)
+        if outcome == "converged":
             break
-        try:
-            step = np.linalg.solve((values[1:] - g).T / delta, -g)
-        except np.linalg.LinAlgError:
+        if outcome == "singular":
             raise TrimError(
                 f"propulsive trim at advance_ratio={params.advance_ratio}: the Newton Jacobian "
-                f"is singular at iteration {len(history)} (residual norm {norm:.3g})",
+                f"is singular at iteration {len(history)} (residual norm {history[-1]:.3g})",
                 history,
                 params,
-            ) from None
-        z = z + step
-        if norm < 1e-6 and np.linalg.norm(step) < 1e-6:
-            # quadratic convergence: the next residual is of order norm^2, which the final
-            # march below checks (one trajectory instead of the Jacobian's batch)
-            break
+            )
     else:
         if outside is not None:  # the iterations kept leaving the range: that is the reason
             raise outside
@@ -512,7 +537,7 @@ def autopilot_trim(
             history,
             params,
         )
-    uu, states, force, _ = problem.final_march(x, u)
+    uu, states, force, _ = problem.final_march(np.concatenate([x, u]))
     return problem.package(uu, states, force, history, "autopilot")
 
 
