@@ -25,6 +25,7 @@ from analytic import mbc
 from analytic.aeroelastic import linearize, state_matrix
 from analytic.aeroelastic_system import AeroelasticSystem
 from analytic.floquet_modes import periodic_modes
+from analytic.marching import stable_steps
 from analytic.modes import ModeSet, PeriodicSystemError, state_matrix_modes
 from analytic.periodic import TrigonometricInterpolant
 from analytic.trim import hover_trim
@@ -86,8 +87,11 @@ def trim_floquet_modes(
         # step doubling would not reach 1e-10; and the trim is known at its own azimuth steps
         # only (interpolated between them). Half as many Magnus steps (1.5 evaluations of A
         # per trim sample) resolve it: at mu = 0.2 the lag regressive damping is within 0.03 %
-        # of a 16 times finer trim and Floquet analysis (benchmarks/bench_trim.py).
-        steps = max(trim.steps_per_rev // 2, 4)
+        # of a 16 times finer trim and Floquet analysis (benchmarks/bench_trim.py). A stiff
+        # blade model keeps half its RK4-stable steps, even where its trim marched fewer by
+        # the exponential step: with 12 Magnus steps the elastic-hinged exponents at
+        # mu = 0.2 move by 1e-3, with 32 by 3e-5 (as the RK4 trim's, 2e-5).
+        steps = max(trim.steps_per_rev // 2, stable_steps(s) // 2, 4)
 
     def mass(t):
         return s.mass_matrix(t, trim.state_at(t)[0])

@@ -8,12 +8,12 @@ one march of all the points' residuals and forward differences, shape (points, u
 state).
 
 Points are grouped by what fixes the arrays' shapes and the time grid: condition, blade model,
-Nb, steps per rev, the cyclic symmetry, span points, inflow model and power, hinge offset,
-rotor speed and the active structural components. Within a group the points may differ in
-every other parameter (the lag and interblade stiffness and damping, the advance ratio, the
-thrust, the Lock number, the drag, the body...). The per-point numbers enter the generated
-structural and section code as arrays (points, 1, ..., rows) and the aerodynamic coefficients
-as arrays (points, 1, 1, 1); everything else is the one-point code.
+Nb, steps per rev, the cyclic symmetry, the integrator, span points, inflow model and power,
+hinge offset, rotor speed and the active structural components. Within a group the points may
+differ in every other parameter (the lag and interblade stiffness and damping, the advance
+ratio, the thrust, the Lock number, the drag, the body...). The per-point numbers enter the
+generated structural and section code as arrays (points, 1, ..., rows) and the aerodynamic
+coefficients as arrays (points, 1, 1, 1); everything else is the one-point code.
 
 Each point follows the update rule of :func:`analytic.trim.propulsive_trim` (Newton with the
 step halved on overshoot, the same stopping tests and final march), so its trim equals the
@@ -35,11 +35,12 @@ from types import SimpleNamespace
 import numpy as np
 
 from analytic.errors import ConvergenceError
+from analytic.exponential import ExponentialStep
 from analytic.inflow import InflowRangeError, stack_flows
+from analytic.marching import Marcher
 from analytic.params import RotorBodyParameters
 from analytic.trim import (
     _controls,
-    _Marcher,
     _Problem,
     _problem,
     newton_update,
@@ -60,6 +61,7 @@ def propulsive_trims(
     max_iterations: int = 25,
     inflow: str = "peters-he",
     ordering: str = "eps2",
+    integrator: str = "auto",
 ) -> list[Trim | Exception]:
     """The propulsive trim of every parameter set (module docstring), in their order.
 
@@ -74,7 +76,9 @@ def propulsive_trims(
     groups: dict[tuple, list[tuple[int, _Problem]]] = {}
     for i, params in enumerate(sets):
         try:
-            problem = _problem(params, condition, steps, span_points, inflow, ordering)
+            problem = _problem(
+                params, condition, steps, span_points, inflow, ordering, None, True, integrator
+            )
         except (ValueError, ConvergenceError) as error:
             results[i] = error
             continue
@@ -84,7 +88,15 @@ def propulsive_trims(
     def alone(i: int) -> Trim | Exception:
         try:
             return propulsive_trim(
-                sets[i], condition, steps, span_points, tol, max_iterations, inflow, ordering
+                sets[i],
+                condition,
+                steps,
+                span_points,
+                tol,
+                max_iterations,
+                inflow,
+                ordering,
+                integrator=integrator,
             )
         except (ValueError, ConvergenceError) as error:
             return error
@@ -109,6 +121,7 @@ def _group_key(problem: _Problem) -> tuple | None:
         problem.free_body,
         m.steps,
         m.symmetric,
+        m.exponential is None,
         m.size,
         s.n_blades,
         s.model.name,
@@ -157,14 +170,16 @@ def _stacked_system(systems):
     return stacked
 
 
-class _StackedMarcher(_Marcher):
-    """The marcher of :mod:`analytic.trim` over a stack of points: arrays (points, ...)."""
+class _StackedMarcher(Marcher):
+    """The marcher of :mod:`analytic.marching` over a stack of points: arrays (points, ...)."""
 
     def __init__(self, problems: list[_Problem]) -> None:
         self.problems = problems
         m = problems[0].marcher
         systems = [p.system for p in problems]
         super().__init__(_stacked_system(systems), m.steps, math.nan, m.symmetric)
+        if m.exponential is not None:  # each point's own linear part, (points, 1, size, size)
+            self.exponential = ExponentialStep.stack([p.marcher.exponential for p in problems])
         self.failed: set[int] = set()
 
     def flows(self, u):

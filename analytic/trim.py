@@ -42,6 +42,17 @@ of S x is S times that at tau of x), so this is the full revolution's trim to it
 (``symmetry=False`` marches the revolution, tested against it to 1e-10). The autopilot
 trim marches whole revolutions (its controller acts once per revolution).
 
+**Stiff blades.** The elastic models' higher bending modes (to about 47/rev for
+``elastic-4``) would hold RK4 to 146 steps per rev, far more than the response needs. Their
+trims march instead by the exponential step of :mod:`analytic.exponential` (ETDRK4, Cox &
+Matthews 2002), which integrates a constant linear part L exactly: L is the Jacobian of the
+blade rows at the start (the hover state, psi = 0), averaged over the Nb shifts of the blades
+so that the cyclic symmetry holds; the rest of the equations (aerodynamics, inflow, the
+nonlinear terms) is marched at fourth order with the same four right-hand sides per step. 24
+steps per rev then give the elastic-hinged trim at mu = 0.2 within 1.6e-4 rad of a 256-step
+RK4 trim (RK4 at its 64 stable steps: 1.7e-5; both limited by reverse flow, below), 8 times
+faster; with reverse flow switched off, 4.5e-6 (24 steps) and 7e-8 (48).
+
 Every trim returns a :class:`~analytic.trim_state.Trim` carrying its settings.
 """
 
@@ -55,125 +66,10 @@ import numpy as np
 from analytic.aerodynamics import Controls
 from analytic.aeroelastic_system import AeroelasticSystem, aeroelastic_system
 from analytic.hover_trim import hover_trim, trim_angle_weights  # hover_trim: this module's API too
-from analytic.inflow import InflowRangeError, MassFlow, stack_flows
+from analytic.inflow import InflowRangeError
+from analytic.marching import STEPS, Marcher, _stability_steps, stable_steps
 from analytic.params import RotorBodyParameters
 from analytic.trim_state import Trim, TrimError, TrimSettings
-
-
-class _Marcher:
-    """March a batch of trajectories over one revolution (RK4), with the mean loads."""
-
-    def __init__(
-        self, system: AeroelasticSystem, steps: int, target: float, symmetry: bool = True
-    ) -> None:
-        self.system, self.steps, self.target = system, steps, target
-        s = system.structure
-        self.nb_dofs = s.n_blades * s.blade_dofs
-        self.n = s.n_dofs
-        self.ns = system.n_inflow
-        self.period = 2.0 * math.pi / system.params.rotor_speed
-        self.size = 2 * self.nb_dofs + self.ns
-        nb, nd = s.n_blades, s.blade_dofs
-        # Cyclic symmetry (isotropic rotor, Nb >= 3 in a closed ring of elements): the
-        # periodic response repeats every 1/Nb rev with the blades shifted by one, so the
-        # shooting marches steps / Nb steps (module docstring, "Cyclic symmetry").
-        self.symmetric = symmetry and nb >= 3 and steps % nb == 0 and system.params.is_isotropic
-        self.segment = steps // nb if self.symmetric else steps
-        # x(T / Nb)[blade k] = x(0)[blade k + 1]: the state at psi = 0 that x_end must equal
-        blades = (np.arange(nb)[:, None] + 1) % nb * nd + np.arange(nd)
-        rotor = np.concatenate([blades.ravel(), self.nb_dofs + blades.ravel()])
-        self.shift = np.concatenate([rotor, 2 * self.nb_dofs + np.arange(self.ns)])
-        if not self.symmetric:
-            self.shift = np.arange(self.size)
-
-    def target_state(self, x0):
-        """What the end of the marched segment must equal for a periodic trim: ``x0`` itself
-        over a full revolution, ``x0`` with the blades shifted by one over 1/Nb rev."""
-        return x0[..., self.shift]
-
-    def revolution(self, history):
-        """The states at every step of the revolution from those of the marched segment:
-        segment m is the first with blade k taking blade k + m's values."""
-        if not self.symmetric:
-            return history
-        nb, blocks, index = self.system.structure.n_blades, [], np.arange(self.size)
-        for _ in range(nb):
-            blocks.append(history[..., index])
-            index = index[self.shift]
-        return np.concatenate(blocks, axis=0)
-
-    def _full(self, x, u):
-        """Full q, qd from the blade states and the attitude (body rates 0)."""
-        batch = x.shape[:-1]
-        q = np.zeros((*batch, self.n))
-        qd = np.zeros((*batch, self.n))
-        q[..., : self.nb_dofs] = x[..., : self.nb_dofs]
-        qd[..., : self.nb_dofs] = x[..., self.nb_dofs : 2 * self.nb_dofs]
-        if self.n > self.nb_dofs:
-            q[..., self.nb_dofs :] = u[..., 3:5]
-        return q, qd
-
-    def flow_list(self, u) -> list[MassFlow]:
-        """The wake's flow state of each trajectory of u (..., 5), flattened (it depends on u
-        only: thrust and pitch)."""
-        mu = self.system.params.advance_ratio
-        disk = mu * np.sin(u[..., 3]) if self.n > self.nb_dofs else np.zeros(u.shape[:-1])
-        flows: dict[float, MassFlow] = {}  # most trajectories share the body pitch
-        for d in map(float, np.ravel(disk)):
-            if d not in flows:
-                flows[d] = self.system.mass_flow(self.target, d)
-        return [flows[float(d)] for d in np.ravel(disk)]
-
-    def flows(self, u) -> MassFlow:
-        """The wake's flow states per trajectory, arrays with u's leading axes."""
-        return stack_flows(self.flow_list(u), np.shape(u)[:-1])
-
-    def rhs(self, tau, x, u, flows=None):
-        """x' and the diagnostics (force coefficients, body-row residuals)."""
-        system, s = self.system, self.system.structure
-        q, qd = self._full(x, u)
-        states = x[..., 2 * self.nb_dofs :]
-        controls = Controls(u[..., 0], u[..., 1], u[..., 2])
-        flow = self.flows(u) if flows is None else flows
-        a = system.loads(tau, q, qd, states, controls, flow.uniform_inflow)
-        q_aero, tau_c, tau_s, force = a.generalized, a.tau_cos, a.tau_sin, a.rotor_force
-        # F at q'' = 0 and its columns for the blade accelerations: F is linear in q''
-        nb = self.nb_dofs
-        pitch = system.structural_pitch(tau, controls)  # the root springs'
-        f0, columns = s.residual_and_mass(tau, q, qd, pitch, np.arange(nb))  # (..., n, nb)
-        qdd_b = np.linalg.solve(columns[..., :nb, :], (q_aero - f0)[..., :nb, None])[..., 0]
-        coupling = columns[..., nb:, :]  # body rows per unit blade acceleration
-        body = f0[..., nb:] + np.einsum("...jk,...k->...j", coupling, qdd_b) - q_aero[..., nb:]
-        out = np.empty_like(x)
-        out[..., :nb] = x[..., nb : 2 * nb]
-        out[..., nb : 2 * nb] = qdd_b
-        if self.ns:
-            r = system.inflow_residual(np.zeros_like(states), states, tau_c, tau_s, flow)
-            out[..., 2 * nb :] = -np.linalg.solve(system.inflow_mass(), r[..., None])[..., 0]
-        return out, force, body
-
-    def march(self, x0, u, steps: int | None = None):
-        """x at the end of the marched segment (one revolution, or 1/Nb of one where the
-        rotor is cyclically symmetric), the states at its steps and the mean force and body
-        residuals (over a 1/Nb segment the same as over the revolution: they are Nb/rev
-        periodic). ``steps``: march that many steps instead (the autopilot's revolution)."""
-        h = self.period / self.steps
-        x = np.array(x0, dtype=float)
-        flows = self.flows(np.asarray(u))
-        history, forces, bodies = [], [], []
-        for k in range(self.segment if steps is None else steps):
-            t = k * h
-            k1, force, body = self.rhs(t, x, u, flows)
-            history.append(x)
-            forces.append(force)
-            bodies.append(body)
-            k2 = self.rhs(t + h / 2, x + h / 2 * k1, u, flows)[0]
-            k3 = self.rhs(t + h / 2, x + h / 2 * k2, u, flows)[0]
-            k4 = self.rhs(t + h, x + h * k3, u, flows)[0]
-            x = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-        mean_force = np.mean(forces, axis=0)  # periodic: the step average is spectrally exact
-        mean_body = np.mean(bodies, axis=0)
-        return x, np.array(history), mean_force, mean_body
 
 
 @dataclass(frozen=True)
@@ -181,7 +77,7 @@ class _Problem:
     """What both trim methods share: the system, the marcher, targets and the hover start."""
 
     system: AeroelasticSystem
-    marcher: _Marcher
+    marcher: Marcher
     free_body: bool
     goal: np.ndarray
     start: np.ndarray  # the rotor state at psi = 0 from the hover trim
@@ -228,6 +124,7 @@ class _Problem:
             system.inflow_model,
             m.steps,
             method,
+            "rk4" if m.exponential is None else "exponential",
         )
         flow = m.flows(np.asarray(uu))
         return Trim(
@@ -254,7 +151,7 @@ def _load_errors(force, body, goal, free_body: bool):
     return np.concatenate([force - goal, body], axis=-1) if free_body else force - goal
 
 
-def shooting_residual(marcher: _Marcher, goal, free_body: bool, z):
+def shooting_residual(marcher: Marcher, goal, free_body: bool, z):
     """The shooting residual ``[x_end - S x0, mean loads - targets]`` for unknowns z (..., m)
     (state at psi = 0, then the controls), with the marched states at the steps and the mean
     force; ``goal`` broadcasts against the force (one point's, or a stack's)."""
@@ -266,28 +163,16 @@ def shooting_residual(marcher: _Marcher, goal, free_body: bool, z):
     return values, states, force
 
 
-STABLE_STEP = 2.0  # nu_max * step (rad): RK4's imaginary-axis limit is 2 sqrt(2), less margin
-
-
-def stable_steps(structure, minimum: int = 24) -> int:
-    """RK4 steps per revolution for the trim's time marching: ``minimum`` (24, the rigid
-    blade's accurate default), or more where the blade model's highest structural frequency
-    nu_max (zero state, per nominal rev) needs them, nu_max * step <= :data:`STABLE_STEP`;
-    rounded up to a multiple of 4 (the Floquet analysis uses half the trim's steps)."""
-    return max(minimum, 4 * math.ceil(_stability_steps(structure) / 4))
-
-
-def _stability_steps(structure) -> int:
-    """The fewest RK4 steps per revolution with nu_max * step <= STABLE_STEP."""
-    lin = structure.linearize()
-    values = np.linalg.eigvals(np.linalg.solve(lin.mass, lin.stiffness))
-    nu = math.sqrt(max(float(np.max(values.real)), 0.0))
-    period = 2.0 * math.pi / structure.params.rotor_speed
-    return math.ceil(nu * period / STABLE_STEP)
-
-
 def _problem(
-    params, condition, steps, span_points, inflow, ordering, blade_model=None, symmetry=True
+    params,
+    condition,
+    steps,
+    span_points,
+    inflow,
+    ordering,
+    blade_model=None,
+    symmetry=True,
+    integrator="auto",
 ) -> _Problem:
     if condition not in ("air", "clamped"):
         raise ValueError(
@@ -300,15 +185,16 @@ def _problem(
         raise ValueError("a propulsive trim needs an isotropic rotor (no overrides)")
     system = aeroelastic_system(params, condition, blade_model, ordering, span_points, inflow)
     target = params.thrust_target  # C_T at the actual rotor speed, in nominal units
+    integrator = _integrator(integrator, system.structure)
     if steps is None:
-        steps = stable_steps(system.structure)
-    elif steps < (need := _stability_steps(system.structure)):
+        steps = STEPS if integrator == "exponential" else stable_steps(system.structure)
+    elif integrator == "rk4" and steps < (need := _stability_steps(system.structure)):
         raise ValueError(
             f"steps={steps!r} RK4 steps per revolution: valid >= {need} for this blade model "
             "(its highest structural frequency times the step must stay inside RK4's stability "
-            "limit); None chooses it"
+            "limit); None chooses it, or integrator='exponential'"
         )
-    marcher = _Marcher(system, steps, target, symmetry)
+    marcher = Marcher(system, steps, target, symmetry)
     mu, drag = params.advance_ratio, params.fuselage_drag
     # the start: the hover trim of the isolated rotor at the same thrust (its own system)
     hover = aeroelastic_system(
@@ -320,9 +206,25 @@ def _problem(
     start[:nb] = trim.q[0, :nb]
     start[2 * nb : 2 * nb + marcher.ns] = trim.inflow_states[0]
     goal = np.array([-0.5 * mu**2 * drag, 0.0, target])
-    return _Problem(
+    problem = _Problem(
         system, marcher, condition == "air", goal, start, trim.controls.collective, ordering
     )
+    if integrator == "exponential":
+        first = _controls(problem.unknowns()[marcher.size :], problem.free_body)
+        marcher.use_exponential(start, first)
+    return problem
+
+
+def _integrator(integrator: str, structure) -> str:
+    """ "rk4" or "exponential" from the argument; "auto": the exponential step where RK4
+    would need more than :data:`STEPS` steps per rev for the blade model's stiffness."""
+    if integrator not in ("auto", "rk4", "exponential"):
+        raise ValueError(
+            f"integrator={integrator!r} is invalid: valid are 'auto', 'rk4' and 'exponential'"
+        )
+    if integrator == "auto":
+        return "exponential" if _stability_steps(structure) > STEPS else "rk4"
+    return integrator
 
 
 def propulsive_trim(
@@ -336,14 +238,15 @@ def propulsive_trim(
     ordering: str = "eps2",
     blade_model: str | None = None,
     symmetry: bool = True,
+    integrator: str = "auto",
 ) -> Trim:
     """The propulsive trim at ``params.advance_ratio`` (module docstring), Newton shooting.
 
     ``condition`` "air" trims the five variables of the module docstring; "clamped" holds the
     body level and trims the collective and cyclics to the force alone.
 
-    ``steps``: RK4 steps per revolution; None: :func:`stable_steps` (24 for the rigid blade,
-    more for a blade model with higher frequencies; fewer than that raises). Where a section
+    ``steps``: steps per revolution; None: 24 (:data:`STEPS`), or for RK4 more where the blade
+    model's frequencies need them (:func:`stable_steps`; fewer than that raises). Where a section
     enters reverse flow (U_T changes sign) its in-plane force jumps (the small-angle lift
     times the inflow angle U_P / U_T, :mod:`analytic.aerodynamics`), so the trim converges
     only at first order in the step: at mu = 0.2 the controls with 24 steps are within 1e-4
@@ -354,9 +257,14 @@ def propulsive_trim(
     ``symmetry``: shoot over 1/Nb rev where the rotor's cyclic symmetry allows it (module
     docstring, "Cyclic symmetry"); False marches the whole revolution (the same trim, Nb
     times the work; a check).
+
+    ``integrator``: "rk4", "exponential" (ETDRK4 about the blades' linear part, whose step does
+    not follow the highest bending frequency: module docstring, "Stiff blades") or "auto", the
+    exponential step where RK4 would need more than 24 steps per rev (``elastic-hinged``,
+    ``elastic-4``).
     """
     problem = _problem(
-        params, condition, steps, span_points, inflow, ordering, blade_model, symmetry
+        params, condition, steps, span_points, inflow, ordering, blade_model, symmetry, integrator
     )
 
     def residual(z):
@@ -493,6 +401,7 @@ def autopilot_trim(
     inflow: str = "peters-he",
     ordering: str = "eps2",
     blade_model: str | None = None,
+    integrator: str = "auto",
 ) -> Trim:
     """The same propulsive trim by the autopilot method (Peters, Kim & Chen, "Calculation of
     trim settings for a helicopter rotor by an optimized automatic controller", J. Guidance
@@ -504,8 +413,9 @@ def autopilot_trim(
     their targets and the state repeats after a revolution within ``tol``; it is slow where
     the lag mode is lightly damped (the transient decays at the lag mode's rate).
     """
-    problem = _problem(params, condition, steps, span_points, inflow, ordering, blade_model)
-    simple = _problem(params, condition, steps, span_points, "uniform", ordering, blade_model)
+    args = (steps, span_points)
+    problem = _problem(params, condition, *args, inflow, ordering, blade_model, True, integrator)
+    simple = _problem(params, condition, *args, "uniform", ordering, blade_model, True, integrator)
     m = 5 if problem.free_body else 3
     u = np.zeros(m)
     u[0] = problem.collective

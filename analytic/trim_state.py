@@ -62,6 +62,10 @@ class TrimSettings:
     method : str
         ``"hover"`` (Newton on the equilibrium), ``"newton"`` (periodic shooting) or
         ``"autopilot"``.
+    integrator : str or None
+        The time marching of a periodic trim: ``"rk4"`` (classical Runge-Kutta) or
+        ``"exponential"`` (ETDRK4 about the blades' linear part, :mod:`analytic.exponential`);
+        None for the hover equilibrium.
     """
 
     condition: str
@@ -71,6 +75,7 @@ class TrimSettings:
     inflow: str = "peters-he"
     steps_per_rev: int | None = None
     method: str = "hover"
+    integrator: str | None = None
 
     def to_dict(self) -> dict:
         model = self.blade_model
@@ -82,6 +87,7 @@ class TrimSettings:
             "inflow": self.inflow,
             "steps_per_rev": self.steps_per_rev,
             "method": self.method,
+            "integrator": self.integrator,
         }
 
 

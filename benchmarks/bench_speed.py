@@ -1,7 +1,7 @@
 """Issue 18's table: each row's time now against its goal, measured in one run.
 
-Run: ``python3 benchmarks/bench_speed.py [--all]`` (``--all`` adds the elastic-4 trim, about
-3 minutes). Warm: the generated code loaded and each case run once before it is timed.
+Run: ``python3 benchmarks/bench_speed.py [--all]`` (``--all`` adds the elastic-4 trims, about
+4 minutes). Warm: the generated code loaded and each case run once before it is timed.
 Medians of a few calls; read them as ratios on a shared machine.
 
 Rows:
@@ -15,7 +15,10 @@ Rows:
    point of ``modes_many`` over the 16;
 3. modes about the hover trim with thrust (one point of Figs. 5-9, 13-14), and the hover trim
    alone against scipy's hybrid Powell (the previous solver) on the same equations;
-4. (``--all``) the elastic-4 propulsive trim at mu = 0.2;
+4. stiff blades: the elastic-hinged propulsive trim at mu = 0.2 by the exponential step
+   (24 steps per rev) against RK4 at its 64 stable steps (the previous algorithm) in the same
+   run, and (``--all``) the elastic-4 one against RK4 at 148 steps; the accuracy of the
+   24-step trims where no section is in reverse flow, against RK4 at 136-192 steps;
 5. the generic ``analytic.floquet.monodromy`` on a smooth random 16-state periodic system at
    rtol 1e-8, against scipy's ``solve_ivp`` (RK45, rtol 1e-10, atol 1e-12) in the same run,
    with the multipliers' distance to a DOP853 reference at rtol 1e-13.
@@ -132,12 +135,43 @@ def main(everything: bool = False) -> None:
         newton,
         f"; angles within {gap.max():.1e} rad",
     )
+    hinged = flight.replace(blade_model="elastic-hinged")
+    fast = median_seconds(lambda: propulsive_trim(hinged), 3)
+    print(f"{'elastic-hinged propulsive trim, mu 0.2 (exponential)':<52} {fast * 1e3:10.1f} ms")
+    slow = median_seconds(lambda: propulsive_trim(hinged, integrator="rk4"), 1)
+    gap = np.abs(
+        _controls(propulsive_trim(hinged)) - _controls(propulsive_trim(hinged, integrator="rk4"))
+    ).max()
+    _baseline(
+        "RK4 at its 64 stable steps (baseline)", slow, fast, f"; controls within {gap:.1e} rad"
+    )
+    # the accuracy without reverse flow (tests/test_stiff_trim.py's point): against RK4 at
+    # twice its stable steps
+    smooth = RotorBodyParameters(
+        advance_ratio=0.08, hinge_offset=0.1, flap_frequency=1.1, lag_frequency=0.6
+    )
+    for model in ("rigid", "elastic-hinged"):
+        p = smooth.replace(blade_model=model)
+        fine = _controls(propulsive_trim(p, steps=136 if model != "rigid" else 192))
+        error = np.abs(_controls(propulsive_trim(p)) - fine).max()
+        print(
+            f"{'  accuracy, no reverse flow (mu 0.08, e 0.1), ' + model:<52} 24 steps within "
+            f"{error:.1e} rad of a fine RK4 trim (goal 1e-6)"
+        )
     if everything:
         elastic = flight.replace(blade_model="elastic-4")
-        _row(
-            "elastic-4 propulsive trim, mu 0.2",
-            median_seconds(lambda: propulsive_trim(elastic), 1),
-            10.0,
+        fast = median_seconds(lambda: propulsive_trim(elastic), 1)
+        _row("elastic-4 propulsive trim, mu 0.2 (exponential)", fast, 10.0)
+        slow = median_seconds(lambda: propulsive_trim(elastic, integrator="rk4"), 1)
+        gap = np.abs(
+            _controls(propulsive_trim(elastic))
+            - _controls(propulsive_trim(elastic, integrator="rk4"))
+        ).max()
+        _baseline(
+            "RK4 at its 148 stable steps (baseline)",
+            slow,
+            fast,
+            f"; controls within {gap:.1e} rad",
         )
     period = 2 * math.pi
     reference = np.linalg.eigvals(_integrate(_periodic_16, period, 16, "DOP853", 1e-13, 1e-15))

@@ -28,18 +28,15 @@ from timing import median_seconds  # noqa: E402
 
 from analytic.aeroelastic_modes import hover_modes, trim_floquet_modes  # noqa: E402
 from analytic.aeroelastic_system import AeroelasticSystem  # noqa: E402
+from analytic.marching import Marcher  # noqa: E402
 from analytic.params import RotorBodyParameters  # noqa: E402
-from analytic.trim import (  # noqa: E402
-    _Marcher,
-    hover_trim,  # noqa: E402
-    propulsive_trim,
-)
+from analytic.trim import hover_trim, propulsive_trim  # noqa: E402
 
 
 def main() -> None:
     p = RotorBodyParameters(advance_ratio=0.2)
     propulsive_trim(p)  # warm
-    marcher = _Marcher(AeroelasticSystem(p, "air"), 24, 0.008)
+    marcher = Marcher(AeroelasticSystem(p, "air"), 24, 0.008)
     x = np.zeros(marcher.size)
     u = np.array([0.15, 0.02, -0.07, 0.03, 0.0])
     t_rhs = median_seconds(lambda: marcher.rhs(0.3, x, u), 50)

@@ -331,8 +331,10 @@ def test_hinged_blade_generated_equations_equal_its_ritz_model():
 
 def test_trim_steps_respect_rk4_stability():
     # The hinged elastic blade's bending-relative-to-hinge motion is fast (about 17 per rev):
-    # the trim marches with more RK4 steps than the rigid blade's 24, and refuses fewer.
-    from analytic.trim import STABLE_STEP, propulsive_trim, stable_steps
+    # RK4 needs more steps than the rigid blade's 24, and refuses fewer (the default for a
+    # stiff model is the exponential step instead, tests/test_stiff_trim.py).
+    from analytic.marching import STABLE_STEP, stable_steps
+    from analytic.trim import propulsive_trim
 
     rigid = RotorBodyParameters(advance_ratio=0.2)
     elastic = rigid.replace(blade_model="elastic-hinged")
@@ -343,7 +345,7 @@ def test_trim_steps_respect_rk4_stability():
     assert nu * 2 * math.pi / steps <= STABLE_STEP < nu * 2 * math.pi / (steps - 4)
     need = math.ceil(nu * 2 * math.pi / STABLE_STEP)
     with pytest.raises(ValueError, match=f"steps=24 .* valid >= {need}"):
-        propulsive_trim(elastic, steps=24)
+        propulsive_trim(elastic, steps=24, integrator="rk4")
 
 
 def test_clamped_blade_root_moments_are_the_converged_bending_moments():
@@ -389,8 +391,13 @@ def _beam_elements(elements: int = 40, mass: float = 3.0):
             x = (e + xi) * h
             shape = [1 - 3 * xi**2 + 2 * xi**3, h * (xi - 2 * xi**2 + xi**3)]
             shape += [3 * xi**2 - 2 * xi**3, h * (xi**3 - xi**2)]
-            slope = np.array([6 * xi**2 - 6 * xi, h * (1 - 4 * xi + 3 * xi**2)] + [
-                6 * xi - 6 * xi**2, h * (3 * xi**2 - 2 * xi)]) / h
+            slope = (
+                np.array(
+                    [6 * xi**2 - 6 * xi, h * (1 - 4 * xi + 3 * xi**2)]
+                    + [6 * xi - 6 * xi**2, h * (3 * xi**2 - 2 * xi)]
+                )
+                / h
+            )
             curve = np.array([12 * xi - 6, h * (6 * xi - 4), 6 - 12 * xi, h * (6 * xi - 2)]) / h**2
             block = slice(2 * e, 2 * e + 4)
             bending[block, block] += w * h * np.outer(curve, curve)
@@ -461,7 +468,10 @@ def test_elastic_blade_accuracy_away_from_nominal_speed_is_as_documented():
     from analytic.stability import in_vacuo_modes
 
     p = RotorBodyParameters(
-        blade_model="elastic", flap_frequency=1.15, lag_frequency=0.45, lock_number=0.0,
+        blade_model="elastic",
+        flap_frequency=1.15,
+        lag_frequency=0.45,
+        lock_number=0.0,
         rotor_speed=1.5,
     )
     ei = calibration(2, 0.0, 1.15, 0.45, UNIFORM)[1]

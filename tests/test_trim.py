@@ -263,8 +263,8 @@ def test_loads_of_a_trim_with_a_blade_model_argument():
     # a trim computed with blade_model= (not the parameter) carries the model in its
     # parameters, so its loads are rebuilt with the same blade
     trim = propulsive_trim(
-        RotorBodyParameters(advance_ratio=0.2), steps=64, blade_model="elastic-hinged"
+        RotorBodyParameters(advance_ratio=0.2), steps=24, blade_model="elastic-hinged"
     )
     assert trim.params.blade_model == "elastic-hinged"
     loads = root_loads(trim)
-    assert loads.flap_angle.shape == (64, 3) and np.all(np.isfinite(loads.flap_root_moment))
+    assert loads.flap_angle.shape == (24, 3) and np.all(np.isfinite(loads.flap_root_moment))

@@ -17,9 +17,10 @@ import numpy as np
 import xarray as xr
 
 from analytic.loads import lag_moment_distribution, root_loads
+from analytic.marching import stable_steps
 from analytic.params import RotorBodyParameters
 from analytic.system import RotorBodySystem
-from analytic.trim import propulsive_trim, stable_steps
+from analytic.trim import propulsive_trim
 from comparisons.report.claims import Claim
 
 NAME = "fig2-4"
