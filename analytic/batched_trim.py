@@ -39,8 +39,8 @@ from analytic.exponential import ExponentialStep
 from analytic.inflow import InflowRangeError, stack_flows
 from analytic.marching import Marcher
 from analytic.params import RotorBodyParameters
+from analytic.shooting import trim_variables
 from analytic.trim import (
-    _controls,
     _Problem,
     _problem,
     newton_update,
@@ -278,7 +278,7 @@ def _finish(problems, z, state, history, evaluate, tol) -> list[Trim | None]:
         trail = list(history[k])
         if trail[-1] >= tol:
             trail.append(final)
-        uu = _controls(z[k, size:], problems[k].free_body)
+        uu = trim_variables(z[k, size:], problems[k].free_body)
         revolution = problems[k].marcher.revolution(states)
         out[k] = problems[k].package(uu, revolution, force, trail, "newton")
     return out

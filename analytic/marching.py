@@ -148,6 +148,33 @@ class Marcher:
         linear[:blades, :blades] = average / nb
         return linear
 
+    def step(self, tau, x, u, flows):
+        """One step from x at the times tau (a scalar, or an array broadcasting against x's
+        leading axes): x at tau + h, with the force coefficients and body-row residuals at
+        the step's start."""
+        h = self.period / self.steps
+        k1, force, body = self.rhs(tau, x, u, flows)
+        if self.exponential is not None:
+            return (
+                self.exponential(lambda t, y: self.rhs(t, y, u, flows)[0], tau, x, k1),
+                force,
+                body,
+            )
+        k2 = self.rhs(tau + h / 2, x + h / 2 * k1, u, flows)[0]
+        k3 = self.rhs(tau + h / 2, x + h / 2 * k2, u, flows)[0]
+        k4 = self.rhs(tau + h, x + h * k3, u, flows)[0]
+        return x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4), force, body
+
+    def node_steps(self, nodes, u):
+        """One step from each node of the segment at once: ``nodes`` (segment, ..., size) the
+        states at the segment's steps, u (segment, ..., 5). Returns the states one step on
+        and the force and body residuals at the nodes, each with the nodes' leading axes
+        (:mod:`analytic.shooting`'s multiple shooting)."""
+        h = self.period / self.steps
+        count = nodes.shape[0]
+        tau = (h * np.arange(count)).reshape((count,) + (1,) * (nodes.ndim - 2))
+        return self.step(tau, nodes, u, self.flows(np.asarray(u)))
+
     def march(self, x0, u, steps: int | None = None):
         """x at the end of the marched segment (one revolution, or 1/Nb of one where the
         rotor is cyclically symmetric), the states at its steps and the mean force and body
@@ -158,18 +185,10 @@ class Marcher:
         flows = self.flows(np.asarray(u))
         history, forces, bodies = [], [], []
         for k in range(self.segment if steps is None else steps):
-            t = k * h
-            k1, force, body = self.rhs(t, x, u, flows)
             history.append(x)
+            x, force, body = self.step(k * h, x, u, flows)
             forces.append(force)
             bodies.append(body)
-            if self.exponential is not None:
-                x = self.exponential(lambda tt, y: self.rhs(tt, y, u, flows)[0], t, x, k1)
-                continue
-            k2 = self.rhs(t + h / 2, x + h / 2 * k1, u, flows)[0]
-            k3 = self.rhs(t + h / 2, x + h / 2 * k2, u, flows)[0]
-            k4 = self.rhs(t + h, x + h * k3, u, flows)[0]
-            x = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
         mean_force = np.mean(forces, axis=0)  # periodic: the step average is spectrally exact
         mean_body = np.mean(bodies, axis=0)
         return x, np.array(history), mean_force, mean_body

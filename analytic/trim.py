@@ -69,6 +69,7 @@ from analytic.hover_trim import hover_trim, trim_angle_weights  # hover_trim: th
 from analytic.inflow import InflowRangeError
 from analytic.marching import STEPS, Marcher, _stability_steps, stable_steps
 from analytic.params import RotorBodyParameters
+from analytic.shooting import load_errors, node_residual, node_unknowns, trim_variables
 from analytic.trim_state import Trim, TrimError, TrimSettings
 
 
@@ -86,7 +87,7 @@ class _Problem:
 
     def errors(self, force, body):
         """Mean force minus its goal, and (free body) the mean c.g. moments."""
-        return _load_errors(force, body, self.goal, self.free_body)
+        return load_errors(force, body, self.goal, self.free_body)
 
     def shooting_residual(self, z):
         """``[x_end - S x0, load errors]`` for unknowns z (..., m), the states at the steps and
@@ -109,7 +110,7 @@ class _Problem:
         revolution's steps, the mean force and the residual norm of
         :meth:`shooting_residual`."""
         values, states, force = self.shooting_residual(z)
-        uu = _controls(z[self.marcher.size :], self.free_body)
+        uu = trim_variables(z[self.marcher.size :], self.free_body)
         return uu, self.marcher.revolution(states), force, float(np.linalg.norm(values))
 
     def package(self, uu, states, force, history, method) -> Trim:
@@ -146,20 +147,15 @@ class _Problem:
         )
 
 
-def _load_errors(force, body, goal, free_body: bool):
-    """Mean force minus its goal, and (free body) the mean c.g. moments."""
-    return np.concatenate([force - goal, body], axis=-1) if free_body else force - goal
-
-
 def shooting_residual(marcher: Marcher, goal, free_body: bool, z):
     """The shooting residual ``[x_end - S x0, mean loads - targets]`` for unknowns z (..., m)
     (state at psi = 0, then the controls), with the marched states at the steps and the mean
     force; ``goal`` broadcasts against the force (one point's, or a stack's)."""
     size = marcher.size
-    x0, u = z[..., :size], _controls(z[..., size:], free_body)
+    x0, u = z[..., :size], trim_variables(z[..., size:], free_body)
     x_end, states, force, body = marcher.march(x0, u)
     gap = x_end - marcher.target_state(x0)
-    values = np.concatenate([gap, _load_errors(force, body, goal, free_body)], axis=-1)
+    values = np.concatenate([gap, load_errors(force, body, goal, free_body)], axis=-1)
     return values, states, force
 
 
@@ -210,7 +206,7 @@ def _problem(
         system, marcher, condition == "air", goal, start, trim.controls.collective, ordering
     )
     if integrator == "exponential":
-        first = _controls(problem.unknowns()[marcher.size :], problem.free_body)
+        first = trim_variables(problem.unknowns()[marcher.size :], problem.free_body)
         marcher.use_exponential(start, first)
     return problem
 
@@ -239,6 +235,7 @@ def propulsive_trim(
     blade_model: str | None = None,
     symmetry: bool = True,
     integrator: str = "auto",
+    shooting: str = "multiple",
 ) -> Trim:
     """The propulsive trim at ``params.advance_ratio`` (module docstring), Newton shooting.
 
@@ -262,16 +259,28 @@ def propulsive_trim(
     not follow the highest bending frequency: module docstring, "Stiff blades") or "auto", the
     exponential step where RK4 would need more than 24 steps per rev (``elastic-hinged``,
     ``elastic-4``).
+
+    ``shooting``: "multiple" (the state at every step an unknown, all steps taken at once:
+    :mod:`analytic.shooting`) or "single" (the segment marched step after step from its
+    start; the same discrete equations, so the same trim to the tolerance: 3e-14 rad at
+    mu = 0.2). Where the multiple-shooting iterates leave the equations' range or do not
+    converge (far from the hover start: at mu = 0.6 its first step asks for a collective of
+    -2.9 rad), single shooting from the hover start decides: its trim or its error.
     """
     problem = _problem(
         params, condition, steps, span_points, inflow, ordering, blade_model, symmetry, integrator
     )
-
-    def residual(z):
-        return problem.shooting_residual(z)[0]
-
-    z, history = _shooting_newton(residual, problem.unknowns(), params, tol, max_iterations)
-    uu, states, force, final = problem.final_march(z)
+    if shooting not in ("multiple", "single"):
+        raise ValueError(f"shooting={shooting!r} is invalid: valid are 'multiple' and 'single'")
+    solution = None
+    if shooting == "multiple":
+        try:
+            solution = _multiple_shooting(problem, params, tol, max_iterations)
+        except (TrimError, ValueError):
+            pass  # far from the hover start (e.g. mu = 0.6): single shooting decides
+    if solution is None:
+        solution = _single_shooting(problem, params, tol, max_iterations)
+    uu, states, force, final, history = solution
     if final >= tol:
         history.append(final)
         raise TrimError(
@@ -285,12 +294,54 @@ def propulsive_trim(
     return problem.package(uu, states, force, history, "newton")
 
 
+def _single_shooting(problem: _Problem, params, tol: float, max_iterations: int):
+    """Newton single shooting from the hover start: the controls, the revolution's states,
+    the mean force, the final residual norm and the residual history."""
+
+    def evaluate(z):  # the residual and its forward differences in one batched march
+        batch = np.vstack([z, z + _DELTA * np.eye(z.size)])
+        values = problem.shooting_residual(batch)[0]
+        return values[0], (values[1:] - values[0]).T / _DELTA
+
+    z, history = _shooting_newton(evaluate, problem.unknowns(), params, tol, max_iterations)
+    return (*problem.final_march(z), history)
+
+
+def _multiple_shooting(problem: _Problem, params, tol: float, max_iterations: int):
+    """Newton multiple shooting (:mod:`analytic.shooting`) from every node at the hover
+    start: what :func:`_single_shooting` returns."""
+    m, goal, free = problem.marcher, problem.goal, problem.free_body
+
+    def evaluate(w):  # the residual and its Jacobian from one batched step of the nodes
+        return node_residual(m, goal, free, w)[:2]
+
+    start = node_unknowns(m, problem.start, problem.unknowns()[m.size :])
+    w, history = _shooting_newton(evaluate, start, params, tol, max_iterations)
+    g, _, nodes, force = _flight_residual(
+        lambda v: node_residual(m, goal, free, v, jacobian=False), w, params
+    )
+    final = float(np.linalg.norm(g))
+    if final >= tol:
+        raise TrimError(f"multiple shooting: final residual {final:.3g}", history, params)
+    uu = trim_variables(w[m.segment * m.size :], free)
+    return uu, m.revolution(nodes), force, final, history
+
+
 _HALVINGS = 8  # step halvings in a row after an iterate outside the equations' range
+_DELTA = 1e-7  # the forward-difference step of single shooting
 
 
 def newton_update(values, history: list[float], z, step, tol: float, delta: float):
     """One iteration of the shooting Newton for one point, from the residual at z and at its
-    forward differences (``values`` (m + 1, m), step ``delta``): ``(z, step, outcome)``.
+    forward differences (``values`` (m + 1, m), step ``delta``): ``(z, step, outcome)``
+    (:func:`newton_step`)."""
+    g = values[0]
+    return newton_step(g, lambda: (values[1:] - g).T / delta, history, z, step, tol)
+
+
+def newton_step(g, jacobian, history: list[float], z, step, tol: float):
+    """One iteration of the shooting Newton from the residual g at z and ``jacobian()``, its
+    Jacobian (called only where a step is taken): ``(z, step, outcome)``.
 
     ``outcome``: "overshoot" (the residual did not decrease: half the last step is taken
     back), "converged" (the residual is below ``tol``, or residual and step are below 1e-6:
@@ -298,7 +349,6 @@ def newton_update(values, history: list[float], z, step, tol: float, delta: floa
     checks), "stepped" (the Newton step taken) or "singular" (the Jacobian). ``history``
     receives the residual norm unless it overshot.
     """
-    g = values[0]
     norm = float(np.linalg.norm(g))
     if history and norm >= history[-1]:  # the last full step overshot: take half of it
         step = 0.5 * step
@@ -307,7 +357,7 @@ def newton_update(values, history: list[float], z, step, tol: float, delta: floa
     if norm < tol:
         return z, step, "converged"
     try:
-        step = np.linalg.solve((values[1:] - g).T / delta, -g)
+        step = np.linalg.solve(jacobian(), -g)
     except np.linalg.LinAlgError:
         return z, step, "singular"
     z = z + step
@@ -315,9 +365,10 @@ def newton_update(values, history: list[float], z, step, tol: float, delta: floa
     return z, step, "converged" if converged else "stepped"
 
 
-def _shooting_newton(residual, z, params: RotorBodyParameters, tol: float, max_iterations: int):
-    """Newton's method on the shooting residual with forward-difference Jacobians (one
-    batched march per iteration) and step halving on overshoot (:func:`propulsive_trim`).
+def _shooting_newton(evaluate, z, params: RotorBodyParameters, tol: float, max_iterations: int):
+    """Newton's method on a shooting residual, ``evaluate(z) -> (residual, Jacobian)`` (one
+    batched march or step per iteration), with step halving on overshoot
+    (:func:`propulsive_trim`).
     An iterate that leaves the equations' range (an upward flow through the disk, a singular
     mass matrix, a non-finite residual) also counts as an overshoot, up to
     :data:`_HALVINGS` times in a row; the start's own failure, or the last one, is raised,
@@ -327,10 +378,8 @@ def _shooting_newton(residual, z, params: RotorBodyParameters, tol: float, max_i
     step = np.zeros_like(z)
     failed, outside = 0, None
     for _ in range(max_iterations):
-        delta = 1e-7  # the residual and its forward differences in one batched march
         try:
-            batch = np.vstack([z, z + delta * np.eye(z.size)])
-            values = _flight_residual(residual, batch, params)
+            g, jacobian = _flight_residual(evaluate, z, params)
         except (TrimError, ValueError) as error:
             failed, outside = failed + 1, error
             if not history or failed > _HALVINGS:
@@ -339,7 +388,7 @@ def _shooting_newton(residual, z, params: RotorBodyParameters, tol: float, max_i
             z = z - step
             continue
         failed = 0
-        z, step, outcome = newton_update(values, history, z, step, tol, delta)
+        z, step, outcome = newton_step(g, lambda j=jacobian: j, history, z, step, tol)
         if outcome == "converged":
             break
         if outcome == "singular":
@@ -362,8 +411,9 @@ def _shooting_newton(residual, z, params: RotorBodyParameters, tol: float, max_i
 
 
 def _flight_residual(residual, z, params: RotorBodyParameters):
-    """``residual(z)``, a non-finite value or an upward flow through the disk reported as
-    what to change (:class:`TrimError` and ValueError naming the parameters)."""
+    """``residual(z)`` (an array, or a tuple of arrays and None), a non-finite value or an
+    upward flow through the disk reported as what to change (:class:`TrimError` and
+    ValueError naming the parameters)."""
     try:
         with np.errstate(all="ignore"):  # non-finite values are refused below
             values = residual(z)
@@ -380,7 +430,8 @@ def _flight_residual(residual, z, params: RotorBodyParameters):
             f"{params.fuselage_drag:g} needs the disk tilted so far forward that {error}: lower "
             "advance_ratio or fuselage_drag"
         ) from None
-    if not np.all(np.isfinite(values)):
+    parts = values if isinstance(values, tuple) else (values,)  # residual, Jacobian, ...
+    if not all(np.all(np.isfinite(v)) for v in parts if v is not None):
         raise TrimError(
             f"propulsive trim at advance_ratio={params.advance_ratio} diverged: its residual "
             "became infinite or NaN",
@@ -423,7 +474,7 @@ def autopilot_trim(
     delta = 1e-6
     batch = np.vstack([u, u + delta * np.eye(m)])
     x_simple = np.broadcast_to(simple.start, (m + 1, simple.start.size))
-    u_batch = _controls(batch, problem.free_body)
+    u_batch = trim_variables(batch, problem.free_body)
     _, _, force, body = simple.marcher.march(x_simple, u_batch, simple.marcher.steps)
     e = simple.errors(force, body)
     controller = np.linalg.inv(((e[1:] - e[0]) / delta).T)
@@ -432,7 +483,7 @@ def autopilot_trim(
     for _ in range(max_revolutions):
         revolution = problem.marcher.steps  # the controller acts once per revolution
         x_end, _, force, body = problem.marcher.march(
-            x, _controls(u, problem.free_body), revolution
+            x, trim_variables(u, problem.free_body), revolution
         )
         error = problem.errors(force, body)
         history.append(max(float(np.abs(error).max()), float(np.abs(x_end - x).max())))
@@ -449,12 +500,3 @@ def autopilot_trim(
         )
     uu, states, force, _ = problem.final_march(np.concatenate([x, u]))
     return problem.package(uu, states, force, history, "autopilot")
-
-
-def _controls(values, free_body: bool):
-    """(theta_0, theta_1c, theta_1s, alpha_p, alpha_r) from the unknowns."""
-    values = np.asarray(values)
-    if free_body:
-        return values
-    zeros = np.zeros((*values.shape[:-1], 2))
-    return np.concatenate([values, zeros], axis=-1)

@@ -5,9 +5,9 @@ Run: ``python3 benchmarks/bench_speed.py [--all]`` (``--all`` adds the elastic-4
 Medians of a few calls; read them as ratios on a shared machine.
 
 Rows:
-1. propulsive trim, mu = 0.2, rigid blade (Newton shooting, 24 RK4 steps per rev, over 1/Nb
-   rev by the cyclic symmetry), against the same shooting over the whole revolution
-   (``symmetry=False``, the previous algorithm) in the same run, with the controls' distance,
+1. propulsive trim, mu = 0.2, rigid blade (Newton multiple shooting, 24 RK4 steps per rev,
+   over 1/Nb rev by the cyclic symmetry), against single shooting over 1/Nb rev and over the
+   whole revolution (the previous algorithms) in the same run, with the controls' distance,
    and the default trim's distance to a converged 192-step trim.
    The same trim per point of a batch of 16 (``analytic.batched_trim.propulsive_trims`` over
    an omega_h sweep), against those 16 trimmed one by one in the same run;
@@ -91,13 +91,15 @@ def main(everything: bool = False) -> None:
     propulsive_trim(flight), modes(flight, "air"), modes(hover, "ground")  # warm
     fast = median_seconds(lambda: propulsive_trim(flight), 5)
     _row("propulsive trim, mu 0.2, rigid", fast, 0.150)
-    full = median_seconds(lambda: propulsive_trim(flight, symmetry=False), 3)
-    gap = np.abs(
-        _controls(propulsive_trim(flight)) - _controls(propulsive_trim(flight, symmetry=False))
-    ).max()
-    _baseline(
-        "whole-revolution shooting (baseline)", full, fast, f"; controls within {gap:.1e} rad"
-    )
+    for name, options in (
+        ("single shooting over 1/Nb rev (baseline)", {"shooting": "single"}),
+        ("single shooting, whole revolution (baseline)", {"shooting": "single", "symmetry": False}),
+    ):
+        slow = median_seconds(lambda o=options: propulsive_trim(flight, **o), 3)
+        gap = np.abs(
+            _controls(propulsive_trim(flight)) - _controls(propulsive_trim(flight, **options))
+        ).max()
+        _baseline(name, slow, fast, f"; controls within {gap:.1e} rad")
     fine = _controls(propulsive_trim(flight, steps=192))
     error = np.abs(_controls(propulsive_trim(flight)) - fine).max()
     print(

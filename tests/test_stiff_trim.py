@@ -69,11 +69,16 @@ def test_rk4_below_its_stable_steps_names_the_exponential_step():
         propulsive_trim(SMOOTH, integrator="implicit")
 
 
-def test_batched_exponential_trims_equal_the_one_point_trims(exponential):
-    # each point keeps its own linear part in the stacked step
+def test_batched_exponential_trims_equal_the_one_point_trims():
+    # each point keeps its own linear part in the stacked step. The batch runs single
+    # shooting in lockstep, so it is compared with the one-point single shooting (the default
+    # one-point trim, multiple shooting, solves the same equations to the Newton tolerance:
+    # here 1.1e-10 rad apart in the body pitch, the stiff model's Jacobian less well
+    # conditioned)
     points = [SMOOTH, SMOOTH.replace(lag_damping=0.03, advance_ratio=0.06)]
     batch = propulsive_trims(points)
-    np.testing.assert_allclose(_angles(batch[0]), _angles(exponential), rtol=0, atol=1e-10)
-    alone = propulsive_trim(points[1])
+    single = propulsive_trim(points[0], shooting="single")
+    np.testing.assert_allclose(_angles(batch[0]), _angles(single), rtol=0, atol=1e-10)
+    alone = propulsive_trim(points[1], shooting="single")
     np.testing.assert_allclose(_angles(batch[1]), _angles(alone), rtol=0, atol=1e-10)
     np.testing.assert_allclose(batch[1].q, alone.q, rtol=0, atol=1e-10)

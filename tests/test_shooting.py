@@ -1,0 +1,55 @@
+"""Multiple shooting of the periodic trim (analytic.shooting) against single shooting.
+
+Both solve the same discrete equations (the RK4 orbit over the marched segment and the mean
+loads), so their trims agree to the Newton tolerance; the coloured Jacobian equals the dense
+forward-difference one.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from analytic.params import RotorBodyParameters
+from analytic.shooting import node_residual, node_unknowns
+from analytic.trim import _problem, propulsive_trim
+
+
+def _angles(trim) -> np.ndarray:
+    return np.array([*trim.controls.to_dict().values(), *trim.attitude])
+
+
+@pytest.mark.parametrize(
+    "n_blades, advance_ratio, condition",
+    [(3, 0.2, "air"), (4, 0.3, "air"), (5, 0.1, "air"), (3, 0.3, "clamped")],
+)
+def test_multiple_shooting_gives_the_single_shooting_trim(n_blades, advance_ratio, condition):
+    # measured: 3e-14 (Nb 3, mu 0.2) to 3e-12 rad (clamped, mu 0.3) apart
+    p = RotorBodyParameters(n_blades=n_blades, advance_ratio=advance_ratio)
+    multiple = propulsive_trim(p, condition)
+    single = propulsive_trim(p, condition, shooting="single")
+    np.testing.assert_allclose(_angles(multiple), _angles(single), rtol=0, atol=1e-10)
+    np.testing.assert_allclose(multiple.q, single.q, rtol=0, atol=1e-10)
+    np.testing.assert_allclose(multiple.qd, single.qd, rtol=0, atol=1e-10)
+    np.testing.assert_allclose(multiple.force, single.force, rtol=0, atol=1e-12)
+
+
+def test_the_coloured_jacobian_is_the_dense_one():
+    # one forward difference per unknown (the definition), at a point off the solution
+    problem = _problem(RotorBodyParameters(advance_ratio=0.2), "air", None, 8, "peters-he", "eps2")
+    m = problem.marcher
+    rng = np.random.default_rng(5)
+    w = node_unknowns(m, problem.start, problem.unknowns()[m.size :])
+    w = w + 1e-3 * rng.standard_normal(w.size)
+    g, jacobian, _, _ = node_residual(m, problem.goal, True, w)
+    delta, dense = 1e-7, np.empty_like(jacobian)
+    for j in range(w.size):
+        shifted = w.copy()
+        shifted[j] += delta
+        dense[:, j] = (node_residual(m, problem.goal, True, shifted, jacobian=False)[0] - g) / delta
+    np.testing.assert_allclose(jacobian, dense, rtol=0, atol=1e-6 * np.abs(dense).max())
+
+
+def test_an_unknown_shooting_is_refused():
+    with pytest.raises(ValueError, match=r"shooting='double' is invalid: valid are"):
+        propulsive_trim(RotorBodyParameters(advance_ratio=0.2), shooting="double")
