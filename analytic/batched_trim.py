@@ -213,32 +213,37 @@ def _lockstep(members, tol: float, max_iterations: int) -> list[Trim | None]:
     def evaluate(batch, by=marcher, goal=goals[:, None, :]):
         return shooting_residual(by, goal, free, batch)
 
-    def each_alone(batch):
-        """The points' residuals one by one (after a batch failed): NaN for a failing point."""
+    def each_alone(active, batch):
+        """The active points' residuals one by one (after a batch failed): NaN for a failing
+        point."""
         values = np.full(batch.shape, np.nan)
-        for k in np.flatnonzero(state == 0):
+        for j, k in enumerate(active):
             try:
-                values[k] = evaluate(batch[k], problems[k].marcher, goals[k])[0]
+                values[j] = evaluate(batch[j], problems[k].marcher, goals[k])[0]
             except (np.linalg.LinAlgError, ValueError, ConvergenceError):
                 pass
         return values
 
+    stacked, marched = marcher, np.arange(count)  # the stack of the points still iterating
     for _ in range(max_iterations):
-        if not np.any(state == 0):
+        active = np.flatnonzero(state == 0)
+        if not active.size:
             break
-        batch = z[:, None, :] + _DELTA * np.vstack([np.zeros(unknowns), np.eye(unknowns)])
-        marcher.failed.clear()
+        if active.size != marched.size:  # converged points leave the batched march
+            stacked, marched = _StackedMarcher([problems[k] for k in active]), active
+        batch = z[active, None, :] + _DELTA * np.vstack([np.zeros(unknowns), np.eye(unknowns)])
+        stacked.failed.clear()
         with np.errstate(all="ignore"):
             try:
-                values = evaluate(batch)[0]
+                values = evaluate(batch, stacked, goals[active, None, :])[0]
             except (np.linalg.LinAlgError, ValueError, ConvergenceError):
-                values = each_alone(batch)  # which point broke the batch: each marched alone
-        for k in np.flatnonzero(state == 0):
-            if k in marcher.failed or not np.all(np.isfinite(values[k])):
+                values = each_alone(active, batch)  # which point broke the batch: each alone
+        for j, k in enumerate(active):
+            if j in stacked.failed or not np.all(np.isfinite(values[j])):
                 state[k] = 2
                 continue
             z[k], step[k], outcome = newton_update(
-                values[k], history[k], z[k], step[k], tol, _DELTA
+                values[j], history[k], z[k], step[k], tol, _DELTA
             )
             state[k] = {"converged": 1, "singular": 2}.get(outcome, 0)
     state[state == 0] = 2  # not converged in max_iterations: the one-point trim says why
