@@ -195,15 +195,53 @@ def monodromy(
     period : float
         The period T (> 0).
     steps : int, optional
-        Magnus steps over the period. ``None`` doubles from 16 until the estimated error of
-        the finer result, ``|Phi_2N - Phi_N| / 63``, is below ``rtol`` relative.
+        Magnus steps over the period. ``None`` doubles from 16 until an estimated error is
+        below ``rtol`` relative: that of the finer product, ``|Phi_2N - Phi_N| / 63``, or
+        that of its Richardson extrapolation (:func:`_extrapolated_product`), which is then
+        returned.
     t0 : float
         Start of the period.
     rtol : float
         The relative error accepted with ``steps=None`` (1e-14 <= rtol < 1; default 1e-8;
         module docstring).
     """
-    return ordered_product(step_sequence(a, period, steps, t0, rtol))
+    if steps is not None:
+        return ordered_product(step_sequence(a, period, steps, t0, rtol))
+    _check_period(period)
+    if not (1e-14 <= rtol < 1.0):
+        raise ValueError(f"rtol={rtol!r} is invalid: valid range is 1e-14 <= rtol < 1")
+    with np.errstate(over="ignore", invalid="ignore"):  # a coarse product may overflow
+        return _extrapolated_product(a, period, t0, rtol)
+
+
+def _extrapolated_product(a, period: float, t0: float, rtol: float) -> np.ndarray:
+    """The monodromy to ``rtol`` by Richardson extrapolation of the doubled Magnus products.
+
+    The Gauss-point Magnus step is time-symmetric, so the product's error expands in even
+    powers of the step, h^6, h^8, ... (Hairer, Lubich & Wanner, *Geometric Numerical
+    Integration*, 2006, sec. II.3). From Phi_N and Phi_2N the extrapolation
+    ``E_2N = Phi_2N + (Phi_2N - Phi_N) / 63`` removes the h^6 term, and two of them estimate
+    its error, ``|E_2N - E_N| / 255``. The plain product is returned where its own estimate
+    ``|Phi_2N - Phi_N| / 63`` meets the tolerance first (as :func:`step_sequence` accepts
+    it), else the extrapolation once its estimate does: the same products, fewer doublings.
+    """
+    n_steps = 16
+    previous = ordered_product(_propagators(a, period, n_steps, t0))
+    extrapolated = None
+    while True:
+        n_steps *= 2
+        current = ordered_product(_propagators(a, period, n_steps, t0))
+        scale = max(np.abs(current).max(), 1.0)
+        estimate = np.abs(current - previous).max() / 63.0
+        if estimate <= rtol * scale:
+            return current
+        better = current + (current - previous) / 63.0
+        if extrapolated is not None:
+            if np.abs(better - extrapolated).max() / 255.0 <= rtol * scale:
+                return better
+        if n_steps >= 1 << 12:
+            raise _not_converged(a, period, t0, rtol, n_steps, estimate / scale)
+        previous, extrapolated = current, better
 
 
 def step_sequence(
@@ -219,8 +257,7 @@ def step_sequence(
     intermediate transition matrices Phi(t_k, t0) (:func:`transition_matrices`) give the
     periodic Floquet eigenvectors.
     """
-    if not (np.isfinite(period) and period > 0):
-        raise ValueError(f"period={period!r} is invalid: valid range is a finite T > 0")
+    _check_period(period)
     if steps is not None:
         if int(steps) != steps or steps < 1:
             raise ValueError(f"steps={steps!r} is invalid: valid range is an integer >= 1")
@@ -244,15 +281,25 @@ def _converged_sequence(a, period: float, t0: float, rtol: float) -> np.ndarray:
         if estimate <= rtol * scale:
             return sequence
         if n_steps >= 1 << 12:
-            cycles = np.abs(np.linalg.eigvals(a(t0))).max() * period / (2.0 * np.pi)
-            raise ConvergenceError(
-                f"monodromy did not converge to rtol={rtol:g} with {n_steps} steps "
-                f"(estimated error {estimate / scale:.3g}; the fastest motion makes about "
-                f"{cycles:.3g} cycles per period)",
-                "give steps= explicitly (more than 20 per cycle), or for a time-invariant "
-                "system the MBC method (--method mbc)",
-            )
+            raise _not_converged(a, period, t0, rtol, n_steps, estimate / scale)
         previous = current
+
+
+def _check_period(period: float) -> None:
+    if not (np.isfinite(period) and period > 0):
+        raise ValueError(f"period={period!r} is invalid: valid range is a finite T > 0")
+
+
+def _not_converged(a, period, t0, rtol, n_steps, relative) -> ConvergenceError:
+    """The error of a monodromy that doubling did not converge, with what to change."""
+    cycles = np.abs(np.linalg.eigvals(a(t0))).max() * period / (2.0 * np.pi)
+    return ConvergenceError(
+        f"monodromy did not converge to rtol={rtol:g} with {n_steps} steps "
+        f"(estimated error {relative:.3g}; the fastest motion makes about "
+        f"{cycles:.3g} cycles per period)",
+        "give steps= explicitly (more than 20 per cycle), or for a time-invariant "
+        "system the MBC method (--method mbc)",
+    )
 
 
 def transition_matrices(propagators: np.ndarray) -> np.ndarray:
