@@ -69,7 +69,7 @@ from analytic.hover_trim import hover_trim, trim_angle_weights  # hover_trim: th
 from analytic.inflow import InflowRangeError
 from analytic.marching import STEPS, Marcher, _stability_steps, stable_steps
 from analytic.params import RotorBodyParameters
-from analytic.shooting import load_errors, node_residual, node_unknowns, trim_variables
+from analytic.shooting import load_errors, node_residual, trim_variables
 from analytic.trim_state import Trim, TrimError, TrimSettings
 
 
@@ -104,6 +104,35 @@ class _Problem:
         if self.free_body:  # the drag tilts the disk forward
             z[size + 3] = math.atan2(-self.goal[0], self.goal[2])
         return z
+
+    def first_unknowns(self, start: Trim | None):
+        """The shooting's first unknowns, and the states at the revolution's steps they
+        start from: :meth:`unknowns` with the hover start at every step, or a neighbouring
+        trim's own (continuation along a sweep), which must have this problem's steps per
+        rev, coordinates, inflow states and condition."""
+        m = self.marcher
+        if start is None:
+            return self.unknowns(), np.broadcast_to(self.start, (m.steps, m.size))
+        condition = "air" if self.free_body else "clamped"
+        fits = (
+            start.steps_per_rev == m.steps
+            and start.q.shape == (m.steps, m.n)
+            and start.inflow_states.shape == (m.steps, m.ns)
+            and start.settings.condition == condition
+        )
+        if not fits:
+            raise ValueError(
+                f"start= is a trim with {start.steps_per_rev} steps per rev and "
+                f"{start.q.shape[-1]} coordinates ({start.settings.condition}): valid is a "
+                f"trim with {m.steps} steps and {m.n} coordinates ({condition}), the same "
+                "blade model, Nb and inflow"
+            )
+        nb = m.nb_dofs
+        samples = np.concatenate([start.q[:, :nb], start.qd[:, :nb], start.inflow_states], 1)
+        c = start.controls
+        controls = [c.collective, c.cos_cyclic, c.sin_cyclic]
+        controls += list(start.attitude) if self.free_body else []
+        return np.concatenate([samples[0], controls]), samples
 
     def final_march(self, z):
         """March the trim once more at the unknowns z: the full controls, the states at the
@@ -236,6 +265,7 @@ def propulsive_trim(
     symmetry: bool = True,
     integrator: str = "auto",
     shooting: str = "multiple",
+    start: Trim | None = None,
 ) -> Trim:
     """The propulsive trim at ``params.advance_ratio`` (module docstring), Newton shooting.
 
@@ -266,20 +296,35 @@ def propulsive_trim(
     mu = 0.2). Where the multiple-shooting iterates leave the equations' range or do not
     converge (far from the hover start: at mu = 0.6 its first step asks for a collective of
     -2.9 rad), single shooting from the hover start decides: its trim or its error.
+
+    ``start``: a neighbouring trim (continuation along a sweep: the same blade model, Nb,
+    steps and inflow) whose states and controls start Newton instead of the hover trim; where
+    that fails, the hover start decides.
     """
     problem = _problem(
         params, condition, steps, span_points, inflow, ordering, blade_model, symmetry, integrator
     )
     if shooting not in ("multiple", "single"):
         raise ValueError(f"shooting={shooting!r} is invalid: valid are 'multiple' and 'single'")
-    solution = None
-    if shooting == "multiple":
+    first, samples = problem.first_unknowns(start)
+    attempts = [(shooting, first, samples)]
+    if start is not None:  # where the neighbour's trim does not lead there, hover does
+        attempts.append((shooting, *problem.first_unknowns(None)))
+    if shooting == "multiple":  # far from the start (e.g. mu = 0.6): single shooting decides
+        attempts.append(("single", *problem.first_unknowns(None)))
+    for k, (method, z, states) in enumerate(attempts):
         try:
-            solution = _multiple_shooting(problem, params, tol, max_iterations)
+            if method == "single":
+                solution = _single_shooting(problem, params, tol, max_iterations, z)
+            else:
+                w = np.concatenate(
+                    [states[: problem.marcher.segment].ravel(), z[states.shape[1] :]]
+                )
+                solution = _multiple_shooting(problem, params, tol, max_iterations, w)
+            break
         except (TrimError, ValueError):
-            pass  # far from the hover start (e.g. mu = 0.6): single shooting decides
-    if solution is None:
-        solution = _single_shooting(problem, params, tol, max_iterations)
+            if k == len(attempts) - 1:
+                raise
     uu, states, force, final, history = solution
     if final >= tol:
         history.append(final)
@@ -294,8 +339,8 @@ def propulsive_trim(
     return problem.package(uu, states, force, history, "newton")
 
 
-def _single_shooting(problem: _Problem, params, tol: float, max_iterations: int):
-    """Newton single shooting from the hover start: the controls, the revolution's states,
+def _single_shooting(problem: _Problem, params, tol: float, max_iterations: int, z):
+    """Newton single shooting from the unknowns z: the controls, the revolution's states,
     the mean force, the final residual norm and the residual history."""
 
     def evaluate(z):  # the residual and its forward differences in one batched march
@@ -303,19 +348,18 @@ def _single_shooting(problem: _Problem, params, tol: float, max_iterations: int)
         values = problem.shooting_residual(batch)[0]
         return values[0], (values[1:] - values[0]).T / _DELTA
 
-    z, history = _shooting_newton(evaluate, problem.unknowns(), params, tol, max_iterations)
+    z, history = _shooting_newton(evaluate, z, params, tol, max_iterations)
     return (*problem.final_march(z), history)
 
 
-def _multiple_shooting(problem: _Problem, params, tol: float, max_iterations: int):
-    """Newton multiple shooting (:mod:`analytic.shooting`) from every node at the hover
-    start: what :func:`_single_shooting` returns."""
+def _multiple_shooting(problem: _Problem, params, tol: float, max_iterations: int, start):
+    """Newton multiple shooting (:mod:`analytic.shooting`) from the unknowns ``start`` (the
+    nodes, then the controls): what :func:`_single_shooting` returns."""
     m, goal, free = problem.marcher, problem.goal, problem.free_body
 
     def evaluate(w):  # the residual and its Jacobian from one batched step of the nodes
         return node_residual(m, goal, free, w)[:2]
 
-    start = node_unknowns(m, problem.start, problem.unknowns()[m.size :])
     w, history = _shooting_newton(evaluate, start, params, tol, max_iterations)
     g, _, nodes, force = _flight_residual(
         lambda v: node_residual(m, goal, free, v, jacobian=False), w, params

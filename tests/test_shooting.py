@@ -53,3 +53,23 @@ def test_the_coloured_jacobian_is_the_dense_one():
 def test_an_unknown_shooting_is_refused():
     with pytest.raises(ValueError, match=r"shooting='double' is invalid: valid are"):
         propulsive_trim(RotorBodyParameters(advance_ratio=0.2), shooting="double")
+
+
+def test_continuation_from_a_neighbours_trim_gives_the_same_trim_in_fewer_iterations():
+    # along an omega_h sweep at mu = 0.2 (measured: 3 Newton iterations instead of 5, the
+    # trims within 1.8e-11 rad at tol 1e-10); tol 1e-12 here so that two converged trims of
+    # the same equations are within 1e-10 whatever their starts
+    sweep = [RotorBodyParameters(advance_ratio=0.2, interblade_stiffness=w) for w in (0.6, 0.65)]
+    first = propulsive_trim(sweep[0], tol=1e-12)
+    cold = propulsive_trim(sweep[1], tol=1e-12)
+    for shooting in ("multiple", "single"):
+        warm = propulsive_trim(sweep[1], tol=1e-12, start=first, shooting=shooting)
+        np.testing.assert_allclose(_angles(warm), _angles(cold), rtol=0, atol=1e-10)
+        np.testing.assert_allclose(warm.q, cold.q, rtol=0, atol=1e-10)
+        assert len(warm.history) < len(cold.history), (warm.history, cold.history)
+
+
+def test_a_start_that_does_not_fit_is_refused():
+    other = propulsive_trim(RotorBodyParameters(advance_ratio=0.2), steps=48)
+    with pytest.raises(ValueError, match=r"start= is a trim with 48 steps per rev .* valid is"):
+        propulsive_trim(RotorBodyParameters(advance_ratio=0.25), start=other)
