@@ -19,7 +19,10 @@ from analytic.trim_state import Trim, TrimError, TrimSettings
 
 
 def hover_trim(
-    system: AeroelasticSystem, thrust_coefficient: float | None = None, tol: float = 1e-12
+    system: AeroelasticSystem,
+    thrust_coefficient: float | None = None,
+    tol: float = 1e-12,
+    start: Trim | None = None,
 ) -> Trim:
     """The hover equilibrium of ``system`` at the thrust ``thrust_coefficient`` in nominal
     units (default ``params.thrust_target``: C_T = blade_loading * solidity at the actual
@@ -33,8 +36,13 @@ def hover_trim(
     (:func:`_hover_newton`); it stops when the step is below ``tol`` (relative to the
     unknowns) and the residual below 1e-9. Non-convergence raises :class:`TrimError` with the
     residual history.
+
+    ``start``: a neighbouring hover trim (continuation over a grid: the same blade model, Nb,
+    body and inflow) whose angles, collective and inflow start Newton instead of blade-element
+    theory; one evaluation where the parameters changed nothing the trim depends on. Where
+    it does not converge from there, the blade-element start decides.
     """
-    p, s = system.params, system.structure
+    p = system.params
     if p.advance_ratio != 0.0:
         raise ValueError(
             f"parameter advance_ratio={p.advance_ratio!r}: the hover trim needs 0 (valid range "
@@ -48,9 +56,10 @@ def hover_trim(
         )
     target = p.thrust_target if thrust_coefficient is None else thrust_coefficient
     problem = _HoverProblem(system, target)
+    neighbour = None if start is None else problem.start(start)
     try:
         with np.errstate(all="ignore"):  # a diverging iterate is caught as _Diverged
-            solution, final = _hover_newton(problem, tol)
+            solution, final = _continued(problem, tol, neighbour)
     except _Diverged:
         raise TrimError(
             "hover trim diverged: its residual became infinite or NaN after "
@@ -65,6 +74,12 @@ def hover_trim(
             problem.history,
             p,
         )
+    return _hover_result(system, problem, solution, target)
+
+
+def _hover_result(system: AeroelasticSystem, problem, solution, target: float) -> Trim:
+    """The Trim of the hover equilibrium at the unknowns ``solution``."""
+    p, s = system.params, system.structure
     q, controls, states = problem.unpack(solution)
     lam, zero = problem.flow.uniform_inflow, np.zeros(s.n_dofs)
     force = system.loads(0.0, q, zero, states, controls, lam).rotor_force
@@ -100,15 +115,28 @@ _ROUND_OFF = 1e-13  # a hover residual norm at which Newton stops: no step can i
 _RANK_TOLERANCE = 1e-9  # relative singular value below which a Newton direction is dropped
 
 
-def _hover_newton(problem: _HoverProblem, tol: float) -> tuple[np.ndarray, float]:
+def _continued(problem: _HoverProblem, tol: float, neighbour) -> tuple[np.ndarray, float]:
+    """:func:`_hover_newton` from a neighbour's unknowns where given and converging there,
+    else from the blade-element start."""
+    if neighbour is not None:
+        try:
+            solution, final = _hover_newton(problem, tol, neighbour)
+            if final <= _HOVER_TOLERANCE:
+                return solution, final
+        except _Diverged:
+            pass
+        problem.history.clear()  # the neighbour did not lead there
+    return _hover_newton(problem, tol, problem.start())
+
+
+def _hover_newton(problem: _HoverProblem, tol: float, z) -> tuple[np.ndarray, float]:
     """Newton's method on the hover equilibrium: the residual at the iterate and at its
     forward differences (step 1e-7) in one batched evaluation, the step halved while the
     residual grows; the step is the least-squares one (a rank-deficient Jacobian leaves the
     undetermined directions alone). Returns the unknowns and the final residual norm (the
     caller decides whether it is converged); stops at a residual of round-off (1e-13),
     after a step below ``tol`` (relative), when the residual stops decreasing below the
-    acceptance tolerance, or after 40 iterations."""
-    z = problem.start()
+    acceptance tolerance, or after 40 iterations; from the unknowns z."""
     delta, best, step = 1e-7, math.inf, np.zeros_like(z)
     for _ in range(_HOVER_ITERATIONS):
         values = problem.residual(np.vstack([z, z + delta * np.eye(z.size)]))
@@ -152,14 +180,34 @@ class _HoverProblem:
         self.n, self.ns = s.n_dofs, system.n_inflow
         self.history: list[float] = []
 
-    def start(self) -> np.ndarray:
-        """Blade angles and body at zero, the collective of blade-element-momentum theory."""
+    def start(self, trim: Trim | None = None) -> np.ndarray:
+        """Blade angles and body at zero, the collective of blade-element-momentum theory;
+        or a neighbouring hover trim's unknowns (checked to fit)."""
+        if trim is not None:
+            return self._unknowns_of(trim)
         p, lam = self.system.params, self.flow.uniform_inflow
         u0 = np.zeros(self.nd + self.nbody + 1 + (1 if self.ns else 0))
         u0[self.nd + self.nbody] = 6.0 * self.target / (p.solidity * p.lift_slope) + 1.5 * lam
         if self.ns:
             u0[-1] = lam / math.sqrt(3.0)
         return u0
+
+    def _unknowns_of(self, trim: Trim) -> np.ndarray:
+        if trim.periodic or trim.q.shape[-1] != self.n or trim.inflow_states.shape[-1] != self.ns:
+            raise ValueError(
+                f"start= is a {'periodic' if trim.periodic else 'hover'} trim with "
+                f"{trim.q.shape[-1]} coordinates and {trim.inflow_states.shape[-1]} inflow "
+                f"states: valid is a hover trim with {self.n} and {self.ns} (the same blade "
+                "model, Nb, condition and inflow)"
+            )
+        nd, nb, nbody = self.nd, self.nb, self.nbody
+        u = np.zeros(nd + nbody + 1 + (1 if self.ns else 0))
+        u[:nd] = trim.q[0, :nd]
+        u[nd : nd + nbody] = trim.q[0, nb * nd :]
+        u[nd + nbody] = trim.controls.collective
+        if self.ns:
+            u[-1] = trim.inflow_states[0, 0]
+        return u
 
     def unpack(self, u):
         """q, the controls and the inflow states of the unknowns u (..., m)."""

@@ -33,6 +33,7 @@ from analytic import labels as labelling
 from analytic import mbc
 from analytic.params import RotorBodyParameters
 from analytic.system import RotorBodySystem
+from analytic.trim_state import Trim
 
 _INVARIANCE_TOLERANCE = 1e-9
 
@@ -110,6 +111,9 @@ class ModeSet:
     coordinates: tuple[mbc.MultibladeCoordinate, ...] = field(repr=False)
     method: str = "mbc"
     weights: np.ndarray | None = field(default=None, repr=False)  # energy weight per coordinate
+    trim: Trim | None = field(default=None, repr=False, compare=False)
+    """The trim the modes are about (None in vacuo): a neighbouring point's start
+    (``analytic.stability.modes(..., start=)``, continuation along a sweep or over a grid)."""
 
     def __post_init__(self) -> None:
         seen = [mode.label for mode in self.modes]

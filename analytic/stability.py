@@ -9,6 +9,8 @@ propulsive trim of :mod:`analytic.trim` and a Floquet analysis about its periodi
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from analytic.aeroelastic_modes import hover_modes, trim_floquet_modes
 from analytic.aeroelastic_system import aeroelastic_system, system_of
 from analytic.batched_trim import propulsive_trims
@@ -75,17 +77,22 @@ def modes(
     ordering: str = "eps2",
     blade_model: str | None = None,
     span_points: int = 8,
+    start: ModeSet | None = None,
 ) -> ModeSet:
     """Labelled modes (see the module docstring); ``method`` as in :func:`in_vacuo_modes`.
 
     The one place that chooses the analysis: in vacuo (``lock_number = 0``), about the hover
     trim (``advance_ratio = 0``), or about the propulsive trim in forward flight (condition
-    ``air``); each analysis builds its system once (:func:`aeroelastic_system`).
+    ``air``); each analysis builds its system once (:func:`aeroelastic_system`). The result
+    carries its trim (``ModeSet.trim``). ``start``: a neighbouring point's modes, whose trim
+    starts this point's (continuation along a sweep or over a grid: the same trims to their
+    tolerance, in fewer Newton iterations).
     """
     if method not in METHODS:
         raise ValueError(f"method={method!r} is unknown: valid are {', '.join(METHODS)}")
+    begin = None if start is None else start.trim
     try:
-        return _modes(params, condition, method, ordering, blade_model, span_points)
+        return _modes(params, condition, method, ordering, blade_model, span_points, begin)
     except TrimError:
         raise
     except ConvergenceError as error:  # say which parameters make the problem hard
@@ -95,7 +102,7 @@ def modes(
         raise ConvergenceError(f"{error}; or change {far}, far from the paper's values") from None
 
 
-def _modes(params, condition, method, ordering, blade_model, span_points) -> ModeSet:
+def _modes(params, condition, method, ordering, blade_model, span_points, start) -> ModeSet:
     if params.lock_number == 0.0:
         return in_vacuo_modes(params, condition, ordering, blade_model, method)
     if params.advance_ratio != 0.0:
@@ -104,20 +111,27 @@ def _modes(params, condition, method, ordering, blade_model, span_points) -> Mod
             raise PeriodicSystemError(
                 "forward flight has periodic equations: method 'floquet' or 'auto' (valid)"
             )
+        flight = start if start is not None and start.periodic else None
         trim = propulsive_trim(
-            params, "air", span_points=span_points, ordering=ordering, blade_model=blade_model
+            params,
+            "air",
+            span_points=span_points,
+            ordering=ordering,
+            blade_model=blade_model,
+            start=flight,
         )
-        return trim_floquet_modes(system_of(trim), trim)
+        return replace(trim_floquet_modes(system_of(trim), trim), trim=trim)
     system = aeroelastic_system(params, condition, blade_model, ordering, span_points)
-    trim = hover_trim(system)
+    hover = start if start is not None and not start.periodic else None
+    trim = hover_trim(system, start=hover)
     if method == "floquet":
-        return trim_floquet_modes(system, trim)
+        return replace(trim_floquet_modes(system, trim), trim=trim)
     try:
-        return hover_modes(system, trim)
+        return replace(hover_modes(system, trim), trim=trim)
     except PeriodicSystemError:
         if method == "mbc":
             raise
-        return trim_floquet_modes(system, trim)
+        return replace(trim_floquet_modes(system, trim), trim=trim)
 
 
 def modes_many(

@@ -306,25 +306,7 @@ def propulsive_trim(
     )
     if shooting not in ("multiple", "single"):
         raise ValueError(f"shooting={shooting!r} is invalid: valid are 'multiple' and 'single'")
-    first, samples = problem.first_unknowns(start)
-    attempts = [(shooting, first, samples)]
-    if start is not None:  # where the neighbour's trim does not lead there, hover does
-        attempts.append((shooting, *problem.first_unknowns(None)))
-    if shooting == "multiple":  # far from the start (e.g. mu = 0.6): single shooting decides
-        attempts.append(("single", *problem.first_unknowns(None)))
-    for k, (method, z, states) in enumerate(attempts):
-        try:
-            if method == "single":
-                solution = _single_shooting(problem, params, tol, max_iterations, z)
-            else:
-                w = np.concatenate(
-                    [states[: problem.marcher.segment].ravel(), z[states.shape[1] :]]
-                )
-                solution = _multiple_shooting(problem, params, tol, max_iterations, w)
-            break
-        except (TrimError, ValueError):
-            if k == len(attempts) - 1:
-                raise
+    solution = _solve(problem, params, tol, max_iterations, shooting, start)
     uu, states, force, final, history = solution
     if final >= tol:
         history.append(final)
@@ -337,6 +319,32 @@ def propulsive_trim(
     if history[-1] >= tol:
         history.append(final)
     return problem.package(uu, states, force, history, "newton")
+
+
+def _solve(problem: _Problem, params, tol: float, max_iterations: int, shooting: str, start):
+    """The shooting of :func:`propulsive_trim`: from the neighbour's trim where given, then
+    from the hover start, and (multiple shooting) single shooting from the hover start; the
+    first that converges, else the last one's error."""
+    first, samples = problem.first_unknowns(start)
+    attempts = [(shooting, first, samples)]
+    if start is not None:  # where the neighbour's trim does not lead there, hover does
+        attempts.append((shooting, *problem.first_unknowns(None)))
+    if shooting == "multiple":  # far from the start (e.g. mu = 0.6): single shooting decides
+        attempts.append(("single", *problem.first_unknowns(None)))
+
+    def attempt(method, z, states):
+        if method == "single":
+            return _single_shooting(problem, params, tol, max_iterations, z)
+        nodes = states[: problem.marcher.segment].ravel()  # then the controls
+        w = np.concatenate([nodes, z[states.shape[1] :]])
+        return _multiple_shooting(problem, params, tol, max_iterations, w)
+
+    for method, z, states in attempts[:-1]:
+        try:
+            return attempt(method, z, states)
+        except (TrimError, ValueError):
+            continue
+    return attempt(*attempts[-1])
 
 
 def _single_shooting(problem: _Problem, params, tol: float, max_iterations: int, z):

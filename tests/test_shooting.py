@@ -73,3 +73,31 @@ def test_a_start_that_does_not_fit_is_refused():
     other = propulsive_trim(RotorBodyParameters(advance_ratio=0.2), steps=48)
     with pytest.raises(ValueError, match=r"start= is a trim with 48 steps per rev .* valid is"):
         propulsive_trim(RotorBodyParameters(advance_ratio=0.25), start=other)
+
+
+def test_hover_continuation_over_a_grid():
+    # the hover trim does not depend on the body roll frequency: from the neighbour's trim it
+    # takes one evaluation (4 from blade-element theory); a lag frequency change moves it, and
+    # it takes fewer evaluations; the modes are those computed cold
+    from analytic.stability import modes
+
+    base = RotorBodyParameters()
+    first = modes(base, "ground")
+    assert first.trim is not None and len(first.trim.history) == 4
+    for change, evaluations in (({"roll_frequency": 0.5}, 1), ({"lag_frequency": 0.4}, 3)):
+        point = base.replace(**change)
+        warm, cold = modes(point, "ground", start=first), modes(point, "ground")
+        assert len(warm.trim.history) == evaluations < len(cold.trim.history)
+        np.testing.assert_allclose(warm.trim.q, cold.trim.q, rtol=0, atol=1e-12)
+        for a, b in zip(warm.modes, cold.modes, strict=True):
+            assert a.label == b.label
+            assert abs(a.eigenvalue - b.eigenvalue) < 1e-10
+
+
+def test_a_forward_flight_trim_does_not_start_a_hover_trim():
+    from analytic.aeroelastic_system import AeroelasticSystem
+    from analytic.hover_trim import hover_trim
+
+    flight = propulsive_trim(RotorBodyParameters(advance_ratio=0.2))
+    with pytest.raises(ValueError, match=r"start= is a periodic trim .* valid is a hover trim"):
+        hover_trim(AeroelasticSystem(RotorBodyParameters(), "ground"), start=flight)

@@ -70,28 +70,29 @@ the thrust coefficients are the attributes ``fig8_thrust_coefficient`` and
 ``fig9_thrust_coefficient``."""
 
 
-def _least_stable(p: RotorBodyParameters) -> float:
-    return max(m.real for m in modes(p, "ground").modes)
+def _least_stable(p: RotorBodyParameters, start=None) -> float:
+    return max(m.real for m in modes(p, "ground", start=start).modes)
 
 
 def _boundary(base, name: str, x: np.ndarray, y: np.ndarray):
     """Grid of the least stable real part over (omega_h = x, name = y) and the refined
-    boundary points (x, y) where it crosses zero along y."""
-    grid = np.array(
-        [
-            [
-                _least_stable(base.replace(interblade_stiffness=float(a), **{name: float(b)}))
-                for b in y
-            ]
-            for a in x
-        ]
-    )
+    boundary points (x, y) where it crosses zero along y. Each point's hover trim starts
+    from its neighbour's along the row (continuation: the same trims to round-off)."""
+    grid = np.empty((len(x), len(y)))
+    neighbours = {}
+    for i, a in enumerate(x):
+        previous = None
+        for j, b in enumerate(y):
+            point = base.replace(interblade_stiffness=float(a), **{name: float(b)})
+            previous = neighbours[i, j] = modes(point, "ground", start=previous)
+            grid[i, j] = max(m.real for m in previous.modes)
     points = []
     for i, a in enumerate(x):
         for j in np.flatnonzero(np.sign(grid[i, :-1]) != np.sign(grid[i, 1:])):
 
-            def f(b, a=a):
-                return _least_stable(base.replace(interblade_stiffness=float(a), **{name: b}))
+            def f(b, a=a, near=neighbours[i, j]):
+                point = base.replace(interblade_stiffness=float(a), **{name: b})
+                return _least_stable(point, near)
 
             points.append((float(a), brentq(f, float(y[j]), float(y[j + 1]), xtol=1e-4)))
     return grid, np.array(points).reshape(-1, 2)
