@@ -34,6 +34,7 @@ DESCRIPTIONS = {
     "differential_real": ("lag differential Re s, Nb = 4, mu = 0.2", "per rev"),
     "flight_real": ("Re s about the propulsive trim (> 0 unstable)", "per rev"),
     "damped_real": ("lag mode Re s about the propulsive trim, mu = 0.2", "per rev"),
+    "damped_frequency": ("fixed-frame frequency of the branch of damped_real", "per rev"),
     "stiffness_hover": ("interblade stiffness omega_h of the hover sweep", "per rev"),
     "stiffness_flight": ("interblade stiffness omega_h of the forward-flight sweeps", "per rev"),
     "lag_mode": ("lag mode label (CONVENTIONS.md)", "none"),
@@ -81,10 +82,12 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
     flight = np.array([[tracked.real(lab) for lab in LABELS] for tracked in flights])
     flight = flight.transpose(0, 2, 1)  # (advance_ratio, stiffness_flight, mode)
     damped = np.zeros((blades.size, 2, flight_w.size, len(LAG)))
+    damped_frequency = np.zeros(damped.shape)
     differential = np.full((2, flight_w.size), np.nan)  # Nb = 4's lag differential mode
     for (nb, zeta), tracked in zip(cases, lagged, strict=True):
         i, j = list(blades).index(nb), (0.0, 0.04).index(zeta)
         damped[i, j] = np.array([tracked.real(lab) for lab in LAG]).T
+        damped_frequency[i, j] = np.array([tracked.frequency(lab) for lab in LAG]).T
         if nb == 4:
             differential[j] = tracked.real("lag differential")
     return xr.Dataset(
@@ -93,6 +96,10 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
             "hover_real": (("stiffness_hover", "mode"), hover_r),
             "flight_real": (("advance_ratio", "stiffness_flight", "mode"), flight),
             "damped_real": (("n_blades", "zeta", "stiffness_flight", "lag_mode"), damped),
+            "damped_frequency": (
+                ("n_blades", "zeta", "stiffness_flight", "lag_mode"),
+                damped_frequency,
+            ),
             "differential_real": (("zeta", "stiffness_flight"), differential),
         },
         coords={
@@ -190,11 +197,21 @@ def _measures(ds: xr.Dataset) -> SimpleNamespace:
     zeta0 = ds.damped_real.sel(zeta=0.0)
     zeta4 = ds.damped_real.sel(zeta=0.04)
     cyclic = ["lag regressive", "lag progressive"]
-    up = bool(np.all(zeta4.sel(lag_mode=cyclic).values < zeta0.sel(lag_mode=cyclic).values))
+    # where a cyclic pair is overdamped (two real roots, fixed-frame frequency 0: where its
+    # rotating frequency passes 1/rev, beside the free body's real roots) it has no damping
+    # ratio to compare; its Re s is the larger real root, which the tracker may take from the
+    # body's: those points are left out
+    frequency = ds.damped_frequency.sel(lag_mode=cyclic)
+    order = ("n_blades", "stiffness_flight", "lag_mode")
+    own = (frequency > 1e-9).all(dim="zeta").transpose(*order).values
+    lower = (zeta4 < zeta0).sel(lag_mode=cyclic).transpose(*order).values
+    up = bool(np.all(lower[own]))
+    veered = int((~own).sum())
     collective_change = float(
         np.abs(zeta4.sel(lag_mode="lag collective") - zeta0.sel(lag_mode="lag collective")).max()
     )
-    cyclic_change = float((zeta0 - zeta4).sel(lag_mode=cyclic).min())
+    change = (zeta0 - zeta4).sel(lag_mode=cyclic).transpose(*order).values
+    cyclic_change = float(np.where(own, change, np.inf).min())
     regressive = ds.hover_real.sel(mode="lag regressive").values
     peaks = local_maxima(regressive)
     progressive_dips = local_maxima(ds.hover_real.sel(mode="lag progressive").values)
@@ -321,7 +338,8 @@ def _claims_2(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
             "progressive lower; largest change of the collective",
             f"cyclic modes all lower: {m.up} (by at least {m.cyclic_change:.1e} per rev); "
             f"largest collective change {m.collective_change:.1e} per rev "
-            f"(Nb {', '.join(str(n) for n in ds.n_blades.values)})",
+            f"(Nb {', '.join(str(n) for n in ds.n_blades.values)}; {m.veered} points where a "
+            "cyclic pair is overdamped left out)",
             "partly" if m.up else "not reproduced",
             "the cyclic lag modes move up as stated; the collective one hardly moves: in "
             "collective lag every pin turns with its blade by the same angle about the shaft, "
@@ -329,7 +347,8 @@ def _claims_2(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
             "to act on (in forward flight the periodic coefficients couple it weakly to the "
             "cyclic modes: the small change above; in hover it is zero, Fig. 10 row)",
             source=(
-                "damped_real at zeta 0.04 against zeta 0, every n_blades, lag_mode and "
+                "damped_real at zeta 0.04 against zeta 0 where damped_frequency > 0 at both, "
+                "every n_blades, lag_mode and "
                 "stiffness_flight"
             ),
         ),
