@@ -26,9 +26,13 @@ q'' = 0 and its changes with unit blade accelerations, each component perturbed 
 coordinates only, give the mass matrix exactly, :meth:`RotorBodySystem.residual_and_mass`)
 and a Newton iteration drives ``[x(T) - x(0), mean loads - targets]`` to zero: residual and
 forward-difference Jacobian from one batched march (a batch costs little more than one
-trajectory), the step halved when it overshoots. Many parameter sets are trimmed in one batch
-by :func:`analytic.batched_trim.propulsive_trims`. Non-convergence raises
-:class:`~analytic.aeroelastic.TrimError` with the residual history.
+trajectory), the step halved when it overshoots. One point is trimmed by multiple shooting
+(:mod:`analytic.shooting`: the state at every step an unknown, all the steps taken in one
+batched step per iteration; the same discrete equations), with this single shooting as its
+fallback; many parameter sets are trimmed in one batch by single shooting in lockstep
+(:func:`analytic.batched_trim.propulsive_trims`). ``start=`` continues from a neighbour's
+trim. Non-convergence raises :class:`~analytic.aeroelastic.TrimError` with the residual
+history.
 
 **Cyclic symmetry.** An isotropic rotor of Nb >= 3 blades in a closed ring of elements is
 unchanged by moving every blade one place on (blade k to the azimuth of blade k + 1), and so
