@@ -50,6 +50,10 @@ from analytic.trim import (
 from analytic.trim_state import Trim
 
 _DELTA = 1e-7  # the forward-difference step of analytic.trim._shooting_newton
+LOCKSTEP_ITERATIONS = 10
+"""Newton iterations in lockstep; a point not converged by then is trimmed alone (a batch
+converges in 4-7; the long tail near a cyclic lag frequency of 1/rev would march its few
+points step by step, where the one-point multiple shooting takes all steps at once)."""
 
 
 def propulsive_trims(
@@ -225,7 +229,7 @@ def _lockstep(members, tol: float, max_iterations: int) -> list[Trim | None]:
         return values
 
     stacked, marched = marcher, np.arange(count)  # the stack of the points still iterating
-    for _ in range(max_iterations):
+    for _ in range(min(max_iterations, LOCKSTEP_ITERATIONS)):
         active = np.flatnonzero(state == 0)
         if not active.size:
             break
@@ -246,7 +250,7 @@ def _lockstep(members, tol: float, max_iterations: int) -> list[Trim | None]:
                 values[j], history[k], z[k], step[k], tol, _DELTA
             )
             state[k] = {"converged": 1, "singular": 2}.get(outcome, 0)
-    state[state == 0] = 2  # not converged in max_iterations: the one-point trim says why
+    state[state == 0] = 2  # not converged in the lockstep: the one-point trim decides
     return _finish(problems, z, state, history, evaluate, tol)
 
 

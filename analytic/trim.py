@@ -28,11 +28,11 @@ and a Newton iteration drives ``[x(T) - x(0), mean loads - targets]`` to zero: r
 forward-difference Jacobian from one batched march (a batch costs little more than one
 trajectory), the step halved when it overshoots. One point is trimmed by multiple shooting
 (:mod:`analytic.shooting`: the state at every step an unknown, all the steps taken in one
-batched step per iteration; the same discrete equations), with this single shooting as its
-fallback; many parameter sets are trimmed in one batch by single shooting in lockstep
-(:func:`analytic.batched_trim.propulsive_trims`). ``start=`` continues from a neighbour's
-trim. Non-convergence raises :class:`~analytic.aeroelastic.TrimError` with the residual
-history.
+batched step per iteration; the same discrete equations; far from hover its nodes start
+from one march of the hover start); many parameter sets are trimmed in one batch by single
+shooting in lockstep (:func:`analytic.batched_trim.propulsive_trims`). ``start=`` continues
+from a neighbour's trim. Non-convergence raises :class:`~analytic.aeroelastic.TrimError`
+with the residual history.
 
 **Cyclic symmetry.** An isotropic rotor of Nb >= 3 blades in a closed ring of elements is
 unchanged by moving every blade one place on (blade k to the azimuth of blade k + 1), and so
@@ -297,9 +297,10 @@ def propulsive_trim(
     ``shooting``: "multiple" (the state at every step an unknown, all steps taken at once:
     :mod:`analytic.shooting`) or "single" (the segment marched step after step from its
     start; the same discrete equations, so the same trim to the tolerance: 3e-14 rad at
-    mu = 0.2). Where the multiple-shooting iterates leave the equations' range or do not
-    converge (far from the hover start: at mu = 0.6 its first step asks for a collective of
-    -2.9 rad), single shooting from the hover start decides: its trim or its error.
+    mu = 0.2). Where the multiple-shooting iterates from every node at the hover state leave
+    the equations' range or do not converge (far from hover: at mu = 0.6 its first step asks
+    for a collective of -2.9 rad), multiple shooting from the nodes of one march from the
+    hover start decides (its first step is single shooting's): its trim or its error.
 
     ``start``: a neighbouring trim (continuation along a sweep: the same blade model, Nb,
     steps and inflow) whose states and controls start Newton instead of the hover trim; where
@@ -327,28 +328,43 @@ def propulsive_trim(
 
 def _solve(problem: _Problem, params, tol: float, max_iterations: int, shooting: str, start):
     """The shooting of :func:`propulsive_trim`: from the neighbour's trim where given, then
-    from the hover start, and (multiple shooting) single shooting from the hover start; the
-    first that converges, else the last one's error."""
-    first, samples = problem.first_unknowns(start)
-    attempts = [(shooting, first, samples)]
-    if start is not None:  # where the neighbour's trim does not lead there, hover does
-        attempts.append((shooting, *problem.first_unknowns(None)))
-    if shooting == "multiple":  # far from the start (e.g. mu = 0.6): single shooting decides
-        attempts.append(("single", *problem.first_unknowns(None)))
+    from the hover start; multiple shooting then tries once more from the nodes of one march
+    from the hover start (its first step is single shooting's: far from hover, e.g.
+    mu = 0.6, the nodes all at the hover state lead astray). The first that converges, else
+    the last one's error."""
+    m, free = problem.marcher, problem.free_body
+    hover, _ = problem.first_unknowns(None)
+    neighbour = None if start is None else problem.first_unknowns(start)
 
-    def attempt(method, z, states):
-        if method == "single":
-            return _single_shooting(problem, params, tol, max_iterations, z)
-        nodes = states[: problem.marcher.segment].ravel()  # then the controls
-        w = np.concatenate([nodes, z[states.shape[1] :]])
+    def multiple(z, states):
+        w = np.concatenate([states[: m.segment].ravel(), z[m.size :]])  # nodes, controls
         return _multiple_shooting(problem, params, tol, max_iterations, w)
 
-    for method, z, states in attempts[:-1]:
+    def marched():
+        u = trim_variables(hover[m.size :], free)
+        states = _flight_residual(lambda z: m.march(z, u)[1], hover[: m.size], params)
+        return multiple(hover, states)
+
+    attempts = []
+    if shooting == "single":
+        if neighbour is not None:
+            attempts.append(
+                lambda: _single_shooting(problem, params, tol, max_iterations, neighbour[0])
+            )
+        attempts.append(lambda: _single_shooting(problem, params, tol, max_iterations, hover))
+    else:
+        if neighbour is not None:
+            attempts.append(lambda: multiple(*neighbour))
+        attempts += [
+            lambda: multiple(hover, np.broadcast_to(problem.start, (m.segment, m.size))),
+            marched,
+        ]
+    for attempt in attempts[:-1]:
         try:
-            return attempt(method, z, states)
+            return attempt()
         except (TrimError, ValueError):
             continue
-    return attempt(*attempts[-1])
+    return attempts[-1]()
 
 
 def _single_shooting(problem: _Problem, params, tol: float, max_iterations: int, z):

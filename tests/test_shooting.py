@@ -101,3 +101,12 @@ def test_a_forward_flight_trim_does_not_start_a_hover_trim():
     flight = propulsive_trim(RotorBodyParameters(advance_ratio=0.2))
     with pytest.raises(ValueError, match=r"start= is a periodic trim .* valid is a hover trim"):
         hover_trim(AeroelasticSystem(RotorBodyParameters(), "ground"), start=flight)
+
+
+def test_far_from_hover_the_nodes_start_from_one_march():
+    # at mu = 0.6 multiple shooting from every node at the hover state leaves the range (its
+    # first step asks for a collective of -2.9 rad); from the nodes of one march from the
+    # hover start (single shooting's first iterate) it reaches single shooting's trim
+    p = RotorBodyParameters(advance_ratio=0.6)
+    multiple, single = propulsive_trim(p), propulsive_trim(p, shooting="single")
+    np.testing.assert_allclose(_angles(multiple), _angles(single), rtol=0, atol=1e-9)
