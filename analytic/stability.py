@@ -156,7 +156,7 @@ def modes_many(
             results[i] = trim  # what modes() raises for this point
             continue
         try:
-            results[i] = trim_floquet_modes(system_of(trim), trim)
+            results[i] = replace(trim_floquet_modes(system_of(trim), trim), trim=trim)
         except (ValueError, ConvergenceError):
             pass  # modes() below gives this point's error with its advice
     for i, params in enumerate(sets):

@@ -97,6 +97,10 @@ def test_modes_many_equals_modes_point_by_point():
             assert type(got) is type(error) and str(got) == str(error)
             continue
         assert [m.label for m in got.modes] == [m.label for m in expected.modes]
+        # each carries the trim its modes are about (None in vacuo), as modes() does
+        assert (got.trim is None) == (expected.trim is None) == (params.lock_number == 0.0)
+        if got.trim is not None:
+            np.testing.assert_allclose(got.trim.q, expected.trim.q, rtol=0, atol=1e-10)
         np.testing.assert_allclose(
             [m.eigenvalue for m in got.modes],
             [m.eigenvalue for m in expected.modes],
