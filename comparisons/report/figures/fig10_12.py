@@ -206,7 +206,7 @@ def _measures(ds: xr.Dataset) -> SimpleNamespace:
     own = (frequency > 1e-9).all(dim="zeta").transpose(*order).values
     lower = (zeta4 < zeta0).sel(lag_mode=cyclic).transpose(*order).values
     up = bool(np.all(lower[own]))
-    veered = int((~own).sum())
+    overdamped = int((~own).sum())
     collective_change = float(
         np.abs(zeta4.sel(lag_mode="lag collective") - zeta0.sel(lag_mode="lag collective")).max()
     )
@@ -338,7 +338,7 @@ def _claims_2(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
             "progressive lower; largest change of the collective",
             f"cyclic modes all lower: {m.up} (by at least {m.cyclic_change:.1e} per rev); "
             f"largest collective change {m.collective_change:.1e} per rev "
-            f"(Nb {', '.join(str(n) for n in ds.n_blades.values)}; {m.veered} points where a "
+            f"(Nb {', '.join(str(n) for n in ds.n_blades.values)}; {m.overdamped} points where a "
             "cyclic pair is overdamped left out)",
             "partly" if m.up else "not reproduced",
             "the cyclic lag modes move up as stated; the collective one hardly moves: in "
