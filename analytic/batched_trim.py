@@ -15,12 +15,15 @@ ratio, the thrust, the Lock number, the drag, the body...). The per-point number
 generated structural and section code as arrays (points, 1, ..., rows) and the aerodynamic
 coefficients as arrays (points, 1, 1, 1); everything else is the one-point code.
 
-Each point follows the update rule of :func:`analytic.trim.propulsive_trim` (Newton with the
-step halved on overshoot, the same stopping tests and final march), so its trim equals the
-one-point trim to round-off (tested to 1e-10). A point that needs more than that rule (an
-iterate outside the equations' range, a singular Jacobian, a non-finite residual, no
-convergence) leaves the batch and is trimmed alone by :func:`~analytic.trim.propulsive_trim`,
-which gives its trim or its error: a failing point fails alone, with its reason. Points with
+Each point follows the update rule of the one-point single shooting
+(``propulsive_trim(..., shooting="single")``: Newton with the step halved on overshoot, the
+same stopping tests and final march), so its trim equals that one to round-off (0.0), and
+the default one-point trim (multiple shooting, the same discrete equations) to the Newton
+tolerance (tested to 1e-10), where the trim is unique. A point that needs more than that rule
+(an iterate outside the equations' range, a singular Jacobian, a non-finite residual, or no
+convergence in :data:`LOCKSTEP_ITERATIONS`) leaves the batch and is trimmed alone by
+:func:`~analytic.trim.propulsive_trim`, which gives its trim or its error: a failing point
+fails alone, with its reason. Points with
 structural flap-lag coupling or pitch-lag coupling (their structure turns with the pitch) are
 trimmed alone.
 """
@@ -39,7 +42,7 @@ from analytic.exponential import ExponentialStep
 from analytic.inflow import InflowRangeError, stack_flows
 from analytic.marching import Marcher
 from analytic.params import RotorBodyParameters
-from analytic.shooting import trim_variables
+from analytic.shooting import DELTA, trim_variables
 from analytic.trim import (
     _Problem,
     _problem,
@@ -49,7 +52,6 @@ from analytic.trim import (
 )
 from analytic.trim_state import Trim
 
-_DELTA = 1e-7  # the forward-difference step of analytic.trim._shooting_newton
 LOCKSTEP_ITERATIONS = 10
 """Newton iterations in lockstep; a point not converged by then is trimmed alone (a batch
 converges in 4-7; the long tail near a cyclic lag frequency of 1/rev would march its few
@@ -235,7 +237,7 @@ def _lockstep(members, tol: float, max_iterations: int) -> list[Trim | None]:
             break
         if active.size != marched.size:  # converged points leave the batched march
             stacked, marched = _StackedMarcher([problems[k] for k in active]), active
-        batch = z[active, None, :] + _DELTA * np.vstack([np.zeros(unknowns), np.eye(unknowns)])
+        batch = z[active, None, :] + DELTA * np.vstack([np.zeros(unknowns), np.eye(unknowns)])
         stacked.failed.clear()
         with np.errstate(all="ignore"):
             try:
@@ -246,9 +248,7 @@ def _lockstep(members, tol: float, max_iterations: int) -> list[Trim | None]:
             if j in stacked.failed or not np.all(np.isfinite(values[j])):
                 state[k] = 2
                 continue
-            z[k], step[k], outcome = newton_update(
-                values[j], history[k], z[k], step[k], tol, _DELTA
-            )
+            z[k], step[k], outcome = newton_update(values[j], history[k], z[k], step[k], tol, DELTA)
             state[k] = {"converged": 1, "singular": 2}.get(outcome, 0)
     state[state == 0] = 2  # not converged in the lockstep: the one-point trim decides
     return _finish(problems, z, state, history, evaluate, tol)

@@ -225,23 +225,16 @@ def _extrapolated_product(a, period: float, t0: float, rtol: float) -> np.ndarra
     ``|Phi_2N - Phi_N| / 63`` meets the tolerance first (as :func:`step_sequence` accepts
     it), else the extrapolation once its estimate does: the same products, fewer doublings.
     """
-    n_steps = 16
-    previous = ordered_product(_propagators(a, period, n_steps, t0))
     extrapolated = None
-    while True:
-        n_steps *= 2
-        current = ordered_product(_propagators(a, period, n_steps, t0))
-        scale = max(np.abs(current).max(), 1.0)
-        estimate = np.abs(current - previous).max() / 63.0
+    for _, current, previous, scale, estimate in _doublings(a, period, t0):
         if estimate <= rtol * scale:
             return current
         better = current + (current - previous) / 63.0
         if extrapolated is not None:
             if np.abs(better - extrapolated).max() / 255.0 <= rtol * scale:
                 return better
-        if n_steps >= 1 << 12:
-            raise _not_converged(a, period, t0, rtol, n_steps, estimate / scale)
-        previous, extrapolated = current, better
+        extrapolated = better
+    raise _not_converged(a, period, t0, rtol, _MOST_STEPS, estimate / scale)
 
 
 def step_sequence(
@@ -270,18 +263,27 @@ def step_sequence(
 
 def _converged_sequence(a, period: float, t0: float, rtol: float) -> np.ndarray:
     """Double the steps from 16 until the product changes by less than the tolerance."""
+    for sequence, _, _, scale, estimate in _doublings(a, period, t0):
+        if estimate <= rtol * scale:
+            return sequence
+    raise _not_converged(a, period, t0, rtol, _MOST_STEPS, estimate / scale)
+
+
+_MOST_STEPS = 1 << 12  # the doubling's last step count
+
+
+def _doublings(a, period: float, t0: float):
+    """The Magnus step sequences of 32, 64, ... up to :data:`_MOST_STEPS` steps, each with its
+    product, the previous product (half the steps), the scale max(|Phi|, 1) and the estimated
+    error of the product ``|Phi_2N - Phi_N| / 63`` (the sixth-order method's)."""
     n_steps = 16
     previous = ordered_product(_propagators(a, period, n_steps, t0))
-    while True:
+    while n_steps < _MOST_STEPS:
         n_steps *= 2
         sequence = _propagators(a, period, n_steps, t0)
         current = ordered_product(sequence)
         scale = max(np.abs(current).max(), 1.0)
-        estimate = np.abs(current - previous).max() / 63.0
-        if estimate <= rtol * scale:
-            return sequence
-        if n_steps >= 1 << 12:
-            raise _not_converged(a, period, t0, rtol, n_steps, estimate / scale)
+        yield sequence, current, previous, scale, np.abs(current - previous).max() / 63.0
         previous = current
 
 

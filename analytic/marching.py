@@ -48,6 +48,7 @@ class Marcher:
         # x(T / Nb)[blade k] = x(0)[blade k + 1]: the state at psi = 0 that x_end must equal
         blades = (np.arange(nb)[:, None] + 1) % nb * nd + np.arange(nd)
         rotor = np.concatenate([blades.ravel(), self.nb_dofs + blades.ravel()])
+        self.blade_shift = rotor  # the blade states moved one blade on
         self.shift = np.concatenate([rotor, 2 * self.nb_dofs + np.arange(self.ns)])
         if not self.symmetric:
             self.shift = np.arange(self.size)
@@ -137,13 +138,11 @@ class Marcher:
         with np.errstate(all="ignore"):
             slopes = self.rhs(0.0, x, u)[0][:, :blades]
         jacobian = (slopes[:blades] - slopes[blades:]).T / (2.0 * delta)
-        nb, nd = self.system.structure.n_blades, self.system.structure.blade_dofs
-        one = (np.arange(nb)[:, None] + 1) % nb * nd + np.arange(nd)
-        shift = np.concatenate([one.ravel(), self.nb_dofs + one.ravel()])
+        nb = self.system.structure.n_blades
         average, index = np.zeros_like(jacobian), np.arange(blades)
         for _ in range(nb):
             average += jacobian[np.ix_(index, index)]
-            index = index[shift]
+            index = index[self.blade_shift]
         linear = np.zeros((self.size, self.size))
         linear[:blades, :blades] = average / nb
         return linear

@@ -46,12 +46,6 @@ def load_errors(force, body, goal, free_body: bool):
     return np.concatenate([force - goal, body], axis=-1) if free_body else force - goal
 
 
-def node_unknowns(marcher: Marcher, start, controls) -> np.ndarray:
-    """The multiple-shooting unknowns with every node at ``start``: ``[X.ravel(), controls]``."""
-    nodes = np.broadcast_to(start, (marcher.segment, marcher.size))
-    return np.concatenate([nodes.ravel(), controls])
-
-
 def split(marcher: Marcher, w):
     """The nodes (segment, size) and the unknown controls of w."""
     count = marcher.segment * marcher.size

@@ -124,14 +124,20 @@ def _modes(params, condition, method, ordering, blade_model, span_points, start)
     system = aeroelastic_system(params, condition, blade_model, ordering, span_points)
     hover = start if start is not None and not start.periodic else None
     trim = hover_trim(system, start=hover)
+    return replace(_hover_modes(system, trim, method), trim=trim)
+
+
+def _hover_modes(system, trim, method) -> ModeSet:
+    """MBC modes about the hover trim, or Floquet (asked for, or where the multiblade
+    equations vary with azimuth and the method allows it)."""
     if method == "floquet":
-        return replace(trim_floquet_modes(system, trim), trim=trim)
+        return trim_floquet_modes(system, trim)
     try:
-        return replace(hover_modes(system, trim), trim=trim)
+        return hover_modes(system, trim)
     except PeriodicSystemError:
         if method == "mbc":
             raise
-        return replace(trim_floquet_modes(system, trim), trim=trim)
+        return trim_floquet_modes(system, trim)
 
 
 def modes_many(

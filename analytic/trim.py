@@ -73,7 +73,7 @@ from analytic.hover_trim import hover_trim, trim_angle_weights  # hover_trim: th
 from analytic.inflow import InflowRangeError
 from analytic.marching import STEPS, Marcher, _stability_steps, stable_steps
 from analytic.params import RotorBodyParameters
-from analytic.shooting import load_errors, node_residual, trim_variables
+from analytic.shooting import DELTA, load_errors, node_residual, trim_variables
 from analytic.trim_state import Trim, TrimError, TrimSettings
 
 
@@ -372,9 +372,9 @@ def _single_shooting(problem: _Problem, params, tol: float, max_iterations: int,
     the mean force, the final residual norm and the residual history."""
 
     def evaluate(z):  # the residual and its forward differences in one batched march
-        batch = np.vstack([z, z + _DELTA * np.eye(z.size)])
+        batch = np.vstack([z, z + DELTA * np.eye(z.size)])
         values = problem.shooting_residual(batch)[0]
-        return values[0], (values[1:] - values[0]).T / _DELTA
+        return values[0], (values[1:] - values[0]).T / DELTA
 
     z, history = _shooting_newton(evaluate, z, params, tol, max_iterations)
     return (*problem.final_march(z), history)
@@ -384,14 +384,19 @@ def _multiple_shooting(problem: _Problem, params, tol: float, max_iterations: in
     """Newton multiple shooting (:mod:`analytic.shooting`) from the unknowns ``start`` (the
     nodes, then the controls): what :func:`_single_shooting` returns."""
     m, goal, free = problem.marcher, problem.goal, problem.free_body
+    last = {}  # the last evaluation: where Newton stops without a step, the final one
 
     def evaluate(w):  # the residual and its Jacobian from one batched step of the nodes
-        return node_residual(m, goal, free, w)[:2]
+        last["w"], last["result"] = w.copy(), node_residual(m, goal, free, w)
+        return last["result"][:2]
 
     w, history = _shooting_newton(evaluate, start, params, tol, max_iterations)
-    g, _, nodes, force = _flight_residual(
-        lambda v: node_residual(m, goal, free, v, jacobian=False), w, params
-    )
+    if np.array_equal(last["w"], w):
+        g, _, nodes, force = last["result"]
+    else:
+        g, _, nodes, force = _flight_residual(
+            lambda v: node_residual(m, goal, free, v, jacobian=False), w, params
+        )
     final = float(np.linalg.norm(g))
     if final >= tol:
         raise TrimError(f"multiple shooting: final residual {final:.3g}", history, params)
@@ -400,7 +405,6 @@ def _multiple_shooting(problem: _Problem, params, tol: float, max_iterations: in
 
 
 _HALVINGS = 8  # step halvings in a row after an iterate outside the equations' range
-_DELTA = 1e-7  # the forward-difference step of single shooting
 
 
 def newton_update(values, history: list[float], z, step, tol: float, delta: float):

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from analytic.params import RotorBodyParameters
-from analytic.shooting import node_residual, node_unknowns
+from analytic.shooting import node_residual
 from analytic.trim import _problem, propulsive_trim
 
 
@@ -39,7 +39,8 @@ def test_the_coloured_jacobian_is_the_dense_one():
     problem = _problem(RotorBodyParameters(advance_ratio=0.2), "air", None, 8, "peters-he", "eps2")
     m = problem.marcher
     rng = np.random.default_rng(5)
-    w = node_unknowns(m, problem.start, problem.unknowns()[m.size :])
+    nodes = np.broadcast_to(problem.start, (m.segment, m.size))  # every node at hover
+    w = np.concatenate([nodes.ravel(), problem.unknowns()[m.size :]])
     w = w + 1e-3 * rng.standard_normal(w.size)
     g, jacobian, _, _ = node_residual(m, problem.goal, True, w)
     delta, dense = 1e-7, np.empty_like(jacobian)
