@@ -81,8 +81,7 @@ def _hover_result(system: AeroelasticSystem, problem, solution, target: float) -
     """The Trim of the hover equilibrium at the unknowns ``solution``."""
     p, s = system.params, system.structure
     q, controls, states = problem.unpack(solution)
-    lam, zero = problem.flow.uniform_inflow, np.zeros(s.n_dofs)
-    force = system.loads(0.0, q, zero, states, controls, lam).rotor_force
+    force, lam = problem.rotor_force(solution), problem.flow.uniform_inflow
     settings = TrimSettings(
         s.condition,
         system.blade_model,
@@ -179,6 +178,7 @@ class _HoverProblem:
         self.nd, self.nb, self.nbody = s.blade_dofs, s.n_blades, s.body_dofs
         self.n, self.ns = s.n_dofs, system.n_inflow
         self.history: list[float] = []
+        self._forces: dict[bytes, np.ndarray] = {}  # the rotor force at each iterate
 
     def start(self, trim: Trim | None = None) -> np.ndarray:
         """Blade angles and body at zero, the collective of blade-element-momentum theory;
@@ -209,6 +209,17 @@ class _HoverProblem:
             u[-1] = trim.inflow_states[0, 0]
         return u
 
+    def rotor_force(self, u) -> np.ndarray:
+        """The rotor force (3,) at the unknowns u (m,): kept from the residual's evaluation
+        there (Newton ends on an evaluated iterate), else evaluated."""
+        u = np.asarray(u, dtype=float)
+        if u.tobytes() in self._forces:
+            return self._forces[u.tobytes()]
+        q, controls, states = self.unpack(u)
+        zero = np.zeros(self.n)
+        loads = self.system.loads(0.0, q, zero, states, controls, self.flow.uniform_inflow)
+        return np.asarray(loads.rotor_force, dtype=float)
+
     def unpack(self, u):
         """q, the controls and the inflow states of the unknowns u (..., m)."""
         nd, nb, nbody = self.nd, self.nb, self.nbody
@@ -224,7 +235,9 @@ class _HoverProblem:
         return q, controls, states
 
     def residual(self, u):
-        """The conditions at the unknowns u (..., m); the history records the first's norm."""
+        """The conditions at the unknowns u (..., m); the history records the first's norm
+        (and the rotor force is kept for :meth:`rotor_force`)."""
+        u = np.asarray(u, dtype=float)
         if not np.all(np.isfinite(u)):
             raise _Diverged
         system, s, nd, nb = self.system, self.system.structure, self.nd, self.nb
@@ -241,6 +254,8 @@ class _HoverProblem:
             rows.append(r_in[..., :1])
         out = np.concatenate(rows, axis=-1)
         self.history.append(float(np.linalg.norm(out.reshape(-1, out.shape[-1])[0])))
+        first = u.reshape(-1, u.shape[-1])[0]
+        self._forces[first.tobytes()] = np.asarray(a.rotor_force).reshape(-1, 3)[0]
         if not np.all(np.isfinite(out)):
             raise _Diverged
         return out

@@ -1,5 +1,6 @@
 """The report's tracked sweeps (comparisons/report/figures/_sweep.py): resolution of lone
-points, values that cannot be computed, common values.
+points, values that cannot be computed, common values; the tracker's half steps computed in
+rounds as the serial tracker asks for them; sweeps computed together as alone.
 
 References: in vacuo ground resonance of the paper's Table 1 rotor (the lag regressive mode
 unstable for omega_h below its threshold, tests/test_tracking.py); the sweep's own contract.
@@ -13,8 +14,9 @@ import pytest
 from analytic.errors import ConvergenceError
 from analytic.params import RotorBodyParameters
 from analytic.stability import in_vacuo_modes
-from analytic.tracking import spikes
-from comparisons.report.figures._sweep import Sweep, align
+from analytic.tracking import spikes, track
+from comparisons.report.figures._parallel import run_rounds
+from comparisons.report.figures._sweep import Sweep, align, together
 
 BASE = RotorBodyParameters(lock_number=0.0)
 
@@ -81,3 +83,46 @@ def test_a_batched_sweep_equals_the_point_by_point_one():
     np.testing.assert_array_equal(batched.values, alone.values)
     np.testing.assert_array_equal(batched.real("lag regressive"), alone.real("lag regressive"))
     assert batched.failures == alone.failures and batched.failures
+
+
+def test_the_half_steps_are_those_the_serial_tracker_asks_for():
+    # the tracker run with the modes at any value at hand (serially) against the sweep's
+    # rounds: the same half steps join, the same curves
+    grid = np.linspace(0.0, 1.2, 7)
+    sweep = Sweep(_modes, grid, "test", labels=("lag regressive",), later=True)
+    run_rounds([sweep._adding(grid)])
+    asked = []
+
+    def direct(w):
+        asked.append(float(w))
+        return _modes(w)
+
+    sets = [_modes(w) for w in grid]
+    k = int(np.argmin(np.abs(grid - 1.0)))  # the sweep's anchor
+    for part, x in ((sets[k:], grid[k:]), (sets[k::-1], grid[k::-1])):
+        track(part, x, modes_at=direct, finest=sweep._finest)
+    assert asked, "this grid must make the tracker halve a step"
+    assert set(sweep.values) == set(grid) | set(asked)
+    values = np.array(sorted(set(grid) | set(asked)))
+    every = [_modes(w) for w in values]
+    k = int(np.argmin(np.abs(values - 1.0)))
+    up = track(every[k:], values[k:])
+    np.testing.assert_array_equal(sweep.real("lag regressive")[k:], up.real("lag regressive"))
+
+
+def test_sweeps_computed_together_equal_sweeps_computed_alone():
+    grid = np.linspace(0.2, 1.4, 13)
+    alone = [
+        Sweep(_failing, grid, "alone", labels=("lag regressive",), many=_many),
+        Sweep(_modes, grid[::2], "alone", labels=("lag regressive",)),
+    ]
+    pending = [
+        Sweep(_failing, grid, "together", labels=("lag regressive",), many=_many, later=True),
+        Sweep(_modes, grid[::2], "together", labels=("lag regressive",), later=True),
+    ]
+    together(pending)
+    for a, b in zip(alone, pending, strict=True):
+        np.testing.assert_array_equal(b.values, a.values)
+        np.testing.assert_array_equal(b.real("lag regressive"), a.real("lag regressive"))
+        assert b.failures == a.failures
+    assert pending[0].failures  # the failing sweep's values are left out alike

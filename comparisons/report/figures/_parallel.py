@@ -19,7 +19,8 @@ import logging
 import os
 import sys
 import time
-from collections.abc import Callable, Iterable, Iterator, Sequence
+from collections.abc import Callable, Generator, Iterable, Iterator, Sequence
+from typing import Any
 
 
 def workers() -> int:
@@ -98,10 +99,15 @@ def _default_client():
 class Progress:
     """Points done of a total on stderr: a bar redrawn in place on a terminal (at most four
     times a second), otherwise a line at every further tenth, with the rate and the time left.
+
+    ``open_ended``: the total grows as work is found (:func:`run_rounds`); the line gives the
+    points done of those known so far and the rate, no time left (a terminal's bar is
+    redrawn, otherwise a line at every 50 points), and :meth:`finish` ends it.
     """
 
-    def __init__(self, total: int, what: str, stream=None) -> None:
+    def __init__(self, total: int, what: str, stream=None, open_ended: bool = False) -> None:
         self.total, self.what, self.done = total, what, 0
+        self.open_ended = open_ended
         self.stream = stream or sys.stderr
         self.start = self.shown = time.monotonic()
         self.tty = bool(getattr(self.stream, "isatty", lambda: False)())
@@ -110,6 +116,16 @@ class Progress:
     def step(self) -> None:
         self.done += 1
         now = time.monotonic()
+        if self.open_ended:
+            if self.tty and now - self.shown > 0.25:
+                self.stream.write("\r" + self.line(now))
+            elif not self.tty and self.done % 50 == 0:
+                self.stream.write(self.line(now) + "\n")
+            else:
+                return
+            self.shown = now
+            self.stream.flush()
+            return
         tenth = 10 * self.done // self.total
         if self.tty and (now - self.shown > 0.25 or self.done == self.total):
             self.stream.write("\r" + self.line(now))
@@ -122,15 +138,21 @@ class Progress:
         self.tenth, self.shown = tenth, now
         self.stream.flush()
 
+    def finish(self) -> None:
+        """The last line of an open-ended count (none when nothing was done)."""
+        if self.done:
+            self.stream.write(("\r" if self.tty else "") + self.line(time.monotonic()) + "\n")
+            self.stream.flush()
+
     def line(self, now: float) -> str:
         elapsed = max(now - self.start, 1e-9)
         rate = self.done / elapsed
+        filled = 24 * self.done // max(self.total, 1)
+        bar = f"  {self.what} [{'#' * filled}{'.' * (24 - filled)}] {self.done}/{self.total} points"
+        if self.open_ended:
+            return f"{bar} (found so far), {rate:.1f}/s"
         left = (self.total - self.done) / rate if rate > 0 else float("inf")
-        filled = 24 * self.done // self.total
-        return (
-            f"  {self.what} [{'#' * filled}{'.' * (24 - filled)}] {self.done}/{self.total} "
-            f"points, {rate:.1f}/s, {left:.0f} s left"
-        )
+        return f"{bar}, {rate:.1f}/s, {left:.0f} s left"
 
 
 def parallel_map(function: Callable, arguments: Iterable[Sequence], what: str = "") -> list:
@@ -157,6 +179,87 @@ def parallel_map(function: Callable, arguments: Iterable[Sequence], what: str = 
         cluster = stack.enter_context(_local_cluster(count))
         client = stack.enter_context(Client(cluster, set_as_default=False))
         return _gather(client, function, arguments, progress)
+
+
+Rounds = Generator[list[tuple], list, Any]
+"""A computation in rounds: a generator that yields a round of tasks ``(function, *args)``
+and is sent back their results, in order, until it returns (:func:`run_rounds`)."""
+
+
+def run_rounds(works: Sequence[Rounds], what: str = "") -> None:
+    """Run independent computations in rounds (:data:`Rounds`) on the Dask workers, each
+    round submitted as soon as its own computation's last round is done: one computation's
+    few or slow tasks do not leave the workers idle while the others have work. The
+    progress line counts the tasks submitted so far. ``ROTORBODY_WORKERS=1``: in this
+    process, one computation's round after another."""
+    works = list(works)
+    progress = Progress(0, what or "tasks", open_ended=True)
+    if workers() <= 1:
+        _rounds_here(works, progress)
+    else:
+        client = _default_client()
+        if client is None and _SESSION.get() is not None:
+            client = _SESSION.get().client(workers())
+        with contextlib.ExitStack() as stack:
+            if client is None:
+                from distributed import Client
+
+                cluster = stack.enter_context(_local_cluster(workers()))
+                client = stack.enter_context(Client(cluster, set_as_default=False))
+            _rounds_on(client, works, progress)
+    progress.finish()
+
+
+def _next_round(work: Rounds, results) -> list[tuple] | None:
+    """Send ``results`` to ``work`` (None: start it): its next round, or None at its end."""
+    try:
+        return work.send(results)
+    except StopIteration:
+        return None
+
+
+def _rounds_here(works: list[Rounds], progress: Progress) -> None:
+    pending = [(w, r) for w in works if (r := _next_round(w, None)) is not None]
+    while pending:
+        work, round_ = pending.pop(0)
+        progress.total += len(round_)
+        results = []
+        for function, *arguments in round_:
+            results.append(function(*arguments))
+            progress.step()
+        if (after := _next_round(work, results)) is not None:
+            pending.append((work, after))
+
+
+def _rounds_on(client, works: list[Rounds], progress: Progress) -> None:
+    from distributed import as_completed
+
+    done = as_completed(loop=client.loop)  # (without a loop it asks for a default client)
+    where: dict[str, tuple[int, int]] = {}  # a future's key -> (computation, position)
+    results: dict[int, list] = {}
+    left: dict[int, int] = {}
+
+    def submit(index: int, round_: list[tuple] | None) -> None:
+        while round_ is not None and not round_:  # an empty round: its results at once
+            round_ = _next_round(works[index], [])
+        if round_ is None:
+            return
+        progress.total += len(round_)
+        results[index], left[index] = [None] * len(round_), len(round_)
+        for position, (function, *arguments) in enumerate(round_):
+            future = client.submit(function, *arguments, pure=False)
+            where[future.key] = (index, position)
+            done.add(future)
+
+    for index, work in enumerate(works):
+        submit(index, _next_round(work, None))
+    for future in done:
+        index, position = where.pop(future.key)
+        results[index][position] = future.result()
+        progress.step()
+        left[index] -= 1
+        if not left[index]:
+            submit(index, _next_round(works[index], results.pop(index)))
 
 
 def _gather(client, function: Callable, arguments: list, progress: Progress) -> list:

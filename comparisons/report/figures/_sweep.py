@@ -1,7 +1,7 @@
 """Tracked, resolved sweeps for the report: one curve per mode, no branch jumps, no lone points.
 
 A :class:`Sweep` computes the modes at every value of a parameter (on the Dask workers,
-:func:`comparisons.report.figures._parallel.parallel_map`) and follows them with
+:func:`comparisons.report.figures._parallel.run_rounds`) and follows them with
 :func:`analytic.tracking.track`, halving a step where the pairing is ambiguous; the values it
 computed in between join the sweep. It then resolves the curves: where a point of a mode's
 Re s or frequency deviates from its neighbours by more than :data:`analytic.tracking.SPIKE`
@@ -35,7 +35,7 @@ from analytic.errors import ConvergenceError
 from analytic.labels import plain
 from analytic.modes import ModeSet
 from analytic.tracking import REFINEMENTS, TrackedModes, exponent_count, spikes, track
-from comparisons.report.figures._parallel import parallel_map, workers
+from comparisons.report.figures._parallel import Rounds, run_rounds, workers
 
 PASSES = 6
 """The most resolution passes (each halves the steps beside every lone point: 1/64 of a step)."""
@@ -68,6 +68,10 @@ class Sweep:
         once (a batched analysis, e.g. :func:`analytic.stability.modes_many`); the values
         are then split into contiguous chunks of at most :data:`CHUNK`, at least one per
         worker. The tracker's half steps use ``function``.
+    later : bool
+        Make the sweep without computing it: :func:`together` then computes several such
+        sweeps at once (the same values and numbers as one by one, in fewer and fuller
+        rounds of tasks).
     """
 
     def __init__(
@@ -78,18 +82,25 @@ class Sweep:
         anchor: float = 1.0,
         labels: Sequence[str] | None = None,
         many: Callable[[Sequence[float]], list] | None = None,
+        later: bool = False,
     ) -> None:
         self._function, self._what, self._anchor = function, what, anchor
         self._many = many
         self._sets: dict[float, ModeSet] = {}
         self.failures: dict[float, str] = {}
         """Values whose modes could not be computed, with the error's message."""
+        self._half_steps: dict[float, ModeSet | str] = {}  # every half step computed
         first = np.sort(np.asarray(values, dtype=float))
         step = float(np.diff(first).min()) if first.size > 1 else 1.0
         self._finest = step / 2**REFINEMENTS  # the tracker halves a step of the first grid
-        self._add(values)  # at most REFINEMENTS times, and no later step below that
+        self._first = first  # at most REFINEMENTS times, and no later step below that
         self._labels = tuple(labels) if labels is not None else None
-        self.resolve()
+        if not later:
+            together([self])
+
+    def _starting(self) -> Rounds:
+        yield from self._adding(self._first)
+        yield from self._resolving(PASSES)
 
     @property
     def values(self) -> np.ndarray:
@@ -98,10 +109,13 @@ class Sweep:
 
     def extend(self, values: Iterable[float]) -> None:
         """Compute the modes at more values too and track again."""
-        self._add(values)
+        run_rounds([self._adding(values)], self._what)
 
     def resolve(self, passes: int = PASSES) -> None:
         """Add the half steps beside every lone point of a resolved curve (module docstring)."""
+        run_rounds([self._resolving(passes)], self._what)
+
+    def _resolving(self, passes: int) -> Rounds:
         for _ in range(passes):
             x = self.values
             lone = set()
@@ -113,7 +127,7 @@ class Sweep:
                     lone.update(int(i) for i in spikes(x, curve))
             if not lone:
                 return
-            self._add([0.5 * (x[i] + x[j]) for i in lone for j in (i - 1, i + 1)])
+            yield from self._adding([0.5 * (x[i] + x[j]) for i in lone for j in (i - 1, i + 1)])
 
     def frequency(self, label: str) -> np.ndarray:
         """Fixed-frame frequency |Im s| of a tracked mode along :attr:`values`, per rev."""
@@ -123,31 +137,73 @@ class Sweep:
         """Re s of a tracked mode along :attr:`values`, per rev (> 0 unstable)."""
         return self._values(label).imag
 
-    def _add(self, values: Iterable[float]) -> None:
+    def _adding(self, values: Iterable[float]) -> Rounds:
+        """Compute the modes at ``values`` (those not computed yet) and track again."""
         new = sorted({float(v) for v in values} - set(self._sets) - set(self.failures))
         if new:
-            for value, result in zip(new, self._compute(new), strict=True):
+            results = yield from self._computing(new)
+            for value, result in zip(new, results, strict=True):
                 if isinstance(result, str):
                     self.failures[value] = result
                 else:
                     self._sets[value] = result
         self._drop_other_counts()
-        self._between: dict[float, ModeSet] = {}
-        self._track(self._modes_between)
-        if self._between:  # the half steps the tracker computed join the sweep
-            self._sets.update(self._between)
+        between = yield from self._tracking_with_half_steps()
+        if between:  # the half steps the tracker computed join the sweep
+            self._sets.update(between)
             self._drop_other_counts()
             self._track(None)  # the same pairings, now between the sweep's own points
 
-    def _compute(self, values: list[float]) -> list:
+    def _tracking_with_half_steps(self) -> Rounds:
+        """Track, computing the half steps the tracker asks for on the workers, and return
+        those it used.
+
+        A pass of the tracker that asks for a half step not computed yet notes it and goes
+        on as if the modes there could not be used (the step stays); the noted half steps
+        are one round of tasks (one each, on the workers) and the tracker runs again, until
+        a pass asks for none that it lacks. That last pass is the serial tracker's own: the
+        same half steps and the same pairings. Only the half steps it asked for join the
+        sweep (and only their failures its :attr:`failures`); one that an earlier pass asked
+        for and the last did not is kept aside for a later tracking that asks for it.
+        """
+        computed = self._half_steps  # kept: a later pass may ask for one again
+        while True:
+            asked: list[float] = []
+            missing: set[float] = set()
+
+            def modes_at(value: float, asked=asked, missing=missing) -> ModeSet | None:
+                value = float(value)
+                if value in self.failures:
+                    return None
+                asked.append(value)
+                result = computed.get(value)
+                if result is None:
+                    missing.add(value)
+                return result if isinstance(result, ModeSet) else None
+
+            self._track(modes_at)
+            if not missing:
+                break
+            new = sorted(missing)
+            results = yield [(_attempt, self._function, v) for v in new]
+            computed.update(zip(new, results, strict=True))
+        between = {}
+        for value in asked:
+            result = computed[value]
+            if isinstance(result, str):
+                self.failures[value] = result
+            else:
+                between[value] = result
+        return between
+
+    def _computing(self, values: list[float]) -> Rounds:
         """The modes (or error messages) at ``values``: one task per value, or with ``many``
         one task per contiguous chunk."""
         if self._many is None or len(values) == 1:
-            return parallel_map(_attempt, [(self._function, v) for v in values], self._what)
+            return (yield [(_attempt, self._function, v) for v in values])
         count = max(min(workers(), len(values)), -(-len(values) // CHUNK))
         chunks = np.array_split(np.asarray(values), count)
-        tasks = [(self._many, [float(v) for v in chunk]) for chunk in chunks]
-        results = parallel_map(_attempt_many, tasks, f"{self._what} (batches)")
+        results = yield [(_attempt_many, self._many, [float(v) for v in c]) for c in chunks]
         return [r for chunk in results for r in chunk]
 
     def _drop_other_counts(self) -> None:
@@ -171,18 +227,6 @@ class Sweep:
         wanted = {float(v) for v in values}
         self._sets = {v: m for v, m in self._sets.items() if v in wanted}
         self._track(None)
-
-    def _modes_between(self, value: float) -> ModeSet | None:
-        value = float(value)
-        if value in self.failures:
-            return None
-        if value not in self._between:
-            result = _attempt(self._function, value)
-            if isinstance(result, str):
-                self.failures[value] = result
-                return None
-            self._between[value] = result
-        return self._between[value]
 
     def _track(self, modes_at) -> None:
         x = self.values
@@ -218,20 +262,31 @@ class Sweep:
         return lag if label == _ROTOR else others[label]
 
 
+def together(sweeps: Sequence[Sweep]) -> None:
+    """Compute sweeps made with ``later=True``, all at once: each sweep's rounds of work (the
+    first values, the tracker's half steps, the resolution passes) go to the workers as soon
+    as its own last round is done (:func:`run_rounds`), so one sweep's few or slow points do
+    not leave them idle. Each sweep computes exactly what it would alone."""
+    run_rounds([s._starting() for s in sweeps], _label(sweeps))
+
+
 def align(sweeps: Sequence[Sweep], rounds: int = 3) -> np.ndarray:
     """Give every sweep the same values: the union of theirs less any value where one of them
-    failed (each extended and resolved again); returns the common values."""
+    failed (each extended and resolved again, all sweeps together as in :func:`together`);
+    returns the common values."""
+
+    def aligning(s: Sweep, union: set[float], last: bool) -> Rounds:
+        yield from s._adding(union)
+        if not last:  # no more resolving in the last round: what every sweep has in the end
+            s.keep(union)
+            yield from s._resolving(PASSES)
+
     for last in [False] * rounds + [True]:
         failed = set().union(*(set(s.failures) for s in sweeps))
         union = set().union(*(set(s.values) for s in sweeps)) - failed
         if all(set(s.values) == union for s in sweeps):
             return np.array(sorted(union))
-        for s in sweeps:
-            s.extend(union)
-            if last:  # no more resolving: what every sweep has in the end
-                continue
-            s.keep(union)
-            s.resolve()
+        run_rounds([aligning(s, union, last) for s in sweeps], _label(sweeps))
     common = set.intersection(*(set(s.values) for s in sweeps))
     for s in sweeps:
         s.keep(common)
@@ -242,6 +297,12 @@ def failures(sweeps: Sequence[Sweep]) -> str:
     """The sweeps' failed values and errors, one line each (for a dataset's attributes)."""
     lines = {f"{value:.6g}: {message}" for s in sweeps for value, message in s.failures.items()}
     return "\n".join(sorted(lines))
+
+
+def _label(sweeps: Sequence[Sweep]) -> str:
+    """The progress line's name for sweeps computed together."""
+    names = list(dict.fromkeys(s._what for s in sweeps))
+    return names[0] if len(names) == 1 else f"{names[0]} and {len(sweeps) - 1} more sweeps"
 
 
 def _attempt_many(many: Callable, values: list[float]) -> list[ModeSet | str]:

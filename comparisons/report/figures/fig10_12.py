@@ -20,7 +20,7 @@ from analytic.params import RotorBodyParameters
 from analytic.stability import modes, modes_many
 from comparisons.report.claims import Claim
 from comparisons.report.figures._style import colours, outside_legend, two_way
-from comparisons.report.figures._sweep import Sweep, align, failures, local_maxima
+from comparisons.report.figures._sweep import Sweep, align, failures, local_maxima, together
 
 NAME = "fig10-12"
 SWEPT = ("stiffness_hover", "stiffness_flight")
@@ -52,12 +52,14 @@ def _air_modes_many(base: RotorBodyParameters, stiffnesses):
 
 
 def _tracked(base: RotorBodyParameters, stiffness: np.ndarray, labels=LABELS) -> Sweep:
+    """A sweep over omega_h, computed later with the figure's others (:func:`together`)."""
     return Sweep(
         partial(_air_modes, base),
         stiffness,
         "fig10-12 sweep",
         labels=labels,
         many=partial(_air_modes_many, base),
+        later=True,
     )
 
 
@@ -65,9 +67,6 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
     mus = np.array([0.2]) if quick else np.array([0.1, 0.2, 0.3, 0.4])
     blades = np.array([3]) if quick else np.array([3, 4])
     hover = _tracked(params, np.linspace(0.0, 2.0, 11 if quick else 41))
-    hover_w = hover.values
-    hover_f = np.array([hover.frequency(lab) for lab in LABELS]).T
-    hover_r = np.array([hover.real(lab) for lab in LABELS]).T
     grid = np.linspace(0.0, 2.0, 6 if quick else 21)
     bases = [params.replace(advance_ratio=float(mu)) for mu in mus]
     flights = [_tracked(base, grid) for base in bases]
@@ -78,7 +77,12 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
         case = params.replace(n_blades=nb, advance_ratio=0.2, interblade_damping=zeta)
         labels = LAG + (("lag differential",) if nb == 4 else ())
         lagged.append(known.get(case) or _tracked(case, grid, labels))
-    flight_w = align(list({id(s): s for s in (*flights, *lagged)}.values()))
+    flying = list({id(s): s for s in (*flights, *lagged)}.values())
+    together([hover, *flying])
+    flight_w = align(flying)
+    hover_w = hover.values
+    hover_f = np.array([hover.frequency(lab) for lab in LABELS]).T
+    hover_r = np.array([hover.real(lab) for lab in LABELS]).T
     flight = np.array([[tracked.real(lab) for lab in LABELS] for tracked in flights])
     flight = flight.transpose(0, 2, 1)  # (advance_ratio, stiffness_flight, mode)
     damped = np.zeros((blades.size, 2, flight_w.size, len(LAG)))

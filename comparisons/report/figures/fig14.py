@@ -24,7 +24,7 @@ import xarray as xr
 from analytic.params import RotorBodyParameters
 from analytic.stability import modes, modes_many
 from comparisons.report.claims import Claim
-from comparisons.report.figures._sweep import Sweep, align, failures
+from comparisons.report.figures._sweep import Sweep, align, failures, together
 
 NAME = "fig14"
 SWEPT = ("interblade_stiffness", "stiffness_flight")
@@ -71,6 +71,7 @@ def _sweeps(base, condition: str, grid: np.ndarray) -> list[Sweep]:
             f"fig14 {condition} {system}",
             labels=("lag regressive",),
             many=partial(_modes_many, base, system, condition) if flight else None,
+            later=True,  # computed with the figure's other sweeps (together)
         )
         for system in SYSTEMS
     ]
@@ -82,7 +83,6 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
     hover = [
         s for c in conditions for s in _sweeps(params, c, np.linspace(0, 2, 11 if quick else 41))
     ]
-    stiffness = align(hover)
     flight = [
         s
         for mu in mus
@@ -92,6 +92,8 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
             np.linspace(0.0, 2.0, 6 if quick else 11),
         )
     ]
+    together([*hover, *flight])
+    stiffness = align(hover)
     stiffness_flight = align(flight)
     shape_h = (len(conditions), len(SYSTEMS), stiffness.size)
     hover_real = np.array([s.real("lag regressive") for s in hover]).reshape(shape_h)

@@ -74,27 +74,35 @@ def _least_stable(p: RotorBodyParameters, start=None) -> float:
     return max(m.real for m in modes(p, "ground", start=start).modes)
 
 
-def _boundary(base, name: str, x: np.ndarray, y: np.ndarray):
-    """Grid of the least stable real part over (omega_h = x, name = y) and the refined
-    boundary points (x, y) where it crosses zero along y. Each point's hover trim starts
-    from its neighbour's along the row (continuation: the same trims to round-off)."""
-    grid = np.empty((len(x), len(y)))
-    neighbours = {}
-    for i, a in enumerate(x):
-        previous = None
-        for j, b in enumerate(y):
-            point = base.replace(interblade_stiffness=float(a), **{name: float(b)})
-            previous = neighbours[i, j] = modes(point, "ground", start=previous)
-            grid[i, j] = max(m.real for m in previous.modes)
+def _row(base, name: str, a: float, y: np.ndarray):
+    """One row of a map: the least stable real part at omega_h = a over ``name`` = y and the
+    refined boundary points (a, y) where it crosses zero along y. Each point's hover trim
+    starts from its neighbour's along the row (continuation: the same trims to round-off),
+    and the root finding from the trim beside the crossing."""
+    row = np.empty(len(y))
+    neighbours = []
+    previous = None
+    for j, b in enumerate(y):
+        point = base.replace(interblade_stiffness=float(a), **{name: float(b)})
+        previous = modes(point, "ground", start=previous)
+        neighbours.append(previous)
+        row[j] = max(m.real for m in previous.modes)
     points = []
-    for i, a in enumerate(x):
-        for j in np.flatnonzero(np.sign(grid[i, :-1]) != np.sign(grid[i, 1:])):
+    for j in np.flatnonzero(np.sign(row[:-1]) != np.sign(row[1:])):
 
-            def f(b, a=a, near=neighbours[i, j]):
-                point = base.replace(interblade_stiffness=float(a), **{name: b})
-                return _least_stable(point, near)
+        def f(b, near=neighbours[j]):
+            point = base.replace(interblade_stiffness=float(a), **{name: b})
+            return _least_stable(point, near)
 
-            points.append((float(a), brentq(f, float(y[j]), float(y[j + 1]), xtol=1e-4)))
+        points.append((float(a), brentq(f, float(y[j]), float(y[j + 1]), xtol=1e-4)))
+    return row, points
+
+
+def _boundary(rows) -> tuple[np.ndarray, np.ndarray]:
+    """A map's grid (omega_h, second parameter) and its refined boundary points, from its
+    rows (:func:`_row`, one per omega_h)."""
+    grid = np.array([row for row, _ in rows])
+    points = [point for _, row_points in rows for point in row_points]
     return grid, np.array(points).reshape(-1, 2)
 
 
@@ -111,15 +119,10 @@ PANELS9 = (
 )
 
 
-def _panel9(base: RotorBodyParameters, x: np.ndarray, lag: np.ndarray):
-    """One Fig. 9 panel: the map, its boundary and the least stable real part at Coleman's
-    coincidences (omega_h = 0, omega_xi0 = 1 - omega_p and 1 - omega_r)."""
-    grid, points = _boundary(base, "lag_frequency", x, lag)
-    coincidence = {
-        body: _least_stable(base.replace(interblade_stiffness=0.0, lag_frequency=1.0 - w))
-        for body, w in (("pitch", base.pitch_frequency), ("roll", base.roll_frequency))
-    }
-    return grid, points, coincidence
+def _coincidence(base: RotorBodyParameters, body_frequency: float) -> float:
+    """The least stable real part at Coleman's coincidence omega_h = 0, omega_xi0 = 1 -
+    ``body_frequency``."""
+    return _least_stable(base.replace(interblade_stiffness=0.0, lag_frequency=1.0 - body_frequency))
 
 
 def _call(function, *arguments):
@@ -147,14 +150,20 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
         params.replace(n_blades=nb, pitch_frequency=wp, roll_frequency=wr, blade_loading=low_thrust)
         for _, nb, wp, wr in panels9
     ]
-    jobs = [
-        (_boundary, params.replace(pitch_frequency=wp), "roll_frequency", x, roll) for wp in pitches
-    ]
-    jobs += [(_panel9, base, x, lag) for base in bases9]
-    results = parallel_map(_call, jobs, "fig8-9 panels")  # one pool for both: cores busy
-    results8, results9 = results[: len(pitches)], results[len(pitches) :]
+    maps = [(params.replace(pitch_frequency=wp), "roll_frequency", roll) for wp in pitches]
+    maps += [(base, "lag_frequency", lag) for base in bases9]
+    # one task per map row (each row its own continuation), then the coincidences: many
+    # tasks of similar size keep every worker busy to the end
+    jobs = [(_row, base, name, float(a), y) for base, name, y in maps for a in x]
+    jobs += [(_coincidence, b, b.pitch_frequency) for b in bases9]
+    jobs += [(_coincidence, b, b.roll_frequency) for b in bases9]
+    results = parallel_map(_call, jobs, "fig8-9 map rows")  # one pool for all: cores busy
+    rows, coincidences = results[: len(maps) * x.size], results[len(maps) * x.size :]
+    boundaries = [_boundary(rows[k * x.size : (k + 1) * x.size]) for k in range(len(maps))]
+    results8, results9 = boundaries[: len(pitches)], boundaries[len(pitches) :]
+    coincidence = np.array(coincidences).reshape(2, len(bases9)).T  # (panel, body)
     boundary8 = _padded([points for _, points in results8])
-    boundary9 = _padded([points for _, points, _ in results9])
+    boundary9 = _padded([points for _, points in results9])
     eight, nine = (
         ("fig8_pitch_frequency", "fig8_boundary_point"),
         ("fig9_panel", "fig9_boundary_point"),
@@ -168,16 +177,13 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
             ),
             "fig9_least_stable_real": (
                 ("fig9_panel", "interblade_stiffness", "lag_frequency"),
-                np.array([grid for grid, _, _ in results9]),
+                np.array([grid for grid, _ in results9]),
             ),
             "fig8_boundary_stiffness": (eight, boundary8[..., 0]),
             "fig8_boundary_roll_frequency": (eight, boundary8[..., 1]),
             "fig9_boundary_stiffness": (nine, boundary9[..., 0]),
             "fig9_boundary_lag_frequency": (nine, boundary9[..., 1]),
-            "fig9_coincidence_real": (
-                ("fig9_panel", "body"),
-                np.array([[c["pitch"], c["roll"]] for _, _, c in results9]),
-            ),
+            "fig9_coincidence_real": (("fig9_panel", "body"), coincidence),
         },
         coords={
             "interblade_stiffness": x,
