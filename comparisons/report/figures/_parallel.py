@@ -43,6 +43,9 @@ def _local_cluster(count: int):
         processes=True,
         host="127.0.0.1",
         dashboard_address=None,
+        # the scheduler's HTTP routes (health, metrics) on a free loopback port: not 8787,
+        # which another cluster (a parallel test, a user's) may hold
+        scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},
         silence_logs=logging.ERROR,
     )
 
@@ -153,6 +156,12 @@ class Progress:
             return f"{bar} (found so far), {rate:.1f}/s"
         left = (self.total - self.done) / rate if rate > 0 else float("inf")
         return f"{bar}, {rate:.1f}/s, {left:.0f} s left"
+
+
+def call(function: Callable, *arguments):
+    """``function(*arguments)``: with :func:`parallel_map`, tasks of different functions,
+    ``parallel_map(call, [(f, *args), (g, *args), ...])``."""
+    return function(*arguments)
 
 
 def parallel_map(function: Callable, arguments: Iterable[Sequence], what: str = "") -> list:

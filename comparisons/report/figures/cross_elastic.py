@@ -31,6 +31,7 @@ from analytic.params import RotorBodyParameters
 from analytic.system import RotorBodySystem
 from analytic.trim import hover_trim
 from comparisons.report.claims import Claim
+from comparisons.report.figures._parallel import call, parallel_map
 
 NAME = "cross-elastic"
 TITLE = "Cross-model, elastic blades: the analytic assumed modes against Exudyn's chains and cables"
@@ -123,25 +124,39 @@ def _element_convergence(segments: int):
     return np.array(ritz), chain
 
 
-def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
+def _ancf(elements: int):
+    """The hingeless blade's first rotating flap and lag frequencies in Exudyn's ANCF
+    cables of ``elements`` elements."""
     from multibody.ancf_blade import rotating_frequencies
 
+    flap, lag = HINGELESS
+    ei_f, ei_l, _, _ = calibration(6, 0.0, flap, lag, UNIFORM)
+    hingeless = RotorBodyParameters(lock_number=0.0, flap_frequency=flap, lag_frequency=lag)
+    return rotating_frequencies(hingeless, ei_f, ei_l, elements)
+
+
+def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
+    cases = [
+        (i, stiffness, aero)
+        for i, (_, stiffness, aero) in enumerate(CASES)
+        if not (quick and aero and stiffness > 0.0)
+    ]
+    segments = 40 if quick else 80
+    elements = (4,) if quick else (4, 8)
+    # every case, the convergence and each cable model is a task on the workers; the mode
+    # cases (the costliest, and the first needs the exact elastic-hinged derivation) first
+    jobs = [(_mode_case, stiffness, aero) for _, stiffness, aero in cases[::-1]]
+    jobs += [(_element_convergence, segments)] + [(_ancf, n) for n in elements]
+    results = parallel_map(call, jobs, "cross-elastic cases")
+    rows = results[: len(cases)][::-1]
+    (ritz, chain_limit), ancf = results[len(cases)], results[len(cases) + 1 :]
     labels, analytic, chain, case_index = [], [], [], []
-    for i, (_, stiffness, aero) in enumerate(CASES):
-        if quick and aero and stiffness > 0.0:
-            continue
-        for label, a, c in _mode_case(stiffness, aero):
+    for (i, _, _), case_rows in zip(cases, rows, strict=True):
+        for label, a, c in case_rows:
             labels.append(label)
             analytic.append(a)
             chain.append(c)
             case_index.append(i)
-    segments = 40 if quick else 80
-    ritz, chain_limit = _element_convergence(segments)
-    flap, lag = HINGELESS
-    ei_f, ei_l, _, _ = calibration(6, 0.0, flap, lag, UNIFORM)
-    hingeless = RotorBodyParameters(lock_number=0.0, flap_frequency=flap, lag_frequency=lag)
-    elements = (4,) if quick else (4, 8)
-    ancf = [rotating_frequencies(hingeless, ei_f, ei_l, n) for n in elements]
     analytic, chain = np.array(analytic), np.array(chain)
     return xr.Dataset(
         {

@@ -32,6 +32,7 @@ from comparisons.compare import (
     multibody_mode_set,
 )
 from comparisons.report.claims import Claim
+from comparisons.report.figures._parallel import call, parallel_map
 
 RIGID_ONLY = True  # the multibody model has the rigid blade only
 NAME = "cross-models"
@@ -123,20 +124,26 @@ def ground_resonance_sweep(
 
 def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
     stiffness = np.linspace(0.0, 2.0, 11 if quick else 41)
-    sweeps = {
-        "vacuo": ground_resonance_sweep(stiffness, params.replace(lock_number=0.0)),
-        "thrust": ground_resonance_sweep(stiffness, params),
-    }
+    stiffnesses = (0.8, 1.2)
+    # the sweeps and the comparisons are independent: one task each on the workers
+    jobs = [
+        (ground_resonance_sweep, stiffness, params),
+        (ground_resonance_sweep, stiffness, params.replace(lock_number=0.0)),
+    ]
+    jobs += [
+        (compare_loads, params.replace(advance_ratio=0.2, interblade_stiffness=w))
+        for w in stiffnesses
+    ]
+    jobs += [(compare_modes, params.replace(lock_number=0.0, interblade_stiffness=0.5))]
+    results = parallel_map(call, jobs, "cross-models cases")
+    sweeps = {"vacuo": results[1], "thrust": results[0]}
     loads = {}
     cases = []
-    for w in (0.8, 1.2):
-        load_cases, analytic, multibody = compare_loads(
-            params.replace(advance_ratio=0.2, interblade_stiffness=w)
-        )
+    for w, (load_cases, analytic, multibody) in zip(stiffnesses, results[2:4], strict=True):
         stride = multibody.azimuth.size // analytic.azimuth.size
         loads[w] = (analytic, multibody, stride)
         cases += load_cases
-    cases += compare_modes(params.replace(lock_number=0.0, interblade_stiffness=0.5))
+    cases += results[4]
     azimuth = next(iter(loads.values()))[0].azimuth
     names = ("flap_root_moment", "lag_root_moment", "interblade_force")
     data = {}

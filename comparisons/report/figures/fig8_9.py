@@ -35,7 +35,7 @@ from scipy.optimize import brentq
 from analytic.params import RotorBodyParameters
 from analytic.stability import modes
 from comparisons.report.claims import Claim
-from comparisons.report.figures._parallel import parallel_map
+from comparisons.report.figures._parallel import call, parallel_map
 
 NAME = "fig8-9"
 GRIDS = ("interblade_stiffness", "roll_frequency", "lag_frequency")
@@ -125,10 +125,6 @@ def _coincidence(base: RotorBodyParameters, body_frequency: float) -> float:
     return _least_stable(base.replace(interblade_stiffness=0.0, lag_frequency=1.0 - body_frequency))
 
 
-def _call(function, *arguments):
-    return function(*arguments)
-
-
 def _padded(points: list[np.ndarray]) -> np.ndarray:
     """The panels' boundary points (n_i, 2) as one (panels, most, 2) array, NaN past each
     panel's last point (the panels have different numbers of points)."""
@@ -157,7 +153,7 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
     jobs = [(_row, base, name, float(a), y) for base, name, y in maps for a in x]
     jobs += [(_coincidence, b, b.pitch_frequency) for b in bases9]
     jobs += [(_coincidence, b, b.roll_frequency) for b in bases9]
-    results = parallel_map(_call, jobs, "fig8-9 map rows")  # one pool for all: cores busy
+    results = parallel_map(call, jobs, "fig8-9 map rows")  # one pool for all: cores busy
     rows, coincidences = results[: len(maps) * x.size], results[len(maps) * x.size :]
     boundaries = [_boundary(rows[k * x.size : (k + 1) * x.size]) for k in range(len(maps))]
     results8, results9 = boundaries[: len(pitches)], boundaries[len(pitches) :]
