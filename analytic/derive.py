@@ -65,6 +65,7 @@ from analytic.kinematics import (
     body_angular_velocity,
     rot_z,
     time_derivative,
+    total_derivative,
     translating_hub_frame,
 )
 
@@ -353,6 +354,7 @@ class _ExactAlgebra:
 
     def __init__(self, component: Component) -> None:
         self.coords, self.clock = component.coords, component.clock
+        self._memo: dict = {}  # the derivatives of subexpressions, shared by every dt
 
     def lift(self, expr: sp.Expr, degree: int = 3) -> sp.Expr:
         return expr
@@ -364,7 +366,7 @@ class _ExactAlgebra:
         return sp.diff(a, symbol)
 
     def dt(self, a: sp.Expr) -> sp.Expr:
-        return time_derivative(a, self.coords, self.clock)
+        return total_derivative(a, self.coords, self.clock, self._memo)
 
     def to_expr(self, a: sp.Expr, degree: int | None = None) -> sp.Expr:
         return a

@@ -70,6 +70,57 @@ def time_derivative(expr: sp.Expr, coords: Sequence[Coordinate], clock: Clock) -
     return result
 
 
+def total_derivative(
+    expr: sp.Expr, coords: Sequence[Coordinate], clock: Clock, memo: dict | None = None
+) -> sp.Expr:
+    """d/dtau of ``expr`` in one pass over its tree: the same derivative as
+    :func:`time_derivative`, by the chain rule at each node (sums, products, powers, sine and
+    cosine; any other function by its partial derivatives), each distinct subexpression
+    differentiated once (``memo``, which may be shared between calls on related
+    expressions). :func:`time_derivative` differentiates the whole tree once per symbol and
+    is the reference it is tested against (tests/test_kinematics.py)."""
+    rates: dict[sp.Symbol, sp.Expr] = {clock.psi: clock.rate}
+    for c in coords:
+        rates[c.q], rates[c.qd] = c.qd, c.qdd
+    memo = {} if memo is None else memo
+    zero = sp.Integer(0)
+
+    def d(e: sp.Expr) -> sp.Expr:
+        known = memo.get(e)
+        if known is not None:
+            return known
+        if e.is_Symbol:
+            out = rates.get(e, zero)
+        elif e.is_Number or not e.args:
+            out = zero
+        elif e.is_Add:
+            out = sp.Add(*[d(a) for a in e.args])
+        elif e.is_Mul:
+            args = e.args
+            terms = []
+            for i, a in enumerate(args):
+                da = d(a)
+                if da != 0:
+                    terms.append(sp.Mul(*args[:i], da, *args[i + 1 :]))
+            out = sp.Add(*terms)
+        elif e.is_Pow:
+            base, exponent = e.args
+            db, de = d(base), d(exponent)
+            out = exponent * base ** (exponent - 1) * db if db != 0 else zero
+            if de != 0:
+                out += e * sp.log(base) * de
+        elif isinstance(e, sp.sin):
+            out = sp.cos(e.args[0]) * d(e.args[0])
+        elif isinstance(e, sp.cos):
+            out = -sp.sin(e.args[0]) * d(e.args[0])
+        else:
+            out = time_derivative(e, coords, clock)
+        memo[e] = out
+        return out
+
+    return d(expr)
+
+
 def matrix_time_derivative(m: sp.Matrix, coords: Sequence[Coordinate], clock: Clock) -> sp.Matrix:
     """Element-wise ``time_derivative`` of a matrix."""
     return m.applyfunc(lambda e: time_derivative(e, coords, clock))

@@ -65,3 +65,29 @@ def test_element_vector_matches_the_paper_to_second_order(spacing):
         differences.append(np.linalg.norm(ours - paper))
     assert differences[0] > 1e-9  # third-order terms exist
     assert differences[0] / differences[1] == pytest.approx(8.0, rel=0.1)
+
+
+@pytest.mark.parametrize("model", ["rigid", "elastic-hinged-2"])
+def test_total_derivative_equals_the_derivative_by_every_symbol(model):
+    """The one-pass derivative of the exact derivation (kinematics.total_derivative) against
+    the chain rule by each symbol (kinematics.time_derivative, SymPy's diff): the blade's
+    point positions differentiated twice, and a function outside the chain rule's table."""
+    from analytic.kinematics import time_derivative, total_derivative
+
+    component = derive.blade_component(get_blade_model(model))
+    coords, clock = component.coords, component.clock
+    rng = np.random.default_rng(20261217)
+    exprs = [x for v in component.vectors for x in v]
+    if model == "rigid":
+        exprs.append(sp.atan(exprs[0]) * sp.sqrt(1 + exprs[1] ** 2))  # the fallback, a power
+    else:  # SymPy's route takes seconds for each of the elastic blade's
+        exprs = exprs[:1]
+    memo: dict = {}
+    for expr in exprs:
+        one = total_derivative(total_derivative(expr, coords, clock, memo), coords, clock, memo)
+        ref = time_derivative(time_derivative(expr, coords, clock), coords, clock)
+        symbols = sorted((one - ref).free_symbols | ref.free_symbols, key=str)
+        f = sp.lambdify(symbols, [one, ref], "numpy")
+        for _ in range(3):
+            a, b = f(*rng.uniform(0.2, 0.9, len(symbols)))
+            assert a == pytest.approx(b, rel=1e-12, abs=1e-12)
