@@ -111,6 +111,7 @@ def _hover_result(system: AeroelasticSystem, problem, solution, target: float) -
 _HOVER_TOLERANCE = 1e-9  # the residual norm below which the hover equilibrium is accepted
 _HOVER_ITERATIONS = 40
 _ROUND_OFF = 1e-13  # a hover residual norm at which Newton stops: no step can improve it
+_NEAR = 1e-6  # a residual norm from which Newton's next iterate is expected at round-off
 _RANK_TOLERANCE = 1e-9  # relative singular value below which a Newton direction is dropped
 
 
@@ -132,12 +133,18 @@ def _hover_newton(problem: _HoverProblem, tol: float, z) -> tuple[np.ndarray, fl
     """Newton's method on the hover equilibrium: the residual at the iterate and at its
     forward differences (step 1e-7) in one batched evaluation, the step halved while the
     residual grows; the step is the least-squares one (a rank-deficient Jacobian leaves the
-    undetermined directions alone). Returns the unknowns and the final residual norm (the
+    undetermined directions alone). After a residual below 1e-6 the next iterate's residual
+    is evaluated alone first (quadratic convergence puts it at round-off, where the
+    differences would not be used). Returns the unknowns and the final residual norm (the
     caller decides whether it is converged); stops at a residual of round-off (1e-13),
     after a step below ``tol`` (relative), when the residual stops decreasing below the
     acceptance tolerance, or after 40 iterations; from the unknowns z."""
     delta, best, step = 1e-7, math.inf, np.zeros_like(z)
     for _ in range(_HOVER_ITERATIONS):
+        if best <= _NEAR:  # a Newton step from there lands at round-off: the residual alone
+            norm = float(np.linalg.norm(problem.residual(z)))
+            if norm <= _ROUND_OFF:
+                return z, norm
         values = problem.residual(np.vstack([z, z + delta * np.eye(z.size)]))
         g = values[0]
         norm = float(np.linalg.norm(g))
