@@ -47,3 +47,35 @@ def test_hammond_section_data_plot_and_claim():
     assert len(fig.axes) == 2
     (claim,) = hammond1974.claims(ds)
     assert claim.verdict == "reproduced"
+
+
+def test_fig14_gaps_leave_out_inflow_and_overdamped_points():
+    """Fig. 14's claims read the lag regressive branches where both are that mode: a point
+    where either branch is overdamped (frequency 0, a real root among the body's) or an
+    inflow mode is left out, whatever its labels (a round-off-level tie-break there)."""
+    import xarray as xr
+
+    from comparisons.report.figures.fig14 import _gaps
+
+    w = np.array([0.2, 1.0, 1.2, 1.4])
+    real = np.zeros((1, 2, 4))
+    real[0, 0] = [0.01, 0.02, 0.50, 0.90]  # interconnected; the equivalent stays 0
+    content = np.full((1, 2, 4), "lag regressive", dtype=object)
+    content[0, 1, 3] = "inflow longitudinal"
+    frequency = np.full((1, 2, 4), 0.3)
+    frequency[0, 1, 2] = 0.0  # the equivalent branch overdamped at omega_h 1.2
+    dims = ("advance_ratio", "system", "stiffness_flight")
+    ds = xr.Dataset(
+        {
+            "flight_real": (dims, real),
+            "flight_content": (dims, content),
+            "flight_frequency": (dims, frequency),
+        },
+        coords={
+            "advance_ratio": [0.2],
+            "system": ["interconnected", "equivalent"],
+            "stiffness_flight": w,
+            "condition": [],
+        },
+    )
+    assert _gaps(ds)["mu 0.2"] == (0.01, 0.02)  # not 0.5 (overdamped) nor 0.9 (inflow)

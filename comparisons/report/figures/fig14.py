@@ -34,6 +34,11 @@ SYSTEMS = ("interconnected", "equivalent")
 DESCRIPTIONS = {
     "hover_real": ("lag regressive Re s about the hover trim (> 0 unstable)", "per rev"),
     "flight_real": ("lag regressive Re s about the propulsive trim, free body", "per rev"),
+    "hover_frequency": ("lag regressive fixed-frame frequency about the hover trim", "per rev"),
+    "flight_frequency": (
+        "lag regressive fixed-frame frequency about the propulsive trim (0: overdamped)",
+        "per rev",
+    ),
     "stiffness_flight": ("interblade stiffness omega_h of the forward-flight sweeps", "per rev"),
     "hover_content": ("the content's label of the tracked lag regressive branch", "none"),
     "flight_content": ("the content's label of the tracked lag regressive branch", "none"),
@@ -98,15 +103,22 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
     shape_h = (len(conditions), len(SYSTEMS), stiffness.size)
     hover_real = np.array([s.real("lag regressive") for s in hover]).reshape(shape_h)
     hover_content = np.array([s.content("lag regressive") for s in hover]).reshape(shape_h)
+    hover_frequency = np.array([s.frequency("lag regressive") for s in hover]).reshape(shape_h)
     shape = (mus.size, len(SYSTEMS), stiffness_flight.size)
     flight_real = np.array([s.real("lag regressive") for s in flight]).reshape(shape)
     flight_content = np.array([s.content("lag regressive") for s in flight]).reshape(shape)
+    flight_frequency = np.array([s.frequency("lag regressive") for s in flight]).reshape(shape)
     return xr.Dataset(
         {
             "hover_real": (("condition", "system", "interblade_stiffness"), hover_real),
             "flight_real": (("advance_ratio", "system", "stiffness_flight"), flight_real),
             "hover_content": (("condition", "system", "interblade_stiffness"), hover_content),
             "flight_content": (("advance_ratio", "system", "stiffness_flight"), flight_content),
+            "hover_frequency": (("condition", "system", "interblade_stiffness"), hover_frequency),
+            "flight_frequency": (
+                ("advance_ratio", "system", "stiffness_flight"),
+                flight_frequency,
+            ),
         },
         coords={
             "condition": list(conditions),
@@ -179,26 +191,21 @@ def _gaps(ds: xr.Dataset):
     """Largest |Re s difference| for omega_h <= 0.4 and >= 1, per curve pair (hover
     conditions, then each advance ratio), over the points where neither tracked branch has
     veered into an inflow mode's character (coupling with the body is the lag regressive
-    mode's own physics: ground and air resonance)."""
+    mode's own physics: ground and air resonance) nor is overdamped (a real root among the
+    free body's and the inflow's real roots, where which one is the lag regressive mode and
+    what its content is are the labeller's tie-break: round-off decides them)."""
     out = {}
-    pairs = [
-        (str(c), ds.hover_real.sel(condition=c), ds.hover_content.sel(condition=c))
-        for c in ds.condition.values
-    ]
-    pairs += [
-        (
-            f"mu {mu:g}",
-            ds.flight_real.sel(advance_ratio=mu),
-            ds.flight_content.sel(advance_ratio=mu),
-        )
-        for mu in ds.advance_ratio.values
-    ]
-    for name, real, content in pairs:
+    pick = [(str(c), "hover", {"condition": c}) for c in ds.condition.values]
+    pick += [(f"mu {mu:g}", "flight", {"advance_ratio": mu}) for mu in ds.advance_ratio.values]
+    for name, kind, where in pick:
+        real = ds[f"{kind}_real"].sel(where)
+        content = ds[f"{kind}_content"].sel(where).values.astype(str)
+        frequency = ds[f"{kind}_frequency"].sel(where).values
         w = real[real.dims[-1]].values
         gap = np.abs(
             real.sel(system="interconnected").values - real.sel(system="equivalent").values
         )
-        both = ~np.char.startswith(content.values.astype(str), "inflow").any(axis=0)
+        both = ~(np.char.startswith(content, "inflow") | (frequency == 0.0)).any(axis=0)
         out[name] = (_largest(gap[both & (w <= 0.4)]), _largest(gap[both & (w >= 1.0)]))
     return out
 
@@ -230,7 +237,8 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             if valid_low_only
             else "the difference does not grow clearly with omega_h here (see the values)",
             source="hover_real: interconnected minus equivalent, each condition, over "
-            "interblade_stiffness <= 0.4 and >= 1 where no hover_content is an inflow mode",
+            "interblade_stiffness <= 0.4 and >= 1 where no hover_content is an inflow mode "
+            "and no hover_frequency is 0 (overdamped)",
         ),
         Claim(
             "In forward flight the equivalent system's damping departs from the interconnected "
@@ -244,7 +252,8 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             ""
             if flight_verdict == "reproduced"
             else (
-                "no point with omega_h >= 1 where neither branch is an inflow mode (nan)"
+                "no point with omega_h >= 1 where neither branch is an inflow mode or "
+                "overdamped (nan)"
                 if any(math.isnan(high) for high in speeds)
                 else "the quick run computes mu = 0.2 only; the full report compares 0.2 and 0.4"
                 if len(speeds) == 1 and worse_in_flight
@@ -252,6 +261,7 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             ),
             source="flight_real and hover_real (condition air): interconnected minus "
             "equivalent, over stiffness_flight (interblade_stiffness) >= 1 and <= 0.4 where "
-            "no flight_content (hover_content) is an inflow mode",
+            "no flight_content (hover_content) is an inflow mode and no flight_frequency "
+            "(hover_frequency) is 0 (overdamped)",
         ),
     ]
