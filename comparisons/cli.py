@@ -66,7 +66,33 @@ def _parser() -> argparse.ArgumentParser:
     _loads_parser(commands)
     _compare_parser(commands)
     _report_parser(commands)
+    _study_parser(commands)
     return parser
+
+
+def _study_parser(commands) -> None:
+    study = commands.add_parser(
+        "study",
+        help="a design study: one analysis over a grid or a sampled design, on Dask, into a "
+        "resumable Zarr store",
+        description="Compute a study file's points (docs/studies.md) in chunks on a Dask "
+        "cluster (a LocalCluster of --workers processes on 127.0.0.1, or the scheduler at "
+        "--scheduler), each finished chunk written into the Zarr store. The same command "
+        "again computes only the points not yet computed; a store made by another study "
+        "file is refused unless --restart.",
+    )
+    study.add_argument("spec", metavar="SPEC.toml", help="the study file")
+    study.add_argument("--store", required=True, metavar="RESULT.zarr", help="the Zarr store")
+    study.add_argument("--scheduler", metavar="ADDRESS", help="an existing Dask scheduler")
+    study.add_argument(
+        "--workers", type=int, metavar="N", help="local worker processes (default: the cores)"
+    )
+    study.add_argument(
+        "--chunk", type=int, default=64, metavar="K", help="points per task (default 64)"
+    )
+    study.add_argument(
+        "--restart", action="store_true", help="start the store again (another study file)"
+    )
 
 
 def _add_parameters(command: argparse.ArgumentParser) -> None:
@@ -247,6 +273,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     if args.command == "report":
         return _report(args)
+    if args.command == "study":
+        return _study(args)
     try:
         params = _consistent(args, _parameters(args))
         if args.command == "loads" and args.plot:
@@ -321,6 +349,29 @@ def _print(args: argparse.Namespace, result) -> None:
         print(_periodic_trim_table(result))
     else:
         print(_trim_table(result))
+
+
+def _study(args: argparse.Namespace) -> int:
+    """``rotorbody study``: exit status 0 (failed points are recorded, not fatal), 2 with one
+    line for a bad study file or store (the store untouched)."""
+    from comparisons import study
+
+    summary: list = []
+    try:
+        study.run(
+            args.spec,
+            args.store,
+            scheduler=args.scheduler,
+            workers=args.workers,
+            chunk=args.chunk,
+            restart=args.restart,
+            summary=summary,
+        )
+    except (study.StudyError, OSError) as error:
+        print(f"rotorbody: error: {error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    print(summary[0].line(), file=sys.stderr)
+    return 0
 
 
 def _report(args: argparse.Namespace) -> int:

@@ -82,3 +82,14 @@ def test_batched_exponential_trims_equal_the_one_point_trims():
     alone = propulsive_trim(points[1], shooting="single")
     np.testing.assert_allclose(_angles(batch[1]), _angles(alone), rtol=0, atol=1e-10)
     np.testing.assert_allclose(batch[1].q, alone.q, rtol=0, atol=1e-10)
+
+
+def test_the_rigid_blade_exponential_trim_equals_a_fine_step_trim_to_1e_6_rad():
+    # Without reverse flow the rigid blade's 24-step exponential trim is within 5.4e-8 rad of
+    # RK4 at 192 steps (measured); the default RK4 at 24 steps is 1.4e-6 away (and 4.3e-7 at
+    # 32), so a caller who needs 1e-6 asks for integrator="exponential".
+    rigid = SMOOTH.replace(blade_model="rigid")
+    fine = propulsive_trim(rigid, steps=192, integrator="rk4")
+    fast = propulsive_trim(rigid, integrator="exponential")
+    assert fast.settings.steps_per_rev == 24
+    assert np.abs(_angles(fast) - _angles(fine)).max() < 1e-6

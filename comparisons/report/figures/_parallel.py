@@ -15,39 +15,12 @@ from __future__ import annotations
 
 import contextlib
 import contextvars
-import logging
-import os
-import sys
-import time
 from collections.abc import Callable, Generator, Iterable, Iterator, Sequence
 from typing import Any
 
+from comparisons.engine import Progress, local_cluster, workers
 
-def workers() -> int:
-    """The number of worker processes: ``ROTORBODY_WORKERS`` if set (a positive integer),
-    else the cores this process may use."""
-    value = os.environ.get("ROTORBODY_WORKERS")
-    if value is None:
-        return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
-    if not value.isdigit() or int(value) < 1:
-        raise ValueError(f"ROTORBODY_WORKERS={value!r}: valid is a positive integer")
-    return int(value)
-
-
-def _local_cluster(count: int):
-    from distributed import LocalCluster
-
-    return LocalCluster(
-        n_workers=count,
-        threads_per_worker=1,  # the work is NumPy in Python loops: processes, not threads
-        processes=True,
-        host="127.0.0.1",
-        dashboard_address=None,
-        # the scheduler's HTTP routes (health, metrics) on a free loopback port: not 8787,
-        # which another cluster (a parallel test, a user's) may hold
-        scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},
-        silence_logs=logging.ERROR,
-    )
+__all__ = ["Progress", "call", "dask_session", "parallel_map", "run_rounds", "workers"]
 
 
 class _Session:
@@ -61,7 +34,7 @@ class _Session:
         if self._client is None:
             from distributed import Client
 
-            self._cluster = _local_cluster(count)
+            self._cluster = local_cluster(count)
             self._client = Client(self._cluster, set_as_default=False)
         return self._client
 
@@ -99,65 +72,6 @@ def _default_client():
         return None
 
 
-class Progress:
-    """Points done of a total on stderr: a bar redrawn in place on a terminal (at most four
-    times a second), otherwise a line at every further tenth, with the rate and the time left.
-
-    ``open_ended``: the total grows as work is found (:func:`run_rounds`); the line gives the
-    points done of those known so far and the rate, no time left (a terminal's bar is
-    redrawn, otherwise a line at every 50 points), and :meth:`finish` ends it.
-    """
-
-    def __init__(self, total: int, what: str, stream=None, open_ended: bool = False) -> None:
-        self.total, self.what, self.done = total, what, 0
-        self.open_ended = open_ended
-        self.stream = stream or sys.stderr
-        self.start = self.shown = time.monotonic()
-        self.tty = bool(getattr(self.stream, "isatty", lambda: False)())
-        self.tenth = 0
-
-    def step(self) -> None:
-        self.done += 1
-        now = time.monotonic()
-        if self.open_ended:
-            if self.tty and now - self.shown > 0.25:
-                self.stream.write("\r" + self.line(now))
-            elif not self.tty and self.done % 50 == 0:
-                self.stream.write(self.line(now) + "\n")
-            else:
-                return
-            self.shown = now
-            self.stream.flush()
-            return
-        tenth = 10 * self.done // self.total
-        if self.tty and (now - self.shown > 0.25 or self.done == self.total):
-            self.stream.write("\r" + self.line(now))
-            if self.done == self.total:
-                self.stream.write("\n")
-        elif not self.tty and tenth > self.tenth:
-            self.stream.write(self.line(now) + "\n")
-        else:
-            return
-        self.tenth, self.shown = tenth, now
-        self.stream.flush()
-
-    def finish(self) -> None:
-        """The last line of an open-ended count (none when nothing was done)."""
-        if self.done:
-            self.stream.write(("\r" if self.tty else "") + self.line(time.monotonic()) + "\n")
-            self.stream.flush()
-
-    def line(self, now: float) -> str:
-        elapsed = max(now - self.start, 1e-9)
-        rate = self.done / elapsed
-        filled = 24 * self.done // max(self.total, 1)
-        bar = f"  {self.what} [{'#' * filled}{'.' * (24 - filled)}] {self.done}/{self.total} points"
-        if self.open_ended:
-            return f"{bar} (found so far), {rate:.1f}/s"
-        left = (self.total - self.done) / rate if rate > 0 else float("inf")
-        return f"{bar}, {rate:.1f}/s, {left:.0f} s left"
-
-
 def call(function: Callable, *arguments):
     """``function(*arguments)``: with :func:`parallel_map`, tasks of different functions,
     ``parallel_map(call, [(f, *args), (g, *args), ...])``."""
@@ -185,7 +99,7 @@ def parallel_map(function: Callable, arguments: Iterable[Sequence], what: str = 
     with contextlib.ExitStack() as stack:
         from distributed import Client
 
-        cluster = stack.enter_context(_local_cluster(count))
+        cluster = stack.enter_context(local_cluster(count))
         client = stack.enter_context(Client(cluster, set_as_default=False))
         return _gather(client, function, arguments, progress)
 
@@ -213,7 +127,7 @@ def run_rounds(works: Sequence[Rounds], what: str = "") -> None:
             if client is None:
                 from distributed import Client
 
-                cluster = stack.enter_context(_local_cluster(workers()))
+                cluster = stack.enter_context(local_cluster(workers()))
                 client = stack.enter_context(Client(cluster, set_as_default=False))
             _rounds_on(client, works, progress)
     progress.finish()

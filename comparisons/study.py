@@ -1,0 +1,636 @@
+"""Design studies: one analysis over a grid or a sampled design of parameter points, computed
+on a Dask cluster in chunks, each finished chunk written into a resumable Zarr store
+(docs/studies.md).
+
+A study file (TOML, or the same as a dict) names the analysis, the base point and the design,
+with the parameter names of ``--set`` (``blade[k].NAME`` too)::
+
+    [study]
+    analysis = "modes"              # modes (trim and loads: not yet)
+    condition = "ground"
+    method = "auto"
+    outputs = ["max_real", "real", "frequency", "damping_ratio"]
+    [parameters]                    # the base point
+    lag_damping = 0.01
+    [axes]                          # a grid: each axis a list or {start, stop, num, log}
+    interblade_stiffness = {start = 0.0, stop = 1.5, num = 61}
+    rotor_speed = [0.8, 0.9, 1.0, 1.1]
+    # or, instead of [axes]:
+    # [sample]
+    # kind = "sobol"                # sobol | lhs | random (scipy.stats.qmc), seed = ...
+    # n = 4096
+    # bounds = {pitch_frequency = [0.5, 0.9], roll_frequency = [0.6, 1.0]}
+
+The store is an xarray Dataset: dims the axes (or ``sample``) and ``mode`` (the labels of the
+base point's modes); the outputs (``max_real`` per point, the others per mode label, NaN where
+a point has no mode of that label); per point ``status`` (0 computed, 1 failed, -1 not yet
+computed), ``message`` (why a point failed) and ``run`` (the invocation that computed it: 1
+the first, 2 the first resume, ...). Attributes: the study file's text, its canonical form
+(what a resumed store is checked against), the package version, git commit, model version,
+units and descriptions.
+
+A chunk's outputs are written before its status, each write atomic per Zarr chunk, so a run
+killed at any moment leaves every point either computed (status 0 or 1, with its outputs) or
+not yet computed (-1): the same command again computes the -1 points only.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import itertools
+import json
+import shutil
+import sys
+import time
+import tomllib
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from analytic.errors import ConvergenceError, ParameterError
+from analytic.params import RotorBodyParameters
+from analytic.stability import METHODS
+from analytic.system import CONDITIONS
+from comparisons.engine import Progress, local_cluster
+
+ANALYSES: tuple[str, ...] = ("modes",)
+"""The analyses a study runs (``trim`` and ``loads`` are not implemented yet)."""
+POINT_OUTPUTS: dict[str, tuple[str, str]] = {
+    "max_real": ("largest Re s of any mode (> 0 unstable)", "per rev"),
+}
+MODE_OUTPUTS: dict[str, tuple[str, str]] = {
+    "real": ("Re s of the mode (> 0 unstable)", "per rev"),
+    "frequency": ("fixed-frame frequency |Im s| of the mode", "per rev"),
+    "damping_ratio": ("damping ratio -Re s / |s| of the mode", "1"),
+}
+SAMPLERS: tuple[str, ...] = ("sobol", "lhs", "random")
+TODO, COMPUTED, FAILED = -1, 0, 1
+CHUNK = 64
+"""Points per task (and per Zarr chunk) by default."""
+
+
+class StudyError(ValueError):
+    """A study file or store that cannot be used: one line naming what and the valid choice."""
+
+
+@dataclass(frozen=True)
+class Study:
+    """A parsed, checked study file (:func:`load`)."""
+
+    text: str
+    """The study file's text (TOML), or the JSON of a dict."""
+    key: str
+    """The canonical JSON of the study: a store is resumed only by the same study."""
+    analysis: str
+    condition: str
+    method: str
+    outputs: tuple[str, ...]
+    parameters: dict[str, Any]
+    axes: dict[str, np.ndarray] = field(default_factory=dict)
+    sample: dict[str, Any] | None = None
+
+    @property
+    def base(self) -> RotorBodyParameters:
+        """The base point (Table 1 with the study's ``[parameters]``)."""
+        return RotorBodyParameters.from_mapping(self.parameters)
+
+    @property
+    def dims(self) -> tuple[str, ...]:
+        return tuple(self.axes) if self.sample is None else ("sample",)
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        if self.sample is None:
+            return tuple(v.size for v in self.axes.values())
+        return (int(self.sample["n"]),)
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """The parameters the design varies."""
+        return tuple(self.axes) if self.sample is None else tuple(self.sample["bounds"])
+
+    def design(self) -> np.ndarray:
+        """The sampled design (n, len(names)) in the bounds (a grid has none)."""
+        from scipy.stats import qmc
+
+        s = self.sample
+        assert s is not None
+        d, n, seed = len(s["bounds"]), int(s["n"]), s.get("seed")
+        if s["kind"] == "sobol":
+            unit = qmc.Sobol(d, scramble=True, seed=seed).random(n)
+        elif s["kind"] == "lhs":
+            unit = qmc.LatinHypercube(d, seed=seed).random(n)
+        else:
+            unit = np.random.default_rng(seed).random((n, d))
+        low, high = np.array(list(s["bounds"].values()), dtype=float).T
+        return low + unit * (high - low)
+
+    def values_at(self, index: tuple[int, ...], design: np.ndarray | None = None) -> dict:
+        """The varied parameters' values at a point of the design (its index along dims)."""
+        if self.sample is None:
+            return {n: float(v[i]) for (n, v), i in zip(self.axes.items(), index, strict=True)}
+        row = (self.design() if design is None else design)[index[0]]
+        return {n: float(x) for n, x in zip(self.names, row, strict=True)}
+
+
+# ---------------------------------------------------------------------------- the study file
+def load(spec: str | Path | Mapping[str, Any]) -> Study:
+    """A study from a TOML file's path or a dict of the same sections, checked: any problem
+    raises :class:`StudyError` with one line naming it and the valid choices."""
+    if isinstance(spec, (str, Path)):
+        path = Path(spec)
+        try:
+            text = path.read_text()
+        except OSError as error:
+            raise StudyError(f"study file {str(path)!r}: {error.strerror or error}") from None
+        try:
+            data = tomllib.loads(text)
+        except tomllib.TOMLDecodeError as error:
+            raise StudyError(f"study file {str(path)!r} is not valid TOML: {error}") from None
+    else:
+        data = dict(spec)
+        text = json.dumps(data, sort_keys=True, default=_plain)
+    return _checked(data, text)
+
+
+def _plain(value):
+    return value.tolist() if isinstance(value, np.ndarray) else str(value)
+
+
+def _checked(data: dict, text: str) -> Study:
+    unknown = set(data) - {"study", "parameters", "axes", "sample"}
+    if unknown:
+        raise StudyError(
+            f"study section [{sorted(unknown)[0]}] is unknown: valid are [study], "
+            "[parameters], [axes] or [sample]"
+        )
+    head = dict(data.get("study", {}))
+    extra = set(head) - {"analysis", "condition", "method", "outputs"}
+    if extra:
+        raise StudyError(
+            f"[study] key {sorted(extra)[0]!r} is unknown: valid are analysis, condition, "
+            "method, outputs"
+        )
+    analysis = _choice("analysis", head.get("analysis", "modes"), ANALYSES)
+    condition = _choice("condition", head.get("condition", "ground"), CONDITIONS)
+    method = _choice("method", head.get("method", "auto"), METHODS)
+    valid = (*POINT_OUTPUTS, *MODE_OUTPUTS)
+    outputs = head.get("outputs", ["max_real"])
+    if isinstance(outputs, str) or not outputs:
+        raise StudyError(f"[study] outputs={outputs!r}: valid is a list of {', '.join(valid)}")
+    for name in outputs:
+        _choice("output", name, valid)
+    parameters = dict(data.get("parameters", {}))
+    try:
+        base = RotorBodyParameters.from_mapping(parameters)
+    except (ParameterError, ValueError) as error:
+        raise StudyError(f"[parameters]: {error}") from None
+    if ("axes" in data) == ("sample" in data):
+        raise StudyError(
+            "a study needs one design: [axes] (a grid) or [sample] (n points in bounds), "
+            f"not {'both' if 'axes' in data else 'neither'}"
+        )
+    axes: dict[str, np.ndarray] = {}
+    sample = None
+    if "axes" in data:
+        if not data["axes"]:
+            raise StudyError("[axes] is empty: give at least one axis, NAME = [values]")
+        for name, spec in data["axes"].items():
+            axes[name] = _axis(name, spec)
+            _check_values(base, name, axes[name])
+    else:
+        sample = _sample(dict(data["sample"]), base)
+    key = json.dumps(
+        {
+            "analysis": analysis,
+            "condition": condition,
+            "method": method,
+            "outputs": list(outputs),
+            "parameters": parameters,
+            "axes": {n: v.tolist() for n, v in axes.items()},
+            "sample": sample,
+        },
+        sort_keys=True,
+    )
+    return Study(text, key, analysis, condition, method, tuple(outputs), parameters, axes, sample)
+
+
+def _choice(what: str, value, valid) -> str:
+    if value not in valid:
+        raise StudyError(f"[study] {what}={value!r} is unknown: valid are {', '.join(valid)}")
+    return value
+
+
+def _axis(name: str, spec) -> np.ndarray:
+    """An axis's values: a list, or {start, stop, num} (``log = true``: geometric)."""
+    if isinstance(spec, Mapping):
+        extra = set(spec) - {"start", "stop", "num", "log"}
+        missing = {"start", "stop", "num"} - set(spec)
+        if extra or missing:
+            raise StudyError(
+                f"axis {name} = {dict(spec)!r}: valid keys are start, stop, num and log "
+                f"({'unknown ' + sorted(extra)[0] if extra else 'missing ' + sorted(missing)[0]})"
+            )
+        num = spec["num"]
+        if not isinstance(num, int) or num < 1:
+            raise StudyError(f"axis {name} num={num!r}: valid is an integer >= 1")
+        start, stop = float(spec["start"]), float(spec["stop"])
+        if spec.get("log", False):
+            if start <= 0.0 or stop <= 0.0:
+                raise StudyError(f"axis {name}: log = true needs start and stop > 0")
+            return np.geomspace(start, stop, num)
+        return np.linspace(start, stop, num)
+    values = np.asarray(spec, dtype=float) if isinstance(spec, list) else None
+    if values is None or values.ndim != 1:
+        raise StudyError(
+            f"axis {name} = {spec!r}: valid is a list of numbers or {{start, stop, num}}"
+        )
+    if values.size == 0:
+        raise StudyError(f"axis {name} is empty: give at least one value")
+    if np.unique(values).size != values.size:
+        raise StudyError(f"axis {name} repeats a value: valid are distinct values")
+    return values
+
+
+def _check_values(base: RotorBodyParameters, name: str, values) -> None:
+    """Each value is a valid parameter (checked at the extremes of the axis or bounds)."""
+    for value in (float(np.min(values)), float(np.max(values))):
+        try:
+            RotorBodyParameters.from_mapping({name: value}, base)
+        except (ParameterError, ValueError) as error:
+            raise StudyError(f"axis or bound {name}: {error}") from None
+
+
+def _sample(sample: dict, base: RotorBodyParameters) -> dict:
+    extra = set(sample) - {"kind", "n", "seed", "bounds"}
+    if extra:
+        raise StudyError(
+            f"[sample] key {sorted(extra)[0]!r} is unknown: valid are kind, n, seed, bounds"
+        )
+    kind = sample.get("kind", "sobol")
+    if kind not in SAMPLERS:
+        raise StudyError(f"[sample] kind={kind!r} is unknown: valid are {', '.join(SAMPLERS)}")
+    n = sample.get("n")
+    if not isinstance(n, int) or n < 1:
+        raise StudyError(f"[sample] n={n!r}: valid is an integer >= 1")
+    seed = sample.get("seed")
+    if seed is not None and (not isinstance(seed, int) or seed < 0):
+        raise StudyError(f"[sample] seed={seed!r}: valid is an integer >= 0")
+    bounds = sample.get("bounds") or {}
+    if not bounds:
+        raise StudyError("[sample] bounds is empty: give NAME = [low, high] for each parameter")
+    out = {}
+    for name, pair in bounds.items():
+        if not isinstance(pair, list) or len(pair) != 2 or not float(pair[0]) < float(pair[1]):
+            raise StudyError(f"[sample] bounds {name} = {pair!r}: valid is [low, high], low < high")
+        out[name] = [float(pair[0]), float(pair[1])]
+        _check_values(base, name, out[name])
+    return {"kind": kind, "n": n, "seed": seed, "bounds": out}
+
+
+# ---------------------------------------------------------------------------- the evaluation
+@dataclass(frozen=True)
+class Block:
+    """One task: a rectangle of the design (``region``, slices along dims)."""
+
+    region: tuple[slice, ...]
+
+    def indices(self) -> list[tuple[int, ...]]:
+        return list(itertools.product(*(range(s.start, s.stop) for s in self.region)))
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        return tuple(s.stop - s.start for s in self.region)
+
+
+def blocks(shape: tuple[int, ...], chunk: int) -> tuple[tuple[int, ...], list[Block]]:
+    """The design cut into rectangles of about ``chunk`` points (full extent along the last
+    axes first): the chunk shape and the blocks, in order."""
+    sizes, left = [], max(chunk, 1)
+    for n in reversed(shape):
+        take = max(1, min(n, left))
+        sizes.append(take)
+        left = max(1, left // take)
+    sizes = tuple(reversed(sizes))
+    starts = [range(0, n, c) for n, c in zip(shape, sizes, strict=True)]
+    out = [
+        Block(tuple(slice(s, min(s + c, n)) for s, c, n in zip(corner, sizes, shape, strict=True)))
+        for corner in itertools.product(*starts)
+    ]
+    return sizes, out
+
+
+def evaluate(study: Study, points: list[dict], labels: tuple[str, ...]) -> dict[str, np.ndarray]:
+    """The outputs at ``points`` (the varied parameters' values), on a worker: a point whose
+    analysis fails gets status 1 and the error's message, never stops the others."""
+    from analytic.stability import modes
+
+    count, width = len(points), len(labels)
+    out: dict[str, np.ndarray] = {
+        name: np.full((count, width) if name in MODE_OUTPUTS else count, np.nan)
+        for name in study.outputs
+    }
+    status = np.full(count, COMPUTED, dtype=np.int8)
+    message = np.full(count, "", dtype=object)
+    base = study.base
+    for k, values in enumerate(points):
+        try:
+            params = RotorBodyParameters.from_mapping(values, base)
+            result = modes(params, study.condition, method=study.method)
+        except (ParameterError, ValueError, ConvergenceError, ArithmeticError) as error:
+            status[k], message[k] = FAILED, f"{type(error).__name__}: {error}"
+            continue
+        by_label = {m.label: m for m in result.modes}
+        for name, array in out.items():
+            if name == "max_real":
+                array[k] = result.max_real
+                continue
+            for j, label in enumerate(labels):
+                if label in by_label:
+                    array[k, j] = getattr(by_label[label], name)
+    out["status"], out["message"] = status, message
+    return out
+
+
+# ---------------------------------------------------------------------------- the store
+def open(store: str | Path):  # noqa: A001 - the module's reading function, as xarray's
+    """The study's Dataset from its Zarr store (read lazily)."""
+    import xarray as xr
+
+    path = Path(store)
+    if not (path / "zarr.json").exists() and not (path / ".zgroup").exists():
+        raise StudyError(f"--store {str(path)!r} is not a study store (no Zarr group there)")
+    return xr.open_zarr(path, consolidated=False)
+
+
+def _attrs(study: Study) -> dict[str, str]:
+    from comparisons.report.build import code_version
+
+    try:
+        from importlib.metadata import version
+
+        package = version("rotorbody")
+    except Exception:  # not installed: a source checkout
+        package = "unknown"
+    descriptions = {**POINT_OUTPUTS, **MODE_OUTPUTS}
+    return {
+        "study": study.text,
+        "study_key": study.key,
+        "package_version": package,
+        "git_commit": _git_commit(),
+        "model_version": code_version(),
+        "descriptions": json.dumps({n: descriptions[n][0] for n in study.outputs}),
+        "units": json.dumps({n: descriptions[n][1] for n in study.outputs}),
+        "status_codes": "0 computed, 1 failed (see message), -1 not yet computed",
+    }
+
+
+def _git_commit() -> str:
+    import subprocess
+
+    try:
+        done = subprocess.run(
+            ["git", "rev-parse", "HEAD"],
+            cwd=Path(__file__).resolve().parent,
+            capture_output=True,
+            text=True,
+            timeout=10,
+        )
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+    return done.stdout.strip() or "unknown"
+
+
+def _labels(study: Study) -> tuple[str, ...]:
+    """The mode labels of the store: those of the base point's modes."""
+    from analytic.stability import modes
+
+    try:
+        return modes(study.base, study.condition, method=study.method).labels
+    except (ParameterError, ValueError, ConvergenceError) as error:
+        raise StudyError(f"the base point's modes (the store's mode labels): {error}") from None
+
+
+def _create(path: Path, study: Study, chunk_shape: tuple[int, ...]) -> None:
+    """A new store with every point not yet computed, made aside and renamed into place."""
+    import xarray as xr
+
+    labels = _labels(study)
+    shape, dims = study.shape, study.dims
+    data: dict[str, Any] = {}
+    for name in study.outputs:
+        if name in MODE_OUTPUTS:
+            data[name] = ((*dims, "mode"), np.full((*shape, len(labels)), np.nan))
+        else:
+            data[name] = (dims, np.full(shape, np.nan))
+    data["status"] = (dims, np.full(shape, TODO, dtype=np.int8))
+    data["message"] = (dims, np.full(shape, "", dtype=object))
+    data["run"] = (dims, np.zeros(shape, dtype=np.int16))
+    coords: dict[str, Any] = {"mode": np.array(labels, dtype=object)}  # Zarr v3's strings
+    if study.sample is None:
+        coords.update({n: v for n, v in study.axes.items()})
+    else:
+        coords["sample"] = np.arange(shape[0])
+        for name, column in zip(study.names, study.design().T, strict=True):
+            coords[name] = ("sample", column)
+    ds = xr.Dataset(data, coords=coords, attrs=_attrs(study))
+    encoding = {
+        name: {"chunks": (*chunk_shape, len(labels)) if "mode" in ds[name].dims else chunk_shape}
+        for name in ds.data_vars
+    }
+    aside = path.with_name(path.name + ".creating")
+    shutil.rmtree(aside, ignore_errors=True)
+    ds.to_zarr(aside, mode="w", encoding=encoding, consolidated=False)
+    shutil.rmtree(path, ignore_errors=True)  # --restart: the old store goes only now
+    aside.rename(path)
+
+
+def _checked_store(path: Path, study: Study, chunk_shape: tuple[int, ...]):
+    """The existing store, refused where another study made it or its layout is off."""
+    try:
+        ds = open(path)
+    except (StudyError, OSError, ValueError, KeyError) as error:
+        raise StudyError(
+            f"--store {str(path)!r} cannot be read ({error}): give --restart"
+        ) from None
+    if ds.attrs.get("study_key") != study.key:
+        raise StudyError(
+            f"--store {str(path)!r} holds another study (its study file differs): give the "
+            "same study file, another --store, or --restart to start it again"
+        )
+    if tuple(ds.status.shape) != study.shape or ds.status.encoding.get("chunks") != chunk_shape:
+        raise StudyError(
+            f"--store {str(path)!r} has the shape {tuple(ds.status.shape)} in chunks "
+            f"{ds.status.encoding.get('chunks')}, this study {study.shape} in {chunk_shape}: "
+            "give the --chunk it was made with, or --restart"
+        )
+    return ds
+
+
+# ---------------------------------------------------------------------------- running
+@dataclass
+class Summary:
+    """What a run did: points computed and failed now, those left, seconds."""
+
+    computed: int
+    failed: int
+    remaining: int
+    seconds: float
+    run: int
+
+    def line(self) -> str:
+        return (
+            f"run {self.run}: {self.computed} computed, {self.failed} failed, "
+            f"{self.remaining} left, {self.seconds:.1f} s"
+        )
+
+
+def run(
+    spec: str | Path | Mapping[str, Any],
+    store: str | Path,
+    client=None,
+    *,
+    scheduler: str | None = None,
+    workers: int | None = None,
+    chunk: int = CHUNK,
+    restart: bool = False,
+    progress: bool = True,
+    summary: list | None = None,
+):
+    """Compute a study into its Zarr store and return the Dataset (:func:`open`).
+
+    Parameters
+    ----------
+    spec : path or dict
+        The study file (module docstring).
+    store : path
+        The Zarr store: made if absent; if present (made by the same study and ``chunk``) only
+        the points not yet computed are computed, with the next run number. Another study's
+        store is refused (:class:`StudyError`) unless ``restart``, which starts it again.
+    client : dask.distributed.Client, optional
+        An existing client; else ``scheduler`` (an address, e.g. ``tcp://127.0.0.1:8786``),
+        else a ``LocalCluster`` of ``workers`` processes (default: the cores) on 127.0.0.1,
+        closed at the end.
+    chunk : int
+        Points per task and per Zarr chunk.
+    progress : bool
+        A progress line on stderr (points done of the total, rate).
+    summary : list, optional
+        Receives the :class:`Summary` of this run.
+    """
+    study = load(spec)
+    path = Path(store)
+    if not isinstance(chunk, int) or chunk < 1:
+        raise StudyError(f"--chunk {chunk!r}: valid is an integer >= 1")
+    if workers is not None and (not isinstance(workers, int) or workers < 1):
+        raise StudyError(f"--workers {workers!r}: valid is an integer >= 1")
+    _check_writable(path)
+    chunk_shape, all_blocks = blocks(study.shape, chunk)
+    if path.exists() and not restart:
+        ds = _checked_store(path, study, chunk_shape)
+    else:
+        _create(path, study, chunk_shape)
+        ds = open(path)
+    status = ds.status.values
+    number = int(ds.run.values.max()) + 1
+    labels = tuple(str(v) for v in ds.mode.values)
+    todo = [b for b in all_blocks if (status[b.region] == TODO).any()]
+    design = None if study.sample is None else study.design()
+    start = time.perf_counter()
+    done = Summary(0, 0, int((status == TODO).sum()), 0.0, number)
+    meter = Progress(done.remaining, "study points") if progress and todo else None
+    if todo:
+        with _client(client, scheduler, workers) as engine:
+            if progress and _has_dashboard(scheduler):
+                print(f"dask dashboard: {engine.dashboard_link}", file=sys.stderr)
+            _compute(engine, study, path, todo, labels, design, number, done, meter)
+    done.seconds = time.perf_counter() - start
+    if summary is not None:
+        summary.append(done)
+    return open(path)
+
+
+def _check_writable(path: Path) -> None:
+    import os
+
+    parent = path.resolve().parent
+    if not parent.is_dir() or not os.access(parent, os.W_OK):
+        raise StudyError(f"--store {str(path)!r}: its folder {str(parent)!r} is not writable")
+    if path.exists() and not path.is_dir():
+        raise StudyError(f"--store {str(path)!r} is a file, not a Zarr store (a folder)")
+
+
+def _has_dashboard(scheduler: str | None) -> bool:
+    """A dashboard to point at: a scheduler's own (given by address), or the local
+    cluster's where bokeh is installed (Dask serves it only then)."""
+    if scheduler is not None:
+        return True
+    import importlib.util
+
+    return importlib.util.find_spec("bokeh") is not None
+
+
+@contextlib.contextmanager
+def _client(client, scheduler: str | None, workers: int | None) -> Iterator[Any]:
+    if client is not None:
+        yield client
+        return
+    from distributed import Client
+
+    if scheduler is not None:
+        with Client(scheduler) as own:
+            yield own
+        return
+    from comparisons.engine import workers as cores
+
+    count = workers or cores()
+    with local_cluster(count, dashboard=_has_dashboard(None)) as cluster, Client(cluster) as own:
+        yield own
+
+
+def _compute(engine, study, path, todo, labels, design, number, done, meter) -> None:
+    """Submit every block, write each as it finishes (outputs, then status)."""
+    from distributed import as_completed
+
+    futures = {}
+    for block in todo:
+        points = [study.values_at(i, design) for i in block.indices()]
+        futures[engine.submit(evaluate, study, points, labels, pure=False)] = block
+    for future in as_completed(list(futures)):
+        block = futures.pop(future)
+        result = future.result()
+        _write(path, study, block, result, number)
+        failed = int((result["status"] == FAILED).sum())
+        done.computed += len(result["status"]) - failed
+        done.failed += failed
+        done.remaining -= len(result["status"])
+        if meter is not None:
+            for _ in result["status"]:
+                meter.step()
+
+
+def _write(path: Path, study: Study, block: Block, result: dict, number: int) -> None:
+    """One block into the store: its outputs, messages and run number, then its status."""
+    import xarray as xr
+
+    shape, dims = block.shape, study.dims
+    region = dict(zip(dims, block.region, strict=True))
+    data = {}
+    for name in study.outputs:
+        values = result[name]
+        if values.ndim == 2:
+            data[name] = ((*dims, "mode"), values.reshape(*shape, values.shape[-1]))
+        else:
+            data[name] = (dims, values.reshape(shape))
+    data["message"] = (dims, result["message"].reshape(shape))
+    data["run"] = (dims, np.full(shape, number, dtype=np.int16))
+    first = xr.Dataset(data)
+    if "mode" in first.dims:
+        first.to_zarr(path, region={**region, "mode": slice(None)}, consolidated=False)
+    else:
+        first.to_zarr(path, region=region, consolidated=False)
+    status = xr.Dataset({"status": (dims, result["status"].reshape(shape))})
+    status.to_zarr(path, region=region, consolidated=False)

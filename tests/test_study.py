@@ -1,0 +1,309 @@
+"""Design studies (comparisons/study.py, ``rotorbody study``): a grid study on a Dask cluster
+equals ``rotorbody modes --json`` at every point; resumed after ``kill -9`` with the run
+numbers; failed points recorded; bad study files refused with the store untouched.
+
+References: ``rotorbody modes --json`` (the point-by-point analysis the study must equal, to
+1e-12); the study's own contract in issue 19. Every cluster is on 127.0.0.1.
+"""
+
+import contextlib
+import io
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import psutil
+import pytest
+
+from comparisons import study
+from comparisons.cli import main
+
+GROUND = {  # ground resonance with thrust over omega_h and the rotor speed: 20 x 10 points
+    "study": {
+        "analysis": "modes",
+        "condition": "ground",
+        "outputs": ["max_real", "real", "frequency", "damping_ratio"],
+    },
+    "parameters": {"lag_damping": 0.01},
+    "axes": {
+        "interblade_stiffness": {"start": 0.0, "stop": 1.5, "num": 20},
+        "rotor_speed": {"start": 0.8, "stop": 1.1, "num": 10},
+    },
+}
+
+
+def _toml(spec: dict) -> str:
+    """The TOML of a study dict (tables of scalars, lists and inline tables)."""
+
+    def value(v):
+        if isinstance(v, dict):
+            return "{" + ", ".join(f"{k} = {value(x)}" for k, x in v.items()) + "}"
+        return json.dumps(v)
+
+    lines = []
+    for section, body in spec.items():
+        lines.append(f"[{section}]")
+        lines += [f"{k} = {value(v)}" for k, v in body.items()]
+    return "\n".join(lines) + "\n"
+
+
+def _cli_modes(assignments: list[str]) -> dict:
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        assert main(["modes", "--json", *[x for a in assignments for x in ("--set", a)]]) == 0
+    return json.loads(out.getvalue())
+
+
+@pytest.fixture(scope="module")
+def ground_store(tmp_path_factory):
+    path = tmp_path_factory.mktemp("study") / "ground.zarr"
+    summary: list = []
+    ds = study.run(GROUND, path, workers=2, chunk=16, progress=False, summary=summary)
+    return path, ds.load(), summary[0]
+
+
+def test_a_grid_study_equals_rotorbody_modes_json_at_every_point(ground_store):
+    _, ds, summary = ground_store
+    assert ds.status.size >= 200 and (ds.status.values == 0).all()
+    assert summary.computed == ds.status.size and summary.failed == 0
+    assert (ds.run.values == 1).all()
+    labels = list(ds.mode.values)
+    for i, w in enumerate(ds.interblade_stiffness.values):
+        for j, speed in enumerate(ds.rotor_speed.values):
+            reference = _cli_modes(
+                [
+                    "lag_damping=0.01",
+                    f"interblade_stiffness={float(w)!r}",
+                    f"rotor_speed={float(speed)!r}",
+                ]
+            )
+            by_label = {m["label"]: m for m in reference["modes"]}
+            assert ds.max_real.values[i, j] == pytest.approx(
+                max(m["real"] for m in reference["modes"]), abs=1e-12
+            )
+            for k, label in enumerate(labels):
+                for name in ("real", "frequency", "damping_ratio"):
+                    got = ds[name].values[i, j, k]
+                    if label in by_label:
+                        assert got == pytest.approx(by_label[label][name], abs=1e-12)
+                    else:
+                        assert np.isnan(got)
+
+
+def test_the_store_says_what_made_it(ground_store):
+    _, ds, _ = ground_store
+    assert json.loads(ds.attrs["study_key"])["axes"]["rotor_speed"][0] == 0.8
+    for name in ("package_version", "git_commit", "model_version", "units", "descriptions"):
+        assert ds.attrs[name]
+    assert json.loads(ds.attrs["units"])["real"] == "per rev"
+
+
+def test_the_same_command_again_computes_nothing(ground_store, tmp_path):
+    path, ds, _ = ground_store
+    copy = tmp_path / "again.zarr"
+    shutil.copytree(path, copy)
+    summary: list = []
+    again = study.run(GROUND, copy, workers=2, chunk=16, progress=False, summary=summary)
+    assert summary[0].computed == 0 and summary[0].remaining == 0
+    assert (again.run.values == 1).all()
+    np.testing.assert_array_equal(again["real"].values, ds["real"].values)
+
+
+def test_a_failing_point_is_recorded_with_its_message(tmp_path):
+    spec = {
+        "study": {"condition": "ground", "outputs": ["max_real"]},
+        "axes": {"advance_ratio": [0.0, 0.1]},  # forward flight needs the condition air
+    }
+    ds = study.run(spec, tmp_path / "f.zarr", workers=1, chunk=1, progress=False).load()
+    assert list(ds.status.values) == [0, 1]
+    assert np.isfinite(ds.max_real.values[0]) and np.isnan(ds.max_real.values[1])
+    assert "air" in str(ds.message.values[1]) and str(ds.message.values[0]) == ""
+
+
+@pytest.mark.parametrize(
+    ("change", "words"),
+    [
+        (lambda s: s["parameters"].update(blade_lenght=1.0), "blade_lenght"),
+        (lambda s: s["study"].update(outputs=["max_real", "maximum"]), "maximum"),
+        (lambda s: s["axes"].update(rotor_speed=[]), "empty"),
+        (lambda s: s.update(sample={"n": 8, "bounds": {"rotor_speed": [0.9, 1.1]}}), "not both"),
+        (lambda s: s["axes"].update(lag_frequency=[0.3, -1.0]), "lag_frequency"),
+    ],
+)
+def test_a_bad_study_file_is_one_line_and_exit_2(tmp_path, capsys, change, words):
+    spec = json.loads(json.dumps(GROUND))
+    change(spec)
+    file = tmp_path / "bad.toml"
+    file.write_text(_toml(spec))
+    store = tmp_path / "bad.zarr"
+    assert main(["study", str(file), "--store", str(store)]) == 2
+    error = capsys.readouterr().err.strip().splitlines()
+    assert len(error) == 1 and words in error[0], error
+    assert not store.exists()
+
+
+def test_an_unwritable_store_and_another_study_are_refused_untouched(tmp_path, capsys):
+    small = json.loads(json.dumps(GROUND))
+    small["axes"] = {"interblade_stiffness": [0.0, 0.5]}
+    file = tmp_path / "small.toml"
+    file.write_text(_toml(small))
+    assert main(["study", str(file), "--store", "/proc/nowhere/s.zarr"]) == 2
+    assert "not writable" in capsys.readouterr().err
+    store = tmp_path / "s.zarr"
+    assert main(["study", str(file), "--store", str(store), "--workers", "1"]) == 0
+    before = {p: p.read_bytes() for p in store.rglob("*") if p.is_file()}
+    small["axes"] = {"interblade_stiffness": [0.0, 0.6]}  # another study file
+    file.write_text(_toml(small))
+    capsys.readouterr()
+    assert main(["study", str(file), "--store", str(store)]) == 2
+    assert "another study" in capsys.readouterr().err
+    assert {p: p.read_bytes() for p in store.rglob("*") if p.is_file()} == before
+    assert main(["study", str(file), "--store", str(store), "--restart", "--workers", "1"]) == 0
+    assert study.open(store).interblade_stiffness.values[1] == 0.6
+
+
+def _alive(processes):
+    return [p for p in processes if p.is_running() and p.status() != psutil.STATUS_ZOMBIE]
+
+
+def test_kill_9_then_the_same_command_resumes(tmp_path, ground_store):
+    file = tmp_path / "ground.toml"
+    file.write_text(_toml(GROUND))
+    store = tmp_path / "killed.zarr"
+    command = [sys.executable, "-m", "comparisons.cli", "study", str(file), "--store", str(store)]
+    command += ["--workers", "2", "--chunk", "4"]
+    run = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    parent = psutil.Process(run.pid)
+    children: list[psutil.Process] = []
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and run.poll() is None:
+        children = parent.children(recursive=True) or children
+        if (store / "status").exists():
+            status = study.open(store).status.values
+            if (status >= 0).sum() >= 20:
+                break
+        time.sleep(0.1)
+    assert run.poll() is None, "the study ended before it could be killed"
+    children = parent.children(recursive=True) or children
+    run.send_signal(signal.SIGKILL)
+    run.wait()
+    first = study.open(store).load()
+    done_before = first.status.values >= 0
+    assert 0 < done_before.sum() < first.status.size
+    time.sleep(10.0)
+    survivors = _alive(children)
+    for process in survivors:
+        process.kill()
+    assert not survivors, [p.cmdline() for p in survivors]
+
+    done = subprocess.run(command, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr
+    final = study.open(store).load()
+    assert (final.status.values == 0).all()
+    assert (final.run.values[done_before] == 1).all()
+    assert (final.run.values[~done_before] == 2).all()
+    _, whole, _ = ground_store  # an uninterrupted run of the same study
+    for name in ("max_real", "real", "frequency", "damping_ratio"):
+        np.testing.assert_allclose(final[name].values, whole[name].values, rtol=0, atol=1e-12)
+
+
+def test_a_study_on_a_scheduler_and_workers_started_as_commands(tmp_path):
+    small = json.loads(json.dumps(GROUND))
+    small["axes"] = {"interblade_stiffness": [0.0, 0.5, 1.0], "rotor_speed": [0.9, 1.0]}
+    file = tmp_path / "small.toml"
+    file.write_text(_toml(small))
+    scheduler_file = tmp_path / "scheduler.json"
+    dask = [sys.executable, "-m", "distributed.cli.dask_scheduler"]
+    env = {**os.environ, "DASK_DISTRIBUTED__WORKER__DAEMON": "False"}
+    processes = [
+        subprocess.Popen(
+            [*dask, "--host", "127.0.0.1", "--scheduler-file", str(scheduler_file)],
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+            env=env,
+        )
+    ]
+    try:
+        deadline = time.monotonic() + 60
+        while not scheduler_file.exists() and time.monotonic() < deadline:
+            time.sleep(0.2)
+        address = json.loads(scheduler_file.read_text())["address"]
+        assert address.startswith("tcp://127.0.0.1:")
+        for _ in range(2):
+            processes.append(
+                subprocess.Popen(
+                    [
+                        sys.executable,
+                        "-m",
+                        "distributed.cli.dask_worker",
+                        "--scheduler-file",
+                        str(scheduler_file),
+                        "--host",
+                        "127.0.0.1",
+                        "--nthreads",
+                        "1",
+                    ],
+                    stdout=subprocess.DEVNULL,
+                    stderr=subprocess.DEVNULL,
+                    env=env,
+                )
+            )
+        store = tmp_path / "remote.zarr"
+        code = main(["study", str(file), "--store", str(store), "--scheduler", address])
+        assert code == 0
+        remote = study.open(store).load()
+        local = study.run(small, tmp_path / "local.zarr", workers=1, progress=False).load()
+        assert (remote.status.values == 0).all()
+        np.testing.assert_allclose(remote["real"].values, local["real"].values, rtol=0, atol=1e-12)
+    finally:
+        for process in processes[::-1]:
+            process.terminate()
+        for process in processes:
+            try:
+                process.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                process.kill()
+
+
+def test_blocks_cover_the_design_once():
+    shape = (7, 3, 5)
+    sizes, parts = study.blocks(shape, 8)
+    assert sizes == (1, 1, 5) or np.prod(sizes) <= 8
+    seen = np.zeros(shape, dtype=int)
+    for block in parts:
+        seen[block.region] += 1
+    assert (seen == 1).all()
+
+
+def test_a_sampled_design_is_in_its_bounds_and_reproducible():
+    spec = {
+        "study": {"condition": "ground"},
+        "sample": {
+            "kind": "sobol",
+            "n": 16,
+            "seed": 3,
+            "bounds": {"pitch_frequency": [0.5, 0.9], "roll_frequency": [0.6, 1.0]},
+        },
+    }
+    one, two = study.load(spec).design(), study.load(spec).design()
+    np.testing.assert_array_equal(one, two)
+    assert one.shape == (16, 2)
+    assert (one[:, 0] >= 0.5).all() and (one[:, 0] <= 0.9).all()
+    assert (one[:, 1] >= 0.6).all() and (one[:, 1] <= 1.0).all()
+
+
+def test_the_python_api_takes_a_toml_path(tmp_path):
+    file = tmp_path / "s.toml"
+    small = json.loads(json.dumps(GROUND))
+    small["axes"] = {"interblade_stiffness": [0.2]}
+    file.write_text(_toml(small))
+    loaded = study.load(file)
+    assert loaded.text == file.read_text() and loaded.shape == (1,)
+    assert study.load(small).key == loaded.key  # the same study, whatever its form
+    assert Path(file).exists()
