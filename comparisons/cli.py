@@ -81,7 +81,12 @@ def _study_parser(commands) -> None:
         "again computes only the points not yet computed; a store made by another study "
         "file is refused unless --restart.",
     )
-    study.add_argument("spec", metavar="SPEC.toml", help="the study file")
+    study.add_argument(
+        "spec",
+        metavar="SPEC.toml",
+        help="the study file (or: rotorbody study plot|sobol RESULT.zarr ..., see "
+        "rotorbody study plot --help)",
+    )
     study.add_argument("--store", required=True, metavar="RESULT.zarr", help="the Zarr store")
     study.add_argument("--scheduler", metavar="ADDRESS", help="an existing Dask scheduler")
     study.add_argument(
@@ -268,8 +273,74 @@ def _table(result) -> str:
     return "\n".join(lines)
 
 
+def _study_tools_parser() -> argparse.ArgumentParser:
+    """``rotorbody study plot|sobol RESULT.zarr ...``: the analysis of a study's store."""
+    parser = _OneLineParser(prog="rotorbody study", description="Analyse a study's store.")
+    tools = parser.add_subparsers(dest="tool", required=True, parser_class=_OneLineParser)
+    plot = tools.add_parser(
+        "plot",
+        help="a stability map (two axes, with the zero contour) or a line (one axis)",
+        description="Plot an output of a grid study over --x (and --y), the largest over the "
+        "other axes; --refine adds the boundary max_real = 0 found by root finding along --x.",
+    )
+    plot.add_argument("store", metavar="RESULT.zarr")
+    plot.add_argument("--x", required=True, metavar="NAME", help="the horizontal axis")
+    plot.add_argument("--y", metavar="NAME", help="the vertical axis (a map)")
+    plot.add_argument("--output", default="max_real", help="the output (default max_real)")
+    plot.add_argument("--mode", metavar="LABEL", help="the mode of a per-mode output")
+    plot.add_argument("--out", required=True, metavar="FILE.png", help="the figure")
+    plot.add_argument(
+        "--refine", action="store_true", help="refine the boundary along --x (root finding)"
+    )
+    sobol = tools.add_parser(
+        "sobol",
+        help='Sobol indices of an output (a study with [sample] kind = "saltelli")',
+        description="First-order and total Sobol indices (SALib) with 95 %% confidence.",
+    )
+    sobol.add_argument("store", metavar="RESULT.zarr")
+    sobol.add_argument("--output", default="max_real", help="a per-point output")
+    sobol.add_argument("--json", action="store_true", help="print JSON")
+    return parser
+
+
+def _study_tools(argv: Sequence[str]) -> int:
+    from comparisons import study
+
+    args = _study_tools_parser().parse_args(argv)
+    try:
+        if args.tool == "plot":
+            from comparisons.plots import check_figure_path, plot_study
+
+            check_figure_path(args.out)
+            ds = study.open(args.store)
+            points = study.boundary(args.store, args.x) if args.refine else ()
+            plot_study(ds, args.out, args.x, args.y, args.output, args.mode, points)
+            print(f"figure written to {args.out}", file=sys.stderr)
+            return 0
+        indices = study.store_sobol(args.store, args.output)
+    except (study.StudyError, ValueError, OSError) as error:
+        print(f"rotorbody: error: {error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except ConvergenceError as error:
+        print(f"rotorbody: not converged: {error}", file=sys.stderr)
+        return EXIT_NOT_CONVERGED
+    if args.json:
+        print(json.dumps(indices, indent=2))
+        return 0
+    print(f"Sobol indices of {args.output} (95 % confidence half-widths)")
+    print(f"{'parameter':<24}{'first order':>18}{'total':>18}")
+    for name, v in indices.items():
+        first = f"{v['S1']:.3f} +- {v['S1_conf']:.3f}"
+        total = f"{v['ST']:.3f} +- {v['ST_conf']:.3f}"
+        print(f"{name:<24}{first:>18}{total:>18}")
+    return 0
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``rotorbody`` console script; returns the exit status."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv[:1] == ["study"] and argv[1:2] in (["plot"], ["sobol"]):
+        return _study_tools(argv[1:])
     args = _parser().parse_args(argv)
     if args.command == "report":
         return _report(args)

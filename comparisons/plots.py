@@ -51,3 +51,55 @@ def plot_loads(loads, path: str, params=None):
         )
     fig.savefig(path, dpi=110)
     return fig
+
+
+def plot_study(ds, path: str, x: str, y: str | None, output: str, mode: str | None, points=()):
+    """A study's output over one axis (a line) or two (a map with its zero contour, the
+    stability boundary when the output is a real part), the largest over the other axes;
+    ``points``: refined boundary points (:func:`comparisons.study.boundary`) drawn on top."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from comparisons.study import field_of
+
+    keep = (x,) if y is None else (x, y)
+    values = field_of(ds, output, mode, keep)
+    what = output if mode is None else f"{output} ({mode})"
+    others = [d for d in ds.status.dims if d not in keep]
+    if others:
+        what += f", largest over {', '.join(others)}"
+    fig, ax = plt.subplots(figsize=(6.4, 4.8), constrained_layout=True)
+    if y is None:
+        ax.plot(values[x].values, values.values, "o-", ms=3)
+        ax.axhline(0.0, color="k", lw=0.8)
+        ax.set_ylabel(what)
+    else:
+        grid = values.transpose(y, x)
+        mesh = ax.pcolormesh(
+            grid[x].values,
+            grid[y].values,
+            grid.values,
+            shading="nearest",
+            cmap="RdBu_r",
+            vmin=-np.nanmax(np.abs(grid.values)),
+            vmax=np.nanmax(np.abs(grid.values)),
+        )
+        fig.colorbar(mesh, ax=ax, label=what)
+        if np.nanmin(grid.values) < 0.0 < np.nanmax(grid.values):
+            ax.contour(grid[x].values, grid[y].values, grid.values, levels=[0.0], colors="k")
+        if points:
+            ax.plot(
+                [p[x] for p in points],
+                [p[y] for p in points],
+                "k.",
+                ms=4,
+                label="boundary (root finding)",
+            )
+            ax.legend(loc="best", fontsize="small")
+        ax.set_ylabel(y)
+    ax.set_xlabel(x)
+    ax.set_title(f"design study: {what}", fontsize="medium")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

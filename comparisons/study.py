@@ -66,7 +66,10 @@ MODE_OUTPUTS: dict[str, tuple[str, str]] = {
     "frequency": ("fixed-frame frequency |Im s| of the mode", "per rev"),
     "damping_ratio": ("damping ratio -Re s / |s| of the mode", "1"),
 }
-SAMPLERS: tuple[str, ...] = ("sobol", "lhs", "random")
+SAMPLERS: tuple[str, ...] = ("sobol", "lhs", "random", "saltelli")
+"""``saltelli``: SALib's Saltelli/Sobol sampler, n base points giving n (2 d + 2) points, the
+design whose Sobol indices :func:`sobol_indices` estimates (the other designs do not give
+valid indices)."""
 TODO, COMPUTED, FAILED = -1, 0, 1
 CHUNK = 64
 """Points per task (and per Zarr chunk) by default."""
@@ -105,7 +108,12 @@ class Study:
     def shape(self) -> tuple[int, ...]:
         if self.sample is None:
             return tuple(v.size for v in self.axes.values())
-        return (int(self.sample["n"]),)
+        n = int(self.sample["n"])
+        return (
+            (n * (2 * len(self.sample["bounds"]) + 2),)
+            if self.sample["kind"] == "saltelli"
+            else (n,)
+        )
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -119,6 +127,8 @@ class Study:
         s = self.sample
         assert s is not None
         d, n, seed = len(s["bounds"]), int(s["n"]), s.get("seed")
+        if s["kind"] == "saltelli":
+            return saltelli_design(s["bounds"], n, seed)
         if s["kind"] == "sobol":
             unit = qmc.Sobol(d, scramble=True, seed=seed).random(n)
         elif s["kind"] == "lhs":
@@ -211,7 +221,10 @@ def _checked(data: dict, text: str) -> Study:
             "outputs": list(outputs),
             "parameters": parameters,
             "axes": {n: v.tolist() for n, v in axes.items()},
-            "sample": sample,
+            # the bounds as [name, low, high] rows: their order is the design's columns'
+            "sample": None
+            if sample is None
+            else {**sample, "bounds": [[n, *b] for n, b in sample["bounds"].items()]},
         },
         sort_keys=True,
     )
@@ -279,6 +292,8 @@ def _sample(sample: dict, base: RotorBodyParameters) -> dict:
     seed = sample.get("seed")
     if seed is not None and (not isinstance(seed, int) or seed < 0):
         raise StudyError(f"[sample] seed={seed!r}: valid is an integer >= 0")
+    if kind == "saltelli" and n & (n - 1):
+        raise StudyError(f"[sample] n={n} for kind saltelli: valid is a power of 2 (SALib)")
     bounds = sample.get("bounds") or {}
     if not bounds:
         raise StudyError("[sample] bounds is empty: give NAME = [low, high] for each parameter")
@@ -289,6 +304,141 @@ def _sample(sample: dict, base: RotorBodyParameters) -> dict:
         out[name] = [float(pair[0]), float(pair[1])]
         _check_values(base, name, out[name])
     return {"kind": kind, "n": n, "seed": seed, "bounds": out}
+
+
+# ---------------------------------------------------------------------------- sensitivity
+def _problem(bounds: Mapping[str, list[float]]) -> dict:
+    return {
+        "num_vars": len(bounds),
+        "names": list(bounds),
+        "bounds": [list(b) for b in bounds.values()],
+    }
+
+
+def saltelli_design(bounds: Mapping[str, list[float]], n: int, seed: int | None = None):
+    """SALib's Saltelli/Sobol design of ``n`` base points in ``bounds`` (with second-order
+    terms): n (2 d + 2) rows, in the order :func:`sobol_indices` reads them."""
+    from SALib.sample import sobol as sampler
+
+    return sampler.sample(_problem(bounds), n, calc_second_order=True, seed=seed)
+
+
+def sobol_indices(
+    bounds: Mapping[str, list[float]], values, seed: int | None = None
+) -> dict[str, dict[str, float]]:
+    """First-order and total Sobol indices (Saltelli 2010, SALib) of ``values`` on the
+    Saltelli design of ``bounds`` (:func:`saltelli_design`), with their 95 % confidence
+    half-widths (bootstrap): ``{name: {"S1", "S1_conf", "ST", "ST_conf"}}``."""
+    from SALib.analyze import sobol as analysis
+
+    values = np.asarray(values, dtype=float)
+    if not np.isfinite(values).all():
+        bad = int((~np.isfinite(values)).sum())
+        raise StudyError(
+            f"the Sobol indices need every point of the design: {bad} are failed or not yet "
+            "computed (resume the study, or change the bounds away from failing points)"
+        )
+    result = analysis.analyze(_problem(bounds), values, calc_second_order=True, seed=seed)
+    return {
+        name: {key: float(result[key][i]) for key in ("S1", "S1_conf", "ST", "ST_conf")}
+        for i, name in enumerate(bounds)
+    }
+
+
+def store_sobol(store: str | Path, output: str = "max_real") -> dict[str, dict[str, float]]:
+    """:func:`sobol_indices` of a per-point output of a study with a ``saltelli`` sample."""
+    ds = open(store)
+    sample = _study_of(ds).sample
+    if not sample or sample.get("kind") != "saltelli":
+        raise StudyError(
+            'the Sobol indices need a study with [sample] kind = "saltelli" (SALib\'s design); '
+            f"this store's design is {'a grid' if not sample else sample.get('kind')}"
+        )
+    if output not in ds.data_vars or "mode" in ds[output].dims:
+        valid = [n for n in ds.data_vars if n in POINT_OUTPUTS]
+        raise StudyError(f"--output {output!r}: valid are {', '.join(valid)} (per point)")
+    return sobol_indices(sample["bounds"], ds[output].values, sample.get("seed"))
+
+
+# ---------------------------------------------------------------------------- analysis
+def field_of(ds, output: str = "max_real", mode: str | None = None, keep=()):
+    """An output of a grid study as a DataArray over the axes ``keep``: per mode outputs at
+    the label ``mode``, and the largest value over the other axes (the worst case of a
+    stability output across them). Points not computed or failed are NaN."""
+    if output not in ds.data_vars or output in ("status", "message", "run"):
+        valid = [n for n in ds.data_vars if n in POINT_OUTPUTS or n in MODE_OUTPUTS]
+        raise StudyError(f"--output {output!r}: valid are {', '.join(valid)}")
+    if "sample" in ds.dims:
+        raise StudyError("a map or a line needs a grid study ([axes]); this one is sampled")
+    values = ds[output].where(ds.status == COMPUTED)
+    if "mode" in values.dims:
+        labels = [str(v) for v in ds.mode.values]
+        if mode not in labels:
+            raise StudyError(
+                f"--mode {mode!r} for --output {output}: valid are {', '.join(labels)}"
+            )
+        values = values.sel(mode=mode)
+    for name in keep:
+        if name not in values.dims:
+            raise StudyError(
+                f"axis {name!r} is not in the study: valid are {', '.join(values.dims)}"
+            )
+    others = [d for d in values.dims if d not in keep]
+    return values.max(dim=others) if others else values
+
+
+def boundary(store, along: str, tol: float = 1e-6) -> list[dict[str, float]]:
+    """The stability boundary (max_real = 0) of a grid study refined by root finding
+    (scipy's brentq, to ``tol`` in the parameter) along the axis ``along``: one point per sign
+    change of max_real between neighbouring grid points, the other axes at their grid values.
+    """
+    from scipy.optimize import brentq
+
+    from analytic.stability import modes
+
+    ds = open(store)
+    study = _study_of(ds)
+    if along not in study.axes:
+        raise StudyError(f"--along {along!r}: valid are {', '.join(study.axes)}")
+    real = ds.max_real.where(ds.status == COMPUTED).values
+    axis = list(study.axes).index(along)
+    grid = study.axes[along]
+    base = study.base
+    out = []
+    for index in np.ndindex(*[n for k, n in enumerate(study.shape) if k != axis]):
+        line = [
+            slice(None) if k == axis else index[k - (k > axis)] for k in range(len(study.shape))
+        ]
+        values = real[tuple(line)]
+        for j in np.flatnonzero(np.sign(values[:-1]) * np.sign(values[1:]) < 0):
+            fixed = {
+                name: float(study.axes[name][index[k - (k > axis)]])
+                for k, name in enumerate(study.axes)
+                if k != axis
+            }
+
+            def margin(x, fixed=fixed):
+                point = RotorBodyParameters.from_mapping({**fixed, along: x}, base)
+                return modes(point, study.condition, method=study.method).max_real
+
+            root = brentq(margin, float(grid[j]), float(grid[j + 1]), xtol=tol)
+            out.append({**fixed, along: float(root)})
+    return out
+
+
+def _study_of(ds) -> Study:
+    """The study that made a store (from its canonical form)."""
+    key = json.loads(ds.attrs["study_key"])
+    spec = {
+        "study": {k: key[k] for k in ("analysis", "condition", "method", "outputs")},
+        "parameters": key["parameters"],
+    }
+    if key["sample"]:
+        rows = key["sample"]["bounds"]
+        spec["sample"] = {**key["sample"], "bounds": {n: [lo, hi] for n, lo, hi in rows}}
+    else:
+        spec["axes"] = key["axes"]
+    return load(spec)
 
 
 # ---------------------------------------------------------------------------- the evaluation

@@ -307,3 +307,90 @@ def test_the_python_api_takes_a_toml_path(tmp_path):
     assert loaded.text == file.read_text() and loaded.shape == (1,)
     assert study.load(small).key == loaded.key  # the same study, whatever its form
     assert Path(file).exists()
+
+
+def test_sobol_indices_of_the_ishigami_function_match_the_closed_form():
+    # Ishigami & Homma (1990), a = 7, b = 0.1 on [-pi, pi]^3: the variances of Sobol (1993)
+    # in closed form (Saltelli et al., Global Sensitivity Analysis: The Primer, 2008, 4.6)
+    from SALib.test_functions import Ishigami
+
+    a, b = 7.0, 0.1
+    v1 = 0.5 * (1 + b * np.pi**4 / 5) ** 2
+    v2 = a**2 / 8
+    vt3 = 8 * b**2 * np.pi**8 / 225
+    total = a**2 / 8 + b * np.pi**4 / 5 + b**2 * np.pi**8 / 18 + 0.5
+    exact = {
+        "x1": (v1 / total, (v1 + vt3) / total),
+        "x2": (v2 / total, v2 / total),
+        "x3": (0.0, vt3 / total),
+    }
+    bounds = {name: [-np.pi, np.pi] for name in exact}
+    design = study.saltelli_design(bounds, 2048, seed=7)
+    indices = study.sobol_indices(bounds, Ishigami.evaluate(design), seed=7)
+    for name, (first, whole) in exact.items():
+        got = indices[name]
+        assert abs(got["S1"] - first) <= max(got["S1_conf"], 1e-3), (name, got, first)
+        assert abs(got["ST"] - whole) <= max(got["ST_conf"], 1e-3), (name, got, whole)
+
+
+def test_rotorbody_study_sobol_on_a_saltelli_design(tmp_path, capsys):
+    spec = {
+        "study": {"condition": "ground", "outputs": ["max_real"]},
+        "parameters": {"lock_number": 0.0, "interblade_stiffness": 0.2},
+        "sample": {
+            "kind": "saltelli",
+            "n": 8,
+            "seed": 1,
+            "bounds": {"pitch_frequency": [0.4, 0.8], "lag_frequency": [0.3, 0.5]},
+        },
+    }
+    file = tmp_path / "s.toml"
+    file.write_text(_toml(spec))
+    store = tmp_path / "s.zarr"
+    assert main(["study", str(file), "--store", str(store), "--workers", "1"]) == 0
+    ds = study.open(store)
+    assert ds.status.size == 8 * (2 * 2 + 2)
+    capsys.readouterr()
+    assert main(["study", "sobol", str(store), "--json"]) == 0
+    indices = json.loads(capsys.readouterr().out)
+    assert set(indices) == {"pitch_frequency", "lag_frequency"}
+    expected = study.sobol_indices(spec["sample"]["bounds"], ds.max_real.values, seed=1)
+    assert indices == expected
+    assert main(["study", "sobol", str(store), "--output", "real"]) == 2
+
+
+def test_study_plot_draws_a_map_and_a_line_and_refines_the_boundary(tmp_path, ground_store):
+    from analytic.params import RotorBodyParameters
+    from analytic.stability import modes
+
+    path, _, _ = ground_store
+    figure = tmp_path / "map.png"
+    command = ["study", "plot", str(path), "--x", "interblade_stiffness", "--y", "rotor_speed"]
+    assert main([*command, "--out", str(figure)]) == 0
+    assert figure.stat().st_size > 10_000
+    line = tmp_path / "line.png"
+    assert (
+        main(
+            [
+                "study",
+                "plot",
+                str(path),
+                "--x",
+                "rotor_speed",
+                "--output",
+                "real",
+                "--mode",
+                "lag regressive",
+                "--out",
+                str(line),
+            ]
+        )
+        == 0
+    )
+    assert line.exists()
+    points = study.boundary(path, "interblade_stiffness")
+    assert points  # the baseline crosses its ground-resonance boundary in this grid
+    for point in points[:3]:  # max_real vanishes there (to the root finder's step)
+        params = RotorBodyParameters.from_mapping({"lag_damping": 0.01, **point})
+        assert abs(modes(params, "ground").max_real) < 1e-4
+    assert main([*command, "--mode", "x", "--output", "real", "--out", str(figure)]) == 2
