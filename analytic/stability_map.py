@@ -72,6 +72,15 @@ def stability_map(
         )
     x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
     points = [base.replace(**{x_name: float(a), y_name: float(b)}) for b in y for a in x]
+    max_real = max_real_many(system, points).reshape(y.size, x.size)
+    return StabilityMap(base, condition, x_name, x, y_name, y, max_real)
+
+
+def max_real_many(system: RotorBodySystem, points: Sequence[RotorBodyParameters]) -> np.ndarray:
+    """The largest real part of the in-vacuo exponents (per rev) of many isotropic parameter
+    sets with ``system``'s structure (its Nb, blade model and condition; ``lock_number = 0``),
+    from one batched linearisation (:meth:`RotorBodySystem.linearize_many`), multiblade
+    transformation and eigenvalue solve (the body condition needs Nb >= 3)."""
     lin = system.linearize_many(points)
     speeds = np.array([p.rotor_speed for p in points])[:, None, None]
     psi = system.azimuths(0.0)
@@ -87,8 +96,7 @@ def stability_map(
         stiffness=inverse @ (m @ t2 + c @ t1 + k @ t0),
     )
     exponents = np.linalg.eigvals(first_order(fixed))
-    max_real = exponents.real.max(axis=-1).reshape(y.size, x.size)
-    return StabilityMap(base, condition, x_name, x, y_name, y, max_real)
+    return exponents.real.max(axis=-1)
 
 
 def stability_boundaries(

@@ -473,11 +473,23 @@ def blocks(shape: tuple[int, ...], chunk: int) -> tuple[tuple[int, ...], list[Bl
     return sizes, out
 
 
+def evaluate_block(study: Study, block: Block, labels: tuple[str, ...], rows=None) -> dict:
+    """:func:`evaluate` at a block's points (``rows``: a sample's design rows of the block)."""
+    if rows is None:
+        points = [study.values_at(i) for i in block.indices()]
+    else:
+        points = [dict(zip(study.names, map(float, row), strict=True)) for row in rows]
+    return evaluate(study, points, labels)
+
+
 def evaluate(study: Study, points: list[dict], labels: tuple[str, ...]) -> dict[str, np.ndarray]:
     """The outputs at ``points`` (the varied parameters' values), on a worker: a point whose
     analysis fails gets status 1 and the error's message, never stops the others."""
     from analytic.stability import modes
 
+    batched = _batched_max_real(study, points)
+    if batched is not None:
+        return batched
     count, width = len(points), len(labels)
     out: dict[str, np.ndarray] = {
         name: np.full((count, width) if name in MODE_OUTPUTS else count, np.nan)
@@ -503,6 +515,45 @@ def evaluate(study: Study, points: list[dict], labels: tuple[str, ...]) -> dict[
                     array[k, j] = getattr(by_label[label], name)
     out["status"], out["message"] = status, message
     return out
+
+
+def _batched_max_real(study: Study, points: list[dict]) -> dict[str, np.ndarray] | None:
+    """``max_real`` in vacuo of a chunk's points from one batched MBC analysis
+    (:func:`analytic.stability_map.max_real_many`), where it applies: the only output, in
+    vacuo, isotropic, one Nb (>= 3 with body motion), MBC allowed; else None (point by
+    point). Equal to :func:`analytic.stability.modes`'s ``max_real`` to round-off."""
+    from analytic.stability_map import max_real_many
+    from analytic.system import RotorBodySystem
+
+    if study.outputs != ("max_real",) or study.method == "floquet":
+        return None
+    if study.condition not in ("clamped", "ground", "hub"):
+        return None
+    count = len(points)
+    status = np.full(count, COMPUTED, dtype=np.int8)
+    message = np.full(count, "", dtype=object)
+    params: list[RotorBodyParameters | None] = []
+    base = study.base
+    for k, values in enumerate(points):
+        try:
+            params.append(RotorBodyParameters.from_mapping(values, base))
+        except (ParameterError, ValueError) as error:
+            params.append(None)
+            status[k], message[k] = FAILED, f"{type(error).__name__}: {error}"
+    valid = [p for p in params if p is not None]
+    if not valid:
+        return None
+    first = valid[0]
+    if any(
+        p.lock_number != 0.0 or not p.is_isotropic or p.n_blades != first.n_blades for p in valid
+    ):
+        return None
+    if first.n_blades < 3 and study.condition != "clamped":
+        return None
+    values = max_real_many(RotorBodySystem(first, study.condition), valid)
+    out = np.full(count, np.nan)
+    out[[k for k, p in enumerate(params) if p is not None]] = values
+    return {"max_real": out, "status": status, "message": message}
 
 
 # ---------------------------------------------------------------------------- the store
@@ -743,16 +794,18 @@ def _client(client, scheduler: str | None, workers: int | None) -> Iterator[Any]
 
 def _compute(engine, study, path, todo, labels, design, number, done, meter) -> None:
     """Submit every block, write each as it finishes (outputs, then status)."""
+    import zarr
     from distributed import as_completed
 
+    group = zarr.open_group(path, mode="r+")
     futures = {}
-    for block in todo:
-        points = [study.values_at(i, design) for i in block.indices()]
-        futures[engine.submit(evaluate, study, points, labels, pure=False)] = block
+    for block in todo:  # a grid's points are made on the worker; a sample sends its rows
+        rows = None if design is None else design[block.region[0]]
+        futures[engine.submit(evaluate_block, study, block, labels, rows, pure=False)] = block
     for future in as_completed(list(futures)):
         block = futures.pop(future)
         result = future.result()
-        _write(path, study, block, result, number)
+        _write(group, study, block, result, number)
         failed = int((result["status"] == FAILED).sum())
         done.computed += len(result["status"]) - failed
         done.failed += failed
@@ -762,25 +815,16 @@ def _compute(engine, study, path, todo, labels, design, number, done, meter) -> 
                 meter.step()
 
 
-def _write(path: Path, study: Study, block: Block, result: dict, number: int) -> None:
-    """One block into the store: its outputs, messages and run number, then its status."""
-    import xarray as xr
-
-    shape, dims = block.shape, study.dims
-    region = dict(zip(dims, block.region, strict=True))
-    data = {}
-    for name in study.outputs:
+def _write(group, study: Study, block: Block, result: dict, number: int) -> None:
+    """One block into the store (its Zarr group, written through zarr: a few ms where an
+    xarray region write takes tens): its outputs, messages and run number, then its status
+    (each chunk file is replaced atomically, so a killed run leaves the status -1)."""
+    shape = block.shape
+    for name in (*study.outputs, "message"):
         values = result[name]
         if values.ndim == 2:
-            data[name] = ((*dims, "mode"), values.reshape(*shape, values.shape[-1]))
+            group[name][(*block.region, slice(None))] = values.reshape(*shape, values.shape[-1])
         else:
-            data[name] = (dims, values.reshape(shape))
-    data["message"] = (dims, result["message"].reshape(shape))
-    data["run"] = (dims, np.full(shape, number, dtype=np.int16))
-    first = xr.Dataset(data)
-    if "mode" in first.dims:
-        first.to_zarr(path, region={**region, "mode": slice(None)}, consolidated=False)
-    else:
-        first.to_zarr(path, region=region, consolidated=False)
-    status = xr.Dataset({"status": (dims, result["status"].reshape(shape))})
-    status.to_zarr(path, region=region, consolidated=False)
+            group[name][block.region] = values.reshape(shape)
+    group["run"][block.region] = np.full(shape, number, dtype=np.int16)
+    group["status"][block.region] = result["status"].reshape(shape)

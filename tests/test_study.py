@@ -394,3 +394,25 @@ def test_study_plot_draws_a_map_and_a_line_and_refines_the_boundary(tmp_path, gr
         params = RotorBodyParameters.from_mapping({"lag_damping": 0.01, **point})
         assert abs(modes(params, "ground").max_real) < 1e-4
     assert main([*command, "--mode", "x", "--output", "real", "--out", str(figure)]) == 2
+
+
+def test_an_in_vacuo_max_real_study_takes_the_batched_path_and_equals_modes():
+    # one batched MBC analysis per chunk (analytic.stability_map.max_real_many) against the
+    # point-by-point labelled modes
+    from analytic.params import RotorBodyParameters
+    from analytic.stability import modes
+
+    spec = {
+        "study": {"condition": "ground", "outputs": ["max_real"]},
+        "parameters": {"lock_number": 0.0},
+        "axes": {"interblade_stiffness": [0.0, 0.4, 0.8], "lag_frequency": [0.3, 0.5]},
+    }
+    loaded = study.load(spec)
+    points = [loaded.values_at(i) for i in np.ndindex(*loaded.shape)]
+    batched = study._batched_max_real(loaded, points)
+    assert batched is not None and (batched["status"] == 0).all()
+    for values, got in zip(points, batched["max_real"], strict=True):
+        expected = modes(RotorBodyParameters.from_mapping({"lock_number": 0.0, **values}))
+        assert got == pytest.approx(expected.max_real, abs=1e-12)
+    with_thrust = study.load({**spec, "parameters": {}})
+    assert study._batched_max_real(with_thrust, points) is None  # hover trims: point by point

@@ -1,0 +1,177 @@
+"""Design studies on the Dask engine (comparisons/study.py): throughput and overhead.
+
+    python3 benchmarks/bench_study.py            # the three analyses, 1 and 2 workers
+    python3 benchmarks/bench_study.py --million  # and a 10^6-point in-vacuo study's memory
+
+For each analysis (in-vacuo MBC, the batched path of max_real alone; MBC about the hover trim
+with thrust; Floquet about the propulsive trim at mu = 0.2) it prints the time per point of
+calling the analysis directly (``comparisons.study.evaluate`` in this process), then points
+per second of ``study.run`` on a LocalCluster of 1 and of 2 workers (127.0.0.1), timed in the
+same run: the engine's overhead per point (1 worker against direct; goal <= 5 % for points
+of >= 10 ms) and the 1 -> 2 worker efficiency (goal >= 80 %). The per-point times are the
+difference of a study and one of twice its points, so the fixed cost of a run (the store's
+creation with the base point's modes, about 0.3 s) is apart; the clusters are started before
+the timing (``client=``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import shutil
+import sys
+import tempfile
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from comparisons import study  # noqa: E402
+from comparisons.engine import local_cluster  # noqa: E402
+
+CASES = {
+    "in-vacuo MBC (max_real, batched)": (
+        {"condition": "ground", "outputs": ["max_real"]},
+        {"lock_number": 0.0},
+        2048,
+        256,
+    ),
+    "hover MBC with thrust": (
+        {"condition": "ground", "outputs": ["max_real", "real", "frequency"]},
+        {},
+        256,
+        32,
+    ),
+    "forward-flight Floquet, mu 0.2": (
+        {"condition": "air", "outputs": ["max_real", "real", "frequency"]},
+        {"advance_ratio": 0.2},
+        32,
+        4,
+    ),
+}
+
+
+def _spec(head: dict, parameters: dict, count: int) -> dict:
+    return {
+        "study": {"analysis": "modes", **head},
+        "parameters": parameters,
+        # below omega_h 1 (the flight trims near a cyclic lag frequency of 1/rev are slow)
+        "axes": {
+            "interblade_stiffness": {"start": 0.3, "stop": 0.9, "num": count},
+            "lag_damping": [0.0],
+        },
+    }
+
+
+def _direct(spec: dict) -> float:
+    """Seconds per point of the analysis called directly, in this process."""
+    loaded = study.load(spec)
+    points = [loaded.values_at(i) for i in np.ndindex(*loaded.shape)]
+    labels = study._labels(loaded)
+    study.evaluate(loaded, points[:2], labels)  # warm: the generated code loaded
+    start = time.perf_counter()
+    study.evaluate(loaded, points, labels)
+    return (time.perf_counter() - start) / len(points)
+
+
+def _engine(spec: dict, client, chunk: int) -> tuple[float, float]:
+    """``study.run`` with ``client`` on the study and on one of twice its points (fresh
+    stores): seconds per point from the difference (the per-point cost) and the fixed cost
+    per run (the store's creation with the base point's modes, opening it)."""
+    folder = Path(tempfile.mkdtemp())
+    double = _doubled(spec)
+    try:
+        study.run(spec, folder / "warm.zarr", client=client, chunk=chunk, progress=False)
+        times = []
+        for k, one in enumerate((spec, double)):
+            start = time.perf_counter()
+            study.run(one, folder / f"s{k}.zarr", client=client, chunk=chunk, progress=False)
+            times.append(time.perf_counter() - start)
+        count = int(np.prod(study.load(spec).shape))
+        per_point = (times[1] - times[0]) / count
+        return per_point, times[0] - per_point * count
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+def _doubled(spec: dict) -> dict:
+    """Twice the points, of the same cost: a second lag damping value beside the first."""
+    return {**spec, "axes": {**spec["axes"], "lag_damping": [0.0, 0.001]}}
+
+
+def _million() -> None:
+    """A 10^6-point in-vacuo study on 2 workers: the peak memory of the study's processes."""
+    import psutil
+
+    spec = {
+        "study": {"condition": "ground", "outputs": ["max_real"]},
+        "parameters": {"lock_number": 0.0},
+        "axes": {
+            "interblade_stiffness": {"start": 0.0, "stop": 2.0, "num": 1000},
+            "lag_frequency": {"start": 0.2, "stop": 0.8, "num": 1000},
+        },
+    }
+    folder = Path(tempfile.mkdtemp())
+    peak, stop = [0], threading.Event()
+
+    def sample():
+        me = psutil.Process()
+        while not stop.is_set():
+            total = me.memory_info().rss
+            for child in me.children(recursive=True):
+                try:
+                    total += child.memory_info().rss
+                except psutil.Error:
+                    pass
+            peak[0] = max(peak[0], total)
+            time.sleep(0.2)
+
+    watcher = threading.Thread(target=sample, daemon=True)
+    watcher.start()
+    start = time.perf_counter()
+    try:
+        summary: list = []
+        study.run(spec, folder / "m.zarr", workers=2, chunk=8192, summary=summary)
+        seconds = time.perf_counter() - start
+    finally:
+        stop.set()
+        watcher.join()
+        shutil.rmtree(folder, ignore_errors=True)
+    print(
+        f"10^6-point in-vacuo study, 2 workers: {seconds:.0f} s ({1e6 / seconds:.0f} points/s), "
+        f"peak memory of the study's processes {peak[0] / 2**30:.2f} GiB (goal 2 GB); "
+        f"{summary[0].line()}"
+    )
+
+
+def main(million: bool = False) -> None:
+    from distributed import Client
+
+    rows = []
+    for name, (head, parameters, count, chunk) in CASES.items():
+        spec = _spec(head, parameters, count)
+        direct = _direct(spec)
+        timings, fixed = {}, {}
+        for workers in (1, 2):
+            with local_cluster(workers) as cluster, Client(cluster) as client:
+                timings[workers], fixed[workers] = _engine(spec, client, chunk)
+        overhead = timings[1] / direct - 1.0
+        efficiency = timings[1] / (2.0 * timings[2])
+        rows.append((name, direct, timings, overhead, efficiency))
+        print(
+            f"{name:<34} direct {direct * 1e3:8.2f} ms/point | 1 worker {1 / timings[1]:8.1f} "
+            f"points/s (overhead {overhead:+.1%}) | 2 workers {1 / timings[2]:8.1f} points/s "
+            f"(efficiency {efficiency:.0%}) | fixed cost per run {fixed[1]:.2f} s, "
+            f"{fixed[2]:.2f} s"
+        )
+    print("goals: overhead <= 5 % for points of >= 10 ms; 1 -> 2 workers >= 80 % efficiency")
+    if million:
+        _million()
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--million", action="store_true", help="the 10^6-point memory run")
+    main(parser.parse_args().million)
