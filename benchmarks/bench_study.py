@@ -8,10 +8,9 @@ with thrust; Floquet about the propulsive trim at mu = 0.2) it prints the time p
 calling the analysis directly (``comparisons.study.evaluate`` in this process), then points
 per second of ``study.run`` on a LocalCluster of 1 and of 2 workers (127.0.0.1), timed in the
 same run: the engine's overhead per point (1 worker against direct; goal <= 5 % for points
-of >= 10 ms) and the 1 -> 2 worker efficiency (goal >= 80 %). The per-point times are the
-difference of a study and one of twice its points, so the fixed cost of a run (the store's
-creation with the base point's modes, about 0.3 s) is apart; the clusters are started before
-the timing (``client=``).
+of >= 10 ms) and the 1 -> 2 worker efficiency (goal >= 80 %). Medians of 3; a run's fixed
+cost (the store's creation with the base point's modes; a one-point study) is taken apart
+from the per-point times; the clusters are started before the timing (``client=``).
 """
 
 from __future__ import annotations
@@ -26,7 +25,10 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from timing import median_seconds  # noqa: E402
 
 from comparisons import study  # noqa: E402
 from comparisons.engine import local_cluster  # noqa: E402
@@ -58,47 +60,39 @@ def _spec(head: dict, parameters: dict, count: int) -> dict:
         "study": {"analysis": "modes", **head},
         "parameters": parameters,
         # below omega_h 1 (the flight trims near a cyclic lag frequency of 1/rev are slow)
-        "axes": {
-            "interblade_stiffness": {"start": 0.3, "stop": 0.9, "num": count},
-            "lag_damping": [0.0],
-        },
+        "axes": {"interblade_stiffness": {"start": 0.3, "stop": 0.9, "num": count}},
     }
 
 
-def _direct(spec: dict) -> float:
-    """Seconds per point of the analysis called directly, in this process."""
+def _direct(spec: dict, repeat: int = 3) -> float:
+    """Seconds per point of the analysis called directly, in this process (median)."""
     loaded = study.load(spec)
     points = [loaded.values_at(i) for i in np.ndindex(*loaded.shape)]
     labels = study._labels(loaded)
     study.evaluate(loaded, points[:2], labels)  # warm: the generated code loaded
-    start = time.perf_counter()
-    study.evaluate(loaded, points, labels)
-    return (time.perf_counter() - start) / len(points)
+    return median_seconds(lambda: study.evaluate(loaded, points, labels), repeat) / len(points)
 
 
-def _engine(spec: dict, client, chunk: int) -> tuple[float, float]:
-    """``study.run`` with ``client`` on the study and on one of twice its points (fresh
-    stores): seconds per point from the difference (the per-point cost) and the fixed cost
-    per run (the store's creation with the base point's modes, opening it)."""
+def _engine(spec: dict, client, chunk: int, repeat: int = 3) -> tuple[float, float]:
+    """``study.run`` with ``client`` into fresh stores: seconds per point (the median run
+    less the fixed cost, over its points) and the fixed cost of a run (the median of a
+    one-point study: the store's creation with the base point's modes, opening it)."""
     folder = Path(tempfile.mkdtemp())
-    double = _doubled(spec)
+    one = {**spec, "axes": {"interblade_stiffness": [0.5]}}
+    runs = iter(range(10**6))
+
+    def timed(what: dict) -> float:
+        store = folder / f"s{next(runs)}.zarr"
+        options = {"client": client, "chunk": chunk, "progress": False, "restart": True}
+        return median_seconds(lambda: study.run(what, store, **options), repeat)
+
     try:
-        study.run(spec, folder / "warm.zarr", client=client, chunk=chunk, progress=False)
-        times = []
-        for k, one in enumerate((spec, double)):
-            start = time.perf_counter()
-            study.run(one, folder / f"s{k}.zarr", client=client, chunk=chunk, progress=False)
-            times.append(time.perf_counter() - start)
+        timed(one)  # warm: the workers' generated code and systems
+        fixed = timed(one)
         count = int(np.prod(study.load(spec).shape))
-        per_point = (times[1] - times[0]) / count
-        return per_point, times[0] - per_point * count
+        return (timed(spec) - fixed) / count, fixed
     finally:
         shutil.rmtree(folder, ignore_errors=True)
-
-
-def _doubled(spec: dict) -> dict:
-    """Twice the points, of the same cost: a second lag damping value beside the first."""
-    return {**spec, "axes": {**spec["axes"], "lag_damping": [0.0, 0.001]}}
 
 
 def _million() -> None:

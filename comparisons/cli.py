@@ -281,7 +281,8 @@ def _study_tools_parser() -> argparse.ArgumentParser:
         "plot",
         help="a stability map (two axes, with the zero contour) or a line (one axis)",
         description="Plot an output of a grid study over --x (and --y), the largest over the "
-        "other axes; --refine adds the boundary max_real = 0 found by root finding along --x.",
+        "other axes; --refine adds the boundary max_real = 0 (of that worst case) found by "
+        "root finding along --x.",
     )
     plot.add_argument("store", metavar="RESULT.zarr")
     plot.add_argument("--x", required=True, metavar="NAME", help="the horizontal axis")
@@ -313,7 +314,8 @@ def _study_tools(argv: Sequence[str]) -> int:
 
             check_figure_path(args.out)
             ds = study.open(args.store)
-            points = study.boundary(args.store, args.x) if args.refine else ()
+            keep = (args.y,) if args.y else ()
+            points = study.boundary(args.store, args.x, keep) if args.refine else ()
             plot_study(ds, args.out, args.x, args.y, args.output, args.mode, points)
             print(f"figure written to {args.out}", file=sys.stderr)
             return 0

@@ -68,8 +68,7 @@ def plot_study(ds, path: str, x: str, y: str | None, output: str, mode: str | No
     values = field_of(ds, output, mode, keep)
     what = output if mode is None else f"{output} ({mode})"
     others = [d for d in ds.status.dims if d not in keep]
-    if others:
-        what += f", largest over {', '.join(others)}"
+    title = what + (f", largest over {', '.join(others)}" if others else "")
     fig, ax = plt.subplots(figsize=(6.4, 4.8), constrained_layout=True)
     if y is None:
         ax.plot(values[x].values, values.values, "o-", ms=3)
@@ -100,6 +99,6 @@ def plot_study(ds, path: str, x: str, y: str | None, output: str, mode: str | No
             ax.legend(loc="best", fontsize="small")
         ax.set_ylabel(y)
     ax.set_xlabel(x)
-    ax.set_title(f"design study: {what}", fontsize="medium")
+    ax.set_title(f"design study: {title}", fontsize="medium")
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -220,7 +220,8 @@ def _checked(data: dict, text: str) -> Study:
             "method": method,
             "outputs": list(outputs),
             "parameters": parameters,
-            "axes": {n: v.tolist() for n, v in axes.items()},
+            # [name, values] rows: the axes' order is the store's dims' (sort_keys keeps it)
+            "axes": [[n, v.tolist()] for n, v in axes.items()],
             # the bounds as [name, low, high] rows: their order is the design's columns'
             "sample": None
             if sample is None
@@ -387,10 +388,12 @@ def field_of(ds, output: str = "max_real", mode: str | None = None, keep=()):
     return values.max(dim=others) if others else values
 
 
-def boundary(store, along: str, tol: float = 1e-6) -> list[dict[str, float]]:
+def boundary(store, along: str, keep=(), tol: float = 1e-6) -> list[dict[str, float]]:
     """The stability boundary (max_real = 0) of a grid study refined by root finding
     (scipy's brentq, to ``tol`` in the parameter) along the axis ``along``: one point per sign
-    change of max_real between neighbouring grid points, the other axes at their grid values.
+    change of max_real between neighbouring grid points (each clear of zero by 1e-9), at each
+    grid value of the axes ``keep``; over any other axis the largest max_real (the worst case
+    across it, as :func:`field_of` and the plot) is what vanishes there.
     """
     from scipy.optimize import brentq
 
@@ -398,32 +401,43 @@ def boundary(store, along: str, tol: float = 1e-6) -> list[dict[str, float]]:
 
     ds = open(store)
     study = _study_of(ds)
-    if along not in study.axes:
-        raise StudyError(f"--along {along!r}: valid are {', '.join(study.axes)}")
-    real = ds.max_real.where(ds.status == COMPUTED).values
-    axis = list(study.axes).index(along)
-    grid = study.axes[along]
-    base = study.base
+    for name in (along, *keep):
+        if name not in study.axes:
+            raise StudyError(
+                f"axis {name!r} is not in the study: valid are {', '.join(study.axes)}"
+            )
+    worst = field_of(ds, "max_real", None, (along, *keep)).transpose(along, *keep).values
+    others = [n for n in study.axes if n != along and n not in keep]
+    combos = list(itertools.product(*(study.axes[n] for n in others)))
+    grid, base = study.axes[along], study.base
     out = []
-    for index in np.ndindex(*[n for k, n in enumerate(study.shape) if k != axis]):
-        line = [
-            slice(None) if k == axis else index[k - (k > axis)] for k in range(len(study.shape))
-        ]
-        values = real[tuple(line)]
-        for j in np.flatnonzero(np.sign(values[:-1]) * np.sign(values[1:]) < 0):
-            fixed = {
-                name: float(study.axes[name][index[k - (k > axis)]])
-                for k, name in enumerate(study.axes)
-                if k != axis
-            }
+    for index in np.ndindex(*worst.shape[1:]):
+        fixed = {n: float(study.axes[n][i]) for n, i in zip(keep, index, strict=True)}
+        values = worst[(slice(None), *index)]
+        # a crossing between grid values clear of zero: an undamped mode's Re s is 0 to
+        # round-off, whose sign means nothing
+        sign = np.where(values > _ZERO, 1, np.where(values < -_ZERO, -1, 0))
+        for j in np.flatnonzero(sign[:-1] * sign[1:] < 0):
 
             def margin(x, fixed=fixed):
-                point = RotorBodyParameters.from_mapping({**fixed, along: x}, base)
-                return modes(point, study.condition, method=study.method).max_real
+                return max(
+                    modes(
+                        RotorBodyParameters.from_mapping(
+                            {**fixed, **dict(zip(others, map(float, c), strict=True)), along: x},
+                            base,
+                        ),
+                        study.condition,
+                        method=study.method,
+                    ).max_real
+                    for c in combos
+                )
 
             root = brentq(margin, float(grid[j]), float(grid[j + 1]), xtol=tol)
             out.append({**fixed, along: float(root)})
     return out
+
+
+_ZERO = 1e-9  # |max_real| below which a grid value is taken as on the boundary already
 
 
 def _study_of(ds) -> Study:
@@ -437,7 +451,7 @@ def _study_of(ds) -> Study:
         rows = key["sample"]["bounds"]
         spec["sample"] = {**key["sample"], "bounds": {n: [lo, hi] for n, lo, hi in rows}}
     else:
-        spec["axes"] = key["axes"]
+        spec["axes"] = {name: values for name, values in key["axes"]}
     return load(spec)
 
 

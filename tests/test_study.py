@@ -98,7 +98,9 @@ def test_a_grid_study_equals_rotorbody_modes_json_at_every_point(ground_store):
 
 def test_the_store_says_what_made_it(ground_store):
     _, ds, _ = ground_store
-    assert json.loads(ds.attrs["study_key"])["axes"]["rotor_speed"][0] == 0.8
+    axes = dict(json.loads(ds.attrs["study_key"])["axes"])
+    assert axes["rotor_speed"][0] == 0.8
+    assert study._study_of(ds).dims == ds.status.dims  # the axes in the store's order
     for name in ("package_version", "git_commit", "model_version", "units", "descriptions"):
         assert ds.attrs[name]
     assert json.loads(ds.attrs["units"])["real"] == "per rev"
@@ -388,11 +390,13 @@ def test_study_plot_draws_a_map_and_a_line_and_refines_the_boundary(tmp_path, gr
         == 0
     )
     assert line.exists()
-    points = study.boundary(path, "interblade_stiffness")
+    points = study.boundary(path, "interblade_stiffness", keep=("rotor_speed",))
     assert points  # the baseline crosses its ground-resonance boundary in this grid
     for point in points[:3]:  # max_real vanishes there (to the root finder's step)
         params = RotorBodyParameters.from_mapping({"lag_damping": 0.01, **point})
         assert abs(modes(params, "ground").max_real) < 1e-4
+    worst = study.boundary(path, "rotor_speed")  # the worst over omega_h vanishes there
+    assert worst and set(worst[0]) == {"rotor_speed"}
     assert main([*command, "--mode", "x", "--output", "real", "--out", str(figure)]) == 2
 
 
