@@ -6,7 +6,7 @@ A study file (TOML, or the same as a dict) names the analysis, the base point an
 with the parameter names of ``--set`` (``blade[k].NAME`` too)::
 
     [study]
-    analysis = "modes"              # modes (trim and loads: not yet)
+    analysis = "modes"              # modes, trim or loads
     condition = "ground"
     method = "auto"
     outputs = ["max_real", "real", "frequency", "damping_ratio"]
@@ -56,11 +56,31 @@ from analytic.stability import METHODS
 from analytic.system import CONDITIONS
 from comparisons.engine import Progress, local_cluster
 
-ANALYSES: tuple[str, ...] = ("modes",)
-"""The analyses a study runs (``trim`` and ``loads`` are not implemented yet)."""
+ANALYSES: tuple[str, ...] = ("modes", "trim", "loads")
+"""``modes``: :func:`analytic.stability.modes`; ``trim``: :func:`analytic.stability.trim`
+(Newton; the hover equilibrium, or the propulsive trim in the condition ``air``);
+``loads``: :func:`analytic.stability.loads` (blade 1's root moments and element 1's force
+over a revolution of the propulsive trim)."""
 POINT_OUTPUTS: dict[str, tuple[str, str]] = {
     "max_real": ("largest Re s of any mode (> 0 unstable)", "per rev"),
 }
+TRIM_OUTPUTS: dict[str, tuple[str, str]] = {
+    "collective": ("collective pitch theta_0", "rad"),
+    "cos_cyclic": ("cosine cyclic pitch theta_1c", "rad"),
+    "sin_cyclic": ("sine cyclic pitch theta_1s", "rad"),
+    "pitch_attitude": ("body pitch attitude alpha_p", "rad"),
+    "roll_attitude": ("body roll attitude alpha_r", "rad"),
+}
+LOADS_OUTPUTS: dict[str, tuple[str, str]] = {
+    f"{name}_{kind}": (f"{text}, {kind} over a revolution", "paper's normalisation")
+    for name, text in (
+        ("flap_root_moment", "blade 1's flap root moment"),
+        ("lag_root_moment", "blade 1's lag root moment"),
+        ("interblade_force", "element 1's axial force"),
+    )
+    for kind in ("mean", "amplitude")
+}
+"""``amplitude``: half the peak-to-peak."""
 MODE_OUTPUTS: dict[str, tuple[str, str]] = {
     "real": ("Re s of the mode (> 0 unstable)", "per rev"),
     "frequency": ("fixed-frame frequency |Im s| of the mode", "per rev"),
@@ -187,8 +207,8 @@ def _checked(data: dict, text: str) -> Study:
     analysis = _choice("analysis", head.get("analysis", "modes"), ANALYSES)
     condition = _choice("condition", head.get("condition", "ground"), CONDITIONS)
     method = _choice("method", head.get("method", "auto"), METHODS)
-    valid = (*POINT_OUTPUTS, *MODE_OUTPUTS)
-    outputs = head.get("outputs", ["max_real"])
+    valid = _OUTPUTS[analysis]
+    outputs = head.get("outputs", [valid[0]])
     if isinstance(outputs, str) or not outputs:
         raise StudyError(f"[study] outputs={outputs!r}: valid is a list of {', '.join(valid)}")
     for name in outputs:
@@ -230,6 +250,14 @@ def _checked(data: dict, text: str) -> Study:
         sort_keys=True,
     )
     return Study(text, key, analysis, condition, method, tuple(outputs), parameters, axes, sample)
+
+
+_PER_POINT = {**POINT_OUTPUTS, **TRIM_OUTPUTS, **LOADS_OUTPUTS}
+_OUTPUTS = {
+    "modes": (*POINT_OUTPUTS, *MODE_OUTPUTS),
+    "trim": tuple(TRIM_OUTPUTS),
+    "loads": tuple(LOADS_OUTPUTS),
+}
 
 
 def _choice(what: str, value, valid) -> str:
@@ -356,7 +384,7 @@ def store_sobol(store: str | Path, output: str = "max_real") -> dict[str, dict[s
             f"this store's design is {'a grid' if not sample else sample.get('kind')}"
         )
     if output not in ds.data_vars or "mode" in ds[output].dims:
-        valid = [n for n in ds.data_vars if n in POINT_OUTPUTS]
+        valid = [n for n in ds.data_vars if n in _PER_POINT]
         raise StudyError(f"--output {output!r}: valid are {', '.join(valid)} (per point)")
     return sobol_indices(sample["bounds"], ds[output].values, sample.get("seed"))
 
@@ -367,7 +395,7 @@ def field_of(ds, output: str = "max_real", mode: str | None = None, keep=()):
     the label ``mode``, and the largest value over the other axes (the worst case of a
     stability output across them). Points not computed or failed are NaN."""
     if output not in ds.data_vars or output in ("status", "message", "run"):
-        valid = [n for n in ds.data_vars if n in POINT_OUTPUTS or n in MODE_OUTPUTS]
+        valid = [n for n in ds.data_vars if n in _PER_POINT or n in MODE_OUTPUTS]
         raise StudyError(f"--output {output!r}: valid are {', '.join(valid)}")
     if "sample" in ds.dims:
         raise StudyError("a map or a line needs a grid study ([axes]); this one is sampled")
@@ -515,6 +543,11 @@ def evaluate(study: Study, points: list[dict], labels: tuple[str, ...]) -> dict[
     for k, values in enumerate(points):
         try:
             params = RotorBodyParameters.from_mapping(values, base)
+            if study.analysis != "modes":
+                for name, value in _point_outputs(study, params).items():
+                    if name in out:
+                        out[name][k] = value
+                continue
             result = modes(params, study.condition, method=study.method)
         except (ParameterError, ValueError, ConvergenceError, ArithmeticError) as error:
             status[k], message[k] = FAILED, f"{type(error).__name__}: {error}"
@@ -531,6 +564,29 @@ def evaluate(study: Study, points: list[dict], labels: tuple[str, ...]) -> dict[
     return out
 
 
+def _point_outputs(study: Study, params: RotorBodyParameters) -> dict[str, float]:
+    """The trim's or the loads' outputs at one point."""
+    from analytic.stability import loads, trim
+
+    if study.analysis == "trim":
+        result = trim(params, study.condition)
+        controls = result.controls
+        return {
+            "collective": controls.collective,
+            "cos_cyclic": controls.cos_cyclic,
+            "sin_cyclic": controls.sin_cyclic,
+            "pitch_attitude": result.attitude[0],
+            "roll_attitude": result.attitude[1],
+        }
+    result = loads(params)
+    out = {}
+    for name in ("flap_root_moment", "lag_root_moment", "interblade_force"):
+        series = np.asarray(getattr(result, name), dtype=float)
+        out[f"{name}_mean"] = float(series.mean())
+        out[f"{name}_amplitude"] = float(0.5 * (series.max() - series.min()))
+    return out
+
+
 def _batched_max_real(study: Study, points: list[dict]) -> dict[str, np.ndarray] | None:
     """``max_real`` in vacuo of a chunk's points from one batched MBC analysis
     (:func:`analytic.stability_map.max_real_many`), where it applies: the only output, in
@@ -539,7 +595,7 @@ def _batched_max_real(study: Study, points: list[dict]) -> dict[str, np.ndarray]
     from analytic.stability_map import max_real_many
     from analytic.system import RotorBodySystem
 
-    if study.outputs != ("max_real",) or study.method == "floquet":
+    if study.analysis != "modes" or study.outputs != ("max_real",) or study.method == "floquet":
         return None
     if study.condition not in ("clamped", "ground", "hub"):
         return None
@@ -590,7 +646,7 @@ def _attrs(study: Study) -> dict[str, str]:
         package = version("rotorbody")
     except Exception:  # not installed: a source checkout
         package = "unknown"
-    descriptions = {**POINT_OUTPUTS, **MODE_OUTPUTS}
+    descriptions = {**POINT_OUTPUTS, **MODE_OUTPUTS, **TRIM_OUTPUTS, **LOADS_OUTPUTS}
     return {
         "study": study.text,
         "study_key": study.key,
@@ -620,9 +676,12 @@ def _git_commit() -> str:
 
 
 def _labels(study: Study) -> tuple[str, ...]:
-    """The mode labels of the store: those of the base point's modes."""
+    """The mode labels of the store: those of the base point's modes (none for a trim or
+    loads study)."""
     from analytic.stability import modes
 
+    if study.analysis != "modes" or not set(study.outputs) & set(MODE_OUTPUTS):
+        return ()
     try:
         return modes(study.base, study.condition, method=study.method).labels
     except (ParameterError, ValueError, ConvergenceError) as error:
@@ -644,7 +703,9 @@ def _create(path: Path, study: Study, chunk_shape: tuple[int, ...]) -> None:
     data["status"] = (dims, np.full(shape, TODO, dtype=np.int8))
     data["message"] = (dims, np.full(shape, "", dtype=object))
     data["run"] = (dims, np.zeros(shape, dtype=np.int16))
-    coords: dict[str, Any] = {"mode": np.array(labels, dtype=object)}  # Zarr v3's strings
+    coords: dict[str, Any] = {}
+    if labels:
+        coords["mode"] = np.array(labels, dtype=object)  # object: Zarr v3's strings
     if study.sample is None:
         coords.update({n: v for n, v in study.axes.items()})
     else:
@@ -751,7 +812,7 @@ def run(
         ds = open(path)
     status = ds.status.values
     number = int(ds.run.values.max()) + 1
-    labels = tuple(str(v) for v in ds.mode.values)
+    labels = tuple(str(v) for v in ds.mode.values) if "mode" in ds.coords else ()
     todo = [b for b in all_blocks if (status[b.region] == TODO).any()]
     design = None if study.sample is None else study.design()
     start = time.perf_counter()

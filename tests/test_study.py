@@ -420,3 +420,50 @@ def test_an_in_vacuo_max_real_study_takes_the_batched_path_and_equals_modes():
         assert got == pytest.approx(expected.max_real, abs=1e-12)
     with_thrust = study.load({**spec, "parameters": {}})
     assert study._batched_max_real(with_thrust, points) is None  # hover trims: point by point
+
+
+def test_trim_and_loads_studies_equal_the_analyses(tmp_path):
+    # rotorbody trim / loads at each point (analytic.stability.trim and loads)
+    from analytic.params import RotorBodyParameters
+    from analytic.stability import loads, trim
+
+    axes = {"interblade_stiffness": [0.4, 0.8]}
+    trims = study.run(
+        {
+            "study": {
+                "analysis": "trim",
+                "condition": "air",
+                "outputs": ["collective", "pitch_attitude"],
+            },
+            "parameters": {"advance_ratio": 0.2},
+            "axes": axes,
+        },
+        tmp_path / "t.zarr",
+        workers=1,
+        progress=False,
+    ).load()
+    forces = study.run(
+        {
+            "study": {
+                "analysis": "loads",
+                "condition": "air",
+                "outputs": ["lag_root_moment_amplitude"],
+            },
+            "parameters": {"advance_ratio": 0.2},
+            "axes": axes,
+        },
+        tmp_path / "l.zarr",
+        workers=1,
+        progress=False,
+    ).load()
+    assert "mode" not in trims.dims and (trims.status.values == 0).all()
+    for k, w in enumerate(axes["interblade_stiffness"]):
+        p = RotorBodyParameters(advance_ratio=0.2, interblade_stiffness=w)
+        expected = trim(p, "air")
+        assert trims.collective.values[k] == pytest.approx(expected.controls.collective, abs=1e-12)
+        assert trims.pitch_attitude.values[k] == pytest.approx(expected.attitude[0], abs=1e-12)
+        moment = loads(p).lag_root_moment
+        half = 0.5 * (moment.max() - moment.min())
+        assert forces.lag_root_moment_amplitude.values[k] == pytest.approx(half, abs=1e-12)
+    with pytest.raises(study.StudyError, match="valid are collective"):
+        study.load({"study": {"analysis": "trim", "outputs": ["max_real"]}, "axes": axes})
