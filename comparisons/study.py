@@ -51,7 +51,7 @@ from typing import Any
 import numpy as np
 
 from analytic.errors import ConvergenceError, ParameterError
-from analytic.params import RotorBodyParameters
+from analytic.params import FIELD_SPECS, RotorBodyParameters
 from analytic.stability import METHODS
 from analytic.system import CONDITIONS
 from comparisons.engine import Progress, local_cluster
@@ -713,6 +713,23 @@ def _create(path: Path, study: Study, chunk_shape: tuple[int, ...]) -> None:
         for name, column in zip(study.names, study.design().T, strict=True):
             coords[name] = ("sample", column)
     ds = xr.Dataset(data, coords=coords, attrs=_attrs(study))
+    described = {
+        **_PER_POINT,
+        **MODE_OUTPUTS,
+        "status": ("0 computed, 1 failed (see message), -1 not yet computed", "none"),
+        "message": ("why the point failed (empty where it did not)", "none"),
+        "run": ("the invocation that computed the point: 1 the first, 2 the first resume", "1"),
+        "mode": ("mode label (CONVENTIONS.md)", "none"),
+        "sample": ("index of the design point", "1"),
+    }
+    for name in (*ds.data_vars, *ds.coords):  # CF long_name and units on every variable
+        if name in described:
+            long_name, units = described[name]
+        else:  # a varied parameter: its meaning and normalisation from the one table
+            spec = FIELD_SPECS.get(name.split(".")[-1])
+            long_name = f"{name}: {spec.description}" if spec else name
+            units = "the paper's normalisation (analytic/params.py)"
+        ds[name].attrs.update(long_name=long_name, units=units)
     encoding = {
         name: {"chunks": (*chunk_shape, len(labels)) if "mode" in ds[name].dims else chunk_shape}
         for name in ds.data_vars

@@ -104,6 +104,10 @@ def test_the_store_says_what_made_it(ground_store):
     for name in ("package_version", "git_commit", "model_version", "units", "descriptions"):
         assert ds.attrs[name]
     assert json.loads(ds.attrs["units"])["real"] == "per rev"
+    for name in (*ds.data_vars, *ds.coords):  # CF attributes on every variable
+        assert ds[name].attrs["long_name"] and ds[name].attrs["units"], name
+    assert ds["real"].attrs["units"] == "per rev"
+    assert "rotor speed" in ds.rotor_speed.attrs["long_name"]
 
 
 def test_the_same_command_again_computes_nothing(ground_store, tmp_path):
