@@ -16,6 +16,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import psutil
 import pytest
 import xarray as xr
@@ -152,3 +153,58 @@ def test_a_killed_run_with_its_lock_file_left_behind_does_not_block(tmp_path):
     (out / ".lock").write_text("999999")
     assert main(["report", "--quick", "--only", CHEAP[0], "--out", str(out)]) == 0
     assert Path(out / "report.html").exists()
+
+
+def _point_files(out):
+    return list((out / ".points").glob("*/*.pickle"))
+
+
+def test_a_killed_report_resumes_from_the_points_it_finished(tmp_path):
+    # issue 19: the report's sweeps keep each finished point (comparisons/report/figures/
+    # _parallel.py, KeptTasks) until the figure's data are written
+    out, whole = tmp_path / "killed", tmp_path / "whole"
+    env = {**os.environ, "ROTORBODY_WORKERS": "2"}
+    command = [sys.executable, "-m", "comparisons.cli", "report", "--quick", "--only", "fig8-9"]
+    report = subprocess.Popen(
+        [*command, "--out", str(out)], env=env, stderr=subprocess.PIPE, stdout=subprocess.PIPE
+    )
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and report.poll() is None and len(_point_files(out)) < 3:
+        time.sleep(0.02)
+    assert report.poll() is None, "the report ended before it could be killed"
+    report.send_signal(signal.SIGKILL)
+    report.wait()
+    kept = len(_point_files(out))
+    assert kept >= 3
+    done = subprocess.run(
+        [*command, "--out", str(out)], env=env, capture_output=True, text=True, timeout=600
+    )
+    assert done.returncode == 0, done.stderr
+    resumed = [line for line in done.stderr.splitlines() if "resumed" in line]
+    assert resumed and int(resumed[0].split()[1]) >= kept, done.stderr
+    assert not _point_files(out)  # the figure's data written: its points are dropped
+    assert main(["report", "--quick", "--only", "fig8-9", "--out", str(whole)]) == 0
+    a = xr.load_dataset(out / "data" / "fig8-9.nc", engine="scipy")
+    b = xr.load_dataset(whole / "data" / "fig8-9.nc", engine="scipy")
+    for name in a.data_vars:
+        np.testing.assert_allclose(a[name].values, b[name].values, rtol=0, atol=1e-12)
+
+
+def test_kept_points_are_verified_and_a_damaged_one_recomputed(tmp_path, monkeypatch):
+    import operator
+
+    from comparisons.report.figures._parallel import parallel_map, tasks_kept_in
+
+    monkeypatch.setenv("ROTORBODY_WORKERS", "1")
+    pairs = [(k, k) for k in range(5)]
+    with tasks_kept_in(tmp_path) as kept:
+        assert parallel_map(operator.mul, pairs) == [0, 1, 4, 9, 16]
+    files = sorted(tmp_path.glob("*.pickle"))
+    assert kept.found == 0 and len(files) == 5
+    files[0].write_bytes(files[0].read_bytes()[:-1] + b"\x00")  # a damaged file
+    with tasks_kept_in(tmp_path) as kept:
+        assert parallel_map(operator.mul, pairs) == [0, 1, 4, 9, 16]
+    assert kept.found == 4  # the damaged one recomputed, the others taken
+    with tasks_kept_in(tmp_path) as kept:
+        assert parallel_map(operator.mul, pairs) == [0, 1, 4, 9, 16]
+    assert kept.found == 5

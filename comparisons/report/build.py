@@ -32,6 +32,7 @@ import html
 import inspect
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -45,7 +46,7 @@ import xarray as xr
 from analytic.params import RotorBodyParameters
 from comparisons.report.figures import registry
 from comparisons.report.figures._describe import describe
-from comparisons.report.figures._parallel import dask_session
+from comparisons.report.figures._parallel import dask_session, tasks_kept_in
 
 PACKAGES = ("rotorbody", "numpy", "scipy", "sympy", "exudyn", "xarray", "matplotlib")
 
@@ -148,12 +149,24 @@ def _dataset(
     cached = None if force else _cached(path, key, say)
     if cached is not None:
         return cached, True
-    ds = describe(module.compute(base, quick=quick), getattr(module, "DESCRIPTIONS", {}))
+    # the points finished so far, kept until the figure's data are written: a run killed
+    # midway resumes from them (the key names the parameters, options, sources and model)
+    points = path.parent.parent / ".points" / f"{module.NAME}-{key[:16]}"
+    if force:
+        shutil.rmtree(points, ignore_errors=True)
+    for stale in points.parent.glob(f"{module.NAME}-*"):  # another key's: not this run's
+        if stale != points:
+            shutil.rmtree(stale, ignore_errors=True)
+    with tasks_kept_in(points) as kept:
+        ds = describe(module.compute(base, quick=quick), getattr(module, "DESCRIPTIONS", {}))
+    if kept.found:
+        say(f"  resumed {kept.found} point(s) computed by an interrupted run")
     ds.attrs["cache_key"] = key
     ds.attrs["figure"] = module.NAME
     ds.attrs["quick"] = int(quick)
     with _replacing(path) as temporary:
         ds.to_netcdf(temporary, engine="scipy")
+    shutil.rmtree(points, ignore_errors=True)
     return ds, False
 
 

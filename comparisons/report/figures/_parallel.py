@@ -15,7 +15,12 @@ from __future__ import annotations
 
 import contextlib
 import contextvars
+import hashlib
+import os
+import pickle
+import tempfile
 from collections.abc import Callable, Generator, Iterable, Iterator, Sequence
+from pathlib import Path
 from typing import Any
 
 from comparisons.engine import Progress, local_cluster, workers
@@ -79,29 +84,16 @@ def call(function: Callable, *arguments):
 
 
 def parallel_map(function: Callable, arguments: Iterable[Sequence], what: str = "") -> list:
-    """``[function(*a) for a in arguments]``, in order, computed on the Dask workers, with a
-    :class:`Progress` line on stderr for more than one point (``what`` names the work)."""
+    """``[function(*a) for a in arguments]``, in order, computed on the Dask workers (one
+    round of :func:`run_rounds`), with a :class:`Progress` line on stderr."""
     arguments = list(arguments)
-    count = min(workers(), len(arguments))
-    progress = Progress(len(arguments), what or getattr(function, "__name__", "points"))
-    if count <= 1:
-        out = []
-        for a in arguments:
-            out.append(function(*a))
-            progress.step()
-        return out
-    client = _default_client()
-    if client is not None:
-        return _gather(client, function, arguments, progress)
-    session = _SESSION.get()
-    if session is not None:
-        return _gather(session.client(workers()), function, arguments, progress)
-    with contextlib.ExitStack() as stack:
-        from distributed import Client
+    out: list = []
 
-        cluster = stack.enter_context(local_cluster(count))
-        client = stack.enter_context(Client(cluster, set_as_default=False))
-        return _gather(client, function, arguments, progress)
+    def work():
+        out.extend((yield [(function, *a) for a in arguments]))
+
+    run_rounds([work()], what or getattr(function, "__name__", "points"), total=len(arguments))
+    return out
 
 
 Rounds = Generator[list[tuple], list, Any]
@@ -109,15 +101,17 @@ Rounds = Generator[list[tuple], list, Any]
 and is sent back their results, in order, until it returns (:func:`run_rounds`)."""
 
 
-def run_rounds(works: Sequence[Rounds], what: str = "") -> None:
+def run_rounds(works: Sequence[Rounds], what: str = "", total: int | None = None) -> None:
     """Run independent computations in rounds (:data:`Rounds`) on the Dask workers, each
     round submitted as soon as its own computation's last round is done: one computation's
     few or slow tasks do not leave the workers idle while the others have work. The
-    progress line counts the tasks submitted so far. ``ROTORBODY_WORKERS=1``: in this
-    process, one computation's round after another."""
+    progress line counts the tasks submitted so far (of ``total`` where it is known).
+    ``ROTORBODY_WORKERS=1``, or a single task: in this process, one round after another.
+    Inside :func:`tasks_kept_in` each finished task's result is kept on disk and a task
+    found there is not computed again (a killed report resumes)."""
     works = list(works)
-    progress = Progress(0, what or "tasks", open_ended=True)
-    if workers() <= 1:
+    progress = Progress(total or 0, what or "tasks", open_ended=total is None)
+    if workers() <= 1 or total == 1:
         _rounds_here(works, progress)
     else:
         client = _default_client()
@@ -130,7 +124,8 @@ def run_rounds(works: Sequence[Rounds], what: str = "") -> None:
                 cluster = stack.enter_context(local_cluster(workers()))
                 client = stack.enter_context(Client(cluster, set_as_default=False))
             _rounds_on(client, works, progress)
-    progress.finish()
+    if total is None:
+        progress.finish()
 
 
 def _next_round(work: Rounds, results) -> list[tuple] | None:
@@ -142,13 +137,20 @@ def _next_round(work: Rounds, results) -> list[tuple] | None:
 
 
 def _rounds_here(works: list[Rounds], progress: Progress) -> None:
+    kept = _KEPT.get()
     pending = [(w, r) for w in works if (r := _next_round(w, None)) is not None]
     while pending:
         work, round_ = pending.pop(0)
-        progress.total += len(round_)
+        if progress.open_ended:
+            progress.total += len(round_)
         results = []
-        for function, *arguments in round_:
-            results.append(function(*arguments))
+        for task in round_:
+            value = kept.get(task) if kept is not None else _MISSING
+            if value is _MISSING:
+                value = task[0](*task[1:])
+                if kept is not None:
+                    kept.put(task, value)
+            results.append(value)
             progress.step()
         if (after := _next_round(work, results)) is not None:
             pending.append((work, after))
@@ -162,33 +164,113 @@ def _rounds_on(client, works: list[Rounds], progress: Progress) -> None:
     results: dict[int, list] = {}
     left: dict[int, int] = {}
 
+    kept = _KEPT.get()
+    tasks: dict[str, tuple] = {}
+
     def submit(index: int, round_: list[tuple] | None) -> None:
-        while round_ is not None and not round_:  # an empty round: its results at once
-            round_ = _next_round(works[index], [])
-        if round_ is None:
+        while round_ is not None:
+            if progress.open_ended:
+                progress.total += len(round_)
+            values = [kept.get(t) if kept is not None else _MISSING for t in round_]
+            for value in values:
+                if value is not _MISSING:
+                    progress.step()
+            if all(value is not _MISSING for value in values):  # kept (or empty): at once
+                round_ = _next_round(works[index], values)
+                continue
+            results[index] = values
+            left[index] = sum(value is _MISSING for value in values)
+            for position, task in enumerate(round_):
+                if values[position] is _MISSING:
+                    future = client.submit(task[0], *task[1:], pure=False)
+                    where[future.key], tasks[future.key] = (index, position), task
+                    done.add(future)
             return
-        progress.total += len(round_)
-        results[index], left[index] = [None] * len(round_), len(round_)
-        for position, (function, *arguments) in enumerate(round_):
-            future = client.submit(function, *arguments, pure=False)
-            where[future.key] = (index, position)
-            done.add(future)
 
     for index, work in enumerate(works):
         submit(index, _next_round(work, None))
     for future in done:
         index, position = where.pop(future.key)
-        results[index][position] = future.result()
+        value = future.result()
+        if kept is not None:
+            kept.put(tasks.pop(future.key), value)
+        results[index][position] = value
         progress.step()
         left[index] -= 1
         if not left[index]:
             submit(index, _next_round(works[index], results.pop(index)))
 
 
-def _gather(client, function: Callable, arguments: list, progress: Progress) -> list:
-    futures = [client.submit(function, *a, pure=False) for a in arguments]
-    out = []
-    for future in futures:  # in order: the count lags the fastest workers at most a little
-        out.append(future.result())
-        progress.step()
-    return out
+_MISSING = object()
+
+
+class KeptTasks:
+    """Finished tasks' results in a folder, one file per task: the SHA-256 of the pickled
+    task ``(function, *args)`` names it, and the file holds the SHA-256 of its pickled result
+    before the result. A file is written aside and renamed into place; one that fails its
+    checksum or does not unpickle is deleted and the task computed again."""
+
+    def __init__(self, folder: Path) -> None:
+        self.folder = folder
+        folder.mkdir(parents=True, exist_ok=True)
+        for stale in folder.glob(".*.tmp"):  # a write killed midway
+            stale.unlink(missing_ok=True)
+        self._before = {p.name for p in folder.glob("*.pickle")}
+        self.found = 0
+        """Tasks taken from files an earlier run left (a repeated task of this run is taken
+        from its file too, and not counted)."""
+
+    def _path(self, task: tuple) -> Path | None:
+        try:
+            blob = pickle.dumps(task, protocol=5)
+        except Exception:  # an unpicklable task is not kept
+            return None
+        return self.folder / f"{hashlib.sha256(blob).hexdigest()}.pickle"
+
+    def get(self, task: tuple):
+        path = self._path(task)
+        if path is None or not path.exists():
+            return _MISSING
+        data = path.read_bytes()
+        digest, body = data[:64], data[64:]
+        try:
+            if hashlib.sha256(body).hexdigest().encode() != digest:
+                raise ValueError("checksum")
+            value = pickle.loads(body)
+        except Exception:
+            path.unlink(missing_ok=True)
+            return _MISSING
+        self.found += path.name in self._before
+        return value
+
+    def put(self, task: tuple, value) -> None:
+        path = self._path(task)
+        if path is None:
+            return
+        try:
+            body = pickle.dumps(value, protocol=5)
+        except Exception:
+            return
+        handle, temporary = tempfile.mkstemp(
+            dir=self.folder, prefix=f".{path.name}.", suffix=".tmp"
+        )
+        with os.fdopen(handle, "wb") as stream:
+            stream.write(hashlib.sha256(body).hexdigest().encode() + body)
+        os.replace(temporary, path)
+
+
+_KEPT: contextvars.ContextVar[KeptTasks | None] = contextvars.ContextVar(
+    "rotorbody_kept_tasks", default=None
+)
+
+
+@contextlib.contextmanager
+def tasks_kept_in(folder: Path) -> Iterator[KeptTasks]:
+    """Keep every task's result that :func:`run_rounds` (and :func:`parallel_map`) finish
+    inside the block in ``folder`` (:class:`KeptTasks`), and take the ones already there."""
+    kept = KeptTasks(folder)
+    token = _KEPT.set(kept)
+    try:
+        yield kept
+    finally:
+        _KEPT.reset(token)
