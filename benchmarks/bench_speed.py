@@ -160,6 +160,12 @@ def main(everything: bool = False) -> None:
             f"{'  accuracy, no reverse flow (mu 0.08, e 0.1), ' + model:<52} 24 steps within "
             f"{error:.1e} rad of a fine RK4 trim (goal 1e-6)"
         )
+        if model == "rigid":  # the exponential step on the rigid blade (an option)
+            error = np.abs(_controls(propulsive_trim(p, integrator="exponential")) - fine).max()
+            print(
+                f"{'    the same, integrator=exponential':<52} 24 steps within {error:.1e} rad "
+                "(goal 1e-6)"
+            )
     if everything:
         elastic = flight.replace(blade_model="elastic-4")
         fast = median_seconds(lambda: propulsive_trim(elastic), 1)
