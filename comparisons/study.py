@@ -745,10 +745,19 @@ def _checked_store(path: Path, study: Study, chunk_shape: tuple[int, ...]):
     """The existing store, refused where another study made it or its layout is off."""
     try:
         ds = open(path)
-    except (StudyError, OSError, ValueError, KeyError) as error:
+    except StudyError:
         raise StudyError(
-            f"--store {str(path)!r} cannot be read ({error}): give --restart"
+            f"--store {str(path)!r} is a folder that is not a study's store: give a new path"
         ) from None
+    except (OSError, ValueError, KeyError) as error:
+        raise StudyError(
+            f"--store {str(path)!r} cannot be read as a study's store ({error}): give "
+            "--restart to make it again"
+        ) from None
+    if "study_key" not in ds.attrs:
+        raise StudyError(
+            f"--store {str(path)!r} is a Zarr store but not a study's: give a new path"
+        )
     if ds.attrs.get("study_key") != study.key:
         raise StudyError(
             f"--store {str(path)!r} holds another study (its study file differs): give the "
@@ -822,6 +831,8 @@ def run(
         raise StudyError(f"--workers {workers!r}: valid is an integer >= 1")
     _check_writable(path)
     chunk_shape, all_blocks = blocks(study.shape, chunk)
+    if path.exists() and restart:
+        _replaceable(path)
     if path.exists() and not restart:
         ds = _checked_store(path, study, chunk_shape)
     else:
@@ -844,6 +855,22 @@ def run(
     if summary is not None:
         summary.append(done)
     return open(path)
+
+
+def _replaceable(path: Path) -> None:
+    """``--restart`` deletes an existing store: only a study's store (or an empty folder),
+    never another folder given by mistake."""
+    if not path.is_dir() or not any(path.iterdir()):
+        return
+    try:
+        ours = "study_key" in open(path).attrs
+    except Exception:  # not a Zarr store, or not readable as one
+        ours = False
+    if not ours:
+        raise StudyError(
+            f"--store {str(path)!r} is a folder that is not a study's store: --restart "
+            "deletes only a study's store; give a new path"
+        )
 
 
 def _check_writable(path: Path) -> None:

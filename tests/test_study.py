@@ -471,3 +471,16 @@ def test_trim_and_loads_studies_equal_the_analyses(tmp_path):
         assert forces.lag_root_moment_amplitude.values[k] == pytest.approx(half, abs=1e-12)
     with pytest.raises(study.StudyError, match="valid are collective"):
         study.load({"study": {"analysis": "trim", "outputs": ["max_real"]}, "axes": axes})
+
+
+def test_restart_never_deletes_a_folder_that_is_not_a_study_store(tmp_path, capsys):
+    folder = tmp_path / "precious"
+    folder.mkdir()
+    (folder / "thesis.tex").write_text("years of work")
+    spec = tmp_path / "s.toml"
+    spec.write_text(_toml({"study": {}, "axes": {"interblade_stiffness": [0.2]}}))
+    assert main(["study", str(spec), "--store", str(folder), "--restart"]) == 2
+    assert "not a study's store" in capsys.readouterr().err
+    assert (folder / "thesis.tex").read_text() == "years of work"
+    assert main(["study", str(spec), "--store", str(folder)]) == 2  # nor is it resumed
+    assert (folder / "thesis.tex").exists()
