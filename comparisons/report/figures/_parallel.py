@@ -7,6 +7,12 @@ when there is one (a notebook's, or a cluster's), else the cluster of the enclos
 listens on 127.0.0.1 only, and its workers exit when their parent dies, even by ``kill -9``
 (each watches a pipe from the parent; tests/test_report_faults.py checks it).
 
+:func:`run_rounds` runs computations that go in rounds of tasks (a tracked sweep: its
+values, then the half steps its tracker asks for, ...), each computation's next round as
+soon as its own is done; :func:`parallel_map` is one round. Inside :func:`tasks_kept_in`
+(the report, per figure) every finished task's result is kept on disk, so a killed report
+resumes without computing those again.
+
 ``function`` must be a module-level function and its arguments picklable.
 ``ROTORBODY_WORKERS=1`` runs everything in this process (for profiling and debugging).
 """
@@ -25,7 +31,16 @@ from typing import Any
 
 from comparisons.engine import Progress, local_cluster, workers
 
-__all__ = ["Progress", "call", "dask_session", "parallel_map", "run_rounds", "workers"]
+__all__ = [
+    "KeptTasks",
+    "Progress",
+    "call",
+    "dask_session",
+    "parallel_map",
+    "run_rounds",
+    "tasks_kept_in",
+    "workers",
+]
 
 
 class _Session:
