@@ -8,9 +8,10 @@ with thrust; Floquet about the propulsive trim at mu = 0.2) it prints the time p
 calling the analysis directly (``comparisons.study.evaluate`` in this process), then points
 per second of ``study.run`` on a LocalCluster of 1 and of 2 workers (127.0.0.1), timed in the
 same run: the engine's overhead per point (1 worker against direct; goal <= 5 % for points
-of >= 10 ms) and the 1 -> 2 worker efficiency (goal >= 80 %). Medians of 3; a run's fixed
-cost (the store's creation with the base point's modes; a one-point study) is taken apart
-from the per-point times; the clusters are started before the timing (``client=``).
+of >= 10 ms) and the 1 -> 2 worker efficiency (goal >= 80 %). The overhead is measured
+within one run: its wall time against the analyses' own time on the worker
+(``Summary.analysis_seconds``), so the machine's drift between runs does not enter it. The
+clusters are started before the timing (``client=``).
 """
 
 from __future__ import annotations
@@ -73,24 +74,22 @@ def _direct(spec: dict, repeat: int = 3) -> float:
     return median_seconds(lambda: study.evaluate(loaded, points, labels), repeat) / len(points)
 
 
-def _engine(spec: dict, client, chunk: int, repeat: int = 3) -> tuple[float, float]:
-    """``study.run`` with ``client`` into fresh stores: seconds per point (the median run
-    less the fixed cost, over its points) and the fixed cost of a run (the median of a
-    one-point study: the store's creation with the base point's modes, opening it)."""
+def _engine(spec: dict, client, chunk: int) -> tuple[float, float]:
+    """``study.run`` with ``client`` into a fresh store: its wall time and the analyses'
+    time on the workers (summed), in seconds per point. The workers are warmed first (their
+    generated code and systems loaded)."""
     folder = Path(tempfile.mkdtemp())
     one = {**spec, "axes": {"interblade_stiffness": [0.5]}}
-    runs = iter(range(10**6))
-
-    def timed(what: dict) -> float:
-        store = folder / f"s{next(runs)}.zarr"
-        options = {"client": client, "chunk": chunk, "progress": False, "restart": True}
-        return median_seconds(lambda: study.run(what, store, **options), repeat)
-
     try:
-        timed(one)  # warm: the workers' generated code and systems
-        fixed = timed(one)
+        study.run(one, folder / "warm.zarr", client=client, chunk=chunk, progress=False)
+        summary: list = []
+        start = time.perf_counter()
+        study.run(
+            spec, folder / "s.zarr", client=client, chunk=chunk, progress=False, summary=summary
+        )
+        wall = time.perf_counter() - start
         count = int(np.prod(study.load(spec).shape))
-        return (timed(spec) - fixed) / count, fixed
+        return wall / count, summary[0].analysis_seconds / count
     finally:
         shutil.rmtree(folder, ignore_errors=True)
 
@@ -143,22 +142,22 @@ def _million() -> None:
 def main(million: bool = False) -> None:
     from distributed import Client
 
-    rows = []
     for name, (head, parameters, count, chunk) in CASES.items():
         spec = _spec(head, parameters, count)
         direct = _direct(spec)
-        timings, fixed = {}, {}
+        wall, inside = {}, {}
         for workers in (1, 2):
             with local_cluster(workers) as cluster, Client(cluster) as client:
-                timings[workers], fixed[workers] = _engine(spec, client, chunk)
-        overhead = timings[1] / direct - 1.0
-        efficiency = timings[1] / (2.0 * timings[2])
-        rows.append((name, direct, timings, overhead, efficiency))
+                wall[workers], inside[workers] = _engine(spec, client, chunk)
+        # the engine's overhead: one worker's wall time over the analyses' own time on it,
+        # both in the same run (the store's creation, the tasks, the writes)
+        overhead = wall[1] / inside[1] - 1.0
+        efficiency = wall[1] / (2.0 * wall[2])
         print(
-            f"{name:<34} direct {direct * 1e3:8.2f} ms/point | 1 worker {1 / timings[1]:8.1f} "
-            f"points/s (overhead {overhead:+.1%}) | 2 workers {1 / timings[2]:8.1f} points/s "
-            f"(efficiency {efficiency:.0%}) | fixed cost per run {fixed[1]:.2f} s, "
-            f"{fixed[2]:.2f} s"
+            f"{name:<34} direct {direct * 1e3:7.2f} ms/point, on a worker "
+            f"{inside[1] * 1e3:7.2f} | 1 worker {1 / wall[1]:7.1f} points/s (overhead "
+            f"{overhead:+.1%}) | 2 workers {1 / wall[2]:7.1f} points/s (efficiency "
+            f"{efficiency:.0%})"
         )
     print("goals: overhead <= 5 % for points of >= 10 ms; 1 -> 2 workers >= 80 % efficiency")
     if million:

@@ -516,12 +516,17 @@ def blocks(shape: tuple[int, ...], chunk: int) -> tuple[tuple[int, ...], list[Bl
 
 
 def evaluate_block(study: Study, block: Block, labels: tuple[str, ...], rows=None) -> dict:
-    """:func:`evaluate` at a block's points (``rows``: a sample's design rows of the block)."""
+    """:func:`evaluate` at a block's points (``rows``: a sample's design rows of the block),
+    with the seconds it took on the worker (``"seconds"``: what the engine's overhead is
+    measured against, in the same run)."""
+    start = time.perf_counter()
     if rows is None:
         points = [study.values_at(i) for i in block.indices()]
     else:
         points = [dict(zip(study.names, map(float, row), strict=True)) for row in rows]
-    return evaluate(study, points, labels)
+    out = evaluate(study, points, labels)
+    out["seconds"] = time.perf_counter() - start
+    return out
 
 
 def evaluate(study: Study, points: list[dict], labels: tuple[str, ...]) -> dict[str, np.ndarray]:
@@ -775,13 +780,15 @@ def _checked_store(path: Path, study: Study, chunk_shape: tuple[int, ...]):
 # ---------------------------------------------------------------------------- running
 @dataclass
 class Summary:
-    """What a run did: points computed and failed now, those left, seconds."""
+    """What a run did: points computed and failed now, those left, seconds (of the run's
+    wall time, and of the analyses on the workers, summed)."""
 
     computed: int
     failed: int
     remaining: int
     seconds: float
     run: int
+    analysis_seconds: float = 0.0
 
     def line(self) -> str:
         return (
@@ -925,6 +932,7 @@ def _compute(engine, study, path, todo, labels, design, number, done, meter) -> 
         block = futures.pop(future)
         result = future.result()
         _write(group, study, block, result, number)
+        done.analysis_seconds += result["seconds"]
         failed = int((result["status"] == FAILED).sum())
         done.computed += len(result["status"]) - failed
         done.failed += failed
