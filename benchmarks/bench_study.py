@@ -9,9 +9,11 @@ calling the analysis directly (``comparisons.study.evaluate`` in this process), 
 per second of ``study.run`` on a LocalCluster of 1 and of 2 workers (127.0.0.1), timed in the
 same run: the engine's overhead per point (1 worker against direct; goal <= 5 % for points
 of >= 10 ms) and the 1 -> 2 worker efficiency (goal >= 80 %). The overhead is measured
-within one run: its wall time against the analyses' own time on the worker
-(``Summary.analysis_seconds``), so the machine's drift between runs does not enter it. The
-clusters are started before the timing (``client=``).
+within one run: its wall time from the first task on against the analyses' own time on the
+worker (``Summary.seconds`` and ``analysis_seconds``), so the machine's drift between runs
+does not enter it; the store's making before the first task (``setup_seconds``, with the
+base point's modes) is a cost per run, printed apart. The clusters are started before the
+timing (``client=``).
 """
 
 from __future__ import annotations
@@ -74,22 +76,21 @@ def _direct(spec: dict, repeat: int = 3) -> float:
     return median_seconds(lambda: study.evaluate(loaded, points, labels), repeat) / len(points)
 
 
-def _engine(spec: dict, client, chunk: int) -> tuple[float, float]:
-    """``study.run`` with ``client`` into a fresh store: its wall time and the analyses'
-    time on the workers (summed), in seconds per point. The workers are warmed first (their
-    generated code and systems loaded)."""
+def _engine(spec: dict, client, chunk: int) -> tuple[float, float, float]:
+    """``study.run`` with ``client`` into a fresh store: seconds per point of its wall time
+    from the first task on and of the analyses' own time on the workers (summed), and the
+    seconds it took to make the store (with the base point's modes) before. The workers are
+    warmed first (their generated code and systems loaded)."""
     folder = Path(tempfile.mkdtemp())
     one = {**spec, "axes": {"interblade_stiffness": [0.5]}}
     try:
         study.run(one, folder / "warm.zarr", client=client, chunk=chunk, progress=False)
         summary: list = []
-        start = time.perf_counter()
-        study.run(
-            spec, folder / "s.zarr", client=client, chunk=chunk, progress=False, summary=summary
-        )
-        wall = time.perf_counter() - start
+        options = {"client": client, "chunk": chunk, "progress": False, "summary": summary}
+        study.run(spec, folder / "s.zarr", **options)
         count = int(np.prod(study.load(spec).shape))
-        return wall / count, summary[0].analysis_seconds / count
+        done = summary[0]
+        return done.seconds / count, done.analysis_seconds / count, done.setup_seconds
     finally:
         shutil.rmtree(folder, ignore_errors=True)
 
@@ -145,19 +146,20 @@ def main(million: bool = False) -> None:
     for name, (head, parameters, count, chunk) in CASES.items():
         spec = _spec(head, parameters, count)
         direct = _direct(spec)
-        wall, inside = {}, {}
+        wall, inside, setup = {}, {}, {}
         for workers in (1, 2):
             with local_cluster(workers) as cluster, Client(cluster) as client:
-                wall[workers], inside[workers] = _engine(spec, client, chunk)
-        # the engine's overhead: one worker's wall time over the analyses' own time on it,
-        # both in the same run (the store's creation, the tasks, the writes)
+                wall[workers], inside[workers], setup[workers] = _engine(spec, client, chunk)
+        # the engine's overhead per point: one worker's wall time from the first task on
+        # over the analyses' own time on it, in the same run (the tasks and the writes; the
+        # store's making before is a cost per run, printed apart)
         overhead = wall[1] / inside[1] - 1.0
         efficiency = wall[1] / (2.0 * wall[2])
         print(
             f"{name:<34} direct {direct * 1e3:7.2f} ms/point, on a worker "
             f"{inside[1] * 1e3:7.2f} | 1 worker {1 / wall[1]:7.1f} points/s (overhead "
             f"{overhead:+.1%}) | 2 workers {1 / wall[2]:7.1f} points/s (efficiency "
-            f"{efficiency:.0%})"
+            f"{efficiency:.0%}) | store made in {setup[1]:.2f} s"
         )
     print("goals: overhead <= 5 % for points of >= 10 ms; 1 -> 2 workers >= 80 % efficiency")
     if million:

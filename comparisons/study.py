@@ -780,8 +780,9 @@ def _checked_store(path: Path, study: Study, chunk_shape: tuple[int, ...]):
 # ---------------------------------------------------------------------------- running
 @dataclass
 class Summary:
-    """What a run did: points computed and failed now, those left, seconds (of the run's
-    wall time, and of the analyses on the workers, summed)."""
+    """What a run did: points computed and failed now, those left, seconds (the run's wall
+    time from its first task on; before that, making or checking the store; and the
+    analyses' own time on the workers, summed)."""
 
     computed: int
     failed: int
@@ -789,6 +790,7 @@ class Summary:
     seconds: float
     run: int
     analysis_seconds: float = 0.0
+    setup_seconds: float = 0.0
 
     def line(self) -> str:
         return (
@@ -830,6 +832,7 @@ def run(
     summary : list, optional
         Receives the :class:`Summary` of this run.
     """
+    entered = time.perf_counter()
     study = load(spec)
     path = Path(store)
     if not isinstance(chunk, int) or chunk < 1:
@@ -852,6 +855,7 @@ def run(
     design = None if study.sample is None else study.design()
     start = time.perf_counter()
     done = Summary(0, 0, int((status == TODO).sum()), 0.0, number)
+    done.setup_seconds = start - entered
     meter = Progress(done.remaining, "study points") if progress and todo else None
     if todo:
         with _client(client, scheduler, workers) as engine:
