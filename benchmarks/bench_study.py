@@ -40,8 +40,8 @@ CASES = {
     "in-vacuo MBC (max_real, batched)": (
         {"condition": "ground", "outputs": ["max_real"]},
         {"lock_number": 0.0},
-        2048,
-        256,
+        32768,
+        4096,  # the default for a batched study (study.BATCHED_CHUNK)
     ),
     "hover MBC with thrust": (
         {"condition": "ground", "outputs": ["max_real", "real", "frequency"]},

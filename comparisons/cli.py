@@ -93,7 +93,10 @@ def _study_parser(commands) -> None:
         "--workers", type=int, metavar="N", help="local worker processes (default: the cores)"
     )
     study.add_argument(
-        "--chunk", type=int, default=64, metavar="K", help="points per task (default 64)"
+        "--chunk",
+        type=int,
+        metavar="K",
+        help="points per task (default 64; 4096 for in-vacuo max_real studies, batched)",
     )
     study.add_argument(
         "--restart", action="store_true", help="start the store again (another study file)"

@@ -93,6 +93,9 @@ valid indices)."""
 TODO, COMPUTED, FAILED = -1, 0, 1
 CHUNK = 64
 """Points per task (and per Zarr chunk) by default."""
+BATCHED_CHUNK = 4096
+"""Points per task by default where a chunk is one batched analysis (in-vacuo max_real: a
+point costs about 0.2 ms, so a task of 64 would be mostly Dask's own cost)."""
 
 
 class StudyError(ValueError):
@@ -592,6 +595,19 @@ def _point_outputs(study: Study, params: RotorBodyParameters) -> dict[str, float
     return out
 
 
+def _batchable(study: Study) -> bool:
+    """Whether a study's chunks can be batched MBC analyses (:func:`_batched_max_real`; each
+    chunk still checks its points)."""
+    return (
+        study.analysis == "modes"
+        and study.outputs == ("max_real",)
+        and study.method != "floquet"
+        and study.condition in ("clamped", "ground", "hub")
+        and study.base.lock_number == 0.0
+        and "lock_number" not in study.names
+    )
+
+
 def _batched_max_real(study: Study, points: list[dict]) -> dict[str, np.ndarray] | None:
     """``max_real`` in vacuo of a chunk's points from one batched MBC analysis
     (:func:`analytic.stability_map.max_real_many`), where it applies: the only output, in
@@ -600,9 +616,7 @@ def _batched_max_real(study: Study, points: list[dict]) -> dict[str, np.ndarray]
     from analytic.stability_map import max_real_many
     from analytic.system import RotorBodySystem
 
-    if study.analysis != "modes" or study.outputs != ("max_real",) or study.method == "floquet":
-        return None
-    if study.condition not in ("clamped", "ground", "hub"):
+    if not _batchable(study):
         return None
     count = len(points)
     status = np.full(count, COMPUTED, dtype=np.int8)
@@ -806,7 +820,7 @@ def run(
     *,
     scheduler: str | None = None,
     workers: int | None = None,
-    chunk: int = CHUNK,
+    chunk: int | None = None,
     restart: bool = False,
     progress: bool = True,
     summary: list | None = None,
@@ -825,8 +839,9 @@ def run(
         An existing client; else ``scheduler`` (an address, e.g. ``tcp://127.0.0.1:8786``),
         else a ``LocalCluster`` of ``workers`` processes (default: the cores) on 127.0.0.1,
         closed at the end.
-    chunk : int
-        Points per task and per Zarr chunk.
+    chunk : int, optional
+        Points per task and per Zarr chunk (default :data:`CHUNK`, or
+        :data:`BATCHED_CHUNK` where the chunks are batched in-vacuo analyses).
     progress : bool
         A progress line on stderr (points done of the total, rate).
     summary : list, optional
@@ -835,6 +850,8 @@ def run(
     entered = time.perf_counter()
     study = load(spec)
     path = Path(store)
+    if chunk is None:
+        chunk = BATCHED_CHUNK if _batchable(study) else CHUNK
     if not isinstance(chunk, int) or chunk < 1:
         raise StudyError(f"--chunk {chunk!r}: valid is an integer >= 1")
     if workers is not None and (not isinstance(workers, int) or workers < 1):
