@@ -432,34 +432,17 @@ def test_trim_and_loads_studies_equal_the_analyses(tmp_path):
     from analytic.stability import loads, trim
 
     axes = {"interblade_stiffness": [0.4, 0.8]}
-    trims = study.run(
-        {
-            "study": {
-                "analysis": "trim",
-                "condition": "air",
-                "outputs": ["collective", "pitch_attitude"],
-            },
+
+    def flight_study(analysis: str, outputs: list[str]):
+        spec = {
+            "study": {"analysis": analysis, "condition": "air", "outputs": outputs},
             "parameters": {"advance_ratio": 0.2},
             "axes": axes,
-        },
-        tmp_path / "t.zarr",
-        workers=1,
-        progress=False,
-    ).load()
-    forces = study.run(
-        {
-            "study": {
-                "analysis": "loads",
-                "condition": "air",
-                "outputs": ["lag_root_moment_amplitude"],
-            },
-            "parameters": {"advance_ratio": 0.2},
-            "axes": axes,
-        },
-        tmp_path / "l.zarr",
-        workers=1,
-        progress=False,
-    ).load()
+        }
+        return study.run(spec, tmp_path / f"{analysis}.zarr", workers=1, progress=False).load()
+
+    trims = flight_study("trim", ["collective", "pitch_attitude"])
+    forces = flight_study("loads", ["lag_root_moment_amplitude"])
     assert "mode" not in trims.dims and (trims.status.values == 0).all()
     for k, w in enumerate(axes["interblade_stiffness"]):
         p = RotorBodyParameters(advance_ratio=0.2, interblade_stiffness=w)

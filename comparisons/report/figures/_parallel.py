@@ -152,7 +152,7 @@ def _next_round(work: Rounds, results) -> list[tuple] | None:
 
 
 def _rounds_here(works: list[Rounds], progress: Progress) -> None:
-    kept = _KEPT.get()
+    kept = _KEPT.get() or _NOTHING_KEPT
     pending = [(w, r) for w in works if (r := _next_round(w, None)) is not None]
     while pending:
         work, round_ = pending.pop(0)
@@ -160,11 +160,10 @@ def _rounds_here(works: list[Rounds], progress: Progress) -> None:
             progress.total += len(round_)
         results = []
         for task in round_:
-            value = kept.get(task) if kept is not None else _MISSING
+            value = kept.get(task)
             if value is _MISSING:
                 value = task[0](*task[1:])
-                if kept is not None:
-                    kept.put(task, value)
+                kept.put(task, value)
             results.append(value)
             progress.step()
         if (after := _next_round(work, results)) is not None:
@@ -179,14 +178,14 @@ def _rounds_on(client, works: list[Rounds], progress: Progress) -> None:
     results: dict[int, list] = {}
     left: dict[int, int] = {}
 
-    kept = _KEPT.get()
+    kept = _KEPT.get() or _NOTHING_KEPT
     tasks: dict[str, tuple] = {}
 
     def submit(index: int, round_: list[tuple] | None) -> None:
         while round_ is not None:
             if progress.open_ended:
                 progress.total += len(round_)
-            values = [kept.get(t) if kept is not None else _MISSING for t in round_]
+            values = [kept.get(t) for t in round_]
             for value in values:
                 if value is not _MISSING:
                     progress.step()
@@ -207,8 +206,7 @@ def _rounds_on(client, works: list[Rounds], progress: Progress) -> None:
     for future in done:
         index, position = where.pop(future.key)
         value = future.result()
-        if kept is not None:
-            kept.put(tasks.pop(future.key), value)
+        kept.put(tasks.pop(future.key), value)
         results[index][position] = value
         progress.step()
         left[index] -= 1
@@ -274,6 +272,17 @@ class KeptTasks:
         os.replace(temporary, path)
 
 
+class _NothingKept:
+    """Outside :func:`tasks_kept_in`: no task is found and none is kept."""
+
+    def get(self, task: tuple):
+        return _MISSING
+
+    def put(self, task: tuple, value) -> None:
+        pass
+
+
+_NOTHING_KEPT = _NothingKept()
 _KEPT: contextvars.ContextVar[KeptTasks | None] = contextvars.ContextVar(
     "rotorbody_kept_tasks", default=None
 )
