@@ -7,13 +7,13 @@ For each analysis (in-vacuo MBC, the batched path of max_real alone; MBC about t
 with thrust; Floquet about the propulsive trim at mu = 0.2) it prints the time per point of
 calling the analysis directly (``comparisons.study.evaluate`` in this process), then points
 per second of ``study.run`` on a LocalCluster of 1 and of 2 workers (127.0.0.1), timed in the
-same run: the engine's overhead per point (1 worker against direct; goal <= 5 % for points
-of >= 10 ms) and the 1 -> 2 worker efficiency (goal >= 80 %). The overhead is measured
-within one run: its wall time from the first task on against the analyses' own time on the
-worker (``Summary.seconds`` and ``analysis_seconds``), so the machine's drift between runs
-does not enter it; the store's making before the first task (``setup_seconds``, with the
-base point's modes) is a cost per run, printed apart. The clusters are started before the
-timing (``client=``).
+same run: the engine's overhead per point (goal <= 5 % for points of >= 10 ms) and the
+1 -> 2 worker efficiency (goal >= 80 %). The overhead is given twice: one worker's wall time
+from the first task on (``Summary.seconds``) against the analyses' own time on that worker
+(``analysis_seconds``), within one run, so the machine's drift does not enter it; and
+against the direct call, which also counts an analysis that runs slower on a worker. The
+store's making before the first task (``setup_seconds``, with the base point's modes) is a
+cost per run, printed apart. The clusters are started before the timing (``client=``).
 """
 
 from __future__ import annotations
@@ -154,12 +154,16 @@ def main(million: bool = False) -> None:
         # over the analyses' own time on it, in the same run (the tasks and the writes; the
         # store's making before is a cost per run, printed apart)
         overhead = wall[1] / inside[1] - 1.0
+        # and against the direct call in this process (the goal's reading): the worker's
+        # analysis time enters it too
+        against_direct = wall[1] / direct - 1.0
         efficiency = wall[1] / (2.0 * wall[2])
         print(
             f"{name:<34} direct {direct * 1e3:7.2f} ms/point, on a worker "
             f"{inside[1] * 1e3:7.2f} | 1 worker {1 / wall[1]:7.1f} points/s (overhead "
-            f"{overhead:+.1%}) | 2 workers {1 / wall[2]:7.1f} points/s (efficiency "
-            f"{efficiency:.0%}) | store made in {setup[1]:.2f} s"
+            f"{overhead:+.1%} on the worker, {against_direct:+.1%} against direct) | "
+            f"2 workers {1 / wall[2]:7.1f} points/s (efficiency {efficiency:.0%}) | "
+            f"store made in {setup[1]:.2f} s"
         )
     print("goals: overhead <= 5 % for points of >= 10 ms; 1 -> 2 workers >= 80 % efficiency")
     if million:

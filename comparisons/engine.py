@@ -27,18 +27,27 @@ def local_cluster(count: int, dashboard: bool = False):
     workers exit when this process dies, even by ``kill -9``. ``dashboard``: Dask's
     dashboard (it needs bokeh) on a free loopback port, else only the scheduler's HTTP
     routes (health, metrics) there: not 8787, which another cluster (a parallel test, a
-    user's) may hold."""
+    user's) may hold.
+
+    The workers run without Dask's statistical profiler (``distributed.worker.profile``),
+    which samples the running task's stack every 10 ms under the GIL: with it, an analysis
+    ran 3-11 % slower on a worker than in this process (``benchmarks/bench_study.py``); the
+    dashboard's profile page is then empty. A cluster of your own keeps its configuration
+    (``DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED=False`` does the same there)."""
+    import dask
     from distributed import LocalCluster
 
-    return LocalCluster(
-        n_workers=count,
-        threads_per_worker=1,  # the work is NumPy in Python loops: processes, not threads
-        processes=True,
-        host="127.0.0.1",
-        dashboard_address="127.0.0.1:0" if dashboard else None,
-        scheduler_kwargs={} if dashboard else {"dashboard_address": "127.0.0.1:0"},
-        silence_logs=logging.ERROR,
-    )
+    # the nannies take the configuration in force when they are made to their workers
+    with dask.config.set({"distributed.worker.profile.enabled": False}):
+        return LocalCluster(
+            n_workers=count,
+            threads_per_worker=1,  # the work is NumPy in Python loops: processes, not threads
+            processes=True,
+            host="127.0.0.1",
+            dashboard_address="127.0.0.1:0" if dashboard else None,
+            scheduler_kwargs={} if dashboard else {"dashboard_address": "127.0.0.1:0"},
+            silence_logs=logging.ERROR,
+        )
 
 
 class Progress:

@@ -876,8 +876,9 @@ def run(
     meter = Progress(done.remaining, "study points") if progress and todo else None
     if todo:
         with _client(client, scheduler, workers) as engine:
-            if progress and _has_dashboard(scheduler):
-                print(f"dask dashboard: {engine.dashboard_link}", file=sys.stderr)
+            link = _dashboard_link(engine) if progress else None
+            if link is not None:
+                print(f"dask dashboard: {link}", file=sys.stderr)
             _compute(engine, study, path, todo, labels, design, number, done, meter)
     done.seconds = time.perf_counter() - start
     if summary is not None:
@@ -911,14 +912,21 @@ def _check_writable(path: Path) -> None:
         raise StudyError(f"--store {str(path)!r} is a file, not a Zarr store (a folder)")
 
 
-def _has_dashboard(scheduler: str | None) -> bool:
-    """A dashboard to point at: a scheduler's own (given by address), or the local
-    cluster's where bokeh is installed (Dask serves it only then)."""
-    if scheduler is not None:
-        return True
+def _bokeh_installed() -> bool:
+    """Dask serves its dashboard only where bokeh is installed, beside the scheduler."""
     import importlib.util
 
     return importlib.util.find_spec("bokeh") is not None
+
+
+def _dashboard_link(engine) -> str | None:
+    """The address of the scheduler's dashboard, if it serves one (bokeh installed where the
+    scheduler runs: this process for the local cluster, asked of a scheduler elsewhere)."""
+    try:
+        served = engine.run_on_scheduler(_bokeh_installed)
+    except Exception:  # a scheduler that does not run code sent to it: no address to give
+        return None
+    return engine.dashboard_link if served else None
 
 
 @contextlib.contextmanager
@@ -935,7 +943,7 @@ def _client(client, scheduler: str | None, workers: int | None) -> Iterator[Any]
     from comparisons.engine import workers as cores
 
     count = workers or cores()
-    with local_cluster(count, dashboard=_has_dashboard(None)) as cluster, Client(cluster) as own:
+    with local_cluster(count, dashboard=_bokeh_installed()) as cluster, Client(cluster) as own:
         yield own
 
 

@@ -219,7 +219,35 @@ def test_kill_9_then_the_same_command_resumes(tmp_path, ground_store):
         np.testing.assert_allclose(final[name].values, whole[name].values, rtol=0, atol=1e-12)
 
 
-def test_a_study_on_a_scheduler_and_workers_started_as_commands(tmp_path):
+def _served(link: str) -> int:
+    """The HTTP status of the dashboard's page (on 127.0.0.1)."""
+    import urllib.request
+
+    assert link.startswith("http://127.0.0.1:"), link
+    with urllib.request.urlopen(link, timeout=30) as page:
+        return page.status
+
+
+def _dashboard_line(err: str) -> str:
+    lines = [x for x in err.splitlines() if x.startswith("dask dashboard: ")]
+    assert len(lines) == 1, err
+    return lines[0].removeprefix("dask dashboard: ")
+
+
+def test_the_local_clusters_dashboard_address_is_printed_and_served(tmp_path, capsys):
+    with study._client(None, None, 1) as engine:
+        link = study._dashboard_link(engine)
+        assert link is not None and link.endswith("/status")
+        assert _served(link) == 200
+    small = {**GROUND, "axes": {"interblade_stiffness": [0.0, 0.5]}}
+    file = tmp_path / "small.toml"
+    file.write_text(_toml(small))
+    capsys.readouterr()
+    assert main(["study", str(file), "--store", str(tmp_path / "s.zarr"), "--workers", "1"]) == 0
+    assert _dashboard_line(capsys.readouterr().err).startswith("http://127.0.0.1:")
+
+
+def test_a_study_on_a_scheduler_and_workers_started_as_commands(tmp_path, capsys):
     small = json.loads(json.dumps(GROUND))
     small["axes"] = {"interblade_stiffness": [0.0, 0.5, 1.0], "rotor_speed": [0.9, 1.0]}
     file = tmp_path / "small.toml"
@@ -229,7 +257,8 @@ def test_a_study_on_a_scheduler_and_workers_started_as_commands(tmp_path):
     env = {**os.environ, "DASK_DISTRIBUTED__WORKER__DAEMON": "False"}
     processes = [
         subprocess.Popen(
-            [*dask, "--host", "127.0.0.1", "--scheduler-file", str(scheduler_file)],
+            [*dask, "--host", "127.0.0.1", "--scheduler-file", str(scheduler_file)]
+            + ["--dashboard-address", "127.0.0.1:0"],
             stdout=subprocess.DEVNULL,
             stderr=subprocess.DEVNULL,
             env=env,
@@ -261,8 +290,10 @@ def test_a_study_on_a_scheduler_and_workers_started_as_commands(tmp_path):
                 )
             )
         store = tmp_path / "remote.zarr"
+        capsys.readouterr()
         code = main(["study", str(file), "--store", str(store), "--scheduler", address])
         assert code == 0
+        assert _served(_dashboard_line(capsys.readouterr().err)) == 200  # the scheduler's
         remote = study.open(store).load()
         local = study.run(small, tmp_path / "local.zarr", workers=1, progress=False).load()
         assert (remote.status.values == 0).all()

@@ -126,3 +126,32 @@ def test_sweeps_computed_together_equal_sweeps_computed_alone():
         np.testing.assert_array_equal(b.real("lag regressive"), a.real("lag regressive"))
         assert b.failures == a.failures
     assert pending[0].failures  # the failing sweep's values are left out alike
+
+
+CALLS: list = []
+
+
+def _counted(w):
+    CALLS.append(float(w))
+    return _modes(w)
+
+
+def test_a_tracked_sweep_resumes_from_its_kept_points(tmp_path):
+    # issue 19: the report's sweeps (Figs. 10-14) keep every finished task, half steps too,
+    # so a killed report resumes without computing them again
+    from comparisons.report.figures._parallel import tasks_kept_in
+
+    grid = np.linspace(0.0, 1.2, 7)  # the tracker halves a step here (the test above)
+    CALLS.clear()
+    with tasks_kept_in(tmp_path) as kept:
+        first = Sweep(_counted, grid, "first", labels=("lag regressive",), later=True)
+        together([first])
+    computed = len(CALLS)
+    assert kept.found == 0 and computed > len(grid)
+    CALLS.clear()
+    with tasks_kept_in(tmp_path) as kept:
+        again = Sweep(_counted, grid, "again", labels=("lag regressive",), later=True)
+        together([again])
+    assert CALLS == [] and kept.found > 0  # every task taken from disk, none computed
+    np.testing.assert_array_equal(again.values, first.values)
+    np.testing.assert_array_equal(again.real("lag regressive"), first.real("lag regressive"))
