@@ -15,7 +15,7 @@ import numpy as np
 
 from analytic.aerodynamics import Controls
 from analytic.aeroelastic_system import AeroelasticSystem
-from analytic.trim_state import Trim, TrimError, TrimSettings
+from analytic.trim_state import StartError, Trim, TrimError, TrimSettings
 
 
 def hover_trim(
@@ -201,7 +201,7 @@ class _HoverProblem:
 
     def _unknowns_of(self, trim: Trim) -> np.ndarray:
         if trim.periodic or trim.q.shape[-1] != self.n or trim.inflow_states.shape[-1] != self.ns:
-            raise ValueError(
+            raise StartError(
                 f"start= is a {'periodic' if trim.periodic else 'hover'} trim with "
                 f"{trim.q.shape[-1]} coordinates and {trim.inflow_states.shape[-1]} inflow "
                 f"states: valid is a hover trim with {self.n} and {self.ns} (the same blade "

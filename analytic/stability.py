@@ -13,7 +13,6 @@ from dataclasses import replace
 
 from analytic.aeroelastic_modes import hover_modes, trim_floquet_modes
 from analytic.aeroelastic_system import aeroelastic_system, system_of
-from analytic.batched_trim import propulsive_trims
 from analytic.errors import ConvergenceError, ParameterError
 from analytic.floquet_modes import floquet_modes
 from analytic.loads import RotorLoads, root_loads
@@ -21,7 +20,7 @@ from analytic.modes import ModeSet, PeriodicSystemError, mbc_modes
 from analytic.params import RotorBodyParameters
 from analytic.system import RotorBodySystem, require_vacuum
 from analytic.trim import autopilot_trim, hover_trim, propulsive_trim
-from analytic.trim_state import Trim, TrimError
+from analytic.trim_state import StartError, Trim, TrimError
 
 METHODS: tuple[str, ...] = ("auto", "mbc", "floquet")
 
@@ -141,37 +140,43 @@ def _hover_modes(system, trim, method) -> ModeSet:
 
 
 def modes_many(
-    param_sets, condition: str = "air", ordering: str = "eps2"
+    param_sets,
+    condition: str = "air",
+    ordering: str = "eps2",
+    *,
+    method: str = "auto",
 ) -> list[ModeSet | Exception]:
-    """:func:`modes` of many parameter sets, in their order: each entry the point's modes, or
-    the exception its :func:`modes` raises (a trim that does not converge, a parameter out of
-    range), so that one failing point does not stop the others. In forward flight the
-    propulsive trims of the points that share a structure are one batch
-    (:func:`analytic.batched_trim.propulsive_trims`); the Floquet analysis about each trim and
-    every other analysis are those of :func:`modes`, point by point."""
-    sets = list(param_sets)
-    results: list[ModeSet | Exception | None] = [None] * len(sets)
-    flight = [
-        i
-        for i, p in enumerate(sets)
-        if p.lock_number != 0.0 and p.advance_ratio != 0.0 and condition == "air"
-    ]
-    trims = propulsive_trims([sets[i] for i in flight], "air", ordering=ordering)
-    for i, trim in zip(flight, trims, strict=True):
-        if isinstance(trim, Exception):
-            results[i] = trim  # what modes() raises for this point
-            continue
+    """:func:`modes` of many parameter sets, in their order, by continuation: each point's
+    trim starts from the last trim before it in the list (``modes(..., start=)``) where that
+    is a trim of the same problem (blade model, Nb, hover or flight), else from its own
+    start. Each entry is the point's modes, or the exception its :func:`modes` raises (a
+    trim that does not converge, a parameter out of range, an arithmetic error), so that one
+    failing point does not stop the others. The same modes as point by point, the trims to
+    their tolerance (flight controls to about 1e-13 rad), in fewer Newton iterations along a
+    sweep: at mu = 0.2, 3 from a neighbour 0.1 away in omega_h against 5, about 60 % of the
+    time (``benchmarks/bench_speed.py``)."""
+    results: list[ModeSet | Exception] = []
+    previous: ModeSet | None = None
+    for params in param_sets:
         try:
-            results[i] = replace(trim_floquet_modes(system_of(trim), trim), trim=trim)
-        except (ValueError, ConvergenceError):
-            pass  # modes() below gives this point's error with its advice
-    for i, params in enumerate(sets):
-        if results[i] is None:
-            try:
-                results[i] = modes(params, condition, ordering=ordering)
-            except (ValueError, ConvergenceError) as error:
-                results[i] = error
-    return results  # type: ignore[return-value]
+            result = _continued(params, condition, method, ordering, previous)
+        except (ValueError, ConvergenceError, ArithmeticError) as error:
+            results.append(error)
+            continue
+        results.append(result)
+        if result.trim is not None:
+            previous = result
+    return results
+
+
+def _continued(params, condition: str, method: str, ordering: str, previous) -> ModeSet:
+    """:func:`modes` from the previous point's trim where it fits, else alone."""
+    if previous is not None:
+        try:
+            return modes(params, condition, method, ordering, start=previous)
+        except StartError:  # a neighbour of another problem (blade model, Nb)
+            pass
+    return modes(params, condition, method, ordering)
 
 
 TRIM_METHODS: tuple[str, ...] = ("newton", "autopilot")

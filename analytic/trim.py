@@ -74,7 +74,7 @@ from analytic.inflow import InflowRangeError
 from analytic.marching import STEPS, Marcher, _stability_steps, stable_steps
 from analytic.params import RotorBodyParameters
 from analytic.shooting import DELTA, load_errors, node_residual, trim_variables
-from analytic.trim_state import Trim, TrimError, TrimSettings
+from analytic.trim_state import StartError, Trim, TrimError, TrimSettings
 
 
 @dataclass(frozen=True)
@@ -125,7 +125,7 @@ class _Problem:
             and start.settings.condition == condition
         )
         if not fits:
-            raise ValueError(
+            raise StartError(
                 f"start= is a trim with {start.steps_per_rev} steps per rev and "
                 f"{start.q.shape[-1]} coordinates ({start.settings.condition}): valid is a "
                 f"trim with {m.steps} steps and {m.n} coordinates ({condition}), the same "
@@ -303,8 +303,8 @@ def propulsive_trim(
     hover start decides (its first step is single shooting's): its trim or its error.
 
     ``start``: a neighbouring trim (continuation along a sweep: the same blade model, Nb,
-    steps and inflow) whose states and controls start Newton instead of the hover trim; where
-    that fails, the hover start decides.
+    steps and inflow, else :class:`StartError`) whose states and controls start Newton
+    instead of the hover trim; where that fails, the hover start decides.
     """
     problem = _problem(
         params, condition, steps, span_points, inflow, ordering, blade_model, symmetry, integrator

@@ -20,6 +20,11 @@ from analytic.params import RotorBodyParameters
 from analytic.periodic import TrigonometricInterpolant
 
 
+class StartError(ValueError):
+    """A ``start=`` trim of another problem (other steps per rev, coordinates, inflow states
+    or condition: another blade model or Nb) than the trim it is to start."""
+
+
 class TrimError(ConvergenceError):
     """A trim did not converge; ``history`` holds the residual norms of the iterations and
     ``advice`` what to change (by default the parameters far from Table 1)."""
@@ -36,7 +41,8 @@ class TrimError(ConvergenceError):
         if advice is None and params is not None:
             far = params.far_from_table1()
             advice = (
-                f"change {far}, far from the paper's values" if far
+                f"change {far}, far from the paper's values"
+                if far
                 else "the parameters are near the paper's Table 1: please report this case"
             )
         diagnostics = f" (last residual norms: {tail})" if tail else ""

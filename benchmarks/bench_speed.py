@@ -10,9 +10,11 @@ Rows:
    whole revolution (the previous algorithms) in the same run, with the controls' distance,
    and the default trim's distance to a converged 192-step trim.
    The same trim per point of a batch of 16 (``analytic.batched_trim.propulsive_trims`` over
-   an omega_h sweep), against those 16 trimmed one by one in the same run;
+   an omega_h sweep, single shooting in lockstep), and continued along the 16 (each trim
+   from the last, as ``modes_many`` does), against those 16 trimmed one by one in the same
+   run;
 2. trim + Floquet modes at mu = 0.2 (one point of Figs. 10-12: ``modes(p, "air")``), and per
-   point of ``modes_many`` over the 16;
+   point of ``modes_many`` over the 16 (continued);
 3. modes about the hover trim with thrust (one point of Figs. 5-9, 13-14), and the hover trim
    alone against scipy's hybrid Powell (the previous solver) on the same equations;
 4. stiff blades: the elastic-hinged propulsive trim at mu = 0.2 by the exponential step
@@ -79,6 +81,15 @@ def _controls(trim) -> np.ndarray:
     return np.array([*trim.controls.to_dict().values(), *trim.attitude], dtype=float)
 
 
+def _continued(sweep) -> list:
+    """The trims along a sweep, each from the last (what :func:`modes_many` does)."""
+    trims, previous = [], None
+    for params in sweep:
+        previous = propulsive_trim(params, start=previous)
+        trims.append(previous)
+    return trims
+
+
 def _hover_by_hybrid_powell(system) -> np.ndarray:
     """The hover equilibrium by scipy's hybrid Powell (the solver before issue 18)."""
     problem = _HoverProblem(system, system.params.thrust_target)
@@ -116,6 +127,15 @@ def main(everything: bool = False) -> None:
     )
     _baseline(
         "the 16 points one by one (baseline)", alone, batch, f"; controls within {gap:.1e} rad"
+    )
+    continued = median_seconds(lambda: _continued(sweep), 1) / len(sweep)
+    gap = max(
+        np.abs(_controls(a) - _controls(b)).max()
+        for a, b in zip(_continued(sweep), [propulsive_trim(p) for p in sweep], strict=True)
+    )
+    _row("  the same, continued along the 16 (each from the last)", continued, 0.150)
+    _baseline(
+        "the 16 points one by one (baseline)", alone, continued, f"; controls within {gap:.1e} rad"
     )
     _row("trim + Floquet modes, mu 0.2", median_seconds(lambda: modes(flight, "air"), 3), 0.200)
     many = median_seconds(lambda: modes_many(sweep, "air"), 1) / len(sweep)

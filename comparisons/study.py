@@ -534,8 +534,10 @@ def evaluate_block(study: Study, block: Block, labels: tuple[str, ...], rows=Non
 
 def evaluate(study: Study, points: list[dict], labels: tuple[str, ...]) -> dict[str, np.ndarray]:
     """The outputs at ``points`` (the varied parameters' values), on a worker: a point whose
-    analysis fails gets status 1 and the error's message, never stops the others."""
-    from analytic.stability import modes
+    analysis fails gets status 1 and the error's message, never stops the others. The modes
+    continue each point's trim from the last one's (:func:`analytic.stability.modes_many`):
+    a block's points are neighbours along its last axis."""
+    from analytic.stability import modes_many
 
     batched = _batched_max_real(study, points)
     if batched is not None:
@@ -548,17 +550,23 @@ def evaluate(study: Study, points: list[dict], labels: tuple[str, ...]) -> dict[
     status = np.full(count, COMPUTED, dtype=np.int8)
     message = np.full(count, "", dtype=object)
     base = study.base
+    failures = (ParameterError, ValueError, ConvergenceError, ArithmeticError)
+    valid: list[tuple[int, RotorBodyParameters]] = []
     for k, values in enumerate(points):
         try:
             params = RotorBodyParameters.from_mapping(values, base)
-            if study.analysis != "modes":
-                for name, value in _point_outputs(study, params).items():
-                    if name in out:
-                        out[name][k] = value
+            if study.analysis == "modes":
+                valid.append((k, params))
                 continue
-            result = modes(params, study.condition, method=study.method)
-        except (ParameterError, ValueError, ConvergenceError, ArithmeticError) as error:
+            for name, value in _point_outputs(study, params).items():
+                if name in out:
+                    out[name][k] = value
+        except failures as error:
             status[k], message[k] = FAILED, f"{type(error).__name__}: {error}"
+    found = modes_many([p for _, p in valid], study.condition, method=study.method)
+    for (k, _), result in zip(valid, found, strict=True):
+        if isinstance(result, Exception):
+            status[k], message[k] = FAILED, f"{type(result).__name__}: {result}"
             continue
         by_label = {m.label: m for m in result.modes}
         for name, array in out.items():

@@ -1,9 +1,11 @@
-"""Propulsive trims of many parameter sets in one batch (analytic.batched_trim).
+"""Propulsive trims of many parameter sets in one batch (analytic.batched_trim), and by
+continuation along a sweep (analytic.stability.modes_many).
 
 Reference: the one-point trim of analytic.trim.propulsive_trim at each point (itself tested
 against the autopilot trim, the hover trim and the multibody model in test_trim.py and
-test_multibody_flight.py). The batch must give the same trims, point by point, to 1e-10; a
-point that fails must fail alone with the one-point trim's error, the others unaffected.
+test_multibody_flight.py). The batch, and the continued trims, must give the same trims,
+point by point, to 1e-10; a point that fails must fail alone with the one-point trim's
+error, the others unaffected.
 """
 
 import numpy as np
@@ -11,6 +13,7 @@ import pytest
 
 from analytic.batched_trim import propulsive_trims
 from analytic.params import RotorBodyParameters
+from analytic.stability import modes
 from analytic.trim import propulsive_trim
 from analytic.trim_state import Trim
 
@@ -85,10 +88,12 @@ def test_modes_many_equals_modes_point_by_point():
 
     sets = [
         RotorBodyParameters(advance_ratio=0.2),
-        RotorBodyParameters(advance_ratio=0.25, interblade_stiffness=0.0),
+        RotorBodyParameters(advance_ratio=0.25, interblade_stiffness=0.0),  # continued
         RotorBodyParameters(advance_ratio=0.9),  # fails: lambda_T not positive
         RotorBodyParameters(),  # hover: modes about the hover trim
         RotorBodyParameters(lock_number=0.0),  # in vacuo
+        RotorBodyParameters(n_blades=4, advance_ratio=0.2),  # not from the Nb = 3 trim
+        RotorBodyParameters(n_blades=5, advance_ratio=0.2),
     ]
     for params, got in zip(sets, modes_many(sets, "air"), strict=True):
         try:
@@ -107,3 +112,32 @@ def test_modes_many_equals_modes_point_by_point():
             rtol=0,
             atol=1e-10,
         )
+
+
+def test_modes_many_continues_each_trim_from_the_last_in_fewer_iterations():
+    # continuation along a sweep (analytic.stability.modes_many): each trim from the last
+    # one where it is a trim of the same problem, else from its own start
+    from analytic.stability import modes_many
+
+    flight = RotorBodyParameters(advance_ratio=0.2)
+    hover = RotorBodyParameters()
+    sweep = [flight.replace(interblade_stiffness=float(w)) for w in np.linspace(0.0, 0.5, 4)]
+    hovering = [hover.replace(interblade_stiffness=float(w)) for w in (0.4, 0.5)]
+    fails = RotorBodyParameters(advance_ratio=0.9)
+    sets = [*sweep, fails, flight.replace(n_blades=4), *hovering, hover.replace(n_blades=5)]
+    cold = {sweep[0], sets[5], hovering[0], sets[-1]}  # first of their problem after another
+    for params, got in zip(sets, modes_many(sets, "air"), strict=True):
+        expected = _one_point(params, "air")
+        if isinstance(expected, Exception):
+            assert type(got) is type(expected) and str(got) == str(expected)
+            continue
+        alone = modes(params, "air")
+        np.testing.assert_allclose(got.trim.q, alone.trim.q, rtol=0, atol=1e-10)
+        a = [*got.trim.controls.to_dict().values(), *got.trim.attitude]
+        b = [*alone.trim.controls.to_dict().values(), *alone.trim.attitude]
+        np.testing.assert_allclose(a, b, rtol=0, atol=1e-10)
+        np.testing.assert_allclose(
+            [m.eigenvalue for m in got.modes], [m.eigenvalue for m in alone.modes], atol=1e-10
+        )
+        continued = len(got.trim.history) < len(alone.trim.history)
+        assert continued != (params in cold), params

@@ -41,8 +41,9 @@ PASSES = 6
 """The most resolution passes (each halves the steps beside every lone point: 1/64 of a step)."""
 
 CHUNK = 6
-"""The most values of one batched task (``many``): a batch of 6 trims costs about twice one,
-and several tasks per worker keep both busy when one chunk holds slow (failing) points."""
+"""The most values of one batched task (``many``): along a chunk each trim continues from the
+last (:func:`analytic.stability.modes_many`, about 60 % of a trim from the hover start), and
+several tasks per worker keep both busy when one chunk holds slow (failing) points."""
 
 _ROTOR, _BODIES = "lag regressive", ("body pitch", "body roll")
 

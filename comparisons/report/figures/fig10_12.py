@@ -47,7 +47,7 @@ def _air_modes(base: RotorBodyParameters, stiffness: float):
 
 
 def _air_modes_many(base: RotorBodyParameters, stiffnesses):
-    """The modes at many stiffnesses at once (forward flight: one batch of trims)."""
+    """The modes at many stiffnesses at once (each trim continued from the last)."""
     return modes_many([base.replace(interblade_stiffness=float(w)) for w in stiffnesses], "air")
 
 

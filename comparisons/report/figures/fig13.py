@@ -36,8 +36,8 @@ DESCRIPTIONS = {
 def _tracked_real(at, params_at, zetas: np.ndarray) -> np.ndarray:
     """The lag regressive Re s along zeta, tracked from zeta = 0 (:func:`analytic.tracking.
     track`, halving ambiguous steps): a label read point by point can land on another branch
-    where the dampers move the modes. The grid's modes are one :func:`modes_many` call (the
-    trims in forward flight one batch); the tracker's half steps are ``at``."""
+    where the dampers move the modes. The grid's modes are one :func:`modes_many` call (each
+    trim continued from the last); the tracker's half steps are ``at``."""
     sets = modes_many([params_at(float(z)) for z in zetas], "air")
     for result in sets:
         if isinstance(result, Exception):

@@ -62,7 +62,7 @@ def _modes(base: RotorBodyParameters, system: str, condition: str, stiffness: fl
 
 
 def _modes_many(base: RotorBodyParameters, system: str, condition: str, stiffnesses):
-    """:func:`_modes` at many stiffnesses at once (forward flight: one batch of trims)."""
+    """:func:`_modes` at many stiffnesses at once (each trim continued from the last)."""
     sets = [base.replace(interblade_stiffness=float(w)) for w in stiffnesses]
     return modes_many([equivalent(p) if system == "equivalent" else p for p in sets], condition)
 
