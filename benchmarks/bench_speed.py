@@ -15,8 +15,10 @@ Rows:
    run;
 2. trim + Floquet modes at mu = 0.2 (one point of Figs. 10-12: ``modes(p, "air")``), and per
    point of ``modes_many`` over the 16 (continued);
-3. modes about the hover trim with thrust (one point of Figs. 5-9, 13-14), and the hover trim
-   alone against scipy's hybrid Powell (the previous solver) on the same equations;
+3. modes about the hover trim with thrust (one point of Figs. 5-9, 13-14), alone and per point
+   of ``modes_many`` along an omega_h sweep (each trim from the last, as Figs. 8-9 do), and
+   the hover trim alone against scipy's hybrid Powell (the previous solver) on the same
+   equations;
 4. stiff blades: the elastic-hinged propulsive trim at mu = 0.2 by the exponential step
    (24 steps per rev) against RK4 at its 64 stable steps (the previous algorithm) in the same
    run, and (``--all``) the elastic-4 one against RK4 at 148 steps; the accuracy of the
@@ -145,6 +147,9 @@ def main(everything: bool = False) -> None:
         median_seconds(lambda: modes(hover, "ground"), 7),
         0.010,
     )
+    hovering = [hover.replace(interblade_stiffness=float(w)) for w in np.linspace(0.5, 0.9, 16)]
+    along = median_seconds(lambda: modes_many(hovering, "ground"), 3) / len(hovering)
+    _row("  the same, per point of modes_many over 16 (continued)", along, 0.010)
     system = AeroelasticSystem(hover, "ground")
     newton = median_seconds(lambda: hover_trim(system), 7)
     powell = median_seconds(lambda: _hover_by_hybrid_powell(system), 7)
