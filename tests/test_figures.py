@@ -79,3 +79,39 @@ def test_fig14_gaps_leave_out_inflow_and_overdamped_points():
         },
     )
     assert _gaps(ds)["mu 0.2"] == (0.01, 0.02)  # not 0.5 (overdamped) nor 0.9 (inflow)
+
+
+def test_fig14_gaps_leave_out_a_branch_beyond_its_collision_on_the_real_axis():
+    """Past an overdamped point (counted from the tracker's anchor, omega_h = 1) continuity
+    does not say which real root goes on as the lag regressive mode: the branch beyond is
+    left out too, though it is oscillatory again there (issue 18: a 1e-11 change of the
+    trims had the tracker follow another root there at mu 0.4)."""
+    import xarray as xr
+
+    from comparisons.report.figures.fig14 import _gaps, _past_collision
+
+    w = np.array([0.2, 0.6, 1.0, 1.2, 1.4, 1.6])
+    frequency = np.full((2, 6), 0.3)
+    frequency[1, 3] = 0.0  # the equivalent branch overdamped at omega_h 1.2 only
+    frequency[0, 0] = 0.0  # the interconnected one at 0.2, below the anchor
+    past = _past_collision(frequency, w)
+    assert past.tolist() == [[True, False, False, False, False, False], [False] * 3 + [True] * 3]
+    real = np.zeros((1, 2, 6))
+    real[0, 0] = [0.01, 0.03, 0.02, 0.3, 0.7, 0.9]  # interconnected; the equivalent stays 0
+    at = np.full((1, 2, 6), 0.3)
+    at[0, 1, 3] = 0.0  # the equivalent branch overdamped at omega_h 1.2, oscillatory beyond
+    dims = ("advance_ratio", "system", "stiffness_flight")
+    ds = xr.Dataset(
+        {
+            "flight_real": (dims, real),
+            "flight_content": (dims, np.full((1, 2, 6), "lag regressive", dtype=object)),
+            "flight_frequency": (dims, at),
+        },
+        coords={
+            "advance_ratio": [0.2],
+            "system": ["interconnected", "equivalent"],
+            "stiffness_flight": np.array([0.2, 0.4, 1.0, 1.2, 1.4, 1.6]),
+            "condition": [],
+        },
+    )
+    assert _gaps(ds)["mu 0.2"] == (0.03, 0.02)  # above omega_h 1 only 1.0 is read, not 0.9

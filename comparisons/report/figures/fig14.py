@@ -191,9 +191,10 @@ def _gaps(ds: xr.Dataset):
     """Largest |Re s difference| for omega_h <= 0.4 and >= 1, per curve pair (hover
     conditions, then each advance ratio), over the points where neither tracked branch has
     veered into an inflow mode's character (coupling with the body is the lag regressive
-    mode's own physics: ground and air resonance) nor is overdamped (a real root among the
-    free body's and the inflow's real roots, where which one is the lag regressive mode and
-    what its content is are the labeller's tie-break: round-off decides them)."""
+    mode's own physics: ground and air resonance) nor is overdamped or beyond an overdamped
+    point from the anchor (a real root among the free body's and the inflow's real roots,
+    where which one is the lag regressive mode and what its content is are the labeller's
+    tie-break: round-off decides them, and so the branch that continues past them)."""
     out = {}
     pick = [(str(c), "hover", {"condition": c}) for c in ds.condition.values]
     pick += [(f"mu {mu:g}", "flight", {"advance_ratio": mu}) for mu in ds.advance_ratio.values]
@@ -205,9 +206,23 @@ def _gaps(ds: xr.Dataset):
         gap = np.abs(
             real.sel(system="interconnected").values - real.sel(system="equivalent").values
         )
-        both = ~(np.char.startswith(content, "inflow") | (frequency == 0.0)).any(axis=0)
+        left_out = np.char.startswith(content, "inflow") | _past_collision(frequency, w)
+        both = ~left_out.any(axis=0)
         out[name] = (_largest(gap[both & (w <= 0.4)]), _largest(gap[both & (w >= 1.0)]))
     return out
+
+
+def _past_collision(frequency: np.ndarray, w: np.ndarray, anchor: float = 1.0) -> np.ndarray:
+    """Where each tracked branch (rows of ``frequency``, along ``w``) is overdamped or beyond
+    its first overdamped point, counted from the tracker's anchor outward both ways. Past a
+    collision on the real axis, continuity does not say which of the real roots goes on as
+    the lag regressive mode (the tracker's choice there turns on round-off: a trim changed by
+    1e-11 gave another branch beyond omega_h 1.14 at mu 0.4)."""
+    overdamped = frequency == 0.0
+    k = int(np.argmin(np.abs(w - anchor)))
+    up = np.logical_or.accumulate(overdamped[..., k:], axis=-1)
+    down = np.logical_or.accumulate(overdamped[..., : k + 1][..., ::-1], axis=-1)[..., ::-1]
+    return np.concatenate([down[..., :-1], up[..., :1] | down[..., -1:], up[..., 1:]], axis=-1)
 
 
 def _largest(values: np.ndarray) -> float:
@@ -238,7 +253,7 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             else "the difference does not grow clearly with omega_h here (see the values)",
             source="hover_real: interconnected minus equivalent, each condition, over "
             "interblade_stiffness <= 0.4 and >= 1 where no hover_content is an inflow mode "
-            "and no hover_frequency is 0 (overdamped)",
+            "and no hover_frequency is 0 (overdamped) there or between there and omega_h = 1",
         ),
         Claim(
             "In forward flight the equivalent system's damping departs from the interconnected "
@@ -257,11 +272,14 @@ def claims(ds: xr.Dataset) -> list[Claim]:
                 if any(math.isnan(high) for high in speeds)
                 else "the quick run computes mu = 0.2 only; the full report compares 0.2 and 0.4"
                 if len(speeds) == 1 and worse_in_flight
+                else "in flight the difference for omega_h >= 1 is not above hover's here (see "
+                "the values)"
+                if not worse_in_flight
                 else "the difference does not grow with the forward speed here (see the values)"
             ),
             source="flight_real and hover_real (condition air): interconnected minus "
             "equivalent, over stiffness_flight (interblade_stiffness) >= 1 and <= 0.4 where "
             "no flight_content (hover_content) is an inflow mode and no flight_frequency "
-            "(hover_frequency) is 0 (overdamped)",
+            "(hover_frequency) is 0 (overdamped) there or between there and omega_h = 1",
         ),
     ]
