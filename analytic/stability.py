@@ -154,7 +154,10 @@ def modes_many(
     failing point does not stop the others. The same modes as point by point, the trims to
     their tolerance (flight controls to about 1e-13 rad), in fewer Newton iterations along a
     sweep: at mu = 0.2, 3 from a neighbour 0.1 away in omega_h against 5, about 60 % of the
-    time (``benchmarks/bench_speed.py``)."""
+    time (``benchmarks/bench_speed.py``). Where the trim is not unique (near a cyclic lag
+    frequency of 1/rev in forward flight: at mu = 0.4, omega_h 1.0386, two trims 0.014 rad
+    apart in collective) continuation follows its neighbours' trim, a point alone the one its
+    own start leads to."""
     results: list[ModeSet | Exception] = []
     previous: ModeSet | None = None
     for params in param_sets:
