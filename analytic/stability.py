@@ -9,7 +9,9 @@ propulsive trim of :mod:`analytic.trim` and a Floquet analysis about its periodi
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import replace
+from typing import Any, TypeVar
 
 from analytic.aeroelastic_modes import hover_modes, trim_floquet_modes
 from analytic.aeroelastic_system import aeroelastic_system, system_of
@@ -21,6 +23,8 @@ from analytic.params import RotorBodyParameters
 from analytic.system import RotorBodySystem, require_vacuum
 from analytic.trim import autopilot_trim, hover_trim, propulsive_trim
 from analytic.trim_state import StartError, Trim, TrimError
+
+T = TypeVar("T")
 
 METHODS: tuple[str, ...] = ("auto", "mbc", "floquet")
 
@@ -174,12 +178,22 @@ def modes_many(
 
 def _continued(params, condition: str, method: str, ordering: str, previous) -> ModeSet:
     """:func:`modes` from the previous point's trim where it fits, else alone."""
+    return from_neighbour(
+        lambda start: modes(params, condition, method, ordering, start=start), previous
+    )
+
+
+def from_neighbour(analysis: Callable[[Any], T], previous) -> T:
+    """``analysis(previous)``, the analysis started from a neighbouring point's result (a
+    trim, or modes that carry one), where that is a result of the same problem; else (a
+    :class:`StartError`: another blade model or Nb, hover against flight) or without a
+    neighbour, ``analysis(None)``, the analysis from its own start."""
     if previous is not None:
         try:
-            return modes(params, condition, method, ordering, start=previous)
-        except StartError:  # a neighbour of another problem (blade model, Nb)
+            return analysis(previous)
+        except StartError:
             pass
-    return modes(params, condition, method, ordering)
+    return analysis(None)
 
 
 TRIM_METHODS: tuple[str, ...] = ("newton", "autopilot")
@@ -191,6 +205,7 @@ def trim(
     method: str = "newton",
     inflow: str = "peters-he",
     ordering: str = "eps2",
+    start: Trim | None = None,
 ) -> Trim:
     """The trimmed state: the hover equilibrium in any condition, or in the condition ``air``
     the propulsive trim at any advance ratio (``method``: Newton periodic shooting or the
@@ -199,19 +214,26 @@ def trim(
     if method not in TRIM_METHODS:
         raise ValueError(f"method={method!r} is unknown: valid are {', '.join(TRIM_METHODS)}")
     _require_aerodynamics(params, "a trim")
+    if start is not None and method != "newton":
+        raise ValueError(f"start= is for method 'newton' (valid), not {method!r}")
     if condition == "air":
-        solver = autopilot_trim if method == "autopilot" else propulsive_trim
-        return solver(params, "air", inflow=inflow, ordering=ordering)
+        if method == "autopilot":
+            return autopilot_trim(params, "air", inflow=inflow, ordering=ordering)
+        return propulsive_trim(params, "air", inflow=inflow, ordering=ordering, start=start)
     _require_flight_condition(params, condition)
-    return hover_trim(aeroelastic_system(params, condition, ordering=ordering, inflow=inflow))
+    system = aeroelastic_system(params, condition, ordering=ordering, inflow=inflow)
+    return hover_trim(system, start=start)
 
 
-def loads(params: RotorBodyParameters, ordering: str = "eps2") -> RotorLoads:
+def loads(
+    params: RotorBodyParameters, ordering: str = "eps2", start: Trim | None = None
+) -> RotorLoads:
     """Blade 1's root moments and element 1's force over a revolution of the propulsive trim
     in the condition ``air`` (:func:`analytic.loads.root_loads`); ``ordering`` "exact" keeps
-    the terms the paper's eps^2 ordering drops (its flap-moment claim shows only then)."""
+    the terms the paper's eps^2 ordering drops (its flap-moment claim shows only then).
+    ``start``: a neighbouring point's trim (continuation, as :func:`trim`)."""
     _require_aerodynamics(params, "loads")
-    return root_loads(propulsive_trim(params, "air", ordering=ordering))
+    return root_loads(propulsive_trim(params, "air", ordering=ordering, start=start))
 
 
 def _require_aerodynamics(params: RotorBodyParameters, what: str) -> None:

@@ -552,13 +552,15 @@ def evaluate(study: Study, points: list[dict], labels: tuple[str, ...]) -> dict[
     base = study.base
     failures = (ParameterError, ValueError, ConvergenceError, ArithmeticError)
     valid: list[tuple[int, RotorBodyParameters]] = []
+    previous = None  # the last trim: the next point's start (continuation)
     for k, values in enumerate(points):
         try:
             params = RotorBodyParameters.from_mapping(values, base)
             if study.analysis == "modes":
                 valid.append((k, params))
                 continue
-            for name, value in _point_outputs(study, params).items():
+            outputs, previous = _point_outputs(study, params, previous)
+            for name, value in outputs.items():
                 if name in out:
                     out[name][k] = value
         except failures as error:
@@ -580,27 +582,29 @@ def evaluate(study: Study, points: list[dict], labels: tuple[str, ...]) -> dict[
     return out
 
 
-def _point_outputs(study: Study, params: RotorBodyParameters) -> dict[str, float]:
-    """The trim's or the loads' outputs at one point."""
-    from analytic.stability import loads, trim
+def _point_outputs(study: Study, params: RotorBodyParameters, previous) -> tuple[dict, Any]:
+    """The trim's or the loads' outputs at one point, and its trim: the trim starts from
+    ``previous``, the last point's (continuation), where that is a trim of the same problem."""
+    from analytic.stability import from_neighbour, loads, trim
 
     if study.analysis == "trim":
-        result = trim(params, study.condition)
+        result = from_neighbour(lambda start: trim(params, study.condition, start=start), previous)
         controls = result.controls
-        return {
+        outputs = {
             "collective": controls.collective,
             "cos_cyclic": controls.cos_cyclic,
             "sin_cyclic": controls.sin_cyclic,
             "pitch_attitude": result.attitude[0],
             "roll_attitude": result.attitude[1],
         }
-    result = loads(params)
+        return outputs, result
+    result = from_neighbour(lambda start: loads(params, start=start), previous)
     out = {}
     for name in ("flap_root_moment", "lag_root_moment", "interblade_force"):
         series = np.asarray(getattr(result, name), dtype=float)
         out[f"{name}_mean"] = float(series.mean())
         out[f"{name}_amplitude"] = float(0.5 * (series.max() - series.min()))
-    return out
+    return out, result.trim
 
 
 def _batchable(study: Study) -> bool:

@@ -141,3 +141,21 @@ def test_modes_many_continues_each_trim_from_the_last_in_fewer_iterations():
         )
         continued = len(got.trim.history) < len(alone.trim.history)
         assert continued != (params in cold), params
+
+
+def test_a_trim_from_a_neighbour_of_another_problem_is_refused():
+    # StartError (a ValueError) names what the start must be; modes_many and the studies
+    # catch it and trim the point from its own start (analytic.stability.from_neighbour)
+    from analytic.stability import from_neighbour, trim
+    from analytic.trim_state import StartError
+
+    three = trim(RotorBodyParameters(advance_ratio=0.2), "air")
+    four = RotorBodyParameters(n_blades=4, advance_ratio=0.2)
+    with pytest.raises(StartError, match="the same blade model, Nb and inflow"):
+        trim(four, "air", start=three)
+    with pytest.raises(StartError, match="hover trim"):  # nor can it start the equilibrium
+        trim(RotorBodyParameters(), "ground", start=three)
+    with pytest.raises(ValueError, match="start= is for method 'newton'"):
+        trim(four, "air", method="autopilot", start=three)
+    alone = from_neighbour(lambda start: trim(four, "air", start=start), three)
+    np.testing.assert_array_equal(alone.q, trim(four, "air").q)  # from its own start

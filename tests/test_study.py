@@ -475,14 +475,19 @@ def test_trim_and_loads_studies_equal_the_analyses(tmp_path):
     trims = flight_study("trim", ["collective", "pitch_attitude"])
     forces = flight_study("loads", ["lag_root_moment_amplitude"])
     assert "mode" not in trims.dims and (trims.status.values == 0).all()
+    previous = None  # a chunk's trims continue from the last point's (modes_many's rule)
     for k, w in enumerate(axes["interblade_stiffness"]):
         p = RotorBodyParameters(advance_ratio=0.2, interblade_stiffness=w)
-        expected = trim(p, "air")
+        expected = trim(p, "air", start=previous)
         assert trims.collective.values[k] == pytest.approx(expected.controls.collective, abs=1e-12)
         assert trims.pitch_attitude.values[k] == pytest.approx(expected.attitude[0], abs=1e-12)
-        moment = loads(p).lag_root_moment
+        alone = trim(p, "air")  # from its own start: the same trim to Newton's tolerance
+        assert trims.collective.values[k] == pytest.approx(alone.controls.collective, abs=1e-10)
+        moment = loads(p, start=previous).lag_root_moment
         half = 0.5 * (moment.max() - moment.min())
         assert forces.lag_root_moment_amplitude.values[k] == pytest.approx(half, abs=1e-12)
+        assert (len(expected.history) < len(alone.history)) == (previous is not None)
+        previous = expected
     with pytest.raises(study.StudyError, match="valid are collective"):
         study.load({"study": {"analysis": "trim", "outputs": ["max_real"]}, "axes": axes})
 
