@@ -77,3 +77,20 @@ def test_an_open_ended_count_says_what_is_known_so_far():
     lines = log.getvalue().splitlines()
     assert len(lines) == 3  # one line at every 50 points, then the last
     assert "100/120 points (found so far)" in lines[-1] and "s left" not in lines[-1]
+
+
+def test_the_local_clusters_workers_run_without_the_statistical_profiler():
+    # Dask's profiler samples each task's stack every 10 ms under the GIL: with it an analysis
+    # ran 3-11 % slower on a worker than in the command's process (benchmarks/bench_study.py)
+    import dask
+    from distributed import Client
+
+    from comparisons.engine import local_cluster
+
+    here = dask.config.get("distributed.worker.profile.enabled")
+    with local_cluster(1) as cluster, Client(cluster) as client:
+        enabled = client.run(lambda: dask.config.get("distributed.worker.profile.enabled"))
+        histories = client.run(lambda dask_worker: len(dask_worker.profile_history))
+    assert list(enabled.values()) == [False]
+    assert list(histories.values()) == [0]
+    assert dask.config.get("distributed.worker.profile.enabled") == here  # this one's as it was
