@@ -5,7 +5,8 @@
 
 For each analysis (in-vacuo MBC, the batched path of max_real alone; MBC about the hover trim
 with thrust; Floquet about the propulsive trim at mu = 0.2) it prints the time per point of
-calling the analysis directly (``comparisons.study.evaluate`` in this process), then points
+calling the analysis directly (``comparisons.study.evaluate`` in this process, on the same
+blocks of points as the engine's tasks: the trims continue along a block), then points
 per second of ``study.run`` on a LocalCluster of 1 and of 2 workers (127.0.0.1), timed in the
 same run: the engine's overhead per point (goal <= 5 % for points of >= 10 ms) and the
 1 -> 2 worker efficiency (goal >= 80 %). The overhead is given twice: one worker's wall time
@@ -13,7 +14,8 @@ from the first task on (``Summary.seconds``) against the analyses' own time on t
 (``analysis_seconds``), within one run, so the machine's drift does not enter it; and
 against the direct call, which also counts an analysis that runs slower on a worker. The
 store's making before the first task (``setup_seconds``, with the base point's modes) is a
-cost per run, printed apart. The clusters are started before the timing (``client=``).
+cost per run, printed apart. The clusters are started before the timing (``client=``), and
+the three timings are taken in turn, three rounds of them (:data:`ROUNDS`), with medians.
 """
 
 from __future__ import annotations
@@ -67,13 +69,21 @@ def _spec(head: dict, parameters: dict, count: int) -> dict:
     }
 
 
-def _direct(spec: dict, repeat: int = 3) -> float:
-    """Seconds per point of the analysis called directly, in this process (median)."""
+def _direct(spec: dict, chunk: int, repeat: int = 3) -> float:
+    """Seconds per point of the analysis called directly, in this process (median), on the
+    same blocks of points as the engine's tasks: each block's trims continue from point to
+    point and start alone at its first, in both."""
     loaded = study.load(spec)
-    points = [loaded.values_at(i) for i in np.ndindex(*loaded.shape)]
     labels = study._labels(loaded)
-    study.evaluate(loaded, points[:2], labels)  # warm: the generated code loaded
-    return median_seconds(lambda: study.evaluate(loaded, points, labels), repeat) / len(points)
+    _, parts = study.blocks(loaded.shape, chunk)
+    points = [[loaded.values_at(i) for i in part.indices()] for part in parts]
+    study.evaluate(loaded, points[0][:2], labels)  # warm: the generated code loaded
+
+    def every_block():
+        for block in points:
+            study.evaluate(loaded, block, labels)
+
+    return median_seconds(every_block, repeat) / sum(map(len, points))
 
 
 def _engine(spec: dict, client, chunk: int) -> tuple[float, float, float]:
@@ -140,30 +150,44 @@ def _million() -> None:
     )
 
 
+ROUNDS = 3
+"""Rounds of the direct call, one worker and two workers in turn, per analysis: the medians
+of their ratios (this machine's speed drifts by tens of per cent within minutes, and a
+round's three timings share its drift)."""
+
+
 def main(million: bool = False) -> None:
     from distributed import Client
 
     for name, (head, parameters, count, chunk) in CASES.items():
         spec = _spec(head, parameters, count)
-        direct = _direct(spec)
-        wall, inside, setup = {}, {}, {}
-        for workers in (1, 2):
-            with local_cluster(workers) as cluster, Client(cluster) as client:
-                wall[workers], inside[workers], setup[workers] = _engine(spec, client, chunk)
+        rounds = []
+        for _ in range(ROUNDS):
+            # the direct call with no cluster alive: a LocalCluster's scheduler runs in this
+            # process, and its event loop would take the direct call's time
+            direct = _direct(spec, chunk, repeat=1)
+            timed = {}
+            for workers in (1, 2):
+                with local_cluster(workers) as cluster, Client(cluster) as client:
+                    timed[workers] = _engine(spec, client, chunk)
+            (wall_1, inside_1, setup), (wall_2, _, _) = timed[1], timed[2]
+            rounds.append((direct, wall_1, inside_1, wall_2, setup))
+        direct, wall_1, inside_1, wall_2, setup = np.median(np.array(rounds), axis=0)
         # the engine's overhead per point: one worker's wall time from the first task on
         # over the analyses' own time on it, in the same run (the tasks and the writes; the
         # store's making before is a cost per run, printed apart)
-        overhead = wall[1] / inside[1] - 1.0
+        overhead = np.median([r[1] / r[2] - 1.0 for r in rounds])
         # and against the direct call in this process (the goal's reading): the worker's
         # analysis time enters it too
-        against_direct = wall[1] / direct - 1.0
-        efficiency = wall[1] / (2.0 * wall[2])
+        against_direct = np.median([r[1] / r[0] - 1.0 for r in rounds])
+        efficiency = np.median([r[1] / (2.0 * r[3]) for r in rounds])
+        spread = [f"{r[1] / r[0] - 1.0:+.0%}" for r in rounds]
         print(
             f"{name:<34} direct {direct * 1e3:7.2f} ms/point, on a worker "
-            f"{inside[1] * 1e3:7.2f} | 1 worker {1 / wall[1]:7.1f} points/s (overhead "
-            f"{overhead:+.1%} on the worker, {against_direct:+.1%} against direct) | "
-            f"2 workers {1 / wall[2]:7.1f} points/s (efficiency {efficiency:.0%}) | "
-            f"store made in {setup[1]:.2f} s"
+            f"{inside_1 * 1e3:7.2f} | 1 worker {1 / wall_1:7.1f} points/s (overhead "
+            f"{overhead:+.1%} on the worker, {against_direct:+.1%} against direct; rounds "
+            f"{' '.join(spread)}) | 2 workers {1 / wall_2:7.1f} points/s (efficiency "
+            f"{efficiency:.0%}) | store made in {setup:.2f} s (medians of {ROUNDS} rounds)"
         )
     print("goals: overhead <= 5 % for points of >= 10 ms; 1 -> 2 workers >= 80 % efficiency")
     if million:
