@@ -21,6 +21,7 @@ the three timings are taken in turn, three rounds of them (:data:`ROUNDS`), with
 from __future__ import annotations
 
 import argparse
+import os
 import shutil
 import sys
 import tempfile
@@ -28,7 +29,13 @@ import threading
 import time
 from pathlib import Path
 
-import numpy as np
+# The direct call runs with the workers' BLAS: Dask starts its workers with one thread each
+# (distributed.nanny.pre-spawn-environ); with two, this process's Floquet analyses used both
+# cores (CPU time twice the wall time), which is no baseline for one worker on one core.
+for _name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ[_name] = "1"
+
+import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
