@@ -216,8 +216,9 @@ def _past_collision(frequency: np.ndarray, w: np.ndarray, anchor: float = 1.0) -
     """Where each tracked branch (rows of ``frequency``, along ``w``) is overdamped or beyond
     its first overdamped point, counted from the tracker's anchor outward both ways. Past a
     collision on the real axis, continuity does not say which of the real roots goes on as
-    the lag regressive mode (the tracker's choice there turns on round-off: a trim changed by
-    1e-11 gave another branch beyond omega_h 1.14 at mu 0.4)."""
+    the lag regressive mode (the tracker's choice there turns on round-off and on which
+    points converge: the continued trims, which converge at omega_h 1.139 too, gave another
+    branch beyond it at mu 0.4)."""
     overdamped = frequency == 0.0
     k = int(np.argmin(np.abs(w - anchor)))
     up = np.logical_or.accumulate(overdamped[..., k:], axis=-1)
