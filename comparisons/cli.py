@@ -315,7 +315,7 @@ def _study_tools(argv: Sequence[str]) -> int:
         if args.tool == "plot":
             from comparisons.plots import check_figure_path, plot_study
 
-            check_figure_path(args.out)
+            check_figure_path(args.out, "--out")
             ds = study.open(args.store)
             keep = (args.y,) if args.y else ()
             points = study.boundary(args.store, args.x, keep) if args.refine else ()

@@ -5,9 +5,10 @@ from __future__ import annotations
 import numpy as np
 
 
-def check_figure_path(path: str) -> None:
+def check_figure_path(path: str, option: str = "--plot") -> None:
     """Refuse a figure path before any work: its folder must exist and be writable, and its
-    suffix a format matplotlib writes (ValueError naming the valid ones)."""
+    suffix a format matplotlib writes (ValueError naming the option that gave it and the
+    valid ones)."""
     import os
     from pathlib import Path
 
@@ -18,14 +19,14 @@ def check_figure_path(path: str) -> None:
     suffix = target.suffix.lower().lstrip(".")
     if suffix not in formats:
         raise ValueError(
-            f"--plot {path}: the suffix {'.' + suffix if suffix else '(none)'} is not a figure "
+            f"{option} {path}: the suffix {'.' + suffix if suffix else '(none)'} is not a figure "
             f"format: valid are {', '.join('.' + f for f in formats)}"
         )
     folder = target.parent if str(target.parent) else Path(".")
     if not folder.is_dir():
-        raise ValueError(f"--plot {path}: the folder {folder} does not exist")
+        raise ValueError(f"{option} {path}: the folder {folder} does not exist")
     if not os.access(folder, os.W_OK):
-        raise ValueError(f"--plot {path}: the folder {folder} is not writable")
+        raise ValueError(f"{option} {path}: the folder {folder} is not writable")
 
 
 def plot_loads(loads, path: str, params=None):

@@ -396,13 +396,15 @@ def test_rotorbody_study_sobol_on_a_saltelli_design(tmp_path, capsys):
     assert main(["study", "sobol", str(store), "--output", "real"]) == 2
 
 
-def test_study_plot_draws_a_map_and_a_line_and_refines_the_boundary(tmp_path, ground_store):
+def test_study_plot_draws_a_map_and_a_line_and_refines_the_boundary(tmp_path, ground_store, capsys):
     from analytic.params import RotorBodyParameters
     from analytic.stability import modes
 
     path, _, _ = ground_store
     figure = tmp_path / "map.png"
     command = ["study", "plot", str(path), "--x", "interblade_stiffness", "--y", "rotor_speed"]
+    assert main([*command, "--out", str(tmp_path / "missing" / "map.png")]) == 2
+    assert "--out " in capsys.readouterr().err  # the option the path came from
     assert main([*command, "--out", str(figure)]) == 0
     assert figure.stat().st_size > 10_000
     line = tmp_path / "line.png"
