@@ -84,8 +84,9 @@ def test_fig14_gaps_leave_out_inflow_and_overdamped_points():
 def test_fig14_gaps_leave_out_a_branch_beyond_its_collision_on_the_real_axis():
     """Past an overdamped point (counted from the tracker's anchor, omega_h = 1) continuity
     does not say which real root goes on as the lag regressive mode: the branch beyond is
-    left out too, though it is oscillatory again there (issue 18: a 1e-11 change of the
-    trims had the tracker follow another root there at mu 0.4)."""
+    left out too, though it is oscillatory again there (issue 18: the continued trims, which
+    converge at a point where those from the hover start fail, had the tracker follow
+    another root there at mu 0.4)."""
     import xarray as xr
 
     from comparisons.report.figures.fig14 import _gaps, _past_collision
