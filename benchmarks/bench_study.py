@@ -76,10 +76,10 @@ def _spec(head: dict, parameters: dict, count: int) -> dict:
     }
 
 
-def _direct(spec: dict, chunk: int, repeat: int = 3) -> float:
-    """Seconds per point of the analysis called directly, in this process (median), on the
-    same blocks of points as the engine's tasks: each block's trims continue from point to
-    point and start alone at its first, in both."""
+def _direct(spec: dict, chunk: int) -> float:
+    """Seconds per point of the analysis called directly, in this process, on the same blocks
+    of points as the engine's tasks: each block's trims continue from point to point and
+    start alone at its first, in both (one timing: the rounds of :func:`main` repeat it)."""
     loaded = study.load(spec)
     labels = study._labels(loaded)
     _, parts = study.blocks(loaded.shape, chunk)
@@ -90,7 +90,7 @@ def _direct(spec: dict, chunk: int, repeat: int = 3) -> float:
         for block in points:
             study.evaluate(loaded, block, labels)
 
-    return median_seconds(every_block, repeat) / sum(map(len, points))
+    return median_seconds(every_block, 1) / sum(map(len, points))
 
 
 def _engine(spec: dict, client, chunk: int) -> tuple[float, float, float]:
@@ -172,7 +172,7 @@ def main(million: bool = False) -> None:
         for _ in range(ROUNDS):
             # the direct call with no cluster alive: a LocalCluster's scheduler runs in this
             # process, and its event loop would take the direct call's time
-            direct = _direct(spec, chunk, repeat=1)
+            direct = _direct(spec, chunk)
             timed = {}
             for workers in (1, 2):
                 with local_cluster(workers) as cluster, Client(cluster) as client:

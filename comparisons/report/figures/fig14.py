@@ -221,9 +221,9 @@ def _past_collision(frequency: np.ndarray, w: np.ndarray, anchor: float = 1.0) -
     branch beyond it at mu 0.4)."""
     overdamped = frequency == 0.0
     k = int(np.argmin(np.abs(w - anchor)))
-    up = np.logical_or.accumulate(overdamped[..., k:], axis=-1)
-    down = np.logical_or.accumulate(overdamped[..., : k + 1][..., ::-1], axis=-1)[..., ::-1]
-    return np.concatenate([down[..., :-1], up[..., :1] | down[..., -1:], up[..., 1:]], axis=-1)
+    up = np.logical_or.accumulate(overdamped[..., k:], axis=-1)  # from the anchor up
+    down = np.logical_or.accumulate(overdamped[..., k::-1], axis=-1)[..., ::-1]  # and down
+    return np.concatenate([down[..., :-1], up], axis=-1)  # both hold the anchor's own
 
 
 def _largest(values: np.ndarray) -> float:
