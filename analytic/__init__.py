@@ -8,7 +8,7 @@ Physics (:mod:`analytic.params`, :mod:`analytic.presets`, :mod:`analytic.kinemat
 (:mod:`analytic.mbc`, :mod:`analytic.modes`, :mod:`analytic.floquet_modes`,
 :mod:`analytic.aeroelastic_modes`, :mod:`analytic.stability`, :mod:`analytic.tracking`,
 :mod:`analytic.stability_map`, :mod:`analytic.loads`). Nondimensional conventions:
-CONVENTIONS.md, restated in :mod:`analytic.params`.
+docs/conventions.md, restated in :mod:`analytic.params`.
 """
 
 from importlib.metadata import PackageNotFoundError, version

@@ -23,9 +23,9 @@ complex step differentiates these loads exactly.
 
 Blade pitch ``theta = theta_0 + theta_1c cos psi + theta_1s sin psi`` (rad, :class:`Controls`)
 plus the pitch-lag coupling's K_pxi times the lead angle; air velocity at a section (inertial,
-per Omega R): the free stream (mu, 0, 0) (flying toward -x, CONVENTIONS.md) and the induced
-inflow lambda(r, psi) down the shaft. Thrust coefficient ``C_T = (a sigma / Nb) sum_blades
-int F . z_shaft dx``.
+per Omega R): the free stream (mu, 0, 0) (flying toward -x, docs/conventions.md, Geometry and
+kinematics) and the induced inflow lambda(r, psi) down the shaft. Thrust coefficient
+``C_T = (a sigma / Nb) sum_blades int F . z_shaft dx``.
 
 Evaluated numerically (not in the symbolic derivation): the loads need reverse flow (a sign),
 any inflow model and quadrature; the exact section kinematics come from generated code

@@ -17,7 +17,7 @@ The Lagrangian is split into four kinds of component that add up:
     ``T = M_IB (v_i^2 + v_i.v_j + v_j^2) / 6``. Coordinates: both blades' and the body's.
 ``fuselage``
     The fuselage pitching and rolling about its c.g.: ``T = w.J w / 2``, ground springs and
-    dampers (CONVENTIONS.md).
+    dampers (docs/conventions.md, Fuselage).
 ``blade_hub``, ``element_mass_hub``, ``hub``
     The same blade and element mass on the classic ground-resonance body instead: a hub
     translating in its plane (x_h, y_h) on springs and dampers (Coleman & Feingold, NACA

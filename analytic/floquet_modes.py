@@ -30,7 +30,13 @@ import numpy as np
 from analytic import labels as labelling
 from analytic import mbc
 from analytic.floquet import ANALYSIS_RTOL, step_sequence, transition_matrices
-from analytic.modes import BladeModeBasis, ModeSet, labelled_modes, system_layout
+from analytic.modes import (
+    BladeModeBasis,
+    ModeSet,
+    labelled_modes,
+    participations,
+    system_layout,
+)
 from analytic.system import RotorBodySystem
 
 
@@ -49,7 +55,9 @@ def floquet_modes(system: RotorBodySystem, steps: int | None = None) -> ModeSet:
     -------
     ModeSet
         One mode per exponent pair (Im s >= 0 after the ambiguity is resolved), with
-        ``method = "floquet"``; ``shape`` is the dominant harmonic's multiblade vector.
+        ``method = "floquet"``; ``shape`` is the periodic eigenvector's multiblade coordinates
+        at tau = 0 (the sum of its harmonics: continuous along a sweep, where the dominant
+        harmonic can change).
     """
     linear = system.periodic_linearization()
     return periodic_modes(
@@ -92,29 +100,25 @@ def periodic_modes(
         y = np.concatenate([y, periodic[:, 2 * n :, :]], axis=1)
     harmonics = np.fft.fft(y, axis=0) / count  # y_k = sum_m c_m exp(2 pi i m k / N)
     orders = np.rint(np.fft.fftfreq(count, 1.0 / count)).astype(int)
-    # energy weights, the mean of diag(T^T M T) over the revolution (16 samples suffice for a
-    # weighting of the labels' content)
-    stride = max(1, count // 16)
-    sample = slice(None, None, stride)
-    energy_matrices = mass(times[sample])
-    weights = np.einsum(
-        "kij,kil,klj->j", transforms[sample], energy_matrices, transforms[sample]
-    ).real / len(times[sample])
-    if extra_states:
-        extra = np.ones(extra_states) if extra_weights is None else extra_weights
-        weights = np.concatenate([weights, extra])
+    weights = _energy_weights(mass, times, transforms, extra_states, extra_weights)
     for cluster in _clusters(multipliers):
-        harmonics[:, :, cluster] = _pure_harmonics(harmonics[:, :, cluster], weights)
+        harmonics[:, :, cluster], combination = _pure_harmonics(harmonics[:, :, cluster], weights)
+        vectors[:, cluster] = vectors[:, cluster] @ combination
     energy = np.einsum("i,mij->mj", weights, np.abs(harmonics) ** 2)  # (harmonic, mode)
     dominant = orders[np.argmax(energy, axis=0)]
     identified = exponents + 1j * dominant * omega
+    # a real multiplier is its own conjugate: one real solution, whose frequency is |Im|
+    # whichever harmonic identifies it (kept even where that harmonic is negative)
+    real_solution = np.abs(multipliers.imag) <= 1e-10 * np.abs(multipliers)
+    identified = np.where(real_solution, identified.real + 1j * np.abs(identified.imag), identified)
 
-    keep = identified.imag >= -1e-10 * np.maximum(1.0, np.abs(identified))
+    keep = real_solution | (identified.imag >= -1e-10 * np.maximum(1.0, np.abs(identified)))
     coords, labels = system_layout(system, extra_states)
     measured, measure = harmonics, weights
     basis = BladeModeBasis.of(system)  # an elastic blade's content in its own modes
     if basis is not None:
         measured, measure = basis.transform(harmonics, weights)
+    shares = _mean_participations(system, phis, vectors, times, transforms, basis)
     shapes, content = [], []
     for j in np.flatnonzero(keep):
         share = np.zeros(len(labels))
@@ -123,8 +127,8 @@ def periodic_modes(
             share += labelling.content(
                 measured[m, :, j], value, coords, measure, labels, omega, normalize=False
             )
-        content.append(share / share.sum())
-        shapes.append(harmonics[np.flatnonzero(orders == dominant[j])[0], :, j])
+        content.append(labelling.participation_content(share, shares[:, j], coords, labels))
+        shapes.append(harmonics[:, :, j].sum(axis=0))  # y(0): the coordinates at tau = 0
     return labelled_modes(
         system.params,
         system.condition,
@@ -135,8 +139,50 @@ def periodic_modes(
         np.array(content),
         "floquet",
         weights,
-        real_solutions=np.abs(multipliers.imag[keep]) <= 1e-10 * np.abs(multipliers[keep]),
+        real_solutions=real_solution[keep],
     )
+
+
+def _energy_weights(mass, times, transforms, extra_states, extra_weights) -> np.ndarray:
+    """The coordinates' energy weights: the mean of diag(T^T M T) over the revolution (16
+    samples suffice for a weighting of the whirls' energies), then the extra states'."""
+    stride = max(1, times.size // 16)
+    sample = slice(None, None, stride)
+    energy_matrices = mass(times[sample])
+    weights = np.einsum(
+        "kij,kil,klj->j", transforms[sample], energy_matrices, transforms[sample]
+    ).real / len(times[sample])
+    if not extra_states:
+        return weights
+    extra = np.ones(extra_states) if extra_weights is None else extra_weights
+    return np.concatenate([weights, extra])
+
+
+def _mean_participations(system, phis, vectors, times, transforms, basis) -> np.ndarray:
+    """Each multiblade coordinate's participation in each Floquet mode, the mean over the
+    revolution's steps (:mod:`analytic.labels`), (coordinates, modes).
+
+    Mode j's periodic right eigenvector is ``p_j(t) = exp(-s_j t) Phi(t, 0) v_j`` and its left
+    one ``l_j(t) = exp(s_j t) w_j Phi(t, 0)^-1`` (``w = V^-1``), so ``l_j(t) p_j(t) = 1`` at
+    every t (the exponential factors cancel in the products); both are taken to the
+    multiblade state x = S(t) (y, y', s), ``q = T y``, ``q' = T' y + T y'``, and the
+    coordinates' participations averaged over the steps (the mean of a periodic function; in
+    an isotropic rotor they are constant).
+    """
+    n = system.n_dofs
+    size = vectors.shape[0]
+    extra = size - 2 * n
+    t1 = system.params.rotor_speed * mbc.transformation(
+        system.azimuths(times), system.model.dof_kinds, system.body_dofs, 1
+    )
+    to_state = np.zeros((times.size, size, size))
+    to_state[:, :n, :n] = transforms
+    to_state[:, n : 2 * n, :n] = t1
+    to_state[:, n : 2 * n, n : 2 * n] = transforms
+    to_state[:, 2 * n :, 2 * n :] = np.eye(extra)
+    right = np.linalg.solve(to_state, phis @ vectors)
+    left = np.linalg.inv(vectors)[None] @ np.linalg.solve(phis, to_state)
+    return participations(system, right, left, extra, basis).mean(axis=0)
 
 
 def _clusters(multipliers: np.ndarray, tolerance: float = 1e-7) -> list[np.ndarray]:
@@ -154,7 +200,8 @@ def _clusters(multipliers: np.ndarray, tolerance: float = 1e-7) -> list[np.ndarr
 
 
 def _pure_harmonics(coefficients: np.ndarray, weights: np.ndarray) -> np.ndarray:
-    """Rebase a repeated multiplier's eigenspace on single-harmonic modes.
+    """Rebase a repeated multiplier's eigenspace on single-harmonic modes: the rebased
+    coefficients and the combination (r, r) of the eigenvectors that gives them.
 
     ``coefficients`` (harmonic, coordinate, r) are the harmonic coefficients of r periodic
     eigenvectors sharing one multiplier; any combination ``a`` is a Floquet mode. Greedily take
@@ -182,4 +229,5 @@ def _pure_harmonics(coefficients: np.ndarray, weights: np.ndarray) -> np.ndarray
         chosen.append(a)
         if len(chosen) < r:  # the complement, orthogonal in the total energy
             basis = null_space(np.array(chosen).conj() @ total)
-    return np.einsum("mia,ab->mib", coefficients, np.array(chosen).T)
+    combination = np.array(chosen).T
+    return np.einsum("mia,ab->mib", coefficients, combination), combination

@@ -1,4 +1,4 @@
-"""Symbolic kinematics of the rotor-body system (SymPy), per CONVENTIONS.md.
+"""Symbolic kinematics of the rotor-body system (SymPy), per docs/conventions.md.
 
 Frames
 ------
@@ -179,7 +179,7 @@ def translating_hub_frame(hub: Sequence[Coordinate], clock: Clock) -> Frame:
 
 
 def body_rotation(body: Sequence[Coordinate]) -> sp.Matrix:
-    """Fuselage rotation R_body = Rx(alpha_r) Ry(-alpha_p) (CONVENTIONS.md)."""
+    """Fuselage rotation R_body = Rx(alpha_r) Ry(-alpha_p) (docs/conventions.md)."""
     alpha_p, alpha_r = body
     return rot_x(alpha_r.q) * rot_y(-alpha_p.q)
 

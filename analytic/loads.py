@@ -1,6 +1,6 @@
 """Loads of a trimmed periodic state: root moments, element force, lag moment along the span.
 
-Normalisation (CONVENTIONS.md): moments per I_b Omega^2; the interblade element force per
+Normalisation (docs/conventions.md): moments per I_b Omega^2; the interblade element force per
 rho pi R^4 Omega^2 (the paper's) = (a sigma / (Nb gamma)) times the force per I_b Omega^2 / R.
 
 * Root moments of blade k (the rigid blade's hinge springs and dampers, Ormiston-Hodges

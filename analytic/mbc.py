@@ -1,4 +1,4 @@
-"""Multiblade coordinates for any number of blades (CONVENTIONS.md).
+"""Multiblade coordinates for any number of blades (docs/conventions.md).
 
 For each blade coordinate family (flap beta, lag xi) the rotating coordinates of the Nb blades
 are ``x_k = x_0 + sum_n (x_nc cos n psi_k + x_ns sin n psi_k) + x_d (-1)^(k-1)``, n from 1 to

@@ -1,4 +1,4 @@
-"""In-vacuo modes about the zero state in multiblade coordinates, labelled per CONVENTIONS.md.
+"""In-vacuo modes about the zero state in multiblade coordinates, labelled per docs/conventions.md.
 
 Linearise the rotating-coordinate equations ``M q'' + C q' + K q = 0`` about the zero state,
 substitute ``q = T(psi) y`` (:mod:`analytic.mbc`)::
@@ -11,7 +11,9 @@ the Floquet analysis of the stability engine). The eigenvalues s of the first-or
 the characteristic exponents per rev: ``real = Re s`` (> 0 unstable) and the fixed-frame
 ``frequency = |Im s|``, one entry per conjugate pair.
 
-Labels: by energy-weighted content and a maximum-content assignment (:mod:`analytic.labels`).
+Labels: by the modes' content, their participation factors in the multiblade coordinates,
+each root named after its dominant content (:mod:`analytic.labels`, docs/conventions.md, How a
+root is named).
 
 A blade model with several coordinates of a kind (an elastic blade's hinge rotation and
 bending modes, coupled through the mass) is labelled in the isolated rotating blade's normal
@@ -49,15 +51,16 @@ class Mode:
     Attributes
     ----------
     label : str
-        Mode name (CONVENTIONS.md), e.g. ``"lag regressive"``.
+        Mode name (docs/conventions.md, Mode names), e.g. ``"lag regressive"``.
     frequency : float
         Fixed-frame frequency |Im s|, per rev.
     real : float
-        Re s, per rev (> 0 unstable): the mode's damping in the paper's sense.
+        Re s, per rev (> 0 unstable); the paper's damping of the mode is -Re s.
     damping_ratio : float
         -Re s / |s|.
     content : dict
-        Energy-weighted content by label, fractions summing to 1.
+        Content by label (participation factors, the cyclic pairs split by whirl:
+        :mod:`analytic.labels`), fractions summing to 1.
     eigenvalue : complex
         s with Im s >= 0.
     shape : ndarray
@@ -85,9 +88,19 @@ class Mode:
 
     @property
     def label_agrees(self) -> bool:
-        """The label is the dominant content's (a twin, ``(overdamped)`` or ``(2)``, counts as
-        its label)."""
-        return labelling.plain(self.label) == self.dominant
+        """The label agrees with the content: its share (a twin's, ``(overdamped)``, ``(2)``
+        or ``(neutral)``, is its label's) is at least :data:`analytic.labels.AGREEMENT` of
+        the dominant content's (:func:`analytic.labels.agrees`)."""
+        if not self.content:
+            return True
+        own = self.content.get(labelling.plain(self.label), 0.0)
+        return own >= labelling.AGREEMENT * max(self.content.values())
+
+    @property
+    def neutral(self) -> bool:
+        """A neutral root: the free body's attitude, s = 0 (:mod:`analytic.labels`, rule 1);
+        no body damping."""
+        return self.label.endswith(labelling.NEUTRAL)
 
     def to_dict(self) -> dict:
         return {
@@ -135,6 +148,18 @@ class ModeSet:
     def max_real(self) -> float:
         """Largest real part (per rev): > 0 means the configuration is unstable."""
         return max(m.real for m in self.modes)
+
+    def least_stable(self, *labels: str) -> float:
+        """The largest Re s (per rev) of the modes labelled ``labels`` or their twins
+        (``lag regressive (2)``), neutral roots left out: the ground-resonance root is
+        ``least_stable("lag regressive", "body pitch", "body roll")``, whichever of the
+        coalesced modes carries the lag label (:mod:`analytic.labels`, rule 4)."""
+        values = [
+            m.real for m in self.modes if labelling.plain(m.label) in labels and not m.neutral
+        ]
+        if not values:
+            raise KeyError(f"no mode labelled {', '.join(labels)}: have {', '.join(self.labels)}")
+        return max(values)
 
     def to_dict(self) -> dict:
         """What ``rotorbody modes --json`` prints."""
@@ -187,7 +212,7 @@ class ModeSet:
                 "content": (
                     ("mode", "label"),
                     content,
-                    {"units": "1", "description": "energy-weighted content by label"},
+                    {"units": "1", "description": "content by label (participation share)"},
                 ),
                 "shape_real": (("mode", "coordinate"), shapes.real),
                 "shape_imag": (("mode", "coordinate"), shapes.imag),
@@ -265,6 +290,22 @@ class BladeModeBasis:
             np.diag(mass).copy(),
         )
 
+    def transform_states(self, right: np.ndarray, left: np.ndarray, n: int):
+        """Right (columns, axis -2 the states) and left (rows) eigenvectors of a first-order
+        system (stacks of them along leading axes) in
+        (y, y', extra states) with the blade part of y and y' in the modal coordinates
+        eta = (Phi^-1 kron I) y (the left ones by Phi kron I): ``left @ right`` unchanged."""
+        nd, nb = self.shapes.shape[0], self.n_blades
+        blade = nd * nb
+        inverse = np.kron(np.linalg.inv(self.shapes), np.eye(nb))
+        forward = np.kron(self.shapes, np.eye(nb))
+        right, left = np.array(right, dtype=complex), np.array(left, dtype=complex)
+        for start in (0, n):
+            rows = slice(start, start + blade)
+            right[..., rows, :] = inverse @ right[..., rows, :]
+            left[..., rows] = left[..., rows] @ forward
+        return right, left
+
     def transform(self, vectors: np.ndarray, weights: np.ndarray):
         """Multiblade eigenvectors (rows: blade part, then body and any extra states, along
         axis -2) and their coordinates' weights diag(T^T M T) in the modal coordinates."""
@@ -299,24 +340,48 @@ def system_layout(system: RotorBodySystem, inflow: int = 0):
     return labelling.layout(system.n_blades, system.model.dof_kinds, system.body_names, inflow)
 
 
-def upper_eigenpairs(state: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Eigenvalues with Im s >= 0 (one per conjugate pair) and their eigenvectors (columns)."""
+def upper_eigenpairs(state: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Eigenvalues with Im s >= 0 (one per conjugate pair), their right eigenvectors (columns)
+    and their left eigenvectors (rows, ``left @ right = I``)."""
     values, vectors = np.linalg.eig(state)
+    left = np.linalg.inv(vectors)
     keep = values.imag >= -1e-10 * np.maximum(1.0, np.abs(values))
-    return values[keep], vectors[:, keep]
+    return values[keep], vectors[:, keep], left[keep]
 
 
-def modal_content(system: RotorBodySystem, values, shapes, weights, coords, labels) -> np.ndarray:
-    """Each eigenvector's content by label (rows), measured in the isolated blade's normal
-    modes where the blade model has several coordinates of a kind (:class:`BladeModeBasis`)."""
+def participations(system: RotorBodySystem, right, left, extra: int = 0, basis=None) -> np.ndarray:
+    """Each multiblade coordinate's participation in each mode, (..., coordinates, modes)
+    (:func:`analytic.labels.participation`), from the right (..., states, modes) and left
+    (..., modes, states) eigenvectors of the first-order system in (y, y', extra states); the
+    blade coordinates are those of the isolated blade's normal modes (``basis``,
+    :meth:`BladeModeBasis.of`) where the blade model has several of a kind."""
+    if basis is not None:
+        right, left = basis.transform_states(right, left, system.n_dofs)
+    return labelling.participation(right, left, system.n_dofs, extra)
+
+
+def modal_content(
+    system: RotorBodySystem, values, shapes, weights, coords, labels, participation=None
+) -> np.ndarray:
+    """Each mode's content by label (rows): from its participation factors
+    (``participation``, (coordinates, modes): :func:`participations`), the cyclic pairs
+    split by the energy of their whirls (:mod:`analytic.labels`); without them, the
+    energy-weighted content. Measured in the isolated blade's normal modes where the blade
+    model has several coordinates of a kind (:class:`BladeModeBasis`)."""
     measured, measure = shapes, weights
     basis = BladeModeBasis.of(system)
     if basis is not None:
         measured, measure = basis.transform(shapes, weights)
     rotor_speed = system.params.rotor_speed
+    energy = [
+        labelling.content(measured[:, j], values[j], coords, measure, labels, rotor_speed)
+        for j in range(values.size)
+    ]
+    if participation is None:
+        return np.array(energy)
     return np.array(
         [
-            labelling.content(measured[:, j], values[j], coords, measure, labels, rotor_speed)
+            labelling.participation_content(energy[j], participation[:, j], coords, labels)
             for j in range(values.size)
         ]
     )
@@ -354,13 +419,14 @@ def state_matrix_modes(
     """
     n = system.n_dofs
     extra = 0 if extra_weights is None else len(extra_weights)
-    values, vectors = upper_eigenpairs(state)
+    values, vectors, left = upper_eigenpairs(state)
     shapes = np.concatenate([vectors[:n], vectors[2 * n :]], axis=0) if extra else vectors[:n]
     coords, labels = system_layout(system, extra)
     weights = np.real(np.diag(energy))
     if extra:
         weights = np.concatenate([weights, extra_weights])
-    content = modal_content(system, values, shapes, weights, coords, labels)
+    shares = participations(system, vectors, left, extra, BladeModeBasis.of(system))
+    content = modal_content(system, values, shapes, weights, coords, labels, shares)
     return labelled_modes(
         system.params, system.condition, coords, labels, values, shapes, content, "mbc", weights
     )
@@ -387,7 +453,7 @@ def labelled_modes(
     """
     if real_solutions is None:
         real_solutions = np.abs(values.imag) <= 1e-10 * np.maximum(1.0, np.abs(values))
-    label_of = labelling.assign(content, labels, values.real, real_solutions)
+    label_of = labelling.assign(content, labels, values, real_solutions)
     modes = []
     rank = {label: k for k, label in enumerate(labels)}  # a twin sorts after its label
     order = [rank[labelling.plain(label)] + (label not in rank) / 2 for label in label_of]

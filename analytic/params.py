@@ -1,6 +1,6 @@
 """Rotor-body parameters: the paper's Table 1 baseline, validated, nondimensional.
 
-Every quantity is nondimensional in the normalisation of ``shared/design/CONVENTIONS.md``:
+Every quantity is nondimensional in the normalisation of ``docs/conventions.md``:
 lengths per rotor radius R, time per nominal rotor speed Omega (psi = Omega t), inertias per
 the blade flap inertia about the hinge I_b, stiffnesses per I_b Omega^2, frequencies per rev.
 
@@ -284,7 +284,7 @@ _OVERRIDE = re.compile(r"^\s*(blade|element)\[(-?\d+)\]\.(\w+)\s*$")
 
 @dataclass(frozen=True)
 class RotorBodyParameters:
-    """One rotor-body configuration, nondimensional (CONVENTIONS.md), Table 1 defaults.
+    """One rotor-body configuration, nondimensional (docs/conventions.md), Table 1 defaults.
 
     Parameters
     ----------
@@ -338,7 +338,7 @@ class RotorBodyParameters:
         The analytic blade model (``rigid``, the paper's; ``elastic``, ``elastic-hinged``, ...:
         docs/blade-models.md); every analysis that is not given a model explicitly uses it.
     blade_overrides, element_overrides : tuple of (k, name, value)
-        Anisotropic rotors (CONVENTIONS.md): blade k's (1-based) property ``name`` is
+        Anisotropic rotors (docs/conventions.md): blade k's (1-based) property ``name`` is
         ``value``; element k joins blades k and k + 1. Set them with
         ``with_overrides(["blade[2].lag_damping=0"])``; :meth:`blade` and :meth:`element` give
         the parameters one blade or element sees.
@@ -431,7 +431,7 @@ class RotorBodyParameters:
 
     def with_overrides(self, assignments: Iterable[str]) -> RotorBodyParameters:
         """Apply CLI-style ``name=value`` strings, also ``blade[k].name=value`` and
-        ``element[k].name=value`` (k 1-based, CONVENTIONS.md)."""
+        ``element[k].name=value`` (k 1-based, docs/conventions.md)."""
         changes: dict[str, Any] = {}
         blades = dict(((k, n), v) for k, n, v in self.blade_overrides)
         elements = dict(((k, n), v) for k, n, v in self.element_overrides)
@@ -445,7 +445,7 @@ class RotorBodyParameters:
             if "[" in name and not _OVERRIDE.match(name):
                 raise ValueError(
                     f"--set {text!r}: {name!r} is not blade[k].NAME or element[k].NAME with an "
-                    "integer k (1-based, CONVENTIONS.md)"
+                    "integer k (1-based, docs/conventions.md)"
                 )
             match = _OVERRIDE.match(name)
             if match:
@@ -476,7 +476,8 @@ class RotorBodyParameters:
     def blade(self, k: int) -> RotorBodyParameters:
         """The parameters blade k (1-based) sees: the rotor's with its own overrides applied.
 
-        Its root springs and dampers then follow from its own frequencies (CONVENTIONS.md).
+        Its root springs and dampers then follow from its own frequencies
+        (docs/conventions.md, Per-blade and per-element overrides).
         """
         _check_index("blade", k, self.n_blades)
         own = {n: v for i, n, v in self.blade_overrides if i == k}
@@ -486,7 +487,7 @@ class RotorBodyParameters:
         """The parameters interblade element k (joining blades k and k + 1) sees.
 
         Only the element's own properties change: its damper's scale stays the rotor-wide
-        ``sqrt(K_xi*)`` (CONVENTIONS.md).
+        ``sqrt(K_xi*)`` (docs/conventions.md, Per-blade and per-element overrides).
         """
         _check_index("element", k, self.n_elements)
         own = {n: v for i, n, v in self.element_overrides if i == k}
@@ -501,9 +502,9 @@ class RotorBodyParameters:
     @property
     def thrust_target(self) -> float:
         """The trims' thrust in nominal units, T / (rho pi R^2 (Omega R)^2) = C_T Omega_R^2 with
-        C_T = ``blade_loading * solidity`` at the actual rotor speed (CONVENTIONS.md: a
-        rotor-speed sweep at fixed C_T changes the thrust as Omega_R^2, as the paper's Figs.
-        5-7 hold C_T = 0.008 at every speed)."""
+        C_T = ``blade_loading * solidity`` at the actual rotor speed (docs/conventions.md,
+        Normalisation: a rotor-speed sweep at fixed C_T changes the thrust as Omega_R^2, as
+        the paper's Figs. 5-7 hold C_T = 0.008 at every speed)."""
         return self.blade_loading * self.solidity * self.rotor_speed**2
 
     @property
@@ -526,12 +527,12 @@ class RotorBodyParameters:
 
     @property
     def flap_root_stiffness(self) -> float:
-        """K_beta / (I_b Omega^2) = omega_beta0^2 - 1 - e S*  (CONVENTIONS.md)."""
+        """K_beta / (I_b Omega^2) = omega_beta0^2 - 1 - e S*  (docs/conventions.md, Blade)."""
         return _flap_root_stiffness(self.flap_frequency, self.hinge_offset, _first_moment(self))
 
     @property
     def lag_root_stiffness(self) -> float:
-        """K_xi / (I_b Omega^2) = omega_xi0^2 - e S*  (CONVENTIONS.md)."""
+        """K_xi / (I_b Omega^2) = omega_xi0^2 - e S*  (docs/conventions.md, Blade)."""
         return _lag_root_stiffness(self.lag_frequency, self.hinge_offset, _first_moment(self))
 
     @property

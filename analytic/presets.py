@@ -2,11 +2,11 @@
 
 :func:`from_dimensional` converts a rotor given in SI units (blade mass properties about the
 hinge, root lag spring and damper, translating-hub masses, springs and dampers) to
-:class:`~analytic.params.RotorBodyParameters` in the normalisation of CONVENTIONS.md: lengths
-per R, time per nominal Omega, inertias per I_b::
+:class:`~analytic.params.RotorBodyParameters` in the normalisation of docs/conventions.md:
+lengths per R, time per nominal Omega, inertias per I_b::
 
     e* = e / R,   M_b* = m_b R^2 / I_b,   S* = S_b R / I_b
-    omega_xi0 = sqrt(K_xi / (I_b Omega^2) + e* S*)          (CONVENTIONS.md, inverted)
+    omega_xi0 = sqrt(K_xi / (I_b Omega^2) + e* S*)          (docs/conventions.md, Blade, inverted)
     lag_damper = C_xi / (I_b Omega)
     hub_mass = M R^2 / I_b,   hub_frequency = sqrt(K / M) / Omega,
     hub_damping = C / (2 sqrt(K M))                          (on the hub mass alone)

@@ -9,12 +9,16 @@ propulsive trim of :mod:`analytic.trim` and a Floquet analysis about its periodi
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from dataclasses import replace
+from collections.abc import Callable, Sequence
+from dataclasses import astuple, replace
 from typing import Any, TypeVar
 
+import numpy as np
+
+from analytic.aerodynamics import Controls
 from analytic.aeroelastic_modes import hover_modes, trim_floquet_modes
 from analytic.aeroelastic_system import aeroelastic_system, system_of
+from analytic.continuation import continued_trim, swept_parameter
 from analytic.errors import ConvergenceError, ParameterError
 from analytic.floquet_modes import floquet_modes
 from analytic.loads import RotorLoads, root_loads
@@ -80,22 +84,30 @@ def modes(
     ordering: str = "eps2",
     blade_model: str | None = None,
     span_points: int = 8,
-    start: ModeSet | None = None,
+    start: ModeSet | Trim | Sequence[ModeSet | Trim] | None = None,
+    around_folds: bool = True,
 ) -> ModeSet:
     """Labelled modes (see the module docstring); ``method`` as in :func:`in_vacuo_modes`.
 
     The one place that chooses the analysis: in vacuo (``lock_number = 0``), about the hover
     trim (``advance_ratio = 0``), or about the propulsive trim in forward flight (condition
     ``air``); each analysis builds its system once (:func:`aeroelastic_system`). The result
-    carries its trim (``ModeSet.trim``). ``start``: a neighbouring point's modes, whose trim
-    starts this point's (continuation along a sweep or over a grid: the same trims to their
-    tolerance, in fewer Newton iterations).
+    carries its trim (``ModeSet.trim``). ``start``: a neighbouring point's modes (or its
+    trim, or several neighbours', tried in turn), whose trim starts this point's
+    (continuation along a sweep or over a grid: the same
+    trims to their tolerance, in fewer Newton iterations; in forward flight, where Newton from
+    it fails, the branch is continued from it through the 1/rev lag resonance:
+    :mod:`analytic.continuation`; ``around_folds`` False stops at a fold of the branch, for a
+    sweep that continues from the other side too, :func:`modes_many`).
     """
     if method not in METHODS:
         raise ValueError(f"method={method!r} is unknown: valid are {', '.join(METHODS)}")
-    begin = None if start is None else start.trim
+    starts = start if isinstance(start, tuple | list) else (start,)
+    begin = tuple(s if isinstance(s, Trim) else s.trim for s in starts if s is not None)
     try:
-        return _modes(params, condition, method, ordering, blade_model, span_points, begin)
+        return _modes(
+            params, condition, method, ordering, blade_model, span_points, begin, around_folds
+        )
     except TrimError:
         raise
     except ConvergenceError as error:  # say which parameters make the problem hard
@@ -105,7 +117,9 @@ def modes(
         raise ConvergenceError(f"{error}; or change {far}, far from the paper's values") from None
 
 
-def _modes(params, condition, method, ordering, blade_model, span_points, start) -> ModeSet:
+def _modes(
+    params, condition, method, ordering, blade_model, span_points, start, around_folds=True
+) -> ModeSet:
     if params.lock_number == 0.0:
         return in_vacuo_modes(params, condition, ordering, blade_model, method)
     if params.advance_ratio != 0.0:
@@ -114,20 +128,74 @@ def _modes(params, condition, method, ordering, blade_model, span_points, start)
             raise PeriodicSystemError(
                 "forward flight has periodic equations: method 'floquet' or 'auto' (valid)"
             )
-        flight = start if start is not None and start.periodic else None
-        trim = propulsive_trim(
-            params,
-            "air",
-            span_points=span_points,
-            ordering=ordering,
-            blade_model=blade_model,
-            start=flight,
-        )
+        flight = tuple(s for s in start if s is not None and s.periodic)
+        options = dict(span_points=span_points, ordering=ordering, blade_model=blade_model)
+        trim = _flight_trim(params, flight, options, around_folds)
         return replace(trim_floquet_modes(system_of(trim), trim), trim=trim)
     system = aeroelastic_system(params, condition, blade_model, ordering, span_points)
-    hover = start if start is not None and not start.periodic else None
+    hover = next((s for s in start if s is not None and not s.periodic), None)
     trim = hover_trim(system, start=hover)
     return replace(_hover_modes(system, trim, method), trim=trim)
+
+
+def _flight_trim(
+    params: RotorBodyParameters, starts: tuple[Trim, ...], options: dict, around_folds=True
+) -> Trim:
+    """The propulsive trim, from ``starts`` where given (neighbours along a sweep, the one
+    below first): Newton from each in turn; where none converges, each one's branch continued
+    to it (:func:`continued_trim`), then (``around_folds``) the first one's around its folds
+    (through the 1/rev lag resonance); where that fails too, the trim alone from the hover
+    start, whose error is the one raised (not ``around_folds``: the continuation's). A start
+    of another problem raises :class:`StartError` (the caller's fallback)."""
+    between = _between(params, starts)
+    for start in ((between,) if between is not None else ()) + tuple(starts):
+        try:
+            return propulsive_trim(params, "air", start=start, fallback=False, **options)
+        except StartError:
+            raise
+        except (ConvergenceError, ValueError):
+            continue
+    attempts = [(start, False) for start in starts]
+    attempts += [(start, True) for start in starts[:1] if around_folds]
+    error = None
+    for start, folds in attempts:  # along each neighbour's branch, then past a fold
+        try:
+            return continued_trim(params, start, around_folds=folds)
+        except (ConvergenceError, ValueError) as failure:
+            error = failure
+    if error is not None and not around_folds:
+        raise error  # a sweep's pass that follows its branch only (modes_many)
+    return propulsive_trim(params, "air", **options)
+
+
+def _between(params: RotorBodyParameters, starts: tuple[Trim, ...]) -> Trim | None:
+    """The linear interpolation of two neighbours' trims at ``params`` (a sweep's value
+    between theirs, in the one parameter in which they differ): Newton's best start between
+    two trims of one branch (two or three iterations); None unless there are two such."""
+    if len(starts) != 2:
+        return None
+    a, b = starts
+    name = swept_parameter(a.params, b.params)
+    if name is None or swept_parameter(params, a.params) not in (name, None):
+        return None
+    va, vb, v = (float(getattr(x, name)) for x in (a.params, b.params, params))
+    if a.q.shape != b.q.shape or not min(va, vb) < v < max(va, vb):
+        return None
+    t = (v - va) / (vb - va)
+
+    def mix(x, y):
+        return (1.0 - t) * np.asarray(x) + t * np.asarray(y)
+
+    controls = Controls(*mix(astuple(a.controls), astuple(b.controls)))
+    return replace(
+        a,
+        params=params,
+        controls=controls,
+        attitude=tuple(mix(a.attitude, b.attitude)),
+        q=mix(a.q, b.q),
+        qd=mix(a.qd, b.qd),
+        inflow_states=mix(a.inflow_states, b.inflow_states),
+    )
 
 
 def _hover_modes(system, trim, method) -> ModeSet:
@@ -157,30 +225,68 @@ def modes_many(
     trim that does not converge, a parameter out of range, an arithmetic error), so that one
     failing point does not stop the others. The same modes as point by point, the trims to
     their tolerance (flight controls to about 1e-13 rad), in fewer Newton iterations along a
-    sweep: at mu = 0.2, 3 from a neighbour 0.1 away in omega_h against 5, about 60 % of the
-    time (``benchmarks/bench_speed.py``). Where the trim is not unique (near a cyclic lag
-    frequency of 1/rev in forward flight: at mu = 0.4, omega_h 1.0386, two trims 0.014 rad
-    apart in collective) continuation follows its neighbours' trim, a point alone the one its
-    own start leads to."""
-    results: list[ModeSet | Exception] = []
-    previous: ModeSet | None = None
-    for params in param_sets:
-        try:
-            result = _continued(params, condition, method, ordering, previous)
-        except (ValueError, ConvergenceError, ArithmeticError) as error:
-            results.append(error)
-            continue
-        results.append(result)
-        if result.trim is not None:
-            previous = result
+    sweep: at mu = 0.2, 3 from a neighbour 0.1 away in omega_h against 5
+    (``benchmarks/bench_speed.py``).
+
+    Where the trims' branch folds (the 1/rev lag resonance in forward flight, where the trim
+    is not unique: :mod:`analytic.continuation`), the list is continued three ways: forward,
+    stopping at a fold; then backward through each run of points that failed, from the next
+    point that converged (the branch beyond the fold); then, for a point neither reaches,
+    around the fold by pseudo-arclength from the point before it. A point that has trims on
+    both branches keeps the one continued forward (a quasi-static sweep's, with its jump at
+    the fold)."""
+    params = list(param_sets)
+    results = _one_way(params, range(len(params)), condition, method, ordering)
+    for run, after in _failed_runs(results):  # back from the point after each failed run
+        back = _one_way(params, run[::-1], condition, method, ordering, results[after])
+        for i, result in zip(run[::-1], back, strict=True):
+            results[i] = result
+    for i, result in enumerate(results):  # what is left: around the fold from before
+        if isinstance(result, Exception):
+            before = next((r for r in results[:i][::-1] if isinstance(r, ModeSet)), None)
+            if before is not None:
+                results[i] = _attempt(params[i], condition, method, ordering, before, True)
     return results
 
 
-def _continued(params, condition: str, method: str, ordering: str, previous) -> ModeSet:
-    """:func:`modes` from the previous point's trim where it fits, else alone."""
-    return from_neighbour(
-        lambda start: modes(params, condition, method, ordering, start=start), previous
-    )
+def _one_way(params, order, condition, method, ordering, previous=None, around_folds=False):
+    """:func:`modes` of ``params[k]`` for k in ``order``, each from the last that converged
+    (``previous`` first), not around a fold; the results in that order."""
+    out = []
+    for k in order:
+        result = _attempt(params[k], condition, method, ordering, previous, around_folds)
+        out.append(result)
+        if isinstance(result, ModeSet) and result.trim is not None:
+            previous = result
+    return out
+
+
+def _failed_runs(results) -> list[tuple[list[int], int]]:
+    """The maximal runs of failed entries followed by a converged one: (their indices, the
+    converged one's)."""
+    runs, current = [], []
+    for i, result in enumerate(results):
+        if isinstance(result, Exception):
+            current.append(i)
+        elif current:
+            if result.trim is not None:
+                runs.append((current, i))
+            current = []
+    return runs
+
+
+def _attempt(params, condition, method, ordering, previous, around_folds):
+    """:func:`modes` from ``previous`` (where it is a result of the same problem), or the
+    exception that stops it."""
+    try:
+        return from_neighbour(
+            lambda start: modes(
+                params, condition, method, ordering, start=start, around_folds=around_folds
+            ),
+            previous,
+        )
+    except (ValueError, ConvergenceError, ArithmeticError) as error:
+        return error
 
 
 def from_neighbour(analysis: Callable[[Any], T], previous) -> T:

@@ -33,6 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
+from analytic.labels import AGREEMENT, plain
 from analytic.modes import ModeSet
 
 AMBIGUOUS = 0.3
@@ -57,7 +58,12 @@ class TrackedModes:
         Column j follows ``labels[j]``: characteristic exponent s, per rev (Im s >= 0 at the
         first point for the unprimed labels; a branch may become real, overdamped).
     content_labels : ndarray of str, (points, modes)
-        The label the content alone would give the same eigenvalue at each point.
+        The label each point's own labelling gives the same eigenvalue.
+    contents : ndarray of dict, (points, modes)
+        That mode's content by label (:mod:`analytic.labels`).
+    real_solutions : ndarray of bool, (points, modes)
+        Whether the branch is a real root there (an overdamped pair's, or a real Floquet
+        multiplier's) rather than one of an oscillating pair.
     """
 
     parameter: str
@@ -65,6 +71,21 @@ class TrackedModes:
     labels: tuple[str, ...]
     eigenvalues: np.ndarray
     content_labels: np.ndarray
+    contents: np.ndarray
+    real_solutions: np.ndarray
+
+    def identified(self, label: str) -> np.ndarray:
+        """Where the branch is the mode its label names (bool per point): its content agrees
+        with the label (:func:`analytic.labels.agrees`: the label's share at least
+        :data:`analytic.labels.AGREEMENT` of the dominant one), and it is of the kind it is at
+        the first point, an oscillating pair's root or a real root. Where a pair meets on the
+        real axis (it becomes two real roots, or two real roots become a pair) continuity no
+        longer says which root continues the mode: those points are not identified."""
+        column = self._column(label)
+        name = plain(label.rstrip("'"))
+        agree = np.array([_agrees(name, c) for c in self.contents[:, column]])
+        kind = self.real_solutions[:, column] == self.real_solutions[0, column]
+        return agree & kind
 
     def real(self, label: str) -> np.ndarray:
         """Re s along the sweep for one tracked mode (> 0 unstable).
@@ -109,6 +130,13 @@ def exponent_count(modes: ModeSet) -> int:
     return sum(1 if m.real_solution else 2 for m in modes.modes)
 
 
+def _agrees(label: str, content: dict) -> bool:
+    """:func:`analytic.labels.agrees` on a Mode's content dict."""
+    if not content:
+        return True
+    return content.get(label, 0.0) >= AGREEMENT * max(content.values())
+
+
 def _branches(modes: ModeSet):
     """Every eigenvalue of a ModeSet, conjugates included, with unique names.
 
@@ -117,21 +145,22 @@ def _branches(modes: ModeSet):
     number never changes. The conjugate of mode ``X`` (and a real pair's second root) is
     named ``X'``.
     """
-    values, shapes, names = [], [], []
+    values, shapes, names, modes_of = [], [], [], []
 
-    def add(value, shape, name):
+    def add(value, shape, name, mode):
         while name in names:
             name += "'"
         values.append(value)
         shapes.append(shape)
         names.append(name)
+        modes_of.append(mode)
 
     for m in modes.modes:
-        add(m.eigenvalue, m.shape, m.label)
+        add(m.eigenvalue, m.shape, m.label, m)
     for m in modes.modes:
         if not m.real_solution:
-            add(m.eigenvalue.conjugate(), m.shape.conj(), m.label + "'")
-    return np.array(values), np.column_stack(shapes), names
+            add(m.eigenvalue.conjugate(), m.shape.conj(), m.label + "'", m)
+    return np.array(values), np.column_stack(shapes), names, modes_of
 
 
 def track(
@@ -172,22 +201,44 @@ def track(
     branches = [_branches(m) for m in mode_sets]
     labels = tuple(branches[0][2])
     count = len(labels)
-    eigen = np.empty((len(mode_sets), count), dtype=complex)
-    content = np.empty((len(mode_sets), count), dtype=object)
-    eigen[0], content[0] = branches[0][0], labels
+    points = len(mode_sets)
+    eigen = np.empty((points, count), dtype=complex)
+    content = np.empty((points, count), dtype=object)
+    contents = np.empty((points, count), dtype=object)
+    real_solutions = np.empty((points, count), dtype=bool)
     state = _State(float(values[0]), branches[0][0], branches[0][1])
-    for k in range(1, len(mode_sets)):
-        new_values, new_shapes, names = branches[k]
+    state.period = _period(mode_sets[0])
+    for k in range(points):
+        new_values, new_shapes, names, modes_of = branches[k]
         if new_values.size != count:
             raise ValueError(
                 f"point {k} has {new_values.size} eigenvalues, the first {count}: a sweep must "
                 "keep the configuration's degrees of freedom"
             )
-        refine = (modes_at, refinements, finest)
-        order = _advance(state, float(values[k]), mode_sets[k], branches[k], refine)
-        eigen[k] = new_values[order]
+        if k == 0:
+            order = np.arange(count)
+        else:
+            refine = (modes_at, refinements, finest)
+            order = _advance(state, float(values[k]), mode_sets[k], branches[k], refine)
+        eigen[k] = state.eigenvalues if k else new_values
         content[k] = [names[j] for j in order]
-    return TrackedModes(parameter, np.asarray(values, dtype=float), labels, eigen, content)
+        contents[k] = [modes_of[j].content for j in order]
+        real_solutions[k] = [modes_of[j].real_solution for j in order]
+    return TrackedModes(
+        parameter,
+        np.asarray(values, dtype=float),
+        labels,
+        eigen,
+        content,
+        contents,
+        real_solutions,
+    )
+
+
+def _period(modes: ModeSet) -> float | None:
+    """The frequency (per rev) modulo which a Floquet set's exponents are known (its
+    identification may take another harmonic at the next point), None for MBC."""
+    return modes.parameters.rotor_speed if modes.method == "floquet" else None
 
 
 @dataclass
@@ -199,13 +250,14 @@ class _State:
     eigenvalues: np.ndarray
     shapes: np.ndarray
     previous: tuple[float, np.ndarray] | None = None
+    period: float | None = None  # Floquet: exponents known modulo i * period
 
 
 def _advance(state: _State, value, modes, branch, refine) -> np.ndarray:
     """Pair the branches at ``value`` with the state's, halving an ambiguous step (recursively);
     move the state there and return the order of ``branch``'s eigenvalues."""
-    new_values, new_shapes, _ = branch
-    order, margin = _pairing(state, value, new_values, new_shapes, modes.weights)
+    new_values, new_shapes = branch[0], branch[1]
+    order, margin, new_values = _pairing(state, value, new_values, new_shapes, modes.weights)
     modes_at, refinements, finest = refine
     wide = abs(value - state.value) > 2.0 * finest
     if margin < AMBIGUOUS and refinements > 0 and modes_at is not None and wide:
@@ -224,9 +276,12 @@ def _advance(state: _State, value, modes, branch, refine) -> np.ndarray:
 
 
 def _pairing(state: _State, value, new_values, new_shapes, weights):
-    """The minimum-cost pairing (module docstring) and its margin: the least, over branches,
-    of the cost of its second-best partner less that of its partner, not counting partners
-    interchangeable with it (equal eigenvalue and shape: a repeated root)."""
+    """The minimum-cost pairing (module docstring), its margin (the least, over branches, of
+    the cost of its second-best partner less that of its partner, not counting partners
+    interchangeable with it: equal eigenvalue and shape, a repeated root) and the new
+    eigenvalues in their own order, a Floquet set's each moved by the multiple of
+    ``i * period`` that puts it nearest the branch it continues (the frequency fixed by
+    continuity, not by the point's own harmonic identification)."""
     if weights is None:
         weights = np.ones(state.shapes.shape[0])
     last = state.eigenvalues
@@ -237,17 +292,22 @@ def _pairing(state: _State, value, new_values, new_shapes, weights):
         ratio = (value - state.value) / (state.value - before_value)
         predicted = last + (last - before) * ratio
         delta = max(2.0 * float(np.median(np.abs(last - before))), 1e-3) * abs(ratio)
-    cost = 1.0 - _mac(state.shapes, new_shapes, weights)
-    cost = cost + np.abs(new_values[None, :] - predicted[:, None]) / delta
+    gap = new_values[None, :] - predicted[:, None]
+    if state.period is not None:  # the distance modulo i * period
+        gap = gap - 1j * state.period * np.round(gap.imag / state.period)
+    cost = 1.0 - _mac(state.shapes, new_shapes, weights) + np.abs(gap) / delta
     rows, cols = linear_sum_assignment(cost)
     order = cols[np.argsort(rows)]
+    moved = new_values.copy()
+    if state.period is not None:
+        moved[order] = predicted + gap[np.arange(order.size), order]
     scale = max(float(np.abs(new_values).max()), 1.0)
     same = (np.abs(new_values[:, None] - new_values[None, :]) < 1e-7 * scale) & (
         _mac(new_shapes, new_shapes, weights) > 1.0 - 1e-6
     )
     chosen = cost[np.arange(order.size), order]
     alternatives = np.where(same[order], np.inf, cost)
-    return order, float((alternatives.min(axis=1) - chosen).min())
+    return order, float((alternatives.min(axis=1) - chosen).min()), moved
 
 
 SPIKE = 2.0

@@ -270,6 +270,7 @@ def propulsive_trim(
     integrator: str = "auto",
     shooting: str = "multiple",
     start: Trim | None = None,
+    fallback: bool = True,
 ) -> Trim:
     """The propulsive trim at ``params.advance_ratio`` (module docstring), Newton shooting.
 
@@ -304,14 +305,16 @@ def propulsive_trim(
 
     ``start``: a neighbouring trim (continuation along a sweep: the same blade model, Nb,
     steps and inflow, else :class:`StartError`) whose states and controls start Newton
-    instead of the hover trim; where that fails, the hover start decides.
+    instead of the hover trim; where that fails, the hover start decides, unless
+    ``fallback`` is False (then the neighbour's failure is raised: a sweep that follows one
+    branch continues it instead, :func:`analytic.continuation.continued_trim`).
     """
     problem = _problem(
         params, condition, steps, span_points, inflow, ordering, blade_model, symmetry, integrator
     )
     if shooting not in ("multiple", "single"):
         raise ValueError(f"shooting={shooting!r} is invalid: valid are 'multiple' and 'single'")
-    solution = _solve(problem, params, tol, max_iterations, shooting, start)
+    solution = _solve(problem, params, tol, max_iterations, shooting, start, fallback)
     uu, states, force, final, history = solution
     if final >= tol:
         history.append(final)
@@ -326,7 +329,9 @@ def propulsive_trim(
     return problem.package(uu, states, force, history, "newton")
 
 
-def _solve(problem: _Problem, params, tol: float, max_iterations: int, shooting: str, start):
+def _solve(
+    problem: _Problem, params, tol: float, max_iterations: int, shooting: str, start, fallback
+):
     """The shooting of :func:`propulsive_trim`: from the neighbour's trim where given, then
     from the hover start; multiple shooting then tries once more from the nodes of one march
     from the hover start (its first step is single shooting's: far from hover, e.g.
@@ -359,6 +364,8 @@ def _solve(problem: _Problem, params, tol: float, max_iterations: int, shooting:
             lambda: multiple(hover, np.broadcast_to(problem.start, (m.segment, m.size))),
             marched,
         ]
+    if neighbour is not None and not fallback:
+        attempts = attempts[:1]
     for attempt in attempts[:-1]:
         try:
             return attempt()

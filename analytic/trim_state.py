@@ -39,14 +39,49 @@ class TrimError(ConvergenceError):
         self.history = list(history)
         tail = ", ".join(f"{h:.3g}" for h in self.history[-5:])
         if advice is None and params is not None:
-            far = params.far_from_table1()
-            advice = (
-                f"change {far}, far from the paper's values"
-                if far
-                else "the parameters are near the paper's Table 1: please report this case"
-            )
+            advice = trim_advice(params)
         diagnostics = f" (last residual norms: {tail})" if tail else ""
         super().__init__(f"{message}{diagnostics}", advice or "")
+
+
+RESONANCE_WINDOW = 0.08
+"""How near 1/rev (per rev) the cyclic lag mode's rotating frequency, estimated in vacuo, must
+be for a forward-flight trim's failure to be put down to the 1/rev lag resonance: the trims
+fail within about 0.04/rev of it at mu = 0.2 (Nb = 4 at omega_h 0.914-0.924, estimate
+0.985-0.993/rev; Nb = 3 at 1.06-1.07, estimate 0.985-0.994/rev)."""
+
+
+def cyclic_lag_frequency(params: RotorBodyParameters) -> float:
+    """The cyclic lag mode's rotating frequency in vacuo (per rev), the isolated rotor's
+    estimate ``sqrt(omega_xi0^2 + 4 omega_h^2 cos^2(pi / Nb) sin^2(pi / Nb))`` (the element's
+    modal stiffness on the first cyclic mode: tests/test_modes.py)."""
+    nb = params.n_blades
+    factor = 4.0 * math.cos(math.pi / nb) ** 2 * math.sin(math.pi / nb) ** 2
+    return math.sqrt(params.lag_frequency**2 + factor * params.interblade_stiffness**2)
+
+
+def trim_advice(params: RotorBodyParameters) -> str:
+    """What to change where a trim does not converge: in forward flight with the cyclic lag
+    mode's rotating frequency within :data:`RESONANCE_WINDOW` of 1/rev, the 1/rev lag
+    resonance (its cause: the 1P airloads force that mode at its own frequency, with only the
+    blades' aerodynamic lag damping); else the parameters far from Table 1, or how to start
+    the trim nearer its solution."""
+    nu = cyclic_lag_frequency(params)
+    if params.advance_ratio > 0.0 and abs(nu - 1.0) < RESONANCE_WINDOW:
+        return (
+            f"the cyclic lag mode's rotating frequency is near 1/rev here (about {nu:.3f}/rev "
+            "in vacuo), so the 1P lag response resonates: add lag damping (lag_damping or "
+            "interblade_damping), move interblade_stiffness away from the resonance, or "
+            "continue the trim from a converged neighbour along the sweep "
+            "(analytic.continuation.continued_trim, as the report's sweeps do)"
+        )
+    far = params.far_from_table1()
+    if far:
+        return f"change {far}, far from the paper's values"
+    return (
+        "the parameters are near the paper's Table 1: start from a converged neighbouring "
+        "trim (start=, or analytic.continuation.continued_trim), or lower advance_ratio"
+    )
 
 
 @dataclass(frozen=True)

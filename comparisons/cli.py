@@ -6,7 +6,7 @@ trim, or about the propulsive trim in forward flight: :func:`analytic.stability.
 propulsive trim (:class:`analytic.loads.RotorLoads`), ``compare`` both models on one case and
 ``report`` the comparison report. ``--json`` prints the result's ``to_dict()``; a table
 otherwise. ``--set`` also takes per-blade and per-element overrides, ``blade[2].lag_damping=0``
-and ``element[1].interblade_stiffness=0`` (CONVENTIONS.md); ``--preset hammond1974`` starts
+and ``element[1].interblade_stiffness=0`` (docs/conventions.md); ``--preset hammond1974`` starts
 from a published configuration (:mod:`analytic.presets`).
 
 Exit status (docs/reliability.md): 0 done; 1 ``compare`` found a case out of tolerance; 2
@@ -129,9 +129,9 @@ def _modes_parser(commands) -> None:
     modes = commands.add_parser(
         "modes",
         help="labelled modes: in vacuo, about the hover trim, or about the propulsive trim",
-        description="Labelled modes of the rotor-body system (CONVENTIONS.md): in vacuo about "
-        "the zero state when lock_number = 0; with aerodynamics about the hover trim, or in "
-        "forward flight (condition air, advance_ratio > 0) about the propulsive trim by "
+        description="Labelled modes of the rotor-body system (docs/conventions.md): in vacuo "
+        "about the zero state when lock_number = 0; with aerodynamics about the hover trim, or "
+        "in forward flight (condition air, advance_ratio > 0) about the propulsive trim by "
         "Floquet analysis. Parameters: "
         + ", ".join(f"{k} ({v.symbol})" for k, v in FIELD_SPECS.items()),
     )

@@ -6,9 +6,9 @@ equations) against the multiblade modes of Exudyn's own linearisation
 (:func:`multibody.multiblade.multiblade_modes`); for anisotropic rotors (route (b),
 :func:`compare_floquet`) the analytic Floquet modes against the multibody model's Floquet
 exponents (:mod:`multibody.floquet`).
-The multibody modes are labelled by the same rule as the analytic ones (CONVENTIONS.md), from
-their own eigenvectors and energy weights (:func:`multibody_mode_set`); the comparison pairs
-exponents one-to-one (:func:`compare_modes`).
+The multibody modes are labelled by the same rule as the analytic ones (docs/conventions.md,
+How a root is named), from their own eigenvectors and energy weights
+(:func:`multibody_mode_set`); the comparison pairs exponents one-to-one (:func:`compare_modes`).
 
 Tolerances (the issue's): frequency within 0.1 % of max(frequency, 1e-3 per rev) (the floor
 for real modes), real part within 1e-4 per rev.
@@ -65,13 +65,18 @@ def multibody_mode_set(
         )
     content = np.array(
         [
-            labelling.content(
-                solution.shapes[:, j],
-                solution.eigenvalues[j],
+            labelling.participation_content(
+                labelling.content(
+                    solution.shapes[:, j],
+                    solution.eigenvalues[j],
+                    coords,
+                    solution.weights,
+                    labels,
+                    params.rotor_speed,
+                ),
+                solution.participation[:, j],
                 coords,
-                solution.weights,
                 labels,
-                params.rotor_speed,
             )
             for j in range(solution.eigenvalues.size)
         ]

@@ -750,7 +750,7 @@ def _create(path: Path, study: Study, chunk_shape: tuple[int, ...]) -> None:
         "status": ("0 computed, 1 failed (see message), -1 not yet computed", "none"),
         "message": ("why the point failed (empty where it did not)", "none"),
         "run": ("the invocation that computed the point: 1 the first, 2 the first resume", "1"),
-        "mode": ("mode label (CONVENTIONS.md)", "none"),
+        "mode": ("mode label (docs/conventions.md)", "none"),
         "sample": ("index of the design point", "1"),
     }
     for name in (*ds.data_vars, *ds.coords):  # CF long_name and units on every variable

@@ -2,9 +2,9 @@
 
 A uniform rod of mass M whose ends move with the pins i and j (velocities v_i, v_j), stretching
 uniformly with the element, has the kinetic energy T = (M / 6)(v_i^2 + v_i . v_j + v_j^2): the
-point-mass matrix [[M/3, M/6], [M/6, M/3]] on the pins (CONVENTIONS.md: mu_IB = M_IB h^2 / I_b;
-the analytic element-mass component is the same rod). With the pins' positions p(q) on the
-kinematic tree, v = J q' and a = J q'' + b (b = J' q'), Lagrange's equations gain
+point-mass matrix [[M/3, M/6], [M/6, M/3]] on the pins (docs/conventions.md: mu_IB =
+M_IB h^2 / I_b; the analytic element-mass component is the same rod). With the pins' positions
+p(q) on the kinematic tree, v = J q' and a = J q'' + b (b = J' q'), Lagrange's equations gain
 
     M_rod(q) q'' = -f_rod,   M_rod = sum_ab m_ab J_a^T J_b,   f_rod = sum_ab m_ab J_a^T b_b,
 

@@ -2,7 +2,7 @@
 
 The tree's matrices M, D, K (:func:`multibody.tree.linearize`) are those of the rotating
 blade coordinates at one hub azimuth. With the multiblade transformation q = T(psi) y
-(CONVENTIONS.md: beta_k = beta_0 + sum_n [beta_nc cos(n psi_k) + beta_ns sin(n psi_k)]
+(docs/conventions.md: beta_k = beta_0 + sum_n [beta_nc cos(n psi_k) + beta_ns sin(n psi_k)]
 + beta_d (-1)^(k-1), likewise xi; the body coordinates unchanged) and psi' = Omega_R per
 nondimensional time,
 
@@ -49,13 +49,19 @@ class MultibodyModes:
         beta_0, beta_1c, beta_1s, ..., beta_d (even Nb), then xi likewise, then the body's:
         alpha_p, alpha_r (ground contact and flight) or x_h, y_h (translating hub).
     weights : ndarray
-        diag(T^T M T): the coordinates' kinetic-energy weights (for mode labels).
+        diag(T^T M T): the coordinates' kinetic-energy weights (the whirl split of the labels'
+        content).
+    participation : ndarray, (n, m)
+        Each coordinate's participation factor in each mode, complex: ``v_kj w_jk`` of the
+        right and left eigenvectors of the first-order system, summed over the coordinate's
+        displacement and rate (the labels' content, docs/conventions.md).
     """
 
     eigenvalues: np.ndarray
     shapes: np.ndarray
     coordinates: tuple[str, ...]
     weights: np.ndarray
+    participation: np.ndarray
 
 
 def _harmonics(n_blades: int) -> range:
@@ -121,10 +127,11 @@ def fixed_frame(mass, damping, stiffness, azimuth, n_blades, rotor_speed, per_bl
     )
 
 
-def invariant_exponents(first, second, what: str):
+def invariant_exponents(first, second, what: str, participation: bool = False):
     """Characteristic exponents (per rev) and displacement eigenvectors of the multiblade
     matrices ``first`` = (M, D, K, energy) at one azimuth, after checking that ``second``, at
-    another, is the same (else :class:`NotTimeInvariantError`, ``what`` naming the case)."""
+    another, is the same (else :class:`NotTimeInvariantError`, ``what`` naming the case);
+    with ``participation``, also each coordinate's participation factors (n, modes)."""
     scale = max(np.abs(first[2]).max(), np.abs(first[0]).max(), 1.0)
     drift = max(np.abs(a - b).max() for a, b in zip(first[:3], second[:3], strict=True))
     if drift > _INVARIANCE * scale:
@@ -139,7 +146,11 @@ def invariant_exponents(first, second, what: str):
     state = np.block([[np.zeros((n, n)), np.eye(n)], [-minv @ stiffness, -minv @ damping]])
     values, vectors = np.linalg.eig(state)
     keep = values.imag >= -1e-10 * np.maximum(1.0, np.abs(values))
-    return values[keep], vectors[:n, keep]
+    if not participation:
+        return values[keep], vectors[:n, keep]
+    products = vectors * np.linalg.inv(vectors).T  # v_kj w_jk
+    shares = products[:n] + products[n:]
+    return values[keep], vectors[:n, keep], shares[:, keep]
 
 
 def multiblade_modes(
@@ -170,10 +181,13 @@ def multiblade_modes(
         fixed_frame(lin.mass, lin.damping, lin.stiffness, lin.azimuth, nb, params.rotor_speed)
         for lin in (linearization(psi) for psi in (0.0, PROBE_AZIMUTH))
     )
-    values, shapes = invariant_exponents(first, second, f"n_blades={nb} in condition {condition!r}")
+    values, shapes, shares = invariant_exponents(
+        first, second, f"n_blades={nb} in condition {condition!r}", participation=True
+    )
     return MultibodyModes(
         values,
         shapes,
         multiblade_names(nb, _body_names(params, condition)),
         np.real(np.diag(first[3])),
+        shares,
     )

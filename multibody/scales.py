@@ -1,7 +1,7 @@
 """The dimensional scales of the multibody model, chosen in one place.
 
-Exudyn works in SI units; the shared parameter set is nondimensional (CONVENTIONS.md: lengths
-per R, time per 1/Omega, inertias per I_b, moments per I_b Omega^2). The multibody model is
+Exudyn works in SI units; the shared parameter set is nondimensional (docs/conventions.md:
+lengths per R, time per 1/Omega, inertias per I_b, moments per I_b Omega^2). The multibody model is
 built at one dimensional realisation of the parameters and its results are converted back
 with the same scales, so any choice gives the same nondimensional answers; the defaults are a
 medium helicopter (R = 8 m, Omega = 30 rad/s, I_b = 2000 kg m^2, so a uniform blade of about

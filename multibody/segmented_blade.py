@@ -23,7 +23,7 @@ from multibody.scales import Scales
 
 @dataclass(frozen=True)
 class SegmentedBlade:
-    """A blade's data for the segment chain, nondimensional (CONVENTIONS.md).
+    """A blade's data for the segment chain, nondimensional (docs/conventions.md).
 
     ``flap_stiffness``, ``lag_stiffness``: EI* = EI / (I_b Omega^2 R) (uniform blade);
     ``root_flap_spring``, ``root_lag_spring``: K / (I_b Omega^2) of a root hinge, None for a

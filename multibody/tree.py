@@ -3,9 +3,10 @@
 No reduced-order equation enters: Exudyn assembles the equations of motion of the linked rigid
 bodies itself (Featherstone's recursive algorithms) and linearises them numerically about the
 steady rotating state (``MainSystem.ComputeLinearizedSystem``). Only the parameter set is
-shared with :mod:`analytic` (CONVENTIONS.md fixes every definition used here).
+shared with :mod:`analytic` (docs/conventions.md fixes every definition used here).
 
-Links, parent first (EXUDYN-NOTES.md, with the blade hinge sequence of CONVENTIONS.md):
+Links, parent first (EXUDYN-NOTES.md, with the blade hinge sequence of docs/conventions.md,
+Geometry and kinematics):
 
 * ground contact / flight: a massless roll link (RevoluteX, coordinate alpha_r) carrying the
   fuselage link (RevoluteY about the rolled y axis, coordinate -alpha_p, so that the body
@@ -75,7 +76,7 @@ class LinearizedModel:
     """M q'' + D q' + K q = 0 about the steady rotating state, the paper's normalisation.
 
     Coordinates ``names``: beta_1, xi_1, ..., beta_Nb, xi_Nb, then (ground contact or flight)
-    alpha_p, alpha_r, with the signs of CONVENTIONS.md; time per 1/Omega, so the eigenvalues
+    alpha_p, alpha_r, with the signs of docs/conventions.md; time per 1/Omega, so the eigenvalues
     are per rev.
     """
 
@@ -489,7 +490,7 @@ def _add_interblade_elements(mbs, params, scales, tree, pins) -> None:
     ]
     for k in range(params.n_elements):
         el = params.element(k + 1)
-        # omega_h^2 = K_IB h^2 / (I_b Omega^2); C_IB h^2 / (I_b Omega) (CONVENTIONS.md)
+        # omega_h^2 = K_IB h^2 / (I_b Omega^2); C_IB h^2 / (I_b Omega) (docs/conventions.md)
         stiffness = el.interblade_stiffness**2 * scales.moment / arm**2
         damping = el.interblade_damping_coefficient * scales.rotational_damping / arm**2
         mbs.AddObject(

@@ -23,6 +23,7 @@ import pytest
 from analytic.aerodynamics import sectional_force, span_quadrature
 from analytic.aeroelastic_modes import hover_modes, trim_floquet_modes
 from analytic.aeroelastic_system import AeroelasticSystem
+from analytic.labels import GROUND_RESONANCE
 from analytic.params import RotorBodyParameters
 from analytic.trim import hover_trim
 from analytic.trim_state import TrimError
@@ -86,7 +87,7 @@ def test_span_quadrature_converges(inflow):
 
 def _lag_regressive_real(omega_h: float) -> float:
     system = AeroelasticSystem(BASE.replace(interblade_stiffness=omega_h), "ground")
-    return hover_modes(system)["lag regressive"].real
+    return hover_modes(system).least_stable(*GROUND_RESONANCE)
 
 
 def test_paper_ground_resonance_with_thrust():
@@ -98,9 +99,12 @@ def test_paper_ground_resonance_with_thrust():
         mid = 0.5 * (low + high)
         low, high = (mid, high) if _lag_regressive_real(mid) > 0 else (low, mid)
     print(f"ground-resonance threshold with thrust: omega_h = {high:.4f} (paper: about 0.38)")
-    # the value this suite publishes (docs/flight.md: 0.270, README); the paper's 0.38 is
-    # not reproduced and explained there; a change here is a change of physics
-    assert abs(high - 0.270) < 1e-3
+    # the value this suite publishes (docs/flight.md: 0.2766, README); the paper's 0.38 is
+    # not reproduced and explained there; a change here is a change of physics. The root is
+    # the least stable of the coalescing modes: from omega_h 0.26 to 0.2766 it is mostly body
+    # pitch (68 % at 0.273), and the rotor is unstable until then (a threshold read from the
+    # lag-labelled root alone, 0.270 before issue 28, missed that hand-off)
+    assert abs(high - 0.2766) < 1e-3
 
 
 def test_floquet_about_the_hover_trim_equals_mbc():

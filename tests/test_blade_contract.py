@@ -3,7 +3,7 @@
 For each model in the registry, on the isolated rotor (body clamped) and in ground contact:
 positive-definite symmetric mass matrix, the zero state an equilibrium, the isolated-blade
 rotating flap and lag frequencies (the lowest of each kind, for a model with several modes)
-equal to ``flap_frequency`` and ``lag_frequency`` (their definition, CONVENTIONS.md), and the
+equal to ``flap_frequency`` and ``lag_frequency`` (their definition, docs/conventions.md), and the
 Omega -> 0 limit: centrifugal stiffening vanishes as Omega_R^2, so the rotating frequencies
 squared are smooth in Omega_R^2 with the nonrotating frequency as intercept (Southwell form
 nu^2 = nu_NR^2 + K Omega_R^2 + O(Omega_R^4); exact, linear, for a one-mode-per-kind blade).
@@ -98,7 +98,7 @@ def test_centrifugal_stiffening_vanishes_with_rotor_speed(model):
     predicted = coefficients[0] + coefficients[1] * low**2 + coefficients[2] * low**4
     measured = _rotating_frequencies_squared(p.replace(rotor_speed=low), model)
     np.testing.assert_allclose(measured, predicted, rtol=1e-6, atol=1e-9)
-    # and for the paper's blade the intercepts are the root springs of CONVENTIONS.md
+    # and for the paper's blade the intercepts are the root springs of docs/conventions.md
     if model == "rigid":
         expected = [p.flap_root_stiffness] * 3 + [p.lag_root_stiffness] * 3
         np.testing.assert_allclose(measured, expected, atol=1e-5)

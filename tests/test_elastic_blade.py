@@ -255,8 +255,8 @@ def test_stiff_blade_limit_recovers_the_rigid_blade():
     # The hinged elastic blade with the paper's baseline frequencies: its root springs are
     # solved for omega_beta0, omega_xi0 given the bending stiffness. As the first nonrotating
     # bending frequency f grows the coupled rotor-body modes (ground contact, interblade
-    # elements, in vacuo) approach the rigid blade's with the root springs of CONVENTIONS.md,
-    # the error falling as 1/f^2 (the bending flexibility).
+    # elements, in vacuo) approach the rigid blade's with the root springs of
+    # docs/conventions.md (Blade), the error falling as 1/f^2 (the bending flexibility).
     from analytic.blades.elastic_hinged import ElasticHingedBlade1, hinged_calibration
     from analytic.stability import in_vacuo_modes
 

@@ -49,10 +49,10 @@ def test_hammond_section_data_plot_and_claim():
     assert claim.verdict == "reproduced"
 
 
-def test_fig14_gaps_leave_out_inflow_and_overdamped_points():
-    """Fig. 14's claims read the lag regressive branches where both are that mode: a point
-    where either branch is overdamped (frequency 0, a real root among the body's) or an
-    inflow mode is left out, whatever its labels (a round-off-level tie-break there)."""
+def test_fig14_gaps_read_only_the_drawn_points():
+    """Fig. 14's claims read the lag regressive curves where both are drawn: a point where
+    either curve is broken (NaN: its root is an inflow or body root, or an overdamped pair's,
+    comparisons/report/figures/_sweep.py) or not computed by its sweep is left out."""
     import xarray as xr
 
     from comparisons.report.figures.fig14 import _gaps
@@ -60,17 +60,11 @@ def test_fig14_gaps_leave_out_inflow_and_overdamped_points():
     w = np.array([0.2, 1.0, 1.2, 1.4])
     real = np.zeros((1, 2, 4))
     real[0, 0] = [0.01, 0.02, 0.50, 0.90]  # interconnected; the equivalent stays 0
-    content = np.full((1, 2, 4), "lag regressive", dtype=object)
-    content[0, 1, 3] = "inflow longitudinal"
-    frequency = np.full((1, 2, 4), 0.3)
-    frequency[0, 1, 2] = 0.0  # the equivalent branch overdamped at omega_h 1.2
+    real[0, 1, 2] = np.nan  # the equivalent curve broken at omega_h 1.2
+    real[0, 0, 3] = np.nan  # the interconnected one at 1.4 (or not computed there)
     dims = ("advance_ratio", "system", "stiffness_flight")
     ds = xr.Dataset(
-        {
-            "flight_real": (dims, real),
-            "flight_content": (dims, content),
-            "flight_frequency": (dims, frequency),
-        },
+        {"flight_real": (dims, real)},
         coords={
             "advance_ratio": [0.2],
             "system": ["interconnected", "equivalent"],
@@ -78,41 +72,4 @@ def test_fig14_gaps_leave_out_inflow_and_overdamped_points():
             "condition": [],
         },
     )
-    assert _gaps(ds)["mu 0.2"] == (0.01, 0.02)  # not 0.5 (overdamped) nor 0.9 (inflow)
-
-
-def test_fig14_gaps_leave_out_a_branch_beyond_its_collision_on_the_real_axis():
-    """Past an overdamped point (counted from the tracker's anchor, omega_h = 1) continuity
-    does not say which real root goes on as the lag regressive mode: the branch beyond is
-    left out too, though it is oscillatory again there (issue 18: the continued trims, which
-    converge at a point where those from the hover start fail, had the tracker follow
-    another root there at mu 0.4)."""
-    import xarray as xr
-
-    from comparisons.report.figures.fig14 import _gaps, _past_collision
-
-    w = np.array([0.2, 0.6, 1.0, 1.2, 1.4, 1.6])
-    frequency = np.full((2, 6), 0.3)
-    frequency[1, 3] = 0.0  # the equivalent branch overdamped at omega_h 1.2 only
-    frequency[0, 0] = 0.0  # the interconnected one at 0.2, below the anchor
-    past = _past_collision(frequency, w)
-    assert past.tolist() == [[True, False, False, False, False, False], [False] * 3 + [True] * 3]
-    real = np.zeros((1, 2, 6))
-    real[0, 0] = [0.01, 0.03, 0.02, 0.3, 0.7, 0.9]  # interconnected; the equivalent stays 0
-    at = np.full((1, 2, 6), 0.3)
-    at[0, 1, 3] = 0.0  # the equivalent branch overdamped at omega_h 1.2, oscillatory beyond
-    dims = ("advance_ratio", "system", "stiffness_flight")
-    ds = xr.Dataset(
-        {
-            "flight_real": (dims, real),
-            "flight_content": (dims, np.full((1, 2, 6), "lag regressive", dtype=object)),
-            "flight_frequency": (dims, at),
-        },
-        coords={
-            "advance_ratio": [0.2],
-            "system": ["interconnected", "equivalent"],
-            "stiffness_flight": np.array([0.2, 0.4, 1.0, 1.2, 1.4, 1.6]),
-            "condition": [],
-        },
-    )
-    assert _gaps(ds)["mu 0.2"] == (0.03, 0.02)  # above omega_h 1 only 1.0 is read, not 0.9
+    assert _gaps(ds)["mu 0.2"] == (0.01, 0.02)  # not 0.5 (broken) nor 0.9 (not drawn)

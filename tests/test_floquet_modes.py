@@ -7,7 +7,8 @@ References:
   *Helicopter Theory*, 1980, sec. 8.4). The MBC route is independent: one eigenvalue problem.
 - A clamped rotor without interblade elements is Nb uncoupled blades; blade k's lag motion is
   ``xi'' + C_k xi' + nu_k^2 xi = 0`` in the rotating frame, so each of its exponents has real
-  part -C_k / 2 (closed form), with C_k from blade k's own frequency (CONVENTIONS.md).
+  part -C_k / 2 (closed form), with C_k from blade k's own frequency (docs/conventions.md,
+  Per-blade and per-element overrides).
 - An independent monodromy: scipy's solve_ivp (DOP853, rtol 1e-12) on the same A(tau).
 """
 

@@ -1,8 +1,9 @@
 """Kinematics against the paper's element vector r_hi,i+-1 ("Rotor-Body Equations").
 
 The paper prints the vector between the attachment points of blades i and i+-1 to second
-order in (beta, xi, alpha_p, alpha_r). Our exact inertial vector (CONVENTIONS.md rotations) must
-agree with it up to third-order terms: halving the amplitude divides the difference by ~8.
+order in (beta, xi, alpha_p, alpha_r). Our exact inertial vector (the rotations of
+docs/conventions.md, Geometry and kinematics) must agree with it up to third-order terms:
+halving the amplitude divides the difference by ~8.
 """
 
 import math

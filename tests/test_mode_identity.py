@@ -1,9 +1,10 @@
 """Mode identity and the paper's conventions (issue 16).
 
-References: CONVENTIONS.md (one label per eigenvalue pair; ``blade_loading`` is C_T / sigma at
-the actual rotor speed); the paper's Figs. 5-7 text ("the collective mode damping increases
-with rotor speed", at C_T = 0.008); Peters & He (1995) for the inflow states' harmonics
-(lambda_1c the longitudinal, lambda_1s the lateral gradient).
+References: docs/conventions.md (Mode names and How a root is named: one label per eigenvalue
+pair; Normalisation: ``blade_loading`` is C_T / sigma at the actual rotor speed); the paper's
+Figs. 5-7 text ("the collective mode damping increases with rotor speed", at C_T = 0.008);
+Peters & He (1995) for the inflow states' harmonics (lambda_1c the longitudinal, lambda_1s the
+lateral gradient).
 """
 
 import pytest
@@ -68,8 +69,8 @@ def test_a_mode_set_refuses_duplicate_labels():
 
 
 def test_thrust_is_held_at_the_actual_rotor_speed():
-    # CONVENTIONS.md: C_T / sigma at the actual speed; the trim's target in nominal units is
-    # C_T Omega_R^2 (thrust per rho pi R^2 (Omega R)^2)
+    # docs/conventions.md, Normalisation: C_T / sigma at the actual speed; the trim's target
+    # in nominal units is C_T Omega_R^2 (thrust per rho pi R^2 (Omega R)^2)
     for speed in (0.8, 1.0, 1.1):
         result = trim(BASE.replace(rotor_speed=speed), "ground")
         expected = BASE.blade_loading * BASE.solidity * speed**2

@@ -2,8 +2,8 @@
 
 Sources of the reference values:
 - Isolated hinged blade with root springs: nu_beta^2 = 1 + e S* + K_beta*,
-  nu_xi^2 = e S* + K_xi* (Johnson, *Helicopter Theory*, 1980, secs. 9.2-9.3; CONVENTIONS.md
-  defines the springs so these equal omega_beta0^2 and omega_xi0^2), and the fixed-frame
+  nu_xi^2 = e S* + K_xi* (Johnson, *Helicopter Theory*, 1980, secs. 9.2-9.3; docs/conventions.md,
+  Blade, defines the springs so these equal omega_beta0^2 and omega_xi0^2), and the fixed-frame
   frequencies of the multiblade modes nu, |1 - nu|, 1 + nu (Johnson sec. 8.4).
 - Interblade element of stiffness K_IB pinned at h: element stretch h cos(pi/Nb)(xi_k -
   xi_k+1), so the cyclic-n lag frequency is nu_n^2 = omega_xi0^2 + 4 omega_h^2 cos^2(pi/Nb)
@@ -150,7 +150,8 @@ def test_periodic_multiblade_system_is_refused():
 
 
 def test_rotor_speed_scales_centrifugal_stiffening_only():
-    # CONVENTIONS.md: springs are structural; nu_beta^2 = K_beta* + Omega_R^2 (1 + e S*).
+    # docs/conventions.md, Normalisation: springs are structural;
+    # nu_beta^2 = K_beta* + Omega_R^2 (1 + e S*).
     p = VACUUM.replace(hinge_offset=0.05, rotor_speed=0.8)
     lin = RotorBodySystem(p, "clamped").linearize()
     nu2 = np.sort(np.linalg.eigvals(np.linalg.solve(lin.mass, lin.stiffness)).real)

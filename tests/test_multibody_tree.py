@@ -51,7 +51,7 @@ def test_isolated_blade_frequencies_and_interblade_modal_factor():
         e, s = base.hinge_offset, base.effective_blade_first_moment
         nu_flap = math.sqrt(1 + e * s + base.flap_root_stiffness)
         nu_lag = math.sqrt(e * s + base.lag_root_stiffness)
-        assert nu_flap == pytest.approx(base.flap_frequency, rel=1e-12)  # CONVENTIONS.md
+        assert nu_flap == pytest.approx(base.flap_frequency, rel=1e-12)  # docs/conventions.md
         assert modes["flap collective"].frequency == pytest.approx(nu_flap, rel=1e-7)
         assert modes["lag collective"].frequency == pytest.approx(nu_lag, rel=1e-7)
         assert modes["flap progressive"].frequency == pytest.approx(1 + nu_flap, rel=1e-7)
@@ -91,7 +91,7 @@ def test_ground_resonance_instability_in_both_models():
 
 def test_multiblade_transformation_is_the_conventions_sum():
     # q_k = y_0 + y_1c cos psi_k + y_1s sin psi_k + y_d (-1)^(k-1) for Nb = 4, and its
-    # derivative in psi (CONVENTIONS.md).
+    # derivative in psi (docs/conventions.md, Multiblade coordinates).
     t = transformation(0.4, 4, n_body=0)
     dt = transformation(0.4, 4, n_body=0, order=1)
     step = 1e-6
@@ -223,7 +223,7 @@ def test_time_domain_identification_agrees_and_converges():
 
 @pytest.mark.parametrize("n_blades, condition", [(3, "ground"), (4, "ground"), (3, "clamped")])
 def test_floquet_route_agrees_for_anisotropic_rotors(n_blades, condition):
-    # Route (b): blade 1's lag damper missing and element 2 broken (CONVENTIONS.md), so the
+    # Route (b): blade 1's lag damper missing and element 2 broken (docs/conventions.md), so the
     # multiblade equations stay periodic; the multibody model's own RK4 Floquet analysis of
     # its Jacobians over a revolution against the analytic Floquet modes.
     from comparisons.compare import compare_floquet

@@ -50,7 +50,8 @@ def test_every_field_has_a_spec_and_a_glossary_entry():
 
 
 def test_derived_quantities_against_independent_routes():
-    # CONVENTIONS.md's derived quantities, each by a route that does not retype its formula
+    # The derived quantities of docs/conventions.md (Blade, Interblade element), each by a
+    # route that does not retype its formula
     from scipy.integrate import quad
 
     from analytic.stability import in_vacuo_modes
@@ -159,7 +160,7 @@ def test_toml(tmp_path):
 
 
 def test_per_blade_and_per_element_overrides_follow_conventions():
-    # CONVENTIONS.md, "Per-blade and per-element overrides": a blade's root spring and damper
+    # docs/conventions.md, "Per-blade and per-element overrides": a blade's root spring and damper
     # follow its own frequency; the interblade damper's scale stays the rotor-wide sqrt(K_xi*).
     p = RotorBodyParameters(interblade_damping=0.02, lag_damping=0.03).with_overrides(
         ["blade[2].lag_frequency=0.5", "element[1].interblade_damping=0.04"]

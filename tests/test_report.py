@@ -7,6 +7,7 @@ NetCDF data with the parameters as attributes, a manifest, a cached re-run).
 
 import json
 import os
+import re
 from pathlib import Path
 
 import numpy as np
@@ -14,8 +15,11 @@ import pytest
 import xarray as xr
 
 from comparisons.cli import main
-from comparisons.report.claims import VERDICTS, Claim
+from comparisons.report.audit import audit, curves
+from comparisons.report.build import DEFINITIONS
+from comparisons.report.claims import VERDICTS, Claim, Part, grade
 from comparisons.report.figures import registry
+from comparisons.report.figures._sweep import runs
 
 
 @pytest.fixture(scope="module")
@@ -33,7 +37,7 @@ def test_quick_report_writes_every_figure_and_the_claims(report):
         assert json.loads(ds.attrs["parameters"])["n_blades"] >= 2
     claims = json.loads((report / "claims.json").read_text())
     assert len(claims) >= 8
-    keys = {"claim", "figure", "quantity", "value", "verdict", "explanation", "source"}
+    keys = {"claim", "figure", "quantity", "value", "verdict", "explanation", "source", "parts"}
     for row in claims:
         assert set(row) == keys
         assert row["value"].strip() and row["verdict"] in VERDICTS
@@ -72,6 +76,78 @@ def test_claim_verdicts_are_pinned(report):
     assert not changed, changed
 
 
+def test_every_verdict_is_its_parts_graded_by_the_written_rules(report):
+    # docs/report.md "Verdicts": reproduced (every part holds), partly (some do, some do
+    # not), not reproduced (none holds), not checked (a part lacks its values)
+    rows = json.loads((report / "claims.json").read_text())
+    for row in rows:
+        parts = [Part(**p) for p in row["parts"]]
+        assert parts and all(p.test.strip() and p.statement.strip() for p in parts), row["claim"]
+        assert row["verdict"] == grade(parts), row["claim"]
+    rules = (Path(__file__).parents[1] / "docs" / "report.md").read_text()
+    for verdict in VERDICTS:  # each verdict's rule is written where a reader looks
+        assert f"**{verdict}**" in rules, verdict
+    # the paper's checkable statements that had no row (issue 28) have one now
+    claims = {row["claim"] for row in rows}
+    for words in MISSING_ROWS:
+        assert any(words in claim for claim in claims), words
+
+
+MISSING_ROWS = (
+    "for low omega_h, the lag root moments are very close to that of the baseline",
+    "with an increase of higher harmonic root moments",
+    "The lag regressive mode frequency in the rotating system is below 1/rev",
+    "The pitch mode once again shows an increase and decrease in damping",
+    "the damping of the system is increased in the region of omega_h > 0.38",
+    "The dip in the lag progressive mode damping can be traced to the coupling",
+    "are similar except for the locations of the dips",
+    "The omega_h beyond which the lag regressive mode is stable depends on omega_r",
+)
+
+
+def test_every_drawn_root_is_the_mode_its_label_names(report):
+    # the root audit (comparisons/report/audit.py) over every curve of the quick report
+    audited = 0
+    for name in registry():
+        ds = xr.load_dataset(report / "data" / f"{name}.nc", engine="scipy")
+        assert audit(ds) == [], name
+        if name in ("fig5-7", "fig10-12", "fig13", "fig14"):  # the mode curves' figures
+            drawn = sum(int(np.isfinite(ds[c].values).sum()) for c in curves(ds))
+            assert drawn > 10, name
+            audited += drawn
+    assert audited > 1000
+
+
+def test_the_audit_catches_a_swapped_label(report):
+    ds = xr.load_dataset(report / "data" / "fig10-12.nc", engine="scipy")
+    labels = list(ds.mode.values)
+    i, j = labels.index("lag regressive"), labels.index("lag progressive")
+    labels[i], labels[j] = labels[j], labels[i]
+    swapped = ds.assign_coords(mode=labels)  # the curves drawn under each other's name
+    problems = audit(swapped)
+    assert any("[lag regressive]" in p for p in problems)
+    assert any("[lag progressive]" in p for p in problems)
+
+
+def test_the_report_is_self_contained(report):
+    text = (report / "report.md").read_text()
+    assert "## Definitions" in text
+    for term, _ in DEFINITIONS:  # normalisation, per rev, Re s and damping, signs, ...
+        assert f"**{term}**" in text
+    # every file the report names is in its folder (no docs/conventions.md, no docs/...)
+    named = set(re.findall(r"[\w./-]+\.(?:md|py|nc|png|json|html|toml|txt)\b", text))
+    missing = [n for n in named if not (report / n).exists()]
+    assert not missing, missing
+    for phrase in ("CONVENTIONS", "the issue", "docs/", "True", "1 points"):
+        assert phrase not in text, phrase
+    # every section has its words: two to four sentences beyond the title
+    for section in text.split("\n## ")[2:]:
+        if section.startswith(("Claims", "Definitions", "Manifest")):
+            continue
+        words = section.split("\n\n")[1]
+        assert words.count(". ") + 1 >= 2, section[:80]
+
+
 def test_rerun_uses_the_cache(report, capsys):
     assert main(["report", "--quick", "--out", str(report), "--only", "fig13"]) == 0
     manifest = json.loads((report / "manifest.json").read_text())
@@ -83,6 +159,18 @@ def test_bad_figure_name_and_verdict():
     assert main(["report", "--only", "fig99", "--out", "/tmp/rotorbody-never"]) == 2
     with pytest.raises(ValueError, match="verdict"):
         Claim("c", "f", "q", "v", "maybe")
+
+
+def test_the_verdict_rules():
+    yes, no, unknown = Part("a", True, "t"), Part("b", False, "t"), Part("c", None, "t")
+    assert grade([yes, yes]) == "reproduced"
+    assert grade([yes, no]) == "partly"
+    assert grade([no, no]) == "not reproduced"
+    assert grade([yes, unknown]) == "not checked"
+    with pytest.raises(ValueError, match="grade"):  # a verdict its parts do not give
+        Claim("c", "f", "q", "v", "reproduced", parts=(yes, no))
+    graded = Claim.graded("c", "f", "q", "v", [yes, no], explanation="why")
+    assert graded.verdict == "partly" and graded.explanation.startswith("why; b: does not hold")
 
 
 def test_each_figure_names_the_paper_figure_and_labels_its_axes(report):
@@ -200,19 +288,30 @@ def test_paper_figures_with_the_elastic_blades(tmp_path, model, only):
 
 
 def _curves(ds: xr.Dataset, dim: str):
-    """Every 1-D numeric curve of a dataset along ``dim`` (all-NaN slices, a mode one of the
-    cases does not have, left out), with a name saying where it is."""
+    """Every drawn run of every 1-D numeric curve of a dataset along ``dim``, with a name
+    saying where it is: a curve's points split where it is broken (NaN, or another tracked
+    branch: its ``_segment`` companion) and passed over where its sweep has no value (segment
+    -2); all-NaN curves (a mode one case lacks) left out."""
     for name, variable in ds.data_vars.items():
         if dim not in variable.dims or variable.dtype.kind not in "fc":
             continue
+        if str(name).endswith(("_content", "_segment")):
+            continue
         others = [d for d in variable.dims if d != dim]
         stacked = variable.transpose(*others, dim).values.reshape(-1, ds.sizes[dim])
+        segment = ds.get(f"{name}_segment")
+        segments = (
+            segment.transpose(*others, dim).values.reshape(-1, ds.sizes[dim])
+            if segment is not None
+            else np.zeros(stacked.shape, int)
+        )
         index = [()] if not others else list(np.ndindex(*[ds.sizes[d] for d in others]))
-        for where, curve in zip(index, stacked, strict=True):
-            if np.isnan(curve).all():
-                continue
+        for where, curve, branch in zip(index, stacked, segments, strict=True):
+            own = branch != -2
+            x, y, branch = ds[dim].values[own], curve[own], branch[own]
             selection = {d: ds[d].values[i] for d, i in zip(others, where, strict=True)}
-            yield f"{name} {selection}", ds[dim].values, curve
+            for run in runs(y, branch):
+                yield f"{name} {selection} run {x[run][0]:.4g}", x[run], y[run]
 
 
 def _stand_out(x, y, multiple=2.5):
@@ -242,6 +341,8 @@ def test_no_tracked_curve_has_a_one_point_spike(report):
         for dim in getattr(module, "SWEPT", ()):
             for where, x, y in _curves(ds, dim):
                 assert np.isfinite(y).all(), (name, where)
+                if y.size < 3:
+                    continue
                 checked += 1
                 if _stand_out(x, y):
                     spiky[(name, where)] = _stand_out(x, y)

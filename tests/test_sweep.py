@@ -21,17 +21,17 @@ from comparisons.report.figures._sweep import Sweep, align, together
 BASE = RotorBodyParameters(lock_number=0.0)
 
 
-def _modes(w):
+def _modes(w, start=()):  # start: the neighbours' modes (unused in vacuo)
     return in_vacuo_modes(BASE.replace(interblade_stiffness=float(w)), "ground")
 
 
-def _failing(w):
+def _failing(w, start=()):
     if 0.55 < w < 0.65:
         raise ConvergenceError("no trim here", "change nothing")
     return _modes(w)
 
 
-def _one_short(w):
+def _one_short(w, start=()):
     modes = _modes(w)
     if abs(w - 0.6) < 1e-9:  # an analysis that lost one exponent at this value
         return dataclasses.replace(modes, modes=modes.modes[:-1])
@@ -131,7 +131,7 @@ def test_sweeps_computed_together_equal_sweeps_computed_alone():
 CALLS: list = []
 
 
-def _counted(w):
+def _counted(w, start=()):
     CALLS.append(float(w))
     return _modes(w)
 

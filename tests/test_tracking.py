@@ -55,7 +55,9 @@ def test_tracking_follows_branches_where_content_labels_jump():
     base = RotorBodyParameters(lock_number=0.0, lag_frequency=0.25, lag_damping=0.02)
     sets, tracked = _sweep(base)
     for label in ("body pitch", "body roll"):
-        by_content = np.array([m[label].eigenvalue for m in sets])
+        # the eigenvalue each point's own labels call ``label`` (where one does: a point's
+        # label can be absent, analytic.labels rule 3)
+        by_content = np.array([m[label].eigenvalue for m in sets if label in m.labels])
         assert _largest_jump(by_content) > 0.04  # the content labels jump between branches
         column = tracked.labels.index(label)
         assert _largest_jump(tracked.eigenvalues[:, column]) < 0.02  # the tracked one does not
@@ -109,9 +111,15 @@ def test_a_real_pair_reports_its_less_stable_root():
     from analytic.tracking import TrackedModes
 
     eigen = np.array([[-0.1 + 0.2j, -0.1 - 0.2j], [-0.05 + 0j, -0.15 + 0j]])
-    tracked = TrackedModes("x", np.array([0.0, 1.0]), ("m", "m'"), eigen, eigen.astype(object))
+    contents = np.array([[{"m": 1.0}] * 2] * 2, dtype=object)
+    kinds = np.array([[False, False], [True, True]])
+    tracked = TrackedModes(
+        "x", np.array([0.0, 1.0]), ("m", "m'"), eigen, eigen.astype(object), contents, kinds
+    )
     assert tracked.real("m").tolist() == [-0.1, -0.05]
     assert tracked.real("m'").tolist() == [-0.1, -0.15]
+    # a pair met on the real axis: continuity no longer says which root is the mode
+    assert tracked.identified("m").tolist() == [True, False]
 
 
 def test_spikes_finds_a_lone_point_and_passes_extrema_and_corners():

@@ -3,7 +3,7 @@ springs and dampers, and flap and lag bending outboard of it (assumed modes).
 
 Coordinates per blade: ``beta, w_1..w_n, xi, v_1..v_n``. The hinge turns the elastic blade of
 :mod:`analytic.blades.elastic_hingeless` as the rigid blade's hinge turns its span, lag first
-then flap (``Rz(xi) Ry(-beta)``, CONVENTIONS.md): a station at r from the hinge is at
+then flap (``Rz(xi) Ry(-beta)``, docs/conventions.md): a station at r from the hinge is at
 ``(e, 0, 0) + Rz(xi) Ry(-beta) (r - u_f(r), v(r), w(r))``. Root springs and dampers are the
 rigid blade's (Ormiston-Hodges matrix with R_e, dampers as fractions of critical on the
 nonrotating hinge frequencies); the beam bends with the stiffness given on the instance as

@@ -1,7 +1,8 @@
 """The paper's blade: rigid, flap and lag about a coincident hinge at offset e.
 
-Kinematics (CONVENTIONS.md): in the blade root frame (x radial at the blade's azimuth, z up the
-shaft) the hinge is at ``(e, 0, 0)`` and the blade's unit span vector is
+Kinematics (docs/conventions.md, Geometry and kinematics): in the blade root frame (x radial at
+the blade's azimuth, z up the shaft) the hinge is at ``(e, 0, 0)`` and the blade's unit span
+vector is
 ``u = Rz(xi) Ry(-beta) (1, 0, 0) = (cos beta cos xi, cos beta sin xi, sin beta)``: lag xi first
 (positive lead, the direction of rotation), then flap beta (positive up).
 

@@ -380,11 +380,62 @@ def _version(package: str) -> str:
 
 
 _INTRO = (
-    "The paper's figures regenerated from the analytic model (SymPy-derived reduced-order "
-    "equations), the Exudyn multibody model overlaid where it applies, and every checkable "
-    "claim of the paper with the value computed here. Normalisation: CONVENTIONS.md "
-    "(frequencies and exponents per rev, moments per I_b Omega^2)."
+    "The paper's figures (Response, Loads, and Stability of Interconnected Rotor-Body "
+    "Systems) regenerated from the analytic model (SymPy-derived reduced-order equations), "
+    "the Exudyn multibody model overlaid where it applies, and every checkable claim of the "
+    "paper with the value computed here and its verdict. The definitions below hold "
+    "throughout."
 )
+
+DEFINITIONS = (
+    (
+        "Normalisation",
+        "lengths per rotor radius R; time per the nominal rotor speed Omega "
+        "(azimuth psi = Omega t); inertias per the blade's flap inertia I_b about its hinge; "
+        "moments per I_b Omega^2; the interblade element force per rho pi R^4 Omega^2 (the "
+        "paper's nomenclature). Parameters are the paper's Table 1 unless a figure says "
+        "otherwise.",
+    ),
+    (
+        "Per rev",
+        "frequencies and characteristic exponents are divided by the nominal Omega, "
+        "also where the rotor turns at another speed Omega_R (Figs. 5-7); fixed-frame "
+        "frequencies unless a text says rotating.",
+    ),
+    (
+        "Re s and damping",
+        "s is a mode's characteristic exponent (an eigenvalue about the hover "
+        "trim, a Floquet exponent about the periodic forward-flight trim). Re s < 0 is stable, "
+        "Re s > 0 unstable; the paper's 'damping' of a mode is -Re s, so 'more damping' is a "
+        "lower Re s and 'a dip in damping' a local maximum of Re s. The damping ratio is "
+        "-Re s / |s|.",
+    ),
+    (
+        "Mode names",
+        "a root is named after its dominant content: the participation of the "
+        "multiblade coordinates (collective, regressive, progressive, differential), the body's "
+        "pitch and roll and the inflow states in it. A name agrees with a root when the named "
+        "content is at least a third of the largest. A curve follows one mode from omega_h = 1 "
+        "and is broken (not drawn, never joined) where its root is not that mode or where two "
+        "roots meet on the real axis. The free body's attitude roots, exactly 0 without gravity, "
+        "are 'neutral' and are no damping. Twins: '(overdamped)' a second real root, '(2)' a "
+        "second root of the same content.",
+    ),
+    (
+        "Signs",
+        "lag positive in lead (the direction of rotation), flap positive up; body pitch "
+        "positive lifting the psi = 0 side (aft, over the tail: nose down, the attitude of "
+        "forward flight), roll positive lifting the advancing (psi = 90 deg) side; root "
+        "moments positive with their angle; element force positive in tension.",
+    ),
+    (
+        "Verdicts",
+        "a claim is split into its stated parts, each tested on the values with a "
+        "stated tolerance: reproduced (every part holds), partly (some hold, some do not), not "
+        "reproduced (none holds), not checked (the quick run lacks the values).",
+    ),
+)
+"""The report's definitions block: what a reader of the report alone needs to read it."""
 
 
 def _blade_line(manifest) -> str:
@@ -402,8 +453,48 @@ def _claims_rows(claims) -> list[list[str]]:
     ]
 
 
+def section_text(module, ds: xr.Dataset) -> str:
+    """A figure's words in the report: its ``summary(ds)`` (what is shown, what agrees with
+    the paper, what differs and why), then the values with no result and their causes, and
+    how many points its curves leave undrawn."""
+    summary = getattr(module, "summary", None)
+    text = summary(ds) if summary else (module.__doc__ or "").strip().split("\n\n")[0]
+    failed = [line for line in ds.attrs.get("failures", "").splitlines() if line.strip()]
+    if failed:
+        text += " Values with no result (marked in the figure): " + "; ".join(failed) + "."
+    broken = [(n, _undrawn(ds, n, getattr(module, "SWEPT", ()))) for n in ds.data_vars]
+    broken = [(str(n).removesuffix("_segment"), c) for n, c in broken if c]
+    if broken:
+        text += (
+            " Points not drawn because the root there is not the labelled mode (of the "
+            "curves drawn): " + ", ".join(f"{name} {count}" for name, count in broken) + "."
+        )
+    return text
+
+
+def _undrawn(ds: xr.Dataset, name, swept) -> int:
+    """How many points of the drawn curves of ``name`` (a ``_segment`` companion) are not
+    drawn: along the swept dimension, over the curves that draw any point."""
+    if not str(name).endswith("_segment"):
+        return 0
+    segment = ds[name]
+    dims = [d for d in segment.dims if d in swept]
+    if not dims:
+        return 0
+    broken = segment == -1
+    drawn = (~broken).any(dim=dims[0])
+    return int(broken.where(drawn, False).sum())
+
+
+def _definitions_markdown() -> list[str]:
+    lines = ["## Definitions", ""]
+    lines += [f"- **{term}**: {text}" for term, text in DEFINITIONS]
+    return [*lines, ""]
+
+
 def _markdown(sections, claims, manifest) -> str:
     lines = ["# rotorbody comparison report", "", _INTRO, "", _blade_line(manifest), ""]
+    lines += _definitions_markdown()
     if manifest["options"]["quick"]:
         lines += ["*Quick run: coarse sweeps, fewer cases.*", ""]
     lines += [
@@ -415,11 +506,11 @@ def _markdown(sections, claims, manifest) -> str:
     for row in _claims_rows(claims):
         lines.append("| " + " | ".join(cell.replace("|", "/") for cell in row) + " |")
     lines.append("")
-    for module, _, png, _ in sections:
+    for module, ds, png, _ in sections:
         lines += [
             f"## {module.TITLE}",
             "",
-            (module.__doc__ or "").strip().split("\n\n")[0],
+            section_text(module, ds),
             "",
             f"![{module.NAME}](figures/{png.name})",
             "",
@@ -452,15 +543,18 @@ def _html(sections, claims, manifest) -> str:
         "<h1>rotorbody comparison report</h1>",
         f"<p>{e(_INTRO)}</p>",
         f"<p>{e(_blade_line(manifest))}</p>",
+        "<h2>Definitions</h2><ul>"
+        + "".join(f"<li><b>{e(term)}</b>: {e(text)}</li>" for term, text in DEFINITIONS)
+        + "</ul>",
         "<p><em>Quick run: coarse sweeps, fewer cases.</em></p>"
         if manifest["options"]["quick"]
         else "",
         "<h2>Claims</h2><table><tr><th>claim</th><th>figure</th><th>quantity</th>"
         f"<th>value</th><th>verdict</th><th>explanation</th><th>source</th></tr>{rows}</table>",
     ]
-    for module, _, png, _ in sections:
+    for module, ds, png, _ in sections:
         data = base64.b64encode(png.read_bytes()).decode()
-        text = (module.__doc__ or "").strip().split("\n\n")[0]
+        text = section_text(module, ds)
         body.append(
             f"<h2>{e(module.TITLE)}</h2><p>{e(text)}</p>"
             f"<img alt='{e(module.NAME)}' src='data:image/png;base64,{data}'>"
@@ -475,7 +569,7 @@ def _html(sections, claims, manifest) -> str:
         "body{font-family:sans-serif;max-width:1100px;margin:2em auto;line-height:1.4}"
         "table{border-collapse:collapse;font-size:0.9em}td,th{border:1px solid #ccc;"
         "padding:4px;vertical-align:top}img{max-width:100%}.reproduced{background:#dfd}"
-        ".partly{background:#ffd}.not-reproduced{background:#fdd}"
+        ".partly{background:#ffd}.not-reproduced{background:#fdd}.not-checked{background:#eee}"
     )
     return (
         "<!DOCTYPE html><html><head><meta charset='utf-8'><title>rotorbody report</title>"

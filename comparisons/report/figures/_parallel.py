@@ -235,7 +235,7 @@ class KeptTasks:
 
     def _path(self, task: tuple) -> Path | None:
         try:
-            blob = pickle.dumps(task, protocol=5)
+            blob = pickle.dumps(_keyed(task), protocol=5)
         except Exception:  # an unpicklable task is not kept
             return None
         return self.folder / f"{hashlib.sha256(blob).hexdigest()}.pickle"
@@ -298,3 +298,14 @@ def tasks_kept_in(folder: Path) -> Iterator[KeptTasks]:
         yield kept
     finally:
         _KEPT.reset(token)
+
+
+def _keyed(task):
+    """A task as it is keyed on disk: an argument with a ``task_key()`` (a sweep value's
+    starting neighbours, whose pickle is not the same after a round trip through the disk)
+    stands for that key."""
+    if hasattr(task, "task_key"):
+        return ("task_key", task.task_key())
+    if isinstance(task, tuple):
+        return tuple(_keyed(x) for x in task)
+    return task

@@ -30,7 +30,7 @@ from analytic.modes import mbc_modes
 from analytic.params import RotorBodyParameters
 from analytic.system import RotorBodySystem
 from analytic.trim import hover_trim
-from comparisons.report.claims import Claim
+from comparisons.report.claims import Claim, part
 from comparisons.report.figures._parallel import call, parallel_map
 
 NAME = "cross-elastic"
@@ -41,7 +41,7 @@ DESCRIPTIONS = {
     "chain_real": ("Re s, Exudyn segment chains", "per rev"),
     "chain_imag": ("Im s, Exudyn segment chains", "per rev"),
     "case": ("index of the case in the attribute cases", "1"),
-    "label": ("mode label (CONVENTIONS.md)", "none"),
+    "label": ("mode label (docs/conventions.md)", "none"),
     "mode": ("row: one mode of one case", "1"),
     "ritz_element_mode": ("element-coupled mode Re s with the analytic modes", "per rev"),
     "bending_modes": ("bending modes per direction of the analytic blade", "1"),
@@ -247,7 +247,30 @@ def plot(ds: xr.Dataset):
     return fig
 
 
-def claims(ds: xr.Dataset) -> list[Claim]:
+# The tolerances (docs/blade-models.md, "The elastic blade in Exudyn", measured there):
+UNLOADED = 1e-4
+"""|ds| per rev for the modes the elements do not load: the analytic blade's 2-mode truncation
+(9e-6 in the isolated blade); measured 1.3e-5 to 4.0e-5 over the cases."""
+LOADED = 3e-3
+"""|ds| per rev for the element-coupled lag modes: the assumed modes' truncation of the
+element's point load (the 1-mode excess 2.6e-3); measured 2.2e-4 to 2.7e-3 over the cases."""
+GROWTH = 5e-5
+"""Re s per rev by which the two ground-resonance growth rates may differ: measured 7e-6
+(+0.04378 / +0.04379), against a growth rate of 0.044."""
+CONVERGED = 0.05
+"""The 6-mode excess over the chain as a share of the 1-mode excess: measured 1.4 % with 80
+segments, 2 % with 40."""
+ANCF = 5e-3
+"""Relative frequency error of the ANCF cables: measured 3.2e-3 with 4 elements, 1.8e-4 with 8."""
+
+
+def _yes(holds) -> str:
+    return "yes" if holds else "no"
+
+
+def _measures(ds: xr.Dataset):
+    """The worst mode differences (not loaded, element-loaded or None), the hover ground
+    resonance (analytic, chain or None), the Ritz excess and the ANCF errors (flap, lag)."""
     cases = json.loads(ds.attrs["cases"])
     errors = _errors(ds)
     loaded = np.array(
@@ -257,57 +280,175 @@ def claims(ds: xr.Dataset) -> list[Claim]:
         ]
     )
     unloaded_worst = float(errors[~loaded].max())
-    loaded_worst = float(errors[loaded].max()) if loaded.any() else 0.0
+    loaded_worst = float(errors[loaded].max()) if loaded.any() else None
     hover = (ds.case.values == 2) & (ds.label.values == "lag regressive")
-    analytic_gr = float(ds.analytic_real[hover].values[0])
-    chain_gr = float(ds.chain_real.values[hover][0])
-    excess = ds.ritz_element_mode.values - ds.attrs["chain_element_mode"]
-    ancf = max(
-        abs(float(ds.ancf_flap[-1]) / json.loads(ds.attrs["hingeless_targets"])[0] - 1),
-        abs(float(ds.ancf_lag[-1]) / json.loads(ds.attrs["hingeless_targets"])[1] - 1),
+    gr = (
+        (float(ds.analytic_real.values[hover][0]), float(ds.chain_real.values[hover][0]))
+        if hover.any()
+        else None
     )
+    excess = ds.ritz_element_mode.values - ds.attrs["chain_element_mode"]
+    targets = json.loads(ds.attrs["hingeless_targets"])
+    ancf = (
+        abs(float(ds.ancf_flap[-1]) / targets[0] - 1),
+        abs(float(ds.ancf_lag[-1]) / targets[1] - 1),
+    )
+    return unloaded_worst, loaded_worst, gr, excess, ancf
+
+
+def claims(ds: xr.Dataset) -> list[Claim]:
+    """The four model-check rows of the elastic blades.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The section's dataset (:func:`compute`).
+
+    Returns
+    -------
+    list of Claim
+        Each row graded from its parts (:meth:`comparisons.report.claims.Claim.graded`).
+    """
+    unloaded, loaded, gr, excess, ancf = _measures(ds)
     return [
-        Claim(
+        Claim.graded(
             "(cross-model, elastic) The elastic blades' rotor-body modes agree between models",
             "model check",
             "worst |ds| per rev, modes the elements do not load; element-coupled lag modes",
-            f"{unloaded_worst:.1e}; {loaded_worst:.1e}",
-            "reproduced" if unloaded_worst < 1e-4 and loaded_worst < 3e-3 else "not reproduced",
+            f"{unloaded:.1e}; " + ("none in this run" if loaded is None else f"{loaded:.1e}"),
+            [
+                part(
+                    "the modes the elements do not load agree",
+                    unloaded < UNLOADED,
+                    f"worst {unloaded:.1e} < {UNLOADED:g} per rev: {_yes(unloaded < UNLOADED)}",
+                ),
+                part(
+                    "the element-coupled lag modes agree",
+                    None if loaded is None else loaded < LOADED,
+                    "no case with interblade elements in this run"
+                    if loaded is None
+                    else f"worst {loaded:.1e} < {LOADED:g} per rev: {_yes(loaded < LOADED)}",
+                ),
+            ],
             source=(
                 "analytic_real/imag against chain_real/imag, case, over the modes the elements do "
                 "not load and the element-coupled ones"
             ),
         ),
-        Claim(
-            "(cross-model, elastic) Ground resonance with thrust is the same instability",
-            "model check",
-            "lag regressive Re s in hover, analytic vs Exudyn chains",
-            f"{analytic_gr:+.5f} vs {chain_gr:+.5f}",
-            "reproduced"
-            if analytic_gr > 0 and abs(analytic_gr - chain_gr) < 5e-5
-            else "not reproduced",
-            source="analytic_real against chain_real for the lag regressive mode in hover",
-        ),
-        Claim(
-            "(cross-model, elastic) The analytic element-coupled mode converges to the chain",
-            "model check",
-            f"analytic minus chain ({ds.attrs['chain_segments']} segments), 1..6 bending modes "
-            "(per rev): falls monotonically, below 5 % of the 1-mode value",
-            ", ".join(f"{x:.1e}" for x in excess),
-            "reproduced"
-            if np.all(np.diff(excess) <= 1e-12) and excess[-1] < 0.05 * excess[0]
-            else "not reproduced",
-            source=(
-                "ritz_element_mode against attribute chain_element_mode, per number of bending "
-                "modes"
-            ),
-        ),
-        Claim(
+        _ground_resonance(gr),
+        _convergence(ds, excess),
+        Claim.graded(
             "(cross-model, elastic) Exudyn's ANCF cable blade gives the analytic frequencies",
             "model check",
             f"relative error, {int(ds.elements[-1])} elements (flap, lag worst)",
-            f"{ancf:.1e}",
-            "reproduced" if ancf < 5e-3 else "not reproduced",
+            f"{max(ancf):.1e}",
+            [
+                part(
+                    f"the {kind} frequency",
+                    error < ANCF,
+                    f"relative error {error:.1e} < {ANCF:g}: {_yes(error < ANCF)}",
+                )
+                for kind, error in zip(("flap", "lag"), ancf, strict=True)
+            ],
             source="ancf_flap and ancf_lag against attribute hingeless_targets, per elements",
         ),
     ]
+
+
+def _ground_resonance(gr) -> Claim:
+    """The hover ground-resonance row: both unstable, at the same growth rate."""
+    missing = "no hover lag regressive mode in this run"
+    both = None if gr is None else gr[0] > 0 and gr[1] > 0
+    same = None if gr is None else abs(gr[0] - gr[1]) < GROWTH
+    return Claim.graded(
+        "(cross-model, elastic) Ground resonance with thrust is the same instability",
+        "model check",
+        "lag regressive Re s in hover, analytic vs Exudyn chains",
+        missing if gr is None else f"{gr[0]:+.5f} vs {gr[1]:+.5f}",
+        [
+            part(
+                "unstable in both models",
+                both,
+                missing if gr is None else f"Re s {gr[0]:+.5f} and {gr[1]:+.5f} > 0: {_yes(both)}",
+            ),
+            part(
+                "at the same growth rate",
+                same,
+                missing
+                if gr is None
+                else f"difference {abs(gr[0] - gr[1]):.1e} < {GROWTH:g} per rev: {_yes(same)}",
+            ),
+        ],
+        source="analytic_real against chain_real for the lag regressive mode in hover",
+    )
+
+
+def _convergence(ds: xr.Dataset, excess: np.ndarray) -> Claim:
+    """The element-coupled mode's convergence row."""
+    falls = bool(np.all(np.diff(excess) <= 1e-12))  # 1e-12: the eigensolver's round-off
+    small = bool(excess[-1] < CONVERGED * excess[0])
+    return Claim.graded(
+        "(cross-model, elastic) The analytic element-coupled mode converges to the chain",
+        "model check",
+        f"analytic minus chain ({ds.attrs['chain_segments']} segments), 1..6 bending modes "
+        "(per rev): falls monotonically, below 5 % of the 1-mode value",
+        ", ".join(f"{x:.1e}" for x in excess),
+        [
+            part(
+                "falls monotonically with the bending modes",
+                falls,
+                f"largest step {float(np.diff(excess).max()):+.1e} <= 1e-12 per rev: {_yes(falls)}",
+            ),
+            part(
+                "towards the chain",
+                small,
+                f"6-mode excess {excess[-1]:.1e} below {CONVERGED:.0%} of the 1-mode "
+                f"{excess[0]:.1e}: {_yes(small)}",
+            ),
+        ],
+        source=(
+            "ritz_element_mode against attribute chain_element_mode, per number of bending modes"
+        ),
+    )
+
+
+def summary(ds: xr.Dataset) -> str:
+    """The report section's summary, computed from its dataset.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The section's dataset (:func:`compute`).
+
+    Returns
+    -------
+    str
+        Two to four plain sentences: what is shown, what agrees with the paper, what differs
+        and why.
+    """
+    unloaded, loaded, gr, excess, ancf = _measures(ds)
+    converges = bool(np.all(np.diff(excess) <= 1e-12) and excess[-1] < CONVERGED * excess[0])
+    coupled = (
+        ""
+        if loaded is None
+        else f" and to {loaded:.1e} per rev where they do (the assumed modes resolve the "
+        "element's point load slowly"
+        + (", and converge to the chain as modes are added)" if converges else ")")
+    )
+    resonance = (
+        ""
+        if gr is None
+        else f", and ground resonance with thrust is the same instability in both (lag "
+        f"regressive Re s {gr[0]:+.5f} and {gr[1]:+.5f} per rev)"
+    )
+    return " ".join(
+        [
+            "The paper calls its rigid blades not representative enough for loads, so the "
+            "elastic blades this software offers are checked here against an independent "
+            "model: Exudyn's segment chains and ANCF cables built from the same blade data.",
+            f"Every rotor-body mode below 2.5 per rev agrees to {unloaded:.1e} per rev where the "
+            f"interblade elements do not load it{coupled}{resonance}.",
+            f"Exudyn's ANCF cables with {int(ds.elements[-1])} elements give the hingeless "
+            f"blade's rotating flap and lag frequencies within {max(ancf):.1e} relative error.",
+        ]
+    )

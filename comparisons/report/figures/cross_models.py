@@ -22,16 +22,20 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
+from analytic.labels import GROUND_RESONANCE
 from analytic.params import RotorBodyParameters
 from analytic.stability import in_vacuo_modes
 from comparisons.compare import (
+    FREQUENCY_TOLERANCE,
+    LOAD_TOLERANCE,
+    REAL_TOLERANCE,
     analytic_hover_modes,
     compare_loads,
     compare_modes,
     multibody_hover_modes,
     multibody_mode_set,
 )
-from comparisons.report.claims import Claim
+from comparisons.report.claims import Claim, part
 from comparisons.report.figures._parallel import call, parallel_map
 
 RIGID_ONLY = True  # the multibody model has the rigid blade only
@@ -53,23 +57,21 @@ DESCRIPTIONS = {
 """long_name and units of the dataset's names (:mod:`comparisons.report.figures._describe`)."""
 
 
-LABEL = "lag regressive"
-
-
 def analytic_real(omega_h: float, base: RotorBodyParameters) -> float:
-    """Re s of the lag regressive mode, analytic model, per rev."""
+    """Re s of the ground-resonance root (the least stable of the lag regressive and body
+    modes, ``analytic.labels.GROUND_RESONANCE``), analytic model, per rev."""
     p = base.replace(interblade_stiffness=omega_h)
     if p.lock_number > 0:
-        return analytic_hover_modes(p)[LABEL].real
-    return in_vacuo_modes(p, "ground")[LABEL].real
+        return analytic_hover_modes(p).least_stable(*GROUND_RESONANCE)
+    return in_vacuo_modes(p, "ground").least_stable(*GROUND_RESONANCE)
 
 
 def multibody_real(omega_h: float, base: RotorBodyParameters) -> float:
-    """Re s of the lag regressive mode, Exudyn model, per rev."""
+    """Re s of the ground-resonance root, Exudyn model, per rev."""
     p = base.replace(interblade_stiffness=omega_h)
     if p.lock_number > 0:
-        return multibody_hover_modes(p)[LABEL].real
-    return multibody_mode_set(p, "ground")[LABEL].real
+        return multibody_hover_modes(p).least_stable(*GROUND_RESONANCE)
+    return multibody_mode_set(p, "ground").least_stable(*GROUND_RESONANCE)
 
 
 NEUTRAL = 1e-6
@@ -238,31 +240,130 @@ def plot(ds: xr.Dataset):
     return fig
 
 
+BAND_TOLERANCE = 1e-4
+"""omega_h by which the two models' band edges may differ: a tenth of the last digit the report
+gives them in (0.251), a hundred times the bisection's 1e-6 (:func:`threshold`); measured
+2e-6 in vacuo and 7e-7 with thrust."""
+
+
+def _within(cases: list[dict], quantities: tuple[str, ...], statement: str, tolerance: str):
+    """The part "these cases agree within their tolerance": each case's difference against its
+    tolerance (:mod:`comparisons.compare`)."""
+    chosen = [c for c in cases if c["quantity"] in quantities]
+    if not chosen:
+        return part(statement, None, "no such case in this run")
+    ok = sum(c["ok"] for c in chosen)
+    worst = max(abs(c["difference"]) / max(c["tolerance"], 1e-300) for c in chosen)
+    holds = ok == len(chosen)
+    return part(
+        statement,
+        holds,
+        f"{ok} of {len(chosen)} within {tolerance}; worst difference {worst:.2g} of its "
+        f"tolerance: {'yes' if holds else 'no'}",
+    )
+
+
 def claims(ds: xr.Dataset) -> list[Claim]:
+    """The two model-check rows: the band edges, and the loads and modes cases.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The section's dataset (:func:`compute`).
+
+    Returns
+    -------
+    list of Claim
+        Each row graded from its parts (:meth:`comparisons.report.claims.Claim.graded`).
+    """
     thresholds = json.loads(ds.attrs["thresholds"])
     cases = json.loads(ds.attrs["cases"])
+    edges = []
+    for key, statement in (("vacuo", "in vacuo"), ("thrust", "with thrust")):
+        a, m = thresholds[key]
+        holds = abs(a - m) < BAND_TOLERANCE
+        edges.append(
+            part(
+                statement,
+                holds,
+                f"band edge {a:.6f} (analytic) against {m:.6f} (multibody), differing by "
+                f"{abs(a - m):.1e} < {BAND_TOLERANCE:g}: {'yes' if holds else 'no'}",
+            )
+        )
+    loads = ("flap_root_moment", "lag_root_moment", "interblade_force")
     return [
-        Claim(
+        Claim.graded(
             "(cross-model) Both models put the ground-resonance band at the same omega_h",
             "Figs. 6-7 (model check)",
             "band edge, analytic vs multibody: in vacuo; with thrust (momentum inflow held)",
             "; ".join(f"{k}: {a:.5f} vs {m:.5f}" for k, (a, m) in thresholds.items()),
-            "reproduced"
-            if all(abs(a - m) < 1e-4 for a, m in thresholds.values())
-            else "not reproduced",
+            edges,
             source=(
                 "vacuo_analytic against vacuo_multibody, thrust_analytic against thrust_multibody:"
                 " the band edges"
             ),
         ),
-        Claim(
-            "(cross-model) Loads and modes agree between the models within the issue's tolerances",
+        Claim.graded(
+            "(cross-model) Loads and modes agree between the models within the stated tolerances",
             "Figs. 2-3 (model check)",
-            "cases within tolerance (loads 3 % of peak-to-peak, modes 0.1 % / 1e-4)",
+            f"cases within tolerance (loads {LOAD_TOLERANCE:.0%} of peak-to-peak, mode "
+            f"frequencies {FREQUENCY_TOLERANCE:.1%}, real parts {REAL_TOLERANCE:g} per rev)",
             f"{sum(c['ok'] for c in cases)} of {len(cases)}",
-            "reproduced" if all(c["ok"] for c in cases) else "not reproduced",
+            [
+                _within(
+                    cases,
+                    loads,
+                    "the loads agree",
+                    f"{LOAD_TOLERANCE:.0%} of the load's peak-to-peak (of its mean where steady)",
+                ),
+                _within(
+                    cases,
+                    ("frequency",),
+                    "the mode frequencies agree",
+                    f"{FREQUENCY_TOLERANCE:.1%} of max(frequency, 1e-3 per rev)",
+                ),
+                _within(
+                    cases, ("real",), "the mode real parts agree", f"{REAL_TOLERANCE:g} per rev"
+                ),
+            ],
             source=(
                 "every analytic_* against its multibody_* (loads and modes); attribute thresholds"
             ),
         ),
     ]
+
+
+def summary(ds: xr.Dataset) -> str:
+    """The report section's summary, computed from its dataset.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The section's dataset (:func:`compute`).
+
+    Returns
+    -------
+    str
+        Two to four plain sentences: what is shown, what agrees with the paper, what differs
+        and why.
+    """
+    thresholds = json.loads(ds.attrs["thresholds"])
+    cases = json.loads(ds.attrs["cases"])
+    worst = max(abs(c["difference"]) / max(c["tolerance"], 1e-300) for c in cases)
+    (va, vm), (ta, tm) = thresholds["vacuo"], thresholds["thrust"]
+    agree = all(c["ok"] for c in cases)
+    return " ".join(
+        [
+            "This section checks the analytic model against an independent one, the Exudyn "
+            "multibody model of the same rigid blades and body, on the ground resonance of "
+            "Figs. 6-7 and the loads of Figs. 2-3.",
+            f"The two put the upper edge of the ground-resonance band at omega_h = {va:.4f} and "
+            f"{vm:.4f} in vacuo and at {ta:.4f} and {tm:.4f} with thrust, and "
+            f"{sum(c['ok'] for c in cases)} of {len(cases)} load and mode cases agree within "
+            f"the stated tolerances (the worst at {worst:.2g} of its tolerance)"
+            + ("." if agree else ", so the models differ somewhere."),
+            "With thrust both models here use the exact ordering and hold the momentum inflow, "
+            "so this band edge differs from the Figs. 5-7 section's, which uses the paper's "
+            "ordering and dynamic inflow.",
+        ]
+    )

@@ -10,40 +10,70 @@ omega_h = 1 both ways).
 from __future__ import annotations
 
 import json
+import math
 from functools import partial
-from types import SimpleNamespace
 
 import numpy as np
 import xarray as xr
 
 from analytic.params import RotorBodyParameters
 from analytic.stability import modes, modes_many
-from comparisons.report.claims import Claim
-from comparisons.report.figures._style import colours, outside_legend, two_way
-from comparisons.report.figures._sweep import Sweep, align, failures, local_maxima, together
+from comparisons.report.claims import Claim, part
+from comparisons.report.figures._style import (
+    colours,
+    mark_failures,
+    outside_legend,
+    segmented,
+    two_way,
+)
+from comparisons.report.figures._sweep import (
+    Sweep,
+    content_labels,
+    curve_arrays,
+    describe_roots,
+    failures,
+    peak_positions,
+    together,
+    union,
+)
 
 NAME = "fig10-12"
 SWEPT = ("stiffness_hover", "stiffness_flight")
 """The dimensions along which the curves are tracked sweeps (tests/test_report.py)."""
-TITLE = "Figs. 10-12: lag and body modes in flight (hover and forward flight)"
+TITLE = "Figs. 10-12: lag, flap and body modes in flight (hover and forward flight)"
 LAG = ("lag collective", "lag regressive", "lag progressive")
-LABELS = (*LAG, "body pitch", "body roll")
+FLAP = ("flap collective", "flap regressive", "flap progressive")
+BODY = (
+    "body pitch",
+    "body pitch (overdamped)",
+    "body pitch (2)",
+    "body roll",
+    "body roll (overdamped)",
+    "body roll (2)",
+)
+"""The free body's roots that are not neutral (:mod:`analytic.labels`, rule 1): each named
+after its dominant content at the anchor, omega_h = 1; which root each is (a real root, an
+oscillating body-flap mode) is in the dataset's ``body_roots`` attribute."""
+HOVER = (*LAG, *FLAP, *BODY)
+FLIGHT = (*LAG, *BODY)
+DAMPED = (*LAG, "lag differential")
+LABELS = HOVER
 DESCRIPTIONS = {
     "hover_frequency": ("fixed-frame frequency about the hover trim, free body", "per rev"),
     "hover_real": ("Re s about the hover trim, free body (> 0 unstable)", "per rev"),
-    "differential_real": ("lag differential Re s, Nb = 4, mu = 0.2", "per rev"),
     "flight_real": ("Re s about the propulsive trim (> 0 unstable)", "per rev"),
     "damped_real": ("lag mode Re s about the propulsive trim, mu = 0.2", "per rev"),
     "damped_frequency": ("fixed-frame frequency of the branch of damped_real", "per rev"),
     "stiffness_hover": ("interblade stiffness omega_h of the hover sweep", "per rev"),
     "stiffness_flight": ("interblade stiffness omega_h of the forward-flight sweeps", "per rev"),
-    "lag_mode": ("lag mode label (CONVENTIONS.md)", "none"),
+    "flight_mode": ("mode label of flight_real (docs/conventions.md)", "none"),
+    "lag_mode": ("lag mode label (docs/conventions.md)", "none"),
 }
 """long_name and units of the dataset's names (:mod:`comparisons.report.figures._describe`)."""
 
 
-def _air_modes(base: RotorBodyParameters, stiffness: float):
-    return modes(base.replace(interblade_stiffness=float(stiffness)), "air")
+def _air_modes(base: RotorBodyParameters, stiffness: float, start=None):
+    return modes(base.replace(interblade_stiffness=float(stiffness)), "air", start=start)
 
 
 def _air_modes_many(base: RotorBodyParameters, stiffnesses):
@@ -51,7 +81,7 @@ def _air_modes_many(base: RotorBodyParameters, stiffnesses):
     return modes_many([base.replace(interblade_stiffness=float(w)) for w in stiffnesses], "air")
 
 
-def _tracked(base: RotorBodyParameters, stiffness: np.ndarray, labels=LABELS) -> Sweep:
+def _tracked(base: RotorBodyParameters, stiffness: np.ndarray, labels) -> Sweep:
     """A sweep over omega_h, computed later with the figure's others (:func:`together`)."""
     return Sweep(
         partial(_air_modes, base),
@@ -66,117 +96,148 @@ def _tracked(base: RotorBodyParameters, stiffness: np.ndarray, labels=LABELS) ->
 def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
     mus = np.array([0.2]) if quick else np.array([0.1, 0.2, 0.3, 0.4])
     blades = np.array([3]) if quick else np.array([3, 4])
-    hover = _tracked(params, np.linspace(0.0, 2.0, 11 if quick else 41))
+    hover = _tracked(params, np.linspace(0.0, 2.0, 21 if quick else 41), HOVER)  # MBC: cheap
     grid = np.linspace(0.0, 2.0, 6 if quick else 21)
     bases = [params.replace(advance_ratio=float(mu)) for mu in mus]
-    flights = [_tracked(base, grid) for base in bases]
+    flights = [_tracked(base, grid, FLIGHT) for base in bases]
     known = dict(zip(bases, flights, strict=True))  # Fig. 12's Nb 3, zeta 0 is Fig. 11's mu 0.2
     cases = [(int(nb), zeta) for nb in blades for zeta in (0.0, 0.04)]
     lagged = []
     for nb, zeta in cases:
         case = params.replace(n_blades=nb, advance_ratio=0.2, interblade_damping=zeta)
-        labels = LAG + (("lag differential",) if nb == 4 else ())
-        lagged.append(known.get(case) or _tracked(case, grid, labels))
+        lagged.append(known.get(case) or _tracked(case, grid, DAMPED))
     flying = list({id(s): s for s in (*flights, *lagged)}.values())
     together([hover, *flying])
-    flight_w = align(flying)
-    hover_w = hover.values
-    hover_f = np.array([hover.frequency(lab) for lab in LABELS]).T
-    hover_r = np.array([hover.real(lab) for lab in LABELS]).T
-    flight = np.array([[tracked.real(lab) for lab in LABELS] for tracked in flights])
-    flight = flight.transpose(0, 2, 1)  # (advance_ratio, stiffness_flight, mode)
-    damped = np.zeros((blades.size, 2, flight_w.size, len(LAG)))
-    damped_frequency = np.zeros(damped.shape)
-    differential = np.full((2, flight_w.size), np.nan)  # Nb = 4's lag differential mode
-    for (nb, zeta), tracked in zip(cases, lagged, strict=True):
-        i, j = list(blades).index(nb), (0.0, 0.04).index(zeta)
-        damped[i, j] = np.array([tracked.real(lab) for lab in LAG]).T
-        damped_frequency[i, j] = np.array([tracked.frequency(lab) for lab in LAG]).T
-        if nb == 4:
-            differential[j] = tracked.real("lag differential")
+    flight_w = union(flying)  # each sweep its own values (align would compute all in all)
+    contents = content_labels([hover, *flying])
+    h = curve_arrays(hover, HOVER, contents)
+    f = [curve_arrays(t, FLIGHT, contents, flight_w) for t in flights]
+    d = [curve_arrays(t, DAMPED, contents, flight_w) for t in lagged]
+
+    def damped(attribute):  # (n_blades, zeta, stiffness_flight, lag_mode[, content])
+        values = np.array([getattr(x, attribute) for x in d])
+        return values.reshape(blades.size, 2, *values.shape[1:])
+
+    hover_dims, flight_dims = ("stiffness_hover", "mode"), ("advance_ratio", "stiffness_flight")
+    damped_dims = ("n_blades", "zeta", "stiffness_flight", "lag_mode")
+    data = {}
+    for name, dims, c in (
+        ("hover_real", hover_dims, (h.real, h.segment, h.content)),
+        ("hover_frequency", hover_dims, (h.frequency, h.segment, h.content)),
+        (
+            "flight_real",
+            (*flight_dims, "flight_mode"),
+            tuple(np.array([getattr(x, a) for x in f]) for a in ("real", "segment", "content")),
+        ),
+        ("damped_real", damped_dims, (damped("real"), damped("segment"), damped("content"))),
+        (
+            "damped_frequency",
+            damped_dims,
+            (damped("frequency"), damped("segment"), damped("content")),
+        ),
+    ):
+        data.update(_curve(name, dims, *c))
     return xr.Dataset(
-        {
-            "hover_frequency": (("stiffness_hover", "mode"), hover_f),
-            "hover_real": (("stiffness_hover", "mode"), hover_r),
-            "flight_real": (("advance_ratio", "stiffness_flight", "mode"), flight),
-            "damped_real": (("n_blades", "zeta", "stiffness_flight", "lag_mode"), damped),
-            "damped_frequency": (
-                ("n_blades", "zeta", "stiffness_flight", "lag_mode"),
-                damped_frequency,
-            ),
-            "differential_real": (("zeta", "stiffness_flight"), differential),
-        },
+        data,
         coords={
-            "stiffness_hover": hover_w,
+            "stiffness_hover": hover.values,
             "stiffness_flight": flight_w,
             "advance_ratio": mus,
             "n_blades": blades,
             "zeta": [0.0, 0.04],
-            "mode": list(LABELS),
-            "lag_mode": list(LAG),
+            "mode": list(HOVER),
+            "flight_mode": list(FLIGHT),
+            "lag_mode": list(DAMPED),
+            "content": contents,
         },
         attrs={
             "parameters": json.dumps(params.as_dict()),
             "condition": "air (free body): hover trim and propulsive trim",
             "units": "frequencies per rev (fixed frame); Re s per rev",
             "failures": failures([hover, *flights, *lagged]),
+            "body_roots": json.dumps(
+                {
+                    "hover": describe_roots(hover, BODY),
+                    **{
+                        f"mu {mu:g}": describe_roots(t, BODY)
+                        for mu, t in zip(mus, flights, strict=True)
+                    },
+                }
+            ),
         },
     )
 
 
+def _curve(name: str, dims, values, segment, content) -> dict:
+    """A curve variable and its companions (:func:`curve_arrays`): ``name``, ``name_segment``,
+    ``name_content`` (with the curves' labels along the last of ``dims``)."""
+    return {
+        name: (dims, values),
+        f"{name}_segment": (dims, segment),
+        f"{name}_content": ((*dims, "content"), content, {"label_dimension": dims[-1]}),
+    }
+
+
 def plot(ds: xr.Dataset):
-    """Fig. 10 (hover, colour the mode); Fig. 11 (colour the advance ratio, line style the
-    mode); Fig. 12 one panel per Nb (colour the lag mode, line style zeta_IB); legends
-    outside the axes."""
+    """Fig. 10 (hover: frequencies of the lag, flap and body modes; lag and body dampings;
+    flap dampings), Fig. 11 (forward flight: the lag modes, and the body's roots on their own
+    axes; colour the advance ratio, line style the mode), Fig. 12 one panel per Nb (colour
+    the lag mode, line style zeta_IB). Each curve is broken where its root is not the mode
+    its label names (:mod:`comparisons.report.figures._sweep`); legends outside the axes."""
     import matplotlib.pyplot as plt
 
     nbs = list(ds.n_blades.values)
-    width = max(2, len(nbs))  # every mosaic row as wide: the Nb panels share the last
     fig, axes = plt.subplot_mosaic(
         [
-            ["f10a"] * (width // 2) + ["f10b"] * (width - width // 2),
-            ["f11"] * width,
-            [f"f12_{nbs[k * len(nbs) // width]}" for k in range(width)],
+            ["f10a", "f10a", "f10b", "f10b", "f10c", "f10c"],
+            ["f11a", "f11a", "f11a", "f11b", "f11b", "f11b"],
+            [f"f12_{nbs[k * len(nbs) // 2]}" for k in range(2) for _ in range(3)],
         ],
-        figsize=(11, 12),
+        figsize=(17, 13),
         constrained_layout=True,
     )
     w = ds.stiffness_hover.values
-    for label, colour in zip(LABELS, colours(len(LABELS), ordered=False), strict=True):
-        axes["f10a"].plot(w, ds.hover_frequency.sel(mode=label), color=colour, label=label)
-        axes["f10b"].plot(w, ds.hover_real.sel(mode=label), color=colour, label=label)
-    axes["f10a"].set_title("Fig. 10a: frequencies, hover", fontsize="medium")
-    axes["f10a"].set_ylabel("frequency (per rev, fixed frame)")
-    axes["f10b"].set_title("Fig. 10b: dampings, hover", fontsize="medium")
-    axes["f10b"].set_ylabel("Re s (per rev, > 0 unstable)")
-    outside_legend(axes["f10b"])
-    wf = ds.stiffness_flight.values
-    mus = [f"mu {mu:g}" for mu in ds.advance_ratio.values]
-    shown = ("lag collective", "lag regressive", "body pitch", "body roll")
-    curves = {
-        (f"mu {mu:g}", label): ds.flight_real.sel(advance_ratio=mu, mode=label)
-        for mu in ds.advance_ratio.values
-        for label in shown
-    }
-    two_way(axes["f11"], wf, curves, mus, list(shown), "advance ratio", "mode")
-    axes["f11"].set_title("Fig. 11: dampings in forward flight", fontsize="medium")
-    axes["f11"].set_ylabel("Re s (per rev, > 0 unstable)")
+    shown = [m for m in HOVER if np.isfinite(ds.hover_real.sel(mode=m)).any()]
+    palette = dict(zip(shown, colours(len(shown), ordered=False), strict=True))
+    panels = (
+        (
+            "f10a",
+            "hover_frequency",
+            shown,
+            "Fig. 10a: frequencies, hover",
+            "frequency (per rev, fixed frame)",
+        ),
+        (
+            "f10b",
+            "hover_real",
+            [m for m in shown if m not in FLAP],
+            "Fig. 10b: lag and body dampings, hover",
+            "Re s (per rev, > 0 unstable)",
+        ),
+        (
+            "f10c",
+            "hover_real",
+            [m for m in shown if m in FLAP],
+            "Fig. 10c: flap dampings, hover",
+            "Re s (per rev, > 0 unstable)",
+        ),
+    )
+    for key, name, labels, title, ylabel in panels:
+        for label in labels:
+            segmented(
+                axes[key],
+                w,
+                ds[name].sel(mode=label),
+                ds[f"{name}_segment"].sel(mode=label),
+                color=palette[label],
+                label=label,
+            )
+        axes[key].set_title(title, fontsize="medium")
+        axes[key].set_ylabel(ylabel)
+        outside_legend(axes[key])
+    _flight_panels(ds, axes)
     for nb in nbs:
-        ax = axes[f"f12_{nb}"]
-        zetas = [f"{z:.0%}" for z in ds.zeta.values]
-        curves = {
-            (label, f"{z:.0%}"): ds.damped_real.sel(n_blades=nb, zeta=z, lag_mode=label)
-            for z in ds.zeta.values
-            for label in LAG
-        }
-        names = list(LAG)
-        if nb == 4:  # the differential mode exists for an even Nb (a claim is about it)
-            names.append("lag differential")
-            for z in ds.zeta.values:
-                curves[("lag differential", f"{z:.0%}")] = ds.differential_real.sel(zeta=z)
-        two_way(ax, wf, curves, names, zetas, "mode", "zeta_IB", ordered=False)
-        ax.set_title(f"Fig. 12: lag dampings, mu = 0.2, Nb = {nb}", fontsize="medium")
-        ax.set_ylabel("Re s (per rev, > 0 unstable)")
+        _damped_panel(ds, axes[f"f12_{nb}"], nb)
     for key, ax in axes.items():
         if key != "f10a":
             ax.axhline(0.0, color="k", lw=0.5)
@@ -185,213 +246,542 @@ def plot(ds: xr.Dataset):
     return fig
 
 
+def _flight_panels(ds: xr.Dataset, axes) -> None:
+    """Fig. 11: the lag modes (11a) and the body's roots (11b) over omega_h per advance ratio."""
+    wf = ds.stiffness_flight.values
+    mus = [f"mu {mu:g}" for mu in ds.advance_ratio.values]
+    for key, labels, title in (
+        ("f11a", LAG, "Fig. 11a: lag dampings in forward flight"),
+        ("f11b", BODY, "Fig. 11b: the body's roots in forward flight (no neutral root)"),
+    ):
+        shown = [m for m in labels if np.isfinite(ds.flight_real.sel(flight_mode=m)).any()]
+        curves, segments = {}, {}
+        for mu in ds.advance_ratio.values:
+            for label in shown:
+                pick = dict(advance_ratio=mu, flight_mode=label)
+                curves[(f"mu {mu:g}", label)] = ds.flight_real.sel(pick)
+                segments[(f"mu {mu:g}", label)] = ds.flight_real_segment.sel(pick)
+        two_way(axes[key], wf, curves, mus, shown, "advance ratio", "mode", segments=segments)
+        axes[key].set_title(title, fontsize="medium")
+        axes[key].set_ylabel("Re s (per rev, > 0 unstable)")
+        mark_failures(axes[key], ds.attrs.get("failures", ""))
+
+
+def _damped_panel(ds: xr.Dataset, ax, nb) -> None:
+    """Fig. 12 for one Nb: the lag modes with zeta_IB = 0 and 4 %."""
+    zetas = [f"{z:.0%}" for z in ds.zeta.values]
+    shown = [m for m in DAMPED if np.isfinite(ds.damped_real.sel(n_blades=nb, lag_mode=m)).any()]
+    curves, segments = {}, {}
+    for z in ds.zeta.values:
+        for label in shown:
+            pick = dict(n_blades=nb, zeta=z, lag_mode=label)
+            curves[(label, f"{z:.0%}")] = ds.damped_real.sel(pick)
+            segments[(label, f"{z:.0%}")] = ds.damped_real_segment.sel(pick)
+    two_way(
+        ax,
+        ds.stiffness_flight.values,
+        curves,
+        shown,
+        zetas,
+        "mode",
+        "zeta_IB",
+        ordered=False,
+        segments=segments,
+    )
+    ax.set_title(f"Fig. 12: lag dampings, mu = 0.2, Nb = {nb}", fontsize="medium")
+    mark_failures(ax, ds.attrs.get("failures", ""))
+    ax.set_ylabel("Re s (per rev, > 0 unstable)")
+
+
 def claims(ds: xr.Dataset) -> list[Claim]:
-    m = _measures(ds)
-    return [*_claims_1(ds, m), *_claims_2(ds, m)]
+    return [
+        _differential(ds),
+        _progressive_dip(ds),
+        _body_dip(ds),
+        _regressive_dips(ds),
+        _collective_hover(ds),
+        _collective_flight(ds),
+        _damper(ds),
+        _flight_trends(ds),
+        _rotating_crossing(ds),
+        _blade_number(ds),
+    ]
 
 
-def _measures(ds: xr.Dataset) -> SimpleNamespace:
-    """The quantities the claims read from the dataset."""
-    collective_hover = float(np.ptp(ds.hover_real.sel(mode="lag collective").values))
-    mus = ds.advance_ratio.values
-    top = float(mus.max())
-    collective_flight = float(
-        np.ptp(ds.flight_real.sel(advance_ratio=top, mode="lag collective").values)
-    )
-    zeta0 = ds.damped_real.sel(zeta=0.0)
-    zeta4 = ds.damped_real.sel(zeta=0.04)
-    cyclic = ["lag regressive", "lag progressive"]
-    # where a cyclic pair is overdamped (two real roots, fixed-frame frequency 0: where its
-    # rotating frequency passes 1/rev, beside the free body's real roots) it has no damping
-    # ratio to compare; its Re s is the larger real root, which the tracker may take from the
-    # body's: those points are left out
-    frequency = ds.damped_frequency.sel(lag_mode=cyclic)
-    order = ("n_blades", "stiffness_flight", "lag_mode")
-    own = (frequency > 1e-9).all(dim="zeta").transpose(*order).values
-    lower = (zeta4 < zeta0).sel(lag_mode=cyclic).transpose(*order).values
-    up = bool(np.all(lower[own]))
-    overdamped = int((~own).sum())
-    collective_change = float(
-        np.abs(zeta4.sel(lag_mode="lag collective") - zeta0.sel(lag_mode="lag collective")).max()
-    )
-    change = (zeta0 - zeta4).sel(lag_mode=cyclic).transpose(*order).values
-    cyclic_change = float(np.where(own, change, np.inf).min())
-    regressive = ds.hover_real.sel(mode="lag regressive").values
-    peaks = local_maxima(regressive)
-    progressive_dips = local_maxima(ds.hover_real.sel(mode="lag progressive").values)
-    w = ds.stiffness_hover.values
-    body = {b: ds.hover_real.sel(mode=b).values for b in ("body pitch", "body roll")}
-    # "fairly constant except a mild dip around omega_h = 1.1": the body mode's least damping
-    # (largest Re s) over omega_h = 0.5..2 and where it is
-    window = w >= 0.5
-    body_dip = {b: float(w[window][np.argmax(v[window])]) for b, v in body.items()}
-    dip_near = any(abs(x - 1.1) <= 0.2 for x in body_dip.values())
-    diff = ds.differential_real.values
-    has_differential = bool(np.isfinite(diff).all())
-    if has_differential:
-        others0 = zeta0.sel(n_blades=4).values  # (stiffness, lag_mode)
-        others4 = zeta4.sel(n_blades=4).values
-        lower_somewhere = bool(np.any(diff[0] > others0.max(axis=-1)))
-        highest_damped = bool(np.all(diff[1] <= others4.min(axis=-1)))
-        differential_value = (
-            f"zeta_IB 0: least damped of the lag modes at {int(np.sum(diff[0] > others0.max(-1)))}"
-            f" of {diff.shape[1]} omega_h; zeta_IB 4 %: most damped at "
-            f"{int(np.sum(diff[1] <= others4.min(-1)))} of {diff.shape[1]}"
-        )
+FAIRLY_CONSTANT = 0.2
+"""'Fairly constant': a range over omega_h of at most this fraction of the mean |Re s|."""
+MILD = 0.3
+"""'A mild dip': the body mode's least damping at most this fraction above its mean |Re s|."""
+NEAR = 0.15
+"""'Around omega_h = X' (per rev): within this of X (the full hover grid's step is 0.05)."""
+COUPLED = 0.2
+"""A feature 'from the coupling' of two modes lies within this (per rev of omega_h) of where
+their frequencies meet (linearly interpolated): the coupled modes' frequencies stay near each
+other over about that much of omega_h (Fig. 10a)."""
+SIGNIFICANT = 0.1
+"""'Significantly influenced': a range over omega_h above this fraction of the mean |Re s|."""
+
+
+def _finite(*arrays):
+    """The points where every array is finite (a broken curve's points are NaN)."""
+    keep = np.ones(np.shape(arrays[0]), dtype=bool)
+    for a in arrays:
+        keep &= np.isfinite(a)
+    return keep
+
+
+def _span(values) -> tuple[float, float]:
+    """The range and the mean |value| of a curve's drawn points."""
+    v = np.asarray(values, dtype=float)
+    v = v[np.isfinite(v)]
+    return float(np.ptp(v)), float(np.abs(v).mean())
+
+
+def _differential(ds: xr.Dataset) -> Claim:
+    """Fig. 12's lag differential mode against the other lag modes, Nb = 4."""
+    parts = []
+    if 4 not in ds.n_blades.values:
+        value = "(the quick run computes Nb = 3 only)"
+        for z in ("0", "4 %"):
+            parts.append(part(f"zeta_IB {z}", None, "Nb = 4 not computed in the quick run"))
     else:
-        lower_somewhere = highest_damped = False
-        differential_value = "(quick: Nb = 3 only)"
-    return SimpleNamespace(**{k: v for k, v in locals().items() if k != "ds"})
+        d = ds.damped_real.sel(n_blades=4)
+        diff = d.sel(lag_mode="lag differential")
+        others = d.sel(lag_mode=list(LAG)).max("lag_mode", skipna=False)
+        lowest = d.sel(lag_mode=list(LAG)).min("lag_mode", skipna=False)
+        below0 = (diff > others).sel(zeta=0.0).values
+        shown0 = _finite(diff.sel(zeta=0.0), others.sel(zeta=0.0))
+        runs = int(np.sum(below0[1:] & below0[:-1] & shown0[1:] & shown0[:-1]))
+        above4 = (diff <= lowest).sel(zeta=0.04).values
+        shown4 = _finite(diff.sel(zeta=0.04), lowest.sel(zeta=0.04))
+        share = float(above4[shown4].mean()) if shown4.any() else math.nan
+        value = (
+            f"zeta_IB 0: least damped of the lag modes at {int(below0[shown0].sum())} of "
+            f"{int(shown0.sum())} omega_h; zeta_IB 4 %: most damped at "
+            f"{int(above4[shown4].sum())} of {int(shown4.sum())}"
+        )
+        parts.append(
+            part(
+                "less damped than the other lag modes in a range of omega_h with zeta_IB = 0",
+                runs >= 1,
+                f"{runs} pairs of adjacent omega_h where it is the least damped (a range: >= 1)",
+            )
+        )
+        parts.append(
+            part(
+                "the most damped of the lag modes with zeta_IB = 4 %",
+                share >= 0.9,
+                f"most damped at {share:.0%} of the omega_h (>= 90 %)",
+            )
+        )
+    return Claim.graded(
+        "The lag differential mode of the even-bladed rotor is less damped than the other "
+        "lag modes in some ranges of omega_h with zeta_IB = 0, and the most damped with "
+        "zeta_IB = 4 % (the interblade damper is most effective on it)",
+        "Fig. 12 (Nb = 4)",
+        "Re s of the lag differential mode against the lag collective, regressive and "
+        "progressive modes, mu = 0.2",
+        value,
+        parts,
+        source="damped_real[n_blades=4, lag_mode=lag differential] against the other "
+        "lag_mode per zeta over stiffness_flight (drawn points only)",
+    )
 
 
-def _claims_1(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
-    """The lag differential, collective and damper rows."""
-    return [
-        Claim(
-            "The lag differential mode of the even-bladed rotor is less damped than the other "
-            "lag modes in some ranges of omega_h with zeta_IB = 0, and the most damped with "
-            "zeta_IB = 4 % (the interblade damper is most effective on it)",
-            "Fig. 12 (Nb = 4)",
-            "Re s of the lag differential mode against the lag collective, regressive and "
-            "progressive modes, mu = 0.2",
-            m.differential_value,
-            "reproduced" if m.lower_somewhere and m.highest_damped else "partly",
-            ""
-            if m.lower_somewhere and m.highest_damped
-            else (
-                "the quick run computes Nb = 3 only"
-                if not m.has_differential
-                else "see the counts: the ordering does not hold at every omega_h"
+def _progressive_dip(ds: xr.Dataset) -> Claim:
+    """Fig. 10's lag progressive dip and its coupling with the flap progressive mode."""
+    w = ds.stiffness_hover.values
+    real = ds.hover_real.sel(mode="lag progressive").values
+    dips = peak_positions(w, real)
+    gap = np.abs(
+        ds.hover_frequency.sel(mode="lag progressive").values
+        - ds.hover_frequency.sel(mode="flap progressive").values
+    )
+    closest = float(w[np.nanargmin(gap)])
+    near = bool(dips.size) and float(np.min(np.abs(dips - closest))) <= 2 * NEAR
+    return Claim.graded(
+        "In hover the lag progressive mode damping shows a dip with omega_h (coupling with "
+        "the flap progressive mode)",
+        "Fig. 10",
+        "local maxima of the lag progressive Re s over omega_h = 0..2; omega_h where its "
+        "frequency is nearest the flap progressive mode's",
+        f"dips at omega_h {', '.join(f'{x:.2f}' for x in dips) or 'none'}; frequencies "
+        f"nearest at {closest:.2f} (gap {np.nanmin(gap):.3f} per rev)",
+        [
+            part("a dip", dips.size >= 1, f"{dips.size} local maxima (prominence 5 % of range)"),
+            part(
+                "from the coupling with the flap progressive mode",
+                near,
+                f"a dip within {2 * NEAR:g} of the frequencies' closest approach",
             ),
-            source=(
-                "differential_real against damped_real[n_blades=4] per zeta over stiffness_flight"
-            ),
-        ),
-        Claim(
-            "In hover the lag progressive mode damping shows a dip with omega_h (coupling with "
-            "the flap progressive mode)",
-            "Fig. 10",
-            "local maxima of the lag progressive Re s over omega_h = 0..2",
-            f"{m.progressive_dips}",
-            "reproduced" if m.progressive_dips >= 1 else "not reproduced",
-            "" if m.progressive_dips >= 1 else "no dip on this grid",
-            source=(
-                "hover_real[mode=lag progressive] over stiffness_hover: local maxima (prominence 5"
-                " % of range)"
-            ),
-        ),
-        Claim(
-            "In hover the body mode damping is fairly constant over omega_h except a mild dip "
-            "around omega_h = 1.1 (coupling with the lag regressive mode)",
-            "Fig. 10",
-            "omega_h of the least body damping over omega_h = 0.5..2, and the range of Re s",
-            ", ".join(
-                f"{b}: {m.body_dip[b]:.2f} (range {np.ptp(v[m.window]):.1e})"
-                for b, v in m.body.items()
-            ),
-            "reproduced" if m.dip_near else "partly",
-            "" if m.dip_near else "the least body damping is not near omega_h = 1.1",
-            source=(
-                "hover_real[mode=body pitch/body roll] over stiffness_hover >= 0.5: where the max "
-                "is, and the range"
-            ),
-        ),
-    ]
+        ],
+        explanation=""
+        if near or not dips.size
+        else "the dip is where the lag progressive mode's damping peaks with its inflow "
+        "coupling, not at the frequency coincidence with the flap progressive mode",
+        source="hover_real[mode=lag progressive] over stiffness_hover: local maxima "
+        "(prominence 5 % of range); hover_frequency of lag and flap progressive: the smallest gap",
+    )
 
 
-def _claims_2(ds: xr.Dataset, m: SimpleNamespace) -> list[Claim]:
-    """The hover and flight trend rows."""
-    return [
-        Claim(
-            "In hover (flight) the lag regressive mode damping shows two dips with omega_h",
-            "Fig. 10",
-            "local maxima of the lag regressive Re s over omega_h = 0..2 (dips in damping)",
-            f"{m.peaks}",
-            "reproduced" if m.peaks == 2 else "partly",
-            "" if m.peaks == 2 else f"{m.peaks} dips here on this grid (see Fig. 10b)",
-            source=(
-                "hover_real[mode=lag regressive] over stiffness_hover: local maxima (prominence 5 "
-                "% of range)"
-            ),
-        ),
-        Claim(
-            "In hover the collective mode damping does not vary with omega_h",
-            "Fig. 10",
-            "range of the lag collective Re s over omega_h = 0..2, hover, flight",
-            f"{m.collective_hover:.2e} per rev",
-            "reproduced" if m.collective_hover < 1e-6 else "not reproduced",
-            source="hover_real[mode=lag collective]: range over stiffness_hover",
-        ),
-        Claim(
-            "At mu = 0.4 even the collective mode damping is significantly influenced by omega_h",
-            "Fig. 11",
-            f"range of the lag collective Re s over omega_h at mu = {m.top:g} (hover: see Fig. 10)",
-            f"{m.collective_flight:.2e} per rev",
-            "reproduced" if m.top >= 0.4 and m.collective_flight > 1e-4 else "partly",
-            "" if m.top >= 0.4 else "the quick run stops at mu = 0.2; the full report checks 0.4",
-            source=(
-                "flight_real[mode=lag collective] at the largest advance_ratio: range over "
-                "stiffness_flight"
-            ),
-        ),
-        Claim(
-            "With interblade element damping the lag mode dampings bodily move up (more "
-            "stable) for Nb = 3 and 4",
-            "Fig. 12",
-            "Re s with zeta_IB = 4 % against 0 at every omega_h, mu = 0.2: regressive and "
-            "progressive lower; largest change of the collective",
-            f"cyclic modes all lower: {m.up} (by at least {m.cyclic_change:.1e} per rev); "
-            f"largest collective change {m.collective_change:.1e} per rev "
-            f"(Nb {', '.join(str(n) for n in ds.n_blades.values)}; {m.overdamped} points where a "
-            "cyclic pair is overdamped left out)",
-            "partly" if m.up else "not reproduced",
-            "the cyclic lag modes move up as stated; the collective one hardly moves: in "
-            "collective lag every pin turns with its blade by the same angle about the shaft, "
-            "the element's length does not change (to first order) and its damper has nothing "
-            "to act on (in forward flight the periodic coefficients couple it weakly to the "
-            "cyclic modes: the small change above; in hover it is zero, Fig. 10 row)",
-            source=(
-                "damped_real at zeta 0.04 against zeta 0 where damped_frequency > 0 at both, "
-                "every n_blades, lag_mode and "
-                "stiffness_flight"
-            ),
-        ),
-        _body_in_flight(ds),
-    ]
+def _oscillating_body(ds: xr.Dataset) -> str | None:
+    """The body curve that is an oscillating mode at the hover anchor (the paper's "body mode
+    ... of body roll and pitch motions coupled with flap motions of the blades")."""
+    roots = json.loads(ds.attrs["body_roots"])["hover"]
+    for label in BODY:
+        if label in roots and roots[label].startswith("oscillating"):
+            return label
+    return None
 
 
-def _body_in_flight(ds: xr.Dataset) -> Claim:
-    """The paper: the trends in forward flight are like hover's. Its figures show the lag
-    modes; the free body's pitch and roll about the propulsive trim are measured here."""
-    mus = ds.advance_ratio.values
-    pitch = [float(ds.flight_real.sel(advance_ratio=mu, mode="body pitch").max()) for mu in mus]
-    roll = [float(ds.flight_real.sel(advance_ratio=mu, mode="body roll").max()) for mu in mus]
-    stable = max(pitch) < 0.0 and max(roll) < 0.0
-    return Claim(
+def _body_dip(ds: xr.Dataset) -> Claim:
+    """Fig. 10's body mode: fairly constant, a mild dip near omega_h = 1.1."""
+    w = ds.stiffness_hover.values
+    label = _oscillating_body(ds)
+    real = ds.hover_real.sel(mode=label).values if label else np.full(w.size, np.nan)
+    window = (w >= 0.5) & np.isfinite(real)
+    outside = window & ((w < 1.1 - 2 * NEAR) | (w > 1.1 + 2 * NEAR))
+    spread, mean = _span(real[outside])
+    least = float(w[window][np.argmax(real[window])]) if window.any() else math.nan
+    rise = float(real[window].max() - np.median(real[window])) if window.any() else math.nan
+    meets = _crossings(
+        w,
+        ds.hover_frequency.sel(mode="lag regressive").values,
+        ds.hover_frequency.sel(mode=label).values,
+    )
+    coincide = float(meets[np.argmin(np.abs(meets - least))]) if meets.size else math.nan
+    return Claim.graded(
+        "In hover the body mode damping is fairly constant over omega_h except a mild dip "
+        "around omega_h = 1.1 (coupling with the lag regressive mode)",
+        "Fig. 10",
+        f"the oscillating body mode ({label}: body roll and pitch with flap, its neutral "
+        "attitude root left out): range of Re s over omega_h 0.5..2 away from 1.1, where its "
+        "least damping is, how far it rises; where the lag regressive frequency meets its own",
+        f"range {spread:.1e} against mean |Re s| {mean:.3f}; least damped at omega_h "
+        f"{least:.2f}, {rise:+.4f} above the median; frequencies meet at omega_h {coincide:.2f}",
+        [
+            part(
+                "fairly constant",
+                spread <= FAIRLY_CONSTANT * mean,
+                f"range {spread / mean:.0%} of the mean (<= {FAIRLY_CONSTANT:.0%})",
+            ),
+            part(
+                "a mild dip around omega_h = 1.1",
+                abs(least - 1.1) <= NEAR and rise <= MILD * mean,
+                f"least damped at {least:.2f} (1.1 +- {NEAR:g}), rise {rise / mean:.0%} of "
+                f"the mean (<= {MILD:.0%})",
+            ),
+            part(
+                "from the coupling with the lag regressive mode",
+                abs(coincide - least) <= COUPLED,
+                f"the frequencies meet at {coincide:.2f}, within {COUPLED:g} of the dip",
+            ),
+        ],
+        source="hover_real and hover_frequency[mode=the oscillating body mode of the attribute "
+        "body_roots] over stiffness_hover >= 0.5; hover_frequency[mode=lag regressive]",
+    )
+
+
+def _crossings(w: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The omega_h where curve a - b changes sign between drawn points (linear between)."""
+    d = np.asarray(a, dtype=float) - np.asarray(b, dtype=float)
+    i = np.flatnonzero(np.isfinite(d[:-1]) & np.isfinite(d[1:]) & (d[:-1] * d[1:] < 0))
+    return w[i] + (w[i + 1] - w[i]) * d[i] / (d[i] - d[i + 1])
+
+
+def _regressive_dips(ds: xr.Dataset) -> Claim:
+    """Fig. 10's two dips of the lag regressive damping, from its coupling with the body's
+    roll-flap mode: where their frequencies meet (the paper reads it from Fig. 10a)."""
+    w = ds.stiffness_hover.values
+    real = ds.hover_real.sel(mode="lag regressive").values
+    dips = peak_positions(w, real)
+    body = _oscillating_body(ds)
+    meets = _crossings(
+        w,
+        ds.hover_frequency.sel(mode="lag regressive").values,
+        ds.hover_frequency.sel(mode=body).values,
+    )
+    matched = [x for x in dips if meets.size and np.min(np.abs(meets - x)) <= COUPLED]
+    return Claim.graded(
+        "In hover (flight) the lag regressive mode damping shows two dips with omega_h",
+        "Fig. 10",
+        "local maxima of the lag regressive Re s over omega_h = 0..2 (dips in damping); where "
+        f"its frequency meets the body's roll-flap mode's ({body})",
+        f"dips at omega_h {', '.join(f'{x:.2f}' for x in dips) or 'none'}; frequencies meet "
+        f"at {', '.join(f'{x:.2f}' for x in meets) or 'none'}",
+        [
+            part("two dips", dips.size == 2, f"{dips.size} local maxima (prominence 5 % of range)"),
+            part(
+                "from the coupling with the body roll motions",
+                bool(dips.size) and len(matched) == dips.size,
+                f"{len(matched)} of {dips.size} dips within {COUPLED:g} of a frequency meeting",
+            ),
+        ],
+        source="hover_real[mode=lag regressive] over stiffness_hover: local maxima "
+        "(prominence 5 % of range); hover_frequency of lag regressive and of the oscillating "
+        "body mode (attribute body_roots): where they cross",
+    )
+
+
+def _collective_hover(ds: xr.Dataset) -> Claim:
+    spread, _ = _span(ds.hover_real.sel(mode="lag collective").values)
+    return Claim.graded(
+        "In hover the collective mode damping does not vary with omega_h",
+        "Fig. 10",
+        "range of the lag collective Re s over omega_h = 0..2, hover",
+        f"{spread:.2e} per rev",
+        [
+            part(
+                "does not vary",
+                spread < 1e-6,
+                f"range {spread:.1e} < 1e-6 per rev (round-off of the eigenvalues is about 1e-15)",
+            )
+        ],
+        source="hover_real[mode=lag collective]: range over stiffness_hover",
+    )
+
+
+def _collective_flight(ds: xr.Dataset) -> Claim:
+    top = float(ds.advance_ratio.values.max())
+    spread, mean = _span(ds.flight_real.sel(advance_ratio=top, flight_mode="lag collective"))
+    checked = top >= 0.4
+    return Claim.graded(
+        "At mu = 0.4 even the collective mode damping is significantly influenced by omega_h",
+        "Fig. 11",
+        f"range of the lag collective Re s over omega_h at mu = {top:g} against its mean",
+        f"range {spread:.2e} per rev, {spread / mean:.0%} of the mean |Re s|",
+        [
+            part(
+                "significantly influenced by omega_h at mu = 0.4",
+                spread > SIGNIFICANT * mean if checked else None,
+                f"range {spread / mean:.0%} of the mean (> {SIGNIFICANT:.0%})"
+                if checked
+                else "mu = 0.4 not computed in the quick run (mu = 0.2 only)",
+            )
+        ],
+        source="flight_real[flight_mode=lag collective] at the largest advance_ratio: range "
+        "over stiffness_flight against the mean |value|",
+    )
+
+
+def _damper(ds: xr.Dataset) -> Claim:
+    """Fig. 12: with zeta_IB = 4 % the lag modes move up (more stable), Nb = 3 and 4."""
+    cyclic = ["lag regressive", "lag progressive"]
+    parts, values = [], []
+    for nb in (3, 4):
+        if nb not in ds.n_blades.values:
+            parts.append(
+                part(
+                    f"Nb = {nb}: the regressive and progressive modes more stable",
+                    None,
+                    f"Nb = {nb} not computed in the quick run",
+                )
+            )
+            continue
+        d = ds.damped_real.sel(n_blades=nb, lag_mode=cyclic)
+        change = (d.sel(zeta=0.0) - d.sel(zeta=0.04)).values  # > 0: more stable
+        shown = np.isfinite(change)
+        least = float(change[shown].min())
+        values.append(
+            f"Nb {nb}: cyclic modes more stable at {int((change[shown] > 0).sum())} "
+            f"of {int(shown.sum())} points, by at least {least:.1e}"
+        )
+        parts.append(
+            part(
+                f"Nb = {nb}: the regressive and progressive modes more stable",
+                least > 0.0,
+                f"Re s lower at every drawn omega_h (least {least:.1e})",
+            )
+        )
+    collective = ds.damped_real.sel(lag_mode="lag collective")
+    moved = float(np.nanmax(np.abs(collective.sel(zeta=0.04) - collective.sel(zeta=0.0))))
+    values.append(f"largest collective change {moved:.1e}")
+    parts.append(
+        part(
+            "the collective mode moves up too",
+            moved > 1e-3,
+            f"largest change {moved:.1e} > 1e-3 per rev (a tenth of the cyclic modes' change)",
+        )
+    )
+    return Claim.graded(
+        "With interblade element damping the lag mode dampings bodily move up (more "
+        "stable) for Nb = 3 and 4",
+        "Fig. 12",
+        "Re s with zeta_IB = 4 % against 0 at every omega_h, mu = 0.2: regressive and "
+        "progressive lower; largest change of the collective",
+        "; ".join(values),
+        parts,
+        explanation="the collective mode hardly moves: in collective lag every pin turns with "
+        "its blade by the same angle about the shaft, the element's length does not change (to "
+        "first order) and its damper has nothing to act on (in forward flight the periodic "
+        "coefficients couple it weakly to the cyclic modes; in hover the change is zero)",
+        source="damped_real at zeta 0.04 against zeta 0 at the drawn points, every n_blades, "
+        "lag_mode and stiffness_flight",
+    )
+
+
+SIMILAR = 0.5
+"""Two curves' trends are similar when their correlation over omega_h is at least this."""
+
+
+def _similar(x, y, x_other, y_other) -> float:
+    """The correlation of a curve with another on its omega_h (the other interpolated), over
+    the points both draw; NaN with fewer than four."""
+    other = np.interp(x, x_other, y_other, left=np.nan, right=np.nan)
+    keep = _finite(y, other)
+    if keep.sum() < 4 or np.ptp(y[keep]) == 0 or np.ptp(other[keep]) == 0:
+        return math.nan
+    return float(np.corrcoef(y[keep], other[keep])[0, 1])
+
+
+def _flight_trends(ds: xr.Dataset) -> Claim:
+    """Fig. 11: the trends in forward flight like hover's, the body modes included."""
+    wh, wf = ds.stiffness_hover.values, ds.stiffness_flight.values
+    parts, values = [], []
+    cyclic = ("lag regressive", "lag progressive")  # hover's lag collective is flat (Fig. 10)
+    for group, labels in (("lag modes", cyclic), ("body roots", BODY)):
+        found = []
+        for label in labels:
+            hover = ds.hover_real.sel(mode=label).values
+            if not np.isfinite(hover).any():
+                continue
+            for mu in ds.advance_ratio.values:
+                flight = ds.flight_real.sel(advance_ratio=mu, flight_mode=label).values
+                if np.isfinite(flight).any():
+                    r = _similar(wf, flight, wh, hover)
+                    same = group != "body roots" or np.sign(np.nanmax(flight)) == np.sign(
+                        np.nanmax(hover)
+                    )
+                    found.append((label, mu, r, bool(same)))
+        held = [f for f in found if f[2] >= SIMILAR and f[3]]
+        values.append(
+            f"{group}: "
+            + ", ".join(
+                f"{lab} mu {mu:g} r {r:+.2f}{'' if same else ' (other sign)'}"
+                for lab, mu, r, same in found
+            )
+        )
+        parts.append(
+            part(
+                f"the {group} follow hover's trends",
+                bool(found) and len(held) >= 0.75 * len(found),
+                f"{len(held)} of {len(found)} curves correlate with hover's (r >= {SIMILAR:g}; a "
+                "body root also with the sign of its least damping) (>= 75 %)",
+            )
+        )
+    return Claim.graded(
         "In forward flight the trends are like those in hover (the body modes included)",
         "Fig. 11",
-        "largest Re s over omega_h of body pitch and body roll about the propulsive trim",
-        "; ".join(
-            f"mu {mu:g}: pitch {p:+.4f}, roll {r:+.4f}"
-            for mu, p, r in zip(mus, pitch, roll, strict=True)
-        ),
-        "reproduced" if stable else "partly",
-        ""
-        if stable
-        else "the lag modes follow hover's trends, but the free body is not stable in forward "
-        "flight: the model, like the paper's, has no horizontal tail, so the rotor's "
-        "angle-of-attack instability (its pitching moment grows with the body's nose-up "
-        "attitude, M_w > 0: Padfield, Helicopter Flight Dynamics, 2nd ed., 2007, ch. 4) "
-        "makes body pitch diverge, more with speed; body roll has no restoring moment in free "
-        "flight without gravity (Re s 0 to round-off)"
-        + (
-            "; the positive roll value is not explained yet (the roll branch near the lag "
-            "regressive mode's zero frequency)"
-            if max(roll) > 1e-6
-            else ""
+        "correlation over omega_h of the cyclic lag modes' and each body root's Re s in flight "
+        "with its hover curve (the neutral attitude roots left out; hover's lag collective is "
+        "flat), and a body root's sign of its least damping",
+        "; ".join(values),
+        parts,
+        explanation="the free body's pitch root is a real divergence in hover and in flight "
+        "(no horizontal tail, no gravity: the rotor's angle-of-attack moment grows with the "
+        "nose-up attitude, M_w > 0, Padfield, Helicopter Flight Dynamics, 2nd ed., 2007, ch. "
+        "4), its growth rate larger with speed; the paper shows the body modes' dampings in "
+        "flight (Fig. 11) without saying which roots they are",
+        source="flight_real against hover_real (interpolated onto stiffness_flight) per "
+        "flight_mode and advance_ratio: correlation at the drawn points, sign of the max",
+    )
+
+
+def _rotating_crossing(ds: xr.Dataset) -> Claim:
+    """The lag regressive mode's rotating frequency passes 1/rev near omega_h = 1 (Figs. 3
+    text): where the fixed-frame frequency |1 - nu| is least in hover."""
+    w = ds.stiffness_hover.values
+    frequency = ds.hover_frequency.sel(mode="lag regressive").values
+    k = int(np.nanargmin(frequency))
+    crossing = float(w[k])
+    return Claim.graded(
+        "The lag regressive mode frequency in the rotating system is below 1/rev for "
+        "omega_h < 1 and above it for omega_h > 1",
+        "Figs. 3b-e (text), Fig. 10a",
+        "omega_h where the hover lag regressive fixed-frame frequency |1 - nu| is least (the "
+        "rotating frequency nu rises with omega_h through 1/rev there)",
+        f"least {frequency[k]:.4f} per rev at omega_h {crossing:.3f}",
+        [
+            part(
+                "the crossing near omega_h = 1",
+                abs(crossing - 1.0) <= 0.1,
+                f"crossing at {crossing:.3f}, within 0.1 of 1 (the isolated rotor's estimate "
+                "sqrt((1 - omega_xi0^2) / (4 cos^2(pi/Nb) sin^2(pi/Nb))) is 1.082 for Nb = 3)",
+            )
+        ],
+        source="hover_frequency[mode=lag regressive]: its least value over stiffness_hover",
+    )
+
+
+def _blade_number(ds: xr.Dataset) -> Claim:
+    """Fig. 12: the trends for Nb = 3 and 4 alike except where the dips (local maxima of Re s,
+    least damping) lie."""
+    if not {3, 4} <= set(ds.n_blades.values):
+        parts = [
+            part(p, None, "Nb = 4 not computed in the quick run")
+            for p in ("similar trends", "the dips elsewhere")
+        ]
+        value = "(the quick run computes Nb = 3 only)"
+    else:
+        wf = ds.stiffness_flight.values
+        dips = {
+            nb: peak_positions(
+                wf, ds.damped_real.sel(n_blades=nb, zeta=0.0, lag_mode="lag regressive").values
+            )
+            for nb in (3, 4)
+        }
+        moved = [x for x in dips[3] if not dips[4].size or np.min(np.abs(dips[4] - x)) > 2 * NEAR]
+        medians = {
+            nb: float(np.nanmedian(ds.damped_real.sel(n_blades=nb, zeta=0.0).values))
+            for nb in (3, 4)
+        }
+        ratio = medians[4] / medians[3]
+        value = (
+            "lag regressive dips at omega_h "
+            + "; ".join(
+                f"Nb {nb}: {', '.join(f'{x:.2f}' for x in d) or 'none'}" for nb, d in dips.items()
+            )
+            + f"; median lag Re s {medians[3]:.4f} and {medians[4]:.4f}"
         )
-        + ". The paper does not show the body modes in flight",
-        source=(
-            "flight_real[mode=body pitch/body roll]: max over stiffness_flight per advance_ratio"
-        ),
+        parts = [
+            part(
+                "similar trends", 0.5 <= ratio <= 2.0, f"median Re s ratio {ratio:.2f} within 0.5-2"
+            ),
+            part(
+                "the dips elsewhere",
+                bool(moved) or dips[3].size != dips[4].size,
+                f"{len(moved)} of Nb 3's {dips[3].size} dips without an Nb 4 dip within "
+                f"{2 * NEAR:g}",
+            ),
+        ]
+    return Claim.graded(
+        "For Nb = 3 and 4 the lag mode damping trends are similar except for the locations "
+        "of the dips",
+        "Fig. 12",
+        "the lag modes' median Re s for Nb = 3 and 4 (zeta_IB = 0); the omega_h of the lag "
+        "regressive mode's dips in damping (local maxima of Re s) for each",
+        value,
+        parts,
+        source="damped_real[zeta=0] per n_blades: median over lag_mode and stiffness_flight; "
+        "local maxima of damped_real[lag_mode=lag regressive] over stiffness_flight",
+    )
+
+
+def summary(ds: xr.Dataset) -> str:
+    """The section's words: what is shown, what agrees and what differs."""
+    roots = json.loads(ds.attrs["body_roots"])
+    hover = roots["hover"]
+    body = ", ".join(f"{label}: {text.split(',')[0]}" for label, text in hover.items())
+    failed = [line for line in ds.attrs.get("failures", "").splitlines() if line]
+    return (
+        "Fig. 10 shows the hover modes of the free body (lag, flap and body), Fig. 11 the lag "
+        "modes and the body's roots about the propulsive trim, Fig. 12 the lag modes at "
+        "mu = 0.2 with and without interblade damping. The lag regressive mode's fixed-frame "
+        "frequency passes 0 near omega_h = 1.08 (its rotating frequency passes 1/rev), where "
+        "it couples with the body's roots; in forward flight the 1P lag response resonates "
+        "there and the trims are continued through it. The body curves are the body's "
+        f"non-neutral roots at the anchor omega_h = 1 ({body}); the neutral roll attitude, "
+        "0 without gravity, is not drawn. Curves are broken where their root is not the mode "
+        "the label names"
+        + (f"; {len(failed)} values have no trim (listed below)." if failed else ".")
     )

@@ -3,8 +3,9 @@
 Baseline in flight, about the hover trim and the propulsive trim at mu = 0.1 to 0.4 (the
 paper's "various flight conditions"), the lag regressive damping without dampers, with an
 interblade damper zeta_IB and with the paper's equivalent hub damper zeta_IB cos^2(pi / Nb)
-(CONVENTIONS.md), over zeta_IB; the ratio of the damping increments against the modal factor
-4 sin^2(pi / Nb). Each row is tracked over zeta_IB from zeta_IB = 0 (:mod:`analytic.tracking`).
+(docs/conventions.md, Interblade element), over zeta_IB; the ratio of the damping increments
+against the modal factor 4 sin^2(pi / Nb). Each row is tracked over zeta_IB from zeta_IB = 0
+(:mod:`analytic.tracking`).
 """
 
 from __future__ import annotations
@@ -18,12 +19,13 @@ import xarray as xr
 from analytic.params import RotorBodyParameters
 from analytic.stability import modes, modes_many
 from analytic.tracking import track
-from comparisons.report.claims import Claim
+from comparisons.report.claims import Claim, part
 from comparisons.report.figures._parallel import parallel_map
 from comparisons.report.figures._style import two_way
 
 NAME = "fig13"
 TITLE = "Fig. 13: lag regressive damping, interblade vs hub dampers (hover, mu = 0.1-0.4)"
+LABEL = "lag regressive"
 ADVANCE_RATIOS = (0.0, 0.1, 0.2, 0.3, 0.4)
 QUICK_ADVANCE_RATIOS = (0.0, 0.2)
 DESCRIPTIONS = {
@@ -33,22 +35,25 @@ DESCRIPTIONS = {
 """long_name and units of the dataset's names (:mod:`comparisons.report.figures._describe`)."""
 
 
-def _tracked_real(at, params_at, zetas: np.ndarray) -> np.ndarray:
+def _tracked_real(at, params_at, zetas: np.ndarray):
     """The lag regressive Re s along zeta, tracked from zeta = 0 (:func:`analytic.tracking.
-    track`, halving ambiguous steps): a label read point by point can land on another branch
-    where the dampers move the modes. The grid's modes are one :func:`modes_many` call (each
-    trim continued from the last); the tracker's half steps are ``at``."""
+    track`, halving ambiguous steps), NaN where the tracked root is not the lag regressive
+    mode (:meth:`analytic.tracking.TrackedModes.identified`), and each point's content: a
+    label read point by point can land on another branch where the dampers move the modes.
+    The grid's modes are one :func:`modes_many` call (each trim continued from the last); the
+    tracker's half steps are ``at``."""
     sets = modes_many([params_at(float(z)) for z in zetas], "air")
     for result in sets:
         if isinstance(result, Exception):
             raise result
-    return track(sets, zetas, "zeta", modes_at=at).real("lag regressive")
+    tracked = track(sets, zetas, "zeta", modes_at=at)
+    real = np.where(tracked.identified(LABEL), tracked.real(LABEL), np.nan)
+    return real, list(tracked.contents[:, tracked.labels.index(LABEL)])
 
 
-def _row(
-    base: RotorBodyParameters, nb: int, mu: float, zetas: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    """The lag regressive real part over zeta_IB with interblade and with hub dampers."""
+def _row(base: RotorBodyParameters, nb: int, mu: float, zetas: np.ndarray):
+    """The lag regressive real part (and contents) over zeta_IB with interblade and with hub
+    dampers."""
     p = base.replace(n_blades=nb, advance_ratio=mu)
     factor = math.cos(math.pi / nb) ** 2
 
@@ -69,14 +74,21 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
     mus = np.array(QUICK_ADVANCE_RATIOS if quick else ADVANCE_RATIOS)
     jobs = [(params, int(nb), float(mu), zetas) for mu in mus for nb in blades]
     rows = parallel_map(_row, jobs, "fig13 rows")
-    interblade = np.array([r[0] for r in rows]).reshape(mus.size, blades.size, zetas.size)
-    hub = np.array([r[1] for r in rows]).reshape(mus.size, blades.size, zetas.size)
+    contents = list(dict.fromkeys(k for row in rows for _, cs in row for c in cs for k in c))
+    shape = (mus.size, blades.size, zetas.size)
+    dims = ("advance_ratio", "n_blades", "zeta")
+    data = {}
+    for k, name in enumerate(("interblade", "hub")):
+        data[name] = (dims, np.array([r[k][0] for r in rows]).reshape(shape))
+        shares = [[[c.get(key, 0.0) for key in contents] for c in r[k][1]] for r in rows]
+        data[f"{name}_content"] = (
+            (*dims, "content"),
+            np.array(shares).reshape(*shape, len(contents)),
+            {"label": LABEL},
+        )
     return xr.Dataset(
-        {
-            "interblade": (("advance_ratio", "n_blades", "zeta"), interblade),
-            "hub": (("advance_ratio", "n_blades", "zeta"), hub),
-        },
-        coords={"advance_ratio": mus, "n_blades": blades, "zeta": zetas},
+        data,
+        coords={"advance_ratio": mus, "n_blades": blades, "zeta": zetas, "content": contents},
         attrs={
             "parameters": json.dumps(params.as_dict()),
             "condition": "air: hover trim and propulsive trim",
@@ -85,16 +97,28 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
     )
 
 
+def ratios(ds: xr.Dataset) -> xr.DataArray:
+    """The lag regressive damping increment with interblade dampers over that with the
+    equivalent hub dampers, at the largest zeta_IB, per advance ratio and Nb."""
+    increment = {
+        name: ds[name].isel(zeta=-1) - ds[name].isel(zeta=0) for name in ("interblade", "hub")
+    }
+    return increment["interblade"] / increment["hub"]
+
+
 def plot(ds: xr.Dataset):
+    """One panel per advance ratio (colour Nb, line style the damper), and the ratio of the
+    damping increments, interblade over hub, against Nb beside the modal factor
+    4 sin^2(pi / Nb)."""
     import matplotlib.pyplot as plt
 
     mus = ds.advance_ratio.values
-    columns = min(3, mus.size)
-    rows = -(-mus.size // columns)
+    columns = min(3, mus.size + 1)
+    rows = -(-(mus.size + 1) // columns)
     fig, axes = plt.subplots(
         rows, columns, figsize=(6.4 * columns, 4.0 * rows), squeeze=False, constrained_layout=True
     )
-    for ax in axes.flat[mus.size :]:
+    for ax in axes.flat[mus.size + 1 :]:
         ax.set_visible(False)
     nbs = [f"Nb = {nb}" for nb in ds.n_blades.values]
     dampers = ["interblade", "equivalent hub damper"]
@@ -108,36 +132,96 @@ def plot(ds: xr.Dataset):
         ax.set_xlabel("zeta_IB (% critical)")
         ax.set_ylabel("lag regressive Re s (per rev)")
         ax.set_title("hover" if mu == 0 else f"mu = {mu:g}", fontsize="medium")
+    ax = axes.flat[mus.size]
+    ratio = ratios(ds)
+    nb = ds.n_blades.values
+    dense = np.linspace(nb.min(), nb.max(), 100)
+    ax.plot(dense, 4 * np.sin(np.pi / dense) ** 2, color="k", lw=0.8, label="4 sin^2(pi/Nb)")
+    for k, mu in enumerate(mus):
+        ax.plot(
+            nb,
+            ratio.sel(advance_ratio=mu),
+            "o",
+            color=f"C{k}",
+            ms=5,
+            label="hover" if mu == 0 else f"mu = {mu:g}",
+        )
+    ax.axhline(1.0, color="0.5", lw=0.6, ls=":")
+    ax.set_xlabel("number of blades Nb")
+    ax.set_ylabel("damping increment, interblade / hub")
+    ax.set_title(f"ratio at zeta_IB = {ds.zeta.values[-1]:.0%}", fontsize="medium")
+    ax.legend(fontsize="x-small")
     fig.suptitle(TITLE, fontsize="medium")
     return fig
 
 
+MORE_EFFECTIVE = 1.1
+"""'More effective': a damping increment ratio, interblade over hub, above this (10 %)."""
+EQUALLY = 0.1
+"""'The same damping' at Nb = 6: a ratio within this of 1."""
+
+
 def claims(ds: xr.Dataset) -> list[Claim]:
     z = ds.zeta.values
-    ratios = {}
-    for mu in ds.advance_ratio.values:
-        for nb in ds.n_blades.values:
-            sel = dict(advance_ratio=mu, n_blades=nb)
-            a, b = ds.interblade.sel(**sel).values, ds.hub.sel(**sel).values
-            ratios[(float(mu), int(nb))] = float((a[-1] - a[0]) / (b[-1] - b[0]))
-    factor = {nb: 4 * math.sin(math.pi / nb) ** 2 for _, nb in ratios}
-    more = all(r > 1.0 for (_, nb), r in ratios.items() if nb < 6)
-    equal = all(abs(r - 1.0) < 0.1 for (_, nb), r in ratios.items() if nb == 6)
+    ratio = ratios(ds)
+    values = {
+        (float(mu), int(nb)): float(ratio.sel(advance_ratio=mu, n_blades=nb))
+        for mu in ds.advance_ratio.values
+        for nb in ds.n_blades.values
+    }
+    factor = {nb: 4 * math.sin(math.pi / nb) ** 2 for _, nb in values}
+    fewer = [r for (_, nb), r in values.items() if nb < 6]
+    six = [r for (_, nb), r in values.items() if nb == 6]
+    mus = ", ".join(f"{mu:g}" for mu in ds.advance_ratio.values)
     return [
-        Claim(
+        Claim.graded(
             "Interblade dampers are more effective than hub mounted dampers for Nb < 6 and "
             "equally effective at Nb = 6, at all flight conditions",
             "Fig. 13, Conclusions",
             f"lag regressive damping increment, interblade / equivalent hub, zeta = {z[-1]:.0%}"
-            ", hover and mu = " + ", ".join(f"{mu:g}" for mu in ds.advance_ratio.values[1:]),
-            "; ".join(f"mu {mu:g} Nb {nb}: {r:.3f}" for (mu, nb), r in ratios.items())
+            f", mu = {mus}",
+            "; ".join(f"mu {mu:g} Nb {nb}: {r:.3f}" for (mu, nb), r in values.items())
             + "; modal factor "
             + ", ".join(f"Nb {nb}: {f:.3f}" for nb, f in factor.items()),
-            "reproduced" if more and equal else "not reproduced",
-            "" if more and equal else "see the ratios",
+            [
+                part(
+                    "more effective for Nb < 6",
+                    bool(fewer) and min(fewer) > MORE_EFFECTIVE,
+                    f"least ratio {min(fewer):.3f} > {MORE_EFFECTIVE:g} at every mu computed",
+                ),
+                part(
+                    "equally effective at Nb = 6",
+                    bool(six) and max(abs(r - 1.0) for r in six) <= EQUALLY,
+                    f"ratios {', '.join(f'{r:.3f}' for r in six)} within {EQUALLY:g} of 1",
+                ),
+            ],
             source=(
                 "interblade and hub at the largest zeta, per n_blades and advance_ratio, less "
                 "their zeta 0 values"
             ),
         )
     ]
+
+
+def summary(ds: xr.Dataset) -> str:
+    """The section's words: what is shown, what agrees and what differs."""
+    ratio = ratios(ds)
+    nbs = ds.n_blades.values
+    return (
+        "Fig. 13 shows the lag regressive mode's Re s with interblade dampers and with the "
+        "equivalent hub dampers (zeta_IB cos^2(pi/Nb), the same moment per unit lag rate on a "
+        "blade with its neighbours held), in hover and forward flight, and the ratio of their "
+        "damping increments. The ratio follows the modal factor 4 sin^2(pi/Nb) of an "
+        "element on the cyclic lag modes: "
+        + ", ".join(
+            f"{float(ratio.sel(n_blades=nb).mean()):.2f} for Nb = {nb} "
+            f"(factor {4 * math.sin(math.pi / nb) ** 2:.2f})"
+            for nb in nbs
+        )
+        + (
+            ", so the interblade damper is more effective than the hub damper up to Nb = 5 and "
+            "equally effective at Nb = 6, as the paper states."
+            if claims(ds)[0].verdict == "reproduced"
+            else "; the paper's statement holds only in part here (see the claims)."
+        )
+    )

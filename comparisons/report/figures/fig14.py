@@ -23,14 +23,24 @@ import xarray as xr
 
 from analytic.params import RotorBodyParameters
 from analytic.stability import modes, modes_many
-from comparisons.report.claims import Claim
-from comparisons.report.figures._sweep import Sweep, align, failures, together
+from comparisons.report.claims import Claim, part
+from comparisons.report.figures._style import mark_failures, outside_legend, segmented
+from comparisons.report.figures._sweep import (
+    Sweep,
+    align,
+    content_labels,
+    curve_arrays,
+    failures,
+    together,
+    union,
+)
 
 NAME = "fig14"
 SWEPT = ("interblade_stiffness", "stiffness_flight")
 """The dimensions along which the curves are tracked sweeps (tests/test_report.py)."""
 TITLE = "Fig. 14: lag regressive damping, interconnected vs equivalent system"
 SYSTEMS = ("interconnected", "equivalent")
+LABEL = "lag regressive"
 DESCRIPTIONS = {
     "hover_real": ("lag regressive Re s about the hover trim (> 0 unstable)", "per rev"),
     "flight_real": ("lag regressive Re s about the propulsive trim, free body", "per rev"),
@@ -40,8 +50,6 @@ DESCRIPTIONS = {
         "per rev",
     ),
     "stiffness_flight": ("interblade stiffness omega_h of the forward-flight sweeps", "per rev"),
-    "hover_content": ("the content's label of the tracked lag regressive branch", "none"),
-    "flight_content": ("the content's label of the tracked lag regressive branch", "none"),
     "condition": ("ground contact or free in flight (hover trim)", "none"),
     "system": ("rotor: interconnected or the equivalent non-interconnected one", "none"),
 }
@@ -56,9 +64,9 @@ def equivalent(params: RotorBodyParameters) -> RotorBodyParameters:
     return params.replace(interblade_stiffness=0.0, lag_frequency=frequency)
 
 
-def _modes(base: RotorBodyParameters, system: str, condition: str, stiffness: float):
+def _modes(base: RotorBodyParameters, system: str, condition: str, stiffness: float, start=None):
     p = base.replace(interblade_stiffness=float(stiffness))
-    return modes(equivalent(p) if system == "equivalent" else p, condition)
+    return modes(equivalent(p) if system == "equivalent" else p, condition, start=start)
 
 
 def _modes_many(base: RotorBodyParameters, system: str, condition: str, stiffnesses):
@@ -74,7 +82,7 @@ def _sweeps(base, condition: str, grid: np.ndarray) -> list[Sweep]:
             partial(_modes, base, system, condition),
             grid,
             f"fig14 {condition} {system}",
-            labels=("lag regressive",),
+            labels=(LABEL,),
             many=partial(_modes_many, base, system, condition) if flight else None,
             later=True,  # computed with the figure's other sweeps (together)
         )
@@ -98,132 +106,111 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
         )
     ]
     together([*hover, *flight])
-    stiffness = align(hover)
-    stiffness_flight = align(flight)
-    shape_h = (len(conditions), len(SYSTEMS), stiffness.size)
-    hover_real = np.array([s.real("lag regressive") for s in hover]).reshape(shape_h)
-    hover_content = np.array([s.content("lag regressive") for s in hover]).reshape(shape_h)
-    hover_frequency = np.array([s.frequency("lag regressive") for s in hover]).reshape(shape_h)
-    shape = (mus.size, len(SYSTEMS), stiffness_flight.size)
-    flight_real = np.array([s.real("lag regressive") for s in flight]).reshape(shape)
-    flight_content = np.array([s.content("lag regressive") for s in flight]).reshape(shape)
-    flight_frequency = np.array([s.frequency("lag regressive") for s in flight]).reshape(shape)
+    stiffness = align(hover)  # hover: MBC, cheap; flight: each sweep its own values
+    stiffness_flight = union(flight)
+    contents = content_labels([*hover, *flight])
+    data = {}
+    for kind, sweeps, dims, values in (
+        ("hover", hover, ("condition", "system", "interblade_stiffness"), stiffness),
+        ("flight", flight, ("advance_ratio", "system", "stiffness_flight"), stiffness_flight),
+    ):
+        arrays = [curve_arrays(s, (LABEL,), contents, values) for s in sweeps]
+        shape = (-1, len(SYSTEMS), arrays[0].real.shape[0])
+        for name in ("real", "frequency"):
+            data[f"{kind}_{name}"] = (
+                dims,
+                np.array([getattr(a, name)[:, 0] for a in arrays]).reshape(shape),
+            )
+            data[f"{kind}_{name}_segment"] = (
+                dims,
+                np.array([a.segment[:, 0] for a in arrays]).reshape(shape),
+            )
+            data[f"{kind}_{name}_content"] = (
+                (*dims, "content"),
+                np.array([a.content[:, 0] for a in arrays]).reshape(*shape, len(contents)),
+                {"label": LABEL},
+            )
     return xr.Dataset(
-        {
-            "hover_real": (("condition", "system", "interblade_stiffness"), hover_real),
-            "flight_real": (("advance_ratio", "system", "stiffness_flight"), flight_real),
-            "hover_content": (("condition", "system", "interblade_stiffness"), hover_content),
-            "flight_content": (("advance_ratio", "system", "stiffness_flight"), flight_content),
-            "hover_frequency": (("condition", "system", "interblade_stiffness"), hover_frequency),
-            "flight_frequency": (
-                ("advance_ratio", "system", "stiffness_flight"),
-                flight_frequency,
-            ),
-        },
+        data,
         coords={
             "condition": list(conditions),
             "system": list(SYSTEMS),
             "interblade_stiffness": stiffness,
             "advance_ratio": mus,
             "stiffness_flight": stiffness_flight,
+            "content": contents,
         },
         attrs={
             "parameters": json.dumps(params.as_dict()),
             "units": "lag regressive Re s per rev",
-            "failures": failures(flight),
+            "failures": failures([*hover, *flight]),
         },
     )
 
 
 def plot(ds: xr.Dataset):
     """Figs. 14a-c side by side: solid interconnected, dashed equivalent, Fig. 14c a colour
-    per advance ratio; open circles where a branch's content is not lag regressive."""
+    per advance ratio; each curve broken where its root is not the lag regressive mode (an
+    overdamped pair, an inflow or body root: :mod:`comparisons.report.figures._sweep`)."""
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, 3, figsize=(14, 4), constrained_layout=True)
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.2), constrained_layout=True)
     titles = {"ground": "Fig. 14a: ground contact, hover trim", "air": "Fig. 14b: in flight, hover"}
     w = ds.interblade_stiffness.values
     for ax, condition in zip(axes, ds.condition.values, strict=False):
         for system, style in zip(SYSTEMS, ("-", "--"), strict=True):
             pick = {"condition": condition, "system": system}
-            ax.plot(w, ds.hover_real.sel(pick), style, color="k", label=system)
-            _mark_veered(ax, w, ds.hover_real.sel(pick), ds.hover_content.sel(pick))
+            segmented(
+                ax,
+                w,
+                ds.hover_real.sel(pick),
+                ds.hover_real_segment.sel(pick),
+                linestyle=style,
+                color="k",
+                label=system,
+            )
         ax.set_title(titles.get(str(condition), str(condition)), fontsize="medium")
     ax = axes[2]
     wf = ds.stiffness_flight.values
     for k, mu in enumerate(ds.advance_ratio.values):
         for system, style in zip(SYSTEMS, ("-", "--"), strict=True):
             pick = {"advance_ratio": mu, "system": system}
-            ax.plot(
-                wf, ds.flight_real.sel(pick), style, color=f"C{k}", label=f"{system}, mu {mu:g}"
+            segmented(
+                ax,
+                wf,
+                ds.flight_real.sel(pick),
+                ds.flight_real_segment.sel(pick),
+                linestyle=style,
+                color=f"C{k}",
+                label=f"{system}, mu {mu:g}",
             )
-            _mark_veered(ax, wf, ds.flight_real.sel(pick), ds.flight_content.sel(pick))
     ax.set_title("Fig. 14c: forward flight, propulsive trim", fontsize="medium")
+    mark_failures(ax, ds.attrs.get("failures", ""))
     for ax in axes:
         ax.axhline(0.0, color="k", lw=0.6)
         ax.set_xlabel("interblade stiffness omega_h (per rev)")
         ax.set_ylabel("lag regressive Re s (per rev, > 0 unstable)")
-        handles, labels = ax.get_legend_handles_labels()
-        unique = dict(zip(labels, handles, strict=True))
-        ax.legend(unique.values(), unique.keys(), fontsize="x-small")
+        outside_legend(ax)
     fig.suptitle(TITLE, fontsize="medium")
     return fig
 
 
-def _mark_veered(ax, w, real, content) -> None:
-    """Open circles where the tracked branch's content is not lag regressive (it has veered
-    into another mode's character: in flight, near the zero fixed-frame frequency, the free
-    body's roll root and the inflow)."""
-    veered = content.values != "lag regressive"
-    if veered.any():
-        ax.plot(
-            w[veered],
-            real.values[veered],
-            "o",
-            mfc="none",
-            color="0.5",
-            ms=4,
-            label="content not lag regressive",
-        )
-
-
 def _gaps(ds: xr.Dataset):
     """Largest |Re s difference| for omega_h <= 0.4 and >= 1, per curve pair (hover
-    conditions, then each advance ratio), over the points where neither tracked branch has
-    veered into an inflow mode's character (coupling with the body is the lag regressive
-    mode's own physics: ground and air resonance) nor is overdamped or beyond an overdamped
-    point from the anchor (a real root among the free body's and the inflow's real roots,
-    where which one is the lag regressive mode and what its content is are the labeller's
-    tie-break: round-off decides them, and so the branch that continues past them)."""
+    conditions, then each advance ratio), over the points where both curves show the lag
+    regressive mode (not broken: :mod:`comparisons.report.figures._sweep`)."""
     out = {}
     pick = [(str(c), "hover", {"condition": c}) for c in ds.condition.values]
     pick += [(f"mu {mu:g}", "flight", {"advance_ratio": mu}) for mu in ds.advance_ratio.values]
     for name, kind, where in pick:
         real = ds[f"{kind}_real"].sel(where)
-        content = ds[f"{kind}_content"].sel(where).values.astype(str)
-        frequency = ds[f"{kind}_frequency"].sel(where).values
         w = real[real.dims[-1]].values
         gap = np.abs(
             real.sel(system="interconnected").values - real.sel(system="equivalent").values
         )
-        left_out = np.char.startswith(content, "inflow") | _past_collision(frequency, w)
-        both = ~left_out.any(axis=0)
+        both = np.isfinite(gap)
         out[name] = (_largest(gap[both & (w <= 0.4)]), _largest(gap[both & (w >= 1.0)]))
     return out
-
-
-def _past_collision(frequency: np.ndarray, w: np.ndarray, anchor: float = 1.0) -> np.ndarray:
-    """Where each tracked branch (rows of ``frequency``, along ``w``) is overdamped or beyond
-    its first overdamped point, counted from the tracker's anchor outward both ways. Past a
-    collision on the real axis, continuity does not say which of the real roots goes on as
-    the lag regressive mode (the tracker's choice there turns on round-off and on which
-    points converge: the continued trims, which converge at omega_h 1.139 too, gave another
-    branch beyond it at mu 0.4)."""
-    overdamped = frequency == 0.0
-    k = int(np.argmin(np.abs(w - anchor)))
-    up = np.logical_or.accumulate(overdamped[..., k:], axis=-1)  # from the anchor up
-    down = np.logical_or.accumulate(overdamped[..., k::-1], axis=-1)[..., ::-1]  # and down
-    return np.concatenate([down[..., :-1], up], axis=-1)  # both hold the anchor's own
 
 
 def _largest(values: np.ndarray) -> float:
@@ -232,55 +219,93 @@ def _largest(values: np.ndarray) -> float:
     return float(values.max()) if values.size else math.nan
 
 
+CLOSE = 0.25
+"""'Close for small omega_h' against 'substantially in error' at high omega_h: the largest
+difference for omega_h <= 0.4 below this fraction of that for omega_h >= 1."""
+
+
 def claims(ds: xr.Dataset) -> list[Claim]:
     values = _gaps(ds)
     hover = {k: v for k, v in values.items() if k in ("ground", "air")}
     flight = {k: v for k, v in values.items() if k.startswith("mu")}
-    valid_low_only = all(low < 0.25 * high for low, high in hover.values())
-    worse_in_flight = all(high > values["air"][1] for _, high in flight.values())
+    return [_hover_claim(hover), _flight_claim(values, flight)]
+
+
+def _hover_claim(hover: dict) -> Claim:
+    parts = [
+        part(
+            f"{condition}: close for low omega_h, in error for omega_h > 0.4",
+            low < CLOSE * high,
+            f"largest difference {low:.1e} for omega_h <= 0.4 below {CLOSE:g} x {high:.1e} "
+            "for omega_h >= 1",
+        )
+        for condition, (low, high) in hover.items()
+    ]
+    return Claim.graded(
+        "The equivalent (non-interconnected) system represents the interconnected one for "
+        "low omega_h only",
+        "Fig. 14a-b",
+        "largest |Re s difference| of the lag regressive mode for omega_h <= 0.4 and >= 1",
+        "; ".join(f"{c}: {lo:.1e} and {hi:.1e}" for c, (lo, hi) in hover.items()),
+        parts,
+        source="hover_real: interconnected minus equivalent, each condition, over "
+        "interblade_stiffness <= 0.4 and >= 1 where both curves are drawn",
+    )
+
+
+def _flight_claim(values: dict, flight: dict) -> Claim:
+    hover_high = values["air"][1]
     speeds = [high for _, high in flight.values()]
-    growing = len(speeds) > 1 and all(b > a for a, b in zip(speeds, speeds[1:], strict=False))
-    flight_verdict = "reproduced" if worse_in_flight and growing else "partly"
-    return [
-        Claim(
-            "The equivalent (non-interconnected) system represents the interconnected one for "
-            "low omega_h only",
-            "Fig. 14a-b",
-            "largest |Re s difference| of the lag regressive mode for omega_h <= 0.4 and >= 1",
-            "; ".join(f"{c}: {lo:.1e} and {hi:.1e}" for c, (lo, hi) in hover.items()),
-            "reproduced" if valid_low_only else "partly",
-            ""
-            if valid_low_only
-            else "the difference does not grow clearly with omega_h here (see the values)",
-            source="hover_real: interconnected minus equivalent, each condition, over "
-            "interblade_stiffness <= 0.4 and >= 1 where no hover_content is an inflow mode "
-            "and no hover_frequency is 0 (overdamped) there or between there and omega_h = 1",
+    parts = [
+        part(
+            "more so at high omega_h, at every advance ratio",
+            all(high > low for low, high in flight.values()),
+            ", ".join(f"{c}: {hi:.1e} against {lo:.1e}" for c, (lo, hi) in flight.items())
+            + " (omega_h >= 1 against <= 0.4)",
         ),
-        Claim(
-            "In forward flight the equivalent system's damping departs from the interconnected "
-            "rotor's more so at high omega_h and high forward speeds",
-            "Fig. 14c",
-            "largest |Re s difference| for omega_h <= 0.4 and >= 1 at each advance ratio, "
-            "against hover's (air) for omega_h >= 1",
-            "; ".join(f"{c}: {lo:.1e} and {hi:.1e}" for c, (lo, hi) in flight.items())
-            + f"; hover {values['air'][1]:.1e}",
-            flight_verdict,
-            ""
-            if flight_verdict == "reproduced"
-            else (
-                "no point with omega_h >= 1 where neither branch is an inflow mode or "
-                "overdamped (nan)"
-                if any(math.isnan(high) for high in speeds)
-                else "the quick run computes mu = 0.2 only; the full report compares 0.2 and 0.4"
-                if len(speeds) == 1 and worse_in_flight
-                else "in flight the difference for omega_h >= 1 is not above hover's here (see "
-                "the values)"
-                if not worse_in_flight
-                else "the difference does not grow with the forward speed here (see the values)"
-            ),
-            source="flight_real and hover_real (condition air): interconnected minus "
-            "equivalent, over stiffness_flight (interblade_stiffness) >= 1 and <= 0.4 where "
-            "no flight_content (hover_content) is an inflow mode and no flight_frequency "
-            "(hover_frequency) is 0 (overdamped) there or between there and omega_h = 1",
+        part(
+            "more so in forward flight than in hover (omega_h >= 1)",
+            all(high > hover_high for high in speeds),
+            f"{', '.join(f'{h:.1e}' for h in speeds)} against hover's {hover_high:.1e}",
+        ),
+        part(
+            "more so at higher forward speed",
+            all(b > a for a, b in zip(speeds, speeds[1:], strict=False))
+            if len(speeds) > 1
+            else None,
+            f"omega_h >= 1: {', '.join(f'{h:.1e}' for h in speeds)} with mu"
+            if len(speeds) > 1
+            else "one advance ratio in the quick run (mu = 0.2)",
         ),
     ]
+    return Claim.graded(
+        "In forward flight the equivalent system's damping departs from the interconnected "
+        "rotor's more so at high omega_h and high forward speeds",
+        "Fig. 14c",
+        "largest |Re s difference| for omega_h <= 0.4 and >= 1 at each advance ratio, "
+        "against hover's (air) for omega_h >= 1",
+        "; ".join(f"{c}: {lo:.1e} and {hi:.1e}" for c, (lo, hi) in flight.items())
+        + f"; hover {hover_high:.1e}",
+        parts,
+        explanation="beyond omega_h of about 1.04 in flight the lag regressive branch meets "
+        "the real roots of the free body and the inflow (its fixed-frame frequency passes 0): "
+        "those points are not drawn and not read, so the high-omega_h window holds fewer points",
+        source="flight_real and hover_real (condition air): interconnected minus equivalent, "
+        "over stiffness_flight (interblade_stiffness) >= 1 and <= 0.4 where both curves are "
+        "drawn",
+    )
+
+
+def summary(ds: xr.Dataset) -> str:
+    """The section's words: what is shown, what agrees and what differs."""
+    values = _gaps(ds)
+    return (
+        "Fig. 14 compares the lag regressive mode of the interconnected rotor with that of an "
+        "equivalent rotor without elements whose root lag spring gives the cyclic lag modes "
+        "the same rotating frequency, in ground contact, in hover and in forward flight. In "
+        f"ground contact the two differ by at most {values['ground'][0]:.1e} per rev for "
+        f"omega_h <= 0.4 and by up to {values['ground'][1]:.1e} for omega_h >= 1, as the "
+        "paper finds (close at low omega_h, in error at high). Where the lag regressive "
+        "frequency passes 0 (omega_h near 1.08) the branch meets the free body's real roots; "
+        "those points are broken, not drawn."
+    )

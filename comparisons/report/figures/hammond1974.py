@@ -27,7 +27,7 @@ from analytic.presets import hammond1974
 from analytic.stability import in_vacuo_modes
 from analytic.stability_map import stability_boundaries
 from analytic.tracking import track
-from comparisons.report.claims import Claim
+from comparisons.report.claims import Claim, part
 from comparisons.report.figures._style import colours, outside_legend
 
 RIGID_ONLY = True  # a published case of the rigid articulated blade
@@ -136,25 +136,100 @@ def plot(ds: xr.Dataset):
     return fig
 
 
-def claims(ds: xr.Dataset) -> list[Claim]:
-    healthy_stable = bool(np.all(least_stable(ds, "healthy") < 0.0))
+def _band(ds: xr.Dataset):
+    """The healthy rotor's largest Re s (1/s; NaN if a speed has no drawn branch), the
+    inoperative rotor's unstable speeds, and whether they lie inside the sweep."""
+    healthy = least_stable(ds, "healthy")
     band = unstable_speeds(ds)
-    inside = band.size > 0 and ds.rotor_speed.values[0] < band.min()
-    inside = inside and band.max() < ds.rotor_speed.values[-1]
+    speeds = ds.rotor_speed.values
+    inside = bool(band.size and speeds[0] < band.min() and band.max() < speeds[-1])
+    return float(np.max(healthy)), band, inside
+
+
+def claims(ds: xr.Dataset) -> list[Claim]:
+    """The Hammond (1974) row (the constant-coefficient analysis's blindness to the band is
+    shown in tests/test_ground_resonance.py, not in this dataset).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The section's dataset (:func:`compute`).
+
+    Returns
+    -------
+    list of Claim
+        Each row graded from its parts (:meth:`comparisons.report.claims.Claim.graded`).
+    """
+    healthy, band, inside = _band(ds)
     where = f"{band.min():.1f} to {band.max():.1f} rad/s" if band.size else "none"
+    stable = bool(healthy < 0.0)  # False where NaN
+    speeds = ds.rotor_speed.values
     return [
-        Claim(
+        Claim.graded(
             "(Hammond 1974) The rotor with all four lag dampers is free of ground resonance; "
             "with one damper inoperative an instability band appears that the "
             "constant-coefficient (MBC) analysis cannot see",
             "Hammond (1974)",
             "largest Re s of the lag and hub modes, healthy; unstable speeds, one damper off",
-            f"healthy: {least_stable(ds, 'healthy').max():.3g} 1/s; band: {where}",
-            "reproduced" if healthy_stable and inside else "not reproduced",
-            "" if healthy_stable and inside else "no bounded instability band was found",
+            f"healthy: {healthy:.3g} 1/s; band: {where}",
+            [
+                part(
+                    "all four lag dampers: free of ground resonance",
+                    stable,
+                    f"largest Re s of the lag and hub modes {healthy:.3g} 1/s < 0 at every "
+                    f"speed {speeds[0]:g}-{speeds[-1]:g} rad/s: {'yes' if stable else 'no'}",
+                ),
+                part(
+                    "one damper inoperative: an instability band appears",
+                    band.size > 0,
+                    f"unstable speeds (Re s > 0): {where}: {'yes' if band.size else 'no'}",
+                ),
+                part(
+                    "a band (stable on both sides)",
+                    inside,
+                    f"unstable speeds {where} inside the sweep {speeds[0]:g}-{speeds[-1]:g} "
+                    f"rad/s: {'yes' if inside else 'no'}",
+                ),
+            ],
             source=(
                 "real_part[case=healthy] max over the lag and hub modes per rotor_speed; "
                 "real_part[case=inoperative] > 0"
             ),
         )
     ]
+
+
+def summary(ds: xr.Dataset) -> str:
+    """The report section's summary, computed from its dataset.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The section's dataset (:func:`compute`).
+
+    Returns
+    -------
+    str
+        Two to four plain sentences: what is shown, what agrees with the paper, what differs
+        and why.
+    """
+    healthy, band, inside = _band(ds)
+    speeds = ds.rotor_speed.values
+    found = (
+        f"an instability band from {band.min():.1f} to {band.max():.1f} rad/s on this grid, "
+        "where the lag regressive mode meets the lateral hub mode, as Hammond reported"
+        if inside
+        else "no bounded instability band, unlike Hammond"
+    )
+    return " ".join(
+        [
+            "Hammond's four-bladed rotor with one lag damper inoperative is a published Floquet "
+            "case: its multiblade equations stay periodic, so it checks this software's "
+            "analysis where multiblade coordinates (MBC) cannot apply.",
+            "With all four dampers the lag and hub modes are "
+            + ("stable" if healthy < 0 else "not stable")
+            + f" at every rotor speed from {speeds[0]:g} to {speeds[-1]:g} rad/s (largest Re s "
+            f"{healthy:.3g} 1/s), and with blade 1's damper inoperative the Floquet analysis "
+            f"finds {found}.",
+        ]
+    )

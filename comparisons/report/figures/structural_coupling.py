@@ -26,7 +26,7 @@ from analytic.aeroelastic_system import AeroelasticSystem
 from analytic.params import RotorBodyParameters
 from analytic.system import RotorBodySystem
 from analytic.trim import hover_trim
-from comparisons.report.claims import Claim
+from comparisons.report.claims import Claim, part
 
 NAME = "structural-coupling"
 TITLE = "Structural flap-lag coupling R_e: the pitch turning the root springs (both models)"
@@ -149,30 +149,121 @@ def plot(ds: xr.Dataset):
     return fig
 
 
-def claims(ds: xr.Dataset) -> list[Claim]:
+# The tolerances (measured: tests/test_structural_coupling.py and the quick report)
+MODELS = 1e-6
+"""Frequency difference (per rev) between the models: far above round-off and the multibody
+Jacobian's noise (~1e-8 per rev), far below the pitch's effect; measured 3e-15."""
+MOVES = 1e-2
+"""The least frequency shift (per rev) for the pitch to count as moving the frequencies, four
+orders above :data:`MODELS`; measured 0.032."""
+TRACE = 1e-10
+"""|sum nu^2 - (1 + K_beta + K_xi)| allowed: round-off of the eigenvalues; measured 4e-16."""
+STILL = 1e-12
+"""Frequency shift (per rev) allowed with R_e = 0: round-off; measured 0."""
+
+
+def _yes(holds) -> str:
+    return "yes" if holds else "no"
+
+
+def _measures(ds: xr.Dataset) -> tuple[float, float, float, float]:
+    """The worst model difference and the largest pitch shift (R_e = 1), the worst trace
+    deviation (R_e = 1) and the largest shift with R_e = 0, per rev."""
     one = ds.analytic_frequency.sel(coupling=1.0).values
     models = float(np.abs(one - ds.exudyn_frequency.values).max())
     moved = float(np.abs(one - one[0]).max())
     trace = float(np.abs((one**2).sum(axis=-1) - ds.attrs["spring_trace"]).max())
     zero = ds.analytic_frequency.sel(coupling=0.0).values
     still = float(np.abs(zero - zero[0]).max())
+    return models, moved, trace, still
+
+
+def claims(ds: xr.Dataset) -> list[Claim]:
+    """The two model-check rows of the structural flap-lag coupling.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The section's dataset (:func:`compute`).
+
+    Returns
+    -------
+    list of Claim
+        Each row graded from its parts (:meth:`comparisons.report.claims.Claim.graded`).
+    """
+    models, moved, trace, still = _measures(ds)
     return [
-        Claim(
+        Claim.graded(
             "(structural coupling) Exudyn's hinges turned by the pitch give the analytic "
             "Ormiston-Hodges springs' frequencies (R_e = 1)",
             "model check",
             "worst frequency difference over the pitch (per rev); largest shift the pitch makes",
             f"{models:.1e}; {moved:.3f}",
-            "reproduced" if models < 1e-6 and moved > 1e-2 else "not reproduced",
+            [
+                part(
+                    "the models give the same frequencies",
+                    models < MODELS,
+                    f"worst difference {models:.1e} < {MODELS:g} per rev: {_yes(models < MODELS)}",
+                ),
+                part(
+                    "while the pitch moves them",
+                    moved > MOVES,
+                    f"largest shift {moved:.3f} > {MOVES:g} per rev: {_yes(moved > MOVES)}",
+                ),
+            ],
             source="exudyn_frequency against analytic_frequency over the collective pitch",
         ),
-        Claim(
+        Claim.graded(
             "(structural coupling) The pitch turns the springs, not their trace: with R_e = 1 "
             "the sum of nu^2 stays 1 + K_beta + K_xi; with R_e = 0 nothing moves",
             "model check",
             "worst |sum nu^2 - (1 + K_beta + K_xi)| (R_e = 1); largest shift with R_e = 0",
             f"{trace:.1e}; {still:.1e}",
-            "reproduced" if trace < 1e-10 and still < 1e-12 else "not reproduced",
+            [
+                part(
+                    "with R_e = 1 the sum of nu^2 stays 1 + K_beta + K_xi",
+                    trace < TRACE,
+                    f"worst deviation {trace:.1e} < {TRACE:g}: {_yes(trace < TRACE)}",
+                ),
+                part(
+                    "with R_e = 0 nothing moves",
+                    still < STILL,
+                    f"largest shift {still:.1e} < {STILL:g} per rev: {_yes(still < STILL)}",
+                ),
+            ],
             source="attribute spring_trace; analytic_frequency",
         ),
     ]
+
+
+def summary(ds: xr.Dataset) -> str:
+    """The report section's summary, computed from its dataset.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The section's dataset (:func:`compute`).
+
+    Returns
+    -------
+    str
+        Two to four plain sentences: what is shown, what agrees with the paper, what differs
+        and why.
+    """
+    models, moved, trace, still = _measures(ds)
+    added = ds.hover_lag_real.sel(coupling=0.0) - ds.hover_lag_real.sel(coupling=1.0)
+    theta = np.degrees(ds.hover_collective.sel(coupling=1.0).values)
+    return " ".join(
+        [
+            "The paper's Table 1 sets the structural flap-lag coupling R_e to 0, but both "
+            "models implement it, so this section checks the feature in both on the soft "
+            "in-plane hingeless rotor Ormiston and Hodges studied.",
+            f"With R_e = 1 Exudyn's hinges turned by the pitch give the analytic rotating "
+            f"frequencies to {models:.0e} per rev while the pitch moves them by up to "
+            f"{moved:.3f} per rev, the sum of the squared frequencies stays at "
+            f"1 + K_beta + K_xi to {trace:.0e}, and with R_e = 0 the pitch moves nothing.",
+            f"In hover (Lock number {ds.attrs['hover_lock_number']:g}) R_e = 1 adds "
+            f"{float(added[0]):.4f} per rev to the lag decay rate at a trim collective of "
+            f"{theta[0]:.1f} deg and {float(added[-1]):.4f} per rev at {theta[-1]:.1f} deg.",
+        ]
+    )
