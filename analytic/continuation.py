@@ -45,12 +45,13 @@ from analytic.shooting import node_residual
 from analytic.trim import _multiple_shooting, _Problem, _problem
 from analytic.trim_state import StartError, Trim, TrimError
 
-FOLD_STEP = 1.0 / 64.0
-"""A natural step below this fraction of the interval to go means a fold: pseudo-arclength."""
+FOLD_STEP = 1.0 / 8.0
+"""A natural step below this fraction of the interval to go means a fold: pseudo-arclength
+(three halvings: near the 1/rev lag resonance a step that fails three times is past a fold)."""
 ARCLENGTH_STEPS = 80
 """The most pseudo-arclength steps of one continuation."""
 _TOLERANCE = 1e-10  # the trims' residual tolerance (analytic.trim.propulsive_trim)
-_ITERATIONS = 8  # Newton iterations of one continuation step (4-5 where it converges)
+_ITERATIONS = 6  # Newton iterations of one continuation step (3-4 where it converges)
 _CORRECTOR = 8  # Newton iterations of one pseudo-arclength corrector
 
 
@@ -132,6 +133,7 @@ class _Branch:
                 s.inflow,
                 s.ordering,
                 s.blade_model,
+                hover_start=False,
             )
         return self._problems[value]
 
@@ -159,10 +161,11 @@ class _Branch:
 
     def trim_at(self, target: float, around_folds: bool = True) -> Trim:
         """Natural continuation to ``target``, then (``around_folds``) pseudo-arclength past a
-        fold."""
+        fold. The first step is half the interval (a caller comes here where Newton from the
+        start at the target, the whole step, failed)."""
         value0 = self.points[-1][1]
         interval = target - value0
-        step = interval
+        step = 0.5 * interval
         trim = None
         while abs(self.points[-1][1] - target) > 1e-14 * max(1.0, abs(target)):
             value = self.points[-1][1]
@@ -226,13 +229,16 @@ class _Branch:
         g, j, _, _ = node_residual(m, problem.goal, problem.free_body, w, jacobian)
         return g, j
 
-    def _augmented(self, x: np.ndarray):
-        """The residual and its Jacobian in (w, value): d/d(value) by a forward difference."""
+    def _augmented(self, x: np.ndarray, along=None):
+        """The residual and its Jacobian in (w, value): d/d(value) by a forward difference,
+        or ``along`` (that column, from an earlier iterate: the corrector's chord)."""
         w, value = x[:-1], float(x[-1])
         g, j = self._residual(w, value)
-        delta = 1e-7 * max(1.0, abs(value))
-        g_plus, _ = self._residual(w, value + delta, jacobian=False)
-        return g, np.column_stack([j, (g_plus - g) / delta])
+        if along is None:
+            delta = 1e-7 * max(1.0, abs(value))
+            g_plus, _ = self._residual(w, value + delta, jacobian=False)
+            along = (g_plus - g) / delta
+        return g, np.column_stack([j, along])
 
     def _tangent(self, x: np.ndarray, direction: float) -> np.ndarray:
         """The unit tangent of the branch at x (the null vector of the augmented Jacobian),
@@ -245,9 +251,11 @@ class _Branch:
         """One pseudo-arclength step of length ``size``: ``(x, iterations)`` or None."""
         predicted = x + size * tangent
         y = predicted.copy()
+        along = None  # d(residual)/d(value), taken at the predictor for every iteration
         for k in range(_CORRECTOR):
             try:
-                g, jacobian = self._augmented(y)
+                g, jacobian = self._augmented(y, along)
+                along = jacobian[:, -1]
             except (ConvergenceError, ValueError, ArithmeticError, np.linalg.LinAlgError):
                 return None
             if not np.all(np.isfinite(g)):

@@ -149,8 +149,10 @@ def _flight_trim(
     of another problem raises :class:`StartError` (the caller's fallback)."""
     between = _between(params, starts)
     for start in ((between,) if between is not None else ()) + tuple(starts):
-        try:
-            return propulsive_trim(params, "air", start=start, fallback=False, **options)
+        try:  # from a neighbour Newton converges in 3-5 iterations, or not: then continuation
+            return propulsive_trim(
+                params, "air", start=start, fallback=False, max_iterations=8, **options
+            )
         except StartError:
             raise
         except (ConvergenceError, ValueError):
@@ -231,22 +233,36 @@ def modes_many(
     Where the trims' branch folds (the 1/rev lag resonance in forward flight, where the trim
     is not unique: :mod:`analytic.continuation`), the list is continued three ways: forward,
     stopping at a fold; then backward through each run of points that failed, from the next
-    point that converged (the branch beyond the fold); then, for a point neither reaches,
-    around the fold by pseudo-arclength from the point before it. A point that has trims on
-    both branches keeps the one continued forward (a quasi-static sweep's, with its jump at
-    the fold)."""
+    point that converged (the branch beyond the fold); then, for a run of failures to the
+    end of the list, its last point alone (else around the fold by pseudo-arclength from the
+    point before the run) and backward from it. A point that has trims on both branches
+    keeps the one continued forward (a quasi-static sweep's, with its jump at the fold)."""
     params = list(param_sets)
     results = _one_way(params, range(len(params)), condition, method, ordering)
-    for run, after in _failed_runs(results):  # back from the point after each failed run
+    _backward(params, results, condition, method, ordering)
+    while True:  # what is left runs to the end of the list: its last point alone (far from
+        # the fold, where the trim is unique), else around the fold from before; back from it
+        left = [i for i, r in enumerate(results) if isinstance(r, Exception)]
+        before = [i for i in left if any(isinstance(r, ModeSet) for r in results[:i])]
+        if not before:
+            return results
+        i = before[-1]
+        previous = next(r for r in results[:i][::-1] if isinstance(r, ModeSet))
+        results[i] = _attempt(params[i], condition, method, ordering, None, True)
+        if isinstance(results[i], Exception):
+            results[i] = _attempt(params[i], condition, method, ordering, previous, True)
+        if isinstance(results[i], Exception):
+            return results
+        _backward(params, results, condition, method, ordering)
+
+
+def _backward(params, results, condition, method, ordering) -> None:
+    """Continue back through each run of failed points from the point after it that
+    converged (in place)."""
+    for run, after in _failed_runs(results):
         back = _one_way(params, run[::-1], condition, method, ordering, results[after])
         for i, result in zip(run[::-1], back, strict=True):
             results[i] = result
-    for i, result in enumerate(results):  # what is left: around the fold from before
-        if isinstance(result, Exception):
-            before = next((r for r in results[:i][::-1] if isinstance(r, ModeSet)), None)
-            if before is not None:
-                results[i] = _attempt(params[i], condition, method, ordering, before, True)
-    return results
 
 
 def _one_way(params, order, condition, method, ordering, previous=None, around_folds=False):

@@ -202,7 +202,12 @@ def _problem(
     blade_model=None,
     symmetry=True,
     integrator="auto",
+    hover_start: bool = True,
 ) -> _Problem:
+    """The trim problem of ``params`` (:func:`propulsive_trim`'s arguments); ``hover_start``
+    False leaves out the hover trim that starts Newton from nothing (a continuation starts from
+    its neighbour's unknowns), except for the exponential integrator, whose linear part is
+    taken about it."""
     if condition not in ("air", "clamped"):
         raise ValueError(
             f"condition={condition!r} for a propulsive trim: valid are air (free flight) and "
@@ -225,19 +230,19 @@ def _problem(
         )
     marcher = Marcher(system, steps, target, symmetry)
     mu, drag = params.advance_ratio, params.fuselage_drag
-    # the start: the hover trim of the isolated rotor at the same thrust (its own system)
-    hover = aeroelastic_system(
-        system.params.replace(advance_ratio=0.0), "clamped", system.blade_model, inflow=inflow
-    )
-    trim = hover_trim(hover, target)
     nb = marcher.nb_dofs
-    start = np.zeros(marcher.size)
-    start[:nb] = trim.q[0, :nb]
-    start[2 * nb : 2 * nb + marcher.ns] = trim.inflow_states[0]
+    start, collective = np.zeros(marcher.size), 0.0
+    if hover_start or integrator == "exponential":
+        # the start: the hover trim of the isolated rotor at the same thrust (its own system)
+        hover = aeroelastic_system(
+            system.params.replace(advance_ratio=0.0), "clamped", system.blade_model, inflow=inflow
+        )
+        trim = hover_trim(hover, target)
+        start[:nb] = trim.q[0, :nb]
+        start[2 * nb : 2 * nb + marcher.ns] = trim.inflow_states[0]
+        collective = trim.controls.collective
     goal = np.array([-0.5 * mu**2 * drag, 0.0, target])
-    problem = _Problem(
-        system, marcher, condition == "air", goal, start, trim.controls.collective, ordering
-    )
+    problem = _Problem(system, marcher, condition == "air", goal, start, collective, ordering)
     if integrator == "exponential":
         first = trim_variables(problem.unknowns()[marcher.size :], problem.free_body)
         marcher.use_exponential(start, first)
@@ -310,7 +315,16 @@ def propulsive_trim(
     branch continues it instead, :func:`analytic.continuation.continued_trim`).
     """
     problem = _problem(
-        params, condition, steps, span_points, inflow, ordering, blade_model, symmetry, integrator
+        params,
+        condition,
+        steps,
+        span_points,
+        inflow,
+        ordering,
+        blade_model,
+        symmetry,
+        integrator,
+        hover_start=start is None or fallback,  # a neighbour alone needs no hover start
     )
     if shooting not in ("multiple", "single"):
         raise ValueError(f"shooting={shooting!r} is invalid: valid are 'multiple' and 'single'")

@@ -74,6 +74,9 @@ class Sweep:
         once, each continued from the last (:func:`analytic.stability.modes_many`): the first
         values are one such task. Later values and the tracker's half steps use
         ``function``, each from its neighbour below.
+    refinements : int
+        The most halvings of an ambiguous step (:func:`analytic.tracking.track`; a forward-
+        flight sweep takes :data:`FLIGHT_REFINEMENTS`).
     later : bool
         Make the sweep without computing it: :func:`together` then computes several such
         sweeps at once (the same values and numbers as one by one, in fewer and fuller
@@ -89,17 +92,19 @@ class Sweep:
         labels: Sequence[str] | None = None,
         many: Callable[[Sequence[float]], list] | None = None,
         later: bool = False,
+        refinements: int = REFINEMENTS,
     ) -> None:
         self._function, self._what, self._anchor = function, what, anchor
         self._many = many
+        self._refinements = refinements
         self._sets: dict[float, ModeSet] = {}
         self.failures: dict[float, str] = {}
         """Values whose modes could not be computed, with the error's message."""
         self._half_steps: dict[float, ModeSet | str] = {}  # every half step computed
         first = np.sort(np.asarray(values, dtype=float))
         step = float(np.diff(first).min()) if first.size > 1 else 1.0
-        self._finest = step / 2**REFINEMENTS  # the tracker halves a step of the first grid
-        self._first = first  # at most REFINEMENTS times, and no later step below that
+        self._finest = step / 2**refinements  # the tracker halves a step of the first grid
+        self._first = first  # at most ``refinements`` times, and no later step below that
         self._labels = tuple(labels) if labels is not None else None
         if not later:
             together([self])
@@ -141,9 +146,13 @@ class Sweep:
                         index = np.arange(x.size)[run]
                         lone.update(int(index[i]) for i in spikes(x[run], part(drawn)[run]))
             lone = {i for i in lone if 0 < i < x.size - 1}
-            if not lone:
+            jumps = self._jumps()  # no halving across a jump of the trims (a fold's)
+            new = [
+                0.5 * (x[i] + x[j]) for i in lone for j in (i - 1, i + 1) if not jumps[min(i, j)]
+            ]
+            if not new:
                 return
-            yield from self._adding([0.5 * (x[i] + x[j]) for i in lone for j in (i - 1, i + 1)])
+            yield from self._adding(new)
 
     def frequency(self, label: str) -> np.ndarray:
         """Fixed-frame frequency |Im s| of a tracked mode along :attr:`values`, per rev; NaN
@@ -261,9 +270,13 @@ class Sweep:
         x = self.values
         sets = [self._sets[v] for v in x]
         k = int(np.argmin(np.abs(x - self._anchor)))
-        name, finest = self._what, self._finest
-        self._up: TrackedModes = track(sets[k:], x[k:], name, modes_at=modes_at, finest=finest)
-        self._down = track(sets[k::-1], x[k::-1], name, modes_at=modes_at, finest=finest)
+        name, finest, halvings = self._what, self._finest, self._refinements
+        self._up: TrackedModes = track(
+            sets[k:], x[k:], name, modes_at=modes_at, refinements=halvings, finest=finest
+        )
+        self._down = track(
+            sets[k::-1], x[k::-1], name, modes_at=modes_at, refinements=halvings, finest=finest
+        )
 
     def content(self, label: str) -> np.ndarray:
         """The dominant content's label of the root a curve shows at each value (where it is
@@ -367,9 +380,30 @@ class Sweep:
                     values[i], contents[i], columns[i] = best
                     identified[i] = True
         values = np.where(identified, values, np.nan + 1j * np.nan)
-        columns = np.where(identified, columns, -1)
+        branch = np.concatenate([[0], np.cumsum(self._jumps())])  # the trims' branch
+        columns = np.where(identified, columns + _BRANCHES * branch, -1)
         self._curves[key] = (values, identified, contents, columns)
         return self._curves[key]
+
+    def _jumps(self) -> np.ndarray:
+        """Where the trims jump from one branch to another between adjacent values (bool per
+        gap): past a fold of the periodic trims (the 1/rev lag resonance in forward flight,
+        :mod:`analytic.continuation`) the sweep takes the branch beyond it, a discontinuity
+        that no halving resolves. A gap is a jump where the controls change, per unit of the
+        parameter, by more than :data:`JUMP` times the larger rate of the gaps beside it, and by
+        more than 0.005 rad. The curves are broken there (a new run) and the gap is not halved."""
+        x = self.values
+        controls = []
+        for v in x:
+            trim = self._sets[v].trim
+            if trim is None or not trim.periodic:
+                return np.zeros(max(x.size - 1, 0), bool)
+            c = trim.controls
+            controls.append((c.collective, c.cos_cyclic, c.sin_cyclic))
+        change = np.linalg.norm(np.diff(np.array(controls), axis=0), axis=1)
+        slope = change / np.diff(x)  # per unit of the parameter: gaps of any width compare
+        beside = np.maximum(np.concatenate([[0.0], slope[:-1]]), np.concatenate([slope[1:], [0.0]]))
+        return (slope > JUMP * beside) & (change > 0.005)
 
     def _kind_at(self, column: int, i: int) -> bool:
         """Whether tracked column ``column`` is a real root at the i-th value."""
@@ -395,6 +429,20 @@ def runs(y, segment=None) -> list[slice]:
         if i < y.size and keep[i] and start is None:
             start = i
     return out
+
+
+FLIGHT_REFINEMENTS = 4
+"""The most halvings of an ambiguous step in a forward-flight sweep (0.1 down to 0.006): the
+halvings land where the cyclic lag mode meets the body's and the inflow's roots, beside the
+1/rev resonance, where each trim is continued through the resonance; the fifth and sixth
+halved the steps there again at twice the cost of the sweep's other values (Nb = 3, mu = 0.2:
+950 shooting residuals against 373), and a mis-paired branch is not drawn (its root's content
+is checked at every point)."""
+
+JUMP = 5.0
+"""A change of the trims' controls between adjacent values more than this times the larger of
+the changes beside it is a jump between branches (:meth:`Sweep._jumps`)."""
+_BRANCHES = 100_000  # a curve's segment: tracked column + this times the trims' branch
 
 
 def _dominant(content: dict) -> str:

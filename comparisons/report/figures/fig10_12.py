@@ -18,6 +18,8 @@ import xarray as xr
 
 from analytic.params import RotorBodyParameters
 from analytic.stability import modes, modes_many
+from analytic.tracking import REFINEMENTS
+from analytic.trim_state import RESONANCE_WINDOW, cyclic_lag_frequency
 from comparisons.report.claims import Claim, part
 from comparisons.report.figures._style import (
     colours,
@@ -27,6 +29,7 @@ from comparisons.report.figures._style import (
     two_way,
 )
 from comparisons.report.figures._sweep import (
+    FLIGHT_REFINEMENTS,
     Sweep,
     content_labels,
     curve_arrays,
@@ -90,6 +93,7 @@ def _tracked(base: RotorBodyParameters, stiffness: np.ndarray, labels) -> Sweep:
         labels=labels,
         many=partial(_air_modes_many, base),
         later=True,
+        refinements=FLIGHT_REFINEMENTS if base.advance_ratio else REFINEMENTS,
     )
 
 
@@ -97,7 +101,7 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
     mus = np.array([0.2]) if quick else np.array([0.1, 0.2, 0.3, 0.4])
     blades = np.array([3]) if quick else np.array([3, 4])
     hover = _tracked(params, np.linspace(0.0, 2.0, 21 if quick else 41), HOVER)  # MBC: cheap
-    grid = np.linspace(0.0, 2.0, 6 if quick else 21)
+    grid = np.linspace(0.0, 2.0, 11 if quick else 21)
     bases = [params.replace(advance_ratio=float(mu)) for mu in mus]
     flights = [_tracked(base, grid, FLIGHT) for base in bases]
     known = dict(zip(bases, flights, strict=True))  # Fig. 12's Nb 3, zeta 0 is Fig. 11's mu 0.2
@@ -624,19 +628,31 @@ SIMILAR = 0.5
 """Two curves' trends are similar when their correlation over omega_h is at least this."""
 
 
-def _similar(x, y, x_other, y_other) -> float:
+def _away_from_resonance(ds: xr.Dataset, w: np.ndarray) -> np.ndarray:
+    """The omega_h away from the 1/rev lag resonance, which only forward flight forces: where
+    the cyclic lag mode's rotating frequency (in vacuo) is not within
+    :data:`analytic.trim_state.RESONANCE_WINDOW` of 1/rev."""
+    p = RotorBodyParameters(**json.loads(ds.attrs["parameters"]))
+    nu = np.array([cyclic_lag_frequency(p.replace(interblade_stiffness=float(x))) for x in w])
+    return np.abs(nu - 1.0) >= RESONANCE_WINDOW
+
+
+def _similar(x, y, x_other, y_other, away) -> float:
     """The correlation of a curve with another on its omega_h (the other interpolated), over
-    the points both draw; NaN with fewer than four."""
+    the points both draw away from the resonance (``away``); NaN with fewer than four."""
     other = np.interp(x, x_other, y_other, left=np.nan, right=np.nan)
-    keep = _finite(y, other)
+    keep = _finite(y, other) & away
     if keep.sum() < 4 or np.ptp(y[keep]) == 0 or np.ptp(other[keep]) == 0:
         return math.nan
     return float(np.corrcoef(y[keep], other[keep])[0, 1])
 
 
 def _flight_trends(ds: xr.Dataset) -> Claim:
-    """Fig. 11: the trends in forward flight like hover's, the body modes included."""
+    """Fig. 11: the trends in forward flight like hover's, the body modes included (away from
+    the 1/rev lag resonance, a forward-flight feature the paper calls the modulation by the
+    forward-flight aerodynamics)."""
     wh, wf = ds.stiffness_hover.values, ds.stiffness_flight.values
+    away = _away_from_resonance(ds, wf)
     parts, values = [], []
     cyclic = ("lag regressive", "lag progressive")  # hover's lag collective is flat (Fig. 10)
     for group, labels in (("lag modes", cyclic), ("body roots", BODY)):
@@ -648,7 +664,7 @@ def _flight_trends(ds: xr.Dataset) -> Claim:
             for mu in ds.advance_ratio.values:
                 flight = ds.flight_real.sel(advance_ratio=mu, flight_mode=label).values
                 if np.isfinite(flight).any():
-                    r = _similar(wf, flight, wh, hover)
+                    r = _similar(wf, flight, wh, hover, away)
                     same = group != "body roots" or np.sign(np.nanmax(flight)) == np.sign(
                         np.nanmax(hover)
                     )
@@ -672,9 +688,10 @@ def _flight_trends(ds: xr.Dataset) -> Claim:
     return Claim.graded(
         "In forward flight the trends are like those in hover (the body modes included)",
         "Fig. 11",
-        "correlation over omega_h of the cyclic lag modes' and each body root's Re s in flight "
-        "with its hover curve (the neutral attitude roots left out; hover's lag collective is "
-        "flat), and a body root's sign of its least damping",
+        "correlation over omega_h (away from the 1/rev lag resonance) of the cyclic lag modes' "
+        "and each body root's Re s in flight with its hover curve (the neutral attitude roots "
+        "left out; hover's lag collective is flat), and a body root's sign of its least "
+        "damping",
         "; ".join(values),
         parts,
         explanation="the free body's pitch root is a real divergence in hover and in flight "

@@ -23,9 +23,11 @@ import xarray as xr
 
 from analytic.params import RotorBodyParameters
 from analytic.stability import modes, modes_many
+from analytic.tracking import REFINEMENTS
 from comparisons.report.claims import Claim, part
 from comparisons.report.figures._style import mark_failures, outside_legend, segmented
 from comparisons.report.figures._sweep import (
+    FLIGHT_REFINEMENTS,
     Sweep,
     align,
     content_labels,
@@ -85,6 +87,7 @@ def _sweeps(base, condition: str, grid: np.ndarray) -> list[Sweep]:
             labels=(LABEL,),
             many=partial(_modes_many, base, system, condition) if flight else None,
             later=True,  # computed with the figure's other sweeps (together)
+            refinements=FLIGHT_REFINEMENTS if flight else REFINEMENTS,
         )
         for system in SYSTEMS
     ]
