@@ -170,7 +170,7 @@ def test_higher_harmonics_row_follows_the_data_and_needs_an_omega_h_above_12(loa
 
 def test_fig8_dependence_row_is_reproduced(maps):
     # measured (quick, omega_p 0.7): the omega_h beyond which the map is stable falls from
-    # 0.756 at omega_r 0.25 to 0.292 at 0.75 (bisection to 1e-4); threshold 0.05 per rev
+    # 0.756 at omega_r 0.25 to 0.292 at 0.75 (bisection to 1e-3); threshold 0.05 per rev
     row = _row(fig8_9, maps, DEPENDENCE)
     assert row.figure == "Fig. 8" and row.verdict == "reproduced"
     beyond = maps.fig8_stable_beyond.sel(fig8_pitch_frequency=0.7).values

@@ -70,7 +70,9 @@ def _row(base: RotorBodyParameters, nb: int, mu: float, zetas: np.ndarray):
 
 def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
     blades = np.array([3, 6]) if quick else np.array([3, 4, 5, 6])
-    zetas = np.array([0.0, 0.04]) if quick else np.linspace(0.0, 0.04, 5)
+    zetas = np.array([0.0, 0.04]) if quick else np.linspace(0.0, 0.04, 3)  # Re s is linear
+    # in zeta_IB to 2e-4 of its change (its midpoint against the line through the ends, on
+    # the 5-point grid of before); the ratio reads the ends
     mus = np.array(QUICK_ADVANCE_RATIOS if quick else ADVANCE_RATIOS)
     jobs = [(params, int(nb), float(mu), zetas) for mu in mus for nb in blades]
     rows = parallel_map(_row, jobs, "fig13 rows")

@@ -8,7 +8,7 @@ omega_r = 0.75, 9d-f omega_r varied with omega_p = 0.25 (Nb = 3), 9g Nb = 3, 4, 
 omega_r = 0.75, omega_p = 0.45. The paper does not list the pitch and roll frequencies of 9a-f;
 the values here (:data:`PANELS9`) are chosen so that 9c is the Nb = 3 panel of 9g.
 The boundary is the zero contour of the least stable real part: located between grid points
-where it changes sign along the ordinate and refined by root finding (scipy's brentq) to 1e-4.
+where it changes sign along the ordinate and refined by root finding (scipy's brentq) to 1e-3.
 In Fig. 8 the omega_h beyond which each omega_r column is stable is refined too, by brentq
 along omega_h between the column's last unstable grid point and the next. The plot shades the
 unstable grid points as cells and draws the zero contour of the grid's values over them, the
@@ -54,7 +54,7 @@ DESCRIPTIONS = {
     "fig8_boundary_stiffness": ("omega_h of the refined boundary points, Fig. 8", "per rev"),
     "fig8_boundary_roll_frequency": ("omega_r of the refined boundary points", "per rev"),
     "fig8_stable_beyond": (
-        "omega_h beyond which the Fig. 8 map is stable at that omega_r (brentq to 1e-4; 0: "
+        "omega_h beyond which the Fig. 8 map is stable at that omega_r (brentq to 1e-3; 0: "
         "stable at every omega_h, NaN: unstable at the grid's largest)",
         "per rev",
     ),
@@ -105,7 +105,7 @@ def _row(base, name: str, a: float, y: np.ndarray):
             point = base.replace(interblade_stiffness=float(a), **{name: b})
             return _least_stable(point, near)
 
-        points.append((float(a), brentq(f, float(y[j]), float(y[j + 1]), xtol=1e-4)))
+        points.append((float(a), brentq(f, float(y[j]), float(y[j + 1]), xtol=1e-3)))
     return row, points
 
 
@@ -209,7 +209,8 @@ def _fig9_rounds(maps9, bases9, x: np.ndarray, found: dict):
 def _stable_beyond(base: RotorBodyParameters, roll: float, unstable_at: float, stable_at: float):
     """The omega_h in [``unstable_at``, ``stable_at``] (a Fig. 8 column's last unstable grid
     point and the next, stable one) where the least stable real part at omega_r = ``roll``
-    crosses zero: brentq to 1e-4, each evaluation's hover trim continued from the last's."""
+    crosses zero: brentq to 1e-3 (the claim reads spreads of 0.05), each evaluation's hover
+    trim continued from the last's."""
     previous = [None]
 
     def least_stable(a: float) -> float:
@@ -217,7 +218,7 @@ def _stable_beyond(base: RotorBodyParameters, roll: float, unstable_at: float, s
         previous[0] = modes(point, "ground", start=previous[0])
         return max(m.real for m in previous[0].modes)
 
-    return float(brentq(least_stable, unstable_at, stable_at, xtol=1e-4))
+    return float(brentq(least_stable, unstable_at, stable_at, xtol=1e-3))
 
 
 def _dataset(params, found: dict, x, roll, lag, pitches, panels9) -> xr.Dataset:
@@ -358,7 +359,7 @@ def plot(ds: xr.Dataset):
 DEPENDENCE_TOLERANCE = 0.05
 """per rev: a spread over omega_r of the omega_h beyond which Fig. 8's map is stable counts as
 a dependence above this: 2.5 % of the figure's omega_h axis (0 to 2), a shift a reader sees on
-the paper's figure, and 500 times the bisection's tolerance (1e-4)."""
+the paper's figure, and 50 times the bisection's tolerance (1e-3)."""
 SIGNIFICANT_SHARE = 0.5
 """Fig. 9g: the regions of instability differ significantly when the grid points that change
 stability from Nb = 3's are at least half as many as Nb = 3's unstable points: the change is
@@ -462,7 +463,7 @@ def _dependence_claim(ds: xr.Dataset) -> Claim:
         "The omega_h beyond which the lag regressive mode is stable depends on omega_r",
         "Fig. 8",
         "per omega_r, the omega_h beyond which the map is stable (bisection between the last "
-        "unstable grid point and the next, to 1e-4)",
+        "unstable grid point and the next, to 1e-3)",
         "; ".join(values),
         parts,
         "; ".join(flat),
