@@ -44,6 +44,7 @@ from pathlib import Path
 import xarray as xr
 
 from analytic.params import RotorBodyParameters
+from comparisons.report.claims import VERDICTS
 from comparisons.report.figures import registry
 from comparisons.report.figures._describe import describe
 from comparisons.report.figures._parallel import dask_session, tasks_kept_in
@@ -380,11 +381,11 @@ def _version(package: str) -> str:
 
 
 _INTRO = (
-    "The paper's figures (Response, Loads, and Stability of Interconnected Rotor-Body "
-    "Systems) regenerated from the analytic model (SymPy-derived reduced-order equations), "
-    "the Exudyn multibody model overlaid where it applies, and every checkable claim of the "
-    "paper with the value computed here and its verdict. The definitions below hold "
-    "throughout."
+    "This report regenerates the figures of the paper Response, Loads, and Stability of "
+    "Interconnected Rotor-Body Systems from the analytic model (reduced-order equations "
+    "derived with SymPy), overlays the Exudyn multibody model where it applies, and gives "
+    "every checkable claim of the paper with the value computed here and its verdict. The "
+    "definitions below hold throughout."
 )
 
 DEFINITIONS = (
@@ -393,8 +394,26 @@ DEFINITIONS = (
         "lengths per rotor radius R; time per the nominal rotor speed Omega "
         "(azimuth psi = Omega t); inertias per the blade's flap inertia I_b about its hinge; "
         "moments per I_b Omega^2; the interblade element force per rho pi R^4 Omega^2 (the "
-        "paper's nomenclature). Parameters are the paper's Table 1 unless a figure says "
-        "otherwise.",
+        "paper's nomenclature). omega_h^2 = K_IB h^2 / (I_b Omega^2); zeta_IB is a fraction of "
+        "critical on the nonrotating lag frequency, C_IB h^2 / (I_b Omega) = 2 zeta_IB "
+        "omega_xi0 (with the hinge at the centre, e = 0, as in Table 1).",
+    ),
+    (
+        "Parameters",
+        "the paper's Table 1; where it is silent: the uniform rigid blade (its mass and first "
+        "moment about the hinge), no root dampers (zeta_beta = zeta_xi = 0), I_zz = I_xx + "
+        "I_yy, the fuselage inertias and ground springs of the fuselage alone, 3 Peters-He "
+        "inflow states, 8 Gauss points along the span, 24 steps per rev in the forward-flight "
+        "trims. A rotor-speed sweep (Figs. 5-7) keeps the springs and C_T = 0.008 at the "
+        "actual speed.",
+    ),
+    (
+        "Conditions",
+        "ground contact: the body pitching and rolling on its ground springs about the hover "
+        "trim (C_T = 0.008); in flight (air): the body free, about the hover trim or, at an "
+        "advance ratio mu > 0, the propulsive trim (forces and c.g. moments balanced over a "
+        "revolution, a periodic state). eps^2 equations: the paper's, to second order in the "
+        "small angles and rates; exact equations: every term.",
     ),
     (
         "Per rev",
@@ -405,7 +424,9 @@ DEFINITIONS = (
     (
         "Re s and damping",
         "s is a mode's characteristic exponent (an eigenvalue about the hover "
-        "trim, a Floquet exponent about the periodic forward-flight trim). Re s < 0 is stable, "
+        "trim; about the periodic forward-flight trim a Floquet exponent, whose frequency is "
+        "known up to whole multiples of the rotor speed and is taken from the periodic "
+        "eigenvector's dominant harmonic, then along a sweep by continuity). Re s < 0 is stable, "
         "Re s > 0 unstable; the paper's 'damping' of a mode is -Re s, so 'more damping' is a "
         "lower Re s and 'a dip in damping' a local maximum of Re s. The damping ratio is "
         "-Re s / |s|.",
@@ -415,11 +436,13 @@ DEFINITIONS = (
         "a root is named after its dominant content: the participation of the "
         "multiblade coordinates (collective, regressive, progressive, differential), the body's "
         "pitch and roll and the inflow states in it. A name agrees with a root when the named "
-        "content is at least a third of the largest. A curve follows one mode from omega_h = 1 "
-        "and is broken (not drawn, never joined) where its root is not that mode or where two "
-        "roots meet on the real axis. The free body's attitude roots, exactly 0 without gravity, "
-        "are 'neutral' and are no damping. Twins: '(overdamped)' a second real root, '(2)' a "
-        "second root of the same content.",
+        "content is at least a third of the largest. A curve follows one mode by continuity "
+        "from omega_h = 1 and is broken (not drawn, never joined) where its root is not that "
+        "mode or where two roots meet on the real axis; where two modes veer and exchange "
+        "their character, the curve goes on along the root that now carries it, as a new line. "
+        "The free body's neutral attitude roots (0 without gravity) are no damping and are not "
+        "drawn. Twins: '(overdamped)' a second real root, '(2)' a second root of the same "
+        "content.",
     ),
     (
         "Signs",
@@ -461,29 +484,47 @@ def section_text(module, ds: xr.Dataset) -> str:
     text = summary(ds) if summary else (module.__doc__ or "").strip().split("\n\n")[0]
     failed = [line for line in ds.attrs.get("failures", "").splitlines() if line.strip()]
     if failed:
-        text += " Values with no result (marked in the figure): " + "; ".join(failed) + "."
-    broken = [(n, _undrawn(ds, n, getattr(module, "SWEPT", ()))) for n in ds.data_vars]
-    broken = [(str(n).removesuffix("_segment"), c) for n, c in broken if c]
+        text += (
+            " Values with no result (red crosses in the figure): "
+            + "; ".join(_failure_text(line) for line in failed)
+            + " (the data's failures attribute has each message)."
+        )
+    counts = [_undrawn(ds, n, getattr(module, "SWEPT", ())) for n in ds.data_vars]
+    broken, drawn = sum(c[0] for c in counts), sum(c[1] for c in counts)
     if broken:
         text += (
-            " Points not drawn because the root there is not the labelled mode (of the "
-            "curves drawn): " + ", ".join(f"{name} {count}" for name, count in broken) + "."
+            f" Of the drawn curves' {drawn + broken} computed points, {broken} are left out "
+            "because the root there is not the mode the curve's label names (the curve is "
+            "broken there)."
         )
     return text
 
 
-def _undrawn(ds: xr.Dataset, name, swept) -> int:
-    """How many points of the drawn curves of ``name`` (a ``_segment`` companion) are not
-    drawn: along the swept dimension, over the curves that draw any point."""
-    if not str(name).endswith("_segment"):
-        return 0
+def _failure_text(line: str) -> str:
+    """One failed value in words: the swept value and its cause (the message's own advice
+    where it names the 1/rev lag resonance)."""
+    value, _, message = line.partition(":")
+    if "1/rev" in message:
+        return f"omega_h {value.strip()}, no periodic trim: the 1/rev lag resonance"
+    if "exponents" in message:
+        return f"omega_h {value.strip()}, an analysis with another count of roots"
+    return f"omega_h {value.strip()}: {message.split(';')[0].strip()}"
+
+
+def _undrawn(ds: xr.Dataset, name, swept) -> tuple[int, int]:
+    """The broken and the drawn points of the curves of ``name`` (a ``_segment``
+    companion) that draw any point, along the swept dimension (a value another sweep
+    computed, segment -2, is neither)."""
+    if not str(name).endswith("_segment") or str(name).removesuffix("_segment") not in ds:
+        return 0, 0
     segment = ds[name]
     dims = [d for d in segment.dims if d in swept]
-    if not dims:
-        return 0
-    broken = segment == -1
-    drawn = (~broken).any(dim=dims[0])
-    return int(broken.where(drawn, False).sum())
+    if not dims or str(name).removesuffix("_segment").endswith("frequency"):
+        return 0, 0  # a frequency curve shares its real part's points
+    shown = (segment >= 0).any(dim=dims[0])
+    broken = (segment == -1).where(shown, False)
+    drawn = (segment >= 0).where(shown, False)
+    return int(broken.sum()), int(drawn.sum())
 
 
 def _definitions_markdown() -> list[str]:
@@ -492,21 +533,45 @@ def _definitions_markdown() -> list[str]:
     return [*lines, ""]
 
 
+def tally(claims) -> str:
+    """The claims' verdicts counted: "53 claims: 42 reproduced, 8 partly, ...", the paper's
+    rows and the model checks' apart."""
+    paper = [
+        c
+        for c in claims
+        if not c.figure.endswith("(model check)")
+        and "model check" not in c.figure
+        and not c.claim.startswith("(")
+    ]
+    checks = [c for c in claims if c not in paper]
+
+    def count(rows) -> str:
+        found = [(v, sum(c.verdict == v for c in rows)) for v in VERDICTS]
+        return ", ".join(f"{n} {v}" for v, n in found if n)
+
+    return (
+        f"{len(claims)} claims. The paper's {len(paper)}: {count(paper)}. The model checks' "
+        f"{len(checks)}: {count(checks)}."
+    )
+
+
+def _table_markdown(claims) -> list[str]:
+    lines = [
+        "| claim | figure | quantity | value | verdict | explanation | source |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for row in _claims_rows(claims):
+        lines.append("| " + " | ".join(cell.replace("|", "\\|") for cell in row) + " |")
+    return [*lines, ""]
+
+
 def _markdown(sections, claims, manifest) -> str:
     lines = ["# rotorbody comparison report", "", _INTRO, "", _blade_line(manifest), ""]
     lines += _definitions_markdown()
     if manifest["options"]["quick"]:
         lines += ["*Quick run: coarse sweeps, fewer cases.*", ""]
-    lines += [
-        "## Claims",
-        "",
-        "| claim | figure | quantity | value | verdict | explanation | source |",
-        "|---|---|---|---|---|---|---|",
-    ]
-    for row in _claims_rows(claims):
-        lines.append("| " + " | ".join(cell.replace("|", "/") for cell in row) + " |")
-    lines.append("")
-    for module, ds, png, _ in sections:
+    lines += ["## Claims", "", tally(claims), "", "Each section below lists its own rows.", ""]
+    for module, ds, png, section_claims in sections:
         lines += [
             f"## {module.TITLE}",
             "",
@@ -515,6 +580,8 @@ def _markdown(sections, claims, manifest) -> str:
             f"![{module.NAME}](figures/{png.name})",
             "",
         ]
+        if section_claims:
+            lines += _table_markdown(section_claims)
     lines += [
         "## Manifest",
         "",
@@ -528,17 +595,24 @@ def _markdown(sections, claims, manifest) -> str:
 
 def _html(sections, claims, manifest) -> str:
     e = html.escape
-    rows = "".join(
-        "<tr>"
-        + "".join(
-            f"<td class='{e(row[4]).replace(' ', '-')}'>{e(cell)}</td>"
-            if i == 4
-            else f"<td>{e(cell)}</td>"
-            for i, cell in enumerate(row)
+
+    def table(rows) -> str:
+        cells = "".join(
+            "<tr>"
+            + "".join(
+                f"<td class='{e(row[4]).replace(' ', '-')}'>{e(cell)}</td>"
+                if i == 4
+                else f"<td>{e(cell)}</td>"
+                for i, cell in enumerate(row)
+            )
+            + "</tr>"
+            for row in _claims_rows(rows)
         )
-        + "</tr>"
-        for row in _claims_rows(claims)
-    )
+        return (
+            "<table><tr><th>claim</th><th>figure</th><th>quantity</th><th>value</th>"
+            f"<th>verdict</th><th>explanation</th><th>source</th></tr>{cells}</table>"
+        )
+
     body = [
         "<h1>rotorbody comparison report</h1>",
         f"<p>{e(_INTRO)}</p>",
@@ -549,15 +623,15 @@ def _html(sections, claims, manifest) -> str:
         "<p><em>Quick run: coarse sweeps, fewer cases.</em></p>"
         if manifest["options"]["quick"]
         else "",
-        "<h2>Claims</h2><table><tr><th>claim</th><th>figure</th><th>quantity</th>"
-        f"<th>value</th><th>verdict</th><th>explanation</th><th>source</th></tr>{rows}</table>",
+        f"<h2>Claims</h2><p>{e(tally(claims))} Each section below lists its own rows.</p>",
     ]
-    for module, ds, png, _ in sections:
+    for module, ds, png, section_claims in sections:
         data = base64.b64encode(png.read_bytes()).decode()
         text = section_text(module, ds)
         body.append(
             f"<h2>{e(module.TITLE)}</h2><p>{e(text)}</p>"
             f"<img alt='{e(module.NAME)}' src='data:image/png;base64,{data}'>"
+            + (table(section_claims) if section_claims else "")
         )
     body.append(
         f"<h2>Manifest</h2><p>git commit <code>{e(manifest['git_commit'])}</code>, model "

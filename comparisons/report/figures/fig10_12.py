@@ -30,6 +30,7 @@ from comparisons.report.figures._style import (
 )
 from comparisons.report.figures._sweep import (
     FLIGHT_REFINEMENTS,
+    NOT_COMPUTED,
     Sweep,
     content_labels,
     curve_arrays,
@@ -194,12 +195,28 @@ def plot(ds: xr.Dataset):
     fig, axes = plt.subplot_mosaic(
         [
             ["f10a", "f10a", "f10b", "f10b", "f10c", "f10c"],
+            ["f10d", "f10d", "f10d", "f10e", "f10e", "f10e"],
             ["f11a", "f11a", "f11a", "f11b", "f11b", "f11b"],
             [f"f12_{nbs[k * len(nbs) // 2]}" for k in range(2) for _ in range(3)],
         ],
-        figsize=(17, 13),
+        figsize=(17, 17),
         constrained_layout=True,
     )
+    _hover_panels(ds, axes)
+    axes["f10e"].set_ylim(0.0, 0.8)  # where the lag regressive mode meets the body's
+    _flight_panels(ds, axes)
+    for nb in nbs:
+        _damped_panel(ds, axes[f"f12_{nb}"], nb)
+    for key, ax in axes.items():
+        if key != "f10a":
+            ax.axhline(0.0, color="k", lw=0.5)
+        ax.set_xlabel("interblade stiffness omega_h (per rev)")
+    fig.suptitle(TITLE, fontsize="medium")
+    return fig
+
+
+def _hover_panels(ds: xr.Dataset, axes) -> None:
+    """Fig. 10a-e: the hover sweep's frequencies and dampings, one colour per mode."""
     w = ds.stiffness_hover.values
     shown = [m for m in HOVER if np.isfinite(ds.hover_real.sel(mode=m)).any()]
     palette = dict(zip(shown, colours(len(shown), ordered=False), strict=True))
@@ -214,8 +231,8 @@ def plot(ds: xr.Dataset):
         (
             "f10b",
             "hover_real",
-            [m for m in shown if m not in FLAP],
-            "Fig. 10b: lag and body dampings, hover",
+            [m for m in shown if m in LAG],
+            "Fig. 10b: lag dampings, hover",
             "Re s (per rev, > 0 unstable)",
         ),
         (
@@ -224,6 +241,20 @@ def plot(ds: xr.Dataset):
             [m for m in shown if m in FLAP],
             "Fig. 10c: flap dampings, hover",
             "Re s (per rev, > 0 unstable)",
+        ),
+        (
+            "f10d",
+            "hover_real",
+            [m for m in shown if m in BODY],
+            "Fig. 10d: the body's roots, hover (the neutral roll attitude not drawn)",
+            "Re s (per rev, > 0 unstable)",
+        ),
+        (
+            "f10e",
+            "hover_frequency",
+            [m for m in shown if m in LAG or m in BODY],
+            "Fig. 10e: lag and body frequencies near the couplings, hover",
+            "frequency (per rev, fixed frame)",
         ),
     )
     for key, name, labels, title, ylabel in panels:
@@ -239,15 +270,6 @@ def plot(ds: xr.Dataset):
         axes[key].set_title(title, fontsize="medium")
         axes[key].set_ylabel(ylabel)
         outside_legend(axes[key])
-    _flight_panels(ds, axes)
-    for nb in nbs:
-        _damped_panel(ds, axes[f"f12_{nb}"], nb)
-    for key, ax in axes.items():
-        if key != "f10a":
-            ax.axhline(0.0, color="k", lw=0.5)
-        ax.set_xlabel("interblade stiffness omega_h (per rev)")
-    fig.suptitle(TITLE, fontsize="medium")
-    return fig
 
 
 def _flight_panels(ds: xr.Dataset, axes) -> None:
@@ -334,6 +356,12 @@ def _finite(*arrays):
     return keep
 
 
+def _computed(ds: xr.Dataset, **pick) -> np.ndarray:
+    """Where a Fig. 12 curve's own sweep has a value (not another sweep's: segment -2 on the
+    figures' common omega_h, :func:`comparisons.report.figures._sweep.union`)."""
+    return ds.damped_real_segment.sel(pick).values != NOT_COMPUTED
+
+
 def _span(values) -> tuple[float, float]:
     """The range and the mean |value| of a curve's drawn points."""
     v = np.asarray(values, dtype=float)
@@ -353,8 +381,9 @@ def _differential(ds: xr.Dataset) -> Claim:
         diff = d.sel(lag_mode="lag differential")
         others = d.sel(lag_mode=list(LAG)).max("lag_mode", skipna=False)
         lowest = d.sel(lag_mode=list(LAG)).min("lag_mode", skipna=False)
-        below0 = (diff > others).sel(zeta=0.0).values
-        shown0 = _finite(diff.sel(zeta=0.0), others.sel(zeta=0.0))
+        own = _computed(ds, n_blades=4, zeta=0.0, lag_mode="lag differential")
+        below0 = (diff > others).sel(zeta=0.0).values[own]  # the sweep's own values in order
+        shown0 = _finite(diff.sel(zeta=0.0), others.sel(zeta=0.0))[own]
         runs = int(np.sum(below0[1:] & below0[:-1] & shown0[1:] & shown0[:-1]))
         above4 = (diff <= lowest).sel(zeta=0.04).values
         shown4 = _finite(diff.sel(zeta=0.04), lowest.sel(zeta=0.04))
@@ -600,11 +629,16 @@ def _damper(ds: xr.Dataset) -> Claim:
     collective = ds.damped_real.sel(lag_mode="lag collective")
     moved = float(np.nanmax(np.abs(collective.sel(zeta=0.04) - collective.sel(zeta=0.0))))
     values.append(f"largest collective change {moved:.1e}")
+    cyclic_least = min(
+        float(np.nanmin((d.sel(zeta=0.0) - d.sel(zeta=0.04)).values))
+        for d in (ds.damped_real.sel(n_blades=nb, lag_mode=cyclic) for nb in ds.n_blades.values)
+    )
     parts.append(
         part(
-            "the collective mode moves up too",
-            moved > 1e-3,
-            f"largest change {moved:.1e} > 1e-3 per rev (a tenth of the cyclic modes' change)",
+            "the collective mode moves up too (bodily: with the others)",
+            moved >= 0.25 * cyclic_least,
+            f"largest change {moved:.1e} against a quarter of the cyclic modes' least "
+            f"{0.25 * cyclic_least:.1e} per rev",
         )
     )
     return Claim.graded(
@@ -624,6 +658,9 @@ def _damper(ds: xr.Dataset) -> Claim:
     )
 
 
+APART = 0.04
+"""Two dips lie at different omega_h when more than this apart (the full flight grid's 0.1,
+halved where the curve is resolved)."""
 SIMILAR = 0.5
 """Two curves' trends are similar when their correlation over omega_h is at least this."""
 
@@ -632,7 +669,11 @@ def _away_from_resonance(ds: xr.Dataset, w: np.ndarray) -> np.ndarray:
     """The omega_h away from the 1/rev lag resonance, which only forward flight forces: where
     the cyclic lag mode's rotating frequency (in vacuo) is not within
     :data:`analytic.trim_state.RESONANCE_WINDOW` of 1/rev."""
-    p = RotorBodyParameters(**json.loads(ds.attrs["parameters"]))
+    return _away_from_resonance_of(RotorBodyParameters(**json.loads(ds.attrs["parameters"])), w)
+
+
+def _away_from_resonance_of(p: RotorBodyParameters, w: np.ndarray) -> np.ndarray:
+    """:func:`_away_from_resonance` for the parameters ``p``."""
     nu = np.array([cyclic_lag_frequency(p.replace(interblade_stiffness=float(x))) for x in w])
     return np.abs(nu - 1.0) >= RESONANCE_WINDOW
 
@@ -653,8 +694,9 @@ def _flight_trends(ds: xr.Dataset) -> Claim:
     forward-flight aerodynamics)."""
     wh, wf = ds.stiffness_hover.values, ds.stiffness_flight.values
     away = _away_from_resonance(ds, wf)
-    parts, values = [], []
+    parts, values, every = [], [], []
     cyclic = ("lag regressive", "lag progressive")  # hover's lag collective is flat (Fig. 10)
+    roots = json.loads(ds.attrs["body_roots"])
     for group, labels in (("lag modes", cyclic), ("body roots", BODY)):
         found = []
         for label in labels:
@@ -663,12 +705,18 @@ def _flight_trends(ds: xr.Dataset) -> Claim:
                 continue
             for mu in ds.advance_ratio.values:
                 flight = ds.flight_real.sel(advance_ratio=mu, flight_mode=label).values
+                if group == "body roots" and not all(  # the paper's body mode: oscillating
+                    roots.get(key, {}).get(label, "").startswith("oscillating")
+                    for key in ("hover", f"mu {mu:g}")
+                ):
+                    continue
                 if np.isfinite(flight).any():
                     r = _similar(wf, flight, wh, hover, away)
                     same = group != "body roots" or np.sign(np.nanmax(flight)) == np.sign(
                         np.nanmax(hover)
                     )
                     found.append((label, mu, r, bool(same)))
+        every += found if group == "lag modes" else []
         held = [f for f in found if f[2] >= SIMILAR and f[3]]
         values.append(
             f"{group}: "
@@ -689,19 +737,47 @@ def _flight_trends(ds: xr.Dataset) -> Claim:
         "In forward flight the trends are like those in hover (the body modes included)",
         "Fig. 11",
         "correlation over omega_h (away from the 1/rev lag resonance) of the cyclic lag modes' "
-        "and each body root's Re s in flight with its hover curve (the neutral attitude roots "
-        "left out; hover's lag collective is flat), and a body root's sign of its least "
-        "damping",
+        "and the oscillating body mode's Re s in flight with its hover curve (the neutral "
+        "attitude roots and the real body roots left out; hover's lag collective is flat), and "
+        "the body mode's sign of its least damping",
         "; ".join(values),
         parts,
-        explanation="the free body's pitch root is a real divergence in hover and in flight "
+        explanation=f"{_by_speed(every)}; the free body's real pitch root is a divergence "
         "(no horizontal tail, no gravity: the rotor's angle-of-attack moment grows with the "
-        "nose-up attitude, M_w > 0, Padfield, Helicopter Flight Dynamics, 2nd ed., 2007, ch. "
-        "4), its growth rate larger with speed; the paper shows the body modes' dampings in "
-        "flight (Fig. 11) without saying which roots they are",
+        "nose-up attitude, M_w > 0, Padfield, Helicopter Flight Dynamics, 2nd ed., 2007, "
+        f"ch. 4; {_pitch_divergence(roots)}) and is not compared; the paper shows the body "
+        "modes' dampings in flight (Fig. 11) without saying which roots they are",
         source="flight_real against hover_real (interpolated onto stiffness_flight) per "
         "flight_mode and advance_ratio: correlation at the drawn points, sign of the max",
     )
+
+
+def _by_speed(found: list) -> str:
+    """How the lag modes' correlations with hover's curves (``(label, mu, r, same)``) change
+    with speed, as the data say: the paper says the forward-flight aerodynamics modulate the
+    trends more at mu = 0.4."""
+    speeds = sorted({mu for _, mu, r, _ in found if np.isfinite(r)})
+    if len(speeds) < 2:
+        return "one advance ratio computed, so how the trends change with speed is not read"
+    mean = [np.mean([r for _, m, r, _ in found if m == mu and np.isfinite(r)]) for mu in speeds]
+    falls = all(b < a for a, b in zip(mean[:-1], mean[1:], strict=True))
+    trend = "fall" if falls else "do not fall steadily"
+    return (
+        f"the lag modes' mean correlations {trend} with speed ("
+        + ", ".join(f"mu {mu:g} r {m:+.2f}" for mu, m in zip(speeds, mean, strict=True))
+        + "; the paper says the forward-flight aerodynamics modulate the trends at mu = 0.4)"
+    )
+
+
+def _pitch_divergence(roots: dict) -> str:
+    """The real body-pitch root's Re s at omega_h = 1 in hover and each flight condition, from
+    the dataset's ``body_roots`` descriptions."""
+    found = []
+    for key, described in roots.items():
+        text = described.get("body pitch", "")
+        if text.startswith("real root"):
+            found.append(f"{key} {text.split(',')[1].strip()}")
+    return "at omega_h 1: " + ", ".join(found) if found else "no real pitch root named"
 
 
 def _rotating_crossing(ds: xr.Dataset) -> Claim:
@@ -741,13 +817,15 @@ def _blade_number(ds: xr.Dataset) -> Claim:
         value = "(the quick run computes Nb = 3 only)"
     else:
         wf = ds.stiffness_flight.values
-        dips = {
-            nb: peak_positions(
-                wf, ds.damped_real.sel(n_blades=nb, zeta=0.0, lag_mode="lag regressive").values
-            )
-            for nb in (3, 4)
-        }
-        moved = [x for x in dips[3] if not dips[4].size or np.min(np.abs(dips[4] - x)) > 2 * NEAR]
+        dips = {}
+        for nb in (3, 4):  # the dips away from each one's 1/rev resonance (its own feature)
+            p = RotorBodyParameters(**json.loads(ds.attrs["parameters"])).replace(n_blades=nb)
+            away = _away_from_resonance_of(p, wf)
+            pick = dict(n_blades=nb, zeta=0.0, lag_mode="lag regressive")
+            own = _computed(ds, **pick)  # its sweep's own values: others' are not gaps
+            curve = np.where(away, ds.damped_real.sel(pick).values, np.nan)
+            dips[nb] = peak_positions(wf[own], curve[own])
+        moved = [x for x in dips[3] if not dips[4].size or np.min(np.abs(dips[4] - x)) > APART]
         medians = {
             nb: float(np.nanmedian(ds.damped_real.sel(n_blades=nb, zeta=0.0).values))
             for nb in (3, 4)
@@ -768,7 +846,7 @@ def _blade_number(ds: xr.Dataset) -> Claim:
                 "the dips elsewhere",
                 bool(moved) or dips[3].size != dips[4].size,
                 f"{len(moved)} of Nb 3's {dips[3].size} dips without an Nb 4 dip within "
-                f"{2 * NEAR:g}",
+                f"{APART:g} (away from each one's 1/rev resonance)",
             ),
         ]
     return Claim.graded(
@@ -787,18 +865,38 @@ def _blade_number(ds: xr.Dataset) -> Claim:
 def summary(ds: xr.Dataset) -> str:
     """The section's words: what is shown, what agrees and what differs."""
     roots = json.loads(ds.attrs["body_roots"])
-    hover = roots["hover"]
+    hover = {k: v for k, v in roots["hover"].items() if not k.endswith("(neutral)")}
     body = ", ".join(f"{label}: {text.split(',')[0]}" for label, text in hover.items())
-    failed = [line for line in ds.attrs.get("failures", "").splitlines() if line]
+    rows = claims(ds)
+    pitch = float(np.nanmax(ds.hover_real.sel(mode="body pitch").values))
+    differing = sum(c.verdict in ("partly", "not reproduced") for c in rows)
+    agree = [
+        text
+        for words, text in (
+            (
+                "collective mode damping does not vary",
+                "the lag collective damping does not vary with omega_h in hover",
+            ),
+            (
+                "lag differential mode",
+                "Nb = 4's lag differential mode is the least damped of "
+                "the lag modes without the interblade damper and the most damped with it",
+            ),
+        )
+        if any(words in c.claim and c.verdict == "reproduced" for c in rows)
+    ]
     return (
         "Fig. 10 shows the hover modes of the free body (lag, flap and body), Fig. 11 the lag "
         "modes and the body's roots about the propulsive trim, Fig. 12 the lag modes at "
-        "mu = 0.2 with and without interblade damping. The lag regressive mode's fixed-frame "
-        "frequency passes 0 near omega_h = 1.08 (its rotating frequency passes 1/rev), where "
-        "it couples with the body's roots; in forward flight the 1P lag response resonates "
-        "there and the trims are continued through it. The body curves are the body's "
-        f"non-neutral roots at the anchor omega_h = 1 ({body}); the neutral roll attitude, "
-        "0 without gravity, is not drawn. Curves are broken where their root is not the mode "
-        "the label names"
-        + (f"; {len(failed)} values have no trim (listed below)." if failed else ".")
+        "mu = 0.2 with and without interblade damping. "
+        + (f"As in the paper {' and '.join(agree)}; " if agree else "")
+        + "the lag regressive mode's rotating frequency passes 1/rev "
+        "near omega_h = 1.08 in hover (about 1.05 in flight for Nb = 3, 0.92 for Nb = 4), where "
+        "in forward flight the 1P lag response resonates and the trims are continued through "
+        "it (a jump between branches of trims breaks the curves). "
+        f"The body curves are the body's roots at omega_h = 1 other than the neutral roll "
+        f"attitude ({body}); the real pitch root is unstable also in hover (up to {pitch:+.4f} "
+        "per rev), where a free attitude root should be 0 without gravity: a question about "
+        f"the model left open. {differing} of this section's rows hold only in part or not "
+        "(their explanations give why)."
     )

@@ -201,7 +201,8 @@ def plot(ds: xr.Dataset):
 def _gaps(ds: xr.Dataset):
     """Largest |Re s difference| for omega_h <= 0.4 and >= 1, per curve pair (hover
     conditions, then each advance ratio), over the points where both curves show the lag
-    regressive mode (not broken: :mod:`comparisons.report.figures._sweep`)."""
+    regressive mode (not broken: :mod:`comparisons.report.figures._sweep`) at the same
+    frequency (within :data:`SAME_FREQUENCY`)."""
     out = {}
     pick = [(str(c), "hover", {"condition": c}) for c in ds.condition.values]
     pick += [(f"mu {mu:g}", "flight", {"advance_ratio": mu}) for mu in ds.advance_ratio.values]
@@ -212,6 +213,10 @@ def _gaps(ds: xr.Dataset):
             real.sel(system="interconnected").values - real.sel(system="equivalent").values
         )
         both = np.isfinite(gap)
+        if f"{kind}_frequency" in ds:  # the same mode in both: the equivalent rotor is made
+            f = ds[f"{kind}_frequency"].sel(where)  # to give the lag regressive frequency
+            apart = np.abs(f.sel(system="interconnected") - f.sel(system="equivalent")).values
+            both &= apart <= SAME_FREQUENCY
         out[name] = (_largest(gap[both & (w <= 0.4)]), _largest(gap[both & (w >= 1.0)]))
     return out
 
@@ -222,6 +227,11 @@ def _largest(values: np.ndarray) -> float:
     return float(values.max()) if values.size else math.nan
 
 
+SAME_FREQUENCY = 0.05
+"""The equivalent rotor's lag regressive frequency is the interconnected one's by construction
+(in vacuo); a point where the two differ by more than this (per rev) compares unlike roots
+(in flight near omega_h 1.15-1.3 the equivalent branch is at 0.006-0.07 per rev against
+0.10-0.18) and is not read."""
 CLOSE = 0.25
 """'Close for small omega_h' against 'substantially in error' at high omega_h: the largest
 difference for omega_h <= 0.4 below this fraction of that for omega_h >= 1."""
@@ -252,7 +262,8 @@ def _hover_claim(hover: dict) -> Claim:
         "; ".join(f"{c}: {lo:.1e} and {hi:.1e}" for c, (lo, hi) in hover.items()),
         parts,
         source="hover_real: interconnected minus equivalent, each condition, over "
-        "interblade_stiffness <= 0.4 and >= 1 where both curves are drawn",
+        "interblade_stiffness <= 0.4 and >= 1 where both curves are drawn and their "
+        "hover_frequency agree within 0.05",
     )
 
 
@@ -295,7 +306,7 @@ def _flight_claim(values: dict, flight: dict) -> Claim:
         "those points are not drawn and not read, so the high-omega_h window holds fewer points",
         source="flight_real and hover_real (condition air): interconnected minus equivalent, "
         "over stiffness_flight (interblade_stiffness) >= 1 and <= 0.4 where both curves are "
-        "drawn",
+        "drawn and their flight_frequency (hover_frequency) agree within 0.05",
     )
 
 

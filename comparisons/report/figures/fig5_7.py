@@ -491,7 +491,8 @@ def _damper_row(ds: xr.Dataset) -> Claim:
     diff = np.where(both, damped - undamped, -np.inf)
     k = int(np.argmax(diff))
     upward = diff[k] <= tol and t4 <= t0 + BISECTION
-    peaks = [_extremum(w, curve, "max", w > 0.38) for curve in (undamped, damped)]
+    hump = (w > 0.38) & (w < 1.6)  # the least-damped hump near 1.15, short of the rise near 2
+    peaks = [_extremum(w, curve, "max", hump) for curve in (undamped, damped)]
     moved = None if None in peaks else peaks[1].at - peaks[0].at
     lower = t4 < t0 - BISECTION
     return Claim.graded(
@@ -517,9 +518,9 @@ def _damper_row(ds: xr.Dataset) -> Claim:
             part(
                 "and toward the left",
                 None if moved is None else moved < -SHIFT,
-                "no least-damped peak beyond 0.38 to compare"
+                "no least-damped peak in 0.38-1.6 to compare"
                 if moved is None
-                else f"least-damped peak beyond 0.38 at omega_h {peaks[1].at:.3f} with the "
+                else f"least-damped peak in 0.38-1.6 at omega_h {peaks[1].at:.3f} with the "
                 f"damper, {peaks[0].at:.3f} without: moved {moved:+.3f}, left by more than "
                 f"{SHIFT}: {_yes(moved < -SHIFT)}",
             ),
@@ -535,10 +536,11 @@ def _damper_row(ds: xr.Dataset) -> Claim:
         else f"the damper raises the threshold: between {t0:.3f} and {t4:.3f} the unstable "
         "root is mostly body pitch (the threshold bisects the least stable of the lag "
         "regressive and body modes), and the interblade damper, acting on the lag motion, "
-        "leaves it less damped (omega_h 0.26: Re s +0.0017 without, +0.0051 with, computed "
-        "with analytic.stability.modes); the baseline body has no structural damping; the "
-        "damper hardly moves the frequencies, so the couplings and the curve's features stay "
-        "in place",
+        "leaves it less damped (omega_h 0.26: Re s +0.0017 without, +0.0051 with); with no "
+        "damping on the body (Table 1 gives none) damping on the rotor alone widens a "
+        "ground-resonance band while it slows the growth in it (Coleman & Feingold, NACA "
+        "Report 1351, 1958: stability needs damping in both rotor and body); the damper "
+        "hardly moves the frequencies, so the couplings and the curve's features stay in place",
         source=(
             "attributes threshold and threshold_damped (bisection); lag_regressive_real_damped "
             "against lag_regressive_real_undamped over the drawn interblade_stiffness"

@@ -496,7 +496,10 @@ def _coincidence_claim(ds: xr.Dataset) -> Claim:
         "Fig. 9a-f",
         "least stable Re s at omega_h = 0 where the regressive lag frequency 1 - omega_xi0 "
         "meets omega_p or omega_r (Coleman's coincidence)",
-        ", ".join(f"{label} Nb {nb} {body}: {real:+.4f}" for label, nb, body, real in coincidences),
+        ", ".join(
+            f"{label if 'Nb' in label else f'{label} Nb {nb}'} {body}: {real:+.4f}"
+            for label, nb, body, real in coincidences
+        ),
         parts,
         source="fig9_coincidence_real, every fig9_panel and body",
     )
