@@ -14,8 +14,10 @@ rho pi R^4 Omega^2 (the paper's) = (a sigma / (Nb gamma)) times the force per I_
   the section at x0 of the aerodynamic forces, the inertial forces -m a (accelerations by
   spectral differentiation of the periodic section velocities) and, outboard of the pins, the
   two element forces, resolved on the section's normal axis (lag, in-plane bending) and on
-  minus its lead axis (flap). At a hinge they equal the hinge moments, which
-  tests/test_trim.py checks.
+  minus its lead axis (flap). At the rigid blade's hinges the flap axis is the flap hinge's;
+  the lag hinge turns about the shaft, the root section's normal tilted by beta, so the lag
+  hinge moment is ``sin(beta) M_span + cos(beta) M_normal`` (:func:`section_moments`):
+  tests/test_trim.py checks both to 1e-10 in hover.
 """
 
 from __future__ import annotations
@@ -101,12 +103,22 @@ class RotorLoads:
                 "flap_root_moment": (
                     "azimuth",
                     self.flap_root_moment,
-                    {"units": "I_b Omega^2", "description": "blade 1"},
+                    {
+                        "units": "I_b Omega^2",
+                        "long_name": "flap root moment about the flap hinge axis, up > 0",
+                        "description": "blade 1",
+                    },
                 ),
                 "lag_root_moment": (
                     "azimuth",
                     self.lag_root_moment,
-                    {"units": "I_b Omega^2", "description": "blade 1"},
+                    {
+                        "units": "I_b Omega^2",
+                        "long_name": "lag root moment about the lag hinge axis (the shaft's, "
+                        "the rigid blade; a clamped blade's: its root section's normal), "
+                        "lead > 0",
+                        "description": "blade 1",
+                    },
                 ),
                 "interblade_force": (
                     "azimuth",
@@ -196,7 +208,28 @@ def bending_moments(
     """Flap and lag bending moments of one blade at distances ``stations`` from the hinge,
     each (N, stations), per I_b Omega^2, by force summation (module docstring): the moment
     of the loads outboard of the section resolved on the section's normal axis (lag, positive
-    leading) and on minus its lead axis (flap, positive up: a hinge's K beta)."""
+    leading) and on minus its lead axis (flap, positive up: a hinge's K beta).
+
+    The axes are the section's, flapped and lagged with it. At a rigid blade's hinges the
+    flap axis is the flap hinge's, but the lag hinge turns about the shaft (the blade's
+    rotation is R_z(xi) R_y(-beta)), which is the section's normal tilted by beta: the hinge's
+    spring moment is ``sin(beta) M_span + cos(beta) M_normal`` of :func:`section_moments`;
+    where the moment about the span is nil (a blade without torsion loads) the normal
+    component is that moment over cos(beta): 0.37 % more at the hover coning 0.086
+    (docs/flight.md, "Moments and their axes")."""
+    moment, axes = section_moments(trim, stations, blade, span_points)
+    lag = np.sum(moment * axes[..., 2], axis=-1)
+    flap = -np.sum(moment * axes[..., 1], axis=-1)
+    return flap, lag
+
+
+def section_moments(
+    trim: Trim, stations: np.ndarray, blade: int = 1, span_points: int = 24
+) -> tuple[np.ndarray, np.ndarray]:
+    """The moment of the loads outboard of each station about the section's centre, and the
+    section's axes: ``(moment (N, stations, 3), axes (N, stations, 3, 3))``, inertial
+    components per I_b Omega^2, the axes' columns span, lead, normal (module docstring:
+    aerodynamic, inertial and element forces; the uniform blade, Peters-He inflow)."""
     p = trim.params
     if p.blade_mass is not None or p.blade_first_moment is not None:
         raise ValueError("the spanwise moment needs the uniform blade (blade_mass=None)")
@@ -220,8 +253,8 @@ def bending_moments(
     h = p.interblade_attachment
     pin, _ = system.sections.stations(tau, trim.q, trim.qd, h)
     force = element_force(system, trim)  # (N, elements)
-    flap = np.zeros((tau.size, len(stations)))
-    lag = np.zeros((tau.size, len(stations)))
+    moments = np.zeros((tau.size, len(stations), 3))
+    frames = np.zeros((tau.size, len(stations), 3, 3))
     for j, x0 in enumerate(stations):
         origin, _ = system.sections.stations(tau, trim.q, trim.qd, float(x0))
         origin = origin[:, k]
@@ -231,9 +264,8 @@ def bending_moments(
         moment = np.einsum("npi,p->ni", np.cross(lever, load[:, outboard]), quad.weights[outboard])
         if h >= x0:
             moment += _element_moment(system, trim, pin, force, k, origin)
-        lag[:, j] = np.sum(moment * axes[..., 2], axis=-1)
-        flap[:, j] = -np.sum(moment * axes[..., 1], axis=-1)
-    return flap, lag
+        moments[:, j], frames[:, j] = moment, axes
+    return moments, frames
 
 
 def _element_moment(system, trim, pin, force, k, origin):

@@ -28,7 +28,12 @@ import pytest
 
 from analytic.aeroelastic import linearize
 from analytic.aeroelastic_system import AeroelasticSystem
-from analytic.loads import bending_moments, lag_moment_distribution, root_loads
+from analytic.loads import (
+    bending_moments,
+    lag_moment_distribution,
+    root_loads,
+    section_moments,
+)
 from analytic.params import RotorBodyParameters
 from analytic.trim import autopilot_trim, hover_trim, propulsive_trim
 
@@ -142,7 +147,40 @@ def test_lag_moment_near_the_attachment_exceeds_the_root(stiff):
         assert ratio > 1.1
 
 
+def test_hinge_moments_by_force_summation_about_their_axes_in_hover():
+    # the blade turns R_z(xi) R_y(-beta): the lag hinge's axis is the shaft, the root
+    # section's normal tilted by beta (analytic.loads). In hover (no reverse flow) the
+    # moment of the outboard loads about the shaft is the lag spring's K xi, and the flap
+    # moment the flap spring's, to round-off: measured 2.4e-12 and 1.6e-13 of the largest at
+    # 24 steps, 2.5e-11 and 5.1e-13 at 48; the normal component alone is the hinge moment
+    # over cos(beta_0), 0.37 % more (the gap the issue found by force summation)
+    p = RotorBodyParameters(drag_coefficient=0.0)
+    trim = propulsive_trim(p, steps=STEPS, ordering="exact", span_points=24)
+    moment, axes = section_moments(trim, np.array([0.0]), span_points=24)
+    moment, span, normal = moment[:, 0], axes[:, 0, :, 0], axes[:, 0, :, 2]
+    loads = root_loads(trim)
+    beta = loads.flap_angle[:, 0]
+    shaft = np.sin(beta)[:, None] * span + np.cos(beta)[:, None] * normal
+    lag = loads.lag_root_moment
+    about_shaft = np.sum(moment * shaft, axis=-1)
+    assert np.abs(about_shaft - lag).max() < 1e-10 * np.abs(lag).max()
+    about_normal = np.sum(moment * normal, axis=-1)
+    assert np.abs(about_normal * np.cos(beta) - lag).max() < 1e-10 * np.abs(lag).max()
+    assert np.abs(np.sum(moment * span, axis=-1)).max() < 1e-10 * np.abs(lag).max()  # no torsion
+    assert abs(np.mean(about_normal / lag) - 1.0 / np.cos(beta.mean())) < 1e-9
+    flap, _ = bending_moments(trim, np.array([0.0]), span_points=24)
+    root = loads.flap_root_moment
+    assert np.abs(flap[:, 0] - root).max() < 1e-10 * np.abs(root).max()
+
+
 def test_force_summation_at_the_hinge_is_the_hinge_moment():
+    # in forward flight the lag moments by force summation, about the shaft or the normal,
+    # differ from the hinge's by 0.3-0.4 % of the largest at mu 0.2 (measured 3.9e-3 about
+    # the shaft, 3.6e-3 about the normal, at 24 steps and 24 span points); the gap grows
+    # with mu (1.8e-4 at mu 0.02, 9.9e-3 at 0.3, no drag, 48 steps and span points), falls
+    # 1.6-2x from 24 to 48 span points and not with steps (8.8e-3, 8.7e-3 at 48, 96 steps):
+    # a spanwise quadrature error, probably the reverse-flow kink in the section loads, not
+    # the axes (the hover test above); docs/flight.md, "Moments and their axes"
     p = RotorBodyParameters(advance_ratio=0.2, interblade_stiffness=1.0)
     trim = propulsive_trim(p, steps=STEPS, ordering="exact", span_points=24)
     root = root_loads(trim).lag_root_moment
