@@ -50,9 +50,11 @@ def test_southwell_coefficients_converge_with_the_number_of_modes():
     print("modes  K_flap   K_lag   (reference 1.193, 0.193)")
     for n, (flap, lag) in table.items():
         print(f"{n:5d}  {flap:.5f}  {lag:.5f}")
+    # to the published value's rounding (three decimals: +-5e-4); measured 1.19334 and
+    # 0.19334 from 4 modes on, 3.4e-4 from the rounded values
     for n in (4, 5, 6):
-        assert table[n][0] == pytest.approx(SOUTHWELL_FLAP, rel=5e-3)
-        assert table[n][1] == pytest.approx(SOUTHWELL_FLAP - 1.0, rel=5e-3)
+        assert table[n][0] == pytest.approx(SOUTHWELL_FLAP, abs=5e-4)
+        assert table[n][1] == pytest.approx(SOUTHWELL_FLAP - 1.0, abs=5e-4)
     # a single polynomial mode is far off (the shape s^2 is not the cantilever's)
     assert abs(table[1][0] - SOUTHWELL_FLAP) > 0.1
     errors = [abs(table[n][0] - SOUTHWELL_FLAP) for n in range(1, 5)]

@@ -82,8 +82,9 @@ def test_segmented_exudyn_blade_gives_the_southwell_coefficients():
         squares.append(np.array([f[0], g[0]]) ** 2 * speed**2)
     southwell = (squares[1] - squares[0]) / (0.02**2 - 0.01**2)
     print(f"Exudyn chain Southwell coefficients: {southwell}")
-    assert southwell[0] == pytest.approx(1.193, rel=5e-3)
-    assert southwell[1] == pytest.approx(0.193, rel=5e-3)
+    # to the published values' rounding (+-5e-4): measured 1.19318 and 0.19319
+    assert southwell[0] == pytest.approx(1.193, abs=5e-4)
+    assert southwell[1] == pytest.approx(0.193, abs=5e-4)
     with pytest.raises(ValueError, match="segments"):
         isolated_frequencies(p, blade, 1)
 

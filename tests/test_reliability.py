@@ -88,8 +88,11 @@ def test_the_exact_ordering_reaches_trim_and_loads(capsys):
     assert flap["eps2"] != flap["exact"]
     # compare: the analytic side about the hover trim in the ordering asked for
     analytic = {}
-    for ordering in ("exact", "eps2"):
-        assert main(["compare", "--json", "--ordering", ordering]) in (0, 1)
+    # exit 0: every case agrees (the exact equations against Exudyn's exact model); exit 1:
+    # the eps^2 truncation misses the hover trim's coning terms (measured 11 of 32 cases
+    # outside the tolerances, e.g. flap regressive frequency 0.0480 against 0.0562)
+    for ordering, status in (("exact", 0), ("eps2", 1)):
+        assert main(["compare", "--json", "--ordering", ordering]) == status
         cases = json.loads(capsys.readouterr().out)["cases"]
         analytic[ordering] = {
             (c["quantity"], c["label"]): c["analytic"] for c in cases if "hover trim" in c["label"]

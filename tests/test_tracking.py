@@ -54,13 +54,31 @@ def test_tracking_follows_branches_where_content_labels_jump():
     # exchange character, so labelling each point by content alone swaps their labels.
     base = RotorBodyParameters(lock_number=0.0, lag_frequency=0.25, lag_damping=0.02)
     sets, tracked = _sweep(base)
+    # the branches a continuation with ten times finer steps follows (Kato: the eigenvalues
+    # are continuous in omega_h, so a fine enough step cannot change branch): the same roots
+    # at every shared point (measured: identical, 0.0), and each branch's largest step
+    # shrinks with the step (measured 0.0136 -> 0.00144 for body roll, 0.0084 -> 0.00091 for
+    # lag regressive): a continuous branch, not a jump between roots
+    fine = np.linspace(STIFFNESS[0], STIFFNESS[-1], 10 * (STIFFNESS.size - 1) + 1)
+    reference = track(
+        [in_vacuo_modes(base.replace(interblade_stiffness=float(w)), "ground") for w in fine],
+        fine,
+        "interblade_stiffness",
+    )
+    for j, label in enumerate(tracked.labels):
+        branch = reference.eigenvalues[:, reference.labels.index(label)]
+        assert np.abs(tracked.eigenvalues[:, j] - branch[::10]).max() < 1e-12, label
+        coarse_jump = _largest_jump(tracked.eigenvalues[:, j])
+        assert _largest_jump(branch) <= 0.15 * coarse_jump + 1e-12, label
     for label in ("body pitch", "body roll"):
         # the eigenvalue each point's own labels call ``label`` (where one does: a point's
         # label can be absent, analytic.labels rule 3)
         by_content = np.array([m[label].eigenvalue for m in sets if label in m.labels])
         assert _largest_jump(by_content) > 0.04  # the content labels jump between branches
         column = tracked.labels.index(label)
-        assert _largest_jump(tracked.eigenvalues[:, column]) < 0.02  # the tracked one does not
+        # the tracked one does not: its largest step is the branch's (above), measured
+        # 0.0136 (body roll) and 0.0023 (body pitch) at this step of 0.01
+        assert _largest_jump(tracked.eigenvalues[:, column]) < 0.015
         assert len(set(tracked.content_labels[:, column])) > 1  # its character changes
     assert tracked.real("body pitch").shape == STIFFNESS.shape
 
