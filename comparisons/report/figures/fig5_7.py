@@ -23,7 +23,7 @@ from scipy.signal import find_peaks
 from analytic.labels import GROUND_RESONANCE
 from analytic.params import RotorBodyParameters
 from analytic.stability import modes
-from comparisons.report.claims import Claim, part
+from comparisons.report.claims import Claim, Part, part
 from comparisons.report.figures._style import colours, outside_legend, segmented, two_way
 from comparisons.report.figures._sweep import Sweep, align, content_labels, curve_arrays
 
@@ -699,21 +699,12 @@ def _flap_regressive_row(ds: xr.Dataset) -> Claim:
         else f"least damped Re s {dip.value:+.4f} at omega_h {dip.at:.2f}: up by "
         f"{dip.rise:.4f} before, down by {dip.fall:.4f} after",
         [
-            part(
-                "the damping decreases up to a certain omega_h",
-                dip is not None and dip.rise > tol,
-                none
-                if dip is None
-                else f"Re s rises by {dip.rise:.4f} per rev to omega_h {dip.at:.2f}, more than "
-                f"a tenth of |Re s| there ({tol:.4f}): {_yes(dip.rise > tol)}",
-            ),
-            part(
-                "and then increases",
-                dip is not None and dip.fall > tol,
-                none
-                if dip is None
-                else f"Re s falls by {dip.fall:.4f} per rev after it, more than {tol:.4f}: "
-                f"{_yes(dip.fall > tol)}",
+            *_turn_parts(
+                dip,
+                tol,
+                none,
+                ("the damping decreases up to a certain omega_h", "and then increases"),
+                ("rises", "falls"),
             ),
             _coupling_part(
                 "(coupling with the flap regressive mode)",
@@ -760,6 +751,32 @@ def _pitch_stable_row(ds: xr.Dataset) -> Claim:
     )
 
 
+def _turn_parts(turn, tol: float, none: str, statements, moves) -> list[Part]:
+    """The two parts of a damping that turns at ``turn`` (an :func:`_extremum`, or None):
+    ``statements`` the paper's words for the change before and after it, ``moves`` how Re s
+    moves then ("rises", "falls"); each change must exceed ``tol``, a tenth of |Re s| there."""
+    before, after = statements
+    to, then = moves
+    return [
+        part(
+            before,
+            turn is not None and turn.rise > tol,
+            none
+            if turn is None
+            else f"Re s {to} by {turn.rise:.4f} per rev to omega_h {turn.at:.2f}, more than "
+            f"a tenth of |Re s| there ({tol:.4f}): {_yes(turn.rise > tol)}",
+        ),
+        part(
+            after,
+            turn is not None and turn.fall > tol,
+            none
+            if turn is None
+            else f"Re s {then} by {turn.fall:.4f} per rev after it, more than {tol:.4f}: "
+            f"{_yes(turn.fall > tol)}",
+        ),
+    ]
+
+
 def _pitch_coupling_row(ds: xr.Dataset) -> Claim:
     """Fig. 7b: the pitch damping rises and falls near omega_h = 1.8 (lag regressive)."""
     w = ds.interblade_stiffness.values
@@ -780,21 +797,8 @@ def _pitch_coupling_row(ds: xr.Dataset) -> Claim:
         else f"most damped Re s {peak.value:+.4f} at omega_h {peak.at:.2f}: down by "
         f"{peak.rise:.4f} before, up by {peak.fall:.4f} after",
         [
-            part(
-                "an increase in damping",
-                peak is not None and peak.rise > tol,
-                none
-                if peak is None
-                else f"Re s falls by {peak.rise:.4f} per rev to omega_h {peak.at:.2f}, more "
-                f"than a tenth of |Re s| there ({tol:.4f}): {_yes(peak.rise > tol)}",
-            ),
-            part(
-                "and decrease",
-                peak is not None and peak.fall > tol,
-                none
-                if peak is None
-                else f"Re s rises by {peak.fall:.4f} per rev after it, more than {tol:.4f}: "
-                f"{_yes(peak.fall > tol)}",
+            *_turn_parts(
+                peak, tol, none, ("an increase in damping", "and decrease"), ("falls", "rises")
             ),
             part(
                 "in the region of omega_h = 1.8",
