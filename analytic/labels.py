@@ -69,7 +69,6 @@ BODY_LABELS = {"pitch": "body pitch", "roll": "body roll", "x": "hub x", "y": "h
 BODY_FAMILIES = {"alpha_p": "pitch", "alpha_r": "roll", "x_h": "x", "y_h": "y"}
 INFLOW_LABEL = "inflow"  # the family of the inflow states
 OVERDAMPED = " (overdamped)"  # the second real exponent of an overdamped coordinate
-SECOND = " (2)"  # a second oscillating exponent of one coordinate (Floquet, dissimilar blades)
 NEUTRAL = " (neutral)"  # the free body's attitude: an exponent 0 (rule 1)
 AGREEMENT = 1.0 / 3.0
 """A label agrees with a mode's content when its share is at least this fraction of the largest
