@@ -487,6 +487,7 @@ def _compare(params: RotorBodyParameters, args: argparse.Namespace) -> int:
     from dataclasses import replace
 
     from comparisons.compare import (
+        GENEROUS,
         compare_floquet,
         compare_hover_modes,
         compare_loads,
@@ -522,10 +523,14 @@ def _compare(params: RotorBodyParameters, args: argparse.Namespace) -> int:
     else:
         title = (
             f"analytic vs multibody (Exudyn), condition {args.condition}: modes in vacuo "
-            f"({route} route, per rev; frequency tolerance 0.1 %, real part 1e-4)"
+            f"({route} route, per rev; frequency tolerance {GENEROUS.frequency:.1%}, real part "
+            f"{GENEROUS.real:g})"
         )
         if with_loads:
-            title += "; loads of the propulsive trim (paper normalisation, 3 % of peak-to-peak)"
+            title += (
+                "; loads of the propulsive trim (paper normalisation, "
+                f"{GENEROUS.load:.0%} of peak-to-peak)"
+            )
         if with_thrust:
             title += "; modes about the hover trim with aerodynamics (momentum inflow held)"
         lines = [
@@ -537,6 +542,10 @@ def _compare(params: RotorBodyParameters, args: argparse.Namespace) -> int:
                 f"{c.quantity:<18}{c.label:<24}{c.analytic:>13.7f}{c.multibody:>13.7f}"
                 f"{c.difference:>12.2e}  {'yes' if c.ok else 'NO'}"
             )
+        lines.append(
+            "(generous tolerances, for any parameters; on their own cases the tests hold the "
+            "models far closer: docs/multibody.md, Agreement)"
+        )
         print("\n".join(lines))
     return 0 if all(c.ok for c in cases) else 1
 

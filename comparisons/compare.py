@@ -10,12 +10,18 @@ The multibody modes are labelled by the same rule as the analytic ones (docs/con
 How a root is named), from their own eigenvectors and energy weights
 (:func:`multibody_mode_set`); the comparison pairs exponents one-to-one (:func:`compare_modes`).
 
-Tolerances (the issue's): frequency within 0.1 % of max(frequency, 1e-3 per rev) (the floor
-for real modes), real part within 1e-4 per rev.
+Two sets of tolerances (:class:`Tolerances`). :data:`GENEROUS`, the default and the
+``rotorbody compare`` command's: frequency within 0.1 % of max(frequency, 1e-3 per rev) (the
+floor for real modes), real part within 1e-4 per rev, loads within 3 % of their measure;
+wide enough for any parameters a user gives (a stiff element, a large Lock number, a
+Floquet analysis at few steps). The tests pass their own, near the agreement the models
+reach on their cases (real parts to 1e-9..1e-7 in vacuo, loads to 1e-14 in hover): a
+regression that stays inside the generous set is still caught there.
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -29,8 +35,26 @@ from analytic.system import BODY_COORDINATES, RotorBodySystem
 from multibody.multiblade import multiblade_modes
 from multibody.scales import DEFAULT_SCALES, Scales
 
-FREQUENCY_TOLERANCE = 1e-3  # relative
-REAL_TOLERANCE = 1e-4  # per rev
+
+@dataclass(frozen=True)
+class Tolerances:
+    """How close the two models must be for a :class:`Case` to pass.
+
+    ``frequency``: relative, of max(frequency, 1e-3 per rev); ``real``: per rev; ``load``:
+    of the load's measure (its peak-to-peak, or the magnitude of its mean where it is
+    steady), one number for every load or one per load name (:data:`LOADS`).
+    """
+
+    frequency: float = 1e-3
+    real: float = 1e-4
+    load: float | Mapping[str, float] = 0.03
+
+    def for_load(self, name: str) -> float:
+        """The tolerance of load ``name``, as a fraction of its measure."""
+        return self.load[name] if isinstance(self.load, Mapping) else self.load
+
+
+GENEROUS = Tolerances()
 
 
 @dataclass(frozen=True)
@@ -98,7 +122,10 @@ _BODY_SYMBOL = {"pitch": "alpha_p", "roll": "alpha_r", "x": "x_h", "y": "y_h"}
 
 
 def compare_modes(
-    params: RotorBodyParameters, condition: str = "ground", scales: Scales = DEFAULT_SCALES
+    params: RotorBodyParameters,
+    condition: str = "ground",
+    scales: Scales = DEFAULT_SCALES,
+    tolerances: Tolerances = GENEROUS,
 ) -> list[Case]:
     """Per mode label, frequency and real part of both models (module docstring).
 
@@ -110,10 +137,10 @@ def compare_modes(
     """
     analytic = in_vacuo_modes(params, condition, method="mbc")
     multibody = multibody_mode_set(params, condition, scales)
-    return _paired_cases(analytic, multibody)
+    return _paired_cases(analytic, multibody, tolerances)
 
 
-def _paired_cases(analytic, multibody) -> list[Case]:
+def _paired_cases(analytic, multibody, tolerances: Tolerances) -> list[Case]:
     """Frequency and real part per analytic mode against the paired multibody mode."""
     from scipy.optimize import linear_sum_assignment
 
@@ -131,7 +158,7 @@ def _paired_cases(analytic, multibody) -> list[Case]:
             )
             continue
         match = multibody.modes[paired[i]]
-        tolerance = FREQUENCY_TOLERANCE * max(mode.frequency, 1e-3)
+        tolerance = tolerances.frequency * max(mode.frequency, 1e-3)
         difference = match.frequency - mode.frequency
         cases.append(
             Case(
@@ -152,8 +179,8 @@ def _paired_cases(analytic, multibody) -> list[Case]:
                 mode.real,
                 match.real,
                 difference,
-                REAL_TOLERANCE,
-                abs(difference) <= REAL_TOLERANCE,
+                tolerances.real,
+                abs(difference) <= tolerances.real,
             )
         )
     if len(b) != len(a):
@@ -171,6 +198,7 @@ def compare_floquet(
     condition: str = "ground",
     steps: int = 64,
     scales: Scales = DEFAULT_SCALES,
+    tolerances: Tolerances = GENEROUS,
 ) -> list[Case]:
     """Route (b), any rotor: per analytic Floquet mode (labelled), its real part and frequency
     against the multibody exponent with the nearest characteristic multiplier (one-to-one
@@ -183,10 +211,12 @@ def compare_floquet(
     system = RotorBodySystem(params, condition)
     analytic = floquet_modes(system)
     exponents = characteristic_exponents(params, condition, steps, scales)
-    return _floquet_cases(analytic, exponents, params.rotor_speed)
+    return _floquet_cases(analytic, exponents, params.rotor_speed, tolerances)
 
 
-def _floquet_cases(analytic, exponents: np.ndarray, rotor_speed: float) -> list[Case]:
+def _floquet_cases(
+    analytic, exponents: np.ndarray, rotor_speed: float, tolerances: Tolerances
+) -> list[Case]:
     """Per labelled analytic Floquet mode, the multibody exponent with the nearest multiplier
     (one-to-one assignment): real part, and frequency modulo Omega_R."""
     from scipy.optimize import linear_sum_assignment
@@ -206,11 +236,11 @@ def _floquet_cases(analytic, exponents: np.ndarray, rotor_speed: float) -> list[
                 mode.real,
                 float(value.real),
                 difference,
-                REAL_TOLERANCE,
-                abs(difference) <= REAL_TOLERANCE,
+                tolerances.real,
+                abs(difference) <= tolerances.real,
             )
         )
-        tolerance = FREQUENCY_TOLERANCE * max(mode.frequency, 1e-3)
+        tolerance = tolerances.frequency * max(mode.frequency, 1e-3)
         wrapped = _wrapped(abs(value.imag) - mode.frequency, rotor_speed)
         mirrored = _wrapped(-abs(value.imag) - mode.frequency, rotor_speed)
         difference = wrapped if abs(wrapped) <= abs(mirrored) else mirrored
@@ -229,7 +259,10 @@ def _floquet_cases(analytic, exponents: np.ndarray, rotor_speed: float) -> list[
 
 
 def compare_flight_floquet(
-    params: RotorBodyParameters, steps: int = 32, scales: Scales = DEFAULT_SCALES
+    params: RotorBodyParameters,
+    steps: int = 32,
+    scales: Scales = DEFAULT_SCALES,
+    tolerances: Tolerances = GENEROUS,
 ):
     """Route (b) in forward flight: Floquet modes about the propulsive trim (free body, exact
     ordering, momentum inflow held in the perturbation) in both models. The analytic
@@ -262,10 +295,13 @@ def compare_flight_floquet(
 
     linearization = TrajectoryLinearization(params, "air", inputs, state, scales=scales)
     exponents = characteristic_exponents(params, "air", steps, scales, linearization)
-    return _floquet_cases(analytic, exponents, params.rotor_speed), analytic, exponents
+    return (
+        _floquet_cases(analytic, exponents, params.rotor_speed, tolerances),
+        analytic,
+        exponents,
+    )
 
 
-LOAD_TOLERANCE = 0.03  # of the peak-to-peak (of the mean where the load is steady)
 LOADS = ("flap_root_moment", "lag_root_moment", "interblade_force")
 
 
@@ -298,6 +334,7 @@ def compare_loads(
     steps: int = 24,
     multibody_steps: int = 192,
     ordering: str = "exact",
+    tolerances: Tolerances = GENEROUS,
 ):
     """Loads of the trimmed rotor (propulsive trim, flight, exact ordering) in both models:
     root flap and lag moments of blade 1 and the force of element 1 over a revolution.
@@ -306,7 +343,8 @@ def compare_loads(
     and inflow held (:func:`flight_inputs`) and is marched two revolutions; the second is
     compared at the trim's azimuths. A case per load: its measure in each model (the
     peak-to-peak; the magnitude of the mean where the load is steady, as in hover) and the
-    largest difference over azimuth against 3 % of the analytic measure.
+    largest difference over azimuth against a fraction of the analytic measure
+    (``tolerances.for_load``; 3 % in :data:`GENEROUS`).
     ``ordering``: the analytic trim's (the multibody model is exact; "eps2" shows what the
     paper's ordering changes). Returns ``(cases, analytic RotorLoads, multibody
     FlightResponse)``.
@@ -337,7 +375,7 @@ def compare_loads(
         steady = np.ptp(a) < 0.05 * abs(np.mean(a))
         measure = (lambda x: abs(float(np.mean(x)))) if steady else (lambda x: float(np.ptp(x)))
         difference = float(np.abs(b - a).max())
-        tolerance = LOAD_TOLERANCE * measure(a)
+        tolerance = tolerances.for_load(name) * measure(a)
         cases.append(
             Case(
                 name,
@@ -402,6 +440,7 @@ def compare_hover_modes(
     condition: str = "ground",
     scales: Scales = DEFAULT_SCALES,
     ordering: str = "exact",
+    tolerances: Tolerances = GENEROUS,
 ):
     """Modes about the hover trim with aerodynamics in both models (ground resonance with
     thrust): :func:`analytic_hover_modes` against :func:`multibody_hover_modes`, paired as in
@@ -409,4 +448,4 @@ def compare_hover_modes(
     the exact trim). Returns ``(cases, analytic ModeSet, multibody ModeSet)``."""
     analytic = analytic_hover_modes(params, condition, ordering)
     multibody = multibody_hover_modes(params, condition, scales)
-    return _paired_cases(analytic, multibody), analytic, multibody
+    return _paired_cases(analytic, multibody, tolerances), analytic, multibody

@@ -31,19 +31,48 @@ from analytic.trim_state import TrimError
 BASE = RotorBodyParameters()  # Table 1: gamma = 7, sigma = 0.08, C_T / sigma = 0.1
 
 
-def test_sectional_force_forward_and_reverse_flow():
-    theta, u_p, drag = 0.15, 0.05, 0.002
-    for u_t in (0.7, -0.3):
-        f_lead, f_normal, lift = sectional_force(u_t, u_p, theta, drag)
-        a = abs(u_t)
-        assert lift == pytest.approx(0.5 * a * (theta * u_t - u_p))
-        assert f_normal == pytest.approx(0.5 * a * (theta * u_t - u_p) - 0.5 * drag * a * u_p)
-        sign = math.copysign(1.0, u_t)
-        expected = -0.5 * sign * (theta * u_t - u_p) * u_p - 0.5 * drag * a * u_t
-        assert f_lead == pytest.approx(expected)
-    # reverse flow: a positive pitch gives negative lift where U_T < 0
+def _exact_section_force(u_t, u_p, theta, drag):
+    """Forward flow without small angles, per rho a c (Omega R)^2: the air meets the section
+    at W = sqrt(U_T^2 + U_P^2), inflow angle phi = atan(U_P / U_T), angle of attack theta -
+    phi; lift W^2 (theta - phi) / 2 normal to W, drag W^2 (C_d0 / a) / 2 along it (Johnson,
+    sec. 5.2, before the small-angle approximation). Components along the blade's normal
+    (up) and its lead direction."""
+    w2, phi = u_t**2 + u_p**2, math.atan2(u_p, u_t)
+    lift, drag_force = 0.5 * w2 * (theta - phi), 0.5 * w2 * drag
+    normal = lift * math.cos(phi) - drag_force * math.sin(phi)
+    lead = -lift * math.sin(phi) - drag_force * math.cos(phi)
+    return lead, normal, lift
+
+
+def test_sectional_force_is_the_small_angle_limit_of_strip_theory():
+    # The small-angle law against the exact strip-theory force (_exact_section_force): as the
+    # pitch and inflow angle shrink together by k, the relative errors of the normal and the
+    # in-plane force and the lift fall as k^2 or faster (the dropped terms are second order;
+    # the in-plane force mixes its drag, O(1), with terms O(k^2)): measured ratios per halving
+    # 3.93-4.61, relative errors at k = 0.05 of 8.0e-4 (lead), 1.0e-3 (normal), 1.7e-3 (lift).
+    u_t, drag = 0.7, 0.002
+    errors = []
+    for k in (0.2, 0.1, 0.05):
+        theta, u_p = 0.15 * k / 0.1, 0.05 * k / 0.1
+        approx = sectional_force(u_t, u_p, theta, drag)
+        exact = _exact_section_force(u_t, u_p, theta, drag)
+        errors.append([abs(a / e - 1.0) for a, e in zip(approx, exact, strict=True)])
+    errors = np.array(errors)
+    ratios = errors[:-1] / errors[1:]
+    assert np.all(ratios > 3.5), ratios
+    assert errors[-1].max() < 2e-3
+    # reverse flow (U_T < 0) by |U_T| (Johnson sec. 5.5): the air meets the section from its
+    # trailing edge, so the section is the forward-flow one at pitch -theta seen from behind:
+    # the same normal force and lift, the in-plane force reversed with the flow
+    theta, u_p = 0.15, 0.05
+    back = sectional_force(-0.3, u_p, theta, drag)
+    mirror = sectional_force(0.3, u_p, -theta, drag)
+    assert back[0] == pytest.approx(-mirror[0], rel=1e-15)
+    assert back[1:] == pytest.approx(mirror[1:], rel=1e-15)
+    # so a positive pitch gives negative lift where U_T < 0
     assert sectional_force(-0.3, 0.0, 0.1, 0.0)[2] < 0 < sectional_force(0.3, 0.0, 0.1, 0.0)[2]
-    # the complex step sees the same derivative as the formula
+    # the complex step sees the derivative of the small-angle normal force, d/dU_T of
+    # (theta U_T^2 - U_P U_T - (C_d0/a) U_T U_P) / 2
     h = 1e-30
     d = np.imag(sectional_force(0.7 + 1j * h, u_p, theta, drag)[1]) / h
     assert d == pytest.approx(0.5 * (2 * theta * 0.7 - u_p) - 0.5 * drag * u_p, rel=1e-12)
@@ -188,16 +217,21 @@ def test_peters_he_mean_hover_inflow_tends_to_momentum_theory():
     # Linear actuator-disk theory in axial flow (Johnson, *Helicopter Theory*, sec. 2.3; the
     # basis of the Peters-He axial-flow L): the induced inflow is local, lambda(r) =
     # Delta p(r) / (2 V), so its area mean is C_T / (2 V) whatever the loading. The Peters-He
-    # model is a Galerkin projection whose first shape is constant: one radial shape reads any
-    # loading as the elliptic pressure mode and gives (9/8) C_T / (2 V) (the projection of
-    # sqrt(1 - r^2) onto a constant with the weight sqrt(1 - r^2) r dr); more radial shapes
-    # approach the momentum mean.
+    # model is a Galerkin projection whose first shape is constant, phi_1^0 = sqrt(3): with
+    # that one shape, V alpha / L_11 = tau / 2, L_11 = int_0^1 Pbar_1^0(nu)^2 nu d nu = 3/4 and
+    # tau = sqrt(3) / (2 pi) sum_i int L_i dr, so the mean inflow sqrt(3) alpha is exactly
+    # (9/8) (sum_i int L_i dr / pi) / (2 V) (Peters & He 1995; module docstring of
+    # analytic.inflow). The forcing is the circulatory lift L_i, as the paper defines tau (its
+    # "Inflow Equations"), not the thrust: the lift is normal to the coned blade, and its
+    # normal force loses the drag's share, so sum int L_i dr / (pi C_T) = 1 / cos(beta_0)
+    # exactly without drag and 1.00544 with the baseline's (1.1311 = 9/8 x 1.00544). More
+    # radial shapes approach the momentum mean.
     from analytic.inflow import shape_function
 
     r = np.linspace(0.0, 1.0, 4001)
-    ratios = []
-    for power in (1, 2, 4):
-        system = AeroelasticSystem(BASE.replace(inflow_power=power), "clamped")
+
+    def mean_inflow_ratio(params):
+        system = AeroelasticSystem(params, "clamped")
         trim = hover_trim(system)
         lam = sum(
             value * shape_function(m, n, r)
@@ -206,11 +240,22 @@ def test_peters_he_mean_hover_inflow_tends_to_momentum_theory():
             )
             if m == 0
         )
-        ratios.append(np.trapezoid(lam * 2.0 * r, r) / trim.uniform_inflow)
-    print(f"hover mean inflow / momentum: {ratios} (1, 2, 4 radial powers)")
-    assert ratios[0] == pytest.approx(9.0 / 8.0, rel=0.01)
+        return system, trim, np.trapezoid(lam * 2.0 * r, r) / trim.uniform_inflow
+
+    # no drag: lift / thrust is 1 / cos(beta_0); measured to 7e-15
+    _, trim, ratio = mean_inflow_ratio(BASE.replace(drag_coefficient=0.0))
+    assert ratio == pytest.approx(9.0 / 8.0 / math.cos(trim.q[0, 0]), rel=1e-11)
+    # with drag: lift / thrust from the forcing itself, tau_1^0 / (sqrt(3) C_T / 2); 1.2e-14
+    system, trim, ratio = mean_inflow_ratio(BASE)
+    loads = system.loads(
+        0.0, trim.q, trim.qd, trim.inflow_states, trim.controls, trim.uniform_inflow
+    )
+    lift_per_thrust = float(loads.tau_cos[0, 0]) / (math.sqrt(3.0) * trim.thrust_coefficient / 2)
+    assert lift_per_thrust > 1.0 / math.cos(trim.q[0, 0])  # the drag's share of the normal force
+    assert ratio == pytest.approx(9.0 / 8.0 * lift_per_thrust, rel=1e-11)
+    ratios = [ratio] + [mean_inflow_ratio(BASE.replace(inflow_power=power))[2] for power in (2, 4)]
     assert ratios[0] > ratios[1] > ratios[2] > 1.0
-    assert ratios[2] < 1.03
+    assert ratios[2] < 1.03  # measured 1.0261 (1.0471 with powers 2 and 3)
 
 
 def test_pitch_lag_coupling_is_the_flap_moment_of_the_pitch_change():

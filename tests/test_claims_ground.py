@@ -302,6 +302,118 @@ def test_hammond_and_structural_rows(hammond, coupling):
     assert [r.verdict for r in structural_coupling.claims(coupling)] == ["reproduced"] * 2
 
 
+def _parts_of(row) -> list:
+    return [p.holds for p in row.parts]
+
+
+def test_cross_models_band_edges_at_their_tolerance():
+    # the band edges of the two models within BAND_TOLERANCE (1e-4) of each other
+    edge = cross_models.BAND_TOLERANCE
+    for gap, holds in ((0.99 * edge, True), (1.01 * edge, False)):
+        ds = _cross_models()
+        thresholds = {"vacuo": [0.189103, 0.189103 + gap], "thrust": [0.250724, 0.250725]}
+        ds.attrs["thresholds"] = json.dumps(thresholds)
+        row = cross_models.claims(ds)[0]
+        assert _parts_of(row)[0] is holds and row.verdict == ("reproduced" if holds else "partly")
+
+
+def test_cross_elastic_rows_at_their_thresholds():
+    # the unloaded modes' worst error against UNLOADED (1e-4): the body pitch case's error
+    for error, holds in (
+        (0.99 * cross_elastic.UNLOADED, True),
+        (1.01 * cross_elastic.UNLOADED, False),
+    ):
+        ds = _cross_elastic()
+        ds["chain_real"].values[1] = ds["analytic_real"].values[1] + error
+        assert _parts_of(cross_elastic.claims(ds)[0])[0] is holds
+    # the element-coupled lag modes against LOADED (3e-3)
+    for error, holds in ((0.99 * cross_elastic.LOADED, True), (1.01 * cross_elastic.LOADED, False)):
+        ds = _cross_elastic()
+        ds["chain_real"].values[2] = ds["analytic_real"].values[2] + error
+        assert _parts_of(cross_elastic.claims(ds)[0])[1] is holds
+    # both unstable: the chain's growth rate just above and just below 0
+    for growth, holds in ((1e-6, True), (-1e-6, False)):
+        ds = _cross_elastic()
+        ds["chain_real"].values[0] = growth
+        ds["analytic_real"].values[0] = growth + 1e-6  # the rates still agree
+        assert _parts_of(cross_elastic.claims(ds)[1])[0] is holds
+    # convergence: a step up of 2e-12 (the eigensolver's round-off is 1e-12), and the 6-mode
+    # excess against CONVERGED (5 %) of the 1-mode one
+    for step, holds in ((0.5e-12, True), (2e-12, False)):
+        ds = _cross_elastic()
+        ritz = ds["ritz_element_mode"].values
+        ritz[2] = ritz[1] + step
+        assert _parts_of(cross_elastic.claims(ds)[2])[0] is holds
+    for share, holds in ((0.99, True), (1.01, False)):
+        ds = _cross_elastic()
+        ritz = ds["ritz_element_mode"].values
+        first = ritz[0] - 0.769732
+        ritz[-1] = 0.769732 + share * cross_elastic.CONVERGED * first
+        ritz[-2] = max(ritz[-2], ritz[-1])  # still falling
+        assert _parts_of(cross_elastic.claims(ds)[2])[1] is holds
+    # the ANCF flap error against ANCF (5e-3) (the lag one: test_cross_elastic_rows)
+    for error, holds in ((0.99 * cross_elastic.ANCF, True), (1.01 * cross_elastic.ANCF, False)):
+        ds = _cross_elastic()
+        ds["ancf_flap"].values[-1] = 1.15 * (1 + error)
+        assert _parts_of(cross_elastic.claims(ds)[3])[0] is holds
+
+
+def test_hammond_row_at_zero(hammond):
+    # the healthy rotor's largest Re s just below and above 0; the band gone; the band
+    # reaching an end of the sweep
+    for value, holds in ((-1e-9, True), (1e-9, False)):
+        ds = hammond.copy(deep=True)
+        healthy = ds.real_part.sel(case="healthy").values
+        healthy[...] = np.minimum(healthy, -1e-3)
+        healthy[0, 0] = value
+        ds["real_part"].loc[dict(case="healthy")] = healthy
+        assert _parts_of(hammond1974.claims(ds)[0])[0] is holds
+    ds = hammond.copy(deep=True)
+    inoperative = ds.real_part.sel(case="inoperative").values
+    ds["real_part"].loc[dict(case="inoperative")] = np.minimum(inoperative, -1e-9)
+    assert _parts_of(hammond1974.claims(ds)[0])[1:] == [False, False]
+    ds = hammond.copy(deep=True)
+    inoperative = ds.real_part.sel(case="inoperative").values
+    inoperative[0, 0] = 1e-9  # unstable at the lowest speed: not a band inside the sweep
+    ds["real_part"].loc[dict(case="inoperative")] = inoperative
+    assert _parts_of(hammond1974.claims(ds)[0]) == [True, True, False]
+
+
+def test_structural_rows_at_their_tolerances(coupling):
+    models, moves = structural_coupling.MODELS, structural_coupling.MOVES
+    for error, holds in ((0.99 * models, True), (1.01 * models, False)):
+        ds = coupling.copy(deep=True)
+        exudyn = ds.exudyn_frequency.values
+        exudyn[...] = ds.analytic_frequency.sel(coupling=1.0).values
+        exudyn.flat[0] += error
+        assert _parts_of(structural_coupling.claims(ds)[0])[0] is holds
+    for scale, holds in ((1.01, True), (0.99, False)):  # the pitch's largest shift at MOVES
+        ds = coupling.copy(deep=True)
+        one = ds.analytic_frequency.sel(coupling=1.0).values
+        shift = one - one[0]
+        one = one[0] + shift * scale * moves / np.abs(shift).max()
+        ds["analytic_frequency"].loc[dict(coupling=1.0)] = one
+        assert _parts_of(structural_coupling.claims(ds)[0])[1] is holds
+    trace, still = structural_coupling.TRACE, structural_coupling.STILL
+    for error, holds in ((0.5 * trace, True), (2.0 * trace, False)):
+        ds = coupling.copy(deep=True)
+        ds.attrs["spring_trace"] = float(
+            (ds.analytic_frequency.sel(coupling=1.0).values ** 2).sum(axis=-1)[0]
+        )
+        one = ds.analytic_frequency.sel(coupling=1.0).values.copy()
+        one[...] = one[0]  # every pitch the same trace
+        one[-1, 0] = np.sqrt(one[-1, 0] ** 2 + error)
+        ds["analytic_frequency"].loc[dict(coupling=1.0)] = one
+        assert _parts_of(structural_coupling.claims(ds)[1])[0] is holds
+    for shift, holds in ((0.5 * still, True), (2.0 * still, False)):
+        ds = coupling.copy(deep=True)
+        zero = ds.analytic_frequency.sel(coupling=0.0).values.copy()
+        zero[...] = zero[0]
+        zero[-1, 0] += shift
+        ds["analytic_frequency"].loc[dict(coupling=0.0)] = zero
+        assert _parts_of(structural_coupling.claims(ds)[1])[1] is holds
+
+
 # (c) the summaries
 
 _SENTENCE = re.compile(r"(?<=[.!?])\s+(?=[A-Z])")

@@ -199,6 +199,40 @@ def test_fig8_dependence_row_fails_when_the_value_hardly_moves(maps):
         )
 
 
+@pytest.mark.parametrize(
+    "variable, statement",
+    [
+        ("fig8_least_stable_real", "Fig. 8: every map"),
+        ("fig9_least_stable_real", "Fig. 9: every map"),
+    ],
+)
+def test_stable_beyond_needs_the_grid_s_last_row_stable(maps, variable, statement):
+    # "beyond a certain value of omega_h ... completely stable": the largest unstable omega_h
+    # of every map below the grid's largest; one point of the last row unstable, or just
+    # stable, on a copy of the quick maps
+    stiffness = list(maps.interblade_stiffness.values)
+    top = stiffness.index(max(stiffness))
+    for value, holds in ((-1e-9, True), (1e-9, False)):
+        moved = maps.copy(deep=True)
+        last = np.minimum(moved[variable].isel(interblade_stiffness=top).values, -1e-3)
+        last.flat[0] = value
+        moved[variable][{"interblade_stiffness": top}] = last
+        row = _row(fig8_9, moved, BEYOND)
+        found = [p.holds for p in row.parts if p.statement.startswith(statement)]
+        assert found == [holds], row.parts
+
+
+def test_coincidence_row_needs_every_coincidence_unstable(maps):
+    # "the regions of instability arise from the coupling": Re s > 0 where the regressive lag
+    # frequency meets omega_p or omega_r, on a copy with one coincidence moved to +-1e-9
+    for value, verdict in ((1e-9, "reproduced"), (-1e-9, "partly")):
+        moved = maps.copy(deep=True)
+        real = np.abs(moved.fig9_coincidence_real.values) + 1e-3
+        real[0, 0] = value
+        moved["fig9_coincidence_real"] = (maps.fig9_coincidence_real.dims, real)
+        assert _row(fig8_9, moved, "The regions of instability arise").verdict == verdict
+
+
 def _with_blades(maps: xr.Dataset, flips: dict[int, int]) -> xr.Dataset:
     """The quick Fig. 9c panel (Nb 3) with Nb 4 and 5 panels beside it: copies of its map with
     ``flips[nb]`` of its unstable points turned stable."""

@@ -6,24 +6,44 @@ modes in forward flight. Reference: the analytic model (docs/multibody.md).
 import pytest
 
 from analytic.params import RotorBodyParameters
+from comparisons.compare import Tolerances
 
 pytestmark = pytest.mark.multibody
 
 VACUUM = RotorBodyParameters(lock_number=0.0)
+
+# The agreement the two models reach on this file's cases, not the generous tolerances of
+# `rotorbody compare` (comparisons.compare.GENEROUS: 1e-3 relative, 1e-4 per rev, 3 % of a
+# load). Measured at c15e23e as the largest difference over every case of each test (a pytest
+# plugin wrapping comparisons.compare's case builders; docs/multibody.md, Agreement):
+# modes about the hover trim with thrust, 6.8e-7 relative in frequency and 1.4e-7 per rev in
+# real part (Exudyn's numerical Jacobian of the aerodynamic user force)
+HOVER_THRUST = Tolerances(frequency=5e-6, real=1e-6)
+# the loads in hover are steady and agree to round-off: 6.7e-12 of the mean at most
+# (omega_h 1.2, the lag moment; 4e-15 without elements)
+HOVER_LOADS = Tolerances(load=5e-11)
+# at mu = 0.2 the analytic trim's 24 steps per rev against the multibody model's 192: the
+# largest difference per peak-to-peak is 2.6e-4 (flap), 1.1e-3 (lag), 6.0e-4 (element)
+FLIGHT_LOADS = Tolerances(
+    load={"flap_root_moment": 1e-3, "lag_root_moment": 3e-3, "interblade_force": 2e-3}
+)
+# Floquet in flight, 32 RK4 steps per rev in the multibody model: 2.8e-4 relative in
+# frequency, 1.6e-5 per rev in real part; the generous set is already this close (3.6x, 6x)
+FLIGHT_FLOQUET = Tolerances(frequency=1e-3, real=1e-4)
 
 
 @pytest.mark.parametrize("n_blades", [3, 4, 6])
 def test_hover_modes_with_thrust_agree(n_blades):
     # Ground resonance with aerodynamics: the Exudyn tree with the shared sectional
     # aerodynamics linearised by Exudyn about the hover trim, against the analytic hover modes
-    # (exact ordering, momentum inflow held), every mode within the issue's tolerances.
+    # (exact ordering, momentum inflow held), every mode within the measured agreement.
     from comparisons.compare import compare_hover_modes
 
     for omega_h, zeta in ((0.0, 0.0), (0.6, 0.02)):
         p = RotorBodyParameters(
             n_blades=n_blades, interblade_stiffness=omega_h, interblade_damping=zeta
         )
-        cases, analytic, multibody = compare_hover_modes(p)
+        cases, analytic, multibody = compare_hover_modes(p, tolerances=HOVER_THRUST)
         assert not [c for c in cases if not c.ok], (n_blades, omega_h)
     assert analytic["lag regressive"].real < 0 < analytic["flap collective"].frequency
 
@@ -33,11 +53,13 @@ def test_hover_modes_with_thrust_agree(n_blades):
 def test_loads_of_the_trimmed_rotor_agree(advance_ratio, omega_h):
     # The analytic propulsive trim (exact ordering) and the Exudyn rotor with the same
     # sectional aerodynamics, controls and inflow: root flap and lag moments of blade 1 and
-    # the force of element 1 over a revolution within 3 % of their peak-to-peak (the issue).
+    # the force of element 1 over a revolution, to the measured agreement (HOVER_LOADS,
+    # FLIGHT_LOADS; the issue asked 3 % of their peak-to-peak).
     from comparisons.compare import compare_loads
 
     p = RotorBodyParameters(advance_ratio=advance_ratio, interblade_stiffness=omega_h)
-    cases, analytic, multibody = compare_loads(p)
+    tolerances = HOVER_LOADS if advance_ratio == 0.0 else FLIGHT_LOADS
+    cases, analytic, multibody = compare_loads(p, tolerances=tolerances)
     for case in cases:
         print(
             f"{case.label}: {case.quantity} measure {case.analytic:.6f}, max difference "
@@ -48,32 +70,64 @@ def test_loads_of_the_trimmed_rotor_agree(advance_ratio, omega_h):
     assert multibody.azimuth.size == 192 and multibody.azimuth[0] == 0.0
 
 
-def test_aerodynamic_loads_act_on_the_multibody_rotor():
-    # More collective, more lift: the blade flaps up, in hover by about
-    # d beta = (gamma / 8) d theta / nu_beta^2 (rigid hinged blade, Johnson sec. 5.7,
-    # with the root spring in nu_beta^2), the inflow held.
+def test_flap_response_to_a_collective_step_agrees_with_the_analytic_march():
+    # More collective, more lift: from the propulsive trim at mu = 0.2 (exact ordering,
+    # momentum inflow held), a collective step of 0.01 rad at psi = 0 and the flap of blade 1
+    # over the next revolution, the shaft held at the trim attitude. The Exudyn rotor with the
+    # shared sectional aerodynamics (trapezoidal steps) against the analytic model's own march
+    # of the same equations (analytic.marching.Marcher, RK4, the body held). Measured: the
+    # rises agree to 2.5e-6 rad at 96 steps per rev, 6.3e-7 at 192 and 1.6e-7 at 384 (the
+    # multibody integrator's second order; the RK4 march at 96 steps is within 1.4e-9 of its
+    # own at 384), against a rise of 7.3e-3 rad at the end of the revolution, 9.7e-3 at its
+    # peak. (The quasi-steady hover estimate (gamma / 8) d theta / nu_beta^2, Johnson sec. 5.7,
+    # is 7.9e-3: the step response has not settled after one revolution.)
     from dataclasses import replace
 
+    import numpy as np
+
+    from analytic.aeroelastic_system import system_of
+    from analytic.marching import Marcher
     from analytic.trim import propulsive_trim
     from comparisons.compare import flight_inputs
     from multibody.flight import simulate_flight
 
     p = RotorBodyParameters()
-    trim = propulsive_trim(p, "air", ordering="exact")
-    inputs = flight_inputs(trim)
-    nb = p.n_blades
-    start = (trim.q[0, : 2 * nb], trim.qd[0, : 2 * nb])
-    base = simulate_flight(p, inputs, *start, revolutions=1, steps_per_rev=96)
-    more = simulate_flight(
-        p,
-        replace(inputs, collective=inputs.collective + 0.01),
-        *start,
-        revolutions=1,
-        steps_per_rev=96,
+    trim = propulsive_trim(p, "air", ordering="exact", inflow="uniform")
+    nb = 2 * p.n_blades
+    c, steps, step = trim.controls, 96, 0.01
+    marcher = Marcher(system_of(trim), steps, p.thrust_target, symmetry=False)
+    start = np.concatenate([trim.q[0, :nb], trim.qd[0, :nb]])
+
+    def analytic(collective):
+        u = np.array([collective, c.cos_cyclic, c.sin_cyclic, *trim.attitude])
+        return marcher.march(start, u, steps=steps)[1][:, 0]  # blade 1's flap, psi 0 .. 2 pi
+
+    lam = trim.uniform_inflow
+    inputs = replace(
+        flight_inputs(trim), inflow=lambda tau, radius, az: np.full((az.size, radius.size), lam)
     )
-    rise = more.flap_angle[-1, 0] - base.flap_angle[-1, 0]
-    assert rise > 0.0
-    assert rise == pytest.approx(p.lock_number / 8 * 0.01 / p.flap_frequency**2, rel=0.5)
+
+    def multibody(collective, steps_per_rev):
+        response = simulate_flight(
+            p,
+            replace(inputs, collective=collective),
+            trim.q[0, :nb],
+            trim.qd[0, :nb],
+            revolutions=1,
+            steps_per_rev=steps_per_rev,
+        )
+        return response.flap_angle[:: steps_per_rev // steps, 0]
+
+    rise = analytic(c.collective + step) - analytic(c.collective)
+    errors = []
+    for steps_per_rev in (96, 192):
+        exudyn = multibody(c.collective + step, steps_per_rev) - multibody(
+            c.collective, steps_per_rev
+        )
+        errors.append(float(np.abs(exudyn - rise).max()))
+    assert rise[-1] > 5e-3 and rise.max() > 9e-3  # the blade flaps up, and overshoots
+    assert errors[0] < 5e-6
+    assert errors[0] / errors[1] == pytest.approx(4.0, rel=0.1)  # second order: measured 4.01
 
 
 @pytest.mark.parametrize("advance_ratio, omega_h", [(0.2, 0.6), (0.35, 1.2)])
@@ -81,11 +135,12 @@ def test_forward_flight_floquet_agrees(advance_ratio, omega_h):
     # Route (b) in flight: about the propulsive trim (free body, momentum inflow held), the
     # multibody model's RK4 Floquet analysis of Exudyn's equations with the shared sectional
     # aerodynamics, linearised along the analytic trim's revolution, against the analytic
-    # trimmed-state Floquet modes: real parts within 1e-4 per rev, frequencies 0.1 %.
+    # trimmed-state Floquet modes: real parts within 1e-4 per rev, frequencies 0.1 %
+    # (FLIGHT_FLOQUET, 6x and 3.6x the measured agreement).
     from comparisons.compare import compare_flight_floquet
 
     p = RotorBodyParameters(advance_ratio=advance_ratio, interblade_stiffness=omega_h)
-    cases, analytic, _ = compare_flight_floquet(p)
+    cases, analytic, _ = compare_flight_floquet(p, tolerances=FLIGHT_FLOQUET)
     bad = [c for c in cases if not c.ok]
     assert not bad, bad
     assert analytic["lag regressive"].real < 0.0

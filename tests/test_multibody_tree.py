@@ -11,7 +11,7 @@ import pytest
 
 from analytic.params import RotorBodyParameters
 from analytic.system import RotorBodySystem
-from comparisons.compare import compare_modes, multibody_mode_set
+from comparisons.compare import Tolerances, compare_modes, multibody_mode_set
 from multibody.multiblade import NotTimeInvariantError, multiblade_modes, transformation
 from multibody.scales import Scales
 from multibody.tree import linearize
@@ -19,6 +19,19 @@ from multibody.tree import linearize
 pytestmark = pytest.mark.multibody
 
 VACUUM = RotorBodyParameters(lock_number=0.0)
+
+# The agreement the two models reach on this file's cases, not the generous tolerances of
+# `rotorbody compare` (comparisons.compare.GENEROUS: 1e-3 relative, 1e-4 per rev). Measured
+# at c15e23e as the largest difference over every case of each test (a pytest plugin wrapping
+# comparisons.compare's case builders; docs/multibody.md, Agreement), with a margin of 3-10x:
+# in vacuo by MBC, frequencies to 1.2e-7 relative (the free body in air; clamped 6e-14) and
+# real parts to 2.9e-8 per rev (Exudyn's numerical Jacobian of the element forces, 1e-5 steps)
+IN_VACUO = Tolerances(frequency=1e-6, real=3e-7)
+# route (b), the multibody model's RK4 transition matrix at 64 steps per rev: its truncation,
+# 2.0e-5 relative in frequency and 8.5e-8 per rev in real part (anisotropic rotors)
+FLOQUET_RK4 = Tolerances(frequency=2e-4, real=8e-7)
+# Hammond's rotor at 27.5 rad/s, inside its instability band: 2.4e-5 and 2.2e-6
+HAMMOND = Tolerances(frequency=2e-4, real=2e-5)
 
 
 @pytest.mark.parametrize("condition", ["clamped", "ground", "air"])
@@ -74,7 +87,7 @@ def test_in_vacuo_modes_agree_between_the_models(condition, n_blades, interblade
         interblade_damping=damping,
         lag_damping=0.01,
     )
-    cases = compare_modes(p, condition)
+    cases = compare_modes(p, condition, tolerances=IN_VACUO)
     bad = [c for c in cases if not c.ok]
     assert not bad, bad
     # every coordinate's mode is compared (a free body's double zero exponent adds one)
@@ -84,7 +97,7 @@ def test_in_vacuo_modes_agree_between_the_models(condition, n_blades, interblade
 def test_ground_resonance_instability_in_both_models():
     # The baseline in ground contact without interblade stiffness: lag regressive coalesces
     # with body pitch (the paper's ground resonance); both models show the same exponent.
-    cases = compare_modes(VACUUM, "ground")
+    cases = compare_modes(VACUUM, "ground", tolerances=IN_VACUO)
     real = {c.label: c for c in cases if c.quantity == "real"}
     assert real["lag regressive"].analytic > 1e-3 and real["lag regressive"].ok
 
@@ -237,7 +250,7 @@ def test_floquet_route_agrees_for_anisotropic_rotors(n_blades, condition):
             "element[2].interblade_damping=0",
         ]
     )
-    cases = compare_floquet(p, condition)
+    cases = compare_floquet(p, condition, tolerances=FLOQUET_RK4)
     bad = [c for c in cases if not c.ok]
     assert not bad, bad
     assert {c.quantity for c in cases} == {"real", "frequency"}
@@ -268,7 +281,7 @@ def test_translating_hub_modes_agree(n_blades):
         interblade_stiffness=0.3,
         lag_damping=0.02,
     )
-    cases = compare_modes(p, "hub")
+    cases = compare_modes(p, "hub", tolerances=IN_VACUO)
     assert not [c for c in cases if not c.ok]
     assert {"hub x", "hub y"} <= {c.label for c in cases}
 
@@ -281,7 +294,7 @@ def test_hammond_one_damper_inoperative_in_both_models():
     from comparisons.compare import compare_floquet
 
     p = hammond1974().with_overrides(["blade[1].lag_damper=0"]).replace(rotor_speed=27.5)
-    cases = compare_floquet(p, "hub")
+    cases = compare_floquet(p, "hub", tolerances=HAMMOND)
     assert not [c for c in cases if not c.ok]
     lag = next(c for c in cases if c.quantity == "real" and c.label == "lag regressive")
     assert lag.analytic > 0.1 and lag.multibody > 0.1
@@ -310,7 +323,7 @@ def test_element_mass_agrees(condition):
         # 1e-5): ~1e-6 in D on the hub's translations (per R, so scaled by R^2)
         np.testing.assert_allclose(lin.damping, ref.damping, atol=3e-6)
         np.testing.assert_allclose(lin.stiffness, ref.stiffness, atol=1e-6)
-        cases = compare_modes(p, condition)
+        cases = compare_modes(p, condition, tolerances=IN_VACUO)
         assert not [c for c in cases if not c.ok], n_blades
 
 

@@ -264,12 +264,12 @@ def test_report_with_another_blade_model(tmp_path):
     [("elastic-hinged", None), ("elastic-4", "fig14")],
 )
 def test_paper_figures_with_the_elastic_blades(tmp_path, model, only):
-    # Every paper figure with the hinged elastic blade (measured before the structural-coupling
-    # section: the whole quick report in 8 min 17 s, 37 claim rows: 30 reproduced, 7 partly,
-    # the multibody section skipped), and
+    # Every paper figure with the hinged elastic blade (the multibody sections skipped), and
     # a figure with the clamped hingeless blade, which needs 4 assumed modes to reach the
     # paper's soft rotor (flap 1.05 and lag 0.35 per rev are below the 2-mode blade's
-    # zero-stiffness frequencies, 1.0726 and 0.388: `elastic` is refused, naming elastic-4)
+    # zero-stiffness frequencies, 1.0726 and 0.388: `elastic` is refused, naming elastic-4).
+    # Every claim row's verdict is pinned, as the rigid blade's are
+    # (tests/data/quick_report_verdicts_elastic.json says how to regenerate it).
     out = tmp_path / model
     args = ["report", "--quick", "--out", str(out), "--set", f"blade_model={model}"]
     assert main(args + (["--only", only] if only else [])) == 0
@@ -285,6 +285,13 @@ def test_paper_figures_with_the_elastic_blades(tmp_path, model, only):
             assert json.loads(data.attrs["parameters"])["blade_model"] == model
     rows = json.loads((out / "claims.json").read_text())
     assert rows and all(row["verdict"] in VERDICTS for row in rows)
+    path = Path(__file__).parent / "data" / "quick_report_verdicts_elastic.json"
+    pinned = json.loads(path.read_text())["verdicts"][model]
+    expected = {(r["figure"], r["claim"]): r["verdict"] for r in pinned}
+    got = {(r["figure"], r["claim"]): r["verdict"] for r in rows}
+    assert set(got) == set(expected), set(got) ^ set(expected)
+    changed = {k: (expected[k], v) for k, v in got.items() if v != expected[k]}
+    assert not changed, changed
 
 
 def _curves(ds: xr.Dataset, dim: str):

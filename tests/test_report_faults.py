@@ -73,6 +73,19 @@ def test_kill_9_leaves_no_worker_behind_and_the_next_run_is_clean(tmp_path):
     assert xr.load_dataset(out / "data" / "fig13.nc", engine="scipy").attrs["figure"] == "fig13"
 
 
+def _assert_same_data(a: xr.Dataset, b: xr.Dataset) -> None:
+    """The same variables, coordinates and attributes, every value within 1e-12 (a
+    recomputation is deterministic: measured identical, 0.0)."""
+    assert set(a.data_vars) == set(b.data_vars) and set(a.coords) == set(b.coords)
+    for name in [*a.data_vars, *a.coords]:
+        x, y = a[name].values, b[name].values
+        if x.dtype.kind in "fc":
+            np.testing.assert_allclose(x, y, rtol=0, atol=1e-12, err_msg=name)
+        else:
+            np.testing.assert_array_equal(x, y, err_msg=name)
+    assert a.attrs == b.attrs
+
+
 @pytest.fixture(scope="module")
 def cheap_report(tmp_path_factory):
     out = tmp_path_factory.mktemp("cheap")
@@ -91,6 +104,7 @@ def cheap_report(tmp_path_factory):
 )
 def test_an_unreadable_dataset_is_recomputed_with_a_notice(cheap_report, damage, capsys):
     path = cheap_report / "data" / "hammond1974.nc"
+    before = xr.load_dataset(path, engine="scipy")
     path.write_bytes(damage(path.read_bytes()))
     assert main(["report", "--quick", "--only", "hammond1974", "--out", str(cheap_report)]) == 0
     err = capsys.readouterr().err
@@ -98,6 +112,7 @@ def test_an_unreadable_dataset_is_recomputed_with_a_notice(cheap_report, damage,
     assert len([line for line in err.splitlines() if "unreadable" in line]) == 1
     ds = xr.load_dataset(path, engine="scipy")
     assert ds.attrs["figure"] == "hammond1974"
+    _assert_same_data(ds, before)  # the recomputed data are the data from before the damage
     manifest = json.loads((cheap_report / "manifest.json").read_text())
     assert manifest["figures"]["hammond1974"]["cached"] is False
 
@@ -186,8 +201,7 @@ def test_a_killed_report_resumes_from_the_points_it_finished(tmp_path):
     assert main(["report", "--quick", "--only", "fig8-9", "--out", str(whole)]) == 0
     a = xr.load_dataset(out / "data" / "fig8-9.nc", engine="scipy")
     b = xr.load_dataset(whole / "data" / "fig8-9.nc", engine="scipy")
-    for name in a.data_vars:
-        np.testing.assert_allclose(a[name].values, b[name].values, rtol=0, atol=1e-12)
+    _assert_same_data(a, b)
 
 
 def test_kept_points_are_verified_and_a_damaged_one_recomputed(tmp_path, monkeypatch):

@@ -346,6 +346,25 @@ their frequencies meet (linearly interpolated): the coupled modes' frequencies s
 other over about that much of omega_h (Fig. 10a)."""
 SIGNIFICANT = 0.1
 """'Significantly influenced': a range over omega_h above this fraction of the mean |Re s|."""
+DOES_NOT_VARY = 1e-6
+"""'Does not vary' (per rev): a range over omega_h below this, far above the eigenvalues'
+round-off (about 1e-15) and far below any change a plot shows."""
+MOST_OF = 0.9
+"""Fig. 12 'the most damped' of the lag modes over omega_h: at nine in ten of the drawn
+points (the curves cross where they coalesce)."""
+BODILY = 0.25
+"""Fig. 12 the lag dampings 'bodily move up': the collective mode more stable at every drawn
+point, by at least a quarter of the cyclic modes' least change somewhere."""
+MOST_CURVES = 0.75
+"""Fig. 11 'the trends are like those in hover': three in four of the compared curves."""
+ONE_PER_REV_NEAR = 0.1
+"""Figs. 3b-e text: the rotating lag regressive frequency passes 1/rev 'for omega_h' near 1:
+within this of omega_h = 1 (the hover grid's step is 0.05)."""
+SAME_SCALE = 2.0
+"""Fig. 12 'similar' trends for Nb = 3 and 4: their median Re s within a factor of this."""
+DEPTH = 0.01
+"""A dip is there when the curve falls from it on both sides by at least this share of its
+mean |Re s|: about a line width on the paper's plots (Figs. 5-7's TRACE is the same 1 %)."""
 
 
 def _finite(*arrays):
@@ -396,15 +415,15 @@ def _differential(ds: xr.Dataset) -> Claim:
         parts.append(
             part(
                 "less damped than the other lag modes in a range of omega_h with zeta_IB = 0",
-                runs >= 1,
+                runs >= 1,  # a range: two adjacent points at least
                 f"{runs} pairs of adjacent omega_h where it is the least damped (a range: >= 1)",
             )
         )
         parts.append(
             part(
                 "the most damped of the lag modes with zeta_IB = 4 %",
-                share >= 0.9,
-                f"most damped at {share:.0%} of the omega_h (>= 90 %)",
+                share >= MOST_OF,
+                f"most damped at {share:.0%} of the omega_h (>= {MOST_OF:.0%})",
             )
         )
     return Claim.graded(
@@ -477,6 +496,7 @@ def _body_dip(ds: xr.Dataset) -> Claim:
     spread, mean = _span(real[outside])
     least = float(w[window][np.argmax(real[window])]) if window.any() else math.nan
     rise = float(real[window].max() - np.median(real[window])) if window.any() else math.nan
+    depth = _depth(real[window]) if window.any() else math.nan
     meets = _crossings(
         w,
         ds.hover_frequency.sel(mode="lag regressive").values,
@@ -500,9 +520,10 @@ def _body_dip(ds: xr.Dataset) -> Claim:
             ),
             part(
                 "a mild dip around omega_h = 1.1",
-                abs(least - 1.1) <= NEAR and rise <= MILD * mean,
-                f"least damped at {least:.2f} (1.1 +- {NEAR:g}), rise {rise / mean:.0%} of "
-                f"the mean (<= {MILD:.0%})",
+                abs(least - 1.1) <= NEAR and depth >= DEPTH * mean and rise <= MILD * mean,
+                f"least damped at {least:.2f} (1.1 +- {NEAR:g}), falling from it by "
+                f"{depth / mean:.1%} of the mean on its lower side (>= {DEPTH:.0%}), rise "
+                f"{rise / mean:.0%} of the mean above the median (<= {MILD:.0%})",
             ),
             part(
                 "from the coupling with the lag regressive mode",
@@ -513,6 +534,13 @@ def _body_dip(ds: xr.Dataset) -> Claim:
         source="hover_real and hover_frequency[mode=the oscillating body mode of the attribute "
         "body_roots] over stiffness_hover >= 0.5; hover_frequency[mode=lag regressive]",
     )
+
+
+def _depth(values: np.ndarray) -> float:
+    """How far a curve falls from its largest value to its lowest on each side, the lesser
+    (0 where the largest is at an end)."""
+    k = int(np.argmax(values))
+    return float(min(values[k] - values[: k + 1].min(), values[k] - values[k:].min()))
 
 
 def _crossings(w: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -566,8 +594,9 @@ def _collective_hover(ds: xr.Dataset) -> Claim:
         [
             part(
                 "does not vary",
-                spread < 1e-6,
-                f"range {spread:.1e} < 1e-6 per rev (round-off of the eigenvalues is about 1e-15)",
+                spread < DOES_NOT_VARY,
+                f"range {spread:.1e} < {DOES_NOT_VARY:g} per rev (round-off of the eigenvalues "
+                "is about 1e-15)",
             )
         ],
         source="hover_real[mode=lag collective]: range over stiffness_hover",
@@ -627,18 +656,23 @@ def _damper(ds: xr.Dataset) -> Claim:
             )
         )
     collective = ds.damped_real.sel(lag_mode="lag collective")
-    moved = float(np.nanmax(np.abs(collective.sel(zeta=0.04) - collective.sel(zeta=0.0))))
-    values.append(f"largest collective change {moved:.1e}")
+    up = (collective.sel(zeta=0.0) - collective.sel(zeta=0.04)).values  # > 0: more stable
+    up = up[np.isfinite(up)]
+    least_up, moved = float(up.min()), float(up.max())
+    values.append(f"collective change {least_up:+.1e} to {moved:+.1e}")
     cyclic_least = min(
         float(np.nanmin((d.sel(zeta=0.0) - d.sel(zeta=0.04)).values))
         for d in (ds.damped_real.sel(n_blades=nb, lag_mode=cyclic) for nb in ds.n_blades.values)
     )
+    bar = BODILY * max(cyclic_least, 0.0)
+    bodily = least_up > 0.0 and moved >= bar
     parts.append(
         part(
             "the collective mode moves up too (bodily: with the others)",
-            moved >= 0.25 * cyclic_least,
-            f"largest change {moved:.1e} against a quarter of the cyclic modes' least "
-            f"{0.25 * cyclic_least:.1e} per rev",
+            bodily,
+            f"Re s lower at every drawn omega_h (least {least_up:+.1e}) and by up to "
+            f"{moved:.1e}, at least {BODILY:g} of the cyclic modes' least change "
+            f"({bar:.1e}) per rev: {'yes' if bodily else 'no'}",
         )
     )
     return Claim.graded(
@@ -728,9 +762,11 @@ def _flight_trends(ds: xr.Dataset) -> Claim:
         parts.append(
             part(
                 f"the {group} follow hover's trends",
-                bool(found) and len(held) >= 0.75 * len(found),
+                len(held) >= MOST_CURVES * len(found) if found else None,
                 f"{len(held)} of {len(found)} curves correlate with hover's (r >= {SIMILAR:g}; a "
-                "body root also with the sign of its least damping) (>= 75 %)",
+                f"body root also with the sign of its least damping) (>= {MOST_CURVES:.0%})"
+                if found
+                else "no curve drawn both in hover and in flight",
             )
         )
     return Claim.graded(
@@ -780,6 +816,19 @@ def _pitch_divergence(roots: dict) -> str:
     return "at omega_h 1: " + ", ".join(found) if found else "no real pitch root named"
 
 
+def _parameters(ds: xr.Dataset) -> RotorBodyParameters:
+    """The parameters that made ``ds``."""
+    return RotorBodyParameters(**json.loads(ds.attrs["parameters"]))
+
+
+def _isolated_crossing(ds: xr.Dataset) -> float:
+    """The omega_h where the isolated rotor's cyclic lag frequency nu, with nu^2 = omega_xi0^2 +
+    4 omega_h^2 cos^2(pi/Nb) sin^2(pi/Nb) (docs/conventions.md), reaches 1/rev."""
+    p = _parameters(ds)
+    c, s = math.cos(math.pi / p.n_blades), math.sin(math.pi / p.n_blades)
+    return math.sqrt((1.0 - p.lag_frequency**2) / (4.0 * c**2 * s**2))
+
+
 def _rotating_crossing(ds: xr.Dataset) -> Claim:
     """The lag regressive mode's rotating frequency passes 1/rev near omega_h = 1 (Figs. 3
     text): where the fixed-frame frequency |1 - nu| is least in hover."""
@@ -797,9 +846,10 @@ def _rotating_crossing(ds: xr.Dataset) -> Claim:
         [
             part(
                 "the crossing near omega_h = 1",
-                abs(crossing - 1.0) <= 0.1,
-                f"crossing at {crossing:.3f}, within 0.1 of 1 (the isolated rotor's estimate "
-                "sqrt((1 - omega_xi0^2) / (4 cos^2(pi/Nb) sin^2(pi/Nb))) is 1.082 for Nb = 3)",
+                abs(crossing - 1.0) <= ONE_PER_REV_NEAR,
+                f"crossing at {crossing:.3f}, within {ONE_PER_REV_NEAR:g} of 1 (the isolated "
+                "rotor's estimate sqrt((1 - omega_xi0^2) / (4 cos^2(pi/Nb) sin^2(pi/Nb))) is "
+                f"{_isolated_crossing(ds):.3f} for Nb = {_parameters(ds).n_blades})",
             )
         ],
         source="hover_frequency[mode=lag regressive]: its least value over stiffness_hover",
@@ -840,7 +890,9 @@ def _blade_number(ds: xr.Dataset) -> Claim:
         )
         parts = [
             part(
-                "similar trends", 0.5 <= ratio <= 2.0, f"median Re s ratio {ratio:.2f} within 0.5-2"
+                "similar trends",
+                1.0 / SAME_SCALE <= ratio <= SAME_SCALE,
+                f"median Re s ratio {ratio:.2f} within {1.0 / SAME_SCALE:g}-{SAME_SCALE:g}",
             ),
             part(
                 "the dips elsewhere",

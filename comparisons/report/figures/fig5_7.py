@@ -20,6 +20,9 @@ import xarray as xr
 from scipy.integrate import trapezoid
 from scipy.signal import find_peaks
 
+from analytic.aeroelastic_modes import hover_modes
+from analytic.aeroelastic_system import aeroelastic_system
+from analytic.hover_trim import hover_trim
 from analytic.labels import GROUND_RESONANCE
 from analytic.params import RotorBodyParameters
 from analytic.stability import modes
@@ -58,9 +61,28 @@ def _sweep(base: RotorBodyParameters, stiffness: np.ndarray) -> Sweep:
     return Sweep(partial(_ground_modes, base), stiffness, "fig5-7 sweep", labels=LABELS)
 
 
-def _threshold(base: RotorBodyParameters, low=0.0, high=0.6, tol=1e-4) -> float:
+def _least_stable(params: RotorBodyParameters, ordering: str, inflow: str) -> float:
+    """Re s of the least stable of the lag regressive and body modes about the hover trim in
+    ground contact, with the 3-state Peters-He inflow (the paper's) or the momentum inflow
+    held in the perturbation (``inflow`` "uniform", the cross-model section's)."""
+    if inflow == "peters-he":
+        found = modes(params, "ground", ordering=ordering)
+    else:
+        system = aeroelastic_system(params, "ground", ordering=ordering, inflow=inflow)
+        found = hover_modes(system, hover_trim(system))
+    return found.least_stable(*GROUND_RESONANCE)
+
+
+def _threshold(
+    base: RotorBodyParameters,
+    low=0.0,
+    high=0.6,
+    tol=1e-4,
+    ordering: str = "eps2",
+    inflow: str = "peters-he",
+) -> float:
     def real(w):
-        return modes(base.replace(interblade_stiffness=w), "ground").least_stable(*GROUND_RESONANCE)
+        return _least_stable(base.replace(interblade_stiffness=w), ordering, inflow)
 
     while high - low > tol:
         mid = 0.5 * (low + high)
@@ -145,6 +167,15 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
             "condition": "ground",
             "threshold": _threshold(params),
             "threshold_damped": _threshold(params.replace(interblade_damping=0.04)),
+            # what the threshold does not depend on, and what it does (Fig. 7a's explanation)
+            "threshold_exact": _threshold(params, ordering="exact"),
+            "threshold_momentum_inflow": _threshold(params, inflow="uniform"),
+            "threshold_half_pitch_inertia": _threshold(
+                params.replace(pitch_inertia=0.5 * params.pitch_inertia)
+            ),
+            "threshold_double_pitch_inertia": _threshold(
+                params.replace(pitch_inertia=2.0 * params.pitch_inertia)
+            ),
             "band_onset_speed": _onset_speed(params),
             "units": "frequencies fixed-frame per rev; real part of the exponent per rev",
         },
@@ -244,6 +275,8 @@ def _fig7c(ds: xr.Dataset, ax, w) -> None:
 
 # The claims' tolerances, each with its source; tests/test_claims_ground.py moves each row's
 # values across its tolerance and sees the verdict change.
+PAPER_THRESHOLD = 0.38
+"""The paper's Fig. 7a threshold: "stable above omega_h of about 0.38" (100 % rotor speed)."""
 ABOUT = 0.05
 """omega_h tolerance of the paper's "about 0.38": its Fig. 7a read to a fortieth of the 0-2
 axis (the full report's grid step)."""
@@ -264,6 +297,9 @@ SHIFT = 0.025
 """A feature's move along omega_h counts when larger than half the full report's grid step."""
 BISECTION = 1e-4
 """The thresholds' bisection tolerance in omega_h (:func:`_threshold`)."""
+EXTREMELY = 5.0
+"""Fig. 7b "extremely stable" at omega_h = 0: a decay rate at least five times the pitch
+mode's median over omega_h >= 0.38, away from the coupling (measured 19)."""
 
 
 def _yes(holds) -> str:
@@ -401,12 +437,12 @@ def _threshold_row(ds: xr.Dataset) -> Claim:
     """Fig. 7a: unstable at omega_h = 0 (100 %), stable above about 0.38."""
     w = ds.interblade_stiffness.values
     lag = _at(ds, "lag regressive")
-    beyond = lag[w > 0.38]
+    beyond = lag[w > PAPER_THRESHOLD]
     decay = -float(np.nanmin(beyond))  # the mode's largest decay rate when stable
     worst = float(np.nanmax(beyond))
     threshold = float(ds.attrs["threshold"])
     start = float(lag[0])
-    near = abs(threshold - 0.38) <= ABOUT
+    near = abs(threshold - PAPER_THRESHOLD) <= ABOUT
     return Claim.graded(
         "At 100 % rotor speed the lag regressive mode is highly unstable at omega_h = 0 and "
         "stable above omega_h of about 0.38",
@@ -433,15 +469,37 @@ def _threshold_row(ds: xr.Dataset) -> Claim:
                 f"threshold {threshold:.3f} within {ABOUT} of 0.38: {_yes(near)}",
             ),
         ],
-        f"the threshold is {threshold:.3f} (bisection on the least stable of the lag "
-        "regressive and body modes): not the ordering (exact: 0.271), nor the inflow (momentum "
-        "inflow held: 0.251, the cross-model section), nor an omega_h scaling; it moves with "
-        "the fuselage inertias (I_yy x0.5: 0.299, x2: 0.260), which the paper may define with "
-        "the rotor",
+        "" if near else _threshold_explanation(ds),
         source=(
             "real_part[mode=lag regressive, rotor_speed=1] at the first interblade_stiffness and "
             "over > 0.38; attribute threshold"
         ),
+    )
+
+
+def _threshold_explanation(ds: xr.Dataset) -> str:
+    """Why the threshold is not the paper's, from the thresholds of the variants that
+    :func:`compute` bisects: the same within :data:`ABOUT` with the exact ordering or the
+    momentum inflow, and how far the fuselage pitch inertia moves it."""
+    a = ds.attrs
+    threshold = float(a["threshold"])
+    variants = {
+        "the exact ordering": float(a["threshold_exact"]),
+        "the momentum inflow held": float(a["threshold_momentum_inflow"]),
+    }
+    inertia = (float(a["threshold_half_pitch_inertia"]), float(a["threshold_double_pitch_inertia"]))
+    not_it = [f"{k} ({v:.3f})" for k, v in variants.items() if abs(v - PAPER_THRESHOLD) > ABOUT]
+    reaches = [f"{k} ({v:.3f})" for k, v in variants.items() if abs(v - PAPER_THRESHOLD) <= ABOUT]
+    text = f"the threshold is {threshold:.3f} (bisection on the least stable of the lag " + (
+        "regressive and body modes)"
+    )
+    if not_it:
+        text += "; neither " + " nor ".join(not_it) + " brings it within reach of 0.38"
+    if reaches:
+        text += "; " + ", ".join(reaches) + f" would give {PAPER_THRESHOLD} within {ABOUT}"
+    return (
+        text + f"; the fuselage pitch inertia moves it (I_yy x0.5: {inertia[0]:.3f}, x2: "
+        f"{inertia[1]:.3f}), which the paper may define with the rotor"
     )
 
 
@@ -587,7 +645,7 @@ def _pitch_extreme_row(ds: xr.Dataset) -> Claim:
     rest = float(np.nanmedian(pitch[w >= 0.38]))
     broken = "the curve is broken at omega_h = 0"
     most = None if np.isnan(start) else start <= np.nanmin(pitch)
-    extreme = None if np.isnan(start) else start < 5.0 * rest
+    extreme = None if np.isnan(start) else start < EXTREMELY * rest
     contrast = None if np.isnan(lag) else lag > 0.0
     return Claim.graded(
         "At omega_h = 0 (100 %) the body pitch mode is extremely stable, in contrast to the "
@@ -604,13 +662,13 @@ def _pitch_extreme_row(ds: xr.Dataset) -> Claim:
                 else f"Re s = {start:+.4f} per rev, the curve's lowest "
                 f"({float(np.nanmin(pitch)):+.4f}): {_yes(most)}",
             ),
-            # "extremely": five times the mode's damping away from the coupling (measured 19)
             part(
                 "extremely stable",
                 extreme,
                 broken
                 if extreme is None
-                else f"decay rate {-start:.4f} at least 5 times the median {-rest:.4f} over "
+                else f"decay rate {-start:.4f} at least {EXTREMELY:g} times the median "
+                f"{-rest:.4f} over "
                 f"omega_h >= 0.38: {_yes(extreme)}",
             ),
             part(
