@@ -1082,3 +1082,100 @@ def test_fig12_blade_numbers_at_their_thresholds():
 
     # APART 0.04 against the grid's 0.05: one step away counts, the same place does not
     _crosses(dips_at, rule, "the dips elsewhere", 0.05, 0.0)
+
+
+# --- Figs. 13 and 14 ---------------------------------------------------------------------------
+
+
+def _dampers(ratio_3: float = 2.0, ratio_6: float = 1.0, blades=(3, 6)) -> xr.Dataset:
+    """Fig. 13: the lag regressive Re s with interblade and hub dampers at zeta 0 and 4 %,
+    the interblade increment ``ratio_3`` (Nb < 6) or ``ratio_6`` (Nb 6) times the hub's."""
+    mus = [0.0, 0.2]
+    hub = np.empty((len(mus), len(blades), 2))
+    hub[..., 0], hub[..., 1] = 0.01, -0.01  # the hub dampers' increment: -0.02
+    interblade = hub.copy()
+    for j, nb in enumerate(blades):
+        interblade[:, j, 1] = 0.01 - 0.02 * (ratio_6 if nb == 6 else ratio_3)
+    dims = ("advance_ratio", "n_blades", "zeta")
+    return xr.Dataset(
+        {"interblade": (dims, interblade), "hub": (dims, hub)},
+        coords={"advance_ratio": mus, "n_blades": list(blades), "zeta": [0.0, 0.04]},
+    )
+
+
+def _fig13_row(ds):
+    from comparisons.report.figures import fig13
+
+    return fig13.claims(ds)[0]
+
+
+def test_fig13_more_and_equally_effective_at_their_thresholds():
+    from comparisons.report.figures import fig13
+
+    more, equally = fig13.MORE_EFFECTIVE, fig13.EQUALLY
+    _crosses(lambda r: _dampers(ratio_3=r), _fig13_row, "more effective", 1.01 * more, 0.99 * more)
+    _crosses(
+        lambda r: _dampers(ratio_6=r), _fig13_row, "equally", 1 + 0.99 * equally, 1 + 1.01 * equally
+    )
+    _crosses(
+        lambda r: _dampers(ratio_6=r), _fig13_row, "equally", 1 - 0.99 * equally, 1 - 1.01 * equally
+    )
+    # without a Nb < 6 or a Nb 6 the part is not checked (it was "does not hold", or raised)
+    assert _holds(_fig13_row(_dampers(blades=(6,))), "more effective") is None
+    assert _holds(_fig13_row(_dampers(blades=(3, 4))), "equally") is None
+
+
+def test_fig14_rows_at_their_thresholds():
+    from comparisons.report.figures import fig14
+
+    close = fig14.CLOSE
+
+    def hover(low):  # the largest difference at low omega_h against CLOSE times the high one
+        return fig14._hover_claim({"ground": (low, 1.0), "air": (0.1, 1.0)})
+
+    _crosses(lambda x: x, hover, "ground", 0.99 * close, 1.01 * close)
+
+    def flight(high_02, high_04=3.0, low=1.0, hover_high=1.0):
+        values = {"air": (0.1, hover_high)}
+        rows = {"mu 0.2": (low, high_02), "mu 0.4": (low, high_04)}
+        return fig14._flight_claim({**values, **rows}, rows, None)
+
+    _crosses(
+        lambda h: flight(h, low=2.0), lambda x: x, "more so at high omega_h", 2.0 + 1e-9, 2.0 - 1e-9
+    )
+    _crosses(
+        lambda h: flight(h, low=0.1), lambda x: x, "more so in forward", 1.0 + 1e-9, 1.0 - 1e-9
+    )
+    _crosses(lambda h: flight(2.0, high_04=h), lambda x: x, "more so at higher", 2.0 + 1e-9, 2.0)
+    assert flight(2.0).explanation == ""  # nothing broken, nothing to explain
+
+
+def test_cross_model_cases_at_their_tolerances():
+    # comparisons.compare's rule, on which the cross-model row reads ``ok``: a frequency
+    # within Tolerances.frequency of max(frequency, 1e-3), a real part within .real
+    from types import SimpleNamespace
+
+    from comparisons.compare import GENEROUS, Tolerances, _paired_cases
+
+    def modes(*eigenvalues):
+        return SimpleNamespace(
+            modes=[
+                SimpleNamespace(label=f"mode {k}", eigenvalue=s, frequency=abs(s.imag), real=s.real)
+                for k, s in enumerate(eigenvalues)
+            ]
+        )
+
+    analytic = modes(-0.01 + 0.7j, -0.02 + 0.0j)
+    for tolerances in (GENEROUS, Tolerances(frequency=1e-6, real=3e-7)):
+        for side, ok in ((0.99, True), (1.01, False)):
+            df = side * tolerances.frequency * 0.7
+            near = modes(-0.01 + (0.7 + df) * 1j, -0.02 + 0.0j)
+            cases = _paired_cases(analytic, near, tolerances)
+            assert [c.ok for c in cases if c.quantity == "frequency"] == [ok, True]
+            # the floor: a real mode's frequency against tolerance x 1e-3
+            floor = modes(-0.01 + 0.7j, -0.02 + side * tolerances.frequency * 1e-3 * 1j)
+            cases = _paired_cases(analytic, floor, tolerances)
+            assert [c.ok for c in cases if c.quantity == "frequency"] == [True, ok]
+            moved = modes(-0.01 + side * tolerances.real + 0.7j, -0.02 + 0.0j)
+            cases = _paired_cases(analytic, moved, tolerances)
+            assert [c.ok for c in cases if c.quantity == "real"] == [ok, True]

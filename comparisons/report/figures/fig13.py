@@ -188,13 +188,17 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             [
                 part(
                     "more effective for Nb < 6",
-                    bool(fewer) and min(fewer) > MORE_EFFECTIVE,
-                    f"least ratio {min(fewer):.3f} > {MORE_EFFECTIVE:g} at every mu computed",
+                    min(fewer) > MORE_EFFECTIVE if fewer else None,
+                    f"least ratio {min(fewer):.3f} > {MORE_EFFECTIVE:g} at every mu computed"
+                    if fewer
+                    else "no Nb < 6 computed",
                 ),
                 part(
                     "equally effective at Nb = 6",
-                    bool(six) and max(abs(r - 1.0) for r in six) <= EQUALLY,
-                    f"ratios {', '.join(f'{r:.3f}' for r in six)} within {EQUALLY:g} of 1",
+                    max(abs(r - 1.0) for r in six) <= EQUALLY if six else None,
+                    f"ratios {', '.join(f'{r:.3f}' for r in six)} within {EQUALLY:g} of 1"
+                    if six
+                    else "Nb = 6 not computed",
                 ),
             ],
             source=(

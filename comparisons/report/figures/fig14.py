@@ -241,7 +241,23 @@ def claims(ds: xr.Dataset) -> list[Claim]:
     values = _gaps(ds)
     hover = {k: v for k, v in values.items() if k in ("ground", "air")}
     flight = {k: v for k, v in values.items() if k.startswith("mu")}
-    return [_hover_claim(hover), _flight_claim(values, flight)]
+    return [_hover_claim(hover), _flight_claim(values, flight, _broken_from(ds))]
+
+
+def _broken_from(ds: xr.Dataset) -> float | None:
+    """The least omega_h >= 1 where the interconnected rotor's lag regressive curve is broken
+    in flight at some advance ratio (its root no longer the lag regressive mode), or None."""
+    wf = ds.stiffness_flight.values
+    real = ds.flight_real.sel(system="interconnected").transpose(..., "stiffness_flight").values
+    broken = (wf >= 1.0) & ~np.isfinite(real).all(axis=tuple(range(real.ndim - 1)))
+    return float(wf[broken].min()) if broken.any() else None
+
+
+def _frequency_zero(ds: xr.Dataset) -> float:
+    """The omega_h where the hover lag regressive fixed-frame frequency is least (ground
+    contact, interconnected rotor): where it passes 0."""
+    f = ds.hover_frequency.sel(condition=ds.condition.values[0], system="interconnected").values
+    return float(ds.interblade_stiffness.values[int(np.nanargmin(f))])
 
 
 def _hover_claim(hover: dict) -> Claim:
@@ -267,7 +283,7 @@ def _hover_claim(hover: dict) -> Claim:
     )
 
 
-def _flight_claim(values: dict, flight: dict) -> Claim:
+def _flight_claim(values: dict, flight: dict, broken_from: float | None = None) -> Claim:
     hover_high = values["air"][1]
     speeds = [high for _, high in flight.values()]
     parts = [
@@ -301,8 +317,10 @@ def _flight_claim(values: dict, flight: dict) -> Claim:
         "; ".join(f"{c}: {lo:.1e} and {hi:.1e}" for c, (lo, hi) in flight.items())
         + f"; hover {hover_high:.1e}",
         parts,
-        explanation="beyond omega_h of about 1.04 in flight the lag regressive branch meets "
-        "the real roots of the free body and the inflow (its fixed-frame frequency passes 0): "
+        explanation=""
+        if broken_from is None
+        else f"from omega_h {broken_from:.2f} in flight the lag regressive branch meets the "
+        "real roots of the free body and the inflow (its fixed-frame frequency passes 0): "
         "those points are not drawn and not read, so the high-omega_h window holds fewer points",
         source="flight_real and hover_real (condition air): interconnected minus equivalent, "
         "over stiffness_flight (interblade_stiffness) >= 1 and <= 0.4 where both curves are "
@@ -320,6 +338,6 @@ def summary(ds: xr.Dataset) -> str:
         f"ground contact the two differ by at most {values['ground'][0]:.1e} per rev for "
         f"omega_h <= 0.4 and by up to {values['ground'][1]:.1e} for omega_h >= 1, as the "
         "paper finds (close at low omega_h, in error at high). Where the lag regressive "
-        "frequency passes 0 (omega_h near 1.08) the branch meets the free body's real roots; "
-        "those points are broken, not drawn."
+        f"frequency passes 0 (omega_h near {_frequency_zero(ds):.2f}) the branch meets the "
+        "free body's real roots; those points are broken, not drawn."
     )
