@@ -70,7 +70,16 @@ def test_kill_9_leaves_no_worker_behind_and_the_next_run_is_clean(tmp_path):
     assert done.returncode == 0, done.stderr
     assert "temporary file(s) left" in done.stderr
     assert not [p for p in stale if p.exists()]
-    assert xr.load_dataset(out / "data" / "fig13.nc", engine="scipy").attrs["figure"] == "fig13"
+    # the data of the run after the kill are those of a run never killed
+    clean = tmp_path / "clean"
+    done = subprocess.run(
+        [*command, "--out", str(clean)], env=env, capture_output=True, text=True, timeout=600
+    )
+    assert done.returncode == 0, done.stderr
+    _assert_same_data(
+        xr.load_dataset(out / "data" / "fig13.nc", engine="scipy"),
+        xr.load_dataset(clean / "data" / "fig13.nc", engine="scipy"),
+    )
 
 
 def _assert_same_data(a: xr.Dataset, b: xr.Dataset) -> None:
