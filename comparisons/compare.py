@@ -15,7 +15,7 @@ Two sets of tolerances (:class:`Tolerances`). :data:`GENEROUS`, the default and 
 floor for real modes), real part within 1e-4 per rev, loads within 3 % of their measure;
 wide enough for any parameters a user gives (a stiff element, a large Lock number, a
 Floquet analysis at few steps). The tests pass their own, near the agreement the models
-reach on their cases (real parts to 1e-9..1e-7 in vacuo, loads to 1e-14 in hover): a
+reach on their cases (real parts to 1e-9..1e-7 in vacuo, loads to 1e-11 in hover): a
 regression that stays inside the generous set is still caught there.
 """
 

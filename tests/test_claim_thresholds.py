@@ -493,9 +493,15 @@ def test_fig7a_explanation_is_computed_and_given_only_when_the_threshold_fails()
     )
     text = far.explanation
     assert "the threshold is 0.277" in text
-    assert "neither the exact ordering (0.271) brings it within reach" in text
+    assert "the exact ordering (0.271) does not bring it within 0.05 of 0.38" in text
     assert "the momentum inflow held (0.350) would give 0.38 within 0.05" in text
     assert "I_yy x0.5: 0.299, x2: 0.260" in text
+    both = fig5_7._threshold_row(
+        _ground(threshold=0.2766, threshold_exact=0.2714, threshold_momentum_inflow=0.2546)
+    )
+    assert "neither the exact ordering (0.271) nor the momentum inflow held (0.255) brings it" in (
+        both.explanation
+    )
 
 
 def test_fig6_collective_least_influenced_at_its_threshold():

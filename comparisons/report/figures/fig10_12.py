@@ -821,12 +821,15 @@ def _parameters(ds: xr.Dataset) -> RotorBodyParameters:
     return RotorBodyParameters(**json.loads(ds.attrs["parameters"]))
 
 
-def _isolated_crossing(ds: xr.Dataset) -> float:
+def _isolated_crossing(ds: xr.Dataset) -> str:
     """The omega_h where the isolated rotor's cyclic lag frequency nu, with nu^2 = omega_xi0^2 +
-    4 omega_h^2 cos^2(pi/Nb) sin^2(pi/Nb) (docs/conventions.md), reaches 1/rev."""
+    4 omega_h^2 cos^2(pi/Nb) sin^2(pi/Nb) (docs/conventions.md), reaches 1/rev, as text
+    (none for a stiff in-plane blade, omega_xi0 >= 1)."""
     p = _parameters(ds)
     c, s = math.cos(math.pi / p.n_blades), math.sin(math.pi / p.n_blades)
-    return math.sqrt((1.0 - p.lag_frequency**2) / (4.0 * c**2 * s**2))
+    if p.lag_frequency >= 1.0:
+        return f"none (omega_xi0 = {p.lag_frequency:g} >= 1)"
+    return f"{math.sqrt((1.0 - p.lag_frequency**2) / (4.0 * c**2 * s**2)):.3f}"
 
 
 def _rotating_crossing(ds: xr.Dataset) -> Claim:
@@ -849,7 +852,7 @@ def _rotating_crossing(ds: xr.Dataset) -> Claim:
                 abs(crossing - 1.0) <= ONE_PER_REV_NEAR,
                 f"crossing at {crossing:.3f}, within {ONE_PER_REV_NEAR:g} of 1 (the isolated "
                 "rotor's estimate sqrt((1 - omega_xi0^2) / (4 cos^2(pi/Nb) sin^2(pi/Nb))) is "
-                f"{_isolated_crossing(ds):.3f} for Nb = {_parameters(ds).n_blades})",
+                f"{_isolated_crossing(ds)} for Nb = {_parameters(ds).n_blades})",
             )
         ],
         source="hover_frequency[mode=lag regressive]: its least value over stiffness_hover",

@@ -479,8 +479,8 @@ def _threshold_row(ds: xr.Dataset) -> Claim:
 
 def _threshold_explanation(ds: xr.Dataset) -> str:
     """Why the threshold is not the paper's, from the thresholds of the variants that
-    :func:`compute` bisects: the same within :data:`ABOUT` with the exact ordering or the
-    momentum inflow, and how far the fuselage pitch inertia moves it."""
+    :func:`compute` bisects: whether the exact ordering or the momentum inflow would bring it
+    within :data:`ABOUT` of the paper's, and how far the fuselage pitch inertia moves it."""
     a = ds.attrs
     threshold = float(a["threshold"])
     variants = {
@@ -493,8 +493,11 @@ def _threshold_explanation(ds: xr.Dataset) -> str:
     text = f"the threshold is {threshold:.3f} (bisection on the least stable of the lag " + (
         "regressive and body modes)"
     )
-    if not_it:
-        text += "; neither " + " nor ".join(not_it) + " brings it within reach of 0.38"
+    within = f"within {ABOUT} of {PAPER_THRESHOLD}"
+    if len(not_it) == 1:
+        text += f"; {not_it[0]} does not bring it {within}"
+    elif not_it:
+        text += "; neither " + " nor ".join(not_it) + f" brings it {within}"
     if reaches:
         text += "; " + ", ".join(reaches) + f" would give {PAPER_THRESHOLD} within {ABOUT}"
     return (
