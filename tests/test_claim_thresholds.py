@@ -625,6 +625,23 @@ def test_fig5_7_couplings_need_the_frequencies_within_coalesced():
     _crosses(apart, rule, statement, edge - 1e-6, edge + 1e-6)
 
 
+def test_fig7b_pitch_peak_traced_to_the_lag_regressive_frequency():
+    # the lag regressive frequency kept below the pitch's 0.5 (no crossing), nearest at 1.8
+    # by g: "because of its coupling" needs g below COALESCED
+    from comparisons.report.figures import fig5_7
+
+    rule = fig5_7._pitch_coupling_row
+    statement = "because of its coupling"
+
+    def apart(g):
+        f = np.minimum(_ground_curves()["lag regressive"]["frequency"], 0.5 - g - 0.01)
+        f[GRID == 1.8] = 0.5 - g
+        return _with("lag regressive", "frequency", f)
+
+    edge = fig5_7.COALESCED
+    _crosses(apart, rule, statement, edge - 1e-6, edge + 1e-6)
+
+
 def test_fig6_roll_increase_and_its_steepness_at_their_thresholds():
     from comparisons.report.figures import fig5_7
 
