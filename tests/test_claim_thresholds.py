@@ -493,15 +493,16 @@ def test_fig7a_explanation_is_computed_and_given_only_when_the_threshold_fails()
     )
     text = far.explanation
     assert "the threshold is 0.277" in text
-    assert "the exact ordering (0.271) does not bring it within 0.05 of 0.38" in text
-    assert "the momentum inflow held (0.350) would give 0.38 within 0.05" in text
-    assert "I_yy x0.5: 0.299, x2: 0.260" in text
+    assert "not within 0.05 of 0.38: the exact ordering gives 0.271" in text
+    assert "a momentum inflow held constant instead of the dynamic wake gives 0.350, within" in text
+    assert "moves it by up to 0.02 (0.299 with I_yy halved, 0.260 doubled)" in text
     both = fig5_7._threshold_row(
         _ground(threshold=0.2766, threshold_exact=0.2714, threshold_momentum_inflow=0.2546)
     )
-    assert "neither the exact ordering (0.271) nor the momentum inflow held (0.255) brings it" in (
-        both.explanation
-    )
+    assert (
+        "no variant tried comes within 0.05 of 0.38: the exact ordering gives 0.271 and a "
+        "momentum inflow held constant instead of the dynamic wake gives 0.255"
+    ) in both.explanation
 
 
 def test_fig6_collective_least_influenced_at_its_threshold():
@@ -918,9 +919,9 @@ def test_fig10_body_mode_fairly_constant_at_its_threshold():
     outside = (w >= 0.5) & (np.abs(w - 1.1) > 2 * fig10_12.NEAR + 1e-9)
     late = float(np.mean(w[outside] >= 1.6))
 
-    def stepped(ratio):  # range over the mean |Re s| = ratio, a step at 1.6
-        s = 0.1 * ratio / (1.0 - ratio * late)
-        base = _flight_curves(w)["body roll"]["real"]
+    def stepped(ratio):  # range over the mean |Re s| = ratio, a step at 1.6 (and a dip 0.025
+        s = 0.1 * ratio / (1.0 - ratio * late)  # high, standing out of that range)
+        base = -0.1 + _bump(w, 1.15, 0.025, 0.05)
         return _body_roll(base - np.where(w >= 1.6, s, 0.0))
 
     edge = fig10_12.FAIRLY_CONSTANT
@@ -937,8 +938,14 @@ def test_fig10_body_mode_dip_place_depth_and_mildness_at_their_thresholds():
 
     statement = "a mild dip"
     _crosses(lambda at: dip(0.004, at), rule, statement, 1.2, 1.3)  # 1.1 +- NEAR (0.15)
-    depth = fig10_12.DEPTH * 0.1  # of the mean |Re s| away from the dip, 0.1
-    _crosses(dip, rule, statement, 1.05 * depth, 0.95 * depth)
+
+    # it must stand out of the curve's range away from 1.1: a step of 0.002 down from 1.6
+    # (range 0.002 there) against a dip 0.002 high, on the lower side of it
+    def over_a_step(height):
+        return _body_roll(-0.1 + _bump(w, 1.15, height, 0.05) - np.where(w >= 1.6, 0.002, 0.0))
+
+    _crosses(over_a_step, rule, statement, 1.02 * 0.002, 0.98 * 0.002)
+    assert _holds(rule(dip(0.0)), statement) is False  # a flat curve has no dip
     mild = fig10_12.MILD * 0.1
     _crosses(dip, rule, statement, 0.97 * mild, 1.03 * mild)
 
@@ -1202,3 +1209,25 @@ def test_cross_model_cases_at_their_tolerances():
             moved = modes(-0.01 + side * tolerances.real + 0.7j, -0.02 + 0.0j)
             cases = _paired_cases(analytic, moved, tolerances)
             assert [c.ok for c in cases if c.quantity == "real"] == [ok, True]
+
+
+def test_fig14c_explanation_counts_the_points_it_reads():
+    from comparisons.report.figures import fig14
+
+    dims = ("advance_ratio", "system", "stiffness_flight")
+    real = np.array([[[-0.01, -0.02, np.nan], [-0.01, -0.03, -0.04]]])
+    frequency = np.array([[[0.3, 0.2, 0.1], [0.3, 0.2, 0.1]]])
+    ds = xr.Dataset(
+        {"flight_real": (dims, real), "flight_frequency": (dims, frequency)},
+        coords={
+            "advance_ratio": [0.2],
+            "system": ["interconnected", "equivalent"],
+            "stiffness_flight": [0.5, 1.0, 1.5],
+        },
+    )
+    text = fig14._broken_from(ds)
+    assert "(mu 0.2: 1 of 2, omega_h 1.00-1.00)" in text
+    ds["flight_real"].values[0, 0, 2] = -0.05  # every point read: nothing to explain
+    assert fig14._broken_from(ds) is None
+    ds["flight_frequency"].values[0, 1, 2] = 0.1 + 1.01 * fig14.SAME_FREQUENCY  # unlike roots
+    assert "1 of 2" in fig14._broken_from(ds)

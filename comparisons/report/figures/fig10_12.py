@@ -362,9 +362,6 @@ ONE_PER_REV_NEAR = 0.1
 within this of omega_h = 1 (the hover grid's step is 0.05)."""
 SAME_SCALE = 2.0
 """Fig. 12 'similar' trends for Nb = 3 and 4: their median Re s within a factor of this."""
-DEPTH = 0.01
-"""A dip is there when the curve falls from it on both sides by at least this share of its
-mean |Re s|: about a line width on the paper's plots (Figs. 5-7's TRACE is the same 1 %)."""
 
 
 def _finite(*arrays):
@@ -460,7 +457,7 @@ def _progressive_dip(ds: xr.Dataset) -> Claim:
         f"dips at omega_h {', '.join(f'{x:.2f}' for x in dips) or 'none'}; frequencies "
         f"nearest at {closest:.2f} (gap {np.nanmin(gap):.3f} per rev)",
         [
-            part("a dip", dips.size >= 1, f"{dips.size} local maxima (prominence 5 % of range)"),
+            part("a dip", dips.size >= 1, _maxima(dips.size)),
             part(
                 "from the coupling with the flap progressive mode",
                 near,
@@ -496,7 +493,8 @@ def _body_dip(ds: xr.Dataset) -> Claim:
     spread, mean = _span(real[outside])
     least = float(w[window][np.argmax(real[window])]) if window.any() else math.nan
     rise = float(real[window].max() - np.median(real[window])) if window.any() else math.nan
-    depth = _depth(real[window]) if window.any() else math.nan
+    falls = _falls(real[window]) if window.any() else (math.nan, math.nan)
+    stands_out = min(falls) > spread  # a dip stands out of the curve's range elsewhere
     meets = _crossings(
         w,
         ds.hover_frequency.sel(mode="lag regressive").values,
@@ -520,10 +518,12 @@ def _body_dip(ds: xr.Dataset) -> Claim:
             ),
             part(
                 "a mild dip around omega_h = 1.1",
-                abs(least - 1.1) <= NEAR and depth >= DEPTH * mean and rise <= MILD * mean,
-                f"least damped at {least:.2f} (1.1 +- {NEAR:g}), falling from it by "
-                f"{depth / mean:.1%} of the mean on its lower side (>= {DEPTH:.0%}), rise "
-                f"{rise / mean:.0%} of the mean above the median (<= {MILD:.0%})",
+                abs(least - 1.1) <= NEAR and stands_out and rise <= MILD * mean,
+                f"least damped at {least:.2f} (1.1 +- {NEAR:g}); the curve falls from it by "
+                f"{falls[0] / mean:.1%} of the mean towards lower omega_h and "
+                f"{falls[1] / mean:.1%} towards higher (each more than the "
+                f"{spread / mean:.1%} range elsewhere); it rises {rise / mean:.1%} of the mean "
+                f"above the median (<= {MILD:.0%}: mild)",
             ),
             part(
                 "from the coupling with the lag regressive mode",
@@ -536,11 +536,15 @@ def _body_dip(ds: xr.Dataset) -> Claim:
     )
 
 
-def _depth(values: np.ndarray) -> float:
-    """How far a curve falls from its largest value to its lowest on each side, the lesser
-    (0 where the largest is at an end)."""
+def _falls(values: np.ndarray) -> tuple[float, float]:
+    """How far a curve falls from its largest value to its lowest before it and after it (0
+    on a side where the largest is at the end)."""
     k = int(np.argmax(values))
-    return float(min(values[k] - values[: k + 1].min(), values[k] - values[k:].min()))
+    return float(values[k] - values[: k + 1].min()), float(values[k] - values[k:].min())
+
+
+def _maxima(count: int) -> str:
+    return f"{count} local maxim{'um' if count == 1 else 'a'} (prominence 5 % of range)"
 
 
 def _crossings(w: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -571,7 +575,7 @@ def _regressive_dips(ds: xr.Dataset) -> Claim:
         f"dips at omega_h {', '.join(f'{x:.2f}' for x in dips) or 'none'}; frequencies meet "
         f"at {', '.join(f'{x:.2f}' for x in meets) or 'none'}",
         [
-            part("two dips", dips.size == 2, f"{dips.size} local maxima (prominence 5 % of range)"),
+            part("two dips", dips.size == 2, _maxima(dips.size)),
             part(
                 "from the coupling with the body roll motions",
                 bool(dips.size) and len(matched) == dips.size,
@@ -652,14 +656,16 @@ def _damper(ds: xr.Dataset) -> Claim:
             part(
                 f"Nb = {nb}: the regressive and progressive modes more stable",
                 least > 0.0,
-                f"Re s lower at every drawn omega_h (least {least:.1e})",
+                f"Re s lower with the damper at every drawn omega_h, by at least "
+                f"{least:+.1e} per rev",
             )
         )
     collective = ds.damped_real.sel(lag_mode="lag collective")
     up = (collective.sel(zeta=0.0) - collective.sel(zeta=0.04)).values  # > 0: more stable
     up = up[np.isfinite(up)]
     least_up, moved = float(up.min()), float(up.max())
-    values.append(f"collective change {least_up:+.1e} to {moved:+.1e}")
+    less = int((up < 0).sum())
+    values.append(f"collective: damped minus undamped Re s {-moved:+.1e} to {-least_up:+.1e}")
     cyclic_least = min(
         float(np.nanmin((d.sel(zeta=0.0) - d.sel(zeta=0.04)).values))
         for d in (ds.damped_real.sel(n_blades=nb, lag_mode=cyclic) for nb in ds.n_blades.values)
@@ -670,9 +676,11 @@ def _damper(ds: xr.Dataset) -> Claim:
         part(
             "the collective mode moves up too (bodily: with the others)",
             bodily,
-            f"Re s lower at every drawn omega_h (least {least_up:+.1e}) and by up to "
-            f"{moved:.1e}, at least {BODILY:g} of the cyclic modes' least change "
-            f"({bar:.1e}) per rev: {'yes' if bodily else 'no'}",
+            f"required: Re s lower with the damper at every drawn omega_h, and somewhere by "
+            f"at least {bar:.1e} per rev ({BODILY:g} of the cyclic modes' least lowering, "
+            f"{max(cyclic_least, 0.0):.1e}); found: damped minus undamped Re s from "
+            f"{-moved:+.1e} to {-least_up:+.1e}, higher (less stable) at {less} of {up.size} "
+            f"points: {'yes' if bodily else 'no'}",
         )
     )
     return Claim.graded(
@@ -686,7 +694,7 @@ def _damper(ds: xr.Dataset) -> Claim:
         explanation="the collective mode hardly moves: in collective lag every pin turns with "
         "its blade by the same angle about the shaft, the element's length does not change (to "
         "first order) and its damper has nothing to act on (in forward flight the periodic "
-        "coefficients couple it weakly to the cyclic modes; in hover the change is zero)",
+        "coefficients couple it weakly to the cyclic modes; in hover, to first order, not at all)",
         source="damped_real at zeta 0.04 against zeta 0 at the drawn points, every n_blades, "
         "lag_mode and stiffness_flight",
     )

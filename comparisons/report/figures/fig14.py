@@ -244,13 +244,41 @@ def claims(ds: xr.Dataset) -> list[Claim]:
     return [_hover_claim(hover), _flight_claim(values, flight, _broken_from(ds))]
 
 
-def _broken_from(ds: xr.Dataset) -> float | None:
-    """The least omega_h >= 1 where the interconnected rotor's lag regressive curve is broken
-    in flight at some advance ratio (its root no longer the lag regressive mode), or None."""
+def _high_window(ds: xr.Dataset) -> dict[str, tuple[int, int, float, float]]:
+    """Per advance ratio, the flight points with omega_h >= 1 that the comparison reads (both
+    curves drawn, their frequencies within :data:`SAME_FREQUENCY`): (read, of, first, last)."""
     wf = ds.stiffness_flight.values
-    real = ds.flight_real.sel(system="interconnected").transpose(..., "stiffness_flight").values
-    broken = (wf >= 1.0) & ~np.isfinite(real).all(axis=tuple(range(real.ndim - 1)))
-    return float(wf[broken].min()) if broken.any() else None
+    out = {}
+    for mu in ds.advance_ratio.values:
+        real = ds.flight_real.sel(advance_ratio=mu)
+        f = ds.flight_frequency.sel(advance_ratio=mu)
+        both = np.isfinite(real).all("system").values & (
+            np.abs(f.sel(system="interconnected") - f.sel(system="equivalent")).values
+            <= SAME_FREQUENCY
+        )
+        high = wf >= 1.0
+        read = wf[both & high]
+        first, last = (float(read.min()), float(read.max())) if read.size else (np.nan, np.nan)
+        out[f"mu {mu:g}"] = (int(read.size), int(high.sum()), first, last)
+    return out
+
+
+def _broken_from(ds: xr.Dataset) -> str | None:
+    """What the comparison reads of the flight curves for omega_h >= 1, where it does not read
+    them all (the explanation of Fig. 14c's row), or None."""
+    window = _high_window(ds)
+    if all(read == of for read, of, _, _ in window.values()):
+        return None
+    listed = "; ".join(
+        f"{key}: {read} of {of}" + (f", omega_h {first:.2f}-{last:.2f}" if read else "")
+        for key, (read, of, first, last) in window.items()
+    )
+    return (
+        "for omega_h >= 1 in flight the comparison reads only the points where both rotors' "
+        f"roots are the lag regressive mode with frequencies within {SAME_FREQUENCY:g} per rev "
+        f"({listed}); at the others a curve meets the free body's real roots or the inflow "
+        "(broken, not drawn), or the equivalent branch is another root"
+    )
 
 
 def _frequency_zero(ds: xr.Dataset) -> float:
@@ -263,7 +291,8 @@ def _frequency_zero(ds: xr.Dataset) -> float:
 def _hover_claim(hover: dict) -> Claim:
     parts = [
         part(
-            f"{condition}: close for low omega_h, in error for omega_h > 0.4",
+            f"{condition}: close for low omega_h (<= 0.4), in error at high omega_h (>= 1; "
+            "the paper: > 0.4)",
             low < CLOSE * high,
             f"largest difference {low:.1e} for omega_h <= 0.4 below {CLOSE:g} x {high:.1e} "
             "for omega_h >= 1",
@@ -283,7 +312,7 @@ def _hover_claim(hover: dict) -> Claim:
     )
 
 
-def _flight_claim(values: dict, flight: dict, broken_from: float | None = None) -> Claim:
+def _flight_claim(values: dict, flight: dict, broken_from: str | None = None) -> Claim:
     hover_high = values["air"][1]
     speeds = [high for _, high in flight.values()]
     parts = [
@@ -317,11 +346,7 @@ def _flight_claim(values: dict, flight: dict, broken_from: float | None = None) 
         "; ".join(f"{c}: {lo:.1e} and {hi:.1e}" for c, (lo, hi) in flight.items())
         + f"; hover {hover_high:.1e}",
         parts,
-        explanation=""
-        if broken_from is None
-        else f"from omega_h {broken_from:.2f} in flight the lag regressive branch meets the "
-        "real roots of the free body and the inflow (its fixed-frame frequency passes 0): "
-        "those points are not drawn and not read, so the high-omega_h window holds fewer points",
+        explanation=broken_from or "",
         source="flight_real and hover_real (condition air): interconnected minus equivalent, "
         "over stiffness_flight (interblade_stiffness) >= 1 and <= 0.4 where both curves are "
         "drawn and their flight_frequency (hover_frequency) agree within 0.05",
@@ -337,7 +362,8 @@ def summary(ds: xr.Dataset) -> str:
         "the same rotating frequency, in ground contact, in hover and in forward flight. In "
         f"ground contact the two differ by at most {values['ground'][0]:.1e} per rev for "
         f"omega_h <= 0.4 and by up to {values['ground'][1]:.1e} for omega_h >= 1, as the "
-        "paper finds (close at low omega_h, in error at high). Where the lag regressive "
-        f"frequency passes 0 (omega_h near {_frequency_zero(ds):.2f}) the branch meets the "
-        "free body's real roots; those points are broken, not drawn."
+        "paper finds (close at low omega_h, in error at high). In forward flight, for omega_h "
+        "of 1 and above, parts of the curves are broken where the lag regressive root meets the "
+        "free body's real roots or the inflow (its fixed-frame frequency passes 0 near omega_h "
+        f"{_frequency_zero(ds):.2f} in hover); those points are not drawn."
     )

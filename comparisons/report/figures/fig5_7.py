@@ -485,25 +485,36 @@ def _threshold_explanation(ds: xr.Dataset) -> str:
     threshold = float(a["threshold"])
     variants = {
         "the exact ordering": float(a["threshold_exact"]),
-        "the momentum inflow held": float(a["threshold_momentum_inflow"]),
+        "a momentum inflow held constant instead of the dynamic wake": float(
+            a["threshold_momentum_inflow"]
+        ),
     }
-    inertia = (float(a["threshold_half_pitch_inertia"]), float(a["threshold_double_pitch_inertia"]))
-    not_it = [f"{k} ({v:.3f})" for k, v in variants.items() if abs(v - PAPER_THRESHOLD) > ABOUT]
-    reaches = [f"{k} ({v:.3f})" for k, v in variants.items() if abs(v - PAPER_THRESHOLD) <= ABOUT]
-    text = f"the threshold is {threshold:.3f} (bisection on the least stable of the lag " + (
-        "regressive and body modes)"
+    half, double = (
+        float(a["threshold_half_pitch_inertia"]),
+        float(a["threshold_double_pitch_inertia"]),
     )
+    far = {k: v for k, v in variants.items() if abs(v - PAPER_THRESHOLD) > ABOUT}
+    near = {k: v for k, v in variants.items() if abs(v - PAPER_THRESHOLD) <= ABOUT}
     within = f"within {ABOUT} of {PAPER_THRESHOLD}"
-    if len(not_it) == 1:
-        text += f"; {not_it[0]} does not bring it {within}"
-    elif not_it:
-        text += "; neither " + " nor ".join(not_it) + f" brings it {within}"
-    if reaches:
-        text += "; " + ", ".join(reaches) + f" would give {PAPER_THRESHOLD} within {ABOUT}"
-    return (
-        text + f"; the fuselage pitch inertia moves it (I_yy x0.5: {inertia[0]:.3f}, x2: "
-        f"{inertia[1]:.3f}), which the paper may define with the rotor"
+    text = [
+        f"the threshold is {threshold:.3f} (bisection on the least stable of the lag "
+        "regressive and body modes)"
+    ]
+    if far:
+        text.append(
+            ("no variant tried comes " if not near else "not ")
+            + f"{within}: "
+            + " and ".join(f"{k} gives {v:.3f}" for k, v in far.items())
+        )
+    if near:
+        text.append(" and ".join(f"{k} gives {v:.3f}, {within}" for k, v in near.items()))
+    move = max(abs(half - threshold), abs(double - threshold))
+    text.append(
+        "the fuselage pitch inertia, which the paper's Table 1 may give with the rotor "
+        f"included, moves it by up to {move:.2f} ({half:.3f} with I_yy halved, {double:.3f} "
+        "doubled)"
     )
+    return "; ".join(text)
 
 
 def _collective_row(ds: xr.Dataset) -> Claim:
@@ -1108,9 +1119,12 @@ def summary(ds: xr.Dataset) -> str:
             if any(s > 1.0 for s in unstable)
             else "."
         ),
-        f"The recovery ends at omega_h = {t0:.3f}, not the paper's about 0.38: the ordering, "
-        "the inflow and the omega_h scale do not explain it, while halving or doubling the "
-        "fuselage pitch inertia moves it by about 0.02.",
+        f"The recovery ends at omega_h = {t0:.3f}, not the paper's about 0.38: the exact "
+        f"ordering ({float(ds.attrs['threshold_exact']):.3f}) and a momentum inflow "
+        f"({float(ds.attrs['threshold_momentum_inflow']):.3f}) do not explain it, while "
+        "halving or doubling the fuselage pitch inertia moves it to "
+        f"{float(ds.attrs['threshold_half_pitch_inertia']):.3f} and "
+        f"{float(ds.attrs['threshold_double_pitch_inertia']):.3f}.",
         _damper_sentence(better, t0, t4),
     ]
     return " ".join(text)
