@@ -215,8 +215,9 @@ def summary(ds: xr.Dataset) -> str:
     nbs = ds.n_blades.values
     return (
         "Fig. 13 shows the lag regressive mode's Re s with interblade dampers and with the "
-        "equivalent hub dampers (zeta_IB cos^2(pi/Nb), the same moment per unit lag rate on a "
-        "blade with its neighbours held), in hover and forward flight, and the ratio of their "
+        "equivalent hub dampers (zeta_IB cos^2(pi/Nb), the paper's equivalent: the same "
+        "damping moment per unit lag rate as one element's), in hover and forward flight, and "
+        "the ratio of their "
         "damping increments. The ratio follows the modal factor 4 sin^2(pi/Nb) of an "
         "element on the cyclic lag modes: "
         + ", ".join(
