@@ -192,20 +192,18 @@ class BladeLoads:
     rotor_force: np.ndarray
 
 
-def blade_loads(params, quadrature, kinematics, inflow, shaft, controls, pitch_change=0.0):
+def blade_loads(params, quadrature, kinematics, air, pitch, shaft):
     """The loads of every blade from its section kinematics (module docstring).
 
     ``kinematics``: ``(psi, axes, velocity, partial, position)`` of the sections (as
-    :meth:`analytic.sections.BladeSections.state`); ``inflow`` lambda (..., Nb, P); ``shaft``
-    the shaft direction (..., 3); ``pitch_change`` (..., Nb) the pitch-lag coupling's
-    addition to the control pitch. Returns :class:`BladeLoads`.
+    :meth:`analytic.sections.BladeSections.state`); ``air`` the air's velocity at the sections
+    (..., Nb, P, 3) and ``pitch`` the blade pitch there (..., Nb, P), from the section chain
+    (:meth:`analytic.aeroelastic_system.AeroelasticSystem.section_air`); ``shaft`` the shaft
+    direction (..., 3). Returns :class:`BladeLoads`.
     """
     p, nb = params, params.n_blades
-    psi, axes, velocity, partial, _ = kinematics
-    air = air_velocity(p.advance_ratio, inflow, shaft[..., None, None, :])
-    theta = (control_pitch(controls, psi) + pitch_change)[..., None] * np.ones_like(
-        quadrature.stations
-    )
+    _, axes, velocity, partial, _ = kinematics
+    theta = pitch
     forces, lift, section_force = generalized_forces(
         axes,
         velocity,

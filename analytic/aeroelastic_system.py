@@ -114,14 +114,64 @@ class AeroelasticSystem:
         return self.structure.n_dofs
 
     # ----------------------------------------------------------------------- loads
-    def inflow_at(self, states, psi, uniform) -> np.ndarray:
-        """lambda at the blades' quadrature points (..., Nb, P) from the Peters-He states
-        (..., S), or the momentum value ``uniform`` everywhere for the uniform model."""
+    def inflow_at(self, states, psi, uniform, radius=None) -> np.ndarray:
+        """lambda at the blades' quadrature points (..., Nb, P), or at the distances from the
+        shaft ``radius`` (P,) per R, from the Peters-He states (..., S), or the momentum value
+        ``uniform`` everywhere for the uniform model."""
+        points = self.quadrature.stations.size if radius is None else np.size(radius)
         if self.inflow_model == "uniform":
-            return np.asarray(uniform)[..., None, None] * np.ones(
-                (psi.shape[-1], self.quadrature.stations.size)
-            )
-        return self.field.at(states, psi)
+            return np.asarray(uniform)[..., None, None] * np.ones((psi.shape[-1], points))
+        field = self.field if radius is None else ph.InflowField.on(self.matrices, radius)
+        return field.at(states, psi)
+
+    def section_air(
+        self,
+        kinematics,
+        shaft,
+        states,
+        controls: Controls,
+        uniform_inflow,
+        pitch_change=0.0,
+        radius=None,
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The section chain, in the one place that computes it: from the sections'
+        kinematics ``(psi, axes, velocity, partial, position)`` (as
+        :meth:`analytic.sections.BladeSections.state`) the inflow at the sections, the air's
+        velocity there and the blade pitch.
+
+        Parameters
+        ----------
+        kinematics : tuple
+            psi (..., Nb) and the sections' axes, velocities and partial velocities.
+        shaft : ndarray, (..., 3)
+            The shaft direction (the induced inflow flows down it).
+        states : ndarray, (..., S)
+            The inflow states (none for the uniform model).
+        controls : Controls
+            Collective and cyclics, rad.
+        uniform_inflow : float or ndarray
+            The momentum inflow lambda_m (the uniform model's lambda).
+        pitch_change : float or ndarray, (..., Nb)
+            The pitch-lag coupling's addition to the control pitch, rad.
+        radius : ndarray, (P,), optional
+            The sections' distances from the shaft per R, where they are not the system's
+            quadrature points.
+
+        Returns
+        -------
+        inflow : ndarray, (..., Nb, P)
+            lambda, positive down the shaft, per Omega R.
+        air : ndarray, (..., Nb, P, 3)
+            The air's inertial velocity at the sections per Omega R (the paper's "Aerodynamic
+            Loads": the free stream less the induced inflow along the shaft).
+        pitch : ndarray, (..., Nb, P)
+            theta = theta_0 + theta_1c cos psi + theta_1s sin psi + the pitch-lag change.
+        """
+        psi = kinematics[0]
+        lam = self.inflow_at(states, psi, uniform_inflow, radius)
+        air = aerodynamics.air_velocity(self.params.advance_ratio, lam, shaft[..., None, None, :])
+        theta = (control_pitch(controls, psi) + pitch_change)[..., None] * np.ones(lam.shape[-1])
+        return lam, air, theta
 
     def loads(self, tau, q, qd, states, controls: Controls, uniform_inflow=0.0) -> AeroLoads:
         """Generalised aerodynamic forces and the inflow forcing at time tau.
@@ -151,9 +201,11 @@ class AeroelasticSystem:
         (..., Nb) and rotor force (..., Nb, 3). ``pitch_change`` (..., Nb): the pitch-lag
         coupling's addition to the control pitch."""
         psi = kinematics[0]
-        lam = self.inflow_at(states, psi, uniform_inflow)  # (..., Nb, P)
+        _, air, pitch = self.section_air(
+            kinematics, shaft, states, controls, uniform_inflow, pitch_change
+        )
         blades = aerodynamics.blade_loads(
-            self.params, self.quadrature, kinematics, lam, shaft, controls, pitch_change
+            self.params, self.quadrature, kinematics, air, pitch, shaft
         )
         tau_c, tau_s = self.field.blade_pressures(blades.lift, psi)
         return AeroLoads(blades.generalized, tau_c, tau_s, blades.thrust, blades.rotor_force)

@@ -26,14 +26,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from analytic.aerodynamics import (
-    air_velocity,
-    control_pitch,
-    section_forces,
-    span_quadrature,
-)
+from analytic.aerodynamics import section_forces, span_quadrature
 from analytic.aeroelastic_system import AeroelasticSystem, system_of
-from analytic.inflow import InflowField
 from analytic.periodic import TrigonometricInterpolant
 from analytic.trim_state import Trim
 
@@ -229,13 +223,11 @@ def section_moments(
     """The moment of the loads outboard of each station about the section's centre, and the
     section's axes: ``(moment (N, stations, 3), axes (N, stations, 3, 3))``, inertial
     components per I_b Omega^2, the axes' columns span, lead, normal (module docstring:
-    aerodynamic, inertial and element forces; the uniform blade, Peters-He inflow)."""
+    aerodynamic, inertial and element forces; the uniform blade, any inflow model)."""
     p = trim.params
     if p.blade_mass is not None or p.blade_first_moment is not None:
         raise ValueError("the spanwise moment needs the uniform blade (blade_mass=None)")
     system = system_of(trim)
-    if system.inflow_model != "peters-he":
-        raise ValueError("the spanwise moment is computed for the Peters-He inflow")
     k = blade - 1
     quad = span_quadrature(span_points, p.hinge_offset)
     tau = trim.azimuth
@@ -296,14 +288,18 @@ def _aero_forces(system, trim, quad, k):
     """Aerodynamic force per unit length on blade k at the quadrature stations, (N, P, 3),
     per I_b Omega^2 / R^2 (gamma times the sectional force)."""
     p = trim.params
-    psi_all, axes, velocity, _, _ = system.sections.state(
-        trim.azimuth, trim.q, trim.qd, quad.stations
+    kinematics = system.sections.state(trim.azimuth, trim.q, trim.qd, quad.stations)
+    _, axes, velocity, _, _ = kinematics
+    _, air, theta = system.section_air(
+        kinematics,
+        system.sections.shaft_axis(trim.q),
+        trim.inflow_states,
+        trim.controls,
+        trim.uniform_inflow,
+        system.sections.pitch_lag(trim.q),
+        radius=quad.radius,
     )
-    axes, velocity, psi = axes[:, k], velocity[:, k], psi_all[:, k]
-    field = InflowField.on(system.matrices, quad.radius)
-    lam = field.at(trim.inflow_states, psi_all)[:, k]  # (N, P)
-    air = air_velocity(p.advance_ratio, lam, system.sections.shaft_axis(trim.q)[:, None, :])
-    pitch_lag = np.broadcast_to(system.sections.pitch_lag(trim.q), psi.shape[:1] + (p.n_blades,))
-    theta = (control_pitch(trim.controls, psi_all) + pitch_lag)[:, k, None]
-    force, _ = section_forces(axes, velocity, air, theta, p.drag_coefficient / p.lift_slope)
+    force, _ = section_forces(
+        axes[:, k], velocity[:, k], air[:, k], theta[:, k], p.drag_coefficient / p.lift_slope
+    )
     return p.lock_number * force

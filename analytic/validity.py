@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-from analytic.aerodynamics import air_velocity, control_pitch, section_velocities
+from analytic.aerodynamics import section_velocities
 from analytic.aeroelastic_system import system_of
 from analytic.trim_state import Trim
 
@@ -45,12 +45,16 @@ def section_angles(trim: Trim) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     sections, stations = system.sections, system.quadrature.stations
     kinematics = sections.state(trim.azimuth, trim.q, trim.qd, stations)
     psi, axes, velocity = kinematics[0], kinematics[1], kinematics[2]
-    shaft = sections.shaft_axis(trim.q)
-    lam = system.inflow_at(trim.inflow_states, psi, trim.uniform_inflow)
-    air = air_velocity(trim.params.advance_ratio, lam, shaft[..., None, None, :])
+    _, air, theta = system.section_air(
+        kinematics,
+        sections.shaft_axis(trim.q),
+        trim.inflow_states,
+        trim.controls,
+        trim.uniform_inflow,
+        sections.pitch_lag(trim.q),
+    )
     u_t, u_p, _ = section_velocities(air - velocity, axes)
-    theta = control_pitch(trim.controls, psi) + sections.pitch_lag(trim.q)
-    alpha = theta[..., None] - np.arctan2(u_p, u_t)
+    alpha = theta - np.arctan2(u_p, u_t)
     return alpha, u_t, psi
 
 

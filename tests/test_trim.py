@@ -147,15 +147,17 @@ def test_lag_moment_near_the_attachment_exceeds_the_root(stiff):
         assert ratio > 1.1
 
 
-def test_hinge_moments_by_force_summation_about_their_axes_in_hover():
+@pytest.mark.parametrize("inflow", ["peters-he", "uniform"])
+def test_hinge_moments_by_force_summation_about_their_axes_in_hover(inflow):
     # the blade turns R_z(xi) R_y(-beta): the lag hinge's axis is the shaft, the root
     # section's normal tilted by beta (analytic.loads). In hover (no reverse flow) the
     # moment of the outboard loads about the shaft is the lag spring's K xi, and the flap
     # moment the flap spring's, to round-off: measured 2.4e-12 and 1.6e-13 of the largest at
     # 24 steps, 2.5e-11 and 5.1e-13 at 48; the normal component alone is the hinge moment
-    # over cos(beta_0), 0.37 % more (the gap the issue found by force summation)
+    # over cos(beta_0), 0.37 % more (the gap the issue found by force summation); with either
+    # inflow model (the section chain is the system's: the loads take any)
     p = RotorBodyParameters(drag_coefficient=0.0)
-    trim = propulsive_trim(p, steps=STEPS, ordering="exact", span_points=24)
+    trim = propulsive_trim(p, steps=STEPS, ordering="exact", span_points=24, inflow=inflow)
     moment, axes = section_moments(trim, np.array([0.0]), span_points=24)
     moment, span, normal = moment[:, 0], axes[:, 0, :, 0], axes[:, 0, :, 2]
     loads = root_loads(trim)
