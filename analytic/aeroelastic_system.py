@@ -261,7 +261,10 @@ def _shared_system(params, condition, blade_model, ordering, span_points, inflow
 
 
 def system_of(trim: Trim) -> AeroelasticSystem:
-    """The system a trim was computed with (:func:`aeroelastic_system` of its settings)."""
+    """The system a trim was computed with: the one it carries, else (a trim from another
+    process) :func:`aeroelastic_system` of its settings."""
+    if isinstance(trim.system, AeroelasticSystem):
+        return trim.system
     s = trim.settings
     return aeroelastic_system(
         trim.params, s.condition, s.blade_model, s.ordering, s.span_points, s.inflow

@@ -105,6 +105,7 @@ def _hover_result(system: AeroelasticSystem, problem, solution, target: float) -
         s.model.dof_names,
         s.body_names,
         *trim_angle_weights(system),
+        system=system,
     )
 
 

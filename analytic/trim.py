@@ -177,6 +177,7 @@ class _Problem:
             system.structure.model.dof_names,
             system.structure.body_names,
             *trim_angle_weights(system),
+            system=system,
         )
 
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import json
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
 
 import numpy as np
@@ -167,6 +167,11 @@ class Trim:
     flap_weights, lag_weights : tuple of float
         The blade model's flap and lead angles as combinations of one blade's coordinates
         (:meth:`~analytic.blades.base.BladeModel.flap_angle_weights`).
+    system : analytic.aeroelastic_system.AeroelasticSystem or None
+        The system the trim was computed with, carried so that its loads, linearisation and
+        Floquet analysis use it without finding it again
+        (:func:`analytic.aeroelastic_system.system_of`). Not compared, not printed, not
+        pickled (a trim sent to another process finds its system there from its settings).
     """
 
     params: RotorBodyParameters
@@ -185,6 +190,15 @@ class Trim:
     body_coordinates: tuple[str, ...] = ()
     flap_weights: tuple[float, ...] = ()
     lag_weights: tuple[float, ...] = ()
+    system: object | None = field(default=None, compare=False, repr=False)
+
+    def __getstate__(self) -> dict:
+        state = dict(self.__dict__)
+        state["system"] = None  # rebuilt from the settings where it is needed (docstring)
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
 
     @property
     def periodic(self) -> bool:

@@ -94,6 +94,17 @@ def test_a_trims_analyses_use_its_own_system():
     assert system.structure.generated.ordering == "exact"
     assert system is aeroelastic_system(trim.params, "air", ordering="exact")
     assert trim.history and isinstance(trim.history, tuple)  # frozen: nothing appended later
+    # the trim carries its system: no lookup finds it again (the hover trim likewise)
+    assert trim.system is system
+    hover = hover_trim(aeroelastic_system(RotorBodyParameters(), "ground"))
+    assert hover.system is aeroelastic_system(RotorBodyParameters(), "ground")
+    # not pickled: a trim sent to another process finds the system of its settings there,
+    # the same trim otherwise
+    import pickle
+
+    moved = pickle.loads(pickle.dumps(trim))
+    assert moved.system is None and moved.to_dict() == trim.to_dict()
+    assert system_of(moved).structure.generated.ordering == "exact"
 
 
 def _count_constructions(monkeypatch):
