@@ -341,9 +341,56 @@ def _study_tools(argv: Sequence[str]) -> int:
     return 0
 
 
+EXTRAS = {
+    "multibody": ("exudyn",),
+    "report": ("matplotlib", "xarray", "dask", "distributed"),
+    "studies": ("xarray", "dask", "distributed", "zarr", "SALib"),
+}
+"""The optional parts of the install (pyproject.toml) and the modules each brings."""
+
+
+def _needed_extras(argv: Sequence[str]) -> tuple[str, ...]:
+    """The extras a command needs beyond the core (NumPy, SciPy, SymPy): the report its
+    figures, datasets, sweeps and cross-model sections; compare the multibody model; a study
+    its engine and stores; a ``--plot`` matplotlib."""
+    command = argv[0] if argv else ""
+    needs = {
+        "report": ("report", "multibody"),
+        "compare": ("multibody",),
+        "study": ("studies", "report") if argv[1:2] == ["plot"] else ("studies",),
+    }.get(command, ())
+    if "--plot" in argv or any(a.startswith("--plot=") for a in argv):
+        needs = (*needs, "report")
+    return tuple(dict.fromkeys(needs))
+
+
+def missing_extras(argv: Sequence[str]) -> str | None:
+    """One line naming the extras a command needs that are not installed, with the install
+    command; None where everything is there."""
+    from importlib.util import find_spec
+
+    absent = [
+        extra
+        for extra in _needed_extras(argv)
+        if any(find_spec(module) is None for module in EXTRAS[extra])
+    ]
+    if not absent:
+        return None
+    names = " and ".join(f"[{extra}]" for extra in absent)
+    return (
+        f"{argv[0]} needs the {names} extra{'s' if len(absent) > 1 else ''}, not "
+        f"installed: pip install 'rotorbody[{','.join(absent)}]' (or '.[{','.join(absent)}]' "
+        "in a clone)"
+    )
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``rotorbody`` console script; returns the exit status."""
     argv = list(sys.argv[1:] if argv is None else argv)
+    absent = missing_extras(argv)
+    if absent is not None:
+        print(f"rotorbody: error: {absent}", file=sys.stderr)
+        return EXIT_BAD_INPUT
     if argv[:1] == ["study"] and argv[1:2] in (["plot"], ["sobol"]):
         return _study_tools(argv[1:])
     args = _parser().parse_args(argv)

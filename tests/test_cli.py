@@ -177,3 +177,27 @@ def test_version_and_the_blade_model_option_is_the_parameter(capsys):
     document = json.loads(capsys.readouterr().out)
     assert document["parameters"]["blade_model"] == "elastic-hinged"  # the model it used
     assert any(m["label"] == "flap 2 collective" for m in document["modes"])
+
+
+def test_a_command_whose_extra_is_missing_says_which_in_one_line(monkeypatch, capsys):
+    # the core install (NumPy, SciPy, SymPy) runs the analytic commands; the others name the
+    # extra to install and exit 2 (pyproject.toml; .ci/run checks a real core-only install)
+    import importlib.util
+
+    real = importlib.util.find_spec
+    absent = {"exudyn", "matplotlib", "xarray", "dask", "distributed", "zarr", "SALib"}
+    monkeypatch.setattr(
+        importlib.util, "find_spec", lambda name, *a: None if name in absent else real(name, *a)
+    )
+    cases = {
+        ("report", "--quick"): "report needs the [report] and [multibody] extras",
+        ("compare",): "compare needs the [multibody] extra,",
+        ("study", "run.json"): "study needs the [studies] extra,",
+        ("loads", "--plot", "x.png"): "loads needs the [report] extra,",
+    }
+    for argv, fragment in cases.items():
+        assert main(list(argv)) == 2, argv
+        err = capsys.readouterr().err.strip()
+        assert err.count("\n") == 0 and fragment in err and "pip install 'rotorbody[" in err
+    assert main(["modes", "--set", "lock_number=0", "--json"]) == 0  # the core's own
+    capsys.readouterr()
