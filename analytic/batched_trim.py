@@ -44,11 +44,11 @@ from analytic.marching import Marcher
 from analytic.params import RotorBodyParameters
 from analytic.shooting import DELTA, trim_variables
 from analytic.trim import (
-    _Problem,
-    _problem,
+    TrimProblem,
     newton_update,
     propulsive_trim,
     shooting_residual,
+    trim_problem,
 )
 from analytic.trim_state import Trim
 
@@ -79,10 +79,10 @@ def propulsive_trims(
     """
     sets = list(param_sets)
     results: list[Trim | Exception | None] = [None] * len(sets)
-    groups: dict[tuple, list[tuple[int, _Problem]]] = {}
+    groups: dict[tuple, list[tuple[int, TrimProblem]]] = {}
     for i, params in enumerate(sets):
         try:
-            problem = _problem(
+            problem = trim_problem(
                 params, condition, steps, span_points, inflow, ordering, None, True, integrator
             )
         except (ValueError, ConvergenceError) as error:
@@ -117,7 +117,7 @@ def propulsive_trims(
     return results  # type: ignore[return-value]
 
 
-def _group_key(problem: _Problem) -> tuple | None:
+def _group_key(problem: TrimProblem) -> tuple | None:
     """What must be equal for points to share a batch; None: trim the point alone."""
     system, m = problem.system, problem.marcher
     s, p = system.structure, system.params
@@ -179,7 +179,7 @@ def _stacked_system(systems):
 class _StackedMarcher(Marcher):
     """The marcher of :mod:`analytic.marching` over a stack of points: arrays (points, ...)."""
 
-    def __init__(self, problems: list[_Problem]) -> None:
+    def __init__(self, problems: list[TrimProblem]) -> None:
         self.problems = problems
         m = problems[0].marcher
         systems = [p.system for p in problems]

@@ -42,7 +42,7 @@ import numpy as np
 from analytic.errors import ConvergenceError
 from analytic.params import RotorBodyParameters
 from analytic.shooting import node_residual
-from analytic.trim import _multiple_shooting, _Problem, _problem
+from analytic.trim import TrimProblem, multiple_shooting, trim_problem
 from analytic.trim_state import StartError, Trim, TrimError
 
 FOLD_STEP = 1.0 / 8.0
@@ -57,11 +57,7 @@ _CORRECTOR = 8  # Newton iterations of one pseudo-arclength corrector
 
 def swept_parameter(params: RotorBodyParameters, other: RotorBodyParameters) -> str | None:
     """The one numeric parameter in which two parameter sets differ (a sweep's), or None."""
-    differ = [
-        f.name
-        for f in fields(params)
-        if getattr(params, f.name) != getattr(other, f.name)
-    ]
+    differ = [f.name for f in fields(params) if getattr(params, f.name) != getattr(other, f.name)]
     if len(differ) != 1:
         return None
     value = getattr(params, differ[0])
@@ -118,14 +114,14 @@ class _Branch:
     def __init__(self, params: RotorBodyParameters, start: Trim, parameter: str) -> None:
         self.params, self.parameter = params, parameter
         self.settings = start.settings
-        self._problems: dict[float, _Problem] = {}
+        self._problems: dict[float, TrimProblem] = {}
         value = float(getattr(start.params, parameter))
         self.points = [(self.unknowns(start, value), value)]  # converged (w, value), in order
 
-    def problem(self, value: float) -> _Problem:
+    def problem(self, value: float) -> TrimProblem:
         if value not in self._problems:
             s = self.settings
-            self._problems[value] = _problem(
+            self._problems[value] = trim_problem(
                 self.params.replace(**{self.parameter: value}),
                 "air",
                 s.steps_per_rev,
@@ -149,7 +145,7 @@ class _Branch:
         problem = self.problem(value)
         p = self.params.replace(**{self.parameter: value})
         try:
-            uu, states, force, final, history = _multiple_shooting(
+            uu, states, force, final, history = multiple_shooting(
                 problem, p, _TOLERANCE, iterations, w
             )
         except (ConvergenceError, ValueError, ArithmeticError):

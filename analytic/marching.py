@@ -204,10 +204,10 @@ def stable_steps(structure, minimum: int = STEPS) -> int:
     blade's accurate default), or more where the blade model's highest structural frequency
     nu_max (zero state, per nominal rev) needs them, nu_max * step <= :data:`STABLE_STEP`;
     rounded up to a multiple of 4 (the Floquet analysis uses half the trim's steps)."""
-    return max(minimum, 4 * math.ceil(_stability_steps(structure) / 4))
+    return max(minimum, 4 * math.ceil(stability_steps_needed(structure) / 4))
 
 
-def _stability_steps(structure) -> int:
+def stability_steps_needed(structure) -> int:
     """The fewest RK4 steps per revolution with nu_max * step <= STABLE_STEP."""
     lin = structure.linearize()
     values = np.linalg.eigvals(np.linalg.solve(lin.mass, lin.stiffness))

@@ -75,9 +75,7 @@ class TrigonometricInterpolant:
             weights[-1] = 1.0 / count
         coefficients = np.einsum("jb,j...->b...", basis, samples)
         shape = (-1,) + (1,) * (samples.ndim - 1)
-        return cls(
-            coefficients * weights.reshape(shape), harmonics, omega, nyquist
-        )
+        return cls(coefficients * weights.reshape(shape), harmonics, omega, nyquist)
 
     def __call__(self, t) -> np.ndarray:
         """x at the times t: shape (*t.shape, ...)."""

@@ -71,14 +71,14 @@ from analytic.aerodynamics import Controls
 from analytic.aeroelastic_system import AeroelasticSystem, aeroelastic_system
 from analytic.hover_trim import hover_trim, trim_angle_weights  # hover_trim: this module's API too
 from analytic.inflow import InflowRangeError
-from analytic.marching import STEPS, Marcher, _stability_steps, stable_steps
+from analytic.marching import STEPS, Marcher, stability_steps_needed, stable_steps
 from analytic.params import RotorBodyParameters
 from analytic.shooting import DELTA, load_errors, node_residual, trim_variables
 from analytic.trim_state import StartError, Trim, TrimError, TrimSettings
 
 
 @dataclass(frozen=True)
-class _Problem:
+class TrimProblem:
     """What both trim methods share: the system, the marcher, targets and the hover start."""
 
     system: AeroelasticSystem
@@ -193,7 +193,7 @@ def shooting_residual(marcher: Marcher, goal, free_body: bool, z):
     return values, states, force
 
 
-def _problem(
+def trim_problem(
     params,
     condition,
     steps,
@@ -204,7 +204,7 @@ def _problem(
     symmetry=True,
     integrator="auto",
     hover_start: bool = True,
-) -> _Problem:
+) -> TrimProblem:
     """The trim problem of ``params`` (:func:`propulsive_trim`'s arguments); ``hover_start``
     False leaves out the hover trim that starts Newton from nothing (a continuation starts from
     its neighbour's unknowns), except for the exponential integrator, whose linear part is
@@ -223,7 +223,7 @@ def _problem(
     integrator = _integrator(integrator, system.structure)
     if steps is None:
         steps = STEPS if integrator == "exponential" else stable_steps(system.structure)
-    elif integrator == "rk4" and steps < (need := _stability_steps(system.structure)):
+    elif integrator == "rk4" and steps < (need := stability_steps_needed(system.structure)):
         raise ValueError(
             f"steps={steps!r} RK4 steps per revolution: valid >= {need} for this blade model "
             "(its highest structural frequency times the step must stay inside RK4's stability "
@@ -243,7 +243,7 @@ def _problem(
         start[2 * nb : 2 * nb + marcher.ns] = trim.inflow_states[0]
         collective = trim.controls.collective
     goal = np.array([-0.5 * mu**2 * drag, 0.0, target])
-    problem = _Problem(system, marcher, condition == "air", goal, start, collective, ordering)
+    problem = TrimProblem(system, marcher, condition == "air", goal, start, collective, ordering)
     if integrator == "exponential":
         first = trim_variables(problem.unknowns()[marcher.size :], problem.free_body)
         marcher.use_exponential(start, first)
@@ -258,7 +258,7 @@ def _integrator(integrator: str, structure) -> str:
             f"integrator={integrator!r} is invalid: valid are 'auto', 'rk4' and 'exponential'"
         )
     if integrator == "auto":
-        return "exponential" if _stability_steps(structure) > STEPS else "rk4"
+        return "exponential" if stability_steps_needed(structure) > STEPS else "rk4"
     return integrator
 
 
@@ -315,7 +315,7 @@ def propulsive_trim(
     ``fallback`` is False (then the neighbour's failure is raised: a sweep that follows one
     branch continues it instead, :func:`analytic.continuation.continued_trim`).
     """
-    problem = _problem(
+    problem = trim_problem(
         params,
         condition,
         steps,
@@ -345,7 +345,7 @@ def propulsive_trim(
 
 
 def _solve(
-    problem: _Problem, params, tol: float, max_iterations: int, shooting: str, start, fallback
+    problem: TrimProblem, params, tol: float, max_iterations: int, shooting: str, start, fallback
 ):
     """The shooting of :func:`propulsive_trim`: from the neighbour's trim where given, then
     from the hover start; multiple shooting then tries once more from the nodes of one march
@@ -358,7 +358,7 @@ def _solve(
 
     def multiple(z, states):
         w = np.concatenate([states[: m.segment].ravel(), z[m.size :]])  # nodes, controls
-        return _multiple_shooting(problem, params, tol, max_iterations, w)
+        return multiple_shooting(problem, params, tol, max_iterations, w)
 
     def marched():
         u = trim_variables(hover[m.size :], free)
@@ -389,7 +389,7 @@ def _solve(
     return attempts[-1]()
 
 
-def _single_shooting(problem: _Problem, params, tol: float, max_iterations: int, z):
+def _single_shooting(problem: TrimProblem, params, tol: float, max_iterations: int, z):
     """Newton single shooting from the unknowns z: the controls, the revolution's states,
     the mean force, the final residual norm and the residual history."""
 
@@ -402,7 +402,7 @@ def _single_shooting(problem: _Problem, params, tol: float, max_iterations: int,
     return (*problem.final_march(z), history)
 
 
-def _multiple_shooting(problem: _Problem, params, tol: float, max_iterations: int, start):
+def multiple_shooting(problem: TrimProblem, params, tol: float, max_iterations: int, start):
     """Newton multiple shooting (:mod:`analytic.shooting`) from the unknowns ``start`` (the
     nodes, then the controls): what :func:`_single_shooting` returns."""
     m, goal, free = problem.marcher, problem.goal, problem.free_body
@@ -562,9 +562,9 @@ def autopilot_trim(
     their targets and the state repeats after a revolution within ``tol``; it is slow where
     the lag mode is lightly damped (the transient decays at the lag mode's rate).
     """
-    args = (steps, span_points)
-    problem = _problem(params, condition, *args, inflow, ordering, blade_model, True, integrator)
-    simple = _problem(params, condition, *args, "uniform", ordering, blade_model, True, integrator)
+    args, rest = (steps, span_points), (ordering, blade_model, True, integrator)
+    problem = trim_problem(params, condition, *args, inflow, *rest)
+    simple = trim_problem(params, condition, *args, "uniform", *rest)
     m = 5 if problem.free_body else 3
     u = np.zeros(m)
     u[0] = problem.collective

@@ -182,3 +182,33 @@ def test_no_function_over_80_lines(package):
                 if length > 80:
                     long.append(f"{name}.{node.name}: {length}")
     assert not long, long
+
+
+def _private_imports(name: str, tree: ast.AST) -> list[str]:
+    """``from M import _x`` of a project module M other than ``name`` (dunders are public)."""
+    found = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom) and (node.module or "").split(".")[0] in PACKAGES:
+            for alias in node.names:
+                private = alias.name.startswith("_") and not alias.name.endswith("__")
+                if private and node.module != name:
+                    found.append(f"{name}: from {node.module} import {alias.name}")
+    return found
+
+
+def test_the_private_import_finder_finds_a_planted_one():
+    tree = ast.parse("from analytic.trim import _hidden, public\nfrom analytic import __version__")
+    assert _private_imports("analytic.other", tree) == [
+        "analytic.other: from analytic.trim import _hidden"
+    ]
+
+
+def test_no_module_imports_another_module_s_private_names():
+    # a name with a leading underscore is its module's own; another module that needs it
+    # needs a public name (issue 29: batched_trim and continuation took trim's internals)
+    found = [
+        line
+        for name, path in _modules().items()
+        for line in _private_imports(name, ast.parse(path.read_text()))
+    ]
+    assert not found, found

@@ -12,7 +12,7 @@ import pytest
 
 from analytic.params import RotorBodyParameters
 from analytic.shooting import node_residual
-from analytic.trim import _problem, propulsive_trim
+from analytic.trim import propulsive_trim, trim_problem
 
 
 def _angles(trim) -> np.ndarray:
@@ -36,7 +36,9 @@ def test_multiple_shooting_gives_the_single_shooting_trim(n_blades, advance_rati
 
 def test_the_coloured_jacobian_is_the_dense_one():
     # one forward difference per unknown (the definition), at a point off the solution
-    problem = _problem(RotorBodyParameters(advance_ratio=0.2), "air", None, 8, "peters-he", "eps2")
+    problem = trim_problem(
+        RotorBodyParameters(advance_ratio=0.2), "air", None, 8, "peters-he", "eps2"
+    )
     m = problem.marcher
     rng = np.random.default_rng(5)
     nodes = np.broadcast_to(problem.start, (m.segment, m.size))  # every node at hover
