@@ -76,6 +76,37 @@ class FlightResponse:
     lag_root_moment: np.ndarray
     interblade_force: np.ndarray
 
+    _UNITS = {
+        "flap_angle": ("rad", "flap angle of each blade, up > 0"),
+        "lag_angle": ("rad", "lag angle of each blade, lead > 0"),
+        "flap_root_moment": ("I_b Omega^2", "flap root moment of blade 1, up > 0"),
+        "lag_root_moment": ("I_b Omega^2", "lag root moment of blade 1, lead > 0"),
+        "interblade_force": ("rho pi R^4 Omega^2", "axial force of element 1, tension > 0"),
+    }
+
+    def to_dict(self) -> dict:
+        """Every array as nested lists, by name (azimuth in rad)."""
+        names = ("azimuth", *self._UNITS)
+        return {name: np.asarray(getattr(self, name)).tolist() for name in names}
+
+    def to_xarray(self):
+        """The response as an ``xarray.Dataset`` over the azimuth (and the blade for the
+        angles), units and long names in attrs."""
+        import xarray as xr
+
+        blade = np.arange(1, np.shape(self.flap_angle)[1] + 1)
+        data = {
+            name: (
+                ("azimuth", "blade") if name.endswith("_angle") else ("azimuth",),
+                getattr(self, name),
+                {"units": units, "long_name": long_name},
+            )
+            for name, (units, long_name) in self._UNITS.items()
+        }
+        azimuth = ("azimuth", self.azimuth, {"units": "rad", "long_name": "psi of blade 1"})
+        blades = ("blade", blade, {"units": "1", "long_name": "blade number"})
+        return xr.Dataset(data, coords={"azimuth": azimuth, "blade": blades})
+
 
 class _AerodynamicForce:
     """The tree's ``forceUserFunction``: generalised aerodynamic forces of the tree's

@@ -63,6 +63,47 @@ class MultibodyModes:
     weights: np.ndarray
     participation: np.ndarray
 
+    def to_dict(self) -> dict:
+        """The solution as plain numbers: complex arrays as their real and imaginary parts."""
+
+        def parts(x):
+            x = np.asarray(x)
+            return {"real": x.real.tolist(), "imag": x.imag.tolist()}
+
+        return {
+            "coordinates": list(self.coordinates),
+            "eigenvalues": parts(self.eigenvalues),
+            "shapes": parts(self.shapes),
+            "weights": np.asarray(self.weights).tolist(),
+            "participation": parts(self.participation),
+        }
+
+    def to_xarray(self):
+        """The solution as an ``xarray.Dataset`` over the modes and the multiblade
+        coordinates, complex values as real and imaginary parts (NetCDF has no complex)."""
+        import xarray as xr
+
+        s, shapes, share = (
+            np.asarray(x) for x in (self.eigenvalues, self.shapes, self.participation)
+        )
+        per_rev = {"units": "per rev"}
+        return xr.Dataset(
+            {
+                "real_part": ("mode", s.real, {**per_rev, "long_name": "Re s (> 0 unstable)"}),
+                "frequency": ("mode", s.imag, {**per_rev, "long_name": "Im s"}),
+                "shape_real": (("coordinate", "mode"), shapes.real, {"units": "1"}),
+                "shape_imag": (("coordinate", "mode"), shapes.imag, {"units": "1"}),
+                "participation_real": (("coordinate", "mode"), share.real, {"units": "1"}),
+                "participation_imag": (("coordinate", "mode"), share.imag, {"units": "1"}),
+                "weight": (
+                    "coordinate",
+                    np.asarray(self.weights),
+                    {"units": "I_b", "long_name": "kinetic-energy weight diag(T^T M T)"},
+                ),
+            },
+            coords={"coordinate": list(self.coordinates), "mode": np.arange(s.size)},
+        )
+
 
 def _harmonics(n_blades: int) -> range:
     return range(1, (n_blades - 1) // 2 + 1)

@@ -97,9 +97,7 @@ def test_two_cold_starts_at_once_derive_once(tmp_path):
     )
     env = {**os.environ, "ROTORBODY_CACHE": str(tmp_path), "PYTHONPATH": str(ROOT)}
     processes = [
-        subprocess.Popen(
-            [sys.executable, "-c", script], stdout=subprocess.PIPE, text=True, env=env
-        )
+        subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True, env=env)
         for _ in range(2)
     ]
     derived = [p.communicate(timeout=600)[0].strip() for p in processes]

@@ -44,9 +44,7 @@ def test_phi_functions_are_the_closed_forms_under_a_similarity():
 # (x, x', cos t, sin t)
 W, C = 50.0, 0.1
 SPRING = np.array([[0.0, 1.0], [-(W**2), 0.0]])
-AUGMENTED = np.array(
-    [[0, 1, 0, 0], [-(W**2), -C, 1, 0], [0, 0, 0, -1], [0, 0, 1, 0]], dtype=float
-)
+AUGMENTED = np.array([[0, 1, 0, 0], [-(W**2), -C, 1, 0], [0, 0, 0, -1], [0, 0, 1, 0]], dtype=float)
 
 
 def _oscillator(t, x):

@@ -144,3 +144,27 @@ def test_forward_flight_floquet_agrees(advance_ratio, omega_h):
     bad = [c for c in cases if not c.ok]
     assert not bad, bad
     assert analytic["lag regressive"].real < 0.0
+
+
+def test_flight_response_serialises_itself(tmp_path):
+    import numpy as np
+    import xarray as xr
+
+    from analytic.trim import propulsive_trim
+    from comparisons.compare import flight_inputs
+    from multibody.flight import simulate_flight
+
+    p = RotorBodyParameters(advance_ratio=0.2, interblade_stiffness=0.6)
+    trim = propulsive_trim(p, "air", ordering="exact")
+    nb = 2 * p.n_blades
+    response = simulate_flight(
+        p, flight_inputs(trim), trim.q[0, :nb], trim.qd[0, :nb], revolutions=1, steps_per_rev=48
+    )
+    document = response.to_dict()
+    np.testing.assert_array_equal(np.array(document["lag_angle"]), response.lag_angle)
+    response.to_xarray().to_netcdf(tmp_path / "flight.nc", engine="scipy")
+    back = xr.load_dataset(tmp_path / "flight.nc", engine="scipy")
+    np.testing.assert_array_equal(back.interblade_force.values, response.interblade_force)
+    np.testing.assert_array_equal(back.flap_angle.values, response.flap_angle)
+    assert back.flap_angle.dims == ("azimuth", "blade") and back.blade.size == p.n_blades
+    assert all(back[name].attrs["units"] for name in back.data_vars)

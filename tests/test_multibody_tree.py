@@ -414,3 +414,21 @@ def test_pitched_hinges_refuse_what_they_cannot_represent():
         linearize(coupled.replace(lag_damping=0.02), "clamped", structural_pitch=0.2)
     with pytest.raises(ValueError, match="structural_pitch"):
         linearize(coupled, "clamped", structural_pitch=2.0)
+
+
+def test_multibody_modes_serialise_themselves(tmp_path):
+    import xarray as xr
+
+    solution = multiblade_modes(VACUUM.replace(interblade_stiffness=0.4), "ground")
+    document = solution.to_dict()
+    assert document["coordinates"] == list(solution.coordinates)
+    s = np.array(document["eigenvalues"]["real"]) + 1j * np.array(document["eigenvalues"]["imag"])
+    np.testing.assert_array_equal(s, solution.eigenvalues)
+    ds = solution.to_xarray()
+    ds.to_netcdf(tmp_path / "modes.nc", engine="scipy")
+    back = xr.load_dataset(tmp_path / "modes.nc", engine="scipy")
+    np.testing.assert_array_equal(back.real_part.values + 1j * back.frequency.values, s)
+    shapes = back.shape_real.values + 1j * back.shape_imag.values
+    np.testing.assert_array_equal(shapes, solution.shapes)
+    assert list(back.coordinate.values) == list(solution.coordinates)
+    assert back.real_part.attrs["units"] == "per rev"
