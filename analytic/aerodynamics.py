@@ -203,13 +203,12 @@ def blade_loads(params, quadrature, kinematics, air, pitch, shaft):
     """
     p, nb = params, params.n_blades
     _, axes, velocity, partial, _ = kinematics
-    theta = pitch
     forces, lift, section_force = generalized_forces(
         axes,
         velocity,
         partial,
         air,
-        theta,
+        pitch,
         p.drag_coefficient / p.lift_slope,
         quadrature.weights,
         p.lock_number,

@@ -162,8 +162,8 @@ class AeroelasticSystem:
         inflow : ndarray, (..., Nb, P)
             lambda, positive down the shaft, per Omega R.
         air : ndarray, (..., Nb, P, 3)
-            The air's inertial velocity at the sections per Omega R (the paper's "Aerodynamic
-            Loads": the free stream less the induced inflow along the shaft).
+            The air's inertial velocity at the sections per Omega R: the free stream less
+            the induced inflow along the shaft (:func:`analytic.aerodynamics.air_velocity`).
         pitch : ndarray, (..., Nb, P)
             theta = theta_0 + theta_1c cos psi + theta_1s sin psi + the pitch-lag change.
         """
