@@ -1038,22 +1038,22 @@ def test_fig11_trends_like_hover_at_their_thresholds():
 
     rule, w = fig10_12._flight_trends, HOVER_GRID
     away = fig10_12._away_from_resonance(_flight_dataset(), w)
-    hover = _flight_curves(w)["lag regressive"]["real"]
-    centred = hover[away] - hover[away].mean()
-    pattern = np.cos(7.0 * w[away])
-    pattern -= pattern.mean()
-    pattern -= centred * (pattern @ centred) / (centred @ centred)  # orthogonal to hover's
-    pattern *= np.linalg.norm(centred) / np.linalg.norm(pattern)
 
-    def correlated(r, curves=1):  # ``curves`` of the four lag curves at correlation r
-        def change(flight, modes):
-            column = modes.index("lag regressive")
+    def orthogonal(curve):  # a pattern uncorrelated with ``curve`` away from the resonance,
+        centred = curve[away] - curve[away].mean()  # of the same spread
+        pattern = np.cos(7.0 * w[away])
+        pattern -= pattern.mean()
+        pattern -= centred * (pattern @ centred) / (centred @ centred)
+        return pattern * np.linalg.norm(centred) / np.linalg.norm(pattern)
+
+    def correlated(r, curves=1):  # ``curves`` of the four lag curves at correlation r with
+        def change(flight, modes):  # hover's (the flight curves are hover's here)
             for k in range(curves):
                 mu, col = divmod(k, 2)
                 column = modes.index(("lag regressive", "lag progressive")[col])
                 base = flight[mu, :, column]
                 noisy = base.copy()
-                noisy[away] = base[away] + np.sqrt(1.0 / r**2 - 1.0) * pattern
+                noisy[away] = base[away] + np.sqrt(1.0 / r**2 - 1.0) * orthogonal(base)
                 flight[mu, :, column] = noisy
 
         return _flight_dataset(flight_shift=change)
