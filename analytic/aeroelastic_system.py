@@ -173,6 +173,24 @@ class AeroelasticSystem:
         theta = (control_pitch(controls, psi) + pitch_change)[..., None] * np.ones(lam.shape[-1])
         return lam, air, theta
 
+    def trim_section_air(self, trim: Trim, stations=None, radius=None):
+        """:meth:`section_air` over a trim's samples, at the system's quadrature points or at
+        ``stations`` (distance from the hinge) and ``radius`` (from the shaft), both per R:
+        ``(kinematics, air, pitch)`` with the sections' kinematics of
+        :meth:`analytic.sections.BladeSections.state`."""
+        stations = self.quadrature.stations if stations is None else stations
+        kinematics = self.sections.state(trim.azimuth, trim.q, trim.qd, stations)
+        _, air, pitch = self.section_air(
+            kinematics,
+            self.sections.shaft_axis(trim.q),
+            trim.inflow_states,
+            trim.controls,
+            trim.uniform_inflow,
+            self.sections.pitch_lag(trim.q),
+            radius,
+        )
+        return kinematics, air, pitch
+
     def loads(self, tau, q, qd, states, controls: Controls, uniform_inflow=0.0) -> AeroLoads:
         """Generalised aerodynamic forces and the inflow forcing at time tau.
 

@@ -288,17 +288,8 @@ def _aero_forces(system, trim, quad, k):
     """Aerodynamic force per unit length on blade k at the quadrature stations, (N, P, 3),
     per I_b Omega^2 / R^2 (gamma times the sectional force)."""
     p = trim.params
-    kinematics = system.sections.state(trim.azimuth, trim.q, trim.qd, quad.stations)
+    kinematics, air, theta = system.trim_section_air(trim, quad.stations, quad.radius)
     _, axes, velocity, _, _ = kinematics
-    _, air, theta = system.section_air(
-        kinematics,
-        system.sections.shaft_axis(trim.q),
-        trim.inflow_states,
-        trim.controls,
-        trim.uniform_inflow,
-        system.sections.pitch_lag(trim.q),
-        radius=quad.radius,
-    )
     force, _ = section_forces(
         axes[:, k], velocity[:, k], air[:, k], theta[:, k], p.drag_coefficient / p.lift_slope
     )

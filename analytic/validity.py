@@ -41,18 +41,8 @@ def section_angles(trim: Trim) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     Returns ``(alpha, u_t, psi)``: alpha and U_T of shape (N, Nb, P), rad and per Omega R,
     and each blade's azimuth (N, Nb), rad.
     """
-    system = system_of(trim)
-    sections, stations = system.sections, system.quadrature.stations
-    kinematics = sections.state(trim.azimuth, trim.q, trim.qd, stations)
+    kinematics, air, theta = system_of(trim).trim_section_air(trim)
     psi, axes, velocity = kinematics[0], kinematics[1], kinematics[2]
-    _, air, theta = system.section_air(
-        kinematics,
-        sections.shaft_axis(trim.q),
-        trim.inflow_states,
-        trim.controls,
-        trim.uniform_inflow,
-        sections.pitch_lag(trim.q),
-    )
     u_t, u_p, _ = section_velocities(air - velocity, axes)
     alpha = theta - np.arctan2(u_p, u_t)
     return alpha, u_t, psi

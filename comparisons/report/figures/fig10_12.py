@@ -707,11 +707,16 @@ SIMILAR = 0.5
 """Two curves' trends are similar when their correlation over omega_h is at least this."""
 
 
+def _parameters(ds: xr.Dataset) -> RotorBodyParameters:
+    """The parameters that made ``ds``."""
+    return RotorBodyParameters(**json.loads(ds.attrs["parameters"]))
+
+
 def _away_from_resonance(ds: xr.Dataset, w: np.ndarray) -> np.ndarray:
     """The omega_h away from the 1/rev lag resonance, which only forward flight forces: where
     the cyclic lag mode's rotating frequency (in vacuo) is not within
     :data:`analytic.trim_state.RESONANCE_WINDOW` of 1/rev."""
-    return _away_from_resonance_of(RotorBodyParameters(**json.loads(ds.attrs["parameters"])), w)
+    return _away_from_resonance_of(_parameters(ds), w)
 
 
 def _away_from_resonance_of(p: RotorBodyParameters, w: np.ndarray) -> np.ndarray:
@@ -824,11 +829,6 @@ def _pitch_divergence(roots: dict) -> str:
     return "at omega_h 1: " + ", ".join(found) if found else "no real pitch root named"
 
 
-def _parameters(ds: xr.Dataset) -> RotorBodyParameters:
-    """The parameters that made ``ds``."""
-    return RotorBodyParameters(**json.loads(ds.attrs["parameters"]))
-
-
 def _isolated_crossing(ds: xr.Dataset) -> str:
     """The omega_h where the isolated rotor's cyclic lag frequency nu, with nu^2 = omega_xi0^2 +
     4 omega_h^2 cos^2(pi/Nb) sin^2(pi/Nb) (docs/conventions.md), reaches 1/rev, as text
@@ -880,7 +880,7 @@ def _blade_number(ds: xr.Dataset) -> Claim:
         wf = ds.stiffness_flight.values
         dips = {}
         for nb in (3, 4):  # the dips away from each one's 1/rev resonance (its own feature)
-            p = RotorBodyParameters(**json.loads(ds.attrs["parameters"])).replace(n_blades=nb)
+            p = _parameters(ds).replace(n_blades=nb)
             away = _away_from_resonance_of(p, wf)
             pick = dict(n_blades=nb, zeta=0.0, lag_mode="lag regressive")
             own = _computed(ds, **pick)  # its sweep's own values: others' are not gaps
