@@ -33,7 +33,8 @@ def linearize(
     """
     tau = np.atleast_1d(np.asarray(tau, dtype=float))
     n, ns = system.n_dofs, system.n_inflow
-    state, flow = trim.state_at(tau), system.trim_flow(trim)  # once, for both parts
+    state = trim.state_at(tau)  # once, for both parts
+    flow = system.mass_flow(trim.thrust_coefficient, trim.disk_inflow)
     q0, qd0, qdd0, _ = state
     pitch = system.structural_pitch(tau, trim.controls)
     structural = system.structure.linearize(tau, q0, qd0, qdd0, pitch)
@@ -85,14 +86,16 @@ def aerodynamic_jacobians(system: AeroelasticSystem, trim: Trim, tau, state=None
       kinematics of the trim state, only the section kinematics of the q perturbations are
       evaluated.
 
-    ``state`` (``trim.state_at(tau)``) and ``flow`` (``system.trim_flow(trim)``) may be given
-    by a caller that has them already.
+    ``state`` (``trim.state_at(tau)``) and ``flow`` (the system's ``mass_flow`` at the trim) may
+    be given by a caller that has them already.
     """
     s, sections = system.structure, system.sections
     tau = np.atleast_1d(np.asarray(tau, dtype=float))
     n, ns, nb, nd = s.n_dofs, system.n_inflow, s.n_blades, s.blade_dofs
     state = trim.state_at(tau) if state is None else state  # linearize passes its own
-    lam = (system.trim_flow(trim) if flow is None else flow).uniform_inflow
+    if flow is None:
+        flow = system.mass_flow(trim.thrust_coefficient, trim.disk_inflow)
+    lam = flow.uniform_inflow
     q0, qd0, _, states0 = state
     colours = nd + n - nb * nd  # perturbations of q (and of q'): coloured blade dofs, then body
     kick = _colour_kicks(nb, nd, n)

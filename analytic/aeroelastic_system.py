@@ -30,7 +30,6 @@ from analytic.errors import ParameterError
 from analytic.params import RotorBodyParameters
 from analytic.sections import BladeSections
 from analytic.system import RotorBodySystem
-from analytic.trim_state import Trim
 
 INFLOW_MODELS = ("peters-he", "uniform")
 
@@ -173,24 +172,6 @@ class AeroelasticSystem:
         theta = (control_pitch(controls, psi) + pitch_change)[..., None] * np.ones(lam.shape[-1])
         return lam, air, theta
 
-    def trim_section_air(self, trim: Trim, stations=None, radius=None):
-        """:meth:`section_air` over a trim's samples, at the system's quadrature points or at
-        ``stations`` (distance from the hinge) and ``radius`` (from the shaft), both per R:
-        ``(kinematics, air, pitch)`` with the sections' kinematics of
-        :meth:`analytic.sections.BladeSections.state`."""
-        stations = self.quadrature.stations if stations is None else stations
-        kinematics = self.sections.state(trim.azimuth, trim.q, trim.qd, stations)
-        _, air, pitch = self.section_air(
-            kinematics,
-            self.sections.shaft_axis(trim.q),
-            trim.inflow_states,
-            trim.controls,
-            trim.uniform_inflow,
-            self.sections.pitch_lag(trim.q),
-            radius,
-        )
-        return kinematics, air, pitch
-
     def loads(self, tau, q, qd, states, controls: Controls, uniform_inflow=0.0) -> AeroLoads:
         """Generalised aerodynamic forces and the inflow forcing at time tau.
 
@@ -244,10 +225,6 @@ class AeroelasticSystem:
             self.matrices, self.params.advance_ratio, thrust_coefficient, disk_inflow
         )
 
-    def trim_flow(self, trim: Trim) -> ph.MassFlow:
-        """The wake's flow state at a trim (the disk tilted by the body pitch)."""
-        return self.mass_flow(trim.thrust_coefficient, trim.disk_inflow)
-
     def inflow_residual(self, states_dot, states, tau_c, tau_s, flow) -> np.ndarray:
         """M s' + V L^-1 s - tau / 2 (:func:`analytic.inflow.inflow_residual`)."""
         return ph.inflow_residual(self.matrices, states_dot, states, tau_c, tau_s, flow)
@@ -276,14 +253,3 @@ def aeroelastic_system(
 @lru_cache(maxsize=16)
 def _shared_system(params, condition, blade_model, ordering, span_points, inflow):
     return AeroelasticSystem(params, condition, blade_model, ordering, span_points, inflow)
-
-
-def system_of(trim: Trim) -> AeroelasticSystem:
-    """The system a trim was computed with: the one it carries, else (a trim from another
-    process) :func:`aeroelastic_system` of its settings."""
-    if isinstance(trim.system, AeroelasticSystem):
-        return trim.system
-    s = trim.settings
-    return aeroelastic_system(
-        trim.params, s.condition, s.blade_model, s.ordering, s.span_points, s.inflow
-    )

@@ -27,9 +27,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from analytic.aerodynamics import section_forces, span_quadrature
-from analytic.aeroelastic_system import AeroelasticSystem, system_of
+from analytic.aeroelastic_system import AeroelasticSystem
 from analytic.periodic import TrigonometricInterpolant
-from analytic.trim_state import Trim
+from analytic.trim_state import Trim, system_of, trim_section_air
 
 
 @dataclass(frozen=True)
@@ -288,7 +288,7 @@ def _aero_forces(system, trim, quad, k):
     """Aerodynamic force per unit length on blade k at the quadrature stations, (N, P, 3),
     per I_b Omega^2 / R^2 (gamma times the sectional force)."""
     p = trim.params
-    kinematics, air, theta = system.trim_section_air(trim, quad.stations, quad.radius)
+    kinematics, air, theta = trim_section_air(trim, quad.stations, quad.radius)
     _, axes, velocity, _, _ = kinematics
     force, _ = section_forces(
         axes[:, k], velocity[:, k], air[:, k], theta[:, k], p.drag_coefficient / p.lift_slope

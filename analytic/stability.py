@@ -17,7 +17,7 @@ import numpy as np
 
 from analytic.aerodynamics import Controls
 from analytic.aeroelastic_modes import hover_modes, trim_floquet_modes
-from analytic.aeroelastic_system import aeroelastic_system, system_of
+from analytic.aeroelastic_system import aeroelastic_system
 from analytic.continuation import continued_trim, swept_parameter
 from analytic.errors import ConvergenceError, ParameterError
 from analytic.floquet_modes import floquet_modes
@@ -26,7 +26,7 @@ from analytic.modes import ModeSet, PeriodicSystemError, mbc_modes
 from analytic.params import RotorBodyParameters
 from analytic.system import RotorBodySystem, require_vacuum
 from analytic.trim import autopilot_trim, hover_trim, propulsive_trim
-from analytic.trim_state import StartError, Trim, TrimError
+from analytic.trim_state import StartError, Trim, TrimError, system_of
 
 T = TypeVar("T")
 

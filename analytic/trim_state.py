@@ -2,7 +2,8 @@
 
 A :class:`Trim` carries everything a later analysis needs and the settings that made it, so
 that loads, linearisations and Floquet analyses about it rebuild nothing with other settings
-(:func:`analytic.aeroelastic_system.system_of` gives the one system of its settings).
+(:func:`system_of` gives the one system of its settings; :func:`trim_section_air` and
+:func:`trim_flow` evaluate the system's section chain and wake at the trim).
 """
 
 from __future__ import annotations
@@ -15,7 +16,9 @@ from functools import cached_property
 import numpy as np
 
 from analytic.aerodynamics import Controls
+from analytic.aeroelastic_system import AeroelasticSystem, aeroelastic_system
 from analytic.errors import ConvergenceError
+from analytic.inflow import MassFlow
 from analytic.params import RotorBodyParameters
 from analytic.periodic import TrigonometricInterpolant
 
@@ -169,9 +172,9 @@ class Trim:
         (:meth:`~analytic.blades.base.BladeModel.flap_angle_weights`).
     system : analytic.aeroelastic_system.AeroelasticSystem or None
         The system the trim was computed with, carried so that its loads, linearisation and
-        Floquet analysis use it without finding it again
-        (:func:`analytic.aeroelastic_system.system_of`). Not compared, not printed, not
-        pickled (a trim sent to another process finds its system there from its settings).
+        Floquet analysis use it without finding it again (:func:`system_of`). Not compared,
+        not printed, not pickled (a trim sent to another process finds its system there from
+        its settings).
     """
 
     params: RotorBodyParameters
@@ -190,7 +193,7 @@ class Trim:
     body_coordinates: tuple[str, ...] = ()
     flap_weights: tuple[float, ...] = ()
     lag_weights: tuple[float, ...] = ()
-    system: object | None = field(default=None, compare=False, repr=False)
+    system: AeroelasticSystem | None = field(default=None, compare=False, repr=False)
 
     def __getstate__(self) -> dict:
         state = dict(self.__dict__)
@@ -365,3 +368,40 @@ class Trim:
             },
         )
         return ds
+
+
+def system_of(trim: Trim) -> AeroelasticSystem:
+    """The system a trim was computed with: the one it carries, else (a trim from another
+    process) :func:`~analytic.aeroelastic_system.aeroelastic_system` of its settings."""
+    if isinstance(trim.system, AeroelasticSystem):
+        return trim.system
+    s = trim.settings
+    return aeroelastic_system(
+        trim.params, s.condition, s.blade_model, s.ordering, s.span_points, s.inflow
+    )
+
+
+def trim_section_air(trim: Trim, stations=None, radius=None):
+    """The trim's system's section chain
+    (:meth:`~analytic.aeroelastic_system.AeroelasticSystem.section_air`) over the trim's
+    samples, at the system's quadrature points or at ``stations`` (distance from the hinge)
+    and ``radius`` (from the shaft), both per R: ``(kinematics, air, pitch)`` with the
+    sections' kinematics of :meth:`analytic.sections.BladeSections.state`."""
+    system = system_of(trim)
+    stations = system.quadrature.stations if stations is None else stations
+    kinematics = system.sections.state(trim.azimuth, trim.q, trim.qd, stations)
+    _, air, pitch = system.section_air(
+        kinematics,
+        system.sections.shaft_axis(trim.q),
+        trim.inflow_states,
+        trim.controls,
+        trim.uniform_inflow,
+        system.sections.pitch_lag(trim.q),
+        radius,
+    )
+    return kinematics, air, pitch
+
+
+def trim_flow(trim: Trim) -> MassFlow:
+    """The wake's flow state at a trim (the disk tilted by the body pitch)."""
+    return system_of(trim).mass_flow(trim.thrust_coefficient, trim.disk_inflow)

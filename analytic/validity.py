@@ -22,8 +22,7 @@ import math
 import numpy as np
 
 from analytic.aerodynamics import section_velocities
-from analytic.aeroelastic_system import system_of
-from analytic.trim_state import Trim
+from analytic.trim_state import Trim, system_of, trim_section_air
 
 STALL_ANGLE = math.radians(12.0)
 """Static stall of the section, rad (module docstring)."""
@@ -41,7 +40,7 @@ def section_angles(trim: Trim) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     Returns ``(alpha, u_t, psi)``: alpha and U_T of shape (N, Nb, P), rad and per Omega R,
     and each blade's azimuth (N, Nb), rad.
     """
-    kinematics, air, theta = system_of(trim).trim_section_air(trim)
+    kinematics, air, theta = trim_section_air(trim)
     psi, axes, velocity = kinematics[0], kinematics[1], kinematics[2]
     u_t, u_p, _ = section_velocities(air - velocity, axes)
     alpha = theta - np.arctan2(u_p, u_t)

@@ -271,15 +271,15 @@ def compare_flight_floquet(
     trim's revolution (:class:`multibody.flight.TrajectoryLinearization`).
     Returns ``(cases, analytic ModeSet, multibody exponents)``."""
     from analytic.aeroelastic_modes import trim_floquet_modes
-    from analytic.aeroelastic_system import system_of
     from analytic.trim import propulsive_trim
+    from analytic.trim_state import system_of, trim_flow
     from multibody.flight import FlightInputs, TrajectoryLinearization
     from multibody.floquet import characteristic_exponents
 
     trim = propulsive_trim(params, "air", ordering="exact", inflow="uniform")
     system = system_of(trim)
     analytic = trim_floquet_modes(system, trim, steps=2 * trim.steps_per_rev)
-    lam = system.trim_flow(trim).uniform_inflow
+    lam = trim_flow(trim).uniform_inflow
     c = trim.controls
     inputs = FlightInputs(
         float(c.collective),
@@ -308,8 +308,8 @@ LOADS = ("flap_root_moment", "lag_root_moment", "interblade_force")
 def flight_inputs(trim):
     """The multibody rotor's inputs from an analytic periodic trim: the controls, the free
     stream in the shaft frame and the trim's Peters-He inflow, interpolated in time."""
-    from analytic.aeroelastic_system import system_of
     from analytic.inflow import InflowField
+    from analytic.trim_state import system_of
     from multibody.flight import FlightInputs
 
     p = trim.params

@@ -85,9 +85,9 @@ def test_flap_response_to_a_collective_step_agrees_with_the_analytic_march():
 
     import numpy as np
 
-    from analytic.aeroelastic_system import system_of
     from analytic.marching import Marcher
     from analytic.trim import propulsive_trim
+    from analytic.trim_state import system_of
     from comparisons.compare import flight_inputs
     from multibody.flight import simulate_flight
 

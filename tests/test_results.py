@@ -18,11 +18,12 @@ import xarray as xr
 
 from analytic import aeroelastic_system as aes
 from analytic import system as structural
-from analytic.aeroelastic_system import aeroelastic_system, system_of
+from analytic.aeroelastic_system import aeroelastic_system
 from analytic.loads import root_loads
 from analytic.params import RotorBodyParameters
 from analytic.stability import in_vacuo_modes
 from analytic.trim import hover_trim, propulsive_trim
+from analytic.trim_state import system_of
 from comparisons.cli import main
 
 

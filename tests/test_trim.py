@@ -36,6 +36,7 @@ from analytic.loads import (
 )
 from analytic.params import RotorBodyParameters
 from analytic.trim import autopilot_trim, hover_trim, propulsive_trim
+from analytic.trim_state import trim_flow
 
 STEPS = 24
 
@@ -234,7 +235,7 @@ def _plain_linearization(system, trim, tau):
     """The aerodynamic Jacobian by one complex step per coordinate through loads() (no
     colouring, kinematics recomputed for every perturbation): the reference."""
     n, ns, step = system.n_dofs, system.n_inflow, 1e-30
-    lam = system.trim_flow(trim).uniform_inflow
+    lam = trim_flow(trim).uniform_inflow
     q0, qd0, _, s0 = trim.state_at(tau)
     kick = 1j * step * np.eye(2 * n + ns)
     a = system.loads(
@@ -281,7 +282,7 @@ def test_coloured_linearization_equals_the_plain_complex_step(sweep, case):
     if system.n_inflow:  # the thrust row of the inflow equations: V L^-1 s - tau_c / 2
         expected = -dtau_c[:, 0] / 2
         nc = len(system.matrices.cos_states)
-        expected[:, 2 * n : 2 * n + nc] += system.trim_flow(trim).damping_cos[0]
+        expected[:, 2 * n : 2 * n + nc] += trim_flow(trim).damping_cos[0]
         np.testing.assert_allclose(inflow_rows[:, 0], expected, atol=1e-12 * scale)
 
 
