@@ -25,10 +25,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from timing import median_seconds  # noqa: E402
 
-from analytic.aeroelastic_modes import hover_modes, trim_floquet_modes  # noqa: E402
-from analytic.aeroelastic_system import AeroelasticSystem  # noqa: E402
-from analytic.params import RotorBodyParameters  # noqa: E402
-from analytic.trim import (
+from rotorbody.aero.aeroelastic_system import AeroelasticSystem  # noqa: E402
+from rotorbody.model.params import RotorBodyParameters  # noqa: E402
+from rotorbody.stability.aeroelastic_modes import hover_modes, trim_floquet_modes  # noqa: E402
+from rotorbody.trim.propulsive import (
     hover_trim,  # noqa: E402
     propulsive_trim,  # noqa: E402
 )
@@ -45,7 +45,7 @@ ROOT = Path(__file__).resolve().parents[1]
 def derivation_seconds(model: str) -> float:
     with tempfile.TemporaryDirectory() as cache:
         env = dict(os.environ, XDG_CACHE_HOME=cache, PYTHONPATH=str(ROOT))
-        code = f"from analytic.codegen import load_model; load_model({model!r}, 'eps2')"
+        code = f"from rotorbody.model.codegen import load_model; load_model({model!r}, 'eps2')"
         start = time.perf_counter()
         subprocess.run([sys.executable, "-c", code], check=True, env=env)
         return time.perf_counter() - start

@@ -33,10 +33,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from timing import median_seconds  # noqa: E402
 
-from analytic.floquet import monodromy  # noqa: E402
-from analytic.floquet_modes import floquet_modes  # noqa: E402
-from analytic.params import RotorBodyParameters  # noqa: E402
-from analytic.system import RotorBodySystem  # noqa: E402
+from rotorbody.model.params import RotorBodyParameters  # noqa: E402
+from rotorbody.model.system import RotorBodySystem  # noqa: E402
+from rotorbody.numerics.floquet import monodromy  # noqa: E402
+from rotorbody.stability.floquet_modes import floquet_modes  # noqa: E402
 
 STEP_COUNTS = (8, 12, 16, 24, 32, 48, 64, 96, 128, 256)
 

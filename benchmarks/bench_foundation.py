@@ -22,7 +22,7 @@ ROOT = Path(__file__).resolve().parents[1]
 CHILD = """
 import json, time
 t0 = time.perf_counter()
-from analytic.codegen import load_model
+from rotorbody.model.codegen import load_model
 out = {}
 for ordering in ("eps2", "exact"):
     start = time.perf_counter()
@@ -58,8 +58,8 @@ def main() -> None:
     sys.path.insert(0, str(ROOT))
     import numpy as np
 
-    from analytic.params import RotorBodyParameters
-    from analytic.stability import in_vacuo_modes
+    from rotorbody.analysis import in_vacuo_modes
+    from rotorbody.model.params import RotorBodyParameters
 
     p = RotorBodyParameters(lock_number=0.0)
     in_vacuo_modes(p, "ground")  # load

@@ -3,7 +3,7 @@
 Run: ``python3 benchmarks/bench_multibody.py``. For Nb = 3 and 6, ground contact, interblade
 springs and dampers:
 
-1. one cross-model case (``comparisons.compare.compare_modes``: the analytic MBC modes, two
+1. one cross-model case (``rotorbody.compare.compare_modes``: the analytic MBC modes, two
    Exudyn linearisations, the multibody MBC modes and the comparison), against the analytic
    modes alone in the same run;
 2. one simulated revolution of the kinematic tree (TrapezoidalIndex2, 100 and 200 steps per
@@ -23,11 +23,11 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from timing import median_seconds  # noqa: E402
 
-from analytic.params import RotorBodyParameters  # noqa: E402
-from analytic.stability import in_vacuo_modes  # noqa: E402
-from comparisons.compare import compare_modes  # noqa: E402
-from multibody.flight import FlightInputs, simulate_flight  # noqa: E402
-from multibody.simulate import simulate  # noqa: E402
+from rotorbody.analysis import in_vacuo_modes  # noqa: E402
+from rotorbody.compare import compare_modes  # noqa: E402
+from rotorbody.model.params import RotorBodyParameters  # noqa: E402
+from rotorbody.multibody.flight import FlightInputs, simulate_flight  # noqa: E402
+from rotorbody.multibody.simulate import simulate  # noqa: E402
 
 
 def _case(nb: int) -> str:

@@ -9,7 +9,7 @@ Rows:
    over 1/Nb rev by the cyclic symmetry), against single shooting over 1/Nb rev and over the
    whole revolution (the previous algorithms) in the same run, with the controls' distance,
    and the default trim's distance to a converged 192-step trim.
-   The same trim per point of a batch of 16 (``analytic.batched_trim.propulsive_trims`` over
+   The same trim per point of a batch of 16 (``rotorbody.trim.batched.propulsive_trims`` over
    an omega_h sweep, single shooting in lockstep), and continued along the 16 (each trim
    from the last, as ``modes_many`` does), against those 16 trimmed one by one in the same
    run;
@@ -23,8 +23,8 @@ Rows:
    (24 steps per rev) against RK4 at its 64 stable steps (the previous algorithm) in the same
    run, and (``--all``) the elastic-4 one against RK4 at 148 steps; the accuracy of the
    24-step trims where no section is in reverse flow, against RK4 at 136-192 steps;
-5. the generic ``analytic.floquet.monodromy`` on a smooth random 16-state periodic system at
-   rtol 1e-8, against scipy's ``solve_ivp`` (RK45, rtol 1e-10, atol 1e-12) in the same run,
+5. the generic ``rotorbody.numerics.floquet.monodromy`` on a smooth random 16-state periodic system
+   at rtol 1e-8, against scipy's ``solve_ivp`` (RK45, rtol 1e-10, atol 1e-12) in the same run,
    with the multipliers' distance to a DOP853 reference at rtol 1e-13.
 The report and CI rows of the issue are whole commands: docs/report.md and README.md give
 their measured times.
@@ -45,13 +45,13 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from timing import median_seconds  # noqa: E402
 
-from analytic.aeroelastic_system import AeroelasticSystem  # noqa: E402
-from analytic.batched_trim import propulsive_trims  # noqa: E402
-from analytic.floquet import monodromy  # noqa: E402
-from analytic.hover_trim import _HoverProblem, hover_trim  # noqa: E402
-from analytic.params import RotorBodyParameters  # noqa: E402
-from analytic.stability import modes, modes_many  # noqa: E402
-from analytic.trim import propulsive_trim  # noqa: E402
+from rotorbody.aero.aeroelastic_system import AeroelasticSystem  # noqa: E402
+from rotorbody.analysis import modes, modes_many  # noqa: E402
+from rotorbody.model.params import RotorBodyParameters  # noqa: E402
+from rotorbody.numerics.floquet import monodromy  # noqa: E402
+from rotorbody.trim.batched import propulsive_trims  # noqa: E402
+from rotorbody.trim.hover import _HoverProblem, hover_trim  # noqa: E402
+from rotorbody.trim.propulsive import propulsive_trim  # noqa: E402
 
 
 def _periodic_16(t):

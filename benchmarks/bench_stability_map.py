@@ -17,9 +17,9 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from analytic.params import RotorBodyParameters  # noqa: E402
-from analytic.stability import in_vacuo_modes  # noqa: E402
-from analytic.stability_map import stability_map  # noqa: E402
+from rotorbody.analysis import in_vacuo_modes  # noqa: E402
+from rotorbody.model.params import RotorBodyParameters  # noqa: E402
+from rotorbody.stability.stability_map import stability_map  # noqa: E402
 
 
 def main() -> None:

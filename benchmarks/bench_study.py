@@ -1,11 +1,11 @@
-"""Design studies on the Dask engine (comparisons/study.py): throughput and overhead.
+"""Design studies on the Dask engine (rotorbody/studies/study.py): throughput and overhead.
 
     python3 benchmarks/bench_study.py            # the three analyses, 1 and 2 workers
     python3 benchmarks/bench_study.py --million  # and a 10^6-point in-vacuo study's memory
 
 For each analysis (in-vacuo MBC, the batched path of max_real alone; MBC about the hover trim
 with thrust; Floquet about the propulsive trim at mu = 0.2) it prints the time per point of
-calling the analysis directly (``comparisons.study.evaluate`` in this process, on the same
+calling the analysis directly (``rotorbody.studies.study.evaluate`` in this process, on the same
 blocks of points as the engine's tasks: the trims continue along a block), then points
 per second of ``study.run`` on a LocalCluster of 1 and of 2 workers (127.0.0.1), timed in the
 same run: the engine's overhead per point (goal <= 5 % for points of >= 10 ms) and the
@@ -42,8 +42,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from timing import median_seconds  # noqa: E402
 
-from comparisons import study  # noqa: E402
-from comparisons.engine import local_cluster  # noqa: E402
+from rotorbody.engine import local_cluster  # noqa: E402
+from rotorbody.studies import study  # noqa: E402
 
 CASES = {
     "in-vacuo MBC (max_real, batched)": (

@@ -26,11 +26,11 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from timing import median_seconds  # noqa: E402
 
-from analytic.aeroelastic_modes import hover_modes, trim_floquet_modes  # noqa: E402
-from analytic.aeroelastic_system import AeroelasticSystem  # noqa: E402
-from analytic.marching import Marcher  # noqa: E402
-from analytic.params import RotorBodyParameters  # noqa: E402
-from analytic.trim import hover_trim, propulsive_trim  # noqa: E402
+from rotorbody.aero.aeroelastic_system import AeroelasticSystem  # noqa: E402
+from rotorbody.model.params import RotorBodyParameters  # noqa: E402
+from rotorbody.stability.aeroelastic_modes import hover_modes, trim_floquet_modes  # noqa: E402
+from rotorbody.trim.marching import Marcher  # noqa: E402
+from rotorbody.trim.propulsive import hover_trim, propulsive_trim  # noqa: E402
 
 
 def main() -> None:

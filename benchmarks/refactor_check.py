@@ -22,7 +22,7 @@ import io
 import json
 import sys
 
-from comparisons.cli import main
+from rotorbody.cli import main
 
 # (name, argv): every analysis, condition and blade model the CLI offers
 POINTS: list[tuple[str, list[str]]] = [

@@ -20,13 +20,13 @@ import math
 import numpy as np
 import pytest
 
-from analytic.aerodynamics import sectional_force, span_quadrature
-from analytic.aeroelastic_modes import hover_modes, trim_floquet_modes
-from analytic.aeroelastic_system import AeroelasticSystem
-from analytic.labels import GROUND_RESONANCE
-from analytic.params import RotorBodyParameters
-from analytic.trim import hover_trim
-from analytic.trim_state import TrimError
+from rotorbody.aero.aeroelastic_system import AeroelasticSystem
+from rotorbody.aero.strip_theory import sectional_force, span_quadrature
+from rotorbody.model.params import RotorBodyParameters
+from rotorbody.stability.aeroelastic_modes import hover_modes, trim_floquet_modes
+from rotorbody.stability.labels import GROUND_RESONANCE
+from rotorbody.trim.propulsive import hover_trim
+from rotorbody.trim.state import TrimError
 
 BASE = RotorBodyParameters()  # Table 1: gamma = 7, sigma = 0.08, C_T / sigma = 0.1
 
@@ -201,7 +201,7 @@ def test_interblade_dampers_against_hub_dampers_in_hover(n_blades):
     # regressive damping for Nb = 3 and the same for Nb = 6. The ratio of the damping
     # increments is the modal factor 4 sin^2(pi/Nb) of tests/test_modes.py (3 for Nb = 3,
     # 1 for Nb = 6); with thrust and inflow coupling it holds to a few per cent.
-    from analytic.stability import modes
+    from rotorbody.analysis import modes
 
     p = BASE.replace(n_blades=n_blades)
     zeta = 0.04
@@ -221,12 +221,12 @@ def test_peters_he_mean_hover_inflow_tends_to_momentum_theory():
     # that one shape, V alpha / L_11 = tau / 2, L_11 = int_0^1 Pbar_1^0(nu)^2 nu d nu = 3/4 and
     # tau = sqrt(3) / (2 pi) sum_i int L_i dr, so the mean inflow sqrt(3) alpha is exactly
     # (9/8) (sum_i int L_i dr / pi) / (2 V) (Peters & He 1995; module docstring of
-    # analytic.inflow). The forcing is the circulatory lift L_i, as the paper defines tau (its
-    # "Inflow Equations"), not the thrust: the lift is normal to the coned blade, and its
-    # normal force loses the drag's share, so sum int L_i dr / (pi C_T) = 1 / cos(beta_0)
+    # rotorbody.aero.inflow.peters_he). The forcing is the circulatory lift L_i, as the paper
+    # defines tau (its "Inflow Equations"), not the thrust: the lift is normal to the coned blade,
+    # and its normal force loses the drag's share, so sum int L_i dr / (pi C_T) = 1 / cos(beta_0)
     # exactly without drag and 1.00544 with the baseline's (1.1311 = 9/8 x 1.00544). More
     # radial shapes approach the momentum mean.
-    from analytic.inflow import shape_function
+    from rotorbody.aero.inflow.peters_he import shape_function
 
     r = np.linspace(0.0, 1.0, 4001)
 
@@ -264,9 +264,9 @@ def test_pitch_lag_coupling_is_the_flap_moment_of_the_pitch_change():
     # coupling makes theta = K_pxi xi (lead angle): d M_beta / d xi = gamma K_pxi / 8. A
     # hingeless blade's lead angle is its tip lag deflection per length, so d Q_wj / d v_i =
     # gamma K_pxi int_0^1 phi_j r^2 / 2 dr = gamma K_pxi sum_k C_jk / (2 (k + 5)) for the shapes
-    # phi_j = sum_k C_jk r^(k+2) (analytic.blades.ritz.modal_basis).
-    from analytic.aerodynamics import Controls
-    from analytic.blades.ritz import modal_basis
+    # phi_j = sum_k C_jk r^(k+2) (rotorbody.model.blades.ritz.modal_basis).
+    from rotorbody.aero.strip_theory import Controls
+    from rotorbody.model.blades.ritz import modal_basis
 
     coupling, h = 0.4, 1e-30
     for blade_model in ("rigid", "elastic"):

@@ -1,10 +1,11 @@
-"""The house's rules, read from the source: imports run one way and close no cycle.
+"""The house's rules, read from the source: imports run one way, by stage, and close no cycle.
 
-Every ``import`` and ``from ... import`` statement counts, at module level or inside a function
-(a function-level import hides a cycle from Python's import machinery, not from a reader).
-Imports under ``if TYPE_CHECKING:`` are not counted: they are never executed and name types
-for annotations only (a blade model annotates its argument as ``RotorBodyParameters`` while
-the parameter table looks blade models up by name).
+Every ``import`` and ``from ... import`` statement counts: at module level, inside a function
+(a function-level import hides a cycle from Python's import machinery, not from a reader) and
+under ``if TYPE_CHECKING:`` (an annotation names a dependency as surely as a call does).
+
+The package's rooms, lowest first (docs/ARCHITECTURE.md): a module may import its own room
+and the rooms below it, never one above.
 """
 
 from __future__ import annotations
@@ -12,12 +13,32 @@ from __future__ import annotations
 import ast
 from pathlib import Path
 
-import pytest
-
 ROOT = Path(__file__).resolve().parents[1]
-PACKAGES = ("analytic", "multibody", "comparisons")
-# the rooms, lowest first: a module may import its own room and the rooms below it
-ORDER = {name: rank for rank, name in enumerate(PACKAGES)}
+PACKAGES = ("rotorbody",)
+STAGES: tuple[tuple[str, ...], ...] = (
+    ("rotorbody.errors", "rotorbody.numerics"),
+    ("rotorbody.model",),
+    ("rotorbody.aero",),
+    ("rotorbody.trim",),
+    ("rotorbody.stability",),
+    ("rotorbody.loads",),
+    ("rotorbody.analysis",),
+    ("rotorbody",),  # the package's namespace: the notebook's entry points
+    ("rotorbody.multibody",),
+    ("rotorbody.compare", "rotorbody.engine", "rotorbody.provenance"),
+    ("rotorbody.report",),
+    ("rotorbody.studies", "rotorbody.plots"),
+    ("rotorbody.cli", "rotorbody.__main__"),
+)
+ORDER = {room: rank for rank, rooms in enumerate(STAGES) for room in rooms}
+
+
+def _room(module: str) -> str:
+    """The room of a module: the longest room name that is the module or a package above it."""
+    room = module
+    while room not in ORDER:
+        room = room.rpartition(".")[0]
+    return room
 
 
 def _module_name(path: Path) -> str:
@@ -63,13 +84,8 @@ def _imports(name: str, path: Path, known: set[str]) -> set[str]:
 
 
 def _executed(tree: ast.AST):
-    """Every node of the tree outside ``if TYPE_CHECKING:`` blocks."""
-    for node in ast.iter_child_nodes(tree):
-        if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test):
-            yield from (n for child in node.orelse for n in [child, *_executed(child)])
-            continue
-        yield node
-        yield from _executed(node)
+    """Every node of the tree, ``if TYPE_CHECKING:`` blocks and function bodies included."""
+    yield from ast.walk(tree)
 
 
 def _graph() -> dict[str, set[str]]:
@@ -108,15 +124,15 @@ def _cycle(graph: dict[str, set[str]]) -> list[str] | None:
 def test_the_graph_is_read():
     # the checker itself: it sees function-level imports and relative imports
     graph = _graph()
-    assert "analytic.params" in graph["analytic.system"]
-    assert any(t.startswith("analytic") for t in graph["comparisons.cli"])
+    assert "rotorbody.model.params" in graph["rotorbody.model.system"]
+    assert "rotorbody.studies.study" in graph["rotorbody.cli"]  # inside a function
 
 
-def test_type_checking_imports_are_not_counted():
+def test_type_checking_imports_are_counted():
     source = "from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    import x\nimport y\n"
     tree = ast.parse(source)
     names = [a.name for n in _executed(tree) if isinstance(n, ast.Import) for a in n.names]
-    assert names == ["y"]
+    assert sorted(names) == ["x", "y"]
 
 
 def test_the_cycle_finder_finds_a_planted_cycle():
@@ -124,21 +140,34 @@ def test_the_cycle_finder_finds_a_planted_cycle():
     assert _cycle({"a": {"b"}, "b": set()}) is None
 
 
-def test_no_import_cycle_counting_imports_inside_functions():
+def test_no_import_cycle_counting_function_level_and_type_checking_imports():
     cycle = _cycle(_graph())
     assert cycle is None, "import cycle: " + " -> ".join(cycle)
 
 
-@pytest.mark.parametrize("package", PACKAGES)
-def test_imports_run_one_way(package):
-    graph = _graph()
-    upward = sorted(
+def test_every_module_is_in_a_room():
+    # a new top-level module must be placed in the stage order, not slip in unranked
+    assert all(_room(name) in ORDER for name in _modules())
+    assert _room("rotorbody.model.blades.base") == "rotorbody.model"
+    assert _room("rotorbody") == "rotorbody"
+
+
+def test_the_rooms_checker_finds_a_planted_upward_import():
+    graph = {"rotorbody.model.params": {"rotorbody.trim.state"}}
+    assert _upward(graph) == ["rotorbody.model.params -> rotorbody.trim.state"]
+
+
+def _upward(graph: dict[str, set[str]]) -> list[str]:
+    return sorted(
         f"{source} -> {target}"
         for source, targets in graph.items()
-        if source.split(".")[0] == package
         for target in targets
-        if ORDER[target.split(".")[0]] > ORDER[package]
+        if ORDER[_room(target)] > ORDER[_room(source)]
     )
+
+
+def test_imports_run_one_way_by_stage():
+    upward = _upward(_graph())
     assert not upward, "imports that run back up: " + ", ".join(upward)
 
 
@@ -151,7 +180,7 @@ def test_only_plotting_modules_import_matplotlib():
             or (isinstance(n, ast.ImportFrom) and (n.module or "").startswith("matplotlib"))
             for n in ast.walk(tree)
         )
-        plotting = name == "comparisons.plots" or name.startswith("comparisons.report.")
+        plotting = name == "rotorbody.plots" or name.startswith("rotorbody.report.")
         if uses and not plotting:
             offenders.append(name)
     assert not offenders, "matplotlib outside the plotting modules: " + ", ".join(offenders)
@@ -162,20 +191,18 @@ def _lines(path: Path) -> int:
 
 
 def test_module_sizes():
-    # one process per module: no analytic module over 600 lines but the parameter table,
-    # and aeroelastic.py the thin linearisation about a trim
+    # one process per module: no module of the analytic rooms (up to rotorbody.analysis) over
+    # 600 lines but the parameter table, and the perturbation equations a thin linearisation
     sizes = {name: _lines(path) for name, path in _modules().items()}
-    large = {n: k for n, k in sizes.items() if n.startswith("analytic") and k > 600}
-    assert set(large) <= {"analytic.params"}, large
-    assert sizes["analytic.aeroelastic"] <= 250
+    analytic = {n for n in sizes if ORDER[_room(n)] <= ORDER["rotorbody.analysis"]}
+    large = {n: k for n, k in sizes.items() if n in analytic and k > 600}
+    assert set(large) <= {"rotorbody.model.params"}, large
+    assert sizes["rotorbody.stability.perturbation"] <= 250
 
 
-@pytest.mark.parametrize("package", PACKAGES)
-def test_no_function_over_80_lines(package):
+def test_no_function_over_80_lines():
     long = []
     for name, path in _modules().items():
-        if not name.startswith(package):
-            continue
         for node in ast.walk(ast.parse(path.read_text())):
             if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
                 length = node.end_lineno - node.lineno + 1
@@ -197,9 +224,9 @@ def _private_imports(name: str, tree: ast.AST) -> list[str]:
 
 
 def test_the_private_import_finder_finds_a_planted_one():
-    tree = ast.parse("from analytic.trim import _hidden, public\nfrom analytic import __version__")
-    assert _private_imports("analytic.other", tree) == [
-        "analytic.other: from analytic.trim import _hidden"
+    source = "from rotorbody.trim.propulsive import _hidden, public\nfrom rotorbody import x"
+    assert _private_imports("rotorbody.other", ast.parse(source)) == [
+        "rotorbody.other: from rotorbody.trim.propulsive import _hidden"
     ]
 
 

@@ -1,8 +1,8 @@
-"""Propulsive trims of many parameter sets in one batch (analytic.batched_trim), and by
-continuation along a sweep (analytic.stability.modes_many).
+"""Propulsive trims of many parameter sets in one batch (rotorbody.trim.batched), and by
+continuation along a sweep (rotorbody.analysis.modes_many).
 
-Reference: the one-point trim of analytic.trim.propulsive_trim at each point (itself tested
-against the autopilot trim, the hover trim and the multibody model in test_trim.py and
+Reference: the one-point trim of rotorbody.trim.propulsive.propulsive_trim at each point (itself
+tested against the autopilot trim, the hover trim and the multibody model in test_trim.py and
 test_multibody_flight.py). The batch, and the continued trims, must give the same trims,
 point by point, to 1e-10; a point that fails must fail alone with the one-point trim's
 error, the others unaffected.
@@ -11,11 +11,11 @@ error, the others unaffected.
 import numpy as np
 import pytest
 
-from analytic.batched_trim import propulsive_trims
-from analytic.params import RotorBodyParameters
-from analytic.stability import modes
-from analytic.trim import propulsive_trim
-from analytic.trim_state import Trim
+from rotorbody.analysis import modes
+from rotorbody.model.params import RotorBodyParameters
+from rotorbody.trim.batched import propulsive_trims
+from rotorbody.trim.propulsive import propulsive_trim
+from rotorbody.trim.state import Trim
 
 MIXED = [  # Table 1's rotor has Nb = 3
     RotorBodyParameters(advance_ratio=0.0),  # hover, shot as a periodic trim
@@ -67,7 +67,7 @@ def test_the_failing_point_is_the_only_failure():
 
 
 def test_points_that_share_a_structure_are_trimmed_together(monkeypatch):
-    import analytic.batched_trim as batched_trim
+    import rotorbody.trim.batched as batched_trim
 
     alone = []
 
@@ -84,7 +84,7 @@ def test_points_that_share_a_structure_are_trimmed_together(monkeypatch):
 
 
 def test_modes_many_equals_modes_point_by_point():
-    from analytic.stability import modes, modes_many
+    from rotorbody.analysis import modes, modes_many
 
     sets = [
         RotorBodyParameters(advance_ratio=0.2),
@@ -115,9 +115,9 @@ def test_modes_many_equals_modes_point_by_point():
 
 
 def test_modes_many_continues_each_trim_from_the_last_in_fewer_iterations():
-    # continuation along a sweep (analytic.stability.modes_many): each trim from the last
+    # continuation along a sweep (rotorbody.analysis.modes_many): each trim from the last
     # one where it is a trim of the same problem, else from its own start
-    from analytic.stability import modes_many
+    from rotorbody.analysis import modes_many
 
     flight = RotorBodyParameters(advance_ratio=0.2)
     hover = RotorBodyParameters()
@@ -145,9 +145,9 @@ def test_modes_many_continues_each_trim_from_the_last_in_fewer_iterations():
 
 def test_a_trim_from_a_neighbour_of_another_problem_is_refused():
     # StartError (a ValueError) names what the start must be; modes_many and the studies
-    # catch it and trim the point from its own start (analytic.stability.from_neighbour)
-    from analytic.stability import from_neighbour, trim
-    from analytic.trim_state import StartError
+    # catch it and trim the point from its own start (rotorbody.analysis.from_neighbour)
+    from rotorbody.analysis import from_neighbour, trim
+    from rotorbody.trim.state import StartError
 
     three = trim(RotorBodyParameters(advance_ratio=0.2), "air")
     four = RotorBodyParameters(n_blades=4, advance_ratio=0.2)

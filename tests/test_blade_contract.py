@@ -12,9 +12,9 @@ nu^2 = nu_NR^2 + K Omega_R^2 + O(Omega_R^4); exact, linear, for a one-mode-per-k
 import numpy as np
 import pytest
 
-from analytic.blades import get_blade_model, registered_models
-from analytic.params import RotorBodyParameters
-from analytic.system import RotorBodySystem
+from rotorbody.model.blades import get_blade_model, registered_models
+from rotorbody.model.params import RotorBodyParameters
+from rotorbody.model.system import RotorBodySystem
 
 BASE = RotorBodyParameters(
     lock_number=0.0,
@@ -118,7 +118,7 @@ def test_registration_and_parameter_mapping(model):
 def test_section_axes_are_rotations(model):
     # the aerodynamics resolve the air on the section axes: at any state a proper rotation
     # (columns span, lead, normal), at the zero state the hub-frame axes turned to the blade
-    from analytic.sections import BladeSections
+    from rotorbody.aero.sections import BladeSections
 
     rng = np.random.default_rng(3)
     system = RotorBodySystem(BASE, "ground", blade_model=model, ordering="exact")

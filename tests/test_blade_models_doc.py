@@ -48,7 +48,7 @@ def test_the_documented_model_differs_from_the_rigid_one_only_at_third_order(doc
     # ones differ at a finite moving state.
     import numpy as np
 
-    from analytic.system import RotorBodySystem
+    from rotorbody.model.system import RotorBodySystem
 
     p = contract.BASE
     n = 2 * p.n_blades

@@ -20,7 +20,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-COMMAND = ["-m", "comparisons.cli", "modes", "--set", "lock_number=0", "--json"]
+COMMAND = ["-m", "rotorbody.cli", "modes", "--set", "lock_number=0", "--json"]
 
 
 def _run(cache: Path, args=COMMAND, umask: int | None = None) -> subprocess.CompletedProcess:
@@ -92,7 +92,7 @@ def test_an_unwritable_cache_derives_in_memory(reference, tmp_path):
 
 def test_two_cold_starts_at_once_derive_once(tmp_path):
     script = (
-        "from analytic.codegen import load_model; "
+        "from rotorbody.model.codegen import load_model; "
         "print(load_model('rigid', 'exact').derivation_seconds is not None)"
     )
     env = {**os.environ, "ROTORBODY_CACHE": str(tmp_path), "PYTHONPATH": str(ROOT)}

@@ -9,7 +9,7 @@ milliseconds. The rows the other claim tests already cross both ways (tests/test
 tests/test_claims_loads_maps.py) are not repeated here.
 
 References: the paper's sentences each rule reads (the figure modules' docstrings); the verdict
-rules of :mod:`comparisons.report.claims` (reproduced: every part holds; partly: some do; not
+rules of :mod:`rotorbody.report.claims` (reproduced: every part holds; partly: some do; not
 reproduced: none does).
 """
 
@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from comparisons.report.figures import fig2_4
+from rotorbody.report.figures import fig2_4
 
 AZIMUTH = 2.0 * np.pi * np.arange(24) / 24  # the trims' 24 steps per rev
 STIFFNESS = np.array([0.0, 0.4, 0.8, 1.2, 1.6])
@@ -38,7 +38,7 @@ def _holds(claim, statement: str) -> bool | None:
 
 def _crosses(build, rule, statement: str, inside: float, outside: float) -> None:
     """The part ``statement`` of ``rule(build(value))`` holds at ``inside`` and not at
-    ``outside``, and the row's verdict follows (:func:`comparisons.report.claims.grade`)."""
+    ``outside``, and the row's verdict follows (:func:`rotorbody.report.claims.grade`)."""
     held = rule(build(inside))
     failed = rule(build(outside))
     assert _holds(held, statement) is True, held.parts
@@ -382,7 +382,7 @@ def _ground(curves=None, speed_shift: float = -0.02, **attrs) -> xr.Dataset:
     """The Figs. 5-7 dataset of :func:`_ground_curves` (or ``curves``) at 100 %; at 90 % and
     110 % the same moved by ``speed_shift`` times the speed's difference from 100 % per 10 %
     (stable there, the lag collective damping rising with speed)."""
-    from comparisons.report.figures import fig5_7
+    from rotorbody.report.figures import fig5_7
 
     curves = _ground_curves() if curves is None else curves
     labels = fig5_7.LABELS
@@ -442,7 +442,7 @@ GROUND_RULES = (
 
 
 def test_the_synthetic_ground_curves_reproduce_every_rule_tested_here():
-    from comparisons.report.figures import fig5_7
+    from rotorbody.report.figures import fig5_7
 
     ds = _ground()
     for name in GROUND_RULES:
@@ -451,7 +451,7 @@ def test_the_synthetic_ground_curves_reproduce_every_rule_tested_here():
 
 
 def test_fig7a_threshold_row_at_its_thresholds():
-    from comparisons.report.figures import fig5_7
+    from rotorbody.report.figures import fig5_7
 
     rule = fig5_7._threshold_row
     # "about 0.38": the bisected threshold within ABOUT of it
@@ -479,7 +479,7 @@ def test_fig7a_threshold_row_at_its_thresholds():
 
 
 def test_fig7a_explanation_is_computed_and_given_only_when_the_threshold_fails():
-    from comparisons.report.figures import fig5_7
+    from rotorbody.report.figures import fig5_7
 
     assert fig5_7._threshold_row(_ground()).explanation == ""
     far = fig5_7._threshold_row(
@@ -506,7 +506,7 @@ def test_fig7a_explanation_is_computed_and_given_only_when_the_threshold_fails()
 
 
 def test_fig6_collective_least_influenced_at_its_threshold():
-    from comparisons.report.figures import fig5_7
+    from rotorbody.report.figures import fig5_7
 
     curves = _ground_curves()
     ranges = [np.ptp(curves[m]["real"]) for m in ("lag regressive", "lag progressive")]
@@ -521,7 +521,7 @@ def test_fig6_collective_least_influenced_at_its_threshold():
 
 
 def test_fig7b_pitch_extremely_stable_at_its_thresholds():
-    from comparisons.report.figures import fig5_7
+    from rotorbody.report.figures import fig5_7
 
     rule = fig5_7._pitch_extreme_row
     pitch = _ground_curves()["body pitch"]["real"]
@@ -551,7 +551,7 @@ def test_fig7b_pitch_extremely_stable_at_its_thresholds():
 
 
 def test_fig5_coupling_region_at_its_thresholds():
-    from comparisons.report.figures import fig5_7
+    from rotorbody.report.figures import fig5_7
 
     rule, gap = fig5_7._coupling_row, fig5_7.COALESCED
 
@@ -577,7 +577,7 @@ def _dip(curve_knots, mode: str):
 def test_fig7a_flap_regressive_dip_at_its_depth():
     # Re s -0.06 at 0.4, v at 1.15, -0.06 at 2.2: rise and fall 0.06 + v against a tenth of |v|,
     # so the dip counts for v above -0.06 / 1.1
-    from comparisons.report.figures import fig5_7
+    from rotorbody.report.figures import fig5_7
 
     edge = -0.06 / (1.0 + fig5_7.VISIBLE)
 
@@ -594,7 +594,7 @@ def test_fig7a_flap_regressive_dip_at_its_depth():
 
 
 def test_fig7b_pitch_rise_after_the_peak_at_its_depth():
-    from comparisons.report.figures import fig5_7
+    from rotorbody.report.figures import fig5_7
 
     rule = fig5_7._pitch_coupling_row
     # most damped -0.05 at 1.8: the rise after it to the right end against a tenth, 0.005
@@ -611,7 +611,7 @@ def test_fig7b_pitch_rise_after_the_peak_at_its_depth():
 
 def test_fig5_7_couplings_need_the_frequencies_within_coalesced():
     # the lag and flap regressive frequencies apart by g at the dip instead of crossing there
-    from comparisons.report.figures import fig5_7
+    from rotorbody.report.figures import fig5_7
 
     rule = fig5_7._flap_regressive_row
     statement = rule(_ground()).parts[2].statement
@@ -629,7 +629,7 @@ def test_fig5_7_couplings_need_the_frequencies_within_coalesced():
 def test_fig7b_pitch_peak_traced_to_the_lag_regressive_frequency():
     # the lag regressive frequency kept below the pitch's 0.5 (no crossing), nearest at 1.8
     # by g: "because of its coupling" needs g below COALESCED
-    from comparisons.report.figures import fig5_7
+    from rotorbody.report.figures import fig5_7
 
     rule = fig5_7._pitch_coupling_row
     statement = "because of its coupling"
@@ -644,7 +644,7 @@ def test_fig7b_pitch_peak_traced_to_the_lag_regressive_frequency():
 
 
 def test_fig6_roll_increase_and_its_steepness_at_their_thresholds():
-    from comparisons.report.figures import fig5_7
+    from rotorbody.report.figures import fig5_7
 
     rule = fig5_7._roll_row
     # steeply: the rise 0.04 to 0.8 against the range over omega_h > 0.8
@@ -665,7 +665,7 @@ def test_fig6_roll_increase_and_its_steepness_at_their_thresholds():
 
 
 def test_fig6_lag_progressive_dip_depth_and_coupling_gap_at_their_thresholds():
-    from comparisons.report.figures import fig5_7
+    from rotorbody.report.figures import fig5_7
 
     rule = fig5_7._lag_progressive_row
     # the dip's value v at 1.0 between -0.08 at both ends: it counts above -0.08 / 1.1
@@ -691,7 +691,7 @@ def test_fig6_lag_progressive_dip_depth_and_coupling_gap_at_their_thresholds():
 
 
 def test_fig7a_rotor_speed_rows_at_zero():
-    from comparisons.report.figures import fig5_7
+    from rotorbody.report.figures import fig5_7
 
     rule = fig5_7._rotor_speed_row
 
@@ -720,7 +720,7 @@ def test_fig7a_rotor_speed_rows_at_zero():
 
 
 def test_fig7b_pitch_stable_and_collective_trend_at_zero():
-    from comparisons.report.figures import fig5_7
+    from rotorbody.report.figures import fig5_7
 
     def pitch(value):
         ds = _ground()
@@ -773,8 +773,8 @@ def _flight_dataset(hover=None, flight_shift=None, damped=None) -> xr.Dataset:
     of Nb 3 and 4 with zeta_IB 0 and 4 % (the damper lowering every Re s, the differential
     mode least damped for 0.3 <= omega_h <= 0.5 without it and most damped with it). Each of
     ``hover``, ``flight_shift``, ``damped``: a change applied to those arrays."""
-    from analytic.params import RotorBodyParameters
-    from comparisons.report.figures import fig10_12
+    from rotorbody.model.params import RotorBodyParameters
+    from rotorbody.report.figures import fig10_12
 
     w = HOVER_GRID
     curves = _flight_curves(w)
@@ -848,7 +848,7 @@ FLIGHT_RULES = (
 
 
 def test_the_synthetic_flight_curves_reproduce_every_rule():
-    from comparisons.report.figures import fig10_12
+    from rotorbody.report.figures import fig10_12
 
     ds = _flight_dataset()
     assert [r.claim for r in fig10_12.claims(ds)]  # every rule runs on it
@@ -865,7 +865,7 @@ def _set_hover(mode: str, name: str, values) -> xr.Dataset:
 
 
 def test_fig12_differential_mode_at_its_thresholds():
-    from comparisons.report.figures import fig10_12
+    from rotorbody.report.figures import fig10_12
 
     rule, w = fig10_12._differential, HOVER_GRID
 
@@ -892,7 +892,7 @@ def test_fig12_differential_mode_at_its_thresholds():
 
 
 def test_fig10_lag_progressive_dip_prominence_and_place():
-    from comparisons.report.figures import fig10_12
+    from rotorbody.report.figures import fig10_12
 
     rule, w = fig10_12._progressive_dip, HOVER_GRID
     # a triangle of height h at 0.6 on a curve whose range is 0.04 + h (a step at 1.5): it
@@ -913,7 +913,7 @@ def _body_roll(curve) -> xr.Dataset:
 
 
 def test_fig10_body_mode_fairly_constant_at_its_threshold():
-    from comparisons.report.figures import fig10_12
+    from rotorbody.report.figures import fig10_12
 
     w = HOVER_GRID
     outside = (w >= 0.5) & (np.abs(w - 1.1) > 2 * fig10_12.NEAR + 1e-9)
@@ -929,7 +929,7 @@ def test_fig10_body_mode_fairly_constant_at_its_threshold():
 
 
 def test_fig10_body_mode_dip_place_depth_and_mildness_at_their_thresholds():
-    from comparisons.report.figures import fig10_12
+    from rotorbody.report.figures import fig10_12
 
     rule, w = fig10_12._body_dip, HOVER_GRID
 
@@ -958,7 +958,7 @@ def test_fig10_body_mode_dip_place_depth_and_mildness_at_their_thresholds():
 
 
 def test_fig10_two_regressive_dips_and_their_coupling():
-    from comparisons.report.figures import fig10_12
+    from rotorbody.report.figures import fig10_12
 
     rule, w = fig10_12._regressive_dips, HOVER_GRID
 
@@ -976,7 +976,7 @@ def test_fig10_two_regressive_dips_and_their_coupling():
 
 
 def test_fig10_collective_does_not_vary_at_its_threshold():
-    from comparisons.report.figures import fig10_12
+    from rotorbody.report.figures import fig10_12
 
     edge = fig10_12.DOES_NOT_VARY
     _crosses(
@@ -989,7 +989,7 @@ def test_fig10_collective_does_not_vary_at_its_threshold():
 
 
 def test_fig11_collective_significantly_influenced_at_its_threshold():
-    from comparisons.report.figures import fig10_12
+    from rotorbody.report.figures import fig10_12
 
     w = HOVER_GRID
 
@@ -1005,7 +1005,7 @@ def test_fig11_collective_significantly_influenced_at_its_threshold():
 
 
 def test_fig12_damper_rows_at_their_thresholds():
-    from comparisons.report.figures import fig10_12
+    from rotorbody.report.figures import fig10_12
 
     rule = fig10_12._damper
 
@@ -1034,7 +1034,7 @@ def test_fig12_damper_rows_at_their_thresholds():
 
 
 def test_fig11_trends_like_hover_at_their_thresholds():
-    from comparisons.report.figures import fig10_12
+    from rotorbody.report.figures import fig10_12
 
     rule, w = fig10_12._flight_trends, HOVER_GRID
     away = fig10_12._away_from_resonance(_flight_dataset(), w)
@@ -1075,7 +1075,7 @@ def test_fig11_trends_like_hover_at_their_thresholds():
 
 
 def test_fig10a_one_per_rev_crossing_at_its_threshold():
-    from comparisons.report.figures import fig10_12
+    from rotorbody.report.figures import fig10_12
 
     w = HOVER_GRID
     _crosses(
@@ -1090,7 +1090,7 @@ def test_fig10a_one_per_rev_crossing_at_its_threshold():
 
 
 def test_fig12_blade_numbers_at_their_thresholds():
-    from comparisons.report.figures import fig10_12
+    from rotorbody.report.figures import fig10_12
 
     rule, w = fig10_12._blade_number, HOVER_GRID
 
@@ -1134,13 +1134,13 @@ def _dampers(ratio_3: float = 2.0, ratio_6: float = 1.0, blades=(3, 6)) -> xr.Da
 
 
 def _fig13_row(ds):
-    from comparisons.report.figures import fig13
+    from rotorbody.report.figures import fig13
 
     return fig13.claims(ds)[0]
 
 
 def test_fig13_more_and_equally_effective_at_their_thresholds():
-    from comparisons.report.figures import fig13
+    from rotorbody.report.figures import fig13
 
     more, equally = fig13.MORE_EFFECTIVE, fig13.EQUALLY
     _crosses(lambda r: _dampers(ratio_3=r), _fig13_row, "more effective", 1.01 * more, 0.99 * more)
@@ -1156,7 +1156,7 @@ def test_fig13_more_and_equally_effective_at_their_thresholds():
 
 
 def test_fig14_rows_at_their_thresholds():
-    from comparisons.report.figures import fig14
+    from rotorbody.report.figures import fig14
 
     close = fig14.CLOSE
 
@@ -1181,11 +1181,11 @@ def test_fig14_rows_at_their_thresholds():
 
 
 def test_cross_model_cases_at_their_tolerances():
-    # comparisons.compare's rule, on which the cross-model row reads ``ok``: a frequency
+    # rotorbody.compare's rule, on which the cross-model row reads ``ok``: a frequency
     # within Tolerances.frequency of max(frequency, 1e-3), a real part within .real
     from types import SimpleNamespace
 
-    from comparisons.compare import GENEROUS, Tolerances, _paired_cases
+    from rotorbody.compare import GENEROUS, Tolerances, _paired_cases
 
     def modes(*eigenvalues):
         return SimpleNamespace(
@@ -1212,7 +1212,7 @@ def test_cross_model_cases_at_their_tolerances():
 
 
 def test_fig14c_explanation_counts_the_points_it_reads():
-    from comparisons.report.figures import fig14
+    from rotorbody.report.figures import fig14
 
     dims = ("advance_ratio", "system", "stiffness_flight")
     real = np.array([[[-0.01, -0.02, np.nan], [-0.01, -0.03, -0.04]]])

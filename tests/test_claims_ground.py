@@ -1,6 +1,6 @@
 """The graded claims of the ground-contact sections and the model checks, and their summaries.
 
-Figs. 5-7 (comparisons/report/figures/fig5_7.py) from a quick compute; Hammond (1974) and the
+Figs. 5-7 (rotorbody/report/figures/fig5_7.py) from a quick compute; Hammond (1974) and the
 structural coupling from theirs (about a second each); the two cross-model sections by
 construction from their measured values (their quick computes take 12-20 s each).
 
@@ -30,8 +30,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from analytic.params import RotorBodyParameters
-from comparisons.report.figures import (
+from rotorbody.model.params import RotorBodyParameters
+from rotorbody.report.figures import (
     cross_elastic,
     cross_models,
     fig5_7,

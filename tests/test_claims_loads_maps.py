@@ -2,7 +2,7 @@
 
 References: the paper's sentences each row checks (the paper, "Flap Response", "Lag Response",
 "Stability Boundaries for Parameters omega_xi0 and omega_h"); the verdict rules of
-:mod:`comparisons.report.claims`; the thresholds of the figure modules (each module constant
+:mod:`rotorbody.report.claims`; the thresholds of the figure modules (each module constant
 says where it comes from). Values marked "measured" are this software's own quick-run numbers
 (``compute(RotorBodyParameters(), quick=True)``), pinned with a tolerance near their agreement
 between runs; the paper gives none of these numbers.
@@ -18,9 +18,9 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from analytic.params import RotorBodyParameters
-from comparisons.report.claims import grade
-from comparisons.report.figures import fig2_4, fig8_9
+from rotorbody.model.params import RotorBodyParameters
+from rotorbody.report.claims import grade
+from rotorbody.report.figures import fig2_4, fig8_9
 
 FLAP = "In forward flight the flap response follows the baseline's trend"
 LOW_LAG = "In forward flight, for low omega_h, the lag root moments are very close"

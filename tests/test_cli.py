@@ -5,7 +5,7 @@ import json
 
 import pytest
 
-from comparisons.cli import main
+from rotorbody.cli import main
 
 
 def test_modes_table(capsys):
@@ -135,7 +135,7 @@ def test_forward_flight_trim_and_loads(tmp_path, capsys):
 
 def test_every_option_of_every_command_has_help_text():
     # python-control's meta-test that every parameter is documented, for the CLI
-    from comparisons.cli import _parser
+    from rotorbody.cli import _parser
 
     parser = _parser()
     (subcommands,) = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
@@ -166,8 +166,48 @@ def test_conflicting_or_misspelt_input_is_one_line_exit_2(argv, fragment, capsys
     assert len(err.splitlines()) == 1 and fragment in err, err
 
 
+def test_python_dash_m_rotorbody_is_the_command(tmp_path):
+    # issue 29: `python -m rotorbody` runs the same entry point as the console script
+    import subprocess
+    import sys
+
+    run = subprocess.run(
+        [sys.executable, "-m", "rotorbody", "modes", "--set", "lock_number=0", "--json"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert run.returncode == 0, run.stderr
+    assert any(m["label"] == "lag regressive" for m in json.loads(run.stdout)["modes"])
+    bad = subprocess.run(
+        [sys.executable, "-m", "rotorbody", "modes", "--set", "n_blades=1"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert bad.returncode == 2 and len(bad.stderr.strip().splitlines()) == 1, bad.stderr
+
+
+def test_the_package_namespace_is_the_notebook_api():
+    # import rotorbody as rb: the analyses and the parameter table at the top, the same
+    # objects as in their rooms
+    import rotorbody as rb
+    from rotorbody import analysis
+    from rotorbody.model.params import RotorBodyParameters
+
+    assert rb.modes is analysis.modes and rb.RotorBodyParameters is RotorBodyParameters
+    assert set(rb.__all__) <= set(dir(rb))
+    # no top-level name shadows a room: rb.trim and rb.loads are the trim and loads rooms
+    import rotorbody.loads
+    import rotorbody.trim.batched  # noqa: F401  (resolves through the attribute rb.trim)
+
+    assert rb.loads is rotorbody.loads and rb.analysis.trim is analysis.trim
+    in_vacuo = rb.modes(rb.RotorBodyParameters(lock_number=0.0))
+    assert in_vacuo.labels[:2] == ("flap collective", "flap regressive")
+
+
 def test_version_and_the_blade_model_option_is_the_parameter(capsys):
-    from analytic import __version__
+    from rotorbody import __version__
 
     with pytest.raises(SystemExit) as info:
         main(["--version"])

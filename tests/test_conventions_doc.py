@@ -8,7 +8,7 @@ agreement fraction is the code's, and a citation that names a section names one 
 import re
 from pathlib import Path
 
-from analytic.labels import AGREEMENT, inflow_labels, mode_labels
+from rotorbody.stability.labels import AGREEMENT, inflow_labels, mode_labels
 
 ROOT = Path(__file__).resolve().parent.parent
 PAGE = ROOT / "docs" / "conventions.md"

@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from analytic import derive
-from analytic.blades import get_blade_model
-from analytic.codegen import load_model
-from analytic.params import RotorBodyParameters
-from analytic.system import RotorBodySystem
+from rotorbody.model import derive
+from rotorbody.model.blades import get_blade_model
+from rotorbody.model.codegen import load_model
+from rotorbody.model.params import RotorBodyParameters
+from rotorbody.model.system import RotorBodySystem
 
 RNG = np.random.default_rng(20261214)
 COMPONENTS = {
@@ -133,7 +133,7 @@ def test_element_exerts_no_moment_on_the_body():
 
 
 def test_cache_key_follows_the_model_definition():
-    from analytic import codegen
+    from rotorbody.model import codegen
 
     model = get_blade_model("rigid")
     assert codegen.model_hash(model, "eps2") != codegen.model_hash(model, "exact")

@@ -1,4 +1,5 @@
-"""The hingeless elastic blade (analytic/blades/elastic_hingeless.py) against rotating-beam theory.
+"""The hingeless elastic blade (rotorbody/model/blades/elastic_hingeless.py) against rotating-beam
+theory.
 
 References
 ----------
@@ -16,15 +17,15 @@ import numpy as np
 import pytest
 from scipy.linalg import eigh
 
-from analytic.blades import get_blade_model
-from analytic.blades.ritz import (
+from rotorbody.model.blades import get_blade_model
+from rotorbody.model.blades.ritz import (
     UNIFORM,
     BladeProperties,
     calibration,
     ritz_matrices,
 )
-from analytic.params import ParameterError, RotorBodyParameters
-from analytic.system import RotorBodySystem
+from rotorbody.model.params import ParameterError, RotorBodyParameters
+from rotorbody.model.system import RotorBodySystem
 
 SOUTHWELL_FLAP = 1.193  # Bramwell (2001); Wright et al. (1982)
 CANTILEVER_ROOT = 1.8751040687  # beta_1 L of cos(bL) cosh(bL) = -1
@@ -162,10 +163,10 @@ def test_pitch_couples_flap_and_lag_through_the_principal_axes():
 
 
 def test_the_elastic_blade_runs_through_aerodynamics_trim_and_floquet():
-    # The rest of analytic/ unchanged: in hover (ground contact, aerodynamics, Peters-He) the
+    # The rest of rotorbody/ unchanged: in hover (ground contact, aerodynamics, Peters-He) the
     # Floquet route and the multiblade eigenvalues give the same exponents; the propulsive
     # trim at mu = 0.2 converges and its Floquet exponents are finite.
-    from analytic.stability import modes
+    from rotorbody.analysis import modes
 
     p = RotorBodyParameters(flap_frequency=1.15, lag_frequency=0.7)
     mbc = sorted(m.real for m in modes(p, "ground", "mbc", blade_model="elastic").modes)
@@ -180,7 +181,7 @@ def test_mode_labels_follow_the_bending_families():
     # carries the paper's names: in vacuo, clamped body, the "lag collective" mode is at
     # lag_frequency (its definition) and "lag 2 collective" at the second rotating lag
     # frequency of the Ritz model; likewise for flap.
-    from analytic.stability import in_vacuo_modes
+    from rotorbody.analysis import in_vacuo_modes
 
     n = get_blade_model("elastic").modes
     found = in_vacuo_modes(ELASTIC, "clamped", blade_model="elastic")
@@ -202,14 +203,14 @@ def test_mode_labels_follow_the_bending_families():
 def test_hinged_blade_labels_name_the_isolated_blade_modes():
     # The hinged blade's coordinates (hinge rotation, then cantilever bending shapes) share
     # the motion through the mass, so labels are measured in the isolated rotating blade's
-    # normal modes (analytic.modes.BladeModeBasis): "flap k" / "lag k" collective is the k-th
-    # rotating frequency of that kind of the blade's Ritz model (hinge rotation r plus the
+    # normal modes (rotorbody.stability.modes.BladeModeBasis): "flap k" / "lag k" collective is the
+    # k-th rotating frequency of that kind of the blade's Ritz model (hinge rotation r plus the
     # bending shapes), the cyclic families at |nu - 1| and nu + 1 (Johnson, Helicopter
     # Theory, 1980, sec. 8.4). Free in flight, Nb = 4, with interblade elements: the
     # body-coupled flap regressive mode near 0.18 per rev is named "flap regressive" (the
     # coordinates' content had called it "flap 3 regressive").
-    from analytic.blades.elastic_hinged import hinged_calibration, hinged_variant
-    from analytic.stability import in_vacuo_modes
+    from rotorbody.analysis import in_vacuo_modes
+    from rotorbody.model.blades.elastic_hinged import hinged_calibration, hinged_variant
 
     model = hinged_variant(2)((3.0, 5.0))
     p = RotorBodyParameters(lock_number=0.0, n_blades=4)
@@ -259,8 +260,8 @@ def test_stiff_blade_limit_recovers_the_rigid_blade():
     # bending frequency f grows the coupled rotor-body modes (ground contact, interblade
     # elements, in vacuo) approach the rigid blade's with the root springs of
     # docs/conventions.md (Blade), the error falling as 1/f^2 (the bending flexibility).
-    from analytic.blades.elastic_hinged import ElasticHingedBlade1, hinged_calibration
-    from analytic.stability import in_vacuo_modes
+    from rotorbody.analysis import in_vacuo_modes
+    from rotorbody.model.blades.elastic_hinged import ElasticHingedBlade1, hinged_calibration
 
     p = RotorBodyParameters(
         lock_number=0.0,
@@ -288,8 +289,8 @@ def test_stiff_blade_limit_recovers_the_rigid_blade():
 
 def test_stiff_blade_limit_with_aerodynamics():
     # The same limit about the hover trim in ground contact (Lock number 7, C_T = 0.008).
-    from analytic.blades.elastic_hinged import ElasticHingedBlade1
-    from analytic.stability import modes
+    from rotorbody.analysis import modes
+    from rotorbody.model.blades.elastic_hinged import ElasticHingedBlade1
 
     p = RotorBodyParameters(interblade_stiffness=0.6)
     rigid = modes(p, "ground")
@@ -308,7 +309,7 @@ def test_stiff_blade_limit_with_aerodynamics():
 
 
 def test_hinged_blade_generated_equations_equal_its_ritz_model():
-    from analytic.blades.elastic_hinged import ElasticHingedBlade1, hinged_calibration
+    from rotorbody.model.blades.elastic_hinged import ElasticHingedBlade1, hinged_calibration
 
     model = ElasticHingedBlade1((4.0, 6.0))
     p = RotorBodyParameters(lock_number=0.0)
@@ -335,8 +336,8 @@ def test_trim_steps_respect_rk4_stability():
     # The hinged elastic blade's bending-relative-to-hinge motion is fast (about 17 per rev):
     # RK4 needs more steps than the rigid blade's 24, and refuses fewer (the default for a
     # stiff model is the exponential step instead, tests/test_stiff_trim.py).
-    from analytic.marching import STABLE_STEP, stable_steps
-    from analytic.trim import propulsive_trim
+    from rotorbody.trim.marching import STABLE_STEP, stable_steps
+    from rotorbody.trim.propulsive import propulsive_trim
 
     rigid = RotorBodyParameters(advance_ratio=0.2)
     elastic = rigid.replace(blade_model="elastic-hinged")
@@ -351,15 +352,15 @@ def test_trim_steps_respect_rk4_stability():
 
 
 def test_clamped_blade_root_moments_are_the_converged_bending_moments():
-    # The clamped blade's root moments (analytic.loads.root_loads: force summation over the
+    # The clamped blade's root moments (rotorbody.loads.root_loads: force summation over the
     # span, the method whose hinge values equal the hinge moments, tests/test_trim.py) against
     # the modal (curvature) method EI v''(0) = EI* sum_j 2 C_j0 v_j, trimmed at mu = 0.2 with
     # elements: the curvature method converges slowly (Bisplinghoff, Ashley & Halfman,
     # Aeroelasticity, 1955, sec. 9), but towards the summed moment: the difference falls
     # from 1 to 2 modes each way (measured 86 % and 36 % of the summed peak).
-    from analytic.blades.ritz import modal_basis
-    from analytic.loads import root_loads
-    from analytic.trim import propulsive_trim
+    from rotorbody.loads import root_loads
+    from rotorbody.model.blades.ritz import modal_basis
+    from rotorbody.trim.propulsive import propulsive_trim
 
     p = ELASTIC.replace(
         lock_number=7.0, advance_ratio=0.2, interblade_stiffness=0.8, flap_frequency=1.2
@@ -467,7 +468,7 @@ def test_elastic_blade_accuracy_away_from_nominal_speed_is_as_documented():
             error = 100.0 * (nu - exact(beam, speed)) / exact(beam, speed)
             assert error == pytest.approx(stated, abs=0.006), (lag, model, speed)
     # the generated code of the default blade gives the same lag frequency off nominal
-    from analytic.stability import in_vacuo_modes
+    from rotorbody.analysis import in_vacuo_modes
 
     p = RotorBodyParameters(
         blade_model="elastic",

@@ -1,4 +1,4 @@
-"""The exponential (ETDRK4) step of analytic.exponential, against closed forms."""
+"""The exponential (ETDRK4) step of rotorbody.numerics.exponential, against closed forms."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
-from analytic.exponential import ExponentialStep, phi_functions
+from rotorbody.numerics.exponential import ExponentialStep, phi_functions
 
 
 def _march(step: ExponentialStep, rhs, x0, steps: int):

@@ -13,8 +13,8 @@ matplotlib.use("Agg")
 
 import numpy as np  # noqa: E402
 
-from analytic.params import RotorBodyParameters  # noqa: E402
-from comparisons.report.figures import hammond1974  # noqa: E402
+from rotorbody.model.params import RotorBodyParameters  # noqa: E402
+from rotorbody.report.figures import hammond1974  # noqa: E402
 
 
 def test_hammond_section_data_plot_and_claim():
@@ -52,10 +52,10 @@ def test_hammond_section_data_plot_and_claim():
 def test_fig14_gaps_read_only_the_drawn_points():
     """Fig. 14's claims read the lag regressive curves where both are drawn: a point where
     either curve is broken (NaN: its root is an inflow or body root, or an overdamped pair's,
-    comparisons/report/figures/_sweep.py) or not computed by its sweep is left out."""
+    rotorbody/report/figures/_sweep.py) or not computed by its sweep is left out."""
     import xarray as xr
 
-    from comparisons.report.figures.fig14 import _gaps
+    from rotorbody.report.figures.fig14 import _gaps
 
     w = np.array([0.2, 1.0, 1.2, 1.4])
     real = np.zeros((1, 2, 4))

@@ -18,15 +18,15 @@ import json
 import numpy as np
 import pytest
 
-from analytic.continuation import continued_trim
-from analytic.labels import AGREEMENT, NEUTRAL, assign, participation
-from analytic.modes import Mode
-from analytic.params import RotorBodyParameters
-from analytic.stability import modes_many
-from analytic.tracking import spikes
-from analytic.trim import propulsive_trim
-from analytic.trim_state import TrimError
-from comparisons.cli import main
+from rotorbody.analysis import modes_many
+from rotorbody.cli import main
+from rotorbody.model.params import RotorBodyParameters
+from rotorbody.stability.labels import AGREEMENT, NEUTRAL, assign, participation
+from rotorbody.stability.modes import Mode
+from rotorbody.stability.tracking import spikes
+from rotorbody.trim.continuation import continued_trim
+from rotorbody.trim.propulsive import propulsive_trim
+from rotorbody.trim.state import TrimError
 
 BASE = RotorBodyParameters()
 
@@ -160,9 +160,9 @@ def test_trims_pass_the_nb3_resonance_near_1_05(advance_ratio):
 def test_fig12_nb4_lag_differential_has_no_jump():
     # the issue: the curve labelled lag differential sat at -0.37 per rev (a flap root) over
     # omega_h 0-0.5, then jumped to -0.004; now it is the lag differential mode throughout,
-    # without a point off its neighbours' line (analytic.tracking.spikes)
-    from comparisons.report.figures import fig10_12
-    from comparisons.report.figures._sweep import _BRANCHES, runs, together
+    # without a point off its neighbours' line (rotorbody.stability.tracking.spikes)
+    from rotorbody.report.figures import fig10_12
+    from rotorbody.report.figures._sweep import _BRANCHES, runs, together
 
     case = BASE.replace(n_blades=4, advance_ratio=0.2)
     sweep = fig10_12._tracked(case, np.linspace(0.0, 1.0, 11), fig10_12.DAMPED)

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from scipy.special import mathieu_a, mathieu_b
 
-from analytic.floquet import characteristic_exponents, monodromy
+from rotorbody.numerics.floquet import characteristic_exponents, monodromy
 
 
 def mathieu(a, q):
@@ -94,7 +94,7 @@ def test_batched_exponential_equals_scipy(scale):
     # with squarings.
     from scipy.linalg import expm
 
-    from analytic.floquet import expm_batch
+    from rotorbody.numerics.floquet import expm_batch
 
     rng = np.random.default_rng(7)
     stack = rng.standard_normal((5, 12, 12)) * scale / 12
@@ -133,7 +133,7 @@ def _reference_multipliers(a, period, n):
 def test_monodromy_meets_its_rtol(system, period, n, rtol):
     # the multipliers to rtol relative to max(1, |lambda|), against an independent integrator;
     # a looser rtol takes no more steps
-    from analytic.floquet import step_sequence
+    from rotorbody.numerics.floquet import step_sequence
 
     reference = _reference_multipliers(system, period, n)
     got = np.linalg.eigvals(monodromy(system, period, rtol=rtol))

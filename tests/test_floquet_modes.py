@@ -18,11 +18,11 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from analytic.floquet_modes import floquet_modes
-from analytic.modes import PeriodicSystemError, mbc_modes
-from analytic.params import RotorBodyParameters
-from analytic.stability import in_vacuo_modes, modes_of
-from analytic.system import RotorBodySystem
+from rotorbody.analysis import in_vacuo_modes, modes_of
+from rotorbody.model.params import RotorBodyParameters
+from rotorbody.model.system import RotorBodySystem
+from rotorbody.stability.floquet_modes import floquet_modes
+from rotorbody.stability.modes import PeriodicSystemError, mbc_modes
 
 RICH = RotorBodyParameters(
     lock_number=0.0,

@@ -27,10 +27,10 @@ import math
 import numpy as np
 import pytest
 
-from analytic.modes import PeriodicSystemError
-from analytic.params import RotorBodyParameters
-from analytic.presets import hammond1974
-from analytic.stability import in_vacuo_modes
+from rotorbody.analysis import in_vacuo_modes
+from rotorbody.model.params import RotorBodyParameters
+from rotorbody.model.presets import hammond1974
+from rotorbody.stability.modes import PeriodicSystemError
 
 COUPLED = ("lag regressive", "lag progressive", "hub x", "hub y")
 

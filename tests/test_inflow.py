@@ -1,9 +1,9 @@
 """Peters-He inflow: shape functions, orthogonality, axial-flow influence, apparent mass.
 
-References: Peters & He, J. Aircraft 32(2), 1995 (closed forms, restated in analytic/inflow.py);
-the normalised Legendre functions from scipy.special.lpmv (Abramowitz & Stegun ch. 8) with
-int_0^1 (Pbar_n^m)^2 d nu = 1; hand-expanded low-order shape functions:
-phi_1^0 = sqrt(3), phi_2^1 = sqrt(15/2) r, phi_3^0 = sqrt(7) (2 - 5 r^2) / 2.
+References: Peters & He, J. Aircraft 32(2), 1995 (closed forms, restated in
+rotorbody/aero/inflow/peters_he.py); the normalised Legendre functions from scipy.special.lpmv
+(Abramowitz & Stegun ch. 8) with int_0^1 (Pbar_n^m)^2 d nu = 1; hand-expanded low-order shape
+functions: phi_1^0 = sqrt(3), phi_2^1 = sqrt(15/2) r, phi_3^0 = sqrt(7) (2 - 5 r^2) / 2.
 """
 
 import math
@@ -11,7 +11,7 @@ import math
 import numpy as np
 import pytest
 
-from analytic.inflow import (
+from rotorbody.aero.inflow.peters_he import (
     InflowField,
     normalized_legendre,
     peters_he_matrices,
@@ -125,7 +125,7 @@ def test_bad_input(bad):
 def test_mass_flow_in_hover_and_edgewise_flight():
     # Peters & He (1995): hover, lambda_T = lambda_m = lambda: V_T = lambda, V = 2 lambda;
     # edgewise flight (lambda_T -> 0): V_T = V = mu.
-    from analytic.inflow import mass_flow_matrices
+    from rotorbody.aero.inflow.peters_he import mass_flow_matrices
 
     m = peters_he_matrices(2, 0.0)
     v_c, v_s = mass_flow_matrices(m, 0.0, 0.06, 0.06)
@@ -140,7 +140,7 @@ def _gamma_huang_peters(r, j, m, n):
     source/opencopter/inflow/huangpeters/system.d, after Peters & He 1995): the r + m odd
     coefficient as sign(r - m) / (sqrt(K_n^m K_j^r) sqrt((2n + 1)(2j + 1))) with
     K_n^m = (pi / 2)^((-1)^(n + m)) H_n^m: another algebraic form, written independently."""
-    from analytic.inflow import h_factor
+    from rotorbody.aero.inflow.peters_he import h_factor
 
     def k(mm, nn):
         return (math.pi / 2.0) ** ((-1.0) ** (nn + mm)) * h_factor(mm, nn)

@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from analytic import derive
-from analytic.blades import get_blade_model
+from rotorbody.model import derive
+from rotorbody.model.blades import get_blade_model
 
 
 def paper_element_vector(e, h, psi_i, psi_j, b_i, b_j, x_i, x_j, a_p, a_r):
@@ -73,7 +73,7 @@ def test_total_derivative_equals_the_derivative_by_every_symbol(model):
     """The one-pass derivative of the exact derivation (kinematics.total_derivative) against
     the chain rule by each symbol (kinematics.time_derivative, SymPy's diff): the blade's
     point positions differentiated twice, and a function outside the chain rule's table."""
-    from analytic.kinematics import time_derivative, total_derivative
+    from rotorbody.model.kinematics import time_derivative, total_derivative
 
     component = derive.blade_component(get_blade_model(model))
     coords, clock = component.coords, component.clock

@@ -9,10 +9,10 @@ lateral gradient).
 
 import pytest
 
-from analytic.labels import inflow_labels
-from analytic.modes import Mode, ModeSet
-from analytic.params import RotorBodyParameters
-from analytic.stability import modes, trim
+from rotorbody.analysis import modes, trim
+from rotorbody.model.params import RotorBodyParameters
+from rotorbody.stability.labels import inflow_labels
+from rotorbody.stability.modes import Mode, ModeSet
 
 BASE = RotorBodyParameters()
 

@@ -21,10 +21,10 @@ import math
 import numpy as np
 import pytest
 
-from analytic.modes import PeriodicSystemError
-from analytic.params import RotorBodyParameters
-from analytic.stability import in_vacuo_modes
-from analytic.system import RotorBodySystem
+from rotorbody.analysis import in_vacuo_modes
+from rotorbody.model.params import RotorBodyParameters
+from rotorbody.model.system import RotorBodySystem
+from rotorbody.stability.modes import PeriodicSystemError
 
 VACUUM = RotorBodyParameters(lock_number=0.0)
 

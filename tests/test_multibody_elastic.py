@@ -1,6 +1,6 @@
-"""The elastic blades in Exudyn (multibody/segmented_blade.py, flexible_blade.py, ancf_blade.py)
-against the analytic elastic blades and rotating-beam theory (Southwell coefficients, the Ritz
-models): convergence with segments and elements, rotor-body modes, hover with thrust.
+"""The elastic blades in Exudyn (rotorbody/multibody/segmented_blade.py, flexible_blade.py,
+ancf_blade.py) against the analytic elastic blades and rotating-beam theory (Southwell coefficients,
+the Ritz models): convergence with segments and elements, rotor-body modes, hover with thrust.
 """
 
 import math
@@ -8,9 +8,9 @@ import math
 import numpy as np
 import pytest
 
-from analytic.params import RotorBodyParameters
-from analytic.system import RotorBodySystem
-from multibody.multiblade import NotTimeInvariantError
+from rotorbody.model.params import RotorBodyParameters
+from rotorbody.model.system import RotorBodySystem
+from rotorbody.multibody.multiblade import NotTimeInvariantError
 
 pytestmark = pytest.mark.multibody
 
@@ -22,7 +22,7 @@ def _ritz_frequencies(modes, ei_f, ei_l, springs=None):
     equations equal: tests/test_elastic_blade.py), flap and lag, per rev."""
     from scipy.linalg import eigh
 
-    from analytic.blades.ritz import UNIFORM, ritz_matrices
+    from rotorbody.model.blades.ritz import UNIFORM, ritz_matrices
 
     ritz = ritz_matrices(modes, 0.0, UNIFORM, hinge=springs is not None)
     root = np.zeros_like(ritz.mass)
@@ -40,11 +40,11 @@ def _ritz_frequencies(modes, ei_f, ei_l, springs=None):
 
 def test_segmented_exudyn_blade_converges_to_the_analytic_elastic_blade():
     # The same blade data in Exudyn as a chain of rigid segments with bending springs
-    # (multibody.flexible_blade): its rotating frequencies converge to the analytic assumed-
-    # mode blade's as 1/N^2 (N segments), clamped (soft-inplane hingeless) and hinged.
-    from analytic.blades.elastic_hinged import hinged_calibration
-    from analytic.blades.ritz import UNIFORM, calibration
-    from multibody.flexible_blade import SegmentedBlade, isolated_frequencies
+    # (rotorbody.multibody.flexible_blade): its rotating frequencies converge to the analytic
+    # assumed- mode blade's as 1/N^2 (N segments), clamped (soft-inplane hingeless) and hinged.
+    from rotorbody.model.blades.elastic_hinged import hinged_calibration
+    from rotorbody.model.blades.ritz import UNIFORM, calibration
+    from rotorbody.multibody.flexible_blade import SegmentedBlade, isolated_frequencies
 
     hingeless = RotorBodyParameters(lock_number=0.0, flap_frequency=1.15, lag_frequency=0.7)
     ei_f, ei_l, _, _ = calibration(6, 0.0, 1.15, 0.7, UNIFORM)
@@ -71,8 +71,8 @@ def test_segmented_exudyn_blade_gives_the_southwell_coefficients():
     # Southwell coefficients of the uniform cantilever from the Exudyn chain alone
     # (reference 1.193 flap, 0.193 lag: Bramwell 2001; Wright et al. 1982), nu^2 Omega^2 at
     # two small rotor speeds: centrifugal stiffening out of the multibody dynamics.
-    from analytic.blades.ritz import UNIFORM, calibration
-    from multibody.flexible_blade import SegmentedBlade, isolated_frequencies
+    from rotorbody.model.blades.ritz import UNIFORM, calibration
+    from rotorbody.multibody.flexible_blade import SegmentedBlade, isolated_frequencies
 
     p = RotorBodyParameters(lock_number=0.0, flap_frequency=1.15, lag_frequency=0.7)
     blade = SegmentedBlade(*calibration(5, 0.0, 1.15, 0.7, UNIFORM)[:2])
@@ -98,7 +98,7 @@ def _ritz_element_mode(modes, data, stiffness=0.8, attachment=0.1, n_blades=3):
     g g^T. In vacuo about the zero state the lag equations do not couple with flap."""
     from scipy.linalg import eigh
 
-    from analytic.blades.ritz import UNIFORM, modal_basis, ritz_matrices
+    from rotorbody.model.blades.ritz import UNIFORM, modal_basis, ritz_matrices
 
     ei_l, k_x = data.lag_stiffness, data.root_lag_spring
     ritz = ritz_matrices(modes, 0.0, UNIFORM, hinge=True)
@@ -112,8 +112,8 @@ def _ritz_element_mode(modes, data, stiffness=0.8, attachment=0.1, n_blades=3):
 
 
 def _hinged_data(modes):
-    from analytic.blades.elastic_hinged import hinged_calibration
-    from multibody.flexible_blade import SegmentedBlade
+    from rotorbody.model.blades.elastic_hinged import hinged_calibration
+    from rotorbody.multibody.flexible_blade import SegmentedBlade
 
     return SegmentedBlade(*hinged_calibration(modes, 0.0, 1.05, 0.35, (3.0, 5.0)))
 
@@ -125,7 +125,7 @@ def _lag_cyclic(values, near):
 def test_ritz_element_model_is_the_derived_hinged_elastic_blade():
     # the reference model of _ritz_element_mode equals the SymPy-derived hinged elastic blade
     # (1 and 2 bending modes, each on its own calibration) in the element-coupled lag mode
-    from analytic.blades.elastic_hinged import hinged_variant
+    from rotorbody.model.blades.elastic_hinged import hinged_variant
 
     p = VACUUM.replace(interblade_stiffness=0.8)
     for modes in (1, 2):
@@ -150,7 +150,7 @@ def test_element_coupled_lag_mode_converges_to_the_exudyn_chain():
     # spaces), towards the Exudyn chain's, which converges as 1/N^2 (N = 20, 40, 80). Measured:
     # 2.6e-3, 4.4e-4, 4.4e-4, 2.1e-4, 9.6e-5, 3.7e-5 per rev above the chain at N = 80: the
     # ~4e-4 per rev difference of the 2-mode analytic blade is the assumed-mode truncation.
-    from multibody.flexible_blade import coupled_eigenvalues
+    from rotorbody.multibody.flexible_blade import coupled_eigenvalues
 
     data = _hinged_data(6)
     ritz = np.array([_ritz_element_mode(n, data) for n in range(1, 7)])
@@ -183,9 +183,9 @@ def test_segmented_exudyn_rotor_body_modes_agree(condition, n_blades, interblade
     # at the root, 2.7e-5 (1.0e-5 with 3 modes; 20, 40, 80 segments change it by < 4e-6).
     # The element-coupled lag cyclic modes differ by the point-load truncation of the test
     # above: measured 4.6e-4, 7.4e-4 at Nb = 4, 2.1e-3 in its differential mode.
-    from analytic.blades.elastic_hinged import hinged_variant
-    from analytic.modes import mbc_modes
-    from multibody.flexible_blade import multiblade_exponents
+    from rotorbody.model.blades.elastic_hinged import hinged_variant
+    from rotorbody.multibody.flexible_blade import multiblade_exponents
+    from rotorbody.stability.modes import mbc_modes
 
     p = VACUUM.replace(
         n_blades=n_blades, interblade_stiffness=interblade, interblade_damping=0.02 * interblade
@@ -209,13 +209,13 @@ def test_segmented_exudyn_rotor_body_modes_agree(condition, n_blades, interblade
 
 
 def test_segmented_multiblade_route_refuses_periodic_rotors():
-    from multibody.flexible_blade import multiblade_exponents
+    from rotorbody.multibody.flexible_blade import multiblade_exponents
 
     with pytest.raises(NotTimeInvariantError, match="n_blades=2"):
         multiblade_exponents(VACUUM.replace(n_blades=2), _hinged_data(1), 10, "ground")
     with pytest.raises(ValueError, match="lock_number"):
         multiblade_exponents(RotorBodyParameters(), _hinged_data(1), 10, "ground")
-    from multibody.flexible_blade import hover_exponents
+    from rotorbody.multibody.flexible_blade import hover_exponents
 
     with pytest.raises(ValueError, match="advance_ratio"):
         hover_exponents(RotorBodyParameters(advance_ratio=0.1), _hinged_data(1), 0.1, 0.05)
@@ -224,8 +224,8 @@ def test_segmented_multiblade_route_refuses_periodic_rotors():
 
 
 def _ancf_errors(elements, steps_per_rev=400, hinge_offset=0.0):
-    from analytic.blades.ritz import UNIFORM, calibration
-    from multibody.ancf_blade import rotating_frequencies
+    from rotorbody.model.blades.ritz import UNIFORM, calibration
+    from rotorbody.multibody.ancf_blade import rotating_frequencies
 
     p = RotorBodyParameters(
         lock_number=0.0, flap_frequency=1.15, lag_frequency=0.7, hinge_offset=hinge_offset
@@ -238,8 +238,8 @@ def _ancf_errors(elements, steps_per_rev=400, hinge_offset=0.0):
 
 def test_ancf_cable_blade_converges_to_the_analytic_elastic_blade():
     # The hingeless blade in Exudyn's own ANCF cable elements on a rotating clamp
-    # (multibody.ancf_blade: centrifugal stiffening from the cable's nonlinear strain), its
-    # first rotating flap and lag frequencies identified from a kicked free response, against
+    # (rotorbody.multibody.ancf_blade: centrifugal stiffening from the cable's nonlinear strain),
+    # its first rotating flap and lag frequencies identified from a kicked free response, against
     # the analytic blade whose 6-mode calibration puts them at 1.15 and 0.7 per rev. Cubic
     # elements: the error falls ~h^4 (measured 2.0e-3 / 3.2e-3 with 4 elements, 1.8e-4 /
     # 1.7e-4 with 8; 1.2e-5 with 16 in the slow case).
@@ -260,7 +260,7 @@ def test_ancf_cable_blade_with_sixteen_elements():
 
 
 def test_ancf_blade_refuses_bad_input():
-    from multibody.ancf_blade import rotating_frequencies
+    from rotorbody.multibody.ancf_blade import rotating_frequencies
 
     for kwargs, name in (
         (dict(flap_stiffness=-1.0, lag_stiffness=1.0), "flap_stiffness"),
@@ -276,8 +276,8 @@ def test_ancf_blade_refuses_bad_input():
 @pytest.mark.parametrize("interblade", [0.0, 0.6])
 def test_segmented_exudyn_rotor_hover_modes_with_thrust_agree(interblade):
     # Ground resonance with aerodynamics and elastic blades: the Exudyn chains (20 segments)
-    # carry the shared sectional aerodynamics (multibody.flight's user function on the bent
-    # chain: section axes and Jacobians per segment) at the analytic hover trim's collective
+    # carry the shared sectional aerodynamics (rotorbody.multibody.flight's user function on the
+    # bent chain: section axes and Jacobians per segment) at the analytic hover trim's collective
     # and uniform inflow (held); each model about its own hover equilibrium (the chain's by
     # Newton on Exudyn's residual), in multiblade coordinates, against the analytic
     # elastic-hinged-2 blade (exact ordering: the eps2 ordering alone moves the flap modes by
@@ -285,11 +285,11 @@ def test_segmented_exudyn_rotor_hover_modes_with_thrust_agree(interblade):
     # without elements (the lag regressive ground resonance +0.04378 / +0.04379), the
     # element-coupled lag modes with omega_h = 0.6 within 2.2e-4 (the assumed modes' point-load
     # truncation, test_element_coupled_lag_mode_converges_to_the_exudyn_chain).
-    from analytic.aeroelastic_modes import hover_modes
-    from analytic.aeroelastic_system import AeroelasticSystem
-    from analytic.blades.elastic_hinged import hinged_variant
-    from analytic.trim import hover_trim
-    from multibody.flexible_blade import hover_exponents
+    from rotorbody.aero.aeroelastic_system import AeroelasticSystem
+    from rotorbody.model.blades.elastic_hinged import hinged_variant
+    from rotorbody.multibody.flexible_blade import hover_exponents
+    from rotorbody.stability.aeroelastic_modes import hover_modes
+    from rotorbody.trim.propulsive import hover_trim
 
     p = RotorBodyParameters(interblade_stiffness=interblade, interblade_damping=0.02 * interblade)
     model = hinged_variant(2)((3.0, 5.0))
@@ -323,9 +323,9 @@ def test_pitched_segmented_blades_agree_with_the_elastic_blade():
     # every mode below 2.5 per rev within the 2-mode truncation of the uncoupled case
     # (measured <= 1.4e-5), while the pitch moves them by far more (lag collective 0.35 ->
     # 0.34745, the ground resonance's growth 0.04088 -> 0.04211 per rev)
-    from analytic.blades.elastic_hinged import hinged_variant
-    from analytic.modes import mbc_modes
-    from multibody.flexible_blade import multiblade_exponents
+    from rotorbody.model.blades.elastic_hinged import hinged_variant
+    from rotorbody.multibody.flexible_blade import multiblade_exponents
+    from rotorbody.stability.modes import mbc_modes
 
     p = VACUUM.replace(flap_lag_coupling=1.0)
     model = hinged_variant(2)((3.0, 5.0))

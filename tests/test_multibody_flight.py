@@ -1,21 +1,21 @@
-"""The Exudyn model with the shared sectional aerodynamics (multibody/flight.py) against the
-analytic model: modes about the hover trim with thrust, loads of the trimmed rotor, Floquet
+"""The Exudyn model with the shared sectional aerodynamics (rotorbody/multibody/flight.py) against
+the analytic model: modes about the hover trim with thrust, loads of the trimmed rotor, Floquet
 modes in forward flight. Reference: the analytic model (docs/multibody.md).
 """
 
 import pytest
 
-from analytic.params import RotorBodyParameters
-from comparisons.compare import Tolerances
+from rotorbody.compare import Tolerances
+from rotorbody.model.params import RotorBodyParameters
 
 pytestmark = pytest.mark.multibody
 
 VACUUM = RotorBodyParameters(lock_number=0.0)
 
 # The agreement the two models reach on this file's cases, not the generous tolerances of
-# `rotorbody compare` (comparisons.compare.GENEROUS: 1e-3 relative, 1e-4 per rev, 3 % of a
+# `rotorbody compare` (rotorbody.compare.GENEROUS: 1e-3 relative, 1e-4 per rev, 3 % of a
 # load). Measured at c15e23e as the largest difference over every case of each test (a pytest
-# plugin wrapping comparisons.compare's case builders; docs/multibody.md, Agreement):
+# plugin wrapping rotorbody.compare's case builders; docs/multibody.md, Agreement):
 # modes about the hover trim with thrust, 6.8e-7 relative in frequency and 1.4e-7 per rev in
 # real part (Exudyn's numerical Jacobian of the aerodynamic user force)
 HOVER_THRUST = Tolerances(frequency=5e-6, real=1e-6)
@@ -37,7 +37,7 @@ def test_hover_modes_with_thrust_agree(n_blades):
     # Ground resonance with aerodynamics: the Exudyn tree with the shared sectional
     # aerodynamics linearised by Exudyn about the hover trim, against the analytic hover modes
     # (exact ordering, momentum inflow held), every mode within the measured agreement.
-    from comparisons.compare import compare_hover_modes
+    from rotorbody.compare import compare_hover_modes
 
     for omega_h, zeta in ((0.0, 0.0), (0.6, 0.02)):
         p = RotorBodyParameters(
@@ -55,7 +55,7 @@ def test_loads_of_the_trimmed_rotor_agree(advance_ratio, omega_h):
     # sectional aerodynamics, controls and inflow: root flap and lag moments of blade 1 and
     # the force of element 1 over a revolution, to the measured agreement (HOVER_LOADS,
     # FLIGHT_LOADS; the issue asked 3 % of their peak-to-peak).
-    from comparisons.compare import compare_loads
+    from rotorbody.compare import compare_loads
 
     p = RotorBodyParameters(advance_ratio=advance_ratio, interblade_stiffness=omega_h)
     tolerances = HOVER_LOADS if advance_ratio == 0.0 else FLIGHT_LOADS
@@ -75,7 +75,7 @@ def test_flap_response_to_a_collective_step_agrees_with_the_analytic_march():
     # momentum inflow held), a collective step of 0.01 rad at psi = 0 and the flap of blade 1
     # over the next revolution, the shaft held at the trim attitude. The Exudyn rotor with the
     # shared sectional aerodynamics (trapezoidal steps) against the analytic model's own march
-    # of the same equations (analytic.marching.Marcher, RK4, the body held). Measured: the
+    # of the same equations (rotorbody.trim.marching.Marcher, RK4, the body held). Measured: the
     # rises agree to 2.5e-6 rad at 96 steps per rev, 6.3e-7 at 192 and 1.6e-7 at 384 (the
     # multibody integrator's second order; the RK4 march at 96 steps is within 1.4e-9 of its
     # own at 384), against a rise of 7.3e-3 rad at the end of the revolution, 9.7e-3 at its
@@ -85,11 +85,11 @@ def test_flap_response_to_a_collective_step_agrees_with_the_analytic_march():
 
     import numpy as np
 
-    from analytic.marching import Marcher
-    from analytic.trim import propulsive_trim
-    from analytic.trim_state import system_of
-    from comparisons.compare import flight_inputs
-    from multibody.flight import simulate_flight
+    from rotorbody.compare import flight_inputs
+    from rotorbody.multibody.flight import simulate_flight
+    from rotorbody.trim.marching import Marcher
+    from rotorbody.trim.propulsive import propulsive_trim
+    from rotorbody.trim.state import system_of
 
     p = RotorBodyParameters()
     trim = propulsive_trim(p, "air", ordering="exact", inflow="uniform")
@@ -137,7 +137,7 @@ def test_forward_flight_floquet_agrees(advance_ratio, omega_h):
     # aerodynamics, linearised along the analytic trim's revolution, against the analytic
     # trimmed-state Floquet modes: real parts within 1e-4 per rev, frequencies 0.1 %
     # (FLIGHT_FLOQUET, 6x and 3.6x the measured agreement).
-    from comparisons.compare import compare_flight_floquet
+    from rotorbody.compare import compare_flight_floquet
 
     p = RotorBodyParameters(advance_ratio=advance_ratio, interblade_stiffness=omega_h)
     cases, analytic, _ = compare_flight_floquet(p, tolerances=FLIGHT_FLOQUET)
@@ -150,9 +150,9 @@ def test_flight_response_serialises_itself(tmp_path):
     import numpy as np
     import xarray as xr
 
-    from analytic.trim import propulsive_trim
-    from comparisons.compare import flight_inputs
-    from multibody.flight import simulate_flight
+    from rotorbody.compare import flight_inputs
+    from rotorbody.multibody.flight import simulate_flight
+    from rotorbody.trim.propulsive import propulsive_trim
 
     p = RotorBodyParameters(advance_ratio=0.2, interblade_stiffness=0.6)
     trim = propulsive_trim(p, "air", ordering="exact")

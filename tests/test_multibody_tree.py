@@ -1,6 +1,6 @@
-"""The Exudyn multibody model in vacuo (multibody/tree.py, multiblade.py, simulate.py, floquet.py)
-against the analytic model: matrices, modes by every route, the translating hub, element mass,
-structural pitch. Reference: the analytic model, an independent derivation of the same system
+"""The Exudyn multibody model in vacuo (rotorbody/multibody/tree.py, multiblade.py, simulate.py,
+floquet.py) against the analytic model: matrices, modes by every route, the translating hub, element
+mass, structural pitch. Reference: the analytic model, an independent derivation of the same system
 (docs/multibody.md), and the published results each test names.
 """
 
@@ -9,21 +9,21 @@ import math
 import numpy as np
 import pytest
 
-from analytic.params import RotorBodyParameters
-from analytic.system import RotorBodySystem
-from comparisons.compare import Tolerances, compare_modes, multibody_mode_set
-from multibody.multiblade import NotTimeInvariantError, multiblade_modes, transformation
-from multibody.scales import Scales
-from multibody.tree import linearize
+from rotorbody.compare import Tolerances, compare_modes, multibody_mode_set
+from rotorbody.model.params import RotorBodyParameters
+from rotorbody.model.system import RotorBodySystem
+from rotorbody.multibody.multiblade import NotTimeInvariantError, multiblade_modes, transformation
+from rotorbody.multibody.scales import Scales
+from rotorbody.multibody.tree import linearize
 
 pytestmark = pytest.mark.multibody
 
 VACUUM = RotorBodyParameters(lock_number=0.0)
 
 # The agreement the two models reach on this file's cases, not the generous tolerances of
-# `rotorbody compare` (comparisons.compare.GENEROUS: 1e-3 relative, 1e-4 per rev). Measured
+# `rotorbody compare` (rotorbody.compare.GENEROUS: 1e-3 relative, 1e-4 per rev). Measured
 # at c15e23e as the largest difference over every case of each test (a pytest plugin wrapping
-# comparisons.compare's case builders; docs/multibody.md, Agreement), with a margin of 3-10x:
+# rotorbody.compare's case builders; docs/multibody.md, Agreement), with a margin of 3-10x:
 # in vacuo by MBC, frequencies to 1.2e-7 relative (the free body in air; clamped 6e-14) and
 # real parts to 2.9e-8 per rev (Exudyn's numerical Jacobian of the element forces, 1e-5 steps)
 IN_VACUO = Tolerances(frequency=1e-6, real=3e-7)
@@ -132,7 +132,7 @@ def test_anisotropic_rotor_and_bad_input_are_refused():
 def test_compare_command_json(capsys):
     import json
 
-    from comparisons.cli import main
+    from rotorbody.cli import main
 
     status = main(
         ["compare", "--condition", "ground", "--set", "interblade_stiffness=0.5", "--json"]
@@ -150,7 +150,7 @@ def test_ground_resonance_sweep_same_band_in_both_models():
     # The baseline's ground-resonance band over omega_h = 0..2 (the paper, "Ground Resonance"),
     # in vacuo and with thrust (hover trim, C_T = 0.008): both models' lag regressive damping
     # curves and the band's upper edge.
-    from comparisons.report.figures import cross_models as section
+    from rotorbody.report.figures import cross_models as section
 
     stiffness = np.union1d(np.linspace(0.0, 2.0, 41), np.linspace(0.0, 0.25, 26))
     thrust = RotorBodyParameters()  # Table 1 with aerodynamics: gamma 7, C_T / sigma = 0.1
@@ -180,7 +180,7 @@ def test_ordering_error_grows_as_amplitude_cubed():
     # a state of amplitude a its equations differ from the exact ones by O(a^3); the
     # multibody model has no ordering. Coned and lagged blades with rates, ground contact,
     # interblade springs: F(q, q', 0) of each analytic option against Exudyn's.
-    from multibody.tree import residual
+    from rotorbody.multibody.tree import residual
 
     p = VACUUM.replace(interblade_stiffness=1.0, hinge_offset=0.04)
     nb = p.n_blades
@@ -208,8 +208,8 @@ def test_time_domain_identification_agrees_and_converges():
     # trapezoidal rule, the response in multiblade coordinates, ERA. Against the analytic
     # lag regressive exponent: the issue's 0.5 % and 5e-4 per rev, and second-order
     # convergence in the step (halving it divides the frequency error by about 4).
-    from analytic.stability import in_vacuo_modes
-    from multibody.simulate import era, simulate
+    from rotorbody.analysis import in_vacuo_modes
+    from rotorbody.multibody.simulate import era, simulate
 
     p = VACUUM.replace(
         interblade_stiffness=0.5, lag_damping=0.02, pitch_damping=0.03, roll_damping=0.03
@@ -239,7 +239,7 @@ def test_floquet_route_agrees_for_anisotropic_rotors(n_blades, condition):
     # Route (b): blade 1's lag damper missing and element 2 broken (docs/conventions.md), so the
     # multiblade equations stay periodic; the multibody model's own RK4 Floquet analysis of
     # its Jacobians over a revolution against the analytic Floquet modes.
-    from comparisons.compare import compare_floquet
+    from rotorbody.compare import compare_floquet
 
     p = VACUUM.replace(
         n_blades=n_blades, interblade_stiffness=0.4, interblade_damping=0.02, lag_damping=0.03
@@ -260,7 +260,7 @@ def test_floquet_route_agrees_for_anisotropic_rotors(n_blades, condition):
 def test_compare_command_picks_floquet_for_an_anisotropic_rotor(capsys):
     import json
 
-    from comparisons.cli import main
+    from rotorbody.cli import main
 
     status = main(["compare", "--set", "blade[1].lag_damping=0.01", "--json"])
     document = json.loads(capsys.readouterr().out)
@@ -290,8 +290,8 @@ def test_hammond_one_damper_inoperative_in_both_models():
     # Hammond (JAHS 19(4), 1974, docs/stability.md): blade 1's lag damper inoperative, 27.5
     # rad/s, inside the instability band; the multibody model's Floquet analysis finds the
     # same unstable lag regressive exponent as the analytic one.
-    from analytic.presets import hammond1974
-    from comparisons.compare import compare_floquet
+    from rotorbody.compare import compare_floquet
+    from rotorbody.model.presets import hammond1974
 
     p = hammond1974().with_overrides(["blade[1].lag_damper=0"]).replace(rotor_speed=27.5)
     cases = compare_floquet(p, "hub", tolerances=HAMMOND)
@@ -334,8 +334,8 @@ def test_time_domain_route_over_the_in_vacuo_cases(condition, n_blades, interbla
     # Route (c) for the in-vacuo cases of the issue: a cyclic lag-rate kick, 12 revolutions
     # at 100 steps per rev, ERA; the lag regressive and progressive exponents against the
     # analytic ones within 0.5 % (frequency) and 5e-4 per rev (real part).
-    from analytic.stability import in_vacuo_modes
-    from multibody.simulate import era, simulate
+    from rotorbody.analysis import in_vacuo_modes
+    from rotorbody.multibody.simulate import era, simulate
 
     stiffness, damping = interblade
     p = VACUUM.replace(
@@ -363,8 +363,8 @@ def test_time_domain_route_over_the_in_vacuo_cases(condition, n_blades, interbla
 def test_multibody_routes_write_no_files(tmp_path, monkeypatch):
     # Exudyn's default settings write solution/coordinatesSolution.txt into the working
     # directory whenever a solver starts; every route here must leave the directory empty.
-    from multibody.simulate import simulate
-    from multibody.tree import StateEvaluator, build_tree, residual
+    from rotorbody.multibody.simulate import simulate
+    from rotorbody.multibody.tree import StateEvaluator, build_tree, residual
 
     monkeypatch.chdir(tmp_path)
     p = VACUUM.replace(interblade_stiffness=0.5)
@@ -372,7 +372,7 @@ def test_multibody_routes_write_no_files(tmp_path, monkeypatch):
     residual(p, "ground", np.zeros(2 * p.n_blades + 2), np.zeros(2 * p.n_blades + 2))
     StateEvaluator(build_tree(p, "ground"))
     simulate(p, "ground", revolutions=0.1, steps_per_rev=20)
-    from multibody.ancf_blade import _tip_response
+    from rotorbody.multibody.ancf_blade import _tip_response
 
     _tip_response(p, 1.0, 2, 0.1, 100, Scales())
     assert list(tmp_path.iterdir()) == []
@@ -406,7 +406,7 @@ def test_pitched_hinges_are_the_ormiston_hodges_springs(condition):
 
 def test_pitched_hinges_refuse_what_they_cannot_represent():
     coupled = VACUUM.replace(flap_lag_coupling=1.0)
-    from multibody.tree import build_tree
+    from rotorbody.multibody.tree import build_tree
 
     with pytest.raises(ValueError, match="flap_lag_coupling"):
         build_tree(coupled.replace(lock_number=5.0), "clamped")  # in vacuo only

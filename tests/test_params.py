@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from analytic.glossary import GLOSSARY
-from analytic.params import FIELD_SPECS, ParameterError, RotorBodyParameters
+from rotorbody.model.glossary import GLOSSARY
+from rotorbody.model.params import FIELD_SPECS, ParameterError, RotorBodyParameters
 
 # The paper, Table 1 ("Description of baseline parameters"); C_T/sigma = 0.1 with sigma = 0.08
 # is C_T = 0.008, the ground-resonance case of Figs. 5-7.
@@ -54,7 +54,7 @@ def test_derived_quantities_against_independent_routes():
     # route that does not retype its formula
     from scipy.integrate import quad
 
-    from analytic.stability import in_vacuo_modes
+    from rotorbody.analysis import in_vacuo_modes
 
     e = 0.05
     p = RotorBodyParameters(

@@ -4,7 +4,7 @@ References: the table itself (docs/reliability.md, "Bad input, conflicting optio
 cases"): per command its exit status (0, 2 invalid input, 3 not converged) and a fragment of
 its one stderr line. Physics behind the rows: a converged residual is accepted whatever the
 solver's flag says; an absurd parameter is named with its Table 1 value (the paper's Table 1,
-``RotorBodyParameters()``); the quasi-steady range of analytic/validity.py (Leishman 2006,
+``RotorBodyParameters()``); the quasi-steady range of rotorbody/trim/validity.py (Leishman 2006,
 Johnson 1980). Beyond the table: the loads figure's path is checked before any work, the
 exact ordering reaches trim, loads and compare, and the hover band edges of
 docs/stability.md are the computed ones.
@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pytest
 
-from comparisons.cli import main
+from rotorbody.cli import main
 
 DOC = Path(__file__).resolve().parents[1] / "docs" / "reliability.md"
 
@@ -58,12 +58,12 @@ def test_each_row_exits_as_documented_with_one_line(command, status, fragment, c
 
 
 def test_the_figure_path_is_checked_before_any_work(monkeypatch, tmp_path, capsys):
-    import analytic.stability
+    import rotorbody.analysis
 
     def never(*args, **kwargs):
         raise AssertionError("the loads were computed before the path was checked")
 
-    monkeypatch.setattr(analytic.stability, "loads", never)
+    monkeypatch.setattr(rotorbody.analysis, "loads", never)
     assert main(["loads", "--plot", str(tmp_path / "missing" / "x.png")]) == 2
     assert main(["loads", "--plot", str(tmp_path / "x.txt")]) == 2
     monkeypatch.undo()
@@ -106,17 +106,17 @@ def test_the_exact_ordering_reaches_trim_and_loads(capsys):
 
 def test_a_converged_hover_trim_is_accepted_whatever_the_solver_flag():
     # pitch_inertia=1e-300: scipy's hybr reports "no progress" at a residual of 1e-16
-    from analytic.aeroelastic_system import aeroelastic_system
-    from analytic.params import RotorBodyParameters
-    from analytic.trim import hover_trim
+    from rotorbody.aero.aeroelastic_system import aeroelastic_system
+    from rotorbody.model.params import RotorBodyParameters
+    from rotorbody.trim.propulsive import hover_trim
 
     trim = hover_trim(aeroelastic_system(RotorBodyParameters(pitch_inertia=1e-300), "ground"))
     assert trim.history[-1] <= 1e-9
 
 
 def test_departures_name_the_parameters_far_from_table_1():
-    from analytic.errors import departures
-    from analytic.params import RotorBodyParameters
+    from rotorbody.errors import departures
+    from rotorbody.model.params import RotorBodyParameters
 
     table1 = RotorBodyParameters().as_dict()
     far = departures({**table1, "lock_number": 1e10, "lag_frequency": 0.3}, table1)

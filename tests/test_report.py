@@ -14,12 +14,12 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from comparisons.cli import main
-from comparisons.report.audit import audit, curves
-from comparisons.report.build import DEFINITIONS
-from comparisons.report.claims import VERDICTS, Claim, Part, grade
-from comparisons.report.figures import registry
-from comparisons.report.figures._sweep import runs
+from rotorbody.cli import main
+from rotorbody.report.audit import audit, curves
+from rotorbody.report.build import DEFINITIONS
+from rotorbody.report.claims import VERDICTS, Claim, Part, grade
+from rotorbody.report.figures import registry
+from rotorbody.report.figures._sweep import runs
 
 
 @pytest.fixture(scope="module")
@@ -106,7 +106,7 @@ MISSING_ROWS = (
 
 
 def test_every_drawn_root_is_the_mode_its_label_names(report):
-    # the root audit (comparisons/report/audit.py) over every curve of the quick report
+    # the root audit (rotorbody/report/audit.py) over every curve of the quick report
     audited = 0
     for name in registry():
         ds = xr.load_dataset(report / "data" / f"{name}.nc", engine="scipy")
@@ -192,7 +192,7 @@ def test_each_figure_names_the_paper_figure_and_labels_its_axes(report):
 def test_parallel_map_keeps_order_and_checks_the_worker_count(monkeypatch):
     import operator
 
-    from comparisons.report.figures._parallel import parallel_map
+    from rotorbody.report.figures._parallel import parallel_map
 
     pairs = [(k, 10 * k) for k in range(5)]
     monkeypatch.setenv("ROTORBODY_WORKERS", "2")
@@ -205,7 +205,7 @@ def test_parallel_map_keeps_order_and_checks_the_worker_count(monkeypatch):
 def test_progress_reports_every_tenth_off_a_terminal_and_redraws_on_one():
     import io
 
-    from comparisons.report.figures._parallel import Progress
+    from rotorbody.report.figures._parallel import Progress
 
     log = io.StringIO()  # not a terminal: one line per further tenth
     progress = Progress(20, "sweep", log)
@@ -393,16 +393,24 @@ def test_every_claim_says_where_its_value_comes_from(report):
 
 
 def test_the_cache_key_follows_the_code_the_numbers_depend_on(tmp_path):
-    # a change to analytic/ (the tracker, a trim) invalidates the cached figures as a change to
+    # a change to rotorbody/ (the tracker, a trim) invalidates the cached figures as a change to
     # the figure module does: the key hashes those sources
-    from analytic.params import RotorBodyParameters
-    from comparisons.report import build
-    from comparisons.report.figures import fig13
+    from rotorbody.model.params import RotorBodyParameters
+    from rotorbody.provenance import CODE_ROOTS, code_version
+    from rotorbody.report import build
+    from rotorbody.report.figures import fig13
 
     (tmp_path / "a.py").write_text("x = 1\n")
-    before = build.code_version((tmp_path,))
+    (tmp_path / "b.py").write_text("y = 1\n")
+    before = code_version((tmp_path,))
+    single = code_version((tmp_path / "b.py",))  # a root may be one file (loads.py)
     (tmp_path / "a.py").write_text("x = 2\n")
-    assert build.code_version((tmp_path,)) != before
+    assert code_version((tmp_path,)) != before
+    assert code_version((tmp_path / "b.py",)) == single
+    # the default roots are the computing rooms, every one of them present
+    package = Path(build.__file__).resolve().parents[1]
+    assert all((package / root).exists() for root in CODE_ROOTS)
+    assert {"model", "aero", "trim", "stability", "loads.py", "multibody"} <= set(CODE_ROOTS)
     base = RotorBodyParameters()
     keys = [build._cache_key(fig13, base, True, "model", code) for code in ("one", "two")]
     assert keys[0] != keys[1]

@@ -21,8 +21,8 @@ import psutil
 import pytest
 import xarray as xr
 
-from comparisons.cli import main
-from comparisons.report.build import build_report
+from rotorbody.cli import main
+from rotorbody.report.build import build_report
 
 CHEAP = ["hammond1974", "structural-coupling"]  # two figures of about a second each
 
@@ -35,7 +35,7 @@ def test_kill_9_leaves_no_worker_behind_and_the_next_run_is_clean(tmp_path):
     # fig13 spreads its sweep over the Dask workers; kill the report once they are computing
     out = tmp_path / "report"
     env = {**os.environ, "ROTORBODY_WORKERS": "2"}
-    command = [sys.executable, "-m", "comparisons.cli", "report", "--quick", "--only", "fig13"]
+    command = [sys.executable, "-m", "rotorbody.cli", "report", "--quick", "--only", "fig13"]
     report = subprocess.Popen(
         [*command, "--out", str(out)], env=env, stderr=subprocess.PIPE, stdout=subprocess.PIPE
     )
@@ -184,11 +184,11 @@ def _point_files(out):
 
 
 def test_a_killed_report_resumes_from_the_points_it_finished(tmp_path):
-    # issue 19: the report's sweeps keep each finished point (comparisons/report/figures/
+    # issue 19: the report's sweeps keep each finished point (rotorbody/report/figures/
     # _parallel.py, KeptTasks) until the figure's data are written
     out, whole = tmp_path / "killed", tmp_path / "whole"
     env = {**os.environ, "ROTORBODY_WORKERS": "2"}
-    command = [sys.executable, "-m", "comparisons.cli", "report", "--quick", "--only", "fig8-9"]
+    command = [sys.executable, "-m", "rotorbody.cli", "report", "--quick", "--only", "fig8-9"]
     report = subprocess.Popen(
         [*command, "--out", str(out)], env=env, stderr=subprocess.PIPE, stdout=subprocess.PIPE
     )
@@ -216,7 +216,7 @@ def test_a_killed_report_resumes_from_the_points_it_finished(tmp_path):
 def test_kept_points_are_verified_and_a_damaged_one_recomputed(tmp_path, monkeypatch):
     import operator
 
-    from comparisons.report.figures._parallel import parallel_map, tasks_kept_in
+    from rotorbody.report.figures._parallel import parallel_map, tasks_kept_in
 
     monkeypatch.setenv("ROTORBODY_WORKERS", "1")
     pairs = [(k, k) for k in range(5)]

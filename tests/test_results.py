@@ -16,15 +16,15 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from analytic import aeroelastic_system as aes
-from analytic import system as structural
-from analytic.aeroelastic_system import aeroelastic_system
-from analytic.loads import root_loads
-from analytic.params import RotorBodyParameters
-from analytic.stability import in_vacuo_modes
-from analytic.trim import hover_trim, propulsive_trim
-from analytic.trim_state import system_of
-from comparisons.cli import main
+from rotorbody.aero import aeroelastic_system as aes
+from rotorbody.aero.aeroelastic_system import aeroelastic_system
+from rotorbody.analysis import in_vacuo_modes
+from rotorbody.cli import main
+from rotorbody.loads import root_loads
+from rotorbody.model import system as structural
+from rotorbody.model.params import RotorBodyParameters
+from rotorbody.trim.propulsive import hover_trim, propulsive_trim
+from rotorbody.trim.state import system_of
 
 
 def _roundtrip(ds: xr.Dataset, path) -> xr.Dataset:

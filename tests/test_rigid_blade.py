@@ -8,7 +8,7 @@ Reference: the definition of the coupled root spring system: hub springs (flexib
 import numpy as np
 import pytest
 
-from analytic.blades.rigid_flap_lag import root_stiffness_matrix
+from rotorbody.model.blades.rigid_flap_lag import root_stiffness_matrix
 
 
 def _by_definition(k_flap, k_lag, coupling, pitch):

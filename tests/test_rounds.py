@@ -1,4 +1,4 @@
-"""Computations in rounds on the Dask workers (comparisons/report/figures/_parallel.py,
+"""Computations in rounds on the Dask workers (rotorbody/report/figures/_parallel.py,
 ``run_rounds``): each computation gets its own results in order, as in this process, and its
 next round goes out as soon as its own last round is done, not when every computation's is.
 
@@ -11,7 +11,7 @@ import time
 
 import pytest
 
-from comparisons.report.figures._parallel import Progress, dask_session, run_rounds
+from rotorbody.report.figures._parallel import Progress, dask_session, run_rounds
 
 
 def _doubling(start: int, rounds: int, log: list):
@@ -85,7 +85,7 @@ def test_the_local_clusters_workers_run_without_the_statistical_profiler():
     import dask
     from distributed import Client
 
-    from comparisons.engine import local_cluster
+    from rotorbody.engine import local_cluster
 
     here = dask.config.get("distributed.worker.profile.enabled")
     with local_cluster(1) as cluster, Client(cluster) as client:

@@ -1,4 +1,4 @@
-"""Multiple shooting of the periodic trim (analytic.shooting) against single shooting.
+"""Multiple shooting of the periodic trim (rotorbody.trim.shooting) against single shooting.
 
 Both solve the same discrete equations (the RK4 orbit over the marched segment and the mean
 loads), so their trims agree to the Newton tolerance; the coloured Jacobian equals the dense
@@ -10,9 +10,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from analytic.params import RotorBodyParameters
-from analytic.shooting import node_residual
-from analytic.trim import propulsive_trim, trim_problem
+from rotorbody.model.params import RotorBodyParameters
+from rotorbody.trim.propulsive import propulsive_trim, trim_problem
+from rotorbody.trim.shooting import node_residual
 
 
 def _angles(trim) -> np.ndarray:
@@ -82,7 +82,7 @@ def test_hover_continuation_over_a_grid():
     # the hover trim does not depend on the body roll frequency: from the neighbour's trim it
     # takes one evaluation (4 from blade-element theory); a lag frequency change moves it, and
     # it takes fewer evaluations; the modes are those computed cold
-    from analytic.stability import modes
+    from rotorbody.analysis import modes
 
     base = RotorBodyParameters()
     first = modes(base, "ground")
@@ -98,8 +98,8 @@ def test_hover_continuation_over_a_grid():
 
 
 def test_a_forward_flight_trim_does_not_start_a_hover_trim():
-    from analytic.aeroelastic_system import AeroelasticSystem
-    from analytic.hover_trim import hover_trim
+    from rotorbody.aero.aeroelastic_system import AeroelasticSystem
+    from rotorbody.trim.hover import hover_trim
 
     flight = propulsive_trim(RotorBodyParameters(advance_ratio=0.2))
     with pytest.raises(ValueError, match=r"start= is a periodic trim .* valid is a hover trim"):

@@ -1,6 +1,6 @@
 """The batched MBC stability map equals the point-by-point labelled analysis.
 
-Reference: :func:`analytic.stability.in_vacuo_modes` at the same points, an independent route
+Reference: :func:`rotorbody.analysis.in_vacuo_modes` at the same points, an independent route
 (complex-step linearisation of the full residual per point, one eigenproblem per point) to the
 same time-invariant multiblade eigenvalues (Johnson, *Helicopter Theory*, 1980, sec. 8.4).
 """
@@ -8,10 +8,10 @@ same time-invariant multiblade eigenvalues (Johnson, *Helicopter Theory*, 1980, 
 import numpy as np
 import pytest
 
-from analytic.modes import PeriodicSystemError
-from analytic.params import RotorBodyParameters
-from analytic.stability import in_vacuo_modes
-from analytic.stability_map import stability_map
+from rotorbody.analysis import in_vacuo_modes
+from rotorbody.model.params import RotorBodyParameters
+from rotorbody.stability.modes import PeriodicSystemError
+from rotorbody.stability.stability_map import stability_map
 
 BASE = RotorBodyParameters(lock_number=0.0, lag_damping=0.01, pitch_damping=0.02, hinge_offset=0.04)
 

@@ -1,4 +1,5 @@
-"""Trims of stiff blade models by the exponential step (analytic.exponential, analytic.trim).
+"""Trims of stiff blade models by the exponential step (rotorbody.numerics.exponential,
+rotorbody.trim.propulsive).
 
 The elastic models' higher bending modes would hold RK4 to 64-146 steps per rev; their trims
 march 24 steps by ETDRK4 about the blades' linear part. References: a trim by classical RK4 at
@@ -12,9 +13,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from analytic.batched_trim import propulsive_trims
-from analytic.params import RotorBodyParameters
-from analytic.trim import propulsive_trim
+from rotorbody.model.params import RotorBodyParameters
+from rotorbody.trim.batched import propulsive_trims
+from rotorbody.trim.propulsive import propulsive_trim
 
 # No section in reverse flow: the innermost Gauss point is at r = 0.118 > mu = 0.08, so the
 # right-hand side is smooth and the marching converges at fourth order (with reverse flow the

@@ -12,7 +12,7 @@ References:
   whose flap and lag shapes share a mass matrix (the elastic blades): the pitch turns the
   bending stiffness, not its trace.
 - Blade equilibrium by force summation (the moment at the hinge of the inertial, aerodynamic
-  and element forces outboard, :func:`analytic.loads.bending_moments`) equals the spring
+  and element forces outboard, :func:`rotorbody.loads.bending_moments`) equals the spring
   moment of the springs at the blade's instantaneous control pitch.
 - Two solutions of the same hover equations: MBC eigenvalues and a Floquet analysis, which
   evaluates the structure at the pitch of every instant.
@@ -23,12 +23,12 @@ import math
 import numpy as np
 import pytest
 
-from analytic.aeroelastic_modes import hover_modes, trim_floquet_modes
-from analytic.aeroelastic_system import AeroelasticSystem
-from analytic.loads import bending_moments, root_loads
-from analytic.params import ParameterError, RotorBodyParameters
-from analytic.system import RotorBodySystem
-from analytic.trim import hover_trim, propulsive_trim
+from rotorbody.aero.aeroelastic_system import AeroelasticSystem
+from rotorbody.loads import bending_moments, root_loads
+from rotorbody.model.params import ParameterError, RotorBodyParameters
+from rotorbody.model.system import RotorBodySystem
+from rotorbody.stability.aeroelastic_modes import hover_modes, trim_floquet_modes
+from rotorbody.trim.propulsive import hover_trim, propulsive_trim
 
 # a stiff in-plane-soft hingeless rotor, where K_beta - K_xi is large enough to matter
 HINGELESS = dict(flap_frequency=1.15, lag_frequency=0.7, flap_lag_coupling=1.0)

@@ -1,4 +1,4 @@
-"""Design studies (comparisons/study.py, ``rotorbody study``): a grid study on a Dask cluster
+"""Design studies (rotorbody/studies/study.py, ``rotorbody study``): a grid study on a Dask cluster
 equals ``rotorbody modes --json`` at every point; resumed after ``kill -9`` with the run
 numbers; failed points recorded; bad study files refused with the store untouched.
 
@@ -21,8 +21,8 @@ import numpy as np
 import psutil
 import pytest
 
-from comparisons import study
-from comparisons.cli import main
+from rotorbody.cli import main
+from rotorbody.studies import study
 
 GROUND = {  # ground resonance with thrust over omega_h and the rotor speed: 20 x 10 points
     "study": {
@@ -182,7 +182,7 @@ def test_kill_9_then_the_same_command_resumes(tmp_path, ground_store):
     file = tmp_path / "ground.toml"
     file.write_text(_toml(GROUND))
     store = tmp_path / "killed.zarr"
-    command = [sys.executable, "-m", "comparisons.cli", "study", str(file), "--store", str(store)]
+    command = [sys.executable, "-m", "rotorbody.cli", "study", str(file), "--store", str(store)]
     command += ["--workers", "2", "--chunk", "4"]
     run = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     parent = psutil.Process(run.pid)
@@ -397,8 +397,8 @@ def test_rotorbody_study_sobol_on_a_saltelli_design(tmp_path, capsys):
 
 
 def test_study_plot_draws_a_map_and_a_line_and_refines_the_boundary(tmp_path, ground_store, capsys):
-    from analytic.params import RotorBodyParameters
-    from analytic.stability import modes
+    from rotorbody.analysis import modes
+    from rotorbody.model.params import RotorBodyParameters
 
     path, _, _ = ground_store
     figure = tmp_path / "map.png"
@@ -438,10 +438,10 @@ def test_study_plot_draws_a_map_and_a_line_and_refines_the_boundary(tmp_path, gr
 
 
 def test_an_in_vacuo_max_real_study_takes_the_batched_path_and_equals_modes():
-    # one batched MBC analysis per chunk (analytic.stability_map.max_real_many) against the
-    # point-by-point labelled modes
-    from analytic.params import RotorBodyParameters
-    from analytic.stability import modes
+    # one batched MBC analysis per chunk (rotorbody.stability.stability_map.max_real_many) against
+    # the point-by-point labelled modes
+    from rotorbody.analysis import modes
+    from rotorbody.model.params import RotorBodyParameters
 
     spec = {
         "study": {"condition": "ground", "outputs": ["max_real"]},
@@ -460,9 +460,9 @@ def test_an_in_vacuo_max_real_study_takes_the_batched_path_and_equals_modes():
 
 
 def test_trim_and_loads_studies_equal_the_analyses(tmp_path):
-    # rotorbody trim / loads at each point (analytic.stability.trim and loads)
-    from analytic.params import RotorBodyParameters
-    from analytic.stability import loads, trim
+    # rotorbody trim / loads at each point (rotorbody.analysis.trim and loads)
+    from rotorbody.analysis import loads, trim
+    from rotorbody.model.params import RotorBodyParameters
 
     axes = {"interblade_stiffness": [0.4, 0.8]}
 

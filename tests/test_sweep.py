@@ -1,4 +1,4 @@
-"""The report's tracked sweeps (comparisons/report/figures/_sweep.py): resolution of lone
+"""The report's tracked sweeps (rotorbody/report/figures/_sweep.py): resolution of lone
 points, values that cannot be computed, common values; the tracker's half steps computed in
 rounds as the serial tracker asks for them; sweeps computed together as alone.
 
@@ -11,12 +11,12 @@ import dataclasses
 import numpy as np
 import pytest
 
-from analytic.errors import ConvergenceError
-from analytic.params import RotorBodyParameters
-from analytic.stability import in_vacuo_modes
-from analytic.tracking import spikes, track
-from comparisons.report.figures._parallel import run_rounds
-from comparisons.report.figures._sweep import Sweep, align, together
+from rotorbody.analysis import in_vacuo_modes
+from rotorbody.errors import ConvergenceError
+from rotorbody.model.params import RotorBodyParameters
+from rotorbody.report.figures._parallel import run_rounds
+from rotorbody.report.figures._sweep import Sweep, align, together
+from rotorbody.stability.tracking import spikes, track
 
 BASE = RotorBodyParameters(lock_number=0.0)
 
@@ -139,7 +139,7 @@ def _counted(w, start=()):
 def test_a_tracked_sweep_resumes_from_its_kept_points(tmp_path):
     # issue 19: the report's sweeps (Figs. 10-14) keep every finished task, half steps too,
     # so a killed report resumes without computing them again
-    from comparisons.report.figures._parallel import tasks_kept_in
+    from rotorbody.report.figures._parallel import tasks_kept_in
 
     grid = np.linspace(0.0, 1.2, 7)  # the tracker halves a step here (the test above)
     CALLS.clear()

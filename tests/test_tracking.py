@@ -10,9 +10,9 @@ tracked branch has no jump larger than its neighbours' steps.
 import numpy as np
 import pytest
 
-from analytic.params import RotorBodyParameters
-from analytic.stability import in_vacuo_modes, modes
-from analytic.tracking import track
+from rotorbody.analysis import in_vacuo_modes, modes
+from rotorbody.model.params import RotorBodyParameters
+from rotorbody.stability.tracking import track
 
 STIFFNESS = np.linspace(0.0, 0.8, 81)  # omega_h, step 0.01
 
@@ -72,7 +72,7 @@ def test_tracking_follows_branches_where_content_labels_jump():
         assert _largest_jump(branch) <= 0.15 * coarse_jump + 1e-12, label
     for label in ("body pitch", "body roll"):
         # the eigenvalue each point's own labels call ``label`` (where one does: a point's
-        # label can be absent, analytic.labels rule 3)
+        # label can be absent, rotorbody.stability.labels rule 3)
         by_content = np.array([m[label].eigenvalue for m in sets if label in m.labels])
         assert _largest_jump(by_content) > 0.04  # the content labels jump between branches
         column = tracked.labels.index(label)
@@ -99,7 +99,7 @@ def test_refinement_halves_ambiguous_steps_and_stays_on_the_branch():
     # frequency falls towards 0 near omega_h = 1.1, beside the free body's real roll roots and
     # the inflow's slow modes, where the pairing of a 0.1 step is ambiguous. The reference is
     # the same continuation in steps of 0.0025 (Kato: eigenvalues continuous in the parameter).
-    from comparisons.report.figures.fig14 import equivalent
+    from rotorbody.report.figures.fig14 import equivalent
 
     base = RotorBodyParameters()
     asked = []
@@ -126,7 +126,7 @@ def test_refinement_halves_ambiguous_steps_and_stays_on_the_branch():
 def test_a_real_pair_reports_its_less_stable_root():
     # where a pair is real, real(label) is the larger root (the less stable, as a complex
     # pair's common real part): a made-up sweep of one pair splitting on the real axis
-    from analytic.tracking import TrackedModes
+    from rotorbody.stability.tracking import TrackedModes
 
     eigen = np.array([[-0.1 + 0.2j, -0.1 - 0.2j], [-0.05 + 0j, -0.15 + 0j]])
     contents = np.array([[{"m": 1.0}] * 2] * 2, dtype=object)
@@ -141,7 +141,7 @@ def test_a_real_pair_reports_its_less_stable_root():
 
 
 def test_spikes_finds_a_lone_point_and_passes_extrema_and_corners():
-    from analytic.tracking import spikes
+    from rotorbody.stability.tracking import spikes
 
     x = np.linspace(0.0, 2.0, 41)
     assert spikes(x, np.sin(3 * x)).size == 0 and spikes(x, np.abs(x - 1.0)).size == 0

@@ -26,17 +26,17 @@ import math
 import numpy as np
 import pytest
 
-from analytic.aeroelastic import linearize
-from analytic.aeroelastic_system import AeroelasticSystem
-from analytic.loads import (
+from rotorbody.aero.aeroelastic_system import AeroelasticSystem
+from rotorbody.loads import (
     bending_moments,
     lag_moment_distribution,
     root_loads,
     section_moments,
 )
-from analytic.params import RotorBodyParameters
-from analytic.trim import autopilot_trim, hover_trim, propulsive_trim
-from analytic.trim_state import trim_flow
+from rotorbody.model.params import RotorBodyParameters
+from rotorbody.stability.perturbation import linearize
+from rotorbody.trim.propulsive import autopilot_trim, hover_trim, propulsive_trim
+from rotorbody.trim.state import trim_flow
 
 STEPS = 24
 
@@ -151,7 +151,7 @@ def test_lag_moment_near_the_attachment_exceeds_the_root(stiff):
 @pytest.mark.parametrize("inflow", ["peters-he", "uniform"])
 def test_hinge_moments_by_force_summation_about_their_axes_in_hover(inflow):
     # the blade turns R_z(xi) R_y(-beta): the lag hinge's axis is the shaft, the root
-    # section's normal tilted by beta (analytic.loads). In hover (no reverse flow) the
+    # section's normal tilted by beta (rotorbody.loads). In hover (no reverse flow) the
     # moment of the outboard loads about the shaft is the lag spring's K xi, and the flap
     # moment the flap spring's, to round-off: measured 2.4e-12 and 1.6e-13 of the largest at
     # 24 steps, 2.5e-11 and 5.1e-13 at 48; the normal component alone is the hinge moment
@@ -213,7 +213,7 @@ def test_loads_converge_with_span_points_and_steps():
 def test_floquet_about_the_periodic_trim(sweep):
     # Hover in flight: the periodic trim is constant in the rotating frame, so the Floquet
     # analysis about it equals the MBC analysis about the hover trim (tests/test_aerodynamics).
-    from analytic.aeroelastic_modes import hover_modes, trim_floquet_modes
+    from rotorbody.stability.aeroelastic_modes import hover_modes, trim_floquet_modes
 
     system = AeroelasticSystem(RotorBodyParameters(), "air")
     mbc = hover_modes(system, hover_trim(system))
@@ -254,9 +254,9 @@ def _plain_linearization(system, trim, tau):
 
 @pytest.mark.parametrize("case", ["forward", "hub", "uniform"])
 def test_coloured_linearization_equals_the_plain_complex_step(sweep, case):
-    # analytic.aeroelastic.linearize perturbs coordinate d of every blade at once and reuses the
-    # trim state's kinematics for the rate and inflow perturbations; it must reproduce the
-    # straightforward complex step (Squire & Trapp, SIAM Rev. 40, 1998) to round-off.
+    # rotorbody.stability.perturbation.linearize perturbs coordinate d of every blade at once and
+    # reuses the trim state's kinematics for the rate and inflow perturbations; it must reproduce
+    # the straightforward complex step (Squire & Trapp, SIAM Rev. 40, 1998) to round-off.
     p = RotorBodyParameters(advance_ratio=0.2, interblade_mass=0.01)
     if case == "forward":
         system = AeroelasticSystem(p, "air")
@@ -289,7 +289,7 @@ def test_coloured_linearization_equals_the_plain_complex_step(sweep, case):
 def test_damping_converges_with_inflow_states():
     # Peters-He truncation 1, 2, 3 (3, 6, 10 states), ground contact in hover (the paper's
     # ground-resonance case at omega_h = 0): the lag regressive damping settles.
-    from analytic.stability import modes
+    from rotorbody.analysis import modes
 
     values = [
         modes(RotorBodyParameters(inflow_power=k), "ground")["lag regressive"].real

@@ -1,5 +1,0 @@
-"""Blade models: one file each, registered by name (see :mod:`analytic.blades.base`)."""
-
-from analytic.blades.base import BladeModel, get_blade_model, register, registered_models
-
-__all__ = ["BladeModel", "get_blade_model", "register", "registered_models"]

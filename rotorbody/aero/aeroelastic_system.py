@@ -1,0 +1,256 @@
+"""The rotor-body system with aerodynamics and inflow: the loads and the inflow on the structure.
+
+The structural and inertial equations of :class:`~rotorbody.model.system.RotorBodySystem`,
+``F(tau, q, q', q'') = Q(tau, q, q', lambda)``, with the generalised aerodynamic forces Q of
+:mod:`rotorbody.aero.strip_theory` evaluated on every blade at Gauss points over the span
+(:mod:`rotorbody.aero.sections` gives the sections' kinematics), and the inflow either
+
+* ``"peters-he"``: the finite-state model of :mod:`rotorbody.aero.inflow.peters_he`
+  (``inflow_power``: 1 gives the paper's 3 states), ``M s' + V L^-1 s = tau / 2`` with the pressure
+  coefficients tau from the blades' circulatory lift, the mass-flow parameters V from momentum
+  theory at the trim thrust (lambda_m = C_T / (2 V_T)) and held at their trim values in a
+  perturbation; or
+* ``"uniform"``: momentum theory, lambda = C_T / (2 sqrt(mu^2 + lambda^2)) everywhere on the
+  disk (for checks against blade-element-momentum theory).
+
+The trims are in :mod:`rotorbody.trim.propulsive`, the linearisation about a
+:class:`~rotorbody.trim.state.Trim` in :mod:`rotorbody.stability.perturbation`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from rotorbody.aero import strip_theory as aerodynamics
+from rotorbody.aero.inflow import peters_he as ph
+from rotorbody.aero.sections import BladeSections
+from rotorbody.aero.strip_theory import Controls, control_pitch, span_quadrature
+from rotorbody.errors import ParameterError
+from rotorbody.model.params import RotorBodyParameters
+from rotorbody.model.system import RotorBodySystem
+
+INFLOW_MODELS = ("peters-he", "uniform")
+
+
+@dataclass(frozen=True)
+class AeroLoads:
+    """The aerodynamic loads of one evaluation (leading axes as the states').
+
+    Attributes
+    ----------
+    generalized : ndarray, (..., n)
+        Generalised aerodynamic forces per I_b Omega^2, rotating blade coordinates then body.
+    tau_cos, tau_sin : ndarray
+        Peters-He pressure coefficients (cosine, sine states).
+    thrust : ndarray
+        C_T, the rotor force along the shaft.
+    rotor_force : ndarray, (..., 3)
+        Rotor force coefficients, inertial axes (x aft, y starboard, z up), per rho pi R^2
+        (Omega R)^2.
+    """
+
+    generalized: np.ndarray
+    tau_cos: np.ndarray
+    tau_sin: np.ndarray
+    thrust: np.ndarray
+    rotor_force: np.ndarray
+
+
+class AeroelasticSystem:
+    """Aerodynamic loads and inflow on the structural model of one parameter set.
+
+    Parameters
+    ----------
+    params : RotorBodyParameters
+        With ``lock_number`` gamma > 0 (0 gives the in-vacuo system with zero loads).
+    condition : {"clamped", "ground", "air", "hub"}
+    blade_model : str or BladeModel, optional
+        Default: the parameter ``blade_model``.
+    ordering : {"eps2", "exact"}
+    span_points : int
+        Gauss-Legendre points over the blade span.
+    inflow : {"peters-he", "uniform"}
+    """
+
+    def __init__(
+        self,
+        params: RotorBodyParameters,
+        condition: str = "ground",
+        blade_model: str | None = None,
+        ordering: str = "eps2",
+        span_points: int = 8,
+        inflow: str = "peters-he",
+    ) -> None:
+        if inflow not in INFLOW_MODELS:
+            raise ValueError(f"inflow={inflow!r} is unknown: valid are {', '.join(INFLOW_MODELS)}")
+        if params.pitch_lag_coupling != 0.0 and any(
+            params.blade(k + 1).flap_lag_coupling != 0.0 for k in range(params.n_blades)
+        ):
+            # the root springs turn with the control pitch (structural_pitch); the lead angle's
+            # pitch from pitch-lag coupling would make them depend on the state: not modelled
+            raise ParameterError(
+                "pitch_lag_coupling",
+                params.pitch_lag_coupling,
+                "0 with structural flap-lag coupling (flap_lag_coupling != 0): the root springs "
+                "turn with the control pitch only",
+            )
+        self.params = params
+        self.blade_model = blade_model  # as given: None (the parameter), a name or an instance
+        self.structure = RotorBodySystem(params, condition, blade_model, ordering)
+        self.sections = BladeSections(self.structure, params)
+        self.inflow_model = inflow
+        self.span_points = span_points
+        self.quadrature = span_quadrature(span_points, params.hinge_offset)
+        self.matrices = ph.peters_he_matrices(params.inflow_power, 0.0)
+        self.n_inflow = self.matrices.n_states if inflow == "peters-he" else 0
+        q = self.quadrature
+        self.field = ph.InflowField.on(self.matrices, q.radius, q.weights)
+
+    @property
+    def n_dofs(self) -> int:
+        return self.structure.n_dofs
+
+    # ----------------------------------------------------------------------- loads
+    def inflow_at(self, states, psi, uniform, radius=None) -> np.ndarray:
+        """lambda at the blades' quadrature points (..., Nb, P), or at the distances from the
+        shaft ``radius`` (P,) per R, from the Peters-He states (..., S), or the momentum value
+        ``uniform`` everywhere for the uniform model."""
+        points = self.quadrature.stations.size if radius is None else np.size(radius)
+        if self.inflow_model == "uniform":
+            return np.asarray(uniform)[..., None, None] * np.ones((psi.shape[-1], points))
+        field = self.field if radius is None else ph.InflowField.on(self.matrices, radius)
+        return field.at(states, psi)
+
+    def section_air(
+        self,
+        kinematics,
+        shaft,
+        states,
+        controls: Controls,
+        uniform_inflow,
+        pitch_change=0.0,
+        radius=None,
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The section chain, in the one place that computes it: from the sections'
+        kinematics ``(psi, axes, velocity, partial, position)`` (as
+        :meth:`rotorbody.aero.sections.BladeSections.state`) the inflow at the sections, the air's
+        velocity there and the blade pitch.
+
+        Parameters
+        ----------
+        kinematics : tuple
+            psi (..., Nb) and the sections' axes, velocities and partial velocities.
+        shaft : ndarray, (..., 3)
+            The shaft direction (the induced inflow flows down it).
+        states : ndarray, (..., S)
+            The inflow states (none for the uniform model).
+        controls : Controls
+            Collective and cyclics, rad.
+        uniform_inflow : float or ndarray
+            The momentum inflow lambda_m (the uniform model's lambda).
+        pitch_change : float or ndarray, (..., Nb)
+            The pitch-lag coupling's addition to the control pitch, rad.
+        radius : ndarray, (P,), optional
+            The sections' distances from the shaft per R, where they are not the system's
+            quadrature points.
+
+        Returns
+        -------
+        inflow : ndarray, (..., Nb, P)
+            lambda, positive down the shaft, per Omega R.
+        air : ndarray, (..., Nb, P, 3)
+            The air's inertial velocity at the sections per Omega R: the free stream less
+            the induced inflow along the shaft (:func:`rotorbody.aero.strip_theory.air_velocity`).
+        pitch : ndarray, (..., Nb, P)
+            theta = theta_0 + theta_1c cos psi + theta_1s sin psi + the pitch-lag change.
+        """
+        psi = kinematics[0]
+        lam = self.inflow_at(states, psi, uniform_inflow, radius)
+        air = aerodynamics.air_velocity(self.params.advance_ratio, lam, shaft[..., None, None, :])
+        theta = (control_pitch(controls, psi) + pitch_change)[..., None] * np.ones(lam.shape[-1])
+        return lam, air, theta
+
+    def loads(self, tau, q, qd, states, controls: Controls, uniform_inflow=0.0) -> AeroLoads:
+        """Generalised aerodynamic forces and the inflow forcing at time tau.
+
+        Returns :class:`AeroLoads`. Leading axes of tau, q, qd and states broadcast (one per
+        time and complex-step perturbation, for instance).
+        """
+        q, qd, states = np.asarray(q), np.asarray(qd), np.asarray(states)
+        kinematics = self.sections.state(
+            tau, q, qd, self.quadrature.stations, batch_extra=states.shape[:-1]
+        )
+        shaft, pitch = self.sections.shaft_axis(q), self.sections.pitch_lag(q)
+        blades = self.blade_loads(kinematics, shaft, states, controls, uniform_inflow, pitch)
+        return AeroLoads(
+            self.sections.assemble(blades.generalized),
+            blades.tau_cos.sum(axis=-2),
+            blades.tau_sin.sum(axis=-2),
+            blades.thrust.sum(axis=-1),
+            blades.rotor_force.sum(axis=-2),
+        )
+
+    def blade_loads(
+        self, kinematics, shaft, states, controls, uniform_inflow, pitch_change=0.0
+    ) -> AeroLoads:
+        """The loads of each blade apart (before the sums over the blades): generalised forces
+        (..., Nb, K) in the section coordinates, pressure coefficients (..., Nb, S), thrust
+        (..., Nb) and rotor force (..., Nb, 3). ``pitch_change`` (..., Nb): the pitch-lag
+        coupling's addition to the control pitch."""
+        psi = kinematics[0]
+        _, air, pitch = self.section_air(
+            kinematics, shaft, states, controls, uniform_inflow, pitch_change
+        )
+        blades = aerodynamics.blade_loads(
+            self.params, self.quadrature, kinematics, air, pitch, shaft
+        )
+        tau_c, tau_s = self.field.blade_pressures(blades.lift, psi)
+        return AeroLoads(blades.generalized, tau_c, tau_s, blades.thrust, blades.rotor_force)
+
+    def structural_pitch(self, tau, controls: Controls) -> np.ndarray:
+        """The blades' control pitch at the times tau, (..., Nb) rad: the pitch at which the
+        root springs are taken (structural flap-lag coupling R_e, Ormiston & Hodges, NASA TN
+        D-6753, 1972: the springs outboard of the pitch bearing turn with the whole pitch,
+        collective and cyclic). The pitch-lag coupling's part is excluded (refused together
+        with R_e). Controls may carry a batch, broadcasting against tau's axes."""
+        psi = self.structure.azimuths(np.asarray(tau, dtype=float))
+        return control_pitch(controls, psi)
+
+    # ------------------------------------------------------------------ inflow
+    def mass_flow(self, thrust_coefficient: float, disk_inflow: float = 0.0) -> ph.MassFlow:
+        """The wake's flow state at a thrust (:func:`rotorbody.aero.inflow.peters_he.mass_flow`)."""
+        return ph.mass_flow(
+            self.matrices, self.params.advance_ratio, thrust_coefficient, disk_inflow
+        )
+
+    def inflow_residual(self, states_dot, states, tau_c, tau_s, flow) -> np.ndarray:
+        """M s' + V L^-1 s - tau / 2 (:func:`rotorbody.aero.inflow.peters_he.inflow_residual`)."""
+        return ph.inflow_residual(self.matrices, states_dot, states, tau_c, tau_s, flow)
+
+    def inflow_mass(self) -> np.ndarray:
+        """Block-diagonal apparent mass of the inflow states (cosine, sine)."""
+        return ph.apparent_mass(self.matrices)[: self.n_inflow, : self.n_inflow]
+
+
+def aeroelastic_system(
+    params: RotorBodyParameters,
+    condition: str = "ground",
+    blade_model=None,
+    ordering: str = "eps2",
+    span_points: int = 8,
+    inflow: str = "peters-he",
+) -> AeroelasticSystem:
+    """The one :class:`AeroelasticSystem` of these settings (built once, then shared: a trim,
+    its loads, its linearisation and its Floquet analysis use the same system). A blade model
+    given by name becomes the parameter ``blade_model``."""
+    if isinstance(blade_model, str):
+        params, blade_model = params.replace(blade_model=blade_model), None
+    return _shared_system(params, condition, blade_model, ordering, span_points, inflow)
+
+
+@lru_cache(maxsize=16)
+def _shared_system(params, condition, blade_model, ordering, span_points, inflow):
+    return AeroelasticSystem(params, condition, blade_model, ordering, span_points, inflow)

@@ -1,0 +1,1 @@
+"""Inflow models: the Peters-He finite-state wake (:mod:`.peters_he`)."""

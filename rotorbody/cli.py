@@ -1,0 +1,665 @@
+"""The ``rotorbody`` command: it parses, calls one analysis, and prints its result.
+
+``rotorbody modes`` prints the labelled modes (in vacuo about the zero state, about the hover
+trim, or about the propulsive trim in forward flight: :func:`rotorbody.analysis.modes`),
+``trim`` the trimmed state (:class:`rotorbody.trim.state.Trim`), ``loads`` the loads of the
+propulsive trim (:class:`rotorbody.loads.RotorLoads`), ``compare`` both models on one case and
+``report`` the comparison report. ``--json`` prints the result's ``to_dict()``; a table
+otherwise. ``--set`` also takes per-blade and per-element overrides, ``blade[2].lag_damping=0``
+and ``element[1].interblade_stiffness=0`` (docs/conventions.md); ``--preset hammond1974`` starts
+from a published configuration (:mod:`rotorbody.model.presets`).
+
+Exit status (docs/reliability.md): 0 done; 1 ``compare`` found a case out of tolerance; 2
+bad input (an unknown or out-of-range parameter, a malformed ``--set``, options that
+contradict each other, an output path that cannot be written, a condition outside the
+model), one line on stderr naming the parameter, the value and the valid range; 3 a
+numerical method did not converge, one line with its diagnostics and what to change.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+
+import numpy as np
+
+from rotorbody import __version__
+from rotorbody.errors import ConvergenceError
+from rotorbody.model.params import FIELD_SPECS, ParameterError, RotorBodyParameters
+from rotorbody.model.presets import PRESETS, preset
+
+EXIT_BAD_INPUT = 2
+EXIT_NOT_CONVERGED = 3
+
+
+class _OneLineParser(argparse.ArgumentParser):
+    """argparse that reports a usage error as one line (and exit status 2)."""
+
+    def error(self, message: str):  # type: ignore[override]
+        self.exit(EXIT_BAD_INPUT, f"rotorbody: error: {message}\n")
+
+
+CONDITIONS = ("clamped", "ground", "air", "hub")
+CONDITION_HELP = (
+    "clamped: isolated rotor, body fixed; ground: body pitching and rolling on its ground "
+    "springs; air: the same body free in flight; hub: Coleman's translating hub (default "
+    "ground)"
+)
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = _OneLineParser(
+        prog="rotorbody",
+        description="Aeromechanics of rotor-body systems with interconnected blades: modes, "
+        "trims and loads of the analytic model, the Exudyn model beside it (compare), and the "
+        "paper's figures and claims (report). Exit status: 0 done, 1 compare out of "
+        "tolerance, 2 bad input, 3 not converged (docs/reliability.md).",
+    )
+    parser.add_argument(
+        "--version", action="version", version=f"rotorbody {__version__}", help="print the version"
+    )
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=_OneLineParser)
+    _modes_parser(commands)
+    _trim_parser(commands)
+    _loads_parser(commands)
+    _compare_parser(commands)
+    _report_parser(commands)
+    _study_parser(commands)
+    return parser
+
+
+def _study_parser(commands) -> None:
+    study = commands.add_parser(
+        "study",
+        help="a design study: one analysis over a grid or a sampled design, on Dask, into a "
+        "resumable Zarr store",
+        description="Compute a study file's points (docs/studies.md) in chunks on a Dask "
+        "cluster (a LocalCluster of --workers processes on 127.0.0.1, or the scheduler at "
+        "--scheduler), each finished chunk written into the Zarr store. The same command "
+        "again computes only the points not yet computed; a store made by another study "
+        "file is refused unless --restart.",
+    )
+    study.add_argument(
+        "spec",
+        metavar="SPEC.toml",
+        help="the study file (or: rotorbody study plot|sobol RESULT.zarr ..., see "
+        "rotorbody study plot --help)",
+    )
+    study.add_argument("--store", required=True, metavar="RESULT.zarr", help="the Zarr store")
+    study.add_argument("--scheduler", metavar="ADDRESS", help="an existing Dask scheduler")
+    study.add_argument(
+        "--workers", type=int, metavar="N", help="local worker processes (default: the cores)"
+    )
+    study.add_argument(
+        "--chunk",
+        type=int,
+        metavar="K",
+        help="points per task (default 64; 4096 for in-vacuo max_real studies, batched)",
+    )
+    study.add_argument(
+        "--restart", action="store_true", help="start the store again (another study file)"
+    )
+
+
+def _add_parameters(command: argparse.ArgumentParser) -> None:
+    """--set, --config, --preset and --json, shared by the analyses."""
+    command.add_argument(
+        "--set",
+        dest="assignments",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="override a parameter by its name, or one blade or element with "
+        "blade[k].NAME=VALUE / element[k].NAME=VALUE (repeatable; README lists the names)",
+    )
+    command.add_argument(
+        "--config", metavar="FILE.toml", help="parameters from a TOML file (same names)"
+    )
+    command.add_argument(
+        "--preset",
+        choices=sorted(PRESETS),
+        help="start from a published configuration (then --config, then --set)",
+    )
+    command.add_argument("--json", action="store_true", help="print JSON instead of a table")
+
+
+def _modes_parser(commands) -> None:
+    modes = commands.add_parser(
+        "modes",
+        help="labelled modes: in vacuo, about the hover trim, or about the propulsive trim",
+        description="Labelled modes of the rotor-body system (docs/conventions.md): in vacuo "
+        "about the zero state when lock_number = 0; with aerodynamics about the hover trim, or "
+        "in forward flight (condition air, advance_ratio > 0) about the propulsive trim by "
+        "Floquet analysis. Parameters: "
+        + ", ".join(f"{k} ({v.symbol})" for k, v in FIELD_SPECS.items()),
+    )
+    modes.add_argument("--condition", choices=CONDITIONS, default="ground", help=CONDITION_HELP)
+    modes.add_argument(
+        "--method",
+        choices=("auto", "mbc", "floquet"),
+        default="auto",
+        help="mbc: time-invariant multiblade eigenvalues; floquet: Floquet transition matrix; "
+        "auto: mbc where the multiblade system is time-invariant, floquet otherwise",
+    )
+    _add_ordering(modes)
+    modes.add_argument(
+        "--blade-model",
+        default=None,
+        metavar="NAME",
+        help="blade model (default: the parameter blade_model, rigid): rigid (the paper's), "
+        "elastic (hingeless, 2 + 2 bending modes), elastic-N, elastic-hinged, "
+        "elastic-hinged-N; docs/blade-models.md",
+    )
+    _add_parameters(modes)
+
+
+def _add_ordering(command: argparse.ArgumentParser, default: str = "eps2") -> None:
+    help_text = {
+        "eps2": "the equations ordered to eps^2 as in the paper (default) or exact",
+        "exact": "the analytic model's equations exact (default: the multibody model is exact) "
+        "or ordered to eps^2 as in the paper (shows the ordering error); in vacuo about the "
+        "zero state both are the same",
+    }[default]
+    command.add_argument("--ordering", choices=("eps2", "exact"), default=default, help=help_text)
+
+
+def _trim_parser(commands) -> None:
+    trim = commands.add_parser(
+        "trim",
+        help="the trimmed state: hover, or the propulsive trim in forward flight",
+        description="Trim with aerodynamics and inflow: the hover equilibrium (every blade at "
+        "the same angles) in any condition, or with --condition air the propulsive trim at "
+        "any advance ratio (controls, attitude, the periodic blade motion).",
+    )
+    trim.add_argument("--condition", choices=CONDITIONS, default="ground", help=CONDITION_HELP)
+    trim.add_argument(
+        "--inflow",
+        choices=("peters-he", "uniform"),
+        default="peters-he",
+        help="Peters-He finite-state inflow (default) or uniform momentum inflow",
+    )
+    trim.add_argument(
+        "--method",
+        choices=("newton", "autopilot"),
+        default="newton",
+        help="condition air: Newton periodic shooting (default) or the autopilot",
+    )
+    _add_ordering(trim)
+    _add_parameters(trim)
+
+
+def _loads_parser(commands) -> None:
+    loads = commands.add_parser(
+        "loads",
+        help="root moments and interblade force over a revolution (propulsive trim, air)",
+        description="Blade 1's flap and lag root moments (per I_b Omega^2) and element 1's "
+        "force (per rho pi R^4 Omega^2) over one revolution of the propulsive trim.",
+    )
+    _add_ordering(loads)
+    _add_parameters(loads)
+    loads.add_argument(
+        "--csv", action="store_true", help="print CSV instead of a table (not with --json)"
+    )
+    loads.add_argument("--plot", metavar="FILE.png", help="write a figure of the loads")
+
+
+def _compare_parser(commands) -> None:
+    compare = commands.add_parser(
+        "compare",
+        help="cross-model verification: the analytic model against the Exudyn model",
+        description="In vacuo about the steady rotating state: each mode's frequency and real "
+        "part (per rev) from the analytic model and from the Exudyn multibody model, their "
+        "difference and the tolerance (frequency 0.1 %, real part 1e-4); multiblade "
+        "coordinates for isotropic rotors, Floquet analysis otherwise. With --condition air "
+        "and lock_number > 0 also the loads of the propulsive trim (root flap and lag "
+        "moments, interblade force; 3 % of the peak-to-peak); clamped or ground with "
+        "lock_number > 0 in hover also the modes about the hover trim with aerodynamics. "
+        "Exit status 1 if a case is out of tolerance.",
+    )
+    compare.add_argument("--condition", choices=CONDITIONS, default="ground", help=CONDITION_HELP)
+    _add_ordering(compare, default="exact")
+    _add_parameters(compare)
+
+
+def _report_parser(commands) -> None:
+    report = commands.add_parser(
+        "report",
+        help="the comparison report: the paper's figures and claims, both models",
+        description="Regenerate the paper's figures and claims (analytic model, Exudyn model "
+        "overlaid where it applies) into a self-contained HTML report, its Markdown twin, PNG "
+        "figures, NetCDF data, claims.json and manifest.json. Data are cached by parameters "
+        "and model version.",
+    )
+    report.add_argument("--out", default="rotorbody-report", metavar="DIR", help="output folder")
+    report.add_argument("--quick", action="store_true", help="coarse sweeps, fewer cases")
+    report.add_argument(
+        "--only", metavar="NAMES", help="comma-separated section names (default: all)"
+    )
+    report.add_argument("--force", action="store_true", help="recompute cached data")
+    report.add_argument(
+        "--set",
+        dest="assignments",
+        action="append",
+        default=[],
+        metavar="blade_model=NAME",
+        help="the analytic blade model of every figure (the figures fix the paper's other "
+        "parameters)",
+    )
+
+
+def _parameters(args: argparse.Namespace) -> RotorBodyParameters:
+    base = preset(args.preset) if args.preset else None
+    if args.config:
+        base = RotorBodyParameters.from_toml(args.config, base)
+    return (base or RotorBodyParameters()).with_overrides(args.assignments)
+
+
+def _table(result) -> str:
+    p = result.parameters
+    state = "in vacuo, zero state" if p.lock_number == 0 else "hover trim"
+    if p.lock_number and p.advance_ratio:
+        state = f"propulsive trim at advance ratio {p.advance_ratio:g}"
+    lines = [
+        f"rotor-body modes, condition {result.condition}, {state}, "
+        f"method {result.method} "
+        "(frequencies fixed-frame, per rev; real part > 0 unstable)",
+        f"{'mode':<24}{'frequency':>11}{'real part':>13}{'damping ratio':>15}  content",
+    ]
+    for m in result.modes:
+        top = sorted(m.content.items(), key=lambda kv: -kv[1])[:3]
+        content = ", ".join(f"{k} {v:.0%}" for k, v in top if v >= 0.01)
+        numbers = (round(x, 5) + 0.0 for x in (m.frequency, m.real, m.damping_ratio))
+        frequency, real, ratio = numbers  # + 0.0 turns a rounded -0.0 into 0.0
+        lines.append(f"{m.label:<24}{frequency:>11.5f}{real:>13.5f}{ratio:>15.5f}  {content}")
+    return "\n".join(lines)
+
+
+def _study_tools_parser() -> argparse.ArgumentParser:
+    """``rotorbody study plot|sobol RESULT.zarr ...``: the analysis of a study's store."""
+    parser = _OneLineParser(prog="rotorbody study", description="Analyse a study's store.")
+    tools = parser.add_subparsers(dest="tool", required=True, parser_class=_OneLineParser)
+    plot = tools.add_parser(
+        "plot",
+        help="a stability map (two axes, with the zero contour) or a line (one axis)",
+        description="Plot an output of a grid study over --x (and --y), the largest over the "
+        "other axes; --refine adds the boundary max_real = 0 (of that worst case) found by "
+        "root finding along --x.",
+    )
+    plot.add_argument("store", metavar="RESULT.zarr")
+    plot.add_argument("--x", required=True, metavar="NAME", help="the horizontal axis")
+    plot.add_argument("--y", metavar="NAME", help="the vertical axis (a map)")
+    plot.add_argument("--output", default="max_real", help="the output (default max_real)")
+    plot.add_argument("--mode", metavar="LABEL", help="the mode of a per-mode output")
+    plot.add_argument("--out", required=True, metavar="FILE.png", help="the figure")
+    plot.add_argument(
+        "--refine", action="store_true", help="refine the boundary along --x (root finding)"
+    )
+    sobol = tools.add_parser(
+        "sobol",
+        help='Sobol indices of an output (a study with [sample] kind = "saltelli")',
+        description="First-order and total Sobol indices (SALib) with 95 %% confidence.",
+    )
+    sobol.add_argument("store", metavar="RESULT.zarr")
+    sobol.add_argument("--output", default="max_real", help="a per-point output")
+    sobol.add_argument("--json", action="store_true", help="print JSON")
+    return parser
+
+
+def _study_tools(argv: Sequence[str]) -> int:
+    from rotorbody.studies import study
+
+    args = _study_tools_parser().parse_args(argv)
+    try:
+        if args.tool == "plot":
+            from rotorbody.plots import check_figure_path, plot_study
+
+            check_figure_path(args.out, "--out")
+            ds = study.open(args.store)
+            keep = (args.y,) if args.y else ()
+            points = study.boundary(args.store, args.x, keep) if args.refine else ()
+            plot_study(ds, args.out, args.x, args.y, args.output, args.mode, points)
+            print(f"figure written to {args.out}", file=sys.stderr)
+            return 0
+        indices = study.store_sobol(args.store, args.output)
+    except (study.StudyError, ValueError, OSError) as error:
+        print(f"rotorbody: error: {error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except ConvergenceError as error:
+        print(f"rotorbody: not converged: {error}", file=sys.stderr)
+        return EXIT_NOT_CONVERGED
+    if args.json:
+        print(json.dumps(indices, indent=2))
+        return 0
+    print(f"Sobol indices of {args.output} (95 % confidence half-widths)")
+    print(f"{'parameter':<24}{'first order':>18}{'total':>18}")
+    for name, v in indices.items():
+        first = f"{v['S1']:.3f} +- {v['S1_conf']:.3f}"
+        total = f"{v['ST']:.3f} +- {v['ST_conf']:.3f}"
+        print(f"{name:<24}{first:>18}{total:>18}")
+    return 0
+
+
+EXTRAS = {
+    "multibody": ("exudyn",),
+    "report": ("matplotlib", "xarray", "dask", "distributed"),
+    "studies": ("xarray", "dask", "distributed", "zarr", "SALib"),
+}
+"""The optional parts of the install (pyproject.toml) and the modules each brings."""
+
+
+def _needed_extras(argv: Sequence[str]) -> tuple[str, ...]:
+    """The extras a command needs beyond the core (NumPy, SciPy, SymPy): the report its
+    figures, datasets, sweeps and cross-model sections; compare the multibody model; a study
+    its engine and stores; a ``--plot`` matplotlib."""
+    command = argv[0] if argv else ""
+    needs = {
+        "report": ("report", "multibody"),
+        "compare": ("multibody",),
+        "study": ("studies", "report") if argv[1:2] == ["plot"] else ("studies",),
+    }.get(command, ())
+    if "--plot" in argv or any(a.startswith("--plot=") for a in argv):
+        needs = (*needs, "report")
+    return tuple(dict.fromkeys(needs))
+
+
+def missing_extras(argv: Sequence[str]) -> str | None:
+    """One line naming the extras a command needs that are not installed, with the install
+    command; None where everything is there."""
+    from importlib.util import find_spec
+
+    absent = [
+        extra
+        for extra in _needed_extras(argv)
+        if any(find_spec(module) is None for module in EXTRAS[extra])
+    ]
+    if not absent:
+        return None
+    names = " and ".join(f"[{extra}]" for extra in absent)
+    return (
+        f"{argv[0]} needs the {names} extra{'s' if len(absent) > 1 else ''}, not "
+        f"installed: pip install 'rotorbody[{','.join(absent)}]' (or '.[{','.join(absent)}]' "
+        "in a clone)"
+    )
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``rotorbody`` console script; returns the exit status."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    absent = missing_extras(argv)
+    if absent is not None:
+        print(f"rotorbody: error: {absent}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    if argv[:1] == ["study"] and argv[1:2] in (["plot"], ["sobol"]):
+        return _study_tools(argv[1:])
+    args = _parser().parse_args(argv)
+    if args.command == "report":
+        return _report(args)
+    if args.command == "study":
+        return _study(args)
+    try:
+        params = _consistent(args, _parameters(args))
+        if args.command == "loads" and args.plot:
+            from rotorbody.plots import check_figure_path
+
+            check_figure_path(args.plot)  # before the work, not after it
+        if args.command == "modes":
+            from rotorbody.analysis import modes
+
+            result = modes(params, args.condition, method=args.method, ordering=args.ordering)
+        elif args.command == "trim":
+            from rotorbody.analysis import trim
+
+            result = trim(
+                params, args.condition, args.method, inflow=args.inflow, ordering=args.ordering
+            )
+        elif args.command == "loads":
+            from rotorbody.analysis import loads
+
+            result = loads(params, ordering=args.ordering)
+        elif args.command == "compare":
+            return _compare(params, args)
+    except (ParameterError, ValueError, OSError) as error:
+        print(f"rotorbody: error: {error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except ConvergenceError as error:
+        print(f"rotorbody: not converged: {error}", file=sys.stderr)
+        return EXIT_NOT_CONVERGED
+    if args.command in ("trim", "loads"):
+        from rotorbody.trim.validity import range_warnings
+
+        for warning in range_warnings(result if args.command == "trim" else result.trim):
+            print(f"rotorbody: warning: {warning}", file=sys.stderr)
+    _print(args, result)
+    return 0
+
+
+def _consistent(args: argparse.Namespace, params: RotorBodyParameters) -> RotorBodyParameters:
+    """Refuse options that contradict each other; ``--blade-model`` becomes the parameter
+    (one source of truth: the JSON names the model used)."""
+    if args.command == "loads" and args.json and args.csv:
+        raise ValueError("--json and --csv: give one of them")
+    if args.command == "modes" and args.blade_model is not None:
+        if params.blade_model not in (args.blade_model, "rigid"):
+            raise ValueError(
+                f"--blade-model {args.blade_model} conflicts with the parameter blade_model="
+                f"{params.blade_model}: give one of them"
+            )
+        params = params.replace(blade_model=args.blade_model)
+    return params
+
+
+def _print(args: argparse.Namespace, result) -> None:
+    """Print a result: its ``to_dict()`` as JSON, or a table (CSV or a figure for loads)."""
+    if args.command == "loads":
+        if args.plot:
+            from rotorbody.plots import plot_loads
+
+            plot_loads(result, args.plot, result.trim.params)
+            print(f"figure written to {args.plot}", file=sys.stderr)
+        if args.json:
+            print(json.dumps(result.to_dict(), indent=2))
+        elif args.csv:
+            print(_loads_csv(result))
+        elif not args.plot:
+            print(_loads_table(result))
+    elif args.json:
+        print(json.dumps(result.to_dict(), indent=2))
+    elif args.command == "modes":
+        print(_table(result))
+    elif result.periodic:
+        print(_periodic_trim_table(result))
+    else:
+        print(_trim_table(result))
+
+
+def _study(args: argparse.Namespace) -> int:
+    """``rotorbody study``: exit status 0 (failed points are recorded, not fatal), 2 with one
+    line for a bad study file or store (the store untouched)."""
+    from rotorbody.studies import study
+
+    summary: list = []
+    try:
+        study.run(
+            args.spec,
+            args.store,
+            scheduler=args.scheduler,
+            workers=args.workers,
+            chunk=args.chunk,
+            restart=args.restart,
+            summary=summary,
+        )
+    except (study.StudyError, OSError) as error:
+        print(f"rotorbody: error: {error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    print(summary[0].line(), file=sys.stderr)
+    return 0
+
+
+def _report(args: argparse.Namespace) -> int:
+    """``rotorbody report``: exit status 0, 2 with one line for bad options (or an ``--out``
+    in use), 3 if a figure's computation did not converge."""
+    from rotorbody.report.build import build_report
+
+    try:
+        only = None
+        if args.only is not None:
+            only = [n.strip() for n in args.only.split(",") if n.strip()]
+            if not only:
+                raise ValueError(f"--only {args.only!r} names no section: give NAME[,NAME...]")
+        blade_model = "rigid"
+        for text in args.assignments:
+            name, _, value = text.partition("=")
+            if name.strip() != "blade_model" or not value.strip():
+                raise ValueError(
+                    f"--set {text!r}: the report takes blade_model=NAME only (the figures "
+                    "fix the paper's other parameters)"
+                )
+            blade_model = value.strip()
+        build_report(
+            args.out, quick=args.quick, only=only, force=args.force, blade_model=blade_model
+        )
+    except (ValueError, OSError) as error:
+        print(f"rotorbody: error: {error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except ConvergenceError as error:  # the figures done so far stay (manifest per figure)
+        print(f"rotorbody: not converged: {error}", file=sys.stderr)
+        return EXIT_NOT_CONVERGED
+    return 0
+
+
+def _compare(params: RotorBodyParameters, args: argparse.Namespace) -> int:
+    """``rotorbody compare``: exit status 0 when every case is within its tolerance, 1 if not."""
+    from dataclasses import replace
+
+    from rotorbody.compare import (
+        GENEROUS,
+        compare_floquet,
+        compare_hover_modes,
+        compare_loads,
+        compare_modes,
+    )
+
+    vacuum = params.replace(lock_number=0.0)  # the mode comparison is in vacuo
+    isotropic = params.is_isotropic and (params.n_blades >= 3 or args.condition == "clamped")
+    route = "multiblade" if isotropic else "floquet"
+    cases = (compare_modes if isotropic else compare_floquet)(vacuum, args.condition)
+    with_loads = args.condition == "air" and params.lock_number > 0.0
+    with_thrust = (
+        args.condition in ("clamped", "ground")
+        and params.lock_number > 0.0
+        and params.advance_ratio == 0.0
+        and isotropic
+    )
+    if with_loads:  # the loads of the trimmed rotor
+        cases += compare_loads(params, ordering=args.ordering)[0]
+    if with_thrust:  # modes about the hover trim, with aerodynamics
+        cases += [
+            replace(c, label=f"{c.label} (hover trim)")
+            for c in compare_hover_modes(params, args.condition, ordering=args.ordering)[0]
+        ]
+    if args.json:
+        document = {
+            "parameters": params.as_dict(),
+            "condition": args.condition,
+            "route": route,
+            "cases": [c.to_dict() for c in cases],
+        }
+        print(json.dumps(document, indent=2))
+    else:
+        title = (
+            f"analytic vs multibody (Exudyn), condition {args.condition}: modes in vacuo "
+            f"({route} route, per rev; frequency tolerance {GENEROUS.frequency:.1%}, real part "
+            f"{GENEROUS.real:g})"
+        )
+        if with_loads:
+            title += (
+                "; loads of the propulsive trim (paper normalisation, "
+                f"{GENEROUS.load:.0%} of peak-to-peak)"
+            )
+        if with_thrust:
+            title += "; modes about the hover trim with aerodynamics (momentum inflow held)"
+        lines = [
+            title,
+            f"{'quantity':<18}{'label':<24}{'analytic':>13}{'multibody':>13}{'difference':>12}  ok",
+        ]
+        for c in cases:
+            lines.append(
+                f"{c.quantity:<18}{c.label:<24}{c.analytic:>13.7f}{c.multibody:>13.7f}"
+                f"{c.difference:>12.2e}  {'yes' if c.ok else 'NO'}"
+            )
+        lines.append(
+            "(generous tolerances, for any parameters; on their own cases the tests hold the "
+            "models far closer: docs/multibody.md, Agreement)"
+        )
+        print("\n".join(lines))
+    return 0 if all(c.ok for c in cases) else 1
+
+
+def _periodic_trim_table(result) -> str:
+    d = result.to_dict()
+    c, a, f = d["controls"], d["attitude"], d["rotor_force"]
+    return "\n".join(
+        [
+            f"propulsive trim, condition air, advance ratio {d['parameters']['advance_ratio']:g}, "
+            f"C_T = {d['thrust_coefficient']:.6g} (angles in rad; {d['iterations']} Newton "
+            "iterations)",
+            f"collective {c['collective']:.6f}  cos cyclic {c['cos_cyclic']:.6f}  "
+            f"sin cyclic {c['sin_cyclic']:.6f}",
+            f"body pitch {a['alpha_p']:.6f}  body roll {a['alpha_r']:.6f}",
+            f"mean rotor force coefficients x {f['x']:.3e}  y {f['y']:.3e}  z {f['z']:.6f}",
+        ]
+    )
+
+
+def _loads_csv(loads) -> str:
+    """The loads as CSV, the units in the header; azimuth in deg as in the table."""
+    rows = [
+        "azimuth_deg,flap_root_moment_per_Ib_Omega2,lag_root_moment_per_Ib_Omega2,"
+        "interblade_force_per_rho_pi_R4_Omega2"
+    ]
+    for row in zip(
+        np.degrees(loads.azimuth),
+        loads.flap_root_moment,
+        loads.lag_root_moment,
+        loads.interblade_force,
+        strict=True,
+    ):
+        rows.append(",".join(f"{v:.10g}" for v in row))
+    return "\n".join(rows)
+
+
+def _loads_table(loads) -> str:
+    lines = [
+        f"loads over one revolution, advance ratio {loads.trim.params.advance_ratio:g} "
+        "(blade 1, element 1; moments per I_b Omega^2, force per rho pi R^4 Omega^2)",
+        f"{'azimuth deg':>12}{'flap root':>14}{'lag root':>14}{'interblade':>14}",
+    ]
+    for row in zip(
+        np.degrees(loads.azimuth),
+        loads.flap_root_moment,
+        loads.lag_root_moment,
+        loads.interblade_force,
+        strict=True,
+    ):
+        lines.append(f"{row[0]:>12.1f}{row[1]:>14.6f}{row[2]:>14.6f}{row[3]:>14.3e}")
+    return "\n".join(lines)
+
+
+def _trim_table(result) -> str:
+    d = result.to_dict()
+    lines = [
+        f"hover trim, condition {d['condition']}, C_T = {d['thrust_coefficient']:.6g}, "
+        f"momentum inflow {d['momentum_inflow']:.6f} (angles in rad)",
+        f"collective {d['controls']['collective']:.6f}",
+    ]
+    lines += [f"{name} {values[0]:.6f} (every blade)" for name, values in d["blades"].items()]
+    lines += [f"{name} {value:.6f}" for name, value in d["body"].items()]
+    if d["inflow_states"]:
+        lines.append("inflow states " + " ".join(f"{x:.6f}" for x in d["inflow_states"]))
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,292 @@
+"""The blade-model interface and its registry.
+
+A blade model is one file in ``rotorbody/model/blades/`` holding one subclass of
+:class:`BladeModel`, decorated with :func:`register`. It describes a single blade in its root frame
+(the hub frame turned by the blade's azimuth); :mod:`rotorbody.model.derive` composes it with the
+fuselage motion, the interblade elements and Lagrange's equations, so a new model needs nothing else
+in ``rotorbody/`` to change. ``tests/test_blade_contract.py`` runs every registered model through
+the same checks (positive-definite mass matrix, zero state an equilibrium, the rotating-flap
+frequency nu^2 = 1 + e S*/I_b + K_beta*, the Omega -> 0 limit).
+"""
+
+from __future__ import annotations
+
+import inspect
+from abc import ABC, abstractmethod
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, ClassVar, Protocol
+
+import numpy as np
+
+if TYPE_CHECKING:  # SymPy is imported only when deriving, never on a warm start
+    import sympy as sp
+
+    from rotorbody.model.kinematics import Coordinate, Frame
+
+
+class BladeParameters(Protocol):
+    """What a blade model reads of the configuration: the blade's own parameters, per
+    docs/conventions.md (:class:`rotorbody.model.params.RotorBodyParameters` is one).
+
+    The blade models see the configuration through this interface, not through the parameter
+    table's class, so that the table may look the blade models up by name (its
+    ``blade_model`` field) without an import cycle between the two.
+    """
+
+    @property
+    def effective_blade_first_moment(self) -> float: ...
+
+    @property
+    def effective_blade_mass(self) -> float: ...
+
+    @property
+    def flap_damping(self) -> float: ...
+
+    @property
+    def flap_frequency(self) -> float: ...
+
+    @property
+    def flap_lag_coupling(self) -> float: ...
+
+    @property
+    def flap_root_damping(self) -> float: ...
+
+    @property
+    def flap_root_stiffness(self) -> float: ...
+
+    @property
+    def hinge_offset(self) -> float: ...
+
+    @property
+    def interblade_attachment(self) -> float: ...
+
+    @property
+    def lag_damper(self) -> float: ...
+
+    @property
+    def lag_damping(self) -> float: ...
+
+    @property
+    def lag_frequency(self) -> float: ...
+
+    @property
+    def lag_root_damping(self) -> float: ...
+
+    @property
+    def lag_root_stiffness(self) -> float: ...
+
+
+@dataclass(frozen=True)
+class RootHinge:
+    """A blade's root hinge: its coordinates and its springs and dampers at a blade pitch.
+
+    ``flap``, ``lag``: indices of the hinge rotations among the blade's coordinates. The root
+    moments are ``M_beta = K_bb beta + K_bx xi + C_b beta'``, ``M_xi = K_bx beta + K_xx xi +
+    C_x xi'`` (per I_b Omega^2; arrays where the pitch is one).
+    """
+
+    flap: int
+    lag: int
+    K_bb: np.ndarray | float
+    K_bx: np.ndarray | float
+    K_xx: np.ndarray | float
+    C_b: np.ndarray | float
+    C_x: np.ndarray | float
+
+    @classmethod
+    def of(cls, model: BladeModel, params: BladeParameters, pitch=0.0) -> RootHinge:
+        """From a model whose coordinates include ``beta`` and ``xi`` and whose parameters
+        include the hinge's ``K_bb, K_bx, K_xx, C_b, C_x`` (the rigid blade's names)."""
+        values = model.parameter_values(params, pitch)
+        names = model.dof_names
+        return cls(
+            names.index("beta"),
+            names.index("xi"),
+            *(values[k] for k in ("K_bb", "K_bx", "K_xx", "C_b", "C_x")),
+        )
+
+
+class BladeModel(ABC):
+    """One blade, described in its root frame, for the symbolic derivation.
+
+    Class attributes
+    ----------------
+    name : str
+        Registry key (``--set blade_model=NAME``).
+    dof_names : tuple of str
+        Names of the blade's generalised coordinates, e.g. ``("beta", "xi")``.
+    dof_kinds : tuple of str
+        ``"flap"`` or ``"lag"`` for each coordinate: which multiblade family it belongs to.
+    parameter_names : tuple of str
+        Names of the blade's symbolic parameters (the keys of ``parameter_values``).
+    """
+
+    name: ClassVar[str]
+    dof_names: ClassVar[tuple[str, ...]]
+    dof_kinds: ClassVar[tuple[str, ...]]
+    parameter_names: ClassVar[tuple[str, ...]]
+
+    @abstractmethod
+    def inertia(
+        self, frame: Frame, q: Sequence[Coordinate], p: dict[str, sp.Symbol]
+    ) -> tuple[list[sp.Matrix], sp.Matrix]:
+        """Inertial vectors r_a and a symmetric matrix m_ab with T = sum m_ab r_a'.r_b' / 2.
+
+        The kinetic energy per I_b Omega^2 of the blade whose root frame is ``frame``, in the
+        form from which :mod:`rotorbody.model.derive` takes Lagrange's equations without squaring T:
+        ``d/dt dT/dq' - dT/dq = sum_ab m_ab r_b''.dr_a/dq``. A rigid blade has two vectors
+        (hinge position and span direction); a discretised elastic blade has one per station.
+        """
+
+    @abstractmethod
+    def potential_energy(self, q: Sequence[Coordinate], p: dict[str, sp.Symbol]) -> sp.Expr:
+        """Structural potential energy per I_b Omega^2 (root springs, bending)."""
+
+    @abstractmethod
+    def dissipation(self, q: Sequence[Coordinate], p: dict[str, sp.Symbol]) -> sp.Expr:
+        """Rayleigh dissipation function per I_b Omega (root dampers, structural damping)."""
+
+    @abstractmethod
+    def attachment_point(
+        self, q: Sequence[Coordinate], p: dict[str, sp.Symbol], station: sp.Expr
+    ) -> sp.Matrix:
+        """Root-frame position of the material point at distance ``station`` from the hinge."""
+
+    @abstractmethod
+    def section_axes(
+        self, q: Sequence[Coordinate], p: dict[str, sp.Symbol], station: sp.Expr
+    ) -> sp.Matrix:
+        """Root-frame axes of the blade section at ``station``, before blade pitch: a rotation
+        matrix whose columns are the span direction, the in-plane direction of rotation (lead)
+        and the out-of-plane normal (up). The aerodynamics resolve the air velocity on them."""
+
+    @abstractmethod
+    def parameter_values(
+        self, params: BladeParameters, pitch: np.ndarray | float = 0.0
+    ) -> dict[str, np.ndarray | float]:
+        """Numerical values of the symbols ``parameter_names`` (a mapping, in that order)
+        for a parameter set and blade pitch (rad; arrays where the pitch is one)."""
+
+    def root_hinge(self, params: BladeParameters, pitch=0.0) -> RootHinge | None:
+        """The root hinge's springs and dampers at the blade pitch (rad, may be an array), or
+        None for a clamped (hingeless) root, whose root moments are bending moments
+        (:func:`rotorbody.loads.bending_moments` at the root). Default: None."""
+        return None
+
+    def flap_angle_weights(self, params: BladeParameters) -> np.ndarray:
+        """Weights w with the blade's flap angle = w . q, as :meth:`lag_angle_weights` for the
+        lead angle (the loads report both). Default: the coordinate named ``beta``."""
+        if "beta" not in self.dof_names:
+            raise NotImplementedError(
+                f"blade model {self.name!r} has no coordinate 'beta': it must define "
+                "flap_angle_weights"
+            )
+        return np.array([1.0 if name == "beta" else 0.0 for name in self.dof_names])
+
+    def lag_angle_weights(self, params: BladeParameters) -> np.ndarray:
+        """Weights w with the blade's lead angle = w . q (its coordinates, linear): the angle
+        that pitch-lag coupling turns into pitch (``pitch_lag_coupling``). Default: the
+        coordinate named ``xi`` (a lag hinge); a model without one overrides this."""
+        if "xi" not in self.dof_names:
+            raise NotImplementedError(
+                f"blade model {self.name!r} has no coordinate 'xi': it must define "
+                "lag_angle_weights for pitch_lag_coupling"
+            )
+        return np.array([1.0 if name == "xi" else 0.0 for name in self.dof_names])
+
+    @classmethod
+    def definition_files(cls) -> tuple[Path, ...]:
+        """Files whose text defines the model (hashed to key the generated-code cache): the
+        files of every blade-model class it derives from (a hinged elastic blade's equations
+        come from the hingeless file's methods too), each once."""
+        files = [
+            Path(inspect.getfile(c))
+            for c in cls.__mro__
+            if isinstance(c, type) and issubclass(c, BladeModel) and c is not BladeModel
+        ]
+        return tuple(dict.fromkeys(files))
+
+
+_REGISTRY: dict[str, type[BladeModel]] = {}
+
+
+def register(cls: type[BladeModel]) -> type[BladeModel]:
+    """Class decorator: add a blade model to the registry under ``cls.name``."""
+    if cls.name in _REGISTRY and _REGISTRY[cls.name] is not cls:
+        raise ValueError(f"blade model name {cls.name!r} is registered twice")
+    if len(cls.dof_names) != len(cls.dof_kinds):
+        raise ValueError(f"blade model {cls.name!r}: dof_names and dof_kinds differ in length")
+    _REGISTRY[cls.name] = cls
+    return cls
+
+
+_FAMILIES: dict[str, Callable[[str], type[BladeModel] | None]] = {}
+
+
+def register_family(prefix: str):
+    """Decorator for a factory of numbered variants: ``get_blade_model("PREFIX-SUFFIX")`` calls
+    ``factory(SUFFIX)``, which returns a registered class or None (unknown suffix). Variants
+    are derived only when asked for; the contract test runs over the registered ones."""
+
+    def decorate(factory):
+        _FAMILIES[prefix] = factory
+        return factory
+
+    return decorate
+
+
+def get_blade_model(name: str | BladeModel) -> BladeModel:
+    """An instance of the registered blade model ``name`` (ValueError naming the choices).
+
+    An instance is returned as it is: a model whose numbers (not its equations) are configured
+    on the instance, e.g. an elastic blade's bending stiffness, shares its class's derivation.
+    """
+    if isinstance(name, BladeModel):
+        if _REGISTRY.get(name.name) is not type(name):
+            raise ValueError(f"blade model instance {name!r}: its class is not registered")
+        return name
+    _load_builtin_models()
+    if name not in _REGISTRY:
+        # the longest registered family prefix that the name extends ("elastic-hinged-3"
+        # belongs to "elastic-hinged", "elastic-3" to "elastic")
+        for prefix in sorted(_FAMILIES, key=len, reverse=True):
+            suffix = str(name).removeprefix(prefix + "-")
+            if suffix != str(name) and suffix:
+                try:
+                    _FAMILIES[prefix](suffix)
+                except ValueError as error:
+                    raise ValueError(f"blade_model={name!r}: {error}") from None
+                break
+    try:
+        return _REGISTRY[name]()
+    except KeyError:
+        families = ", ".join(f"{p}-N" for p in sorted(_FAMILIES))
+        raise ValueError(
+            f"blade_model={name!r} is unknown: valid are {', '.join(sorted(_REGISTRY))}"
+            + (f", {families}" if families else "")
+        ) from None
+
+
+def registered_models() -> tuple[str, ...]:
+    """Names of all registered blade models."""
+    _load_builtin_models()
+    return tuple(sorted(_REGISTRY))
+
+
+_SCANNED = False
+
+
+def _load_builtin_models() -> None:
+    # Importing a model file registers it (ritz.py, the elastic blades' numerics, registers none).
+    global _SCANNED
+    if _SCANNED:
+        return
+    import importlib
+    import pkgutil
+
+    for info in pkgutil.iter_modules([str(Path(__file__).parent)]):
+        if info.name != "base":
+            importlib.import_module(f"{__package__}.{info.name}")
+    _SCANNED = True

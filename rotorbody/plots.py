@@ -1,0 +1,105 @@
+"""Plots of the CLI's results (the report's figures plot in rotorbody/report/figures)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def check_figure_path(path: str, option: str = "--plot") -> None:
+    """Refuse a figure path before any work: its folder must exist and be writable, and its
+    suffix a format matplotlib writes (ValueError naming the option that gave it and the
+    valid ones)."""
+    import os
+    from pathlib import Path
+
+    from matplotlib.figure import Figure
+
+    target = Path(path)
+    formats = sorted(Figure().canvas.get_supported_filetypes())
+    suffix = target.suffix.lower().lstrip(".")
+    if suffix not in formats:
+        raise ValueError(
+            f"{option} {path}: the suffix {'.' + suffix if suffix else '(none)'} is not a figure "
+            f"format: valid are {', '.join('.' + f for f in formats)}"
+        )
+    folder = target.parent if str(target.parent) else Path(".")
+    if not folder.is_dir():
+        raise ValueError(f"{option} {path}: the folder {folder} does not exist")
+    if not os.access(folder, os.W_OK):
+        raise ValueError(f"{option} {path}: the folder {folder} is not writable")
+
+
+def plot_loads(loads, path: str, params=None):
+    """Flap and lag root moments and the interblade force vs azimuth (one revolution)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(3, 1, figsize=(6.4, 7.2), sharex=True, constrained_layout=True)
+    psi = np.degrees(loads.azimuth)
+    for ax, values, label in (
+        (axes[0], loads.flap_root_moment, "flap root moment / I_b Omega^2"),
+        (axes[1], loads.lag_root_moment, "lag root moment / I_b Omega^2"),
+        (axes[2], loads.interblade_force, "F_IB / rho pi R^4 Omega^2"),
+    ):
+        ax.plot(psi, values)
+        ax.set_ylabel(label, fontsize="small")
+    axes[2].set_xlabel("azimuth of blade 1, deg")
+    if params is not None:
+        fig.suptitle(
+            f"advance ratio {params.advance_ratio:g}, omega_h {params.interblade_stiffness:g}"
+        )
+    fig.savefig(path, dpi=110)
+    return fig
+
+
+def plot_study(ds, path: str, x: str, y: str | None, output: str, mode: str | None, points=()):
+    """A study's output over one axis (a line) or two (a map with its zero contour, the
+    stability boundary when the output is a real part), the largest over the other axes;
+    ``points``: refined boundary points (:func:`rotorbody.studies.study.boundary`) drawn on top."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from rotorbody.studies.study import field_of
+
+    keep = (x,) if y is None else (x, y)
+    values = field_of(ds, output, mode, keep)
+    what = output if mode is None else f"{output} ({mode})"
+    others = [d for d in ds.status.dims if d not in keep]
+    title = what + (f", largest over {', '.join(others)}" if others else "")
+    fig, ax = plt.subplots(figsize=(6.4, 4.8), constrained_layout=True)
+    if y is None:
+        ax.plot(values[x].values, values.values, "o-", ms=3)
+        ax.axhline(0.0, color="k", lw=0.8)
+        ax.set_ylabel(what)
+    else:
+        grid = values.transpose(y, x)
+        mesh = ax.pcolormesh(
+            grid[x].values,
+            grid[y].values,
+            grid.values,
+            shading="nearest",
+            cmap="RdBu_r",
+            vmin=-np.nanmax(np.abs(grid.values)),
+            vmax=np.nanmax(np.abs(grid.values)),
+        )
+        fig.colorbar(mesh, ax=ax, label=what)
+        if np.nanmin(grid.values) < 0.0 < np.nanmax(grid.values):
+            ax.contour(grid[x].values, grid[y].values, grid.values, levels=[0.0], colors="k")
+        if points:
+            ax.plot(
+                [p[x] for p in points],
+                [p[y] for p in points],
+                "k.",
+                ms=4,
+                label="boundary (root finding)",
+            )
+            ax.legend(loc="best", fontsize="small")
+        ax.set_ylabel(y)
+    ax.set_xlabel(x)
+    ax.set_title(f"design study: {title}", fontsize="medium")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

@@ -1,0 +1,600 @@
+"""The trims: the hover equilibrium, and the propulsive trim in forward flight by periodic shooting.
+
+**Hover** (:func:`hover_trim`, from :mod:`rotorbody.trim.hover`): every blade at the same
+constant angles, Newton's method on the blades' and the body's equations at rest, the uniform
+inflow equation and the thrust.
+
+**Forward flight** (:func:`propulsive_trim`, :func:`autopilot_trim`):
+
+The helicopter flies at advance ratio mu with its body held at the trim attitude (alpha_p,
+alpha_r) while the rotor settles into its periodic response; the trim then asks that, averaged
+over a revolution,
+
+* the rotor force balances the weight and the fuselage drag: ``F_z = C_T`` (the weight
+  coefficient, the given thrust), ``F_x = -mu^2 f / 2`` (f the flat-plate area per pi R^2;
+  x points aft, the air flows along +x), ``F_y = 0``;
+* the moments about the c.g. balance: the body rows of the equations of motion, which hold the
+  rotor's inertial and aerodynamic moments about the c.g. (the hub h_f above it and X_cg ahead),
+  average to zero (weight and drag act at the c.g.).
+
+Unknowns: collective, longitudinal and lateral cyclic (theta_0, theta_1c, theta_1s), body pitch
+and roll, and the rotor's periodic state (blade angles and rates, inflow states) at psi = 0.
+
+**Newton periodic shooting.** The equations are marched over one revolution (classical RK4, a
+fixed number of steps per rev; q'' from the residual, which is linear in q'': its value at
+q'' = 0 and its changes with unit blade accelerations, each component perturbed in its own
+coordinates only, give the mass matrix exactly, :meth:`RotorBodySystem.residual_and_mass`)
+and a Newton iteration drives ``[x(T) - x(0), mean loads - targets]`` to zero: residual and
+forward-difference Jacobian from one batched march (a batch costs little more than one
+trajectory), the step halved when it overshoots. One point is trimmed by multiple shooting
+(:mod:`rotorbody.trim.shooting`: the state at every step an unknown, all the steps taken in one
+batched step per iteration; the same discrete equations; far from hover its nodes start
+from one march of the hover start); many parameter sets are trimmed in one batch by single
+shooting in lockstep (:func:`rotorbody.trim.batched.propulsive_trims`). ``start=`` continues
+from a neighbour's trim. Non-convergence raises :class:`~rotorbody.stability.perturbation.TrimError`
+with the residual history.
+
+**Cyclic symmetry.** An isotropic rotor of Nb >= 3 blades in a closed ring of elements is
+unchanged by moving every blade one place on (blade k to the azimuth of blade k + 1), and so
+is the periodic trim: blade k at psi = 2 pi / Nb repeats blade k + 1 at psi = 0, the body and
+the fixed-frame inflow states repeat, and the mean loads over 1/Nb rev are those over the
+revolution (they are Nb/rev periodic). Where the steps per revolution are a multiple of Nb
+the shooting therefore marches 1/Nb rev (Nb times fewer right-hand sides) to the condition
+``x(T / Nb) = S x(0)``, S the shift by one blade, and builds the revolution's samples from
+the segment's. The discrete RK4 orbit has the same symmetry (the right-hand side at tau + T/Nb
+of S x is S times that at tau of x), so this is the full revolution's trim to its tolerance
+(``symmetry=False`` marches the revolution, tested against it to 1e-10). The autopilot
+trim marches whole revolutions (its controller acts once per revolution).
+
+**Stiff blades.** The elastic models' higher bending modes (to about 47/rev for
+``elastic-4``) would hold RK4 to 146 steps per rev, far more than the response needs. Their
+trims march instead by the exponential step of :mod:`rotorbody.numerics.exponential` (ETDRK4, Cox &
+Matthews 2002), which integrates a constant linear part L exactly: L is the Jacobian of the
+blade rows at the start (the hover state, psi = 0), averaged over the Nb shifts of the blades
+so that the cyclic symmetry holds; the rest of the equations (aerodynamics, inflow, the
+nonlinear terms) is marched at fourth order with the same four right-hand sides per step. 24
+steps per rev then give the elastic-hinged trim at mu = 0.2 within 1.6e-4 rad of a 256-step
+RK4 trim (RK4 at its 64 stable steps: 1.7e-5; both limited by reverse flow, below), 8 times
+faster; with reverse flow switched off, 4.5e-6 (24 steps) and 7e-8 (48).
+
+Every trim returns a :class:`~rotorbody.trim.state.Trim` carrying its settings.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from rotorbody.aero.aeroelastic_system import AeroelasticSystem, aeroelastic_system
+from rotorbody.aero.inflow.peters_he import InflowRangeError
+from rotorbody.aero.strip_theory import Controls
+from rotorbody.model.params import RotorBodyParameters
+from rotorbody.trim.hover import hover_trim, trim_angle_weights  # hover_trim: this module's API too
+from rotorbody.trim.marching import STEPS, Marcher, stability_steps_needed, stable_steps
+from rotorbody.trim.shooting import DELTA, load_errors, node_residual, trim_variables
+from rotorbody.trim.state import StartError, Trim, TrimError, TrimSettings
+
+
+@dataclass(frozen=True)
+class TrimProblem:
+    """What both trim methods share: the system, the marcher, targets and the hover start."""
+
+    system: AeroelasticSystem
+    marcher: Marcher
+    free_body: bool
+    goal: np.ndarray
+    start: np.ndarray  # the rotor state at psi = 0 from the hover trim
+    collective: float
+    ordering: str
+
+    def errors(self, force, body):
+        """Mean force minus its goal, and (free body) the mean c.g. moments."""
+        return load_errors(force, body, self.goal, self.free_body)
+
+    def shooting_residual(self, z):
+        """``[x_end - S x0, load errors]`` for unknowns z (..., m), the states at the steps and
+        the mean force (:func:`shooting_residual`)."""
+        return shooting_residual(self.marcher, self.goal, self.free_body, z)
+
+    def unknowns(self) -> np.ndarray:
+        """The shooting's first unknowns: the hover start, its collective, and (free body)
+        the disk tilted forward by the drag."""
+        size = self.marcher.size
+        z = np.zeros(size + (5 if self.free_body else 3))
+        z[:size] = self.start
+        z[size] = self.collective
+        if self.free_body:  # the drag tilts the disk forward
+            z[size + 3] = math.atan2(-self.goal[0], self.goal[2])
+        return z
+
+    def first_unknowns(self, start: Trim | None):
+        """The shooting's first unknowns, and the states at the revolution's steps they
+        start from: :meth:`unknowns` with the hover start at every step, or a neighbouring
+        trim's own (continuation along a sweep), which must have this problem's steps per
+        rev, coordinates, inflow states and condition."""
+        m = self.marcher
+        if start is None:
+            return self.unknowns(), np.broadcast_to(self.start, (m.steps, m.size))
+        condition = "air" if self.free_body else "clamped"
+        fits = (
+            start.steps_per_rev == m.steps
+            and start.q.shape == (m.steps, m.n)
+            and start.inflow_states.shape == (m.steps, m.ns)
+            and start.settings.condition == condition
+        )
+        if not fits:
+            raise StartError(
+                f"start= is a trim with {start.steps_per_rev} steps per rev and "
+                f"{start.q.shape[-1]} coordinates ({start.settings.condition}): valid is a "
+                f"trim with {m.steps} steps and {m.n} coordinates ({condition}), the same "
+                "blade model, Nb and inflow"
+            )
+        nb = m.nb_dofs
+        samples = np.concatenate([start.q[:, :nb], start.qd[:, :nb], start.inflow_states], 1)
+        c = start.controls
+        controls = [c.collective, c.cos_cyclic, c.sin_cyclic]
+        controls += list(start.attitude) if self.free_body else []
+        return np.concatenate([samples[0], controls]), samples
+
+    def final_march(self, z):
+        """March the trim once more at the unknowns z: the full controls, the states at the
+        revolution's steps, the mean force and the residual norm of
+        :meth:`shooting_residual`."""
+        values, states, force = self.shooting_residual(z)
+        uu = trim_variables(z[self.marcher.size :], self.free_body)
+        return uu, self.marcher.revolution(states), force, float(np.linalg.norm(values))
+
+    def package(self, uu, states, force, history, method) -> Trim:
+        """The Trim of a marched revolution (the settings it was computed with)."""
+        m, system = self.marcher, self.system
+        q, qd = m._full(states, np.broadcast_to(uu, (states.shape[0], 5)))
+        settings = TrimSettings(
+            "air" if self.free_body else "clamped",
+            system.blade_model,
+            self.ordering,
+            system.span_points,
+            system.inflow_model,
+            m.steps,
+            method,
+            "rk4" if m.exponential is None else "exponential",
+        )
+        flow = m.flows(np.asarray(uu))
+        return Trim(
+            system.params,
+            settings,
+            Controls(float(uu[0]), float(uu[1]), float(uu[2])),
+            (float(uu[3]), float(uu[4])),
+            m.period * np.arange(m.steps) / m.steps,
+            q,
+            qd,
+            states[:, 2 * m.nb_dofs :],
+            m.target,
+            float(flow.uniform_inflow),
+            force,
+            tuple(history),
+            system.structure.model.dof_names,
+            system.structure.body_names,
+            *trim_angle_weights(system),
+            system=system,
+        )
+
+
+def shooting_residual(marcher: Marcher, goal, free_body: bool, z):
+    """The shooting residual ``[x_end - S x0, mean loads - targets]`` for unknowns z (..., m)
+    (state at psi = 0, then the controls), with the marched states at the steps and the mean
+    force; ``goal`` broadcasts against the force (one point's, or a stack's)."""
+    size = marcher.size
+    x0, u = z[..., :size], trim_variables(z[..., size:], free_body)
+    x_end, states, force, body = marcher.march(x0, u)
+    gap = x_end - marcher.target_state(x0)
+    values = np.concatenate([gap, load_errors(force, body, goal, free_body)], axis=-1)
+    return values, states, force
+
+
+def trim_problem(
+    params,
+    condition,
+    steps,
+    span_points,
+    inflow,
+    ordering,
+    blade_model=None,
+    symmetry=True,
+    integrator="auto",
+    hover_start: bool = True,
+) -> TrimProblem:
+    """The trim problem of ``params`` (:func:`propulsive_trim`'s arguments); ``hover_start``
+    False leaves out the hover trim that starts Newton from nothing (a continuation starts from
+    its neighbour's unknowns), except for the exponential integrator, whose linear part is
+    taken about it."""
+    if condition not in ("air", "clamped"):
+        raise ValueError(
+            f"condition={condition!r} for a propulsive trim: valid are air (free flight) and "
+            "clamped (the body held level; cyclics trim the force only)"
+        )
+    if params.lock_number <= 0.0:
+        raise ValueError(f"parameter lock_number={params.lock_number!r}: valid range is > 0")
+    if not params.is_isotropic:
+        raise ValueError("a propulsive trim needs an isotropic rotor (no overrides)")
+    system = aeroelastic_system(params, condition, blade_model, ordering, span_points, inflow)
+    target = params.thrust_target  # C_T at the actual rotor speed, in nominal units
+    integrator = _integrator(integrator, system.structure)
+    if steps is None:
+        steps = STEPS if integrator == "exponential" else stable_steps(system.structure)
+    elif integrator == "rk4" and steps < (need := stability_steps_needed(system.structure)):
+        raise ValueError(
+            f"steps={steps!r} RK4 steps per revolution: valid >= {need} for this blade model "
+            "(its highest structural frequency times the step must stay inside RK4's stability "
+            "limit); None chooses it, or integrator='exponential'"
+        )
+    marcher = Marcher(system, steps, target, symmetry)
+    mu, drag = params.advance_ratio, params.fuselage_drag
+    nb = marcher.nb_dofs
+    start, collective = np.zeros(marcher.size), 0.0
+    if hover_start or integrator == "exponential":
+        # the start: the hover trim of the isolated rotor at the same thrust (its own system)
+        hover = aeroelastic_system(
+            system.params.replace(advance_ratio=0.0), "clamped", system.blade_model, inflow=inflow
+        )
+        trim = hover_trim(hover, target)
+        start[:nb] = trim.q[0, :nb]
+        start[2 * nb : 2 * nb + marcher.ns] = trim.inflow_states[0]
+        collective = trim.controls.collective
+    goal = np.array([-0.5 * mu**2 * drag, 0.0, target])
+    problem = TrimProblem(system, marcher, condition == "air", goal, start, collective, ordering)
+    if integrator == "exponential":
+        first = trim_variables(problem.unknowns()[marcher.size :], problem.free_body)
+        marcher.use_exponential(start, first)
+    return problem
+
+
+def _integrator(integrator: str, structure) -> str:
+    """ "rk4" or "exponential" from the argument; "auto": the exponential step where RK4
+    would need more than :data:`STEPS` steps per rev for the blade model's stiffness."""
+    if integrator not in ("auto", "rk4", "exponential"):
+        raise ValueError(
+            f"integrator={integrator!r} is invalid: valid are 'auto', 'rk4' and 'exponential'"
+        )
+    if integrator == "auto":
+        return "exponential" if stability_steps_needed(structure) > STEPS else "rk4"
+    return integrator
+
+
+def propulsive_trim(
+    params: RotorBodyParameters,
+    condition: str = "air",
+    steps: int | None = None,
+    span_points: int = 8,
+    tol: float = 1e-10,
+    max_iterations: int = 25,
+    inflow: str = "peters-he",
+    ordering: str = "eps2",
+    blade_model: str | None = None,
+    symmetry: bool = True,
+    integrator: str = "auto",
+    shooting: str = "multiple",
+    start: Trim | None = None,
+    fallback: bool = True,
+) -> Trim:
+    """The propulsive trim at ``params.advance_ratio`` (module docstring), Newton shooting.
+
+    ``condition`` "air" trims the five variables of the module docstring; "clamped" holds the
+    body level and trims the collective and cyclics to the force alone.
+
+    ``steps``: steps per revolution; None: 24 (:data:`STEPS`), or for RK4 more where the blade
+    model's frequencies need them (:func:`stable_steps`; fewer than that raises). Where a section
+    enters reverse flow (U_T changes sign) its in-plane force jumps (the small-angle lift
+    times the inflow angle U_P / U_T, :mod:`rotorbody.aero.strip_theory`), so the trim converges
+    only at first order in the step: at mu = 0.2 the controls with 24 steps are within 1e-4
+    rad of those with 192 (3.7e-5 with 72), which is why 24 is the default. Newton stops when
+    its residual is below ``tol``, or when residual and step are below 1e-6 (quadratic
+    convergence), the final march confirming the residual below ``tol``.
+
+    ``symmetry``: shoot over 1/Nb rev where the rotor's cyclic symmetry allows it (module
+    docstring, "Cyclic symmetry"); False marches the whole revolution (the same trim, Nb
+    times the work; a check).
+
+    ``integrator``: "rk4", "exponential" (ETDRK4 about the blades' linear part, whose step does
+    not follow the highest bending frequency: module docstring, "Stiff blades") or "auto", the
+    exponential step where RK4 would need more than 24 steps per rev (``elastic-hinged``,
+    ``elastic-4``).
+
+    ``shooting``: "multiple" (the state at every step an unknown, all steps taken at once:
+    :mod:`rotorbody.trim.shooting`) or "single" (the segment marched step after step from its
+    start; the same discrete equations, so the same trim to the tolerance: 3e-14 rad at
+    mu = 0.2). Where the multiple-shooting iterates from every node at the hover state leave
+    the equations' range or do not converge (far from hover: at mu = 0.6 its first step asks
+    for a collective of -2.9 rad), multiple shooting from the nodes of one march from the
+    hover start decides (its first step is single shooting's): its trim or its error.
+
+    ``start``: a neighbouring trim (continuation along a sweep: the same blade model, Nb,
+    steps and inflow, else :class:`StartError`) whose states and controls start Newton
+    instead of the hover trim; where that fails, the hover start decides, unless
+    ``fallback`` is False (then the neighbour's failure is raised: a sweep that follows one
+    branch continues it instead, :func:`rotorbody.trim.continuation.continued_trim`).
+    """
+    problem = trim_problem(
+        params,
+        condition,
+        steps,
+        span_points,
+        inflow,
+        ordering,
+        blade_model,
+        symmetry,
+        integrator,
+        hover_start=start is None or fallback,  # a neighbour alone needs no hover start
+    )
+    if shooting not in ("multiple", "single"):
+        raise ValueError(f"shooting={shooting!r} is invalid: valid are 'multiple' and 'single'")
+    solution = _solve(problem, params, tol, max_iterations, shooting, start, fallback)
+    uu, states, force, final, history = solution
+    if final >= tol:
+        history.append(final)
+        raise TrimError(
+            f"propulsive trim at advance_ratio={params.advance_ratio} did not converge: the "
+            f"final residual {final:.3g} is above tol={tol:g}",
+            history,
+            params,
+        )
+    if history[-1] >= tol:
+        history.append(final)
+    return problem.package(uu, states, force, history, "newton")
+
+
+def _solve(
+    problem: TrimProblem, params, tol: float, max_iterations: int, shooting: str, start, fallback
+):
+    """The shooting of :func:`propulsive_trim`: from the neighbour's trim where given, then
+    from the hover start; multiple shooting then tries once more from the nodes of one march
+    from the hover start (its first step is single shooting's: far from hover, e.g.
+    mu = 0.6, the nodes all at the hover state lead astray). The first that converges, else
+    the last one's error."""
+    m, free = problem.marcher, problem.free_body
+    hover, _ = problem.first_unknowns(None)
+    neighbour = None if start is None else problem.first_unknowns(start)
+
+    def multiple(z, states):
+        w = np.concatenate([states[: m.segment].ravel(), z[m.size :]])  # nodes, controls
+        return multiple_shooting(problem, params, tol, max_iterations, w)
+
+    def marched():
+        u = trim_variables(hover[m.size :], free)
+        states = _flight_residual(lambda z: m.march(z, u)[1], hover[: m.size], params)
+        return multiple(hover, states)
+
+    attempts = []
+    if shooting == "single":
+        if neighbour is not None:
+            attempts.append(
+                lambda: _single_shooting(problem, params, tol, max_iterations, neighbour[0])
+            )
+        attempts.append(lambda: _single_shooting(problem, params, tol, max_iterations, hover))
+    else:
+        if neighbour is not None:
+            attempts.append(lambda: multiple(*neighbour))
+        attempts += [
+            lambda: multiple(hover, np.broadcast_to(problem.start, (m.segment, m.size))),
+            marched,
+        ]
+    if neighbour is not None and not fallback:
+        attempts = attempts[:1]
+    for attempt in attempts[:-1]:
+        try:
+            return attempt()
+        except (TrimError, ValueError):
+            continue
+    return attempts[-1]()
+
+
+def _single_shooting(problem: TrimProblem, params, tol: float, max_iterations: int, z):
+    """Newton single shooting from the unknowns z: the controls, the revolution's states,
+    the mean force, the final residual norm and the residual history."""
+
+    def evaluate(z):  # the residual and its forward differences in one batched march
+        batch = np.vstack([z, z + DELTA * np.eye(z.size)])
+        values = problem.shooting_residual(batch)[0]
+        return values[0], (values[1:] - values[0]).T / DELTA
+
+    z, history = _shooting_newton(evaluate, z, params, tol, max_iterations)
+    return (*problem.final_march(z), history)
+
+
+def multiple_shooting(problem: TrimProblem, params, tol: float, max_iterations: int, start):
+    """Newton multiple shooting (:mod:`rotorbody.trim.shooting`) from the unknowns ``start`` (the
+    nodes, then the controls): what :func:`_single_shooting` returns."""
+    m, goal, free = problem.marcher, problem.goal, problem.free_body
+    last = {}  # the last evaluation: where Newton stops without a step, the final one
+
+    def evaluate(w):  # the residual and its Jacobian from one batched step of the nodes
+        last["w"], last["result"] = w.copy(), node_residual(m, goal, free, w)
+        return last["result"][:2]
+
+    w, history = _shooting_newton(evaluate, start, params, tol, max_iterations)
+    if np.array_equal(last["w"], w):
+        g, _, nodes, force = last["result"]
+    else:
+        g, _, nodes, force = _flight_residual(
+            lambda v: node_residual(m, goal, free, v, jacobian=False), w, params
+        )
+    final = float(np.linalg.norm(g))
+    if final >= tol:
+        raise TrimError(f"multiple shooting: final residual {final:.3g}", history, params)
+    uu = trim_variables(w[m.segment * m.size :], free)
+    return uu, m.revolution(nodes), force, final, history
+
+
+_HALVINGS = 8  # step halvings in a row after an iterate outside the equations' range
+
+
+def newton_update(values, history: list[float], z, step, tol: float, delta: float):
+    """One iteration of the shooting Newton for one point, from the residual at z and at its
+    forward differences (``values`` (m + 1, m), step ``delta``): ``(z, step, outcome)``
+    (:func:`newton_step`)."""
+    g = values[0]
+    return newton_step(g, lambda: (values[1:] - g).T / delta, history, z, step, tol)
+
+
+def newton_step(g, jacobian, history: list[float], z, step, tol: float):
+    """One iteration of the shooting Newton from the residual g at z and ``jacobian()``, its
+    Jacobian (called only where a step is taken): ``(z, step, outcome)``.
+
+    ``outcome``: "overshoot" (the residual did not decrease: half the last step is taken
+    back), "converged" (the residual is below ``tol``, or residual and step are below 1e-6:
+    quadratic convergence, the next residual of order its square, which the final march
+    checks), "stepped" (the Newton step taken) or "singular" (the Jacobian). ``history``
+    receives the residual norm unless it overshot.
+    """
+    norm = float(np.linalg.norm(g))
+    if history and norm >= history[-1]:  # the last full step overshot: take half of it
+        step = 0.5 * step
+        return z - step, step, "overshoot"
+    history.append(norm)
+    if norm < tol:
+        return z, step, "converged"
+    try:
+        step = np.linalg.solve(jacobian(), -g)
+    except np.linalg.LinAlgError:
+        return z, step, "singular"
+    z = z + step
+    converged = norm < 1e-6 and np.linalg.norm(step) < 1e-6
+    return z, step, "converged" if converged else "stepped"
+
+
+def _shooting_newton(evaluate, z, params: RotorBodyParameters, tol: float, max_iterations: int):
+    """Newton's method on a shooting residual, ``evaluate(z) -> (residual, Jacobian)`` (one
+    batched march or step per iteration), with step halving on overshoot
+    (:func:`propulsive_trim`).
+    An iterate that leaves the equations' range (an upward flow through the disk, a singular
+    mass matrix, a non-finite residual) also counts as an overshoot, up to
+    :data:`_HALVINGS` times in a row; the start's own failure, or the last one, is raised,
+    and so is the last such failure when the iterations do not converge (it is the reason).
+    Returns the unknowns and the residual norms."""
+    history: list[float] = []
+    step = np.zeros_like(z)
+    failed, outside = 0, None
+    for _ in range(max_iterations):
+        try:
+            g, jacobian = _flight_residual(evaluate, z, params)
+        except (TrimError, ValueError) as error:
+            failed, outside = failed + 1, error
+            if not history or failed > _HALVINGS:
+                raise
+            step = 0.5 * step  # outside the range: back to halfway
+            z = z - step
+            continue
+        failed = 0
+        z, step, outcome = newton_step(g, lambda j=jacobian: j, history, z, step, tol)
+        if outcome == "converged":
+            break
+        if outcome == "singular":
+            raise TrimError(
+                f"propulsive trim at advance_ratio={params.advance_ratio}: the Newton Jacobian "
+                f"is singular at iteration {len(history)} (residual norm {history[-1]:.3g})",
+                history,
+                params,
+            )
+    else:
+        if outside is not None:  # the iterations kept leaving the range: that is the reason
+            raise outside
+        raise TrimError(
+            f"propulsive trim at advance_ratio={params.advance_ratio} did not converge in "
+            f"{max_iterations} iterations",
+            history,
+            params,
+        )
+    return z, history
+
+
+def _flight_residual(residual, z, params: RotorBodyParameters):
+    """``residual(z)`` (an array, or a tuple of arrays and None), a non-finite value or an
+    upward flow through the disk reported as what to change (:class:`TrimError` and
+    ValueError naming the parameters)."""
+    try:
+        with np.errstate(all="ignore"):  # non-finite values are refused below
+            values = residual(z)
+    except np.linalg.LinAlgError:
+        raise TrimError(
+            f"propulsive trim at advance_ratio={params.advance_ratio} diverged: the blade "
+            "motion over the revolution left the equations' range (a singular mass matrix)",
+            [],
+            params,
+        ) from None
+    except InflowRangeError as error:
+        raise ValueError(
+            f"the trim at advance_ratio={params.advance_ratio:g}, fuselage_drag="
+            f"{params.fuselage_drag:g} needs the disk tilted so far forward that {error}: lower "
+            "advance_ratio or fuselage_drag"
+        ) from None
+    parts = values if isinstance(values, tuple) else (values,)  # residual, Jacobian, ...
+    if not all(np.all(np.isfinite(v)) for v in parts if v is not None):
+        raise TrimError(
+            f"propulsive trim at advance_ratio={params.advance_ratio} diverged: its residual "
+            "became infinite or NaN",
+            [],
+            params,
+        )
+    return values
+
+
+def autopilot_trim(
+    params: RotorBodyParameters,
+    condition: str = "air",
+    steps: int | None = None,
+    span_points: int = 8,
+    tol: float = 1e-9,
+    max_revolutions: int = 2000,
+    gain: float = 0.7,
+    inflow: str = "peters-he",
+    ordering: str = "eps2",
+    blade_model: str | None = None,
+    integrator: str = "auto",
+) -> Trim:
+    """The same propulsive trim by the autopilot method (Peters, Kim & Chen, "Calculation of
+    trim settings for a helicopter rotor by an optimized automatic controller", J. Guidance
+    7(5), 1984): the equations are marched in time while a controller moves the trim
+    variables, revolution by revolution, ``u <- u - g G (mean loads - targets)``. Its gain
+    matrix G is the inverse sensitivity of the one-revolution mean loads to the trim
+    variables, computed once at the start from the uniform-inflow model (the "simpler model";
+    the method needs only an approximate G). It stops when the loads are within ``tol`` of
+    their targets and the state repeats after a revolution within ``tol``; it is slow where
+    the lag mode is lightly damped (the transient decays at the lag mode's rate).
+    """
+    args, rest = (steps, span_points), (ordering, blade_model, True, integrator)
+    problem = trim_problem(params, condition, *args, inflow, *rest)
+    simple = trim_problem(params, condition, *args, "uniform", *rest)
+    m = 5 if problem.free_body else 3
+    u = np.zeros(m)
+    u[0] = problem.collective
+    # the gain matrix, once, from the uniform-inflow model's one-revolution response
+    delta = 1e-6
+    batch = np.vstack([u, u + delta * np.eye(m)])
+    x_simple = np.broadcast_to(simple.start, (m + 1, simple.start.size))
+    u_batch = trim_variables(batch, problem.free_body)
+    _, _, force, body = simple.marcher.march(x_simple, u_batch, simple.marcher.steps)
+    e = simple.errors(force, body)
+    controller = np.linalg.inv(((e[1:] - e[0]) / delta).T)
+    x = problem.start.copy()
+    history: list[float] = []
+    for _ in range(max_revolutions):
+        revolution = problem.marcher.steps  # the controller acts once per revolution
+        x_end, _, force, body = problem.marcher.march(
+            x, trim_variables(u, problem.free_body), revolution
+        )
+        error = problem.errors(force, body)
+        history.append(max(float(np.abs(error).max()), float(np.abs(x_end - x).max())))
+        if history[-1] < tol:
+            break
+        u = u - gain * controller @ error
+        x = x_end
+    else:
+        raise TrimError(
+            f"autopilot trim at advance_ratio={params.advance_ratio} did not converge in "
+            f"{max_revolutions} revolutions",
+            history,
+            params,
+        )
+    uu, states, force, _ = problem.final_march(np.concatenate([x, u]))
+    return problem.package(uu, states, force, history, "autopilot")
