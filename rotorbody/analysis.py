@@ -86,8 +86,10 @@ def modes(
     span_points: int = 8,
     start: ModeSet | Trim | Sequence[ModeSet | Trim] | None = None,
     around_folds: bool = True,
+    inflow: str = "peters-he",
 ) -> ModeSet:
-    """Labelled modes (see the module docstring); ``method`` as in :func:`in_vacuo_modes`.
+    """Labelled modes (see the module docstring); ``method`` as in :func:`in_vacuo_modes`;
+    ``inflow`` a registered inflow model (:func:`rotorbody.aero.inflow.registered_inflow_models`).
 
     The one place that chooses the analysis: in vacuo (``lock_number = 0``), about the hover
     trim (``advance_ratio = 0``), or about the propulsive trim in forward flight (condition
@@ -106,7 +108,15 @@ def modes(
     begin = tuple(s if isinstance(s, Trim) else s.trim for s in starts if s is not None)
     try:
         return _modes(
-            params, condition, method, ordering, blade_model, span_points, begin, around_folds
+            params,
+            condition,
+            method,
+            ordering,
+            blade_model,
+            span_points,
+            begin,
+            around_folds,
+            inflow,
         )
     except TrimError:
         raise
@@ -118,7 +128,15 @@ def modes(
 
 
 def _modes(
-    params, condition, method, ordering, blade_model, span_points, start, around_folds=True
+    params,
+    condition,
+    method,
+    ordering,
+    blade_model,
+    span_points,
+    start,
+    around_folds=True,
+    inflow="peters-he",
 ) -> ModeSet:
     if params.lock_number == 0.0:
         return in_vacuo_modes(params, condition, ordering, blade_model, method)
@@ -129,10 +147,12 @@ def _modes(
                 "forward flight has periodic equations: method 'floquet' or 'auto' (valid)"
             )
         flight = tuple(s for s in start if s is not None and s.periodic)
-        options = dict(span_points=span_points, ordering=ordering, blade_model=blade_model)
+        options = dict(
+            span_points=span_points, ordering=ordering, blade_model=blade_model, inflow=inflow
+        )
         trim = _flight_trim(params, flight, options, around_folds)
         return replace(trim_floquet_modes(system_of(trim), trim), trim=trim)
-    system = aeroelastic_system(params, condition, blade_model, ordering, span_points)
+    system = aeroelastic_system(params, condition, blade_model, ordering, span_points, inflow)
     hover = next((s for s in start if s is not None and not s.periodic), None)
     trim = hover_trim(system, start=hover)
     return replace(_hover_modes(system, trim, method), trim=trim)

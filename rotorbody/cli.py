@@ -26,6 +26,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from rotorbody import __version__
+from rotorbody.aero.inflow import registered_inflow_models
 from rotorbody.errors import ConvergenceError
 from rotorbody.model.params import FIELD_SPECS, ParameterError, RotorBodyParameters
 from rotorbody.model.presets import PRESETS, preset
@@ -176,9 +177,10 @@ def _trim_parser(commands) -> None:
     trim.add_argument("--condition", choices=CONDITIONS, default="ground", help=CONDITION_HELP)
     trim.add_argument(
         "--inflow",
-        choices=("peters-he", "uniform"),
+        choices=registered_inflow_models(),
         default="peters-he",
-        help="Peters-He finite-state inflow (default) or uniform momentum inflow",
+        help="the inflow model: Peters-He finite-state inflow (default), uniform momentum "
+        "inflow, or one registered from Python (rotorbody.aero.inflow.register)",
     )
     trim.add_argument(
         "--method",

@@ -308,13 +308,12 @@ LOADS = ("flap_root_moment", "lag_root_moment", "interblade_force")
 
 def flight_inputs(trim):
     """The multibody rotor's inputs from an analytic periodic trim: the controls, the free
-    stream in the shaft frame and the trim's Peters-He inflow, interpolated in time."""
-    from rotorbody.aero.inflow.peters_he import InflowField
+    stream in the shaft frame and the trim's inflow (its inflow model's), interpolated in time."""
     from rotorbody.multibody.flight import FlightInputs
     from rotorbody.trim.state import system_of
 
     p = trim.params
-    matrices = system_of(trim).matrices
+    model = system_of(trim).inflow
     pitch, roll = trim.attitude
     cp, sp, cr, sr = np.cos(pitch), np.sin(pitch), np.cos(roll), np.sin(roll)
     body = np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]]) @ np.array(
@@ -324,7 +323,7 @@ def flight_inputs(trim):
 
     def inflow(tau, radius, azimuths):
         states = trim.state_at(tau)[3][0]
-        return InflowField.on(matrices, radius).at(states, azimuths)
+        return model.at(states, azimuths, trim.uniform_inflow, radius)
 
     c = trim.controls
     return FlightInputs(c.collective, c.cos_cyclic, c.sin_cyclic, free, inflow)

@@ -236,7 +236,7 @@ def test_peters_he_mean_hover_inflow_tends_to_momentum_theory():
         lam = sum(
             value * shape_function(m, n, r)
             for value, (m, n) in zip(
-                trim.inflow_states[0], system.matrices.cos_states, strict=False
+                trim.inflow_states[0], system.inflow.matrices.cos_states, strict=False
             )
             if m == 0
         )

@@ -281,7 +281,7 @@ def test_coloured_linearization_equals_the_plain_complex_step(sweep, case):
     np.testing.assert_allclose(-coupling, jac[..., 2 * n :], atol=1e-12 * scale)
     if system.n_inflow:  # the thrust row of the inflow equations: V L^-1 s - tau_c / 2
         expected = -dtau_c[:, 0] / 2
-        nc = len(system.matrices.cos_states)
+        nc = system.inflow.n_cos
         expected[:, 2 * n : 2 * n + nc] += trim_flow(trim).damping_cos[0]
         np.testing.assert_allclose(inflow_rows[:, 0], expected, atol=1e-12 * scale)
 

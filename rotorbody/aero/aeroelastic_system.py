@@ -3,7 +3,9 @@
 The structural and inertial equations of :class:`~rotorbody.model.system.RotorBodySystem`,
 ``F(tau, q, q', q'') = Q(tau, q, q', lambda)``, with the generalised aerodynamic forces Q of
 :mod:`rotorbody.aero.strip_theory` evaluated on every blade at Gauss points over the span
-(:mod:`rotorbody.aero.sections` gives the sections' kinematics), and the inflow either
+(:mod:`rotorbody.aero.sections` gives the sections' kinematics), and the inflow of one
+registered inflow model (:mod:`rotorbody.aero.inflow`, the interface
+:class:`~rotorbody.aero.inflow.base.InflowModel`); the package's own are
 
 * ``"peters-he"``: the finite-state model of :mod:`rotorbody.aero.inflow.peters_he`
   (``inflow_power``: 1 gives the paper's 3 states), ``M s' + V L^-1 s = tau / 2`` with the pressure
@@ -25,14 +27,12 @@ from functools import lru_cache
 import numpy as np
 
 from rotorbody.aero import strip_theory as aerodynamics
-from rotorbody.aero.inflow import peters_he as ph
+from rotorbody.aero.inflow.base import InflowModel, MassFlow, get_inflow_model
 from rotorbody.aero.sections import BladeSections
 from rotorbody.aero.strip_theory import Controls, control_pitch, span_quadrature
 from rotorbody.errors import ParameterError
 from rotorbody.model.params import RotorBodyParameters
 from rotorbody.model.system import RotorBodySystem
-
-INFLOW_MODELS = ("peters-he", "uniform")
 
 
 @dataclass(frozen=True)
@@ -72,7 +72,9 @@ class AeroelasticSystem:
     ordering : {"eps2", "exact"}
     span_points : int
         Gauss-Legendre points over the blade span.
-    inflow : {"peters-he", "uniform"}
+    inflow : str
+        A registered inflow model (:func:`rotorbody.aero.inflow.registered_inflow_models`):
+        ``"peters-he"`` or ``"uniform"``, or one registered by the user.
     """
 
     def __init__(
@@ -84,8 +86,7 @@ class AeroelasticSystem:
         span_points: int = 8,
         inflow: str = "peters-he",
     ) -> None:
-        if inflow not in INFLOW_MODELS:
-            raise ValueError(f"inflow={inflow!r} is unknown: valid are {', '.join(INFLOW_MODELS)}")
+        model = get_inflow_model(inflow)  # ValueError naming the registered models
         if params.pitch_lag_coupling != 0.0 and any(
             params.blade(k + 1).flap_lag_coupling != 0.0 for k in range(params.n_blades)
         ):
@@ -104,10 +105,8 @@ class AeroelasticSystem:
         self.inflow_model = inflow
         self.span_points = span_points
         self.quadrature = span_quadrature(span_points, params.hinge_offset)
-        self.matrices = ph.peters_he_matrices(params.inflow_power, 0.0)
-        self.n_inflow = self.matrices.n_states if inflow == "peters-he" else 0
-        q = self.quadrature
-        self.field = ph.InflowField.on(self.matrices, q.radius, q.weights)
+        self.inflow: InflowModel = model(params, self.quadrature.radius, self.quadrature.weights)
+        self.n_inflow = self.inflow.n_states
 
     @property
     def n_dofs(self) -> int:
@@ -116,13 +115,9 @@ class AeroelasticSystem:
     # ----------------------------------------------------------------------- loads
     def inflow_at(self, states, psi, uniform, radius=None) -> np.ndarray:
         """lambda at the blades' quadrature points (..., Nb, P), or at the distances from the
-        shaft ``radius`` (P,) per R, from the Peters-He states (..., S), or the momentum value
-        ``uniform`` everywhere for the uniform model."""
-        points = self.quadrature.stations.size if radius is None else np.size(radius)
-        if self.inflow_model == "uniform":
-            return np.asarray(uniform)[..., None, None] * np.ones((psi.shape[-1], points))
-        field = self.field if radius is None else ph.InflowField.on(self.matrices, radius)
-        return field.at(states, psi)
+        shaft ``radius`` (P,) per R, from the inflow states (..., S) and the momentum value
+        ``uniform`` (:meth:`rotorbody.aero.inflow.base.InflowModel.at`)."""
+        return self.inflow.at(states, psi, uniform, radius)
 
     def section_air(
         self,
@@ -207,7 +202,7 @@ class AeroelasticSystem:
         blades = aerodynamics.blade_loads(
             self.params, self.quadrature, kinematics, air, pitch, shaft
         )
-        tau_c, tau_s = self.field.blade_pressures(blades.lift, psi)
+        tau_c, tau_s = self.inflow.pressures(blades.lift, psi)
         return AeroLoads(blades.generalized, tau_c, tau_s, blades.thrust, blades.rotor_force)
 
     def structural_pitch(self, tau, controls: Controls) -> np.ndarray:
@@ -220,19 +215,19 @@ class AeroelasticSystem:
         return control_pitch(controls, psi)
 
     # ------------------------------------------------------------------ inflow
-    def mass_flow(self, thrust_coefficient: float, disk_inflow: float = 0.0) -> ph.MassFlow:
-        """The wake's flow state at a thrust (:func:`rotorbody.aero.inflow.peters_he.mass_flow`)."""
-        return ph.mass_flow(
-            self.matrices, self.params.advance_ratio, thrust_coefficient, disk_inflow
-        )
+    def mass_flow(self, thrust_coefficient: float, disk_inflow: float = 0.0) -> MassFlow:
+        """The wake's flow state at a thrust (:meth:`InflowModel.mass_flow
+        <rotorbody.aero.inflow.base.InflowModel.mass_flow>`)."""
+        return self.inflow.mass_flow(thrust_coefficient, disk_inflow)
 
     def inflow_residual(self, states_dot, states, tau_c, tau_s, flow) -> np.ndarray:
-        """M s' + V L^-1 s - tau / 2 (:func:`rotorbody.aero.inflow.peters_he.inflow_residual`)."""
-        return ph.inflow_residual(self.matrices, states_dot, states, tau_c, tau_s, flow)
+        """M s' + D s - tau / 2 (:meth:`InflowModel.residual
+        <rotorbody.aero.inflow.base.InflowModel.residual>`)."""
+        return self.inflow.residual(states_dot, states, tau_c, tau_s, flow)
 
     def inflow_mass(self) -> np.ndarray:
         """Block-diagonal apparent mass of the inflow states (cosine, sine)."""
-        return ph.apparent_mass(self.matrices)[: self.n_inflow, : self.n_inflow]
+        return self.inflow.apparent_mass()
 
 
 def aeroelastic_system(

@@ -70,7 +70,8 @@ def hover_modes(system: AeroelasticSystem, trim: Trim | None = None) -> ModeSet:
             f"the multiblade equations about the trim vary with azimuth (change {drift:.3g}): "
             "hover modes need an isotropic rotor with n_blades >= 3 (valid), else Floquet"
         )
-    return state_matrix_modes(s, a[0], energy[0], np.diag(system.inflow_mass()))
+    weights = np.diag(system.inflow_mass())
+    return state_matrix_modes(s, a[0], energy[0], weights, system.inflow.state_labels())
 
 
 def trim_floquet_modes(
@@ -108,6 +109,7 @@ def trim_floquet_modes(
         extra_states=system.n_inflow,
         extra_weights=np.diag(system.inflow_mass()),
         steps=steps,
+        extra_labels=system.inflow.state_labels(),
     )
 
 

@@ -24,6 +24,7 @@ whirl at its own frequency, and the assignment of :mod:`rotorbody.stability.labe
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -72,13 +73,15 @@ def periodic_modes(
     extra_states: int = 0,
     extra_weights: np.ndarray | None = None,
     steps: int | None = None,
+    extra_labels: Sequence[str] | None = None,
 ) -> ModeSet:
     """Floquet modes of any periodic linearisation of the rotor-body system.
 
     ``state_matrix(tau)`` gives A for x = (q, q', s) with ``extra_states`` fixed-frame states
     s after the structure's (the Peters-He inflow), vectorised over an array of times;
     ``mass(tau)`` the structural mass matrices (energy weights of the blade and body
-    coordinates); ``extra_weights`` the weights of the extra states (labelled ``inflow``).
+    coordinates); ``extra_weights`` the weights of the extra states, ``extra_labels`` their
+    labels (default: Peters-He's by their number).
     """
     omega = system.params.rotor_speed
     period = 2.0 * math.pi / omega
@@ -113,7 +116,9 @@ def periodic_modes(
     identified = np.where(real_solution, identified.real + 1j * np.abs(identified.imag), identified)
 
     keep = real_solution | (identified.imag >= -1e-10 * np.maximum(1.0, np.abs(identified)))
-    coords, labels = system_layout(system, extra_states)
+    coords, labels = system_layout(
+        system, extra_states if extra_labels is None else extra_labels
+    )
     measured, measure = harmonics, weights
     basis = BladeModeBasis.of(system)  # an elastic blade's content in its own modes
     if basis is not None:

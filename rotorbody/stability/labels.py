@@ -96,26 +96,16 @@ def plain(label: str) -> str:
 
 def inflow_labels(count: int) -> list[str]:
     """The labels of ``count`` Peters-He states in their order (cosine states, then sine, each
-    (m, n) m-major, :func:`rotorbody.aero.inflow.peters_he.states`); see the module docstring."""
-    from rotorbody.aero.inflow.peters_he import states
+    (m, n) m-major, :func:`rotorbody.aero.inflow.peters_he.state_labels`); see the module
+    docstring. Another inflow model names its states itself (``InflowModel.state_labels``)."""
+    from rotorbody.aero.inflow.peters_he import state_labels, states
 
     power = 1
     while len(states(power, "cos")) + len(states(power, "sin")) < count:
         power += 1
-    ordered = [(m, n, "cos") for m, n in states(power, "cos")]
-    ordered += [(m, n, "sin") for m, n in states(power, "sin")]
-    if len(ordered) != count:
+    names = state_labels(power)
+    if len(names) != count:
         raise ValueError(f"{count} inflow states: valid is a Peters-He truncation's count")
-    names = []
-    for m, n, kind in ordered:
-        if m == 0:
-            base = "inflow collective"
-        elif m == 1:
-            base = "inflow longitudinal" if kind == "cos" else "inflow lateral"
-        else:
-            base = f"inflow cyclic{m} {kind}"
-        radial = (n - m + 1) // 2  # 1 for the lowest radial state of the harmonic
-        names.append(base if radial == 1 else f"{base} {radial}")
     return names
 
 
@@ -142,7 +132,7 @@ def layout(
     n_blades: int,
     blade_kinds: Sequence[str],
     body_coordinates: Sequence[str],
-    inflow: int = 0,
+    inflow: int | Sequence[str] = 0,
 ) -> tuple[list[mbc.MultibladeCoordinate], list[str]]:
     """Multiblade coordinates (then ``inflow`` Peters-He states) and the labels.
 
@@ -154,13 +144,14 @@ def layout(
     body_coordinates : sequence of str
         The condition's body coordinates (``rotorbody.model.system.BODY_COORDINATES``).
     inflow : int
-        Number of inflow states after the structure's, one label each (:func:`inflow_labels`).
+        The inflow states after the structure's: their labels (the inflow model's
+        ``state_labels``), or their number for the Peters-He states (:func:`inflow_labels`).
     """
     body = tuple(BODY_FAMILIES[name] for name in body_coordinates)
     coords = mbc.coordinates(n_blades, tuple(blade_kinds), body)
     labels = mode_labels(n_blades, tuple(blade_kinds), body)
     if inflow:
-        names = inflow_labels(inflow)
+        names = inflow_labels(inflow) if isinstance(inflow, int) else list(inflow)
         coords += [mbc.MultibladeCoordinate(name, INFLOW_LABEL) for name in names]
         labels += names
     return coords, labels

@@ -25,6 +25,7 @@ motion (the hinge and the first bending coordinate of a hinged blade move togeth
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -335,7 +336,7 @@ def multiblade_system(system: RotorBodySystem, tau=0.0):
     )
 
 
-def system_layout(system: RotorBodySystem, inflow: int = 0):
+def system_layout(system: RotorBodySystem, inflow: int | Sequence[str] = 0):
     """The multiblade coordinates and labels of an assembled system (:func:`labels.layout`)."""
     return labelling.layout(system.n_blades, system.model.dof_kinds, system.body_names, inflow)
 
@@ -408,20 +409,25 @@ def mbc_modes(system: RotorBodySystem) -> ModeSet:
 
 
 def state_matrix_modes(
-    system: RotorBodySystem, state: np.ndarray, energy: np.ndarray, extra_weights=None
+    system: RotorBodySystem,
+    state: np.ndarray,
+    energy: np.ndarray,
+    extra_weights=None,
+    extra_labels: Sequence[str] | None = None,
 ) -> ModeSet:
     """Labelled modes of a time-invariant first-order system in multiblade coordinates
     (shared by the in-vacuo MBC modes and the modes about the hover trim).
 
     ``state`` is A for x = (y, y', s): the multiblade coordinates, their rates, then the extra
     states s (the inflow, labelled ``inflow``) whose energy weights are ``extra_weights``;
-    ``energy`` is T^T M T (the coordinates' weights on its diagonal).
+    ``energy`` is T^T M T (the coordinates' weights on its diagonal); ``extra_labels`` the
+    extra states' labels (default: Peters-He's by their number).
     """
     n = system.n_dofs
     extra = 0 if extra_weights is None else len(extra_weights)
     values, vectors, left = upper_eigenpairs(state)
     shapes = np.concatenate([vectors[:n], vectors[2 * n :]], axis=0) if extra else vectors[:n]
-    coords, labels = system_layout(system, extra)
+    coords, labels = system_layout(system, extra if extra_labels is None else extra_labels)
     weights = np.real(np.diag(energy))
     if extra:
         weights = np.concatenate([weights, extra_weights])

@@ -37,7 +37,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from rotorbody.aero.inflow.peters_he import InflowRangeError, stack_flows
+from rotorbody.aero.inflow.base import InflowRangeError, stack_flows
 from rotorbody.errors import ConvergenceError
 from rotorbody.model.params import RotorBodyParameters
 from rotorbody.numerics.exponential import ExponentialStep

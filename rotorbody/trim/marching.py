@@ -20,7 +20,7 @@ import math
 import numpy as np
 
 from rotorbody.aero.aeroelastic_system import AeroelasticSystem
-from rotorbody.aero.inflow.peters_he import MassFlow, stack_flows
+from rotorbody.aero.inflow.base import MassFlow, stack_flows
 from rotorbody.aero.strip_theory import Controls
 from rotorbody.numerics.exponential import ExponentialStep
 

@@ -68,7 +68,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rotorbody.aero.aeroelastic_system import AeroelasticSystem, aeroelastic_system
-from rotorbody.aero.inflow.peters_he import InflowRangeError
+from rotorbody.aero.inflow.base import InflowRangeError
 from rotorbody.aero.strip_theory import Controls
 from rotorbody.model.params import RotorBodyParameters
 from rotorbody.trim.hover import hover_trim, trim_angle_weights  # hover_trim: this module's API too

@@ -16,7 +16,7 @@ from functools import cached_property
 import numpy as np
 
 from rotorbody.aero.aeroelastic_system import AeroelasticSystem, aeroelastic_system
-from rotorbody.aero.inflow.peters_he import MassFlow
+from rotorbody.aero.inflow.base import MassFlow
 from rotorbody.aero.strip_theory import Controls
 from rotorbody.errors import ConvergenceError
 from rotorbody.model.params import RotorBodyParameters
@@ -100,7 +100,8 @@ class TrimSettings:
     ordering : {"eps2", "exact"}
     span_points : int
         Gauss-Legendre points over the span of each blade.
-    inflow : {"peters-he", "uniform"}
+    inflow : str
+        The inflow model (:func:`rotorbody.aero.inflow.registered_inflow_models`).
     steps_per_rev : int or None
         RK4 steps per revolution of a periodic trim; None for the hover equilibrium.
     method : str
@@ -154,7 +155,7 @@ class Trim:
     q, qd : ndarray, (N, n)
         Rotating-coordinate displacements and rates at the samples.
     inflow_states : ndarray, (N, S)
-        Peters-He states (cosine then sine), none for uniform inflow.
+        The inflow model's states (Peters-He: cosine then sine), none for uniform inflow.
     thrust_coefficient : float
         The trim target T / (rho pi R^2 (Omega R)^2) in nominal units: C_T Omega_R^2 with C_T
         at the actual rotor speed (``RotorBodyParameters.thrust_target``).

@@ -40,6 +40,17 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.special import lpmv
 
+from rotorbody.aero.inflow.base import (
+    InflowModel,
+    InflowRangeError,
+    MassFlow,
+    momentum_inflow,
+    register,
+    stack_flows,
+)
+
+__all__ = ["InflowRangeError", "MassFlow", "PetersHeInflow", "stack_flows"]  # and below
+
 
 def _double_factorial(k: int) -> int:
     return 1 if k <= 0 else math.prod(range(k, 0, -2))
@@ -244,34 +255,6 @@ class InflowField:
         )
 
 
-@dataclass(frozen=True)
-class MassFlow:
-    """The wake's flow state at one thrust and disk attitude (Peters & He 1995).
-
-    Attributes
-    ----------
-    uniform_inflow : float or ndarray
-        Momentum inflow lambda_m = C_T / (2 V_T), per Omega R.
-    skew_angle : float or ndarray
-        Wake skew chi = atan(mu / lambda_T), rad (0 in hover, toward pi/2 in fast flight).
-    v_cos, v_sin : ndarray
-        Diagonals of the mass-flow matrices V_c, V_s.
-    damping_cos, damping_sin : ndarray
-        V_c L_c^-1 and V_s L_s^-1 at the skew angle, the matrices on the states.
-    """
-
-    uniform_inflow: float | np.ndarray
-    skew_angle: float | np.ndarray
-    v_cos: np.ndarray
-    v_sin: np.ndarray
-    damping_cos: np.ndarray
-    damping_sin: np.ndarray
-
-
-class InflowRangeError(ValueError):
-    """The free stream flows up through the disk (lambda_T <= 0): outside momentum theory."""
-
-
 def mass_flow(
     matrices: PetersHeMatrices,
     advance_ratio: float,
@@ -287,23 +270,7 @@ def mass_flow(
     chi = atan(mu / lambda_T) (Peters & He 1995), which sets the influence matrices L.
     """
     mu = advance_ratio
-    lam = math.sqrt(max(thrust_coefficient, 1e-12) / 2.0)
-    for _ in range(100):
-        lt = lam + disk_inflow
-        v_t = math.hypot(mu, lt)
-        f = lam - thrust_coefficient / (2.0 * v_t)
-        df = 1.0 + thrust_coefficient * lt / (2.0 * v_t**3)
-        step = f / df
-        lam -= step
-        if abs(step) < 1e-15:
-            break
-    total = lam + disk_inflow
-    if total <= 0.0:
-        raise InflowRangeError(
-            f"the total inflow lambda_T = {total:.4g} through the disk is not positive (the "
-            "wake does not leave the disk downward): valid range is lambda_T > 0"
-        )
-    skew = math.atan2(mu, total)
+    lam, total, skew = momentum_inflow(mu, thrust_coefficient, disk_inflow)
     if skew != matrices.skew_angle:
         matrices = peters_he_matrices(matrices.highest_power, skew)
     v_c, v_s = mass_flow_matrices(matrices, mu, total, lam)
@@ -314,24 +281,6 @@ def mass_flow(
         np.diag(v_s),
         v_c @ np.linalg.inv(matrices.L_cos),
         v_s @ np.linalg.inv(matrices.L_sin),
-    )
-
-
-def stack_flows(flows: list[MassFlow], shape: tuple[int, ...]) -> MassFlow:
-    """Flow states of a batch of trajectories, arrays with leading axes ``shape``."""
-
-    def stacked(name, trailing):
-        values = np.array([getattr(f, name) for f in flows])
-        return values.reshape((*shape, *trailing))
-
-    first = flows[0]
-    return MassFlow(
-        stacked("uniform_inflow", ()),
-        stacked("skew_angle", ()),
-        stacked("v_cos", first.v_cos.shape),
-        stacked("v_sin", first.v_sin.shape),
-        stacked("damping_cos", first.damping_cos.shape),
-        stacked("damping_sin", first.damping_sin.shape),
     )
 
 
@@ -359,3 +308,64 @@ def apparent_mass(matrices: PetersHeMatrices) -> np.ndarray:
     out = np.zeros((nc + ns, nc + ns))
     out[:nc, :nc], out[nc:, nc:] = m.M_cos, m.M_sin
     return out
+
+
+def state_labels(highest_power: int) -> list[str]:
+    """The mode label of each state of a truncation, in the states' order (cosine, then sine,
+    each (m, n) m-major: :func:`states`): ``inflow collective`` for the uniform (0, 1) state,
+    ``inflow longitudinal`` and ``inflow lateral`` for the (1, 2) cosine and sine states (the
+    fore-aft and side-to-side gradients lambda_1c, lambda_1s), ``inflow cyclic2 cos`` ... for
+    the higher harmonics, a number for the higher radial states (``inflow collective 2``)."""
+    ordered = [(m, n, "cos") for m, n in states(highest_power, "cos")]
+    ordered += [(m, n, "sin") for m, n in states(highest_power, "sin")]
+    names = []
+    for m, n, kind in ordered:
+        if m == 0:
+            base = "inflow collective"
+        elif m == 1:
+            base = "inflow longitudinal" if kind == "cos" else "inflow lateral"
+        else:
+            base = f"inflow cyclic{m} {kind}"
+        radial = (n - m + 1) // 2  # 1 for the lowest radial state of the harmonic
+        names.append(base if radial == 1 else f"{base} {radial}")
+    return names
+
+
+@register
+class PetersHeInflow(InflowModel):
+    """The Peters-He finite-state wake (module docstring), truncated at the parameter
+    ``inflow_power`` (1: the paper's 3 states), on the span quadrature."""
+
+    name = "peters-he"
+
+    def __init__(self, params, radius, weights) -> None:
+        super().__init__(params, radius, weights)
+        self.matrices = peters_he_matrices(params.inflow_power, 0.0)
+        self.field = InflowField.on(self.matrices, self.radius, self.weights)
+
+    @property
+    def n_states(self) -> int:
+        return self.matrices.n_states
+
+    @property
+    def n_cos(self) -> int:
+        return len(self.matrices.cos_states)
+
+    def state_labels(self) -> list[str]:
+        return state_labels(self.matrices.highest_power)
+
+    def at(self, states, psi, uniform_inflow, radius=None) -> np.ndarray:
+        field = self.field if radius is None else InflowField.on(self.matrices, radius)
+        return field.at(states, psi)
+
+    def pressures(self, lift, psi) -> tuple[np.ndarray, np.ndarray]:
+        return self.field.blade_pressures(lift, psi)
+
+    def mass_flow(self, thrust_coefficient: float, disk_inflow: float = 0.0) -> MassFlow:
+        return mass_flow(self.matrices, self.advance_ratio, thrust_coefficient, disk_inflow)
+
+    def residual(self, states_dot, states, tau_c, tau_s, flow: MassFlow) -> np.ndarray:
+        return inflow_residual(self.matrices, states_dot, states, tau_c, tau_s, flow)
+
+    def apparent_mass(self) -> np.ndarray:
+        return apparent_mass(self.matrices)
