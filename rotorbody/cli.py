@@ -28,6 +28,7 @@ import numpy as np
 from rotorbody import __version__
 from rotorbody.aero.inflow import registered_inflow_models
 from rotorbody.errors import ConvergenceError
+from rotorbody.model.blades.base import family_names, registered_models
 from rotorbody.model.params import FIELD_SPECS, ParameterError, RotorBodyParameters
 from rotorbody.model.presets import PRESETS, preset
 
@@ -149,9 +150,9 @@ def _modes_parser(commands) -> None:
         "--blade-model",
         default=None,
         metavar="NAME",
-        help="blade model (default: the parameter blade_model, rigid): rigid (the paper's), "
-        "elastic (hingeless, 2 + 2 bending modes), elastic-N, elastic-hinged, "
-        "elastic-hinged-N; docs/blade-models.md",
+        help="blade model (default: the parameter blade_model, rigid): one of "
+        + ", ".join((*registered_models(), *family_names()))
+        + " (docs/blade-models.md)",
     )
     _add_parameters(modes)
 

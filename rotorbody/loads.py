@@ -173,7 +173,9 @@ def root_loads(trim: Trim) -> RotorLoads:
 
 
 def element_force(system: AeroelasticSystem, trim: Trim) -> np.ndarray:
-    """Axial force of every element (tension > 0), (N, elements), per I_b Omega^2 / R."""
+    """Axial force of every element (tension > 0), (N, elements), per I_b Omega^2 / R: the
+    element law's (:meth:`rotorbody.model.elements.base.ElementModel.force`) at each
+    element's stretch and rate, with each element's own parameters."""
     p = trim.params
     h = p.interblade_attachment
     pos, vel = system.sections.stations(trim.azimuth, trim.q, trim.qd, h)  # (N, Nb, 3)
@@ -183,9 +185,10 @@ def element_force(system: AeroelasticSystem, trim: Trim) -> np.ndarray:
     dv = vel[:, first] - vel[:, second]
     length = np.linalg.norm(d, axis=-1)
     rate = np.sum(d * dv, axis=-1) / length
-    k = p.interblade_stiffness**2 / h**2
-    c = p.interblade_damping_coefficient / h**2
-    return k * (length - p.interblade_length) + c * rate
+    law = system.structure.element_law  # the force of the derivation's law, evaluated
+    values = [law.parameter_values(p.element(k + 1)) for k in range(p.n_elements)]
+    columns = {name: np.array([v[name] for v in values]) for name in law.parameter_names}
+    return law.force(length - p.interblade_length, rate, columns, h, np)
 
 
 def lag_moment_distribution(

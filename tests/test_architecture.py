@@ -16,7 +16,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("rotorbody",)
 STAGES: tuple[tuple[str, ...], ...] = (
-    ("rotorbody.errors", "rotorbody.numerics"),
+    ("rotorbody.errors", "rotorbody.numerics", "rotorbody.registry"),
     ("rotorbody.model",),
     ("rotorbody.aero",),
     ("rotorbody.trim",),

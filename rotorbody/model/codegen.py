@@ -40,6 +40,7 @@ from typing import Any
 
 from rotorbody.model.blades import get_blade_model
 from rotorbody.model.blades.base import BladeModel
+from rotorbody.model.elements.base import ElementModel, get_element_model
 
 FORMAT_VERSION = "1"
 COMPONENTS = (
@@ -62,20 +63,25 @@ def cache_dir() -> Path:
     return Path(base) / "rotorbody"
 
 
-def model_hash(model: BladeModel, ordering: str) -> str:
-    """SHA-256 of everything that defines the generated code for ``model`` and ``ordering``."""
+def model_hash(model: BladeModel, ordering: str, law: ElementModel | None = None) -> str:
+    """SHA-256 of everything that defines the generated code for ``model``, ``ordering`` and
+    the element law ``law`` (default the linear one)."""
+    law = get_element_model("linear") if law is None else law
     digest = hashlib.sha256()
     files = (
         _HERE / "kinematics.py",
         _HERE / "derive.py",
+        _HERE / "axial_element.py",
         _HERE / "codegen.py",
         _HERE / "blades" / "base.py",
+        _HERE / "elements" / "base.py",
         *model.definition_files(),
+        *law.definition_files(),
     )
     for path in files:
         digest.update(path.name.encode())
         digest.update(Path(path).read_bytes())
-    digest.update(f"{FORMAT_VERSION}|{ordering}|{model.name}".encode())
+    digest.update(f"{FORMAT_VERSION}|{ordering}|{model.name}|{law.name}".encode())
     digest.update(_sympy_version().encode())
     return digest.hexdigest()
 
@@ -89,13 +95,14 @@ def _sympy_version() -> str:
 
 @dataclass(frozen=True)
 class GeneratedModel:
-    """The loaded numerical functions of one blade model and ordering."""
+    """The loaded numerical functions of one blade model, ordering and element law."""
 
     blade_model: str
     ordering: str
     module: ModuleType
     path: Path
     derivation_seconds: float | None  # set when this call derived it (a cold start)
+    element_model: str = "linear"
 
     def jacobian(self, component: str):
         """The zero-state Jacobian function of a component, or None (exact ordering)."""
@@ -125,23 +132,28 @@ class GeneratedModel:
         return self.module.PARAMETERS[component]
 
 
-_LOADED: dict[tuple[str, str], GeneratedModel] = {}
+_LOADED: dict[tuple[str, str, str], GeneratedModel] = {}
 
 
-def load_model(blade_model: str = "rigid", ordering: str = "eps2") -> GeneratedModel:
-    """The generated functions for ``blade_model`` and ``ordering``, deriving them if needed.
+def load_model(
+    blade_model: str = "rigid", ordering: str = "eps2", element_model: str = "linear"
+) -> GeneratedModel:
+    """The generated functions for ``blade_model``, ``ordering`` and the interblade element
+    law ``element_model`` (:mod:`rotorbody.model.elements`), deriving them if needed.
 
     Memoised in the process; on disk keyed by :func:`model_hash` and verified on load
     (module docstring).
     """
-    key = (blade_model, ordering)
+    key = (blade_model, ordering, element_model)
     if key in _LOADED:
         return _LOADED[key]
     if ordering not in ("eps2", "exact"):
         raise ValueError(f"ordering={ordering!r} is unknown: valid are eps2, exact")
     model = get_blade_model(blade_model)
-    expected = model_hash(model, ordering)
-    path = cache_dir() / f"rotorbody_{blade_model}_{ordering}_{expected[:20]}.py"
+    law = get_element_model(element_model)
+    expected = model_hash(model, ordering, law)
+    element = "" if element_model == "linear" else f"_{element_model}"
+    path = cache_dir() / f"rotorbody_{blade_model}{element}_{ordering}_{expected[:20]}.py"
     text, problem = _read_entry(path, expected)
     seconds = None
     if text is None:
@@ -152,11 +164,11 @@ def load_model(blade_model: str = "rigid", ordering: str = "eps2") -> GeneratedM
                     stale.unlink(missing_ok=True)
                 _say_deriving(path, blade_model, ordering, problem)
                 start = time.perf_counter()
-                text = _entry(generate_source(model, ordering), expected)
+                text = _entry(generate_source(model, ordering, law), expected)
                 seconds = time.perf_counter() - start
                 _store(path, text)
     module = _module(path, text)
-    loaded = GeneratedModel(blade_model, ordering, module, path, seconds)
+    loaded = GeneratedModel(blade_model, ordering, module, path, seconds, element_model)
     _LOADED[key] = loaded
     return loaded
 
@@ -266,11 +278,11 @@ def _umask() -> int:
     return mask
 
 
-def generate_source(model: BladeModel, ordering: str) -> str:
+def generate_source(model: BladeModel, ordering: str, law: ElementModel | None = None) -> str:
     """Derive every component of ``model`` and print the module text."""
     from rotorbody.model import derive
 
-    equations = derive.derive_all(model, ordering)  # type: ignore[arg-type]
+    equations = derive.derive_all(model, ordering, law)  # type: ignore[arg-type]
     lines = [
         f'"""Generated by rotorbody.model.codegen: blade {model.name!r}, ordering {ordering!r}.',
         "",
@@ -278,7 +290,7 @@ def generate_source(model: BladeModel, ordering: str) -> str:
         '"""',
         "import numpy",
         "",
-        f"MODEL_HASH = {model_hash(model, ordering)!r}",
+        f"MODEL_HASH = {model_hash(model, ordering, law)!r}",
         f"ARGUMENTS = {_meta(equations, lambda e: [s.name for s in e.arguments])}",
         f"COORDINATES = {_meta(equations, lambda e: [c.name for c in e.component.coords])}",
         f"PARAMETERS = {_meta(equations, lambda e: [s.name for s in e.component.params])}",

@@ -57,7 +57,9 @@ from typing import Literal
 
 import sympy as sp
 
+from rotorbody.model.axial_element import RATE, STRETCH, AxialElement, axial_terms
 from rotorbody.model.blades.base import BladeModel
+from rotorbody.model.elements.base import ElementModel, get_element_model
 from rotorbody.model.kinematics import (
     Clock,
     Coordinate,
@@ -78,19 +80,6 @@ HUB_PARAMETERS = ("M_hx", "M_hy", "K_hx", "K_hy", "C_hx", "C_hy")  # not C_x: th
 ROTOR_SPEED = "Omega_R"
 BODY_GEOMETRY = ("h_f", "X_cg")
 FUSELAGE_PARAMETERS = ("I_xx", "I_yy", "I_zz", "I_xz", "K_p", "K_r", "C_p", "C_r")
-
-
-@dataclass(frozen=True)
-class AxialElement:
-    """A spring-damper along a distance: ``V = k (L - L0)^2 / 2``, ``D = c L'^2 / 2``.
-
-    ``squared_excess`` is ``L^2 - L0^2`` (zero at the zero state), so ``L = sqrt(L0^2 + it)``.
-    """
-
-    squared_excess: sp.Expr
-    rest_length: sp.Expr
-    stiffness: sp.Expr
-    damping: sp.Expr
 
 
 @dataclass(frozen=True)
@@ -180,10 +169,10 @@ def blade_component(model: BladeModel, hub: bool = False) -> Component:
     )
 
 
-def _element_parts(model: BladeModel, hub: bool = False):
+def _element_parts(model: BladeModel, hub: bool = False, law: ElementModel | None = None):
     p = _symbols((*model.parameter_names, *(() if hub else BODY_GEOMETRY), ROTOR_SPEED))
     p.update(_symbols(("h", "L0"), positive=True))
-    p.update(_symbols(("w_h2", "c_IB", "m_IB")))
+    p.update(_symbols(("m_IB", *(law.parameter_names if law is not None else ()))))
     clock = Clock(sp.Symbol("psi", real=True), p[ROTOR_SPEED])
     here = tuple(Coordinate.make(n) for n in model.dof_names)
     there = tuple(Coordinate.make(n + "_n") for n in model.dof_names)
@@ -194,25 +183,27 @@ def _element_parts(model: BladeModel, hub: bool = False):
     return p, clock, spacing, here, there, pin_i, pin_j
 
 
-def element_component(model: BladeModel) -> Component:
-    """The interblade spring-damper joining a blade and the next (psi + alpha_N).
+def element_component(model: BladeModel, law: ElementModel | None = None) -> Component:
+    """The interblade element joining a blade and the next (psi + alpha_N), with the axial
+    force of its law (:mod:`rotorbody.model.elements`; default the paper's linear one).
 
     Its length is the same in every frame, so the component has only the two blades'
     coordinates and the spacing alpha_N as arguments: no azimuth, no body.
     """
-    p, clock, spacing, here, there, pin_i, pin_j = _element_parts(model)
+    law = get_element_model("linear") if law is None else law
+    p, clock, spacing, here, there, pin_i, pin_j = _element_parts(model, law=law)
     d = pin_i - pin_j
     squared = d.dot(d)
     excess = squared - squared.xreplace({c.q: 0 for c in (*here, *there)})
-    h2 = p["h"] ** 2
-    names = (*model.parameter_names, "h", "L0", "w_h2", "c_IB", ROTOR_SPEED)
+    force = law.force(STRETCH, RATE, p, p["h"], sp)
+    names = (*model.parameter_names, "h", "L0", *law.parameter_names, ROTOR_SPEED)
     return Component(
         name="element",
         coords=(*here, *there),
         inputs=(spacing,),
         params=tuple(p[n] for n in names),
         clock=clock,
-        axial=(AxialElement(excess, p["L0"], p["w_h2"] / h2, p["c_IB"] / h2),),
+        axial=(AxialElement(excess, p["L0"], force),),
     )
 
 
@@ -352,6 +343,8 @@ def taylor(expr: sp.Expr, coords: Sequence[Coordinate], degree: int) -> sp.Expr:
 class _ExactAlgebra:
     """Plain SymPy arithmetic: the exact equations."""
 
+    exact = True
+
     def __init__(self, component: Component) -> None:
         self.coords, self.clock = component.coords, component.clock
         self._memo: dict = {}  # the derivatives of subexpressions, shared by every dt
@@ -379,6 +372,8 @@ class _OrderedAlgebra:
     the azimuth-like inputs (psi, alpha_N) and the inverses of positive parameters. Products
     drop every monomial of total state degree above ``degree`` (2: the equations' order).
     """
+
+    exact = False
 
     def __init__(self, component: Component, degree: int = 2) -> None:
         from sympy.polys.rings import ring
@@ -479,6 +474,10 @@ def equations_of_motion(component: Component, ordering: Ordering = "eps2") -> Co
         length - alg.lift(e.rest_length) for length, e in zip(lengths, component.axial, strict=True)
     ]
     rates = [alg.dt(length) for length in lengths]
+    laws = [
+        axial_terms(alg, e, s, r)
+        for e, s, r in zip(component.axial, stretches, rates, strict=True)
+    ]
     t, v, d = (
         alg.lift(e) for e in (component.kinetic_extra, component.potential, component.dissipation)
     )
@@ -495,12 +494,10 @@ def equations_of_motion(component: Component, ordering: Ordering = "eps2") -> Co
                 lever = [alg.diff(x, c.q) for x in vectors[a]]
                 dot = [alg.product(accelerations[b][k], lever[k], degree) for k in range(3)]
                 terms.append(weight * sp.Add(*dot))
-            for e, length, stretch, rate in zip(
-                component.axial, lengths, stretches, rates, strict=True
-            ):
-                lever = alg.diff(length, c.q)
-                terms.append(coefficient(e.stiffness) * alg.product(stretch, lever, degree))
-                terms.append(coefficient(e.damping) * alg.product(rate, lever, degree))
+            for law, length in zip(laws, lengths, strict=True):
+                lever = alg.diff(length, c.q)  # the force acts along the element: -F dL/dq
+                for weight, factor in law:
+                    terms.append(coefficient(weight) * alg.product(factor, lever, degree))
             # d/dt dT/dq' - dT/dq + dV/dq + dD/dq' for the energies given as such
             rest = alg.dt(alg.diff(t, c.qd)) - alg.diff(t, c.q) + alg.diff(v, c.q)
             terms.append(alg.to_expr(rest + alg.diff(d, c.qd), degree))
@@ -541,21 +538,34 @@ def lagrange_reference(component: Component) -> ComponentEquations:
         if m[a, b] != 0
     )
     v, d = component.potential, component.dissipation
+    forces = []  # a nonlinear law's force and its distance: the row's F dL/dq
     for element in component.axial:
         length = sp.sqrt(element.rest_length**2 + element.squared_excess)
-        v += element.stiffness * (length - element.rest_length) ** 2 / 2
-        d += element.damping * time_derivative(length, coords, clock) ** 2 / 2
-    rows = [_lagrange_operator(t, v, d, c, coords, clock) for c in coords]
+        stretch, rate = length - element.rest_length, time_derivative(length, coords, clock)
+        linear = element.linear_coefficients()
+        if linear is None:
+            forces.append((element.force.xreplace({STRETCH: stretch, RATE: rate}), length))
+            continue
+        v += linear[0] * stretch**2 / 2
+        d += linear[1] * rate**2 / 2
+    rows = [
+        _lagrange_operator(t, v, d, c, coords, clock)
+        + sum((f * sp.diff(length, c.q) for f, length in forces), sp.Integer(0))
+        for c in coords
+    ]
     return ComponentEquations(component, "exact", sp.Matrix(rows))
 
 
-def derive_all(model: BladeModel, ordering: Ordering = "eps2") -> dict[str, ComponentEquations]:
-    """The equations of every component kind for ``model``, keyed by component name."""
+def derive_all(
+    model: BladeModel, ordering: Ordering = "eps2", law: ElementModel | None = None
+) -> dict[str, ComponentEquations]:
+    """The equations of every component kind for ``model`` (and the element law ``law``,
+    default the linear one), keyed by component name."""
     return {
         c.name: equations_of_motion(c, ordering)
         for c in (
             blade_component(model),
-            element_component(model),
+            element_component(model, law),
             element_mass_component(model),
             fuselage_component(),
             blade_component(model, hub=True),

@@ -30,6 +30,8 @@ from typing import Any
 
 from rotorbody.errors import ParameterError, departures
 from rotorbody.model.blades import get_blade_model, registered_models
+from rotorbody.model.blades.base import family_names
+from rotorbody.model.elements import get_element_model, registered_element_models
 
 
 @dataclass(frozen=True)
@@ -257,6 +259,13 @@ FIELD_SPECS: dict[str, FieldSpec] = {
         "a registered blade model name",
         text=True,
     ),
+    "element_model": FieldSpec(
+        "-",
+        "the interblade element law (rotorbody.model.elements): linear (the paper's spring "
+        "and damper), or one registered from Python",
+        "a registered element law name",
+        text=True,
+    ),
 }
 
 
@@ -385,6 +394,7 @@ class RotorBodyParameters:
     hub_damping_y: float = 0.0
     inflow_power: int = 1
     blade_model: str = "rigid"
+    element_model: str = "linear"
     blade_overrides: tuple[tuple[int, str, float], ...] = ()
     element_overrides: tuple[tuple[int, str, float], ...] = ()
 
@@ -613,16 +623,22 @@ def _coerce(name: str, value: Any) -> Any:
     return number
 
 
+# a parameter that names a registered model: its lookup and the valid names
+_REGISTERED: dict[str, tuple[Any, Any]] = {
+    "blade_model": (get_blade_model, lambda: (*registered_models(), *family_names())),
+    "element_model": (get_element_model, registered_element_models),
+}
+
+
 def _validate_name(name: str, value: Any, spec: FieldSpec) -> None:
-    if name == "blade_model":
+    if name in _REGISTERED:
+        lookup, valid = _REGISTERED[name]
         if not isinstance(value, str):
-            raise ParameterError(name, value, ", ".join(registered_models()))
+            raise ParameterError(name, value, ", ".join(valid()))
         try:
-            get_blade_model(value)
+            lookup(value)
         except ValueError:
-            raise ParameterError(
-                name, value, ", ".join(registered_models()) + ", elastic-N, elastic-hinged-N"
-            ) from None
+            raise ParameterError(name, value, ", ".join(valid())) from None
     elif not isinstance(value, str):
         raise ParameterError(name, value, spec.valid)
 

@@ -26,6 +26,7 @@ import numpy as np
 
 from rotorbody.model.blades import BladeModel, get_blade_model
 from rotorbody.model.codegen import GeneratedModel, load_model
+from rotorbody.model.elements import get_element_model
 from rotorbody.model.mbc import PROBE_AZIMUTH
 from rotorbody.model.params import RotorBodyParameters
 from rotorbody.numerics.periodic import TrigonometricInterpolant
@@ -114,7 +115,10 @@ class RotorBodySystem:
         if blade_model is None:
             blade_model = params.blade_model
         self.model = get_blade_model(blade_model)  # a name, or a configured instance
-        self.generated: GeneratedModel = load_model(self.model.name, ordering)
+        self.element_law = get_element_model(params.element_model)
+        self.generated: GeneratedModel = load_model(
+            self.model.name, ordering, self.element_law.name
+        )
         self.n_blades = params.n_blades
         self.blade_dofs = len(self.model.dof_names)
         self.body_names = BODY_COORDINATES[condition]
@@ -132,19 +136,13 @@ class RotorBodySystem:
         self.element_second = (self.element_first + 1) % nb
 
     # -------------------------------------------------------------------- parameters
-    @staticmethod
-    def symbol_values(p: RotorBodyParameters, model, pitch=0.0) -> dict[str, float]:
+    def symbol_values(self, p: RotorBodyParameters, model, pitch=0.0) -> dict[str, float]:
         """Every symbolic parameter's value for one blade's or element's view ``p`` (the blade
-        model's at blade pitch ``pitch``)."""
+        model's at blade pitch ``pitch``, the element law's)."""
         values = dict(model.parameter_values(p, pitch))
         values.update(h_f=p.hub_height, X_cg=p.cg_offset, Omega_R=p.rotor_speed)
-        values.update(
-            h=p.interblade_attachment,
-            L0=p.interblade_length,
-            w_h2=p.interblade_stiffness**2,
-            c_IB=p.interblade_damping_coefficient,
-            m_IB=p.interblade_mass,
-        )
+        values.update(h=p.interblade_attachment, L0=p.interblade_length, m_IB=p.interblade_mass)
+        values.update(self.element_law.parameter_values(p))
         values.update(
             M_hx=p.hub_mass_x,
             M_hy=p.hub_mass_y,
@@ -229,7 +227,7 @@ class RotorBodySystem:
         active = [(names["blade"], self._parameters(names["blade"]))]
         element = self._parameters("element")
         named = dict(zip(self.generated.parameters("element"), element, strict=True))
-        if np.any(named["w_h2"]) or np.any(named["c_IB"]):
+        if self.element_law.active(named):
             active.append(("element", element))
         mass = self._parameters(names["element_mass"])
         named = dict(zip(self.generated.parameters(names["element_mass"]), mass, strict=True))

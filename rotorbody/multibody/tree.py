@@ -47,6 +47,7 @@ from exudyn.itemInterface import (
     ObjectKinematicTree,
 )
 
+from rotorbody.model.elements import get_element_model
 from rotorbody.model.params import RotorBodyParameters
 from rotorbody.multibody.element_mass import ElementMass
 from rotorbody.multibody.scales import DEFAULT_SCALES, Scales
@@ -475,11 +476,9 @@ def _drive_hub(mbs, node: int, hub: int, speed: float) -> None:
 def _add_interblade_elements(mbs, params, scales, tree, pins) -> None:
     """Spring-dampers between the pins, each (link, distance along the link's x, m)."""
     nb = params.n_blades
-    if all(
-        params.element(k + 1).interblade_stiffness == 0.0
-        and params.element(k + 1).interblade_damping == 0.0
-        for k in range(params.n_elements)
-    ):
+    law = get_element_model(params.element_model)
+    values = [law.parameter_values(params.element(k + 1)) for k in range(params.n_elements)]
+    if not law.active({name: [v[name] for v in values] for name in law.parameter_names}):
         return
     arm = params.interblade_attachment * scales.radius
     markers = [
@@ -493,14 +492,33 @@ def _add_interblade_elements(mbs, params, scales, tree, pins) -> None:
         # omega_h^2 = K_IB h^2 / (I_b Omega^2); C_IB h^2 / (I_b Omega) (docs/conventions.md)
         stiffness = el.interblade_stiffness**2 * scales.moment / arm**2
         damping = el.interblade_damping_coefficient * scales.rotational_damping / arm**2
+        extra = {}
+        if not law.linear:  # the law's own force, through Exudyn's user function
+            extra["springForceUserFunction"] = _law_force(law, el, scales)
         mbs.AddObject(
             ObjectConnectorSpringDamper(
                 markerNumbers=[markers[k], markers[(k + 1) % nb]],
                 referenceLength=params.interblade_length * scales.radius,
                 stiffness=stiffness,
                 damping=damping,
+                **extra,
             )
         )
+
+
+def _law_force(law, element, scales):
+    """Exudyn's spring-force user function for an element law: the dimensional force (N) of
+    the elongation (m) and its rate (m/s), from the law's nondimensional force (per I_b
+    Omega^2 / R) of the stretch per R and the rate per R per rev."""
+    values = law.parameter_values(element)
+    arm = element.interblade_attachment
+    radius, speed, moment = scales.radius, scales.rotor_speed, scales.moment
+
+    def force(mbs, t, item, elongation, rate, stiffness, damping, offset):
+        stretch, per_rev = elongation / radius, rate / (radius * speed)
+        return float(law.force(stretch, per_rev, values, arm, np)) * moment / radius
+
+    return force
 
 
 def _rotation_z(angle: float) -> np.ndarray:

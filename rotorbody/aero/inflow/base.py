@@ -27,6 +27,7 @@ from typing import ClassVar
 import numpy as np
 
 from rotorbody.model.params import RotorBodyParameters
+from rotorbody.registry import Registry
 
 
 @dataclass(frozen=True)
@@ -197,49 +198,17 @@ class InflowModel(ABC):
         return stack_flows(flows, shape)
 
 
-_REGISTRY: dict[str, type[InflowModel]] = {}
-
-
-def register(cls: type[InflowModel]) -> type[InflowModel]:
-    """Class decorator: add an inflow model to the registry under ``cls.name``."""
-    if cls.name in _REGISTRY and _REGISTRY[cls.name] is not cls:
-        raise ValueError(f"inflow model name {cls.name!r} is registered twice")
-    _REGISTRY[cls.name] = cls
-    return cls
+REGISTRY: Registry[InflowModel] = Registry(
+    "inflow model", "inflow", "rotorbody.aero.inflow", first=("peters-he", "uniform")
+)
+register = REGISTRY.register
 
 
 def get_inflow_model(name: str) -> type[InflowModel]:
     """The registered inflow model ``name`` (ValueError naming the choices)."""
-    _load_builtin_models()
-    try:
-        return _REGISTRY[name]
-    except KeyError:
-        raise ValueError(
-            f"inflow={name!r} is unknown: valid are {', '.join(registered_inflow_models())}"
-        ) from None
+    return REGISTRY.get(name)
 
 
 def registered_inflow_models() -> tuple[str, ...]:
     """Names of all registered inflow models, the built-in ones first."""
-    _load_builtin_models()
-    builtin = [n for n in BUILTIN if n in _REGISTRY]
-    return (*builtin, *sorted(set(_REGISTRY) - set(builtin)))
-
-
-BUILTIN = ("peters-he", "uniform")  # the package's own, in the CLI's order (default first)
-_SCANNED = False
-
-
-def _load_builtin_models() -> None:
-    # Importing a model file registers it.
-    global _SCANNED
-    if _SCANNED:
-        return
-    import importlib
-    import pkgutil
-
-    package = __name__.rpartition(".")[0]
-    for info in pkgutil.iter_modules(importlib.import_module(package).__path__):
-        if info.name != "base":
-            importlib.import_module(f"{package}.{info.name}")
-    _SCANNED = True
+    return REGISTRY.names()

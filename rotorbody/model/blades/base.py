@@ -20,6 +20,8 @@ from typing import TYPE_CHECKING, ClassVar, Protocol
 
 import numpy as np
 
+from rotorbody.registry import Registry
+
 if TYPE_CHECKING:  # SymPy is imported only when deriving, never on a warm start
     import sympy as sp
 
@@ -209,17 +211,15 @@ class BladeModel(ABC):
         return tuple(dict.fromkeys(files))
 
 
-_REGISTRY: dict[str, type[BladeModel]] = {}
-
-
-def register(cls: type[BladeModel]) -> type[BladeModel]:
-    """Class decorator: add a blade model to the registry under ``cls.name``."""
-    if cls.name in _REGISTRY and _REGISTRY[cls.name] is not cls:
-        raise ValueError(f"blade model name {cls.name!r} is registered twice")
+def _check_blade_model(cls: type[BladeModel]) -> None:
     if len(cls.dof_names) != len(cls.dof_kinds):
         raise ValueError(f"blade model {cls.name!r}: dof_names and dof_kinds differ in length")
-    _REGISTRY[cls.name] = cls
-    return cls
+
+
+REGISTRY: Registry[BladeModel] = Registry(
+    "blade model", "blade_model", "rotorbody.model.blades", check=_check_blade_model
+)
+register = REGISTRY.register
 
 
 _FAMILIES: dict[str, Callable[[str], type[BladeModel] | None]] = {}
@@ -244,11 +244,10 @@ def get_blade_model(name: str | BladeModel) -> BladeModel:
     on the instance, e.g. an elastic blade's bending stiffness, shares its class's derivation.
     """
     if isinstance(name, BladeModel):
-        if _REGISTRY.get(name.name) is not type(name):
+        if REGISTRY.find(name.name) is not type(name):
             raise ValueError(f"blade model instance {name!r}: its class is not registered")
         return name
-    _load_builtin_models()
-    if name not in _REGISTRY:
+    if REGISTRY.find(name) is None:
         # the longest registered family prefix that the name extends ("elastic-hinged-3"
         # belongs to "elastic-hinged", "elastic-3" to "elastic")
         for prefix in sorted(_FAMILIES, key=len, reverse=True):
@@ -259,34 +258,16 @@ def get_blade_model(name: str | BladeModel) -> BladeModel:
                 except ValueError as error:
                     raise ValueError(f"blade_model={name!r}: {error}") from None
                 break
-    try:
-        return _REGISTRY[name]()
-    except KeyError:
-        families = ", ".join(f"{p}-N" for p in sorted(_FAMILIES))
-        raise ValueError(
-            f"blade_model={name!r} is unknown: valid are {', '.join(sorted(_REGISTRY))}"
-            + (f", {families}" if families else "")
-        ) from None
+    families = ", ".join(f"{p}-N" for p in sorted(_FAMILIES))
+    return REGISTRY.get(name, also=families)()
 
 
 def registered_models() -> tuple[str, ...]:
     """Names of all registered blade models."""
-    _load_builtin_models()
-    return tuple(sorted(_REGISTRY))
+    return REGISTRY.names()
 
 
-_SCANNED = False
-
-
-def _load_builtin_models() -> None:
-    # Importing a model file registers it (ritz.py, the elastic blades' numerics, registers none).
-    global _SCANNED
-    if _SCANNED:
-        return
-    import importlib
-    import pkgutil
-
-    for info in pkgutil.iter_modules([str(Path(__file__).parent)]):
-        if info.name != "base":
-            importlib.import_module(f"{__package__}.{info.name}")
-    _SCANNED = True
+def family_names() -> tuple[str, ...]:
+    """The numbered families' forms, ``PREFIX-N`` (``elastic-N``, ``elastic-hinged-N``)."""
+    REGISTRY.names()  # the built-in files register their families too
+    return tuple(f"{p}-N" for p in sorted(_FAMILIES))

@@ -33,7 +33,7 @@ from scipy.optimize import brentq
 
 from rotorbody.errors import ParameterError
 from rotorbody.model.blades.base import BladeModel, RootHinge, register_family
-from rotorbody.model.blades.elastic_hingeless import ElasticHinglessBlade, register_variant
+from rotorbody.model.blades.elastic_hingeless import ElasticHingelessBlade, register_variant
 from rotorbody.model.blades.rigid_flap_lag import root_stiffness_matrix
 from rotorbody.model.blades.ritz import UNIFORM, BladeProperties, lowest_eigenvalue, ritz_matrices
 
@@ -82,7 +82,7 @@ def hinged_calibration(
     return ei_f, ei_l, k_flap, k_lag
 
 
-class ElasticHingedBlade(ElasticHinglessBlade):
+class ElasticHingedBlade(ElasticHingelessBlade):
     """Root hinge with springs and dampers, elastic bending outboard (module docstring)."""
 
     modes = 1

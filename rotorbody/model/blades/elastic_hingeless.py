@@ -70,7 +70,7 @@ if TYPE_CHECKING:
     from rotorbody.model.kinematics import Coordinate, Frame
 
 
-class ElasticHinglessBlade(BladeModel):
+class ElasticHingelessBlade(BladeModel):
     """Hingeless elastic blade, ``modes`` flap and ``modes`` lag assumed modes (module doc).
 
     Subclasses fix ``modes`` (see :func:`elastic_blade`); ``properties`` sets the spanwise
@@ -266,17 +266,17 @@ class ElasticHinglessBlade(BladeModel):
         )
 
 
-def elastic_blade(modes: int) -> type[ElasticHinglessBlade]:
+def elastic_blade(modes: int) -> type[ElasticHingelessBlade]:
     """The registered elastic blade with ``modes`` flap and ``modes`` lag shapes (1..8)."""
     return _variant(modes)
 
 
 @cache
-def _variant(modes: int) -> type[ElasticHinglessBlade]:
+def _variant(modes: int) -> type[ElasticHingelessBlade]:
     if not isinstance(modes, int) or not 1 <= modes <= 8:
         raise ValueError(f"elastic blade modes={modes!r}: valid is an integer 1..8")
     return register_variant(
-        ElasticHinglessBlade, "elastic" if modes == 2 else f"elastic-{modes}", modes
+        ElasticHingelessBlade, "elastic" if modes == 2 else f"elastic-{modes}", modes
     )
 
 
@@ -291,7 +291,7 @@ _variant(2)  # "elastic": 2 flap + 2 lag modes; the contract test runs over it
 
 
 @register_family("elastic")
-def _family(suffix: str) -> type[ElasticHinglessBlade] | None:
+def _family(suffix: str) -> type[ElasticHingelessBlade] | None:
     """``elastic-N``: N flap + N lag modes (``elastic-hinged-N`` is registered by
     :mod:`rotorbody.model.blades.elastic_hinged`)."""
     return _variant(int(suffix)) if suffix.isdigit() else None

@@ -201,7 +201,7 @@ def calibration(
 def station_shapes(modes: int, stations: np.ndarray) -> list[float]:
     """The shapes phi_j(x_k) and the foreshortening integrals G_ij(x_k) = int_0^x_k phi_i'
     phi_j' / 2 (i <= j) at the stations, in the order of the ``phi_k_j``, ``G_k_i_j``
-    parameters (the same polynomials as :meth:`ElasticHinglessBlade._deflections`)."""
+    parameters (the same polynomials as :meth:`ElasticHingelessBlade._deflections`)."""
     c = np.array(modal_basis(modes), dtype=float)
     powers = np.arange(2, modes + 2)
     phi = [c[j] @ x**powers for x in stations for j in range(modes)]

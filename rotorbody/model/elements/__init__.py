@@ -1,0 +1,19 @@
+"""Interblade element laws: one file each, registered by name (see
+:mod:`rotorbody.model.elements.base`). ``linear``: the paper's spring and damper
+(:mod:`.linear`)."""
+
+from rotorbody.model.elements.base import (
+    ElementModel,
+    ElementParameters,
+    get_element_model,
+    register,
+    registered_element_models,
+)
+
+__all__ = [
+    "ElementModel",
+    "ElementParameters",
+    "get_element_model",
+    "register",
+    "registered_element_models",
+]
