@@ -22,6 +22,7 @@ import argparse
 import json
 import sys
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
@@ -39,7 +40,7 @@ EXIT_NOT_CONVERGED = 3
 class _OneLineParser(argparse.ArgumentParser):
     """argparse that reports a usage error as one line (and exit status 2)."""
 
-    def error(self, message: str):  # type: ignore[override]
+    def error(self, message: str):
         self.exit(EXIT_BAD_INPUT, f"rotorbody: error: {message}\n")
 
 
@@ -410,7 +411,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.command == "modes":
             from rotorbody.analysis import modes
 
-            result = modes(params, args.condition, method=args.method, ordering=args.ordering)
+            result: Any = modes(params, args.condition, method=args.method, ordering=args.ordering)
         elif args.command == "trim":
             from rotorbody.analysis import trim
 

@@ -279,7 +279,7 @@ def compare_flight_floquet(
 
     trim = propulsive_trim(params, "air", ordering="exact", inflow="uniform")
     system = system_of(trim)
-    analytic = trim_floquet_modes(system, trim, steps=2 * trim.steps_per_rev)
+    analytic = trim_floquet_modes(system, trim, steps=2 * (trim.steps_per_rev or 0))
     lam = trim_flow(trim).uniform_inflow
     c = trim.controls
     inputs = FlightInputs(

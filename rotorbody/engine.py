@@ -16,7 +16,9 @@ def workers() -> int:
     else the cores this process may use."""
     value = os.environ.get("ROTORBODY_WORKERS")
     if value is None:
-        return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+        if hasattr(os, "sched_getaffinity"):
+            return len(os.sched_getaffinity(0))
+        return os.cpu_count() or 1
     if not value.isdigit() or int(value) < 1:
         raise ValueError(f"ROTORBODY_WORKERS={value!r}: valid is a positive integer")
     return int(value)

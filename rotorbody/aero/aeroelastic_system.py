@@ -31,6 +31,7 @@ from rotorbody.aero.inflow.base import InflowModel, MassFlow, get_inflow_model
 from rotorbody.aero.sections import BladeSections
 from rotorbody.aero.strip_theory import Controls, control_pitch, span_quadrature
 from rotorbody.errors import ParameterError
+from rotorbody.model.blades import BladeModel
 from rotorbody.model.params import RotorBodyParameters
 from rotorbody.model.system import RotorBodySystem
 
@@ -81,7 +82,7 @@ class AeroelasticSystem:
         self,
         params: RotorBodyParameters,
         condition: str = "ground",
-        blade_model: str | None = None,
+        blade_model: str | BladeModel | None = None,
         ordering: str = "eps2",
         span_points: int = 8,
         inflow: str = "peters-he",

@@ -53,7 +53,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Any, Literal
 
 import sympy as sp
 
@@ -458,7 +458,8 @@ def equations_of_motion(component: Component, ordering: Ordering = "eps2") -> Co
     """Lagrange's equations of one component (the fast route), ordered to eps^2 or exact."""
     if ordering not in ORDERINGS:
         raise ValueError(f"ordering={ordering!r} is unknown: valid are {', '.join(ORDERINGS)}")
-    alg = _OrderedAlgebra(component) if ordering == "eps2" else _ExactAlgebra(component)
+    # the two algebras share an interface (lift, product, diff, dt, to_expr), not a type
+    alg: Any = _OrderedAlgebra(component) if ordering == "eps2" else _ExactAlgebra(component)
     coords = component.coords
     states = _state_symbols(coords)
 

@@ -490,7 +490,7 @@ class RotorBodyParameters:
         (docs/conventions.md, Per-blade and per-element overrides).
         """
         _check_index("blade", k, self.n_blades)
-        own = {n: v for i, n, v in self.blade_overrides if i == k}
+        own: dict[str, Any] = {n: v for i, n, v in self.blade_overrides if i == k}
         return dataclasses.replace(self, blade_overrides=(), element_overrides=(), **own)
 
     def element(self, k: int) -> RotorBodyParameters:
@@ -500,7 +500,7 @@ class RotorBodyParameters:
         ``sqrt(K_xi*)`` (docs/conventions.md, Per-blade and per-element overrides).
         """
         _check_index("element", k, self.n_elements)
-        own = {n: v for i, n, v in self.element_overrides if i == k}
+        own: dict[str, Any] = {n: v for i, n, v in self.element_overrides if i == k}
         return dataclasses.replace(self, blade_overrides=(), element_overrides=(), **own)
 
     def far_from_table1(self) -> str:

@@ -147,7 +147,7 @@ HAMMOND_1974 = {
 
 def hammond1974(**nondimensional: Any) -> RotorBodyParameters:
     """Hammond's four-bladed articulated rotor on a translating hub (nominal Omega 1 rad/s)."""
-    d = HAMMOND_1974
+    d: dict[str, Any] = dict(HAMMOND_1974)
     radius = d["hinge_offset"] + 1.5 * d["blade_inertia"] / d["blade_first_moment"]
     return from_dimensional(radius=radius, nominal_rotor_speed=1.0, **d, **nondimensional)
 

@@ -20,7 +20,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 
@@ -96,7 +96,7 @@ class RotorBodySystem:
     def __init__(
         self,
         params: RotorBodyParameters,
-        condition: Condition = "ground",
+        condition: str = "ground",
         blade_model: str | BladeModel | None = None,
         ordering: str = "eps2",
         collective_pitch: float = 0.0,
@@ -264,7 +264,7 @@ class RotorBodySystem:
         if not self._pitch_dependent:
             return par
         if self.params.is_isotropic:  # one vectorised call for every blade and instant
-            values = self.symbol_values(self.params, self.model, pitch)
+            values: dict[str, Any] = self.symbol_values(self.params, self.model, pitch)
         else:
             rows = [
                 self.symbol_values(self.params.blade(k + 1), self.model, pitch[..., k])
@@ -301,7 +301,7 @@ class RotorBodySystem:
                 x.append(psi[..., blade] if argument == "psi" else spacing)
             out = np.zeros((*batch, *index.shape), dtype=dtype)
             self.generated.function(name)(out, x, par)
-            np.add.at(total, (..., index), out)
+            np.add.at(total, (..., index), out)  # type: ignore[arg-type]  # stub lacks Ellipsis
         return total[..., : self.n_dofs]
 
     def residual_and_mass(self, tau, q, qd, pitch=None, columns=None):
@@ -414,7 +414,7 @@ class RotorBodySystem:
         index = self._layout[name][0]
         slot = np.where(index < 0, n, index)
         flat = slot[:, :, None] * (n + 1) + slot[:, None, :]  # (rows, eq, col)
-        np.add.at(total, (..., flat), jac)
+        np.add.at(total, (..., flat), jac)  # type: ignore[arg-type]  # stub lacks Ellipsis
 
     def linearize_many(self, parameter_sets, tau: float = 0.0) -> LinearSystem:
         """M, C, K about the zero state for many parameter sets at once, (points, n, n).

@@ -31,7 +31,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import exudyn as exu
 import numpy as np
 from exudyn.itemInterface import (
     CoordinateConstraint,
@@ -43,6 +42,7 @@ from exudyn.itemInterface import (
 )
 
 from rotorbody.model.params import RotorBodyParameters
+from rotorbody.multibody.exudyn_api import exu
 from rotorbody.multibody.scales import DEFAULT_SCALES, Scales
 from rotorbody.multibody.simulate import era
 from rotorbody.multibody.tree import quiet_settings

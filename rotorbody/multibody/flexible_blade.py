@@ -139,7 +139,8 @@ def multiblade_exponents(
             fixed_frame(mass, damping, stiffness, azimuth, nb, params.rotor_speed, per_blade)
         )
     values, _ = invariant_exponents(
-        *frames, f"n_blades={nb} with {segments}-segment blades in condition {condition!r}"
+        frames[0],
+        frames[1], f"n_blades={nb} with {segments}-segment blades in condition {condition!r}"
     )
     return np.sort_complex(values)
 
@@ -273,7 +274,8 @@ def hover_exponents(
             fixed_frame(mass, damping, stiffness, azimuth, nb, params.rotor_speed, per_blade)
         )
     values, _ = invariant_exponents(
-        *frames, f"n_blades={nb} with {segments}-segment blades in hover, {condition!r}"
+        frames[0],
+        frames[1], f"n_blades={nb} with {segments}-segment blades in hover, {condition!r}"
     )
     chain = model.chains[0]
     tip = np.array([(1.0 - params.hinge_offset) * scales.radius])

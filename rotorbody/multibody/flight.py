@@ -26,13 +26,13 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
-import exudyn as exu
 import numpy as np
 from exudyn.itemInterface import SensorObject
 
 from rotorbody.aero.strip_theory import section_velocities, sectional_force, span_quadrature
 from rotorbody.model.params import RotorBodyParameters
 from rotorbody.multibody.chain import BladeChain
+from rotorbody.multibody.exudyn_api import exu
 from rotorbody.multibody.scales import DEFAULT_SCALES, Scales
 from rotorbody.multibody.simulate import march, node_sensors
 from rotorbody.multibody.tree import LinearizedModel, StateEvaluator, build_tree, linearized

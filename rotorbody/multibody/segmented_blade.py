@@ -15,9 +15,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import exudyn as exu
 import numpy as np
 
+from rotorbody.multibody.exudyn_api import exu
 from rotorbody.multibody.scales import Scales
 
 

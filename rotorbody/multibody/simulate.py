@@ -18,11 +18,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import exudyn as exu
 import numpy as np
 from exudyn.itemInterface import SensorNode
 
 from rotorbody.model.params import RotorBodyParameters
+from rotorbody.multibody.exudyn_api import exu
 from rotorbody.multibody.multiblade import multiblade_names, transformation
 from rotorbody.multibody.scales import DEFAULT_SCALES, Scales
 from rotorbody.multibody.tree import build_tree, quiet_settings

@@ -34,7 +34,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import exudyn as exu
 import numpy as np
 from exudyn.itemInterface import (
     CoordinateConstraint,
@@ -50,6 +49,7 @@ from exudyn.itemInterface import (
 from rotorbody.model.elements import get_element_model
 from rotorbody.model.params import RotorBodyParameters
 from rotorbody.multibody.element_mass import ElementMass
+from rotorbody.multibody.exudyn_api import exu
 from rotorbody.multibody.scales import DEFAULT_SCALES, Scales
 from rotorbody.multibody.segmented_blade import add_chain
 

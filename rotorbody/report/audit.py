@@ -49,7 +49,7 @@ def _audit_curve(curve: xr.DataArray, content: xr.DataArray) -> list[str]:
         labels = {value: str(value) for value in curve[dimension].values}
     problems = []
     for key, label in labels.items():
-        pick = {} if key is None else {dimension: key}
+        pick: dict = {} if key is None else {dimension: key}
         values = curve.sel(pick).values
         shares = content.sel(pick).transpose(..., "content").values
         names = [str(c) for c in content["content"].values]

@@ -106,7 +106,7 @@ def _remove_temporaries(out: Path) -> list[Path]:
     """Delete the temporary files a killed run left in ``out`` (called under the output lock,
     so none of them belongs to a running report). ``tmp*.nc``/``tmp*.png``: older versions'
     names."""
-    stale = []
+    stale: list[Path] = []
     for folder in (out, out / "data", out / "figures"):
         for pattern in (".*.tmp", "tmp*.nc", "tmp*.png"):
             stale += folder.glob(pattern)

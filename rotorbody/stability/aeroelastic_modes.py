@@ -93,7 +93,7 @@ def trim_floquet_modes(
         # blade model keeps half its RK4-stable steps, even where its trim marched fewer by
         # the exponential step: with 12 Magnus steps the elastic-hinged exponents at
         # mu = 0.2 move by 1e-3, with 32 by 3e-5 (as the RK4 trim's, 2e-5).
-        steps = max(trim.steps_per_rev // 2, stable_steps(s) // 2, 4)
+        steps = max((trim.steps_per_rev or 0) // 2, stable_steps(s) // 2, 4)
 
     def mass(t):
         return s.mass_matrix(t, trim.state_at(t)[0])

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
@@ -204,7 +205,9 @@ def _clusters(multipliers: np.ndarray, tolerance: float = 1e-7) -> list[np.ndarr
     return groups
 
 
-def _pure_harmonics(coefficients: np.ndarray, weights: np.ndarray) -> np.ndarray:
+def _pure_harmonics(
+    coefficients: np.ndarray, weights: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """Rebase a repeated multiplier's eigenspace on single-harmonic modes: the rebased
     coefficients and the combination (r, r) of the eigenvectors that gives them.
 
@@ -222,10 +225,10 @@ def _pure_harmonics(coefficients: np.ndarray, weights: np.ndarray) -> np.ndarray
     share = np.real(np.einsum("maa->m", per_harmonic))
     per_harmonic = per_harmonic[share > 1e-12 * share.sum()]  # the harmonics present
     basis = np.eye(r, dtype=complex)  # the remaining combinations, columns
-    chosen = []
+    chosen: list[np.ndarray] = []
     for _ in range(r):
         reduced_total = basis.conj().T @ total @ basis
-        best = (-1.0, None)
+        best: tuple[float, Any] = (-1.0, None)
         for e in per_harmonic:
             values, vectors = eigh(basis.conj().T @ e @ basis, reduced_total)
             if values[-1] > best[0]:

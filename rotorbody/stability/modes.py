@@ -85,7 +85,7 @@ class Mode:
     def dominant(self) -> str:
         """The label of the largest content (the label itself except where two modes share
         one dominant content: :mod:`rotorbody.stability.labels`)."""
-        return max(self.content, key=self.content.get) if self.content else self.label
+        return max(self.content, key=self.content.__getitem__) if self.content else self.label
 
     @property
     def label_agrees(self) -> bool:

@@ -46,9 +46,9 @@ class StabilityMap:
 def stability_map(
     base: RotorBodyParameters,
     x_name: str,
-    x: Sequence[float],
+    x: Sequence[float] | np.ndarray,
     y_name: str,
-    y: Sequence[float],
+    y: Sequence[float] | np.ndarray,
     condition: str = "ground",
 ) -> StabilityMap:
     """The stability of ``base`` with two parameters swept over a grid (MBC, batched).
@@ -70,10 +70,10 @@ def stability_map(
             f"n_blades={base.n_blades} with body motion has periodic multiblade equations: "
             "a stability map needs n_blades >= 3 (valid) or Floquet point by point"
         )
-    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
-    points = [base.replace(**{x_name: float(a), y_name: float(b)}) for b in y for a in x]
-    max_real = max_real_many(system, points).reshape(y.size, x.size)
-    return StabilityMap(base, condition, x_name, x, y_name, y, max_real)
+    xs, ys = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    points = [base.replace(**{x_name: float(a), y_name: float(b)}) for b in ys for a in xs]
+    max_real = max_real_many(system, points).reshape(ys.size, xs.size)
+    return StabilityMap(base, condition, x_name, xs, y_name, ys, max_real)
 
 
 def max_real_many(system: RotorBodySystem, points: Sequence[RotorBodyParameters]) -> np.ndarray:
@@ -100,7 +100,7 @@ def max_real_many(system: RotorBodySystem, points: Sequence[RotorBodyParameters]
 
 
 def stability_boundaries(
-    margin: Callable[[float], float], grid: Sequence[float], xtol: float = 1e-6
+    margin: Callable[[float], float], grid: Sequence[float] | np.ndarray, xtol: float = 1e-6
 ) -> np.ndarray:
     """Where the stability margin changes sign along one parameter, by root finding.
 
@@ -111,9 +111,9 @@ def stability_boundaries(
     """
     from scipy.optimize import brentq
 
-    grid = np.asarray(grid, dtype=float)
-    values = np.array([margin(float(x)) for x in grid])
+    points = np.asarray(grid, dtype=float)
+    values = np.array([margin(float(x)) for x in points])
     edges = []
     for k in np.flatnonzero(np.sign(values[:-1]) * np.sign(values[1:]) < 0):
-        edges.append(brentq(margin, grid[k], grid[k + 1], xtol=xtol))
+        edges.append(brentq(margin, points[k], points[k + 1], xtol=xtol))
     return np.array(edges)

@@ -165,7 +165,7 @@ def _branches(modes: ModeSet):
 
 def track(
     mode_sets: Sequence[ModeSet],
-    values: Sequence[float],
+    values: Sequence[float] | np.ndarray,
     parameter: str = "",
     modes_at: Callable[[float], ModeSet] | None = None,
     refinements: int = REFINEMENTS,

@@ -504,12 +504,12 @@ class Block:
 def blocks(shape: tuple[int, ...], chunk: int) -> tuple[tuple[int, ...], list[Block]]:
     """The design cut into rectangles of about ``chunk`` points (full extent along the last
     axes first): the chunk shape and the blocks, in order."""
-    sizes, left = [], max(chunk, 1)
+    reversed_sizes, left = [], max(chunk, 1)
     for n in reversed(shape):
         take = max(1, min(n, left))
-        sizes.append(take)
+        reversed_sizes.append(take)
         left = max(1, left // take)
-    sizes = tuple(reversed(sizes))
+    sizes = tuple(reversed(reversed_sizes))
     starts = [range(0, n, c) for n, c in zip(shape, sizes, strict=True)]
     out = [
         Block(tuple(slice(s, min(s + c, n)) for s, c, n in zip(corner, sizes, shape, strict=True)))
@@ -527,7 +527,7 @@ def evaluate_block(study: Study, block: Block, labels: tuple[str, ...], rows=Non
         points = [study.values_at(i) for i in block.indices()]
     else:
         points = [dict(zip(study.names, map(float, row), strict=True)) for row in rows]
-    out = evaluate(study, points, labels)
+    out: dict[str, Any] = evaluate(study, points, labels)
     out["seconds"] = time.perf_counter() - start
     return out
 
@@ -598,13 +598,13 @@ def _point_outputs(study: Study, params: RotorBodyParameters, previous) -> tuple
             "roll_attitude": result.attitude[1],
         }
         return outputs, result
-    result = from_neighbour(lambda start: loads(params, start=start), previous)
+    flight = from_neighbour(lambda start: loads(params, start=start), previous)
     out = {}
     for name in ("flap_root_moment", "lag_root_moment", "interblade_force"):
-        series = np.asarray(getattr(result, name), dtype=float)
+        series = np.asarray(getattr(flight, name), dtype=float)
         out[f"{name}_mean"] = float(series.mean())
         out[f"{name}_amplitude"] = float(0.5 * (series.max() - series.min()))
-    return out, result.trim
+    return out, flight.trim
 
 
 def _batchable(study: Study) -> bool:
@@ -651,9 +651,9 @@ def _batched_max_real(study: Study, points: list[dict]) -> dict[str, np.ndarray]
         return None
     if first.n_blades < 3 and study.condition != "clamped":
         return None
-    values = max_real_many(RotorBodySystem(first, study.condition), valid)
+    found = max_real_many(RotorBodySystem(first, study.condition), valid)
     out = np.full(count, np.nan)
-    out[[k for k, p in enumerate(params) if p is not None]] = values
+    out[[k for k, p in enumerate(params) if p is not None]] = found
     return {"max_real": out, "status": status, "message": message}
 
 

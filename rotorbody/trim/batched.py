@@ -34,6 +34,7 @@ import copy
 import math
 from collections.abc import Iterable
 from types import SimpleNamespace
+from typing import cast
 
 import numpy as np
 
@@ -186,7 +187,8 @@ class _StackedMarcher(Marcher):
         systems = [p.system for p in problems]
         super().__init__(_stacked_system(systems), m.steps, math.nan, m.symmetric)
         if m.exponential is not None:  # each point's own linear part, (points, 1, size, size)
-            self.exponential = ExponentialStep.stack([p.marcher.exponential for p in problems])
+            steps = [p.marcher.exponential for p in problems]  # one structure: none is None
+            self.exponential = ExponentialStep.stack(cast("list[ExponentialStep]", steps))
         self.failed: set[int] = set()
 
     def flows(self, u):

@@ -36,6 +36,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from scipy.special import lpmv
@@ -221,7 +222,7 @@ class InflowField:
         blade azimuths psi (..., Nb): induced inflow, positive down through the disk."""
         states = np.asarray(states)
         nc = len(self.matrices.cos_states)
-        total = 0.0
+        total: Any = 0.0
         for i, (m, _) in enumerate(self.matrices.cos_states):
             total = (
                 total + states[..., i, None, None] * np.cos(m * psi)[..., None] * self.shapes_cos[i]

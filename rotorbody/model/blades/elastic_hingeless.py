@@ -48,7 +48,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from functools import cache
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
@@ -78,6 +78,7 @@ class ElasticHingelessBlade(BladeModel):
     """
 
     modes: int = 2
+    stations: ClassVar[int]  # quadrature stations, modes + 3 (set per subclass)
     properties: BladeProperties = UNIFORM
 
     def __init_subclass__(cls, **kwargs) -> None:
@@ -262,7 +263,7 @@ class ElasticHingelessBlade(BladeModel):
             *(c_ww[i, j] for i, j in upper),
             *(c_vv[i, j] for i, j in upper),
             *station_shapes(n, x),
-            *station_shapes(n, [params.interblade_attachment]),
+            *station_shapes(n, np.array([params.interblade_attachment])),
         )
 
 

@@ -33,10 +33,10 @@ def describe(ds: xr.Dataset, own: dict[str, tuple[str, str]]) -> xr.Dataset:
     curve's companions ``X_content`` and ``X_segment``
     (:func:`rotorbody.report.figures._sweep.curve_arrays`) are described from X's."""
     table = {**SHARED, **own}
-    for name in ds.data_vars:
+    for name in map(str, ds.data_vars):
         for suffix, (what, units) in COMPANIONS.items():
-            base = str(name).removesuffix(suffix)
-            if str(name).endswith(suffix) and base in table:
+            base = name.removesuffix(suffix)
+            if name.endswith(suffix) and base in table:
                 table[name] = (f"{what} of {base}: {table[base][0]}", units)
     missing = [name for name in (*ds.data_vars, *ds.coords) if name not in table]
     if missing:

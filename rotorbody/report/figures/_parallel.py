@@ -47,8 +47,8 @@ class _Session:
     """A cluster started on first use and closed with the session."""
 
     def __init__(self) -> None:
-        self._cluster = None
-        self._client = None
+        self._cluster: Any = None
+        self._client: Any = None
 
     def client(self, count: int):
         if self._client is None:
@@ -130,8 +130,9 @@ def run_rounds(works: Sequence[Rounds], what: str = "", total: int | None = None
         _rounds_here(works, progress)
     else:
         client = _default_client()
-        if client is None and _SESSION.get() is not None:
-            client = _SESSION.get().client(workers())
+        session = _SESSION.get()
+        if client is None and session is not None:
+            client = session.client(workers())
         with contextlib.ExitStack() as stack:
             if client is None:
                 from distributed import Client

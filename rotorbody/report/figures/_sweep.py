@@ -87,7 +87,7 @@ class Sweep:
     def __init__(
         self,
         function: Callable[[float], ModeSet],
-        values: Sequence[float],
+        values: Sequence[float] | np.ndarray,
         what: str = "sweep",
         anchor: float = 1.0,
         labels: Sequence[str] | None = None,
@@ -135,7 +135,7 @@ class Sweep:
     def _resolving(self, passes: int) -> Rounds:
         for _ in range(passes):
             x = self.values
-            lone = set()
+            lone: set = set()
             for label in self._labels or self._up.labels:
                 if label.endswith("'") or label not in self._up.labels:
                     continue
@@ -267,7 +267,7 @@ class Sweep:
         self._track(None)
 
     def _track(self, modes_at) -> None:
-        self._curves = {}
+        self._curves: dict = {}
         x = self.values
         sets = [self._sets[v] for v in x]
         k = int(np.argmin(np.abs(x - self._anchor)))
@@ -368,7 +368,7 @@ class Sweep:
         if missing.size:
             others = [b for b in self._up.labels if b != label and not b.endswith("'")]
             raw = {b: self._branch(b) for b in others}
-            for i in missing:
+            for i in map(int, missing):
                 best, share = None, 0.0
                 for b, (b_values, _, b_contents, b_columns) in raw.items():
                     c = b_contents[i]
@@ -448,7 +448,7 @@ _BRANCHES = 100_000  # a curve's segment: tracked column + this times the trims'
 
 def _dominant(content: dict) -> str:
     """The label of a content dict's largest share."""
-    return max(content, key=content.get) if content else ""
+    return max(content, key=content.__getitem__) if content else ""
 
 
 def agrees(label: str, content: dict) -> bool:

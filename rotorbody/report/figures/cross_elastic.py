@@ -145,19 +145,21 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
     elements = (4,) if quick else (4, 8)
     # every case, the convergence and each cable model is a task on the workers; the mode
     # cases (the costliest, and the first needs the exact elastic-hinged derivation) first
-    jobs = [(_mode_case, stiffness, aero) for _, stiffness, aero in cases[::-1]]
+    jobs: list[tuple] = [(_mode_case, stiffness, aero) for _, stiffness, aero in cases[::-1]]
     jobs += [(_element_convergence, segments)] + [(_ancf, n) for n in elements]
     results = parallel_map(call, jobs, "cross-elastic cases")
     rows = results[: len(cases)][::-1]
     (ritz, chain_limit), ancf = results[len(cases)], results[len(cases) + 1 :]
-    labels, analytic, chain, case_index = [], [], [], []
+    labels: list[str] = []
+    found: tuple[list, list] = ([], [])
+    case_index: list[int] = []
     for (i, _, _), case_rows in zip(cases, rows, strict=True):
         for label, a, c in case_rows:
             labels.append(label)
-            analytic.append(a)
-            chain.append(c)
+            found[0].append(a)
+            found[1].append(c)
             case_index.append(i)
-    analytic, chain = np.array(analytic), np.array(chain)
+    analytic, chain = np.array(found[0]), np.array(found[1])
     return xr.Dataset(
         {
             "analytic_real": (("mode",), analytic.real),

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import json
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import xarray as xr
@@ -126,7 +127,7 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
     stiffness = np.linspace(0.0, 2.0, 11 if quick else 41)
     stiffnesses = (0.8, 1.2)
     # the sweeps and the comparisons are independent: one task each on the workers
-    jobs = [
+    jobs: list[tuple] = [
         (ground_resonance_sweep, stiffness, params),
         (ground_resonance_sweep, stiffness, params.replace(lock_number=0.0)),
     ]
@@ -146,7 +147,7 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
     cases += results[4]
     azimuth = next(iter(loads.values()))[0].azimuth
     names = ("flap_root_moment", "lag_root_moment", "interblade_force")
-    data = {}
+    data: dict[str, Any] = {}
     for name in names:
         data[f"analytic_{name}"] = (
             ("interblade_stiffness_loads", "azimuth"),

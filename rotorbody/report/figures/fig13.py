@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 import math
+from typing import Any
 
 import numpy as np
 import xarray as xr
@@ -43,10 +44,12 @@ def _tracked_real(at, params_at, zetas: np.ndarray):
     label read point by point can land on another branch where the dampers move the modes. The
     grid's modes are one :func:`modes_many` call (each trim continued from the last); the tracker's
     half steps are ``at``."""
-    sets = modes_many([params_at(float(z)) for z in zetas], "air")
-    for result in sets:
+    results = modes_many([params_at(float(z)) for z in zetas], "air")
+    sets = []
+    for result in results:
         if isinstance(result, Exception):
             raise result
+        sets.append(result)
     tracked = track(sets, zetas, "zeta", modes_at=at)
     real = np.where(tracked.identified(LABEL), tracked.real(LABEL), np.nan)
     return real, list(tracked.contents[:, tracked.labels.index(LABEL)])
@@ -80,7 +83,7 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
     contents = list(dict.fromkeys(k for row in rows for _, cs in row for c in cs for k in c))
     shape = (mus.size, blades.size, zetas.size)
     dims = ("advance_ratio", "n_blades", "zeta")
-    data = {}
+    data: dict[str, Any] = {}
     for k, name in enumerate(("interblade", "hub")):
         data[name] = (dims, np.array([r[k][0] for r in rows]).reshape(shape))
         shares = [[[c.get(key, 0.0) for key in contents] for c in r[k][1]] for r in rows]

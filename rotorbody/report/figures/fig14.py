@@ -17,6 +17,7 @@ from __future__ import annotations
 import json
 import math
 from functools import partial
+from typing import Any
 
 import numpy as np
 import xarray as xr
@@ -112,7 +113,7 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
     stiffness = align(hover)  # hover: MBC, cheap; flight: each sweep its own values
     stiffness_flight = union(flight)
     contents = content_labels([*hover, *flight])
-    data = {}
+    data: dict[str, Any] = {}
     for kind, sweeps, dims, values in (
         ("hover", hover, ("condition", "system", "interblade_stiffness"), stiffness),
         ("flight", flight, ("advance_ratio", "system", "stiffness_flight"), stiffness_flight),
@@ -215,7 +216,7 @@ def _gaps(ds: xr.Dataset):
         both = np.isfinite(gap)
         if f"{kind}_frequency" in ds:  # the same mode in both: the equivalent rotor is made
             f = ds[f"{kind}_frequency"].sel(where)  # to give the lag regressive frequency
-            apart = np.abs(f.sel(system="interconnected") - f.sel(system="equivalent")).values
+            apart = np.asarray(np.abs(f.sel(system="interconnected") - f.sel(system="equivalent")))
             both &= apart <= SAME_FREQUENCY
         out[name] = (_largest(gap[both & (w <= 0.4)]), _largest(gap[both & (w >= 1.0)]))
     return out

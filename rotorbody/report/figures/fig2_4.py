@@ -941,7 +941,7 @@ def _summary_findings(ds: xr.Dataset) -> tuple[list[str], list[str]]:
             lambda: (
                 "the lag root moment's peak-to-peak at mu 0.2 rises to "
                 f"{max(_amplification(ds).values()):.1f} times the baseline's at omega_h "
-                f"{max(_amplification(ds), key=_amplification(ds).get):g}"
+                f"{max(_amplification(ds), key=_amplification(ds).__getitem__):g}"
             ),
         ),
         (

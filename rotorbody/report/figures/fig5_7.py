@@ -14,6 +14,7 @@ from __future__ import annotations
 import json
 from functools import partial
 from types import SimpleNamespace
+from typing import Any
 
 import numpy as np
 import xarray as xr
@@ -118,7 +119,7 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
     column = LABELS.index("lag regressive")
     dims = ("rotor_speed", "interblade_stiffness", "mode")
     stacked = {a: np.array([getattr(x, a) for x in arrays]) for a in ("segment", "content")}
-    data = {}
+    data: dict[str, Any] = {}
     for name, values, segment, content, label in (
         (
             "frequency",
@@ -188,7 +189,7 @@ def plot(ds: xr.Dataset):
     import matplotlib.pyplot as plt
 
     speeds = list(ds.rotor_speed.values)
-    top = [f"f{k}" for k in range(len(speeds))]
+    top: list[Any] = [f"f{k}" for k in range(len(speeds))]
     fig, axes = plt.subplot_mosaic(
         [top, ["fig6"] * len(speeds), ["fig7ab"] * len(speeds), ["fig7c"] * len(speeds)],
         figsize=(11, 14),

@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import json
 import textwrap
+from typing import Any
 
 import numpy as np
 import xarray as xr
@@ -99,13 +100,13 @@ def _row(base, name: str, a: float, y: np.ndarray):
         neighbours.append(previous)
         row[j] = max(m.real for m in previous.modes)
     points = []
-    for j in np.flatnonzero(np.sign(row[:-1]) != np.sign(row[1:])):
+    for k in np.flatnonzero(np.sign(row[:-1]) != np.sign(row[1:])):
 
-        def f(b, near=neighbours[j]):
+        def f(b, near=neighbours[k]):
             point = base.replace(interblade_stiffness=float(a), **{name: b})
             return _least_stable(point, near)
 
-        points.append((float(a), brentq(f, float(y[j]), float(y[j + 1]), xtol=1e-3)))
+        points.append((float(a), brentq(f, float(y[k]), float(y[k + 1]), xtol=1e-3)))
     return row, points
 
 
@@ -197,7 +198,7 @@ def _fig8_rounds(maps8, x: np.ndarray, found: dict):
 
 def _fig9_rounds(maps9, bases9, x: np.ndarray, found: dict):
     """Fig. 9's one round: the maps' rows and Coleman's coincidences of every panel."""
-    tasks = [(_row, base, name, float(a), y) for base, name, y in maps9 for a in x]
+    tasks: list[tuple] = [(_row, base, name, float(a), y) for base, name, y in maps9 for a in x]
     tasks += [(_coincidence, b, b.pitch_frequency) for b in bases9]
     tasks += [(_coincidence, b, b.roll_frequency) for b in bases9]
     results = yield tasks
@@ -211,7 +212,7 @@ def _stable_beyond(base: RotorBodyParameters, roll: float, unstable_at: float, s
     point and the next, stable one) where the least stable real part at omega_r = ``roll``
     crosses zero: brentq to 1e-3 (the claim reads spreads of 0.05), each evaluation's hover
     trim continued from the last's."""
-    previous = [None]
+    previous: list[Any] = [None]
 
     def least_stable(a: float) -> float:
         point = base.replace(interblade_stiffness=float(a), roll_frequency=roll)
