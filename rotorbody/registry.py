@@ -10,6 +10,7 @@ decorator.
 from __future__ import annotations
 
 import importlib
+import inspect
 import pkgutil
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -93,3 +94,17 @@ class Registry(Generic[T]):
         for info in pkgutil.iter_modules([str(folder)]):
             if info.name != "base":
                 importlib.import_module(f"{self.package}.{info.name}")
+
+
+def source_file(cls: type) -> Path:
+    """The file that defines ``cls`` (hashed into the generated code's key): its module's, or,
+    for a class defined in a script run as ``__main__`` by another program (a documentation
+    example), the file of its methods' code."""
+    try:
+        return Path(inspect.getfile(cls))
+    except (OSError, TypeError):
+        for value in vars(cls).values():
+            code = getattr(value, "__code__", None)
+            if code is not None and Path(code.co_filename).is_file():
+                return Path(code.co_filename)
+        raise

@@ -9,8 +9,8 @@ pitch (span e_r, lead e_t in the direction of rotation, normal e_n):
 
 (U_P > 0 for air flowing down through the disk). With s = sign(U_T) the circulatory lift and
 the section force are (Johnson, *Helicopter Theory*, 1980, secs. 5.2 and 5.5; reverse flow by
-|U_T|, so that on the retreating side where U_T < 0 the flow meets the trailing edge and a
-positive pitch gives negative lift):
+``|U_T|``, so that on the retreating side where U_T < 0 the flow meets the trailing edge and a
+positive pitch gives negative lift)::
 
     l   = |U_T| (theta U_T - U_P) / 2
     F   = (theta U_T - U_P) (|U_T| e_n - s U_P e_t) / 2          lift, normal to the wind

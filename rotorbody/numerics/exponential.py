@@ -10,7 +10,7 @@ where the response needs 24. Splitting the equations as
 the ETDRK4 scheme of Cox & Matthews (J. Comput. Phys. 176, 430-455, 2002, eqs. 26-29)
 integrates the linear part exactly and the rest by a fourth-order Runge-Kutta rule. With
 z = h L and the functions phi_1(z) = (e^z - 1) / z, phi_2(z) = (e^z - 1 - z) / z^2 and
-phi_3(z) = (e^z - 1 - z - z^2 / 2) / z^3, one step from x at tau is
+phi_3(z) = (e^z - 1 - z - z^2 / 2) / z^3, one step from x at tau is::
 
     a  = e^{z/2} x + (h/2) phi_1(z/2) N(tau, x)
     b  = e^{z/2} x + (h/2) phi_1(z/2) N(tau + h/2, a)

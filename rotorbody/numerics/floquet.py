@@ -17,9 +17,9 @@ tree of batched matrix products. No per-column ODE solve.
 
 Step count: with ``steps=None`` the steps double from 16; the error of the finer of two
 results is estimated as ``|Phi_2N - Phi_N| / 63`` (sixth order: halving h divides the error by
-64) and accepted below ``rtol`` relative to max(1, |Phi|) (default 1e-8; the package's analyses
+64) and accepted below ``rtol`` relative to max(1, ``|Phi|``) (default 1e-8; the package's analyses
 ask for 1e-10, :data:`ANALYSIS_RTOL`); for multipliers that are not defective this bounds their
-error relative to max(1, |lambda|) by the same order.
+error relative to max(1, ``|lambda|``) by the same order.
 
 The characteristic exponents are ``log(lambda) / T`` of its eigenvalues (principal
 logarithm: the imaginary parts are known modulo 2 pi / T, Floquet's frequency ambiguity).
@@ -274,7 +274,7 @@ _MOST_STEPS = 1 << 12  # the doubling's last step count
 
 def _doublings(a, period: float, t0: float):
     """The Magnus step sequences of 32, 64, ... up to :data:`_MOST_STEPS` steps, each with its
-    product, the previous product (half the steps), the scale max(|Phi|, 1) and the estimated
+    product, the previous product (half the steps), the scale max(``|Phi|``, 1) and the estimated
     error of the product ``|Phi_2N - Phi_N| / 63`` (the sixth-order method's)."""
     n_steps = 16
     previous = ordered_product(_propagators(a, period, n_steps, t0))

@@ -4,7 +4,7 @@ In hover every blade sits at the same constant angles in its rotating frame, so 
 isotropic rotor (Nb >= 3) the perturbation equations in multiblade coordinates are
 time-invariant (checked at a second azimuth, as in :mod:`rotorbody.stability.modes`). With the
 rotating-to-fixed transformation q = T(psi) y of the blade coordinates (the Peters-He states
-are fixed-frame already) the first-order system for (y, y', s) is
+are fixed-frame already) the first-order system for (y, y', s) is::
 
     y''  = -Mt^-1 (Kt y + Ct y' + Gt s),   Mt = T^-1 M T, Ct = T^-1 (2 M T' + C T),
                                             Kt = T^-1 (M T'' + C T' + K T), Gt = T^-1 G

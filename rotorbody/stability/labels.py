@@ -18,8 +18,8 @@ label takes the magnitude of its coordinates' summed participation; a cyclic pai
 split between its regressive and progressive labels by its whirl: the eigenvector's energy
 in the pair, ``y_c + i y_s = A e^{i w t} + B e^{-i w t}``, is forward and backward whirl, and
 a whirl of signed fixed-frame frequency w on harmonic n is progressive if ``w > n Omega_R``
-and regressive otherwise (the rotating frequency nu = |w - n Omega_R|, regressive at
-|n Omega_R - nu|, progressive at n Omega_R + nu). :func:`content` is that energy split, by
+and regressive otherwise (the rotating frequency nu = ``|w - n Omega_R|``, regressive at
+``|n Omega_R - nu|``, progressive at n Omega_R + nu). :func:`content` is that energy split, by
 label; a model without left eigenvectors uses it as the content itself.
 
 Labels are unique in every mode set. Each Peters-He inflow state has its own label
@@ -77,7 +77,7 @@ stable partner is 53 % lag regressive, 24 % body roll, 21 % body pitch) agree wi
 name; a mode named after a content of less than a third of its dominant one is another mode
 (the lag differential curve that followed a flap root, 0 % lag)."""
 NEUTRAL_EXPONENT = 1e-8
-"""|s| (per rev) below which a root mostly of the body is neutral: the free body's attitude
+"""``|s|`` (per rev) below which a root mostly of the body is neutral: the free body's attitude
 roots are 0 to round-off (about 1e-15 in hover, 1e-12 from the Floquet multiplier 1)."""
 NEUTRAL_CONTENT = 0.99
 """The body's least share of a neutral root (its eigenvector is the attitude alone)."""

@@ -54,11 +54,11 @@ class Mode:
     label : str
         Mode name (docs/conventions.md, Mode names), e.g. ``"lag regressive"``.
     frequency : float
-        Fixed-frame frequency |Im s|, per rev.
+        Fixed-frame frequency ``|Im s|``, per rev.
     real : float
         Re s, per rev (> 0 unstable); the paper's damping of the mode is -Re s.
     damping_ratio : float
-        -Re s / |s|.
+        -Re s / ``|s|``.
     content : dict
         Content by label (participation factors, the cyclic pairs split by whirl:
         :mod:`rotorbody.stability.labels`), fractions summing to 1.

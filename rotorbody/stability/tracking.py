@@ -4,7 +4,7 @@ Labelling every point of a sweep by content alone (:mod:`rotorbody.stability.mod
 jump between eigenvalue branches where two modes mix (a veering, or the coalescence of ground
 resonance), so a damping-versus-parameter curve would splice two modes. Here the labels of the
 first point are kept and carried from point to point by continuation: modes i of point k - 1
-and j of point k are paired by a minimum-cost assignment (Hungarian algorithm) on
+and j of point k are paired by a minimum-cost assignment (Hungarian algorithm) on::
 
     cost_ij = (1 - MAC_ij) + |s_j - s_i^pred| / delta
 
@@ -104,7 +104,7 @@ class TrackedModes:
         return np.where(both_real, np.maximum(branch.real, other.real), branch.real)
 
     def frequency(self, label: str) -> np.ndarray:
-        """Fixed-frame frequency |Im s| along the sweep for one tracked mode."""
+        """Fixed-frame frequency ``|Im s|`` along the sweep for one tracked mode."""
         return np.abs(self.eigenvalues[:, self._column(label)].imag)
 
     def _column(self, label: str) -> int:
@@ -318,7 +318,7 @@ this many times the neighbours' own variation (:func:`spikes`)."""
 def spikes(values: np.ndarray, curve: np.ndarray, multiple: float = SPIKE) -> np.ndarray:
     """Indices of the interior points that stand out of a sampled curve: a one-point spike.
 
-    Point i is off the line through its neighbours by e_i = |y_i - y_lin(x_i)|; the local
+    Point i is off the line through its neighbours by e_i = ``|y_i - y_lin(x_i)|``; the local
     variation is v_i, the largest change between the neighbours themselves (y_{i+1} - y_{i-1},
     y_{i-1} - y_{i-2}, y_{i+2} - y_{i+1}); the point stands out if e_i > multiple v_i + floor,
     with floor 1 % of the curve's range plus 1e-6. A smooth curve's extremum or a corner (two

@@ -22,7 +22,7 @@ skew angle, and ``H_n^m = (n + m - 1)!! (n - m - 1)!! / ((n + m)!! (n - m)!!)``:
   ``L_s = [X^|m-r| - (-1)^l X^(m+r)] Gamma`` for r >= 1, l = min(r, m), with
   ``Gamma_jn^rm = (-1)^((n+j-2r)/2) 2 sqrt((2n+1)(2j+1)) / (sqrt(H_n^m H_j^r) (n+j)(n+j+2)
   ((n-j)^2 - 1))`` for r + m even, ``pi sign(r - m) / (2 sqrt(H_n^m H_j^r) sqrt((2n+1)(2j+1)))``
-  for r + m odd and |n - j| = 1, and 0 otherwise. In axial flow only r = m survives and
+  for r + m odd and ``|n - j| = 1``, and 0 otherwise. In axial flow only r = m survives and
   ``Gamma_jn^mm = int_0^1 Pbar_j^m(nu) Pbar_n^m(nu) nu d nu``: the projection of a pressure mode's
   induced flow (proportional to the pressure in axial flow) onto the inflow shapes, which
   ``tests/test_inflow.py`` checks by quadrature.

@@ -11,7 +11,6 @@ frequency nu^2 = 1 + e S*/I_b + K_beta*, the Omega -> 0 limit).
 
 from __future__ import annotations
 
-import inspect
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -20,7 +19,7 @@ from typing import TYPE_CHECKING, ClassVar, Protocol
 
 import numpy as np
 
-from rotorbody.registry import Registry
+from rotorbody.registry import Registry, source_file
 
 if TYPE_CHECKING:  # SymPy is imported only when deriving, never on a warm start
     import sympy as sp
@@ -204,7 +203,7 @@ class BladeModel(ABC):
         files of every blade-model class it derives from (a hinged elastic blade's equations
         come from the hingeless file's methods too), each once."""
         files = [
-            Path(inspect.getfile(c))
+            source_file(c)
             for c in cls.__mro__
             if isinstance(c, type) and issubclass(c, BladeModel) and c is not BladeModel
         ]

@@ -17,7 +17,7 @@ acting on the slopes) comes out of the kinetic energy through u_f, the classical
 Hodges & Dowell, NASA TN D-7818, 1974; Bramwell, Helicopter Dynamics, 2nd ed., 2001, ch. 7),
 so nothing is put in by hand.
 
-Kinetic energy: T = (1/2) int m |R'|^2 dr by Gauss-Legendre quadrature on ``n + 3`` stations
+Kinetic energy: ``T = (1/2) int m |R'|^2 dr`` by Gauss-Legendre quadrature on ``n + 3`` stations
 (exact for a uniform blade at the eps^2 order: the integrand is a polynomial of degree <= 2n + 3
 in r); each station is one inertial vector of the blade interface, its mass the quadrature weight
 times m(r) R^3 / I_b. Strain energy: U = (1/2) int EI_ab kappa_a kappa_b dr on the curvatures

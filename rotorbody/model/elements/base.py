@@ -21,13 +21,12 @@ runs every registered law through the same checks.
 
 from __future__ import annotations
 
-import inspect
 from abc import ABC, abstractmethod
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any, ClassVar, Protocol
 
-from rotorbody.registry import Registry
+from rotorbody.registry import Registry, source_file
 
 
 class ElementParameters(Protocol):
@@ -83,7 +82,7 @@ class ElementModel(ABC):
 
     def definition_files(self) -> tuple[Path, ...]:
         """The files that define the law (hashed into the generated code's key)."""
-        files = {Path(inspect.getfile(cls)) for cls in type(self).__mro__ if cls is not object}
+        files = {source_file(cls) for cls in type(self).__mro__ if cls is not object}
         here = Path(__file__)
         return tuple(sorted(f for f in files if f.suffix == ".py" and f != here))
 

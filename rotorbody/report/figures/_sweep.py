@@ -156,7 +156,7 @@ class Sweep:
             yield from self._adding(new)
 
     def frequency(self, label: str) -> np.ndarray:
-        """Fixed-frame frequency |Im s| of a tracked mode along :attr:`values`, per rev; NaN
+        """Fixed-frame frequency ``|Im s|`` of a tracked mode along :attr:`values`, per rev; NaN
         where the curve is broken (:meth:`identified`)."""
         return self._curve(label)[0].real
 

@@ -251,10 +251,10 @@ def plot(ds: xr.Dataset):
 
 # The tolerances (docs/blade-models.md, "The elastic blade in Exudyn", measured there):
 UNLOADED = 1e-4
-"""|ds| per rev for the modes the elements do not load: the analytic blade's 2-mode truncation
+"""``|ds|`` per rev for the modes the elements do not load: the analytic blade's 2-mode truncation
 (9e-6 in the isolated blade); measured 1.3e-5 to 4.0e-5 over the cases."""
 LOADED = 3e-3
-"""|ds| per rev for the element-coupled lag modes: the assumed modes' truncation of the
+"""``|ds|`` per rev for the element-coupled lag modes: the assumed modes' truncation of the
 element's point load (the 1-mode excess 2.6e-3); measured 2.2e-4 to 2.7e-3 over the cases."""
 GROWTH = 5e-5
 """Re s per rev by which the two ground-resonance growth rates may differ: measured 7e-6

@@ -335,9 +335,9 @@ def claims(ds: xr.Dataset) -> list[Claim]:
 
 
 FAIRLY_CONSTANT = 0.2
-"""'Fairly constant': a range over omega_h of at most this fraction of the mean |Re s|."""
+"""'Fairly constant': a range over omega_h of at most this fraction of the mean ``|Re s|``."""
 MILD = 0.3
-"""'A mild dip': the body mode's least damping at most this fraction above its mean |Re s|."""
+"""'A mild dip': the body mode's least damping at most this fraction above its mean ``|Re s|``."""
 NEAR = 0.15
 """'Around omega_h = X' (per rev): within this of X (the full hover grid's step is 0.05)."""
 COUPLED = 0.2
@@ -345,7 +345,7 @@ COUPLED = 0.2
 their frequencies meet (linearly interpolated): the coupled modes' frequencies stay near each
 other over about that much of omega_h (Fig. 10a)."""
 SIGNIFICANT = 0.1
-"""'Significantly influenced': a range over omega_h above this fraction of the mean |Re s|."""
+"""'Significantly influenced': a range over omega_h above this fraction of the mean ``|Re s|``."""
 DOES_NOT_VARY = 1e-6
 """'Does not vary' (per rev): a range over omega_h below this, far above the eigenvalues'
 round-off (about 1e-15) and far below any change a plot shows."""
@@ -379,7 +379,7 @@ def _computed(ds: xr.Dataset, **pick) -> np.ndarray:
 
 
 def _span(values) -> tuple[float, float]:
-    """The range and the mean |value| of a curve's drawn points."""
+    """The range and the mean ``|value|`` of a curve's drawn points."""
     v = np.asarray(values, dtype=float)
     v = v[np.isfinite(v)]
     return float(np.ptp(v)), float(np.abs(v).mean())
@@ -842,7 +842,7 @@ def _isolated_crossing(ds: xr.Dataset) -> str:
 
 def _rotating_crossing(ds: xr.Dataset) -> Claim:
     """The lag regressive mode's rotating frequency passes 1/rev near omega_h = 1 (Figs. 3
-    text): where the fixed-frame frequency |1 - nu| is least in hover."""
+    text): where the fixed-frame frequency ``|1 - nu|`` is least in hover."""
     w = ds.stiffness_hover.values
     frequency = ds.hover_frequency.sel(mode="lag regressive").values
     k = int(np.nanargmin(frequency))

@@ -200,7 +200,7 @@ def plot(ds: xr.Dataset):
 
 
 def _gaps(ds: xr.Dataset):
-    """Largest |Re s difference| for omega_h <= 0.4 and >= 1, per curve pair (hover
+    """Largest ``|Re s difference|`` for omega_h <= 0.4 and >= 1, per curve pair (hover
     conditions, then each advance ratio), over the points where both curves show the lag
     regressive mode (not broken: :mod:`rotorbody.report.figures._sweep`) at the same
     frequency (within :data:`SAME_FREQUENCY`)."""

@@ -286,7 +286,7 @@ the trimmed periodic state (measured 1e-16 to 1e-13) with a wide margin."""
 STATION = 0.05
 """Fig. 4 "near the attachment point": within one station of the spanwise grid, 0.05 R."""
 STEEP_FACTOR = 2.0
-"""Fig. 4 "increases gradually from the tip ... drops steeply beyond": the slope of |M| between
+"""Fig. 4 "increases gradually from the tip ... drops steeply beyond": the slope of ``|M|`` between
 the attachment point and the root at least twice its mean slope from the tip to the point."""
 SMALL_FRACTION = 0.5
 """Fig. 3g "quite small compared with that of omega_h = 0.8": under half its peak-to-peak."""
@@ -311,7 +311,7 @@ DECREASE_TOLERANCE = 1e-8
 convergence (residual under 1e-10)."""
 CLOSE_TO_BASELINE = 0.05
 """Figs. 3b-e "very close to that of the baseline" at low omega_h: the largest difference over
-azimuth under 5 % of the baseline's largest |moment| (the scale of the paper's plot); between
+azimuth under 5 % of the baseline's largest ``|moment|`` (the scale of the paper's plot); between
 omega_h 0.4, which the paper calls very close (2 % here), and 0.8, a significant increase in
 the paper (17 % here)."""
 
@@ -390,8 +390,8 @@ def _hover_span_claim(ds: xr.Dataset) -> Claim:
 
 
 def _span_profile(ds: xr.Dataset, w: float) -> dict:
-    """Fig. 4 at omega_h = w: the station of the largest |lag moment| (any azimuth), and at
-    the azimuth of that largest moment whether |M| rises monotonically from the tip to the
+    """Fig. 4 at omega_h = w: the station of the largest ``|lag moment|`` (any azimuth), and at
+    the azimuth of that largest moment whether ``|M|`` rises monotonically from the tip to the
     attachment point and its slopes inboard and outboard of the point."""
     span = ds.span.values
     moments = np.abs(ds.lag_moment_span.sel(interblade_stiffness=w).values)  # (azimuth, x)
@@ -640,7 +640,7 @@ def _amplification_claim(ds: xr.Dataset) -> Claim:
 
 def _lag_difference(ds: xr.Dataset, mu: float, w: float) -> float:
     """The largest difference over azimuth of the lag root moment at omega_h = w from the
-    baseline's, per the baseline's largest |M_xi| (advance ratio mu)."""
+    baseline's, per the baseline's largest ``|M_xi|`` (advance ratio mu)."""
     baseline = _lag(ds, mu, 0.0)
     return float(np.abs(_lag(ds, mu, w) - baseline).max() / np.abs(baseline).max())
 

@@ -289,7 +289,7 @@ COALESCED = 0.05
 coalescing modes' 0.7 per rev; measured 0.011-0.019 in the ground-resonance band, >= 0.17
 outside it."""
 VISIBLE = 0.1
-"""An extremum of a damping curve counts when Re s changes by more than this share of |Re s|
+"""An extremum of a damping curve counts when Re s changes by more than this share of ``|Re s|``
 at it, on each side (a dip a tenth of the damping deep)."""
 TRACE = 0.01
 """Two Re s curves differ at a point when they differ by more than this share of the undamped
@@ -827,7 +827,7 @@ def _pitch_stable_row(ds: xr.Dataset) -> Claim:
 def _turn_parts(turn, tol: float, none: str, statements, moves) -> list[Part]:
     """The two parts of a damping that turns at ``turn`` (an :func:`_extremum`, or None):
     ``statements`` the paper's words for the change before and after it, ``moves`` how Re s
-    moves then ("rises", "falls"); each change must exceed ``tol``, a tenth of |Re s| there."""
+    moves then ("rises", "falls"); each change must exceed ``tol``, a tenth of ``|Re s|`` there."""
     before, after = statements
     to, then = moves
     return [

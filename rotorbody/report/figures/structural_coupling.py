@@ -157,7 +157,7 @@ MOVES = 1e-2
 """The least frequency shift (per rev) for the pitch to count as moving the frequencies, four
 orders above :data:`MODELS`; measured 0.032."""
 TRACE = 1e-10
-"""|sum nu^2 - (1 + K_beta + K_xi)| allowed: round-off of the eigenvalues; measured 4e-16."""
+"""``|sum nu^2 - (1 + K_beta + K_xi)|`` allowed: round-off of the eigenvalues; measured 4e-16."""
 STILL = 1e-12
 """Frequency shift (per rev) allowed with R_e = 0: round-off; measured 0."""
 
