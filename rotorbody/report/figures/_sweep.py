@@ -37,7 +37,7 @@ from __future__ import annotations
 import hashlib
 import json
 from collections.abc import Callable, Iterable, Sequence
-from types import SimpleNamespace
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -538,9 +538,30 @@ def union(sweeps: Sequence[Sweep]) -> np.ndarray:
     return np.array(sorted(set().union(*(set(s.values) for s in sweeps))))
 
 
+@dataclass(frozen=True)
+class CurveArrays:
+    """A sweep's curves as arrays (:func:`curve_arrays`).
+
+    Attributes
+    ----------
+    real, frequency : ndarray, (points, labels)
+        Re s and the fixed-frame frequency, per rev; NaN where broken or not computed.
+    segment : ndarray, (points, labels)
+        The branch shown (:meth:`Sweep.segments`; :data:`NOT_COMPUTED` at another sweep's
+        value).
+    content : ndarray, (points, labels, contents)
+        Each shown root's content by label, what the root audit reads.
+    """
+
+    real: np.ndarray
+    frequency: np.ndarray
+    segment: np.ndarray
+    content: np.ndarray
+
+
 def curve_arrays(
     sweep: Sweep, labels: Sequence[str], contents: Sequence[str], values=None
-) -> SimpleNamespace:
+) -> CurveArrays:
     """A sweep's curves for ``labels`` as arrays along :attr:`Sweep.values` (or along
     ``values``, a :func:`union` of sweeps' values: the sweep's own placed there): ``real`` and
     ``frequency`` (points, labels), NaN where broken or not computed; ``segment`` (points,
@@ -569,7 +590,7 @@ def curve_arrays(
         for target, a in zip(placed, (real, frequency, segment, shares), strict=True):
             target[where] = a
         real, frequency, segment, shares = placed
-    return SimpleNamespace(real=real, frequency=frequency, segment=segment, content=shares)
+    return CurveArrays(real=real, frequency=frequency, segment=segment, content=shares)
 
 
 def together(sweeps: Sequence[Sweep]) -> None:

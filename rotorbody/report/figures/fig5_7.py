@@ -12,8 +12,8 @@ bisection on the lag regressive real part, not read off the grid.
 from __future__ import annotations
 
 import json
+from dataclasses import dataclass
 from functools import partial
-from types import SimpleNamespace
 from typing import Any
 
 import numpy as np
@@ -318,7 +318,34 @@ def _peak(ds: xr.Dataset, speed: float) -> float:
     return float(np.nanmax(values)) if np.isfinite(values).any() else np.nan
 
 
-def _extremum(w: np.ndarray, y: np.ndarray, kind: str = "max", mask=None):
+@dataclass(frozen=True)
+class Extremum:
+    """An extremum of a damping curve (:func:`_extremum`).
+
+    Attributes
+    ----------
+    at : float
+        omega_h, the vertex of a parabola through the extremum and its neighbours.
+    value : float
+        Re s there.
+    rise, fall : float
+        How far Re s moves towards the extremum from the lowest point on its left, and away
+        from it to the lowest point on its right, in the extremum's direction.
+    extent : tuple of float
+        The omega_h on each side where the curve has moved half of that side's rise or fall:
+        the half-height width, each side to its own base, as the dips are lopsided.
+    """
+
+    at: float
+    value: float
+    rise: float
+    fall: float
+    extent: tuple[float, float]
+
+
+def _extremum(
+    w: np.ndarray, y: np.ndarray, kind: str = "max", mask=None
+) -> Extremum | None:
     """The most prominent interior local maximum (``kind="max"``, a dip in the damping) or
     minimum (``"min"``, a peak in the damping) of ``y`` over its drawn points in ``mask``.
 
@@ -333,13 +360,8 @@ def _extremum(w: np.ndarray, y: np.ndarray, kind: str = "max", mask=None):
 
     Returns
     -------
-    types.SimpleNamespace or None
-        ``at`` (omega_h, the vertex of a parabola through the extremum and its neighbours),
-        ``value`` (Re s there), ``rise`` and ``fall`` (how far Re s moves towards the
-        extremum from the lowest point on its left, and away from it to the lowest point on its
-        right, in the extremum's direction), ``extent`` (the omega_h on each side where the
-        curve has moved half of that side's rise or fall: the half-height width, each side to
-        its own base, as the dips are lopsided); None without an extremum.
+    Extremum or None
+        None without an extremum.
     """
     keep = np.isfinite(y) if mask is None else np.isfinite(y) & mask
     x, v = w[keep], y[keep]
@@ -351,7 +373,7 @@ def _extremum(w: np.ndarray, y: np.ndarray, kind: str = "max", mask=None):
     rise, fall = float(s[p] - s[:p].min()), float(s[p] - s[p + 1 :].min())
     curve = np.polyfit(x[p - 1 : p + 2], s[p - 1 : p + 2], 2)
     vertex = -curve[1] / (2.0 * curve[0]) if curve[0] < 0 else x[p]
-    return SimpleNamespace(
+    return Extremum(
         at=float(np.clip(vertex, x[p - 1], x[p + 1])),
         value=float(v[p]),
         rise=rise,
@@ -565,8 +587,8 @@ def _damper_row(ds: xr.Dataset) -> Claim:
     k = int(np.argmax(diff))
     upward = diff[k] <= tol and t4 <= t0 + BISECTION
     hump = (w > 0.38) & (w < 1.6)  # the least-damped hump near 1.15, short of the rise near 2
-    peaks = [_extremum(w, curve, "max", hump) for curve in (undamped, damped)]
-    moved = None if None in peaks else peaks[1].at - peaks[0].at
+    before, after = (_extremum(w, curve, "max", hump) for curve in (undamped, damped))
+    moved = None if before is None or after is None else after.at - before.at
     lower = t4 < t0 - BISECTION
     return Claim.graded(
         "With zeta_IB = 4 % the lag regressive mode becomes stable at a lower omega_h",
@@ -592,9 +614,9 @@ def _damper_row(ds: xr.Dataset) -> Claim:
                 "and toward the left",
                 None if moved is None else moved < -SHIFT,
                 "no least-damped peak in 0.38-1.6 to compare"
-                if moved is None
-                else f"least-damped peak in 0.38-1.6 at omega_h {peaks[1].at:.3f} with the "
-                f"damper, {peaks[0].at:.3f} without: moved {moved:+.3f}, left by more than "
+                if before is None or after is None or moved is None
+                else f"least-damped peak in 0.38-1.6 at omega_h {after.at:.3f} with the "
+                f"damper, {before.at:.3f} without: moved {moved:+.3f}, left by more than "
                 f"{SHIFT}: {_yes(moved < -SHIFT)}",
             ),
             part(
