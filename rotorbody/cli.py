@@ -535,52 +535,23 @@ def _report(args: argparse.Namespace) -> int:
 
 def _compare(params: RotorBodyParameters, args: argparse.Namespace) -> int:
     """``rotorbody compare``: exit status 0 when every case is within its tolerance, 1 if not."""
-    from dataclasses import replace
+    from rotorbody.compare import comparison
 
-    from rotorbody.compare import (
-        GENEROUS,
-        compare_floquet,
-        compare_hover_modes,
-        compare_loads,
-        compare_modes,
-    )
-
-    vacuum = params.replace(lock_number=0.0)  # the mode comparison is in vacuo
-    isotropic = params.is_isotropic and (params.n_blades >= 3 or args.condition == "clamped")
-    route = "multiblade" if isotropic else "floquet"
-    cases = (compare_modes if isotropic else compare_floquet)(vacuum, args.condition)
-    with_loads = args.condition == "air" and params.lock_number > 0.0
-    with_thrust = (
-        args.condition in ("clamped", "ground")
-        and params.lock_number > 0.0
-        and params.advance_ratio == 0.0
-        and isotropic
-    )
-    if with_loads:  # the loads of the trimmed rotor
-        cases += compare_loads(params, ordering=args.ordering)[0]
-    if with_thrust:  # modes about the hover trim, with aerodynamics
-        cases += [
-            replace(c, label=f"{c.label} (hover trim)")
-            for c in compare_hover_modes(params, args.condition, ordering=args.ordering)[0]
-        ]
+    result = comparison(params, args.condition, args.ordering)
+    cases, route, tol = result.cases, result.route, result.tolerances
+    with_loads, with_thrust = result.with_loads, result.with_thrust
     if args.json:
-        document = {
-            "parameters": params.as_dict(),
-            "condition": args.condition,
-            "route": route,
-            "cases": [c.to_dict() for c in cases],
-        }
-        print(json.dumps(document, indent=2))
+        print(json.dumps(result.to_dict(), indent=2))
     else:
         title = (
             f"analytic vs multibody (Exudyn), condition {args.condition}: modes in vacuo "
-            f"({route} route, per rev; frequency tolerance {GENEROUS.frequency:.1%}, real part "
-            f"{GENEROUS.real:g})"
+            f"({route} route, per rev; frequency tolerance {tol.frequency:.1%}, real part "
+            f"{tol.real:g})"
         )
         if with_loads:
             title += (
                 "; loads of the propulsive trim (paper normalisation, "
-                f"{GENEROUS.load:.0%} of peak-to-peak)"
+                f"{tol.load:.0%} of peak-to-peak)"
             )
         if with_thrust:
             title += "; modes about the hover trim with aerodynamics (momentum inflow held)"
@@ -598,7 +569,7 @@ def _compare(params: RotorBodyParameters, args: argparse.Namespace) -> int:
             "models far closer: docs/multibody.md, Agreement)"
         )
         print("\n".join(lines))
-    return 0 if all(c.ok for c in cases) else 1
+    return 0 if result.ok else 1
 
 
 def _periodic_trim_table(result) -> str:

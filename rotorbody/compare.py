@@ -449,3 +449,83 @@ def compare_hover_modes(
     analytic = analytic_hover_modes(params, condition, ordering)
     multibody = multibody_hover_modes(params, condition, scales)
     return _paired_cases(analytic, multibody, tolerances), analytic, multibody
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """The cases of ``rotorbody compare`` (:func:`comparison`): both models on one case.
+
+    Attributes
+    ----------
+    parameters : RotorBodyParameters
+    condition : str
+    route : {"multiblade", "floquet"}
+        How the in-vacuo modes were compared: multiblade coordinates for an isotropic rotor,
+        Floquet analysis otherwise.
+    cases : tuple of Case
+        The in-vacuo modes; then the propulsive trim's loads (``with_loads``) or the modes
+        about the hover trim with aerodynamics (``with_thrust``).
+    with_loads, with_thrust : bool
+    tolerances : Tolerances
+    """
+
+    parameters: RotorBodyParameters
+    condition: str
+    route: str
+    cases: tuple[Case, ...]
+    with_loads: bool
+    with_thrust: bool
+    tolerances: Tolerances = GENEROUS
+
+    @property
+    def ok(self) -> bool:
+        """Every case within its tolerance."""
+        return all(c.ok for c in self.cases)
+
+    def to_dict(self) -> dict:
+        """The ``--json`` document."""
+        return {
+            "parameters": self.parameters.as_dict(),
+            "condition": self.condition,
+            "route": self.route,
+            "cases": [c.to_dict() for c in self.cases],
+        }
+
+
+def comparison(
+    params: RotorBodyParameters,
+    condition: str = "ground",
+    ordering: str = "exact",
+    tolerances: Tolerances = GENEROUS,
+) -> Comparison:
+    """Both models on one case (``rotorbody compare``): the in-vacuo modes (multiblade
+    coordinates where the rotor is isotropic, else Floquet), and with aerodynamics the loads
+    of the propulsive trim (condition ``air``) or the modes about the hover trim (clamped or
+    ground contact, in hover, isotropic).
+
+    Examples
+    --------
+    >>> result = comparison(RotorBodyParameters(lock_number=0.0), "clamped")
+    >>> result.route, result.ok
+    ('multiblade', True)
+    """
+    from dataclasses import replace
+
+    vacuum = params.replace(lock_number=0.0)  # the mode comparison is in vacuo
+    isotropic = params.is_isotropic and (params.n_blades >= 3 or condition == "clamped")
+    route = "multiblade" if isotropic else "floquet"
+    compare = compare_modes if isotropic else compare_floquet
+    cases = list(compare(vacuum, condition, tolerances=tolerances))
+    with_loads = condition == "air" and params.lock_number > 0.0
+    with_thrust = (
+        condition in ("clamped", "ground")
+        and params.lock_number > 0.0
+        and params.advance_ratio == 0.0
+        and isotropic
+    )
+    if with_loads:  # the loads of the trimmed rotor
+        cases += compare_loads(params, ordering=ordering, tolerances=tolerances)[0]
+    if with_thrust:  # modes about the hover trim, with aerodynamics
+        hover = compare_hover_modes(params, condition, ordering=ordering, tolerances=tolerances)
+        cases += [replace(c, label=f"{c.label} (hover trim)") for c in hover[0]]
+    return Comparison(params, condition, route, tuple(cases), with_loads, with_thrust, tolerances)
