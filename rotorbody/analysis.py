@@ -56,6 +56,18 @@ def in_vacuo_modes(
         :class:`PeriodicSystemError` when it is periodic); ``floquet``: the Floquet analysis
         of :mod:`rotorbody.stability.floquet_modes`; ``auto``: MBC where the multiblade system is
         time-invariant, Floquet otherwise.
+
+    Returns
+    -------
+    ModeSet
+        One labelled mode per conjugate pair (docs/conventions.md, Mode names).
+
+    Examples
+    --------
+    >>> from rotorbody import RotorBodyParameters
+    >>> vacuo = in_vacuo_modes(RotorBodyParameters(lock_number=0.0), "clamped")
+    >>> round(vacuo["flap collective"].frequency, 6)  # the rotating flap frequency omega_beta0
+    1.05
     """
     require_vacuum(params, "the in-vacuo mode analysis")
     system = RotorBodySystem(params, condition, blade_model=blade_model, ordering=ordering)
@@ -101,6 +113,43 @@ def modes(
     it fails, the branch is continued from it through the 1/rev lag resonance:
     :mod:`rotorbody.trim.continuation`; ``around_folds`` False stops at a fold of the branch, for a
     sweep that continues from the other side too, :func:`modes_many`).
+
+    Parameters
+    ----------
+    params : RotorBodyParameters
+        The configuration (``lock_number`` 0: in vacuo; ``advance_ratio`` > 0: flight).
+    condition : {"clamped", "ground", "air", "hub"}
+    method : {"auto", "mbc", "floquet"}
+    ordering : {"eps2", "exact"}
+    blade_model : str, optional
+        Default: the parameter ``blade_model``.
+    span_points : int
+        Gauss points over the span for the aerodynamics.
+    start : ModeSet, Trim or sequence of them, optional
+    around_folds : bool
+    inflow : str
+        The inflow model.
+
+    Returns
+    -------
+    ModeSet
+        The labelled modes, with the trim they are about (``ModeSet.trim``; None in vacuo).
+
+    Raises
+    ------
+    ParameterError, ConvergenceError
+        A value out of range (one line naming it), a trim that does not converge (with its
+        diagnostics and what to change).
+
+    Examples
+    --------
+    >>> from rotorbody import RotorBodyParameters
+    >>> hover = modes(RotorBodyParameters(interblade_stiffness=0.4))
+    >>> hover.method, hover.trim.periodic
+    ('mbc', False)
+    >>> flight = modes(RotorBodyParameters(advance_ratio=0.2), "air")
+    >>> flight.method, flight.trim.periodic
+    ('floquet', True)
     """
     if method not in METHODS:
         raise ValueError(f"method={method!r} is unknown: valid are {', '.join(METHODS)}")
@@ -352,7 +401,32 @@ def trim(
     """The trimmed state: the hover equilibrium in any condition, or in the condition ``air``
     the propulsive trim at any advance ratio (``method``: Newton periodic shooting or the
     autopilot, :mod:`rotorbody.trim.propulsive`); ``ordering``: the equations to eps^2 (the paper's)
-    or exact."""
+    or exact.
+
+    Parameters
+    ----------
+    params : RotorBodyParameters
+        With ``lock_number`` > 0 (a trim needs the aerodynamics).
+    condition : {"clamped", "ground", "air", "hub"}
+    method : {"newton", "autopilot"}
+    inflow : str
+        A registered inflow model (``"peters-he"``, ``"uniform"``).
+    ordering : {"eps2", "exact"}
+    start : Trim, optional
+        A neighbouring point's trim to start Newton from (continuation).
+
+    Returns
+    -------
+    Trim
+        Controls, attitude, the state over the revolution and the settings that made it.
+
+    Examples
+    --------
+    >>> from rotorbody import RotorBodyParameters
+    >>> hover = trim(RotorBodyParameters())
+    >>> round(float(hover.controls.collective), 4), hover.periodic
+    (0.204, False)
+    """
     if method not in TRIM_METHODS:
         raise ValueError(f"method={method!r} is unknown: valid are {', '.join(TRIM_METHODS)}")
     _require_aerodynamics(params, "a trim")
@@ -373,7 +447,21 @@ def loads(
     """Blade 1's root moments and element 1's force over a revolution of the propulsive trim
     in the condition ``air`` (:func:`rotorbody.loads.root_loads`); ``ordering`` "exact" keeps
     the terms the paper's eps^2 ordering drops (its flap-moment claim shows only then).
-    ``start``: a neighbouring point's trim (continuation, as :func:`trim`)."""
+    ``start``: a neighbouring point's trim (continuation, as :func:`trim`).
+
+    Returns
+    -------
+    RotorLoads
+        The azimuth, the flap and lag angles, the root moments (per I_b Omega^2) and the
+        element force over one revolution, with the trim (``RotorLoads.trim``).
+
+    Examples
+    --------
+    >>> from rotorbody import RotorBodyParameters
+    >>> flight = loads(RotorBodyParameters(advance_ratio=0.2))
+    >>> flight.flap_root_moment.shape == flight.azimuth.shape
+    True
+    """
     _require_aerodynamics(params, "loads")
     return root_loads(propulsive_trim(params, "air", ordering=ordering, start=start))
 
