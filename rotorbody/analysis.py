@@ -128,18 +128,12 @@ def modes(
     start : ModeSet, Trim or sequence of them, optional
     around_folds : bool
     inflow : str
-        The inflow model.
+        The inflow model (a registered name).
 
     Returns
     -------
     ModeSet
         The labelled modes, with the trim they are about (``ModeSet.trim``; None in vacuo).
-
-    Raises
-    ------
-    ParameterError, ConvergenceError
-        A value out of range (one line naming it), a trim that does not converge (with its
-        diagnostics and what to change).
 
     Examples
     --------
