@@ -29,7 +29,7 @@ import numpy as np
 from rotorbody import __version__
 from rotorbody.aero.inflow import registered_inflow_models
 from rotorbody.errors import ConvergenceError
-from rotorbody.model.blades.base import family_names, registered_models
+from rotorbody.model.blades.base import accepted_names
 from rotorbody.model.params import FIELD_SPECS, ParameterError, RotorBodyParameters
 from rotorbody.model.presets import PRESETS, preset
 
@@ -152,7 +152,7 @@ def _modes_parser(commands) -> None:
         default=None,
         metavar="NAME",
         help="blade model (default: the parameter blade_model, rigid): one of "
-        + ", ".join((*registered_models(), *family_names()))
+        + ", ".join(accepted_names())
         + " (docs/blade-models.md)",
     )
     _add_parameters(modes)

@@ -168,6 +168,13 @@ CUBIC = BASE.replace(lock_number=0.0, interblade_stiffness=0.6, element_model="t
 LINEAR = CUBIC.replace(element_model="linear")
 
 
+def _stretches(sections, q, params):
+    """Each element's stretch L - L0 at the static state q, from the sections' kinematics
+    (the pins at h on blades k and k + 1), independent of the element's derivation."""
+    pins, _ = sections.stations(0.0, q, np.zeros_like(q), params.interblade_attachment)
+    return np.linalg.norm(pins - np.roll(pins, -1, axis=0), axis=-1) - params.interblade_length
+
+
 def _state(system, seed=7, scale=0.05):
     rng = np.random.default_rng(seed)
     return rng.normal(scale=scale, size=system.n_dofs)
@@ -199,9 +206,7 @@ def test_the_exact_equations_carry_the_law_s_energy():
     k = CUBIC.interblade_stiffness**2 / h**2
 
     def energy(q):
-        pins, _ = sections.stations(0.0, q, np.zeros_like(q), h)
-        stretch = np.linalg.norm(pins - np.roll(pins, -1, axis=0), axis=-1)
-        stretch = stretch - CUBIC.interblade_length
+        stretch = _stretches(sections, q, CUBIC)
         return np.sum(k * KAPPA * stretch**4 / 4)
 
     q = _state(toy)
@@ -235,9 +240,7 @@ def test_the_toy_element_through_modes_trim_and_loads():
     system = aeroelastic_system(flying, "ground", ordering="exact")
     trim = hover_trim(system)
     force = element_force(system, trim)
-    pins, _ = system.sections.stations(0.0, trim.q[0], trim.qd[0], flying.interblade_attachment)
-    stretch = np.linalg.norm(pins - np.roll(pins, -1, axis=0), axis=-1)
-    stretch = stretch - flying.interblade_length
+    stretch = _stretches(system.sections, trim.q[0], flying)  # hover: q' = 0
     h = flying.interblade_attachment
     expected = flying.interblade_stiffness**2 / h**2 * (stretch + KAPPA * stretch**3)
     assert np.allclose(force[0], expected, rtol=1e-12, atol=0)

@@ -29,8 +29,8 @@ from pathlib import Path
 from typing import Any
 
 from rotorbody.errors import ParameterError, departures
-from rotorbody.model.blades import get_blade_model, registered_models
-from rotorbody.model.blades.base import family_names
+from rotorbody.model.blades import get_blade_model
+from rotorbody.model.blades.base import accepted_names
 from rotorbody.model.elements import get_element_model, registered_element_models
 
 
@@ -625,7 +625,7 @@ def _coerce(name: str, value: Any) -> Any:
 
 # a parameter that names a registered model: its lookup and the valid names
 _REGISTERED: dict[str, tuple[Any, Any]] = {
-    "blade_model": (get_blade_model, lambda: (*registered_models(), *family_names())),
+    "blade_model": (get_blade_model, accepted_names),
     "element_model": (get_element_model, registered_element_models),
 }
 

@@ -494,7 +494,8 @@ def _add_interblade_elements(mbs, params, scales, tree, pins) -> None:
         damping = el.interblade_damping_coefficient * scales.rotational_damping / arm**2
         extra = {}
         if not law.linear:  # the law's own force, through Exudyn's user function
-            extra["springForceUserFunction"] = _law_force(law, el, scales)
+            force = _law_force(law, values[k], el.interblade_attachment, scales)
+            extra["springForceUserFunction"] = force
         mbs.AddObject(
             ObjectConnectorSpringDamper(
                 markerNumbers=[markers[k], markers[(k + 1) % nb]],
@@ -506,12 +507,10 @@ def _add_interblade_elements(mbs, params, scales, tree, pins) -> None:
         )
 
 
-def _law_force(law, element, scales):
+def _law_force(law, values, arm, scales):
     """Exudyn's spring-force user function for an element law: the dimensional force (N) of
     the elongation (m) and its rate (m/s), from the law's nondimensional force (per I_b
     Omega^2 / R) of the stretch per R and the rate per R per rev."""
-    values = law.parameter_values(element)
-    arm = element.interblade_attachment
     radius, speed, moment = scales.radius, scales.rotor_speed, scales.moment
 
     def force(mbs, t, item, elongation, rate, stiffness, damping, offset):

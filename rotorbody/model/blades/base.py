@@ -266,6 +266,11 @@ def registered_models() -> tuple[str, ...]:
     return REGISTRY.names()
 
 
+def accepted_names() -> tuple[str, ...]:
+    """Every name ``blade_model`` accepts: the registered models, then the families' forms."""
+    return (*registered_models(), *family_names())
+
+
 def family_names() -> tuple[str, ...]:
     """The numbered families' forms, ``PREFIX-N`` (``elastic-N``, ``elastic-hinged-N``)."""
     REGISTRY.names()  # the built-in files register their families too
