@@ -1,11 +1,11 @@
-"""Design studies on the Dask engine (rotorbody/studies/study.py): throughput and overhead.
+"""Design studies on the Dask engine (rotorbody/studies/): throughput and overhead.
 
     python3 benchmarks/bench_study.py            # the three analyses, 1 and 2 workers
     python3 benchmarks/bench_study.py --million  # and a 10^6-point in-vacuo study's memory
 
 For each analysis (in-vacuo MBC, the batched path of max_real alone; MBC about the hover trim
 with thrust; Floquet about the propulsive trim at mu = 0.2) it prints the time per point of
-calling the analysis directly (``rotorbody.studies.study.evaluate`` in this process, on the same
+calling the analysis directly (``rotorbody.studies.evaluate`` in this process, on the same
 blocks of points as the engine's tasks: the trims continue along a block), then points
 per second of ``study.run`` on a LocalCluster of 1 and of 2 workers (127.0.0.1), timed in the
 same run: the engine's overhead per point (goal <= 5 % for points of >= 10 ms) and the
@@ -42,8 +42,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from timing import median_seconds  # noqa: E402
 
+from rotorbody import studies as study  # noqa: E402
 from rotorbody.engine import local_cluster  # noqa: E402
-from rotorbody.studies import study  # noqa: E402
+from rotorbody.studies.store import mode_labels  # noqa: E402
 
 CASES = {
     "in-vacuo MBC (max_real, batched)": (
@@ -81,7 +82,7 @@ def _direct(spec: dict, chunk: int) -> float:
     of points as the engine's tasks: each block's trims continue from point to point and
     start alone at its first, in both (one timing: the rounds of :func:`main` repeat it)."""
     loaded = study.load(spec)
-    labels = study._labels(loaded)
+    labels = mode_labels(loaded)
     _, parts = study.blocks(loaded.shape, chunk)
     points = [[loaded.values_at(i) for i in part.indices()] for part in parts]
     study.evaluate(loaded, points[0][:2], labels)  # warm: the generated code loaded

@@ -312,7 +312,7 @@ def _study_tools_parser() -> argparse.ArgumentParser:
 
 
 def _study_tools(argv: Sequence[str]) -> int:
-    from rotorbody.studies import study
+    from rotorbody import studies
 
     args = _study_tools_parser().parse_args(argv)
     try:
@@ -320,14 +320,14 @@ def _study_tools(argv: Sequence[str]) -> int:
             from rotorbody.plots import check_figure_path, plot_study
 
             check_figure_path(args.out, "--out")
-            ds = study.open(args.store)
+            ds = studies.open(args.store)
             keep = (args.y,) if args.y else ()
-            points = study.boundary(args.store, args.x, keep) if args.refine else ()
+            points = studies.boundary(args.store, args.x, keep) if args.refine else ()
             plot_study(ds, args.out, args.x, args.y, args.output, args.mode, points)
             print(f"figure written to {args.out}", file=sys.stderr)
             return 0
-        indices = study.store_sobol(args.store, args.output)
-    except (study.StudyError, ValueError, OSError) as error:
+        indices = studies.store_sobol(args.store, args.output)
+    except (studies.StudyError, ValueError, OSError) as error:
         print(f"rotorbody: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except ConvergenceError as error:
@@ -481,11 +481,11 @@ def _print(args: argparse.Namespace, result) -> None:
 def _study(args: argparse.Namespace) -> int:
     """``rotorbody study``: exit status 0 (failed points are recorded, not fatal), 2 with one
     line for a bad study file or store (the store untouched)."""
-    from rotorbody.studies import study
+    from rotorbody import studies
 
     summary: list = []
     try:
-        study.run(
+        studies.run(
             args.spec,
             args.store,
             scheduler=args.scheduler,
@@ -494,7 +494,7 @@ def _study(args: argparse.Namespace) -> int:
             restart=args.restart,
             summary=summary,
         )
-    except (study.StudyError, OSError) as error:
+    except (studies.StudyError, OSError) as error:
         print(f"rotorbody: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
     print(summary[0].line(), file=sys.stderr)

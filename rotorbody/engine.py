@@ -1,6 +1,6 @@
 """The distributed engine's shared pieces: the worker count, the local Dask cluster and the
 progress line (the report's sweeps, :mod:`rotorbody.report.figures._parallel`, and the
-design studies, :mod:`rotorbody.studies.study`).
+design studies, :mod:`rotorbody.studies`).
 """
 
 from __future__ import annotations

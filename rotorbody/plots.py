@@ -57,13 +57,13 @@ def plot_loads(loads, path: str, params=None):
 def plot_study(ds, path: str, x: str, y: str | None, output: str, mode: str | None, points=()):
     """A study's output over one axis (a line) or two (a map with its zero contour, the
     stability boundary when the output is a real part), the largest over the other axes;
-    ``points``: refined boundary points (:func:`rotorbody.studies.study.boundary`) drawn on top."""
+    ``points``: refined boundary points (:func:`rotorbody.studies.boundary`) drawn on top."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from rotorbody.studies.study import field_of
+    from rotorbody.studies import field_of
 
     keep = (x,) if y is None else (x, y)
     values = field_of(ds, output, mode, keep)

@@ -125,7 +125,7 @@ def test_the_graph_is_read():
     # the checker itself: it sees function-level imports and relative imports
     graph = _graph()
     assert "rotorbody.model.params" in graph["rotorbody.model.system"]
-    assert "rotorbody.studies.study" in graph["rotorbody.cli"]  # inside a function
+    assert "rotorbody.studies" in graph["rotorbody.cli"]  # inside a function
 
 
 def test_type_checking_imports_are_counted():

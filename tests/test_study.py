@@ -1,4 +1,4 @@
-"""Design studies (rotorbody/studies/study.py, ``rotorbody study``): a grid study on a Dask cluster
+"""Design studies (rotorbody/studies/, ``rotorbody study``): a grid study on a Dask cluster
 equals ``rotorbody modes --json`` at every point; resumed after ``kill -9`` with the run
 numbers; failed points recorded; bad study files refused with the store untouched.
 
@@ -21,8 +21,10 @@ import numpy as np
 import psutil
 import pytest
 
+from rotorbody import studies as study
 from rotorbody.cli import main
-from rotorbody.studies import study
+from rotorbody.studies import evaluation, runner
+from rotorbody.studies.store import study_of_store
 
 GROUND = {  # ground resonance with thrust over omega_h and the rotor speed: 20 x 10 points
     "study": {
@@ -100,7 +102,7 @@ def test_the_store_says_what_made_it(ground_store):
     _, ds, _ = ground_store
     axes = dict(json.loads(ds.attrs["study_key"])["axes"])
     assert axes["rotor_speed"][0] == 0.8
-    assert study._study_of(ds).dims == ds.status.dims  # the axes in the store's order
+    assert study_of_store(ds).dims == ds.status.dims  # the axes in the store's order
     for name in ("package_version", "git_commit", "model_version", "units", "descriptions"):
         assert ds.attrs[name]
     assert json.loads(ds.attrs["units"])["real"] == "per rev"
@@ -235,8 +237,8 @@ def _dashboard_line(err: str) -> str:
 
 
 def test_the_local_clusters_dashboard_address_is_printed_and_served(tmp_path, capsys):
-    with study._client(None, None, 1) as engine:
-        link = study._dashboard_link(engine)
+    with runner._client(None, None, 1) as engine:
+        link = runner._dashboard_link(engine)
         assert link is not None and link.endswith("/status")
         assert _served(link) == 200
     small = {**GROUND, "axes": {"interblade_stiffness": [0.0, 0.5]}}
@@ -450,13 +452,13 @@ def test_an_in_vacuo_max_real_study_takes_the_batched_path_and_equals_modes():
     }
     loaded = study.load(spec)
     points = [loaded.values_at(i) for i in np.ndindex(*loaded.shape)]
-    batched = study._batched_max_real(loaded, points)
+    batched = evaluation._batched_max_real(loaded, points)
     assert batched is not None and (batched["status"] == 0).all()
     for values, got in zip(points, batched["max_real"], strict=True):
         expected = modes(RotorBodyParameters.from_mapping({"lock_number": 0.0, **values}))
         assert got == pytest.approx(expected.max_real, abs=1e-12)
     with_thrust = study.load({**spec, "parameters": {}})
-    assert study._batched_max_real(with_thrust, points) is None  # hover trims: point by point
+    assert evaluation._batched_max_real(with_thrust, points) is None  # hover trims: point by point
 
 
 def test_trim_and_loads_studies_equal_the_analyses(tmp_path):

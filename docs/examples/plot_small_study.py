@@ -14,7 +14,7 @@ from pathlib import Path
 
 import matplotlib.pyplot as plt
 
-from rotorbody.studies import study
+from rotorbody import studies
 
 spec = {
     "study": {"analysis": "modes", "condition": "ground", "outputs": ["max_real"]},
@@ -30,8 +30,8 @@ spec = {
     },
 }
 store = Path(tempfile.mkdtemp()) / "map.zarr"
-ds = study.run(spec, store, workers=2, progress=False)
-field = study.field_of(ds, "max_real", keep=("interblade_stiffness", "lag_damping"))
+ds = studies.run(spec, store, workers=2, progress=False)
+field = studies.field_of(ds, "max_real", keep=("interblade_stiffness", "lag_damping"))
 fig, ax = plt.subplots()
 limit = float(abs(field).max())
 mesh = ax.pcolormesh(

@@ -1,0 +1,185 @@
+"""The evaluation on a worker: the design cut into blocks (one task and one Zarr chunk each)
+and the analysis at a block's points."""
+
+from __future__ import annotations
+
+import itertools
+import time
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from rotorbody.errors import ConvergenceError, ParameterError
+from rotorbody.model.params import RotorBodyParameters
+from rotorbody.studies.spec import COMPUTED, FAILED, MODE_OUTPUTS, Study
+
+
+@dataclass(frozen=True)
+class Block:
+    """One task: a rectangle of the design (``region``, slices along dims)."""
+
+    region: tuple[slice, ...]
+
+    def indices(self) -> list[tuple[int, ...]]:
+        return list(itertools.product(*(range(s.start, s.stop) for s in self.region)))
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        return tuple(s.stop - s.start for s in self.region)
+
+
+def blocks(shape: tuple[int, ...], chunk: int) -> tuple[tuple[int, ...], list[Block]]:
+    """The design cut into rectangles of about ``chunk`` points (full extent along the last
+    axes first): the chunk shape and the blocks, in order."""
+    reversed_sizes, left = [], max(chunk, 1)
+    for n in reversed(shape):
+        take = max(1, min(n, left))
+        reversed_sizes.append(take)
+        left = max(1, left // take)
+    sizes = tuple(reversed(reversed_sizes))
+    starts = [range(0, n, c) for n, c in zip(shape, sizes, strict=True)]
+    out = [
+        Block(tuple(slice(s, min(s + c, n)) for s, c, n in zip(corner, sizes, shape, strict=True)))
+        for corner in itertools.product(*starts)
+    ]
+    return sizes, out
+
+
+def evaluate_block(study: Study, block: Block, labels: tuple[str, ...], rows=None) -> dict:
+    """:func:`evaluate` at a block's points (``rows``: a sample's design rows of the block),
+    with the seconds it took on the worker (``"seconds"``: what the engine's overhead is
+    measured against, in the same run)."""
+    start = time.perf_counter()
+    if rows is None:
+        points = [study.values_at(i) for i in block.indices()]
+    else:
+        points = [dict(zip(study.names, map(float, row), strict=True)) for row in rows]
+    out: dict[str, Any] = evaluate(study, points, labels)
+    out["seconds"] = time.perf_counter() - start
+    return out
+
+
+def evaluate(study: Study, points: list[dict], labels: tuple[str, ...]) -> dict[str, np.ndarray]:
+    """The outputs at ``points`` (the varied parameters' values), on a worker: a point whose
+    analysis fails gets status 1 and the error's message, never stops the others. The modes
+    continue each point's trim from the last one's (:func:`rotorbody.analysis.modes_many`):
+    a block's points are neighbours along its last axis."""
+    from rotorbody.analysis import modes_many
+
+    batched = _batched_max_real(study, points)
+    if batched is not None:
+        return batched
+    count, width = len(points), len(labels)
+    out: dict[str, np.ndarray] = {
+        name: np.full((count, width) if name in MODE_OUTPUTS else count, np.nan)
+        for name in study.outputs
+    }
+    status = np.full(count, COMPUTED, dtype=np.int8)
+    message = np.full(count, "", dtype=object)
+    base = study.base
+    failures = (ParameterError, ValueError, ConvergenceError, ArithmeticError)
+    valid: list[tuple[int, RotorBodyParameters]] = []
+    previous = None  # the last trim: the next point's start (continuation)
+    for k, values in enumerate(points):
+        try:
+            params = RotorBodyParameters.from_mapping(values, base)
+            if study.analysis == "modes":
+                valid.append((k, params))
+                continue
+            outputs, previous = _point_outputs(study, params, previous)
+            for name, value in outputs.items():
+                if name in out:
+                    out[name][k] = value
+        except failures as error:
+            status[k], message[k] = FAILED, f"{type(error).__name__}: {error}"
+    found = modes_many([p for _, p in valid], study.condition, method=study.method)
+    for (k, _), result in zip(valid, found, strict=True):
+        if isinstance(result, Exception):
+            status[k], message[k] = FAILED, f"{type(result).__name__}: {result}"
+            continue
+        by_label = {m.label: m for m in result.modes}
+        for name, array in out.items():
+            if name == "max_real":
+                array[k] = result.max_real
+                continue
+            for j, label in enumerate(labels):
+                if label in by_label:
+                    array[k, j] = getattr(by_label[label], name)
+    out["status"], out["message"] = status, message
+    return out
+
+
+def _point_outputs(study: Study, params: RotorBodyParameters, previous) -> tuple[dict, Any]:
+    """The trim's or the loads' outputs at one point, and its trim: the trim starts from
+    ``previous``, the last point's (continuation), where that is a trim of the same problem."""
+    from rotorbody.analysis import from_neighbour, loads, trim
+
+    if study.analysis == "trim":
+        result = from_neighbour(lambda start: trim(params, study.condition, start=start), previous)
+        controls = result.controls
+        outputs = {
+            "collective": controls.collective,
+            "cos_cyclic": controls.cos_cyclic,
+            "sin_cyclic": controls.sin_cyclic,
+            "pitch_attitude": result.attitude[0],
+            "roll_attitude": result.attitude[1],
+        }
+        return outputs, result
+    flight = from_neighbour(lambda start: loads(params, start=start), previous)
+    out = {}
+    for name in ("flap_root_moment", "lag_root_moment", "interblade_force"):
+        series = np.asarray(getattr(flight, name), dtype=float)
+        out[f"{name}_mean"] = float(series.mean())
+        out[f"{name}_amplitude"] = float(0.5 * (series.max() - series.min()))
+    return out, flight.trim
+
+
+def batchable(study: Study) -> bool:
+    """Whether a study's chunks can be batched MBC analyses (:func:`_batched_max_real`; each
+    chunk still checks its points)."""
+    return (
+        study.analysis == "modes"
+        and study.outputs == ("max_real",)
+        and study.method != "floquet"
+        and study.condition in ("clamped", "ground", "hub")
+        and study.base.lock_number == 0.0
+        and "lock_number" not in study.names
+    )
+
+
+def _batched_max_real(study: Study, points: list[dict]) -> dict[str, np.ndarray] | None:
+    """``max_real`` in vacuo of a chunk's points from one batched MBC analysis
+    (:func:`rotorbody.stability.stability_map.max_real_many`), where it applies: the only output, in
+    vacuo, isotropic, one Nb (>= 3 with body motion), MBC allowed; else None (point by
+    point). Equal to :func:`rotorbody.analysis.modes`'s ``max_real`` to round-off."""
+    from rotorbody.model.system import RotorBodySystem
+    from rotorbody.stability.stability_map import max_real_many
+
+    if not batchable(study):
+        return None
+    count = len(points)
+    status = np.full(count, COMPUTED, dtype=np.int8)
+    message = np.full(count, "", dtype=object)
+    params: list[RotorBodyParameters | None] = []
+    base = study.base
+    for k, values in enumerate(points):
+        try:
+            params.append(RotorBodyParameters.from_mapping(values, base))
+        except (ParameterError, ValueError) as error:
+            params.append(None)
+            status[k], message[k] = FAILED, f"{type(error).__name__}: {error}"
+    valid = [p for p in params if p is not None]
+    if not valid:
+        return None
+    first = valid[0]
+    if any(
+        p.lock_number != 0.0 or not p.is_isotropic or p.n_blades != first.n_blades for p in valid
+    ):
+        return None
+    if first.n_blades < 3 and study.condition != "clamped":
+        return None
+    found = max_real_many(RotorBodySystem(first, study.condition), valid)
+    out = np.full(count, np.nan)
+    out[[k for k, p in enumerate(params) if p is not None]] = found
+    return {"max_real": out, "status": status, "message": message}

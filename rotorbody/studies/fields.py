@@ -1,0 +1,90 @@
+"""Reading a finished store: an output as a field over the axes and the stability boundary
+refined between grid points."""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+
+from rotorbody.model.params import RotorBodyParameters
+from rotorbody.studies.spec import COMPUTED, MODE_OUTPUTS, PER_POINT_OUTPUTS, StudyError
+from rotorbody.studies.store import open, study_of_store  # noqa: A004
+
+
+def field_of(ds, output: str = "max_real", mode: str | None = None, keep=()):
+    """An output of a grid study as a DataArray over the axes ``keep``: per mode outputs at
+    the label ``mode``, and the largest value over the other axes (the worst case of a
+    stability output across them). Points not computed or failed are NaN."""
+    if output not in ds.data_vars or output in ("status", "message", "run"):
+        valid = [n for n in ds.data_vars if n in PER_POINT_OUTPUTS or n in MODE_OUTPUTS]
+        raise StudyError(f"--output {output!r}: valid are {', '.join(valid)}")
+    if "sample" in ds.dims:
+        raise StudyError("a map or a line needs a grid study ([axes]); this one is sampled")
+    values = ds[output].where(ds.status == COMPUTED)
+    if "mode" in values.dims:
+        labels = [str(v) for v in ds.mode.values]
+        if mode not in labels:
+            raise StudyError(
+                f"--mode {mode!r} for --output {output}: valid are {', '.join(labels)}"
+            )
+        values = values.sel(mode=mode)
+    for name in keep:
+        if name not in values.dims:
+            raise StudyError(
+                f"axis {name!r} is not in the study: valid are {', '.join(values.dims)}"
+            )
+    others = [d for d in values.dims if d not in keep]
+    return values.max(dim=others) if others else values
+
+
+def boundary(store, along: str, keep=(), tol: float = 1e-6) -> list[dict[str, float]]:
+    """The stability boundary (max_real = 0) of a grid study refined by root finding
+    (scipy's brentq, to ``tol`` in the parameter) along the axis ``along``: one point per sign
+    change of max_real between neighbouring grid points (each clear of zero by 1e-9), at each
+    grid value of the axes ``keep``; over any other axis the largest max_real (the worst case
+    across it, as :func:`field_of` and the plot) is what vanishes there.
+    """
+    from scipy.optimize import brentq
+
+    from rotorbody.analysis import modes
+
+    ds = open(store)
+    study = study_of_store(ds)
+    for name in (along, *keep):
+        if name not in study.axes:
+            raise StudyError(
+                f"axis {name!r} is not in the study: valid are {', '.join(study.axes)}"
+            )
+    worst = field_of(ds, "max_real", None, (along, *keep)).transpose(along, *keep).values
+    others = [n for n in study.axes if n != along and n not in keep]
+    combos = list(itertools.product(*(study.axes[n] for n in others)))
+    grid, base = study.axes[along], study.base
+    out = []
+    for index in np.ndindex(*worst.shape[1:]):
+        fixed = {n: float(study.axes[n][i]) for n, i in zip(keep, index, strict=True)}
+        values = worst[(slice(None), *index)]
+        # a crossing between grid values clear of zero: an undamped mode's Re s is 0 to
+        # round-off, whose sign means nothing
+        sign = np.where(values > _ZERO, 1, np.where(values < -_ZERO, -1, 0))
+        for j in np.flatnonzero(sign[:-1] * sign[1:] < 0):
+
+            def margin(x, fixed=fixed):
+                return max(
+                    modes(
+                        RotorBodyParameters.from_mapping(
+                            {**fixed, **dict(zip(others, map(float, c), strict=True)), along: x},
+                            base,
+                        ),
+                        study.condition,
+                        method=study.method,
+                    ).max_real
+                    for c in combos
+                )
+
+            root = brentq(margin, float(grid[j]), float(grid[j + 1]), xtol=tol)
+            out.append({**fixed, along: float(root)})
+    return out
+
+
+_ZERO = 1e-9  # |max_real| below which a grid value is taken as on the boundary already
