@@ -24,9 +24,12 @@ from rotorbody.model.system import RotorBodySystem, require_vacuum
 from rotorbody.stability.aeroelastic_modes import hover_modes, trim_floquet_modes
 from rotorbody.stability.floquet_modes import floquet_modes
 from rotorbody.stability.modes import ModeSet, PeriodicSystemError, mbc_modes
+from rotorbody.trim.autopilot import autopilot_trim
 from rotorbody.trim.continuation import continued_trim, swept_parameter
-from rotorbody.trim.propulsive import autopilot_trim, hover_trim, propulsive_trim
+from rotorbody.trim.propulsive import hover_trim, propulsive_trim
 from rotorbody.trim.state import StartError, Trim, TrimError, system_of
+
+__all__ = ["in_vacuo_modes", "loads", "modes", "modes_many", "trim"]
 
 T = TypeVar("T")
 
@@ -51,6 +54,8 @@ def in_vacuo_modes(
         Feingold.
     ordering : {"eps2", "exact"}
         Both give the same linearisation about the zero state.
+    blade_model : str, optional
+        A registered blade model; default ``params.blade_model``.
     method : {"auto", "mbc", "floquet"}
         ``mbc``: eigenvalues of the time-invariant multiblade system (refused with
         :class:`PeriodicSystemError` when it is periodic); ``floquet``: the Floquet analysis
@@ -299,7 +304,27 @@ def modes_many(
     point that converged (the branch beyond the fold); then, for a run of failures to the
     end of the list, its last point alone (else around the fold by pseudo-arclength from the
     point before the run) and backward from it. A point that has trims on both branches
-    keeps the one continued forward (a quasi-static sweep's, with its jump at the fold)."""
+    keeps the one continued forward (a quasi-static sweep's, with its jump at the fold).
+
+    Parameters
+    ----------
+    param_sets : iterable of RotorBodyParameters
+        The points, neighbours in order (a sweep).
+    condition, ordering, method
+        As :func:`modes`.
+
+    Returns
+    -------
+    list of ModeSet or Exception
+        One entry per point, in order.
+
+    Examples
+    --------
+    >>> from rotorbody import RotorBodyParameters, modes_many
+    >>> sweep = [RotorBodyParameters(interblade_stiffness=w) for w in (0.2, 0.3)]
+    >>> [len(found.labels) for found in modes_many(sweep, "ground")]
+    [10, 10]
+    """
     params = list(param_sets)
     results = _one_way(params, range(len(params)), condition, method, ordering)
     _backward(params, results, condition, method, ordering)
@@ -439,9 +464,17 @@ def loads(
     params: RotorBodyParameters, ordering: str = "eps2", start: Trim | None = None
 ) -> RotorLoads:
     """Blade 1's root moments and element 1's force over a revolution of the propulsive trim
-    in the condition ``air`` (:func:`rotorbody.loads.root_loads`); ``ordering`` "exact" keeps
-    the terms the paper's eps^2 ordering drops (its flap-moment claim shows only then).
-    ``start``: a neighbouring point's trim (continuation, as :func:`trim`).
+    in the condition ``air`` (:func:`rotorbody.loads.root_loads`).
+
+    Parameters
+    ----------
+    params : RotorBodyParameters
+        The configuration, in flight (``advance_ratio``, ``blade_loading``).
+    ordering : {"eps2", "exact"}
+        "exact" keeps the terms the paper's eps^2 ordering drops (its flap-moment claim shows
+        only then).
+    start : Trim, optional
+        A neighbouring point's trim to continue from (as :func:`trim`).
 
     Returns
     -------

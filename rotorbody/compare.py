@@ -35,6 +35,8 @@ from rotorbody.multibody.scales import DEFAULT_SCALES, Scales
 from rotorbody.stability import labels as labelling
 from rotorbody.stability.modes import labelled_modes
 
+__all__ = ["Comparison", "Tolerances", "comparison"]
+
 
 @dataclass(frozen=True)
 class Tolerances:

@@ -6,11 +6,34 @@ import difflib
 import math
 from typing import Any
 
+__all__ = ["ConvergenceError", "ParameterError"]
+
 
 class ParameterError(ValueError):
     """A parameter is unknown, not finite, or outside its valid range.
 
-    The message always names the parameter, the offending value and the valid range.
+    The message always names the parameter, the offending value and the valid range; the CLI
+    prints it as one line and exits with status 2.
+
+    Parameters
+    ----------
+    name : str
+        The parameter, as the user wrote it (``"lock_number"``, ``"blade[2].lag_damping"``).
+    value : object
+        The offending value.
+    valid : str
+        The valid range (``"a finite number >= 0"``), or for an unknown name the valid names,
+        comma-separated (the message then suggests the closest one).
+    unknown : bool, default False
+        Whether the name itself is unknown, not its value.
+
+    Examples
+    --------
+    >>> from rotorbody.errors import ParameterError
+    >>> print(ParameterError("lock_number", -1.0, "a finite number >= 0"))
+    parameter lock_number=-1.0 is invalid: valid range is a finite number >= 0
+    >>> print(ParameterError("lok_number", 7.0, "lock_number, n_blades", unknown=True))
+    parameter 'lok_number' is unknown: did you mean lock_number?
     """
 
     def __init__(self, name: str, value: Any, valid: str, unknown: bool = False) -> None:
@@ -41,6 +64,19 @@ class ConvergenceError(RuntimeError):
     The message says what failed, its diagnostics (residuals, steps, iterations) and what to
     change: ``advice``, often the parameters far from the paper's Table 1
     (:func:`departures`).
+
+    Parameters
+    ----------
+    message : str
+        What failed, with its diagnostics.
+    advice : str, default ""
+        What to change; appended to the message after a semicolon.
+
+    Examples
+    --------
+    >>> from rotorbody.errors import ConvergenceError
+    >>> print(ConvergenceError("trim: Newton stalled at |r| = 3e-4", "lower advance_ratio"))
+    trim: Newton stalled at |r| = 3e-4; lower advance_ratio
     """
 
     def __init__(self, message: str, advice: str = "") -> None:

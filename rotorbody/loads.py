@@ -31,6 +31,8 @@ from rotorbody.aero.strip_theory import section_forces, span_quadrature
 from rotorbody.numerics.periodic import TrigonometricInterpolant
 from rotorbody.trim.state import Trim, system_of, trim_section_air
 
+__all__ = ["RotorLoads", "bending_moments", "root_loads"]
+
 
 @dataclass(frozen=True)
 class RotorLoads:

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+__all__ = ["plot_loads", "plot_study"]
+
 
 def check_figure_path(path: str, option: str = "--plot") -> None:
     """Refuse a figure path before any work: its folder must exist and be writable, and its

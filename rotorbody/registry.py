@@ -16,6 +16,8 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, Generic, TypeVar
 
+__all__ = ["Registry"]
+
 T = TypeVar("T")
 
 
@@ -56,8 +58,20 @@ class Registry(Generic[T]):
         self._scanned = False
 
     def register(self, cls: type[T]) -> type[T]:
-        """Class decorator: add ``cls`` under ``cls.name`` (a second class of that name is
-        refused)."""
+        """Add a class under its ``name`` (a class decorator).
+
+        Parameters
+        ----------
+        cls : type
+            The model class; its class attribute ``name`` is the name it is registered under. A
+            second, different class of the same name is refused (ValueError), and so is a class that
+            the registry's ``check`` rejects.
+
+        Returns
+        -------
+        type
+            ``cls`` itself, so that ``@register`` leaves the class in its module.
+        """
         name = cls.name  # type: ignore[attr-defined]
         if name in self._classes and self._classes[name] is not cls:
             raise ValueError(f"{self.kind} name {name!r} is registered twice")
@@ -67,13 +81,41 @@ class Registry(Generic[T]):
         return cls
 
     def find(self, name: str) -> type[T] | None:
-        """The class registered as ``name``, or None."""
+        """The class registered under a name, or None.
+
+        Parameters
+        ----------
+        name : str
+            The registered name.
+
+        Returns
+        -------
+        type or None
+            The class, or None where no class has that name.
+        """
         self._scan()
         return self._classes.get(name)
 
     def get(self, name: str, also: str = "") -> type[T]:
-        """The class registered as ``name``; ValueError naming the parameter, the value and
-        the registered names (and ``also``, more valid forms) otherwise."""
+        """The class registered under a name, or a ValueError naming the valid ones.
+
+        Parameters
+        ----------
+        name : str
+            The registered name.
+        also : str, default ""
+            More valid forms to name in the error (a blade family's ``elastic-N``).
+
+        Returns
+        -------
+        type
+            The class registered as ``name``.
+
+        Raises
+        ------
+        ValueError
+            Naming the parameter, the value and the registered names.
+        """
         found = self.find(name)
         if found is None:
             valid = ", ".join(self.names()) + (f", {also}" if also else "")
@@ -81,7 +123,13 @@ class Registry(Generic[T]):
         return found
 
     def names(self) -> tuple[str, ...]:
-        """Every registered name: :attr:`first` ones first, then the rest sorted."""
+        """Every registered name.
+
+        Returns
+        -------
+        tuple of str
+            The :attr:`first` names that are registered, in that order, then the rest sorted.
+        """
         self._scan()
         leading = [n for n in self.first if n in self._classes]
         return (*leading, *sorted(set(self._classes) - set(leading)))

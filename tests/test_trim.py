@@ -35,7 +35,8 @@ from rotorbody.loads import (
 )
 from rotorbody.model.params import RotorBodyParameters
 from rotorbody.stability.perturbation import linearize
-from rotorbody.trim.propulsive import autopilot_trim, hover_trim, propulsive_trim
+from rotorbody.trim.autopilot import autopilot_trim
+from rotorbody.trim.propulsive import hover_trim, propulsive_trim
 from rotorbody.trim.state import trim_flow
 
 STEPS = 24

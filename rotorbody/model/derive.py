@@ -476,8 +476,7 @@ def equations_of_motion(component: Component, ordering: Ordering = "eps2") -> Co
     ]
     rates = [alg.dt(length) for length in lengths]
     laws = [
-        axial_terms(alg, e, s, r)
-        for e, s, r in zip(component.axial, stretches, rates, strict=True)
+        axial_terms(alg, e, s, r) for e, s, r in zip(component.axial, stretches, rates, strict=True)
     ]
     t, v, d = (
         alg.lift(e) for e in (component.kinetic_extra, component.potential, component.dissipation)

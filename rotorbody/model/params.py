@@ -33,6 +33,8 @@ from rotorbody.model.blades import get_blade_model
 from rotorbody.model.blades.base import accepted_names
 from rotorbody.model.elements import get_element_model, registered_element_models
 
+__all__ = ["RotorBodyParameters"]
+
 
 @dataclass(frozen=True)
 class FieldSpec:
@@ -346,11 +348,25 @@ class RotorBodyParameters:
     blade_model : str
         The analytic blade model (``rigid``, the paper's; ``elastic``, ``elastic-hinged``, ...:
         docs/blade-models.md); every analysis that is not given a model explicitly uses it.
+    element_model : str
+        The interblade element law (``linear``, the paper's spring and damper:
+        :mod:`rotorbody.model.elements`).
     blade_overrides, element_overrides : tuple of (k, name, value)
         Anisotropic rotors (docs/conventions.md): blade k's (1-based) property ``name`` is
         ``value``; element k joins blades k and k + 1. Set them with
         ``with_overrides(["blade[2].lag_damping=0"])``; :meth:`blade` and :meth:`element` give
         the parameters one blade or element sees.
+
+    Examples
+    --------
+    >>> from rotorbody.model.params import RotorBodyParameters
+    >>> params = RotorBodyParameters(interblade_stiffness=0.4)
+    >>> params.n_blades, params.lag_frequency, params.interblade_stiffness
+    (3, 0.35, 0.4)
+    >>> RotorBodyParameters(lag_frequency=-1.0)
+    Traceback (most recent call last):
+    ...
+    rotorbody.errors.ParameterError: parameter lag_frequency=-1.0 is invalid: valid range is > 0 ...
     """
 
     n_blades: int = 3
@@ -403,7 +419,24 @@ class RotorBodyParameters:
 
     # ----------------------------------------------------------------- construction
     def replace(self, **changes: Any) -> RotorBodyParameters:
-        """A copy with some fields changed (validated; unknown names raise ParameterError)."""
+        """A copy with some fields changed.
+
+        Parameters
+        ----------
+        **changes
+            Field names to their new values.
+
+        Returns
+        -------
+        RotorBodyParameters
+            The copy, validated (an unknown name or a value out of range raises ParameterError).
+
+        Examples
+        --------
+        >>> from rotorbody.model.params import RotorBodyParameters
+        >>> RotorBodyParameters().replace(rotor_speed=0.9).rotor_speed
+        0.9
+        """
         _check_names(changes)
         return dataclasses.replace(self, **changes)
 
@@ -440,8 +473,27 @@ class RotorBodyParameters:
         return cls.from_mapping(data, base)
 
     def with_overrides(self, assignments: Iterable[str]) -> RotorBodyParameters:
-        """Apply CLI-style ``name=value`` strings, also ``blade[k].name=value`` and
-        ``element[k].name=value`` (k 1-based, docs/conventions.md)."""
+        """Apply CLI-style ``name=value`` strings (``--set``).
+
+        Parameters
+        ----------
+        assignments : iterable of str
+            ``name=value``, also ``blade[k].name=value`` and ``element[k].name=value`` (k 1-based,
+            docs/conventions.md).
+
+        Returns
+        -------
+        RotorBodyParameters
+            The copy, validated.
+
+        Examples
+        --------
+        >>> from rotorbody.model.params import RotorBodyParameters
+        >>> changes = ["rotor_speed=1.1", "blade[2].lag_damping=0.02"]
+        >>> params = RotorBodyParameters().with_overrides(changes)
+        >>> params.rotor_speed, params.blade_overrides
+        (1.1, ((2, 'lag_damping', 0.02),))
+        """
         changes: dict[str, Any] = {}
         blades = dict(((k, n), v) for k, n, v in self.blade_overrides)
         elements = dict(((k, n), v) for k, n, v in self.element_overrides)
@@ -473,8 +525,13 @@ class RotorBodyParameters:
         return dataclasses.replace(self, **changes)
 
     def as_dict(self) -> dict[str, Any]:
-        """Field names to values, in declaration order (for JSON and manifests); overrides
-        follow as ``"blade[k].name": value`` entries."""
+        """Field names to values, in declaration order (for JSON and manifests).
+
+        Returns
+        -------
+        dict of str to object
+            The fields, then the overrides as ``"blade[k].name": value`` entries.
+        """
         out = {f.name: getattr(self, f.name) for f in fields(self) if f.name in FIELD_SPECS}
         for k, name, value in self.blade_overrides:
             out[f"blade[{k}].{name}"] = value
@@ -484,10 +541,27 @@ class RotorBodyParameters:
 
     # --------------------------------------------------------------- anisotropy
     def blade(self, k: int) -> RotorBodyParameters:
-        """The parameters blade k (1-based) sees: the rotor's with its own overrides applied.
+        """The parameters blade k sees: the rotor's with its own overrides applied.
 
         Its root springs and dampers then follow from its own frequencies
         (docs/conventions.md, Per-blade and per-element overrides).
+
+        Parameters
+        ----------
+        k : int
+            The blade, 1-based.
+
+        Returns
+        -------
+        RotorBodyParameters
+            Blade k's parameters, without overrides.
+
+        Examples
+        --------
+        >>> from rotorbody.model.params import RotorBodyParameters
+        >>> params = RotorBodyParameters().with_overrides(["blade[2].lag_damping=0.02"])
+        >>> params.blade(1).lag_damping, params.blade(2).lag_damping
+        (0.0, 0.02)
         """
         _check_index("blade", k, self.n_blades)
         own: dict[str, Any] = {n: v for i, n, v in self.blade_overrides if i == k}
@@ -498,15 +572,36 @@ class RotorBodyParameters:
 
         Only the element's own properties change: its damper's scale stays the rotor-wide
         ``sqrt(K_xi*)`` (docs/conventions.md, Per-blade and per-element overrides).
+
+        Parameters
+        ----------
+        k : int
+            The element, 1-based.
+
+        Returns
+        -------
+        RotorBodyParameters
+            Element k's parameters, without overrides.
         """
         _check_index("element", k, self.n_elements)
         own: dict[str, Any] = {n: v for i, n, v in self.element_overrides if i == k}
         return dataclasses.replace(self, blade_overrides=(), element_overrides=(), **own)
 
     def far_from_table1(self) -> str:
-        """The parameters more than a factor 10 from the paper's Table 1 (the defaults), as
-        ``"lock_number=1e+10 (Table 1: 7)"``; what convergence failures name
-        (:func:`rotorbody.errors.departures`)."""
+        """The parameters more than a factor 10 from the paper's Table 1 (the defaults).
+
+        Returns
+        -------
+        str
+            As ``"lock_number=1e+10 (Table 1: 7)"``, comma-separated; what convergence failures name
+            (:func:`rotorbody.errors.departures`).
+
+        Examples
+        --------
+        >>> from rotorbody.model.params import RotorBodyParameters
+        >>> RotorBodyParameters(lock_number=1e10).far_from_table1()
+        'lock_number=1e+10 (Table 1: 7)'
+        """
         return departures(self.as_dict(), RotorBodyParameters().as_dict())
 
     @property

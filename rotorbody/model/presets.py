@@ -37,6 +37,8 @@ from typing import Any
 
 from rotorbody.model.params import ParameterError, RotorBodyParameters
 
+__all__ = ["from_dimensional", "hammond1974", "preset"]
+
 
 def from_dimensional(
     *,
@@ -59,9 +61,12 @@ def from_dimensional(
 ) -> RotorBodyParameters:
     """Nondimensional parameters of a rotor on a translating hub given in SI units.
 
+    The conversion is the module's (lengths per R, time per nominal Omega, inertias per I_b).
+
     Parameters
     ----------
     n_blades : int
+        Nb.
     radius : float
         R, m: the length unit.
     nominal_rotor_speed : float
@@ -78,6 +83,20 @@ def from_dimensional(
         Hub springs (N/m) and dampers (N s/m).
     **nondimensional
         Further :class:`RotorBodyParameters` fields, already nondimensional.
+
+    Returns
+    -------
+    RotorBodyParameters
+        The nondimensional parameters (a ParameterError names an SI input out of range).
+
+    Examples
+    --------
+    Hammond's rotor (:data:`HAMMOND_1974`) at a 6 m radius:
+
+    >>> from rotorbody.model.presets import HAMMOND_1974, from_dimensional
+    >>> params = from_dimensional(radius=6.0, nominal_rotor_speed=1.0, **HAMMOND_1974)
+    >>> round(params.hinge_offset, 4)
+    0.0508
     """
     _require_si(locals())
     r, omega, inertia = radius, nominal_rotor_speed, blade_inertia
@@ -146,7 +165,30 @@ HAMMOND_1974 = {
 
 
 def hammond1974(**nondimensional: Any) -> RotorBodyParameters:
-    """Hammond's four-bladed articulated rotor on a translating hub (nominal Omega 1 rad/s)."""
+    """Hammond's four-bladed articulated rotor on a translating hub (nominal Omega 1 rad/s).
+
+    Hammond (1974), JAHS 19(4), in SI units (:data:`HAMMOND_1974`), converted by
+    :func:`from_dimensional` with R = e + 3 I_b / (2 S_b) and a nominal Omega of 1 rad/s, so that
+    ``rotor_speed`` is in rad/s.
+
+    Parameters
+    ----------
+    **nondimensional
+        Further :class:`~rotorbody.model.params.RotorBodyParameters` fields, nondimensional
+        (``rotor_speed=1.2``).
+
+    Returns
+    -------
+    RotorBodyParameters
+        The nondimensional parameters, in vacuo (``lock_number`` 0).
+
+    Examples
+    --------
+    >>> from rotorbody.model.presets import hammond1974
+    >>> params = hammond1974(rotor_speed=1.2)
+    >>> params.rotor_speed, params.lock_number
+    (1.2, 0.0)
+    """
     d: dict[str, Any] = dict(HAMMOND_1974)
     radius = d["hinge_offset"] + 1.5 * d["blade_inertia"] / d["blade_first_moment"]
     return from_dimensional(radius=radius, nominal_rotor_speed=1.0, **d, **nondimensional)
@@ -157,7 +199,30 @@ PRESETS = {"hammond1974": hammond1974}
 
 
 def preset(name: str) -> RotorBodyParameters:
-    """The parameters of a named preset (ValueError naming the choices)."""
+    """The parameters of a named preset.
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`PRESETS` (``"hammond1974"``).
+
+    Returns
+    -------
+    RotorBodyParameters
+        The preset's nondimensional parameters.
+
+    Raises
+    ------
+    ValueError
+        For an unknown name, naming the valid ones.
+
+    Examples
+    --------
+    >>> from rotorbody.model.presets import preset
+    >>> params = preset("hammond1974")
+    >>> params.n_blades, round(params.hinge_offset, 4)
+    (4, 0.0514)
+    """
     try:
         return PRESETS[name]()
     except KeyError:

@@ -140,7 +140,8 @@ def multiblade_exponents(
         )
     values, _ = invariant_exponents(
         frames[0],
-        frames[1], f"n_blades={nb} with {segments}-segment blades in condition {condition!r}"
+        frames[1],
+        f"n_blades={nb} with {segments}-segment blades in condition {condition!r}",
     )
     return np.sort_complex(values)
 
@@ -275,7 +276,8 @@ def hover_exponents(
         )
     values, _ = invariant_exponents(
         frames[0],
-        frames[1], f"n_blades={nb} with {segments}-segment blades in hover, {condition!r}"
+        frames[1],
+        f"n_blades={nb} with {segments}-segment blades in hover, {condition!r}",
     )
     chain = model.chains[0]
     tip = np.array([(1.0 - params.hinge_offset) * scales.radius])

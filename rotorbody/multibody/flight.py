@@ -37,6 +37,8 @@ from rotorbody.multibody.scales import DEFAULT_SCALES, Scales
 from rotorbody.multibody.simulate import march, node_sensors
 from rotorbody.multibody.tree import LinearizedModel, StateEvaluator, build_tree, linearized
 
+__all__ = ["FlightInputs", "FlightResponse", "simulate_flight"]
+
 
 @dataclass(frozen=True)
 class FlightInputs:

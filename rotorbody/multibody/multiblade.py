@@ -25,6 +25,8 @@ from rotorbody.model.params import RotorBodyParameters
 from rotorbody.multibody.scales import DEFAULT_SCALES, Scales
 from rotorbody.multibody.tree import linearize
 
+__all__ = ["MultibodyModes", "multiblade_modes"]
+
 # The tree's Jacobians are forward differences (about 5e-8 of the matrices' scale), so the
 # psi-invariance is checked to that accuracy, not to round-off.
 _INVARIANCE = 1e-6

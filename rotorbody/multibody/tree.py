@@ -53,6 +53,8 @@ from rotorbody.multibody.exudyn_api import exu
 from rotorbody.multibody.scales import DEFAULT_SCALES, Scales
 from rotorbody.multibody.segmented_blade import add_chain
 
+__all__ = ["TreeModel", "build_tree"]
+
 CONDITIONS = ("clamped", "ground", "air", "hub")
 
 # Forward-difference step of Exudyn's numerical Jacobians, relative. The rotating state's

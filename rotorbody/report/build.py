@@ -50,6 +50,8 @@ from rotorbody.report.figures import registry
 from rotorbody.report.figures._describe import describe
 from rotorbody.report.figures._parallel import dask_session, tasks_kept_in
 
+__all__ = ["ReportBusy", "build_report"]
+
 PACKAGES = ("rotorbody", "numpy", "scipy", "sympy", "exudyn", "xarray", "matplotlib")
 
 

@@ -41,6 +41,8 @@ from rotorbody.stability.modes import (
     system_layout,
 )
 
+__all__ = ["floquet_modes"]
+
 
 def floquet_modes(system: RotorBodySystem, steps: int | None = None) -> ModeSet:
     """Labelled Floquet modes of ``system`` about its zero state.
@@ -117,9 +119,7 @@ def periodic_modes(
     identified = np.where(real_solution, identified.real + 1j * np.abs(identified.imag), identified)
 
     keep = real_solution | (identified.imag >= -1e-10 * np.maximum(1.0, np.abs(identified)))
-    coords, labels = system_layout(
-        system, extra_states if extra_labels is None else extra_labels
-    )
+    coords, labels = system_layout(system, extra_states if extra_labels is None else extra_labels)
     measured, measure = harmonics, weights
     basis = BladeModeBasis.of(system)  # an elastic blade's content in its own modes
     if basis is not None:
@@ -205,9 +205,7 @@ def _clusters(multipliers: np.ndarray, tolerance: float = 1e-7) -> list[np.ndarr
     return groups
 
 
-def _pure_harmonics(
-    coefficients: np.ndarray, weights: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
+def _pure_harmonics(coefficients: np.ndarray, weights: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Rebase a repeated multiplier's eigenspace on single-harmonic modes: the rebased
     coefficients and the combination (r, r) of the eigenvectors that gives them.
 

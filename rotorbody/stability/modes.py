@@ -38,6 +38,8 @@ from rotorbody.model.system import RotorBodySystem
 from rotorbody.stability import labels as labelling
 from rotorbody.trim.state import Trim
 
+__all__ = ["Mode", "ModeSet"]
+
 _INVARIANCE_TOLERANCE = 1e-9
 
 

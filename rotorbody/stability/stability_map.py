@@ -21,6 +21,8 @@ from rotorbody.model.params import RotorBodyParameters
 from rotorbody.model.system import LinearSystem, RotorBodySystem, first_order, require_vacuum
 from rotorbody.stability.modes import PeriodicSystemError
 
+__all__ = ["StabilityMap", "stability_map"]
+
 
 @dataclass(frozen=True)
 class StabilityMap:

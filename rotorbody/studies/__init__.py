@@ -38,7 +38,6 @@ killed at any moment leaves every point either computed (status 0 or 1, with its
 not yet computed (-1): the same command again computes the -1 points only.
 """
 
-
 from rotorbody.studies.evaluation import blocks, evaluate
 from rotorbody.studies.fields import boundary, field_of
 from rotorbody.studies.runner import Summary, run

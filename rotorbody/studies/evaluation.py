@@ -14,6 +14,8 @@ from rotorbody.errors import ConvergenceError, ParameterError
 from rotorbody.model.params import RotorBodyParameters
 from rotorbody.studies.spec import COMPUTED, FAILED, MODE_OUTPUTS, Study
 
+__all__ = ["blocks", "evaluate"]
+
 
 @dataclass(frozen=True)
 class Block:

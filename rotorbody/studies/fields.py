@@ -11,6 +11,8 @@ from rotorbody.model.params import RotorBodyParameters
 from rotorbody.studies.spec import COMPUTED, MODE_OUTPUTS, PER_POINT_OUTPUTS, StudyError
 from rotorbody.studies.store import open, study_of_store  # noqa: A004
 
+__all__ = ["boundary", "field_of"]
+
 
 def field_of(ds, output: str = "max_real", mode: str | None = None, keep=()):
     """An output of a grid study as a DataArray over the axes ``keep``: per mode outputs at

@@ -18,6 +18,8 @@ from rotorbody.studies.evaluation import Block, batchable, blocks, evaluate_bloc
 from rotorbody.studies.spec import BATCHED_CHUNK, CHUNK, FAILED, TODO, Study, StudyError, load
 from rotorbody.studies.store import checked_store, create_store, open  # noqa: A004
 
+__all__ = ["Summary", "run"]
+
 
 @dataclass
 class Summary:

@@ -10,6 +10,8 @@ import numpy as np
 from rotorbody.studies.spec import PER_POINT_OUTPUTS, StudyError, salib_problem
 from rotorbody.studies.store import open, study_of_store  # noqa: A004
 
+__all__ = ["sobol_indices", "store_sobol"]
+
 
 def sobol_indices(
     bounds: Mapping[str, list[float]], values, seed: int | None = None

@@ -17,6 +17,8 @@ from rotorbody.errors import ParameterError
 from rotorbody.model.params import RotorBodyParameters
 from rotorbody.model.system import CONDITIONS
 
+__all__ = ["Study", "StudyError", "load", "saltelli_design"]
+
 ANALYSES: tuple[str, ...] = ("modes", "trim", "loads")
 """``modes``: :func:`rotorbody.analysis.modes`; ``trim``: :func:`rotorbody.analysis.trim`
 (Newton; the hover equilibrium, or the propulsive trim in the condition ``air``);

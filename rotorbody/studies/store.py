@@ -24,6 +24,8 @@ from rotorbody.studies.spec import (
     load,
 )
 
+__all__ = ["open"]
+
 
 def open(store: str | Path):  # noqa: A001 - the module's reading function, as xarray's
     """The study's Dataset from its Zarr store (read lazily)."""

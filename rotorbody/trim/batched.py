@@ -53,6 +53,8 @@ from rotorbody.trim.propulsive import (
 from rotorbody.trim.shooting import DELTA, trim_variables
 from rotorbody.trim.state import Trim
 
+__all__ = ["propulsive_trims"]
+
 LOCKSTEP_ITERATIONS = 10
 """Newton iterations in lockstep; a point not converged by then is trimmed alone (a batch
 converges in 4-7; the long tail near a cyclic lag frequency of 1/rev would march its few
@@ -72,11 +74,31 @@ def propulsive_trims(
 ) -> list[Trim | Exception]:
     """The propulsive trim of every parameter set (module docstring), in their order.
 
-    The arguments are those of :func:`rotorbody.trim.propulsive.propulsive_trim`, for every point
-    (the blade model is each point's parameter ``blade_model``; the cyclic symmetry is used). Each
-    entry of the result is that point's :class:`~rotorbody.trim.state.Trim`, or the exception
-    its one-point trim raises (:class:`~rotorbody.trim.state.TrimError`, or ValueError for a
-    parameter outside the trim's range), so that one failing point does not stop the others.
+    The points are trimmed in one stacked batch, Newton in lockstep; a point in trouble is
+    trimmed alone. The blade model is each point's parameter ``blade_model``; the cyclic
+    symmetry is used.
+
+    Parameters
+    ----------
+    param_sets : iterable of RotorBodyParameters
+        The points.
+    condition, steps, span_points, tol, max_iterations, inflow, ordering, integrator
+        As :func:`rotorbody.trim.propulsive.propulsive_trim`, for every point.
+
+    Returns
+    -------
+    list of Trim or Exception
+        Each point's :class:`~rotorbody.trim.state.Trim`, or the exception its one-point trim
+        raises (:class:`~rotorbody.trim.state.TrimError`, or ValueError for a parameter outside
+        the trim's range), so that one failing point does not stop the others.
+
+    Examples
+    --------
+    >>> from rotorbody import RotorBodyParameters
+    >>> from rotorbody.trim.batched import propulsive_trims
+    >>> points = [RotorBodyParameters(advance_ratio=mu) for mu in (0.15, 0.2)]
+    >>> [round(trim.attitude[0], 3) for trim in propulsive_trims(points)]  # alpha_p, rad
+    [0.016, 0.031]
     """
     sets = list(param_sets)
     results: list[Trim | Exception | None] = [None] * len(sets)

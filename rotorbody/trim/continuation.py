@@ -45,6 +45,8 @@ from rotorbody.trim.propulsive import TrimProblem, multiple_shooting, trim_probl
 from rotorbody.trim.shooting import node_residual
 from rotorbody.trim.state import StartError, Trim, TrimError
 
+__all__ = ["continued_trim"]
+
 FOLD_STEP = 1.0 / 8.0
 """A natural step below this fraction of the interval to go means a fold: pseudo-arclength
 (three halvings: near the 1/rev lag resonance a step that fails three times is past a fold)."""
@@ -70,7 +72,9 @@ def continued_trim(
     parameter: str | None = None,
     around_folds: bool = True,
 ) -> Trim:
-    """The propulsive trim at ``params`` on the branch continued from ``start`` (module
+    """The propulsive trim at ``params`` on the branch continued from ``start``.
+
+    Natural continuation in ``parameter``, and around a fold by pseudo-arclength (module
     docstring).
 
     Parameters
@@ -88,12 +92,27 @@ def continued_trim(
         docstring); False stops at a fold with :class:`TrimError` (natural continuation
         only: the branch through ``start`` alone).
 
+    Returns
+    -------
+    Trim
+        The trim at ``params`` on ``start``'s branch.
+
     Raises
     ------
     StartError
         ``start`` is not a trim of this problem in one parameter.
     TrimError
         The branch reaches no periodic trim at the value (its cause and what to change).
+
+    Examples
+    --------
+    >>> from rotorbody import RotorBodyParameters
+    >>> from rotorbody.trim.continuation import continued_trim
+    >>> from rotorbody.trim.propulsive import propulsive_trim
+    >>> first = propulsive_trim(RotorBodyParameters(advance_ratio=0.2))
+    >>> next_ = continued_trim(RotorBodyParameters(advance_ratio=0.21), first)
+    >>> next_.params.advance_ratio, next_.settings.method
+    (0.21, 'newton')
     """
     parameter = parameter or swept_parameter(params, start.params)
     if parameter is None or swept_parameter(params, start.params) != parameter:

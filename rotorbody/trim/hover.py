@@ -17,6 +17,8 @@ from rotorbody.aero.aeroelastic_system import AeroelasticSystem
 from rotorbody.aero.strip_theory import Controls
 from rotorbody.trim.state import StartError, Trim, TrimError, TrimSettings
 
+__all__ = ["hover_trim"]
+
 
 def hover_trim(
     system: AeroelasticSystem,
@@ -24,23 +26,46 @@ def hover_trim(
     tol: float = 1e-12,
     start: Trim | None = None,
 ) -> Trim:
-    """The hover equilibrium of ``system`` at the thrust ``thrust_coefficient`` in nominal
-    units (default ``params.thrust_target``: C_T = blade_loading * solidity at the actual
-    rotor speed, times Omega_R^2).
+    """The hover equilibrium of ``system`` at a thrust.
 
     Unknowns: the blades' constant flap and lag angles (equal on every blade), the body
     angles (ground contact), the collective and the uniform Peters-He state; the other
     states vanish in hover. Conditions: each blade's and the body's equations at rest,
     the uniform inflow equation and the thrust. Newton's method with a forward-difference
-    Jacobian, the residual and its differences in one batched evaluation per iteration
-    (:func:`_hover_newton`); it stops when the step is below ``tol`` (relative to the
-    unknowns) and the residual below 1e-9. Non-convergence raises :class:`TrimError` with the
-    residual history.
+    Jacobian, the residual and its differences in one batched evaluation per iteration.
 
-    ``start``: a neighbouring hover trim (continuation over a grid: the same blade model, Nb,
-    body and inflow) whose angles, collective and inflow start Newton instead of blade-element
-    theory; one evaluation where the parameters changed nothing the trim depends on. Where
-    it does not converge from there, the blade-element start decides.
+    Parameters
+    ----------
+    system : AeroelasticSystem
+        The system (:func:`rotorbody.aero.aeroelastic_system.aeroelastic_system`).
+    thrust_coefficient : float, optional
+        The thrust in nominal units; default ``params.thrust_target`` (C_T = blade_loading *
+        solidity at the actual rotor speed, times Omega_R^2).
+    tol : float, default 1e-12
+        Newton stops when the step is below ``tol`` (relative to the unknowns) and the residual
+        below 1e-9.
+    start : Trim, optional
+        A neighbouring hover trim (the same blade model, Nb, body and inflow) whose state
+        starts Newton instead of blade-element theory, which decides where it fails.
+
+    Returns
+    -------
+    Trim
+        The equilibrium (one sample).
+
+    Raises
+    ------
+    TrimError
+        Newton did not converge: the residual history and what to change.
+
+    Examples
+    --------
+    >>> from rotorbody import RotorBodyParameters
+    >>> from rotorbody.aero.aeroelastic_system import aeroelastic_system
+    >>> from rotorbody.trim.hover import hover_trim
+    >>> trim = hover_trim(aeroelastic_system(RotorBodyParameters(), "ground"))
+    >>> trim.settings.method, round(float(trim.controls.collective), 4)
+    ('hover', 0.204)
     """
     p = system.params
     if p.advance_ratio != 0.0:

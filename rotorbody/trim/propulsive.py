@@ -4,7 +4,8 @@
 constant angles, Newton's method on the blades' and the body's equations at rest, the uniform
 inflow equation and the thrust.
 
-**Forward flight** (:func:`propulsive_trim`, :func:`autopilot_trim`):
+**Forward flight** (:func:`propulsive_trim`; the autopilot trim of
+:mod:`rotorbody.trim.autopilot` is its check):
 
 The helicopter flies at advance ratio mu with its body held at the trim attitude (alpha_p,
 alpha_r) while the rotor settles into its periodic response; the trim then asks that, averaged
@@ -75,6 +76,8 @@ from rotorbody.trim.hover import hover_trim, trim_angle_weights  # hover_trim: t
 from rotorbody.trim.marching import STEPS, Marcher, stability_steps_needed, stable_steps
 from rotorbody.trim.shooting import DELTA, load_errors, node_residual, trim_variables
 from rotorbody.trim.state import StartError, Trim, TrimError, TrimSettings
+
+__all__ = ["propulsive_trim"]
 
 
 @dataclass(frozen=True)
@@ -280,67 +283,66 @@ def propulsive_trim(
 ) -> Trim:
     """The propulsive trim at ``params.advance_ratio`` (module docstring), Newton shooting.
 
-    ``condition`` "air" trims the five variables of the module docstring; "clamped" holds the
-    body level and trims the collective and cyclics to the force alone.
+    Parameters
+    ----------
+    params : RotorBodyParameters
+        The configuration.
+    condition : {"air", "clamped"}
+        "air" trims the five variables of the module docstring; "clamped" holds the body level
+        and trims the collective and cyclics to the force alone.
+    steps, span_points : int, optional
+        Steps per revolution (None: 24, :data:`STEPS`, within 1e-4 rad of 192 at mu = 0.2; or
+        for RK4 more where the blade model needs them, :func:`stable_steps`) and
+        Gauss-Legendre points over each blade's span (8).
+    tol, max_iterations : float, int
+        Newton stops when its residual is below ``tol`` (1e-10), or residual and step are
+        below 1e-6 with the final march below ``tol``, within ``max_iterations`` (25).
+    inflow, ordering, blade_model : str
+        The inflow model (``"peters-he"``), the ordering (``"eps2"`` or ``"exact"``) and the
+        blade model (default ``params.blade_model``).
+    symmetry : bool, default True
+        Shoot over 1/Nb rev where the rotor's cyclic symmetry allows it (module docstring);
+        False marches the whole revolution (the same trim, Nb times the work).
+    integrator : {"auto", "rk4", "exponential"}
+        "exponential": ETDRK4 about the blades' linear part (module docstring, "Stiff
+        blades"); "auto" takes it where RK4 would need more than 24 steps per rev.
+    shooting : {"multiple", "single"}
+        The state at every step an unknown (:mod:`rotorbody.trim.shooting`), or the segment
+        marched step after step: the same trim to 3e-14 rad at mu = 0.2. Far from hover,
+        multiple shooting from one march of the hover start decides where it fails.
+    start : Trim, optional
+        A neighbouring trim (the same blade model, Nb, steps and inflow, else
+        :class:`StartError`) whose states and controls start Newton instead of the hover trim.
+    fallback : bool, default True
+        Where the start from ``start`` fails, the hover start decides; False raises its
+        failure (to follow one branch: :func:`rotorbody.trim.continuation.continued_trim`).
 
-    ``steps``: steps per revolution; None: 24 (:data:`STEPS`), or for RK4 more where the blade
-    model's frequencies need them (:func:`stable_steps`; fewer than that raises). Where a section
-    enters reverse flow (U_T changes sign) its in-plane force jumps (the small-angle lift
-    times the inflow angle U_P / U_T, :mod:`rotorbody.aero.strip_theory`), so the trim converges
-    only at first order in the step: at mu = 0.2 the controls with 24 steps are within 1e-4
-    rad of those with 192 (3.7e-5 with 72), which is why 24 is the default. Newton stops when
-    its residual is below ``tol``, or when residual and step are below 1e-6 (quadratic
-    convergence), the final march confirming the residual below ``tol``.
+    Returns
+    -------
+    Trim
+        The periodic trim, its samples over one revolution.
 
-    ``symmetry``: shoot over 1/Nb rev where the rotor's cyclic symmetry allows it (module
-    docstring, "Cyclic symmetry"); False marches the whole revolution (the same trim, Nb
-    times the work; a check).
-
-    ``integrator``: "rk4", "exponential" (ETDRK4 about the blades' linear part, whose step does
-    not follow the highest bending frequency: module docstring, "Stiff blades") or "auto", the
-    exponential step where RK4 would need more than 24 steps per rev (``elastic-hinged``,
-    ``elastic-4``).
-
-    ``shooting``: "multiple" (the state at every step an unknown, all steps taken at once:
-    :mod:`rotorbody.trim.shooting`) or "single" (the segment marched step after step from its
-    start; the same discrete equations, so the same trim to the tolerance: 3e-14 rad at
-    mu = 0.2). Where the multiple-shooting iterates from every node at the hover state leave
-    the equations' range or do not converge (far from hover: at mu = 0.6 its first step asks
-    for a collective of -2.9 rad), multiple shooting from the nodes of one march from the
-    hover start decides (its first step is single shooting's): its trim or its error.
-
-    ``start``: a neighbouring trim (continuation along a sweep: the same blade model, Nb,
-    steps and inflow, else :class:`StartError`) whose states and controls start Newton
-    instead of the hover trim; where that fails, the hover start decides, unless
-    ``fallback`` is False (then the neighbour's failure is raised: a sweep that follows one
-    branch continues it instead, :func:`rotorbody.trim.continuation.continued_trim`).
+    Examples
+    --------
+    >>> from rotorbody import RotorBodyParameters
+    >>> from rotorbody.trim.propulsive import propulsive_trim
+    >>> trim = propulsive_trim(RotorBodyParameters(advance_ratio=0.2))
+    >>> trim.azimuth.size, round(trim.controls.collective, 3)
+    (24, 0.152)
     """
-    problem = trim_problem(
-        params,
-        condition,
-        steps,
-        span_points,
-        inflow,
-        ordering,
-        blade_model,
-        symmetry,
-        integrator,
-        hover_start=start is None or fallback,  # a neighbour alone needs no hover start
-    )
+    setup = (steps, span_points, inflow, ordering, blade_model, symmetry, integrator)
+    # a neighbour alone needs no hover start
+    problem = trim_problem(params, condition, *setup, hover_start=start is None or fallback)
     if shooting not in ("multiple", "single"):
         raise ValueError(f"shooting={shooting!r} is invalid: valid are 'multiple' and 'single'")
     solution = _solve(problem, params, tol, max_iterations, shooting, start, fallback)
     uu, states, force, final, history = solution
+    if final >= tol or history[-1] >= tol:
+        history.append(final)
     if final >= tol:
-        history.append(final)
-        raise TrimError(
-            f"propulsive trim at advance_ratio={params.advance_ratio} did not converge: the "
-            f"final residual {final:.3g} is above tol={tol:g}",
-            history,
-            params,
-        )
-    if history[-1] >= tol:
-        history.append(final)
+        what = f"the final residual {final:.3g} is above tol={tol:g}"
+        where = f"advance_ratio={params.advance_ratio}"
+        raise TrimError(f"propulsive trim at {where} did not converge: {what}", history, params)
     return problem.package(uu, states, force, history, "newton")
 
 
@@ -537,64 +539,3 @@ def _flight_residual(residual, z, params: RotorBodyParameters):
             params,
         )
     return values
-
-
-def autopilot_trim(
-    params: RotorBodyParameters,
-    condition: str = "air",
-    steps: int | None = None,
-    span_points: int = 8,
-    tol: float = 1e-9,
-    max_revolutions: int = 2000,
-    gain: float = 0.7,
-    inflow: str = "peters-he",
-    ordering: str = "eps2",
-    blade_model: str | None = None,
-    integrator: str = "auto",
-) -> Trim:
-    """The same propulsive trim by the autopilot method (Peters, Kim & Chen, "Calculation of
-    trim settings for a helicopter rotor by an optimized automatic controller", J. Guidance
-    7(5), 1984): the equations are marched in time while a controller moves the trim
-    variables, revolution by revolution, ``u <- u - g G (mean loads - targets)``. Its gain
-    matrix G is the inverse sensitivity of the one-revolution mean loads to the trim
-    variables, computed once at the start from the uniform-inflow model (the "simpler model";
-    the method needs only an approximate G). It stops when the loads are within ``tol`` of
-    their targets and the state repeats after a revolution within ``tol``; it is slow where
-    the lag mode is lightly damped (the transient decays at the lag mode's rate).
-    """
-    args, rest = (steps, span_points), (ordering, blade_model, True, integrator)
-    problem = trim_problem(params, condition, *args, inflow, *rest)
-    simple = trim_problem(params, condition, *args, "uniform", *rest)
-    m = 5 if problem.free_body else 3
-    u = np.zeros(m)
-    u[0] = problem.collective
-    # the gain matrix, once, from the uniform-inflow model's one-revolution response
-    delta = 1e-6
-    batch = np.vstack([u, u + delta * np.eye(m)])
-    x_simple = np.broadcast_to(simple.start, (m + 1, simple.start.size))
-    u_batch = trim_variables(batch, problem.free_body)
-    _, _, force, body = simple.marcher.march(x_simple, u_batch, simple.marcher.steps)
-    e = simple.errors(force, body)
-    controller = np.linalg.inv(((e[1:] - e[0]) / delta).T)
-    x = problem.start.copy()
-    history: list[float] = []
-    for _ in range(max_revolutions):
-        revolution = problem.marcher.steps  # the controller acts once per revolution
-        x_end, _, force, body = problem.marcher.march(
-            x, trim_variables(u, problem.free_body), revolution
-        )
-        error = problem.errors(force, body)
-        history.append(max(float(np.abs(error).max()), float(np.abs(x_end - x).max())))
-        if history[-1] < tol:
-            break
-        u = u - gain * controller @ error
-        x = x_end
-    else:
-        raise TrimError(
-            f"autopilot trim at advance_ratio={params.advance_ratio} did not converge in "
-            f"{max_revolutions} revolutions",
-            history,
-            params,
-        )
-    uu, states, force, _ = problem.final_march(np.concatenate([x, u]))
-    return problem.package(uu, states, force, history, "autopilot")

@@ -22,15 +22,51 @@ from rotorbody.errors import ConvergenceError
 from rotorbody.model.params import RotorBodyParameters
 from rotorbody.numerics.periodic import TrigonometricInterpolant
 
+__all__ = ["StartError", "Trim", "TrimError", "TrimSettings"]
+
 
 class StartError(ValueError):
-    """A ``start=`` trim of another problem (other steps per rev, coordinates, inflow states
-    or condition: another blade model or Nb) than the trim it is to start."""
+    """A ``start=`` trim of another problem than the trim it is to start.
+
+    Other steps per rev, coordinates, inflow states or condition: another blade model or Nb.
+
+    Examples
+    --------
+    >>> from rotorbody import RotorBodyParameters
+    >>> from rotorbody.trim.propulsive import propulsive_trim
+    >>> from rotorbody.trim.state import StartError
+    >>> four = propulsive_trim(RotorBodyParameters(advance_ratio=0.2, n_blades=4))
+    >>> try:
+    ...     propulsive_trim(RotorBodyParameters(advance_ratio=0.2), start=four, fallback=False)
+    ... except StartError as error:
+    ...     print(type(error).__name__)
+    StartError
+    """
 
 
 class TrimError(ConvergenceError):
-    """A trim did not converge; ``history`` holds the residual norms of the iterations and
-    ``advice`` what to change (by default the parameters far from Table 1)."""
+    """A trim did not converge.
+
+    Parameters
+    ----------
+    message : str
+        What failed, with its diagnostics.
+    history : sequence of float
+        The residual norms of the iterations (kept as ``history``).
+    params : RotorBodyParameters, optional
+        The configuration; by default the advice names its parameters far from Table 1.
+    advice : str, optional
+        What to change, instead of the default.
+
+    Examples
+    --------
+    >>> from rotorbody import RotorBodyParameters
+    >>> from rotorbody.trim.state import TrimError
+    >>> params = RotorBodyParameters(lock_number=1e3)
+    >>> error = TrimError("trim: no convergence", [1e-2, 3e-3], params)
+    >>> error.history, error.advice
+    ([0.01, 0.003], "change lock_number=1000 (Table 1: 7), far from the paper's values")
+    """
 
     def __init__(
         self,
@@ -91,7 +127,7 @@ def trim_advice(params: RotorBodyParameters) -> str:
 class TrimSettings:
     """How a trim was computed (and how the analyses about it are set up).
 
-    Attributes
+    Parameters
     ----------
     condition : {"clamped", "ground", "air", "hub"}
     blade_model : None or BladeModel
@@ -111,6 +147,13 @@ class TrimSettings:
         The time marching of a periodic trim: ``"rk4"`` (classical Runge-Kutta) or
         ``"exponential"`` (ETDRK4 about the blades' linear part,
         :mod:`rotorbody.numerics.exponential`); None for the hover equilibrium.
+
+    Examples
+    --------
+    >>> import rotorbody as rb
+    >>> trim = rb.analysis.trim(rb.RotorBodyParameters(), "ground")
+    >>> trim.settings.method, trim.settings.inflow, trim.settings.steps_per_rev
+    ('hover', 'peters-he', None)
     """
 
     condition: str
@@ -123,6 +166,13 @@ class TrimSettings:
     integrator: str | None = None
 
     def to_dict(self) -> dict:
+        """The settings in plain JSON types.
+
+        Returns
+        -------
+        dict
+            One entry per field (a blade model instance by its name).
+        """
         model = self.blade_model
         return {
             "condition": self.condition,
@@ -140,7 +190,7 @@ class TrimSettings:
 class Trim:
     """A trimmed state: the hover equilibrium (one sample, constant) or a periodic revolution.
 
-    Attributes
+    Parameters
     ----------
     params : RotorBodyParameters
         The configuration (a blade model given by name is its ``blade_model``).
@@ -176,6 +226,15 @@ class Trim:
         Floquet analysis use it without finding it again (:func:`system_of`). Not compared,
         not printed, not pickled (a trim sent to another process finds its system there from
         its settings).
+
+    Examples
+    --------
+    >>> import rotorbody as rb
+    >>> trim = rb.analysis.trim(rb.RotorBodyParameters(advance_ratio=0.2), "air")
+    >>> trim.settings.method, trim.azimuth.size, trim.coordinate_names()[:2]
+    ('newton', 24, ['beta[1]', 'xi[1]'])
+    >>> trim.to_xarray()["q"].dims
+    ('azimuth', 'coordinate')
     """
 
     params: RotorBodyParameters
@@ -237,9 +296,22 @@ class Trim:
         return TrigonometricInterpolant.through(samples, self.params.rotor_speed)
 
     def state_at(self, tau):
-        """q, q', q'' and the inflow states at the times tau (k,): constant for the hover
-        trim; for a periodic trim the trigonometric interpolant of its samples over the
-        revolution (:mod:`rotorbody.numerics.periodic`), differentiated spectrally for q''."""
+        """The state at some times.
+
+        Constant for the hover trim; for a periodic trim the trigonometric interpolant of its
+        samples over the revolution (:mod:`rotorbody.numerics.periodic`), differentiated
+        spectrally for q''.
+
+        Parameters
+        ----------
+        tau : ndarray, (k,)
+            The times, per rev (psi of blade 1 over Omega_R).
+
+        Returns
+        -------
+        tuple of ndarray
+            q, q', q'' (k, n) and the inflow states (k, S).
+        """
         tau = np.atleast_1d(np.asarray(tau, dtype=float))
         n = self.q.shape[1]
         if not self.periodic:
@@ -253,20 +325,43 @@ class Trim:
 
     # ------------------------------------------------------------------ serialisation
     def blade_angles(self, blade: int = 1) -> tuple[np.ndarray, np.ndarray]:
-        """One blade's flap and lead angles at the samples (rad; a clamped blade's tip
-        deflections per length), by the blade model's weights."""
+        """One blade's flap and lead angles at the samples, by the blade model's weights.
+
+        Parameters
+        ----------
+        blade : int, default 1
+            The blade, 1-based.
+
+        Returns
+        -------
+        tuple of ndarray
+            The flap and lead angles (N,), rad (a clamped blade's tip deflections per length).
+        """
         nd = len(self.flap_weights)
         q = self.q[:, (blade - 1) * nd : blade * nd]
         return q @ np.asarray(self.flap_weights), q @ np.asarray(self.lag_weights)
 
     def coordinate_names(self) -> list[str]:
-        """One name per column of q: ``beta[1]``, ``xi[1]``, ..., then the body's."""
+        """One name per column of q.
+
+        Returns
+        -------
+        list of str
+            ``beta[1]``, ``xi[1]``, ..., then the body's.
+        """
         nb = self.params.n_blades
         blades = [f"{c}[{k + 1}]" for k in range(nb) for c in self.blade_coordinates]
         return [*blades, *self.body_coordinates]
 
     def to_dict(self) -> dict:
-        """What ``rotorbody trim --json`` prints."""
+        """What ``rotorbody trim --json`` prints.
+
+        Returns
+        -------
+        dict
+            The parameters, condition, settings, controls, attitude, force, thrust, the samples and
+            the residual history, in plain JSON types.
+        """
         base = {
             "parameters": self.params.as_dict(),
             "condition": self.condition,
@@ -305,9 +400,15 @@ class Trim:
         }
 
     def to_xarray(self):
-        """The trim as an ``xarray.Dataset``: q, q', the inflow states over the azimuth of
-        blade 1 (one sample in hover), the controls, attitude and force as variables, units
-        and descriptions in attrs, the parameters and settings as JSON attributes."""
+        """The trim as an ``xarray.Dataset``.
+
+        Returns
+        -------
+        xarray.Dataset
+            q, q', the inflow states over the azimuth of blade 1 (one sample in hover), the
+            controls, attitude and force as variables, units and descriptions in attrs, the
+            parameters and settings as JSON attributes.
+        """
         import xarray as xr
 
         names = self.coordinate_names()

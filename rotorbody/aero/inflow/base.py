@@ -29,12 +29,21 @@ import numpy as np
 from rotorbody.model.params import RotorBodyParameters
 from rotorbody.registry import Registry
 
+__all__ = [
+    "InflowModel",
+    "InflowRangeError",
+    "MassFlow",
+    "get_inflow_model",
+    "register",
+    "registered_inflow_models",
+]
+
 
 @dataclass(frozen=True)
 class MassFlow:
     """The wake's flow state at one thrust and disk attitude (Peters & He 1995).
 
-    Attributes
+    Parameters
     ----------
     uniform_inflow : float or ndarray
         Momentum inflow lambda_m = C_T / (2 V_T), per Omega R.
@@ -45,6 +54,16 @@ class MassFlow:
     damping_cos, damping_sin : ndarray
         The matrices on the cosine and sine states in the residual (Peters-He: V_c L_c^-1 and
         V_s L_s^-1 at the skew angle).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rotorbody.aero.inflow.uniform import UniformInflow
+    >>> from rotorbody.model.params import RotorBodyParameters
+    >>> model = UniformInflow(RotorBodyParameters(), np.linspace(0.2, 1.0, 5), np.full(5, 0.2))
+    >>> flow = model.mass_flow(0.005)  # hover: lambda_m = sqrt(C_T / 2)
+    >>> round(float(flow.uniform_inflow), 12), float(flow.skew_angle)
+    (0.05, 0.0)
     """
 
     uniform_inflow: float | np.ndarray
@@ -56,7 +75,17 @@ class MassFlow:
 
 
 class InflowRangeError(ValueError):
-    """The free stream flows up through the disk (lambda_T <= 0): outside momentum theory."""
+    """The free stream flows up through the disk (lambda_T <= 0): outside momentum theory.
+
+    Examples
+    --------
+    >>> from rotorbody.aero.inflow.base import InflowRangeError, momentum_inflow
+    >>> try:
+    ...     momentum_inflow(0.1, 0.005, disk_inflow=-0.2)
+    ... except InflowRangeError as error:
+    ...     print(str(error).split(" (")[0])
+    the total inflow lambda_T = -0.1883 through the disk is not positive
+    """
 
 
 def momentum_inflow(
@@ -135,6 +164,9 @@ def stack_flows(flows: list[MassFlow], shape: tuple[int, ...]) -> MassFlow:
 class InflowModel(ABC):
     """One inflow model on one rotor's span quadrature.
 
+    A subclass sets ``name`` and implements the abstract members; decorated with
+    :func:`register` it is an ``inflow`` of every analysis (``tests/test_inflow_contract.py``).
+
     Parameters
     ----------
     params : RotorBodyParameters
@@ -143,6 +175,16 @@ class InflowModel(ABC):
         The quadrature points' distances from the shaft, per R.
     weights : ndarray, (P,)
         Their quadrature weights (for the pressure coefficients' span integrals).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rotorbody.aero.inflow.base import get_inflow_model
+    >>> from rotorbody.model.params import RotorBodyParameters
+    >>> radius, weights = np.linspace(0.2, 1.0, 5), np.full(5, 0.2)
+    >>> model = get_inflow_model("peters-he")(RotorBodyParameters(), radius, weights)
+    >>> model.n_states, model.state_labels()[0]
+    (3, 'inflow collective')
     """
 
     name: ClassVar[str]
@@ -164,37 +206,114 @@ class InflowModel(ABC):
 
     @abstractmethod
     def state_labels(self) -> list[str]:
-        """One mode label per state, in order (docs/conventions.md: ``inflow ...``)."""
+        """One mode label per state, in order (docs/conventions.md: ``inflow ...``).
+
+        Returns
+        -------
+        list of str
+            S labels.
+        """
 
     @abstractmethod
     def at(self, states, psi, uniform_inflow, radius=None) -> np.ndarray:
-        """lambda, positive down the shaft per Omega R, at the blades' quadrature points
-        (..., Nb, P), or at the distances ``radius`` (P',) from the shaft, from the states
-        (..., S) at the blade azimuths psi (..., Nb) and the momentum value
-        ``uniform_inflow`` lambda_m."""
+        """The inflow lambda, positive down the shaft per Omega R, from the states.
+
+        Parameters
+        ----------
+        states : ndarray, (..., S)
+            The inflow states.
+        psi : ndarray, (..., Nb)
+            The blade azimuths, rad.
+        uniform_inflow : float or ndarray
+            The momentum value lambda_m (of :meth:`mass_flow`).
+        radius : ndarray, (P',), optional
+            Distances from the shaft per R; default the quadrature points.
+
+        Returns
+        -------
+        ndarray, (..., Nb, P)
+            lambda at the blades' quadrature points (or at ``radius``).
+        """
 
     @abstractmethod
     def pressures(self, lift, psi) -> tuple[np.ndarray, np.ndarray]:
-        """Each blade's part of the forcing tau, (..., Nb, S_c) and (..., Nb, S - S_c), from
-        its circulatory lift (..., Nb, P), L / (rho Omega^2 R^3) at the quadrature points, at
-        the azimuths psi; the leading axes ``...`` are the lift's and psi's broadcast."""
+        """Each blade's part of the forcing tau from its circulatory lift.
+
+        Parameters
+        ----------
+        lift : ndarray, (..., Nb, P)
+            L / (rho Omega^2 R^3) at the quadrature points.
+        psi : ndarray, (..., Nb)
+            The blade azimuths, rad.
+
+        Returns
+        -------
+        tuple of ndarray
+            The cosine and sine groups, (..., Nb, S_c) and (..., Nb, S - S_c); the leading axes
+            ``...`` are the lift's and psi's broadcast.
+        """
 
     @abstractmethod
     def mass_flow(self, thrust_coefficient: float, disk_inflow: float = 0.0) -> MassFlow:
-        """The wake's flow state at a thrust (:func:`momentum_inflow`) with the matrices the
-        residual applies to the states."""
+        """The wake's flow state at a thrust, with the matrices the residual applies to the states.
+
+        Parameters
+        ----------
+        thrust_coefficient : float
+            C_T.
+        disk_inflow : float, default 0.0
+            The free stream's component down through the disk (:func:`momentum_inflow`).
+
+        Returns
+        -------
+        MassFlow
+            The flow state.
+        """
 
     @abstractmethod
     def residual(self, states_dot, states, tau_c, tau_s, flow: MassFlow) -> np.ndarray:
-        """M s' + D s - tau / 2, (..., S); ``flow`` one :class:`MassFlow` or a batch's
-        (:func:`stack_flows`)."""
+        """The inflow equations' residual M s' + D s - tau / 2.
+
+        Parameters
+        ----------
+        states_dot, states : ndarray, (..., S)
+            The states' rates (per rev) and values.
+        tau_c, tau_s : ndarray
+            The forcing's cosine and sine groups (the blades' :meth:`pressures`, summed).
+        flow : MassFlow
+            One flow state, or a batch's (:func:`stack_flows`).
+
+        Returns
+        -------
+        ndarray, (..., S)
+            The residual.
+        """
 
     @abstractmethod
     def apparent_mass(self) -> np.ndarray:
-        """M, (S, S), symmetric positive definite."""
+        """The apparent mass matrix M.
+
+        Returns
+        -------
+        ndarray, (S, S)
+            Symmetric positive definite.
+        """
 
     def stack_flows(self, flows: list[MassFlow], shape: tuple[int, ...]) -> MassFlow:
-        """The flow states of a batch (:func:`stack_flows`)."""
+        """The flow states of a batch (:func:`stack_flows`).
+
+        Parameters
+        ----------
+        flows : list of MassFlow
+            One per trajectory.
+        shape : tuple of int
+            The batch's leading axes.
+
+        Returns
+        -------
+        MassFlow
+            Arrays with leading axes ``shape``.
+        """
         return stack_flows(flows, shape)
 
 
@@ -205,10 +324,44 @@ register = REGISTRY.register
 
 
 def get_inflow_model(name: str) -> type[InflowModel]:
-    """The registered inflow model ``name`` (ValueError naming the choices)."""
+    """The registered inflow model ``name``.
+
+    Parameters
+    ----------
+    name : str
+        A registered name (:func:`registered_inflow_models`).
+
+    Returns
+    -------
+    type[InflowModel]
+        The model's class (an instance is made per configuration, with its number of states).
+
+    Raises
+    ------
+    ValueError
+        For an unknown name, naming the valid ones.
+
+    Examples
+    --------
+    >>> from rotorbody.aero.inflow.base import get_inflow_model
+    >>> get_inflow_model("peters-he").__name__
+    'PetersHeInflow'
+    """
     return REGISTRY.get(name)
 
 
 def registered_inflow_models() -> tuple[str, ...]:
-    """Names of all registered inflow models, the built-in ones first."""
+    """Names of all registered inflow models, the built-in ones first.
+
+    Returns
+    -------
+    tuple of str
+        ``"peters-he"`` and ``"uniform"``, then any other sorted.
+
+    Examples
+    --------
+    >>> from rotorbody.aero.inflow.base import registered_inflow_models
+    >>> registered_inflow_models()
+    ('peters-he', 'uniform')
+    """
     return REGISTRY.names()

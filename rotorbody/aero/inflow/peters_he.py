@@ -43,14 +43,12 @@ from scipy.special import lpmv
 
 from rotorbody.aero.inflow.base import (
     InflowModel,
-    InflowRangeError,
     MassFlow,
     momentum_inflow,
     register,
-    stack_flows,
 )
 
-__all__ = ["InflowRangeError", "MassFlow", "PetersHeInflow", "stack_flows"]  # and below
+__all__ = ["PetersHeInflow"]
 
 
 def _double_factorial(k: int) -> int:
@@ -334,8 +332,30 @@ def state_labels(highest_power: int) -> list[str]:
 
 @register
 class PetersHeInflow(InflowModel):
-    """The Peters-He finite-state wake (module docstring), truncated at the parameter
-    ``inflow_power`` (1: the paper's 3 states), on the span quadrature."""
+    """The Peters-He finite-state wake, truncated at the parameter ``inflow_power``.
+
+    ``inflow_power`` 1 gives the paper's 3 states (module docstring: Peters & He 1995).
+
+    Parameters
+    ----------
+    params : RotorBodyParameters
+        The configuration (``inflow_power``, ``advance_ratio``).
+    radius : ndarray, (P,)
+        The quadrature points' distances from the shaft, per R.
+    weights : ndarray, (P,)
+        Their quadrature weights.
+
+    Examples
+    --------
+    In hover the apparent mass is Peters-He's 8/(3 pi) and 16/(45 pi) ... diagonal:
+
+    >>> import numpy as np
+    >>> from rotorbody.aero.inflow.peters_he import PetersHeInflow
+    >>> from rotorbody.model.params import RotorBodyParameters
+    >>> model = PetersHeInflow(RotorBodyParameters(), np.linspace(0.2, 1.0, 5), np.full(5, 0.2))
+    >>> np.allclose(np.diag(model.apparent_mass()), [2 / np.pi, 4 / (3 * np.pi), 4 / (3 * np.pi)])
+    True
+    """
 
     name = "peters-he"
 

@@ -12,10 +12,31 @@ import numpy as np
 
 from rotorbody.aero.inflow.base import InflowModel, MassFlow, momentum_inflow, register
 
+__all__ = ["UniformInflow"]
+
 
 @register
 class UniformInflow(InflowModel):
-    """Momentum inflow, the same at every section and azimuth; no states."""
+    """Momentum inflow, the same at every section and azimuth; no states.
+
+    Parameters
+    ----------
+    params : RotorBodyParameters
+        The configuration (``advance_ratio``).
+    radius : ndarray, (P,)
+        The quadrature points' distances from the shaft, per R.
+    weights : ndarray, (P,)
+        Their quadrature weights.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rotorbody.aero.inflow.uniform import UniformInflow
+    >>> from rotorbody.model.params import RotorBodyParameters
+    >>> model = UniformInflow(RotorBodyParameters(), np.linspace(0.2, 1.0, 5), np.full(5, 0.2))
+    >>> model.n_states, model.at(np.zeros(0), np.zeros(4), 0.05).shape
+    (0, (4, 5))
+    """
 
     name = "uniform"
 

@@ -26,6 +26,8 @@ if TYPE_CHECKING:  # SymPy is imported only when deriving, never on a warm start
 
     from rotorbody.model.kinematics import Coordinate, Frame
 
+__all__ = ["BladeModel", "get_blade_model", "register", "registered_models"]
+
 
 class BladeParameters(Protocol):
     """What a blade model reads of the configuration: the blade's own parameters, per
@@ -112,8 +114,13 @@ class RootHinge:
 class BladeModel(ABC):
     """One blade, described in its root frame, for the symbolic derivation.
 
-    Class attributes
-    ----------------
+    A subclass sets the class attributes below and implements the abstract methods; decorated
+    with :func:`register` (in its own file of ``rotorbody/model/blades/``, or anywhere else, a
+    notebook or a test) it is a ``blade_model`` of every analysis. ``tests/test_blade_contract.py``
+    checks every registered model.
+
+    Attributes
+    ----------
     name : str
         Registry key (``--set blade_model=NAME``).
     dof_names : tuple of str
@@ -122,6 +129,13 @@ class BladeModel(ABC):
         ``"flap"`` or ``"lag"`` for each coordinate: which multiblade family it belongs to.
     parameter_names : tuple of str
         Names of the blade's symbolic parameters (the keys of ``parameter_values``).
+
+    Examples
+    --------
+    >>> from rotorbody.model.blades.base import get_blade_model
+    >>> blade = get_blade_model("rigid")
+    >>> blade.dof_kinds, blade.parameter_names[:3]
+    (('flap', 'lag'), ('e', 'M_b', 'S_b'))
     """
 
     name: ClassVar[str]
@@ -139,46 +153,154 @@ class BladeModel(ABC):
         form from which :mod:`rotorbody.model.derive` takes Lagrange's equations without squaring T:
         ``d/dt dT/dq' - dT/dq = sum_ab m_ab r_b''.dr_a/dq``. A rigid blade has two vectors
         (hinge position and span direction); a discretised elastic blade has one per station.
+
+        Parameters
+        ----------
+        frame : rotorbody.model.kinematics.Frame
+            The blade's root frame (the hub frame turned by the blade's azimuth).
+        q : sequence of Coordinate
+            The blade's coordinates, in the order of :attr:`dof_names`.
+        p : dict of str to sympy.Symbol
+            The blade's symbolic parameters, keyed by :attr:`parameter_names`.
+
+        Returns
+        -------
+        tuple of (list of sympy.Matrix, sympy.Matrix)
+            The vectors r_a (in ``frame``'s components) and the matrix m_ab.
         """
 
     @abstractmethod
     def potential_energy(self, q: Sequence[Coordinate], p: dict[str, sp.Symbol]) -> sp.Expr:
-        """Structural potential energy per I_b Omega^2 (root springs, bending)."""
+        """Structural potential energy per I_b Omega^2 (root springs, bending).
+
+        Parameters
+        ----------
+        q : sequence of Coordinate
+            The blade's coordinates.
+        p : dict of str to sympy.Symbol
+            The blade's symbolic parameters.
+
+        Returns
+        -------
+        sympy.Expr
+            V of the blade alone (the derivation adds the interblade elements' energy).
+        """
 
     @abstractmethod
     def dissipation(self, q: Sequence[Coordinate], p: dict[str, sp.Symbol]) -> sp.Expr:
-        """Rayleigh dissipation function per I_b Omega (root dampers, structural damping)."""
+        """Rayleigh dissipation function per I_b Omega (root dampers, structural damping).
+
+        Parameters
+        ----------
+        q : sequence of Coordinate
+            The blade's coordinates.
+        p : dict of str to sympy.Symbol
+            The blade's symbolic parameters.
+
+        Returns
+        -------
+        sympy.Expr
+            D, with the generalised damping forces -dD/dq'.
+        """
 
     @abstractmethod
     def attachment_point(
         self, q: Sequence[Coordinate], p: dict[str, sp.Symbol], station: sp.Expr
     ) -> sp.Matrix:
-        """Root-frame position of the material point at distance ``station`` from the hinge."""
+        """Root-frame position of the material point at distance ``station`` from the hinge.
+
+        Parameters
+        ----------
+        q : sequence of Coordinate
+            The blade's coordinates.
+        p : dict of str to sympy.Symbol
+            The blade's symbolic parameters.
+        station : sympy.Expr
+            The distance from the hinge along the undeformed blade, per R (the interblade
+            element's attachment h, a section's r - e).
+
+        Returns
+        -------
+        sympy.Matrix
+            The point's position (3, 1) in the root frame, per R.
+        """
 
     @abstractmethod
     def section_axes(
         self, q: Sequence[Coordinate], p: dict[str, sp.Symbol], station: sp.Expr
     ) -> sp.Matrix:
-        """Root-frame axes of the blade section at ``station``, before blade pitch: a rotation
-        matrix whose columns are the span direction, the in-plane direction of rotation (lead)
-        and the out-of-plane normal (up). The aerodynamics resolve the air velocity on them."""
+        """Root-frame axes of the blade section at ``station``, before blade pitch.
+
+        The aerodynamics resolve the air velocity on them.
+
+        Parameters
+        ----------
+        q : sequence of Coordinate
+            The blade's coordinates.
+        p : dict of str to sympy.Symbol
+            The blade's symbolic parameters.
+        station : sympy.Expr
+            The distance from the hinge along the undeformed blade, per R.
+
+        Returns
+        -------
+        sympy.Matrix
+            A rotation matrix (3, 3) whose columns are the span direction, the in-plane direction
+            of rotation (lead) and the out-of-plane normal (up).
+        """
 
     @abstractmethod
     def parameter_values(
         self, params: BladeParameters, pitch: np.ndarray | float = 0.0
     ) -> dict[str, np.ndarray | float]:
-        """Numerical values of the symbols ``parameter_names`` (a mapping, in that order)
-        for a parameter set and blade pitch (rad; arrays where the pitch is one)."""
+        """Numerical values of the symbols ``parameter_names`` for a parameter set and blade pitch.
+
+        Parameters
+        ----------
+        params : BladeParameters
+            The configuration (a :class:`~rotorbody.model.params.RotorBodyParameters`, or one
+            blade's view of it, :meth:`~rotorbody.model.params.RotorBodyParameters.blade`).
+        pitch : float or ndarray, default 0.0
+            The blade pitch, rad (a structural coupling may depend on it).
+
+        Returns
+        -------
+        dict of str to float or ndarray
+            The values, keyed by :attr:`parameter_names` in that order (arrays where the pitch is
+            one).
+        """
 
     def root_hinge(self, params: BladeParameters, pitch=0.0) -> RootHinge | None:
-        """The root hinge's springs and dampers at the blade pitch (rad, may be an array), or
-        None for a clamped (hingeless) root, whose root moments are bending moments
-        (:func:`rotorbody.loads.bending_moments` at the root). Default: None."""
+        """The root hinge's springs and dampers at the blade pitch.
+
+        Parameters
+        ----------
+        params : BladeParameters
+            The configuration.
+        pitch : float or ndarray, default 0.0
+            The blade pitch, rad.
+
+        Returns
+        -------
+        RootHinge or None
+            The hinge, or None for a clamped (hingeless) root, whose root moments are bending
+            moments (:func:`rotorbody.loads.bending_moments` at the root). Default: None.
+        """
         return None
 
     def flap_angle_weights(self, params: BladeParameters) -> np.ndarray:
-        """Weights w with the blade's flap angle = w . q, as :meth:`lag_angle_weights` for the
-        lead angle (the loads report both). Default: the coordinate named ``beta``."""
+        """Weights w with the blade's flap angle = w . q (the loads report it).
+
+        Parameters
+        ----------
+        params : BladeParameters
+            The configuration.
+
+        Returns
+        -------
+        ndarray
+            One weight per coordinate. Default: 1 on the coordinate named ``beta``.
+        """
         if "beta" not in self.dof_names:
             raise NotImplementedError(
                 f"blade model {self.name!r} has no coordinate 'beta': it must define "
@@ -187,9 +309,21 @@ class BladeModel(ABC):
         return np.array([1.0 if name == "beta" else 0.0 for name in self.dof_names])
 
     def lag_angle_weights(self, params: BladeParameters) -> np.ndarray:
-        """Weights w with the blade's lead angle = w . q (its coordinates, linear): the angle
-        that pitch-lag coupling turns into pitch (``pitch_lag_coupling``). Default: the
-        coordinate named ``xi`` (a lag hinge); a model without one overrides this."""
+        """Weights w with the blade's lead angle = w . q (its coordinates, linear).
+
+        The angle that pitch-lag coupling turns into pitch (``pitch_lag_coupling``). A model
+        without a coordinate named ``xi`` (a lag hinge) overrides this.
+
+        Parameters
+        ----------
+        params : BladeParameters
+            The configuration.
+
+        Returns
+        -------
+        ndarray
+            One weight per coordinate. Default: 1 on the coordinate named ``xi``.
+        """
         if "xi" not in self.dof_names:
             raise NotImplementedError(
                 f"blade model {self.name!r} has no coordinate 'xi': it must define "
@@ -199,9 +333,14 @@ class BladeModel(ABC):
 
     @classmethod
     def definition_files(cls) -> tuple[Path, ...]:
-        """Files whose text defines the model (hashed to key the generated-code cache): the
-        files of every blade-model class it derives from (a hinged elastic blade's equations
-        come from the hingeless file's methods too), each once."""
+        """Files whose text defines the model (hashed to key the generated-code cache).
+
+        Returns
+        -------
+        tuple of Path
+            The files of every blade-model class it derives from (a hinged elastic blade's
+            equations come from the hingeless file's methods too), each once.
+        """
         files = [
             source_file(c)
             for c in cls.__mro__
@@ -237,10 +376,33 @@ def register_family(prefix: str):
 
 
 def get_blade_model(name: str | BladeModel) -> BladeModel:
-    """An instance of the registered blade model ``name`` (ValueError naming the choices).
+    """An instance of the registered blade model ``name``.
 
     An instance is returned as it is: a model whose numbers (not its equations) are configured
     on the instance, e.g. an elastic blade's bending stiffness, shares its class's derivation.
+
+    Parameters
+    ----------
+    name : str or BladeModel
+        A registered name (:func:`registered_models`), a numbered family's form
+        (``elastic-3``, ``elastic-hinged-2``), or an instance of a registered class.
+
+    Returns
+    -------
+    BladeModel
+        The blade model.
+
+    Raises
+    ------
+    ValueError
+        For an unknown name, naming the valid ones.
+
+    Examples
+    --------
+    >>> from rotorbody.model.blades.base import get_blade_model
+    >>> blade = get_blade_model("rigid")
+    >>> type(blade).__name__, blade.dof_names
+    ('RigidFlapLagBlade', ('beta', 'xi'))
     """
     if isinstance(name, BladeModel):
         if REGISTRY.find(name.name) is not type(name):
@@ -262,7 +424,19 @@ def get_blade_model(name: str | BladeModel) -> BladeModel:
 
 
 def registered_models() -> tuple[str, ...]:
-    """Names of all registered blade models."""
+    """Names of all registered blade models.
+
+    Returns
+    -------
+    tuple of str
+        The registered names (a numbered family's variants are derived when first asked for).
+
+    Examples
+    --------
+    >>> from rotorbody.model.blades.base import registered_models
+    >>> registered_models()
+    ('elastic', 'elastic-hinged', 'rigid')
+    """
     return REGISTRY.names()
 
 

@@ -37,6 +37,8 @@ from rotorbody.model.blades.elastic_hingeless import ElasticHingelessBlade, regi
 from rotorbody.model.blades.rigid_flap_lag import root_stiffness_matrix
 from rotorbody.model.blades.ritz import UNIFORM, BladeProperties, lowest_eigenvalue, ritz_matrices
 
+__all__ = ["ElasticHingedBlade"]
+
 
 def _root_spring(target: float, stiffness: np.ndarray, mass: np.ndarray, name: str) -> float:
     """K >= 0 at the hinge coordinate with the lowest root of (K e0 e0^T + stiffness) at
@@ -83,7 +85,24 @@ def hinged_calibration(
 
 
 class ElasticHingedBlade(ElasticHingelessBlade):
-    """Root hinge with springs and dampers, elastic bending outboard (module docstring)."""
+    """Root hinge with springs and dampers, elastic bending outboard (module docstring).
+
+    Registered as ``elastic-hinged`` (one flap and one lag bending mode) and ``elastic-hinged-N``
+    (N of each, :func:`hinged_variant`).
+
+    Parameters
+    ----------
+    bending_frequencies : tuple of (float, float), optional
+        The first nonrotating cantilever bending frequencies (flap, lag) per rev of the elastic
+        part; default the class's (3, 5).
+
+    Examples
+    --------
+    >>> from rotorbody.model.blades.base import get_blade_model
+    >>> blade = get_blade_model("elastic-hinged")
+    >>> blade.dof_names, blade.bending_frequencies
+    (('beta', 'w_1', 'xi', 'v_1'), (3.0, 5.0))
+    """
 
     modes = 1
     bending_frequencies: tuple[float, float] = (3.0, 5.0)

@@ -69,12 +69,21 @@ from rotorbody.model.blades.ritz import (
 if TYPE_CHECKING:
     from rotorbody.model.kinematics import Coordinate, Frame
 
+__all__ = ["ElasticHingelessBlade"]
+
 
 class ElasticHingelessBlade(BladeModel):
     """Hingeless elastic blade, ``modes`` flap and ``modes`` lag assumed modes (module doc).
 
-    Subclasses fix ``modes`` (see :func:`elastic_blade`); ``properties`` sets the spanwise
-    distributions (uniform by default).
+    Subclasses fix ``modes`` (see :func:`elastic_blade`): ``elastic`` is 2 + 2 modes,
+    ``elastic-N`` N + N; ``properties`` sets the spanwise distributions (uniform by default).
+
+    Examples
+    --------
+    >>> from rotorbody.model.blades.base import get_blade_model
+    >>> blade = get_blade_model("elastic-3")
+    >>> blade.modes, blade.dof_names
+    (3, ('w_1', 'w_2', 'w_3', 'v_1', 'v_2', 'v_3'))
     """
 
     modes: int = 2
@@ -238,10 +247,25 @@ class ElasticHingelessBlade(BladeModel):
         return dict(zip(self.parameter_names, values, strict=True))
 
     def beam_values(self, params, pitch, flap, lag, c_ww, c_vv) -> tuple:
-        """The beam's part of ``parameter_values``: the hub radius, the stations and their
-        masses, the bending stiffness matrices ``flap`` and ``lag`` (per I_b Omega^2) turned
-        to principal axes at R_e theta (pitch may be an array: one value per blade or
-        instant), and the bending damping matrices."""
+        """The beam's part of ``parameter_values``.
+
+        Parameters
+        ----------
+        params : BladeParameters
+            The configuration (hinge offset, structural coupling, damping).
+        pitch : float or ndarray
+            The blade pitch, rad (one value per blade or instant).
+        flap, lag : ndarray
+            The bending stiffness matrices of flap and lag, per I_b Omega^2, before the turn.
+        c_ww, c_vv : ndarray
+            The bending damping matrices of flap and lag.
+
+        Returns
+        -------
+        tuple
+            The hub radius, the stations and their masses, the stiffness matrices turned to
+            principal axes at R_e theta, and the damping matrices.
+        """
         e, n = params.hinge_offset, self.modes
         angle = params.flap_lag_coupling * np.asarray(pitch, dtype=float)[..., None, None]
         c2, s2, sc = np.cos(angle) ** 2, np.sin(angle) ** 2, np.sin(angle) * np.cos(angle)

@@ -34,10 +34,25 @@ if TYPE_CHECKING:
 
     from rotorbody.model.kinematics import Coordinate, Frame
 
+__all__ = ["RigidFlapLagBlade"]
+
 
 @register
 class RigidFlapLagBlade(BladeModel):
-    """Rigid blade with flap beta and lag xi about a coincident hinge (the paper's model)."""
+    """Rigid blade with flap beta and lag xi about a coincident hinge (the paper's model).
+
+    The hinge carries root springs and dampers (Ormiston-Hodges structural flap-lag coupling at
+    the blade pitch, ``flap_lag_coupling``); its parameters are the module's.
+
+    Examples
+    --------
+    >>> from rotorbody.model.blades.rigid_flap_lag import RigidFlapLagBlade
+    >>> from rotorbody.model.params import RotorBodyParameters
+    >>> blade = RigidFlapLagBlade()
+    >>> hinge = blade.root_hinge(RotorBodyParameters(hinge_offset=0.05))
+    >>> blade.dof_names, (hinge.flap, hinge.lag)
+    (('beta', 'xi'), (0, 1))
+    """
 
     name = "rigid"
     dof_names = ("beta", "xi")

@@ -4,7 +4,6 @@
 
 from rotorbody.model.elements.base import (
     ElementModel,
-    ElementParameters,
     get_element_model,
     register,
     registered_element_models,
@@ -12,7 +11,6 @@ from rotorbody.model.elements.base import (
 
 __all__ = [
     "ElementModel",
-    "ElementParameters",
     "get_element_model",
     "register",
     "registered_element_models",

@@ -28,6 +28,13 @@ from typing import Any, ClassVar, Protocol
 
 from rotorbody.registry import Registry, source_file
 
+__all__ = [
+    "ElementModel",
+    "get_element_model",
+    "register",
+    "registered_element_models",
+]
+
 
 class ElementParameters(Protocol):
     """What an element law reads of one element's view of the configuration
@@ -44,7 +51,29 @@ class ElementParameters(Protocol):
 
 
 class ElementModel(ABC):
-    """One interblade element law: its axial force of stretch and rate."""
+    """One interblade element law: its axial force of stretch and rate.
+
+    A subclass sets the class attributes below and implements :meth:`force` and
+    :meth:`parameter_values`; decorated with :func:`register` it is an ``element_model`` of
+    every analysis and of the multibody model (``tests/test_element_contract.py``).
+
+    Attributes
+    ----------
+    name : str
+        Registry key (``--set element_model=NAME``).
+    parameter_names : tuple of str
+        The symbols of the force, with values per element (:meth:`parameter_values`).
+    linear : bool
+        Whether the force is ``k stretch + c rate`` (the multibody model then uses its own
+        spring-damper; the derivation its energy and dissipation).
+
+    Examples
+    --------
+    >>> from rotorbody.model.elements.base import get_element_model
+    >>> law = get_element_model("linear")
+    >>> float(law.force(0.01, 0.0, {"w_h2": 0.16, "c_IB": 0.0}, 0.5, None))
+    0.0064
+    """
 
     name: ClassVar[str]
     parameter_names: ClassVar[tuple[str, ...]]  # symbols of the force, values per element
@@ -71,17 +100,46 @@ class ElementModel(ABC):
 
     @abstractmethod
     def parameter_values(self, element: ElementParameters) -> dict[str, float]:
-        """The values of :attr:`parameter_names` for one element."""
+        """The values of :attr:`parameter_names` for one element.
+
+        Parameters
+        ----------
+        element : ElementParameters
+            One element's view of the configuration
+            (:meth:`~rotorbody.model.params.RotorBodyParameters.element`).
+
+        Returns
+        -------
+        dict of str to float
+            The values, keyed by :attr:`parameter_names`.
+        """
 
     def active(self, values: Mapping[str, Any]) -> bool:
-        """Whether the elements act at all (any parameter nonzero on any element): the system
-        skips the element component otherwise."""
+        """Whether the elements act at all (any parameter nonzero on any element).
+
+        Parameters
+        ----------
+        values : mapping
+            :attr:`parameter_names` to their values, arrays over the elements.
+
+        Returns
+        -------
+        bool
+            False where every parameter is zero on every element: the system then skips the
+            element component.
+        """
         import numpy as np
 
         return any(np.any(values[name]) for name in self.parameter_names)
 
     def definition_files(self) -> tuple[Path, ...]:
-        """The files that define the law (hashed into the generated code's key)."""
+        """The files that define the law (hashed into the generated code's key).
+
+        Returns
+        -------
+        tuple of Path
+            The source files of the law's classes, less this interface's.
+        """
         files = {source_file(cls) for cls in type(self).__mro__ if cls is not object}
         here = Path(__file__)
         return tuple(sorted(f for f in files if f.suffix == ".py" and f != here))
@@ -94,10 +152,45 @@ register = REGISTRY.register
 
 
 def get_element_model(name: str) -> ElementModel:
-    """An instance of the registered element law ``name`` (ValueError naming the choices)."""
+    """An instance of the registered element law ``name``.
+
+    Parameters
+    ----------
+    name : str
+        A registered name (:func:`registered_element_models`).
+
+    Returns
+    -------
+    ElementModel
+        The law.
+
+    Raises
+    ------
+    ValueError
+        For an unknown name, naming the valid ones.
+
+    Examples
+    --------
+    >>> from rotorbody.model.elements.base import get_element_model
+    >>> law = get_element_model("linear")
+    >>> law.parameter_names, law.linear
+    (('w_h2', 'c_IB'), True)
+    """
     return REGISTRY.get(name)()
 
 
 def registered_element_models() -> tuple[str, ...]:
-    """Names of all registered element laws, the paper's first."""
+    """Names of all registered element laws, the paper's first.
+
+    Returns
+    -------
+    tuple of str
+        ``"linear"``, then the others sorted.
+
+    Examples
+    --------
+    >>> from rotorbody.model.elements.base import registered_element_models
+    >>> registered_element_models()
+    ('linear',)
+    """
     return REGISTRY.names()

@@ -14,10 +14,23 @@ from __future__ import annotations
 
 from rotorbody.model.elements.base import ElementModel, ElementParameters, register
 
+__all__ = ["LinearElement"]
+
 
 @register
 class LinearElement(ElementModel):
-    """The linear spring-damper (the paper's)."""
+    """The linear spring-damper (the paper's).
+
+    ``F = (omega_h^2 / h^2) (L - L0) + (c_IB / h^2) L'`` (module docstring); its parameters are
+    ``w_h2`` (``interblade_stiffness`` squared) and ``c_IB`` (``interblade_damping_coefficient``).
+
+    Examples
+    --------
+    >>> from rotorbody.model.elements.linear import LinearElement
+    >>> from rotorbody.model.params import RotorBodyParameters
+    >>> LinearElement().parameter_values(RotorBodyParameters(interblade_stiffness=0.4).element(1))
+    {'w_h2': 0.16000000000000003, 'c_IB': 0.0}
+    """
 
     name = "linear"
     parameter_names = ("w_h2", "c_IB")

@@ -343,9 +343,7 @@ class Extremum:
     extent: tuple[float, float]
 
 
-def _extremum(
-    w: np.ndarray, y: np.ndarray, kind: str = "max", mask=None
-) -> Extremum | None:
+def _extremum(w: np.ndarray, y: np.ndarray, kind: str = "max", mask=None) -> Extremum | None:
     """The most prominent interior local maximum (``kind="max"``, a dip in the damping) or
     minimum (``"min"``, a peak in the damping) of ``y`` over its drawn points in ``mask``.
 
