@@ -28,10 +28,10 @@ exclude_patterns = [
 root_doc = "index"
 html_theme = "alabaster"
 autosummary_generate = True
+autosummary_ignore_module_all = False  # a module's page lists its __all__: the public API
 autodoc_default_options = {
     "members": True,
     "undoc-members": False,
-    "ignore-module-all": True,  # a re-exported name is documented in its own module only
 }
 autodoc_member_order = "bysource"
 autodoc_typehints = "none"  # the numpydoc sections say the types

@@ -42,9 +42,21 @@ __all__ = ["Comparison", "Tolerances", "comparison"]
 class Tolerances:
     """How close the two models must be for a :class:`Case` to pass.
 
-    ``frequency``: relative, of max(frequency, 1e-3 per rev); ``real``: per rev; ``load``:
-    of the load's measure (its peak-to-peak, or the magnitude of its mean where it is
-    steady), one number for every load or one per load name (:data:`LOADS`).
+    Parameters
+    ----------
+    frequency : float, default 1e-3
+        Relative, of max(frequency, 1e-3 per rev).
+    real : float, default 1e-4
+        Of the real part, per rev.
+    load : float or mapping of str to float, default 0.03
+        Of the load's measure (its peak-to-peak, or the magnitude of its mean where it is
+        steady), one number for every load or one per load name (:data:`LOADS`).
+
+    Examples
+    --------
+    >>> from rotorbody.compare import Tolerances
+    >>> Tolerances(load={"flap_root_moment": 0.05}).for_load("flap_root_moment")
+    0.05
     """
 
     frequency: float = 1e-3
@@ -52,7 +64,18 @@ class Tolerances:
     load: float | Mapping[str, float] = 0.03
 
     def for_load(self, name: str) -> float:
-        """The tolerance of load ``name``, as a fraction of its measure."""
+        """The tolerance of one load, as a fraction of its measure.
+
+        Parameters
+        ----------
+        name : str
+            A load (:data:`LOADS`).
+
+        Returns
+        -------
+        float
+            The tolerance.
+        """
         return self.load[name] if isinstance(self.load, Mapping) else self.load
 
 
@@ -457,10 +480,12 @@ def compare_hover_modes(
 class Comparison:
     """The cases of ``rotorbody compare`` (:func:`comparison`): both models on one case.
 
-    Attributes
+    Parameters
     ----------
     parameters : RotorBodyParameters
+        The configuration.
     condition : str
+        The body's condition.
     route : {"multiblade", "floquet"}
         How the in-vacuo modes were compared: multiblade coordinates for an isotropic rotor,
         Floquet analysis otherwise.
@@ -468,7 +493,17 @@ class Comparison:
         The in-vacuo modes; then the propulsive trim's loads (``with_loads``) or the modes
         about the hover trim with aerodynamics (``with_thrust``).
     with_loads, with_thrust : bool
+        Which cases with aerodynamics were added.
     tolerances : Tolerances
+        What the cases are held to.
+
+    Examples
+    --------
+    >>> from rotorbody import RotorBodyParameters
+    >>> from rotorbody.compare import comparison
+    >>> result = comparison(RotorBodyParameters(lock_number=0.0), "clamped")
+    >>> result.ok, result.to_dict()["route"]
+    (True, 'multiblade')
     """
 
     parameters: RotorBodyParameters
@@ -485,7 +520,13 @@ class Comparison:
         return all(c.ok for c in self.cases)
 
     def to_dict(self) -> dict:
-        """The ``--json`` document."""
+        """The ``--json`` document.
+
+        Returns
+        -------
+        dict
+            The parameters, the condition, the route and each case's.
+        """
         return {
             "parameters": self.parameters.as_dict(),
             "condition": self.condition,
@@ -500,10 +541,27 @@ def comparison(
     ordering: str = "exact",
     tolerances: Tolerances = GENEROUS,
 ) -> Comparison:
-    """Both models on one case (``rotorbody compare``): the in-vacuo modes (multiblade
-    coordinates where the rotor is isotropic, else Floquet), and with aerodynamics the loads
-    of the propulsive trim (condition ``air``) or the modes about the hover trim (clamped or
-    ground contact, in hover, isotropic).
+    """Both models on one case (``rotorbody compare``).
+
+    The in-vacuo modes (multiblade coordinates where the rotor is isotropic, else Floquet),
+    and with aerodynamics the loads of the propulsive trim (condition ``air``) or the modes
+    about the hover trim (clamped or ground contact, in hover, isotropic).
+
+    Parameters
+    ----------
+    params : RotorBodyParameters
+        The configuration.
+    condition : {"clamped", "ground", "air", "hub"}
+        The body's condition.
+    ordering : {"exact", "eps2"}
+        The analytic equations' ordering ("exact": the multibody model drops nothing).
+    tolerances : Tolerances
+        What the cases are held to.
+
+    Returns
+    -------
+    Comparison
+        The cases and whether each is within its tolerance.
 
     Examples
     --------

@@ -38,7 +38,7 @@ __all__ = ["RotorLoads", "bending_moments", "root_loads"]
 class RotorLoads:
     """Loads over one revolution (blade 1 and element 1 unless stated), paper normalisation.
 
-    Attributes
+    Parameters
     ----------
     azimuth : ndarray, (N,)
         psi of blade 1, rad, one period.
@@ -50,6 +50,13 @@ class RotorLoads:
         Element 1's (blades 1-2) force per rho pi R^4 Omega^2, tension positive.
     trim : Trim
         The trim the loads were computed about (its parameters and settings).
+
+    Examples
+    --------
+    >>> import rotorbody as rb
+    >>> loads = rb.analysis.loads(rb.RotorBodyParameters(advance_ratio=0.2))
+    >>> loads.to_xarray()["flap_root_moment"].dims
+    ('azimuth',)
     """
 
     azimuth: np.ndarray
@@ -61,7 +68,13 @@ class RotorLoads:
     trim: Trim | None = None
 
     def to_dict(self) -> dict:
-        """What ``rotorbody loads --json`` prints (with the parameters and the condition)."""
+        """What ``rotorbody loads --json`` prints.
+
+        Returns
+        -------
+        dict
+            The parameters, the condition and the arrays over the azimuth, in plain JSON types.
+        """
         head = {}
         if self.trim is not None:
             trim = self.trim
@@ -81,8 +94,13 @@ class RotorLoads:
         }
 
     def to_xarray(self):
-        """The loads as an ``xarray.Dataset`` over the azimuth (and the blade for the angles),
-        units and descriptions in attrs, the trim's parameters and settings as JSON."""
+        """The loads as an ``xarray.Dataset`` over the azimuth (and the blade for the angles).
+
+        Returns
+        -------
+        xarray.Dataset
+            Units and descriptions in attrs, the trim's parameters and settings as JSON.
+        """
         import json
 
         import xarray as xr
@@ -144,10 +162,30 @@ class RotorLoads:
 
 
 def root_loads(trim: Trim) -> RotorLoads:
-    """Root moments and the element force over the trimmed revolution (module docstring):
-    at a root hinge its springs and dampers at blade 1's control pitch (the blade model's
-    :meth:`~rotorbody.model.blades.base.BladeModel.root_hinge`), else the root bending moments by
-    force summation."""
+    """Root moments and the element force over the trimmed revolution (module docstring).
+
+    At a root hinge its springs and dampers at blade 1's control pitch (the blade model's
+    :meth:`~rotorbody.model.blades.base.BladeModel.root_hinge`), else the root bending moments
+    by force summation.
+
+    Parameters
+    ----------
+    trim : Trim
+        A trim (hover or propulsive) with aerodynamics, any inflow model.
+
+    Returns
+    -------
+    RotorLoads
+        Over the trim's samples.
+
+    Examples
+    --------
+    >>> import rotorbody as rb
+    >>> from rotorbody.loads import root_loads
+    >>> loads = root_loads(rb.analysis.trim(rb.RotorBodyParameters(advance_ratio=0.2), "air"))
+    >>> loads.azimuth.shape, loads.flap_angle.shape
+    ((24,), (24, 3))
+    """
     system = system_of(trim)
     s = system.structure
     p, model = trim.params, s.model
@@ -204,18 +242,43 @@ def lag_moment_distribution(
 def bending_moments(
     trim: Trim, stations: np.ndarray, blade: int = 1, span_points: int = 24
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Flap and lag bending moments of one blade at distances ``stations`` from the hinge,
-    each (N, stations), per I_b Omega^2, by force summation (module docstring): the moment
-    of the loads outboard of the section resolved on the section's normal axis (lag, positive
-    leading) and on minus its lead axis (flap, positive up: a hinge's K beta).
+    """Flap and lag bending moments of one blade by force summation (module docstring).
 
-    The axes are the section's, flapped and lagged with it. At a rigid blade's hinges the
-    flap axis is the flap hinge's, but the lag hinge turns about the shaft (the blade's
-    rotation is R_z(xi) R_y(-beta)), which is the section's normal tilted by beta: the hinge's
-    spring moment is ``sin(beta) M_span + cos(beta) M_normal`` of :func:`section_moments`;
-    where the moment about the span is nil (a blade without torsion loads) the normal
-    component is that moment over cos(beta): 0.37 % more at the hover coning 0.086
-    (docs/flight.md, "Moments and their axes")."""
+    The moment of the loads outboard of the section resolved on the section's normal axis (lag,
+    positive leading) and on minus its lead axis (flap, positive up: a hinge's K beta). The axes
+    are the section's, flapped and lagged with it. At a rigid blade's hinges the flap axis is
+    the flap hinge's, but the lag hinge turns about the shaft (the blade's rotation is R_z(xi)
+    R_y(-beta)), which is the section's normal tilted by beta: the hinge's spring moment is
+    ``sin(beta) M_span + cos(beta) M_normal`` of :func:`section_moments`; where the moment
+    about the span is nil the normal component is that moment over cos(beta): 0.37 % more at
+    the hover coning 0.086 (docs/flight.md, "Moments and their axes").
+
+    Parameters
+    ----------
+    trim : Trim
+        The trim.
+    stations : ndarray
+        Distances from the hinge, per R.
+    blade : int, default 1
+        The blade, 1-based.
+    span_points : int, default 24
+        Quadrature points of the outboard loads.
+
+    Returns
+    -------
+    tuple of ndarray
+        The flap and lag moments, each (N, stations), per I_b Omega^2.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import rotorbody as rb
+    >>> from rotorbody.loads import bending_moments
+    >>> trim = rb.analysis.trim(rb.RotorBodyParameters(advance_ratio=0.2), "air")
+    >>> flap, lag = bending_moments(trim, np.array([0.0, 0.5]))
+    >>> flap.shape
+    (24, 2)
+    """
     moment, axes = section_moments(trim, stations, blade, span_points)
     lag = np.sum(moment * axes[..., 2], axis=-1)
     flap = -np.sum(moment * axes[..., 1], axis=-1)

@@ -32,7 +32,32 @@ def check_figure_path(path: str, option: str = "--plot") -> None:
 
 
 def plot_loads(loads, path: str, params=None):
-    """Flap and lag root moments and the interblade force vs azimuth (one revolution)."""
+    """Flap and lag root moments and the interblade force vs azimuth (one revolution).
+
+    Parameters
+    ----------
+    loads : RotorLoads or FlightResponse
+        The loads (either model's).
+    path : str
+        The figure's file (its suffix the format).
+    params : RotorBodyParameters, optional
+        Named in the title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure, also written to ``path``.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> import rotorbody as rb
+    >>> from rotorbody.plots import plot_loads
+    >>> loads = rb.analysis.loads(rb.RotorBodyParameters(advance_ratio=0.2))
+    >>> figure = plot_loads(loads, tempfile.mkdtemp() + "/loads.png")
+    >>> len(figure.axes)
+    3
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -57,9 +82,39 @@ def plot_loads(loads, path: str, params=None):
 
 
 def plot_study(ds, path: str, x: str, y: str | None, output: str, mode: str | None, points=()):
-    """A study's output over one axis (a line) or two (a map with its zero contour, the
-    stability boundary when the output is a real part), the largest over the other axes;
-    ``points``: refined boundary points (:func:`rotorbody.studies.boundary`) drawn on top."""
+    """A study's output over one axis (a line) or two (a map with its zero contour).
+
+    The zero contour is the stability boundary when the output is a real part; the output is
+    the largest over the other axes.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The study (:func:`rotorbody.studies.open`).
+    path : str
+        The figure's file.
+    x, y : str
+        The axes drawn (``y`` None: a line over ``x``).
+    output : str
+        The output.
+    mode : str or None
+        The mode label of a per-mode output.
+    points : sequence of dict
+        Refined boundary points (:func:`rotorbody.studies.boundary`) drawn on top.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> import numpy as np, xarray as xr
+    >>> from rotorbody.plots import plot_study
+    >>> ds = xr.Dataset({"max_real": (("x", "y"), [[0.1, -0.2], [-0.3, -0.4]]),
+    ...                  "status": (("x", "y"), np.zeros((2, 2), dtype=np.int8))},
+    ...                 coords={"x": [0.0, 1.0], "y": [0.0, 1.0]})
+    >>> path = tempfile.mkdtemp() + "/map.png"
+    >>> plot_study(ds, path, "x", "y", "max_real", None)
+    >>> pathlib.Path(path).exists()
+    True
+    """
     import matplotlib
 
     matplotlib.use("Agg")

@@ -200,12 +200,22 @@ def test_module_sizes():
     assert sizes["rotorbody.stability.perturbation"] <= 250
 
 
+def _docstring_lines(node: ast.FunctionDef | ast.AsyncFunctionDef) -> int:
+    first = node.body[0]
+    if isinstance(first, ast.Expr) and isinstance(getattr(first, "value", None), ast.Constant):
+        if isinstance(first.value.value, str):
+            return first.end_lineno - first.lineno + 1
+    return 0
+
+
 def test_no_function_over_80_lines():
+    # 80 lines of code from the def to the end: the docstring is not counted (a public
+    # function's numpydoc sections and examples, tests/test_public_api.py, are documentation)
     long = []
     for name, path in _modules().items():
         for node in ast.walk(ast.parse(path.read_text())):
             if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
-                length = node.end_lineno - node.lineno + 1
+                length = node.end_lineno - node.lineno + 1 - _docstring_lines(node)
                 if length > 80:
                     long.append(f"{name}.{node.name}: {length}")
     assert not long, long

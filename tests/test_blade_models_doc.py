@@ -1,27 +1,29 @@
-"""The worked example of docs/blade-models.md, run through the blade contract.
+"""The worked example of docs/blade-models.md (the gallery's "Adding a blade model"), run
+through the blade contract.
 
-The Python block of the page is written to a module file (the generated-code cache is keyed by
-the model file's text), imported, which registers it, and every contract check of
-``tests/test_blade_contract.py`` runs on it.
+The example's model, its source up to the gallery's first cell separator (``# %%``), is written
+to a module file (the generated-code cache is keyed by the model file's text), imported, which
+registers it, and every contract check of ``tests/test_blade_contract.py`` runs on it.
 """
 
 import importlib.util
-import re
 import sys
 from pathlib import Path
 
 import pytest
 import test_blade_contract as contract
 
-PAGE = Path(__file__).resolve().parent.parent / "docs" / "blade-models.md"
+EXAMPLE = (
+    Path(__file__).resolve().parent.parent / "docs" / "examples" / "plot_adding_a_blade_model.py"
+)
 
 
 @pytest.fixture(scope="module")
 def doc_model(tmp_path_factory):
-    blocks = re.findall(r"```python\n(.*?)```", PAGE.read_text(), flags=re.S)
-    assert len(blocks) == 1, "the page has one worked example"
+    model, separator, _ = EXAMPLE.read_text().partition("\n# %%")
+    assert separator, "the example's model is followed by its first cell"
     path = tmp_path_factory.mktemp("model") / "flap_first.py"
-    path.write_text(blocks[0])
+    path.write_text(model)
     spec = importlib.util.spec_from_file_location("doc_flap_first", path)
     module = importlib.util.module_from_spec(spec)
     sys.modules["doc_flap_first"] = module

@@ -44,7 +44,9 @@ __all__ = ["FlightInputs", "FlightResponse", "simulate_flight"]
 class FlightInputs:
     """What the multibody rotor takes from a trim and holds fixed.
 
-    Attributes
+    :func:`rotorbody.compare.flight_inputs` makes them from an analytic trim.
+
+    Parameters
     ----------
     collective, cos_cyclic, sin_cyclic : float
         Blade pitch theta = collective + cos_cyclic cos psi + sin_cyclic sin psi (rad).
@@ -54,6 +56,18 @@ class FlightInputs:
     inflow : callable
         ``inflow(tau, radius, azimuths)``: the induced inflow (per Omega R, down the shaft) at
         nondimensional time tau, the section radii (P,) and the blade azimuths (Nb,), (Nb, P).
+
+    Examples
+    --------
+    Uniform inflow of 0.05 in hover, the blades at 0.2 rad:
+
+    >>> import numpy as np
+    >>> from rotorbody.multibody.flight import FlightInputs
+    >>> def uniform(tau, radius, azimuths):
+    ...     return np.full((azimuths.size, radius.size), 0.05)
+    >>> inputs = FlightInputs(0.2, 0.0, 0.0, np.zeros(3), uniform)
+    >>> inputs.inflow(0.0, np.ones(4), np.zeros(3)).shape
+    (3, 4)
     """
 
     collective: float
@@ -67,9 +81,27 @@ class FlightInputs:
 class FlightResponse:
     """The last simulated revolution, the paper's normalisation.
 
-    ``azimuth`` (rad, blade 1, from 0), ``flap_angle`` and ``lag_angle`` (N, Nb),
-    ``flap_root_moment`` and ``lag_root_moment`` of blade 1 (per I_b Omega^2) and
-    ``interblade_force`` of element 1 (blades 1-2), F / (rho pi R^4 Omega^2).
+    Parameters
+    ----------
+    azimuth : ndarray, (N,)
+        psi of blade 1, rad, from 0.
+    flap_angle, lag_angle : ndarray, (N, Nb)
+        Every blade's flap and lead angle, rad.
+    flap_root_moment, lag_root_moment : ndarray, (N,)
+        Blade 1's root moments, per I_b Omega^2.
+    interblade_force : ndarray, (N,)
+        Element 1's (blades 1-2) force, F / (rho pi R^4 Omega^2).
+
+    Examples
+    --------
+    See :func:`simulate_flight`.
+
+    >>> import numpy as np
+    >>> from rotorbody.multibody.flight import FlightResponse
+    >>> angles, loads = np.zeros((4, 3)), np.zeros(4)
+    >>> still = FlightResponse(np.arange(4) * np.pi / 2, angles, angles, loads, loads, loads)
+    >>> still.to_xarray()["flap_root_moment"].dims
+    ('azimuth',)
     """
 
     azimuth: np.ndarray
@@ -88,13 +120,24 @@ class FlightResponse:
     }
 
     def to_dict(self) -> dict:
-        """Every array as nested lists, by name (azimuth in rad)."""
+        """Every array as nested lists, by name (azimuth in rad).
+
+        Returns
+        -------
+        dict
+            Field name to list.
+        """
         names = ("azimuth", *self._UNITS)
         return {name: np.asarray(getattr(self, name)).tolist() for name in names}
 
     def to_xarray(self):
-        """The response as an ``xarray.Dataset`` over the azimuth (and the blade for the
-        angles), units and long names in attrs."""
+        """The response as an ``xarray.Dataset`` over the azimuth (and the blade for the angles).
+
+        Returns
+        -------
+        xarray.Dataset
+            Units and long names in attrs.
+        """
         import xarray as xr
 
         blade = np.arange(1, np.shape(self.flap_angle)[1] + 1)
@@ -229,8 +272,46 @@ def simulate_flight(
     span_points: int = 8,
     scales: Scales = DEFAULT_SCALES,
 ) -> FlightResponse:
-    """March the rotor from a state (shared blade coordinates at psi = 0, rad and per rev)
-    with the aerodynamic loads of ``inputs``; the last revolution's loads."""
+    """March the rotor from a state with the aerodynamic loads of ``inputs``.
+
+    Parameters
+    ----------
+    params : RotorBodyParameters
+        The configuration, with aerodynamics (``lock_number`` > 0).
+    inputs : FlightInputs
+        The controls, the free stream and the inflow, held.
+    displacements, rates : ndarray, (2 Nb,)
+        The shared blade coordinates at psi = 0 (rad) and their rates (per rev).
+    revolutions : int, default 2
+        Revolutions marched; the last one is returned.
+    steps_per_rev : int, default 192
+        Time steps per revolution (Exudyn's implicit integrator).
+    span_points : int, default 8
+        Gauss-Legendre points of the aerodynamic loads over each blade.
+    scales : Scales
+        The dimensional realisation.
+
+    Returns
+    -------
+    FlightResponse
+        The last revolution.
+
+    Examples
+    --------
+    From the analytic trim at mu = 0.2, one revolution settles on its flap response to within
+    a milliradian:
+
+    >>> import numpy as np
+    >>> import rotorbody as rb
+    >>> from rotorbody.compare import flight_inputs
+    >>> from rotorbody.multibody.flight import simulate_flight
+    >>> trim = rb.analysis.trim(rb.RotorBodyParameters(advance_ratio=0.2), "air")
+    >>> response = simulate_flight(trim.params, flight_inputs(trim), trim.q[0, :6], trim.qd[0, :6],
+    ...                            revolutions=1, steps_per_rev=96)
+    >>> flap, _ = trim.blade_angles(1)
+    >>> bool(np.abs(response.flap_angle[::4, 0] - flap).max() < 1e-3)
+    True
+    """
     if params.lock_number <= 0.0:
         raise ValueError(f"parameter lock_number={params.lock_number!r}: valid range is > 0")
     model = build_tree(params, "clamped", scales, 0.0, rates=rates, displacements=displacements)
@@ -239,23 +320,7 @@ def simulate_flight(
     coordinates, velocities = node_sensors(
         model, exu.OutputVariableType.Coordinates, exu.OutputVariableType.Coordinates_t
     )
-    connectors = [
-        i
-        for i in range(mbs.systemData.NumberOfObjects())
-        if mbs.GetObject(i)["objectType"] == "ConnectorSpringDamper"
-    ]
-    element = (
-        mbs.AddSensor(
-            SensorObject(
-                objectNumber=connectors[0],
-                storeInternal=True,
-                writeToFile=False,
-                outputVariableType=exu.OutputVariableType.ForceLocal,
-            )
-        )
-        if connectors
-        else None
-    )
+    element = _element_sensor(mbs)
     march(model, revolutions, steps_per_rev)
     q = np.asarray(mbs.GetSensorStoredData(coordinates))[:, 1:]
     qd = np.asarray(mbs.GetSensorStoredData(velocities))[:, 1:] / scales.rotor_speed
@@ -269,12 +334,33 @@ def simulate_flight(
     if element is None:
         tension = np.zeros(flap.shape[0])
     else:
-        data = np.asarray(mbs.GetSensorStoredData(element))
-        tension = data[last, 1]
-    # F / (rho pi R^4 Omega^2) = [F / (I_b Omega^2 / R)] a sigma / (Nb gamma)
-    per_moment = tension / (scales.moment / scales.radius)
-    force = (
-        per_moment * params.lift_slope * params.solidity / (params.n_blades * params.lock_number)
-    )
+        tension = np.asarray(mbs.GetSensorStoredData(element))[last, 1]
+    force = _paper_force(tension, params, scales)
     azimuth = q[last][:, model.hub] - q[last][0, model.hub]  # blade 1, from 0
     return FlightResponse(azimuth, flap, lag, flap_moment, lag_moment, force)
+
+
+def _element_sensor(mbs) -> int | None:
+    """A sensor of element 1's force (the first spring-damper connector), or None."""
+    connectors = [
+        i
+        for i in range(mbs.systemData.NumberOfObjects())
+        if mbs.GetObject(i)["objectType"] == "ConnectorSpringDamper"
+    ]
+    if not connectors:
+        return None
+    return mbs.AddSensor(
+        SensorObject(
+            objectNumber=connectors[0],
+            storeInternal=True,
+            writeToFile=False,
+            outputVariableType=exu.OutputVariableType.ForceLocal,
+        )
+    )
+
+
+def _paper_force(tension: np.ndarray, params: RotorBodyParameters, scales: Scales) -> np.ndarray:
+    """An axial force in N as the paper's F / (rho pi R^4 Omega^2)."""
+    # F / (rho pi R^4 Omega^2) = [F / (I_b Omega^2 / R)] a sigma / (Nb gamma)
+    per_moment = tension / (scales.moment / scales.radius)
+    return per_moment * params.lift_slope * params.solidity / (params.n_blades * params.lock_number)

@@ -41,7 +41,7 @@ class NotTimeInvariantError(ValueError):
 class MultibodyModes:
     """Eigen-solution of the multibody model in multiblade coordinates.
 
-    Attributes
+    Parameters
     ----------
     eigenvalues : ndarray
         Characteristic exponents per rev, one per complex pair (Im >= 0) and every real one.
@@ -57,6 +57,21 @@ class MultibodyModes:
         Each coordinate's participation factor in each mode, complex: ``v_kj w_jk`` of the
         right and left eigenvectors of the first-order system, summed over the coordinate's
         displacement and rate (the labels' content, docs/conventions.md).
+
+    Examples
+    --------
+    The multibody model's frequencies are the analytic model's (``rotorbody compare``):
+
+    >>> import numpy as np
+    >>> import rotorbody as rb
+    >>> from rotorbody.multibody.multiblade import multiblade_modes
+    >>> params = rb.RotorBodyParameters(lock_number=0.0, interblade_stiffness=0.3)
+    >>> multibody = multiblade_modes(params, "ground")
+    >>> analytic = sorted(mode.frequency for mode in rb.modes(params, "ground").modes)
+    >>> bool(np.allclose(np.sort(np.abs(multibody.eigenvalues.imag)), analytic, rtol=1e-6))
+    True
+    >>> multibody.to_xarray()["frequency"].dims
+    ('mode',)
     """
 
     eigenvalues: np.ndarray
@@ -66,7 +81,14 @@ class MultibodyModes:
     participation: np.ndarray
 
     def to_dict(self) -> dict:
-        """The solution as plain numbers: complex arrays as their real and imaginary parts."""
+        """The solution as plain numbers.
+
+        Returns
+        -------
+        dict
+            The coordinates and every array as nested lists, complex arrays as their real and
+            imaginary parts.
+        """
 
         def parts(x):
             x = np.asarray(x)
@@ -81,8 +103,13 @@ class MultibodyModes:
         }
 
     def to_xarray(self):
-        """The solution as an ``xarray.Dataset`` over the modes and the multiblade
-        coordinates, complex values as real and imaginary parts (NetCDF has no complex)."""
+        """The solution as an ``xarray.Dataset`` over the modes and the multiblade coordinates.
+
+        Returns
+        -------
+        xarray.Dataset
+            Complex values as real and imaginary parts (NetCDF has no complex).
+        """
         import xarray as xr
 
         s, shapes, share = (
@@ -205,15 +232,41 @@ def multiblade_modes(
 ) -> MultibodyModes:
     """Eigen-solution of the tree's linearisation in multiblade coordinates (module docstring).
 
-    ``linearization(azimuth)``: the :class:`~rotorbody.multibody.tree.LinearizedModel` at a hub
-    azimuth; default the tree in vacuo (:func:`rotorbody.multibody.tree.linearize`), or with
-    aerodynamics about the hover trim
-    (:func:`rotorbody.multibody.flight.linearize_with_aerodynamics`). ``structural_pitch``: the
-    pitch the hinges of a blade with ``flap_lag_coupling`` 1 turn with
-    (:func:`rotorbody.multibody.tree.build_tree`), for the default linearisation.
+    Parameters
+    ----------
+    params : RotorBodyParameters
+        The configuration.
+    condition : {"clamped", "ground", "air", "hub"}
+        The body's condition.
+    scales : Scales
+        The dimensional realisation.
+    linearization : callable, optional
+        ``linearization(azimuth)``: the :class:`~rotorbody.multibody.tree.LinearizedModel` at a
+        hub azimuth; default the tree in vacuo (:func:`rotorbody.multibody.tree.linearize`), or
+        with aerodynamics about the hover trim
+        (:func:`rotorbody.multibody.flight.linearize_with_aerodynamics`).
+    structural_pitch : float, default 0.0
+        The pitch the hinges of a blade with ``flap_lag_coupling`` 1 turn with
+        (:func:`rotorbody.multibody.tree.build_tree`), for the default linearisation.
 
-    Raises :class:`NotTimeInvariantError` when the multiblade matrices at a second azimuth
-    differ (anisotropic rotors, Nb = 2 with a moving body): route (b), Floquet, applies there.
+    Returns
+    -------
+    MultibodyModes
+        The eigen-solution.
+
+    Raises
+    ------
+    NotTimeInvariantError
+        The multiblade matrices at a second azimuth differ (anisotropic rotors, Nb = 2 with a
+        moving body): Floquet analysis applies there.
+
+    Examples
+    --------
+    >>> from rotorbody import RotorBodyParameters
+    >>> from rotorbody.multibody.multiblade import multiblade_modes
+    >>> found = multiblade_modes(RotorBodyParameters(lock_number=0.0), "clamped")
+    >>> found.coordinates
+    ('beta_0', 'beta_1c', 'beta_1s', 'xi_0', 'xi_1c', 'xi_1s')
     """
     nb = params.n_blades
     if linearization is None:

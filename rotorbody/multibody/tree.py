@@ -32,7 +32,7 @@ normalisation.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from exudyn.itemInterface import (
@@ -94,9 +94,45 @@ class LinearizedModel:
 class TreeModel:
     """An assembled Exudyn system and where each coordinate sits in its tree.
 
-    ``body``: per body coordinate its tree index, shared name and the factor f with
-    q_tree = f q_shared (-1 for the pitch, whose joint turns about +y; R for the hub's
-    translations, shared per R).
+    Made by :func:`build_tree`.
+
+    Parameters
+    ----------
+    system_container, mbs : exudyn.SystemContainer, exudyn.MainSystem
+        The Exudyn system, assembled.
+    params : RotorBodyParameters
+        The configuration.
+    condition : str
+        The body's condition.
+    scales : Scales
+        The dimensional realisation (:mod:`rotorbody.multibody.scales`).
+    tree, node, hub : int
+        The kinematic tree's object and node, and the hub's coordinate in it.
+    flap, lag : tuple of int
+        Each blade's flap and lag coordinate in the tree.
+    body : tuple of (int, str, float)
+        Per body coordinate its tree index, shared name and the factor f with q_tree = f q_shared
+        (-1 for the pitch, whose joint turns about +y; R for the hub's translations, shared per
+        R).
+    user_functions : tuple
+        The user functions (the interblade elements' forces), kept alive while Exudyn holds
+        them.
+    hinge_pitch : tuple of float
+        Per blade, the angle its hinges turn about the span.
+    chain_flaps : tuple of int
+        Every flap link of segmented (elastic) blades.
+    chains : tuple of tuple of int
+        Per segmented blade its coordinates, root out.
+    n_coordinates : int
+        The tree's coordinates, if more than the rigid blades' (chains).
+
+    Examples
+    --------
+    >>> from rotorbody import RotorBodyParameters
+    >>> from rotorbody.multibody.tree import build_tree
+    >>> model = build_tree(RotorBodyParameters(lock_number=0.0), "ground")
+    >>> model.shared_names()[:3], model.to_shared().shape
+    (('beta_1', 'xi_1', 'beta_2'), (9, 8))
     """
 
     system_container: exu.SystemContainer
@@ -117,7 +153,14 @@ class TreeModel:
     n_coordinates: int = 0  # the tree's coordinates, if more than the rigid blades' (chains)
 
     def to_shared(self) -> np.ndarray:
-        """S with q_tree = S q_shared: the tree's coordinates from the shared ones."""
+        """The map S with q_tree = S q_shared: the tree's coordinates from the shared ones.
+
+        Returns
+        -------
+        ndarray, (n_tree, n_shared)
+            The shared coordinates are each blade's beta and xi, then the body's
+            (:meth:`shared_names`).
+        """
         nb = self.params.n_blades
         n_shared = 2 * nb + len(self.body)
         n_tree = max(self.n_coordinates, len(self.flap) + len(self.lag) + 1 + len(self.body))
@@ -135,6 +178,14 @@ class TreeModel:
         return s
 
     def shared_names(self) -> tuple[str, ...]:
+        """The names of the shared coordinates (those of the analytic model).
+
+        Returns
+        -------
+        tuple of str
+            ``beta_1``, ``xi_1``, ..., then the body's (``alpha_p``, ``alpha_r`` or ``x_h``,
+            ``y_h``).
+        """
         names = []
         for k in range(self.params.n_blades):
             names += [f"beta_{k + 1}", f"xi_{k + 1}"]
@@ -224,34 +275,52 @@ def build_tree(
     segmented=None,
     structural_pitch: float = 0.0,
 ) -> TreeModel:
-    """Assemble the kinematic tree at hub azimuth ``azimuth`` (rad), rotating at Omega_R.
-
-    ``structural_pitch`` (rad): the blade pitch of a blade with ``flap_lag_coupling`` 1, whose
-    flap and lag hinges (and a segmented blade's bending joints) then turn with it about the
-    span: the geometric form of Ormiston & Hodges' structural coupling R_e = 1 (NASA TN
-    D-6753, 1972), in vacuo (the analytic model's ``collective_pitch``).
-
-    ``displacements`` / ``rates``: optional initial shared coordinates (rad) and their rates
-    (per Omega), in the order of :class:`LinearizedModel`. ``segmented``: a pair
-    (:class:`rotorbody.multibody.segmented_blade.SegmentedBlade`, N) builds every blade as an
-    elastic chain of N segments instead (its root joints stand for beta and xi in
-    :meth:`TreeModel.to_shared`; the chain's other coordinates have no shared counterpart, so
-    use its eigenvalues: :func:`rotorbody.multibody.flexible_blade.coupled_eigenvalues`).
+    """Assemble the kinematic tree at a hub azimuth, rotating at Omega_R.
 
     The pieces, in the order they are added: the body (:func:`_add_body`), the hub joint,
     the blades (:func:`_add_blades`), the tree object with its initial state
     (:func:`_add_tree_object`), the interblade elements (:func:`_add_interblade_elements`)
     and their mass (:func:`_add_element_mass`), and the hub's speed (:func:`_drive_hub`).
+
+    Parameters
+    ----------
+    params : RotorBodyParameters
+        The configuration, in vacuo or with aerodynamics attached afterwards
+        (:func:`rotorbody.multibody.flight.attach_aerodynamics`).
+    condition : {"clamped", "ground", "air", "hub"}
+        The body's condition.
+    scales : Scales
+        The dimensional realisation.
+    azimuth : float, default 0.0
+        The hub azimuth, rad.
+    rates, displacements : ndarray, optional
+        Initial shared coordinates (rad) and their rates (per Omega), in the order of
+        :class:`LinearizedModel`.
+    segmented : tuple, optional
+        (:class:`rotorbody.multibody.segmented_blade.SegmentedBlade`, N) builds every blade as
+        an elastic chain of N segments (its root joints stand for beta and xi in
+        :meth:`TreeModel.to_shared`; the chain's other coordinates have no shared counterpart:
+        :func:`rotorbody.multibody.flexible_blade.coupled_eigenvalues`).
+    structural_pitch : float, default 0.0
+        The blade pitch (rad) of a blade with ``flap_lag_coupling`` 1, whose hinges then turn
+        with it about the span: the geometric form of Ormiston & Hodges' structural coupling
+        R_e = 1 (NASA TN D-6753, 1972), in vacuo.
+
+    Returns
+    -------
+    TreeModel
+        The assembled system.
+
+    Examples
+    --------
+    >>> from rotorbody import RotorBodyParameters
+    >>> from rotorbody.multibody.tree import build_tree
+    >>> model = build_tree(RotorBodyParameters(lock_number=0.0), "clamped")
+    >>> model.body, model.params.n_blades
+    ((), 3)
     """
     _check(params, condition)
-    if not math.isfinite(structural_pitch) or abs(structural_pitch) >= math.pi / 2:
-        raise ValueError(
-            f"structural_pitch={structural_pitch!r} rad: valid range is |pitch| < pi/2"
-        )
-    hinge_pitch = tuple(
-        params.blade(k + 1).flap_lag_coupling * float(structural_pitch)
-        for k in range(params.n_blades)
-    )
+    hinge_pitch = _hinge_pitch(params, structural_pitch)
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
     links = _Links()
@@ -261,32 +330,47 @@ def build_tree(
         links, hub, params, scales, segmented, hinge_pitch, structural_pitch
     )
     n = len(links)
-    omega = scales.rotor_speed
-    q0, v0 = np.zeros(n), np.zeros(n)
-    q0[hub], v0[hub] = azimuth, params.rotor_speed * omega
-    model_shell = TreeModel(
+    shell = TreeModel(
         sc, mbs, params, condition, scales, -1, -1, hub, tuple(flaps), tuple(lags), tuple(body)
     )
-    model_shell.n_coordinates, model_shell.hinge_pitch = n, hinge_pitch
-    s = model_shell.to_shared()
-    if displacements is not None:
-        q0 += s @ np.asarray(displacements, dtype=float)
-    if rates is not None:
-        v0 += s @ (np.asarray(rates, dtype=float) * omega)
+    shell.n_coordinates, shell.hinge_pitch = n, hinge_pitch
+    q0, v0 = _initial_state(shell, azimuth, displacements, rates)
     node, tree = _add_tree_object(mbs, links, q0, v0)
     if not pins:  # the rigid blade: the pin on the flap link at h from the hinge
         pins = [(f, params.interblade_attachment * scales.radius) for f in flaps]
     _add_interblade_elements(mbs, params, scales, tree, pins)
-    model = TreeModel(
-        sc, mbs, params, condition, scales, tree, node, hub, tuple(flaps), tuple(lags), tuple(body)
-    )
-    model.chain_flaps, model.n_coordinates = tuple(chain_flaps), n
-    model.hinge_pitch = hinge_pitch
-    model.chains = tuple(chains)
+    model = replace(shell, tree=tree, node=node)
+    model.chain_flaps, model.chains = tuple(chain_flaps), tuple(chains)
     _add_element_mass(model, mbs, node, n)
-    _drive_hub(mbs, node, hub, params.rotor_speed * omega)
+    _drive_hub(mbs, node, hub, params.rotor_speed * scales.rotor_speed)
     mbs.Assemble()
     return model
+
+
+def _hinge_pitch(params: RotorBodyParameters, structural_pitch: float) -> tuple[float, ...]:
+    """Per blade, the angle its hinges turn about the span: R_e times the structural pitch."""
+    if not math.isfinite(structural_pitch) or abs(structural_pitch) >= math.pi / 2:
+        raise ValueError(
+            f"structural_pitch={structural_pitch!r} rad: valid range is |pitch| < pi/2"
+        )
+    return tuple(
+        params.blade(k + 1).flap_lag_coupling * float(structural_pitch)
+        for k in range(params.n_blades)
+    )
+
+
+def _initial_state(shell: TreeModel, azimuth: float, displacements, rates):
+    """The tree's coordinates and rates: the hub at ``azimuth`` turning at Omega_R, plus the
+    shared ``displacements`` (rad) and ``rates`` (per Omega) mapped by :meth:`to_shared`."""
+    n, omega = shell.n_coordinates, shell.scales.rotor_speed
+    q0, v0 = np.zeros(n), np.zeros(n)
+    q0[shell.hub], v0[shell.hub] = azimuth, shell.params.rotor_speed * omega
+    s = shell.to_shared()
+    if displacements is not None:
+        q0 += s @ np.asarray(displacements, dtype=float)
+    if rates is not None:
+        v0 += s @ (np.asarray(rates, dtype=float) * omega)
+    return q0, v0
 
 
 def _add_body(links: _Links, params, condition: str, scales: Scales):

@@ -159,7 +159,14 @@ def _dataset(
 
 
 class ReportBusy(OSError):
-    """Another report is writing into the same output directory."""
+    """Another report is writing into the same output directory.
+
+    Examples
+    --------
+    >>> from rotorbody.report.build import ReportBusy
+    >>> issubclass(ReportBusy, OSError)  # the CLI's exit 2, with the holder's process
+    True
+    """
 
 
 @contextlib.contextmanager
@@ -211,12 +218,42 @@ def build_report(
 ) -> Path:
     """Run the figures (all, or ``only`` their names) and write the report into ``out``.
 
-    ``blade_model``: the analytic blade model of every figure (docs/blade-models.md); the
-    figures that need the multibody model (rigid blade only) are skipped for another one.
-    The report shows every figure whose data in ``out/data`` are present and current for
-    these options, so ``only`` adds to an earlier report instead of replacing it; the manifest
-    is rewritten after every figure. A second report into the same ``out`` while this one runs
-    raises :class:`ReportBusy`.
+    The report shows every figure whose data in ``out/data`` are present and current for these
+    options, so ``only`` adds to an earlier report instead of replacing it; the manifest is
+    rewritten after every figure.
+
+    Parameters
+    ----------
+    out : str or Path, default "rotorbody-report"
+        The output directory.
+    quick, force : bool, default False
+        Coarser sweeps (the CLI's ``--quick``); recompute the data even where cached.
+    only : sequence of str, optional
+        The figures' names (``fig5-7``, ``cross-models``...).
+    progress : callable, optional
+        Receives one line per figure; default the standard error.
+    blade_model : str, default "rigid"
+        The analytic blade model of every figure (docs/blade-models.md); the figures that need
+        the multibody model (rigid blade only) are skipped for another one.
+
+    Returns
+    -------
+    Path
+        The report's HTML file.
+
+    Raises
+    ------
+    ReportBusy
+        A second report into the same ``out`` while this one runs.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from rotorbody.report.build import build_report
+    >>> html = build_report(tempfile.mkdtemp(), quick=True, only=["structural-coupling"],
+    ...                     progress=lambda line: None)
+    >>> html.name, (html.parent / "claims.json").exists()
+    ('report.html', True)
     """
     import matplotlib
 

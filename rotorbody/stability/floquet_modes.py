@@ -62,6 +62,19 @@ def floquet_modes(system: RotorBodySystem, steps: int | None = None) -> ModeSet:
         ``method = "floquet"``; ``shape`` is the periodic eigenvector's multiblade coordinates
         at tau = 0 (the sum of its harmonics: continuous along a sweep, where the dominant
         harmonic can change).
+
+    Examples
+    --------
+    A rotor with one blade's lag frequency off the others' is periodic in multiblade
+    coordinates:
+
+    >>> from rotorbody import RotorBodyParameters
+    >>> from rotorbody.model.system import RotorBodySystem
+    >>> from rotorbody.stability.floquet_modes import floquet_modes
+    >>> params = RotorBodyParameters(lock_number=0.0).with_overrides(["blade[1].lag_frequency=0.4"])
+    >>> found = floquet_modes(RotorBodySystem(params, "ground"))
+    >>> found.method, found.labels[:2]
+    ('floquet', ('flap collective', 'flap regressive'))
     """
     linear = system.periodic_linearization()
     return periodic_modes(

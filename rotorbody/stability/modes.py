@@ -51,7 +51,7 @@ class PeriodicSystemError(ValueError):
 class Mode:
     """One eigenvalue pair of the linearised system.
 
-    Attributes
+    Parameters
     ----------
     label : str
         Mode name (docs/conventions.md, Mode names), e.g. ``"lag regressive"``.
@@ -72,6 +72,14 @@ class Mode:
         The exponent alone describes a real solution (a real MBC eigenvalue, or a real Floquet
         multiplier: an overdamped mode, or a frequency locked to a multiple of Omega_R / 2);
         otherwise it and its conjugate form one oscillating mode.
+
+    Examples
+    --------
+    >>> import rotorbody as rb
+    >>> clamped = rb.in_vacuo_modes(rb.RotorBodyParameters(lock_number=0.0), "clamped")
+    >>> mode = clamped["lag regressive"]
+    >>> round(mode.frequency, 4), mode.dominant  # 1 - omega_xi0 in the fixed frame
+    (0.65, 'lag regressive')
     """
 
     label: str
@@ -106,6 +114,14 @@ class Mode:
         return self.label.endswith(labelling.NEUTRAL)
 
     def to_dict(self) -> dict:
+        """The mode in plain JSON types (what ``rotorbody modes --json`` prints of it).
+
+        Returns
+        -------
+        dict
+            The label, frequency, real part, damping ratio, content, dominant content and whether
+            the label agrees with it.
+        """
         return {
             "label": self.label,
             "frequency": self.frequency,
@@ -119,7 +135,40 @@ class Mode:
 
 @dataclass(frozen=True)
 class ModeSet:
-    """The labelled modes of one configuration and condition."""
+    """The labelled modes of one configuration and condition.
+
+    Index it by label (``modes["lag regressive"]``); :attr:`labels` lists them.
+
+    Parameters
+    ----------
+    parameters : RotorBodyParameters
+        The configuration.
+    condition : {"clamped", "ground", "air", "hub"}
+        The body's condition.
+    modes : tuple of Mode
+        One per label (a label given twice is refused).
+    coordinates : tuple of MultibladeCoordinate
+        The multiblade coordinates of the modes' shapes.
+    method : {"mbc", "floquet"}
+        How the modes were found.
+    weights : ndarray, optional
+        The energy weight of each coordinate (the content's measure).
+    trim : Trim, optional
+        The trim the modes are about (None in vacuo): a neighbouring point's start
+        (``rotorbody.analysis.modes(..., start=)``, continuation along a sweep or over a grid).
+
+    Examples
+    --------
+    >>> import rotorbody as rb
+    >>> params = rb.RotorBodyParameters(lock_number=0.0, interblade_stiffness=0.3)
+    >>> found = rb.modes(params, "ground")
+    >>> found.labels[3:6]
+    ('lag collective', 'lag regressive', 'lag progressive')
+    >>> round(found["lag regressive"].frequency, 4), found.method
+    (0.5749, 'mbc')
+    >>> found.to_xarray()["frequency"].dims
+    ('mode',)
+    """
 
     parameters: RotorBodyParameters
     condition: str
@@ -153,10 +202,27 @@ class ModeSet:
         return max(m.real for m in self.modes)
 
     def least_stable(self, *labels: str) -> float:
-        """The largest Re s (per rev) of the modes labelled ``labels`` or their twins
-        (``lag regressive (2)``), neutral roots left out: the ground-resonance root is
-        ``least_stable("lag regressive", "body pitch", "body roll")``, whichever of the
-        coalesced modes carries the lag label (:mod:`rotorbody.stability.labels`, rule 4)."""
+        """The largest Re s of the modes with some labels or their twins, neutral roots left out.
+
+        The twins are ``lag regressive (2)``...: the ground-resonance root is
+        ``least_stable("lag regressive", "body pitch", "body roll")``, whichever of the coalesced
+        modes carries the lag label (:mod:`rotorbody.stability.labels`, rule 4).
+
+        Parameters
+        ----------
+        *labels : str
+            The labels.
+
+        Returns
+        -------
+        float
+            Re s, per rev (> 0 unstable).
+
+        Raises
+        ------
+        KeyError
+            No mode has any of the labels.
+        """
         values = [
             m.real for m in self.modes if labelling.plain(m.label) in labels and not m.neutral
         ]
@@ -165,7 +231,13 @@ class ModeSet:
         return max(values)
 
     def to_dict(self) -> dict:
-        """What ``rotorbody modes --json`` prints."""
+        """What ``rotorbody modes --json`` prints.
+
+        Returns
+        -------
+        dict
+            The parameters, condition, method and each mode's :meth:`Mode.to_dict`.
+        """
         return {
             "parameters": self.parameters.as_dict(),
             "condition": self.condition,
@@ -174,11 +246,16 @@ class ModeSet:
         }
 
     def to_xarray(self):
-        """The modes as an ``xarray.Dataset`` with a ``mode`` dimension (the labels):
-        frequency, real part, damping ratio, the content by label (``mode`` x ``label``) and
-        the eigenvectors in multiblade coordinates (real and imaginary parts, ``mode`` x
-        ``coordinate``; NetCDF holds no complex numbers); units and descriptions in attrs, the
-        parameters as JSON. Round-trips through NetCDF."""
+        """The modes as an ``xarray.Dataset`` with a ``mode`` dimension (the labels).
+
+        Returns
+        -------
+        xarray.Dataset
+            Frequency, real part, damping ratio, the content by label (``mode`` x ``label``) and
+            the eigenvectors in multiblade coordinates (real and imaginary parts, ``mode`` x
+            ``coordinate``; NetCDF holds no complex numbers); units and descriptions in attrs, the
+            parameters as JSON. Round-trips through NetCDF.
+        """
         import json
 
         import xarray as xr

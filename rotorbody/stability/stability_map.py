@@ -28,7 +28,31 @@ __all__ = ["StabilityMap", "stability_map"]
 class StabilityMap:
     """Largest real part of the characteristic exponents over a grid (per rev, > 0 unstable).
 
-    ``max_real[i, j]`` belongs to ``y[i]`` and ``x[j]``.
+    Parameters
+    ----------
+    base : RotorBodyParameters
+        Everything not swept.
+    condition : str
+        The body's condition.
+    x_name, y_name : str
+        The swept parameters.
+    x, y : ndarray
+        Their values.
+    max_real : ndarray, (y.size, x.size)
+        ``max_real[i, j]`` belongs to ``y[i]`` and ``x[j]``.
+
+    Examples
+    --------
+    :func:`stability_map` makes one; its :attr:`unstable` points grow (Re s above 1e-9):
+
+    >>> import numpy as np
+    >>> from rotorbody import RotorBodyParameters
+    >>> from rotorbody.stability.stability_map import StabilityMap
+    >>> grid = StabilityMap(RotorBodyParameters(lock_number=0.0), "ground",
+    ...                     "interblade_stiffness", np.array([0.0, 0.3]),
+    ...                     "lag_frequency", np.array([0.3]), np.array([[0.047, -0.001]]))
+    >>> grid.unstable
+    array([[ True, False]])
     """
 
     base: RotorBodyParameters
@@ -64,6 +88,26 @@ def stability_map(
     x, y : sequence of float
         Their values.
     condition : {"clamped", "ground", "hub"}
+        The body's condition.
+
+    Returns
+    -------
+    StabilityMap
+        The largest real part at every grid point.
+
+    Examples
+    --------
+    Ground resonance of a soft-inplane rotor, removed by stiffer interblade elements:
+
+    >>> from rotorbody import RotorBodyParameters
+    >>> from rotorbody.stability.stability_map import stability_map
+    >>> base = RotorBodyParameters(lock_number=0.0, lag_damping=0.02, pitch_damping=0.05,
+    ...                            roll_damping=0.05)
+    >>> found = stability_map(base, "interblade_stiffness", [0.0, 0.3, 0.6],
+    ...                       "lag_frequency", [0.3, 0.5])
+    >>> found.unstable
+    array([[ True,  True, False],
+           [False, False, False]])
     """
     require_vacuum(base, "the in-vacuo stability map")
     system = RotorBodySystem(base, condition)

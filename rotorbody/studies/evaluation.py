@@ -32,8 +32,29 @@ class Block:
 
 
 def blocks(shape: tuple[int, ...], chunk: int) -> tuple[tuple[int, ...], list[Block]]:
-    """The design cut into rectangles of about ``chunk`` points (full extent along the last
-    axes first): the chunk shape and the blocks, in order."""
+    """The design cut into rectangles of about ``chunk`` points.
+
+    Full extent along the last axes first.
+
+    Parameters
+    ----------
+    shape : tuple of int
+        The design's shape.
+    chunk : int
+        Points per block, about.
+
+    Returns
+    -------
+    tuple
+        The chunk shape and the blocks (:class:`Block`), in order.
+
+    Examples
+    --------
+    >>> from rotorbody.studies import blocks
+    >>> sizes, found = blocks((7, 2), 4)
+    >>> sizes, len(found), found[-1].shape
+    ((2, 2), 4, (1, 2))
+    """
     reversed_sizes, left = [], max(chunk, 1)
     for n in reversed(shape):
         take = max(1, min(n, left))
@@ -63,10 +84,38 @@ def evaluate_block(study: Study, block: Block, labels: tuple[str, ...], rows=Non
 
 
 def evaluate(study: Study, points: list[dict], labels: tuple[str, ...]) -> dict[str, np.ndarray]:
-    """The outputs at ``points`` (the varied parameters' values), on a worker: a point whose
-    analysis fails gets status 1 and the error's message, never stops the others. The modes
-    continue each point's trim from the last one's (:func:`rotorbody.analysis.modes_many`):
-    a block's points are neighbours along its last axis."""
+    """The outputs at some points, on a worker.
+
+    A point whose analysis fails gets status 1 and the error's message, never stops the
+    others. The modes continue each point's trim from the last one's
+    (:func:`rotorbody.analysis.modes_many`): a block's points are neighbours along its last
+    axis.
+
+    Parameters
+    ----------
+    study : Study
+        The study.
+    points : list of dict
+        The varied parameters' values at each point.
+    labels : tuple of str
+        The store's mode labels (for the per-mode outputs).
+
+    Returns
+    -------
+    dict of str to ndarray
+        Each output, ``status`` and ``message``, one entry per point.
+
+    Examples
+    --------
+    >>> from rotorbody.studies import evaluate, load
+    >>> study = load({"study": {"analysis": "modes", "outputs": ["max_real"]},
+    ...               "parameters": {"lock_number": 0.0},
+    ...               "axes": {"interblade_stiffness": [0.0, 0.3]}})
+    >>> points = [{"interblade_stiffness": 0.0}, {"interblade_stiffness": -1.0}]
+    >>> out = evaluate(study, points, ())
+    >>> out["status"].tolist(), out["message"][1]
+    ([0, 1], 'ParameterError: parameter interblade_stiffness=-1.0 is invalid: ...')
+    """
     from rotorbody.analysis import modes_many
 
     batched = _batched_max_real(study, points)

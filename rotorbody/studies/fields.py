@@ -15,9 +15,37 @@ __all__ = ["boundary", "field_of"]
 
 
 def field_of(ds, output: str = "max_real", mode: str | None = None, keep=()):
-    """An output of a grid study as a DataArray over the axes ``keep``: per mode outputs at
-    the label ``mode``, and the largest value over the other axes (the worst case of a
-    stability output across them). Points not computed or failed are NaN."""
+    """An output of a grid study as a DataArray over the axes ``keep``.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The study (:func:`~rotorbody.studies.store.open`).
+    output : str, default "max_real"
+        The output.
+    mode : str, optional
+        The mode label of a per-mode output.
+    keep : sequence of str
+        The axes kept; over the other axes the largest value (the worst case of a stability
+        output across them).
+
+    Returns
+    -------
+    xarray.DataArray
+        Over ``keep``; points not computed or failed are NaN.
+
+    Examples
+    --------
+    See :func:`~rotorbody.studies.runner.run`.
+
+    >>> import numpy as np, xarray as xr
+    >>> from rotorbody.studies import field_of
+    >>> ds = xr.Dataset({"max_real": (("x", "y"), [[0.1, -0.2], [-0.3, -0.4]]),
+    ...                  "status": (("x", "y"), np.zeros((2, 2), dtype=np.int8))},
+    ...                 coords={"x": [0.0, 1.0], "y": [0.0, 1.0]})
+    >>> field_of(ds, keep=("x",)).values
+    array([ 0.1, -0.3])
+    """
     if output not in ds.data_vars or output in ("status", "message", "run"):
         valid = [n for n in ds.data_vars if n in PER_POINT_OUTPUTS or n in MODE_OUTPUTS]
         raise StudyError(f"--output {output!r}: valid are {', '.join(valid)}")
@@ -41,11 +69,48 @@ def field_of(ds, output: str = "max_real", mode: str | None = None, keep=()):
 
 
 def boundary(store, along: str, keep=(), tol: float = 1e-6) -> list[dict[str, float]]:
-    """The stability boundary (max_real = 0) of a grid study refined by root finding
-    (scipy's brentq, to ``tol`` in the parameter) along the axis ``along``: one point per sign
-    change of max_real between neighbouring grid points (each clear of zero by 1e-9), at each
-    grid value of the axes ``keep``; over any other axis the largest max_real (the worst case
-    across it, as :func:`field_of` and the plot) is what vanishes there.
+    """The stability boundary (max_real = 0) of a grid study refined by root finding.
+
+    scipy's brentq along the axis ``along``: one point per sign change of max_real between
+    neighbouring grid points (each clear of zero by 1e-9), at each grid value of the axes
+    ``keep``; over any other axis the largest max_real (the worst case across it, as
+    :func:`field_of` and the plot) is what vanishes there.
+
+    Parameters
+    ----------
+    store : str or Path
+        The study's store (a grid study of ``max_real``).
+    along : str
+        The axis searched.
+    keep : sequence of str
+        The axes at whose grid values a point is sought.
+    tol : float, default 1e-6
+        The root's tolerance in the parameter.
+
+    Returns
+    -------
+    list of dict
+        One point per crossing: the parameters' values.
+
+    Examples
+    --------
+    Ground resonance ends where the interblade elements stiffen the lag mode enough (the
+    study of :func:`~rotorbody.studies.runner.run`):
+
+    >>> import tempfile
+    >>> from distributed import Client
+    >>> from rotorbody.studies import boundary, run
+    >>> spec = {"study": {"analysis": "modes", "condition": "ground", "outputs": ["max_real"]},
+    ...         "parameters": {"lock_number": 0.0, "lag_damping": 0.02, "flap_damping": 0.02,
+    ...                        "pitch_damping": 0.05, "roll_damping": 0.05},
+    ...         "axes": {"interblade_stiffness": {"start": 0.0, "stop": 0.6, "num": 7},
+    ...                  "lag_frequency": [0.3, 0.5]}}
+    >>> store = tempfile.mkdtemp() + "/ground.zarr"
+    >>> with Client(processes=False, n_workers=1, dashboard_address=None) as client:
+    ...     _ = run(spec, store, client, progress=False)
+    >>> points = boundary(store, "interblade_stiffness", keep=("lag_frequency",))
+    >>> [(p["lag_frequency"], round(p["interblade_stiffness"], 3)) for p in points]
+    [(0.3, 0.302)]
     """
     from scipy.optimize import brentq
 

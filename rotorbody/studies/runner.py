@@ -23,9 +23,27 @@ __all__ = ["Summary", "run"]
 
 @dataclass
 class Summary:
-    """What a run did: points computed and failed now, those left, seconds (the run's wall
-    time from its first task on; before that, making or checking the store; and the
-    analyses' own time on the workers, summed)."""
+    """What a run did.
+
+    Parameters
+    ----------
+    computed, failed, remaining : int
+        Points computed and failed by this run, and those left.
+    seconds : float
+        The run's wall time from its first task on.
+    run : int
+        The run's number (1 the first, 2 the first resume, ...).
+    analysis_seconds : float
+        The analyses' own time on the workers, summed.
+    setup_seconds : float
+        Making or checking the store, before the first task.
+
+    Examples
+    --------
+    >>> from rotorbody.studies import Summary
+    >>> Summary(computed=14, failed=0, remaining=0, seconds=1.25, run=1).line()
+    'run 1: 14 computed, 0 failed, 0 left, 1.2 s'
+    """
 
     computed: int
     failed: int
@@ -36,6 +54,13 @@ class Summary:
     setup_seconds: float = 0.0
 
     def line(self) -> str:
+        """The one line ``rotorbody study`` prints.
+
+        Returns
+        -------
+        str
+            Points computed, failed and left, and the seconds.
+        """
         return (
             f"run {self.run}: {self.computed} computed, {self.failed} failed, "
             f"{self.remaining} left, {self.seconds:.1f} s"
@@ -64,36 +89,50 @@ def run(
         The Zarr store: made if absent; if present (made by the same study and ``chunk``) only
         the points not yet computed are computed, with the next run number. Another study's
         store is refused (:class:`StudyError`) unless ``restart``, which starts it again.
-    client : dask.distributed.Client, optional
+    client, scheduler, workers : dask.distributed.Client, str, int, optional
         An existing client; else ``scheduler`` (an address, e.g. ``tcp://127.0.0.1:8786``),
         else a ``LocalCluster`` of ``workers`` processes (default: the cores) on 127.0.0.1,
         closed at the end.
     chunk : int, optional
         Points per task and per Zarr chunk (default :data:`CHUNK`, or
         :data:`BATCHED_CHUNK` where the chunks are batched in-vacuo analyses).
+    restart : bool, default False
+        Start the store again (another study's store, or a finished one).
     progress : bool
         A progress line on stderr (points done of the total, rate).
     summary : list, optional
         Receives the :class:`Summary` of this run.
+
+    Returns
+    -------
+    xarray.Dataset
+        The store, read lazily (:func:`~rotorbody.studies.store.open`).
+
+    Examples
+    --------
+    The lag regressive mode's frequency over a Latin hypercube of the body's frequencies, on a
+    Dask client in this process; the same command again computes nothing:
+
+    >>> import tempfile
+    >>> from distributed import Client
+    >>> from rotorbody.studies import run
+    >>> spec = {"study": {"analysis": "modes", "outputs": ["frequency"]},
+    ...         "parameters": {"lock_number": 0.0, "interblade_stiffness": 0.3},
+    ...         "sample": {"kind": "lhs", "n": 6, "seed": 4,
+    ...                    "bounds": {"pitch_frequency": [0.5, 0.9], "roll_frequency": [0.6, 1.0]}}}
+    >>> store, runs = tempfile.mkdtemp() + "/body.zarr", []
+    >>> with Client(processes=False, n_workers=1, dashboard_address=None) as client:
+    ...     ds = run(spec, store, client, progress=False, summary=runs)
+    ...     _ = run(spec, store, client, progress=False, summary=runs)
+    >>> ds.frequency.sel(mode="lag regressive").shape, [s.computed for s in runs]
+    ((6,), [6, 0])
     """
     entered = time.perf_counter()
     study = load(spec)
     path = Path(store)
-    if chunk is None:
-        chunk = BATCHED_CHUNK if batchable(study) else CHUNK
-    if not isinstance(chunk, int) or chunk < 1:
-        raise StudyError(f"--chunk {chunk!r}: valid is an integer >= 1")
     if workers is not None and (not isinstance(workers, int) or workers < 1):
         raise StudyError(f"--workers {workers!r}: valid is an integer >= 1")
-    _check_writable(path)
-    chunk_shape, all_blocks = blocks(study.shape, chunk)
-    if path.exists() and restart:
-        _replaceable(path)
-    if path.exists() and not restart:
-        ds = checked_store(path, study, chunk_shape)
-    else:
-        create_store(path, study, chunk_shape)
-        ds = open(path)
+    ds, all_blocks = _made_or_resumed(path, study, chunk, restart)
     status = ds.status.values
     number = int(ds.run.values.max()) + 1
     labels = tuple(str(v) for v in ds.mode.values) if "mode" in ds.coords else ()
@@ -113,6 +152,23 @@ def run(
     if summary is not None:
         summary.append(done)
     return open(path)
+
+
+def _made_or_resumed(path: Path, study: Study, chunk: int | None, restart: bool):
+    """The store, new (or started again with ``restart``) or checked for a resume, and the
+    design's blocks of ``chunk`` points."""
+    if chunk is None:
+        chunk = BATCHED_CHUNK if batchable(study) else CHUNK
+    if not isinstance(chunk, int) or chunk < 1:
+        raise StudyError(f"--chunk {chunk!r}: valid is an integer >= 1")
+    _check_writable(path)
+    chunk_shape, all_blocks = blocks(study.shape, chunk)
+    if path.exists() and restart:
+        _replaceable(path)
+    if path.exists() and not restart:
+        return checked_store(path, study, chunk_shape), all_blocks
+    create_store(path, study, chunk_shape)
+    return open(path), all_blocks
 
 
 def _replaceable(path: Path) -> None:

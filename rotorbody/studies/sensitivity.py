@@ -16,9 +16,35 @@ __all__ = ["sobol_indices", "store_sobol"]
 def sobol_indices(
     bounds: Mapping[str, list[float]], values, seed: int | None = None
 ) -> dict[str, dict[str, float]]:
-    """First-order and total Sobol indices (Saltelli 2010, SALib) of ``values`` on the
-    Saltelli design of ``bounds`` (:func:`saltelli_design`), with their 95 % confidence
-    half-widths (bootstrap): ``{name: {"S1", "S1_conf", "ST", "ST_conf"}}``."""
+    """First-order and total Sobol indices (Saltelli 2010, SALib) of values on a Saltelli design.
+
+    Parameters
+    ----------
+    bounds : mapping of str to [float, float]
+        The design's bounds (:func:`~rotorbody.studies.spec.saltelli_design`).
+    values : array_like
+        The output at the design's rows, in order.
+    seed : int, optional
+        The bootstrap's seed.
+
+    Returns
+    -------
+    dict
+        ``{name: {"S1", "S1_conf", "ST", "ST_conf"}}``: the indices and their 95 % confidence
+        half-widths (bootstrap).
+
+    Examples
+    --------
+    For f = x + 0.1 y on the unit square the closed form is S_x = 1 / 1.01 = 0.990 (the
+    variances of the two terms are 1/12 and 0.01/12), S_y = 0.0099, with no interaction:
+
+    >>> from rotorbody.studies import saltelli_design, sobol_indices
+    >>> bounds = {"x": [0.0, 1.0], "y": [0.0, 1.0]}
+    >>> design = saltelli_design(bounds, 1024, seed=1)
+    >>> indices = sobol_indices(bounds, design[:, 0] + 0.1 * design[:, 1], seed=1)
+    >>> round(indices["x"]["S1"], 2), round(indices["y"]["ST"], 3)
+    (0.99, 0.01)
+    """
     from SALib.analyze import sobol as analysis
 
     values = np.asarray(values, dtype=float)
@@ -36,7 +62,35 @@ def sobol_indices(
 
 
 def store_sobol(store: str | Path, output: str = "max_real") -> dict[str, dict[str, float]]:
-    """:func:`sobol_indices` of a per-point output of a study with a ``saltelli`` sample."""
+    """:func:`sobol_indices` of a per-point output of a study with a ``saltelli`` sample.
+
+    Parameters
+    ----------
+    store : str or Path
+        The study's Zarr store.
+    output : str, default "max_real"
+        A per-point output.
+
+    Returns
+    -------
+    dict
+        As :func:`sobol_indices`.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from distributed import Client
+    >>> from rotorbody.studies import run, store_sobol
+    >>> spec = {"study": {"analysis": "modes", "outputs": ["max_real"]},
+    ...         "parameters": {"lock_number": 0.0, "lag_damping": 0.02},
+    ...         "sample": {"kind": "saltelli", "n": 8, "seed": 2,
+    ...                    "bounds": {"pitch_frequency": [0.5, 0.9], "roll_frequency": [0.6, 1.0]}}}
+    >>> store = tempfile.mkdtemp() + "/sobol.zarr"
+    >>> with Client(processes=False, n_workers=1, dashboard_address=None) as client:
+    ...     _ = run(spec, store, client, progress=False)
+    >>> sorted(store_sobol(store))
+    ['pitch_frequency', 'roll_frequency']
+    """
     ds = open(store)
     sample = study_of_store(ds).sample
     if not sample or sample.get("kind") != "saltelli":

@@ -62,12 +62,56 @@ point costs about 0.2 ms, so a task of 64 would be mostly Dask's own cost)."""
 
 
 class StudyError(ValueError):
-    """A study file or store that cannot be used: one line naming what and the valid choice."""
+    """A study file or store that cannot be used: one line naming what and the valid choice.
+
+    Examples
+    --------
+    >>> from rotorbody.studies import StudyError, load
+    >>> try:
+    ...     load({"study": {"analysis": "flutter"}})
+    ... except StudyError as error:
+    ...     print(error)
+    [study] analysis='flutter' is unknown: valid are modes, trim, loads
+    """
 
 
 @dataclass(frozen=True)
 class Study:
-    """A parsed, checked study file (:func:`load`)."""
+    """A parsed, checked study file (:func:`load`).
+
+    Parameters
+    ----------
+    text : str
+        The study file's text (TOML), or the JSON of a dict.
+    key : str
+        The canonical JSON of the study: a store is resumed only by the same study.
+    analysis : {"modes", "trim", "loads"}
+        The analysis at every point (:data:`ANALYSES`).
+    condition : str
+        The body's condition.
+    method : str
+        The modes' method (``auto``, ``mbc``, ``floquet``).
+    outputs : tuple of str
+        What is stored per point or per mode.
+    parameters : dict
+        The base point's parameters (``[parameters]``).
+    axes : dict of str to ndarray
+        A grid's axes (empty for a sampled design).
+    sample : dict, optional
+        A sampled design's kind, size, bounds and seed.
+
+    Examples
+    --------
+    >>> from rotorbody.studies import load
+    >>> study = load({"study": {"analysis": "modes", "outputs": ["max_real"]},
+    ...               "parameters": {"lock_number": 0.0},
+    ...               "axes": {"interblade_stiffness": {"start": 0.0, "stop": 0.6, "num": 7},
+    ...                        "lag_frequency": [0.3, 0.5]}})
+    >>> study.dims, study.shape
+    (('interblade_stiffness', 'lag_frequency'), (7, 2))
+    >>> study.values_at((1, 0))
+    {'interblade_stiffness': 0.09999999999999999, 'lag_frequency': 0.3}
+    """
 
     text: str
     """The study file's text (TOML), or the JSON of a dict."""
@@ -107,7 +151,13 @@ class Study:
         return tuple(self.axes) if self.sample is None else tuple(self.sample["bounds"])
 
     def design(self) -> np.ndarray:
-        """The sampled design (n, len(names)) in the bounds (a grid has none)."""
+        """The sampled design in the bounds (a grid has none).
+
+        Returns
+        -------
+        ndarray, (n, len(names))
+            The design's points, by the study's sampler and seed.
+        """
         from scipy.stats import qmc
 
         s = self.sample
@@ -125,7 +175,20 @@ class Study:
         return low + unit * (high - low)
 
     def values_at(self, index: tuple[int, ...], design: np.ndarray | None = None) -> dict:
-        """The varied parameters' values at a point of the design (its index along dims)."""
+        """The varied parameters' values at a point of the design.
+
+        Parameters
+        ----------
+        index : tuple of int
+            The point's index along :attr:`dims`.
+        design : ndarray, optional
+            The sampled design, if computed already (:meth:`design`).
+
+        Returns
+        -------
+        dict of str to float
+            Parameter name to value.
+        """
         if self.sample is None:
             return {n: float(v[i]) for (n, v), i in zip(self.axes.items(), index, strict=True)}
         row = (self.design() if design is None else design)[index[0]]
@@ -134,8 +197,32 @@ class Study:
 
 # ---------------------------------------------------------------------------- the study file
 def load(spec: str | Path | Mapping[str, Any]) -> Study:
-    """A study from a TOML file's path or a dict of the same sections, checked: any problem
-    raises :class:`StudyError` with one line naming it and the valid choices."""
+    """A study from a TOML file's path or a dict of the same sections, checked.
+
+    Parameters
+    ----------
+    spec : str, Path or mapping
+        A study file's path, or its sections as a dict (module docstring of
+        :mod:`rotorbody.studies`).
+
+    Returns
+    -------
+    Study
+        The checked study.
+
+    Raises
+    ------
+    StudyError
+        Any problem, in one line naming it and the valid choices.
+
+    Examples
+    --------
+    >>> from rotorbody.studies import load
+    >>> study = load({"study": {"analysis": "modes", "outputs": ["max_real"]},
+    ...               "axes": {"rotor_speed": [0.9, 1.0, 1.1]}})
+    >>> study.analysis, study.condition, study.shape
+    ('modes', 'ground', (3,))
+    """
     if isinstance(spec, (str, Path)):
         path = Path(spec)
         try:
@@ -310,8 +397,28 @@ def salib_problem(bounds: Mapping[str, list[float]]) -> dict:
 
 
 def saltelli_design(bounds: Mapping[str, list[float]], n: int, seed: int | None = None):
-    """SALib's Saltelli/Sobol design of ``n`` base points in ``bounds`` (with second-order
-    terms): n (2 d + 2) rows, in the order :func:`sobol_indices` reads them."""
+    """SALib's Saltelli/Sobol design of ``n`` base points in ``bounds`` (second-order terms too).
+
+    Parameters
+    ----------
+    bounds : mapping of str to [float, float]
+        Each parameter's lower and upper bound.
+    n : int
+        Base points (a power of 2).
+    seed : int, optional
+        The scrambling's seed.
+
+    Returns
+    -------
+    ndarray, (n (2 d + 2), d)
+        The rows, in the order :func:`~rotorbody.studies.sensitivity.sobol_indices` reads them.
+
+    Examples
+    --------
+    >>> from rotorbody.studies import saltelli_design
+    >>> saltelli_design({"x": [0.0, 1.0], "y": [0.0, 1.0]}, 64, seed=1).shape
+    (384, 2)
+    """
     from SALib.sample import sobol as sampler
 
     return sampler.sample(salib_problem(bounds), n, calc_second_order=True, seed=seed)

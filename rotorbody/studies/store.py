@@ -28,7 +28,33 @@ __all__ = ["open"]
 
 
 def open(store: str | Path):  # noqa: A001 - the module's reading function, as xarray's
-    """The study's Dataset from its Zarr store (read lazily)."""
+    """The study's Dataset from its Zarr store (read lazily).
+
+    Parameters
+    ----------
+    store : str or Path
+        The store.
+
+    Returns
+    -------
+    xarray.Dataset
+        The outputs, ``status``, ``message`` and ``run`` per point, the study in attrs.
+
+    Raises
+    ------
+    StudyError
+        The path holds no Zarr group.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from rotorbody.studies import StudyError, open
+    >>> try:
+    ...     open(tempfile.mkdtemp())
+    ... except StudyError as error:
+    ...     print(str(error).split(" is ")[1])
+    not a study store (no Zarr group there)
+    """
     import xarray as xr
 
     path = Path(store)
