@@ -9,7 +9,7 @@ propulsive trim of :mod:`rotorbody.trim.propulsive` and a Floquet analysis about
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import astuple, replace
 from typing import Any, TypeVar
 
@@ -282,7 +282,7 @@ def _hover_modes(system, trim, method) -> ModeSet:
 
 
 def modes_many(
-    param_sets,
+    param_sets: Iterable[RotorBodyParameters],
     condition: str = "air",
     ordering: str = "eps2",
     *,

@@ -23,6 +23,7 @@ rho pi R^4 Omega^2 (the paper's) = (a sigma / (Nb gamma)) times the force per I_
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -30,6 +31,10 @@ from rotorbody.aero.aeroelastic_system import AeroelasticSystem
 from rotorbody.aero.strip_theory import section_forces, span_quadrature
 from rotorbody.numerics.periodic import TrigonometricInterpolant
 from rotorbody.trim.state import Trim, system_of, trim_section_air
+
+if TYPE_CHECKING:
+    import xarray as xr
+
 
 __all__ = ["RotorLoads", "bending_moments", "root_loads"]
 
@@ -93,7 +98,7 @@ class RotorLoads:
             "lag_angle": self.lag_angle.tolist(),
         }
 
-    def to_xarray(self):
+    def to_xarray(self) -> xr.Dataset:
         """The loads as an ``xarray.Dataset`` over the azimuth (and the blade for the angles).
 
         Returns

@@ -2,7 +2,20 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
+
+if TYPE_CHECKING:
+    from collections.abc import Mapping, Sequence
+
+    import xarray as xr
+    from matplotlib.figure import Figure
+
+    from rotorbody.loads import RotorLoads
+    from rotorbody.model.params import RotorBodyParameters
+    from rotorbody.multibody.flight import FlightResponse
+
 
 __all__ = ["plot_loads", "plot_study"]
 
@@ -31,7 +44,9 @@ def check_figure_path(path: str, option: str = "--plot") -> None:
         raise ValueError(f"{option} {path}: the folder {folder} is not writable")
 
 
-def plot_loads(loads, path: str, params=None):
+def plot_loads(
+    loads: RotorLoads | FlightResponse, path: str, params: RotorBodyParameters | None = None
+) -> Figure:
     """Flap and lag root moments and the interblade force vs azimuth (one revolution).
 
     Parameters
@@ -81,7 +96,15 @@ def plot_loads(loads, path: str, params=None):
     return fig
 
 
-def plot_study(ds, path: str, x: str, y: str | None, output: str, mode: str | None, points=()):
+def plot_study(
+    ds: xr.Dataset,
+    path: str,
+    x: str,
+    y: str | None,
+    output: str,
+    mode: str | None,
+    points: Sequence[Mapping[str, float]] = (),
+) -> None:
     """A study's output over one axis (a line) or two (a map with its zero contour).
 
     The zero contour is the stability boundary when the output is a real part; the output is

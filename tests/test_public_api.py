@@ -9,7 +9,8 @@ Every public function and class has a summary, a Parameters section naming exact
 signature's parameters, a Returns section where it returns a value, and an Examples section
 whose code runs as a doctest (CI: ``pytest --doctest-modules rotorbody``). Every public method
 of a public class has its summary, Parameters and Returns; a method that implements an
-interface is documented once, on the interface (as Sphinx's autodoc inherits it).
+interface is documented once, on the interface (as Sphinx's autodoc inherits it). Every one
+is fully annotated, so that the type checker (mypy, in CI) checks it.
 """
 
 from __future__ import annotations
@@ -106,6 +107,40 @@ def test_every_public_method_has_numpydoc_sections(qualified):
     assert _problems(qualified, METHOD_CHECKS) == []
 
 
+def _unannotated(qualified: str, function) -> list[str]:
+    """The parameters (and ``return``) of a function without a type annotation."""
+    signature = inspect.signature(function)
+    missing = [
+        name
+        for name, parameter in signature.parameters.items()
+        if name not in ("self", "cls") and parameter.annotation is inspect.Parameter.empty
+    ]
+    if signature.return_annotation is inspect.Signature.empty and function.__name__ != "__init__":
+        missing.append("return")
+    return missing
+
+
+def _typed() -> list[tuple[str, object]]:
+    """Every public function, method and hand-written constructor, to be fully annotated
+    (the type checker, CI's mypy, then checks their bodies)."""
+    out = []
+    for qualified, obj in _public_objects():
+        if inspect.isfunction(obj):
+            out.append((qualified, obj))
+        elif "__init__" in vars(obj) and not hasattr(obj, "__dataclass_fields__"):
+            out.append((f"{qualified}.__init__", vars(obj)["__init__"]))
+    for qualified in _public_methods():
+        owner, _, name = qualified.rpartition(".")
+        module, _, cls = owner.rpartition(".")
+        out.append((qualified, vars(getattr(importlib.import_module(module), cls))[name]))
+    return out
+
+
+@pytest.mark.parametrize("qualified, function", _typed(), ids=[q for q, _ in _typed()])
+def test_every_public_function_is_annotated(qualified, function):
+    assert _unannotated(qualified, function) == []
+
+
 def _undocumented(a, b=1):
     """A function whose docstring has no sections (the checker's planted defect)."""
     return a + b
@@ -114,6 +149,7 @@ def _undocumented(a, b=1):
 def test_the_checker_finds_a_missing_section():
     codes = {p.split()[0] for p in _problems(f"{__name__}._undocumented", FUNCTION_CHECKS)}
     assert codes == {"PR01", "RT01", "EX01"}
+    assert _unannotated("_undocumented", _undocumented) == ["a", "b", "return"]
 
 
 def _listed(page: str) -> set[str]:

@@ -25,6 +25,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from exudyn.itemInterface import SensorObject
@@ -36,6 +37,10 @@ from rotorbody.multibody.exudyn_api import exu
 from rotorbody.multibody.scales import DEFAULT_SCALES, Scales
 from rotorbody.multibody.simulate import march, node_sensors
 from rotorbody.multibody.tree import LinearizedModel, StateEvaluator, build_tree, linearized
+
+if TYPE_CHECKING:
+    import xarray as xr
+
 
 __all__ = ["FlightInputs", "FlightResponse", "simulate_flight"]
 
@@ -130,7 +135,7 @@ class FlightResponse:
         names = ("azimuth", *self._UNITS)
         return {name: np.asarray(getattr(self, name)).tolist() for name in names}
 
-    def to_xarray(self):
+    def to_xarray(self) -> xr.Dataset:
         """The response as an ``xarray.Dataset`` over the azimuth (and the blade for the angles).
 
         Returns

@@ -17,13 +17,19 @@ transformations check each other too.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from rotorbody.model.params import RotorBodyParameters
 from rotorbody.multibody.scales import DEFAULT_SCALES, Scales
-from rotorbody.multibody.tree import linearize
+from rotorbody.multibody.tree import LinearizedModel, linearize
+
+if TYPE_CHECKING:
+    import xarray as xr
+
 
 __all__ = ["MultibodyModes", "multiblade_modes"]
 
@@ -102,7 +108,7 @@ class MultibodyModes:
             "participation": parts(self.participation),
         }
 
-    def to_xarray(self):
+    def to_xarray(self) -> xr.Dataset:
         """The solution as an ``xarray.Dataset`` over the modes and the multiblade coordinates.
 
         Returns
@@ -227,7 +233,7 @@ def multiblade_modes(
     params: RotorBodyParameters,
     condition: str = "ground",
     scales: Scales = DEFAULT_SCALES,
-    linearization=None,
+    linearization: Callable[[float], LinearizedModel] | None = None,
     structural_pitch: float = 0.0,
 ) -> MultibodyModes:
     """Eigen-solution of the tree's linearisation in multiblade coordinates (module docstring).

@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 from exudyn.itemInterface import (
@@ -272,7 +273,7 @@ def build_tree(
     azimuth: float = 0.0,
     rates: np.ndarray | None = None,
     displacements: np.ndarray | None = None,
-    segmented=None,
+    segmented: tuple[Any, int] | None = None,
     structural_pitch: float = 0.0,
 ) -> TreeModel:
     """Assemble the kinematic tree at a hub azimuth, rotating at Omega_R.

@@ -27,6 +27,7 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.linalg import eig
@@ -37,6 +38,10 @@ from rotorbody.model.params import RotorBodyParameters
 from rotorbody.model.system import RotorBodySystem
 from rotorbody.stability import labels as labelling
 from rotorbody.trim.state import Trim
+
+if TYPE_CHECKING:
+    import xarray as xr
+
 
 __all__ = ["Mode", "ModeSet"]
 
@@ -245,7 +250,7 @@ class ModeSet:
             "modes": [m.to_dict() for m in self.modes],
         }
 
-    def to_xarray(self):
+    def to_xarray(self) -> xr.Dataset:
         """The modes as an ``xarray.Dataset`` with a ``mode`` dimension (the labels).
 
         Returns

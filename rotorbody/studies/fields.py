@@ -4,6 +4,7 @@ refined between grid points."""
 from __future__ import annotations
 
 import itertools
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -11,10 +12,19 @@ from rotorbody.model.params import RotorBodyParameters
 from rotorbody.studies.spec import COMPUTED, MODE_OUTPUTS, PER_POINT_OUTPUTS, StudyError
 from rotorbody.studies.store import open, study_of_store  # noqa: A004
 
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from pathlib import Path
+
+    import xarray as xr
+
+
 __all__ = ["boundary", "field_of"]
 
 
-def field_of(ds, output: str = "max_real", mode: str | None = None, keep=()):
+def field_of(
+    ds: xr.Dataset, output: str = "max_real", mode: str | None = None, keep: Sequence[str] = ()
+) -> xr.DataArray:
     """An output of a grid study as a DataArray over the axes ``keep``.
 
     Parameters
@@ -62,13 +72,15 @@ def field_of(ds, output: str = "max_real", mode: str | None = None, keep=()):
     for name in keep:
         if name not in values.dims:
             raise StudyError(
-                f"axis {name!r} is not in the study: valid are {', '.join(values.dims)}"
+                f"axis {name!r} is not in the study: valid are {', '.join(map(str, values.dims))}"
             )
     others = [d for d in values.dims if d not in keep]
     return values.max(dim=others) if others else values
 
 
-def boundary(store, along: str, keep=(), tol: float = 1e-6) -> list[dict[str, float]]:
+def boundary(
+    store: str | Path, along: str, keep: Sequence[str] = (), tol: float = 1e-6
+) -> list[dict[str, float]]:
     """The stability boundary (max_real = 0) of a grid study refined by root finding.
 
     scipy's brentq along the axis ``along``: one point per sign change of max_real between

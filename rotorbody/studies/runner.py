@@ -9,7 +9,7 @@ import time
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -17,6 +17,11 @@ from rotorbody.engine import Progress, local_cluster
 from rotorbody.studies.evaluation import Block, batchable, blocks, evaluate_block
 from rotorbody.studies.spec import BATCHED_CHUNK, CHUNK, FAILED, TODO, Study, StudyError, load
 from rotorbody.studies.store import checked_store, create_store, open  # noqa: A004
+
+if TYPE_CHECKING:
+    import xarray as xr
+    from distributed import Client
+
 
 __all__ = ["Summary", "run"]
 
@@ -70,15 +75,15 @@ class Summary:
 def run(
     spec: str | Path | Mapping[str, Any],
     store: str | Path,
-    client=None,
+    client: Client | None = None,
     *,
     scheduler: str | None = None,
     workers: int | None = None,
     chunk: int | None = None,
     restart: bool = False,
     progress: bool = True,
-    summary: list | None = None,
-):
+    summary: list[Summary] | None = None,
+) -> xr.Dataset:
     """Compute a study into its Zarr store and return the Dataset (:func:`open`).
 
     Parameters

@@ -4,17 +4,22 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from rotorbody.studies.spec import PER_POINT_OUTPUTS, StudyError, salib_problem
 from rotorbody.studies.store import open, study_of_store  # noqa: A004
 
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
+
 __all__ = ["sobol_indices", "store_sobol"]
 
 
 def sobol_indices(
-    bounds: Mapping[str, list[float]], values, seed: int | None = None
+    bounds: Mapping[str, list[float]], values: ArrayLike, seed: int | None = None
 ) -> dict[str, dict[str, float]]:
     """First-order and total Sobol indices (Saltelli 2010, SALib) of values on a Saltelli design.
 

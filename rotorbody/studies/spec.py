@@ -396,7 +396,9 @@ def salib_problem(bounds: Mapping[str, list[float]]) -> dict:
     }
 
 
-def saltelli_design(bounds: Mapping[str, list[float]], n: int, seed: int | None = None):
+def saltelli_design(
+    bounds: Mapping[str, list[float]], n: int, seed: int | None = None
+) -> np.ndarray:
     """SALib's Saltelli/Sobol design of ``n`` base points in ``bounds`` (second-order terms too).
 
     Parameters

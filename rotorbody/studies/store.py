@@ -6,7 +6,7 @@ from __future__ import annotations
 import json
 import shutil
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -24,10 +24,14 @@ from rotorbody.studies.spec import (
     load,
 )
 
+if TYPE_CHECKING:
+    import xarray as xr
+
+
 __all__ = ["open"]
 
 
-def open(store: str | Path):  # noqa: A001 - the module's reading function, as xarray's
+def open(store: str | Path) -> xr.Dataset:  # noqa: A001 - the module's reading function, as xarray's
     """The study's Dataset from its Zarr store (read lazily).
 
     Parameters

@@ -12,6 +12,7 @@ import json
 import math
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -21,6 +22,10 @@ from rotorbody.aero.strip_theory import Controls
 from rotorbody.errors import ConvergenceError
 from rotorbody.model.params import RotorBodyParameters
 from rotorbody.numerics.periodic import TrigonometricInterpolant
+
+if TYPE_CHECKING:
+    import xarray as xr
+
 
 __all__ = ["StartError", "Trim", "TrimError", "TrimSettings"]
 
@@ -295,7 +300,7 @@ class Trim:
         samples = np.concatenate([self.q, self.qd, self.inflow_states], axis=1)
         return TrigonometricInterpolant.through(samples, self.params.rotor_speed)
 
-    def state_at(self, tau):
+    def state_at(self, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """The state at some times.
 
         Constant for the hover trim; for a periodic trim the trigonometric interpolant of its
@@ -399,7 +404,7 @@ class Trim:
             "iterations": len(self.history),
         }
 
-    def to_xarray(self):
+    def to_xarray(self) -> xr.Dataset:
         """The trim as an ``xarray.Dataset``.
 
         Returns

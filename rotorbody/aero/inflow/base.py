@@ -189,7 +189,9 @@ class InflowModel(ABC):
 
     name: ClassVar[str]
 
-    def __init__(self, params: RotorBodyParameters, radius, weights) -> None:
+    def __init__(
+        self, params: RotorBodyParameters, radius: np.ndarray, weights: np.ndarray
+    ) -> None:
         self.advance_ratio = params.advance_ratio
         self.radius = np.atleast_1d(np.asarray(radius, dtype=float))
         self.weights = np.asarray(weights, dtype=float)
@@ -215,7 +217,13 @@ class InflowModel(ABC):
         """
 
     @abstractmethod
-    def at(self, states, psi, uniform_inflow, radius=None) -> np.ndarray:
+    def at(
+        self,
+        states: np.ndarray,
+        psi: np.ndarray,
+        uniform_inflow: float | np.ndarray,
+        radius: np.ndarray | None = None,
+    ) -> np.ndarray:
         """The inflow lambda, positive down the shaft per Omega R, from the states.
 
         Parameters
@@ -236,7 +244,7 @@ class InflowModel(ABC):
         """
 
     @abstractmethod
-    def pressures(self, lift, psi) -> tuple[np.ndarray, np.ndarray]:
+    def pressures(self, lift: np.ndarray, psi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Each blade's part of the forcing tau from its circulatory lift.
 
         Parameters
@@ -271,7 +279,14 @@ class InflowModel(ABC):
         """
 
     @abstractmethod
-    def residual(self, states_dot, states, tau_c, tau_s, flow: MassFlow) -> np.ndarray:
+    def residual(
+        self,
+        states_dot: np.ndarray,
+        states: np.ndarray,
+        tau_c: np.ndarray,
+        tau_s: np.ndarray,
+        flow: MassFlow,
+    ) -> np.ndarray:
         """The inflow equations' residual M s' + D s - tau / 2.
 
         Parameters

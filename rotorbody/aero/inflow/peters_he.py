@@ -47,6 +47,7 @@ from rotorbody.aero.inflow.base import (
     momentum_inflow,
     register,
 )
+from rotorbody.model.params import RotorBodyParameters
 
 __all__ = ["PetersHeInflow"]
 
@@ -359,7 +360,9 @@ class PetersHeInflow(InflowModel):
 
     name = "peters-he"
 
-    def __init__(self, params, radius, weights) -> None:
+    def __init__(
+        self, params: RotorBodyParameters, radius: np.ndarray, weights: np.ndarray
+    ) -> None:
         super().__init__(params, radius, weights)
         self.matrices = peters_he_matrices(params.inflow_power, 0.0)
         self.field = InflowField.on(self.matrices, self.radius, self.weights)

@@ -270,7 +270,9 @@ class BladeModel(ABC):
             one).
         """
 
-    def root_hinge(self, params: BladeParameters, pitch=0.0) -> RootHinge | None:
+    def root_hinge(
+        self, params: BladeParameters, pitch: np.ndarray | float = 0.0
+    ) -> RootHinge | None:
         """The root hinge's springs and dampers at the blade pitch.
 
         Parameters

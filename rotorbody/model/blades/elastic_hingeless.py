@@ -246,7 +246,15 @@ class ElasticHingelessBlade(BladeModel):
         values = self.beam_values(params, pitch, flap, lag, c_ww, c_vv)
         return dict(zip(self.parameter_names, values, strict=True))
 
-    def beam_values(self, params, pitch, flap, lag, c_ww, c_vv) -> tuple:
+    def beam_values(
+        self,
+        params: BladeParameters,
+        pitch: np.ndarray | float,
+        flap: np.ndarray,
+        lag: np.ndarray,
+        c_ww: np.ndarray,
+        c_vv: np.ndarray,
+    ) -> tuple:
         """The beam's part of ``parameter_values``.
 
         Parameters

@@ -80,7 +80,7 @@ class ElementModel(ABC):
     linear: ClassVar[bool] = False  # F = k stretch + c rate (the multibody model's own spring)
 
     @abstractmethod
-    def force(self, stretch: Any, rate: Any, p: Mapping[str, Any], arm: Any, functions: Any):
+    def force(self, stretch: Any, rate: Any, p: Mapping[str, Any], arm: Any, functions: Any) -> Any:
         """The axial force, tension > 0, per I_b Omega^2 / R.
 
         Parameters
