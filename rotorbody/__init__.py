@@ -17,8 +17,9 @@ The package is laid out by the stages of one analysis, lowest first (docs/ARCHIT
   :mod:`rotorbody.cli`: the cross-model verification, the paper's report, design studies and
   the ``rotorbody`` command (``python -m rotorbody``).
 
-The names below are the notebook's entry points; the trims and the loads are
-``rb.analysis.trim`` and ``rb.analysis.loads`` (``rb.trim`` and ``rb.loads`` are their rooms)::
+The names below are the notebook's entry points. The trim and the loads are called as
+``rb.analysis.trim(...)`` and ``rb.analysis.loads(...)``: ``rb.trim`` and ``rb.loads`` are the
+subpackage and the module that compute them, not functions::
 
     >>> import rotorbody as rb
     >>> modes = rb.modes(rb.RotorBodyParameters(lock_number=0.0))

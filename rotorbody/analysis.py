@@ -105,35 +105,40 @@ def modes(
     around_folds: bool = True,
     inflow: str = "peters-he",
 ) -> ModeSet:
-    """Labelled modes (see the module docstring); ``method`` as in :func:`in_vacuo_modes`;
-    ``inflow`` a registered inflow model (:func:`rotorbody.aero.inflow.registered_inflow_models`).
+    """Labelled modes of any configuration (see the module docstring).
 
     The one place that chooses the analysis: in vacuo (``lock_number = 0``), about the hover
     trim (``advance_ratio = 0``), or about the propulsive trim in forward flight (condition
     ``air``); each analysis builds its system once (:func:`aeroelastic_system`). The result
-    carries its trim (``ModeSet.trim``). ``start``: a neighbouring point's modes (or its
-    trim, or several neighbours', tried in turn), whose trim starts this point's
-    (continuation along a sweep or over a grid: the same
-    trims to their tolerance, in fewer Newton iterations; in forward flight, where Newton from
-    it fails, the branch is continued from it through the 1/rev lag resonance:
-    :mod:`rotorbody.trim.continuation`; ``around_folds`` False stops at a fold of the branch, for a
-    sweep that continues from the other side too, :func:`modes_many`).
+    carries its trim (``ModeSet.trim``).
 
     Parameters
     ----------
     params : RotorBodyParameters
         The configuration (``lock_number`` 0: in vacuo; ``advance_ratio`` > 0: flight).
     condition : {"clamped", "ground", "air", "hub"}
+        The body fixed, on its ground springs, free in flight, or the translating hub of
+        Coleman & Feingold; forward flight is analysed in ``"air"``.
     method : {"auto", "mbc", "floquet"}
+        As :func:`in_vacuo_modes`: eigenvalues of the time-invariant multiblade system, or a
+        Floquet analysis (forward flight is always Floquet's).
     ordering : {"eps2", "exact"}
+        The equations to second order in the small angles (the paper's) or exact.
     blade_model : str, optional
         Default: the parameter ``blade_model``.
     span_points : int
         Gauss points over the span for the aerodynamics.
     start : ModeSet, Trim or sequence of them, optional
+        A neighbouring point's modes (or its trim, or several neighbours', tried in turn),
+        whose trim starts this point's: the same trims to their tolerance in fewer Newton
+        iterations along a sweep or over a grid; in forward flight, where Newton from it
+        fails, the branch is continued from it through the 1/rev lag resonance
+        (:mod:`rotorbody.trim.continuation`).
     around_folds : bool
+        False stops at a fold of that branch, for a sweep that continues from the other side
+        too (:func:`modes_many`).
     inflow : str
-        The inflow model (a registered name).
+        A registered inflow model (:func:`rotorbody.aero.inflow.registered_inflow_models`).
 
     Returns
     -------
@@ -320,10 +325,16 @@ def modes_many(
 
     Examples
     --------
+    Ground resonance along omega_h, in vacuo: the coalesced lag regressive and body root's
+    growth rate falls through zero as the elements stiffen the lag mode:
+
     >>> from rotorbody import RotorBodyParameters, modes_many
-    >>> sweep = [RotorBodyParameters(interblade_stiffness=w) for w in (0.2, 0.3)]
-    >>> [len(found.labels) for found in modes_many(sweep, "ground")]
-    [10, 10]
+    >>> base = RotorBodyParameters(lock_number=0.0, lag_damping=0.02, pitch_damping=0.05,
+    ...                            roll_damping=0.05)
+    >>> sweep = [base.replace(interblade_stiffness=w) for w in (0.0, 0.2, 0.4)]
+    >>> root = ("lag regressive", "body pitch", "body roll")
+    >>> [round(found.least_stable(*root), 4) for found in modes_many(sweep, "ground")]
+    [0.0252, 0.0016, -0.0068]
     """
     params = list(param_sets)
     results = _one_way(params, range(len(params)), condition, method, ordering)
@@ -418,19 +429,24 @@ def trim(
     start: Trim | None = None,
 ) -> Trim:
     """The trimmed state: the hover equilibrium in any condition, or in the condition ``air``
-    the propulsive trim at any advance ratio (``method``: Newton periodic shooting or the
-    autopilot, :mod:`rotorbody.trim.propulsive`); ``ordering``: the equations to eps^2 (the paper's)
-    or exact.
+    the propulsive trim at any advance ratio.
 
     Parameters
     ----------
     params : RotorBodyParameters
         With ``lock_number`` > 0 (a trim needs the aerodynamics).
     condition : {"clamped", "ground", "air", "hub"}
+        The body fixed, on its ground springs, free in flight, or the translating hub; forward
+        flight (``advance_ratio`` > 0) is trimmed in ``"air"`` only.
     method : {"newton", "autopilot"}
+        In ``"air"``: Newton periodic shooting (:mod:`rotorbody.trim.propulsive`) or the
+        autopilot (:mod:`rotorbody.trim.autopilot`, its independent check); the hover
+        equilibrium of the other conditions is Newton's (``"autopilot"`` is refused there).
     inflow : str
         A registered inflow model (``"peters-he"``, ``"uniform"``).
     ordering : {"eps2", "exact"}
+        The equations to second order in the small angles (the paper's eps^2 ordering) or
+        exact.
     start : Trim, optional
         A neighbouring point's trim to start Newton from (continuation).
 
@@ -455,6 +471,11 @@ def trim(
         if method == "autopilot":
             return autopilot_trim(params, "air", inflow=inflow, ordering=ordering)
         return propulsive_trim(params, "air", inflow=inflow, ordering=ordering, start=start)
+    if method == "autopilot":
+        raise ValueError(
+            f"method='autopilot' is for the propulsive trim in the condition 'air', not "
+            f"{condition!r}: valid there is 'newton' (the hover equilibrium)"
+        )
     _require_flight_condition(params, condition)
     system = aeroelastic_system(params, condition, ordering=ordering, inflow=inflow)
     return hover_trim(system, start=start)
@@ -471,8 +492,8 @@ def loads(
     params : RotorBodyParameters
         The configuration, in flight (``advance_ratio``, ``blade_loading``).
     ordering : {"eps2", "exact"}
-        "exact" keeps the terms the paper's eps^2 ordering drops (its flap-moment claim shows
-        only then).
+        "exact" keeps the terms the paper's eps^2 ordering drops: the flap root moment's
+        decrease with omega_h (the paper's Fig. 2 claim) is third order and shows only then.
     start : Trim, optional
         A neighbouring point's trim to continue from (as :func:`trim`).
 

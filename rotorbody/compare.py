@@ -565,9 +565,14 @@ def comparison(
 
     Examples
     --------
-    >>> result = comparison(RotorBodyParameters(lock_number=0.0), "clamped")
+    An anisotropic rotor is compared by Floquet analysis in both models:
+
+    >>> from rotorbody import RotorBodyParameters
+    >>> from rotorbody.compare import comparison
+    >>> params = RotorBodyParameters(lock_number=0.0).with_overrides(["blade[1].lag_frequency=0.4"])
+    >>> result = comparison(params, "ground")
     >>> result.route, result.ok
-    ('multiblade', True)
+    ('floquet', True)
     """
     from dataclasses import replace
 

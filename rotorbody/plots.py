@@ -107,8 +107,8 @@ def plot_study(
 ) -> None:
     """A study's output over one axis (a line) or two (a map with its zero contour).
 
-    The zero contour is the stability boundary when the output is a real part; the output is
-    the largest over the other axes.
+    The zero contour is the stability boundary when the output is a real part; over the other
+    axes the output's worst case (:func:`rotorbody.studies.field_of`).
 
     Parameters
     ----------
@@ -144,12 +144,14 @@ def plot_study(
     import matplotlib.pyplot as plt
 
     from rotorbody.studies import field_of
+    from rotorbody.studies.fields import WORST_IS_SMALLEST
 
     keep = (x,) if y is None else (x, y)
     values = field_of(ds, output, mode, keep)
     what = output if mode is None else f"{output} ({mode})"
     others = [d for d in ds.status.dims if d not in keep]
-    title = what + (f", largest over {', '.join(others)}" if others else "")
+    extreme = "smallest" if output == WORST_IS_SMALLEST else "largest"
+    title = what + (f", {extreme} over {', '.join(others)}" if others else "")
     fig, ax = plt.subplots(figsize=(6.4, 4.8), constrained_layout=True)
     if y is None:
         ax.plot(values[x].values, values.values, "o-", ms=3)

@@ -71,6 +71,19 @@ class Registry(Generic[T]):
         -------
         type
             ``cls`` itself, so that ``@register`` leaves the class in its module.
+
+        Examples
+        --------
+        A registry of its own (a seat's is its package's ``REGISTRY``, whose ``register`` is
+        the package's decorator):
+
+        >>> from rotorbody.registry import Registry
+        >>> laws = Registry("element model", "element_model", "rotorbody.model.elements")
+        >>> @laws.register
+        ... class Stiff:
+        ...     name = "stiff"
+        >>> laws.find("stiff") is Stiff, "stiff" in laws.names()
+        (True, True)
         """
         name = cls.name  # type: ignore[attr-defined]
         if name in self._classes and self._classes[name] is not cls:

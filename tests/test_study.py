@@ -507,3 +507,23 @@ def test_restart_never_deletes_a_folder_that_is_not_a_study_store(tmp_path, caps
     assert (folder / "thesis.tex").read_text() == "years of work"
     assert main(["study", str(spec), "--store", str(folder)]) == 2  # nor is it resumed
     assert (folder / "thesis.tex").exists()
+
+
+def test_field_of_takes_each_outputs_worst_case_over_the_other_axes():
+    # the worst case of a stability output over an axis: the largest real part, the smallest
+    # damping ratio (a damping ratio's largest value would be the best case)
+    import xarray as xr
+
+    grid = (("x", "y", "mode"), np.array([[[0.1], [-0.2]], [[-0.3], [-0.4]]]))
+    ds = xr.Dataset(
+        {
+            "real": grid,
+            "damping_ratio": (grid[0], -grid[1]),
+            "status": (("x", "y"), np.zeros((2, 2), dtype=np.int8)),
+        },
+        coords={"x": [0.0, 1.0], "y": [0.0, 1.0], "mode": ["lag regressive"]},
+    )
+    real = study.field_of(ds, "real", "lag regressive", keep=("x",))
+    ratio = study.field_of(ds, "damping_ratio", "lag regressive", keep=("x",))
+    np.testing.assert_array_equal(real.values, [0.1, -0.3])
+    np.testing.assert_array_equal(ratio.values, [-0.1, 0.3])

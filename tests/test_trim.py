@@ -310,3 +310,12 @@ def test_loads_of_a_trim_with_a_blade_model_argument():
     assert trim.params.blade_model == "elastic-hinged"
     loads = root_loads(trim)
     assert loads.flap_angle.shape == (24, 3) and np.all(np.isfinite(loads.flap_root_moment))
+
+
+def test_the_autopilot_is_refused_outside_forward_flight():
+    # the autopilot trims the propulsive problem (condition air) only: asked for the hover
+    # equilibrium of another condition it is refused, not silently replaced by Newton
+    from rotorbody.analysis import trim
+
+    with pytest.raises(ValueError, match="method='autopilot' is for the propulsive trim"):
+        trim(RotorBodyParameters(), "ground", method="autopilot")

@@ -203,7 +203,8 @@ FIELD_SPECS: dict[str, FieldSpec] = {
     "yaw_inertia": FieldSpec(
         "I_zz",
         "fuselage yaw inertia about its c.g., per I_b (not in Table 1: it enters only the exact "
-        "equations, at third order; default I_xx + I_yy)",
+        "equations, at third order; default 31, Table 1's I_xx + I_yy, fixed: it does not "
+        "follow them)",
         "> 0",
         0.0,
         low_open=True,

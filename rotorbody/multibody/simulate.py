@@ -2,7 +2,7 @@
 
 The kinematic tree (:mod:`rotorbody.multibody.tree`) is released from a small perturbation and
 marched with Exudyn's implicit trapezoidal rule (``TrapezoidalIndex2``: second-order, no numerical
-damping; the hub speed stays exact, EXUDYN-NOTES.md); its blade angles are transformed to
+damping; the hub speed stays exact: docs/multibody.md); its blade angles are transformed to
 multiblade coordinates at each step (:func:`rotorbody.multibody.multiblade.transformation` at the
 hub azimuth of that step) and the free response is fitted by the eigensystem realization
 algorithm (Juang & Pappa, "An eigensystem realization algorithm for modal parameter

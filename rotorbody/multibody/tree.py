@@ -5,8 +5,8 @@ bodies itself (Featherstone's recursive algorithms) and linearises them numerica
 steady rotating state (``MainSystem.ComputeLinearizedSystem``). Only the parameter set is
 shared with the analytic model (docs/conventions.md fixes every definition used here).
 
-Links, parent first (EXUDYN-NOTES.md, with the blade hinge sequence of docs/conventions.md,
-Geometry and kinematics):
+Links, parent first (Exudyn's ``ObjectKinematicTree``, with the blade hinge sequence of
+docs/conventions.md, Geometry and kinematics):
 
 * ground contact / flight: a massless roll link (RevoluteX, coordinate alpha_r) carrying the
   fuselage link (RevoluteY about the rolled y axis, coordinate -alpha_p, so that the body
@@ -295,8 +295,8 @@ def build_tree(
     azimuth : float, default 0.0
         The hub azimuth, rad.
     rates, displacements : ndarray, optional
-        Initial shared coordinates (rad) and their rates (per Omega), in the order of
-        :class:`LinearizedModel`.
+        Initial rates (per Omega) and displacements (rad) of the shared coordinates, in the
+        order of :meth:`TreeModel.shared_names` (each blade's beta and xi, then the body's).
     segmented : tuple, optional
         (:class:`rotorbody.multibody.segmented_blade.SegmentedBlade`, N) builds every blade as
         an elastic chain of N segments (its root joints stand for beta and xi in

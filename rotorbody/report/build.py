@@ -231,7 +231,8 @@ def build_report(
     only : sequence of str, optional
         The figures' names (``fig5-7``, ``cross-models``...).
     progress : callable, optional
-        Receives one line per figure; default the standard error.
+        Receives the progress lines (each figure's start and its result, then the report's
+        path); default the standard error.
     blade_model : str, default "rigid"
         The analytic blade model of every figure (docs/blade-models.md); the figures that need
         the multibody model (rigid blade only) are skipped for another one.

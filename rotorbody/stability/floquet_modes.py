@@ -72,9 +72,16 @@ def floquet_modes(system: RotorBodySystem, steps: int | None = None) -> ModeSet:
     >>> from rotorbody.model.system import RotorBodySystem
     >>> from rotorbody.stability.floquet_modes import floquet_modes
     >>> params = RotorBodyParameters(lock_number=0.0).with_overrides(["blade[1].lag_frequency=0.4"])
+    >>> import rotorbody as rb
+    >>> from rotorbody.stability.modes import PeriodicSystemError
+    >>> try:
+    ...     rb.in_vacuo_modes(params, "ground", method="mbc")
+    ... except PeriodicSystemError as error:
+    ...     print(str(error).split(" (")[0])
+    the multiblade equations vary with azimuth
     >>> found = floquet_modes(RotorBodySystem(params, "ground"))
-    >>> found.method, found.labels[:2]
-    ('floquet', ('flap collective', 'flap regressive'))
+    >>> found.method, round(found["lag collective"].frequency, 4)  # 0.35 if all were alike
+    ('floquet', 0.3688)
     """
     linear = system.periodic_linearization()
     return periodic_modes(

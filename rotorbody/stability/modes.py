@@ -157,7 +157,9 @@ class ModeSet:
     method : {"mbc", "floquet"}
         How the modes were found.
     weights : ndarray, optional
-        The energy weight of each coordinate (the content's measure).
+        The kinetic-energy weight of each coordinate: it splits a cyclic pair's content by
+        whirl, and measures the content where participation factors are not available
+        (docs/conventions.md, Mode names).
     trim : Trim, optional
         The trim the modes are about (None in vacuo): a neighbouring point's start
         (``rotorbody.analysis.modes(..., start=)``, continuation along a sweep or over a grid).

@@ -21,6 +21,9 @@ if TYPE_CHECKING:
 
 __all__ = ["boundary", "field_of"]
 
+WORST_IS_SMALLEST = "damping_ratio"
+"""The output whose worst case over an axis is its smallest value (the others': the largest)."""
+
 
 def field_of(
     ds: xr.Dataset, output: str = "max_real", mode: str | None = None, keep: Sequence[str] = ()
@@ -36,8 +39,9 @@ def field_of(
     mode : str, optional
         The mode label of a per-mode output.
     keep : sequence of str
-        The axes kept; over the other axes the largest value (the worst case of a stability
-        output across them).
+        The axes kept. Over the other axes the worst case of a stability output: the largest
+        real part (``max_real``, ``real``), the smallest damping ratio; of any other output
+        the largest value.
 
     Returns
     -------
@@ -75,7 +79,9 @@ def field_of(
                 f"axis {name!r} is not in the study: valid are {', '.join(map(str, values.dims))}"
             )
     others = [d for d in values.dims if d not in keep]
-    return values.max(dim=others) if others else values
+    if not others:
+        return values
+    return values.min(dim=others) if output == WORST_IS_SMALLEST else values.max(dim=others)
 
 
 def boundary(

@@ -89,7 +89,7 @@ def run(
     Parameters
     ----------
     spec : path or dict
-        The study file (module docstring).
+        The study file (its format: :mod:`rotorbody.studies`).
     store : path
         The Zarr store: made if absent; if present (made by the same study and ``chunk``) only
         the points not yet computed are computed, with the next run number. Another study's

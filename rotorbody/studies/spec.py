@@ -51,8 +51,8 @@ MODE_OUTPUTS: dict[str, tuple[str, str]] = {
 }
 SAMPLERS: tuple[str, ...] = ("sobol", "lhs", "random", "saltelli")
 """``saltelli``: SALib's Saltelli/Sobol sampler, n base points giving n (2 d + 2) points, the
-design whose Sobol indices :func:`sobol_indices` estimates (the other designs do not give
-valid indices)."""
+design whose Sobol indices :func:`rotorbody.studies.sensitivity.sobol_indices` estimates (the
+other designs do not give valid indices)."""
 TODO, COMPUTED, FAILED = -1, 0, 1
 CHUNK = 64
 """Points per task (and per Zarr chunk) by default."""

@@ -18,7 +18,7 @@ over a revolution,
   rotor's inertial and aerodynamic moments about the c.g. (the hub h_f above it and X_cg ahead),
   average to zero (weight and drag act at the c.g.).
 
-Unknowns: collective, longitudinal and lateral cyclic (theta_0, theta_1c, theta_1s), body pitch
+Unknowns: collective, lateral and longitudinal cyclic (theta_0, theta_1c, theta_1s), body pitch
 and roll, and the rotor's periodic state (blade angles and rates, inflow states) at psi = 0.
 
 **Newton periodic shooting.** The equations are marched over one revolution (classical RK4, a
@@ -32,7 +32,7 @@ trajectory), the step halved when it overshoots. One point is trimmed by multipl
 batched step per iteration; the same discrete equations; far from hover its nodes start
 from one march of the hover start); many parameter sets are trimmed in one batch by single
 shooting in lockstep (:func:`rotorbody.trim.batched.propulsive_trims`). ``start=`` continues
-from a neighbour's trim. Non-convergence raises :class:`~rotorbody.stability.perturbation.TrimError`
+from a neighbour's trim. Non-convergence raises :class:`~rotorbody.trim.state.TrimError`
 with the residual history.
 
 **Cyclic symmetry.** An isotropic rotor of Nb >= 3 blades in a closed ring of elements is

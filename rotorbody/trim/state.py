@@ -205,8 +205,10 @@ class Trim:
     attitude : tuple of float
         Body pitch and roll (rad) in forward flight; in hover the body angles are in ``q``.
     azimuth : ndarray, (N,)
-        tau at the samples (one period, psi = Omega_R tau of blade 1, end excluded); ``[0]``
-        for the hover equilibrium.
+        The nondimensional time tau = Omega t (t in s, Omega the nominal rotor speed) at the
+        samples, over one period 2 pi / Omega_R, end excluded: blade 1's azimuth is psi =
+        Omega_R tau, equal to tau at the nominal speed only (:class:`RotorLoads` and the
+        multibody results give psi itself); ``[0]`` for the hover equilibrium.
     q, qd : ndarray, (N, n)
         Rotating-coordinate displacements and rates at the samples.
     inflow_states : ndarray, (N, S)
@@ -310,7 +312,8 @@ class Trim:
         Parameters
         ----------
         tau : ndarray, (k,)
-            The times, per rev (psi of blade 1 over Omega_R).
+            Nondimensional times tau = Omega t (blade 1 at psi = Omega_R tau), as
+            :attr:`azimuth`.
 
         Returns
         -------

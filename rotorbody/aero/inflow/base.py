@@ -104,8 +104,9 @@ def momentum_inflow(
     thrust_coefficient : float
         C_T = T / (rho pi R^2 (Omega R)^2).
     disk_inflow : float
-        The free stream's component down through the disk (mu tan of the disk's forward
-        tilt), 0 in hover.
+        The free stream's component down through the disk, mu sin(alpha_p) for a disk tilted
+        forward by the body pitch alpha_p (:attr:`rotorbody.trim.state.Trim.disk_inflow`); 0
+        in hover.
 
     Returns
     -------
@@ -119,6 +120,7 @@ def momentum_inflow(
 
     Examples
     --------
+    >>> import math
     >>> lam, total, skew = momentum_inflow(0.0, 0.0072)
     >>> round(lam, 6) == round(math.sqrt(0.0072 / 2), 6) and skew == 0.0
     True

@@ -265,9 +265,10 @@ def mass_flow(
 
     ``matrices``: the truncation's matrices (any skew: they are rebuilt at the wake's skew
     angle when it differs). ``disk_inflow``: the free stream's component down through the disk
-    (mu tan of the disk's forward tilt), 0 in hover. Solves lambda_m = C_T / (2 sqrt(mu^2 +
-    lambda_T^2)), lambda_T = lambda_m + disk_inflow, by Newton's method; the wake skew angle is
-    chi = atan(mu / lambda_T) (Peters & He 1995), which sets the influence matrices L.
+    (mu sin alpha_p, the disk tilted forward by the body pitch), 0 in hover. Solves lambda_m =
+    C_T / (2 sqrt(mu^2 + lambda_T^2)), lambda_T = lambda_m + disk_inflow, by Newton's method;
+    the wake skew angle is chi = atan(mu / lambda_T) (Peters & He 1995), which sets the
+    influence matrices L.
     """
     mu = advance_ratio
     lam, total, skew = momentum_inflow(mu, thrust_coefficient, disk_inflow)
@@ -348,7 +349,8 @@ class PetersHeInflow(InflowModel):
 
     Examples
     --------
-    In hover the apparent mass is Peters-He's 8/(3 pi) and 16/(45 pi) ... diagonal:
+    The apparent mass is diagonal, Peters-He's K_n^m = (2 / pi) H_n^m whatever the skew: 2/pi
+    for the collective state (m, n) = (0, 1), 4/(3 pi) for the two (1, 2) states:
 
     >>> import numpy as np
     >>> from rotorbody.aero.inflow.peters_he import PetersHeInflow

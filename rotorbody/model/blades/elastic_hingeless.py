@@ -9,7 +9,9 @@ w(0) = w'(0) = 0::
 
 with C the n-term Ritz modes of the uniform nonrotating unit cantilever (:func:`modal_basis`),
 so that the coordinates are bending modes ordered by frequency (exactly so for a uniform blade
-at rest, nearly so rotating), which is what names them in the mode labels;
+at rest without hinge offset, whose elastic length is the unit cantilever's; nearly so with an
+offset e, the shapes then taken on the shorter 1 - e, or rotating), which is what names them in
+the mode labels;
 and the section moves to ``(e + r - u_f(r), v(r), w(r))`` in the root frame, with the
 foreshortening ``u_f(r) = (1/2) int_0^r (v'^2 + w'^2) dr'`` of an inextensible beam. The
 centrifugal stiffening of rotating beam theory (the tension int_r^L m (e + r') Omega^2 dr'
@@ -216,7 +218,8 @@ class ElasticHingelessBlade(BladeModel):
     def lag_angle_weights(self, params: BladeParameters) -> np.ndarray:
         """The lead angle that pitch-lag coupling sees: the tip's lag deflection per blade
         length, v(L) / L = sum_j phi_j(L) v_j / L, L = 1 - e (the shapes are polynomials in
-        the distance r from the root, 1 at r = 1)."""
+        the distance r from the root, 1 at the unit cantilever's tip r = 1, not at the
+        blade's r = L when e > 0)."""
         length = 1.0 - params.hinge_offset
         c = np.array(modal_basis(self.modes), dtype=float)
         tip = c @ length ** np.arange(2, self.modes + 2) / length  # phi_j(L) / L

@@ -48,10 +48,16 @@ class RigidFlapLagBlade(BladeModel):
     --------
     >>> from rotorbody.model.blades.rigid_flap_lag import RigidFlapLagBlade
     >>> from rotorbody.model.params import RotorBodyParameters
-    >>> blade = RigidFlapLagBlade()
-    >>> hinge = blade.root_hinge(RotorBodyParameters(hinge_offset=0.05))
-    >>> blade.dof_names, (hinge.flap, hinge.lag)
-    (('beta', 'xi'), (0, 1))
+
+    The flap spring is the one the rotating flap frequency implies, K_beta* = omega_beta0^2 -
+    1 - e S* (module docstring):
+
+    >>> params = RotorBodyParameters(hinge_offset=0.05)
+    >>> hinge = RigidFlapLagBlade().root_hinge(params)
+    >>> e, s = params.hinge_offset, params.effective_blade_first_moment
+    >>> implied = params.flap_frequency**2 - 1 - e * s
+    >>> bool(abs(hinge.K_bb - implied) < 1e-15), (hinge.flap, hinge.lag)
+    (True, (0, 1))
     """
 
     name = "rigid"

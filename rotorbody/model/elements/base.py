@@ -96,6 +96,11 @@ class ElementModel(ABC):
         functions
             The module whose functions a nonlinear law calls (``sympy`` or ``numpy``:
             ``functions.tanh(...)``), so that one expression serves both.
+
+        Returns
+        -------
+        sympy.Expr or ndarray
+            The force, of the arguments' kind.
         """
 
     @abstractmethod
