@@ -2,6 +2,7 @@
 
     python3 benchmarks/bench_study.py            # the three analyses, 1 and 2 workers
     python3 benchmarks/bench_study.py --million  # and a 10^6-point in-vacuo study's memory
+    python3 benchmarks/bench_study.py --scale    # the client's memory against the study's size
 
 For each analysis (in-vacuo MBC, the batched path of max_real alone; MBC about the hover trim
 with thrust; Floquet about the propulsive trim at mu = 0.2) it prints the time per point of
@@ -21,8 +22,11 @@ the three timings are taken in turn, three rounds of them (:data:`ROUNDS`), with
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import shutil
+import signal
+import subprocess
 import sys
 import tempfile
 import threading
@@ -158,15 +162,83 @@ def _million() -> None:
     )
 
 
+SCALE_CLIENT = """
+import sys
+from rotorbody import studies
+side = int(sys.argv[2])
+spec = {
+    "study": {"condition": "ground", "outputs": ["max_real"]},
+    "parameters": {"lock_number": 0.0},
+    "axes": {
+        "interblade_stiffness": {"start": 0.0, "stop": 2.0, "num": side},
+        "lag_frequency": {"start": 0.2, "stop": 0.8, "num": side},
+    },
+}
+if __name__ == "__main__":
+    studies.run(spec, sys.argv[1], workers=2, progress=False)
+"""
+"""The client of a --scale study, run as its own process: its memory alone is measured (the
+local cluster's workers are its children, not counted; its scheduler runs in it, counted)."""
+
+
+def _client_peak(points: int, seconds: float | None) -> tuple[float, int]:
+    """The peak resident memory (bytes) of a study's client process over the whole run, or
+    over its first ``seconds`` (then interrupted with SIGINT, as Ctrl-C), and the points it
+    stored."""
+    import psutil
+
+    folder = Path(tempfile.mkdtemp())
+    script = folder / "client.py"
+    script.write_text(SCALE_CLIENT)
+    side = round(points**0.5)
+    process = subprocess.Popen([sys.executable, str(script), str(folder / "s.zarr"), str(side)])
+    me, peak, start = psutil.Process(process.pid), 0, time.monotonic()
+    try:
+        while process.poll() is None:
+            with contextlib.suppress(psutil.Error):
+                peak = max(peak, me.memory_info().rss)
+            if seconds is not None and time.monotonic() - start > seconds:
+                process.send_signal(signal.SIGINT)
+                process.wait(timeout=120)
+                break
+            time.sleep(0.05)
+        stored = int((study.open(folder / "s.zarr", verify=False).status.values >= 0).sum())
+        return peak, stored
+    finally:
+        if process.poll() is None:
+            process.kill()
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+def _scale() -> None:
+    """The client's peak memory for in-vacuo studies of 10^5 and 10^6 points, and of 10^8
+    run for its first minute and interrupted: it is the blocks in flight, not the study."""
+    rows = [(1e5, None), (1e6, None), (1e8, 60.0)]
+    peaks = []
+    for points, seconds in rows:
+        peak, stored = _client_peak(int(points), seconds)
+        peaks.append(peak)
+        what = "whole" if seconds is None else f"first {seconds:.0f} s, then interrupted"
+        print(
+            f"{points:.0e}-point in-vacuo study ({what}): client peak {peak / 1e6:.0f} MB, "
+            f"{stored} points stored"
+        )
+    spread = max(peaks) / min(peaks) - 1.0
+    print(f"largest over smallest peak: +{spread:.0%} (goal: within 20 %)")
+
+
 ROUNDS = 3
 """Rounds of the direct call, one worker and two workers in turn, per analysis: the medians
 of their ratios (this machine's speed drifts by tens of per cent within minutes, and a
 round's three timings share its drift)."""
 
 
-def main(million: bool = False) -> None:
+def main(million: bool = False, scale: bool = False) -> None:
     from distributed import Client
 
+    if scale:
+        _scale()
+        return
     for name, (head, parameters, count, chunk) in CASES.items():
         spec = _spec(head, parameters, count)
         rounds = []
@@ -205,4 +277,6 @@ def main(million: bool = False) -> None:
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--million", action="store_true", help="the 10^6-point memory run")
-    main(parser.parse_args().million)
+    parser.add_argument("--scale", action="store_true", help="the client's memory by size")
+    arguments = parser.parse_args()
+    main(arguments.million, arguments.scale)

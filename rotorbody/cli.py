@@ -35,6 +35,7 @@ from rotorbody.model.presets import PRESETS, preset
 
 EXIT_BAD_INPUT = 2
 EXIT_NOT_CONVERGED = 3
+EXIT_INTERRUPTED = 4  # a study stopped by a full disk or a lost scheduler: it resumes
 
 
 class _OneLineParser(argparse.ArgumentParser):
@@ -58,7 +59,8 @@ def _parser() -> argparse.ArgumentParser:
         description="Aeromechanics of rotor-body systems with interconnected blades: modes, "
         "trims and loads of the analytic model, the Exudyn model beside it (compare), and the "
         "paper's figures and claims (report). Exit status: 0 done, 1 compare out of "
-        "tolerance, 2 bad input, 3 not converged (docs/reliability.md).",
+        "tolerance, 2 bad input, 3 not converged, 4 a study interrupted by a full disk or a "
+        "lost scheduler (the same command resumes it) (docs/reliability.md).",
     )
     parser.add_argument(
         "--version", action="version", version=f"rotorbody {__version__}", help="print the version"
@@ -87,7 +89,7 @@ def _study_parser(commands) -> None:
     study.add_argument(
         "spec",
         metavar="SPEC.toml",
-        help="the study file (or: rotorbody study plot|sobol RESULT.zarr ..., see "
+        help="the study file (or: rotorbody study plot|sobol|verify RESULT.zarr ..., see "
         "rotorbody study plot --help)",
     )
     study.add_argument("--store", required=True, metavar="RESULT.zarr", help="the Zarr store")
@@ -281,7 +283,7 @@ def _table(result) -> str:
 
 
 def _study_tools_parser() -> argparse.ArgumentParser:
-    """``rotorbody study plot|sobol RESULT.zarr ...``: the analysis of a study's store."""
+    """``rotorbody study plot|sobol|verify RESULT.zarr ...``: the analysis of a study's store."""
     parser = _OneLineParser(prog="rotorbody study", description="Analyse a study's store.")
     tools = parser.add_subparsers(dest="tool", required=True, parser_class=_OneLineParser)
     plot = tools.add_parser(
@@ -308,6 +310,14 @@ def _study_tools_parser() -> argparse.ArgumentParser:
     sobol.add_argument("store", metavar="RESULT.zarr")
     sobol.add_argument("--output", default="max_real", help="a per-point output")
     sobol.add_argument("--json", action="store_true", help="print JSON")
+    verify = tools.add_parser(
+        "verify",
+        help="read every chunk of a store and check its checksum",
+        description="Read every written chunk of every array and check its CRC-32C checksum; "
+        "print a summary. Exit status 0 when every chunk reads back, 1 otherwise (the same "
+        "rotorbody study command that made the store recomputes a damaged chunk's points).",
+    )
+    verify.add_argument("store", metavar="RESULT.zarr")
     return parser
 
 
@@ -316,6 +326,11 @@ def _study_tools(argv: Sequence[str]) -> int:
 
     args = _study_tools_parser().parse_args(argv)
     try:
+        if args.tool == "verify":
+            studies.open(args.store, verify=False)  # a Zarr group, else one line
+            verification = studies.verify_store(args.store)
+            print(verification.line())
+            return 0 if verification.ok else 1
         if args.tool == "plot":
             from rotorbody.plots import check_figure_path, plot_study
 
@@ -395,7 +410,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if absent is not None:
         print(f"rotorbody: error: {absent}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    if argv[:1] == ["study"] and argv[1:2] in (["plot"], ["sobol"]):
+    if argv[:1] == ["study"] and argv[1:2] in (["plot"], ["sobol"], ["verify"]):
         return _study_tools(argv[1:])
     args = _parser().parse_args(argv)
     if args.command == "report":
@@ -482,7 +497,9 @@ def _study(args: argparse.Namespace) -> int:
     """``rotorbody study``: exit status 0 (failed points are recorded, not fatal), 2 with one
     line for a bad study file or store (the store untouched)."""
     from rotorbody import studies
+    from rotorbody.studies.runner import silence_engine
 
+    silence_engine()  # the command's own lines only, to its end (the engine logs as it closes)
     summary: list = []
     try:
         studies.run(
@@ -494,6 +511,9 @@ def _study(args: argparse.Namespace) -> int:
             restart=args.restart,
             summary=summary,
         )
+    except studies.StudyInterrupted as error:
+        print(f"rotorbody: interrupted: {error}", file=sys.stderr)
+        return EXIT_INTERRUPTED
     except (studies.StudyError, OSError) as error:
         print(f"rotorbody: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT

@@ -52,6 +52,32 @@ def local_cluster(count: int, dashboard: bool = False):
         )
 
 
+def in_process_cluster(threads: int = 1):
+    """A ``LocalCluster`` of one worker in this process (``threads`` threads), every listener
+    on 127.0.0.1: for a small study from a notebook or an example, started in a fraction of a
+    second (:func:`local_cluster`'s processes take seconds; they run the analyses in parallel).
+
+    Examples
+    --------
+    >>> from distributed import Client
+    >>> from rotorbody.engine import in_process_cluster
+    >>> with in_process_cluster() as cluster, Client(cluster) as client:
+    ...     client.scheduler.address.startswith("tcp://127.0.0.1:")
+    True
+    """
+    from distributed import LocalCluster
+
+    return LocalCluster(
+        n_workers=1,
+        threads_per_worker=threads,
+        processes=False,
+        protocol="tcp://",
+        host="127.0.0.1",
+        dashboard_address="127.0.0.1:0",
+        silence_logs=logging.ERROR,
+    )
+
+
 class Progress:
     """Points done of a total on stderr: a bar redrawn in place on a terminal (at most four
     times a second), otherwise a line at every further tenth, with the rate and the time left.

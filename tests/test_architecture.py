@@ -25,7 +25,7 @@ STAGES: tuple[tuple[str, ...], ...] = (
     ("rotorbody.analysis",),
     ("rotorbody",),  # the package's namespace: the notebook's entry points
     ("rotorbody.multibody",),
-    ("rotorbody.compare", "rotorbody.engine", "rotorbody.provenance"),
+    ("rotorbody.compare", "rotorbody.engine", "rotorbody.locks", "rotorbody.provenance"),
     ("rotorbody.report",),
     ("rotorbody.studies", "rotorbody.plots"),
     ("rotorbody.cli", "rotorbody.__main__"),

@@ -26,7 +26,6 @@ from __future__ import annotations
 import base64
 import contextlib
 import dataclasses
-import fcntl
 import hashlib
 import html
 import inspect
@@ -43,6 +42,7 @@ from pathlib import Path
 
 import xarray as xr
 
+from rotorbody.locks import exclusive
 from rotorbody.model.params import RotorBodyParameters
 from rotorbody.provenance import code_version
 from rotorbody.report.claims import VERDICTS
@@ -169,28 +169,17 @@ class ReportBusy(OSError):
     """
 
 
-@contextlib.contextmanager
-def _output_lock(out: Path) -> Iterator[None]:
+def _output_lock(out: Path):
     """Hold ``out/.lock`` for the whole run: a second report into the same directory is
     refused at once (the first would otherwise be overwritten by whichever finishes last)."""
-    handle = open(out / ".lock", "a+")  # noqa: SIM115 - held open for the duration
-    try:
-        try:
-            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            handle.seek(0)
-            owner = handle.read().strip() or "unknown"
-            raise ReportBusy(
-                f"--out {out} is in use by another report (process {owner}): wait for it to "
-                "finish or choose another --out"
-            ) from None
-        handle.seek(0)
-        handle.truncate()
-        handle.write(str(os.getpid()))
-        handle.flush()
-        yield
-    finally:
-        handle.close()  # releases the lock
+
+    def busy(owner: str) -> ReportBusy:
+        return ReportBusy(
+            f"--out {out} is in use by another report (process {owner}): wait for it to "
+            "finish or choose another --out"
+        )
+
+    return exclusive(out / ".lock", busy)
 
 
 def _git_commit() -> str:

@@ -42,14 +42,25 @@ from rotorbody.studies.evaluation import blocks, evaluate
 from rotorbody.studies.fields import boundary, field_of
 from rotorbody.studies.runner import Summary, run
 from rotorbody.studies.sensitivity import sobol_indices, store_sobol
-from rotorbody.studies.spec import BATCHED_CHUNK, CHUNK, Study, StudyError, load, saltelli_design
-from rotorbody.studies.store import open  # noqa: A004 - the package's reading function, as xarray's
+from rotorbody.studies.spec import (
+    BATCHED_CHUNK,
+    CHUNK,
+    MAX_POINTS,
+    Study,
+    StudyError,
+    StudyInterrupted,
+    load,
+    saltelli_design,
+)
+from rotorbody.studies.store import open, verify_store  # noqa: A004 - as xarray's open
 
 __all__ = [
     "BATCHED_CHUNK",
     "CHUNK",
+    "MAX_POINTS",
     "Study",
     "StudyError",
+    "StudyInterrupted",
     "Summary",
     "blocks",
     "boundary",
@@ -61,4 +72,5 @@ __all__ = [
     "saltelli_design",
     "sobol_indices",
     "store_sobol",
+    "verify_store",
 ]

@@ -4,7 +4,9 @@ and the analysis at a block's points."""
 from __future__ import annotations
 
 import itertools
+import math
 import time
+from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import Any
 
@@ -55,18 +57,34 @@ def blocks(shape: tuple[int, ...], chunk: int) -> tuple[tuple[int, ...], list[Bl
     >>> sizes, len(found), found[-1].shape
     ((2, 2), 4, (1, 2))
     """
+    sizes = block_shape(shape, chunk)
+    return sizes, list(iter_blocks(shape, sizes))
+
+
+def block_shape(shape: tuple[int, ...], chunk: int) -> tuple[int, ...]:
+    """The shape of a block of about ``chunk`` points (full extent along the last axes
+    first): the Zarr chunk shape of the store."""
     reversed_sizes, left = [], max(chunk, 1)
     for n in reversed(shape):
         take = max(1, min(n, left))
         reversed_sizes.append(take)
         left = max(1, left // take)
-    sizes = tuple(reversed(reversed_sizes))
+    return tuple(reversed(reversed_sizes))
+
+
+def iter_blocks(shape: tuple[int, ...], sizes: tuple[int, ...]) -> Iterator[Block]:
+    """The blocks of ``sizes`` that tile ``shape``, in order, one at a time (never a list:
+    a grid of 10^10 points has 10^8 of them)."""
     starts = [range(0, n, c) for n, c in zip(shape, sizes, strict=True)]
-    out = [
-        Block(tuple(slice(s, min(s + c, n)) for s, c, n in zip(corner, sizes, shape, strict=True)))
-        for corner in itertools.product(*starts)
-    ]
-    return sizes, out
+    for corner in itertools.product(*starts):
+        yield Block(
+            tuple(slice(s, min(s + c, n)) for s, c, n in zip(corner, sizes, shape, strict=True))
+        )
+
+
+def block_count(shape: tuple[int, ...], sizes: tuple[int, ...]) -> int:
+    """How many blocks of ``sizes`` tile ``shape``."""
+    return math.prod(-(-n // c) for n, c in zip(shape, sizes, strict=True))
 
 
 def evaluate_block(study: Study, block: Block, labels: tuple[str, ...], rows=None) -> dict:

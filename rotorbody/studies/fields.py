@@ -117,6 +117,7 @@ def boundary(
 
     >>> import tempfile
     >>> from distributed import Client
+    >>> from rotorbody.engine import in_process_cluster
     >>> from rotorbody.studies import boundary, run
     >>> spec = {"study": {"analysis": "modes", "condition": "ground", "outputs": ["max_real"]},
     ...         "parameters": {"lock_number": 0.0, "lag_damping": 0.02, "flap_damping": 0.02,
@@ -124,7 +125,7 @@ def boundary(
     ...         "axes": {"interblade_stiffness": {"start": 0.0, "stop": 0.6, "num": 7},
     ...                  "lag_frequency": [0.3, 0.5]}}
     >>> store = tempfile.mkdtemp() + "/ground.zarr"
-    >>> with Client(processes=False, n_workers=1, dashboard_address=None) as client:
+    >>> with in_process_cluster() as cluster, Client(cluster) as client:
     ...     _ = run(spec, store, client, progress=False)
     >>> points = boundary(store, "interblade_stiffness", keep=("lag_frequency",))
     >>> [(p["lag_frequency"], round(p["interblade_stiffness"], 3)) for p in points]

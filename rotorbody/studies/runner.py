@@ -4,6 +4,7 @@ cluster, each finished block written, a one-line summary."""
 from __future__ import annotations
 
 import contextlib
+import math
 import sys
 import time
 from collections.abc import Iterator, Mapping
@@ -14,9 +15,33 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from rotorbody.engine import Progress, local_cluster
-from rotorbody.studies.evaluation import Block, batchable, blocks, evaluate_block
-from rotorbody.studies.spec import BATCHED_CHUNK, CHUNK, FAILED, TODO, Study, StudyError, load
-from rotorbody.studies.store import checked_store, create_store, open  # noqa: A004
+from rotorbody.locks import exclusive
+from rotorbody.studies.evaluation import (
+    Block,
+    batchable,
+    block_shape,
+    evaluate_block,
+    iter_blocks,
+)
+from rotorbody.studies.spec import (
+    BATCHED_CHUNK,
+    CHUNK,
+    FAILED,
+    TODO,
+    Study,
+    StudyError,
+    StudyInterrupted,
+    load,
+)
+from rotorbody.studies.store import (  # noqa: A004 - open: the package's reading function
+    REWRITTEN,
+    check_size,
+    checked_store,
+    create_store,
+    free_space,
+    open,
+    verify_store,
+)
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -120,13 +145,14 @@ def run(
 
     >>> import tempfile
     >>> from distributed import Client
+    >>> from rotorbody.engine import in_process_cluster
     >>> from rotorbody.studies import run
     >>> spec = {"study": {"analysis": "modes", "outputs": ["frequency"]},
     ...         "parameters": {"lock_number": 0.0, "interblade_stiffness": 0.3},
     ...         "sample": {"kind": "lhs", "n": 6, "seed": 4,
     ...                    "bounds": {"pitch_frequency": [0.5, 0.9], "roll_frequency": [0.6, 1.0]}}}
     >>> store, runs = tempfile.mkdtemp() + "/body.zarr", []
-    >>> with Client(processes=False, n_workers=1, dashboard_address=None) as client:
+    >>> with in_process_cluster() as cluster, Client(cluster) as client:
     ...     ds = run(spec, store, client, progress=False, summary=runs)
     ...     _ = run(spec, store, client, progress=False, summary=runs)
     >>> ds.frequency.sel(mode="lag regressive").shape, [s.computed for s in runs]
@@ -137,43 +163,145 @@ def run(
     path = Path(store)
     if workers is not None and (not isinstance(workers, int) or workers < 1):
         raise StudyError(f"--workers {workers!r}: valid is an integer >= 1")
-    ds, all_blocks = _made_or_resumed(path, study, chunk, restart)
-    status = ds.status.values
-    number = int(ds.run.values.max()) + 1
-    labels = tuple(str(v) for v in ds.mode.values) if "mode" in ds.coords else ()
-    todo = [b for b in all_blocks if (status[b.region] == TODO).any()]
-    design = None if study.sample is None else study.design()
-    start = time.perf_counter()
-    done = Summary(0, 0, int((status == TODO).sum()), 0.0, number)
-    done.setup_seconds = start - entered
-    meter = Progress(done.remaining, "study points") if progress and todo else None
-    if todo:
-        with _client(client, scheduler, workers) as engine:
-            link = _dashboard_link(engine) if progress else None
-            if link is not None:
-                print(f"dask dashboard: {link}", file=sys.stderr)
-            _compute(engine, study, path, todo, labels, design, number, done, meter)
-    done.seconds = time.perf_counter() - start
+    _check_writable(path)
+    with exclusive(path.with_name(path.name + ".lock"), _busy(path)):
+        group, sizes = _made_or_resumed(path, study, chunk, restart)
+        number = int(group.attrs.get("runs", 0)) + 1
+        labels = tuple(str(v) for v in group["mode"][:]) if "mode" in group else ()
+        start = time.perf_counter()
+        done = Summary(0, 0, _count(group["status"], sizes, TODO), 0.0, number)
+        done.setup_seconds = start - entered
+        if done.remaining:
+            group.attrs["runs"] = number
+            meter = Progress(done.remaining, "study points") if progress else None
+            todo = _todo_blocks(group["status"], study.shape, sizes)
+            with _quiet_engine(), _client(client, scheduler, workers) as engine:
+                link = _dashboard_link(engine) if progress else None
+                if link is not None:
+                    print(f"dask dashboard: {link}", file=sys.stderr)
+                _compute(engine, study, group, todo, labels, number, done, meter)
+        done.seconds = time.perf_counter() - start
     if summary is not None:
         summary.append(done)
-    return open(path)
+    return open(path, verify=False)  # verified before the run, written by it
+
+
+def silence_engine() -> dict[str, int]:
+    """Raise the level of Dask's, tornado's and asyncio's loggers to CRITICAL: their own lines
+    (the client's reconnection attempts and tracebacks when the scheduler is lost, asyncio's
+    notes on the tasks a lost connection left pending) are not printed; a run says what
+    happened in one line (:class:`StudyInterrupted`). The CLI calls it for the whole command
+    (the client's threads log as the process ends); returns the levels it replaced."""
+    import logging
+
+    import distributed  # noqa: F401 - its import sets its loggers' levels: set them after it
+
+    prefixes = ("distributed", "asyncio", "tornado")
+    names = [
+        name
+        for name in [*prefixes, *logging.root.manager.loggerDict]
+        if name.split(".")[0] in prefixes
+    ]
+    levels = {name: logging.getLogger(name).level for name in names}
+    for name in names:
+        logging.getLogger(name).setLevel(logging.CRITICAL)
+    return levels
+
+
+@contextlib.contextmanager
+def _quiet_engine() -> Iterator[None]:
+    """:func:`silence_engine` for the duration of a run, the levels restored after it."""
+    import logging
+
+    levels = silence_engine()
+    try:
+        yield
+    finally:
+        for name, level in levels.items():
+            logging.getLogger(name).setLevel(level)
+
+
+def _busy(path: Path):
+    def busy(owner: str) -> StudyError:
+        return StudyError(
+            f"--store {str(path)!r} is in use by another study command (process {owner}): "
+            "wait for it to finish, or give another --store"
+        )
+
+    return busy
 
 
 def _made_or_resumed(path: Path, study: Study, chunk: int | None, restart: bool):
-    """The store, new (or started again with ``restart``) or checked for a resume, and the
-    design's blocks of ``chunk`` points."""
+    """The store's Zarr group, new (or started again with ``restart``) or checked for a
+    resume, with its damaged chunks marked for recomputing; and the block (chunk) shape."""
+    import zarr
+
     if chunk is None:
         chunk = BATCHED_CHUNK if batchable(study) else CHUNK
     if not isinstance(chunk, int) or chunk < 1:
         raise StudyError(f"--chunk {chunk!r}: valid is an integer >= 1")
-    _check_writable(path)
-    chunk_shape, all_blocks = blocks(study.shape, chunk)
+    sizes = block_shape(study.shape, chunk)
     if path.exists() and restart:
         _replaceable(path)
     if path.exists() and not restart:
-        return checked_store(path, study, chunk_shape), all_blocks
-    create_store(path, study, chunk_shape)
-    return open(path), all_blocks
+        checked_store(path, study, sizes)
+        _repair(path, sizes)
+    else:
+        check_size(study, path, sizes)
+        create_store(path, study, sizes)
+    return zarr.open_group(path, mode="r+"), sizes
+
+
+def _repair(path: Path, sizes: tuple[int, ...]) -> None:
+    """Mark the points of every damaged chunk not yet computed (the run then recomputes and
+    rewrites them), saying so in one line; a damaged coordinate is not repairable here."""
+    import zarr
+
+    verification = verify_store(path)
+    if verification.unchecked or any(d.array not in REWRITTEN for d in verification.damaged):
+        raise StudyError(verification.refusal())
+    if not verification.damaged:
+        return
+    status = zarr.open_array(path / "status", mode="r+")
+    blocks = {d.chunk[: len(sizes)] for d in verification.damaged}  # a per-mode chunk's block
+    for index in blocks:
+        status[tuple(slice(i * c, (i + 1) * c) for i, c in zip(index, sizes, strict=True))] = TODO
+    keys = ", ".join(d.key for d in verification.damaged[:3])
+    print(
+        f"store {path}: {len(verification.damaged)} damaged chunk(s) ({keys}"
+        f"{', ...' if len(verification.damaged) > 3 else ''}): their {len(blocks)} block(s) "
+        "will be computed again",
+        file=sys.stderr,
+    )
+
+
+SLAB_POINTS = 1 << 22
+"""Points of the status array read at once while looking for the blocks to compute."""
+
+
+def _slabs(status, shape: tuple[int, ...], sizes: tuple[int, ...]):
+    """The status array in slabs of whole block rows along the first axis (each at most
+    about :data:`SLAB_POINTS` points): (first row, the slab's values)."""
+    row_points = math.prod(shape[1:]) * sizes[0]
+    rows = sizes[0] * max(1, SLAB_POINTS // max(row_points, 1))
+    for first in range(0, shape[0], rows):
+        yield first, status[first : first + rows]
+
+
+def _count(status, sizes: tuple[int, ...], value: int) -> int:
+    """How many points have the status ``value``, read slab by slab."""
+    return sum(int((slab == value).sum()) for _, slab in _slabs(status, status.shape, sizes))
+
+
+def _todo_blocks(status, shape: tuple[int, ...], sizes: tuple[int, ...]) -> Iterator[Block]:
+    """The blocks with a point not yet computed, in order, found slab by slab (the client's
+    memory is a slab's, whatever the study's size)."""
+    for first, slab in _slabs(status, shape, sizes):
+        local = (slab.shape[0], *shape[1:])
+        for block in iter_blocks(local, sizes):
+            if (slab[block.region] == TODO).any():
+                head = block.region[0]
+                yield Block((slice(head.start + first, head.stop + first), *block.region[1:]))
 
 
 def _replaceable(path: Path) -> None:
@@ -182,7 +310,7 @@ def _replaceable(path: Path) -> None:
     if not path.is_dir() or not any(path.iterdir()):
         return
     try:
-        ours = "study_key" in open(path).attrs
+        ours = "study_key" in open(path, verify=False).attrs
     except Exception:  # not a Zarr store, or not readable as one
         ours = False
     if not ours:
@@ -210,13 +338,19 @@ def _bokeh_installed() -> bool:
 
 
 def _dashboard_link(engine) -> str | None:
-    """The address of the scheduler's dashboard, if it serves one (bokeh installed where the
-    scheduler runs: this process for the local cluster, asked of a scheduler elsewhere)."""
-    try:
-        served = engine.run_on_scheduler(_bokeh_installed)
-    except Exception:  # a scheduler that does not run code sent to it: no address to give
+    """The address of the scheduler's dashboard where it answers (a scheduler started without
+    one, or without bokeh, gives none: Dask's ``dashboard_link`` names a port all the same)."""
+    import urllib.error
+    import urllib.request
+
+    link = getattr(engine, "dashboard_link", None)
+    if not link:
         return None
-    return engine.dashboard_link if served else None
+    try:
+        with urllib.request.urlopen(link, timeout=5) as page:
+            return link if page.status == 200 else None
+    except (urllib.error.URLError, OSError, ValueError):
+        return None
 
 
 @contextlib.contextmanager
@@ -237,28 +371,89 @@ def _client(client, scheduler: str | None, workers: int | None) -> Iterator[Any]
         yield own
 
 
-def _compute(engine, study, path, todo, labels, design, number, done, meter) -> None:
-    """Submit every block, write each as it finishes (outputs, then status)."""
-    import zarr
+WINDOW_PER_WORKER = 4
+"""Tasks in flight per worker thread: the client holds only these (the rest of the design is
+generated as they finish), enough to keep every worker busy."""
+
+
+def _compute(engine, study, group, todo, labels, number, done, meter) -> None:
+    """Submit the blocks, a bounded window of them at a time, and write each as it finishes
+    (outputs, then status). A full disk or a lost scheduler stops the run with one line
+    (:class:`StudyInterrupted`): what is written stays, the same command resumes."""
     from distributed import as_completed
 
-    group = zarr.open_group(path, mode="r+")
-    futures = {}
-    for block in todo:  # a grid's points are made on the worker; a sample sends its rows
-        rows = None if design is None else design[block.region[0]]
-        futures[engine.submit(evaluate_block, study, block, labels, rows, pure=False)] = block
-    for future in as_completed(list(futures)):
-        block = futures.pop(future)
-        result = future.result()
+    threads = sum(engine.nthreads().values()) if hasattr(engine, "nthreads") else 1
+    window = WINDOW_PER_WORKER * max(threads, 1)
+    futures: dict[Any, Block] = {}
+
+    def submit() -> Any | None:
+        block = next(todo, None)
+        if block is None:
+            return None
+        rows = None
+        if study.sample is not None:  # a sample's rows, read from the store's columns
+            rows = np.column_stack([group[name][block.region[0]] for name in study.names])
+        future = engine.submit(evaluate_block, study, block, labels, rows, pure=False)
+        futures[future] = block
+        return future
+
+    pending = as_completed([f for f in (submit() for _ in range(window)) if f is not None])
+    try:
+        for future in pending:
+            block = futures.pop(future)
+            result = _result(future, group, study)
+            _write_or_stop(group, study, block, result, number)
+            _tally(done, meter, result)
+            following = submit()
+            if following is not None:
+                pending.add(following)
+    finally:
+        for future in futures:
+            future.cancel()
+
+
+def _result(future, group, study: Study) -> dict:
+    """A finished task's result; a lost scheduler raises :class:`StudyInterrupted`."""
+    from asyncio import CancelledError
+    from concurrent.futures import CancelledError as FutureCancelled
+
+    from distributed.comm.core import CommClosedError
+
+    try:
+        return future.result()
+    except (CancelledError, FutureCancelled, CommClosedError, TimeoutError) as error:
+        stored = math.prod(study.shape) - _count(group["status"], group["status"].chunks, TODO)
+        raise StudyInterrupted(
+            f"the Dask scheduler was lost ({type(error).__name__}); {stored} of "
+            f"{math.prod(study.shape)} points are stored: the same command resumes"
+        ) from None
+
+
+def _write_or_stop(group, study: Study, block: Block, result: dict, number: int) -> None:
+    """:func:`_write`, a full disk or an unwritable store raising :class:`StudyInterrupted`
+    (the block's status stays -1: a partly written block is computed again)."""
+    try:
         _write(group, study, block, result, number)
-        done.analysis_seconds += result["seconds"]
-        failed = int((result["status"] == FAILED).sum())
-        done.computed += len(result["status"]) - failed
-        done.failed += failed
-        done.remaining -= len(result["status"])
-        if meter is not None:
-            for _ in result["status"]:
-                meter.step()
+    except OSError as error:
+        store = Path(str(group.store.root))
+        stored = math.prod(study.shape) - _count(group["status"], group["status"].chunks, TODO)
+        raise StudyInterrupted(
+            f"--store {str(store)!r}: {error.strerror or error} while writing "
+            f"({free_space(store)} free on its filesystem); {stored} of "
+            f"{math.prod(study.shape)} points are stored: free space and run the same "
+            "command again (it resumes)"
+        ) from None
+
+
+def _tally(done: Summary, meter: Progress | None, result: dict) -> None:
+    done.analysis_seconds += result["seconds"]
+    failed = int((result["status"] == FAILED).sum())
+    done.computed += len(result["status"]) - failed
+    done.failed += failed
+    done.remaining -= len(result["status"])
+    if meter is not None:
+        for _ in result["status"]:
+            meter.step()
 
 
 def _write(group, study: Study, block: Block, result: dict, number: int) -> None:

@@ -85,13 +85,14 @@ def store_sobol(store: str | Path, output: str = "max_real") -> dict[str, dict[s
     --------
     >>> import tempfile
     >>> from distributed import Client
+    >>> from rotorbody.engine import in_process_cluster
     >>> from rotorbody.studies import run, store_sobol
     >>> spec = {"study": {"analysis": "modes", "outputs": ["max_real"]},
     ...         "parameters": {"lock_number": 0.0, "lag_damping": 0.02},
     ...         "sample": {"kind": "saltelli", "n": 8, "seed": 2,
     ...                    "bounds": {"pitch_frequency": [0.5, 0.9], "roll_frequency": [0.6, 1.0]}}}
     >>> store = tempfile.mkdtemp() + "/sobol.zarr"
-    >>> with Client(processes=False, n_workers=1, dashboard_address=None) as client:
+    >>> with in_process_cluster() as cluster, Client(cluster) as client:
     ...     _ = run(spec, store, client, progress=False)
     >>> sorted(store_sobol(store))
     ['pitch_frequency', 'roll_frequency']

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import json
 import tomllib
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -17,7 +17,7 @@ from rotorbody.errors import ParameterError
 from rotorbody.model.params import RotorBodyParameters
 from rotorbody.model.system import CONDITIONS
 
-__all__ = ["Study", "StudyError", "load", "saltelli_design"]
+__all__ = ["Study", "StudyError", "StudyInterrupted", "load", "saltelli_design"]
 
 ANALYSES: tuple[str, ...] = ("modes", "trim", "loads")
 """``modes``: :func:`rotorbody.analysis.modes`; ``trim``: :func:`rotorbody.analysis.trim`
@@ -54,6 +54,12 @@ SAMPLERS: tuple[str, ...] = ("sobol", "lhs", "random", "saltelli")
 design whose Sobol indices :func:`rotorbody.studies.sensitivity.sobol_indices` estimates (the
 other designs do not give valid indices)."""
 TODO, COMPUTED, FAILED = -1, 0, 1
+MATERIALISED_POINTS = 2_000_000
+"""The largest Latin hypercube or Saltelli design (made whole in the client's memory: a
+permutation, SALib's matrices); the Sobol and random designs are streamed at any size."""
+MAX_POINTS = 10**9
+"""The largest study a store holds (its status bookkeeping and chunk count): larger ones are
+refused before any work, with their size."""
 CHUNK = 64
 """Points per task (and per Zarr chunk) by default."""
 BATCHED_CHUNK = 4096
@@ -72,6 +78,19 @@ class StudyError(ValueError):
     ... except StudyError as error:
     ...     print(error)
     [study] analysis='flutter' is unknown: valid are modes, trim, loads
+    """
+
+
+class StudyInterrupted(RuntimeError):
+    """A run stopped by its environment, not by its input: a full disk, an unwritable store, a
+    lost scheduler. The points stored are kept and the same command resumes (the CLI's exit
+    status 4).
+
+    Examples
+    --------
+    >>> from rotorbody.studies import StudyInterrupted
+    >>> issubclass(StudyInterrupted, RuntimeError)
+    True
     """
 
 
@@ -173,6 +192,42 @@ class Study:
             unit = np.random.default_rng(seed).random((n, d))
         low, high = np.array(list(s["bounds"].values()), dtype=float).T
         return low + unit * (high - low)
+
+    def design_parts(self, rows: int) -> Iterator[np.ndarray]:
+        """The sampled design in consecutive parts of ``rows`` rows, in the bounds.
+
+        The Sobol and random designs are drawn part by part from one generator (the same
+        numbers as :meth:`design`, in no more memory than a part); a Latin hypercube or a
+        Saltelli design is a whole (a permutation, SALib's matrices), made at once: at most
+        :data:`MATERIALISED_POINTS` points.
+
+        Parameters
+        ----------
+        rows : int
+            Rows per part (the last may be shorter).
+
+        Yields
+        ------
+        ndarray, (rows, len(names))
+            The next part.
+        """
+        from scipy.stats import qmc
+
+        s = self.sample
+        assert s is not None
+        d, n, seed = len(s["bounds"]), self.shape[0], s.get("seed")
+        low, high = np.array(list(s["bounds"].values()), dtype=float).T
+        if s["kind"] in ("lhs", "saltelli"):
+            whole = self.design()
+            for start in range(0, n, rows):
+                yield whole[start : start + rows]
+            return
+        sobol = qmc.Sobol(d, scramble=True, seed=seed) if s["kind"] == "sobol" else None
+        rng = np.random.default_rng(seed)
+        for start in range(0, n, rows):
+            k = min(rows, n - start)
+            unit = sobol.random(k) if sobol is not None else rng.random((k, d))
+            yield low + unit * (high - low)
 
     def values_at(self, index: tuple[int, ...], design: np.ndarray | None = None) -> dict:
         """The varied parameters' values at a point of the design.
@@ -379,6 +434,12 @@ def _sample(sample: dict, base: RotorBodyParameters) -> dict:
     bounds = sample.get("bounds") or {}
     if not bounds:
         raise StudyError("[sample] bounds is empty: give NAME = [low, high] for each parameter")
+    points = n * (2 * len(bounds) + 2) if kind == "saltelli" else n
+    if kind in ("lhs", "saltelli") and points > MATERIALISED_POINTS:
+        raise StudyError(
+            f"[sample] kind {kind} of {points} points: valid is at most {MATERIALISED_POINTS} "
+            "(the design is made whole, in memory); a sobol or random design streams any size"
+        )
     out = {}
     for name, pair in bounds.items():
         if not isinstance(pair, list) or len(pair) != 2 or not float(pair[0]) < float(pair[1]):

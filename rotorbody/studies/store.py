@@ -4,16 +4,20 @@ that resumes it."""
 from __future__ import annotations
 
 import json
+import math
 import shutil
+from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from rotorbody.errors import ConvergenceError, ParameterError
 from rotorbody.model.params import FIELD_SPECS
+from rotorbody.studies.evaluation import iter_blocks
 from rotorbody.studies.spec import (
     LOADS_OUTPUTS,
+    MAX_POINTS,
     MODE_OUTPUTS,
     PER_POINT_OUTPUTS,
     POINT_OUTPUTS,
@@ -21,6 +25,7 @@ from rotorbody.studies.spec import (
     TRIM_OUTPUTS,
     Study,
     StudyError,
+    StudyInterrupted,
     load,
 )
 
@@ -28,16 +33,19 @@ if TYPE_CHECKING:
     import xarray as xr
 
 
-__all__ = ["open"]
+__all__ = ["Damage", "Verification", "open", "verify_store"]
 
 
-def open(store: str | Path) -> xr.Dataset:  # noqa: A001 - the module's reading function, as xarray's
-    """The study's Dataset from its Zarr store (read lazily).
+def open(store: str | Path, verify: bool = True) -> xr.Dataset:  # noqa: A001 - as xarray's
+    """The study's Dataset from its Zarr store (read lazily), its chunks verified first.
 
     Parameters
     ----------
     store : str or Path
         The store.
+    verify : bool, default True
+        Read every chunk and check its checksum first (:func:`verify_store`); a damaged one
+        is refused, never read as numbers.
 
     Returns
     -------
@@ -47,7 +55,8 @@ def open(store: str | Path) -> xr.Dataset:  # noqa: A001 - the module's reading 
     Raises
     ------
     StudyError
-        The path holds no Zarr group.
+        The path holds no Zarr group, or a chunk is damaged (the line names it and the
+        command that repairs it).
 
     Examples
     --------
@@ -64,7 +73,201 @@ def open(store: str | Path) -> xr.Dataset:  # noqa: A001 - the module's reading 
     path = Path(store)
     if not (path / "zarr.json").exists() and not (path / ".zgroup").exists():
         raise StudyError(f"--store {str(path)!r} is not a study store (no Zarr group there)")
+    if verify:
+        verification = verify_store(path)
+        if not verification.ok:
+            raise StudyError(verification.refusal())
     return xr.open_zarr(path, consolidated=False)
+
+
+@dataclass(frozen=True)
+class Damage:
+    """One chunk of a store that does not read back: its array, key and error.
+
+    Parameters
+    ----------
+    array : str
+        The array (``max_real``, ``status``...).
+    key : str
+        The chunk's key in the store (``max_real/c/3/0``).
+    chunk : tuple of int
+        The chunk's index along the array's dimensions.
+    error : str
+        What reading it raised (a checksum mismatch, a truncated file).
+
+    Examples
+    --------
+    >>> from rotorbody.studies.store import Damage
+    >>> Damage("max_real", "max_real/c/3/0", (3, 0), "checksum mismatch").key
+    'max_real/c/3/0'
+    """
+
+    array: str
+    key: str
+    chunk: tuple[int, ...]
+    error: str
+
+
+@dataclass(frozen=True)
+class Verification:
+    """What :func:`verify_store` found: every chunk of every array read and checked.
+
+    Parameters
+    ----------
+    path : str
+        The store.
+    arrays : int
+        Arrays checked.
+    chunks : int
+        Chunks read (the written ones: an unwritten chunk is its fill value, not data).
+    damaged : tuple of Damage
+        The chunks that did not read back.
+    unchecked : tuple of str
+        Arrays written without a checksum (a store made before checksums): not verifiable.
+
+    Examples
+    --------
+    >>> from rotorbody.studies.store import Verification
+    >>> Verification("s.zarr", 5, 12, (), ()).line()
+    's.zarr: 12 chunks of 5 arrays read, every checksum correct'
+    """
+
+    path: str
+    arrays: int
+    chunks: int
+    damaged: tuple[Damage, ...]
+    unchecked: tuple[str, ...]
+
+    @property
+    def ok(self) -> bool:
+        """Every chunk read back and every array has its checksum."""
+        return not self.damaged and not self.unchecked
+
+    def line(self) -> str:
+        """The summary ``rotorbody study verify`` prints.
+
+        Returns
+        -------
+        str
+            The chunks and arrays read, and the damaged chunks or unchecked arrays.
+        """
+        head = f"{self.path}: {self.chunks} chunks of {self.arrays} arrays read"
+        if self.ok:
+            return f"{head}, every checksum correct"
+        parts = []
+        if self.damaged:
+            keys = ", ".join(d.key for d in self.damaged[:5])
+            more = f" and {len(self.damaged) - 5} more" if len(self.damaged) > 5 else ""
+            parts.append(f"{len(self.damaged)} damaged ({keys}{more})")
+        if self.unchecked:
+            parts.append(f"arrays without checksums: {', '.join(self.unchecked)}")
+        return f"{head}; " + "; ".join(parts)
+
+    def refusal(self) -> str:
+        """The one line with which a reader refuses the store, and how to repair it.
+
+        Returns
+        -------
+        str
+            The damage and the command that repairs it.
+        """
+        if self.damaged:
+            first = self.damaged[0]
+            more = f" (and {len(self.damaged) - 1} more)" if len(self.damaged) > 1 else ""
+            repairable = all(d.array in REWRITTEN for d in self.damaged)
+            fix = (
+                "the same `rotorbody study SPEC --store` command that made it recomputes "
+                "the damaged chunks' points"
+                if repairable
+                else "a coordinate or label array is damaged: --restart makes the store again"
+            )
+            return (
+                f"--store {self.path!r}: chunk {first.key}{more} is damaged ({first.error}); "
+                f"{fix}"
+            )
+        return (
+            f"--store {self.path!r} was written without checksums ({', '.join(self.unchecked)})"
+            ": its chunks cannot be verified; run its study again with --restart"
+        )
+
+
+REWRITTEN = ("status", "message", "run", *POINT_OUTPUTS, *TRIM_OUTPUTS, *LOADS_OUTPUTS,
+             *MODE_OUTPUTS)
+"""The arrays a run writes block by block: a damaged chunk of one of them is recomputed."""
+
+
+def verify_store(store: str | Path) -> Verification:
+    """Read every written chunk of every array of a store and check it.
+
+    Parameters
+    ----------
+    store : str or Path
+        The store.
+
+    Returns
+    -------
+    Verification
+        The chunks read, the damaged ones and the arrays without checksums.
+
+    Examples
+    --------
+    A chunk with three bytes changed is found by its CRC-32C checksum:
+
+    >>> import tempfile
+    >>> from distributed import Client
+    >>> from rotorbody.engine import in_process_cluster
+    >>> from rotorbody.studies import run
+    >>> from rotorbody.studies.store import verify_store
+    >>> spec = {"study": {"analysis": "modes", "outputs": ["max_real"]},
+    ...         "parameters": {"lock_number": 0.0}, "axes": {"rotor_speed": [0.9, 1.0, 1.1]}}
+    >>> store = tempfile.mkdtemp() + "/s.zarr"
+    >>> with in_process_cluster() as cluster, Client(cluster) as client:
+    ...     _ = run(spec, store, client, progress=False)
+    >>> verify_store(store).ok
+    True
+    >>> from pathlib import Path
+    >>> chunk = Path(store) / "max_real" / "c" / "0"
+    >>> data = bytearray(chunk.read_bytes())
+    >>> data[3:6] = b"xyz"
+    >>> _ = chunk.write_bytes(bytes(data))
+    >>> [damage.key for damage in verify_store(store).damaged]
+    ['max_real/c/0']
+    """
+    import zarr
+    from zarr.codecs import Crc32cCodec, ZstdCodec
+
+    path = Path(store)
+    group = zarr.open_group(path, mode="r")
+    damaged, unchecked, chunks, arrays = [], [], 0, 0
+    for name, array in sorted(group.arrays()):
+        arrays += 1
+        codecs = [*array.compressors, *array.filters]
+        if not any(
+            isinstance(c, Crc32cCodec) or (isinstance(c, ZstdCodec) and c.checksum)
+            for c in codecs
+        ):
+            unchecked.append(name)
+        for index in _written_chunks(path / name, array.ndim):
+            chunks += 1
+            try:
+                array.blocks[index]
+            except Exception as error:  # a checksum mismatch, a truncated or foreign file
+                key = "/".join([name, "c", *map(str, index)])
+                damaged.append(Damage(name, key, index, str(error).split(".")[0]))
+    return Verification(str(path), arrays, chunks, tuple(damaged), tuple(unchecked))
+
+
+def _written_chunks(folder: Path, ndim: int) -> list[tuple[int, ...]]:
+    """The indices of an array's chunk files (the default ``c/i/j`` key encoding)."""
+    root = folder / "c"
+    if not root.is_dir():
+        return []
+    found = []
+    for file in root.rglob("*"):
+        parts = file.relative_to(root).parts
+        if file.is_file() and len(parts) == max(ndim, 1) and all(p.isdigit() for p in parts):
+            found.append(tuple(int(p) for p in parts))
+    return sorted(found)
 
 
 def _attrs(study: Study) -> dict[str, str]:
@@ -119,30 +322,60 @@ def mode_labels(study: Study) -> tuple[str, ...]:
 
 
 def create_store(path: Path, study: Study, chunk_shape: tuple[int, ...]) -> None:
-    """A new store with every point not yet computed, made aside and renamed into place."""
-    import xarray as xr
+    """A new store with every point not yet computed, made aside and renamed into place.
+
+    The arrays are made lazily: only their metadata and the coordinates are written (an
+    unwritten chunk reads as its fill value: NaN outputs, status -1), so that making the store
+    of any size costs the client no memory. A sampled design's columns are written in
+    :data:`COORDINATE_CHUNK` rows at a time, generated in order. Every array carries a CRC-32C
+    checksum on each chunk (:func:`verify_store`). A full disk or an unwritable folder while
+    making it raises :class:`StudyInterrupted` with the free space, the partial store removed.
+    """
+    import zarr
 
     labels = mode_labels(study)
-    shape, dims = study.shape, study.dims
-    data: dict[str, Any] = {}
-    for name in study.outputs:
-        if name in MODE_OUTPUTS:
-            data[name] = ((*dims, "mode"), np.full((*shape, len(labels)), np.nan))
-        else:
-            data[name] = (dims, np.full(shape, np.nan))
-    data["status"] = (dims, np.full(shape, TODO, dtype=np.int8))
-    data["message"] = (dims, np.full(shape, "", dtype=object))
-    data["run"] = (dims, np.zeros(shape, dtype=np.int16))
-    coords: dict[str, Any] = {}
-    if labels:
-        coords["mode"] = np.array(labels, dtype=object)  # object: Zarr v3's strings
-    if study.sample is None:
-        coords.update({n: v for n, v in study.axes.items()})
-    else:
-        coords["sample"] = np.arange(shape[0])
-        for name, column in zip(study.names, study.design().T, strict=True):
-            coords[name] = ("sample", column)
-    ds = xr.Dataset(data, coords=coords, attrs=_attrs(study))
+    aside = path.with_name(path.name + ".creating")
+    shutil.rmtree(aside, ignore_errors=True)
+    try:
+        group = zarr.open_group(aside, mode="w", zarr_format=3)
+        group.attrs.update(_attrs(study))
+        _create_arrays(group, study, chunk_shape, labels)
+        shutil.rmtree(path, ignore_errors=True)  # --restart: the old store goes only now
+        aside.rename(path)
+    except OSError as error:
+        shutil.rmtree(aside, ignore_errors=True)
+        raise StudyInterrupted(
+            f"--store {str(path)!r} could not be made: {error.strerror or error} "
+            f"({free_space(path)} free on its filesystem); nothing was computed: free space "
+            "(or give another --store) and run the same command again"
+        ) from None
+
+
+COORDINATE_CHUNK = 1 << 20
+"""Rows per chunk of a sampled design's coordinate columns (independent of ``--chunk``)."""
+
+
+def _checked_array(group, name, shape, chunks, dtype, fill, dims, described):
+    """One array with the store's codecs (zstd, then the CRC-32C checksum) and CF attributes."""
+    from zarr.codecs import Crc32cCodec, ZstdCodec
+
+    array = group.create_array(
+        name,
+        shape=shape,
+        chunks=chunks,
+        dtype=dtype,
+        fill_value=fill,
+        compressors=[ZstdCodec(level=1), Crc32cCodec()],
+        dimension_names=list(dims),
+    )
+    long_name, units = described
+    array.attrs.update(long_name=long_name, units=units)
+    return array
+
+
+def _described(name: str) -> tuple[str, str]:
+    """An array's CF long name and units: an output's, a bookkeeping array's, or a varied
+    parameter's meaning and normalisation from the one table."""
     described = {
         **PER_POINT_OUTPUTS,
         **MODE_OUTPUTS,
@@ -152,29 +385,134 @@ def create_store(path: Path, study: Study, chunk_shape: tuple[int, ...]) -> None
         "mode": ("mode label (docs/conventions.md)", "none"),
         "sample": ("index of the design point", "1"),
     }
-    for name in (*ds.data_vars, *ds.coords):  # CF long_name and units on every variable
-        if name in described:
-            long_name, units = described[name]
-        else:  # a varied parameter: its meaning and normalisation from the one table
-            spec = FIELD_SPECS.get(name.split(".")[-1])
-            long_name = f"{name}: {spec.description}" if spec else name
-            units = "the paper's normalisation (rotorbody/model/params.py)"
-        ds[name].attrs.update(long_name=long_name, units=units)
-    encoding = {
-        name: {"chunks": (*chunk_shape, len(labels)) if "mode" in ds[name].dims else chunk_shape}
-        for name in ds.data_vars
-    }
-    aside = path.with_name(path.name + ".creating")
-    shutil.rmtree(aside, ignore_errors=True)
-    ds.to_zarr(aside, mode="w", encoding=encoding, consolidated=False)
-    shutil.rmtree(path, ignore_errors=True)  # --restart: the old store goes only now
-    aside.rename(path)
+    if name in described:
+        return described[name]
+    spec = FIELD_SPECS.get(name.split(".")[-1])
+    long_name = f"{name}: {spec.description}" if spec else name
+    return long_name, "the paper's normalisation (rotorbody/model/params.py)"
+
+
+def _create_arrays(group, study: Study, chunk_shape: tuple[int, ...], labels) -> None:
+    shape, dims = study.shape, study.dims
+    names = [*study.outputs, "status", "message", "run"]
+    columns = study.names if study.sample is not None else ()
+    for name in names:
+        per_mode = name in MODE_OUTPUTS
+        kinds = {"status": ("int8", TODO), "message": (str, ""), "run": ("int16", 0)}
+        dtype, fill = kinds.get(name, ("float64", np.nan))
+        array = _checked_array(
+            group,
+            name,
+            (*shape, len(labels)) if per_mode else shape,
+            (*chunk_shape, len(labels)) if per_mode else chunk_shape,
+            dtype,
+            fill,
+            (*dims, "mode") if per_mode else dims,
+            _described(name),
+        )
+        if columns:  # the design's columns are coordinates along the sample (CF)
+            array.attrs["coordinates"] = " ".join(columns)
+    if labels:
+        mode = _checked_array(
+            group, "mode", (len(labels),), (len(labels),), str, "", ("mode",), _described("mode")
+        )
+        mode[:] = np.array(labels, dtype=str)
+    if study.sample is None:
+        for name, values in study.axes.items():
+            axis = _checked_array(
+                group, name, values.shape, values.shape, "float64", np.nan, (name,),
+                _described(name),
+            )
+            axis[:] = values
+        return
+    n, rows = shape[0], min(shape[0], COORDINATE_CHUNK)
+    index = _checked_array(group, "sample", (n,), (rows,), "int64", -1, ("sample",),
+                           _described("sample"))
+    arrays = [
+        _checked_array(group, name, (n,), (rows,), "float64", np.nan, ("sample",),
+                       _described(name))
+        for name in columns
+    ]
+    start = 0
+    for part in study.design_parts(rows):
+        stop = start + part.shape[0]
+        index[start:stop] = np.arange(start, stop)
+        for k, array in enumerate(arrays):
+            array[start:stop] = part[:, k]
+        start = stop
+
+
+def study_bytes(study: Study, labels: int) -> int:
+    """The store's size uncompressed, an upper bound for its outputs (computed floats do not
+    compress): 8 bytes per output value (per mode label for a per-mode output), the status,
+    run number and (mostly empty) message of every point."""
+    per_point = sum(8 * (labels if name in MODE_OUTPUTS else 1) for name in study.outputs)
+    return math.prod(study.shape) * (per_point + 1 + 2 + 1)
+
+
+def check_size(study: Study, path: Path, sizes: tuple[int, ...]) -> None:
+    """Refuse, before any work, a study larger than :data:`MAX_POINTS` or than the free disk,
+    with its size: points, bytes, and the time it would take by a probe of a few of its
+    points in this process (:class:`StudyError`)."""
+    points = math.prod(study.shape)
+    labels = 10 if set(study.outputs) & set(MODE_OUTPUTS) else 0  # before the labels' cost
+    need = study_bytes(study, labels)
+    folder = path.resolve().parent
+    free = shutil.disk_usage(folder).free if folder.is_dir() else None
+    if points <= MAX_POINTS and (free is None or need <= free):
+        return
+    why = (
+        f"more than the {MAX_POINTS:.0e} points a store holds"
+        if points > MAX_POINTS
+        else f"more than the {free_space(path)} free on its filesystem"
+    )
+    raise StudyError(
+        f"the study has {points:.3g} points, about {need / 1e9:.3g} GB uncompressed, "
+        f"{_probe(study, sizes)}: {why}; coarsen its axes or split it into studies"
+    )
+
+
+def _probe(study: Study, sizes: tuple[int, ...]) -> str:
+    """The study's estimated time on one core, from a few of its first block's points."""
+    import time
+
+    from rotorbody.studies.evaluation import evaluate
+
+    first = next(iter_blocks(study.shape, sizes))
+    indices = first.indices()[:4]
+    if study.sample is None:
+        points = [study.values_at(i) for i in indices]
+    else:
+        rows = next(study.design_parts(len(indices)))
+        points = [dict(zip(study.names, map(float, row), strict=True)) for row in rows]
+    start = time.perf_counter()
+    evaluate(study, points, ())
+    each = (time.perf_counter() - start) / len(points)
+    days = each * math.prod(study.shape) / 86400
+    return f"{days:.3g} days on one core ({each * 1e3:.2g} ms a point, probed)"
+
+
+def free_space(path: Path) -> str:
+    """The free space on the filesystem of ``path`` (or of its nearest existing folder)."""
+    folder = path.resolve()
+    while not folder.exists() and folder != folder.parent:
+        folder = folder.parent
+    try:
+        free: float = shutil.disk_usage(folder).free
+    except OSError:
+        return "unknown"
+    for unit in ("B", "kB", "MB", "GB", "TB"):
+        if free < 1000 or unit == "TB":
+            return f"{free:.0f} {unit}" if unit == "B" else f"{free:.1f} {unit}"
+        free /= 1000
+    return "unknown"
 
 
 def checked_store(path: Path, study: Study, chunk_shape: tuple[int, ...]):
-    """The existing store, refused where another study made it or its layout is off."""
+    """The existing store, refused where another study made it or its layout is off (its
+    chunks are verified by the resume, which recomputes the damaged ones)."""
     try:
-        ds = open(path)
+        ds = open(path, verify=False)
     except StudyError:
         raise StudyError(
             f"--store {str(path)!r} is a folder that is not a study's store: give a new path"

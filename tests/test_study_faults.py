@@ -1,0 +1,385 @@
+"""Studies that cannot be silently wrong (rotorbody/studies/, issue 32): damaged chunks are
+found by every reader and recomputed by the resume; one writer per store; a full disk and a
+lost scheduler end in one line and resume; a killed worker's tasks are computed again; a study
+too large for a store is refused before any work.
+
+Every scheduler and worker here listens on 127.0.0.1 only.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import errno
+import io
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+import tracemalloc
+from pathlib import Path
+
+import numpy as np
+import psutil
+import pytest
+from test_study import _toml  # the study dicts as TOML files
+
+from rotorbody import studies
+from rotorbody.cli import main
+from rotorbody.engine import in_process_cluster
+
+VACUO = {  # in vacuo over a small grid, per point and per mode: 6 x 4 points, chunks of 4
+    "study": {"analysis": "modes", "outputs": ["max_real", "frequency"]},
+    "parameters": {"lock_number": 0.0, "lag_damping": 0.02},
+    "axes": {
+        "interblade_stiffness": {"start": 0.0, "stop": 0.5, "num": 6},
+        "rotor_speed": [0.8, 0.9, 1.0, 1.1],
+    },
+}
+HOVER = {  # with thrust (a hover trim a point): slow enough to interrupt, 120 points
+    "study": {"analysis": "modes", "condition": "ground", "outputs": ["max_real"]},
+    "parameters": {"lag_damping": 0.01},
+    "axes": {
+        "interblade_stiffness": {"start": 0.0, "stop": 1.5, "num": 12},
+        "rotor_speed": {"start": 0.8, "stop": 1.1, "num": 10},
+    },
+}
+
+
+def _run(spec, store, **options):
+    with in_process_cluster() as cluster:
+        from distributed import Client
+
+        with Client(cluster) as client:
+            return studies.run(spec, store, client, progress=False, chunk=4, **options)
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    """An undamaged, uninterrupted store of VACUO."""
+    path = tmp_path_factory.mktemp("reference") / "vacuo.zarr"
+    return path, _run(VACUO, path).load()
+
+
+def _cli(argv: list[str]) -> tuple[int, str, str]:
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        code = main(argv)
+    return code, out.getvalue(), err.getvalue()
+
+
+def _flip(path: Path, array: str, index: str) -> str:
+    """Three bytes of one chunk file changed (a bit rot the size the issue measured)."""
+    chunk = path / array / "c" / Path(*index.split("/"))
+    data = bytearray(chunk.read_bytes())
+    middle = len(data) // 2
+    data[middle : middle + 3] = bytes(b ^ 0xFF for b in data[middle : middle + 3])
+    chunk.write_bytes(bytes(data))
+    return f"{array}/c/{index}"
+
+
+def test_a_bit_flip_is_found_by_every_reader_and_repaired_by_the_resume(
+    tmp_path, reference, capsys
+):
+    source, whole = reference
+    store = tmp_path / "damaged.zarr"
+    shutil.copytree(source, store)
+    damaged = [_flip(store, "max_real", "0/0"), _flip(store, "status", "2/0")]
+
+    with pytest.raises(studies.StudyError, match=r"chunk max_real/c/0/0 \(and 1 more\)"):
+        studies.open(store)
+    verification = studies.verify_store(store)
+    assert sorted(d.key for d in verification.damaged) == sorted(damaged)
+    code, out, _ = _cli(["study", "verify", str(store)])
+    assert code == 1 and "2 damaged (max_real/c/0/0, status/c/2/0)" in out
+    figure = tmp_path / "map.png"
+    plot = ["study", "plot", str(store), "--x", "interblade_stiffness", "--out", str(figure)]
+    code, _, err = _cli(plot)
+    assert code == 2 and len(err.splitlines()) == 1 and "is damaged" in err
+    assert not figure.exists()
+
+    capsys.readouterr()
+    repaired = _run(VACUO, store).load()
+    said = capsys.readouterr().err
+    assert "2 damaged chunk(s)" in said and "2 block(s) will be computed again" in said
+    assert studies.verify_store(store).ok
+    assert (repaired.status.values == 0).all()
+    for name in ("max_real", "frequency"):  # the same numbers as the run never damaged
+        np.testing.assert_array_equal(repaired[name].values, whole[name].values)
+    again = repaired.run.values == 2  # the two damaged blocks, rows 0 and 2 (blocks of 1 x 4)
+    assert again[[0, 2]].all() and not again[[1, 3, 4, 5]].any()
+
+
+def test_a_damaged_sample_is_refused_by_the_sobol_indices(tmp_path):
+    spec = {
+        "study": {"analysis": "modes", "outputs": ["max_real"]},
+        "parameters": {"lock_number": 0.0, "lag_damping": 0.02},
+        "sample": {
+            "kind": "saltelli",
+            "n": 8,
+            "seed": 3,
+            "bounds": {"pitch_frequency": [0.5, 0.9], "roll_frequency": [0.6, 1.0]},
+        },
+    }
+    store = tmp_path / "sobol.zarr"
+    _run(spec, store)
+    assert _cli(["study", "sobol", str(store), "--json"])[0] == 0
+    _flip(store, "max_real", "1")
+    code, out, err = _cli(["study", "sobol", str(store)])
+    assert code == 2 and out == "" and "chunk max_real/c/1 is damaged" in err
+
+
+def test_a_sampled_design_is_written_part_by_part_as_the_whole_design(tmp_path):
+    # the store's coordinates are the design's rows, drawn in parts of COORDINATE_CHUNK from
+    # one generator: the same numbers as Study.design() drawn at once
+    for kind in ("sobol", "random", "lhs"):
+        spec = {
+            "study": {"analysis": "modes", "outputs": ["max_real"]},
+            "parameters": {"lock_number": 0.0},
+            "sample": {
+                "kind": kind,
+                "n": 40,
+                "seed": 5,
+                "bounds": {"pitch_frequency": [0.5, 0.9], "roll_frequency": [0.6, 1.0]},
+            },
+        }
+        study = studies.load(spec)
+        parts = np.vstack(list(study.design_parts(7)))
+        np.testing.assert_array_equal(parts, study.design())
+
+
+def _holder(store: Path, spec: dict, tmp_path: Path) -> subprocess.Popen:
+    file = tmp_path / "hover.toml"
+    file.write_text(_toml(spec))
+    command = [sys.executable, "-m", "rotorbody.cli", "study", str(file), "--store", str(store)]
+    return subprocess.Popen(
+        [*command, "--workers", "1", "--chunk", "2"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+
+
+def _wait_for(predicate, what: str, timeout: float = 120.0) -> None:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if predicate():
+            return
+        time.sleep(0.1)
+    raise AssertionError(f"timed out waiting for {what}")
+
+
+def _stored(store: Path) -> int:
+    if not (store / "status" / "zarr.json").exists():
+        return 0
+    return int((studies.open(store, verify=False).status.values >= 0).sum())
+
+
+def test_a_second_command_on_the_same_store_exits_2_and_a_killed_ones_lock_does_not_block(
+    tmp_path,
+):
+    store = tmp_path / "hover.zarr"
+    first = _holder(store, HOVER, tmp_path)
+    try:
+        lock = tmp_path / "hover.zarr.lock"
+        _wait_for(lambda: lock.exists() and lock.read_text() == str(first.pid), "the lock")
+        file = tmp_path / "hover.toml"
+        start = time.monotonic()
+        code, _, err = _cli(["study", str(file), "--store", str(store), "--workers", "1"])
+        assert code == 2 and time.monotonic() - start < 10  # at once, not after the first
+        assert f"is in use by another study command (process {first.pid})" in err
+        _wait_for(lambda: _stored(store) >= 4, "the first points")
+        for child in psutil.Process(first.pid).children(recursive=True):
+            child.kill()
+        first.send_signal(signal.SIGKILL)
+        first.wait()
+    finally:
+        if first.poll() is None:
+            first.kill()
+    kept = _stored(store)
+    assert 0 < kept < 120
+    again = ["study", str(file), "--store", str(store), "--workers", "2", "--chunk", "2"]
+    code, _, err = _cli(again)
+    assert code == 0, err  # the lock died with its holder
+    final = studies.open(store).load()
+    assert (final.status.values == 0).all() and int((final.run.values == 1).sum()) == kept
+
+
+class _FullDisk:
+    """zarr's atomic file write raising ENOSPC for the files whose path ``when`` accepts."""
+
+    def __init__(self, monkeypatch, when):
+        import zarr.storage._local as local
+
+        self.real, self.when, self.calls = local._put, when, 0
+        monkeypatch.setattr(local, "_put", self)
+
+    def __call__(self, path, value, exclusive=False):
+        if self.when(Path(path), self):
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(path))
+        return self.real(path, value, exclusive=exclusive)
+
+
+def test_a_full_disk_at_creation_gives_one_line_and_leaves_no_partial_store(tmp_path, monkeypatch):
+    store = tmp_path / "full.zarr"
+    file = tmp_path / "vacuo.toml"
+    file.write_text(_toml(VACUO))
+    _FullDisk(monkeypatch, lambda path, _: True)
+    code, out, err = _cli(["study", str(file), "--store", str(store), "--workers", "1"])
+    assert code == 4 and out == "" and len(err.splitlines()) == 1, err
+    assert "No space left on device" in err and "free on its filesystem" in err
+    assert "run the same command again" in err
+    assert not store.exists() and not (tmp_path / "full.zarr.creating").exists()
+
+
+def test_a_full_disk_mid_run_stops_with_one_line_and_the_store_resumes(
+    tmp_path, monkeypatch, reference
+):
+    _, whole = reference
+    store = tmp_path / "full.zarr"
+
+    def third_block(path: Path, disk) -> bool:  # the status of the third block written
+        if path.parts[-4:-2] == ("status", "c"):
+            disk.calls += 1
+            return disk.calls >= 3
+        return False
+
+    full = _FullDisk(monkeypatch, third_block)
+    with pytest.raises(studies.StudyInterrupted, match=r"No space left on device while writing"):
+        _run(VACUO, store)
+    assert studies.verify_store(store).ok  # the atomic writes left no partial chunk
+    stored = _stored(store)
+    assert stored == 8  # two blocks of 4 points
+    monkeypatch.setattr("zarr.storage._local._put", full.real)  # space is back
+    final = _run(VACUO, store).load()
+    assert (final.status.values == 0).all()
+    np.testing.assert_array_equal(final.max_real.values, whole.max_real.values)
+
+
+def _scheduler(tmp_path: Path, *options: str) -> tuple[subprocess.Popen, str]:
+    scheduler_file = tmp_path / "scheduler.json"
+    process = subprocess.Popen(
+        [sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1"]
+        + ["--scheduler-file", str(scheduler_file), *options],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    _wait_for(scheduler_file.exists, "the scheduler file", 60)
+    address = json.loads(scheduler_file.read_text())["address"]
+    assert address.startswith("tcp://127.0.0.1:")
+    return process, address
+
+
+def _worker(address: str) -> subprocess.Popen:
+    return subprocess.Popen(
+        [sys.executable, "-m", "distributed.cli.dask_worker", address, "--host", "127.0.0.1"]
+        + ["--nthreads", "1", "--no-dashboard"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+
+
+def _stop(processes: list[subprocess.Popen]) -> None:
+    for process in processes:
+        with contextlib.suppress(psutil.NoSuchProcess):
+            for child in psutil.Process(process.pid).children(recursive=True):
+                child.kill()
+        process.kill()
+        process.wait(timeout=30)
+
+
+def _remote_study(tmp_path: Path, address: str) -> tuple[list[str], Path, subprocess.Popen]:
+    """HOVER as a ``rotorbody study`` command on the scheduler at ``address``: the command
+    (without its engine options), the store and the running process."""
+    store = tmp_path / "hover.zarr"
+    file = tmp_path / "hover.toml"
+    file.write_text(_toml(HOVER))
+    command = [sys.executable, "-m", "rotorbody.cli", "study", str(file), "--store", str(store)]
+    study = subprocess.Popen(
+        [*command, "--scheduler", address, "--chunk", "2"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    return command, store, study
+
+
+def test_a_lost_scheduler_gives_one_line_exit_4_and_the_same_command_resumes(tmp_path):
+    scheduler, address = _scheduler(tmp_path, "--no-dashboard")
+    workers = [_worker(address)]
+    try:
+        command, store, study = _remote_study(tmp_path, address)
+        _wait_for(lambda: _stored(store) >= 6, "the first points")
+        scheduler.send_signal(signal.SIGKILL)
+        _, err = study.communicate(timeout=180)
+    finally:
+        _stop([*workers, scheduler])
+    assert study.returncode == 4, err
+    lines = [x for x in err.splitlines() if x and not x.startswith("  study points [")]
+    assert len(lines) == 1, err  # no traceback, no asyncio noise, no dashboard line
+    assert lines[0].startswith("rotorbody: interrupted: the Dask scheduler was lost")
+    kept = _stored(store)
+    assert f"{kept} of 120 points are stored: the same command resumes" in lines[0]
+    again = [*command, "--workers", "2", "--chunk", "2"]
+    done = subprocess.run(again, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr
+    final = studies.open(store).load()
+    assert (final.status.values == 0).all()
+
+
+def test_a_killed_worker_leaves_every_point_computed_exactly_once(tmp_path):
+    scheduler, address = _scheduler(tmp_path, "--dashboard-address", "127.0.0.1:0")
+    workers = [_worker(address), _worker(address)]
+    try:
+        _, store, study = _remote_study(tmp_path, address)
+        _wait_for(lambda: _stored(store) >= 10, "the first points")
+        victim = psutil.Process(workers[0].pid)
+        for process in [*victim.children(recursive=True), victim]:
+            process.kill()  # kill -9, mid-task: its tasks go back to the scheduler
+        _, err = study.communicate(timeout=600)
+    finally:
+        _stop([*workers, scheduler])
+    assert study.returncode == 0, err
+    final = studies.open(store).load()
+    assert (final.status.values == 0).all() and (final.run.values == 1).all()
+    reference = studies.run(HOVER, tmp_path / "local.zarr", workers=2, progress=False).load()
+    np.testing.assert_allclose(final.max_real.values, reference.max_real.values, rtol=0, atol=1e-12)
+
+
+def test_a_grid_of_10_to_the_10_points_is_refused_before_any_allocation(tmp_path):
+    spec = {
+        "study": {"analysis": "modes", "outputs": ["max_real"]},
+        "parameters": {"lock_number": 0.0},
+        "axes": {
+            "interblade_stiffness": {"start": 0.0, "stop": 1.0, "num": 100000},
+            "lag_frequency": {"start": 0.2, "stop": 0.6, "num": 100000},
+        },
+    }
+    store = tmp_path / "huge.zarr"
+    tracemalloc.start()
+    try:
+        with pytest.raises(studies.StudyError) as refused:
+            studies.run(spec, store, progress=False)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    line = str(refused.value)
+    assert "1e+10 points" in line and "GB uncompressed" in line and "days on one core" in line
+    assert "more than the 1e+09 points a store holds" in line
+    assert peak < 50e6  # the grid (80 GB of points) was never made
+    assert not store.exists() and not (tmp_path / "huge.zarr.creating").exists()
+
+
+def test_a_study_larger_than_the_free_disk_is_refused_with_its_size(tmp_path, monkeypatch):
+    import shutil as real
+
+    usage = real.disk_usage(tmp_path)
+    small = type(usage)(usage.total, usage.used, 1_000)  # 1 kB free
+    monkeypatch.setattr("rotorbody.studies.store.shutil.disk_usage", lambda path: small)
+    with pytest.raises(studies.StudyError) as refused:
+        studies.run(VACUO, tmp_path / "big.zarr", progress=False)
+    line = str(refused.value)  # 24 points x (8 + 8 x 10 labels + 4) bytes = 2.2 kB
+    assert "the study has 24 points" in line and "more than the 1.0 kB free" in line
+    assert not (tmp_path / "big.zarr").exists()
