@@ -158,6 +158,8 @@ def run(
     >>> ds.frequency.sel(mode="lag regressive").shape, [s.computed for s in runs]
     ((6,), [6, 0])
     """
+    import xarray  # noqa: F401 - the result's reader, imported before hours of work, not after
+
     entered = time.perf_counter()
     study = load(spec)
     path = Path(store)
@@ -385,6 +387,7 @@ def _compute(engine, study, group, todo, labels, number, done, meter) -> None:
     threads = sum(engine.nthreads().values()) if hasattr(engine, "nthreads") else 1
     window = WINDOW_PER_WORKER * max(threads, 1)
     futures: dict[Any, Block] = {}
+    shared = engine.scatter(study, broadcast=True, hash=False)  # sent once, not per task
 
     def submit() -> Any | None:
         block = next(todo, None)
@@ -393,7 +396,7 @@ def _compute(engine, study, group, todo, labels, number, done, meter) -> None:
         rows = None
         if study.sample is not None:  # a sample's rows, read from the store's columns
             rows = np.column_stack([group[name][block.region[0]] for name in study.names])
-        future = engine.submit(evaluate_block, study, block, labels, rows, pure=False)
+        future = engine.submit(evaluate_block, shared, block, labels, rows, pure=False)
         futures[future] = block
         return future
 
