@@ -22,6 +22,7 @@ import argparse
 import json
 import sys
 from collections.abc import Sequence
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -327,7 +328,8 @@ def _study_tools(argv: Sequence[str]) -> int:
     args = _study_tools_parser().parse_args(argv)
     try:
         if args.tool == "verify":
-            studies.open(args.store, verify=False)  # a Zarr group, else one line
+            if not (Path(args.store) / "zarr.json").exists():
+                raise studies.StudyError(f"{args.store!r} is not a study store (no Zarr group)")
             verification = studies.verify_store(args.store)
             print(verification.line())
             return 0 if verification.ok else 1

@@ -383,3 +383,21 @@ def test_a_study_larger_than_the_free_disk_is_refused_with_its_size(tmp_path, mo
     line = str(refused.value)  # 24 points x (8 + 8 x 10 labels + 4) bytes = 2.2 kB
     assert "the study has 24 points" in line and "more than the 1.0 kB free" in line
     assert not (tmp_path / "big.zarr").exists()
+
+
+def test_a_damaged_coordinate_is_refused_and_restart_makes_the_store_again(tmp_path, reference):
+    # an axis's values cannot be recomputed by the resume: every reader and the resume say
+    # --restart, and --restart (which reads no chunk to know the store is a study's) works
+    source, whole = reference
+    store = tmp_path / "axis.zarr"
+    shutil.copytree(source, store)
+    _flip(store, "rotor_speed", "0")
+    with pytest.raises(studies.StudyError, match="rotor_speed/c/0 is damaged.*--restart"):
+        studies.open(store)
+    code, out, _ = _cli(["study", "verify", str(store)])
+    assert code == 1 and "1 damaged (rotor_speed/c/0)" in out
+    with pytest.raises(studies.StudyError, match="--restart makes the store again"):
+        _run(VACUO, store)
+    again = _run(VACUO, store, restart=True).load()
+    assert studies.verify_store(store).ok
+    np.testing.assert_array_equal(again.max_real.values, whole.max_real.values)

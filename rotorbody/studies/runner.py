@@ -162,7 +162,7 @@ def run(
 
     entered = time.perf_counter()
     study = load(spec)
-    path = Path(store)
+    path = Path(store).resolve()  # "." and ".." have no name for the lock beside them
     if workers is not None and (not isinstance(workers, int) or workers < 1):
         raise StudyError(f"--workers {workers!r}: valid is an integer >= 1")
     _check_writable(path)
@@ -246,8 +246,8 @@ def _made_or_resumed(path: Path, study: Study, chunk: int | None, restart: bool)
     if path.exists() and restart:
         _replaceable(path)
     if path.exists() and not restart:
+        _repair(path, sizes)  # before anything reads a chunk (xarray reads the coordinates)
         checked_store(path, study, sizes)
-        _repair(path, sizes)
     else:
         check_size(study, path, sizes)
         create_store(path, study, sizes)
@@ -259,7 +259,13 @@ def _repair(path: Path, sizes: tuple[int, ...]) -> None:
     rewrites them), saying so in one line; a damaged coordinate is not repairable here."""
     import zarr
 
-    verification = verify_store(path)
+    try:
+        verification = verify_store(path)
+    except Exception as error:  # not a Zarr group, or its metadata unreadable
+        raise StudyError(
+            f"--store {str(path)!r} cannot be read as a study's store ({error}): give "
+            "--restart to make it again"
+        ) from None
     if verification.unchecked or any(d.array not in REWRITTEN for d in verification.damaged):
         raise StudyError(verification.refusal())
     if not verification.damaged:
@@ -311,8 +317,10 @@ def _replaceable(path: Path) -> None:
     never another folder given by mistake."""
     if not path.is_dir() or not any(path.iterdir()):
         return
-    try:
-        ours = "study_key" in open(path, verify=False).attrs
+    import zarr
+
+    try:  # the group's attributes only: a damaged chunk must not stop its own --restart
+        ours = "study_key" in zarr.open_group(path, mode="r").attrs
     except Exception:  # not a Zarr store, or not readable as one
         ours = False
     if not ours:
@@ -420,10 +428,18 @@ def _result(future, group, study: Study) -> dict:
     from asyncio import CancelledError
     from concurrent.futures import CancelledError as FutureCancelled
 
+    from distributed import KilledWorker
     from distributed.comm.core import CommClosedError
 
     try:
         return future.result()
+    except KilledWorker:
+        stored = math.prod(study.shape) - _count(group["status"], group["status"].chunks, TODO)
+        raise StudyInterrupted(
+            "a task's workers died one after another (Dask's KilledWorker: out of memory, a "
+            f"job's walltime); {stored} of {math.prod(study.shape)} points are stored: the "
+            "same command resumes"
+        ) from None
     except (CancelledError, FutureCancelled, CommClosedError, TimeoutError) as error:
         stored = math.prod(study.shape) - _count(group["status"], group["status"].chunks, TODO)
         raise StudyInterrupted(
