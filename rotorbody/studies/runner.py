@@ -434,18 +434,22 @@ def _result(future, group, study: Study) -> dict:
     try:
         return future.result()
     except KilledWorker:
-        stored = math.prod(study.shape) - _count(group["status"], group["status"].chunks, TODO)
         raise StudyInterrupted(
             "a task's workers died one after another (Dask's KilledWorker: out of memory, a "
-            f"job's walltime); {stored} of {math.prod(study.shape)} points are stored: the "
-            "same command resumes"
+            f"job's walltime); {_stored(group, study)}: the same command resumes"
         ) from None
     except (CancelledError, FutureCancelled, CommClosedError, TimeoutError) as error:
-        stored = math.prod(study.shape) - _count(group["status"], group["status"].chunks, TODO)
         raise StudyInterrupted(
-            f"the Dask scheduler was lost ({type(error).__name__}); {stored} of "
-            f"{math.prod(study.shape)} points are stored: the same command resumes"
+            f"the Dask scheduler was lost ({type(error).__name__}); {_stored(group, study)}: "
+            "the same command resumes"
         ) from None
+
+
+def _stored(group, study: Study) -> str:
+    """``"N of M points are stored"``, read from the store's status, for an interruption."""
+    total = math.prod(study.shape)
+    stored = total - _count(group["status"], group["status"].chunks, TODO)
+    return f"{stored} of {total} points are stored"
 
 
 def _write_or_stop(group, study: Study, block: Block, result: dict, number: int) -> None:
@@ -455,12 +459,10 @@ def _write_or_stop(group, study: Study, block: Block, result: dict, number: int)
         _write(group, study, block, result, number)
     except OSError as error:
         store = Path(str(group.store.root))
-        stored = math.prod(study.shape) - _count(group["status"], group["status"].chunks, TODO)
         raise StudyInterrupted(
             f"--store {str(store)!r}: {error.strerror or error} while writing "
-            f"({free_space(store)} free on its filesystem); {stored} of "
-            f"{math.prod(study.shape)} points are stored: free space and run the same "
-            "command again (it resumes)"
+            f"({free_space(store)} free on its filesystem); {_stored(group, study)}: free "
+            "space and run the same command again (it resumes)"
         ) from None
 
 
