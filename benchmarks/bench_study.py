@@ -175,7 +175,10 @@ spec = {
     },
 }
 if __name__ == "__main__":
-    studies.run(spec, sys.argv[1], workers=2, progress=False)
+    try:
+        studies.run(spec, sys.argv[1], workers=2, progress=False)
+    except KeyboardInterrupt:  # the bench's SIGINT after its minute: what is stored stays
+        pass
 """
 """The client of a --scale study, run as its own process: its memory alone is measured (the
 local cluster's workers are its children, not counted; its scheduler runs in it, counted)."""

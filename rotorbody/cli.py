@@ -339,7 +339,7 @@ def _study_tools(argv: Sequence[str]) -> int:
             check_figure_path(args.out, "--out")
             ds = studies.open(args.store)
             keep = (args.y,) if args.y else ()
-            points = studies.boundary(args.store, args.x, keep) if args.refine else ()
+            points = studies.boundary(ds, args.x, keep) if args.refine else ()
             plot_study(ds, args.out, args.x, args.y, args.output, args.mode, points)
             print(f"figure written to {args.out}", file=sys.stderr)
             return 0

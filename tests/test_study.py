@@ -259,7 +259,7 @@ def test_a_study_on_a_scheduler_and_workers_started_as_commands(tmp_path, capsys
     env = {**os.environ, "DASK_DISTRIBUTED__WORKER__DAEMON": "False"}
     processes = [
         subprocess.Popen(
-            [*dask, "--host", "127.0.0.1", "--scheduler-file", str(scheduler_file)]
+            [*dask, "--host", "127.0.0.1", "--port", "0", "--scheduler-file", str(scheduler_file)]
             + ["--dashboard-address", "127.0.0.1:0"],
             stdout=subprocess.DEVNULL,
             stderr=subprocess.DEVNULL,

@@ -53,7 +53,7 @@ def _run(spec, store, **options):
         from distributed import Client
 
         with Client(cluster) as client:
-            return studies.run(spec, store, client, progress=False, chunk=4, **options)
+            return studies.run(spec, store, client, progress=False, **{"chunk": 4, **options})
 
 
 @pytest.fixture(scope="module")
@@ -262,7 +262,7 @@ def _scheduler(tmp_path: Path, *options: str) -> tuple[subprocess.Popen, str]:
     scheduler_file = tmp_path / "scheduler.json"
     process = subprocess.Popen(
         [sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1"]
-        + ["--scheduler-file", str(scheduler_file), *options],
+        + ["--port", "0", "--scheduler-file", str(scheduler_file), *options],  # any free port
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
     )
@@ -401,3 +401,209 @@ def test_a_damaged_coordinate_is_refused_and_restart_makes_the_store_again(tmp_p
     again = _run(VACUO, store, restart=True).load()
     assert studies.verify_store(store).ok
     np.testing.assert_array_equal(again.max_real.values, whole.max_real.values)
+
+
+def test_a_lost_chunk_file_of_a_computed_block_is_found_and_recomputed(tmp_path, reference):
+    # an output's chunk deleted from a computed block would read as NaN: every array a run
+    # writes has its chunk wherever the block's status is written, so a missing one is damage
+    source, whole = reference
+    store = tmp_path / "lost.zarr"
+    shutil.copytree(source, store)
+    lost = ["max_real/c/1/0", "frequency/c/3/0/0", "message/c/4/0"]  # message: all empty
+    for key in lost:
+        (store / key).unlink()
+    verification = studies.verify_store(store)
+    assert sorted(d.key for d in verification.damaged) == sorted(lost)
+    assert {d.error for d in verification.damaged} == {"chunk file missing"}
+    with pytest.raises(studies.StudyError, match="is damaged .chunk file missing"):
+        studies.open(store)
+    repaired = _run(VACUO, store).load()
+    assert studies.verify_store(store).ok and (repaired.status.values == 0).all()
+    for name in ("max_real", "frequency"):
+        np.testing.assert_array_equal(repaired[name].values, whole[name].values)
+    assert (repaired.run.values == 2).any(axis=1).tolist() == [0, 1, 0, 1, 1, 0]
+
+
+SAMPLED = {  # 13 design points in blocks of 5: the last block (10 to 12) is an edge block
+    "study": {"analysis": "modes", "outputs": ["max_real", "frequency"]},
+    "parameters": {"lock_number": 0.0, "lag_damping": 0.02},
+    "sample": {
+        "kind": "lhs",
+        "n": 13,
+        "seed": 9,
+        "bounds": {"pitch_frequency": [0.5, 0.9], "interblade_stiffness": [0.0, 0.5]},
+    },
+}
+
+
+def test_a_sampled_stores_edge_block_per_mode_chunk_and_truncated_chunk_are_repaired(tmp_path):
+    whole = _run(SAMPLED, tmp_path / "whole.zarr", chunk=5).load()
+    store = tmp_path / "sampled.zarr"
+    shutil.copytree(tmp_path / "whole.zarr", store)
+    damaged = [_flip(store, "status", "2"), _flip(store, "frequency", "0/0")]
+    chunk = store / "max_real" / "c" / "0"  # a write cut short: half the file
+    chunk.write_bytes(chunk.read_bytes()[: chunk.stat().st_size // 2])
+    (store / "max_real" / "c" / "0.5f3e.partial").write_bytes(b"left by a kill -9")
+    found = studies.verify_store(store)
+    assert sorted(d.key for d in found.damaged) == sorted([*damaged, "max_real/c/0"])
+    assert found.chunks == studies.verify_store(tmp_path / "whole.zarr").chunks  # no .partial
+    repaired = _run(SAMPLED, store, chunk=5).load()
+    assert studies.verify_store(store).ok
+    for name in ("max_real", "frequency"):
+        np.testing.assert_array_equal(repaired[name].values, whole[name].values)
+    again = (repaired.run.values == 2).tolist()
+    assert again == [True] * 5 + [False] * 5 + [True] * 3  # blocks 0 and 2, not 1
+
+
+def test_the_window_bounds_the_tasks_in_flight(tmp_path, monkeypatch):
+    # the client holds at most WINDOW_PER_WORKER tasks per worker thread: submitted and not
+    # yet taken, never more (the design is generated as they finish)
+    from distributed import Client
+
+    from rotorbody.studies import runner
+
+    counts = {"submitted": 0, "taken": 0, "most": 0}
+    real_result = runner._result
+
+    def taken(future, group, study):
+        counts["taken"] += 1
+        return real_result(future, group, study)
+
+    monkeypatch.setattr(runner, "_result", taken)
+
+    class Counting:
+        def __init__(self, client):
+            self.client = client
+
+        def __getattr__(self, name):
+            return getattr(self.client, name)
+
+        def submit(self, function, *args, **kwargs):
+            if function is runner.evaluate_block:  # not the study's own task
+                counts["submitted"] += 1
+                in_flight = counts["submitted"] - counts["taken"]
+                counts["most"] = max(counts["most"], in_flight)
+            return self.client.submit(function, *args, **kwargs)
+
+    spec = {
+        **VACUO,
+        "axes": {**VACUO["axes"], "rotor_speed": {"start": 0.8, "stop": 1.1, "num": 20}},
+    }
+    with in_process_cluster() as cluster, Client(cluster) as client:
+        threads = sum(client.nthreads().values())
+        studies.run(spec, tmp_path / "w.zarr", Counting(client), progress=False, chunk=2)
+    window = runner.WINDOW_PER_WORKER * threads
+    assert counts["submitted"] == 60  # 6 x 20 points in blocks of 1 x 2
+    assert counts["most"] == window  # filled, never exceeded
+
+
+def test_a_killed_worker_chain_ends_in_one_line(tmp_path, reference):
+    # Dask's KilledWorker (a task whose workers died one after another: out of memory, a
+    # job's walltime) stops the run with one line and the points stored
+    from distributed import KilledWorker
+
+    from rotorbody.studies import runner
+
+    class Killed:
+        def result(self):
+            raise KilledWorker("evaluate_block-1", "tcp://127.0.0.1:1", 3)
+
+    import zarr
+
+    group = zarr.open_group(reference[0], mode="r")
+    with pytest.raises(studies.StudyInterrupted) as stopped:
+        runner._result(Killed(), group, studies.load(VACUO))
+    line = str(stopped.value)
+    assert "\n" not in line and "KilledWorker" in line
+    assert "24 of 24 points are stored: the same command resumes" in line
+
+
+def test_the_blocks_to_compute_are_found_in_bounded_slabs(monkeypatch):
+    # a study with one long axis: a slab is cut along it too, never a whole block row
+    from rotorbody.studies import runner
+    from rotorbody.studies.evaluation import block_count
+
+    monkeypatch.setattr(runner, "SLAB_POINTS", 10_000)
+    shape, sizes = (3, 1_000_000), (1, 1000)
+    read = []
+
+    class Status:  # every point not yet computed; records each read's size
+        def __getitem__(self, region):
+            values = np.full(tuple(r.stop - r.start for r in region), -1, np.int8)
+            read.append(values.size)
+            return values
+
+    blocks = [
+        tuple((r.start, r.stop) for r in b.region)
+        for b in runner._todo_blocks(Status(), shape, sizes)
+    ]
+    assert max(read) == 10_000 and sum(read) == 3_000_000
+    assert len(blocks) == len(set(blocks)) == block_count(shape, sizes)
+    assert sum((a[1] - a[0]) * (b[1] - b[0]) for a, b in blocks) == 3_000_000
+
+
+def test_a_scheduler_without_workers_waits_for_one(tmp_path):
+    scheduler, address = _scheduler(tmp_path, "--no-dashboard")
+    workers: list[subprocess.Popen] = []
+    try:
+        file = tmp_path / "vacuo.toml"
+        file.write_text(_toml(VACUO))
+        store = tmp_path / "wait.zarr"
+        command = [sys.executable, "-m", "rotorbody.cli", "study", str(file), "--store"]
+        study = subprocess.Popen(
+            [*command, str(store), "--scheduler", address, "--chunk", "4"],
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+        said = study.stderr.readline()
+        assert "has no worker yet: the study waits for one" in said
+        time.sleep(35)  # longer than Dask's scatter timeout (30 s), which the run does not use
+        assert study.poll() is None and _stored(store) == 0
+        workers.append(_worker(address))
+        _, err = study.communicate(timeout=300)
+    finally:
+        _stop([*workers, scheduler])
+    assert study.returncode == 0, err
+    assert (studies.open(store).status.values == 0).all()
+
+
+def test_a_disk_error_outside_a_block_write_exits_4(tmp_path, monkeypatch, reference):
+    # the run number written to the group's attributes, on a full disk: one line, exit 4
+    store = tmp_path / "attrs.zarr"
+    shutil.copytree(reference[0], store)
+    _flip(store, "max_real", "2/0")  # a block to recompute: the resume has work to do
+    file = tmp_path / "vacuo.toml"
+    file.write_text(_toml(VACUO))
+    _FullDisk(monkeypatch, lambda path, _: path == store / "zarr.json")
+    command = ["study", str(file), "--store", str(store), "--workers", "1", "--chunk", "4"]
+    code, out, err = _cli(command)
+    lines = [x for x in err.splitlines() if "damaged chunk(s)" not in x]
+    assert code == 4 and out == "" and len(lines) == 1, err
+    assert "No space left on device" in lines[0] and "the same command resumes" in lines[0]
+
+
+def test_a_scheduler_address_that_does_not_answer_exits_2(tmp_path, monkeypatch):
+    from rotorbody.studies import runner
+
+    monkeypatch.setattr(runner, "SCHEDULER_TIMEOUT", 2)
+    file = tmp_path / "vacuo.toml"
+    file.write_text(_toml(VACUO))
+    command = ["study", str(file), "--store", str(tmp_path / "s.zarr")]
+    code, out, err = _cli([*command, "--scheduler", "tcp://127.0.0.1:9"])
+    assert code == 2 and out == "" and len(err.splitlines()) == 1, err
+    assert "--scheduler 'tcp://127.0.0.1:9': no Dask scheduler answers there" in err
+
+
+def test_restart_counts_the_store_it_replaces_as_free(tmp_path, monkeypatch, reference):
+    import shutil as real
+
+    store = tmp_path / "again.zarr"
+    shutil.copytree(reference[0], store)
+    usage = real.disk_usage(tmp_path)
+    small = type(usage)(usage.total, usage.used, 1_000)  # 1 kB free, the old store ~ 30 kB
+    monkeypatch.setattr("rotorbody.studies.store.shutil.disk_usage", lambda path: small)
+    with pytest.raises(studies.StudyError, match="more than the 1.0 kB free"):
+        _run(VACUO, tmp_path / "new.zarr")
+    again = _run(VACUO, store, restart=True).load()
+    np.testing.assert_array_equal(again.max_real.values, reference[1].max_real.values)

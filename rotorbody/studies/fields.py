@@ -85,7 +85,7 @@ def field_of(
 
 
 def boundary(
-    store: str | Path, along: str, keep: Sequence[str] = (), tol: float = 1e-6
+    store: str | Path | xr.Dataset, along: str, keep: Sequence[str] = (), tol: float = 1e-6
 ) -> list[dict[str, float]]:
     """The stability boundary (max_real = 0) of a grid study refined by root finding.
 
@@ -96,8 +96,9 @@ def boundary(
 
     Parameters
     ----------
-    store : str or Path
-        The study's store (a grid study of ``max_real``).
+    store : str, Path or xarray.Dataset
+        The study's store (a grid study of ``max_real``), or its Dataset as :func:`open`
+        returned it (already verified: not read twice).
     along : str
         The axis searched.
     keep : sequence of str
@@ -131,11 +132,12 @@ def boundary(
     >>> [(p["lag_frequency"], round(p["interblade_stiffness"], 3)) for p in points]
     [(0.3, 0.302)]
     """
+    import xarray
     from scipy.optimize import brentq
 
     from rotorbody.analysis import modes
 
-    ds = open(store)
+    ds = store if isinstance(store, xarray.Dataset) else open(store)
     study = study_of_store(ds)
     for name in (along, *keep):
         if name not in study.axes:

@@ -166,26 +166,53 @@ def run(
     if workers is not None and (not isinstance(workers, int) or workers < 1):
         raise StudyError(f"--workers {workers!r}: valid is an integer >= 1")
     _check_writable(path)
-    with exclusive(path.with_name(path.name + ".lock"), _busy(path)):
-        group, sizes = _made_or_resumed(path, study, chunk, restart)
-        number = int(group.attrs.get("runs", 0)) + 1
-        labels = tuple(str(v) for v in group["mode"][:]) if "mode" in group else ()
-        start = time.perf_counter()
-        done = Summary(0, 0, _count(group["status"], sizes, TODO), 0.0, number)
-        done.setup_seconds = start - entered
-        if done.remaining:
-            group.attrs["runs"] = number
-            meter = Progress(done.remaining, "study points") if progress else None
-            todo = _todo_blocks(group["status"], study.shape, sizes)
-            with _quiet_engine(), _client(client, scheduler, workers) as engine:
-                link = _dashboard_link(engine) if progress else None
-                if link is not None:
-                    print(f"dask dashboard: {link}", file=sys.stderr)
-                _compute(engine, study, group, todo, labels, number, done, meter)
-        done.seconds = time.perf_counter() - start
+    try:
+        with exclusive(path.with_name(path.name + ".lock"), _busy(path)):
+            engine = (client, scheduler, workers)
+            done = _run_locked(path, study, chunk, restart, engine, progress, entered)
+    except OSError as error:  # the store's disk, or the connection to the scheduler
+        raise StudyInterrupted(_interruption(path, error)) from None
     if summary is not None:
         summary.append(done)
     return open(path, verify=False)  # verified before the run, written by it
+
+
+def _run_locked(path, study, chunk, restart, engine, progress, entered) -> Summary:
+    """The run, the store's lock held: the store made or resumed, its blocks computed on
+    ``engine`` (a client, a scheduler's address, a number of workers: :func:`_client`)."""
+    group, sizes = _made_or_resumed(path, study, chunk, restart)
+    number = int(group.attrs.get("runs", 0)) + 1
+    labels = tuple(str(v) for v in group["mode"][:]) if "mode" in group else ()
+    start = time.perf_counter()
+    done = Summary(0, 0, _count(group["status"], sizes, TODO), 0.0, number)
+    done.setup_seconds = start - entered
+    if done.remaining:
+        group.attrs["runs"] = number
+        meter = Progress(done.remaining, "study points") if progress else None
+        todo = _todo_blocks(group["status"], study.shape, sizes)
+        with _quiet_engine(), _client(*engine) as connected:
+            link = _dashboard_link(connected) if progress else None
+            if link is not None:
+                print(f"dask dashboard: {link}", file=sys.stderr)
+            _compute(connected, study, group, todo, labels, number, done, meter)
+    done.seconds = time.perf_counter() - start
+    return done
+
+
+def _interruption(path: Path, error: OSError) -> str:
+    """The one line of a run stopped by an operating-system error outside a block's write:
+    the connection to the scheduler, or the store's disk (its attributes, a repair, the
+    lock file)."""
+    from distributed.comm.core import CommClosedError
+
+    if isinstance(error, (ConnectionError, CommClosedError, TimeoutError)):
+        what = f"the connection to the Dask scheduler was lost ({error})"
+    else:
+        what = (
+            f"--store {str(path)!r}: {error.strerror or error} "
+            f"({free_space(path)} free on its filesystem)"
+        )
+    return f"{what}; what is stored is kept: the same command resumes"
 
 
 def silence_engine() -> dict[str, int]:
@@ -288,28 +315,34 @@ SLAB_POINTS = 1 << 22
 
 
 def _slabs(status, shape: tuple[int, ...], sizes: tuple[int, ...]):
-    """The status array in slabs of whole block rows along the first axis (each at most
-    about :data:`SLAB_POINTS` points): (first row, the slab's values)."""
-    row_points = math.prod(shape[1:]) * sizes[0]
-    rows = sizes[0] * max(1, SLAB_POINTS // max(row_points, 1))
-    for first in range(0, shape[0], rows):
-        yield first, status[first : first + rows]
+    """The status array in slabs of whole blocks, each at most about :data:`SLAB_POINTS`
+    points (a single block where one is larger): (the slab's region, its values). A slab
+    grows along the last axis first, then the ones before it."""
+    slab = list(sizes)
+    for axis in reversed(range(len(shape))):
+        room = max(1, SLAB_POINTS // math.prod(slab))
+        slab[axis] = min(sizes[axis] * room, -(-shape[axis] // sizes[axis]) * sizes[axis])
+    for part in iter_blocks(shape, tuple(slab)):
+        yield part.region, status[part.region]
 
 
 def _count(status, sizes: tuple[int, ...], value: int) -> int:
     """How many points have the status ``value``, read slab by slab."""
-    return sum(int((slab == value).sum()) for _, slab in _slabs(status, status.shape, sizes))
+    return sum(int((values == value).sum()) for _, values in _slabs(status, status.shape, sizes))
 
 
 def _todo_blocks(status, shape: tuple[int, ...], sizes: tuple[int, ...]) -> Iterator[Block]:
-    """The blocks with a point not yet computed, in order, found slab by slab (the client's
-    memory is a slab's, whatever the study's size)."""
-    for first, slab in _slabs(status, shape, sizes):
-        local = (slab.shape[0], *shape[1:])
-        for block in iter_blocks(local, sizes):
-            if (slab[block.region] == TODO).any():
-                head = block.region[0]
-                yield Block((slice(head.start + first, head.stop + first), *block.region[1:]))
+    """The blocks with a point not yet computed, found slab by slab (the client's memory is a
+    slab's, whatever the study's size)."""
+    for region, values in _slabs(status, shape, sizes):
+        for block in iter_blocks(values.shape, sizes):
+            if (values[block.region] == TODO).any():
+                yield Block(
+                    tuple(
+                        slice(local.start + part.start, local.stop + part.start)
+                        for local, part in zip(block.region, region, strict=True)
+                    )
+                )
 
 
 def _replaceable(path: Path) -> None:
@@ -363,6 +396,10 @@ def _dashboard_link(engine) -> str | None:
         return None
 
 
+SCHEDULER_TIMEOUT = 20
+"""Seconds to wait for ``--scheduler`` to answer, before the run is refused."""
+
+
 @contextlib.contextmanager
 def _client(client, scheduler: str | None, workers: int | None) -> Iterator[Any]:
     if client is not None:
@@ -371,7 +408,14 @@ def _client(client, scheduler: str | None, workers: int | None) -> Iterator[Any]
     from distributed import Client
 
     if scheduler is not None:
-        with Client(scheduler) as own:
+        try:
+            own = Client(scheduler, timeout=SCHEDULER_TIMEOUT)
+        except (OSError, ValueError, TypeError) as error:
+            raise StudyError(
+                f"--scheduler {scheduler!r}: no Dask scheduler answers there ({error}); give "
+                "the address its scheduler printed (tcp://HOST:PORT)"
+            ) from None
+        with own:
             yield own
         return
     from rotorbody.engine import workers as cores
@@ -385,6 +429,10 @@ WINDOW_PER_WORKER = 4
 """Tasks in flight per worker thread: the client holds only these (the rest of the design is
 generated as they finish), enough to keep every worker busy."""
 
+WINDOW_REFRESH = 2.0
+"""Seconds between two readings of the cluster's threads, which size the window (workers come
+and go: an adaptive or a job-queue cluster)."""
+
 
 def _compute(engine, study, group, todo, labels, number, done, meter) -> None:
     """Submit the blocks, a bounded window of them at a time, and write each as it finishes
@@ -392,35 +440,79 @@ def _compute(engine, study, group, todo, labels, number, done, meter) -> None:
     (:class:`StudyInterrupted`): what is written stays, the same command resumes."""
     from distributed import as_completed
 
-    threads = sum(engine.nthreads().values()) if hasattr(engine, "nthreads") else 1
-    window = WINDOW_PER_WORKER * max(threads, 1)
     futures: dict[Any, Block] = {}
-    shared = engine.scatter(study, broadcast=True, hash=False)  # sent once, not per task
+    # The study goes to the cluster once, as a task's result (not scattered: a task waits for
+    # workers where scatter would fail, and the scheduler recomputes it if its worker dies).
+    shared = engine.submit(_the_study, study, pure=False)
+    columns = _Columns(group, study.names) if study.sample is not None else None
+    pending = as_completed()
+    window = _window(engine, meter is not None)
+    read = time.monotonic()
 
-    def submit() -> Any | None:
-        block = next(todo, None)
-        if block is None:
-            return None
-        rows = None
-        if study.sample is not None:  # a sample's rows, read from the store's columns
-            rows = np.column_stack([group[name][block.region[0]] for name in study.names])
-        future = engine.submit(evaluate_block, shared, block, labels, rows, pure=False)
-        futures[future] = block
-        return future
+    def fill() -> None:
+        while len(futures) < window:
+            block = next(todo, None)
+            if block is None:
+                return
+            rows = columns.rows(block.region[0]) if columns is not None else None
+            future = engine.submit(evaluate_block, shared, block, labels, rows, pure=False)
+            futures[future] = block
+            pending.add(future)
 
-    pending = as_completed([f for f in (submit() for _ in range(window)) if f is not None])
     try:
+        fill()
         for future in pending:
             block = futures.pop(future)
             result = _result(future, group, study)
             _write_or_stop(group, study, block, result, number)
             _tally(done, meter, result)
-            following = submit()
-            if following is not None:
-                pending.add(following)
+            if time.monotonic() - read > WINDOW_REFRESH:
+                window, read = _window(engine, False), time.monotonic()
+            fill()
     finally:
         for future in futures:
             future.cancel()
+        shared.cancel()
+
+
+def _the_study(study: Study) -> Study:
+    """The study on a worker, where every task of the run reads it."""
+    return study
+
+
+def _window(engine, say: bool) -> int:
+    """Tasks to keep in flight: :data:`WINDOW_PER_WORKER` per worker thread the scheduler has
+    now (one window's worth while it has none: its tasks wait for the first worker, and
+    ``say`` prints that the study waits)."""
+    try:
+        threads = sum(engine.nthreads().values())
+    except (OSError, TimeoutError):  # the scheduler lost: the next task's result says so
+        threads = 0
+    if threads == 0 and say:
+        print("the Dask scheduler has no worker yet: the study waits for one", file=sys.stderr)
+    return WINDOW_PER_WORKER * max(threads, 1)
+
+
+class _Columns:
+    """A sampled design's columns, read from the store one coordinate chunk at a time: the
+    blocks come in order, so each chunk is decoded once, not once per block."""
+
+    def __init__(self, group, names: tuple[str, ...]) -> None:
+        self.arrays = [group[name] for name in names]
+        self.rows_per_chunk = self.arrays[0].chunks[0]
+        self.chunk, self.values = -1, np.empty((0, len(names)))
+
+    def rows(self, region: slice) -> np.ndarray:
+        """The design rows of a block (its slice along the sample)."""
+        index = region.start // self.rows_per_chunk
+        start = index * self.rows_per_chunk
+        if region.stop > start + self.rows_per_chunk:  # a block across two chunks: read it
+            return np.column_stack([array[region] for array in self.arrays])
+        if index != self.chunk:
+            whole = slice(start, start + self.rows_per_chunk)
+            self.values = np.column_stack([array[whole] for array in self.arrays])
+            self.chunk = index
+        return self.values[region.start - start : region.stop - start]
 
 
 def _result(future, group, study: Study) -> dict:
@@ -484,9 +576,17 @@ def _write(group, study: Study, block: Block, result: dict, number: int) -> None
     shape = block.shape
     for name in (*study.outputs, "message"):
         values = result[name]
+        array = _every_chunk(group[name])
         if values.ndim == 2:
-            group[name][(*block.region, slice(None))] = values.reshape(*shape, values.shape[-1])
+            array[(*block.region, slice(None))] = values.reshape(*shape, values.shape[-1])
         else:
-            group[name][block.region] = values.reshape(shape)
-    group["run"][block.region] = np.full(shape, number, dtype=np.int16)
+            array[block.region] = values.reshape(shape)
+    _every_chunk(group["run"])[block.region] = np.full(shape, number, dtype=np.int16)
     group["status"][block.region] = result["status"].reshape(shape)
+
+
+def _every_chunk(array):
+    """The array, writing every chunk, even one of fill values only (Zarr's default skips
+    those): a computed block's chunks are then all on disk, and a lost one is found
+    (:func:`~rotorbody.studies.store.verify_store`) rather than read as NaN."""
+    return array.with_config({"write_empty_chunks": True})

@@ -3,9 +3,11 @@ that resumes it."""
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import shutil
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -182,8 +184,7 @@ class Verification:
                 else "a coordinate or label array is damaged: --restart makes the store again"
             )
             return (
-                f"--store {self.path!r}: chunk {first.key}{more} is damaged ({first.error}); "
-                f"{fix}"
+                f"--store {self.path!r}: chunk {first.key}{more} is damaged ({first.error}); {fix}"
             )
         return (
             f"--store {self.path!r} was written without checksums ({', '.join(self.unchecked)})"
@@ -191,8 +192,15 @@ class Verification:
         )
 
 
-REWRITTEN = ("status", "message", "run", *POINT_OUTPUTS, *TRIM_OUTPUTS, *LOADS_OUTPUTS,
-             *MODE_OUTPUTS)
+REWRITTEN = (
+    "status",
+    "message",
+    "run",
+    *POINT_OUTPUTS,
+    *TRIM_OUTPUTS,
+    *LOADS_OUTPUTS,
+    *MODE_OUTPUTS,
+)
 """The arrays a run writes block by block: a damaged chunk of one of them is recomputed."""
 
 
@@ -243,8 +251,7 @@ def verify_store(store: str | Path) -> Verification:
         arrays += 1
         codecs = [*array.compressors, *array.filters]
         if not any(
-            isinstance(c, Crc32cCodec) or (isinstance(c, ZstdCodec) and c.checksum)
-            for c in codecs
+            isinstance(c, Crc32cCodec) or (isinstance(c, ZstdCodec) and c.checksum) for c in codecs
         ):
             unchecked.append(name)
         for index in _written_chunks(path / name, array.ndim):
@@ -252,22 +259,62 @@ def verify_store(store: str | Path) -> Verification:
             try:
                 array.blocks[index]
             except Exception as error:  # a checksum mismatch, a truncated or foreign file
-                key = "/".join([name, "c", *map(str, index)])
-                damaged.append(Damage(name, key, index, str(error).split(".")[0]))
+                damaged.append(Damage(name, _key(name, index), index, str(error).split(".")[0]))
+    if "status" in group:
+        damaged += _missing_chunks(path, group)
     return Verification(str(path), arrays, chunks, tuple(damaged), tuple(unchecked))
 
 
-def _written_chunks(folder: Path, ndim: int) -> list[tuple[int, ...]]:
-    """The indices of an array's chunk files (the default ``c/i/j`` key encoding)."""
-    root = folder / "c"
-    if not root.is_dir():
-        return []
-    found = []
-    for file in root.rglob("*"):
-        parts = file.relative_to(root).parts
-        if file.is_file() and len(parts) == max(ndim, 1) and all(p.isdigit() for p in parts):
-            found.append(tuple(int(p) for p in parts))
-    return sorted(found)
+def _key(name: str, index: tuple[int, ...]) -> str:
+    """A chunk's key in the store (the default ``c/i/j`` key encoding)."""
+    return "/".join([name, "c", *map(str, index)])
+
+
+def _written_chunks(folder: Path, ndim: int) -> Iterator[tuple[int, ...]]:
+    """The indices of an array's chunk files (the default ``c/i/j`` key encoding), found one
+    folder at a time (a store of 10^8 chunks is never listed in memory); the ``.partial``
+    files of a write that a kill interrupted are not chunks."""
+    import os
+
+    def walk(folder: str, prefix: tuple[int, ...]) -> Iterator[tuple[int, ...]]:
+        try:
+            entries = os.scandir(folder)
+        except (FileNotFoundError, NotADirectoryError):
+            return
+        with entries:
+            for entry in entries:
+                if not entry.name.isdigit():
+                    continue
+                index = (*prefix, int(entry.name))
+                if len(index) < max(ndim, 1):
+                    if entry.is_dir():
+                        yield from walk(entry.path, index)
+                elif entry.is_file():
+                    yield index
+
+    yield from walk(str(folder / "c"), ())
+
+
+def _missing_chunks(path: Path, group) -> list[Damage]:
+    """The chunks missing from a computed block: every array a run writes has a chunk file
+    wherever the block's status chunk is written (a run writes them all, empty or not, before
+    the status), so a missing one is a lost file, whose values would read as fill values."""
+    import itertools
+
+    status = group["status"]
+    others = [  # each array's chunks of one block: those along its axes beyond the block's
+        (name, list(itertools.product(*map(range, array.cdata_shape[status.ndim :]))))
+        for name, array in group.arrays()
+        if name in REWRITTEN and name != "status"
+    ]
+    missing = []
+    for index in _written_chunks(path / "status", status.ndim):
+        for name, tails in others:
+            for tail in tails:
+                key = _key(name, (*index, *tail))
+                if not (path / key).is_file():
+                    missing.append(Damage(name, key, (*index, *tail), "chunk file missing"))
+    return missing
 
 
 def _attrs(study: Study) -> dict[str, str]:
@@ -420,17 +467,23 @@ def _create_arrays(group, study: Study, chunk_shape: tuple[int, ...], labels) ->
     if study.sample is None:
         for name, values in study.axes.items():
             axis = _checked_array(
-                group, name, values.shape, values.shape, "float64", np.nan, (name,),
+                group,
+                name,
+                values.shape,
+                values.shape,
+                "float64",
+                np.nan,
+                (name,),
                 _described(name),
             )
             axis[:] = values
         return
     n, rows = shape[0], min(shape[0], COORDINATE_CHUNK)
-    index = _checked_array(group, "sample", (n,), (rows,), "int64", -1, ("sample",),
-                           _described("sample"))
+    index = _checked_array(
+        group, "sample", (n,), (rows,), "int64", -1, ("sample",), _described("sample")
+    )
     arrays = [
-        _checked_array(group, name, (n,), (rows,), "float64", np.nan, ("sample",),
-                       _described(name))
+        _checked_array(group, name, (n,), (rows,), "float64", np.nan, ("sample",), _described(name))
         for name in columns
     ]
     start = 0
@@ -453,23 +506,36 @@ def study_bytes(study: Study, labels: int) -> int:
 def check_size(study: Study, path: Path, sizes: tuple[int, ...]) -> None:
     """Refuse, before any work, a study larger than :data:`MAX_POINTS` or than the free disk,
     with its size: points, bytes, and the time it would take by a probe of a few of its
-    points in this process (:class:`StudyError`)."""
+    points in this process (:class:`StudyError`). The store that ``--restart`` replaces
+    counts as free: it is deleted before the new one is written."""
     points = math.prod(study.shape)
     labels = 10 if set(study.outputs) & set(MODE_OUTPUTS) else 0  # before the labels' cost
     need = study_bytes(study, labels)
     folder = path.resolve().parent
-    free = shutil.disk_usage(folder).free if folder.is_dir() else None
+    free = shutil.disk_usage(folder).free + _bytes_on_disk(path) if folder.is_dir() else None
     if points <= MAX_POINTS and (free is None or need <= free):
         return
     why = (
         f"more than the {MAX_POINTS:.0e} points a store holds"
         if points > MAX_POINTS
-        else f"more than the {free_space(path)} free on its filesystem"
+        else f"more than the {_in_units(free or 0)} free on its filesystem"
     )
     raise StudyError(
         f"the study has {points:.3g} points, about {need / 1e9:.3g} GB uncompressed, "
         f"{_probe(study, sizes)}: {why}; coarsen its axes or split it into studies"
     )
+
+
+def _bytes_on_disk(path: Path) -> int:
+    """The bytes of the files under ``path`` (0 where it does not exist)."""
+    import os
+
+    total = 0
+    for folder, _, files in os.walk(path):
+        for name in files:
+            with contextlib.suppress(OSError):  # a file gone meanwhile
+                total += os.stat(os.path.join(folder, name)).st_size
+    return total
 
 
 def _probe(study: Study, sizes: tuple[int, ...]) -> str:
@@ -498,13 +564,17 @@ def free_space(path: Path) -> str:
     while not folder.exists() and folder != folder.parent:
         folder = folder.parent
     try:
-        free: float = shutil.disk_usage(folder).free
+        return _in_units(shutil.disk_usage(folder).free)
     except OSError:
         return "unknown"
+
+
+def _in_units(size: float) -> str:
+    """Bytes in B, kB, MB, GB or TB (powers of 1000)."""
     for unit in ("B", "kB", "MB", "GB", "TB"):
-        if free < 1000 or unit == "TB":
-            return f"{free:.0f} {unit}" if unit == "B" else f"{free:.1f} {unit}"
-        free /= 1000
+        if size < 1000 or unit == "TB":
+            return f"{size:.0f} {unit}" if unit == "B" else f"{size:.1f} {unit}"
+        size /= 1000
     return "unknown"
 
 
