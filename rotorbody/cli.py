@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import signal
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -495,6 +496,11 @@ def _print(args: argparse.Namespace, result) -> None:
         print(_trim_table(result))
 
 
+def _as_interrupt(signum: int, frame: object) -> None:
+    """SIGTERM handled as Ctrl-C: the run stops with one line, its store resumable."""
+    raise KeyboardInterrupt
+
+
 def _study(args: argparse.Namespace) -> int:
     """``rotorbody study``: exit status 0 (failed points are recorded, not fatal), 2 with one
     line for a bad study file or store (the store untouched)."""
@@ -503,6 +509,7 @@ def _study(args: argparse.Namespace) -> int:
 
     silence_engine()  # the command's own lines only, to its end (the engine logs as it closes)
     summary: list = []
+    signal.signal(signal.SIGTERM, _as_interrupt)  # a job's walltime: as Ctrl-C, one line
     try:
         studies.run(
             args.spec,

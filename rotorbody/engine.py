@@ -5,10 +5,14 @@ design studies, :mod:`rotorbody.studies`).
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import os
+import signal
 import sys
+import threading
 import time
+from collections.abc import Iterator
 
 
 def workers() -> int:
@@ -39,8 +43,10 @@ def local_cluster(count: int, dashboard: bool = False):
     import dask
     from distributed import LocalCluster
 
-    # the nannies take the configuration in force when they are made to their workers
-    with dask.config.set({"distributed.worker.profile.enabled": False}):
+    # the nannies take the configuration in force when they are made to their workers; the
+    # worker processes, started with Ctrl-C ignored, leave it to this process (which closes
+    # them) rather than each printing its traceback
+    with dask.config.set({"distributed.worker.profile.enabled": False}), _interrupts_ignored():
         return LocalCluster(
             n_workers=count,
             threads_per_worker=1,  # the work is NumPy in Python loops: processes, not threads
@@ -50,6 +56,20 @@ def local_cluster(count: int, dashboard: bool = False):
             scheduler_kwargs={} if dashboard else {"dashboard_address": "127.0.0.1:0"},
             silence_logs=logging.ERROR,
         )
+
+
+@contextlib.contextmanager
+def _interrupts_ignored() -> Iterator[None]:
+    """SIGINT ignored for the block (processes started in it inherit that), then restored;
+    nothing is changed outside the main thread, where signals cannot be set."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 def in_process_cluster(threads: int = 1):

@@ -607,3 +607,131 @@ def test_restart_counts_the_store_it_replaces_as_free(tmp_path, monkeypatch, ref
         _run(VACUO, tmp_path / "new.zarr")
     again = _run(VACUO, store, restart=True).load()
     np.testing.assert_array_equal(again.max_real.values, reference[1].max_real.values)
+
+
+@pytest.mark.parametrize(
+    ("damage", "found"),
+    [
+        (
+            lambda s: (s / "rotor_speed" / "c" / "0").unlink(),
+            "rotor_speed/c/0 (chunk file missing)",
+        ),
+        (lambda s: (s / "mode" / "c" / "0").unlink(), "mode/c/0 (chunk file missing)"),
+        (lambda s: shutil.rmtree(s / "max_real"), "max_real/zarr.json (array missing)"),
+        (lambda s: (s / "frequency" / "zarr.json").write_text("{'"), "frequency/zarr.json (its"),
+    ],
+    ids=["coordinate chunk", "labels chunk", "array folder", "array metadata"],
+)
+def test_a_lost_coordinate_label_or_array_is_found_and_restart_mends_it(
+    tmp_path, reference, damage, found
+):
+    source, whole = reference
+    store = tmp_path / "lost.zarr"
+    shutil.copytree(source, store)
+    damage(store)
+    verification = studies.verify_store(store)
+    assert not verification.ok and not verification.repairable
+    assert [f"{d.key} ({d.error})" for d in verification.damaged][0].startswith(found)
+    code, out, _ = _cli(["study", "verify", str(store)])
+    assert code == 1 and "1 damaged" in out
+    for reader in (lambda: studies.open(store), lambda: _run(VACUO, store)):
+        with pytest.raises(studies.StudyError, match="--restart makes the store again"):
+            reader()
+    again = _run(VACUO, store, restart=True).load()
+    assert studies.verify_store(store).ok
+    np.testing.assert_array_equal(again.frequency.values, whole.frequency.values)
+
+
+def test_an_unreadable_root_metadata_is_refused_and_restart_mends_it(tmp_path, reference):
+    source, whole = reference
+    store = tmp_path / "root.zarr"
+    shutil.copytree(source, store)
+    (store / "zarr.json").write_text('{"zarr_format": 3, ')
+    code, out, _ = _cli(["study", "verify", str(store)])
+    assert code == 1 and "the store's metadata is unreadable" in out
+    with pytest.raises(studies.StudyError, match="zarr.json.*--restart makes the store again"):
+        studies.open(store)
+    with pytest.raises(
+        studies.StudyError, match=r"metadata \(zarr.json\) is unreadable.*--restart"
+    ):
+        _run(VACUO, store)
+    again = _run(VACUO, store, restart=True).load()
+    np.testing.assert_array_equal(again.max_real.values, whole.max_real.values)
+
+
+def test_a_foreign_chunk_file_is_reported_and_removed_by_the_resume(tmp_path, reference, capsys):
+    source, whole = reference
+    store = tmp_path / "foreign.zarr"
+    shutil.copytree(source, store)
+    (store / "max_real" / "c" / "9").mkdir()
+    shutil.copy(store / "max_real" / "c" / "1" / "0", store / "max_real" / "c" / "9" / "0")
+    verification = studies.verify_store(store)
+    assert [(d.key, d.error) for d in verification.damaged] == [
+        ("max_real/c/9/0", "outside the array's chunk grid (a foreign file)")
+    ]
+    capsys.readouterr()
+    final = _run(VACUO, store).load()
+    assert "1 file(s) outside the arrays' chunks removed" in capsys.readouterr().err
+    assert studies.verify_store(store).ok and not (store / "max_real" / "c" / "9" / "0").exists()
+    assert (final.run.values == 1).all()  # nothing recomputed: the file was no data
+    np.testing.assert_array_equal(final.max_real.values, whole.max_real.values)
+
+
+def test_the_resume_checks_the_study_and_chunk_before_it_changes_anything(tmp_path, reference):
+    source, _ = reference
+    store = tmp_path / "other.zarr"
+    shutil.copytree(source, store)
+    _flip(store, "status", "2/0")
+    before = {p: p.read_bytes() for p in store.rglob("*") if p.is_file()}
+    with pytest.raises(studies.StudyError, match=r"made with --chunk 4.*give --chunk 4"):
+        _run(VACUO, store, chunk=2)
+    other = {**VACUO, "parameters": {**VACUO["parameters"], "lag_damping": 0.03}}
+    with pytest.raises(studies.StudyError, match="holds another study"):
+        _run(other, store)
+    assert {p: p.read_bytes() for p in store.rglob("*") if p.is_file()} == before
+
+
+def test_a_new_store_on_a_full_filesystem_is_refused_before_its_lock(tmp_path, monkeypatch):
+    import shutil as real
+
+    usage = real.disk_usage(tmp_path)
+    full = type(usage)(usage.total, usage.total, 0)
+    monkeypatch.setattr("rotorbody.studies.store.shutil.disk_usage", lambda path: full)
+    with pytest.raises(studies.StudyError, match="the study has 24 points.*more than the 0 B free"):
+        _run(VACUO, tmp_path / "full.zarr")
+    assert list(tmp_path.iterdir()) == []  # no lock file, no store
+
+
+@pytest.mark.parametrize("how", ["SIGINT to the group", "SIGTERM"])
+def test_ctrl_c_or_sigterm_stops_with_one_line_and_leaves_no_process(tmp_path, how):
+    file = tmp_path / "hover.toml"
+    file.write_text(_toml({**HOVER, "axes": {**HOVER["axes"], "rotor_speed": [0.8, 0.9, 1.0]}}))
+    store = tmp_path / "hover.zarr"
+    command = [sys.executable, "-m", "rotorbody.cli", "study", str(file), "--store", str(store)]
+    study = subprocess.Popen(
+        [*command, "--workers", "1", "--chunk", "1"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,  # its own process group, as a terminal's foreground job
+    )
+    try:
+        _wait_for(lambda: _stored(store) >= 2, "the first points")
+        children = psutil.Process(study.pid).children(recursive=True)
+        if how == "SIGTERM":
+            study.send_signal(signal.SIGTERM)
+        else:
+            os.killpg(study.pid, signal.SIGINT)  # what Ctrl-C sends: every process of the group
+        _, err = study.communicate(timeout=120)
+    finally:
+        if study.poll() is None:
+            study.kill()
+    lines = [x for x in err.splitlines() if x and not x.startswith(("  study points [", "dask"))]
+    assert study.returncode == 4 and len(lines) == 1, err
+    kept = _stored(store)
+    assert lines[0] == (
+        f"rotorbody: interrupted: stopped (Ctrl-C or SIGTERM); {kept} of 36 points are stored: "
+        "the same command resumes"
+    )
+    _wait_for(lambda: not any(c.is_running() for c in children), "the workers to end", 30)
+    assert studies.verify_store(store).ok

@@ -34,11 +34,12 @@ from rotorbody.studies.spec import (
     load,
 )
 from rotorbody.studies.store import (  # noqa: A004 - open: the package's reading function
-    REWRITTEN,
+    FOREIGN,
     check_size,
     checked_store,
     create_store,
     free_space,
+    is_study_store,
     open,
     verify_store,
 )
@@ -166,21 +167,26 @@ def run(
     if workers is not None and (not isinstance(workers, int) or workers < 1):
         raise StudyError(f"--workers {workers!r}: valid is an integer >= 1")
     _check_writable(path)
+    sizes = _block_shape(study, chunk)
+    if not path.exists():  # refused before the lock file is made (a full disk's, too)
+        check_size(study, path, sizes)
     try:
         with exclusive(path.with_name(path.name + ".lock"), _busy(path)):
             engine = (client, scheduler, workers)
-            done = _run_locked(path, study, chunk, restart, engine, progress, entered)
+            done = _run_locked(path, study, sizes, restart, engine, progress, entered)
     except OSError as error:  # the store's disk, or the connection to the scheduler
         raise StudyInterrupted(_interruption(path, error)) from None
+    except KeyboardInterrupt:  # Ctrl-C, or SIGTERM (a job's walltime) in the CLI
+        raise StudyInterrupted(_stopped(path, study)) from None
     if summary is not None:
         summary.append(done)
     return open(path, verify=False)  # verified before the run, written by it
 
 
-def _run_locked(path, study, chunk, restart, engine, progress, entered) -> Summary:
+def _run_locked(path, study, sizes, restart, engine, progress, entered) -> Summary:
     """The run, the store's lock held: the store made or resumed, its blocks computed on
     ``engine`` (a client, a scheduler's address, a number of workers: :func:`_client`)."""
-    group, sizes = _made_or_resumed(path, study, chunk, restart)
+    group = _made_or_resumed(path, study, sizes, restart)
     number = int(group.attrs.get("runs", 0)) + 1
     labels = tuple(str(v) for v in group["mode"][:]) if "mode" in group else ()
     start = time.perf_counter()
@@ -212,7 +218,20 @@ def _interruption(path: Path, error: OSError) -> str:
             f"--store {str(path)!r}: {error.strerror or error} "
             f"({free_space(path)} free on its filesystem)"
         )
+    if not (path / "status" / "zarr.json").exists():
+        return f"{what}; nothing was computed: run the same command again once it is mended"
     return f"{what}; what is stored is kept: the same command resumes"
+
+
+def _stopped(path: Path, study: Study) -> str:
+    """The one line of a run stopped by Ctrl-C or SIGTERM: the points stored."""
+    import zarr
+
+    try:
+        stored = _stored(zarr.open_group(path, mode="r"), study)
+    except Exception:  # stopped before the store was made
+        return "stopped before the store was made: nothing was computed"
+    return f"stopped (Ctrl-C or SIGTERM); {stored}: the same command resumes"
 
 
 def silence_engine() -> dict[str, int]:
@@ -260,54 +279,62 @@ def _busy(path: Path):
     return busy
 
 
-def _made_or_resumed(path: Path, study: Study, chunk: int | None, restart: bool):
-    """The store's Zarr group, new (or started again with ``restart``) or checked for a
-    resume, with its damaged chunks marked for recomputing; and the block (chunk) shape."""
-    import zarr
-
+def _block_shape(study: Study, chunk: int | None) -> tuple[int, ...]:
+    """The block (and chunk) shape of ``--chunk`` points, or of the default."""
     if chunk is None:
         chunk = BATCHED_CHUNK if batchable(study) else CHUNK
     if not isinstance(chunk, int) or chunk < 1:
         raise StudyError(f"--chunk {chunk!r}: valid is an integer >= 1")
-    sizes = block_shape(study.shape, chunk)
+    return block_shape(study.shape, chunk)
+
+
+def _made_or_resumed(path: Path, study: Study, sizes: tuple[int, ...], restart: bool):
+    """The store's Zarr group, new (or started again with ``restart``) or checked for a
+    resume, with its damaged chunks marked for recomputing."""
+    import zarr
+
     if path.exists() and restart:
         _replaceable(path)
     if path.exists() and not restart:
+        checked_store(path, study, sizes)  # the study and its layout, from metadata only
         _repair(path, sizes)  # before anything reads a chunk (xarray reads the coordinates)
-        checked_store(path, study, sizes)
     else:
         check_size(study, path, sizes)
         create_store(path, study, sizes)
-    return zarr.open_group(path, mode="r+"), sizes
+    return zarr.open_group(path, mode="r+")
 
 
 def _repair(path: Path, sizes: tuple[int, ...]) -> None:
     """Mark the points of every damaged chunk not yet computed (the run then recomputes and
-    rewrites them), saying so in one line; a damaged coordinate is not repairable here."""
+    rewrites them) and remove the foreign files, saying so in one line; a damaged array's
+    metadata, coordinate or labels are not repairable here (:class:`StudyError`)."""
     import zarr
 
-    try:
-        verification = verify_store(path)
-    except Exception as error:  # not a Zarr group, or its metadata unreadable
-        raise StudyError(
-            f"--store {str(path)!r} cannot be read as a study's store ({error}): give "
-            "--restart to make it again"
-        ) from None
-    if verification.unchecked or any(d.array not in REWRITTEN for d in verification.damaged):
+    verification = verify_store(path)
+    if not verification.repairable:
         raise StudyError(verification.refusal())
     if not verification.damaged:
         return
+    foreign = [d for d in verification.damaged if d.error == FOREIGN]
+    for damage in foreign:
+        (path / damage.key).unlink(missing_ok=True)
+    chunks = [d for d in verification.damaged if d.error != FOREIGN]
+    blocks = {d.chunk[: len(sizes)] for d in chunks}  # a per-mode chunk's block
     status = zarr.open_array(path / "status", mode="r+")
-    blocks = {d.chunk[: len(sizes)] for d in verification.damaged}  # a per-mode chunk's block
     for index in blocks:
         status[tuple(slice(i * c, (i + 1) * c) for i, c in zip(index, sizes, strict=True))] = TODO
-    keys = ", ".join(d.key for d in verification.damaged[:3])
-    print(
-        f"store {path}: {len(verification.damaged)} damaged chunk(s) ({keys}"
-        f"{', ...' if len(verification.damaged) > 3 else ''}): their {len(blocks)} block(s) "
-        "will be computed again",
-        file=sys.stderr,
+    keys = ", ".join(d.key for d in chunks[:3]) + (", ..." if len(chunks) > 3 else "")
+    said = (
+        [
+            f"{len(chunks)} damaged chunk(s) ({keys}): their {len(blocks)} block(s) will be "
+            "computed again"
+        ]
+        if chunks
+        else []
     )
+    if foreign:
+        said.append(f"{len(foreign)} file(s) outside the arrays' chunks removed")
+    print(f"store {path}: " + "; ".join(said), file=sys.stderr)
 
 
 SLAB_POINTS = 1 << 22
@@ -350,12 +377,7 @@ def _replaceable(path: Path) -> None:
     never another folder given by mistake."""
     if not path.is_dir() or not any(path.iterdir()):
         return
-    import zarr
-
-    try:  # the group's attributes only: a damaged chunk must not stop its own --restart
-        ours = "study_key" in zarr.open_group(path, mode="r").attrs
-    except Exception:  # not a Zarr store, or not readable as one
-        ours = False
+    ours = is_study_store(path)
     if not ours:
         raise StudyError(
             f"--store {str(path)!r} is a folder that is not a study's store: --restart "

@@ -145,6 +145,15 @@ class Verification:
         """Every chunk read back and every array has its checksum."""
         return not self.damaged and not self.unchecked
 
+    @property
+    def repairable(self) -> bool:
+        """The resume repairs every damage found: chunks of the arrays a run writes (their
+        points computed again) and foreign files (removed); not a missing or unreadable
+        array, a coordinate or the labels, nor arrays without checksums."""
+        return not self.unchecked and all(
+            d.error == FOREIGN or (d.array in REWRITTEN and d.chunk != ()) for d in self.damaged
+        )
+
     def line(self) -> str:
         """The summary ``rotorbody study verify`` prints.
 
@@ -160,7 +169,8 @@ class Verification:
         if self.damaged:
             keys = ", ".join(d.key for d in self.damaged[:5])
             more = f" and {len(self.damaged) - 5} more" if len(self.damaged) > 5 else ""
-            parts.append(f"{len(self.damaged)} damaged ({keys}{more})")
+            first = self.damaged[0].error
+            parts.append(f"{len(self.damaged)} damaged ({keys}{more}): the first {first}")
         if self.unchecked:
             parts.append(f"arrays without checksums: {', '.join(self.unchecked)}")
         return f"{head}; " + "; ".join(parts)
@@ -176,12 +186,12 @@ class Verification:
         if self.damaged:
             first = self.damaged[0]
             more = f" (and {len(self.damaged) - 1} more)" if len(self.damaged) > 1 else ""
-            repairable = all(d.array in REWRITTEN for d in self.damaged)
             fix = (
                 "the same `rotorbody study SPEC --store` command that made it recomputes "
                 "the damaged chunks' points"
-                if repairable
-                else "a coordinate or label array is damaged: --restart makes the store again"
+                if self.repairable
+                else "an array's metadata, a coordinate or the labels are damaged: --restart "
+                "makes the store again"
             )
             return (
                 f"--store {self.path!r}: chunk {first.key}{more} is damaged ({first.error}); {fix}"
@@ -242,27 +252,108 @@ def verify_store(store: str | Path) -> Verification:
     ['max_real/c/0']
     """
     import zarr
-    from zarr.codecs import Crc32cCodec, ZstdCodec
 
     path = Path(store)
-    group = zarr.open_group(path, mode="r")
-    damaged, unchecked, chunks, arrays = [], [], 0, 0
-    for name, array in sorted(group.arrays()):
-        arrays += 1
-        codecs = [*array.compressors, *array.filters]
-        if not any(
-            isinstance(c, Crc32cCodec) or (isinstance(c, ZstdCodec) and c.checksum) for c in codecs
-        ):
+    try:
+        attrs = dict(zarr.open_group(path, mode="r").attrs)
+    except Exception as error:  # the root's zarr.json unreadable: nothing else can be trusted
+        damage = Damage(
+            "", "zarr.json", (), f"the store's metadata is unreadable ({_first(error)})"
+        )
+        return Verification(str(path), 0, 0, (damage,), ())
+    present = _array_folders(path)
+    damaged = [
+        Damage(name, f"{name}/zarr.json", (), "array missing")
+        for name in sorted(_expected_arrays(attrs) - set(present))
+    ]
+    unchecked, chunks, arrays = [], 0, {}
+    for name in present:
+        try:
+            array = zarr.open_array(path / name, mode="r")
+        except Exception as error:  # its zarr.json edited, truncated or emptied
+            reason = f"its metadata is unreadable ({_first(error)})"
+            damaged.append(Damage(name, f"{name}/zarr.json", (), reason))
+            continue
+        arrays[name] = array
+        if not _checksummed(array):
             unchecked.append(name)
-        for index in _written_chunks(path / name, array.ndim):
-            chunks += 1
-            try:
-                array.blocks[index]
-            except Exception as error:  # a checksum mismatch, a truncated or foreign file
-                damaged.append(Damage(name, _key(name, index), index, str(error).split(".")[0]))
-    if "status" in group:
-        damaged += _missing_chunks(path, group)
-    return Verification(str(path), arrays, chunks, tuple(damaged), tuple(unchecked))
+        read, found = _verified_chunks(path, name, array)
+        chunks += read
+        damaged += found
+    if "status" in arrays:
+        damaged += _missing_chunks(path, arrays)
+    return Verification(str(path), len(arrays), chunks, tuple(damaged), tuple(unchecked))
+
+
+FOREIGN = "outside the array's chunk grid (a foreign file)"
+"""The error of a chunk file whose index the array does not have: no data of the store (a
+copy of another store's, a stray file), removed by the resume."""
+
+
+def _first(error: Exception) -> str:
+    """The first sentence of an exception's message."""
+    return str(error).split(". ")[0].strip() or type(error).__name__
+
+
+def _array_folders(path: Path) -> list[str]:
+    """The arrays of the store: its folders that hold a ``zarr.json`` (whatever it says)."""
+    import os
+
+    with os.scandir(path) as entries:
+        return sorted(
+            e.name for e in entries if e.is_dir() and (Path(e.path) / "zarr.json").exists()
+        )
+
+
+def _expected_arrays(attrs: dict) -> set[str]:
+    """The arrays the study that made the store writes (none where the attributes do not
+    name a study): its outputs, status, message and run, its axes or its sample's index and
+    columns, and the mode labels of per-mode outputs."""
+    try:
+        key = json.loads(attrs["study_key"])
+        outputs = set(key["outputs"])
+        if key["sample"]:
+            coordinates = {"sample", *(row[0] for row in key["sample"]["bounds"])}
+        else:
+            coordinates = {name for name, _ in key["axes"]}
+    except (KeyError, TypeError, ValueError, IndexError):
+        return set()
+    labels = {"mode"} if key.get("analysis") == "modes" and outputs & set(MODE_OUTPUTS) else set()
+    return outputs | {"status", "message", "run"} | coordinates | labels
+
+
+def _checksummed(array) -> bool:
+    """The array's chunks carry a checksum (the CRC-32C codec, or zstd's own)."""
+    from zarr.codecs import Crc32cCodec, ZstdCodec
+
+    return any(
+        isinstance(c, Crc32cCodec) or (isinstance(c, ZstdCodec) and c.checksum)
+        for c in [*array.compressors, *array.filters]
+    )
+
+
+def _verified_chunks(path: Path, name: str, array) -> tuple[int, list[Damage]]:
+    """Every chunk file of one array read and checked: how many, and the damaged ones (a
+    checksum mismatch, a truncated file, a file outside the array's grid). An array the
+    runs do not write (a coordinate, the labels) is written whole at its creation: each of
+    its chunks must be there."""
+    import itertools
+
+    grid, read, damaged = array.cdata_shape, 0, []
+    for index in _written_chunks(path / name, array.ndim):
+        read += 1
+        if any(i >= n for i, n in zip(index, grid, strict=True)):
+            damaged.append(Damage(name, _key(name, index), index, FOREIGN))
+            continue
+        try:
+            array.blocks[index]
+        except Exception as error:  # a checksum mismatch, a truncated or foreign file
+            damaged.append(Damage(name, _key(name, index), index, _first(error)))
+    if name not in REWRITTEN:
+        for index in itertools.product(*map(range, grid)):
+            if not (path / _key(name, index)).is_file():
+                damaged.append(Damage(name, _key(name, index), index, "chunk file missing"))
+    return read, damaged
 
 
 def _key(name: str, index: tuple[int, ...]) -> str:
@@ -295,20 +386,23 @@ def _written_chunks(folder: Path, ndim: int) -> Iterator[tuple[int, ...]]:
     yield from walk(str(folder / "c"), ())
 
 
-def _missing_chunks(path: Path, group) -> list[Damage]:
+def _missing_chunks(path: Path, arrays: dict) -> list[Damage]:
     """The chunks missing from a computed block: every array a run writes has a chunk file
     wherever the block's status chunk is written (a run writes them all, empty or not, before
     the status), so a missing one is a lost file, whose values would read as fill values."""
     import itertools
 
-    status = group["status"]
+    status = arrays["status"]
     others = [  # each array's chunks of one block: those along its axes beyond the block's
         (name, list(itertools.product(*map(range, array.cdata_shape[status.ndim :]))))
-        for name, array in group.arrays()
+        for name, array in arrays.items()
         if name in REWRITTEN and name != "status"
     ]
     missing = []
+    grid = status.cdata_shape
     for index in _written_chunks(path / "status", status.ndim):
+        if any(i >= n for i, n in zip(index, grid, strict=True)):
+            continue  # a foreign file (found by _verified_chunks)
         for name, tails in others:
             for tail in tails:
                 key = _key(name, (*index, *tail))
@@ -578,36 +672,54 @@ def _in_units(size: float) -> str:
     return "unknown"
 
 
-def checked_store(path: Path, study: Study, chunk_shape: tuple[int, ...]):
-    """The existing store, refused where another study made it or its layout is off (its
-    chunks are verified by the resume, which recomputes the damaged ones)."""
+def checked_store(path: Path, study: Study, chunk_shape: tuple[int, ...]) -> None:
+    """Refuse an existing store made by another study or with another layout, from its
+    metadata alone (its chunks are verified by the resume, which recomputes the damaged
+    ones: nothing is read or changed before the store is known to be this study's)."""
+    import zarr
+
+    where = f"--store {str(path)!r}"
+    if not (path / "zarr.json").exists():
+        raise StudyError(f"{where} is a folder that is not a study's store: give a new path")
     try:
-        ds = open(path, verify=False)
-    except StudyError:
+        attrs = dict(zarr.open_group(path, mode="r").attrs)
+    except Exception as error:  # its zarr.json edited or truncated
         raise StudyError(
-            f"--store {str(path)!r} is a folder that is not a study's store: give a new path"
-        ) from None
-    except (OSError, ValueError, KeyError) as error:
-        raise StudyError(
-            f"--store {str(path)!r} cannot be read as a study's store ({error}): give "
+            f"{where}: its metadata (zarr.json) is unreadable ({_first(error)}): give "
             "--restart to make it again"
         ) from None
-    if "study_key" not in ds.attrs:
+    if "study_key" not in attrs:
+        raise StudyError(f"{where} is a Zarr store but not a study's: give a new path")
+    if attrs["study_key"] != study.key:
         raise StudyError(
-            f"--store {str(path)!r} is a Zarr store but not a study's: give a new path"
+            f"{where} holds another study (its study file differs): give the same study "
+            "file, another --store, or --restart to start it again"
         )
-    if ds.attrs.get("study_key") != study.key:
+    try:
+        status = zarr.open_array(path / "status", mode="r")
+    except Exception as error:
         raise StudyError(
-            f"--store {str(path)!r} holds another study (its study file differs): give the "
-            "same study file, another --store, or --restart to start it again"
-        )
-    if tuple(ds.status.shape) != study.shape or ds.status.encoding.get("chunks") != chunk_shape:
+            f"{where}: its status array is missing or unreadable ({_first(error)}): give "
+            "--restart to make it again"
+        ) from None
+    if tuple(status.shape) != study.shape or tuple(status.chunks) != chunk_shape:
         raise StudyError(
-            f"--store {str(path)!r} has the shape {tuple(ds.status.shape)} in chunks "
-            f"{ds.status.encoding.get('chunks')}, this study {study.shape} in {chunk_shape}: "
-            "give the --chunk it was made with, or --restart"
+            f"{where} has the shape {tuple(status.shape)} in blocks {tuple(status.chunks)} "
+            f"(made with --chunk {math.prod(status.chunks)}), this study {study.shape} in "
+            f"{chunk_shape}: give --chunk {math.prod(status.chunks)}, or --restart"
         )
-    return ds
+
+
+def is_study_store(path: Path) -> bool:
+    """The folder is a study's store: its group's attributes name a study, or (its root
+    metadata unreadable) it has a study's status array. Read from metadata only: a damaged
+    chunk must not stop the ``--restart`` that replaces it."""
+    import zarr
+
+    try:
+        return "study_key" in zarr.open_group(path, mode="r").attrs
+    except Exception:  # not a Zarr store, or its root metadata damaged
+        return (path / "zarr.json").is_file() and (path / "status" / "zarr.json").is_file()
 
 
 def study_of_store(ds) -> Study:
