@@ -22,6 +22,7 @@ import argparse
 import json
 import signal
 import sys
+import threading
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -504,12 +505,26 @@ def _as_interrupt(signum: int, frame: object) -> None:
 def _study(args: argparse.Namespace) -> int:
     """``rotorbody study``: exit status 0 (failed points are recorded, not fatal), 2 with one
     line for a bad study file or store (the store untouched)."""
-    from rotorbody import studies
     from rotorbody.studies.runner import silence_engine
 
     silence_engine()  # the command's own lines only, to its end (the engine logs as it closes)
     summary: list = []
-    signal.signal(signal.SIGTERM, _as_interrupt)  # a job's walltime: as Ctrl-C, one line
+    main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _as_interrupt) if main_thread else None
+    try:
+        return _study_run(args, summary)
+    except KeyboardInterrupt:  # a second Ctrl-C while the first's line was made
+        print("rotorbody: interrupted: stopped (Ctrl-C or SIGTERM)", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    finally:
+        if main_thread:
+            signal.signal(signal.SIGTERM, previous or signal.SIG_DFL)
+
+
+def _study_run(args: argparse.Namespace, summary: list) -> int:
+    """``rotorbody study``'s run and its one line (:func:`_study`)."""
+    from rotorbody import studies
+
     try:
         studies.run(
             args.spec,

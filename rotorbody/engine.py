@@ -68,8 +68,8 @@ def _interrupts_ignored() -> Iterator[None]:
     previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
     try:
         yield
-    finally:
-        signal.signal(signal.SIGINT, previous)
+    finally:  # a handler installed from C reads as None: Python's own is the nearest
+        signal.signal(signal.SIGINT, signal.default_int_handler if previous is None else previous)
 
 
 def in_process_cluster(threads: int = 1):

@@ -705,7 +705,7 @@ def test_a_new_store_on_a_full_filesystem_is_refused_before_its_lock(tmp_path, m
 @pytest.mark.parametrize("how", ["SIGINT to the group", "SIGTERM"])
 def test_ctrl_c_or_sigterm_stops_with_one_line_and_leaves_no_process(tmp_path, how):
     file = tmp_path / "hover.toml"
-    file.write_text(_toml({**HOVER, "axes": {**HOVER["axes"], "rotor_speed": [0.8, 0.9, 1.0]}}))
+    file.write_text(_toml(HOVER))  # 120 points at about 5 a second: stopped well before its end
     store = tmp_path / "hover.zarr"
     command = [sys.executable, "-m", "rotorbody.cli", "study", str(file), "--store", str(store)]
     study = subprocess.Popen(
@@ -730,8 +730,152 @@ def test_ctrl_c_or_sigterm_stops_with_one_line_and_leaves_no_process(tmp_path, h
     assert study.returncode == 4 and len(lines) == 1, err
     kept = _stored(store)
     assert lines[0] == (
-        f"rotorbody: interrupted: stopped (Ctrl-C or SIGTERM); {kept} of 36 points are stored: "
+        f"rotorbody: interrupted: stopped (Ctrl-C or SIGTERM); {kept} of 120 points are stored: "
         "the same command resumes"
     )
     _wait_for(lambda: not any(c.is_running() for c in children), "the workers to end", 30)
     assert studies.verify_store(store).ok
+
+
+def test_a_client_closed_by_a_lost_scheduler_ends_in_one_line(reference):
+    # the client stops reconnecting (its timeout) and closes: submit and cancel then raise
+    # ClosedClientError, which must not replace the run's one line
+    import zarr
+    from distributed import Client
+    from distributed.client import ClosedClientError
+
+    from rotorbody.studies import runner
+
+    class Closed:
+        calls = 0
+
+        def submit(self, function, *args, **kwargs):
+            Closed.calls += 1
+            if Closed.calls > 1:
+                raise ClosedClientError("closed")
+            return object()  # the study's task
+
+        def nthreads(self):
+            raise AttributeError("the closed client has no scheduler")
+
+        def cancel(self, futures):
+            raise ClosedClientError("closed")
+
+    study = studies.load(VACUO)
+    group = zarr.open_group(reference[0], mode="r")
+    todo = iter(runner.iter_blocks(study.shape, (1, 4)))
+    done = runner.Summary(0, 0, 24, 0.0, 1)
+    with in_process_cluster() as cluster, Client(cluster):  # as_completed's default client
+        with pytest.raises(studies.StudyInterrupted) as stopped:
+            runner._compute(Closed(), study, group, todo, (), 1, done, None)
+    assert str(stopped.value) == (
+        "the Dask scheduler was lost (its client closed); 24 of 24 points are stored: the "
+        "same command resumes"
+    )
+
+
+def test_an_interruption_before_the_run_began_says_the_store_is_as_it_was(
+    tmp_path, monkeypatch, reference
+):
+    from rotorbody.studies import runner
+
+    store = tmp_path / "early.zarr"
+    shutil.copytree(reference[0], store)
+
+    def interrupted(path):
+        raise KeyboardInterrupt  # Ctrl-C while the resume verifies a large store
+
+    monkeypatch.setattr(runner, "verify_store", interrupted)
+    with pytest.raises(studies.StudyInterrupted) as stopped:
+        _run(VACUO, store)
+    assert str(stopped.value) == (
+        "stopped (Ctrl-C or SIGTERM); nothing was computed and the store is as it was: run "
+        "the same command again"
+    )
+
+
+def test_ctrl_c_while_a_store_is_made_leaves_no_partial_store(tmp_path, monkeypatch):
+    from rotorbody.studies import store as stores
+
+    def interrupted(*args):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(stores, "_create_arrays", interrupted)
+    with pytest.raises(studies.StudyInterrupted, match="nothing was computed"):
+        _run(VACUO, tmp_path / "new.zarr")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["new.zarr.lock"]
+
+
+def test_stray_names_in_a_chunk_folder_are_not_chunks(tmp_path, reference):
+    store = tmp_path / "names.zarr"
+    shutil.copytree(reference[0], store)
+    for name in ("²", "01", "0.tmp"):
+        (store / "run" / "c" / name).mkdir()
+        (store / "run" / "c" / name / "0").write_bytes(b"not a chunk")
+    assert studies.verify_store(store).chunks == studies.verify_store(reference[0]).chunks
+    assert studies.verify_store(store).ok
+
+
+def test_an_array_whose_metadata_disagrees_with_the_status_is_damage(tmp_path, reference):
+    store = tmp_path / "grid.zarr"
+    shutil.copytree(reference[0], store)
+    meta = store / "frequency" / "zarr.json"
+    data = json.loads(meta.read_text())
+    data["shape"][0] = 7  # as another grid's array
+    meta.write_text(json.dumps(data))
+    damage = studies.verify_store(store).damaged
+    assert [(d.key, d.error.split(" disagrees")[0]) for d in damage] == [
+        ("frequency/zarr.json", "its shape (7, 4, 8)")
+    ]
+    with pytest.raises(studies.StudyError, match="--restart makes the store again"):
+        _run(VACUO, store)
+
+
+def test_a_lost_root_metadata_is_mended_by_restart(tmp_path, reference):
+    store = tmp_path / "root.zarr"
+    shutil.copytree(reference[0], store)
+    (store / "zarr.json").unlink()
+    with pytest.raises(studies.StudyError, match=r"metadata \(zarr.json\) is missing.*--restart"):
+        _run(VACUO, store)
+    again = _run(VACUO, store, restart=True).load()
+    np.testing.assert_array_equal(again.max_real.values, reference[1].max_real.values)
+
+
+def test_a_bad_rotorbody_workers_is_one_line_before_any_work(tmp_path, monkeypatch):
+    monkeypatch.setenv("ROTORBODY_WORKERS", "two")
+    file = tmp_path / "vacuo.toml"
+    file.write_text(_toml(VACUO))
+    code, out, err = _cli(["study", str(file), "--store", str(tmp_path / "s.zarr")])
+    assert (
+        code == 2
+        and out == ""
+        and err.strip()
+        == ("rotorbody: error: ROTORBODY_WORKERS='two': valid is a positive integer")
+    )
+    assert not (tmp_path / "s.zarr").exists()
+
+
+def test_a_task_raising_an_unexpected_error_ends_in_one_line(tmp_path, monkeypatch):
+    from rotorbody.studies import runner
+
+    def broken(*args):
+        raise TypeError("a defect planted by the test")
+
+    monkeypatch.setattr(runner, "evaluate_block", broken)  # the in-process worker sees it
+    with pytest.raises(studies.StudyInterrupted) as stopped:
+        _run(VACUO, tmp_path / "broken.zarr")
+    line = str(stopped.value)
+    assert line.startswith("a task raised TypeError: a defect planted by the test (a defect")
+    assert line.endswith("0 of 24 points are stored: the same command resumes")
+
+
+def test_waiting_for_a_task_returns_to_resize_the_window(monkeypatch):
+    from distributed import Client, as_completed
+
+    from rotorbody.studies import runner
+
+    monkeypatch.setattr(runner, "WINDOW_REFRESH", 0.3)
+    with in_process_cluster() as cluster, Client(cluster):
+        start = time.monotonic()
+        assert runner._finished(as_completed()) == []  # none finished: back within the refresh
+        assert 0.3 <= time.monotonic() - start < 1.0

@@ -166,37 +166,60 @@ def run(
     path = Path(store).resolve()  # "." and ".." have no name for the lock beside them
     if workers is not None and (not isinstance(workers, int) or workers < 1):
         raise StudyError(f"--workers {workers!r}: valid is an integer >= 1")
+    if client is None and scheduler is None and workers is None:
+        workers = _default_workers()
     _check_writable(path)
     sizes = _block_shape(study, chunk)
     if not path.exists():  # refused before the lock file is made (a full disk's, too)
         check_size(study, path, sizes)
+    stage = _Stage()
     try:
         with exclusive(path.with_name(path.name + ".lock"), _busy(path)):
             engine = (client, scheduler, workers)
-            done = _run_locked(path, study, sizes, restart, engine, progress, entered)
+            done = _run_locked(path, study, sizes, restart, engine, progress, entered, stage)
     except OSError as error:  # the store's disk, or the connection to the scheduler
-        raise StudyInterrupted(_interruption(path, error)) from None
+        raise StudyInterrupted(_interruption(path, error, stage, study)) from None
     except KeyboardInterrupt:  # Ctrl-C, or SIGTERM (a job's walltime) in the CLI
-        raise StudyInterrupted(_stopped(path, study)) from None
+        raise StudyInterrupted(_stopped(stage, study)) from None
     if summary is not None:
         summary.append(done)
     return open(path, verify=False)  # verified before the run, written by it
 
 
-def _run_locked(path, study, sizes, restart, engine, progress, entered) -> Summary:
+@dataclass
+class _Stage:
+    """How far a run got, for the line of an interruption: ``group`` is the store's, once it
+    is this run's (made, or checked and repaired); before, the store is as it was."""
+
+    group: Any = None
+
+
+def _default_workers() -> int:
+    """The local cluster's workers (``ROTORBODY_WORKERS``, else the cores), checked before
+    any work."""
+    from rotorbody.engine import workers as cores
+
+    try:
+        return cores()
+    except ValueError as error:
+        raise StudyError(str(error)) from None
+
+
+def _run_locked(path, study, sizes, restart, engine, progress, entered, stage) -> Summary:
     """The run, the store's lock held: the store made or resumed, its blocks computed on
     ``engine`` (a client, a scheduler's address, a number of workers: :func:`_client`)."""
     group = _made_or_resumed(path, study, sizes, restart)
+    stage.group = group
     number = int(group.attrs.get("runs", 0)) + 1
     labels = tuple(str(v) for v in group["mode"][:]) if "mode" in group else ()
     start = time.perf_counter()
     done = Summary(0, 0, _count(group["status"], sizes, TODO), 0.0, number)
     done.setup_seconds = start - entered
     if done.remaining:
-        group.attrs["runs"] = number
         meter = Progress(done.remaining, "study points") if progress else None
         todo = _todo_blocks(group["status"], study.shape, sizes)
         with _quiet_engine(), _client(*engine) as connected:
+            group.attrs["runs"] = number  # once there is an engine to run on
             link = _dashboard_link(connected) if progress else None
             if link is not None:
                 print(f"dask dashboard: {link}", file=sys.stderr)
@@ -205,7 +228,7 @@ def _run_locked(path, study, sizes, restart, engine, progress, entered) -> Summa
     return done
 
 
-def _interruption(path: Path, error: OSError) -> str:
+def _interruption(path: Path, error: OSError, stage: _Stage, study: Study) -> str:
     """The one line of a run stopped by an operating-system error outside a block's write:
     the connection to the scheduler, or the store's disk (its attributes, a repair, the
     lock file)."""
@@ -218,20 +241,25 @@ def _interruption(path: Path, error: OSError) -> str:
             f"--store {str(path)!r}: {error.strerror or error} "
             f"({free_space(path)} free on its filesystem)"
         )
-    if not (path / "status" / "zarr.json").exists():
-        return f"{what}; nothing was computed: run the same command again once it is mended"
-    return f"{what}; what is stored is kept: the same command resumes"
+    return f"{what}; {_kept(stage, study)}"
 
 
-def _stopped(path: Path, study: Study) -> str:
+def _stopped(stage: _Stage, study: Study) -> str:
     """The one line of a run stopped by Ctrl-C or SIGTERM: the points stored."""
-    import zarr
+    return f"stopped (Ctrl-C or SIGTERM); {_kept(stage, study)}"
 
+
+def _kept(stage: _Stage, study: Study) -> str:
+    """What an interrupted run leaves: the points stored, or the store as it was."""
+    if stage.group is None:
+        return "nothing was computed and the store is as it was: run the same command again"
     try:
-        stored = _stored(zarr.open_group(path, mode="r"), study)
-    except Exception:  # stopped before the store was made
-        return "stopped before the store was made: nothing was computed"
-    return f"stopped (Ctrl-C or SIGTERM); {stored}: the same command resumes"
+        return f"{_stored(stage.group, study)}: the same command resumes"
+    except Exception:  # the status unreadable (a damaged chunk, the disk): not counted here
+        return (
+            "the points stored were not counted (`rotorbody study verify` checks the store)"
+            ": the same command resumes"
+        )
 
 
 def silence_engine() -> dict[str, int]:
@@ -393,6 +421,9 @@ def _check_writable(path: Path) -> None:
         raise StudyError(f"--store {str(path)!r}: its folder {str(parent)!r} is not writable")
     if path.exists() and not path.is_dir():
         raise StudyError(f"--store {str(path)!r} is a file, not a Zarr store (a folder)")
+    for folder in (path, path / "status"):
+        if folder.is_dir() and not os.access(folder, os.W_OK):
+            raise StudyError(f"--store {str(path)!r}: {str(folder)!r} is not writable")
 
 
 def _bokeh_installed() -> bool:
@@ -443,7 +474,14 @@ def _client(client, scheduler: str | None, workers: int | None) -> Iterator[Any]
     from rotorbody.engine import workers as cores
 
     count = workers or cores()
-    with local_cluster(count, dashboard=_bokeh_installed()) as cluster, Client(cluster) as own:
+    try:
+        cluster = local_cluster(count, dashboard=_bokeh_installed())
+    except (OSError, TimeoutError) as error:
+        raise StudyInterrupted(
+            f"the local Dask cluster of {count} workers could not start ({error}): nothing was "
+            "computed by this run; the same command resumes"
+        ) from None
+    with cluster, Client(cluster) as own:
         yield own
 
 
@@ -461,6 +499,7 @@ def _compute(engine, study, group, todo, labels, number, done, meter) -> None:
     (outputs, then status). A full disk or a lost scheduler stops the run with one line
     (:class:`StudyInterrupted`): what is written stays, the same command resumes."""
     from distributed import as_completed
+    from distributed.client import ClosedClientError
 
     futures: dict[Any, Block] = {}
     # The study goes to the cluster once, as a task's result (not scattered: a task waits for
@@ -469,7 +508,6 @@ def _compute(engine, study, group, todo, labels, number, done, meter) -> None:
     columns = _Columns(group, study.names) if study.sample is not None else None
     pending = as_completed()
     window = _window(engine, meter is not None)
-    read = time.monotonic()
 
     def fill() -> None:
         while len(futures) < window:
@@ -483,18 +521,35 @@ def _compute(engine, study, group, todo, labels, number, done, meter) -> None:
 
     try:
         fill()
-        for future in pending:
-            block = futures.pop(future)
-            result = _result(future, group, study)
-            _write_or_stop(group, study, block, result, number)
-            _tally(done, meter, result)
-            if time.monotonic() - read > WINDOW_REFRESH:
+        read = time.monotonic()
+        while futures:
+            for future in _finished(pending):
+                block = futures.pop(future)
+                result = _result(future, group, study)
+                _write_or_stop(group, study, block, result, number)
+                _tally(done, meter, result)
+            if time.monotonic() - read > WINDOW_REFRESH:  # workers join and leave
                 window, read = _window(engine, False), time.monotonic()
             fill()
+    except ClosedClientError:  # the client gave up reconnecting to a lost scheduler
+        raise StudyInterrupted(
+            f"the Dask scheduler was lost (its client closed); {_stored(group, study)}: the "
+            "same command resumes"
+        ) from None
     finally:
-        for future in futures:
-            future.cancel()
-        shared.cancel()
+        with contextlib.suppress(Exception):  # a closed client cannot cancel: nothing to do
+            engine.cancel([*futures, shared])
+
+
+def _finished(pending) -> list:
+    """The tasks finished since the last call, waiting at most :data:`WINDOW_REFRESH`
+    seconds for one (so that the window is resized even while none finishes)."""
+    deadline = time.monotonic() + WINDOW_REFRESH
+    while True:
+        batch = pending.next_batch(block=False)
+        if batch or time.monotonic() > deadline:
+            return batch
+        time.sleep(0.01)
 
 
 def _the_study(study: Study) -> Study:
@@ -508,7 +563,7 @@ def _window(engine, say: bool) -> int:
     ``say`` prints that the study waits)."""
     try:
         threads = sum(engine.nthreads().values())
-    except (OSError, TimeoutError):  # the scheduler lost: the next task's result says so
+    except Exception:  # the scheduler lost, the client closed: the next result says so
         threads = 0
     if threads == 0 and say:
         print("the Dask scheduler has no worker yet: the study waits for one", file=sys.stderr)
@@ -556,6 +611,12 @@ def _result(future, group, study: Study) -> dict:
         raise StudyInterrupted(
             f"the Dask scheduler was lost ({type(error).__name__}); {_stored(group, study)}: "
             "the same command resumes"
+        ) from None
+    except Exception as error:  # evaluate_block records the analyses' failures: a defect
+        raise StudyInterrupted(
+            f"a task raised {type(error).__name__}: {error} (a defect of rotorbody: please "
+            f"report it with the study file); {_stored(group, study)}: the same command "
+            "resumes"
         ) from None
 
 

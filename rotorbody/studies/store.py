@@ -281,6 +281,7 @@ def verify_store(store: str | Path) -> Verification:
         chunks += read
         damaged += found
     if "status" in arrays:
+        damaged += _layout_damage(arrays)
         damaged += _missing_chunks(path, arrays)
     return Verification(str(path), len(arrays), chunks, tuple(damaged), tuple(unchecked))
 
@@ -374,7 +375,9 @@ def _written_chunks(folder: Path, ndim: int) -> Iterator[tuple[int, ...]]:
             return
         with entries:
             for entry in entries:
-                if not entry.name.isdigit():
+                if not (entry.name.isascii() and entry.name.isdigit()):
+                    continue  # zarr reads no other name as a chunk ('01' neither: not canonical)
+                if str(int(entry.name)) != entry.name:
                     continue
                 index = (*prefix, int(entry.name))
                 if len(index) < max(ndim, 1):
@@ -384,6 +387,27 @@ def _written_chunks(folder: Path, ndim: int) -> Iterator[tuple[int, ...]]:
                     yield index
 
     yield from walk(str(folder / "c"), ())
+
+
+def _layout_damage(arrays: dict) -> list[Damage]:
+    """The arrays a run writes whose metadata disagree with the status's grid (one taken from
+    another store): their shape and chunks along the study's axes, and along the mode axis
+    the labels' count."""
+    status, damaged = arrays["status"], []
+    labels = arrays["mode"].shape[0] if "mode" in arrays else None
+    for name, array in arrays.items():
+        if name not in REWRITTEN or name == "status":
+            continue
+        ndim = status.ndim
+        same = (
+            tuple(array.shape[:ndim]) == tuple(status.shape)
+            and tuple(array.chunks[:ndim]) == tuple(status.chunks)
+            and (array.ndim == ndim or (array.ndim == ndim + 1 and array.shape[-1] == labels))
+        )
+        if not same:
+            reason = f"its shape {tuple(array.shape)} disagrees with the status's {status.shape}"
+            damaged.append(Damage(name, f"{name}/zarr.json", (), reason))
+    return damaged
 
 
 def _missing_chunks(path: Path, arrays: dict) -> list[Damage]:
@@ -483,8 +507,10 @@ def create_store(path: Path, study: Study, chunk_shape: tuple[int, ...]) -> None
         _create_arrays(group, study, chunk_shape, labels)
         shutil.rmtree(path, ignore_errors=True)  # --restart: the old store goes only now
         aside.rename(path)
-    except OSError as error:
+    except BaseException as error:  # a full disk, or Ctrl-C while a large sample is written
         shutil.rmtree(aside, ignore_errors=True)
+        if not isinstance(error, OSError):
+            raise
         raise StudyInterrupted(
             f"--store {str(path)!r} could not be made: {error.strerror or error} "
             f"({free_space(path)} free on its filesystem); nothing was computed: free space "
@@ -680,6 +706,10 @@ def checked_store(path: Path, study: Study, chunk_shape: tuple[int, ...]) -> Non
 
     where = f"--store {str(path)!r}"
     if not (path / "zarr.json").exists():
+        if is_study_store(path):
+            raise StudyError(
+                f"{where}: its metadata (zarr.json) is missing: give --restart to make it again"
+            )
         raise StudyError(f"{where} is a folder that is not a study's store: give a new path")
     try:
         attrs = dict(zarr.open_group(path, mode="r").attrs)
@@ -718,8 +748,8 @@ def is_study_store(path: Path) -> bool:
 
     try:
         return "study_key" in zarr.open_group(path, mode="r").attrs
-    except Exception:  # not a Zarr store, or its root metadata damaged
-        return (path / "zarr.json").is_file() and (path / "status" / "zarr.json").is_file()
+    except Exception:  # not a Zarr store, or its root metadata damaged or lost
+        return all((path / name / "zarr.json").is_file() for name in ("status", "run", "message"))
 
 
 def study_of_store(ds) -> Study:
