@@ -193,9 +193,8 @@ class Verification:
                 else "an array's metadata, a coordinate or the labels are damaged: --restart "
                 "makes the store again"
             )
-            return (
-                f"--store {self.path!r}: chunk {first.key}{more} is damaged ({first.error}); {fix}"
-            )
+            what = f"chunk {first.key}" if first.chunk else first.key  # or an array's metadata
+            return f"--store {self.path!r}: {what}{more} is damaged ({first.error}); {fix}"
         return (
             f"--store {self.path!r} was written without checksums ({', '.join(self.unchecked)})"
             ": its chunks cannot be verified; run its study again with --restart"
