@@ -1,8 +1,9 @@
 """Issue 18's table: each row's time now against its goal, measured in one run.
 
-Run: ``python3 benchmarks/bench_speed.py [--all]`` (``--all`` adds the elastic-4 trims, about
-4 minutes). Warm: the generated code loaded and each case run once before it is timed.
-Medians of a few calls; read them as ratios on a shared machine.
+Run: ``python3 benchmarks/bench_speed.py [--all | --monodromy]`` (``--all`` adds the elastic-4
+trims, about 4 minutes; ``--monodromy`` runs row 5 alone). Warm: the generated code loaded
+and each case run once before it is timed. Medians of a few calls; read them as ratios on a
+shared machine.
 
 Rows:
 1. propulsive trim, mu = 0.2, rigid blade (Newton multiple shooting, 24 RK4 steps per rev,
@@ -24,8 +25,9 @@ Rows:
    run, and (``--all``) the elastic-4 one against RK4 at 148 steps; the accuracy of the
    24-step trims where no section is in reverse flow, against RK4 at 136-192 steps;
 5. the generic ``rotorbody.numerics.floquet.monodromy`` on a smooth random 16-state periodic system
-   at rtol 1e-8, against scipy's ``solve_ivp`` (RK45, rtol 1e-10, atol 1e-12) in the same run,
-   with the multipliers' distance to a DOP853 reference at rtol 1e-13.
+   at rtol 1e-8, against scipy's ``solve_ivp`` (RK45 at rtol 1e-8 and 1e-10, atol 1e-2 rtol)
+   in the same run on the same system (its matrices built once for both), each with the
+   multipliers' distance to a DOP853 reference at rtol 1e-13.
 The report and CI rows of the issue are whole commands: docs/report.md and README.md give
 their measured times.
 """
@@ -53,9 +55,15 @@ from rotorbody.trim.batched import propulsive_trims  # noqa: E402
 from rotorbody.trim.hover import _HoverProblem, hover_trim  # noqa: E402
 from rotorbody.trim.propulsive import propulsive_trim  # noqa: E402
 
+_HARMONICS_16 = np.random.default_rng(11).standard_normal((4, 16, 16)) * 0.25
+"""The smooth random 16-state system's matrices, built once: both the fast path and the
+baseline call :func:`_periodic_16` (the baseline once per stage, hundreds of times), so
+neither pays for building them (they were drawn again on every call: the baseline's "62x"
+was mostly that cost)."""
+
 
 def _periodic_16(t):
-    a0, a1, b1, a2 = np.random.default_rng(11).standard_normal((4, 16, 16)) * 0.25
+    a0, a1, b1, a2 = _HARMONICS_16
     t = np.asarray(t, dtype=float)[..., None, None]
     return a0 + a1 * np.cos(t) + b1 * np.sin(t) + a2 * np.cos(2 * t)
 
@@ -206,19 +214,42 @@ def main(everything: bool = False) -> None:
             fast,
             f"; controls within {gap:.1e} rad",
         )
+    _monodromy_rows()
+
+
+def _multiplier_error(phi: np.ndarray, reference: np.ndarray) -> float:
+    """The largest distance of a monodromy's multipliers to the reference ones (relative
+    where they exceed 1 in modulus)."""
+    got = np.linalg.eigvals(phi)
+    error = np.abs(got[:, None] - reference[None, :]) / np.maximum(1.0, np.abs(reference))
+    return float(error.min(axis=1).max())
+
+
+def _monodromy_rows() -> None:
+    """Row 5: the generic monodromy against solve_ivp on the same system (its matrices built
+    once for both), each with its multipliers' distance to DOP853 at rtol 1e-13, the
+    baseline at the same rtol as the fast path and at the previous row's 1e-10."""
     period = 2 * math.pi
     reference = np.linalg.eigvals(_integrate(_periodic_16, period, 16, "DOP853", 1e-13, 1e-15))
     fast = median_seconds(lambda: monodromy(_periodic_16, period, rtol=1e-8), 5)
-    slow = median_seconds(lambda: _integrate(_periodic_16, period, 16, "RK45", 1e-10, 1e-12), 3)
-    got = np.linalg.eigvals(monodromy(_periodic_16, period, rtol=1e-8))
-    error = np.abs(got[:, None] - reference[None, :]) / np.maximum(1.0, np.abs(reference))
+    error = _multiplier_error(monodromy(_periodic_16, period, rtol=1e-8), reference)
     _row("generic monodromy, 16 states, rtol 1e-8", fast, 0.005)
-    print(
-        f"{'  solve_ivp RK45 rtol 1e-10 (baseline)':<52} {slow * 1e3:10.1f} ms   "
-        f"ratio {slow / fast:.1f}x (goal >= 50x); multipliers within "
-        f"{error.min(axis=1).max():.1e} of DOP853"
-    )
+    print(f"{'':<52} multipliers within {error:.1e} of DOP853")
+    for rtol in (1e-8, 1e-10):
+        slow = median_seconds(
+            lambda rtol=rtol: _integrate(_periodic_16, period, 16, "RK45", rtol, rtol * 1e-2), 3
+        )
+        phi = _integrate(_periodic_16, period, 16, "RK45", rtol, rtol * 1e-2)
+        _baseline(
+            f"solve_ivp RK45 rtol {rtol:.0e} (baseline)",
+            slow,
+            fast,
+            f" (goal >= 50x); multipliers within {_multiplier_error(phi, reference):.1e} of DOP853",
+        )
 
 
 if __name__ == "__main__":
-    main("--all" in sys.argv[1:])
+    if "--monodromy" in sys.argv[1:]:  # row 5 alone
+        _monodromy_rows()
+    else:
+        main("--all" in sys.argv[1:])
