@@ -504,7 +504,8 @@ def _as_interrupt(signum: int, frame: object) -> None:
 
 def _study(args: argparse.Namespace) -> int:
     """``rotorbody study``: exit status 0 (failed points are recorded, not fatal), 2 with one
-    line for a bad study file or store (the store untouched)."""
+    line for a bad study file or store (the store untouched), 4 with one line for a run
+    interrupted (a full disk, a lost scheduler, Ctrl-C, SIGTERM: the same command resumes)."""
     from rotorbody.studies.runner import silence_engine
 
     silence_engine()  # the command's own lines only, to its end (the engine logs as it closes)
