@@ -385,24 +385,6 @@ def test_a_study_larger_than_the_free_disk_is_refused_with_its_size(tmp_path, mo
     assert not (tmp_path / "big.zarr").exists()
 
 
-def test_a_damaged_coordinate_is_refused_and_restart_makes_the_store_again(tmp_path, reference):
-    # an axis's values cannot be recomputed by the resume: every reader and the resume say
-    # --restart, and --restart (which reads no chunk to know the store is a study's) works
-    source, whole = reference
-    store = tmp_path / "axis.zarr"
-    shutil.copytree(source, store)
-    _flip(store, "rotor_speed", "0")
-    with pytest.raises(studies.StudyError, match="rotor_speed/c/0 is damaged.*--restart"):
-        studies.open(store)
-    code, out, _ = _cli(["study", "verify", str(store)])
-    assert code == 1 and "1 damaged (rotor_speed/c/0)" in out
-    with pytest.raises(studies.StudyError, match="--restart makes the store again"):
-        _run(VACUO, store)
-    again = _run(VACUO, store, restart=True).load()
-    assert studies.verify_store(store).ok
-    np.testing.assert_array_equal(again.max_real.values, whole.max_real.values)
-
-
 def test_a_lost_chunk_file_of_a_computed_block_is_found_and_recomputed(tmp_path, reference):
     # an output's chunk deleted from a computed block would read as NaN: every array a run
     # writes has its chunk wherever the block's status is written, so a missing one is damage
@@ -612,6 +594,7 @@ def test_restart_counts_the_store_it_replaces_as_free(tmp_path, monkeypatch, ref
 @pytest.mark.parametrize(
     ("damage", "found"),
     [
+        (lambda s: _flip(s, "rotor_speed", "0"), "rotor_speed/c/0 ("),  # a checksum mismatch
         (
             lambda s: (s / "rotor_speed" / "c" / "0").unlink(),
             "rotor_speed/c/0 (chunk file missing)",
@@ -620,11 +603,14 @@ def test_restart_counts_the_store_it_replaces_as_free(tmp_path, monkeypatch, ref
         (lambda s: shutil.rmtree(s / "max_real"), "max_real/zarr.json (array missing)"),
         (lambda s: (s / "frequency" / "zarr.json").write_text("{'"), "frequency/zarr.json (its"),
     ],
-    ids=["coordinate chunk", "labels chunk", "array folder", "array metadata"],
+    ids=["coordinate flip", "coordinate chunk", "labels chunk", "array folder", "array metadata"],
 )
 def test_a_lost_coordinate_label_or_array_is_found_and_restart_mends_it(
     tmp_path, reference, damage, found
 ):
+    # a coordinate, the labels or an array's metadata cannot be recomputed by the resume:
+    # every reader and the resume say --restart, and --restart (which reads no chunk to know
+    # the store is a study's) works
     source, whole = reference
     store = tmp_path / "lost.zarr"
     shutil.copytree(source, store)
@@ -632,14 +618,17 @@ def test_a_lost_coordinate_label_or_array_is_found_and_restart_mends_it(
     verification = studies.verify_store(store)
     assert not verification.ok and not verification.repairable
     assert [f"{d.key} ({d.error})" for d in verification.damaged][0].startswith(found)
+    key = verification.damaged[0].key
     code, out, _ = _cli(["study", "verify", str(store)])
-    assert code == 1 and "1 damaged" in out
-    for reader in (lambda: studies.open(store), lambda: _run(VACUO, store)):
-        with pytest.raises(studies.StudyError, match="--restart makes the store again"):
-            reader()
+    assert code == 1 and f"1 damaged ({key})" in out
+    with pytest.raises(studies.StudyError, match=f"{key} is damaged.*--restart makes the store"):
+        studies.open(store)
+    with pytest.raises(studies.StudyError, match="--restart makes the store again"):
+        _run(VACUO, store)
     again = _run(VACUO, store, restart=True).load()
     assert studies.verify_store(store).ok
-    np.testing.assert_array_equal(again.frequency.values, whole.frequency.values)
+    for name in ("max_real", "frequency"):
+        np.testing.assert_array_equal(again[name].values, whole[name].values)
 
 
 def test_an_unreadable_root_metadata_is_refused_and_restart_mends_it(tmp_path, reference):

@@ -321,13 +321,13 @@ def _made_or_resumed(path: Path, study: Study, sizes: tuple[int, ...], restart: 
     resume, with its damaged chunks marked for recomputing."""
     import zarr
 
-    if path.exists() and restart:
-        _replaceable(path)
     if path.exists() and not restart:
         checked_store(path, study, sizes)  # the study and its layout, from metadata only
         _repair(path, sizes)  # before anything reads a chunk (xarray reads the coordinates)
     else:
-        check_size(study, path, sizes)
+        if path.exists():  # --restart (a new store's size was checked before the lock)
+            _replaceable(path)
+            check_size(study, path, sizes)  # the store it replaces counted as free
         create_store(path, study, sizes)
     return zarr.open_group(path, mode="r+")
 
@@ -351,15 +351,13 @@ def _repair(path: Path, sizes: tuple[int, ...]) -> None:
     status = zarr.open_array(path / "status", mode="r+")
     for index in blocks:
         status[tuple(slice(i * c, (i + 1) * c) for i, c in zip(index, sizes, strict=True))] = TODO
-    keys = ", ".join(d.key for d in chunks[:3]) + (", ..." if len(chunks) > 3 else "")
-    said = (
-        [
+    said = []
+    if chunks:
+        keys = ", ".join(d.key for d in chunks[:3]) + (", ..." if len(chunks) > 3 else "")
+        said.append(
             f"{len(chunks)} damaged chunk(s) ({keys}): their {len(blocks)} block(s) will be "
             "computed again"
-        ]
-        if chunks
-        else []
-    )
+        )
     if foreign:
         said.append(f"{len(foreign)} file(s) outside the arrays' chunks removed")
     print(f"store {path}: " + "; ".join(said), file=sys.stderr)
@@ -405,8 +403,7 @@ def _replaceable(path: Path) -> None:
     never another folder given by mistake."""
     if not path.is_dir() or not any(path.iterdir()):
         return
-    ours = is_study_store(path)
-    if not ours:
+    if not is_study_store(path):
         raise StudyError(
             f"--store {str(path)!r} is a folder that is not a study's store: --restart "
             "deletes only a study's store; give a new path"
