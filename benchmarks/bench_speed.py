@@ -1,7 +1,8 @@
 """Issue 18's table: each row's time now against its goal, measured in one run.
 
-Run: ``python3 benchmarks/bench_speed.py [--all | --monodromy]`` (``--all`` adds the elastic-4
-trims, about 4 minutes; ``--monodromy`` runs row 5 alone). Warm: the generated code loaded
+Run: ``python3 benchmarks/bench_speed.py [--all | --monodromy | --compiled]`` (``--all`` adds
+the elastic-4 trims, about 4 minutes; ``--monodromy`` runs row 5 alone, ``--compiled`` row 6
+alone). Warm: the generated code loaded
 and each case run once before it is timed. Medians of a few calls; read them as ratios on a
 shared machine.
 
@@ -28,6 +29,12 @@ Rows:
    at rtol 1e-8, against scipy's ``solve_ivp`` (RK45 at rtol 1e-8 and 1e-10, atol 1e-2 rtol)
    in the same run on the same system (its matrices built once for both), each with the
    multipliers' distance to a DOP853 reference at rtol 1e-13.
+6. issue 30's rows on the compiled backend (``rotorbody/model/compiled.py``), each against the
+   NumPy path (the previous code) in the same run at the same point: a forward-flight point
+   at mu = 0.2 (trim + Floquet), a hover point with thrust (trim + MBC), one right-hand side
+   of the rigid rotor-body in flight, (``--all``) the elastic-4 trim at mu = 0.2, and the cold
+   start (derive and compile the rigid blade into an empty cache, in a fresh process) against
+   the derivation alone.
 The report and CI rows of the issue are whole commands: docs/report.md and README.md give
 their measured times.
 """
@@ -35,7 +42,12 @@ their measured times.
 from __future__ import annotations
 
 import math
+import os
+import subprocess
 import sys
+import tempfile
+import time
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -53,6 +65,7 @@ from rotorbody.model.params import RotorBodyParameters  # noqa: E402
 from rotorbody.numerics.floquet import monodromy  # noqa: E402
 from rotorbody.trim.batched import propulsive_trims  # noqa: E402
 from rotorbody.trim.hover import _HoverProblem, hover_trim  # noqa: E402
+from rotorbody.trim.marching import Marcher  # noqa: E402
 from rotorbody.trim.propulsive import propulsive_trim  # noqa: E402
 
 _HARMONICS_16 = np.random.default_rng(11).standard_normal((4, 16, 16)) * 0.25
@@ -248,8 +261,89 @@ def _monodromy_rows() -> None:
         )
 
 
+@contextmanager
+def _backend(name: str):
+    """Run with ``ROTORBODY_BACKEND=name`` (each backend's systems are their own)."""
+    before = os.environ.get("ROTORBODY_BACKEND")
+    os.environ["ROTORBODY_BACKEND"] = name
+    try:
+        yield
+    finally:
+        if before is None:
+            os.environ.pop("ROTORBODY_BACKEND")
+        else:
+            os.environ["ROTORBODY_BACKEND"] = before
+
+
+def _on_both(work, repeat: int) -> tuple[float, float, object, object]:
+    """``work()`` timed on the compiled and the NumPy backend (warm: each run once first),
+    and the two results."""
+    results, times = {}, {}
+    for name in ("compiled", "numpy"):
+        with _backend(name):
+            results[name] = work()
+            times[name] = median_seconds(work, repeat)
+    return times["compiled"], times["numpy"], results["compiled"], results["numpy"]
+
+
+def _cold_start(backend: str, model: str) -> float:
+    """Seconds to derive (and, compiled, compile) ``model``'s equations into an empty cache, in
+    a fresh process."""
+    script = f"from rotorbody.model.codegen import load_model; load_model({model!r})"
+    with tempfile.TemporaryDirectory() as cache:
+        env = {**os.environ, "ROTORBODY_CACHE": cache, "ROTORBODY_BACKEND": backend}
+        start = time.perf_counter()
+        subprocess.run([sys.executable, "-c", script], check=True, env=env)
+        return time.perf_counter() - start
+
+
+def _backend_rows(everything: bool) -> None:
+    """Issue 30's rows: each on the compiled backend against the NumPy path (the previous
+    code, the reference) in the same run, with the two answers' distance."""
+    print("compiled backend (rotorbody/model/compiled.py) against the NumPy code, same run:")
+    flight = RotorBodyParameters(advance_ratio=0.2, interblade_stiffness=0.62)
+    fast, slow, a, b = _on_both(lambda: modes(flight, "air"), 5)
+    gap = np.abs(np.array([m.eigenvalue for m in a.modes]) - [m.eigenvalue for m in b.modes])
+    _row("forward-flight point, mu 0.2 (trim + Floquet)", fast, 0.030)
+    _baseline("NumPy path (baseline)", slow, fast, f"; exponents within {gap.max():.1e}")
+    hover = RotorBodyParameters(interblade_stiffness=0.62)
+    fast, slow, a, b = _on_both(lambda: modes(hover, "ground"), 9)
+    gap = np.abs(np.array([m.eigenvalue for m in a.modes]) - [m.eigenvalue for m in b.modes])
+    _row("hover point with thrust (trim + MBC)", fast, 0.003)
+    _baseline("NumPy path (baseline)", slow, fast, f"; exponents within {gap.max():.1e}")
+
+    def one_rhs():
+        trim = propulsive_trim(flight)
+        marcher = Marcher(trim.system, 24, flight.thrust_target)
+        u = np.array([*_controls(trim)])
+        x = np.zeros(marcher.size)
+        return lambda: marcher.rhs(0.3, x, u)
+
+    times = {}
+    for name in ("compiled", "numpy"):
+        with _backend(name):
+            call = one_rhs()
+            call()
+            times[name] = median_seconds(lambda call=call: [call() for _ in range(100)], 5) / 100
+    _row("one right-hand side, rigid rotor-body in flight", times["compiled"], 50e-6)
+    _baseline("NumPy path (baseline)", times["numpy"], times["compiled"])
+    if everything:
+        elastic = flight.replace(blade_model="elastic-4")
+        fast, slow, a, b = _on_both(lambda: propulsive_trim(elastic), 1)
+        gap = np.abs(_controls(a) - _controls(b)).max()
+        _row("elastic-4 trim, mu 0.2", fast, 0.5)
+        _baseline("NumPy path (baseline)", slow, fast, f"; controls within {gap:.1e} rad")
+    compiled_start = _cold_start("compiled", "rigid")
+    numpy_start = _cold_start("numpy", "rigid")
+    _row("cold start, rigid: derive and compile, empty cache", compiled_start, 60.0)
+    print(f"{'  derivation alone (the NumPy backend)':<52} {numpy_start * 1e3:10.1f} ms")
+
+
 if __name__ == "__main__":
     if "--monodromy" in sys.argv[1:]:  # row 5 alone
         _monodromy_rows()
+    elif "--compiled" in sys.argv[1:]:  # the compiled backend's rows alone
+        _backend_rows("--all" in sys.argv[1:])
     else:
         main("--all" in sys.argv[1:])
+        _backend_rows("--all" in sys.argv[1:])

@@ -32,6 +32,7 @@ from rotorbody.aero.sections import BladeSections
 from rotorbody.aero.strip_theory import Controls, control_pitch, span_quadrature
 from rotorbody.errors import ParameterError
 from rotorbody.model.blades import BladeModel
+from rotorbody.model.compiled import selected_backend
 from rotorbody.model.params import RotorBodyParameters
 from rotorbody.model.system import RotorBodySystem
 
@@ -244,9 +245,10 @@ def aeroelastic_system(
     given by name becomes the parameter ``blade_model``."""
     if isinstance(blade_model, str):
         params, blade_model = params.replace(blade_model=blade_model), None
-    return _shared_system(params, condition, blade_model, ordering, span_points, inflow)
+    backend = selected_backend()  # a system of each backend (ROTORBODY_BACKEND) is its own
+    return _shared_system(params, condition, blade_model, ordering, span_points, inflow, backend)
 
 
 @lru_cache(maxsize=16)
-def _shared_system(params, condition, blade_model, ordering, span_points, inflow):
+def _shared_system(params, condition, blade_model, ordering, span_points, inflow, backend):
     return AeroelasticSystem(params, condition, blade_model, ordering, span_points, inflow)

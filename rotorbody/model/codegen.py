@@ -22,6 +22,11 @@ entry that fails (edited, truncated, empty, garbage, another model's) is derived
 one line on stderr, and replaced atomically. Concurrent cold starts derive once (a lock file
 beside the entry); a cache folder that cannot be written derives in memory with a one-line
 warning. Entries are created with the user's umask.
+
+The NumPy functions are the reference. By default (``ROTORBODY_BACKEND``, ``backend``) the
+functions a :class:`GeneratedModel` hands out are their C transliteration,
+:mod:`rotorbody.model.compiled`, built beside the entry on the first load and verified the
+same way; the NumPy ones where no compiler works.
 """
 
 from __future__ import annotations
@@ -40,6 +45,7 @@ from typing import Any
 
 from rotorbody.model.blades import get_blade_model
 from rotorbody.model.blades.base import BladeModel
+from rotorbody.model.compiled import BACKENDS, load_compiled, selected_backend
 from rotorbody.model.elements.base import ElementModel, get_element_model
 
 FORMAT_VERSION = "1"
@@ -103,20 +109,32 @@ class GeneratedModel:
     path: Path
     derivation_seconds: float | None  # set when this call derived it (a cold start)
     element_model: str = "linear"
+    compiled: ModuleType | None = None  # the C extension of rotorbody.model.compiled, if built
+
+    @property
+    def backend(self) -> str:
+        """``compiled`` when the functions are the C extension's, else ``numpy``."""
+        return "numpy" if self.compiled is None else "compiled"
+
+    @property
+    def _functions(self) -> ModuleType:
+        return self.module if self.compiled is None else self.compiled
 
     def jacobian(self, component: str):
         """The zero-state Jacobian function of a component, or None (exact ordering)."""
-        return getattr(self.module, f"{component}_jacobian", None)
+        if not hasattr(self.module, f"{component}_jacobian"):
+            return None
+        return getattr(self._functions, f"{component}_jacobian")
 
     def function(self, component: str):
-        return getattr(self.module, component)
+        return getattr(self._functions, component)
 
     def section(self, hub: bool = False):
         """The section-kinematics function, its argument, coordinate and parameter names."""
         name = "section_hub" if hub else "section"
         m = self.module
         return (
-            getattr(m, name),
+            getattr(self._functions, name),
             m.SECTION_ARGUMENTS[name],
             m.SECTION_COORDINATES[name],
             m.SECTION_PARAMETERS[name],
@@ -132,19 +150,27 @@ class GeneratedModel:
         return self.module.PARAMETERS[component]
 
 
-_LOADED: dict[tuple[str, str, str], GeneratedModel] = {}
+_LOADED: dict[tuple[str, str, str, str], GeneratedModel] = {}
 
 
 def load_model(
-    blade_model: str = "rigid", ordering: str = "eps2", element_model: str = "linear"
+    blade_model: str = "rigid",
+    ordering: str = "eps2",
+    element_model: str = "linear",
+    backend: str | None = None,
 ) -> GeneratedModel:
     """The generated functions for ``blade_model``, ``ordering`` and the interblade element
     law ``element_model`` (:mod:`rotorbody.model.elements`), deriving them if needed.
 
-    Memoised in the process; on disk keyed by :func:`model_hash` and verified on load
-    (module docstring).
+    ``backend``: ``compiled`` (the C extension of :mod:`rotorbody.model.compiled`, built on
+    the first run; the NumPy code where it cannot be) or ``numpy``; None: the environment's
+    ``ROTORBODY_BACKEND``, else ``compiled``. Memoised in the process; on disk keyed by
+    :func:`model_hash` and verified on load (module docstring).
     """
-    key = (blade_model, ordering, element_model)
+    backend = selected_backend() if backend is None else backend
+    if backend not in BACKENDS:
+        raise ValueError(f"backend={backend!r} is unknown: valid are {', '.join(BACKENDS)}")
+    key = (blade_model, ordering, element_model, backend)
     if key in _LOADED:
         return _LOADED[key]
     if ordering not in ("eps2", "exact"):
@@ -156,6 +182,7 @@ def load_model(
     path = cache_dir() / f"rotorbody_{blade_model}{element}_{ordering}_{expected[:20]}.py"
     text, problem = _read_entry(path, expected)
     seconds = None
+    stored = True
     if text is None:
         with _locked(path):
             text, problem = _read_entry(path, expected)  # another process may have derived it
@@ -166,9 +193,12 @@ def load_model(
                 start = time.perf_counter()
                 text = _entry(generate_source(model, ordering, law), expected)
                 seconds = time.perf_counter() - start
-                _store(path, text)
+                stored = _store(path, text)
     module = _module(path, text)
-    loaded = GeneratedModel(blade_model, ordering, module, path, seconds, element_model)
+    library = None
+    if backend == "compiled" and stored:  # an in-memory derivation runs as NumPy code
+        library = load_compiled(path, text, expected, _locked(path))
+    loaded = GeneratedModel(blade_model, ordering, module, path, seconds, element_model, library)
     _LOADED[key] = loaded
     return loaded
 
@@ -246,17 +276,20 @@ def _locked(path: Path):
         handle.close()
 
 
-def _store(path: Path, text: str) -> None:
-    """Write the entry atomically; an unwritable cache is said once and the run goes on."""
+def _store(path: Path, text: str) -> bool:
+    """Write the entry atomically (True); an unwritable cache is said once and the run goes
+    on (False) with the NumPy code, not compiled."""
     try:
         _write_atomic(path, text)
     except OSError as error:
         print(
             f"rotorbody: warning: cannot write the equations cache in {path.parent} "
-            f"({error.strerror or error}): derived in memory for this run (set "
-            "ROTORBODY_CACHE to a writable folder to keep them)",
+            f"({error.strerror or error}): derived in memory for this run, as NumPy code "
+            "(set ROTORBODY_CACHE to a writable folder to keep and compile them)",
             file=sys.stderr,
         )
+        return False
+    return True
 
 
 def _write_atomic(path: Path, text: str) -> None:

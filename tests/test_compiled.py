@@ -1,0 +1,218 @@
+"""The compiled equations equal the NumPy code they are printed from (issue 30).
+
+The C extension of :mod:`rotorbody.model.compiled` is a transliteration of the generated NumPy
+functions, which stay the reference. Checked here:
+
+- every generated function of every registered blade model (residuals, zero-state Jacobians,
+  section kinematics), real and complex-step inputs, broadcast the ways the callers broadcast
+  them, equals the NumPy function to 1e-12 relative (measured: 0 for real inputs, a few
+  1e-16 for complex ones, from the order of complex products);
+- a propulsive trim and its Floquet modes, and a hover point's modes, on the compiled path
+  equal the NumPy path's to 1e-10 (measured: about 1e-13);
+- a corrupt compiled library (a flipped byte, truncated, another model's manifest) is rebuilt
+  with one line on stderr, and the answer is the reference one; a cache without a compiler
+  runs the NumPy code with one line.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from rotorbody.model import c_printer, codegen
+from rotorbody.model.blades import registered_models
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _inputs(rng, generated, function, complex_step: bool):
+    """Arguments, parameters and an out array shaped as the callers shape them: a batch of
+    instants against the rows (blades or elements), with one argument broadcast."""
+    name = function.name
+    n_x = function.n_arguments
+    n_p = len(function.inputs) - n_x
+    if name.startswith("section"):  # (..., Nb, 1) states against (P,) stations
+        x = [rng.uniform(-0.3, 0.3, (4, 3, 1)) for _ in range(n_x - 1)]
+        x.append(rng.uniform(0.05, 1.0, 5))
+        p = [rng.uniform(0.5, 1.5, (3, 1)) for _ in range(n_p)]
+        batch = (4, 3, 5)
+    else:
+        x = [rng.uniform(-0.3, 0.3, (4, 3)) for _ in range(n_x)]
+        if x:
+            x[0] = x[0][:1]  # broadcast along the instants
+        p = [rng.uniform(0.5, 1.5, 3) for _ in range(n_p)]
+        batch = (4, 3)
+    if complex_step and x:
+        x[-1] = x[-1] + 1e-30j * rng.standard_normal(np.shape(x[-1]))
+    cores = [max(core[i] for core, _ in function.outputs) + 1 for i in range(function.n_core)]
+    if function.n_core == 1:
+        shape = (*batch, *cores)
+    else:  # a Jacobian's out: (..., 3, equations, coordinates, rows)
+        shape = (*batch[:-1], *cores, batch[-1])
+    return x, p, np.zeros(shape, dtype=complex if complex_step else float)
+
+
+@pytest.mark.parametrize("ordering", ["eps2", "exact"])
+@pytest.mark.parametrize("model", registered_models())
+def test_every_compiled_function_equals_the_numpy_one(model, ordering):
+    reference = codegen.load_model(model, ordering, backend="numpy")
+    fast = codegen.load_model(model, ordering, backend="compiled")
+    assert fast.backend == "compiled", "the extension did not build (see stderr)"
+    rng = np.random.default_rng(7)
+    functions = c_printer.parse(reference.path.read_text().partition("\n")[2])
+    assert {f.name for f in functions} >= set(codegen.COMPONENTS) | {"section", "section_hub"}
+    for function in functions:
+        jacobian = function.name.endswith("_jacobian")  # real operands only (their callers')
+        for complex_step in (False,) if jacobian else (False, True):
+            x, p, expected = _inputs(rng, reference, function, complex_step)
+            got = expected.copy()
+            getattr(reference.module, function.name)(expected, x, p)
+            getattr(fast.compiled, function.name)(got, x, p)
+            scale = max(np.abs(expected).max(), 1e-300)
+            assert np.abs(got - expected).max() <= 1e-12 * scale, function.name
+            if complex_step:  # the complex step's derivative, to the same relative error
+                tiny = max(np.abs(expected.imag).max(), 1e-300)
+                assert np.abs(got.imag - expected.imag).max() <= 1e-12 * tiny, function.name
+
+
+def test_the_compiled_functions_refuse_what_numpy_refuses():
+    fast = codegen.load_model("rigid", backend="compiled")
+    blade = fast.compiled.blade
+    n_x, n_p = len(fast.arguments("blade")), len(fast.parameters("blade"))
+    x, p = [np.zeros((2, 3))] * n_x, [np.ones(3)] * n_p
+    with pytest.raises(ValueError, match="broadcast"):
+        blade(np.zeros((2, 4, 4)), x, p)  # 3 rows against 4
+    with pytest.raises(ValueError, match="arguments"):
+        blade(np.zeros((2, 3, 4)), x[:-1], p)
+    with pytest.raises(TypeError, match="complex"):
+        blade(np.zeros((2, 3, 4)), [np.zeros((2, 3), complex)] * n_x, p)
+    with pytest.raises(TypeError, match="float64"):
+        blade(np.zeros((2, 3, 4), dtype=np.float32), x, p)
+    jacobian = fast.compiled.blade_jacobian
+    n_inputs = len(fast.arguments("blade")) - 3 * len(fast.coordinates("blade"))
+    with pytest.raises(TypeError, match="real operands only"):
+        jacobian(np.zeros((2, 3, 4, 4, 3), complex), [np.zeros((2, 3), complex)] * n_inputs, p)
+
+
+@pytest.fixture
+def backend(monkeypatch):
+    """Select ``ROTORBODY_BACKEND`` for the rest of the test (each backend's systems are
+    their own: :func:`rotorbody.aero.aeroelastic_system.shared_system` keys on it)."""
+
+    def switch(value):
+        monkeypatch.setenv("ROTORBODY_BACKEND", value)
+
+    return switch
+
+
+def test_trim_and_floquet_modes_equal_on_both_backends(backend):
+    from rotorbody.analysis import modes
+    from rotorbody.model.params import RotorBodyParameters
+
+    flight = RotorBodyParameters(advance_ratio=0.2)
+    hover = RotorBodyParameters()
+    results = {}
+    for name in ("numpy", "compiled"):
+        backend(name)
+        results[name] = (modes(flight, "air"), modes(hover, "ground"))
+    (air_n, ground_n), (air_c, ground_c) = results["numpy"], results["compiled"]
+    assert air_c.trim.system.structure.generated.backend == "compiled"
+    assert air_n.trim.system.structure.generated.backend == "numpy"
+    controls = [np.array(dataclasses.astuple(t.trim.controls)) for t in (air_c, air_n)]
+    np.testing.assert_allclose(controls[0], controls[1], rtol=0, atol=1e-10)
+    np.testing.assert_allclose(air_c.trim.q, air_n.trim.q, rtol=0, atol=1e-10)
+    for a, b in ((air_c, air_n), (ground_c, ground_n)):
+        assert a.labels == b.labels
+        got = np.array([m.eigenvalue for m in a.modes])
+        expected = np.array([m.eigenvalue for m in b.modes])
+        np.testing.assert_allclose(got, expected, rtol=0, atol=1e-10)
+
+
+# ------------------------------------------------------------------ the cache, as processes see it
+COMMAND = ["-m", "rotorbody.cli", "modes", "--set", "lock_number=0", "--json"]
+
+
+def _run(cache: Path, **env) -> subprocess.CompletedProcess:
+    environment = {**os.environ, "ROTORBODY_CACHE": str(cache), "PYTHONPATH": str(ROOT), **env}
+    environment.pop("ROTORBODY_BACKEND", None) if "ROTORBODY_BACKEND" not in env else None
+    return subprocess.run(
+        [sys.executable, *COMMAND], capture_output=True, text=True, env=environment, timeout=600
+    )
+
+
+@pytest.fixture(scope="module")
+def built(tmp_path_factory):
+    """A cache with the rigid model derived and compiled, and the command's answer."""
+    cache = tmp_path_factory.mktemp("cache")
+    done = _run(cache)
+    assert done.returncode == 0, done.stderr
+    (library,) = cache.glob("rotorbody_rigid_eps2_*.so")
+    return cache, library, json.loads(done.stdout)
+
+
+def _corrupt(library: Path, kind: str) -> None:
+    manifest = library.with_name(library.name + ".json")
+    if kind == "flipped-byte":
+        data = bytearray(library.read_bytes())
+        data[len(data) // 2] ^= 0xFF
+        library.write_bytes(bytes(data))
+    elif kind == "truncated":
+        library.write_bytes(library.read_bytes()[:4096])
+    elif kind == "no-manifest":
+        manifest.unlink()
+    elif kind == "other-model":
+        fields = json.loads(manifest.read_text())
+        manifest.write_text(json.dumps({**fields, "entry_sha256": "0" * 64}))
+    elif kind == "garbage-manifest":
+        manifest.write_text("{not json")
+
+
+@pytest.mark.parametrize(
+    "kind", ["flipped-byte", "truncated", "other-model", "garbage-manifest", "no-manifest"]
+)
+def test_a_corrupt_library_is_rebuilt(built, tmp_path, kind):
+    cache, library, expected = built
+    shutil.copytree(cache, tmp_path / "cache")
+    target = tmp_path / "cache" / library.name
+    _corrupt(target, kind)
+    stale = target.with_name(target.name + ".killed.tmp")  # a build killed by kill -9
+    stale.mkdir()
+    done = _run(tmp_path / "cache")
+    assert done.returncode == 0, done.stderr
+    assert json.loads(done.stdout) == expected
+    lines = done.stderr.strip().splitlines()
+    if kind == "no-manifest":  # as a library never built: rebuilt without a word
+        assert lines == [], done.stderr
+    else:
+        assert len(lines) == 1 and "compiled equations" in lines[0], done.stderr
+        assert "failed their check" in lines[0]
+    assert not stale.exists()
+    again = _run(tmp_path / "cache")
+    assert again.returncode == 0 and again.stderr == "" and json.loads(again.stdout) == expected
+
+
+def test_without_a_compiler_the_numpy_code_runs(built, tmp_path):
+    cache, library, expected = built
+    shutil.copytree(cache, tmp_path / "cache")
+    for path in (tmp_path / "cache").glob("*.so*"):
+        path.unlink()
+    done = _run(tmp_path / "cache", PATH="/nonexistent")
+    assert done.returncode == 0, done.stderr
+    assert json.loads(done.stdout) == expected
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and "no C compiler" in lines[0], done.stderr
+    assert not list((tmp_path / "cache").glob("*.so"))
+
+
+def test_a_bad_backend_is_one_line(tmp_path):
+    done = _run(tmp_path, ROTORBODY_BACKEND="fortran")
+    assert done.returncode == 2
+    assert done.stderr.strip().count("\n") == 0 and "ROTORBODY_BACKEND" in done.stderr
