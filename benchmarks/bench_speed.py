@@ -90,14 +90,16 @@ def _integrate(a, period, n, method, rtol, atol):
 
 
 def _row(name: str, seconds: float, goal: float) -> None:
+    scale, unit = (1e6, "us") if goal < 1e-3 else (1e3, "ms")
     print(
-        f"{name:<52} {seconds * 1e3:10.1f} ms   goal {goal * 1e3:8.1f} ms   "
+        f"{name:<52} {seconds * scale:10.1f} {unit}   goal {goal * scale:8.1f} {unit}   "
         f"now/goal {seconds / goal:6.1f}"
     )
 
 
-def _baseline(name: str, seconds: float, fast: float, note: str = "") -> None:
-    print(f"{'  ' + name:<52} {seconds * 1e3:10.1f} ms   ratio {seconds / fast:.1f}x{note}")
+def _baseline(name: str, seconds: float, fast: float, note: str = "", unit: str = "ms") -> None:
+    scale = 1e6 if unit == "us" else 1e3
+    print(f"{'  ' + name:<52} {seconds * scale:10.1f} {unit}   ratio {seconds / fast:.1f}x{note}")
 
 
 def _controls(trim) -> np.ndarray:
@@ -326,7 +328,7 @@ def _backend_rows(everything: bool) -> None:
             call()
             times[name] = median_seconds(lambda call=call: [call() for _ in range(100)], 5) / 100
     _row("one right-hand side, rigid rotor-body in flight", times["compiled"], 50e-6)
-    _baseline("NumPy path (baseline)", times["numpy"], times["compiled"])
+    _baseline("NumPy path (baseline)", times["numpy"], times["compiled"], unit="us")
     if everything:
         elastic = flight.replace(blade_model="elastic-4")
         fast, slow, a, b = _on_both(lambda: propulsive_trim(elastic), 1)

@@ -216,3 +216,52 @@ def test_a_bad_backend_is_one_line(tmp_path):
     done = _run(tmp_path, ROTORBODY_BACKEND="fortran")
     assert done.returncode == 2
     assert done.stderr.strip().count("\n") == 0 and "ROTORBODY_BACKEND" in done.stderr
+
+
+def test_a_build_killed_by_kill_9_leaves_no_compiler(built, tmp_path):
+    import signal
+    import time
+
+    psutil = pytest.importorskip("psutil")
+    cache, library, expected = built
+    shutil.copytree(cache, tmp_path / "cache")
+    for path in (tmp_path / "cache").glob("*.so*"):
+        path.unlink()
+    # a compiler that takes 30 s: one the watcher did not kill would outlive the check
+    slow = tmp_path / "bin"
+    slow.mkdir()
+    real = shutil.which("gcc") or shutil.which("cc")
+    for name in ("gcc", "cc"):
+        (slow / name).write_text(f'#!/bin/sh\nsleep 30\nexec {real} "$@"\n')
+        (slow / name).chmod(0o755)
+    env = {**os.environ, "ROTORBODY_CACHE": str(tmp_path / "cache"), "PYTHONPATH": str(ROOT)}
+    env["PATH"] = f"{slow}:{env['PATH']}"
+    env.pop("ROTORBODY_BACKEND", None)
+    process = subprocess.Popen([sys.executable, *COMMAND], env=env, stdout=subprocess.DEVNULL)
+
+    def compilers(work):
+        found = []
+        for p in psutil.process_iter(["cmdline"]):
+            if any(str(work) in part for part in p.info["cmdline"] or []):
+                found.append(p)
+        return found
+
+    deadline = time.monotonic() + 60
+    work, running = None, []
+    while not running and time.monotonic() < deadline and process.poll() is None:
+        work = next(
+            (p for p in (tmp_path / "cache").glob("*.so.*.tmp") if any(p.glob("*.c"))), None
+        )
+        running = compilers(work) if work is not None else []
+        time.sleep(0.02)
+    assert work is not None and running, "no compiler was seen running"
+    os.kill(process.pid, signal.SIGKILL)
+    process.wait()
+    deadline = time.monotonic() + 5  # the watchers see their standard input close at once
+    while compilers(work) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert compilers(work) == []  # a compiler left running would sleep 30 s more
+    done = _run(tmp_path / "cache")  # the next run builds it, silently, and clears the folder
+    assert done.returncode == 0 and done.stderr == "", done.stderr
+    assert json.loads(done.stdout) == expected
+    assert not work.exists() and list((tmp_path / "cache").glob("*.so"))

@@ -43,6 +43,7 @@ from pathlib import Path
 import xarray as xr
 
 from rotorbody.locks import exclusive
+from rotorbody.model.compiled import selected_backend
 from rotorbody.model.params import RotorBodyParameters
 from rotorbody.provenance import code_version
 from rotorbody.report.claims import VERDICTS
@@ -365,6 +366,7 @@ def _manifest(options: dict, version: str, figures: dict) -> dict:
         "model_version": version,
         "packages": {p: _version(p) for p in PACKAGES},
         "python": sys.version.split()[0],
+        "backend": selected_backend(),  # the generated equations: compiled or NumPy code
         "figures": figures,
         "seconds": 0.0,
     }
