@@ -44,7 +44,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 def derivation_seconds(model: str) -> float:
     with tempfile.TemporaryDirectory() as cache:
-        env = dict(os.environ, XDG_CACHE_HOME=cache, PYTHONPATH=str(ROOT))
+        env = dict(os.environ, ROTORBODY_CACHE=cache, PYTHONPATH=str(ROOT))
         code = f"from rotorbody.model.codegen import load_model; load_model({model!r}, 'eps2')"
         start = time.perf_counter()
         subprocess.run([sys.executable, "-c", code], check=True, env=env)

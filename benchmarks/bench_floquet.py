@@ -11,12 +11,15 @@ Run: ``python3 benchmarks/bench_floquet.py``.
 2. A generic smooth 16-state periodic system, A(t) = A0 + A1 cos t + B1 sin t + A2 cos 2t with
    random matrices (seeded), through the generic ``monodromy``.
 
-Reference for both: solve_ivp (RK45, rtol = 1e-10, atol = 1e-12) integrating all 16 columns of
-the identity at once, with the same (fastest available) A(t). The Magnus step count is the
-smallest of 8, 12, 16, 24, 32, ... whose multipliers agree with the reference to 1e-8
-(relative to max(1, |lambda|)) ("equal
-accuracy"). Reported: median wall times in this run and their ratio. Targets: <= 5 ms per
-point and >= 50x.
+The reference multipliers for both: solve_ivp's DOP853 at rtol 1e-13 (atol 1e-15) integrating
+all 16 columns of the identity at once, with the same (fastest available) A(t). The Magnus
+step count is the smallest of 8, 12, 16, 24, 32, ... whose multipliers agree with the
+reference to 1e-8 (relative to max(1, |lambda|)). The baselines: solve_ivp's RK45 on the same
+A(t) at rtol 1e-8 (atol 1e-10), the Magnus path's accuracy, and at rtol 1e-10 (atol 1e-12),
+each with its own distance to the reference (before 2026-12-24 only the second was timed,
+against a Magnus path held to 1e-8: a baseline more accurate than the path it was compared
+with). Reported: median wall times in this run and their ratios. Targets: <= 5 ms per point
+and >= 50x.
 """
 
 from __future__ import annotations
@@ -41,17 +44,35 @@ from rotorbody.stability.floquet_modes import floquet_modes  # noqa: E402
 STEP_COUNTS = (8, 12, 16, 24, 32, 48, 64, 96, 128, 256)
 
 
-def _reference(a, period, n):
+def _integrator(a, period, n, method="RK45", rtol=1e-10, atol=1e-12):
+    """solve_ivp's monodromy of x' = A(t) x (all columns at once), as a function to time."""
+
     def rhs(t, y):
         return (a(t) @ y.reshape(n, n)).ravel()
 
     def run():
-        sol = solve_ivp(
-            rhs, (0.0, period), np.eye(n).ravel(), method="RK45", rtol=1e-10, atol=1e-12
-        )
+        sol = solve_ivp(rhs, (0.0, period), np.eye(n).ravel(), method=method, rtol=rtol, atol=atol)
         return sol.y[:, -1].reshape(n, n)
 
     return run
+
+
+def _reference_multipliers(a, period, n):
+    return np.linalg.eigvals(_integrator(a, period, n, "DOP853", 1e-13, 1e-15)())
+
+
+def _baselines(a, period, n, multipliers, fast: float) -> str:
+    """RK45 at rtol 1e-8 and 1e-10: each one's time, ratio to ``fast`` and distance."""
+    parts = []
+    for rtol in (1e-8, 1e-10):
+        run = _integrator(a, period, n, "RK45", rtol, rtol * 1e-2)
+        seconds = median_seconds(run, 3)
+        error = _distance(np.linalg.eigvals(run()), multipliers)
+        parts.append(
+            f"solve_ivp RK45 rtol {rtol:.0e} {seconds * 1e3:.0f} ms (within {error:.1e}), "
+            f"ratio {seconds / fast:.0f}x"
+        )
+    return "; ".join(parts) + " (target >= 50x)"
 
 
 def _distance(values, reference):
@@ -78,8 +99,7 @@ def rotor_body() -> None:
     period = 2.0 * math.pi / p.rotor_speed
     n = 2 * system.n_dofs
     fast_a = system.periodic_linearization().state_matrix
-    reference = _reference(fast_a, period, n)
-    multipliers = np.linalg.eigvals(reference())
+    multipliers = _reference_multipliers(fast_a, period, n)
 
     def point(steps):
         lin = system.periodic_linearization()
@@ -88,13 +108,11 @@ def rotor_body() -> None:
     steps, error = _matched(point, multipliers)
     t_point = median_seconds(lambda: np.linalg.eigvals(point(steps)), 50)
     t_modes = median_seconds(lambda: floquet_modes(system, steps=steps), 20)
-    t_ivp = median_seconds(reference, 3)
     print(
         f"rotor-body Floquet point (Nb = 3, ground, {n} states): {steps} Magnus-6 steps, "
-        f"{t_point * 1e3:.2f} ms median (multipliers within {error:.1e} of the reference; "
-        f"target <= 5 ms); solve_ivp RK45 rtol 1e-10 {t_ivp * 1e3:.0f} ms; "
-        f"ratio {t_ivp / t_point:.0f}x (target >= 50x); labelled floquet_modes "
-        f"{t_modes * 1e3:.2f} ms"
+        f"{t_point * 1e3:.2f} ms median (multipliers within {error:.1e} of DOP853; "
+        f"target <= 5 ms); labelled floquet_modes {t_modes * 1e3:.2f} ms;\n  "
+        + _baselines(fast_a, period, n, multipliers, t_point)
     )
 
 
@@ -108,15 +126,13 @@ def generic() -> None:
         return a0 + a1 * np.cos(t) + b1 * np.sin(t) + a2 * np.cos(2.0 * t)
 
     period = 2.0 * math.pi
-    reference = _reference(a, period, n)
-    multipliers = np.linalg.eigvals(reference())
+    multipliers = _reference_multipliers(a, period, n)
     steps, error = _matched(lambda s: monodromy(a, period, steps=s), multipliers)
     t_magnus = median_seconds(lambda: monodromy(a, period, steps=steps), 50)
-    t_ivp = median_seconds(reference, 3)
     print(
         f"generic smooth periodic system ({n} states): {steps} Magnus-6 steps, "
-        f"{t_magnus * 1e3:.2f} ms median (multipliers within {error:.1e}); solve_ivp RK45 "
-        f"{t_ivp * 1e3:.0f} ms; ratio {t_ivp / t_magnus:.0f}x (target >= 50x)"
+        f"{t_magnus * 1e3:.2f} ms median (multipliers within {error:.1e} of DOP853);\n  "
+        + _baselines(a, period, n, multipliers, t_magnus)
     )
 
 

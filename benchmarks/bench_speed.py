@@ -216,6 +216,7 @@ def main(everything: bool = False) -> None:
             )
     if everything:
         elastic = flight.replace(blade_model="elastic-4")
+        propulsive_trim(elastic)  # warm: the elastic-4 code loaded, its systems built
         fast = median_seconds(lambda: propulsive_trim(elastic), 1)
         _row("elastic-4 propulsive trim, mu 0.2 (exponential)", fast, 10.0)
         slow = median_seconds(lambda: propulsive_trim(elastic, integrator="rk4"), 1)

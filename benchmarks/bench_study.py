@@ -98,15 +98,24 @@ def _direct(spec: dict, chunk: int) -> float:
     return median_seconds(every_block, 1) / sum(map(len, points))
 
 
+def _warm(spec: dict) -> None:
+    """One point of ``spec`` analysed in this (worker) process: its code and systems loaded."""
+    loaded = study.load(spec)
+    first = (0,) * len(loaded.shape)
+    study.evaluate(loaded, [loaded.values_at(first)], mode_labels(loaded))
+
+
 def _engine(spec: dict, client, chunk: int) -> tuple[float, float, float]:
     """``study.run`` with ``client`` into a fresh store: seconds per point of its wall time
     from the first task on and of the analyses' own time on the workers (summed), and the
     seconds it took to make the store (with the base point's modes) before. The workers are
-    warmed first (their generated code and systems loaded)."""
+    warmed first, every one of them (their generated code and systems loaded: a warm-up
+    study of one point is one task, which warms one worker only)."""
     folder = Path(tempfile.mkdtemp())
     one = {**spec, "axes": {"interblade_stiffness": [0.5]}}
     try:
         study.run(one, folder / "warm.zarr", client=client, chunk=chunk, progress=False)
+        client.run(_warm, one)
         summary: list = []
         options = {"client": client, "chunk": chunk, "progress": False, "summary": summary}
         study.run(spec, folder / "s.zarr", **options)

@@ -18,8 +18,8 @@ operations per call, whatever the batch). This module compiles the same function
   Python's and NumPy's headers) into a CPython extension: :data:`_FLAGS`, one translation
   unit of kernels per core compiled in parallel, then linked.
 
-The extension is cached beside the NumPy entry: ``<entry>.so`` and a manifest
-``<entry>.so.json`` with the library's SHA-256 and what built it (:func:`build_key`: the
+The extension is cached beside the NumPy entry: ``<entry>.<key>.so`` and a manifest
+``<entry>.<key>.so.json`` with the library's SHA-256 and what built it (:func:`build_key`: the
 entry's checksum, the printer's and this module's text, the flags, Python's and NumPy's
 versions). A load checks them all before the library is opened; one that fails is rebuilt
 with one line on stderr. The build runs under the entry's lock in a temporary folder, each
@@ -92,9 +92,15 @@ def _say_once(message: str) -> None:
         print(f"rotorbody: {message}", file=sys.stderr)
 
 
-def artefact_paths(entry: Path) -> tuple[Path, Path]:
-    """The compiled extension beside a generated module's cache entry, and its manifest."""
-    library = entry.with_name(entry.stem + ".so")
+def artefact_paths(entry: Path, key: dict[str, str]) -> tuple[Path, Path]:
+    """The compiled extension beside a generated module's cache entry, and its manifest.
+
+    The name carries a digest of the build key (:func:`build_key`), as the entry's carries the
+    model hash: a new printer, new flags or another NumPy build a new library beside the old
+    one, silently, and a manifest that disagrees with its name's key is damage.
+    """
+    digest = hashlib.sha256(json.dumps(key, sort_keys=True).encode()).hexdigest()[:12]
+    library = entry.with_name(f"{entry.stem}.{digest}.so")
     return library, library.with_name(library.name + ".json")
 
 
@@ -151,10 +157,10 @@ def load_compiled(entry: Path, entry_text: str, model_hash: str, lock) -> Module
     name = _module_name(model_hash)
     if name in sys.modules:
         return sys.modules[name]
-    header, _, python_source = entry_text.partition("\n")
+    python_source = entry_text.partition("\n")[2]
     checksum = hashlib.sha256(python_source.encode()).hexdigest()
-    library, manifest = artefact_paths(entry)
     expected = build_key(checksum)
+    library, manifest = artefact_paths(entry, expected)
     problem = _read_manifest(library, manifest, expected)
     if problem is not None:
         with lock:
@@ -164,6 +170,11 @@ def load_compiled(entry: Path, entry_text: str, model_hash: str, lock) -> Module
                     _say_once(
                         f"the compiled equations {library} failed their check ({problem}): "
                         "compiling them again"
+                    )
+                elif sys.stderr.isatty():  # progress for a person waiting, as the derivation's
+                    print(
+                        f"rotorbody: compiling the equations {entry.name} (first run only)",
+                        file=sys.stderr,
                     )
                 try:
                     units = c_units(python_source, name, os.cpu_count() or 1)
