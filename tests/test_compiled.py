@@ -33,13 +33,26 @@ from rotorbody.model.blades import registered_models
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def _inputs(rng, generated, function, complex_step: bool):
+def _inputs(rng, generated, function, complex_step: bool, columns: bool = False):
     """Arguments, parameters and an out array shaped as the callers shape them: a batch of
-    instants against the rows (blades or elements), with one argument broadcast."""
+    instants against the rows (blades or elements), with one argument broadcast; with
+    ``columns``, a residual's accelerations as unit kicks along their own axis, as
+    :meth:`RotorBodySystem.residual_and_mass` gives them (the two-level kernels' path)."""
     name = function.name
     n_x = function.n_arguments
     n_p = len(function.inputs) - n_x
-    if name.startswith("section"):  # (..., Nb, 1) states against (P,) stations
+    if columns:  # (4, 1, 3) states and azimuths against (K, 1) accelerations: (4, K, 3)
+        names = function.inputs[:n_x]
+        kicks = 5
+        x = [
+            rng.uniform(-0.3, 0.3, (kicks, 1))
+            if n.endswith("_dd")
+            else rng.uniform(-0.3, 0.3, (4, 1, 3))
+            for n in names
+        ]
+        p = [rng.uniform(0.5, 1.5, 3) for _ in range(n_p)]
+        batch = (4, kicks, 3)
+    elif name.startswith("section"):  # (..., Nb, 1) states against (P,) stations
         x = [rng.uniform(-0.3, 0.3, (4, 3, 1)) for _ in range(n_x - 1)]
         x.append(rng.uniform(0.05, 1.0, 5))
         p = [rng.uniform(0.5, 1.5, (3, 1)) for _ in range(n_p)]
@@ -60,6 +73,11 @@ def _inputs(rng, generated, function, complex_step: bool):
     return x, p, np.zeros(shape, dtype=complex if complex_step else float)
 
 
+def _accelerations(function) -> bool:
+    names = function.inputs[: function.n_arguments]
+    return not function.name.startswith("section") and any(n.endswith("_dd") for n in names)
+
+
 @pytest.mark.parametrize("ordering", ["eps2", "exact"])
 @pytest.mark.parametrize("model", registered_models())
 def test_every_compiled_function_equals_the_numpy_one(model, ordering):
@@ -69,18 +87,20 @@ def test_every_compiled_function_equals_the_numpy_one(model, ordering):
     rng = np.random.default_rng(7)
     functions = c_printer.parse(reference.path.read_text().partition("\n")[2])
     assert {f.name for f in functions} >= set(codegen.COMPONENTS) | {"section", "section_hub"}
-    for function in functions:
-        jacobian = function.name.endswith("_jacobian")  # real operands only (their callers')
-        for complex_step in (False,) if jacobian else (False, True):
-            x, p, expected = _inputs(rng, reference, function, complex_step)
-            got = expected.copy()
-            getattr(reference.module, function.name)(expected, x, p)
-            getattr(fast.compiled, function.name)(got, x, p)
-            scale = max(np.abs(expected).max(), 1e-300)
-            assert np.abs(got - expected).max() <= 1e-12 * scale, function.name
-            if complex_step:  # the complex step's derivative, to the same relative error
-                tiny = max(np.abs(expected.imag).max(), 1e-300)
-                assert np.abs(got.imag - expected.imag).max() <= 1e-12 * tiny, function.name
+    cases = [(f, c, False) for f in functions for c in (False, True)]
+    cases += [(f, c, True) for f in functions for c in (False, True) if _accelerations(f)]
+    for function, complex_step, columns in cases:
+        if complex_step and function.name.endswith("_jacobian"):
+            continue  # real operands only (their callers')
+        x, p, expected = _inputs(rng, reference, function, complex_step, columns)
+        got = expected.copy()
+        getattr(reference.module, function.name)(expected, x, p)
+        getattr(fast.compiled, function.name)(got, x, p)
+        scale = max(np.abs(expected).max(), 1e-300)
+        assert np.abs(got - expected).max() <= 1e-12 * scale, function.name
+        if complex_step:  # the complex step's derivative, to the same relative error
+            tiny = max(np.abs(expected.imag).max(), 1e-300)
+            assert np.abs(got.imag - expected.imag).max() <= 1e-12 * tiny, function.name
 
 
 def test_the_compiled_functions_refuse_what_numpy_refuses():

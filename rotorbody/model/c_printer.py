@@ -10,8 +10,9 @@ Anything else in the text is a :class:`TransliterationError` (the NumPy code is 
 
 Each function becomes one kernel per element (``rbk_NAME_d``, and ``rbk_NAME_c`` for complex
 steps), and the driver ``drive`` (C, below) walks ``out``'s leading axes with every operand's
-strides, broadcasting as NumPy does. The section functions also get a two-level kernel
-(:data:`SPLIT_ARGUMENT`). :mod:`rotorbody.model.compiled` builds and caches the result.
+strides, broadcasting as NumPy does. The section functions and the residuals also get a
+two-level kernel (:func:`_split_operands`), used where an axis of the call varies in the
+stations or the accelerations only. :mod:`rotorbody.model.compiled` builds and caches the result.
 """
 
 from __future__ import annotations
@@ -19,246 +20,7 @@ from __future__ import annotations
 import ast
 from dataclasses import dataclass
 
-_MAX_DIMS = 32  # the C driver's limit on an out array's dimensions (NumPy's is 64)
-_KERNEL_HEADER = r"""
-#include <complex.h>
-#include <math.h>
-
-typedef double complex cplx;
-
-static inline double powi_d(double x, int n) {
-    double r = 1.0;
-    for (;;) { if (n & 1) r *= x; n >>= 1; if (!n) return r; x *= x; }
-}
-static inline cplx powi_c(cplx x, int n) {
-    cplx r = 1.0;
-    for (;;) { if (n & 1) r *= x; n >>= 1; if (!n) return r; x *= x; }
-}
-"""
-
-_DRIVER = r"""
-#define PY_SSIZE_T_CLEAN
-#include <Python.h>
-#define NPY_NO_DEPRECATED_API NPY_1_7_API_VERSION
-#include <numpy/arrayobject.h>
-#include <complex.h>
-#include <string.h>
-
-typedef double complex cplx;
-#define MAXD %(maxd)d
-
-typedef void (*kernel_d)(const double *, double *);
-typedef void (*kernel_c)(const cplx *, cplx *);
-
-typedef struct {
-    const char *name;
-    int nx, np, ncore;          /* arguments, parameters, core axes of out (1 or 3) */
-    int nslots;                 /* entries of out written */
-    const npy_intp *slots;      /* their core indices, ncore per entry */
-    kernel_d real;
-    kernel_c complex_;
-    int split;                  /* the operand varying along the innermost axis, or -1 */
-    int nkeep;                  /* temporaries the inner kernel takes from the outer one */
-    void (*outer_d)(const double *, double *, double *);
-    void (*inner_d)(const double *, const double *, double *);
-    void (*outer_c)(const cplx *, cplx *, cplx *);
-    void (*inner_c)(const cplx *, const cplx *, cplx *);
-} function_info;
-
-static inline void load_d(int n, char **ptr, double *in) {
-    for (int k = 0; k < n; k++) in[k] = *(double *)ptr[k];
-}
-static inline void load_c(int n, char **ptr, const int *kind, cplx *in) {
-    for (int k = 0; k < n; k++) in[k] = kind[k] ? *(cplx *)ptr[k] : (cplx)(*(double *)ptr[k]);
-}
-
-/* One operand broadcast against the batch: its current pointer and byte strides. */
-static int take_operand(PyObject *obj, int nd, const npy_intp *shape, PyObject **keep,
-                        char **ptr, npy_intp *strides, int *is_complex, int position) {
-    PyArrayObject *a;
-    int type = NPY_DOUBLE;
-    if (PyArray_Check(obj) && PyArray_ISCOMPLEX((PyArrayObject *)obj)) type = NPY_CDOUBLE;
-    else if (PyComplex_Check(obj)) type = NPY_CDOUBLE;
-    a = (PyArrayObject *)PyArray_FROMANY(obj, type, 0, 0, NPY_ARRAY_ALIGNED | NPY_ARRAY_NOTSWAPPED);
-    if (a == NULL) return -1;
-    *keep = (PyObject *)a;
-    int ad = PyArray_NDIM(a);
-    if (ad > nd) {
-        PyErr_Format(PyExc_ValueError,
-                     "operand %%d has %%d dimensions: it does not broadcast against out's %%d",
-                     position, ad, nd);
-        return -1;
-    }
-    for (int d = 0; d < nd; d++) {
-        int k = d - (nd - ad);
-        if (k < 0) { strides[d] = 0; continue; }
-        npy_intp size = PyArray_DIM(a, k);
-        if (size == shape[d]) strides[d] = PyArray_STRIDE(a, k);
-        else if (size == 1) strides[d] = 0;
-        else {
-            PyErr_Format(PyExc_ValueError,
-                         "operand %%d of size %%zd does not broadcast against out's %%zd",
-                         position, (Py_ssize_t)size, (Py_ssize_t)shape[d]);
-            return -1;
-        }
-    }
-    *ptr = PyArray_BYTES(a);
-    *is_complex = (type == NPY_CDOUBLE);
-    return 0;
-}
-
-static PyObject *drive(const function_info *f, PyObject *args) {
-    PyObject *out_obj, *xs, *ps;
-    if (!PyArg_ParseTuple(args, "OOO", &out_obj, &xs, &ps)) return NULL;
-    if (!PyArray_Check(out_obj)) {
-        PyErr_Format(PyExc_TypeError, "%%s: out must be a NumPy array", f->name);
-        return NULL;
-    }
-    PyArrayObject *out = (PyArrayObject *)out_obj;
-    int out_complex;
-    if (PyArray_TYPE(out) == NPY_DOUBLE) out_complex = 0;
-    else if (PyArray_TYPE(out) == NPY_CDOUBLE) out_complex = 1;
-    else {
-        PyErr_Format(PyExc_TypeError, "%%s: out must be float64 or complex128", f->name);
-        return NULL;
-    }
-    if (!PyArray_ISWRITEABLE(out) || !PyArray_ISALIGNED(out) || !PyArray_ISNOTSWAPPED(out)) {
-        PyErr_Format(PyExc_ValueError, "%%s: out must be writeable, aligned, native", f->name);
-        return NULL;
-    }
-    int ond = PyArray_NDIM(out);
-    if (ond < f->ncore + (f->ncore == 3) || ond > MAXD) {
-        PyErr_Format(PyExc_ValueError, "%%s: out has %%d dimensions", f->name, ond);
-        return NULL;
-    }
-    /* core axes: the last one (residual, section) or the three before the last (Jacobian) */
-    int first_core = f->ncore == 1 ? ond - 1 : ond - 4;
-    npy_intp shape[MAXD], ostr[MAXD], cstr[3], cdim[3];
-    int nd = 0;
-    for (int d = 0; d < ond; d++) {
-        if (d >= first_core && d < first_core + f->ncore) {
-            cstr[d - first_core] = PyArray_STRIDE(out, d);
-            cdim[d - first_core] = PyArray_DIM(out, d);
-        } else {
-            shape[nd] = PyArray_DIM(out, d);
-            ostr[nd] = PyArray_STRIDE(out, d);
-            nd++;
-        }
-    }
-    npy_intp offsets[%(maxslots)d];
-    for (int s = 0; s < f->nslots; s++) {
-        npy_intp off = 0;
-        for (int c = 0; c < f->ncore; c++) {
-            npy_intp i = f->slots[s * f->ncore + c];
-            if (i >= cdim[c]) {
-                PyErr_Format(PyExc_ValueError, "%%s: out's core axis %%d is too short", f->name, c);
-                return NULL;
-            }
-            off += i * cstr[c];
-        }
-        offsets[s] = off;
-    }
-    PyObject *xf = PySequence_Fast(xs, "x must be a sequence");
-    if (xf == NULL) return NULL;
-    PyObject *pf = PySequence_Fast(ps, "p must be a sequence");
-    if (pf == NULL) { Py_DECREF(xf); return NULL; }
-    int n = f->nx + f->np;
-    PyObject *result = NULL;
-    double *keep_d = NULL;
-    cplx *keep_c = NULL;
-    PyObject **keep = calloc(n, sizeof(PyObject *));
-    char **ptr = malloc(n * sizeof(char *));
-    npy_intp *strides = malloc((size_t)n * (nd > 0 ? nd : 1) * sizeof(npy_intp));
-    int *kind = malloc(n * sizeof(int));
-    double *in_d = malloc(n * sizeof(double) + %(maxslots)d * sizeof(double));
-    cplx *in_c = malloc(n * sizeof(cplx) + %(maxslots)d * sizeof(cplx));
-    if (!keep || !ptr || !strides || !kind || !in_d || !in_c) { PyErr_NoMemory(); goto done; }
-    if (PySequence_Fast_GET_SIZE(xf) != f->nx || PySequence_Fast_GET_SIZE(pf) != f->np) {
-        PyErr_Format(PyExc_ValueError,
-                     "%%s: %%d arguments and %%d parameters expected, got %%zd and %%zd",
-                     f->name, f->nx, f->np, PySequence_Fast_GET_SIZE(xf),
-                     PySequence_Fast_GET_SIZE(pf));
-        goto done;
-    }
-    int any_complex = 0;
-    for (int k = 0; k < n; k++) {
-        PyObject *o = k < f->nx ? PySequence_Fast_GET_ITEM(xf, k)
-                                : PySequence_Fast_GET_ITEM(pf, k - f->nx);
-        if (take_operand(o, nd, shape, &keep[k], &ptr[k], strides + (size_t)k * (nd > 0 ? nd : 1),
-                         &kind[k], k) < 0) goto done;
-        any_complex |= kind[k];
-    }
-    if (any_complex && !out_complex) {
-        PyErr_Format(PyExc_TypeError, "%%s: a complex operand needs a complex128 out", f->name);
-        goto done;
-    }
-    if (any_complex && f->complex_ == NULL) {
-        PyErr_Format(PyExc_TypeError, "%%s is compiled for real operands only", f->name);
-        goto done;
-    }
-    int sd = nd > 0 ? nd : 1;
-    double *res_d = in_d + n;
-    cplx *res_c = in_c + n;
-    char *optr = PyArray_BYTES(out);
-    npy_intp idx[MAXD];
-    memset(idx, 0, sizeof(idx));
-    /* The split path: only the split operand varies along the innermost axis (the stations
-       of a section function), so what does not depend on it is computed once per row. */
-    int split = f->split >= 0 && nd >= 1;
-    for (int k = 0; split && k < n; k++)
-        if (k != f->split && strides[(size_t)k * sd + nd - 1] != 0) split = 0;
-    int outer_nd = split ? nd - 1 : nd;  /* the axes walked by the odometer */
-    npy_intp inner = split ? shape[nd - 1] : 1, rows = 1;
-    for (int d = 0; d < outer_nd; d++) rows *= shape[d];
-    npy_intp xstride = split ? strides[(size_t)f->split * sd + nd - 1] : 0;
-    npy_intp ostep = split ? ostr[nd - 1] : 0;
-    keep_d = malloc((f->nkeep + 1) * sizeof(double));
-    keep_c = malloc((f->nkeep + 1) * sizeof(cplx));
-    if (!keep_d || !keep_c) { PyErr_NoMemory(); goto done; }
-    for (npy_intp r = 0; r < rows; r++) {
-        if (any_complex) load_c(n, ptr, kind, in_c);
-        else load_d(n, ptr, in_d);
-        if (split && any_complex) f->outer_c(in_c, keep_c, res_c);
-        else if (split) f->outer_d(in_d, keep_d, res_d);
-        for (npy_intp i = 0; i < inner; i++) {
-            char *o = optr + i * ostep;
-            if (any_complex) {
-                if (split) {
-                    char *xp = ptr[f->split] + i * xstride;
-                    in_c[f->split] = kind[f->split] ? *(cplx *)xp : (cplx)(*(double *)xp);
-                    f->inner_c(in_c, keep_c, res_c);
-                } else f->complex_(in_c, res_c);
-                for (int s = 0; s < f->nslots; s++) *(cplx *)(o + offsets[s]) = res_c[s];
-            } else {
-                if (split) {
-                    in_d[f->split] = *(double *)(ptr[f->split] + i * xstride);
-                    f->inner_d(in_d, keep_d, res_d);
-                } else f->real(in_d, res_d);
-                if (out_complex)
-                    for (int s = 0; s < f->nslots; s++) *(cplx *)(o + offsets[s]) = res_d[s];
-                else
-                    for (int s = 0; s < f->nslots; s++) *(double *)(o + offsets[s]) = res_d[s];
-            }
-        }
-        for (int d = outer_nd - 1; d >= 0; d--) {  /* the odometer: the next row */
-            for (int k = 0; k < n; k++) ptr[k] += strides[(size_t)k * sd + d];
-            optr += ostr[d];
-            if (++idx[d] < shape[d]) break;
-            for (int k = 0; k < n; k++) ptr[k] -= strides[(size_t)k * sd + d] * shape[d];
-            optr -= ostr[d] * shape[d];
-            idx[d] = 0;
-        }
-    }
-    Py_INCREF(Py_None);
-    result = Py_None;
-done:
-    if (keep) for (int k = 0; k < n; k++) Py_XDECREF(keep[k]);
-    free(keep); free(ptr); free(strides); free(kind); free(in_d); free(in_c);
-    free(keep_d); free(keep_c);
-    Py_DECREF(xf); Py_DECREF(pf);
-    return result;
-}
-"""
+from rotorbody.model.c_driver import DRIVER, KERNEL_HEADER, MAX_DIMS
 
 
 class TransliterationError(ValueError):
@@ -427,28 +189,27 @@ def c_units(python_source: str, module_name: str, units: int = 1) -> dict[str, s
     functions = parse(python_source)
     max_slots = max([len(f.outputs) for f in functions] + [1])
     kernels: list[tuple[str, list[str]]] = []  # (declaration, text)
-    module = [_DRIVER % {"maxd": _MAX_DIMS, "maxslots": max_slots}]
+    module = [DRIVER % {"maxd": MAX_DIMS, "maxslots": max_slots}]
     for f in functions:
-        split = (
-            f.inputs.index(SPLIT_ARGUMENT) if SPLIT_ARGUMENT in f.inputs[: f.n_arguments] else -1
-        )
+        split = _split_operands(f)
         variants = [(False, "d", "double")]
         if not f.name.endswith("_jacobian"):
             variants.append((True, "c", "cplx"))
         for complex_, suffix, ctype in variants:
             kernels.append(_kernel(f, complex_, suffix, ctype))
-            if split >= 0:
+            if split:
                 kernels.extend(_split_kernels(f, complex_, suffix, ctype))
         slots = ", ".join(str(i) for core, _ in f.outputs for i in core) or "0"
         module.append(f"static const npy_intp {f.name}_slots[] = {{{slots}}};")
-        if split >= 0:
+        if split:
             kept = len(_split(f)[2])
+            module.append(f"static const int {f.name}_split[] = {{{', '.join(map(str, split))}}};")
             names = ", ".join(
                 f"rbk_{f.name}_{part}_{t}" for t in "dc" for part in ("outer", "inner")
             )
-            tail = f"{split}, {kept}, {names}"
+            tail = f"{len(split)}, {f.name}_split, {kept}, {names}"
         else:
-            tail = "-1, 0, NULL, NULL, NULL, NULL"
+            tail = "0, NULL, 0, NULL, NULL, NULL, NULL"
         complex_kernel = f"rbk_{f.name}_c" if len(variants) == 2 else "NULL"
         module.append(
             f'static const function_info {f.name}_info = {{"{f.name}", {f.n_arguments}, '
@@ -482,15 +243,23 @@ def c_units(python_source: str, module_name: str, units: int = 1) -> dict[str, s
         sizes[k] += sum(map(len, text))
     files = {"module.c": "\n".join(module) + "\n"}
     for k, lines in enumerate(bins):
-        files[f"kernels_{k}.c"] = _KERNEL_HEADER + "\n".join(lines) + "\n"
+        files[f"kernels_{k}.c"] = KERNEL_HEADER + "\n".join(lines) + "\n"
     return files
 
 
-SPLIT_ARGUMENT = "x"
-"""The argument along which a function is evaluated in two levels: the section functions'
-distance from the hinge ``x``, the one operand that varies along their innermost axis (the
-stations). What does not depend on it is computed once per blade and instant, as NumPy's
-broadcasting does; the rest once per station."""
+def _split_operands(f: GeneratedFunction) -> list[int]:
+    """The operands along which a function is evaluated in two levels (their positions), or
+    none: a section function's distance from the hinge ``x`` (the stations, the one operand
+    that varies along their innermost axis), a residual's accelerations ``*_dd`` (the unit
+    accelerations of the mass matrix's columns, :meth:`RotorBodySystem.residual_and_mass`; the
+    residual is linear in them). What does not depend on them is computed once per row, as
+    NumPy's broadcasting does; the rest once per value. Jacobians: none."""
+    if f.name.endswith("_jacobian"):
+        return []
+    arguments = f.inputs[: f.n_arguments]
+    if f.name.startswith("section"):
+        return [arguments.index("x")] if "x" in arguments else []
+    return [k for k, name in enumerate(arguments) if name.endswith("_dd")]
 
 
 def _kernel(f: GeneratedFunction, complex_: bool, suffix: str, ctype: str) -> tuple[str, list[str]]:
@@ -515,7 +284,7 @@ def _names(node: ast.expr) -> set[str]:
 def _split(f: GeneratedFunction) -> tuple[set[str], list[int], list[str]]:
     """The temporaries that depend on the split argument, the outputs that do, and the
     temporaries the inner level takes from the outer one (in order)."""
-    varying = {SPLIT_ARGUMENT}
+    varying = {f.inputs[k] for k in _split_operands(f)}
     for name, expr in f.statements:
         if _names(expr) & varying:
             varying.add(name)
@@ -533,9 +302,9 @@ def _split(f: GeneratedFunction) -> tuple[set[str], list[int], list[str]]:
 def _split_kernels(
     f: GeneratedFunction, complex_: bool, suffix: str, ctype: str
 ) -> list[tuple[str, list[str]]]:
-    """``rbk_NAME_outer_d(in, keep, res)``: what does not depend on the split argument (kept
+    """``rbk_NAME_outer_d(in, keep, res)``: what does not depend on the split operands (kept
     temporaries into ``keep``, outputs into ``res``); ``rbk_NAME_inner_d(in, keep, res)``:
-    the rest, per value of the split argument. Declarations and texts."""
+    the rest, per value of the split operands. Declarations and texts."""
     varying, inner_outputs, kept = _split(f)
     slot = {name: k for k, name in enumerate(kept)}
     outer_signature = (

@@ -44,7 +44,7 @@ import tempfile
 from pathlib import Path
 from types import ModuleType
 
-from rotorbody.model import c_printer
+from rotorbody.model import c_driver, c_printer
 from rotorbody.model.c_printer import TransliterationError, c_units
 
 BACKENDS = ("compiled", "numpy")
@@ -138,7 +138,7 @@ def build_key(entry_checksum: str) -> dict[str, str]:
     import numpy
 
     digest = hashlib.sha256()
-    for path in (Path(__file__), Path(c_printer.__file__)):
+    for path in (Path(__file__), Path(c_printer.__file__), Path(c_driver.__file__)):
         digest.update(path.read_bytes())
     return {
         "entry_sha256": entry_checksum,
