@@ -224,7 +224,7 @@ def test_without_a_compiler_the_numpy_code_runs(built, tmp_path):
     shutil.copytree(cache, tmp_path / "cache")
     for path in (tmp_path / "cache").glob("*.so*"):
         path.unlink()
-    done = _run(tmp_path / "cache", PATH="/nonexistent")
+    done = _run(tmp_path / "cache", PATH="/nonexistent", CC="")
     assert done.returncode == 0, done.stderr
     assert json.loads(done.stdout) == expected
     lines = done.stderr.strip().splitlines()
@@ -256,6 +256,7 @@ def test_a_build_killed_by_kill_9_leaves_no_compiler(built, tmp_path):
         (slow / name).chmod(0o755)
     env = {**os.environ, "ROTORBODY_CACHE": str(tmp_path / "cache"), "PYTHONPATH": str(ROOT)}
     env["PATH"] = f"{slow}:{env['PATH']}"
+    env.pop("CC", None)
     env.pop("ROTORBODY_BACKEND", None)
     process = subprocess.Popen([sys.executable, *COMMAND], env=env, stdout=subprocess.DEVNULL)
 

@@ -14,9 +14,9 @@ operations per call, whatever the batch). This module compiles the same function
   axes but the three of ``(kind, equation, coordinate)``), ``out`` a float64 or complex128
   array, written where the NumPy code writes it. A complex operand (a complex step) runs the
   complex kernel and needs a complex ``out``; the Jacobians take real operands only.
-- **Built with the machine's C compiler** (``sysconfig``'s ``CC``, else ``cc`` or ``gcc``;
-  Python's and NumPy's headers) into a CPython extension: :data:`_FLAGS`, one translation
-  unit of kernels per core compiled in parallel, then linked.
+- **Built with the machine's C compiler** (``$CC``, else ``sysconfig``'s ``CC``, else ``cc``
+  or ``gcc``; Python's and NumPy's headers) into a CPython extension: :data:`_FLAGS`, one
+  translation unit of kernels per core (at most 8) compiled in parallel, then linked.
 
 The extension is cached beside the NumPy entry: ``<entry>.<key>.so`` and a manifest
 ``<entry>.<key>.so.json`` with the library's SHA-256 and what built it (:func:`build_key`: the
@@ -65,12 +65,23 @@ def selected_backend() -> str:
 
 
 def compiler() -> list[str] | None:
-    """The C compiler command (sysconfig's CC, else cc or gcc on the PATH), or None."""
+    """The C compiler command (``$CC``, else sysconfig's CC, else cc or gcc on the PATH), or
+    None."""
+    chosen = (os.environ.get("CC") or "").split()
     configured = (sysconfig.get_config_var("CC") or "").split()
-    for candidate in (configured, ["cc"], ["gcc"]):
+    for candidate in (chosen, configured, ["cc"], ["gcc"]):
         if candidate and shutil.which(candidate[0]):
             return candidate
     return None
+
+
+def _cores() -> int:
+    """The translation units of kernels: one per core this process may use, at most 8."""
+    try:
+        count = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):
+        count = os.cpu_count() or 1
+    return max(1, min(count, 8))
 
 
 def _includes() -> list[str]:
@@ -177,7 +188,7 @@ def load_compiled(entry: Path, entry_text: str, model_hash: str, lock) -> Module
                         file=sys.stderr,
                     )
                 try:
-                    units = c_units(python_source, name, os.cpu_count() or 1)
+                    units = c_units(python_source, name, _cores())
                 except TransliterationError as error:
                     _say_once(f"the equations of {entry.name} are not compiled ({error})")
                     return None
