@@ -9,10 +9,11 @@ as ``x*x``, as NumPy computes it), half-integer ones through square roots, numbe
 Anything else in the text is a :class:`TransliterationError` (the NumPy code is used then).
 
 Each function becomes one kernel per element (``rbk_NAME_d``, and ``rbk_NAME_c`` for complex
-steps), and the driver ``drive`` (C, below) walks ``out``'s leading axes with every operand's
-strides, broadcasting as NumPy does. The section functions and the residuals also get a
-two-level kernel (:func:`_split_operands`), used where an axis of the call varies in the
-stations or the accelerations only. :mod:`rotorbody.model.compiled` builds and caches the result.
+steps), and the driver ``drive`` (C, :mod:`rotorbody.model.c_driver`) walks ``out``'s
+leading axes with every operand's strides, broadcasting as NumPy does. The section functions
+and the residuals also get a two-level kernel (:func:`_split_operands`), used where an axis of
+the call varies in the stations or the accelerations only. :mod:`rotorbody.model.compiled`
+builds and caches the result.
 """
 
 from __future__ import annotations
