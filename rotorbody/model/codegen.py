@@ -45,7 +45,7 @@ from typing import Any
 
 from rotorbody.model.blades import get_blade_model
 from rotorbody.model.blades.base import BladeModel
-from rotorbody.model.compiled import BACKENDS, load_compiled, selected_backend
+from rotorbody.model.compiled import BACKENDS, load_compiled, selected_backend, user_file_mode
 from rotorbody.model.elements.base import ElementModel, get_element_model
 
 FORMAT_VERSION = "1"
@@ -197,7 +197,9 @@ def load_model(
     module = _module(path, text)
     library = None
     if backend == "compiled" and stored:  # an in-memory derivation runs as NumPy code
-        library = load_compiled(path, text, expected, _locked(path))
+        header, _, source = text.partition("\n")  # verified: the header's checksum is the body's
+        checksum = _header_fields(header)["sha256"]
+        library = load_compiled(path, source, checksum, expected, _locked(path))
     loaded = GeneratedModel(blade_model, ordering, module, path, seconds, element_model, library)
     _LOADED[key] = loaded
     return loaded
@@ -213,6 +215,11 @@ def _entry(source: str, expected: str) -> str:
     return f"{ENTRY_HEADER} sha256={digest} model={expected}\n{source}"
 
 
+def _header_fields(first: str) -> dict[str, str]:
+    """The ``key=value`` fields of an entry's header line (:func:`_entry`)."""
+    return dict(item.split("=", 1) for item in first.split()[4:] if "=" in item)
+
+
 def _read_entry(path: Path, expected: str) -> tuple[str | None, str | None]:
     """The verified text of a cache entry, or (None, why it is not usable)."""
     try:
@@ -222,9 +229,7 @@ def _read_entry(path: Path, expected: str) -> tuple[str | None, str | None]:
     except OSError as error:
         return None, f"unreadable: {error.strerror or error}"
     first, _, body = data.partition(b"\n")
-    fields = dict(
-        item.split("=", 1) for item in first.decode("ascii", "replace").split()[4:] if "=" in item
-    )
+    fields = _header_fields(first.decode("ascii", "replace"))
     if not first.startswith(ENTRY_HEADER.encode()) or "sha256" not in fields:
         return None, "no checksum header: truncated, garbage or an older format"
     if fields.get("model") != expected:
@@ -298,17 +303,11 @@ def _write_atomic(path: Path, text: str) -> None:
     try:
         with os.fdopen(fd, "w") as handle:
             handle.write(text)
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp's 0600 would hide a shared cache
+        os.chmod(tmp, user_file_mode())  # mkstemp's 0600 would hide a shared cache
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
 
 
 def generate_source(model: BladeModel, ordering: str, law: ElementModel | None = None) -> str:

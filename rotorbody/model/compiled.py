@@ -160,16 +160,16 @@ def build_key(entry_checksum: str) -> dict[str, str]:
     }
 
 
-def load_compiled(entry: Path, entry_text: str, model_hash: str, lock) -> ModuleType | None:
-    """The compiled functions of the generated module at ``entry`` (its verified cache text
-    ``entry_text``, header line included), built if needed under ``lock`` (a context
-    manager), or None (then the NumPy code is used).
+def load_compiled(
+    entry: Path, python_source: str, checksum: str, model_hash: str, lock
+) -> ModuleType | None:
+    """The compiled functions of the generated module at ``entry`` (its verified module text
+    ``python_source``, whose SHA-256 is ``checksum``), built if needed under ``lock`` (a
+    context manager), or None (then the NumPy code is used).
     """
     name = _module_name(model_hash)
     if name in sys.modules:
         return sys.modules[name]
-    python_source = entry_text.partition("\n")[2]
-    checksum = hashlib.sha256(python_source.encode()).hexdigest()
     expected = build_key(checksum)
     library, manifest = artefact_paths(entry, expected)
     problem = _read_manifest(library, manifest, expected)
@@ -295,7 +295,7 @@ def _build(library: Path, manifest: Path, units: dict[str, str], expected: dict[
         fields = {**expected, "sha256": hashlib.sha256(target.read_bytes()).hexdigest()}
         (work / "manifest.json").write_text(json.dumps(fields))
         for path in (target, work / "manifest.json"):
-            os.chmod(path, 0o666 & ~_umask())  # mkdtemp's 0700 folder; the files as the umask
+            os.chmod(path, user_file_mode())  # mkdtemp's 0700 folder; the files as the umask
         os.replace(target, library)
         os.replace(work / "manifest.json", manifest)
     except OSError as error:
@@ -304,7 +304,9 @@ def _build(library: Path, manifest: Path, units: dict[str, str], expected: dict[
         shutil.rmtree(work, ignore_errors=True)
 
 
-def _umask() -> int:
+def user_file_mode() -> int:
+    """0666 less the user's umask: the mode of a file the user's ``open`` would create (the
+    caches' entries, against mkstemp's 0600)."""
     mask = os.umask(0)
     os.umask(mask)
-    return mask
+    return 0o666 & ~mask
