@@ -103,6 +103,55 @@ def test_every_compiled_function_equals_the_numpy_one(model, ordering):
             assert np.abs(got.imag - expected.imag).max() <= 1e-12 * tiny, function.name
 
 
+_TWO_LEVEL_SOURCE = """
+def blade(out, x, p):
+    (q, q_dd) = x
+    (m, k) = p
+    _x0 = numpy.cos(q)
+    _x1 = m * q_dd + k * _x0 + _x0**2
+    out[..., 0] = _x1 * q_dd + numpy.sin(q) * k / m
+    out[..., 1] = k * _x0
+"""
+
+
+def test_the_inner_level_holds_only_what_depends_on_the_split_operands():
+    # The printer's two levels of a residual split on its acceleration (c_printer._split):
+    # every subexpression of the inner level that does not depend on q_dd is hoisted into
+    # the outer one, which runs once per row (a mutant that keeps b * c inside the inner level
+    # fails the first assertion), and evaluating the two levels one after the other gives the
+    # function's own numbers, bit for bit, at every acceleration (a mutant that hoists a
+    # subexpression of q_dd fails the second).
+    import ast
+
+    (function,) = c_printer.parse(_TWO_LEVEL_SOURCE)
+    levels = c_printer._split(function)
+    varying = {"q_dd"} | {name for name, _ in levels.inner}
+    inner = [e for _, e in levels.inner] + [e for e, in_inner in levels.outputs if in_inner]
+    for expr in inner:
+        for node in ast.walk(expr):
+            if isinstance(node, ast.BinOp | ast.Call):
+                assert c_printer._names(node) & varying, ast.unparse(node)
+    assert [name for name, _ in levels.outer if name.startswith("_h")] == ["_h0", "_h1", "_h2"]
+
+    def value(expr, scope):
+        tree = ast.fix_missing_locations(ast.Expression(expr))
+        return eval(compile(tree, "<two levels>", "eval"), scope)
+
+    def run(statements, scope):
+        for name, expr in statements:
+            scope[name] = value(expr, scope)
+        return scope
+
+    rng = np.random.default_rng(5)
+    for q, m, k in rng.uniform(0.2, 2.0, (5, 3)):
+        outer = run(levels.outer, {"numpy": np, "q": q, "m": m, "k": k})
+        for q_dd in (0.0, 1.0, -0.37):
+            direct = run(function.statements, {"numpy": np, "q": q, "m": m, "k": k, "q_dd": q_dd})
+            two = run(levels.inner, {**outer, "q_dd": q_dd})
+            for (_, expr), (split, _) in zip(function.outputs, levels.outputs, strict=True):
+                assert value(split, two) == value(expr, direct)
+
+
 def test_the_compiled_functions_refuse_what_numpy_refuses():
     fast = codegen.load_model("rigid", backend="compiled")
     blade = fast.compiled.blade

@@ -203,7 +203,7 @@ def c_units(python_source: str, module_name: str, units: int = 1) -> dict[str, s
         slots = ", ".join(str(i) for core, _ in f.outputs for i in core) or "0"
         module.append(f"static const npy_intp {f.name}_slots[] = {{{slots}}};")
         if split:
-            kept = len(_split(f)[2])
+            kept = len(_split(f).kept)
             module.append(f"static const int {f.name}_split[] = {{{', '.join(map(str, split))}}};")
             names = ", ".join(
                 f"rbk_{f.name}_{part}_{t}" for t in "dc" for part in ("outer", "inner")
@@ -282,22 +282,60 @@ def _names(node: ast.expr) -> set[str]:
     return {n.id for n in ast.walk(node) if isinstance(n, ast.Name)}
 
 
-def _split(f: GeneratedFunction) -> tuple[set[str], list[int], list[str]]:
-    """The temporaries that depend on the split argument, the outputs that do, and the
-    temporaries the inner level takes from the outer one (in order)."""
+@dataclass(frozen=True)
+class _TwoLevels:
+    """A split function's two kernels: the outer statements (once per row), the inner ones
+    (once per value of the split operands), each output's expression and level, and the
+    temporaries the inner kernel takes from the outer one (in order)."""
+
+    outer: tuple[tuple[str, ast.expr], ...]
+    inner: tuple[tuple[str, ast.expr], ...]
+    outputs: tuple[tuple[ast.expr, bool], ...]  # (expression, computed in the inner kernel)
+    kept: tuple[str, ...]
+
+
+def _split(f: GeneratedFunction) -> _TwoLevels:
+    """The two levels of a split function (:func:`_split_operands`).
+
+    What depends on the split operands is the inner level. Inside its expressions, every
+    largest subexpression that does not (the ``b * c`` of ``a * x_dd + b * c``) is hoisted
+    into the outer level as a temporary ``_hN``, as NumPy's broadcasting computes it once per
+    row: the same operations on the same operands, so the same numbers.
+    """
     varying = {f.inputs[k] for k in _split_operands(f)}
     for name, expr in f.statements:
         if _names(expr) & varying:
             varying.add(name)
-    inner_outputs = [s for s, (_, expr) in enumerate(f.outputs) if _names(expr) & varying]
+    hoisted: list[tuple[str, ast.expr]] = []
+
+    def hoist(node: ast.expr) -> ast.expr:
+        if not (_names(node) & varying):
+            if isinstance(node, ast.Name) or _constant(node) is not None:
+                return node
+            name = f"_h{len(hoisted)}"
+            hoisted.append((name, node))
+            return ast.Name(id=name, ctx=ast.Load())
+        if isinstance(node, ast.BinOp):
+            return ast.BinOp(left=hoist(node.left), op=node.op, right=hoist(node.right))
+        if isinstance(node, ast.UnaryOp):
+            return ast.UnaryOp(op=node.op, operand=hoist(node.operand))
+        if isinstance(node, ast.Call):
+            return ast.Call(func=node.func, args=[hoist(a) for a in node.args], keywords=[])
+        return node  # a split operand or a temporary that depends on one
+
+    inner = tuple((name, hoist(expr)) for name, expr in f.statements if name in varying)
+    outputs = tuple(
+        (hoist(expr), True) if _names(expr) & varying else (expr, False) for _, expr in f.outputs
+    )
+    outer = tuple((n, e) for n, e in f.statements if n not in varying) + tuple(hoisted)
     used: set[str] = set()
-    for name, expr in f.statements:
-        if name in varying:
+    for _, expr in inner:
+        used |= _names(expr)
+    for expr, in_inner in outputs:
+        if in_inner:
             used |= _names(expr)
-    for s in inner_outputs:
-        used |= _names(f.outputs[s][1])
-    kept = [name for name, _ in f.statements if name in used and name not in varying]
-    return varying, inner_outputs, kept
+    kept = tuple(name for name, _ in outer if name in used)
+    return _TwoLevels(outer, inner, outputs, kept)
 
 
 def _split_kernels(
@@ -305,9 +343,9 @@ def _split_kernels(
 ) -> list[tuple[str, list[str]]]:
     """``rbk_NAME_outer_d(in, keep, res)``: what does not depend on the split operands (kept
     temporaries into ``keep``, outputs into ``res``); ``rbk_NAME_inner_d(in, keep, res)``:
-    the rest, per value of the split operands. Declarations and texts."""
-    varying, inner_outputs, kept = _split(f)
-    slot = {name: k for k, name in enumerate(kept)}
+    the rest, per value of the split operands (:func:`_split`). Declarations and texts."""
+    levels = _split(f)
+    slot = {name: k for k, name in enumerate(levels.kept)}
     outer_signature = (
         f"void rbk_{f.name}_outer_{suffix}(const {ctype} *in, {ctype} *keep, {ctype} *res)"
     )
@@ -321,17 +359,14 @@ def _split_kernels(
         inner.append(f"    const {ctype} v_{name} = in[{k}];")
     for name, k in slot.items():
         inner.append(f"    const {ctype} v_{name} = keep[{k}];")
-    for name, expr in f.statements:
-        line = f"    const {ctype} v_{name} = {_print(expr, complex_)};"
-        if name in varying:
-            inner.append(line)
-        else:
-            outer.append(line)
-            if name in slot:
-                outer.append(f"    keep[{slot[name]}] = v_{name};")
-    for s, (_, expr) in enumerate(f.outputs):
-        target = inner if s in inner_outputs else outer
-        target.append(f"    res[{s}] = {_print(expr, complex_)};")
+    for name, expr in levels.outer:
+        outer.append(f"    const {ctype} v_{name} = {_print(expr, complex_)};")
+        if name in slot:
+            outer.append(f"    keep[{slot[name]}] = v_{name};")
+    for name, expr in levels.inner:
+        inner.append(f"    const {ctype} v_{name} = {_print(expr, complex_)};")
+    for s, (expr, in_inner) in enumerate(levels.outputs):
+        (inner if in_inner else outer).append(f"    res[{s}] = {_print(expr, complex_)};")
     return [
         (f"{outer_signature};", [*outer, "}"]),
         (f"{inner_signature};", [*inner, "}"]),
