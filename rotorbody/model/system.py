@@ -195,6 +195,16 @@ class RotorBodySystem:
 
     # ---------------------------------------------------------------- index bookkeeping
     @cached_property
+    def _distinct_rows(self) -> dict[str, bool]:
+        """Per component: whether each row's coordinates are distinct, those held at zero
+        (-1) aside (:func:`_add_by_rows`)."""
+        distinct = {}
+        for name, (index, _) in self._layout.items():
+            kept = [row[row >= 0] for row in index]
+            distinct[name] = all(np.unique(k).size == k.size for k in kept)
+        return distinct
+
+    @cached_property
     def _layout(self) -> dict[str, tuple[np.ndarray, np.ndarray]]:
         """Per component: global index of each coordinate (rows, coords; -1 = held at zero)
         and the blade index whose azimuth it takes."""
@@ -301,7 +311,7 @@ class RotorBodySystem:
                 x.append(psi[..., blade] if argument == "psi" else spacing)
             out = np.zeros((*batch, *index.shape), dtype=dtype)
             self.generated.function(name)(out, x, par)
-            np.add.at(total, (..., index), out)  # type: ignore[arg-type]  # stub lacks Ellipsis
+            _add_by_rows(total, (index,), out, self._distinct_rows[name])
         return total[..., : self.n_dofs]
 
     def residual_and_mass(self, tau, q, qd, pitch=None, columns=None):
@@ -338,10 +348,11 @@ class RotorBodySystem:
             out = np.zeros((*batch, kick.shape[0], rows, nc))
             self.generated.function(name)(out, x, par)
             f0 = out[..., 0, :, :]
-            np.add.at(total, (..., index), f0)
+            distinct = self._distinct_rows[name]
+            _add_by_rows(total, (index,), f0, distinct)
             for a, j in enumerate(wanted, start=1):
                 slots = np.broadcast_to(slot_of[index[:, j]][:, None], index.shape)
-                np.add.at(mass, (..., index, slots), out[..., a, :, :] - f0)
+                _add_by_rows(mass, (index, slots), out[..., a, :, :] - f0, distinct)
         return total[..., :n], mass[..., :n, : columns.size]
 
     def _extended(self, batch, *vectors):
@@ -414,7 +425,7 @@ class RotorBodySystem:
         index = self._layout[name][0]
         slot = np.where(index < 0, n, index)
         flat = slot[:, :, None] * (n + 1) + slot[:, None, :]  # (rows, eq, col)
-        np.add.at(total, (..., flat), jac)  # type: ignore[arg-type]  # stub lacks Ellipsis
+        _add_by_rows(total, (flat,), jac, self._distinct_rows[name])
 
     def linearize_many(self, parameter_sets, tau: float = 0.0) -> LinearSystem:
         """M, C, K about the zero state for many parameter sets at once, (points, n, n).
@@ -521,6 +532,33 @@ class RotorBodySystem:
             f"the zero-state linearisation is not a trigonometric polynomial of degree <= 16 in "
             f"the azimuth (interpolation error {error / scale:.3g}); use state_matrix directly"
         )
+
+
+_ROWS_FROM = 4096
+"""The values from which :func:`_add_by_rows` goes row by row: measured on a 3-blade rigid
+scatter, ``np.add.at`` 24 us against 30 at 2016 values, 62 against 50 at 5472."""
+
+
+def _add_by_rows(
+    target: np.ndarray, index: tuple[np.ndarray, ...], values: np.ndarray, distinct: bool
+) -> None:
+    """``np.add.at(target, (..., *index), values)``, a component's rows one at a time.
+
+    The index arrays' first axis is the component's rows (its blades or elements) and
+    ``values`` has those axes last. Where a row's coordinates are ``distinct`` (those held
+    at zero aside: index -1, whose entries past the system's the callers drop), a row's
+    fancy-indexed ``+=`` adds every kept entry once, and the rows in order add as
+    ``np.add.at`` does: the same sums in the same order, the same numbers, without its
+    per-element cost. Otherwise, and below :data:`_ROWS_FROM` values (where the loop's own
+    cost is more than it saves), ``np.add.at``.
+    """
+    if not distinct or values.size < _ROWS_FROM:
+        np.add.at(target, (..., *index), values)  # type: ignore[arg-type]  # stub lacks Ellipsis
+        return
+    depth = index[0].ndim
+    for row in range(index[0].shape[0]):
+        part = values[(..., row) + (slice(None),) * (depth - 1)]
+        target[(..., *(i[row] for i in index))] += part
 
 
 def first_order(lin: LinearSystem) -> np.ndarray:
