@@ -77,13 +77,13 @@ def test_residual_and_mass_equal_the_residual_and_its_complex_step(model, condit
 
 @pytest.mark.parametrize("batch", [2, 400])
 def test_the_scatter_by_rows_is_add_at_bit_for_bit(batch):
-    # The components' scatter into the system's arrays (rotorbody.model.system._add_by_rows):
+    # The components' scatter into the system's arrays (rotorbody.model.scatter.add_by_rows):
     # three rows sharing two coordinates (the body's), each with a coordinate held at zero
     # (-1, the dropped slot), onto a non-zero start; the rows path (batch 400: 4800 values)
     # and np.add.at's (batch 2) give np.add.at's numbers exactly, the dropped slot aside (a
     # mutant adding the rows in reverse order changes the shared entries' last bits). Rows
     # whose coordinates repeat go to np.add.at.
-    from rotorbody.model.system import _add_by_rows
+    from rotorbody.model.scatter import add_by_rows
 
     rng = np.random.default_rng(4)
     index = np.array([[0, 1, 6, 7, -1], [2, 3, 6, 7, -1], [4, 5, 6, 7, -1]])
@@ -92,12 +92,12 @@ def test_the_scatter_by_rows_is_add_at_bit_for_bit(batch):
     expected = start.copy()
     np.add.at(expected, (..., index), values)
     got = start.copy()
-    _add_by_rows(got, (index,), values, distinct=True)
+    add_by_rows(got, (index,), values, distinct=True)
     assert np.array_equal(got[:, :8], expected[:, :8])
     repeated = np.array([[0, 0, 1], [1, 2, 2]])
     expected, got = start.copy(), start.copy()
     np.add.at(expected, (..., repeated), values[:, :2, :3])
-    _add_by_rows(got, (repeated,), values[:, :2, :3], distinct=False)
+    add_by_rows(got, (repeated,), values[:, :2, :3], distinct=False)
     assert np.array_equal(got, expected)
 
 

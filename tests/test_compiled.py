@@ -73,6 +73,14 @@ def _inputs(rng, generated, function, complex_step: bool, columns: bool = False)
     return x, p, np.zeros(shape, dtype=complex if complex_step else float)
 
 
+def _both_backends(model: str, ordering: str):
+    """The model's NumPy and compiled code, and its functions as the printer parses them."""
+    reference = codegen.load_model(model, ordering, backend="numpy")
+    fast = codegen.load_model(model, ordering, backend="compiled")
+    assert fast.backend == "compiled", "the extension did not build (see stderr)"
+    return reference, fast, c_printer.parse(reference.path.read_text().partition("\n")[2])
+
+
 def _accelerations(function) -> bool:
     names = function.inputs[: function.n_arguments]
     return not function.name.startswith("section") and any(n.endswith("_dd") for n in names)
@@ -81,11 +89,8 @@ def _accelerations(function) -> bool:
 @pytest.mark.parametrize("ordering", ["eps2", "exact"])
 @pytest.mark.parametrize("model", registered_models())
 def test_every_compiled_function_equals_the_numpy_one(model, ordering):
-    reference = codegen.load_model(model, ordering, backend="numpy")
-    fast = codegen.load_model(model, ordering, backend="compiled")
-    assert fast.backend == "compiled", "the extension did not build (see stderr)"
+    reference, fast, functions = _both_backends(model, ordering)
     rng = np.random.default_rng(7)
-    functions = c_printer.parse(reference.path.read_text().partition("\n")[2])
     assert {f.name for f in functions} >= set(codegen.COMPONENTS) | {"section", "section_hub"}
     cases = [(f, c, False) for f in functions for c in (False, True)]
     cases += [(f, c, True) for f in functions for c in (False, True) if _accelerations(f)]
@@ -150,6 +155,44 @@ def test_the_inner_level_holds_only_what_depends_on_the_split_operands():
             two = run(levels.inner, {**outer, "q_dd": q_dd})
             for (_, expr), (split, _) in zip(function.outputs, levels.outputs, strict=True):
                 assert value(split, two) == value(expr, direct)
+
+
+@pytest.mark.parametrize("ordering", ["eps2", "exact"])
+@pytest.mark.parametrize("model", registered_models())
+def test_every_columns_kernel_is_the_residual_and_its_unit_changes(model, ordering):
+    # The compiled NAME_columns of every component with accelerations (c_printer's
+    # _columns_kernel: the residual folded at q'' = 0 and its derivatives in q'', one pass)
+    # against the NumPy residual at zero and its change with each unit acceleration (what
+    # RotorBodySystem.residual_and_mass takes on the NumPy backend), at random states of a
+    # batch against the rows, to 1e-12 of the residual's scale. Every component is linear in
+    # q'' as written, so each has one. Measured: about 1e-16.
+    reference, fast, functions = _both_backends(model, ordering)
+    rng = np.random.default_rng(8)
+    checked = 0
+    for function in (f for f in functions if _accelerations(f)):
+        names = function.inputs[: function.n_arguments]
+        accelerations = [k for k, n in enumerate(names) if n.endswith("_dd")]
+        n = len(accelerations)
+        x = [rng.uniform(-0.3, 0.3, (4, 3)) for _ in names]
+        p = [rng.uniform(0.5, 1.5, 3) for _ in range(len(function.inputs) - len(names))]
+        kicks = np.concatenate([np.zeros((1, n)), np.eye(n)])  # zero, then each unit
+        for k, j in zip(accelerations, range(n), strict=True):
+            x[k] = kicks[:, j, None, None]  # (1 + n, 1, 1) against (4, 3)
+        values = np.zeros((1 + n, 4, 3, n))
+        getattr(reference.module, function.name)(values, x, p)
+        expected = np.concatenate([values[:1], values[1:] - values[:1]])  # F(0), F(e_j) - F(0)
+        got = np.zeros((4, 3, (1 + n) * n))
+        getattr(fast.compiled, f"{function.name}_columns")(got, _at_rest(x, accelerations), p)
+        got = np.moveaxis(got.reshape(4, 3, 1 + n, n), 2, 0)
+        scale = max(np.abs(values).max(), 1e-300)
+        assert np.abs(got - expected).max() <= 1e-12 * scale, function.name
+        checked += 1
+    assert checked >= 3  # the blade, the element and the body at least
+
+
+def _at_rest(x, accelerations):
+    """The operands with the accelerations given as zero (the columns kernel ignores them)."""
+    return [0.0 if k in accelerations else v for k, v in enumerate(x)]
 
 
 def test_the_compiled_functions_refuse_what_numpy_refuses():

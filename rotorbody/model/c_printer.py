@@ -11,14 +11,19 @@ Anything else in the text is a :class:`TransliterationError` (the NumPy code is 
 Each function becomes one kernel per element (``rbk_NAME_d``, and ``rbk_NAME_c`` for complex
 steps), and the driver ``drive`` (C, :mod:`rotorbody.model.c_driver`) walks ``out``'s
 leading axes with every operand's strides, broadcasting as NumPy does. The section functions
-and the residuals also get a two-level kernel (:func:`_split_operands`), used where an axis of
-the call varies in the stations or the accelerations only. :mod:`rotorbody.model.compiled`
-builds and caches the result.
+get a two-level kernel (:func:`_split_operands`, :func:`_split`), used where an axis of the
+call varies in the stations only. A residual, linear in the accelerations, gets instead a
+columns kernel ``NAME_columns`` (:func:`_columns_kernel`): its value at zero acceleration and
+its derivatives in the accelerations in one pass, the mass matrix's columns of
+:meth:`RotorBodySystem.residual_and_mass <rotorbody.model.system.RotorBodySystem.residual_and_mass>`
+(a residual that is not linear as written keeps a two-level kernel along them).
+:mod:`rotorbody.model.compiled` builds and caches the result.
 """
 
 from __future__ import annotations
 
 import ast
+import math
 from dataclasses import dataclass
 
 from rotorbody.model.c_driver import DRIVER, KERNEL_HEADER, MAX_DIMS
@@ -188,11 +193,17 @@ def c_units(python_source: str, module_name: str, units: int = 1) -> dict[str, s
     (their callers pass azimuths and parameters).
     """
     functions = parse(python_source)
-    max_slots = max([len(f.outputs) for f in functions] + [1])
-    kernels: list[tuple[str, list[str]]] = []  # (declaration, text)
-    module = [DRIVER % {"maxd": MAX_DIMS, "maxslots": max_slots}]
+    columns_of = {}
     for f in functions:
-        split = _split_operands(f)
+        columns = _columns_kernel(f)
+        if columns is not None:
+            columns_of[f.name] = columns
+    slots_needed = [len(f.outputs) for f in functions] + [c[2] for c in columns_of.values()]
+    kernels: list[tuple[str, list[str]]] = [c[1] for c in columns_of.values()]
+    module = [DRIVER % {"maxd": MAX_DIMS, "maxslots": max(slots_needed + [1])}]
+    for f in functions:
+        # a residual with its columns kernel needs no two-level kernels along the accelerations
+        split = [] if f.name in columns_of else _split_operands(f)
         variants = [(False, "d", "double")]
         if not f.name.endswith("_jacobian"):
             variants.append((True, "c", "cplx"))
@@ -221,12 +232,23 @@ def c_units(python_source: str, module_name: str, units: int = 1) -> dict[str, s
             f"static PyObject *py_{f.name}(PyObject *self, PyObject *args) "
             f"{{ return drive(&{f.name}_info, args); }}"
         )
+    for name, (f, _, n_slots) in columns_of.items():
+        slots = ", ".join(map(str, range(n_slots)))
+        module.append(f"static const npy_intp {name}_columns_slots[] = {{{slots}}};")
+        module.append(
+            f'static const function_info {name}_columns_info = {{"{name}_columns", '
+            f"{f.n_arguments}, {len(f.inputs) - f.n_arguments}, 1, {n_slots}, "
+            f"{name}_columns_slots, rbk_{name}_columns_d, NULL, 0, NULL, 0, NULL, NULL, NULL, "
+            "NULL};"
+        )
+        module.append(
+            f"static PyObject *py_{name}_columns(PyObject *self, PyObject *args) "
+            f"{{ return drive(&{name}_columns_info, args); }}"
+        )
     module.insert(1, "\n".join(declaration for declaration, _ in kernels))
     module.append("static PyMethodDef methods[] = {")
-    for f in functions:
-        module.append(
-            f'    {{"{f.name}", py_{f.name}, METH_VARARGS, "{f.name}(out, x, p): compiled."}},'
-        )
+    for name in [f.name for f in functions] + [f"{name}_columns" for name in columns_of]:
+        module.append(f'    {{"{name}", py_{name}, METH_VARARGS, "{name}(out, x, p): compiled."}},')
     module.append("    {NULL, NULL, 0, NULL}\n};")
     module.append(
         f'static struct PyModuleDef definition = {{PyModuleDef_HEAD_INIT, "{module_name}", '
@@ -371,3 +393,187 @@ def _split_kernels(
         (f"{outer_signature};", [*outer, "}"]),
         (f"{inner_signature};", [*inner, "}"]),
     ]
+
+
+def _columns_kernel(
+    f: GeneratedFunction,
+) -> tuple[GeneratedFunction, tuple[str, list[str]], int] | None:
+    """``rbk_NAME_columns_d(in, res)``: a residual at zero accelerations and its derivatives
+    in them, in one pass (the Python name ``NAME_columns``), or None for a function without
+    accelerations or not linear in them as written.
+
+    The residual is linear in the accelerations q'' (:meth:`RotorBodySystem.mass_matrix`),
+    so its value at unit acceleration j is the value at zero plus the derivative, and the
+    derivative is free of q''. With the two levels of :func:`_split`, the value at zero is
+    the inner level folded at q'' = 0 (:func:`_fold`), and the derivatives follow the inner
+    level's expressions forward (:func:`_derivatives`), each term a product of an outer
+    value and one acceleration: one pass per row instead of one inner evaluation per column.
+    ``res[c * n + i]`` is equation i's value (c = 0) or its derivative in acceleration c - 1,
+    for the n accelerations (one per coordinate, as many as equations). The operands are the
+    function's own, the accelerations' values unused. Real operands only.
+    """
+    if f.name.startswith("section") or f.name.endswith("_jacobian"):
+        return None
+    accelerations = _split_operands(f)
+    if not accelerations or f.n_core != 1:
+        return None
+    names = [f.inputs[k] for k in accelerations]
+    levels = _split(f)
+    known: dict[str, float] = dict.fromkeys(names, 0.0)
+    derivatives: dict[str, dict[int, ast.expr | float]] = {n: {j: 1.0} for j, n in enumerate(names)}
+    n = len(names)
+    signature = f"void rbk_{f.name}_columns_d(const double *in, double *res)"
+    lines = [signature + " {"]
+    lines += [f"    const double v_{name} = in[{k}];" for k, name in enumerate(f.inputs)]
+    lines += [f"    const double v_{name} = {_print(e, False)};" for name, e in levels.outer]
+    for name, expr in levels.inner:
+        value = _fold(expr, known)
+        if isinstance(value, float):
+            known[name] = value
+        else:
+            lines.append(f"    const double v_{name} = {_print(value, False)};")
+        found = _derivatives(expr, derivatives)
+        if found is None:
+            return None  # not linear in the accelerations as written
+        derivatives[name] = {}
+        for j, term in found.items():
+            term = _fold(_node(term), {})
+            if isinstance(term, float):
+                derivatives[name][j] = term
+            else:
+                lines.append(f"    const double v__d{j}{name} = {_print(term, False)};")
+                derivatives[name][j] = ast.Name(id=f"_d{j}{name}", ctx=ast.Load())
+    for (core, expr), (split_expr, inner) in zip(f.outputs, levels.outputs, strict=True):
+        i = core[0]
+        value = _fold(split_expr, known) if inner else expr
+        lines.append(f"    res[{i}] = {_number_or_print(value)};")
+        found = _derivatives(split_expr, derivatives) if inner else {}
+        if found is None:
+            return None
+        for j in range(n):
+            term = _fold(_node(found[j]), {}) if j in found else 0.0
+            lines.append(f"    res[{(1 + j) * n + i}] = {_number_or_print(term)};")
+    if any(core[0] >= n for core, _ in f.outputs):
+        return None  # more equations than accelerations: not a component's residual
+    lines.append("}")
+    return f, (f"{signature};", lines), (1 + n) * n
+
+
+def _number_or_print(value: ast.expr | float) -> str:
+    return repr(value) if isinstance(value, float) else _print(value, False)
+
+
+def _derivatives(
+    node: ast.expr, known: dict[str, dict[int, ast.expr | float]]
+) -> dict[int, ast.expr | float] | None:
+    """The derivatives of ``node`` in the accelerations (index: term), from those of the
+    names in ``known``; None where ``node`` is not linear in them as written (a product or
+    quotient of two factors that hold them, a function or power of one)."""
+    if isinstance(node, ast.Name):
+        return dict(known.get(node.id, {}))
+    if isinstance(node, ast.UnaryOp):
+        inner = _derivatives(node.operand, known)
+        if inner is None or isinstance(node.op, ast.UAdd):
+            return inner
+        return {j: ast.UnaryOp(op=ast.USub(), operand=_node(t)) for j, t in inner.items()}
+    if isinstance(node, ast.Call):
+        found = [_derivatives(a, known) for a in node.args]
+        return {} if all(d == {} for d in found) else None
+    if not isinstance(node, ast.BinOp):
+        return {}
+    a, b = _derivatives(node.left, known), _derivatives(node.right, known)
+    if a is None or b is None:
+        return None
+    if isinstance(node.op, ast.Add | ast.Sub):
+        out = dict(a)
+        for j, t in b.items():
+            if isinstance(node.op, ast.Sub):
+                t = ast.UnaryOp(op=ast.USub(), operand=_node(t))
+            out[j] = ast.BinOp(left=_node(out[j]), op=node.op, right=_node(b[j])) if j in a else t
+        return out
+    if isinstance(node.op, ast.Mult) and not (a and b):
+        if a:
+            return {
+                j: ast.BinOp(left=_node(t), op=ast.Mult(), right=node.right) for j, t in a.items()
+            }
+        return {j: ast.BinOp(left=node.left, op=ast.Mult(), right=_node(t)) for j, t in b.items()}
+    if isinstance(node.op, ast.Div) and not b:
+        return {j: ast.BinOp(left=_node(t), op=ast.Div(), right=node.right) for j, t in a.items()}
+    return {} if not (a or b) else None
+
+
+_AT_ZERO = {"sin": 0.0, "tan": 0.0, "arctan": 0.0, "sqrt": 0.0, "cos": 1.0, "exp": 1.0}
+
+
+def _fold(node: ast.expr, known: dict[str, float]) -> ast.expr | float:
+    """``node`` with the names of ``known`` replaced by their values and what they make
+    constant folded (a float when all of it is): ``x * 0``, ``0 / x`` to 0; ``x * 1``,
+    ``x + 0``, ``x - 0``, ``x / 1`` to x; ``0 - x`` to ``-x``; numbers combined exactly as C
+    combines them (IEEE double); cos, sin... at 0."""
+    value = _constant(node)
+    if value is not None:
+        return value
+    if isinstance(node, ast.Name):
+        return known.get(node.id, node)
+    if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub | ast.UAdd):
+        operand = _fold(node.operand, known)
+        if isinstance(operand, float):
+            return -operand if isinstance(node.op, ast.USub) else operand
+        return ast.UnaryOp(op=node.op, operand=operand)
+    if isinstance(node, ast.Call):
+        argument = _fold(node.args[0], known)
+        function = getattr(node.func, "attr", "")
+        if isinstance(argument, float) and argument == 0.0 and function in _AT_ZERO:
+            return _AT_ZERO[function]
+        return ast.Call(func=node.func, args=[_node(argument)], keywords=[])
+    if not isinstance(node, ast.BinOp):
+        raise TransliterationError(f"expression {ast.dump(node)[:80]} is not folded")
+    a, b = _fold(node.left, known), _fold(node.right, known)
+    value = _folded_binop(node.op, a, b)
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return ast.BinOp(left=_node(a), op=node.op, right=_node(b))
+    return value
+
+
+def _folded_binop(op: ast.operator, a: ast.expr | float, b: ast.expr | float):
+    """``a op b`` folded (:func:`_fold`), or None when nothing folds."""
+    x = a if isinstance(a, float) else None
+    y = b if isinstance(b, float) else None
+    both = x is not None and y is not None
+    if isinstance(op, ast.Mult):
+        if x == 0.0 or y == 0.0:
+            return 0.0
+        if x is not None and y is not None:
+            return x * y
+        if x == 1.0:
+            return b
+        if y == 1.0:
+            return a
+    elif isinstance(op, ast.Add):
+        if x is not None and y is not None:
+            return x + y
+        if x == 0.0:
+            return b
+        if y == 0.0:
+            return a
+    elif isinstance(op, ast.Sub):
+        if x is not None and y is not None:
+            return x - y
+        if y == 0.0:
+            return a
+        if x == 0.0 and not both:
+            return ast.UnaryOp(op=ast.USub(), operand=_node(b))
+    elif isinstance(op, ast.Div):
+        if x == 0.0:
+            return 0.0
+        if x is not None and y is not None and y != 0.0:
+            return x / y
+        if y == 1.0:
+            return a
+    elif isinstance(op, ast.Pow) and x in (0.0, 1.0) and y is not None and y > 0:
+        return x  # 0 ** n = 0, 1 ** n = 1 (n > 0: the generated code's integer and half powers)
+    return None
+
+
+def _node(value: ast.expr | float) -> ast.expr:
+    return ast.Constant(value=value) if isinstance(value, float) else value

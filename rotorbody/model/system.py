@@ -29,6 +29,7 @@ from rotorbody.model.codegen import GeneratedModel, load_model
 from rotorbody.model.elements import get_element_model
 from rotorbody.model.mbc import PROBE_AZIMUTH
 from rotorbody.model.params import RotorBodyParameters
+from rotorbody.model.scatter import add_by_rows
 from rotorbody.numerics.periodic import TrigonometricInterpolant
 
 Condition = Literal["clamped", "ground", "air", "hub"]
@@ -311,7 +312,7 @@ class RotorBodySystem:
                 x.append(psi[..., blade] if argument == "psi" else spacing)
             out = np.zeros((*batch, *index.shape), dtype=dtype)
             self.generated.function(name)(out, x, par)
-            _add_by_rows(total, (index,), out, self._distinct_rows[name])
+            add_by_rows(total, (index,), out, self._distinct_rows[name])
         return total[..., : self.n_dofs]
 
     def residual_and_mass(self, tau, q, qd, pitch=None, columns=None):
@@ -322,7 +323,8 @@ class RotorBodySystem:
         with a unit acceleration. Each component is evaluated at q'' = 0 and at a unit
         acceleration of each of its own coordinates among ``columns`` (a blade's 2 for the
         rigid blade against n + 1 evaluations of the whole system), and the differences are
-        scattered into the matrix. ``pitch`` as in :meth:`residual`.
+        scattered into the matrix; compiled, its columns kernel gives the value and the
+        derivatives in one pass (:meth:`_value_and_columns`). ``pitch`` as in :meth:`residual`.
         """
         q, qd = np.asarray(q, dtype=float), np.asarray(qd, dtype=float)
         n = self.n_dofs
@@ -340,20 +342,46 @@ class RotorBodySystem:
             index, blade = self._layout[name]
             rows, nc = index.shape
             wanted = [j for j in range(nc) if np.any(slot_of[index[:, j]] < columns.size)]
-            kick = np.zeros((len(wanted) + 1, nc))  # row 0: q'' = 0; then one unit each
-            kick[np.arange(1, len(wanted) + 1), wanted] = 1.0
-            x = [v[..., None, index[:, j]] for v in extended[:2] for j in range(nc)]
-            x += [kick[:, j, None] for j in range(nc)]  # (K, 1) against (..., 1, rows)
-            x += self._inputs(name, 3 * nc, psi, blade, axis=(None,))
-            out = np.zeros((*batch, kick.shape[0], rows, nc))
-            self.generated.function(name)(out, x, par)
-            f0 = out[..., 0, :, :]
+            f0, differences = self._value_and_columns(
+                name, par, index, blade, extended, psi, wanted
+            )
             distinct = self._distinct_rows[name]
-            _add_by_rows(total, (index,), f0, distinct)
-            for a, j in enumerate(wanted, start=1):
+            add_by_rows(total, (index,), f0, distinct)
+            for a, j in enumerate(wanted):
                 slots = np.broadcast_to(slot_of[index[:, j]][:, None], index.shape)
-                _add_by_rows(mass, (index, slots), out[..., a, :, :] - f0, distinct)
+                add_by_rows(mass, (index, slots), differences[a], distinct)
         return total[..., :n], mass[..., :n, : columns.size]
+
+    def _columns(self, name: str):
+        """The compiled ``NAME_columns`` of a component (its residual at zero accelerations
+        and the derivatives in them in one pass, :func:`rotorbody.model.c_printer.c_units`),
+        or None (the NumPy backend)."""
+        return getattr(self.generated.compiled, f"{name}_columns", None)
+
+    def _value_and_columns(self, name, par, index, blade, extended, psi, wanted):
+        """A component's F at q'' = 0, (..., rows, nc), and its change with a unit
+        acceleration of each ``wanted`` coordinate: from the compiled columns kernel in one
+        pass where there is one (its derivatives, exact), else F at q'' = 0 and at each unit
+        acceleration, the differences (the NumPy code's)."""
+        rows, nc = index.shape
+        batch = extended[0].shape[:-1]
+        columns = self._columns(name)
+        if columns is not None:
+            x = [v[..., index[:, j]] for v in extended[:2] for j in range(nc)]
+            x += [0.0] * nc + self._inputs(name, 3 * nc, psi, blade)
+            out = np.zeros((*batch, rows, (1 + nc) * nc))
+            columns(out, x, par)
+            out = out.reshape(*batch, rows, 1 + nc, nc)
+            return out[..., 0, :], [out[..., 1 + j, :] for j in wanted]
+        kick = np.zeros((len(wanted) + 1, nc))  # row 0: q'' = 0; then one unit each
+        kick[np.arange(1, len(wanted) + 1), wanted] = 1.0
+        x = [v[..., None, index[:, j]] for v in extended[:2] for j in range(nc)]
+        x += [kick[:, j, None] for j in range(nc)]  # (K, 1) against (..., 1, rows)
+        x += self._inputs(name, 3 * nc, psi, blade, axis=(None,))
+        out = np.zeros((*batch, kick.shape[0], rows, nc))
+        self.generated.function(name)(out, x, par)
+        f0 = out[..., 0, :, :]
+        return f0, [out[..., a, :, :] - f0 for a in range(1, len(wanted) + 1)]
 
     def _extended(self, batch, *vectors):
         """States broadcast to ``batch`` with a zero appended: index -1 reads a coordinate
@@ -370,11 +398,14 @@ class RotorBodySystem:
 
         The equations of motion are linear in q'' (the kinetic energy is quadratic in the
         rates, and the ordering keeps that), so M is exact from one real evaluation of F at
-        q'' = 0 and at each unit acceleration; it does not depend on q'.
+        q'' = 0 and at each unit acceleration (compiled: :meth:`residual_and_mass`'s columns);
+        it does not depend on q'.
         """
         n = self.n_dofs
         q = np.asarray(q, dtype=float)
         tau = np.asarray(tau, dtype=float)
+        if all(self._columns(name) is not None for name, _ in self._active_components):
+            return self.residual_and_mass(tau, q, np.zeros(n))[1]  # the compiled columns
         unit = np.concatenate([np.zeros((1, n)), np.eye(n)])
         f = self.residual(tau[..., None], q[..., None, :], np.zeros(n), unit)  # (..., n + 1, n)
         return np.swapaxes(f[..., 1:, :] - f[..., :1, :], -1, -2)
@@ -425,7 +456,7 @@ class RotorBodySystem:
         index = self._layout[name][0]
         slot = np.where(index < 0, n, index)
         flat = slot[:, :, None] * (n + 1) + slot[:, None, :]  # (rows, eq, col)
-        _add_by_rows(total, (flat,), jac, self._distinct_rows[name])
+        add_by_rows(total, (flat,), jac, self._distinct_rows[name])
 
     def linearize_many(self, parameter_sets, tau: float = 0.0) -> LinearSystem:
         """M, C, K about the zero state for many parameter sets at once, (points, n, n).
@@ -532,33 +563,6 @@ class RotorBodySystem:
             f"the zero-state linearisation is not a trigonometric polynomial of degree <= 16 in "
             f"the azimuth (interpolation error {error / scale:.3g}); use state_matrix directly"
         )
-
-
-_ROWS_FROM = 4096
-"""The values from which :func:`_add_by_rows` goes row by row: measured on a 3-blade rigid
-scatter, ``np.add.at`` 24 us against 30 at 2016 values, 62 against 50 at 5472."""
-
-
-def _add_by_rows(
-    target: np.ndarray, index: tuple[np.ndarray, ...], values: np.ndarray, distinct: bool
-) -> None:
-    """``np.add.at(target, (..., *index), values)``, a component's rows one at a time.
-
-    The index arrays' first axis is the component's rows (its blades or elements) and
-    ``values`` has those axes last. Where a row's coordinates are ``distinct`` (those held
-    at zero aside: index -1, whose entries past the system's the callers drop), a row's
-    fancy-indexed ``+=`` adds every kept entry once, and the rows in order add as
-    ``np.add.at`` does: the same sums in the same order, the same numbers, without its
-    per-element cost. Otherwise, and below :data:`_ROWS_FROM` values (where the loop's own
-    cost is more than it saves), ``np.add.at``.
-    """
-    if not distinct or values.size < _ROWS_FROM:
-        np.add.at(target, (..., *index), values)  # type: ignore[arg-type]  # stub lacks Ellipsis
-        return
-    depth = index[0].ndim
-    for row in range(index[0].shape[0]):
-        part = values[(..., row) + (slice(None),) * (depth - 1)]
-        target[(..., *(i[row] for i in index))] += part
 
 
 def first_order(lin: LinearSystem) -> np.ndarray:
