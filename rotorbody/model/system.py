@@ -334,16 +334,15 @@ class RotorBodySystem:
         slot_of[columns] = np.arange(columns.size)
         extended = self._extended(batch, q, qd, np.zeros(n))
         psi = self.azimuths(np.broadcast_to(tau, batch))
-        pitch = None if pitch is None else np.asarray(pitch, dtype=float)[..., None, :]
+        pitch = None if pitch is None else np.asarray(pitch, dtype=float)
         total = np.zeros((*batch, n + 1))
         mass = np.zeros((*batch, n + 1, columns.size + 1))
         for name, par in self._active_components:
-            par = self._pitched(name, par, pitch)
             index, blade = self._layout[name]
             rows, nc = index.shape
             wanted = [j for j in range(nc) if np.any(slot_of[index[:, j]] < columns.size)]
             f0, differences = self._value_and_columns(
-                name, par, index, blade, extended, psi, wanted
+                name, par, pitch, index, blade, extended, psi, wanted
             )
             distinct = self._distinct_rows[name]
             add_by_rows(total, (index,), f0, distinct)
@@ -353,12 +352,11 @@ class RotorBodySystem:
         return total[..., :n], mass[..., :n, : columns.size]
 
     def _columns(self, name: str):
-        """The compiled ``NAME_columns`` of a component (its residual at zero accelerations
-        and the derivatives in them in one pass, :func:`rotorbody.model.c_printer.c_units`),
-        or None (the NumPy backend)."""
+        """A component's compiled columns kernel (:func:`rotorbody.model.c_printer.c_units`);
+        None on the NumPy backend."""
         return getattr(self.generated.compiled, f"{name}_columns", None)
 
-    def _value_and_columns(self, name, par, index, blade, extended, psi, wanted):
+    def _value_and_columns(self, name, par, pitch, index, blade, extended, psi, wanted):
         """A component's F at q'' = 0, (..., rows, nc), and its change with a unit
         acceleration of each ``wanted`` coordinate: from the compiled columns kernel in one
         pass where there is one (its derivatives, exact), else F at q'' = 0 and at each unit
@@ -367,12 +365,14 @@ class RotorBodySystem:
         batch = extended[0].shape[:-1]
         columns = self._columns(name)
         if columns is not None:
+            par = self._pitched(name, par, pitch)
             x = [v[..., index[:, j]] for v in extended[:2] for j in range(nc)]
             x += [0.0] * nc + self._inputs(name, 3 * nc, psi, blade)
             out = np.zeros((*batch, rows, (1 + nc) * nc))
             columns(out, x, par)
             out = out.reshape(*batch, rows, 1 + nc, nc)
             return out[..., 0, :], [out[..., 1 + j, :] for j in wanted]
+        par = self._pitched(name, par, None if pitch is None else pitch[..., None, :])
         kick = np.zeros((len(wanted) + 1, nc))  # row 0: q'' = 0; then one unit each
         kick[np.arange(1, len(wanted) + 1), wanted] = 1.0
         x = [v[..., None, index[:, j]] for v in extended[:2] for j in range(nc)]

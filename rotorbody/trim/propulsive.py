@@ -531,7 +531,9 @@ def _flight_residual(residual, z, params: RotorBodyParameters):
             "advance_ratio or fuselage_drag"
         ) from None
     parts = values if isinstance(values, tuple) else (values,)  # residual, Jacobian, ...
-    if not all(np.all(np.isfinite(v)) for v in parts if v is not None):
+    with np.errstate(over="ignore"):  # a residual too large for its norm is as infinite
+        overflows = not np.isfinite(np.linalg.norm(np.ravel(parts[0])))
+    if overflows or not all(np.all(np.isfinite(v)) for v in parts if v is not None):
         raise TrimError(
             f"propulsive trim at advance_ratio={params.advance_ratio} diverged: its residual "
             "became infinite or NaN",
