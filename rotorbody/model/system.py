@@ -198,7 +198,7 @@ class RotorBodySystem:
     @cached_property
     def _distinct_rows(self) -> dict[str, bool]:
         """Per component: whether each row's coordinates are distinct, those held at zero
-        (-1) aside (:func:`_add_by_rows`)."""
+        (-1) aside (:func:`rotorbody.model.scatter.add_by_rows`)."""
         distinct = {}
         for name, (index, _) in self._layout.items():
             kept = [row[row >= 0] for row in index]
