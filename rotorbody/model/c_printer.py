@@ -223,27 +223,18 @@ def c_units(python_source: str, module_name: str, units: int = 1) -> dict[str, s
         else:
             tail = "0, NULL, 0, NULL, NULL, NULL, NULL"
         complex_kernel = f"rbk_{f.name}_c" if len(variants) == 2 else "NULL"
-        module.append(
-            f'static const function_info {f.name}_info = {{"{f.name}", {f.n_arguments}, '
-            f"{len(f.inputs) - f.n_arguments}, {f.n_core}, {len(f.outputs)}, {f.name}_slots, "
-            f"rbk_{f.name}_d, {complex_kernel}, {tail}}};"
-        )
-        module.append(
-            f"static PyObject *py_{f.name}(PyObject *self, PyObject *args) "
-            f"{{ return drive(&{f.name}_info, args); }}"
+        module += _registered(
+            f.name,
+            f"{f.n_arguments}, {len(f.inputs) - f.n_arguments}, {f.n_core}, {len(f.outputs)}, "
+            f"{f.name}_slots, rbk_{f.name}_d, {complex_kernel}, {tail}",
         )
     for name, (f, _, n_slots) in columns_of.items():
         slots = ", ".join(map(str, range(n_slots)))
         module.append(f"static const npy_intp {name}_columns_slots[] = {{{slots}}};")
-        module.append(
-            f'static const function_info {name}_columns_info = {{"{name}_columns", '
+        module += _registered(
+            f"{name}_columns",
             f"{f.n_arguments}, {len(f.inputs) - f.n_arguments}, 1, {n_slots}, "
-            f"{name}_columns_slots, rbk_{name}_columns_d, NULL, 0, NULL, 0, NULL, NULL, NULL, "
-            "NULL};"
-        )
-        module.append(
-            f"static PyObject *py_{name}_columns(PyObject *self, PyObject *args) "
-            f"{{ return drive(&{name}_columns_info, args); }}"
+            f"{name}_columns_slots, rbk_{name}_columns_d, NULL, 0, NULL, 0, NULL, NULL, NULL, NULL",
         )
     module.insert(1, "\n".join(declaration for declaration, _ in kernels))
     module.append("static PyMethodDef methods[] = {")
@@ -268,6 +259,16 @@ def c_units(python_source: str, module_name: str, units: int = 1) -> dict[str, s
     for k, lines in enumerate(bins):
         files[f"kernels_{k}.c"] = KERNEL_HEADER + "\n".join(lines) + "\n"
     return files
+
+
+def _registered(name: str, fields: str) -> list[str]:
+    """A function's ``function_info`` table (its fields after the name) and its Python
+    wrapper, which hands the call to the driver."""
+    return [
+        f'static const function_info {name}_info = {{"{name}", {fields}}};',
+        f"static PyObject *py_{name}(PyObject *self, PyObject *args) "
+        f"{{ return drive(&{name}_info, args); }}",
+    ]
 
 
 def _split_operands(f: GeneratedFunction) -> list[int]:
@@ -418,6 +419,8 @@ def _columns_kernel(
     if not accelerations or f.n_core != 1:
         return None
     names = [f.inputs[k] for k in accelerations]
+    if any(core[0] >= len(names) for core, _ in f.outputs):
+        return None  # more equations than accelerations: not a component's residual
     levels = _split(f)
     known: dict[str, float] = dict.fromkeys(names, 0.0)
     derivatives: dict[str, dict[int, ast.expr | float]] = {n: {j: 1.0} for j, n in enumerate(names)}
@@ -453,8 +456,6 @@ def _columns_kernel(
         for j in range(n):
             term = _fold(_node(found[j]), {}) if j in found else 0.0
             lines.append(f"    res[{(1 + j) * n + i}] = {_number_or_print(term)};")
-    if any(core[0] >= n for core, _ in f.outputs):
-        return None  # more equations than accelerations: not a component's residual
     lines.append("}")
     return f, (f"{signature};", lines), (1 + n) * n
 
