@@ -2,7 +2,8 @@
 
 Both solve the same discrete equations (the RK4 orbit over the marched segment and the mean
 loads), so their trims agree to the Newton tolerance; the coloured Jacobian equals the dense
-forward-difference one.
+forward-difference one. Near the solution the Newton iteration holds its Jacobian (chord
+steps): the same trim as Newton's own to round-off, with fewer Jacobians.
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ import numpy as np
 import pytest
 
 from rotorbody.model.params import RotorBodyParameters
+from rotorbody.trim import propulsive
 from rotorbody.trim.propulsive import propulsive_trim, trim_problem
 from rotorbody.trim.shooting import node_residual
 
@@ -32,6 +34,41 @@ def test_multiple_shooting_gives_the_single_shooting_trim(n_blades, advance_rati
     np.testing.assert_allclose(multiple.q, single.q, rtol=0, atol=1e-10)
     np.testing.assert_allclose(multiple.qd, single.qd, rtol=0, atol=1e-10)
     np.testing.assert_allclose(multiple.force, single.force, rtol=0, atol=1e-12)
+
+
+def _counted_trims(monkeypatch, params, chord_rule):
+    """The trim with ``_chord_converges`` replaced by ``chord_rule`` (None: as it is) and
+    whether each of its evaluations asked for the Jacobian."""
+    asked, real = [], propulsive.node_residual
+
+    def counted(marcher, goal, free, w, jacobian=True):
+        asked.append(jacobian)
+        return real(marcher, goal, free, w, jacobian)
+
+    monkeypatch.setattr(propulsive, "node_residual", counted)
+    if chord_rule is not None:
+        monkeypatch.setattr(propulsive, "_chord_converges", chord_rule)
+    return propulsive_trim(params), asked
+
+
+@pytest.mark.parametrize("advance_ratio", [0.2, 0.4])
+def test_the_chord_steps_give_the_newton_trim_with_fewer_jacobians(monkeypatch, advance_ratio):
+    # Newton's own iteration: the chord rule never fires (the algorithm before it)
+    p = RotorBodyParameters(advance_ratio=advance_ratio)
+    newton, newton_asked = _counted_trims(monkeypatch, p, lambda history, tol: False)
+    chord, chord_asked = _counted_trims(monkeypatch, p, None)
+    # forced: a chord step after every Newton step, far from the solution too, where some
+    # fall short of the contraction and the Jacobian is evaluated there after all
+    forced, forced_asked = _counted_trims(monkeypatch, p, lambda history, tol: True)
+    assert sum(chord_asked) < sum(newton_asked)  # measured: 3 against 4 (mu 0.2), 5 against 6
+    # a chord step falls short where an evaluation without the Jacobian is followed by one
+    # with it (the same iterate again)
+    assert any(a < b for a, b in zip(forced_asked[:-1], forced_asked[1:], strict=True))
+    for trim in (chord, forced):
+        assert trim.history[-1] < 1e-14  # the chord's margin below tol
+        # measured: 5e-15 (mu 0.4) to 7e-14 (mu 0.2) apart
+        np.testing.assert_allclose(_angles(trim), _angles(newton), rtol=0, atol=3e-13)
+        np.testing.assert_allclose(trim.q, newton.q, rtol=0, atol=3e-13)
 
 
 def test_the_coloured_jacobian_is_the_dense_one():

@@ -296,7 +296,9 @@ def propulsive_trim(
         Gauss-Legendre points over each blade's span (8).
     tol, max_iterations : float, int
         Newton stops when its residual is below ``tol`` (1e-10), or residual and step are
-        below 1e-6 with the final march below ``tol``, within ``max_iterations`` (25).
+        below 1e-6 with the final march below ``tol``, within ``max_iterations`` (25); near
+        the solution it holds its Jacobian (chord steps, :func:`_shooting_newton`), down to
+        ``tol`` x 1e-4.
     inflow, ordering, blade_model : str
         The inflow model (``"peters-he"``), the ordering (``"eps2"`` or ``"exact"``) and the
         blade model (default ``params.blade_model``).
@@ -395,7 +397,9 @@ def _single_shooting(problem: TrimProblem, params, tol: float, max_iterations: i
     """Newton single shooting from the unknowns z: the controls, the revolution's states,
     the mean force, the final residual norm and the residual history."""
 
-    def evaluate(z):  # the residual and its forward differences in one batched march
+    def evaluate(z, jacobian=True):  # the residual and its differences in one batched march
+        if not jacobian:
+            return problem.shooting_residual(z[None])[0][0], None
         batch = np.vstack([z, z + DELTA * np.eye(z.size)])
         values = problem.shooting_residual(batch)[0]
         return values[0], (values[1:] - values[0]).T / DELTA
@@ -410,8 +414,8 @@ def multiple_shooting(problem: TrimProblem, params, tol: float, max_iterations: 
     m, goal, free = problem.marcher, problem.goal, problem.free_body
     last = {}  # the last evaluation: where Newton stops without a step, the final one
 
-    def evaluate(w):  # the residual and its Jacobian from one batched step of the nodes
-        last["w"], last["result"] = w.copy(), node_residual(m, goal, free, w)
+    def evaluate(w, jacobian=True):  # the residual and its Jacobian: one batched step
+        last["w"], last["result"] = w.copy(), node_residual(m, goal, free, w, jacobian)
         return last["result"][:2]
 
     w, history = _shooting_newton(evaluate, start, params, tol, max_iterations)
@@ -439,15 +443,15 @@ def newton_update(values, history: list[float], z, step, tol: float, delta: floa
     return newton_step(g, lambda: (values[1:] - g).T / delta, history, z, step, tol)
 
 
-def newton_step(g, jacobian, history: list[float], z, step, tol: float):
+def newton_step(g, jacobian, history: list[float], z, step, tol: float, fresh: bool = True):
     """One iteration of the shooting Newton from the residual g at z and ``jacobian()``, its
     Jacobian (called only where a step is taken): ``(z, step, outcome)``.
 
     ``outcome``: "overshoot" (the residual did not decrease: half the last step is taken
-    back), "converged" (the residual is below ``tol``, or residual and step are below 1e-6:
-    quadratic convergence, the next residual of order its square, which the final march
-    checks), "stepped" (the Newton step taken) or "singular" (the Jacobian). ``history``
-    receives the residual norm unless it overshot.
+    back), "converged" (the residual is below ``tol``, or, with a Jacobian ``fresh`` at z,
+    residual and step are below 1e-6: quadratic convergence, the next residual of order its
+    square, which the final march checks), "stepped" (the Newton step taken) or "singular"
+    (the Jacobian). ``history`` receives the residual norm unless it overshot.
     """
     norm = float(np.linalg.norm(g))
     if history and norm >= history[-1]:  # the last full step overshot: take half of it
@@ -461,14 +465,48 @@ def newton_step(g, jacobian, history: list[float], z, step, tol: float):
     except np.linalg.LinAlgError:
         return z, step, "singular"
     z = z + step
-    converged = norm < 1e-6 and np.linalg.norm(step) < 1e-6
+    converged = fresh and norm < 1e-6 and np.linalg.norm(step) < 1e-6
     return z, step, "converged" if converged else "stepped"
 
 
+_CHORD_CONTRACTION = 0.1
+"""A chord step (the held Jacobian) is taken while each one divides the residual by 10 at
+least; else the Jacobian is evaluated afresh where it fell short."""
+_CHORD_MARGIN = 1e-4
+"""The chord steps go on to ``tol`` x 1e-4: a converged Newton step lands far below ``tol``
+(its residual squares), and where the Jacobian is less well conditioned (the stiff blades) a
+residual of 1e-12 is still 1e-10 rad from the solution; so a trim that the chord ends is as
+accurate as the Newton ones were."""
+
+
+def _chord_converges(history: list[float], tol: float) -> bool:
+    """Whether, after a Newton step with a fresh Jacobian, one chord step from the next
+    iterate is expected to end below ``tol`` (then the next iterate is evaluated without its
+    Jacobian).
+
+    Quadratic convergence, r_next = K r^2 with K from the last two norms, predicts the next
+    residual r' = K r^2; a chord step with the Jacobian held from r contracts by about the
+    same factor as that Newton step did, r' / r, so it ends near r'^2 / r (Kelley, *Solving
+    Nonlinear Equations with Newton's Method*, SIAM, 2003, sec. 2.3: the chord method's
+    linear rate is of the order of the distance to the Jacobian's point)."""
+    if len(history) < 2 or history[-2] == 0.0:
+        return False
+    predicted = history[-1] ** 3 / history[-2] ** 2  # K r^2
+    return predicted**2 / history[-1] < tol
+
+
 def _shooting_newton(evaluate, z, params: RotorBodyParameters, tol: float, max_iterations: int):
-    """Newton's method on a shooting residual, ``evaluate(z) -> (residual, Jacobian)`` (one
-    batched march or step per iteration), with step halving on overshoot
+    """Newton's method on a shooting residual, ``evaluate(z, jacobian) -> (residual, Jacobian
+    or None)`` (one batched march or step per iteration), with step halving on overshoot
     (:func:`propulsive_trim`).
+
+    Near the solution the last Jacobian is held (a chord step, Shamanskii's variant of
+    Newton's method): where a chord step from the next iterate is expected to converge
+    (:func:`_chord_converges`), the iterate is evaluated without its Jacobian (one trajectory
+    instead of one per unknown, about a third of the work) and the step is taken with the
+    held one, for as long as each such step divides the residual by
+    1 / :data:`_CHORD_CONTRACTION`, down to ``tol`` x :data:`_CHORD_MARGIN`; where one does
+    not, the Jacobian is evaluated there.
     An iterate that leaves the equations' range (an upward flow through the disk, a singular
     mass matrix, a non-finite residual) also counts as an overshoot, up to
     :data:`_HALVINGS` times in a row; the start's own failure, or the last one, is raised,
@@ -476,19 +514,28 @@ def _shooting_newton(evaluate, z, params: RotorBodyParameters, tol: float, max_i
     Returns the unknowns and the residual norms."""
     history: list[float] = []
     step = np.zeros_like(z)
-    failed, outside = 0, None
+    failed, outside, held, chord = 0, None, None, False
     for _ in range(max_iterations):
         try:
-            g, jacobian = _flight_residual(evaluate, z, params)
+            g, jacobian = _flight_residual(lambda v, c=chord: evaluate(v, not c), z, params)
+            norm = np.linalg.norm(g)
+            if chord and not (
+                norm < _CHORD_MARGIN * tol or norm < _CHORD_CONTRACTION * history[-1]
+            ):
+                chord = False  # the chord fell short: the Jacobian here
+                g, jacobian = _flight_residual(evaluate, z, params)
         except (TrimError, ValueError) as error:
-            failed, outside = failed + 1, error
+            failed, outside, chord = failed + 1, error, False
             if not history or failed > _HALVINGS:
                 raise
             step = 0.5 * step  # outside the range: back to halfway
             z = z - step
             continue
         failed = 0
-        z, step, outcome = newton_step(g, lambda j=jacobian: j, history, z, step, tol)
+        fresh = jacobian is not None
+        held = jacobian if fresh else held
+        target = _CHORD_MARGIN * tol if chord else tol
+        z, step, outcome = newton_step(g, lambda j=held: j, history, z, step, target, fresh)
         if outcome == "converged":
             break
         if outcome == "singular":
@@ -498,6 +545,7 @@ def _shooting_newton(evaluate, z, params: RotorBodyParameters, tol: float, max_i
                 history,
                 params,
             )
+        chord = outcome == "stepped" and (not fresh or _chord_converges(history, tol))
     else:
         if outside is not None:  # the iterations kept leaving the range: that is the reason
             raise outside
