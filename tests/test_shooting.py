@@ -12,9 +12,10 @@ import numpy as np
 import pytest
 
 from rotorbody.model.params import RotorBodyParameters
-from rotorbody.trim import propulsive
+from rotorbody.trim import newton, propulsive
 from rotorbody.trim.propulsive import propulsive_trim, trim_problem
 from rotorbody.trim.shooting import node_residual
+from rotorbody.trim.state import TrimError
 
 
 def _angles(trim) -> np.ndarray:
@@ -47,7 +48,7 @@ def _counted_trims(monkeypatch, params, chord_rule):
 
     monkeypatch.setattr(propulsive, "node_residual", counted)
     if chord_rule is not None:
-        monkeypatch.setattr(propulsive, "_chord_converges", chord_rule)
+        monkeypatch.setattr(newton, "_chord_converges", chord_rule)
     return propulsive_trim(params), asked
 
 
@@ -69,6 +70,31 @@ def test_the_chord_steps_give_the_newton_trim_with_fewer_jacobians(monkeypatch, 
         # measured: 5e-15 (mu 0.4) to 7e-14 (mu 0.2) apart
         np.testing.assert_allclose(_angles(trim), _angles(newton), rtol=0, atol=3e-13)
         np.testing.assert_allclose(trim.q, newton.q, rtol=0, atol=3e-13)
+
+
+def test_max_iterations_counts_the_newton_iterations_not_the_chord_steps(monkeypatch):
+    # the figures' sweeps trim with max_iterations=6 from a neighbour; chord steps counted as
+    # iterations ended converging trims there (at 1.7e-13, short of the chord's margin)
+    p = RotorBodyParameters(advance_ratio=0.2)
+    default, asked = _counted_trims(monkeypatch, p, None)
+    assert sum(asked) == 3  # measured: three Jacobians, then chord steps
+    budget = propulsive_trim(p, max_iterations=sum(asked))
+    np.testing.assert_array_equal(budget.q, default.q)  # the same iterations
+    # a chord step that falls short after the last iteration allowed ends the trim: one
+    # line, not a Jacobian more (forced chord steps: the second falls short)
+    asked, real = [], propulsive.node_residual
+
+    def counted(marcher, goal, free, w, jacobian=True):
+        asked.append(jacobian)
+        return real(marcher, goal, free, w, jacobian)
+
+    monkeypatch.setattr(propulsive, "node_residual", counted)
+    monkeypatch.setattr(newton, "_chord_converges", lambda history, tol: True)
+    with pytest.raises(TrimError, match="did not converge in 1 iterations"):
+        propulsive_trim(p, max_iterations=1, fallback=False)
+    # each start (the hover trim's, then its march's): a Jacobian, a chord step, the chord
+    # step that falls short, and no Jacobian there
+    assert asked[:3] == [True, False, False] and asked.count(True) <= 2, asked
 
 
 def test_the_coloured_jacobian_is_the_dense_one():

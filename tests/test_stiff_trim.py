@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from rotorbody.model.params import RotorBodyParameters
-from rotorbody.trim import propulsive
+from rotorbody.trim import newton
 from rotorbody.trim.batched import propulsive_trims
 from rotorbody.trim.propulsive import propulsive_trim
 
@@ -78,7 +78,7 @@ def test_batched_exponential_trims_equal_the_one_point_trims(monkeypatch):
     # here 1.1e-10 rad apart in the body pitch, the stiff model's Jacobian less well
     # conditioned). The batch's Newton takes no chord steps, so neither does the one-point
     # trim here (with them it goes on below 1e-14 and ends 1.1e-10 rad away, measured)
-    monkeypatch.setattr(propulsive, "_chord_converges", lambda history, tol: False)
+    monkeypatch.setattr(newton, "_chord_converges", lambda history, tol: False)
     points = [SMOOTH, SMOOTH.replace(lag_damping=0.03, advance_ratio=0.06)]
     batch = propulsive_trims(points)
     single = propulsive_trim(points[0], shooting="single")

@@ -43,9 +43,9 @@ from rotorbody.errors import ConvergenceError
 from rotorbody.model.params import RotorBodyParameters
 from rotorbody.numerics.exponential import ExponentialStep
 from rotorbody.trim.marching import Marcher
+from rotorbody.trim.newton import newton_update
 from rotorbody.trim.propulsive import (
     TrimProblem,
-    newton_update,
     propulsive_trim,
     shooting_residual,
     trim_problem,
@@ -229,7 +229,7 @@ class _StackedMarcher(Marcher):
 
 def _lockstep(members, tol: float, max_iterations: int) -> list[Trim | None]:
     """Newton shooting of a group in lockstep (the rule of
-    rotorbody.trim.propulsive._shooting_newton per point); None for a point that must be trimmed
+    rotorbody.trim.newton.shooting_newton per point); None for a point that must be trimmed
     alone."""
     problems = [problem for _, problem in members]
     marcher = _StackedMarcher(problems)
