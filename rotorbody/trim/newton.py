@@ -84,7 +84,7 @@ def _chord_converges(history: list[float], tol: float) -> bool:
 def shooting_newton(evaluate, z, params: RotorBodyParameters, tol: float, max_iterations: int):
     """Newton's method on a shooting residual, ``evaluate(z, jacobian) -> (residual, Jacobian
     or None)`` (one batched march or step per iteration), with step halving on overshoot
-    (:func:`propulsive_trim`).
+    (:func:`rotorbody.trim.propulsive.propulsive_trim`).
 
     Near the solution the last Jacobian is held (a chord step, Shamanskii's variant of
     Newton's method): where a chord step from the next iterate is expected to converge
