@@ -37,18 +37,20 @@ def test_multiple_shooting_gives_the_single_shooting_trim(n_blades, advance_rati
     np.testing.assert_allclose(multiple.force, single.force, rtol=0, atol=1e-12)
 
 
+_CHORD_RULE = newton._chord_converges  # the rule itself, whatever a test patched before
+
+
 def _counted_trims(monkeypatch, params, chord_rule):
     """The trim with ``_chord_converges`` replaced by ``chord_rule`` (None: as it is) and
     whether each of its evaluations asked for the Jacobian."""
-    asked, real = [], propulsive.node_residual
+    asked = []
 
     def counted(marcher, goal, free, w, jacobian=True):
         asked.append(jacobian)
-        return real(marcher, goal, free, w, jacobian)
+        return node_residual(marcher, goal, free, w, jacobian)  # the original, not a wrapper
 
     monkeypatch.setattr(propulsive, "node_residual", counted)
-    if chord_rule is not None:
-        monkeypatch.setattr(newton, "_chord_converges", chord_rule)
+    monkeypatch.setattr(newton, "_chord_converges", chord_rule or _CHORD_RULE)
     return propulsive_trim(params), asked
 
 
@@ -56,20 +58,20 @@ def _counted_trims(monkeypatch, params, chord_rule):
 def test_the_chord_steps_give_the_newton_trim_with_fewer_jacobians(monkeypatch, advance_ratio):
     # Newton's own iteration: the chord rule never fires (the algorithm before it)
     p = RotorBodyParameters(advance_ratio=advance_ratio)
-    newton, newton_asked = _counted_trims(monkeypatch, p, lambda history, tol: False)
+    plain, plain_asked = _counted_trims(monkeypatch, p, lambda history, tol: False)
     chord, chord_asked = _counted_trims(monkeypatch, p, None)
     # forced: a chord step after every Newton step, far from the solution too, where some
     # fall short of the contraction and the Jacobian is evaluated there after all
     forced, forced_asked = _counted_trims(monkeypatch, p, lambda history, tol: True)
-    assert sum(chord_asked) < sum(newton_asked)  # measured: 3 against 4 (mu 0.2), 5 against 6
+    assert sum(chord_asked) < sum(plain_asked)  # measured: 3 against 4 (mu 0.2), 5 against 6
     # a chord step falls short where an evaluation without the Jacobian is followed by one
     # with it (the same iterate again)
     assert any(a < b for a, b in zip(forced_asked[:-1], forced_asked[1:], strict=True))
     for trim in (chord, forced):
         assert trim.history[-1] < 1e-14  # the chord's margin below tol
         # measured: 5e-15 (mu 0.4) to 7e-14 (mu 0.2) apart
-        np.testing.assert_allclose(_angles(trim), _angles(newton), rtol=0, atol=3e-13)
-        np.testing.assert_allclose(trim.q, newton.q, rtol=0, atol=3e-13)
+        np.testing.assert_allclose(_angles(trim), _angles(plain), rtol=0, atol=3e-13)
+        np.testing.assert_allclose(trim.q, plain.q, rtol=0, atol=3e-13)
 
 
 def test_max_iterations_counts_the_newton_iterations_not_the_chord_steps(monkeypatch):
@@ -82,11 +84,11 @@ def test_max_iterations_counts_the_newton_iterations_not_the_chord_steps(monkeyp
     np.testing.assert_array_equal(budget.q, default.q)  # the same iterations
     # a chord step that falls short after the last iteration allowed ends the trim: one
     # line, not a Jacobian more (forced chord steps: the second falls short)
-    asked, real = [], propulsive.node_residual
+    asked = []
 
     def counted(marcher, goal, free, w, jacobian=True):
         asked.append(jacobian)
-        return real(marcher, goal, free, w, jacobian)
+        return node_residual(marcher, goal, free, w, jacobian)  # the original, not a wrapper
 
     monkeypatch.setattr(propulsive, "node_residual", counted)
     monkeypatch.setattr(newton, "_chord_converges", lambda history, tol: True)
