@@ -40,16 +40,23 @@ def test_multiple_shooting_gives_the_single_shooting_trim(n_blades, advance_rati
 _CHORD_RULE = newton._chord_converges  # the rule itself, whatever a test patched before
 
 
-def _counted_trims(monkeypatch, params, chord_rule):
-    """The trim with ``_chord_converges`` replaced by ``chord_rule`` (None: as it is) and
-    whether each of its evaluations asked for the Jacobian."""
+def _counted_evaluations(monkeypatch) -> list[bool]:
+    """Whether each multiple-shooting evaluation from here on asks for the Jacobian (a new
+    list each call: the wrapper calls the original ``node_residual``, not an earlier one)."""
     asked = []
 
     def counted(marcher, goal, free, w, jacobian=True):
         asked.append(jacobian)
-        return node_residual(marcher, goal, free, w, jacobian)  # the original, not a wrapper
+        return node_residual(marcher, goal, free, w, jacobian)
 
     monkeypatch.setattr(propulsive, "node_residual", counted)
+    return asked
+
+
+def _counted_trims(monkeypatch, params, chord_rule):
+    """The trim with ``_chord_converges`` replaced by ``chord_rule`` (None: as it is) and
+    whether each of its evaluations asked for the Jacobian."""
+    asked = _counted_evaluations(monkeypatch)
     monkeypatch.setattr(newton, "_chord_converges", chord_rule or _CHORD_RULE)
     return propulsive_trim(params), asked
 
@@ -84,13 +91,7 @@ def test_max_iterations_counts_the_newton_iterations_not_the_chord_steps(monkeyp
     np.testing.assert_array_equal(budget.q, default.q)  # the same iterations
     # a chord step that falls short after the last iteration allowed ends the trim: one
     # line, not a Jacobian more (forced chord steps: the second falls short)
-    asked = []
-
-    def counted(marcher, goal, free, w, jacobian=True):
-        asked.append(jacobian)
-        return node_residual(marcher, goal, free, w, jacobian)  # the original, not a wrapper
-
-    monkeypatch.setattr(propulsive, "node_residual", counted)
+    asked = _counted_evaluations(monkeypatch)
     monkeypatch.setattr(newton, "_chord_converges", lambda history, tol: True)
     with pytest.raises(TrimError, match="did not converge in 1 iterations"):
         propulsive_trim(p, max_iterations=1, fallback=False)
