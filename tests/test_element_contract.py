@@ -51,6 +51,25 @@ def check_element_contract(name: str) -> None:
     assert all(path.exists() for path in law.definition_files())
 
 
+def both_models_at_a_lagged_state(params, rate_scale):
+    """The exact residuals of the analytic and the multibody ground models at one coned, lagged
+    state with rates (``rate_scale`` times the state shifted by one coordinate), and the
+    multibody model's with the linear law: ``(analytic, multibody, linear)``."""
+    from rotorbody.model.system import RotorBodySystem
+    from rotorbody.multibody.tree import residual
+
+    nb, a = params.n_blades, 0.08
+    q = np.zeros(2 * nb + 2)
+    q[0 : 2 * nb : 2] = a
+    q[1 : 2 * nb : 2] = -0.5 * a * np.array([1.0, 0.8, 1.2])
+    q[2 * nb :] = [0.3 * a, -0.2 * a]
+    qd = rate_scale * np.roll(q, 1)
+    multibody = residual(params, "ground", q, qd)
+    analytic = RotorBodySystem(params, "ground", ordering="exact").residual(0.0, q, qd, 0 * q)
+    linear = residual(params.replace(element_model="linear"), "ground", q, qd)
+    return analytic, multibody, linear
+
+
 @pytest.mark.parametrize("name", registered_element_models())
 def test_every_registered_element_law_keeps_the_contract(name):
     check_element_contract(name)

@@ -25,7 +25,7 @@ import math
 
 import numpy as np
 import pytest
-from test_element_contract import check_element_contract
+from test_element_contract import both_models_at_a_lagged_state, check_element_contract
 from test_inflow_contract import check_inflow_contract
 from test_trim import (
     test_hinge_moments_by_force_summation_about_their_axes_in_hover as hinge_identity,
@@ -254,20 +254,9 @@ def test_the_toy_element_in_both_models():
     # analytic exact equations' (as tests/test_multibody_tree.py finds for the linear law,
     # < 1e-12), and both differ from the linear law's by the cubic term. Measured 1.8e-16
     # (the residual is 0.33 at most; the cubic term's part 1.0e-5)
-    from rotorbody.multibody.tree import residual
-
     p = CUBIC.replace(hinge_offset=0.04)
-    nb = p.n_blades
-    a = 0.08
-    q = np.zeros(2 * nb + 2)
-    q[0 : 2 * nb : 2] = a
-    q[1 : 2 * nb : 2] = -0.5 * a * np.array([1.0, 0.8, 1.2])
-    q[2 * nb :] = [0.3 * a, -0.2 * a]
-    qd = 0.5 * np.roll(q, 1)
-    multibody = residual(p, "ground", q, qd)
-    analytic = RotorBodySystem(p, "ground", ordering="exact").residual(0.0, q, qd, 0 * q)
+    analytic, multibody, linear = both_models_at_a_lagged_state(p, 0.5)
     assert np.abs(analytic - multibody).max() < 1e-14
-    linear = residual(p.replace(element_model="linear"), "ground", q, qd)
     assert np.abs(multibody - linear).max() > 1e-6  # the user force is the law's, not k s
 
 

@@ -148,6 +148,30 @@ FIELD_SPECS: dict[str, FieldSpec] = {
         1.0,
         low_open=True,
     ),
+    "damper_knee_rate": FieldSpec(
+        "v_k",
+        "saturating interblade damper (element_model=saturating): the element's rate L' at "
+        "the knee, per Omega R (a relative lag rate of about v_k / h rad per rev)",
+        "> 0",
+        0.0,
+        low_open=True,
+    ),
+    "damper_post_knee_ratio": FieldSpec(
+        "beta_k",
+        "saturating interblade damper: its slope beyond the knee as a fraction of c_IB",
+        "0 <= beta_k <= 1",
+        0.0,
+        1.0,
+    ),
+    "damper_smoothing": FieldSpec(
+        "delta_k",
+        "saturating interblade damper: the knee's rounding, as a fraction of v_k (the "
+        "bilinear law is the limit delta_k -> 0)",
+        "0 < delta_k <= 1",
+        0.0,
+        1.0,
+        low_open=True,
+    ),
     "lock_number": FieldSpec("gamma", "Lock number rho a c R^4 / I_b", ">= 0", 0.0),
     "solidity": FieldSpec(
         "sigma", "rotor solidity N_b c / (pi R)", "0 < sigma <= 1", 0.0, 1.0, low_open=True
@@ -288,6 +312,9 @@ ELEMENT_PROPERTIES: tuple[str, ...] = (
     "interblade_stiffness",
     "interblade_damping",
     "interblade_mass",
+    "damper_knee_rate",
+    "damper_post_knee_ratio",
+    "damper_smoothing",
 )
 """Properties one interblade element may override (``element[k].NAME``)."""
 
@@ -327,6 +354,10 @@ class RotorBodyParameters:
         Interblade element omega_h, zeta_IB and mu_IB (the paper's definitions).
     interblade_attachment : float
         Distance h of the element pins from the hinge, per R.
+    damper_knee_rate, damper_post_knee_ratio, damper_smoothing : float
+        The saturating interblade damper's knee v_k (the element's rate L' per Omega R), its
+        slope beyond the knee as a fraction of c_IB, and the knee's rounding as a fraction of
+        v_k (``element_model="saturating"``, :mod:`rotorbody.model.elements.saturating`).
     lock_number, solidity, lift_slope, drag_coefficient, blade_loading, advance_ratio : float
         Aerodynamic parameters gamma, sigma, a, C_d0, C_T/sigma, mu.
     rotor_speed : float
@@ -385,6 +416,9 @@ class RotorBodyParameters:
     interblade_damping: float = 0.0
     interblade_mass: float = 0.0
     interblade_attachment: float = 0.1
+    damper_knee_rate: float = 0.002
+    damper_post_knee_ratio: float = 0.0
+    damper_smoothing: float = 0.02
     lock_number: float = 7.0
     solidity: float = 0.08
     lift_slope: float = 2.0 * math.pi

@@ -49,6 +49,15 @@ class ElementParameters(Protocol):
     @property
     def interblade_attachment(self) -> float: ...
 
+    @property
+    def damper_knee_rate(self) -> float: ...
+
+    @property
+    def damper_post_knee_ratio(self) -> float: ...
+
+    @property
+    def damper_smoothing(self) -> float: ...
+
 
 class ElementModel(ABC):
     """One interblade element law: its axial force of stretch and rate.
@@ -196,6 +205,6 @@ def registered_element_models() -> tuple[str, ...]:
     --------
     >>> from rotorbody.model.elements.base import registered_element_models
     >>> registered_element_models()
-    ('linear',)
+    ('linear', 'saturating')
     """
     return REGISTRY.names()
