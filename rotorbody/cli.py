@@ -72,6 +72,7 @@ def _parser() -> argparse.ArgumentParser:
     _modes_parser(commands)
     _trim_parser(commands)
     _loads_parser(commands)
+    _simulate_parser(commands)
     _compare_parser(commands)
     _report_parser(commands)
     _study_parser(commands)
@@ -197,6 +198,37 @@ def _trim_parser(commands) -> None:
     )
     _add_ordering(trim)
     _add_parameters(trim)
+
+
+def _simulate_parser(commands) -> None:
+    simulate = commands.add_parser(
+        "simulate",
+        help="time simulation of the analytic model from a disturbance (in vacuo)",
+        description="March the analytic model's nonlinear equations (exact by default: the "
+        "element law as it is, element_model=saturating for the saturating damper) from the "
+        "zero state disturbed by a blade's lag or flap, or the body's pitch or roll, with "
+        "DOP853's error control (docs/nonlinear.md). Writes the time histories as NetCDF with "
+        "units (--out), prints a summary or JSON.",
+    )
+    simulate.add_argument("--condition", choices=CONDITIONS, default="ground", help=CONDITION_HELP)
+    simulate.add_argument("--revolutions", type=float, default=20.0, help="how long (default 20)")
+    simulate.add_argument(
+        "--samples-per-rev", type=int, default=64, help="output points per revolution (64)"
+    )
+    simulate.add_argument("--rtol", type=float, default=1e-10, help="DOP853's rtol (1e-10)")
+    for name, text in (
+        ("lag", "the disturbed blade's lead angle, rad (default 0.01 when no disturbance)"),
+        ("flap", "its flap angle, rad"),
+        ("lag-rate", "its lag rate, rad per Omega t"),
+        ("body-pitch", "the body's pitch alpha_p, rad (ground, air)"),
+        ("body-roll", "the body's roll alpha_r, rad (ground, air)"),
+    ):
+        simulate.add_argument(f"--{name}", type=float, default=0.0, help=text)
+    simulate.add_argument("--blade", type=int, default=1, help="the disturbed blade (1)")
+    _add_ordering(simulate, default="exact")
+    _add_parameters(simulate)
+    simulate.add_argument("--out", metavar="FILE.nc", help="write the time histories (NetCDF)")
+    simulate.add_argument("--plot", metavar="FILE.png", help="write a figure of the response")
 
 
 def _loads_parser(commands) -> None:
@@ -382,6 +414,8 @@ def _needed_extras(argv: Sequence[str]) -> tuple[str, ...]:
         "compare": ("multibody",),
         "study": ("studies", "report") if argv[1:2] == ["plot"] else ("studies",),
     }.get(command, ())
+    if command == "simulate" and ("--out" in argv or any(a.startswith("--out=") for a in argv)):
+        needs = (*needs, "report")  # NetCDF through xarray
     if "--plot" in argv or any(a.startswith("--plot=") for a in argv):
         needs = (*needs, "report")
     return tuple(dict.fromkeys(needs))
@@ -423,7 +457,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _study(args)
     try:
         params = _consistent(args, _parameters(args))
-        if args.command == "loads" and args.plot:
+        if args.command in ("loads", "simulate") and args.plot:
             from rotorbody.plots import check_figure_path
 
             check_figure_path(args.plot)  # before the work, not after it
@@ -441,6 +475,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             from rotorbody.analysis import loads
 
             result = loads(params, ordering=args.ordering)
+        elif args.command == "simulate":
+            result = _simulate(params, args)
         elif args.command == "compare":
             return _compare(params, args)
     except (ParameterError, ValueError, OSError) as error:
@@ -487,6 +523,8 @@ def _print(args: argparse.Namespace, result) -> None:
             print(_loads_csv(result))
         elif not args.plot:
             print(_loads_table(result))
+    elif args.command == "simulate":
+        _print_simulation(args, result)
     elif args.json:
         print(json.dumps(result.to_dict(), indent=2))
     elif args.command == "modes":
@@ -495,6 +533,95 @@ def _print(args: argparse.Namespace, result) -> None:
         print(_periodic_trim_table(result))
     else:
         print(_trim_table(result))
+
+
+def _simulate(params: RotorBodyParameters, args: argparse.Namespace):
+    """``rotorbody simulate``: the disturbance from the options, a progress bar on stderr."""
+    from rotorbody.dynamics.simulation import Disturbance, simulate
+
+    if args.out is not None:
+        folder = Path(args.out).resolve().parent
+        if not folder.is_dir():
+            raise ValueError(f"--out {args.out}: the folder {folder} does not exist")
+    given = {
+        "lag": args.lag,
+        "flap": args.flap,
+        "lag_rate": args.lag_rate,
+        "body_pitch": args.body_pitch,
+        "body_roll": args.body_roll,
+    }
+    if not any(given.values()):
+        given["lag"] = 0.01
+    disturbance = Disturbance(blade=args.blade, **given)
+    bar = _ProgressBar("simulate", args.revolutions, "rev")
+    try:
+        return simulate(
+            params,
+            args.condition,
+            disturbance,
+            args.revolutions,
+            args.ordering,
+            args.samples_per_rev,
+            args.rtol,
+            progress=bar,
+        )
+    finally:
+        bar.close()
+
+
+class _ProgressBar:
+    """A one-line progress bar on stderr (redrawn in place on a terminal; otherwise a line at
+    every tenth)."""
+
+    def __init__(self, what: str, total: float, unit: str) -> None:
+        self.what, self.total, self.unit = what, total, unit
+        self.terminal = sys.stderr.isatty()
+        self.shown = -1
+        self.drawn = False
+
+    def __call__(self, fraction: float) -> None:
+        tenth = int(fraction * 10 + 1e-9)
+        if not self.terminal and tenth == self.shown:
+            return
+        self.shown = tenth
+        filled = int(round(fraction * 30))
+        line = (
+            f"{self.what} [{'#' * filled}{'.' * (30 - filled)}] "
+            f"{fraction * self.total:.4g}/{self.total:g} {self.unit}"
+        )
+        end = "" if self.terminal else "\n"
+        print(("\r" if self.terminal else "") + line, end=end, file=sys.stderr, flush=True)
+        self.drawn = True
+
+    def close(self) -> None:
+        if self.terminal and self.drawn:
+            print(file=sys.stderr, flush=True)
+
+
+def _print_simulation(args: argparse.Namespace, history) -> None:
+    """The NetCDF file and figure, then JSON or a summary: each multiblade coordinate's
+    largest value over the first and the last revolution, and the largest element force."""
+    if args.out:
+        history.to_netcdf(args.out)
+        print(f"time histories written to {args.out}", file=sys.stderr)
+    if args.plot:
+        from rotorbody.plots import plot_simulation
+
+        plot_simulation(history, args.plot)
+        print(f"figure written to {args.plot}", file=sys.stderr)
+    if args.json:
+        print(json.dumps(history.to_dict(), indent=2))
+        return
+    per_rev = history.settings["samples_per_rev"]
+    first, last = history.multiblade[: per_rev + 1], history.multiblade[-per_rev - 1 :]
+    lines = [f"{'coordinate':<12}{'max |x|, rev 1':>16}{'max |x|, last rev':>20}"]
+    for k, name in enumerate(history.multiblade_names):
+        lines.append(
+            f"{name:<12}{np.abs(first[:, k]).max():>16.4e}{np.abs(last[:, k]).max():>20.4e}"
+        )
+    force = np.abs(history.element_force[-per_rev - 1 :]).max()
+    lines.append(f"largest element force over the last rev: {force:.4e} I_b Omega^2 / R")
+    print("\n".join(lines))
 
 
 def _as_interrupt(signum: int, frame: object) -> None:

@@ -221,19 +221,32 @@ def element_force(system: AeroelasticSystem, trim: Trim) -> np.ndarray:
     """Axial force of every element (tension > 0), (N, elements), per I_b Omega^2 / R: the
     element law's (:meth:`rotorbody.model.elements.base.ElementModel.force`) at each
     element's stretch and rate, with each element's own parameters."""
-    p = trim.params
-    h = p.interblade_attachment
-    pos, vel = system.sections.stations(trim.azimuth, trim.q, trim.qd, h)  # (N, Nb, 3)
+    stretch, rate = element_motion(system, trim.azimuth, trim.q, trim.qd)
+    return element_law_force(system, stretch, rate)
+
+
+def element_motion(system: AeroelasticSystem, azimuth, q, qd) -> tuple[np.ndarray, np.ndarray]:
+    """Each element's stretch L - L0 (per R) and rate L' (per Omega R), (N, elements), at the
+    rotor azimuths ``azimuth`` (N,) and the states q, qd (N, n): from the exact kinematics of
+    the pins (:meth:`rotorbody.aero.sections.BladeSections.stations`)."""
+    p = system.params
+    pos, vel = system.sections.stations(azimuth, q, qd, p.interblade_attachment)  # (N, Nb, 3)
     first = np.arange(p.n_elements)
     second = (first + 1) % p.n_blades
     d = pos[:, first] - pos[:, second]
     dv = vel[:, first] - vel[:, second]
     length = np.linalg.norm(d, axis=-1)
-    rate = np.sum(d * dv, axis=-1) / length
+    return length - p.interblade_length, np.sum(d * dv, axis=-1) / length
+
+
+def element_law_force(system: AeroelasticSystem, stretch, rate) -> np.ndarray:
+    """The element law's axial force (tension > 0, per I_b Omega^2 / R) at the stretches and
+    rates (..., elements), each element with its own parameters."""
+    p = system.params
     law = system.structure.element_law  # the force of the derivation's law, evaluated
     values = [law.parameter_values(p.element(k + 1)) for k in range(p.n_elements)]
     columns = {name: np.array([v[name] for v in values]) for name in law.parameter_names}
-    return law.force(length - p.interblade_length, rate, columns, h, np)
+    return law.force(stretch, rate, columns, p.interblade_attachment, np)
 
 
 def lag_moment_distribution(

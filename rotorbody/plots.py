@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import os
+import tempfile
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -12,21 +15,19 @@ if TYPE_CHECKING:
     import xarray as xr
     from matplotlib.figure import Figure
 
+    from rotorbody.dynamics.simulation import TimeHistory
     from rotorbody.loads import RotorLoads
     from rotorbody.model.params import RotorBodyParameters
     from rotorbody.multibody.flight import FlightResponse
 
 
-__all__ = ["plot_loads", "plot_study"]
+__all__ = ["plot_loads", "plot_simulation", "plot_study"]
 
 
 def check_figure_path(path: str, option: str = "--plot") -> None:
     """Refuse a figure path before any work: its folder must exist and be writable, and its
     suffix a format matplotlib writes (ValueError naming the option that gave it and the
     valid ones)."""
-    import os
-    from pathlib import Path
-
     from matplotlib.figure import Figure
 
     target = Path(path)
@@ -92,7 +93,7 @@ def plot_loads(
         fig.suptitle(
             f"advance ratio {params.advance_ratio:g}, omega_h {params.interblade_stiffness:g}"
         )
-    fig.savefig(path, dpi=110)
+    _save_atomic(fig, path)
     return fig
 
 
@@ -183,5 +184,77 @@ def plot_study(
         ax.set_ylabel(y)
     ax.set_xlabel(x)
     ax.set_title(f"design study: {title}", fontsize="medium")
-    fig.savefig(path, dpi=110)
+    _save_atomic(fig, path)
     plt.close(fig)
+
+
+def plot_simulation(history: TimeHistory, path: str) -> Figure:
+    """A simulated response: the lag multiblade coordinates, the body angles and the element
+    forces against time.
+
+    Parameters
+    ----------
+    history : TimeHistory
+        The simulation (:func:`rotorbody.dynamics.simulation.simulate`).
+    path : str
+        The figure's file (its suffix the format), written atomically.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure, also written to ``path``.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from rotorbody.dynamics.simulation import Disturbance, simulate
+    >>> from rotorbody.model.params import RotorBodyParameters
+    >>> from rotorbody.plots import plot_simulation
+    >>> p = RotorBodyParameters(lock_number=0.0, interblade_stiffness=0.3)
+    >>> history = simulate(p, revolutions=1, samples_per_rev=16)
+    >>> len(plot_simulation(history, tempfile.mkdtemp() + "/history.png").axes)
+    3
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(3, 1, figsize=(6.4, 7.2), sharex=True, constrained_layout=True)
+    lag = [n for n in history.multiblade_names if n.startswith("xi") and n != "xi_0"]
+    body = [n for n in history.multiblade_names if n.startswith("alpha")]
+    for name in lag:
+        axes[0].plot(history.time, history[name], label=name, lw=0.9)
+    for name in body:
+        axes[1].plot(history.time, history[name], label=name, lw=0.9)
+    for k in range(history.element_force.shape[1]):
+        axes[2].plot(history.time, history.element_force[:, k], label=f"element {k + 1}", lw=0.9)
+    axes[0].set_ylabel("lag, multiblade, rad", fontsize="small")
+    axes[1].set_ylabel("body angles, rad", fontsize="small")
+    axes[2].set_ylabel("element force / (I_b Omega^2 / R)", fontsize="small")
+    axes[2].set_xlabel("time, rev")
+    for ax in axes:
+        if ax.lines:
+            ax.legend(fontsize="x-small", ncol=4, loc="upper right")
+    settings = history.settings
+    params = settings.get("parameters", {})
+    fig.suptitle(
+        f"{settings.get('condition')}, {params.get('element_model')} elements, omega_h "
+        f"{params.get('interblade_stiffness')}, {settings.get('ordering')} equations",
+        fontsize="small",
+    )
+    _save_atomic(fig, path)
+    return fig
+
+
+def _save_atomic(fig: Figure, path: str) -> None:
+    """``fig.savefig(path)`` through a temporary file beside it, renamed over it."""
+    target = Path(path)
+    handle, temporary = tempfile.mkstemp(dir=target.parent or ".", suffix=target.suffix)
+    os.close(handle)
+    try:
+        fig.savefig(temporary, dpi=110)
+        os.replace(temporary, target)
+    finally:
+        if os.path.exists(temporary):
+            os.unlink(temporary)

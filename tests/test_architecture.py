@@ -22,6 +22,7 @@ STAGES: tuple[tuple[str, ...], ...] = (
     ("rotorbody.trim",),
     ("rotorbody.stability",),
     ("rotorbody.loads",),
+    ("rotorbody.dynamics",),
     ("rotorbody.analysis",),
     ("rotorbody",),  # the package's namespace: the notebook's entry points
     ("rotorbody.multibody",),

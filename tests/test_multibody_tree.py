@@ -209,7 +209,8 @@ def test_time_domain_identification_agrees_and_converges():
     # lag regressive exponent: the 0.5 % and 5e-4 per rev, and second-order
     # convergence in the step (halving it divides the frequency error by about 4).
     from rotorbody.analysis import in_vacuo_modes
-    from rotorbody.multibody.simulate import era, simulate
+    from rotorbody.multibody.simulate import simulate
+    from rotorbody.numerics.era import era
 
     p = VACUUM.replace(
         interblade_stiffness=0.5, lag_damping=0.02, pitch_damping=0.03, roll_damping=0.03
@@ -335,7 +336,8 @@ def test_time_domain_route_over_the_in_vacuo_cases(condition, n_blades, interbla
     # at 100 steps per rev, ERA; the lag regressive and progressive exponents against the
     # analytic ones within 0.5 % (frequency) and 5e-4 per rev (real part).
     from rotorbody.analysis import in_vacuo_modes
-    from rotorbody.multibody.simulate import era, simulate
+    from rotorbody.multibody.simulate import simulate
+    from rotorbody.numerics.era import era
 
     stiffness, damping = interblade
     p = VACUUM.replace(

@@ -44,8 +44,8 @@ from exudyn.itemInterface import (
 from rotorbody.model.params import RotorBodyParameters
 from rotorbody.multibody.exudyn_api import exu
 from rotorbody.multibody.scales import DEFAULT_SCALES, Scales
-from rotorbody.multibody.simulate import era
 from rotorbody.multibody.tree import quiet_settings
+from rotorbody.numerics.era import era
 
 _AXIAL_STIFFNESS = 1e6  # EA per m Omega^2 R^2
 _AXIAL_DAMPING_RATIO = 0.3

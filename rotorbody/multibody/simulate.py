@@ -5,11 +5,9 @@ marched with Exudyn's implicit trapezoidal rule (``TrapezoidalIndex2``: second-o
 damping; the hub speed stays exact: docs/multibody.md); its blade angles are transformed to
 multiblade coordinates at each step (:func:`rotorbody.multibody.multiblade.transformation` at the
 hub azimuth of that step) and the free response is fitted by the eigensystem realization
-algorithm (Juang & Pappa, "An eigensystem realization algorithm for modal parameter
-identification and model reduction", J. Guidance 8(5), 1985): block Hankel matrices of the
-sampled response, a truncated SVD (numpy), the discrete-time state matrix, its eigenvalues
-z and s = log(z) / dt. In multiblade coordinates the isotropic rotor's response is a sum of
-exponentials, which ERA fits exactly up to the integrator's error; the trapezoidal rule
+algorithm (:func:`rotorbody.numerics.era.era`). In multiblade coordinates the isotropic
+rotor's response is a sum of exponentials, which ERA fits exactly up to the integrator's
+error; the trapezoidal rule
 shifts frequencies by O((omega h)^2), so the steps per rev are chosen by a convergence study
 (``tests/test_multibody_tree.py``).
 """
@@ -120,25 +118,3 @@ def march(model, revolutions: float, steps_per_rev: int) -> None:
     settings.solution.sensors.writePeriod = settings.timeIntegration.endTime / steps
     if not mbs.SolveDynamic(settings, solverType=exu.DynamicSolverType.TrapezoidalIndex2):
         raise RuntimeError("Exudyn's dynamic solver failed on the multibody model")
-
-
-def era(signals: np.ndarray, dt: float, order: int, rows: int | None = None) -> np.ndarray:
-    """Continuous-time exponents of a free response by ERA (module docstring).
-
-    ``signals`` (N, m): m outputs sampled every ``dt``; ``order``: the model order (twice the
-    number of oscillatory modes to fit). Returns the exponents with Im >= 0.
-    """
-    signals = np.asarray(signals, dtype=float)
-    count = signals.shape[0]
-    rows = rows or count // 3
-    cols = count - rows - 1
-    if cols < order or rows * signals.shape[1] < order:
-        raise ValueError(f"order={order} is too high for {count} samples: valid is fewer")
-    hankel = np.vstack([signals[i : i + cols].T for i in range(rows)])  # (rows m, cols)
-    shifted = np.vstack([signals[i + 1 : i + 1 + cols].T for i in range(rows)])
-    u, sigma, vt = np.linalg.svd(hankel, full_matrices=False)
-    u, sigma, vt = u[:, :order], sigma[:order], vt[:order]
-    root = 1.0 / np.sqrt(sigma)
-    a = (root[:, None] * (u.T @ shifted @ vt.T)) * root[None, :]
-    values = np.log(np.linalg.eigvals(a).astype(complex)) / dt
-    return values[values.imag >= 0.0]

@@ -1,0 +1,1 @@
+"""Nonlinear dynamics of the analytic model: time simulation (:mod:`.simulation`)."""

@@ -1,0 +1,409 @@
+"""Time simulation of the analytic model: the nonlinear equations marched from a disturbance.
+
+The residual of :class:`~rotorbody.model.system.RotorBodySystem`, ``F(tau, q, q', q'') = 0``,
+is linear in the accelerations: ``F = F0(tau, q, q') + M(tau, q) q''``, with F0 and the mass
+columns from one call (:meth:`~rotorbody.model.system.RotorBodySystem.residual_and_mass`).
+The first-order system ``x = (q, q')``, ``x' = (q', -M^-1 F0)`` is marched by an explicit
+Runge-Kutta pair with error control, SciPy's ``DOP853`` (Hairer, Norsett & Wanner, *Solving
+Ordinary Differential Equations I*, 1993, sec. II.10), one revolution at a time (the progress
+callback's unit), its dense output sampled at a fixed number of points per revolution.
+
+What it marches is the analytic model's own equations: the exact ones by default
+(``ordering="exact"``: the element law's force as it is, the geometry unordered), or the
+paper's eps^2 ones. In vacuo (``lock_number = 0``) for the four conditions; the aerodynamic
+loads are not marched yet (docs/nonlinear.md, "Not built yet"): a lock number above zero is
+refused in one line.
+
+The disturbance (:class:`Disturbance`) is added to the zero state: a lag and a flap angle of
+one blade, the body's pitch and roll (ground and air), their rates. The history carries the
+rotating coordinates and rates, their multiblade coordinates (:mod:`rotorbody.model.mbc`), and
+each element's stretch, rate and force (:func:`rotorbody.loads.element_motion`).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from rotorbody.aero.aeroelastic_system import aeroelastic_system
+from rotorbody.errors import ConvergenceError, ParameterError
+from rotorbody.loads import element_law_force, element_motion
+from rotorbody.model import mbc
+from rotorbody.model.params import RotorBodyParameters
+from rotorbody.model.system import CONDITIONS, RotorBodySystem, require_vacuum
+
+if TYPE_CHECKING:
+    import xarray as xr
+
+__all__ = ["Disturbance", "TimeHistory", "simulate"]
+
+
+@dataclass(frozen=True)
+class Disturbance:
+    """The initial state: the zero state plus these angles (rad) and rates (per Omega t: rad per
+    rad of rotor azimuth).
+
+    Parameters
+    ----------
+    blade : int
+        The disturbed blade, 1-based.
+    lag, flap : float
+        Its lead angle and flap angle (the blade model's lag and flap angle weights).
+    lag_rate, flap_rate : float
+        Their rates.
+    body_pitch, body_roll : float
+        The body's alpha_p and alpha_r (conditions ground and air).
+
+    Examples
+    --------
+    >>> from rotorbody.dynamics.simulation import Disturbance
+    >>> Disturbance(lag=0.01).to_dict()["lag"]
+    0.01
+    """
+
+    blade: int = 1
+    lag: float = 0.0
+    flap: float = 0.0
+    lag_rate: float = 0.0
+    flap_rate: float = 0.0
+    body_pitch: float = 0.0
+    body_roll: float = 0.0
+
+    def to_dict(self) -> dict:
+        """The fields, for JSON.
+
+        Returns
+        -------
+        dict
+            Field name to value.
+        """
+        return {name: getattr(self, name) for name in self.__dataclass_fields__}
+
+    def state(self, system: RotorBodySystem) -> tuple[np.ndarray, np.ndarray]:
+        """The disturbed q, q' of ``system`` (n,) each.
+
+        Parameters
+        ----------
+        system : RotorBodySystem
+            The structure whose coordinates they are.
+
+        Returns
+        -------
+        q, qd : ndarray
+            Coordinates and rates.
+        """
+        nb, nd = system.n_blades, system.blade_dofs
+        if isinstance(self.blade, bool) or self.blade not in range(1, nb + 1):
+            raise ParameterError("blade", self.blade, f"an integer 1 <= blade <= Nb = {nb}")
+        for name in ("lag", "flap", "lag_rate", "flap_rate", "body_pitch", "body_roll"):
+            value = getattr(self, name)
+            if not math.isfinite(value) or abs(value) >= 1.0:
+                raise ParameterError(name, value, "|value| < 1 rad (or rad per Omega t)")
+        params = system.params.blade(self.blade)
+        lag = system.model.lag_angle_weights(params)
+        flap = system.model.flap_angle_weights(params)
+        q, qd = np.zeros(system.n_dofs), np.zeros(system.n_dofs)
+        rows = slice((self.blade - 1) * nd, self.blade * nd)
+        q[rows] = self.lag * lag / (lag @ lag) + self.flap * flap / (flap @ flap)
+        qd[rows] = self.lag_rate * lag / (lag @ lag) + self.flap_rate * flap / (flap @ flap)
+        body = {"alpha_p": self.body_pitch, "alpha_r": self.body_roll}
+        for name, value in body.items():
+            if name in system.body_names:
+                q[nb * nd + system.body_names.index(name)] = value
+            elif value != 0.0:
+                raise ParameterError(
+                    "body_" + ("pitch" if name == "alpha_p" else "roll"),
+                    value,
+                    f"0: the condition {system.condition!r} has no body angle {name}",
+                )
+        return q, qd
+
+
+@dataclass(frozen=True)
+class TimeHistory:
+    """A simulated response of the analytic model (the paper's normalisation).
+
+    Parameters
+    ----------
+    time : ndarray, (N,)
+        Revolutions from the release (tau = Omega t = 2 pi time).
+    q, qd : ndarray, (N, n)
+        Rotating coordinates (blade-major, then the body: ``coordinate_names``) and their rates
+        per Omega t.
+    multiblade : ndarray, (N, n)
+        The same coordinates in multiblade coordinates (``multiblade_names``).
+    stretch, element_rate, element_force : ndarray, (N, elements)
+        Each element's L - L0 (per R), L' (per Omega R) and axial force (tension > 0, per
+        I_b Omega^2 / R).
+    coordinate_names, multiblade_names : tuple of str
+        The columns' names (``xi_1``; ``xi_1c``).
+    settings : dict
+        What made it: the parameters, condition, ordering, disturbance, tolerances.
+
+    Examples
+    --------
+    >>> from rotorbody.dynamics.simulation import simulate
+    >>> from rotorbody.model.params import RotorBodyParameters
+    >>> p = RotorBodyParameters(lock_number=0.0, interblade_stiffness=0.3)
+    >>> history = simulate(p, revolutions=1, samples_per_rev=8)
+    >>> history["xi_1"].shape, history.to_xarray()["stretch"].attrs["units"]
+    ((9,), 'R')
+    """
+
+    time: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    multiblade: np.ndarray
+    stretch: np.ndarray
+    element_rate: np.ndarray
+    element_force: np.ndarray
+    coordinate_names: tuple[str, ...]
+    multiblade_names: tuple[str, ...]
+    settings: dict = field(default_factory=dict)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        """A coordinate's history by name: rotating (``xi_1``) or multiblade (``xi_1c``)."""
+        if name in self.coordinate_names:
+            return self.q[:, self.coordinate_names.index(name)]
+        if name in self.multiblade_names:
+            return self.multiblade[:, self.multiblade_names.index(name)]
+        raise KeyError(
+            f"{name!r} is no coordinate: valid are "
+            f"{', '.join(self.coordinate_names + self.multiblade_names)}"
+        )
+
+    def to_dict(self) -> dict:
+        """The histories as plain lists, with the settings.
+
+        Returns
+        -------
+        dict
+            JSON types: the arrays as nested lists, the names and the settings.
+        """
+        return {
+            "time": self.time.tolist(),
+            "q": self.q.tolist(),
+            "qd": self.qd.tolist(),
+            "multiblade": self.multiblade.tolist(),
+            "stretch": self.stretch.tolist(),
+            "element_rate": self.element_rate.tolist(),
+            "element_force": self.element_force.tolist(),
+            "coordinate_names": list(self.coordinate_names),
+            "multiblade_names": list(self.multiblade_names),
+            "settings": self.settings,
+        }
+
+    def to_xarray(self) -> xr.Dataset:
+        """The histories as a dataset with units (needs xarray: the ``[report]`` extra).
+
+        Returns
+        -------
+        xarray.Dataset
+            ``q``, ``qd``, ``multiblade``, ``stretch``, ``element_rate``, ``element_force``
+            over ``time`` (rev); the settings as a JSON attribute.
+        """
+        import json
+
+        import xarray as xr
+
+        element = np.arange(1, self.stretch.shape[1] + 1)
+        coords = {
+            "time": ("time", self.time, {"units": "rev", "long_name": "time Omega t / (2 pi)"}),
+            "coordinate": ("coordinate", list(self.coordinate_names)),
+            "multiblade_coordinate": ("multiblade_coordinate", list(self.multiblade_names)),
+            "element": ("element", element, {"long_name": "element k joins blades k, k + 1"}),
+        }
+        rate = "rad per Omega t (rad of rotor azimuth)"
+        data = {
+            "q": (("time", "coordinate"), self.q, {"units": "rad", "long_name": "rotating"}),
+            "qd": (("time", "coordinate"), self.qd, {"units": rate}),
+            "multiblade": (("time", "multiblade_coordinate"), self.multiblade, {"units": "rad"}),
+            "stretch": (("time", "element"), self.stretch, {"units": "R", "long_name": "L - L0"}),
+            "element_rate": (("time", "element"), self.element_rate, {"units": "Omega R"}),
+            "element_force": (
+                ("time", "element"),
+                self.element_force,
+                {"units": "I_b Omega^2 / R", "long_name": "axial force, tension > 0"},
+            ),
+        }
+        attrs = {"settings": json.dumps(self.settings)}
+        return xr.Dataset(data, coords=coords, attrs=attrs)
+
+    def to_netcdf(self, path: str | os.PathLike) -> None:
+        """Write :meth:`to_xarray` to ``path`` (NetCDF 3 through SciPy), atomically: into a
+        temporary file beside it, then renamed over it.
+
+        Parameters
+        ----------
+        path : str or PathLike
+            The file.
+        """
+        target = Path(path)
+        handle, temporary = tempfile.mkstemp(dir=target.parent, suffix=".nc.tmp")
+        os.close(handle)
+        try:
+            self.to_xarray().to_netcdf(temporary, engine="scipy")
+            os.replace(temporary, target)
+        finally:
+            if os.path.exists(temporary):
+                os.unlink(temporary)
+
+
+def _checked(revolutions, samples_per_rev, rtol, atol) -> None:
+    if isinstance(revolutions, bool) or not (
+        isinstance(revolutions, int | float) and 0 < revolutions <= 10_000
+    ):
+        raise ParameterError("revolutions", revolutions, "0 < revolutions <= 10000")
+    if isinstance(samples_per_rev, bool) or samples_per_rev not in range(4, 10_001):
+        raise ParameterError("samples_per_rev", samples_per_rev, "an integer 4 ... 10000")
+    if not (isinstance(rtol, float | int) and 1e-13 <= rtol <= 1e-3):
+        raise ParameterError("rtol", rtol, "1e-13 <= rtol <= 1e-3")
+    if not (isinstance(atol, float | int) and 0 < atol <= 1e-3):
+        raise ParameterError("atol", atol, "0 < atol <= 1e-3")
+
+
+def simulate(
+    params: RotorBodyParameters,
+    condition: str = "ground",
+    disturbance: Disturbance | None = None,
+    revolutions: float = 20.0,
+    ordering: str = "exact",
+    samples_per_rev: int = 64,
+    rtol: float = 1e-10,
+    atol: float = 1e-12,
+    progress: Callable[[float], None] | None = None,
+) -> TimeHistory:
+    """March the analytic model's nonlinear equations from a disturbed zero state.
+
+    Parameters
+    ----------
+    params : RotorBodyParameters
+        In vacuo (``lock_number = 0``); the element law is ``params.element_model``.
+    condition : {"ground", "air", "clamped", "hub"}
+    disturbance : Disturbance, optional
+        The initial angles and rates. Default: blade 1 lagged by 0.01 rad.
+    revolutions : float
+        How long, in revolutions.
+    ordering : {"exact", "eps2"}
+        The equations marched (module docstring).
+    samples_per_rev : int
+        Output points per revolution (the integrator's steps are its own).
+    rtol, atol : float
+        DOP853's tolerances on the state (rad, rad per Omega t).
+    progress : callable, optional
+        Called with the fraction done after each revolution.
+
+    Returns
+    -------
+    TimeHistory
+
+    Raises
+    ------
+    ParameterError
+        For a bad argument, with its valid range.
+    ConvergenceError
+        Where the integrator stops (its message, the time reached, what to change).
+
+    Examples
+    --------
+    >>> from rotorbody.dynamics.simulation import Disturbance, simulate
+    >>> from rotorbody.model.params import RotorBodyParameters
+    >>> p = RotorBodyParameters(lock_number=0.0, interblade_stiffness=0.3)
+    >>> history = simulate(p, "ground", Disturbance(lag=0.01), revolutions=1, samples_per_rev=8)
+    >>> history.q.shape, history.multiblade_names[:3]
+    ((9, 8), ('beta_0', 'beta_1c', 'beta_1s'))
+    """
+    if condition not in CONDITIONS:
+        raise ParameterError("condition", condition, ", ".join(CONDITIONS))
+    if ordering not in ("exact", "eps2"):
+        raise ParameterError("ordering", ordering, "exact, eps2")
+    require_vacuum(params, "the time simulation")
+    _checked(revolutions, samples_per_rev, rtol, atol)
+    disturbance = disturbance or Disturbance(lag=0.01)
+    system = aeroelastic_system(params, condition, ordering=ordering)
+    structure = system.structure
+    q0, qd0 = disturbance.state(structure)
+    n = structure.n_dofs
+    every = np.arange(n)
+
+    def rhs(tau, x):
+        q, qd = x[:n], x[n:]
+        f0, mass = structure.residual_and_mass(tau, q, qd, None, every)
+        return np.concatenate([qd, np.linalg.solve(mass, -f0)])
+
+    times, states = _march(
+        rhs, np.concatenate([q0, qd0]), revolutions, samples_per_rev, rtol, atol, progress
+    )
+    q, qd = states[:, :n], states[:, n:]
+    tau = 2.0 * math.pi * times
+    psi = structure.azimuths(tau)  # (N, Nb)
+    inverse = mbc.inverse_transformation(psi, structure.model.dof_kinds, structure.body_dofs)
+    stretch, element_rate = element_motion(system, tau, q, qd)
+    names = tuple(
+        f"{dof}_{k + 1}" for k in range(structure.n_blades) for dof in structure.model.dof_names
+    ) + tuple(structure.body_names)
+    fixed = mbc.coordinates(structure.n_blades, structure.model.dof_kinds, structure.body_names)
+    settings = {
+        "parameters": params.as_dict(),
+        "condition": condition,
+        "ordering": ordering,
+        "disturbance": disturbance.to_dict(),
+        "revolutions": float(revolutions),
+        "samples_per_rev": int(samples_per_rev),
+        "rtol": float(rtol),
+        "atol": float(atol),
+        "integrator": "DOP853",
+    }
+    return TimeHistory(
+        times,
+        q,
+        qd,
+        np.einsum("tij,tj->ti", inverse, q),
+        stretch,
+        element_rate,
+        element_law_force(system, stretch, element_rate),
+        names,
+        tuple(c.name for c in fixed),
+        settings,
+    )
+
+
+def _march(rhs, x0, revolutions, samples_per_rev, rtol, atol, progress):
+    """DOP853 one revolution at a time, sampled on the grid ``k / samples_per_rev`` rev."""
+    total = int(math.ceil(revolutions * samples_per_rev - 1e-9))
+    grid = np.arange(total + 1) / samples_per_rev
+    grid[-1] = revolutions
+    out = np.empty((grid.size, x0.size))
+    out[0] = x0
+    x, start, done = np.array(x0, dtype=float), 0.0, 1
+    while start < revolutions:
+        end = min(start + 1.0, revolutions)
+        wanted = grid[(grid > start) & (grid <= end + 1e-12)]
+        sol = solve_ivp(
+            rhs,
+            (2 * math.pi * start, 2 * math.pi * end),
+            x,
+            method="DOP853",
+            t_eval=2 * math.pi * wanted,
+            rtol=rtol,
+            atol=atol,
+        )
+        if sol.status != 0 or not np.all(np.isfinite(sol.y)):
+            raise ConvergenceError(
+                f"the time simulation stopped at {sol.t[-1] / (2 * math.pi):.4g} rev: "
+                f"{sol.message}; loosen rtol (now {rtol:g}) or reduce the disturbance"
+            )
+        out[done : done + wanted.size] = sol.y.T
+        done += wanted.size
+        x, start = sol.y[:, -1], end
+        if progress is not None:
+            progress(min(1.0, start / revolutions))
+    return grid, out

@@ -1,0 +1,189 @@
+"""The time simulation of the analytic model (rotorbody/dynamics/simulation.py).
+
+References: the exact lag pendulum of an articulated blade on a clamped hub, whose solution is
+Jacobi's elliptic sine (scipy.special.ellipj; the centrifugal restoring moment e S* sin xi,
+Johnson, Helicopter Theory, 1980, sec. 9.2); the MBC modes of the analytic model at small
+amplitude, identified by ERA (Juang & Pappa 1985); the multibody model's time simulation.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+from scipy.special import ellipj, ellipk
+
+import rotorbody as rb
+from rotorbody.dynamics.simulation import Disturbance, simulate
+from rotorbody.errors import ParameterError
+from rotorbody.model.params import RotorBodyParameters
+from rotorbody.numerics.era import era
+
+VACUUM = RotorBodyParameters(lock_number=0.0)
+GROUND = VACUUM.replace(
+    interblade_stiffness=0.3,
+    interblade_damping=0.02,
+    pitch_damping=0.03,
+    roll_damping=0.03,
+    damper_knee_rate=0.01,
+)
+
+
+def test_the_articulated_lag_pendulum_is_jacobi_s_elliptic_sine():
+    # no lag spring (omega_xi0^2 = e S*), no damper, the hub clamped, flap at rest: the exact
+    # equation of lag is xi'' + e S* sin xi = 0, whose solution from xi(0) = xi0 at rest is
+    # xi = 2 asin(k sn(K(m) - w0 tau | m)), k = sin(xi0 / 2), m = k^2, w0 = sqrt(e S*).
+    # Measured 2.7e-10 rad over 10 rev at rtol 1e-10; the linear pendulum is 1.6 % slower in
+    # frequency, 0.2 rad off by the end: the test sees the sine
+    e = 0.05
+    moment = 1.5 / (1 - e)  # S* of the uniform blade
+    w0 = math.sqrt(e * moment)
+    p = VACUUM.replace(hinge_offset=e, lag_frequency=w0)
+    xi0 = 0.5
+    history = simulate(p, "clamped", Disturbance(lag=xi0), revolutions=10, samples_per_rev=32)
+    tau = 2 * np.pi * history.time
+    m = math.sin(xi0 / 2) ** 2
+    exact = 2 * np.arcsin(math.sqrt(m) * ellipj(ellipk(m) - w0 * tau, m)[0])
+    assert np.abs(history["xi_1"] - exact).max() <= 1e-9
+    assert np.abs(history["beta_1"]).max() == 0.0  # in-plane motion does not flap
+    linear = xi0 * np.cos(w0 * tau)
+    assert np.abs(history["xi_1"] - linear).max() > 0.1
+    assert history.settings["ordering"] == "exact"
+
+
+@pytest.mark.parametrize("law", ["linear", "saturating"])
+def test_at_small_amplitude_the_simulation_has_the_mbc_exponents(law):
+    # a disturbance of 1e-6 rad (blade 1's lag and flap, the body's roll), 20 rev of the exact
+    # equations, the multiblade coordinates identified by ERA (16 states): every mode's
+    # exponent within 3e-7 of the MBC analysis of the linear equations (measured 1.67e-7 for
+    # both laws: the saturating damper's knee is far above these rates). The error is the exact
+    # equations' nonlinearity, proportional to the amplitude (1.6e-8 at 1e-7, measured)
+    p = GROUND.replace(element_model=law)
+    modes = rb.modes(p, "ground")
+    amplitude = 1e-6
+    disturbance = Disturbance(lag=amplitude, flap=amplitude, body_roll=amplitude)
+    history = simulate(
+        p, "ground", disturbance, revolutions=20, samples_per_rev=16, rtol=1e-12, atol=1e-16
+    )
+    exponents = era(history.multiblade / amplitude, 2 * np.pi / 16, order=16)
+    errors = [np.min(np.abs(exponents - mode.eigenvalue)) for mode in modes.modes]
+    assert len(errors) == 8
+    assert max(errors) <= 3e-7
+
+
+@pytest.mark.multibody
+def test_the_multibody_simulation_of_the_saturating_law_has_the_mbc_exponents():
+    # the same law in Exudyn (the spring-damper's user force), a cyclic lag-rate kick of 1e-6,
+    # 12 rev of the trapezoidal rule at 200 and 400 steps per rev, ERA, and Richardson's
+    # extrapolation in h^2 (the rule is second order): the lag and body exponents within
+    # 2.5e-8 (lag) and 2e-7 (body) of the analytic MBC modes. Measured 2.8e-9 and 7.3e-9
+    # (lag regressive, progressive), 6.1e-8 and 3.8e-8 (body pitch, roll); the 400-step runs
+    # alone are 2e-6 to 1.1e-5 off
+    from rotorbody.multibody.simulate import simulate as multibody_simulate
+
+    p = GROUND.replace(element_model="saturating")
+    modes = rb.modes(p, "ground")
+    nb, amplitude = p.n_blades, 1e-6
+    rates = np.zeros(2 * nb + 2)
+    rates[1 : 2 * nb : 2] = amplitude * np.cos(2 * np.pi * np.arange(nb) / nb)
+    labels = ("lag regressive", "lag progressive", "body pitch", "body roll")
+    found = {}
+    for steps in (200, 400):
+        response = multibody_simulate(p, "ground", 12, steps, rates=rates)
+        stride = steps // 25
+        outputs = [i for i, n in enumerate(response.names) if n.startswith(("xi_1", "alpha"))]
+        dt = (response.time[1] - response.time[0]) * stride
+        values = era(response.fixed[::stride, outputs] / amplitude, dt, order=12)
+        found[steps] = {
+            label: values[np.argmin(np.abs(values - modes[label].eigenvalue))] for label in labels
+        }
+    for label in labels:
+        extrapolated = (4 * found[400][label] - found[200][label]) / 3
+        tolerance = 2.5e-8 if label.startswith("lag") else 2e-7
+        assert abs(extrapolated - modes[label].eigenvalue) <= tolerance, label
+
+
+def test_the_history_serialises_with_units_and_its_settings():
+    p = GROUND.replace(element_model="saturating")
+    fractions = []
+    history = simulate(
+        p,
+        "ground",
+        Disturbance(lag=0.02),
+        revolutions=2.5,
+        samples_per_rev=8,
+        progress=fractions.append,
+    )
+    assert fractions == [0.4, 0.8, 1.0]  # one call a revolution, the last at the end
+    assert history.time[-1] == 2.5 and history.q.shape == (21, 8)
+    data = history.to_xarray()
+    assert data["stretch"].attrs["units"] == "R"
+    assert data["element_force"].attrs["units"] == "I_b Omega^2 / R"
+    assert data["time"].attrs["units"] == "rev"
+    # the multiblade coordinates are the inverse transform of the rotating ones
+    psi = 2 * np.pi * history.time[:, None] + 2 * np.pi * np.arange(3) / 3
+    lag = history.q[:, 1:6:2]
+    assert np.allclose(history["xi_1c"], 2 / 3 * np.sum(lag * np.cos(psi), axis=1), atol=1e-15)
+    # the element forces are the law's at the elements' stretch and rate
+    assert np.abs(history.stretch).max() > 0 and np.abs(history.element_force).max() > 0
+    assert history.to_dict()["settings"]["parameters"]["element_model"] == "saturating"
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "name"),
+    [
+        ({"revolutions": -1.0}, "revolutions"),
+        ({"samples_per_rev": 2}, "samples_per_rev"),
+        ({"rtol": 1.0}, "rtol"),
+        ({"condition": "water"}, "condition"),
+        ({"disturbance": Disturbance(blade=4)}, "blade"),
+        ({"disturbance": Disturbance(lag=math.nan)}, "lag"),
+        ({"condition": "clamped", "disturbance": Disturbance(body_pitch=0.01)}, "body_pitch"),
+    ],
+)
+def test_bad_input_is_one_line_naming_the_parameter(kwargs, name):
+    with pytest.raises(ParameterError, match=name):
+        simulate(GROUND, **kwargs)
+
+
+def test_aerodynamics_are_refused_until_they_are_marched():
+    with pytest.raises(ValueError, match="lock_number"):
+        simulate(GROUND.replace(lock_number=7.0))
+
+
+def test_the_command_writes_netcdf_and_a_figure(tmp_path, capsys):
+    import xarray as xr
+
+    from rotorbody.cli import main
+
+    out, figure = tmp_path / "history.nc", tmp_path / "history.png"
+    argv = ["simulate", "--set", "lock_number=0", "--set", "interblade_stiffness=0.3"]
+    argv += ["--set", "element_model=saturating", "--revolutions", "2", "--samples-per-rev", "8"]
+    assert main([*argv, "--lag", "0.02", "--out", str(out), "--plot", str(figure)]) == 0
+    captured = capsys.readouterr()
+    assert "xi_1c" in captured.out and "simulate [" in captured.err
+    data = xr.open_dataset(out, engine="scipy")
+    assert data["q"].shape == (17, 8) and data["element_force"].attrs["units"] == "I_b Omega^2 / R"
+    assert json.loads(data.attrs["settings"])["disturbance"]["lag"] == 0.02
+    data.close()
+    assert figure.stat().st_size > 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["history.nc", "history.png"]
+
+
+@pytest.mark.parametrize(
+    ("extra", "words"),
+    [
+        (["--revolutions", "0"], "revolutions"),
+        (["--blade", "7"], "blade"),
+        (["--out", "/nonexistent/folder/h.nc"], "--out"),
+        (["--set", "lock_number=7"], "lock_number"),
+    ],
+)
+def test_the_command_s_bad_input_is_one_line_and_exit_2(extra, words, capsys):
+    from rotorbody.cli import main
+
+    assert main(["simulate", "--set", "lock_number=0", *extra]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and words in err[0] and err[0].startswith("rotorbody: error:")
