@@ -17,6 +17,8 @@ import numpy as np
 
 from rotorbody.aero.aeroelastic_system import aeroelastic_system
 from rotorbody.aero.strip_theory import Controls
+from rotorbody.dynamics.simulation import Disturbance, TimeHistory, require_hover
+from rotorbody.dynamics.simulation import simulate as simulate_from
 from rotorbody.errors import ConvergenceError, ParameterError
 from rotorbody.loads import RotorLoads, root_loads
 from rotorbody.model.params import RotorBodyParameters
@@ -29,7 +31,7 @@ from rotorbody.trim.continuation import continued_trim, swept_parameter
 from rotorbody.trim.propulsive import hover_trim, propulsive_trim
 from rotorbody.trim.state import StartError, Trim, TrimError, system_of
 
-__all__ = ["in_vacuo_modes", "loads", "modes", "modes_many", "trim"]
+__all__ = ["in_vacuo_modes", "loads", "modes", "modes_many", "simulate", "trim"]
 
 T = TypeVar("T")
 
@@ -512,6 +514,69 @@ def loads(
     """
     _require_aerodynamics(params, "loads")
     return root_loads(propulsive_trim(params, "air", ordering=ordering, start=start))
+
+
+def simulate(
+    params: RotorBodyParameters,
+    condition: str = "ground",
+    disturbance: Disturbance | None = None,
+    revolutions: float = 20.0,
+    ordering: str = "exact",
+    samples_per_rev: int = 64,
+    rtol: float = 1e-10,
+    progress: Callable[[float], None] | None = None,
+) -> TimeHistory:
+    """The analytic model's response to a disturbance in time
+    (:func:`rotorbody.dynamics.simulation.simulate`): from the zero state in vacuo, from the
+    hover trim of the same ordering with aerodynamics.
+
+    Parameters
+    ----------
+    params : RotorBodyParameters
+        The configuration (``element_model`` its interblade law).
+    condition : {"ground", "air", "clamped", "hub"}
+    disturbance : Disturbance, optional
+        The initial angles and rates. Default: blade 1 lagged by 0.01 rad.
+    revolutions : float
+        How long, in revolutions.
+    ordering : {"exact", "eps2"}
+        The equations marched and trimmed.
+    samples_per_rev : int
+        Output points per revolution.
+    rtol : float
+        The integrator's relative tolerance.
+    progress : callable, optional
+        Called with the fraction done after each revolution.
+
+    Returns
+    -------
+    TimeHistory
+        The rotating and multiblade coordinates, the element forces and the settings.
+
+    Examples
+    --------
+    >>> from rotorbody import RotorBodyParameters
+    >>> from rotorbody.dynamics.simulation import Disturbance
+    >>> history = simulate(RotorBodyParameters(), "ground", Disturbance(lag=1e-3), 0.5,
+    ...                    samples_per_rev=8)
+    >>> history.settings["start"], history.inflow_states.shape
+    ('trim', (5, 3))
+    """
+    start = None
+    if params.lock_number > 0.0:
+        require_hover(params)  # before the trim
+        start = trim(params, condition, ordering=ordering)
+    return simulate_from(
+        params,
+        condition,
+        disturbance,
+        revolutions,
+        ordering,
+        samples_per_rev,
+        rtol,
+        progress=progress,
+        trim=start,
+    )
 
 
 def _require_aerodynamics(params: RotorBodyParameters, what: str) -> None:

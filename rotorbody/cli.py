@@ -203,10 +203,12 @@ def _trim_parser(commands) -> None:
 def _simulate_parser(commands) -> None:
     simulate = commands.add_parser(
         "simulate",
-        help="time simulation of the analytic model from a disturbance (in vacuo)",
+        help="time simulation of the analytic model from a disturbance (in vacuo, or about "
+        "the hover trim)",
         description="March the analytic model's nonlinear equations (exact by default: the "
         "element law as it is, element_model=saturating for the saturating damper) from the "
-        "zero state disturbed by a blade's lag or flap, or the body's pitch or roll, with "
+        "zero state (in vacuo) or the hover trim (lock_number > 0) disturbed by a blade's lag "
+        "or flap, or the body's pitch or roll, with "
         "DOP853's error control (docs/nonlinear.md). Writes the time histories as NetCDF with "
         "units (--out), prints a summary or JSON.",
     )
@@ -537,7 +539,8 @@ def _print(args: argparse.Namespace, result) -> None:
 
 def _simulate(params: RotorBodyParameters, args: argparse.Namespace):
     """``rotorbody simulate``: the disturbance from the options, a progress bar on stderr."""
-    from rotorbody.dynamics.simulation import Disturbance, simulate
+    from rotorbody.analysis import simulate
+    from rotorbody.dynamics.simulation import Disturbance
 
     if args.out is not None:
         folder = Path(args.out).resolve().parent

@@ -148,9 +148,14 @@ def test_bad_input_is_one_line_naming_the_parameter(kwargs, name):
         simulate(GROUND, **kwargs)
 
 
-def test_aerodynamics_are_refused_until_they_are_marched():
+def test_aerodynamics_need_the_trim_and_forward_flight_is_refused():
     with pytest.raises(ValueError, match="lock_number"):
-        simulate(GROUND.replace(lock_number=7.0))
+        simulate(GROUND.replace(lock_number=7.0))  # no trim to start from
+    with pytest.raises(ParameterError, match="advance_ratio"):
+        rb.analysis.simulate(GROUND.replace(lock_number=7.0, advance_ratio=0.2), "air")
+    hover = rb.analysis.trim(GROUND.replace(lock_number=7.0), "ground", ordering="exact")
+    with pytest.raises(ParameterError, match="trim"):  # a trim of other settings
+        simulate(GROUND.replace(lock_number=7.0), "air", trim=hover)
 
 
 def test_the_command_writes_netcdf_and_a_figure(tmp_path, capsys):
@@ -178,7 +183,7 @@ def test_the_command_writes_netcdf_and_a_figure(tmp_path, capsys):
         (["--revolutions", "0"], "revolutions"),
         (["--blade", "7"], "blade"),
         (["--out", "/nonexistent/folder/h.nc"], "--out"),
-        (["--set", "lock_number=7"], "lock_number"),
+        (["--set", "lock_number=7", "--set", "advance_ratio=0.2"], "advance_ratio"),
     ],
 )
 def test_the_command_s_bad_input_is_one_line_and_exit_2(extra, words, capsys):
@@ -187,3 +192,36 @@ def test_the_command_s_bad_input_is_one_line_and_exit_2(extra, words, capsys):
     assert main(["simulate", "--set", "lock_number=0", *extra]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and words in err[0] and err[0].startswith("rotorbody: error:")
+
+
+def test_about_the_hover_trim_the_simulation_has_the_hover_mbc_exponents():
+    # with aerodynamics: the exact equations from the hover trim on the ground (the loads, the
+    # Peters-He states with the mass flow held, the controls held), a disturbance of 1e-6,
+    # 20 rev; the multiblade coordinates and the inflow states less the trim's, by ERA (22
+    # states): the lag and body exponents within 6e-8 of the MBC analysis about the same
+    # trim, the heavily damped flap ones within 3e-5. Measured 2.2e-9 to 2.1e-8 (lag, body),
+    # 3.7e-6 to 1.1e-5 (flap)
+    from rotorbody.model import mbc
+
+    p = GROUND.replace(lock_number=7.0, element_model="saturating")
+    modes = rb.modes(p, "ground", ordering="exact")
+    trim = rb.analysis.trim(p, "ground", ordering="exact")
+    amplitude = 1e-6
+    disturbance = Disturbance(lag=amplitude, flap=amplitude, body_roll=amplitude)
+    history = simulate(
+        p, "ground", disturbance, 20, samples_per_rev=16, rtol=1e-12, atol=1e-16, trim=trim
+    )
+    assert history.settings["start"] == "trim"
+    q0, _, _, states0 = trim.state_at(np.zeros(1))
+    structure = trim.system.structure
+    inverse = mbc.inverse_transformation(
+        structure.azimuths(2 * np.pi * history.time), structure.model.dof_kinds, 2
+    )
+    fixed = np.einsum("tij,tj->ti", inverse, history.q - q0[0])
+    response = np.concatenate([fixed, history.inflow_states - states0[0]], axis=1)
+    exponents = era(response / amplitude, 2 * np.pi / 16, order=22)
+    for mode in modes.modes:
+        if mode.label.startswith("inflow"):
+            continue  # decayed within a few samples
+        tolerance = 3e-5 if mode.label.startswith("flap") else 6e-8
+        assert np.min(np.abs(exponents - mode.eigenvalue)) <= tolerance, mode.label

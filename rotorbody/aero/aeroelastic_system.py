@@ -231,6 +231,25 @@ class AeroelasticSystem:
         """Block-diagonal apparent mass of the inflow states (cosine, sine)."""
         return self.inflow.apparent_mass()
 
+    # ------------------------------------------------------------- the whole system in time
+    def accelerations(self, tau, q, qd, states, controls: Controls, flow: MassFlow):
+        """q'' and the inflow states' rates s' of the whole system, every coordinate free: the
+        residual is linear in q'' (:meth:`RotorBodySystem.residual_and_mass
+        <rotorbody.model.system.RotorBodySystem.residual_and_mass>`), so
+        q'' = M^-1 (Q - F0) with the aerodynamic forces Q of :meth:`loads`, and
+        s' = -M_in^-1 (D s - tau / 2) with the mass-flow parameters ``flow`` held (the
+        equations the perturbation equations linearise, :mod:`rotorbody.stability.perturbation`).
+        Returns ``(qdd, states_dot)``, with the leading axes of the arguments."""
+        structure = self.structure
+        aero = self.loads(tau, q, qd, states, controls, flow.uniform_inflow)
+        pitch = self.structural_pitch(tau, controls)
+        f0, mass = structure.residual_and_mass(tau, q, qd, pitch, np.arange(structure.n_dofs))
+        qdd = np.linalg.solve(mass, (aero.generalized - f0)[..., None])[..., 0]
+        if not self.n_inflow:
+            return qdd, np.zeros_like(states)
+        r = self.inflow_residual(np.zeros_like(states), states, aero.tau_cos, aero.tau_sin, flow)
+        return qdd, -np.linalg.solve(self.inflow_mass(), r[..., None])[..., 0]
+
 
 def aeroelastic_system(
     params: RotorBodyParameters,

@@ -10,11 +10,14 @@ callback's unit), its dense output sampled at a fixed number of points per revol
 
 What it marches is the analytic model's own equations: the exact ones by default
 (``ordering="exact"``: the element law's force as it is, the geometry unordered), or the
-paper's eps^2 ones. In vacuo (``lock_number = 0``) for the four conditions; the aerodynamic
-loads are not marched yet (docs/nonlinear.md, "Not built yet"): a lock number above zero is
-refused in one line.
+paper's eps^2 ones. In vacuo (``lock_number = 0``) from the zero state, in the four
+conditions; with aerodynamics from the hover trim, the whole system free
+(:meth:`~rotorbody.aero.aeroelastic_system.AeroelasticSystem.accelerations`: the loads, the
+inflow states with the mass flow held at the trim's, the controls held). Forward flight is
+refused in one line: its trim holds the body at its attitude, and the free-body simulation
+from it is not verified yet (docs/nonlinear.md, "Not built yet").
 
-The disturbance (:class:`Disturbance`) is added to the zero state: a lag and a flap angle of
+The disturbance (:class:`Disturbance`) is added to the start: a lag and a flap angle of
 one blade, the body's pitch and roll (ground and air), their rates. The history carries the
 rotating coordinates and rates, their multiblade coordinates (:mod:`rotorbody.model.mbc`), and
 each element's stretch, rate and force (:func:`rotorbody.loads.element_motion`).
@@ -39,11 +42,12 @@ from rotorbody.loads import element_law_force, element_motion
 from rotorbody.model import mbc
 from rotorbody.model.params import RotorBodyParameters
 from rotorbody.model.system import CONDITIONS, RotorBodySystem, require_vacuum
+from rotorbody.trim.state import Trim, system_of, trim_flow
 
 if TYPE_CHECKING:
     import xarray as xr
 
-__all__ = ["Disturbance", "TimeHistory", "simulate"]
+__all__ = ["Disturbance", "TimeHistory", "require_hover", "simulate"]
 
 
 @dataclass(frozen=True)
@@ -145,6 +149,8 @@ class TimeHistory:
         I_b Omega^2 / R).
     coordinate_names, multiblade_names : tuple of str
         The columns' names (``xi_1``; ``xi_1c``).
+    inflow_states : ndarray, (N, S)
+        The inflow model's states (none in vacuo), per Omega R.
     settings : dict
         What made it: the parameters, condition, ordering, disturbance, tolerances.
 
@@ -167,6 +173,7 @@ class TimeHistory:
     element_force: np.ndarray
     coordinate_names: tuple[str, ...]
     multiblade_names: tuple[str, ...]
+    inflow_states: np.ndarray
     settings: dict = field(default_factory=dict)
 
     def __getitem__(self, name: str) -> np.ndarray:
@@ -198,6 +205,7 @@ class TimeHistory:
             "element_force": self.element_force.tolist(),
             "coordinate_names": list(self.coordinate_names),
             "multiblade_names": list(self.multiblade_names),
+            "inflow_states": self.inflow_states.tolist(),
             "settings": self.settings,
         }
 
@@ -234,6 +242,12 @@ class TimeHistory:
                 {"units": "I_b Omega^2 / R", "long_name": "axial force, tension > 0"},
             ),
         }
+        if self.inflow_states.shape[1]:  # none in vacuo (NetCDF 3 has no empty dimensions)
+            data["inflow_states"] = (
+                ("time", "inflow_state"),
+                self.inflow_states,
+                {"units": "Omega R", "long_name": "the inflow model's states"},
+            )
         attrs = {"settings": json.dumps(self.settings)}
         return xr.Dataset(data, coords=coords, attrs=attrs)
 
@@ -280,16 +294,18 @@ def simulate(
     rtol: float = 1e-10,
     atol: float = 1e-12,
     progress: Callable[[float], None] | None = None,
+    trim: Trim | None = None,
 ) -> TimeHistory:
-    """March the analytic model's nonlinear equations from a disturbed zero state.
+    """March the analytic model's nonlinear equations from a disturbed zero state or trim.
 
     Parameters
     ----------
     params : RotorBodyParameters
-        In vacuo (``lock_number = 0``); the element law is ``params.element_model``.
+        The configuration; the element law is ``params.element_model``. With aerodynamics
+        (``lock_number > 0``) the ``trim`` to start from is needed.
     condition : {"ground", "air", "clamped", "hub"}
     disturbance : Disturbance, optional
-        The initial angles and rates. Default: blade 1 lagged by 0.01 rad.
+        The initial angles and rates added to the start. Default: blade 1 lagged by 0.01 rad.
     revolutions : float
         How long, in revolutions.
     ordering : {"exact", "eps2"}
@@ -300,6 +316,10 @@ def simulate(
         DOP853's tolerances on the state (rad, rad per Omega t).
     progress : callable, optional
         Called with the fraction done after each revolution.
+    trim : Trim, optional
+        With aerodynamics, the trimmed state at tau = 0 to start from (a hover or a
+        propulsive trim of the same parameters, condition and ordering,
+        :func:`rotorbody.analysis.trim`); its controls and mass flow are held.
 
     Returns
     -------
@@ -325,32 +345,15 @@ def simulate(
         raise ParameterError("condition", condition, ", ".join(CONDITIONS))
     if ordering not in ("exact", "eps2"):
         raise ParameterError("ordering", ordering, "exact, eps2")
-    require_vacuum(params, "the time simulation")
     _checked(revolutions, samples_per_rev, rtol, atol)
     disturbance = disturbance or Disturbance(lag=0.01)
-    system = aeroelastic_system(params, condition, ordering=ordering)
-    structure = system.structure
-    q0, qd0 = disturbance.state(structure)
-    n = structure.n_dofs
-    every = np.arange(n)
-
-    def rhs(tau, x):
-        q, qd = x[:n], x[n:]
-        f0, mass = structure.residual_and_mass(tau, q, qd, None, every)
-        return np.concatenate([qd, np.linalg.solve(mass, -f0)])
-
-    times, states = _march(
-        rhs, np.concatenate([q0, qd0]), revolutions, samples_per_rev, rtol, atol, progress
-    )
-    q, qd = states[:, :n], states[:, n:]
-    tau = 2.0 * math.pi * times
-    psi = structure.azimuths(tau)  # (N, Nb)
-    inverse = mbc.inverse_transformation(psi, structure.model.dof_kinds, structure.body_dofs)
-    stretch, element_rate = element_motion(system, tau, q, qd)
-    names = tuple(
-        f"{dof}_{k + 1}" for k in range(structure.n_blades) for dof in structure.model.dof_names
-    ) + tuple(structure.body_names)
-    fixed = mbc.coordinates(structure.n_blades, structure.model.dof_kinds, structure.body_names)
+    system, rhs, start = _equations(params, condition, ordering, trim)
+    q0, qd0 = disturbance.state(system.structure)
+    x0 = start.copy()
+    n = system.n_dofs
+    x0[:n] += q0
+    x0[n : 2 * n] += qd0
+    times, states = _march(rhs, x0, revolutions, samples_per_rev, rtol, atol, progress)
     settings = {
         "parameters": params.as_dict(),
         "condition": condition,
@@ -361,7 +364,94 @@ def simulate(
         "rtol": float(rtol),
         "atol": float(atol),
         "integrator": "DOP853",
+        "start": "zero state" if trim is None else "trim",
     }
+    if trim is not None:
+        settings["trim"] = trim.settings.to_dict()
+    return _history(system, times, states, settings)
+
+
+def require_hover(params: RotorBodyParameters) -> None:
+    """Refuse forward flight in one line (module docstring).
+
+    Parameters
+    ----------
+    params : RotorBodyParameters
+        The configuration.
+
+    Raises
+    ------
+    ParameterError
+        Where ``advance_ratio`` is not 0.
+
+    Examples
+    --------
+    >>> from rotorbody.dynamics.simulation import require_hover
+    >>> from rotorbody.model.params import RotorBodyParameters
+    >>> require_hover(RotorBodyParameters(advance_ratio=0.0))  # hover: no error
+    """
+    if params.advance_ratio != 0.0:
+        raise ParameterError(
+            "advance_ratio",
+            params.advance_ratio,
+            "0 (hover): the time simulation in forward flight is not verified yet "
+            "(docs/nonlinear.md)",
+        )
+
+
+def _equations(params, condition, ordering, trim):
+    """The system, the right-hand side x' = f(tau, x) and the start x (zero, or the trim's at
+    tau = 0): in vacuo x = (q, q'), with aerodynamics x = (q, q', s)."""
+    if params.lock_number == 0.0:
+        if trim is not None:
+            raise ParameterError("trim", "given", "none in vacuo (lock_number = 0)")
+        system = aeroelastic_system(params, condition, ordering=ordering)
+        structure = system.structure
+        n = structure.n_dofs
+        every = np.arange(n)
+
+        def in_vacuo(tau, x):
+            q, qd = x[:n], x[n:]
+            f0, mass = structure.residual_and_mass(tau, q, qd, None, every)
+            return np.concatenate([qd, np.linalg.solve(mass, -f0)])
+
+        return system, in_vacuo, np.zeros(2 * n)
+    if trim is None:
+        require_vacuum(params, "a time simulation without a trim to start from")
+    assert trim is not None
+    given = trim.settings
+    if trim.params != params or given.condition != condition or given.ordering != ordering:
+        raise ParameterError(
+            "trim",
+            f"of {given.condition}, {given.ordering}",
+            f"a trim of these parameters, condition {condition!r} and ordering {ordering!r}",
+        )
+    require_hover(params)
+    system = system_of(trim)
+    n, controls, flow = system.n_dofs, trim.controls, trim_flow(trim)
+
+    def aerodynamic(tau, x):
+        q, qd, s = x[:n], x[n : 2 * n], x[2 * n :]
+        qdd, sd = system.accelerations(tau, q, qd, s, controls, flow)
+        return np.concatenate([qd, qdd, sd])
+
+    q, qd, _, s = trim.state_at(np.zeros(1))
+    return system, aerodynamic, np.concatenate([q[0], qd[0], s[0]])
+
+
+def _history(system, times, states, settings) -> TimeHistory:
+    """The :class:`TimeHistory` of the marched states (N, 2n [+ S])."""
+    structure = system.structure
+    n = structure.n_dofs
+    q, qd = states[:, :n], states[:, n : 2 * n]
+    tau = 2.0 * math.pi * times
+    psi = structure.azimuths(tau)  # (N, Nb)
+    inverse = mbc.inverse_transformation(psi, structure.model.dof_kinds, structure.body_dofs)
+    stretch, element_rate = element_motion(system, tau, q, qd)
+    names = tuple(
+        f"{dof}_{k + 1}" for k in range(structure.n_blades) for dof in structure.model.dof_names
+    ) + tuple(structure.body_names)
+    fixed = mbc.coordinates(structure.n_blades, structure.model.dof_kinds, structure.body_names)
     return TimeHistory(
         times,
         q,
@@ -372,6 +462,7 @@ def simulate(
         element_law_force(system, stretch, element_rate),
         names,
         tuple(c.name for c in fixed),
+        states[:, 2 * n :],
         settings,
     )
 

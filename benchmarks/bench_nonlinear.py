@@ -1,0 +1,94 @@
+"""Nonlinear-element benchmarks (issue 31): time simulations of both models.
+
+Run: ``python3 benchmarks/bench_nonlinear.py``. The rigid rotor-body on the ground with the
+saturating interblade damper (omega_h = 0.3, zeta_IB = 0.02, knee 0.01), released from a lag
+disturbance of 0.01 rad on blade 1, each row timed once (the runs are long) after a warm-up
+that derives and compiles the equations:
+
+1. 100 revolutions of the analytic model's exact equations in vacuo (DOP853, rtol 1e-8 and
+   1e-10, 32 samples per rev);
+2. the same 100 revolutions of the Exudyn model (the law as the spring-damper's user force,
+   the trapezoidal rule at 200 steps per rev, about 1e-5 in frequency: tests/test_simulation.py),
+   and its time over the analytic model's at rtol 1e-8 (the same system and release; the
+   analytic one is the more accurate);
+3. 100 revolutions of the analytic model from the hover trim with aerodynamics (lock 7).
+
+The issue's other rows are printed with why they are not measured: the forward-flight
+simulation is refused (not verified yet) and the limit-cycle branch is not built.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from rotorbody.analysis import simulate, trim  # noqa: E402
+from rotorbody.dynamics.simulation import Disturbance  # noqa: E402
+from rotorbody.dynamics.simulation import simulate as simulate_from  # noqa: E402
+from rotorbody.model.params import RotorBodyParameters  # noqa: E402
+from rotorbody.multibody.simulate import simulate as multibody_simulate  # noqa: E402
+
+REVOLUTIONS = 100
+PARAMS = RotorBodyParameters(
+    lock_number=0.0,
+    interblade_stiffness=0.3,
+    interblade_damping=0.02,
+    element_model="saturating",
+    damper_knee_rate=0.01,
+)
+
+
+def _seconds(f) -> float:
+    start = time.perf_counter()
+    f()
+    return time.perf_counter() - start
+
+
+def main() -> None:
+    release = Disturbance(lag=0.01)
+    simulate(PARAMS, "ground", release, 0.1)  # warm: derive and compile the exact equations
+    analytic = {
+        rtol: _seconds(
+            lambda r=rtol: simulate(
+                PARAMS, "ground", release, REVOLUTIONS, samples_per_rev=32, rtol=r
+            )
+        )
+        for rtol in (1e-8, 1e-10)
+    }
+    nb = PARAMS.n_blades
+    displacements = np.zeros(2 * nb + 2)
+    displacements[1] = 0.01
+    multibody_simulate(PARAMS, "ground", 0.1, 200, displacements=displacements)  # warm
+    exudyn = _seconds(
+        lambda: multibody_simulate(PARAMS, "ground", REVOLUTIONS, 200, displacements=displacements)
+    )
+    air = PARAMS.replace(lock_number=7.0)
+    hover = trim(air, "ground", ordering="exact")
+    simulate_from(air, "ground", release, 0.1, trim=hover)  # warm
+    aero = _seconds(
+        lambda: simulate_from(
+            air, "ground", release, REVOLUTIONS, samples_per_rev=32, rtol=1e-8, trim=hover
+        )
+    )
+    print(f"{REVOLUTIONS} rev, rigid rotor-body on the ground, saturating damper:")
+    for rtol, seconds in analytic.items():
+        print(f"  analytic, in vacuo, DOP853 rtol {rtol:g}: {seconds:.2f} s")
+    print(
+        f"  Exudyn, in vacuo, trapezoidal 200 steps/rev: {exudyn:.2f} s "
+        f"({exudyn / analytic[1e-8]:.2f} x the analytic model at rtol 1e-8)"
+    )
+    print(f"  analytic, about the hover trim with aerodynamics, rtol 1e-8: {aero:.2f} s")
+    print(
+        "  goal, forward flight in <= 2 s: not measured (the forward-flight simulation is "
+        "refused: not verified yet)"
+    )
+    print("  goal, a 50-point limit-cycle branch in <= 10 s: not measured (not built)")
+
+
+if __name__ == "__main__":
+    main()
