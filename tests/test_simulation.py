@@ -225,3 +225,36 @@ def test_about_the_hover_trim_the_simulation_has_the_hover_mbc_exponents():
             continue  # decayed within a few samples
         tolerance = 3e-5 if mode.label.startswith("flap") else 6e-8
         assert np.min(np.abs(exponents - mode.eigenvalue)) <= tolerance, mode.label
+
+
+@pytest.mark.multibody
+def test_both_models_transients_agree_past_the_knee():
+    # blade 1 released from 0.03 rad of lag with a knee of 1e-4 (the element rates reach 7.6e-4:
+    # the damper saturates, and the response is 4.3e-3 rad from the linear law's), 10 rev: the
+    # analytic exact equations (DOP853, rtol 1e-12) against Exudyn's trapezoidal rule at 200
+    # and 400 steps per rev (1.5e-5 and 3.8e-6 off: second order), extrapolated in h^2:
+    # within 6e-9 rad at every one of 2001 samples (measured 2.0e-9; 2.1e-10 from 400 and
+    # 800 steps)
+    from rotorbody.multibody.simulate import simulate as multibody_simulate
+
+    p = GROUND.replace(element_model="saturating", damper_knee_rate=1e-4)
+    lag, nb = 0.03, p.n_blades
+    analytic = simulate(
+        p, "ground", Disturbance(lag=lag), 10, samples_per_rev=200, rtol=1e-12, atol=1e-14
+    )
+    linear = simulate(
+        p.replace(element_model="linear"), "ground", Disturbance(lag=lag), 10, samples_per_rev=200
+    )
+    assert np.abs(linear.q - analytic.q).max() > 1e-3  # the saturation acts
+    displacements = np.zeros(2 * nb + 2)
+    displacements[1] = lag
+    marched = {
+        steps: multibody_simulate(p, "ground", 10, steps, displacements=displacements).rotating[
+            :: steps // 200
+        ]
+        for steps in (200, 400)
+    }
+    errors = {steps: np.abs(q - analytic.q).max() for steps, q in marched.items()}
+    assert 3.5 < errors[200] / errors[400] < 4.5  # the trapezoidal rule's order
+    extrapolated = (4 * marched[400] - marched[200]) / 3
+    assert np.abs(extrapolated - analytic.q).max() <= 6e-9
