@@ -258,3 +258,142 @@ def test_both_models_transients_agree_past_the_knee():
     assert 3.5 < errors[200] / errors[400] < 4.5  # the trapezoidal rule's order
     extrapolated = (4 * marched[400] - marched[200]) / 3
     assert np.abs(extrapolated - analytic.q).max() <= 6e-9
+
+
+# the ground-resonance case of the subcritical test: omega_h = 0.19, at the band's edge, where
+# the lag regressive mode is neutral at zeta_IB = 0.016504 (brentq on the MBC modes' largest
+# real part, linear law; body, flap and lag root dampers keep the other modes stable)
+EDGE = VACUUM.replace(
+    interblade_stiffness=0.19,
+    pitch_damping=0.02,
+    roll_damping=0.02,
+    flap_damping=0.01,
+    lag_damping=0.005,
+)
+CRITICAL_DAMPING = 0.01650408724703474
+
+
+def test_a_mode_s_disturbance_starts_that_mode_alone():
+    # Re(y e^(s tau)) in multiblade coordinates: the simulated response of the mode's start
+    # at 1e-7 follows it within 1e-7 of the scale over 3 rev (measured 2.3e-8)
+    from rotorbody.dynamics.simulation import mode_disturbance
+    from rotorbody.model.system import RotorBodySystem
+
+    p = EDGE.replace(interblade_damping=1.5 * CRITICAL_DAMPING)
+    mode = rb.modes(p, "ground")["lag regressive"]
+    scale = 1e-7
+    start = mode_disturbance(RotorBodySystem(p), mode.shape, mode.eigenvalue, scale)
+    history = simulate(p, "ground", start, 3, samples_per_rev=32, rtol=1e-12, atol=1e-18)
+    tau = 2 * np.pi * history.time
+    expected = (scale * mode.shape * np.exp(mode.eigenvalue * tau[:, None])).real
+    assert np.abs(history.multiblade - expected).max() <= 1e-7 * scale
+
+
+def test_the_saturating_damper_is_subcritical_at_the_band_s_edge():
+    # zeta_IB = 1.5 x critical: linearly stable (Re s = -0.0046 per rev). The describing
+    # function puts the unstable cycle where c N(v_k / V) = c_crit: N = 2/3, r = 0.5533, an
+    # element-rate amplitude V* = v_k / r = 3.6e-3 for the knee v_k = 2e-3. Started on the lag
+    # regressive mode with the element rates' largest value at V* the response decays (to
+    # 0.08 V* in 100 rev, measured); at 1.5 V* it grows (to 2.3 V*), where the linear law
+    # decays: the growth is the saturation's. Bisection of the start puts the threshold
+    # between 1.32 and 1.40 V* (measured, 150 rev): the describing function's one harmonic
+    # and equal elements are about 30 % low for this elliptical whirl. There is no stable
+    # cycle beyond (the saturated damper tends to zeta_IB = 0, unstable)
+    from scipy.optimize import brentq
+
+    from rotorbody.dynamics.simulation import mode_disturbance
+    from rotorbody.model.system import RotorBodySystem
+
+    neutral = rb.modes(EDGE.replace(interblade_damping=CRITICAL_DAMPING), "ground")
+    assert abs(neutral["lag regressive"].real) < 1e-12  # measured 8.6e-16
+    p = EDGE.replace(interblade_damping=1.5 * CRITICAL_DAMPING)
+    mode = rb.modes(p, "ground")["lag regressive"]
+    assert -0.005 < mode.real < -0.004
+    ratio = brentq(lambda r: 2 / np.pi * (np.arcsin(r) + r * np.sqrt(1 - r * r)) - 2 / 3, 1e-6, 1)
+    knee = 2e-3
+    amplitude = knee / ratio
+    structure = RotorBodySystem(p, "ground", ordering="exact")
+    probe = simulate(
+        p,
+        "ground",
+        mode_disturbance(structure, mode.shape, mode.eigenvalue, 1e-7),
+        2,
+        samples_per_rev=32,
+        rtol=1e-12,
+        atol=1e-18,
+    )
+    per_scale = np.abs(probe.element_rate).max() / 1e-7  # linear: the rate per unit scale
+    saturating = p.replace(element_model="saturating", damper_knee_rate=knee)
+
+    def envelope(params, factor):
+        start = mode_disturbance(
+            structure, mode.shape, mode.eigenvalue, factor * amplitude / per_scale
+        )
+        rates = np.abs(
+            simulate(params, "ground", start, 100, samples_per_rev=16, rtol=1e-8).element_rate
+        )
+        return rates[:80].max() / amplitude, rates[-80:].max() / amplitude  # first, last 5 rev
+
+    first, last = envelope(saturating, 1.0)
+    assert last < 0.2 * first
+    first, last = envelope(saturating, 1.5)
+    assert last > 1.4 * first
+    first, last = envelope(p, 1.5)  # the linear law from the same start
+    assert last < 0.2 * first
+
+
+@pytest.mark.slow
+def test_in_coleman_s_isotropic_hub_the_describing_function_gives_the_unstable_cycle():
+    # the translating hub with equal masses, springs and dampers (Coleman & Feingold, NACA
+    # Report 1351): the lag regressive mode whirls circularly, every element's rate is one
+    # sinusoid of the same amplitude, and the describing function is the one-harmonic balance
+    # of the damper. omega_h = 0.55 (the band's upper edge), zeta_IB = 1.5 x the critical
+    # 0.0053791 (brentq, linear law), knee 1e-4 (the lag a few tenths of a degree: the
+    # geometry's nonlinearity negligible). Started on the mode at 0.95 V* the response decays
+    # (to 0.56 V* in 150 rev, measured), at 1.05 V* it grows (to 1.19 V*): the describing
+    # function's cycle within 5 % (the runs at 0.98 and 1.02 V* both decay: within 2-5 %).
+    # On the paper's anisotropic ground body the same estimate is 30 % low (the test above)
+    from scipy.optimize import brentq
+
+    from rotorbody.dynamics.simulation import mode_disturbance
+    from rotorbody.model.system import RotorBodySystem
+
+    hub = VACUUM.replace(
+        interblade_stiffness=0.55,
+        flap_damping=0.01,
+        lag_damping=0.005,
+        hub_damping_x=0.02,
+        hub_damping_y=0.02,
+    )
+    critical = 0.0053791183005488
+    assert (
+        abs(max(m.real for m in rb.modes(hub.replace(interblade_damping=critical), "hub").modes))
+        < 1e-10
+    )
+    p = hub.replace(interblade_damping=1.5 * critical)
+    mode = rb.modes(p, "hub")["lag regressive"]
+    assert mode.real < 0
+    ratio = brentq(lambda r: 2 / np.pi * (np.arcsin(r) + r * np.sqrt(1 - r * r)) - 2 / 3, 1e-6, 1)
+    knee = 1e-4
+    amplitude = knee / ratio
+    structure = RotorBodySystem(p, "hub", ordering="exact")
+    probe = simulate(
+        p,
+        "hub",
+        mode_disturbance(structure, mode.shape, mode.eigenvalue, 1e-7),
+        2,
+        samples_per_rev=32,
+        rtol=1e-12,
+        atol=1e-18,
+    )
+    per_scale = np.abs(probe.element_rate).max() / 1e-7
+    saturating = p.replace(element_model="saturating", damper_knee_rate=knee)
+    for factor, grows in ((0.95, False), (1.05, True)):
+        start = mode_disturbance(
+            structure, mode.shape, mode.eigenvalue, factor * amplitude / per_scale
+        )
+        rates = np.abs(
+            simulate(saturating, "hub", start, 150, samples_per_rev=16, rtol=1e-8).element_rate
+        )
+        first, last = rates[:80].max(), rates[-80:].max()
+        assert (last > 1.05 * first) if grows else (last < 0.7 * first), factor

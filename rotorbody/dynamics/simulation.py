@@ -47,7 +47,7 @@ from rotorbody.trim.state import Trim, system_of, trim_flow
 if TYPE_CHECKING:
     import xarray as xr
 
-__all__ = ["Disturbance", "TimeHistory", "require_hover", "simulate"]
+__all__ = ["Disturbance", "TimeHistory", "mode_disturbance", "require_hover", "simulate"]
 
 
 @dataclass(frozen=True)
@@ -65,6 +65,9 @@ class Disturbance:
         Their rates.
     body_pitch, body_roll : float
         The body's alpha_p and alpha_r (conditions ground and air).
+    coordinates, rates : tuple of float
+        Any state: rotating coordinates and rates (the system's layout, n each) added to the
+        above (empty: none), as :func:`mode_disturbance` makes them.
 
     Examples
     --------
@@ -80,6 +83,8 @@ class Disturbance:
     flap_rate: float = 0.0
     body_pitch: float = 0.0
     body_roll: float = 0.0
+    coordinates: tuple[float, ...] = ()
+    rates: tuple[float, ...] = ()
 
     def to_dict(self) -> dict:
         """The fields, for JSON.
@@ -89,7 +94,10 @@ class Disturbance:
         dict
             Field name to value.
         """
-        return {name: getattr(self, name) for name in self.__dataclass_fields__}
+        return {
+            name: list(value) if isinstance(value, tuple) else value
+            for name, value in ((n, getattr(self, n)) for n in self.__dataclass_fields__)
+        }
 
     def state(self, system: RotorBodySystem) -> tuple[np.ndarray, np.ndarray]:
         """The disturbed q, q' of ``system`` (n,) each.
@@ -118,10 +126,18 @@ class Disturbance:
         rows = slice((self.blade - 1) * nd, self.blade * nd)
         q[rows] = self.lag * lag / (lag @ lag) + self.flap * flap / (flap @ flap)
         qd[rows] = self.lag_rate * lag / (lag @ lag) + self.flap_rate * flap / (flap @ flap)
+        for name in ("coordinates", "rates"):
+            given = np.asarray(getattr(self, name), dtype=float)
+            if given.size and (given.shape != (system.n_dofs,) or not np.all(np.isfinite(given))):
+                raise ParameterError(
+                    name, f"{given.size} values", f"{system.n_dofs} finite values (or none)"
+                )
+            if given.size:
+                (q if name == "coordinates" else qd)[:] += given
         body = {"alpha_p": self.body_pitch, "alpha_r": self.body_roll}
         for name, value in body.items():
             if name in system.body_names:
-                q[nb * nd + system.body_names.index(name)] = value
+                q[nb * nd + system.body_names.index(name)] += value
             elif value != 0.0:
                 raise ParameterError(
                     "body_" + ("pitch" if name == "alpha_p" else "roll"),
@@ -369,6 +385,48 @@ def simulate(
     if trim is not None:
         settings["trim"] = trim.settings.to_dict()
     return _history(system, times, states, settings)
+
+
+def mode_disturbance(
+    system: RotorBodySystem, shape: np.ndarray, eigenvalue: complex, scale: float
+) -> Disturbance:
+    """The disturbance that starts a mode: ``Re(scale shape e^(s tau))`` at tau = 0, from its
+    multiblade eigenvector (:attr:`rotorbody.stability.modes.Mode.shape`), in rotating
+    coordinates and rates (q = T(psi) y, q' = T y' + Omega_R T_psi y).
+
+    Parameters
+    ----------
+    system : RotorBodySystem
+        The structure whose coordinates they are.
+    shape : ndarray, (n,)
+        The mode's eigenvector in multiblade coordinates (complex).
+    eigenvalue : complex
+        Its exponent s, per Omega t.
+    scale : float
+        The factor on the eigenvector.
+
+    Returns
+    -------
+    Disturbance
+        With ``coordinates`` and ``rates``.
+
+    Examples
+    --------
+    >>> import rotorbody as rb
+    >>> from rotorbody.dynamics.simulation import mode_disturbance
+    >>> from rotorbody.model.system import RotorBodySystem
+    >>> p = rb.RotorBodyParameters(lock_number=0.0, interblade_stiffness=0.3)
+    >>> mode = rb.modes(p, "ground")["lag regressive"]
+    >>> len(mode_disturbance(RotorBodySystem(p), mode.shape, mode.eigenvalue, 1e-3).rates)
+    8
+    """
+    psi = system.azimuths(np.zeros(1))
+    kinds, body = system.model.dof_kinds, system.body_dofs
+    t, t_psi = (mbc.transformation(psi, kinds, body, order)[0] for order in (0, 1))
+    y = scale * np.asarray(shape, dtype=complex)
+    q = (t @ y).real
+    qd = (t @ (eigenvalue * y) + system.params.rotor_speed * (t_psi @ y)).real
+    return Disturbance(coordinates=tuple(map(float, q)), rates=tuple(map(float, qd)))
 
 
 def require_hover(params: RotorBodyParameters) -> None:
