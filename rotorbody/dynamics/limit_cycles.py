@@ -1,0 +1,434 @@
+"""Limit cycles of the analytic model: periodic orbits by shooting, in the rotating frame.
+
+Where the equations are autonomous a limit cycle is a periodic orbit, found here by shooting
+(Seydel, *Practical Bifurcation and Stability Analysis*, 3rd ed., Springer, 2010, sec. 7.3).
+The rotor-body equations depend on the time through the blades' azimuths. They are autonomous
+in the rotating frame (blade coordinates, and the support's coordinates resolved on axes
+turning with the rotor) exactly when the support is isotropic:
+
+- the ``clamped`` rotor;
+- Coleman's translating ``hub`` with equal masses, springs and dampers along x and y (Coleman &
+  Feingold, NACA Report 1351, 1958), on an isotropic rotor. The hub's x_r = R(-psi) x, with
+  x = R(psi) x_r, x' = R (x_r' + Omega J x_r) and x'' = R (x_r'' + 2 Omega J x_r' + Omega^2 J^2
+  x_r), J the quarter turn. ``tests/test_limit_cycles.py`` finds the right-hand side
+  independent of the time to 1e-16.
+
+On the ground and in the air the body's pitch and roll differ. The rotating frame then sees the
+body's anisotropy at 2/rev, and the fixed frame the rotor's Nb/rev. So a ground- or
+air-resonance limit cycle is a torus (two frequencies, the whirl's and the rotor's), not a
+periodic orbit. Those conditions are refused in one line (docs/nonlinear.md).
+
+The shooting (the cycle's state z0 at the phase where the hub's x_r rate is zero and its period
+T) deflates the zero state, which is a periodic orbit of every period. It writes z0 = a z_hat
+with |z_hat| = 1 and solves, by Newton's method:
+
+    (phi_T(a z_hat) - a z_hat) / a = 0,   f(a z_hat)_phase / a = 0,   z_hat . z_hat = 1.
+
+phi_T is DOP853 at rtol 1e-12, the Jacobian forward differences. The map's Jacobian in
+z_hat is the monodromy matrix less I, so the Floquet multipliers come with the solution: one
+is 1 (the shift along the orbit), and the cycle is stable when every other one is inside the
+unit circle. The start is the linear mode scaled to a given element-rate amplitude (for the
+saturating damper, the describing function's: :func:`describing_function_amplitude`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
+
+from rotorbody.aero.aeroelastic_system import aeroelastic_system
+from rotorbody.dynamics.simulation import mode_disturbance
+from rotorbody.errors import ConvergenceError, ParameterError
+from rotorbody.loads import element_motion
+from rotorbody.model.params import RotorBodyParameters
+from rotorbody.model.system import RotorBodySystem, require_vacuum
+from rotorbody.stability.modes import mbc_modes
+
+__all__ = ["LimitCycle", "describing_function_amplitude", "limit_cycle", "rotating_frame"]
+
+_QUARTER_TURN = np.array([[0.0, -1.0], [1.0, 0.0]])
+
+
+def _turn(psi: float) -> np.ndarray:
+    c, s = math.cos(psi), math.sin(psi)
+    return np.array([[c, -s], [s, c]])
+
+
+@dataclass(frozen=True)
+class LimitCycle:
+    """A periodic orbit of the rotating-frame equations.
+
+    Parameters
+    ----------
+    period : float
+        T in tau = Omega t (rad of rotor azimuth), in the rotating frame.
+    whirl_frequency : float
+        The support's whirl in the fixed frame, Omega_R - 2 pi / T, per rev.
+    state : ndarray, (2n,)
+        The orbit's rotating-frame state at its phase (blade coordinates, hub x_r, y_r, then
+        their rates).
+    multipliers : ndarray, (2n,)
+        The Floquet multipliers of the orbit, largest modulus first.
+    element_rate_amplitude : float
+        The largest element rate |L'| on the orbit, per Omega R.
+    lag_amplitude : float
+        The largest blade lag angle on the orbit, rad.
+    residual : float
+        The shooting residual where Newton's method stopped.
+    settings : dict
+        The parameters, condition, ordering and the start.
+
+    Examples
+    --------
+    >>> from rotorbody.dynamics.limit_cycles import LimitCycle
+    >>> LimitCycle.__dataclass_fields__["period"].type
+    'float'
+    """
+
+    period: float
+    whirl_frequency: float
+    state: np.ndarray
+    multipliers: np.ndarray
+    element_rate_amplitude: float
+    lag_amplitude: float
+    residual: float
+    settings: dict = field(default_factory=dict)
+
+    @property
+    def stable(self) -> bool:
+        """Every multiplier but the trivial one (the nearest to 1) inside the unit circle."""
+        others = np.delete(self.multipliers, np.argmin(np.abs(self.multipliers - 1.0)))
+        return bool(np.all(np.abs(others) < 1.0))
+
+    def to_dict(self) -> dict:
+        """The cycle in JSON types.
+
+        Returns
+        -------
+        dict
+            Its numbers, the multipliers as (real, imaginary) pairs, and the settings.
+        """
+        return {
+            "period": self.period,
+            "whirl_frequency": self.whirl_frequency,
+            "state": self.state.tolist(),
+            "multipliers": [[float(m.real), float(m.imag)] for m in self.multipliers],
+            "element_rate_amplitude": self.element_rate_amplitude,
+            "lag_amplitude": self.lag_amplitude,
+            "residual": self.residual,
+            "stable": self.stable,
+            "settings": self.settings,
+        }
+
+
+def _require_autonomous(params: RotorBodyParameters, condition: str) -> None:
+    isotropic_hub = (
+        params.hub_mass_x == params.hub_mass_y
+        and params.hub_frequency_x == params.hub_frequency_y
+        and params.hub_damping_x == params.hub_damping_y
+    )
+    if condition not in ("hub", "clamped") or not params.is_isotropic:
+        raise ParameterError(
+            "condition",
+            condition,
+            "hub (with an isotropic hub) or clamped, on an isotropic rotor: elsewhere the "
+            "limit cycle is a torus, not a periodic orbit (docs/nonlinear.md)",
+        )
+    if condition == "hub" and not isotropic_hub:
+        raise ParameterError(
+            "hub_mass_y",
+            params.hub_mass_y,
+            "the hub's x values (mass, frequency, damping equal along x and y): an "
+            "anisotropic hub's limit cycle is a torus, not a periodic orbit",
+        )
+
+
+def rotating_frame(
+    params: RotorBodyParameters, condition: str = "hub", ordering: str = "exact"
+) -> Callable[[float, np.ndarray], np.ndarray]:
+    """The first-order equations z' = f(tau, z) in the rotating frame (module docstring), in
+    vacuo; f does not depend on tau.
+
+    Parameters
+    ----------
+    params : RotorBodyParameters
+        An isotropic rotor, in vacuo.
+    condition : {"hub", "clamped"}
+        With an isotropic hub for ``hub``.
+    ordering : {"exact", "eps2"}
+        The equations.
+
+    Returns
+    -------
+    callable
+        ``f(tau, z)`` for z = (blade coordinates, hub x_r, y_r, their rates).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rotorbody.dynamics.limit_cycles import rotating_frame
+    >>> from rotorbody.model.params import RotorBodyParameters
+    >>> f = rotating_frame(RotorBodyParameters(lock_number=0.0, interblade_stiffness=0.5))
+    >>> z = np.full(16, 0.01)
+    >>> bool(np.abs(f(0.0, z) - f(1.3, z)).max() < 1e-14)
+    True
+    """
+    require_vacuum(params, "the limit-cycle analysis")
+    _require_autonomous(params, condition)
+    structure = RotorBodySystem(params, condition, ordering=ordering)
+    n = structure.n_dofs
+    blades = structure.n_blades * structure.blade_dofs
+    every = np.arange(n)
+    speed = params.rotor_speed
+    j = _QUARTER_TURN
+
+    def f(tau: float, z: np.ndarray) -> np.ndarray:
+        q, qd = z[:n].copy(), z[n:].copy()
+        turn = _turn(speed * tau)
+        x, xd = z[blades:n], z[n + blades :]
+        if n > blades:
+            q[blades:] = turn @ x
+            qd[blades:] = turn @ (xd + speed * j @ x)
+        f0, mass = structure.residual_and_mass(tau, q, qd, None, every)
+        qdd = np.linalg.solve(mass, -f0)
+        if n > blades:
+            qdd[blades:] = turn.T @ qdd[blades:] - 2 * speed * j @ xd - speed**2 * j @ j @ x
+        return np.concatenate([z[n:], qdd])
+
+    return f
+
+
+def describing_function_amplitude(
+    critical_damping: float, damping: float, post_knee_ratio: float, knee: float
+) -> float:
+    """The element-rate amplitude V where the saturating damper's equivalent damping
+    c (beta + (1 - beta) N(v_k / V)) equals the critical c_crit (the one-harmonic balance of
+    the damper; :mod:`rotorbody.model.elements.saturating` gives N).
+
+    Parameters
+    ----------
+    critical_damping, damping : float
+        c_crit (the linear law's stability boundary) and the damper's c, both as
+        ``interblade_damping``; beta c < c_crit < c.
+    post_knee_ratio : float
+        beta.
+    knee : float
+        v_k, per Omega R.
+
+    Returns
+    -------
+    float
+        V, per Omega R.
+
+    Examples
+    --------
+    >>> from rotorbody.dynamics.limit_cycles import describing_function_amplitude
+    >>> round(describing_function_amplitude(1.0, 1.5, 0.0, 1.0), 4)  # N = 2/3 at r = 0.5533
+    1.8074
+    """
+    target = (critical_damping / damping - post_knee_ratio) / (1.0 - post_knee_ratio)
+    if not 0.0 < target < 1.0:
+        raise ParameterError(
+            "interblade_damping",
+            damping,
+            f"between the critical {critical_damping:g} and it over the post-knee ratio "
+            f"{post_knee_ratio:g}: no cycle of the damper otherwise",
+        )
+
+    def balance(r):
+        return 2.0 / math.pi * (math.asin(r) + r * math.sqrt(1.0 - r * r)) - target
+
+    return knee / brentq(balance, 1e-12, 1.0, xtol=1e-15)
+
+
+def limit_cycle(
+    params: RotorBodyParameters,
+    amplitude: float,
+    condition: str = "hub",
+    mode: str = "lag regressive",
+    ordering: str = "exact",
+    tol: float = 1e-10,
+    max_iterations: int = 12,
+    progress: Callable[[int, float], None] | None = None,
+) -> LimitCycle:
+    """The limit cycle near a mode at an element-rate amplitude, by shooting.
+
+    Parameters
+    ----------
+    params : RotorBodyParameters
+        An isotropic rotor in vacuo, the element law ``params.element_model``.
+    amplitude : float
+        The start's largest element rate (per Omega R): the linear mode ``mode`` scaled to it,
+        with the period of its rotating-frame frequency.
+    condition : {"hub", "clamped"}
+    mode : str
+        The label of the linear mode the cycle grows from.
+    ordering : {"exact", "eps2"}
+    tol : float
+        Newton's tolerance on the shooting residual (module docstring).
+    max_iterations : int
+        Newton iterations before :class:`~rotorbody.errors.ConvergenceError`.
+    progress : callable, optional
+        Called with the iteration and its residual.
+
+    Returns
+    -------
+    LimitCycle
+
+    Raises
+    ------
+    ParameterError
+        A condition where the cycle is a torus, or a bad argument.
+    ConvergenceError
+        Newton's method did not converge (its residuals; start nearer).
+
+    Examples
+    --------
+    See ``tests/test_limit_cycles.py``: the saturating damper's unstable cycle in Coleman's
+    isotropic hub, at the describing function's amplitude to 0.06 %.
+
+    >>> from rotorbody.dynamics.limit_cycles import limit_cycle
+    >>> from rotorbody.model.params import RotorBodyParameters
+    >>> limit_cycle(RotorBodyParameters(lock_number=0.0), 1e-3, "ground")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    rotorbody.errors.ParameterError: parameter condition='ground' is invalid: ...
+    """
+    f = rotating_frame(params, condition, ordering)
+    if not (math.isfinite(amplitude) and amplitude > 0.0):
+        raise ParameterError("amplitude", amplitude, "> 0 (an element rate, per Omega R)")
+    system = aeroelastic_system(params, condition, ordering=ordering)
+    structure = system.structure
+    n = structure.n_dofs
+    blades = structure.n_blades * structure.blade_dofs
+    phase = blades if n > blades else 1  # the hub's x_r rate (the clamped rotor: blade 1's)
+    start, period = _start(params, condition, structure, mode, amplitude, system)
+
+    def flow(z, duration):
+        sol = solve_ivp(f, (0.0, duration), z, method="DOP853", rtol=1e-12, atol=1e-16)
+        return sol.y[:, -1]
+
+    def residual(u):
+        scale, z = u[-2], u[-2] * u[:-2]
+        map_ = (flow(z, u[-1]) - z) / scale
+        return np.concatenate([map_, [f(0.0, z)[phase] / scale, u[:-2] @ u[:-2] - 1.0]])
+
+    norm = np.linalg.norm(start)
+    u = np.concatenate([start / norm, [norm, period]])
+    history = []
+    for iteration in range(max_iterations + 1):
+        g = residual(u)
+        history.append(float(np.abs(g).max()))
+        if progress is not None:
+            progress(iteration, history[-1])
+        if history[-1] <= tol:
+            break
+        if iteration == max_iterations:
+            raise ConvergenceError(
+                f"the limit cycle's shooting did not converge in {max_iterations} Newton "
+                f"iterations (residuals {', '.join(f'{r:.1e}' for r in history)})",
+                "start from an amplitude nearer the cycle's, or from another mode",
+            )
+        jacobian = _jacobian(residual, u, g)
+        u = u + np.linalg.solve(jacobian, -g)
+    monodromy = jacobian[:-2, :-2] + np.eye(2 * n)
+    multipliers = np.linalg.eigvals(monodromy)
+    cycle_state = u[-2] * u[:-2]
+    rate, lag = _amplitudes(f, system, cycle_state, u[-1], params.rotor_speed, blades)
+    settings = {
+        "parameters": params.as_dict(),
+        "condition": condition,
+        "ordering": ordering,
+        "mode": mode,
+        "start_amplitude": float(amplitude),
+        "residuals": history,
+        "method": "shooting, DOP853 rtol 1e-12, forward differences",
+    }
+    return LimitCycle(
+        float(u[-1]),
+        float(params.rotor_speed - 2 * math.pi / u[-1]),
+        cycle_state,
+        multipliers[np.argsort(-np.abs(multipliers))],
+        rate,
+        lag,
+        history[-1],
+        settings,
+    )
+
+
+def _start(params, condition, structure, mode, amplitude, system):
+    """The linear mode scaled to the element-rate amplitude, in the rotating frame at the
+    phase where the phase coordinate's rate is zero, and its rotating-frame period."""
+    linear = params.replace(element_model="linear")
+    modes = mbc_modes(RotorBodySystem(linear, condition))
+    if mode not in modes.labels:
+        raise ParameterError("mode", mode, ", ".join(modes.labels))
+    chosen = modes[mode]
+    n = structure.n_dofs
+    blades = structure.n_blades * structure.blade_dofs
+    speed, j = params.rotor_speed, _QUARTER_TURN
+    best = None
+    for angle in np.linspace(0.0, 2 * math.pi, 73)[:-1]:  # the phase: the hub's x_r rate = 0
+        start = mode_disturbance(
+            structure, chosen.shape * np.exp(1j * angle), chosen.eigenvalue, 1.0
+        )
+        q, qd = np.array(start.coordinates), np.array(start.rates)
+        if n > blades:
+            qd[blades:] = qd[blades:] - speed * j @ q[blades:]
+        z = np.concatenate([q, qd])
+        measure = abs(z[n + blades]) if n > blades else abs(z[n + 1])
+        if best is None or measure < best[0]:
+            best = (measure, z)
+    z = best[1]
+    _, rate = element_motion(
+        system,
+        np.zeros(1),
+        _fixed(z, 0.0, speed, n, blades)[None, :n],
+        _fixed(z, 0.0, speed, n, blades)[None, n:],
+    )
+    z = z * amplitude / max(np.abs(rate).max(), 1e-300)
+    frequency = abs(speed - chosen.eigenvalue.imag) if n > blades else abs(chosen.eigenvalue.imag)
+    return z, 2 * math.pi / frequency
+
+
+def _fixed(z, tau, speed, n, blades):
+    """The fixed-frame state (q, q') of a rotating-frame one."""
+    out = z.copy()
+    if n > blades:
+        turn = _turn(speed * tau)
+        x, xd = z[blades:n], z[n + blades :]
+        out[blades:n] = turn @ x
+        out[n + blades :] = turn @ (xd + speed * _QUARTER_TURN @ x)
+    return out
+
+
+def _amplitudes(f, system, state, period, speed, blades):
+    """The largest element rate and lag angle on the orbit (257 points)."""
+    n = system.structure.n_dofs
+    times = np.linspace(0.0, period, 257)
+    sol = solve_ivp(
+        f, (0.0, period), state, method="DOP853", rtol=1e-12, atol=1e-16, dense_output=True
+    )
+    fixed = np.array([_fixed(sol.sol(t), t, speed, n, blades) for t in times])
+    _, rate = element_motion(system, times, fixed[:, :n], fixed[:, n:])
+    lag = system.structure.model.lag_angle_weights(system.params)
+    nd = system.structure.blade_dofs
+    angles = fixed[:, :blades].reshape(len(times), -1, nd) @ lag
+    return float(np.abs(rate).max()), float(np.abs(angles).max())
+
+
+def _jacobian(residual, u, g):
+    """Forward differences of the shooting residual: step 1e-6 on the unit z_hat's entries,
+    1e-6 relative on the scale and the period (rtol 1e-12 flows: errors about 1e-6)."""
+    columns = []
+    for k in range(u.size):
+        step = 1e-6 * (1.0 if k < u.size - 2 else abs(u[k]))
+        shifted = u.copy()
+        shifted[k] += step
+        columns.append((residual(shifted) - g) / step)
+    return np.array(columns).T
