@@ -73,6 +73,7 @@ def _parser() -> argparse.ArgumentParser:
     _trim_parser(commands)
     _loads_parser(commands)
     _simulate_parser(commands)
+    _lco_parser(commands)
     _compare_parser(commands)
     _report_parser(commands)
     _study_parser(commands)
@@ -231,6 +232,78 @@ def _simulate_parser(commands) -> None:
     _add_parameters(simulate)
     simulate.add_argument("--out", metavar="FILE.nc", help="write the time histories (NetCDF)")
     simulate.add_argument("--plot", metavar="FILE.png", help="write a figure of the response")
+
+
+def _lco_parser(commands) -> None:
+    lco = commands.add_parser(
+        "lco",
+        help="limit cycles continued in a parameter (isotropic hub or clamped, in vacuo)",
+        description="Limit cycles of the analytic model's exact equations by shooting in the "
+        "rotating frame, continued along --sweep NAME=START:STOP:COUNT from a start at "
+        "--amplitude (the largest element rate, per Omega R, on the linear mode --mode), with "
+        "each cycle's Floquet multipliers (docs/nonlinear.md). Only where the equations are "
+        "autonomous: the condition hub with an isotropic hub, or clamped.",
+    )
+    lco.add_argument("--condition", choices=("hub", "clamped"), default="hub", help="the support")
+    lco.add_argument("--sweep", required=True, metavar="NAME=START:STOP:COUNT", help="the branch")
+    lco.add_argument("--amplitude", type=float, required=True, help="the first cycle's start")
+    lco.add_argument("--mode", default="lag regressive", help="the linear mode to start from")
+    _add_ordering(lco, default="exact")
+    _add_parameters(lco)
+    lco.add_argument("--plot", metavar="FILE.png", help="write the branch's figure")
+
+
+def _sweep(text: str) -> tuple[str, np.ndarray]:
+    """``NAME=START:STOP:COUNT`` as the name and its values (ValueError naming --sweep)."""
+    name, _, grid = text.partition("=")
+    parts = grid.split(":")
+    try:
+        start, stop, count = float(parts[0]), float(parts[1]), int(parts[2])
+    except (IndexError, ValueError):
+        raise ValueError(
+            f"--sweep {text!r} is invalid: valid is NAME=START:STOP:COUNT, COUNT an integer >= 1"
+        ) from None
+    if len(parts) != 3 or count < 1 or not name.strip():
+        raise ValueError(
+            f"--sweep {text!r} is invalid: valid is NAME=START:STOP:COUNT, COUNT an integer >= 1"
+        )
+    return name.strip(), np.linspace(start, stop, count)
+
+
+def _lco(params: RotorBodyParameters, args: argparse.Namespace):
+    """``rotorbody lco``: the branch, with a progress bar."""
+    from rotorbody.dynamics.limit_cycles import limit_cycle_branch
+
+    name, values = _sweep(args.sweep)
+    bar = _ProgressBar("lco", float(values.size), "cycles")
+    try:
+        return limit_cycle_branch(
+            params,
+            name,
+            values,
+            args.amplitude,
+            args.condition,
+            args.mode,
+            args.ordering,
+            progress=lambda done, total: bar(done / total),
+        )
+    finally:
+        bar.close()
+
+
+def _lco_table(branch) -> str:
+    lines = [
+        f"{branch.parameter:>22}{'whirl /rev':>12}{'element rate':>14}{'lag, rad':>12}"
+        f"{'|mu| max':>11}  stable"
+    ]
+    for value, cycle in zip(branch.values, branch.cycles, strict=True):
+        others = np.delete(cycle.multipliers, np.argmin(np.abs(cycle.multipliers - 1.0)))
+        lines.append(
+            f"{value:>22.6g}{cycle.whirl_frequency:>12.5f}{cycle.element_rate_amplitude:>14.4e}"
+            f"{cycle.lag_amplitude:>12.4e}{np.abs(others).max():>11.5f}  "
+            f"{'yes' if cycle.stable else 'no'}"
+        )
+    return "\n".join(lines)
 
 
 def _loads_parser(commands) -> None:
@@ -459,7 +532,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _study(args)
     try:
         params = _consistent(args, _parameters(args))
-        if args.command in ("loads", "simulate") and args.plot:
+        if args.command in ("loads", "simulate", "lco") and args.plot:
             from rotorbody.plots import check_figure_path
 
             check_figure_path(args.plot)  # before the work, not after it
@@ -479,6 +552,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             result = loads(params, ordering=args.ordering)
         elif args.command == "simulate":
             result = _simulate(params, args)
+        elif args.command == "lco":
+            result = _lco(params, args)
         elif args.command == "compare":
             return _compare(params, args)
     except (ParameterError, ValueError, OSError) as error:
@@ -527,6 +602,13 @@ def _print(args: argparse.Namespace, result) -> None:
             print(_loads_table(result))
     elif args.command == "simulate":
         _print_simulation(args, result)
+    elif args.command == "lco":
+        if args.plot:
+            from rotorbody.plots import plot_limit_cycles
+
+            plot_limit_cycles(result, args.plot)
+            print(f"figure written to {args.plot}", file=sys.stderr)
+        print(json.dumps(result.to_dict(), indent=2) if args.json else _lco_table(result))
     elif args.json:
         print(json.dumps(result.to_dict(), indent=2))
     elif args.command == "modes":

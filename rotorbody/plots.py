@@ -15,13 +15,14 @@ if TYPE_CHECKING:
     import xarray as xr
     from matplotlib.figure import Figure
 
+    from rotorbody.dynamics.limit_cycles import LimitCycleBranch
     from rotorbody.dynamics.simulation import TimeHistory
     from rotorbody.loads import RotorLoads
     from rotorbody.model.params import RotorBodyParameters
     from rotorbody.multibody.flight import FlightResponse
 
 
-__all__ = ["plot_loads", "plot_simulation", "plot_study"]
+__all__ = ["plot_limit_cycles", "plot_loads", "plot_simulation", "plot_study"]
 
 
 def check_figure_path(path: str, option: str = "--plot") -> None:
@@ -243,6 +244,61 @@ def plot_simulation(history: TimeHistory, path: str) -> Figure:
         f"{params.get('interblade_stiffness')}, {settings.get('ordering')} equations",
         fontsize="small",
     )
+    _save_atomic(fig, path)
+    return fig
+
+
+def plot_limit_cycles(branch: LimitCycleBranch, path: str) -> Figure:
+    """A bifurcation diagram: each cycle's largest element rate and lag angle against the
+    swept parameter, filled where the cycle is stable, open where it is not.
+
+    Parameters
+    ----------
+    branch : LimitCycleBranch
+        The cycles (:func:`rotorbody.dynamics.limit_cycles.limit_cycle_branch`).
+    path : str
+        The figure's file (its suffix the format), written atomically.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure, also written to ``path``.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> import numpy as np
+    >>> from rotorbody.dynamics.limit_cycles import LimitCycleBranch
+    >>> from rotorbody.plots import plot_limit_cycles
+    >>> empty = LimitCycleBranch("interblade_damping", np.array([]), ())
+    >>> len(plot_limit_cycles(empty, tempfile.mkdtemp() + "/branch.png").axes)
+    2
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(2, 1, figsize=(6.4, 5.6), sharex=True, constrained_layout=True)
+    stable = np.array([c.stable for c in branch.cycles], dtype=bool)
+    for ax, listed, label in (
+        (
+            axes[0],
+            [c.element_rate_amplitude for c in branch.cycles],
+            "largest element rate / Omega R",
+        ),
+        (axes[1], [c.lag_amplitude for c in branch.cycles], "largest lag angle, rad"),
+    ):
+        values = np.asarray(listed, dtype=float)
+        ax.plot(branch.values, values, color="0.6", lw=0.8)
+        ax.plot(branch.values[stable], values[stable], "o", color="C0", label="stable")
+        ax.plot(
+            branch.values[~stable], values[~stable], "o", mfc="none", color="C3", label="unstable"
+        )
+        ax.set_ylabel(label, fontsize="small")
+    axes[0].legend(fontsize="x-small")
+    axes[1].set_xlabel(branch.parameter)
+    fig.suptitle("limit cycles (shooting, rotating frame)", fontsize="small")
     _save_atomic(fig, path)
     return fig
 

@@ -81,28 +81,40 @@ def test_the_describing_function_amplitude():
         describing_function_amplitude(1.0, 0.9, 0.0, 1.0)  # below critical: no cycle
 
 
+SATURATING = HUB.replace(element_model="saturating", damper_knee_rate=1e-4)
+
+
 @pytest.mark.slow
-def test_the_saturating_damper_s_unstable_cycle_in_the_isotropic_hub():
-    # the shooting from the describing function's start (the linear mode scaled to
-    # V* = 1.81e-4, knee 1e-4, zeta_IB = 1.5 x critical): Newton converges (2.4e-11 in 5
-    # iterations, measured); the cycle's largest element rate is V* within 0.2 % (measured
-    # +0.063 %: the knee's rounding and the geometry); the trivial multiplier is 1 within 2e-4
-    # (5.5e-5: forward differences), one multiplier is outside the unit circle (1.024): the
-    # cycle is unstable, as the simulations bracketing it show (tests/test_simulation.py); its
+def test_the_saturating_damper_s_unstable_cycles_in_the_isotropic_hub():
+    # the branch in zeta_IB at 1.5 and 1.8 x critical, knee 1e-4, the first cycle from the
+    # describing function's start (the linear mode scaled to V* = 1.81e-4), the second from
+    # the first: Newton converges (2.4e-11 in 5 iterations, then 3 from the neighbour,
+    # measured); each cycle's largest element rate is its describing function's V* within
+    # 0.2 % (measured +0.063 % and +0.116 %: the knee's rounding and the geometry, growing
+    # with the amplitude); the trivial multiplier is 1 within 2e-4 (5.5e-5: forward
+    # differences); one multiplier is outside the unit circle (1.024, 1.025): the cycles are
+    # unstable, as the simulations bracketing the first show (tests/test_simulation.py); the
     # whirl is the linear mode's frequency within 1e-3 (0.42743 against 0.42782)
+    from rotorbody.dynamics.limit_cycles import limit_cycle_branch
     from rotorbody.dynamics.simulation import Disturbance, simulate
     from rotorbody.model.system import RotorBodySystem
     from rotorbody.stability.modes import mbc_modes
 
-    p = HUB.replace(
-        interblade_damping=1.5 * CRITICAL, element_model="saturating", damper_knee_rate=1e-4
+    values = CRITICAL * np.array([1.5, 1.8])
+    start = describing_function_amplitude(CRITICAL, values[0], 0.0, 1e-4)
+    done = []
+    branch = limit_cycle_branch(
+        SATURATING, "interblade_damping", values, start, progress=lambda k, n: done.append(k)
     )
-    amplitude = describing_function_amplitude(CRITICAL, 1.5 * CRITICAL, 0.0, 1e-4)
-    cycle = limit_cycle(p, amplitude, "hub")
-    assert cycle.residual <= 1e-10
-    assert cycle.element_rate_amplitude == pytest.approx(amplitude, rel=2e-3)
-    assert np.min(np.abs(cycle.multipliers - 1.0)) <= 2e-4
-    assert abs(cycle.multipliers[0]) > 1.01 and not cycle.stable
+    assert done == [1, 2] and branch.to_dict()["values"] == list(values)
+    for value, cycle in zip(values, branch.cycles, strict=True):
+        amplitude = describing_function_amplitude(CRITICAL, value, 0.0, 1e-4)
+        assert cycle.residual <= 1e-10
+        assert cycle.element_rate_amplitude == pytest.approx(amplitude, rel=2e-3)
+        assert np.min(np.abs(cycle.multipliers - 1.0)) <= 2e-4
+        assert abs(cycle.multipliers[0]) > 1.01 and not cycle.stable
+    assert len(branch.cycles[1].settings["residuals"]) < len(branch.cycles[0].settings["residuals"])
+    cycle, p = branch.cycles[0], SATURATING.replace(interblade_damping=values[0])
     linear = mbc_modes(RotorBodySystem(p.replace(element_model="linear"), "hub"))
     assert cycle.whirl_frequency == pytest.approx(linear["lag regressive"].frequency, abs=1e-3)
     # the fixed-frame simulation from the cycle's start returns to it after one period: the
@@ -111,12 +123,11 @@ def test_the_saturating_damper_s_unstable_cycle_in_the_isotropic_hub():
     z = cycle.state
     q, qd = z[:n].copy(), z[n:].copy()  # psi = 0 at the start: x = x_r, x' = x_r' + J x_r
     qd[blades:] = qd[blades:] + np.array([-q[blades + 1], q[blades]])
-    revolutions = cycle.period / (2 * math.pi)
     history = simulate(
         p,
         "hub",
         Disturbance(coordinates=tuple(q), rates=tuple(qd)),
-        revolutions,
+        cycle.period / (2 * math.pi),
         samples_per_rev=64,
         rtol=1e-12,
         atol=1e-16,
@@ -128,3 +139,50 @@ def test_the_saturating_damper_s_unstable_cycle_in_the_isotropic_hub():
     xd = turn.T @ end_qd[blades:] - np.array([-x[1], x[0]])
     end = np.concatenate([end_q[:blades], x, end_qd[:blades], xd])
     assert np.abs(end - z).max() <= 3e-10 * np.abs(z).max()
+
+
+@pytest.mark.slow
+def test_the_command_writes_the_branch(tmp_path, capsys):
+    import json
+
+    from rotorbody.cli import main
+
+    figure = tmp_path / "branch.png"
+    value = 1.5 * CRITICAL
+    argv = ["lco", "--sweep", f"interblade_damping={value}:{value}:1", "--amplitude", "1.8e-4"]
+    for name in ("lock_number", "interblade_stiffness", "flap_damping", "lag_damping"):
+        argv += ["--set", f"{name}={getattr(SATURATING, name)}"]
+    argv += ["--set", "hub_damping_x=0.02", "--set", "hub_damping_y=0.02"]
+    argv += ["--set", "element_model=saturating", "--set", "damper_knee_rate=1e-4"]
+    assert main([*argv, "--json", "--plot", str(figure)]) == 0
+    captured = capsys.readouterr()
+    result = json.loads(captured.out)
+    assert result["parameter"] == "interblade_damping" and not result["cycles"][0]["stable"]
+    assert "lco [" in captured.err and figure.stat().st_size > 0
+
+
+@pytest.mark.parametrize(
+    ("extra", "words"),
+    [
+        (["--sweep", "interblade_damping=abc", "--amplitude", "1e-3"], "--sweep"),
+        (["--sweep", "nope=0:1:2", "--amplitude", "1e-3"], "parameter"),
+        (["--sweep", "interblade_damping=0:1:2", "--amplitude", "-1"], "amplitude"),
+        (
+            [
+                "--sweep",
+                "interblade_damping=0.01:0.02:2",
+                "--amplitude",
+                "1e-3",
+                "--set",
+                "hub_mass_y=50",
+            ],
+            "hub_mass_y",
+        ),
+    ],
+)
+def test_the_command_s_bad_input_is_one_line_and_exit_2(extra, words, capsys):
+    from rotorbody.cli import main
+
+    assert main(["lco", "--set", "lock_number=0", *extra]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and words in err[0] and err[0].startswith("rotorbody: error:")

@@ -34,7 +34,7 @@ saturating damper, the describing function's: :func:`describing_function_amplitu
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -45,11 +45,18 @@ from rotorbody.aero.aeroelastic_system import aeroelastic_system
 from rotorbody.dynamics.simulation import mode_disturbance
 from rotorbody.errors import ConvergenceError, ParameterError
 from rotorbody.loads import element_motion
-from rotorbody.model.params import RotorBodyParameters
+from rotorbody.model.params import FIELD_SPECS, RotorBodyParameters
 from rotorbody.model.system import RotorBodySystem, require_vacuum
 from rotorbody.stability.modes import mbc_modes
 
-__all__ = ["LimitCycle", "describing_function_amplitude", "limit_cycle", "rotating_frame"]
+__all__ = [
+    "LimitCycle",
+    "LimitCycleBranch",
+    "describing_function_amplitude",
+    "limit_cycle",
+    "limit_cycle_branch",
+    "rotating_frame",
+]
 
 _QUARTER_TURN = np.array([[0.0, -1.0], [1.0, 0.0]])
 
@@ -123,6 +130,45 @@ class LimitCycle:
             "residual": self.residual,
             "stable": self.stable,
             "settings": self.settings,
+        }
+
+
+@dataclass(frozen=True)
+class LimitCycleBranch:
+    """Limit cycles continued in one parameter (:func:`limit_cycle_branch`).
+
+    Parameters
+    ----------
+    parameter : str
+        The swept parameter's name.
+    values : ndarray, (k,)
+        Its values.
+    cycles : tuple of LimitCycle
+        The cycle at each value.
+
+    Examples
+    --------
+    >>> from rotorbody.dynamics.limit_cycles import LimitCycleBranch
+    >>> LimitCycleBranch("interblade_damping", np.array([]), ()).to_dict()["values"]
+    []
+    """
+
+    parameter: str
+    values: np.ndarray
+    cycles: tuple[LimitCycle, ...]
+
+    def to_dict(self) -> dict:
+        """The branch in JSON types.
+
+        Returns
+        -------
+        dict
+            The parameter, its values and each cycle's :meth:`LimitCycle.to_dict`.
+        """
+        return {
+            "parameter": self.parameter,
+            "values": [float(v) for v in self.values],
+            "cycles": [c.to_dict() for c in self.cycles],
         }
 
 
@@ -248,13 +294,14 @@ def describing_function_amplitude(
 
 def limit_cycle(
     params: RotorBodyParameters,
-    amplitude: float,
+    amplitude: float | None,
     condition: str = "hub",
     mode: str = "lag regressive",
     ordering: str = "exact",
     tol: float = 1e-10,
     max_iterations: int = 12,
     progress: Callable[[int, float], None] | None = None,
+    start: LimitCycle | None = None,
 ) -> LimitCycle:
     """The limit cycle near a mode at an element-rate amplitude, by shooting.
 
@@ -262,9 +309,9 @@ def limit_cycle(
     ----------
     params : RotorBodyParameters
         An isotropic rotor in vacuo, the element law ``params.element_model``.
-    amplitude : float
+    amplitude : float or None
         The start's largest element rate (per Omega R): the linear mode ``mode`` scaled to it,
-        with the period of its rotating-frame frequency.
+        with the period of its rotating-frame frequency (not read with ``start``).
     condition : {"hub", "clamped"}
     mode : str
         The label of the linear mode the cycle grows from.
@@ -275,6 +322,8 @@ def limit_cycle(
         Newton iterations before :class:`~rotorbody.errors.ConvergenceError`.
     progress : callable, optional
         Called with the iteration and its residual.
+    start : LimitCycle, optional
+        A neighbouring cycle (another parameter value) to start from instead.
 
     Returns
     -------
@@ -300,14 +349,17 @@ def limit_cycle(
     rotorbody.errors.ParameterError: parameter condition='ground' is invalid: ...
     """
     f = rotating_frame(params, condition, ordering)
-    if not (math.isfinite(amplitude) and amplitude > 0.0):
-        raise ParameterError("amplitude", amplitude, "> 0 (an element rate, per Omega R)")
     system = aeroelastic_system(params, condition, ordering=ordering)
     structure = system.structure
     n = structure.n_dofs
     blades = structure.n_blades * structure.blade_dofs
     phase = blades if n > blades else 1  # the hub's x_r rate (the clamped rotor: blade 1's)
-    start, period = _start(params, condition, structure, mode, amplitude, system)
+    if start is not None:
+        state, period = start.state, start.period
+    elif amplitude is not None and math.isfinite(amplitude) and amplitude > 0.0:
+        state, period = _start(params, condition, structure, mode, amplitude, system)
+    else:
+        raise ParameterError("amplitude", amplitude, "> 0 (an element rate, per Omega R)")
 
     def flow(z, duration):
         sol = solve_ivp(f, (0.0, duration), z, method="DOP853", rtol=1e-12, atol=1e-16)
@@ -318,26 +370,10 @@ def limit_cycle(
         map_ = (flow(z, u[-1]) - z) / scale
         return np.concatenate([map_, [f(0.0, z)[phase] / scale, u[:-2] @ u[:-2] - 1.0]])
 
-    norm = np.linalg.norm(start)
-    u = np.concatenate([start / norm, [norm, period]])
-    history = []
-    for iteration in range(max_iterations + 1):
-        g = residual(u)
-        history.append(float(np.abs(g).max()))
-        if progress is not None:
-            progress(iteration, history[-1])
-        if history[-1] <= tol:
-            break
-        if iteration == max_iterations:
-            raise ConvergenceError(
-                f"the limit cycle's shooting did not converge in {max_iterations} Newton "
-                f"iterations (residuals {', '.join(f'{r:.1e}' for r in history)})",
-                "start from an amplitude nearer the cycle's, or from another mode",
-            )
-        jacobian = _jacobian(residual, u, g)
-        u = u + np.linalg.solve(jacobian, -g)
-    monodromy = jacobian[:-2, :-2] + np.eye(2 * n)
-    multipliers = np.linalg.eigvals(monodromy)
+    norm = np.linalg.norm(state)
+    u = np.concatenate([state / norm, [norm, period]])
+    u, jacobian, history = _newton(residual, u, tol, max_iterations, progress)
+    multipliers = np.linalg.eigvals(jacobian[:-2, :-2] + np.eye(2 * n))  # the monodromy
     cycle_state = u[-2] * u[:-2]
     rate, lag = _amplitudes(f, system, cycle_state, u[-1], params.rotor_speed, blades)
     settings = {
@@ -345,7 +381,7 @@ def limit_cycle(
         "condition": condition,
         "ordering": ordering,
         "mode": mode,
-        "start_amplitude": float(amplitude),
+        "start": "a neighbour's cycle" if start is not None else f"amplitude {amplitude:g}",
         "residuals": history,
         "method": "shooting, DOP853 rtol 1e-12, forward differences",
     }
@@ -359,6 +395,101 @@ def limit_cycle(
         history[-1],
         settings,
     )
+
+
+def _newton(residual, u, tol, max_iterations, progress):
+    """Newton's method on the shooting residual: the solution, the Jacobian of its last step
+    (at the solution where it converged at once) and the residuals."""
+    history: list[float] = []
+    jacobian = None
+    for iteration in range(max_iterations + 1):
+        g = residual(u)
+        history.append(float(np.abs(g).max()))
+        if progress is not None:
+            progress(iteration, history[-1])
+        if history[-1] <= tol:
+            break
+        if iteration == max_iterations or not np.isfinite(history[-1]):
+            raise ConvergenceError(
+                f"the limit cycle's shooting did not converge in {iteration} Newton "
+                f"iterations (residuals {', '.join(f'{r:.1e}' for r in history)})",
+                "start from an amplitude nearer the cycle's, or from another mode, or take "
+                "smaller steps along a branch",
+            )
+        jacobian = _jacobian(residual, u, g)
+        u = u + np.linalg.solve(jacobian, -g)
+    if jacobian is None:
+        jacobian = _jacobian(residual, u, g)
+    return u, jacobian, history
+
+
+def limit_cycle_branch(
+    params: RotorBodyParameters,
+    parameter: str,
+    values: Sequence[float] | np.ndarray,
+    amplitude: float,
+    condition: str = "hub",
+    mode: str = "lag regressive",
+    ordering: str = "exact",
+    progress: Callable[[int, int], None] | None = None,
+) -> LimitCycleBranch:
+    """Limit cycles continued in one parameter: the first from ``amplitude`` as
+    :func:`limit_cycle`, each next from its neighbour's cycle (natural continuation).
+
+    Parameters
+    ----------
+    params : RotorBodyParameters
+        The configuration at the other parameters.
+    parameter : str
+        The parameter swept (a numeric field of :class:`RotorBodyParameters`).
+    values : sequence of float
+        Its values, in the order continued.
+    amplitude : float
+        The first cycle's start (an element rate, per Omega R).
+    condition, mode, ordering
+        As :func:`limit_cycle`.
+    progress : callable, optional
+        Called with the points done and their number.
+
+    Returns
+    -------
+    LimitCycleBranch
+
+    Raises
+    ------
+    ParameterError
+        An unknown parameter, or a value outside its range.
+    ConvergenceError
+        Where a point does not converge from its neighbour (its value named).
+
+    Examples
+    --------
+    See ``tests/test_limit_cycles.py``.
+
+    >>> from rotorbody.dynamics.limit_cycles import limit_cycle_branch
+    >>> from rotorbody.model.params import RotorBodyParameters
+    >>> p = RotorBodyParameters(lock_number=0.0)
+    >>> limit_cycle_branch(p, "omega", [1.0], 1e-3)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    rotorbody.errors.ParameterError: parameter parameter='omega' is invalid: ...
+    """
+    spec = FIELD_SPECS.get(parameter)
+    if spec is None or spec.text or spec.integer:
+        names = ", ".join(k for k, v in FIELD_SPECS.items() if not (v.text or v.integer))
+        raise ParameterError("parameter", parameter, f"a real parameter: {names}")
+    swept = np.asarray(values, dtype=float)
+    cycles: list[LimitCycle] = []
+    for k, value in enumerate(swept):
+        point = params.replace(**{parameter: float(value)})
+        previous = cycles[-1] if cycles else None
+        try:
+            cycles.append(limit_cycle(point, amplitude, condition, mode, ordering, start=previous))
+        except ConvergenceError as error:
+            raise ConvergenceError(f"at {parameter}={value:g}: {error}") from None
+        if progress is not None:
+            progress(k + 1, swept.size)
+    return LimitCycleBranch(parameter, swept, tuple(cycles))
 
 
 def _start(params, condition, structure, mode, amplitude, system):
