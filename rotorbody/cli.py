@@ -60,10 +60,11 @@ def _parser() -> argparse.ArgumentParser:
     parser = _OneLineParser(
         prog="rotorbody",
         description="Aeromechanics of rotor-body systems with interconnected blades: modes, "
-        "trims and loads of the analytic model, the Exudyn model beside it (compare), and the "
-        "paper's figures and claims (report). Exit status: 0 done, 1 compare out of "
-        "tolerance, 2 bad input, 3 not converged, 4 a study interrupted by a full disk or a "
-        "lost scheduler (the same command resumes it) (docs/reliability.md).",
+        "trims, loads, time simulations and limit cycles of the analytic model, the Exudyn "
+        "model beside it (compare), and the paper's figures and claims (report). Exit status: "
+        "0 done, 1 compare out of tolerance, 2 bad input, 3 not converged, 4 a study "
+        "interrupted by a full disk or a lost scheduler (the same command resumes it), or a "
+        "simulation or limit-cycle branch stopped by Ctrl-C (docs/reliability.md).",
     )
     parser.add_argument(
         "--version", action="version", version=f"rotorbody {__version__}", help="print the version"
@@ -237,14 +238,16 @@ def _simulate_parser(commands) -> None:
 def _lco_parser(commands) -> None:
     lco = commands.add_parser(
         "lco",
-        help="limit cycles continued in a parameter (isotropic hub or clamped, in vacuo)",
+        help="limit cycles continued in a parameter (the isotropic hub, in vacuo)",
         description="Limit cycles of the analytic model's exact equations by shooting in the "
         "rotating frame, continued along --sweep NAME=START:STOP:COUNT from a start at "
         "--amplitude (the largest element rate, per Omega R, on the linear mode --mode), with "
         "each cycle's Floquet multipliers (docs/nonlinear.md). Only where the equations are "
-        "autonomous: the condition hub with an isotropic hub, or clamped.",
+        "autonomous and a cycle can take energy in: the condition hub with an isotropic hub.",
     )
-    lco.add_argument("--condition", choices=("hub", "clamped"), default="hub", help="the support")
+    lco.add_argument(
+        "--condition", choices=("hub",), default="hub", help="the support: the isotropic hub"
+    )
     lco.add_argument("--sweep", required=True, metavar="NAME=START:STOP:COUNT", help="the branch")
     lco.add_argument("--amplitude", type=float, required=True, help="the first cycle's start")
     lco.add_argument("--mode", default="lag regressive", help="the linear mode to start from")
@@ -562,6 +565,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except ConvergenceError as error:
         print(f"rotorbody: not converged: {error}", file=sys.stderr)
         return EXIT_NOT_CONVERGED
+    except KeyboardInterrupt:  # a long simulation or branch: one line, nothing written
+        print(f"rotorbody: interrupted: {args.command} stopped (Ctrl-C)", file=sys.stderr)
+        return EXIT_INTERRUPTED
     if args.command in ("trim", "loads"):
         from rotorbody.trim.validity import range_warnings
 

@@ -65,6 +65,12 @@ def test_where_the_cycle_is_a_torus_it_is_refused_in_one_line(change, name):
     assert "torus" in str(caught.value)
 
 
+def test_the_clamped_rotor_in_vacuo_has_no_cycle_and_is_refused():
+    # every damper acts in the rotating frame: the Jacobi integral only falls
+    with pytest.raises(ParameterError, match="no limit cycle"):
+        limit_cycle(HUB, 1e-3, "clamped")
+
+
 def test_the_describing_function_amplitude():
     # c N(v_k / V) = c_crit with N = (2/pi)(asin r + r sqrt(1 - r^2)); beta v + (1 - beta)
     # sat(v) balances at N = (c_crit / c - beta) / (1 - beta)
@@ -79,6 +85,8 @@ def test_the_describing_function_amplitude():
     assert 2.0 * (0.25 + 0.75 * n) == pytest.approx(1.0, abs=1e-13)
     with pytest.raises(ParameterError, match="interblade_damping"):
         describing_function_amplitude(1.0, 0.9, 0.0, 1.0)  # below critical: no cycle
+    with pytest.raises(ParameterError, match="damper_post_knee_ratio"):
+        describing_function_amplitude(1.0, 2.0, 1.0, 1.0)  # a linear damper: no knee
 
 
 SATURATING = HUB.replace(element_model="saturating", damper_knee_rate=1e-4)

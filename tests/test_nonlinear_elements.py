@@ -71,24 +71,27 @@ def test_the_saturating_law_at_stated_points():
 
 
 def test_the_rounding_converges_to_the_bilinear_law():
-    # sup |sat - clip| = delta v_k / 2, at the knee (the hyperbola's vertex; measured
-    # 0.440, 0.494, 0.4994, 0.49994 of delta v_k at delta = 0.1 ... 1e-4); away from the
-    # knee (|v| > 2 v_k) the error is O(delta^2) (measured 0.479 delta^2 v_k at every delta)
-    rate = np.linspace(-5 * KNEE, 5 * KNEE, 200_001)
+    # |sat - clip| is largest at the knee (the hyperbola's vertex), at most delta v_k / 2
+    # (measured 0.440, 0.494, 0.4994, 0.49994 of delta v_k at delta = 0.1 ... 1e-4); away from
+    # the knee (|v| > 2 v_k) it is O(delta^2), tending to delta^2 v_k / 2 as |v| grows (sat
+    # tends to v_k sqrt(1 + delta^2)): measured 0.4987 to 0.49995 delta^2 v_k at 100 v_k
+    rate = np.concatenate([np.linspace(-5 * KNEE, 5 * KNEE, 200_001), [100 * KNEE]])
     clip = np.clip(rate, -KNEE, KNEE)
     far = np.abs(rate) > 2 * KNEE
     for delta in (1e-1, 1e-2, 1e-3, 1e-4):
         error = np.abs(saturation(rate, KNEE, delta, np) - clip)
         assert error.max() <= 0.5 * delta * KNEE
         assert error.max() >= 0.43 * delta * KNEE  # the rounding is where it says
-        assert error[far].max() <= 0.48 * delta**2 * KNEE
+        assert error[far].max() <= 0.5 * delta**2 * KNEE
+        assert error[-1] >= 0.498 * delta**2 * KNEE  # measured 0.4987 to 0.49995
 
 
 @pytest.mark.parametrize("ratio", [0.2, 0.5, 0.9])
 def test_the_describing_function_is_the_saturation_s(ratio):
     # beta = 0: N(V) = (2 / pi)(asin r + r sqrt(1 - r^2)), r = v_k / V. The rounded law's
-    # error falls faster than delta^1.8: measured 9.0e-6, 7.8e-8, 6.6e-10 (r = 0.2),
-    # 2.5e-5, 4.6e-7, 6.7e-9 (0.5), 4.2e-4, 6.6e-6, 9.1e-8 (0.9) at delta = 1e-2, 1e-3, 1e-4
+    # error falls by 54 to 118 per decade of delta (delta^1.7 to delta^2.1): measured 9.0e-6,
+    # 7.8e-8, 6.6e-10 (r = 0.2), 2.5e-5, 4.6e-7, 6.7e-9 (0.5), 4.2e-4, 6.6e-6, 9.1e-8 (0.9)
+    # at delta = 1e-2, 1e-3, 1e-4; asserted: at least 40 per decade
     amplitude = KNEE / ratio
     exact = 2 / math.pi * (math.asin(ratio) + ratio * math.sqrt(1 - ratio**2))
     errors = [

@@ -397,3 +397,26 @@ def test_in_coleman_s_isotropic_hub_the_describing_function_gives_the_unstable_c
         )
         first, last = rates[:80].max(), rates[-80:].max()
         assert (last > 1.05 * first) if grows else (last < 0.7 * first), factor
+
+
+def test_ctrl_c_stops_a_simulation_with_one_line_and_writes_nothing(tmp_path):
+    # docs/reliability.md, exit status 4: SIGINT mid-run, one line, no NetCDF file or temporary
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    out = tmp_path / "h.nc"
+    command = [sys.executable, "-m", "rotorbody", "simulate", "--set", "lock_number=0"]
+    command += ["--revolutions", "2000", "--out", str(out)]
+    process = subprocess.Popen(command, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    line = ""
+    while "simulate [" not in line and time.monotonic() < deadline:  # marching: the bar drew
+        line = process.stderr.readline()
+    process.send_signal(signal.SIGINT)
+    _, err = process.communicate(timeout=60)
+    assert process.returncode == 4
+    lines = [x for x in err.strip().splitlines() if not x.startswith("simulate [")]
+    assert lines == ["rotorbody: interrupted: simulate stopped (Ctrl-C)"]
+    assert list(tmp_path.iterdir()) == []

@@ -4,14 +4,17 @@ Where the equations are autonomous a limit cycle is a periodic orbit, found here
 (Seydel, *Practical Bifurcation and Stability Analysis*, 3rd ed., Springer, 2010, sec. 7.3).
 The rotor-body equations depend on the time through the blades' azimuths. They are autonomous
 in the rotating frame (blade coordinates, and the support's coordinates resolved on axes
-turning with the rotor) exactly when the support is isotropic:
+turning with the rotor) exactly when the rotor and its support are isotropic:
 
-- the ``clamped`` rotor;
 - Coleman's translating ``hub`` with equal masses, springs and dampers along x and y (Coleman &
   Feingold, NACA Report 1351, 1958), on an isotropic rotor. The hub's x_r = R(-psi) x, with
   x = R(psi) x_r, x' = R (x_r' + Omega J x_r) and x'' = R (x_r'' + 2 Omega J x_r' + Omega^2 J^2
   x_r), J the quarter turn. ``tests/test_limit_cycles.py`` finds the right-hand side
-  independent of the time to 1e-16.
+  independent of the time to 2e-16.
+- The ``clamped`` rotor's equations are autonomous too (:func:`rotating_frame`), but in vacuo
+  it has no limit cycle: every damper acts on rotating-frame rates, so the Jacobi integral
+  only falls along a motion. The energy a ground-resonance cycle takes in comes from the
+  support's fixed-frame damper. :func:`limit_cycle` refuses it.
 
 On the ground and in the air the body's pitch and roll differ. The rotating frame then sees the
 body's anisotropy at 2/rev, and the fixed frame the rotor's Nb/rev. So a ground- or
@@ -25,9 +28,11 @@ with |z_hat| = 1 and solves, by Newton's method:
     (phi_T(a z_hat) - a z_hat) / a = 0,   f(a z_hat)_phase / a = 0,   z_hat . z_hat = 1.
 
 phi_T is DOP853 at rtol 1e-12, the Jacobian forward differences. The map's Jacobian in
-z_hat is the monodromy matrix less I, so the Floquet multipliers come with the solution: one
-is 1 (the shift along the orbit), and the cycle is stable when every other one is inside the
-unit circle. The start is the linear mode scaled to a given element-rate amplitude (for the
+z_hat is the monodromy matrix less I, so the Floquet multipliers come from Newton's last
+Jacobian, to the forward differences' error (about 1e-4: the trivial one, the shift along the
+orbit, is 1 within 5.5e-5 in the tests); the cycle is stable when every other one is inside
+the unit circle (a call near a fold, a multiplier near 1, is not reliable). The start is the
+linear mode with its largest element rate at tau = 0 scaled to a given amplitude (for the
 saturating damper, the describing function's: :func:`describing_function_amplitude`).
 """
 
@@ -75,7 +80,8 @@ class LimitCycle:
     period : float
         T in tau = Omega t (rad of rotor azimuth), in the rotating frame.
     whirl_frequency : float
-        The support's whirl in the fixed frame, Omega_R - 2 pi / T, per rev.
+        The support's whirl in the fixed frame, Omega_R -+ 2 pi / T per rev (minus for a whirl
+        slower than the rotor, as the mode it grew from).
     state : ndarray, (2n,)
         The orbit's rotating-frame state at its phase (blade coordinates, hub x_r, y_r, then
         their rates).
@@ -182,8 +188,8 @@ def _require_autonomous(params: RotorBodyParameters, condition: str) -> None:
         raise ParameterError(
             "condition",
             condition,
-            "hub (with an isotropic hub) or clamped, on an isotropic rotor: elsewhere the "
-            "limit cycle is a torus, not a periodic orbit (docs/nonlinear.md)",
+            "hub (with an isotropic hub), on an isotropic rotor: elsewhere the limit cycle is a "
+            "torus, not a periodic orbit (docs/nonlinear.md)",
         )
     if condition == "hub" and not isotropic_hub:
         raise ParameterError(
@@ -277,6 +283,8 @@ def describing_function_amplitude(
     >>> round(describing_function_amplitude(1.0, 1.5, 0.0, 1.0), 4)  # N = 2/3 at r = 0.5533
     1.8074
     """
+    if not 0.0 <= post_knee_ratio < 1.0:
+        raise ParameterError("damper_post_knee_ratio", post_knee_ratio, "0 <= beta_k < 1")
     target = (critical_damping / damping - post_knee_ratio) / (1.0 - post_knee_ratio)
     if not 0.0 < target < 1.0:
         raise ParameterError(
@@ -312,7 +320,8 @@ def limit_cycle(
     amplitude : float or None
         The start's largest element rate (per Omega R): the linear mode ``mode`` scaled to it,
         with the period of its rotating-frame frequency (not read with ``start``).
-    condition : {"hub", "clamped"}
+    condition : {"hub"}
+        The isotropic hub (the clamped rotor is refused: no cycle in vacuo).
     mode : str
         The label of the linear mode the cycle grows from.
     ordering : {"exact", "eps2"}
@@ -349,6 +358,13 @@ def limit_cycle(
     rotorbody.errors.ParameterError: parameter condition='ground' is invalid: ...
     """
     f = rotating_frame(params, condition, ordering)
+    if condition != "hub":
+        raise ParameterError(
+            "condition",
+            condition,
+            "hub: the clamped rotor in vacuo has no limit cycle (its dampers act in the "
+            "rotating frame, where the Jacobi integral only falls)",
+        )
     system = aeroelastic_system(params, condition, ordering=ordering)
     structure = system.structure
     n = structure.n_dofs
@@ -356,8 +372,9 @@ def limit_cycle(
     phase = blades if n > blades else 1  # the hub's x_r rate (the clamped rotor: blade 1's)
     if start is not None:
         state, period = start.state, start.period
+        regressive = bool(start.settings["regressive"])
     elif amplitude is not None and math.isfinite(amplitude) and amplitude > 0.0:
-        state, period = _start(params, condition, structure, mode, amplitude, system)
+        state, period, regressive = _start(params, condition, structure, mode, amplitude, system)
     else:
         raise ParameterError("amplitude", amplitude, "> 0 (an element rate, per Omega R)")
 
@@ -382,12 +399,14 @@ def limit_cycle(
         "ordering": ordering,
         "mode": mode,
         "start": "a neighbour's cycle" if start is not None else f"amplitude {amplitude:g}",
+        "regressive": regressive,
         "residuals": history,
         "method": "shooting, DOP853 rtol 1e-12, forward differences",
     }
+    whirl = params.rotor_speed + (-1.0 if regressive else 1.0) * 2 * math.pi / u[-1]
     return LimitCycle(
         float(u[-1]),
-        float(params.rotor_speed - 2 * math.pi / u[-1]),
+        float(whirl),
         cycle_state,
         multipliers[np.argsort(-np.abs(multipliers))],
         rate,
@@ -523,8 +542,8 @@ def _start(params, condition, structure, mode, amplitude, system):
         _fixed(z, 0.0, speed, n, blades)[None, n:],
     )
     z = z * amplitude / max(np.abs(rate).max(), 1e-300)
-    frequency = abs(speed - chosen.eigenvalue.imag) if n > blades else abs(chosen.eigenvalue.imag)
-    return z, 2 * math.pi / frequency
+    frequency = abs(speed - chosen.eigenvalue.imag)  # in the rotating frame
+    return z, 2 * math.pi / frequency, bool(chosen.eigenvalue.imag < speed)
 
 
 def _fixed(z, tau, speed, n, blades):
@@ -547,7 +566,7 @@ def _amplitudes(f, system, state, period, speed, blades):
     )
     fixed = np.array([_fixed(sol.sol(t), t, speed, n, blades) for t in times])
     _, rate = element_motion(system, times, fixed[:, :n], fixed[:, n:])
-    lag = system.structure.model.lag_angle_weights(system.params)
+    lag = system.structure.model.lag_angle_weights(system.params.blade(1))
     nd = system.structure.blade_dofs
     angles = fixed[:, :blades].reshape(len(times), -1, nd) @ lag
     return float(np.abs(rate).max()), float(np.abs(angles).max())

@@ -245,11 +245,12 @@ class TimeHistory:
             "multiblade_coordinate": ("multiblade_coordinate", list(self.multiblade_names)),
             "element": ("element", element, {"long_name": "element k joins blades k, k + 1"}),
         }
-        rate = "rad per Omega t (rad of rotor azimuth)"
+        angle = "rad (angles); R (the hub's translations x_h, y_h)"
+        rate = "rad per Omega t (angles); Omega R (the hub's translations)"
         data = {
-            "q": (("time", "coordinate"), self.q, {"units": "rad", "long_name": "rotating"}),
+            "q": (("time", "coordinate"), self.q, {"units": angle, "long_name": "rotating"}),
             "qd": (("time", "coordinate"), self.qd, {"units": rate}),
-            "multiblade": (("time", "multiblade_coordinate"), self.multiblade, {"units": "rad"}),
+            "multiblade": (("time", "multiblade_coordinate"), self.multiblade, {"units": angle}),
             "stretch": (("time", "element"), self.stretch, {"units": "R", "long_name": "L - L0"}),
             "element_rate": (("time", "element"), self.element_rate, {"units": "Omega R"}),
             "element_force": (

@@ -151,7 +151,8 @@ FIELD_SPECS: dict[str, FieldSpec] = {
     "damper_knee_rate": FieldSpec(
         "v_k",
         "saturating interblade damper (element_model=saturating): the element's rate L' at "
-        "the knee, per Omega R (a relative lag rate of about v_k / h rad per rev)",
+        "the knee, per Omega R (two blades' relative lag rate of about v_k / (h cos(pi/Nb)) "
+        "rad per Omega t)",
         "> 0",
         0.0,
         low_open=True,
