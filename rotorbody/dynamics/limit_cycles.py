@@ -23,7 +23,7 @@ periodic orbit. Those conditions are refused in one line (docs/nonlinear.md).
 
 The shooting (the cycle's state z0 at the phase where the hub's x_r rate is zero and its period
 T) deflates the zero state, which is a periodic orbit of every period. It writes z0 = a z_hat
-with |z_hat| = 1 and solves, by Newton's method:
+with ``|z_hat| = 1`` and solves, by Newton's method:
 
     (phi_T(a z_hat) - a z_hat) / a = 0,   f(a z_hat)_phase / a = 0,   z_hat . z_hat = 1.
 
@@ -88,7 +88,7 @@ class LimitCycle:
     multipliers : ndarray, (2n,)
         The Floquet multipliers of the orbit, largest modulus first.
     element_rate_amplitude : float
-        The largest element rate |L'| on the orbit, per Omega R.
+        The largest element rate ``|L'|`` on the orbit, per Omega R.
     lag_amplitude : float
         The largest blade lag angle on the orbit, rad.
     residual : float
