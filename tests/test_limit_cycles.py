@@ -14,6 +14,7 @@ import math
 
 import numpy as np
 import pytest
+from test_simulation import HUB, HUB_CRITICAL_DAMPING
 
 from rotorbody.dynamics.limit_cycles import (
     describing_function_amplitude,
@@ -21,19 +22,10 @@ from rotorbody.dynamics.limit_cycles import (
     rotating_frame,
 )
 from rotorbody.errors import ParameterError
-from rotorbody.model.params import RotorBodyParameters
 
 # the isotropic hub at omega_h = 0.55, the band's upper edge; the lag regressive mode is neutral
 # at zeta_IB = 0.0053791 (brentq on the MBC modes, linear law: tests/test_simulation.py)
-HUB = RotorBodyParameters(
-    lock_number=0.0,
-    interblade_stiffness=0.55,
-    flap_damping=0.01,
-    lag_damping=0.005,
-    hub_damping_x=0.02,
-    hub_damping_y=0.02,
-)
-CRITICAL = 0.0053791183005488
+CRITICAL = HUB_CRITICAL_DAMPING
 
 
 @pytest.mark.parametrize("condition", ["hub", "clamped"])

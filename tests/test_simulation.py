@@ -272,6 +272,55 @@ EDGE = VACUUM.replace(
 )
 CRITICAL_DAMPING = 0.01650408724703474
 
+# Coleman's translating hub with equal masses, springs and dampers along x and y, at
+# omega_h = 0.55 (the band's upper edge); the lag regressive mode is neutral at
+# zeta_IB = 0.0053791 (brentq, linear law)
+HUB = VACUUM.replace(
+    interblade_stiffness=0.55,
+    flap_damping=0.01,
+    lag_damping=0.005,
+    hub_damping_x=0.02,
+    hub_damping_y=0.02,
+)
+HUB_CRITICAL_DAMPING = 0.0053791183005488
+
+
+def _starts_on_the_mode(p, condition, knee):
+    """The lag regressive mode of ``p`` (1.5 x critical damping, linear law), and a start on
+    it whose largest element rate is ``factor`` times the describing function's cycle
+    amplitude V* for the knee (N = 2/3): ``(mode, V*, start(factor))``. The rate per unit
+    scale is measured on a 1e-7 start (linear)."""
+    from rotorbody.dynamics.limit_cycles import describing_function_amplitude
+    from rotorbody.dynamics.simulation import mode_disturbance
+    from rotorbody.model.system import RotorBodySystem
+
+    mode = rb.modes(p, condition)["lag regressive"]
+    amplitude = describing_function_amplitude(1.0, 1.5, 0.0, knee)
+    structure = RotorBodySystem(p, condition, ordering="exact")
+    probe = simulate(
+        p,
+        condition,
+        mode_disturbance(structure, mode.shape, mode.eigenvalue, 1e-7),
+        2,
+        samples_per_rev=32,
+        rtol=1e-12,
+        atol=1e-18,
+    )
+    per_scale = np.abs(probe.element_rate).max() / 1e-7  # linear: the rate per unit scale
+
+    def start(factor):
+        scale = factor * amplitude / per_scale
+        return mode_disturbance(structure, mode.shape, mode.eigenvalue, scale)
+
+    return mode, amplitude, start
+
+
+def _first_and_last(params, condition, start, revolutions):
+    """The largest element rate over the first and the last 5 rev (16 samples a rev)."""
+    history = simulate(params, condition, start, revolutions, samples_per_rev=16, rtol=1e-8)
+    rates = np.abs(history.element_rate)
+    return rates[:80].max(), rates[-80:].max()
+
 
 def test_a_mode_s_disturbance_starts_that_mode_alone():
     # Re(y e^(s tau)) in multiblade coordinates: the simulated response of the mode's start
@@ -299,46 +348,18 @@ def test_the_saturating_damper_is_subcritical_at_the_band_s_edge():
     # between 1.32 and 1.40 V* (measured, 150 rev): the describing function's one harmonic
     # and equal elements are about 30 % low for this elliptical whirl. There is no stable
     # cycle beyond (the saturated damper tends to zeta_IB = 0, unstable)
-    from scipy.optimize import brentq
-
-    from rotorbody.dynamics.simulation import mode_disturbance
-    from rotorbody.model.system import RotorBodySystem
-
     neutral = rb.modes(EDGE.replace(interblade_damping=CRITICAL_DAMPING), "ground")
     assert abs(neutral["lag regressive"].real) < 1e-12  # measured 8.6e-16
     p = EDGE.replace(interblade_damping=1.5 * CRITICAL_DAMPING)
-    mode = rb.modes(p, "ground")["lag regressive"]
-    assert -0.005 < mode.real < -0.004
-    ratio = brentq(lambda r: 2 / np.pi * (np.arcsin(r) + r * np.sqrt(1 - r * r)) - 2 / 3, 1e-6, 1)
     knee = 2e-3
-    amplitude = knee / ratio
-    structure = RotorBodySystem(p, "ground", ordering="exact")
-    probe = simulate(
-        p,
-        "ground",
-        mode_disturbance(structure, mode.shape, mode.eigenvalue, 1e-7),
-        2,
-        samples_per_rev=32,
-        rtol=1e-12,
-        atol=1e-18,
-    )
-    per_scale = np.abs(probe.element_rate).max() / 1e-7  # linear: the rate per unit scale
+    mode, _, start = _starts_on_the_mode(p, "ground", knee)
+    assert -0.005 < mode.real < -0.004
     saturating = p.replace(element_model="saturating", damper_knee_rate=knee)
-
-    def envelope(params, factor):
-        start = mode_disturbance(
-            structure, mode.shape, mode.eigenvalue, factor * amplitude / per_scale
-        )
-        rates = np.abs(
-            simulate(params, "ground", start, 100, samples_per_rev=16, rtol=1e-8).element_rate
-        )
-        return rates[:80].max() / amplitude, rates[-80:].max() / amplitude  # first, last 5 rev
-
-    first, last = envelope(saturating, 1.0)
+    first, last = _first_and_last(saturating, "ground", start(1.0), 100)
     assert last < 0.2 * first
-    first, last = envelope(saturating, 1.5)
+    first, last = _first_and_last(saturating, "ground", start(1.5), 100)
     assert last > 1.4 * first
-    first, last = envelope(p, 1.5)  # the linear law from the same start
+    first, last = _first_and_last(p, "ground", start(1.5), 100)  # the linear law, same start
     assert last < 0.2 * first
 
 
@@ -353,49 +374,18 @@ def test_in_coleman_s_isotropic_hub_the_describing_function_gives_the_unstable_c
     # (to 0.56 V* in 150 rev, measured), at 1.05 V* it grows (to 1.19 V*): the describing
     # function's cycle within 5 % (the runs at 0.98 and 1.02 V* both decay: within 2-5 %).
     # On the paper's anisotropic ground body the same estimate is 30 % low (the test above)
-    from scipy.optimize import brentq
-
-    from rotorbody.dynamics.simulation import mode_disturbance
-    from rotorbody.model.system import RotorBodySystem
-
-    hub = VACUUM.replace(
-        interblade_stiffness=0.55,
-        flap_damping=0.01,
-        lag_damping=0.005,
-        hub_damping_x=0.02,
-        hub_damping_y=0.02,
-    )
-    critical = 0.0053791183005488
+    critical = HUB_CRITICAL_DAMPING
     assert (
-        abs(max(m.real for m in rb.modes(hub.replace(interblade_damping=critical), "hub").modes))
+        abs(max(m.real for m in rb.modes(HUB.replace(interblade_damping=critical), "hub").modes))
         < 1e-10
     )
-    p = hub.replace(interblade_damping=1.5 * critical)
-    mode = rb.modes(p, "hub")["lag regressive"]
-    assert mode.real < 0
-    ratio = brentq(lambda r: 2 / np.pi * (np.arcsin(r) + r * np.sqrt(1 - r * r)) - 2 / 3, 1e-6, 1)
+    p = HUB.replace(interblade_damping=1.5 * critical)
     knee = 1e-4
-    amplitude = knee / ratio
-    structure = RotorBodySystem(p, "hub", ordering="exact")
-    probe = simulate(
-        p,
-        "hub",
-        mode_disturbance(structure, mode.shape, mode.eigenvalue, 1e-7),
-        2,
-        samples_per_rev=32,
-        rtol=1e-12,
-        atol=1e-18,
-    )
-    per_scale = np.abs(probe.element_rate).max() / 1e-7
+    mode, _, start = _starts_on_the_mode(p, "hub", knee)
+    assert mode.real < 0
     saturating = p.replace(element_model="saturating", damper_knee_rate=knee)
     for factor, grows in ((0.95, False), (1.05, True)):
-        start = mode_disturbance(
-            structure, mode.shape, mode.eigenvalue, factor * amplitude / per_scale
-        )
-        rates = np.abs(
-            simulate(saturating, "hub", start, 150, samples_per_rev=16, rtol=1e-8).element_rate
-        )
-        first, last = rates[:80].max(), rates[-80:].max()
+        first, last = _first_and_last(saturating, "hub", start(factor), 150)
         assert (last > 1.05 * first) if grows else (last < 0.7 * first), factor
 
 

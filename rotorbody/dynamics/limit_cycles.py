@@ -47,7 +47,7 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 from rotorbody.aero.aeroelastic_system import aeroelastic_system
-from rotorbody.dynamics.simulation import mode_disturbance
+from rotorbody.dynamics.simulation import mode_disturbance, vacuum_accelerations
 from rotorbody.errors import ConvergenceError, ParameterError
 from rotorbody.loads import element_motion
 from rotorbody.model.params import FIELD_SPECS, RotorBodyParameters
@@ -235,20 +235,15 @@ def rotating_frame(
     structure = RotorBodySystem(params, condition, ordering=ordering)
     n = structure.n_dofs
     blades = structure.n_blades * structure.blade_dofs
-    every = np.arange(n)
     speed = params.rotor_speed
     j = _QUARTER_TURN
 
     def f(tau: float, z: np.ndarray) -> np.ndarray:
-        q, qd = z[:n].copy(), z[n:].copy()
-        turn = _turn(speed * tau)
-        x, xd = z[blades:n], z[n + blades :]
+        fixed = _fixed(z, tau, speed, n, blades)
+        qdd = vacuum_accelerations(structure, tau, fixed[:n], fixed[n:])
         if n > blades:
-            q[blades:] = turn @ x
-            qd[blades:] = turn @ (xd + speed * j @ x)
-        f0, mass = structure.residual_and_mass(tau, q, qd, None, every)
-        qdd = np.linalg.solve(mass, -f0)
-        if n > blades:
+            x, xd = z[blades:n], z[n + blades :]
+            turn = _turn(speed * tau)
             qdd[blades:] = turn.T @ qdd[blades:] - 2 * speed * j @ xd - speed**2 * j @ j @ x
         return np.concatenate([z[n:], qdd])
 
@@ -535,12 +530,8 @@ def _start(params, condition, structure, mode, amplitude, system):
         if best is None or measure < best[0]:
             best = (measure, z)
     z = best[1]
-    _, rate = element_motion(
-        system,
-        np.zeros(1),
-        _fixed(z, 0.0, speed, n, blades)[None, :n],
-        _fixed(z, 0.0, speed, n, blades)[None, n:],
-    )
+    fixed = _fixed(z, 0.0, speed, n, blades)
+    _, rate = element_motion(system, np.zeros(1), fixed[None, :n], fixed[None, n:])
     z = z * amplitude / max(np.abs(rate).max(), 1e-300)
     frequency = abs(speed - chosen.eigenvalue.imag)  # in the rotating frame
     return z, 2 * math.pi / frequency, bool(chosen.eigenvalue.imag < speed)

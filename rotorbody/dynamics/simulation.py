@@ -47,7 +47,14 @@ from rotorbody.trim.state import Trim, system_of, trim_flow
 if TYPE_CHECKING:
     import xarray as xr
 
-__all__ = ["Disturbance", "TimeHistory", "mode_disturbance", "require_hover", "simulate"]
+__all__ = [
+    "Disturbance",
+    "TimeHistory",
+    "mode_disturbance",
+    "require_hover",
+    "simulate",
+    "vacuum_accelerations",
+]
 
 
 @dataclass(frozen=True)
@@ -430,6 +437,41 @@ def mode_disturbance(
     return Disturbance(coordinates=tuple(map(float, q)), rates=tuple(map(float, qd)))
 
 
+def vacuum_accelerations(
+    structure: RotorBodySystem, tau: float, q: np.ndarray, qd: np.ndarray
+) -> np.ndarray:
+    """q'' of the structure in vacuo, every coordinate free: ``-M^-1 F0`` from one call of
+    :meth:`~rotorbody.model.system.RotorBodySystem.residual_and_mass` (the residual is linear
+    in q''), at the zero-pitch root springs.
+
+    Parameters
+    ----------
+    structure : RotorBodySystem
+        The equations.
+    tau : float
+        The time Omega t.
+    q, qd : ndarray, (n,)
+        Coordinates and rates.
+
+    Returns
+    -------
+    ndarray, (n,)
+        The accelerations.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rotorbody.dynamics.simulation import vacuum_accelerations
+    >>> from rotorbody.model.params import RotorBodyParameters
+    >>> from rotorbody.model.system import RotorBodySystem
+    >>> structure = RotorBodySystem(RotorBodyParameters(lock_number=0.0))
+    >>> bool(np.abs(vacuum_accelerations(structure, 0.0, np.zeros(8), np.zeros(8))).max() < 1e-15)
+    True
+    """
+    f0, mass = structure.residual_and_mass(tau, q, qd, None, np.arange(structure.n_dofs))
+    return np.linalg.solve(mass, -f0)
+
+
 def require_hover(params: RotorBodyParameters) -> None:
     """Refuse forward flight in one line (module docstring).
 
@@ -467,12 +509,10 @@ def _equations(params, condition, ordering, trim):
         system = aeroelastic_system(params, condition, ordering=ordering)
         structure = system.structure
         n = structure.n_dofs
-        every = np.arange(n)
 
         def in_vacuo(tau, x):
             q, qd = x[:n], x[n:]
-            f0, mass = structure.residual_and_mass(tau, q, qd, None, every)
-            return np.concatenate([qd, np.linalg.solve(mass, -f0)])
+            return np.concatenate([qd, vacuum_accelerations(structure, tau, q, qd)])
 
         return system, in_vacuo, np.zeros(2 * n)
     if trim is None:
