@@ -11,10 +11,16 @@ that derives and compiles the equations:
    the trapezoidal rule at 200 steps per rev, about 1e-5 in frequency: tests/test_simulation.py),
    and its time over the analytic model's at rtol 1e-8 (the same system and release; the
    analytic one is the more accurate);
-3. 100 revolutions of the analytic model from the hover trim with aerodynamics (lock 7).
+3. 100 revolutions of the analytic model from the hover trim with aerodynamics (lock 7);
+4. a 50-cycle limit-cycle branch by harmonic balance (H = 12, pseudo-arclength from the Hopf
+   point, Hill's multipliers): the saturating damper (knee 1e-4) in Coleman's isotropic hub
+   (omega_h = 0.55), continued in zeta_IB from the Hopf point; and one cycle at 1.5 times the
+   critical damping by shooting (DOP853 at rtol 1e-12, from the describing function's start)
+   against the same cycle by the balance from the branch's nearest point (the baseline does
+   the same work: one converged cycle with its multipliers).
 
-The issue's other rows are printed with why they are not measured: the forward-flight
-simulation is refused (not verified yet) and the limit-cycle branch is not built.
+The forward-flight row is printed with why it is not measured: the forward-flight simulation is
+refused (not verified yet).
 """
 
 from __future__ import annotations
@@ -28,6 +34,11 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from rotorbody.analysis import simulate, trim  # noqa: E402
+from rotorbody.dynamics.branches import (  # noqa: E402
+    harmonic_balance_branch,
+    harmonic_balance_cycle,
+)
+from rotorbody.dynamics.limit_cycles import describing_function_amplitude, limit_cycle  # noqa: E402
 from rotorbody.dynamics.simulation import Disturbance  # noqa: E402
 from rotorbody.dynamics.simulation import simulate as simulate_from  # noqa: E402
 from rotorbody.model.params import RotorBodyParameters  # noqa: E402
@@ -41,6 +52,18 @@ PARAMS = RotorBodyParameters(
     element_model="saturating",
     damper_knee_rate=0.01,
 )
+
+HUB = RotorBodyParameters(
+    lock_number=0.0,
+    interblade_stiffness=0.55,
+    flap_damping=0.01,
+    lag_damping=0.005,
+    hub_damping_x=0.02,
+    hub_damping_y=0.02,
+    element_model="saturating",
+    damper_knee_rate=1e-4,
+)
+CRITICAL = 0.0053791183005488  # the lag regressive mode's boundary (tests/test_simulation.py)
 
 
 def _seconds(f) -> float:
@@ -87,7 +110,36 @@ def main() -> None:
         "  goal, forward flight in <= 2 s: not measured (the forward-flight simulation is "
         "refused: not verified yet)"
     )
-    print("  goal, a 50-point limit-cycle branch in <= 10 s: not measured (not built)")
+    _branches()
+
+
+def _branches() -> None:
+    harmonic_balance_branch(HUB, "interblade_damping", 0.004, 0.03, points=3)  # warm
+    found = {}
+    seconds = _seconds(
+        lambda: found.setdefault(
+            "branch",
+            harmonic_balance_branch(
+                HUB, "interblade_damping", 0.004, 0.03, points=50, max_amplitude=1e-3
+            ),
+        )
+    )
+    branch = found["branch"]
+    print("limit cycles, saturating damper (knee 1e-4), isotropic hub, in zeta_IB:")
+    print(
+        f"  harmonic balance, H = 12, {branch.values.size} cycles from the Hopf point: "
+        f"{seconds:.2f} s ({seconds / branch.values.size * 1e3:.0f} ms a cycle; goal: 50 "
+        "cycles in <= 10 s)"
+    )
+    value = 1.5 * CRITICAL
+    start = describing_function_amplitude(CRITICAL, value, 0.0, 1e-4)
+    point = HUB.replace(interblade_damping=value)
+    shooting = _seconds(lambda: limit_cycle(point, start))
+    balance = _seconds(lambda: harmonic_balance_cycle(HUB, branch, value))
+    print(
+        f"  one cycle at 1.5 x critical: shooting {shooting:.2f} s, harmonic balance "
+        f"{balance:.3f} s ({shooting / balance:.0f} x)"
+    )
 
 
 if __name__ == "__main__":

@@ -23,7 +23,7 @@ import json
 import signal
 import sys
 import threading
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -238,22 +238,39 @@ def _simulate_parser(commands) -> None:
 def _lco_parser(commands) -> None:
     lco = commands.add_parser(
         "lco",
-        help="limit cycles continued in a parameter (the isotropic hub, in vacuo)",
-        description="Limit cycles of the analytic model's exact equations by shooting in the "
-        "rotating frame, continued along --sweep NAME=START:STOP:COUNT from a start at "
-        "--amplitude (the largest element rate, per Omega R, on the linear mode --mode), with "
-        "each cycle's Floquet multipliers (docs/nonlinear.md). Only where the equations are "
-        "autonomous and a cycle can take energy in: the condition hub with an isotropic hub.",
+        help="limit-cycle branches in a parameter (the isotropic hub, in vacuo)",
+        description="Limit cycles of the analytic model's exact equations in the rotating "
+        "frame, with each cycle's Floquet multipliers (docs/nonlinear.md). By harmonic balance "
+        "(default): the branch from the Hopf point of the linear mode --mode in "
+        "--sweep NAME=START:STOP:COUNT, at most COUNT cycles, continued by pseudo-arclength "
+        "through folds until it leaves the range or passes --max-amplitude. By shooting: at "
+        "the COUNT values, the first from --amplitude (the largest element rate, per Omega R, "
+        "on the linear mode). Only where the equations are autonomous and a cycle can take "
+        "energy in: the condition hub with an isotropic hub.",
     )
     lco.add_argument(
         "--condition", choices=("hub",), default="hub", help="the support: the isotropic hub"
     )
     lco.add_argument("--sweep", required=True, metavar="NAME=START:STOP:COUNT", help="the branch")
-    lco.add_argument("--amplitude", type=float, required=True, help="the first cycle's start")
+    lco.add_argument(
+        "--method",
+        choices=("harmonic-balance", "shooting"),
+        default="harmonic-balance",
+        help="harmonic balance from the Hopf point (default), or shooting at the values",
+    )
+    lco.add_argument("--amplitude", type=float, help="shooting: the first cycle's start")
+    lco.add_argument(
+        "--max-amplitude",
+        type=float,
+        help="harmonic balance: end beyond this element rate (default 5 knees, or 0.01)",
+    )
+    lco.add_argument(
+        "--harmonics", type=int, default=12, help="harmonic balance: the harmonics H (12)"
+    )
     lco.add_argument("--mode", default="lag regressive", help="the linear mode to start from")
     _add_ordering(lco, default="exact")
     _add_parameters(lco)
-    lco.add_argument("--plot", metavar="FILE.png", help="write the branch's figure")
+    lco.add_argument("--plot", metavar="FILE.png", help="write the bifurcation diagram")
 
 
 def _sweep(text: str) -> tuple[str, np.ndarray]:
@@ -275,37 +292,103 @@ def _sweep(text: str) -> tuple[str, np.ndarray]:
 
 def _lco(params: RotorBodyParameters, args: argparse.Namespace):
     """``rotorbody lco``: the branch, with a progress bar."""
-    from rotorbody.dynamics.limit_cycles import limit_cycle_branch
-
     name, values = _sweep(args.sweep)
+    shooting = args.method == "shooting"
+    if shooting and args.amplitude is None:
+        raise ValueError("--amplitude is needed with --method shooting (the first cycle's start)")
+    if not shooting and args.amplitude is not None:
+        raise ValueError(
+            "--amplitude is the shooting's start: give --method shooting, or --max-amplitude "
+            "for the harmonic balance's end"
+        )
+    if shooting and (args.max_amplitude is not None or args.harmonics != 12):
+        raise ValueError("--max-amplitude and --harmonics are the harmonic balance's options")
+    if not shooting and (values.size < 2 or values[0] == values[-1]):
+        raise ValueError(
+            f"--sweep {args.sweep!r} is invalid for the harmonic balance: valid is "
+            "NAME=START:STOP:COUNT with START != STOP and COUNT >= 2 (the most cycles)"
+        )
     bar = _ProgressBar("lco", float(values.size), "cycles")
+    progress = lambda done, total: bar(done / total)  # noqa: E731
     try:
-        return limit_cycle_branch(
+        if shooting:
+            from rotorbody.dynamics.limit_cycles import limit_cycle_branch
+
+            return limit_cycle_branch(
+                params,
+                name,
+                values,
+                args.amplitude,
+                args.condition,
+                args.mode,
+                args.ordering,
+                progress=progress,
+            )
+        from rotorbody.dynamics.branches import harmonic_balance_branch
+
+        return harmonic_balance_branch(
             params,
             name,
-            values,
-            args.amplitude,
-            args.condition,
+            float(values[0]),
+            float(values[-1]),
+            values.size,
+            args.max_amplitude,
+            args.harmonics,
             args.mode,
+            args.condition,
             args.ordering,
-            progress=lambda done, total: bar(done / total),
+            progress=progress,
         )
     finally:
         bar.close()
 
 
 def _lco_table(branch) -> str:
+    """The branch's cycles, one a line; a harmonic balance's Hopf point and folds after."""
+    from rotorbody.dynamics.branches import HarmonicBranch
+
     lines = [
         f"{branch.parameter:>22}{'whirl /rev':>12}{'element rate':>14}{'lag, rad':>12}"
         f"{'|mu| max':>11}  stable"
     ]
-    for value, cycle in zip(branch.values, branch.cycles, strict=True):
-        others = np.delete(cycle.multipliers, np.argmin(np.abs(cycle.multipliers - 1.0)))
-        lines.append(
-            f"{value:>22.6g}{cycle.whirl_frequency:>12.5f}{cycle.element_rate_amplitude:>14.4e}"
-            f"{cycle.lag_amplitude:>12.4e}{np.abs(others).max():>11.5f}  "
-            f"{'yes' if cycle.stable else 'no'}"
+    rows: Iterable[tuple]
+    if isinstance(branch, HarmonicBranch):
+        rows = zip(
+            branch.values,
+            branch.whirl_frequency,
+            branch.element_rate_amplitude,
+            branch.lag_amplitude,
+            branch.largest_multiplier,
+            branch.stable,
+            strict=True,
         )
+    else:
+        rows = (
+            (
+                value,
+                c.whirl_frequency,
+                c.element_rate_amplitude,
+                c.lag_amplitude,
+                np.abs(np.delete(c.multipliers, np.argmin(np.abs(c.multipliers - 1.0)))).max(),
+                c.stable,
+            )
+            for value, c in zip(branch.values, branch.cycles, strict=True)
+        )
+    for value, whirl, rate, lag, largest, stable in rows:
+        lines.append(
+            f"{value:>22.6g}{whirl:>12.5f}{rate:>14.4e}{lag:>12.4e}{largest:>11.5f}  "
+            f"{'yes' if stable else 'no'}"
+        )
+    if isinstance(branch, HarmonicBranch):
+        lines.append(
+            f"Hopf point: {branch.parameter} = {branch.hopf:.10g} (the MBC analysis's "
+            f"boundary {branch.linear_boundary:.10g})"
+        )
+        for fold in branch.folds:
+            lines.append(
+                f"fold: {branch.parameter} = {fold['parameter']:.10g}, element rate "
+                f"{fold['element_rate_amplitude']:.4e}"
+            )
     return "\n".join(lines)
 
 

@@ -15,6 +15,7 @@ if TYPE_CHECKING:
     import xarray as xr
     from matplotlib.figure import Figure
 
+    from rotorbody.dynamics.branches import HarmonicBranch
     from rotorbody.dynamics.limit_cycles import LimitCycleBranch
     from rotorbody.dynamics.simulation import TimeHistory
     from rotorbody.loads import RotorLoads
@@ -248,14 +249,16 @@ def plot_simulation(history: TimeHistory, path: str) -> Figure:
     return fig
 
 
-def plot_limit_cycles(branch: LimitCycleBranch, path: str) -> Figure:
+def plot_limit_cycles(branch: LimitCycleBranch | HarmonicBranch, path: str) -> Figure:
     """A bifurcation diagram: each cycle's largest element rate and lag angle against the
-    swept parameter, filled where the cycle is stable, open where it is not.
+    swept parameter, solid (filled) where the cycle is stable, dashed (open) where it is not;
+    a harmonic balance's Hopf point (a triangle at zero amplitude) and folds (crosses).
 
     Parameters
     ----------
-    branch : LimitCycleBranch
-        The cycles (:func:`rotorbody.dynamics.limit_cycles.limit_cycle_branch`).
+    branch : LimitCycleBranch or HarmonicBranch
+        The cycles by shooting (:func:`rotorbody.dynamics.limit_cycles.limit_cycle_branch`)
+        or harmonic balance (:func:`rotorbody.dynamics.branches.harmonic_balance_branch`).
     path : str
         The figure's file (its suffix the format), written atomically.
 
@@ -279,26 +282,55 @@ def plot_limit_cycles(branch: LimitCycleBranch, path: str) -> Figure:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from rotorbody.dynamics.branches import HarmonicBranch
+
+    hopf: float | None = None
+    folds: tuple[dict, ...] = ()
+    if isinstance(branch, HarmonicBranch):
+        rate, lag, stable = branch.element_rate_amplitude, branch.lag_amplitude, branch.stable
+        hopf, folds = branch.hopf, branch.folds
+        method = f"harmonic balance, H = {branch.settings['harmonics']}"
+    else:
+        rate = np.array([c.element_rate_amplitude for c in branch.cycles], dtype=float)
+        lag = np.array([c.lag_amplitude for c in branch.cycles], dtype=float)
+        stable = np.array([c.stable for c in branch.cycles], dtype=bool)
+        method = "shooting"
+    values = branch.values
     fig, axes = plt.subplots(2, 1, figsize=(6.4, 5.6), sharex=True, constrained_layout=True)
-    stable = np.array([c.stable for c in branch.cycles], dtype=bool)
-    for ax, listed, label in (
-        (
-            axes[0],
-            [c.element_rate_amplitude for c in branch.cycles],
-            "largest element rate / Omega R",
-        ),
-        (axes[1], [c.lag_amplitude for c in branch.cycles], "largest lag angle, rad"),
+    for ax, amplitude, label in (
+        (axes[0], rate, "largest element rate / Omega R"),
+        (axes[1], lag, "largest lag angle, rad"),
     ):
-        values = np.asarray(listed, dtype=float)
-        ax.plot(branch.values, values, color="0.6", lw=0.8)
-        ax.plot(branch.values[stable], values[stable], "o", color="C0", label="stable")
+        if hopf is not None:  # a line from the Hopf point through the branch, solid if stable
+            x, y = np.r_[hopf, values], np.r_[0.0, amplitude]
+            for k in range(values.size):
+                ax.plot(
+                    x[k : k + 2],
+                    y[k : k + 2],
+                    "-" if stable[k] else "--",
+                    color="C0" if stable[k] else "C3",
+                )
+            ax.plot([hopf], [0.0], "^", color="k", label="Hopf point")
+        else:
+            ax.plot(values, amplitude, color="0.6", lw=0.8)
+        ax.plot(values[stable], amplitude[stable], "o", ms=3, color="C0", label="stable")
         ax.plot(
-            branch.values[~stable], values[~stable], "o", mfc="none", color="C3", label="unstable"
+            values[~stable],
+            amplitude[~stable],
+            "o",
+            ms=3,
+            mfc="none",
+            color="C3",
+            label="unstable",
         )
         ax.set_ylabel(label, fontsize="small")
+    for fold in folds:
+        axes[0].plot([fold["parameter"]], [fold["element_rate_amplitude"]], "x", color="k", ms=8)
+    if folds:
+        axes[0].plot([], [], "x", color="k", label="fold")
     axes[0].legend(fontsize="x-small")
     axes[1].set_xlabel(branch.parameter)
-    fig.suptitle("limit cycles (shooting, rotating frame)", fontsize="small")
+    fig.suptitle(f"limit cycles ({method}, rotating frame)", fontsize="small")
     _save_atomic(fig, path)
     return fig
 

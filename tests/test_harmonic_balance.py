@@ -57,7 +57,7 @@ def _errors(orbits):
 
 def test_the_hopf_point_and_the_branch_through_the_fold_are_the_closed_forms():
     # H = 8: mu within 3.6e-12 of R^4 - R^2 at every point, the frequency 1 within 1e-11, the
-    # multipliers within 6e-10 (measured); the Hopf point at mu = 0 within 1e-14; one fold, at
+    # multipliers within 7.7e-10 (measured); the Hopf point at mu = 0 within 1e-14; one fold, at
     # mu = -1/4 within 2.6e-13; each cycle unstable below the fold's radius, stable above
     hopf, orbits, folds = _branch(8)
     assert abs(hopf[-1]) <= 1e-12 and hopf[-2] == pytest.approx(1.0, abs=1e-12)
@@ -70,6 +70,27 @@ def test_the_hopf_point_and_the_branch_through_the_fold_are_the_closed_forms():
         if abs(radius**2 - 0.5) > 0.02:
             assert orbit.stable == (radius**2 > 0.5)
     assert orbits[-1].parameter > 0.5 or orbits[-1].amplitude > 2.0  # it left the range
+
+
+def test_hill_s_multipliers_are_the_monodromy_s():
+    # Hill's matrix (the most centred eigenvectors) against the variational equations'
+    # monodromy, on the cycles either side of the fold: within 1e-9 relative of the closed
+    # form (and 1e-11 absolute: 4.3e-12 for the multiplier 0.0018 at R = 0.9) and of each
+    # other (measured 3.1e-10 of the multiplier 4.81 at R = 0.5)
+    hb = HarmonicBalance(bautin, 2, 8, phase_coordinate=1)
+    hopf = hb.solve(hb.linear_start(0.01, 1.0), "amplitude")
+    for radius in (0.5, 0.9):
+        u = hopf.copy()
+        u[-3] = radius * math.sqrt(2.0 + KAPPA**2)  # a first guess; the balance corrects it
+        u[-1] = radius**4 - radius**2
+        u = hb.solve(u, "parameter")
+        exact = math.exp(2 * math.pi * (2 * radius**2 - 4 * radius**4))
+        for multipliers in (hb.multipliers(u), hb.hill_multipliers(u)):
+            assert np.sort(np.abs(multipliers)) == pytest.approx(
+                sorted([exact, 1.0]), rel=1e-9, abs=1e-11
+            )
+        difference = np.sort_complex(hb.multipliers(u)) - np.sort_complex(hb.hill_multipliers(u))
+        assert np.abs(difference).max() <= 1e-9 * max(exact, 1.0)
 
 
 def test_the_balance_converges_with_the_harmonics():

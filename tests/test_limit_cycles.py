@@ -16,11 +16,8 @@ import numpy as np
 import pytest
 from test_simulation import HUB, HUB_CRITICAL_DAMPING
 
-from rotorbody.dynamics.limit_cycles import (
-    describing_function_amplitude,
-    limit_cycle,
-    rotating_frame,
-)
+from rotorbody.dynamics.limit_cycles import describing_function_amplitude, limit_cycle
+from rotorbody.dynamics.rotating_frame import rotating_frame
 from rotorbody.errors import ParameterError
 
 # the isotropic hub at omega_h = 0.55, the band's upper edge; the lag regressive mode is neutral
@@ -114,6 +111,20 @@ def test_the_saturating_damper_s_unstable_cycles_in_the_isotropic_hub():
         assert np.min(np.abs(cycle.multipliers - 1.0)) <= 2e-4
         assert abs(cycle.multipliers[0]) > 1.01 and not cycle.stable
     assert len(branch.cycles[1].settings["residuals"]) < len(branch.cycles[0].settings["residuals"])
+    # the same cycles by harmonic balance (H = 12, rotorbody/dynamics/branches.py), another
+    # method: the largest element rate within 3e-5 (measured -2.9e-6 and -1.3e-5, the
+    # shooting's 257 samples of the orbit the larger part), the period within 3e-6 (1.6e-7,
+    # 1.2e-6), the largest multiplier within 1e-4 (2.9e-5, 1.4e-5: the shooting's forward
+    # differences)
+    from rotorbody.dynamics.branches import harmonic_balance_branch, harmonic_balance_cycle
+
+    balanced = harmonic_balance_branch(SATURATING, "interblade_damping", 0.004, 0.012)
+    for value, cycle in zip(values, branch.cycles, strict=True):
+        other = harmonic_balance_cycle(SATURATING, balanced, value)
+        assert other.element_rate_amplitude == pytest.approx(cycle.element_rate_amplitude, rel=3e-5)
+        assert other.period == pytest.approx(cycle.period, abs=3e-6)
+        assert abs(other.multipliers[0]) == pytest.approx(abs(cycle.multipliers[0]), abs=1e-4)
+        assert not other.stable
     cycle, p = branch.cycles[0], SATURATING.replace(interblade_damping=values[0])
     linear = mbc_modes(RotorBodySystem(p.replace(element_model="linear"), "hub"))
     assert cycle.whirl_frequency == pytest.approx(linear["lag regressive"].frequency, abs=1e-3)
@@ -149,7 +160,8 @@ def test_the_command_writes_the_branch(tmp_path, capsys):
 
     figure = tmp_path / "branch.png"
     value = 1.5 * CRITICAL
-    argv = ["lco", "--sweep", f"interblade_damping={value}:{value}:1", "--amplitude", "1.8e-4"]
+    argv = ["lco", "--sweep", f"interblade_damping={value}:{value}:1", "--method", "shooting"]
+    argv += ["--amplitude", "1.8e-4"]
     for name in ("lock_number", "interblade_stiffness", "flap_damping", "lag_damping"):
         argv += ["--set", f"{name}={getattr(SATURATING, name)}"]
     argv += ["--set", "hub_damping_x=0.02", "--set", "hub_damping_y=0.02"]
@@ -161,16 +173,35 @@ def test_the_command_writes_the_branch(tmp_path, capsys):
     assert "lco [" in captured.err and figure.stat().st_size > 0
 
 
+HUB_SETTINGS = [
+    "--set",
+    "interblade_stiffness=0.55",
+    "--set",
+    "flap_damping=0.01",
+    "--set",
+    "lag_damping=0.005",
+    "--set",
+    "hub_damping_x=0.02",
+    "--set",
+    "hub_damping_y=0.02",
+]
+
+
 @pytest.mark.parametrize(
     ("extra", "words"),
     [
         (["--sweep", "interblade_damping=abc", "--amplitude", "1e-3"], "--sweep"),
-        (["--sweep", "nope=0:1:2", "--amplitude", "1e-3"], "parameter"),
-        (["--sweep", "interblade_damping=0:1:2", "--amplitude", "-1"], "amplitude"),
+        (["--sweep", "nope=0:1:2", "--method", "shooting", "--amplitude", "1e-3"], "parameter"),
+        (
+            ["--sweep", "interblade_damping=0:1:2", "--method", "shooting", "--amplitude", "-1"],
+            "amplitude",
+        ),
         (
             [
                 "--sweep",
                 "interblade_damping=0.01:0.02:2",
+                "--method",
+                "shooting",
                 "--amplitude",
                 "1e-3",
                 "--set",
@@ -178,6 +209,12 @@ def test_the_command_writes_the_branch(tmp_path, capsys):
             ],
             "hub_mass_y",
         ),
+        (["--sweep", "interblade_damping=0.004:0.012:5", "--amplitude", "1e-3"], "--amplitude"),
+        (["--sweep", "interblade_damping=0.004:0.012:5", "--method", "shooting"], "--amplitude"),
+        (["--sweep", "interblade_damping=0.004:0.012:5", "--harmonics", "0"], "harmonics"),
+        (["--sweep", "interblade_damping=0.004:0.012:5", "--max-amplitude", "-1"], "max_amplitude"),
+        (["--sweep", "interblade_damping=0.02:0.03:5", *HUB_SETTINGS], "no Hopf point"),
+        (["--sweep", "interblade_damping=0.004:0.012:1", *HUB_SETTINGS], "COUNT >= 2"),
     ],
 )
 def test_the_command_s_bad_input_is_one_line_and_exit_2(extra, words, capsys):
@@ -186,3 +223,25 @@ def test_the_command_s_bad_input_is_one_line_and_exit_2(extra, words, capsys):
     assert main(["lco", "--set", "lock_number=0", *extra]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and words in err[0] and err[0].startswith("rotorbody: error:")
+
+
+def test_the_command_writes_a_harmonic_balance_branch(tmp_path, capsys):
+    # the linear law's branch (the geometry's stable cycles below critical damping): the table
+    # names the Hopf point and the MBC boundary; the JSON is the branch; the figure is written
+    from rotorbody.cli import main
+
+    figure = tmp_path / "branch.png"
+    argv = ["lco", "--sweep", "interblade_damping=0.006:0.001:8", "--set", "lock_number=0"]
+    assert main([*argv, *HUB_SETTINGS, "--plot", str(figure)]) == 0
+    captured = capsys.readouterr()
+    lines = captured.out.strip().splitlines()
+    assert lines[0].split()[0] == "interblade_damping" and "Hopf point" in lines[-1]
+    assert "0.005379118" in lines[-1] and len(lines) >= 4
+    assert all(line.endswith("yes") for line in lines[1:-1])
+    assert figure.stat().st_size > 0 and "lco [" in captured.err
+    assert main([*argv, *HUB_SETTINGS, "--json"]) == 0
+    import json
+
+    result = json.loads(capsys.readouterr().out)
+    assert result["hopf"] == pytest.approx(HUB_CRITICAL_DAMPING, rel=3e-9)
+    assert result["settings"]["harmonics"] == 12 and all(result["stable"])

@@ -2,24 +2,9 @@
 
 Where the equations are autonomous a limit cycle is a periodic orbit, found here by shooting
 (Seydel, *Practical Bifurcation and Stability Analysis*, 3rd ed., Springer, 2010, sec. 7.3).
-The rotor-body equations depend on the time through the blades' azimuths. They are autonomous
-in the rotating frame (blade coordinates, and the support's coordinates resolved on axes
-turning with the rotor) exactly when the rotor and its support are isotropic:
-
-- Coleman's translating ``hub`` with equal masses, springs and dampers along x and y (Coleman &
-  Feingold, NACA Report 1351, 1958), on an isotropic rotor. The hub's x_r = R(-psi) x, with
-  x = R(psi) x_r, x' = R (x_r' + Omega J x_r) and x'' = R (x_r'' + 2 Omega J x_r' + Omega^2 J^2
-  x_r), J the quarter turn. ``tests/test_limit_cycles.py`` finds the right-hand side
-  independent of the time to 2e-16.
-- The ``clamped`` rotor's equations are autonomous too (:func:`rotating_frame`), but in vacuo
-  it has no limit cycle: every damper acts on rotating-frame rates, so the Jacobi integral
-  only falls along a motion. The energy a ground-resonance cycle takes in comes from the
-  support's fixed-frame damper. :func:`limit_cycle` refuses it.
-
-On the ground and in the air the body's pitch and roll differ. The rotating frame then sees the
-body's anisotropy at 2/rev, and the fixed frame the rotor's Nb/rev. So a ground- or
-air-resonance limit cycle is a torus (two frequencies, the whirl's and the rotor's), not a
-periodic orbit. Those conditions are refused in one line (docs/nonlinear.md).
+The rotor-body equations are autonomous in the rotating frame of an isotropic rotor on
+Coleman's isotropic hub (:mod:`rotorbody.dynamics.rotating_frame`, which also says why the
+clamped rotor has no cycle in vacuo and why the ground and air conditions' cycles are tori).
 
 The shooting (the cycle's state z0 at the phase where the hub's x_r rate is zero and its period
 T) deflates the zero state, which is a periodic orbit of every period. It writes z0 = a z_hat
@@ -47,11 +32,16 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 from rotorbody.aero.aeroelastic_system import aeroelastic_system
-from rotorbody.dynamics.simulation import mode_disturbance, vacuum_accelerations
+from rotorbody.dynamics.rotating_frame import (
+    QUARTER_TURN,
+    fixed_frame_state,
+    rotating_frame,
+)
+from rotorbody.dynamics.simulation import mode_disturbance
 from rotorbody.errors import ConvergenceError, ParameterError
 from rotorbody.loads import element_motion
 from rotorbody.model.params import FIELD_SPECS, RotorBodyParameters
-from rotorbody.model.system import RotorBodySystem, require_vacuum
+from rotorbody.model.system import RotorBodySystem
 from rotorbody.stability.modes import mbc_modes
 
 __all__ = [
@@ -60,15 +50,8 @@ __all__ = [
     "describing_function_amplitude",
     "limit_cycle",
     "limit_cycle_branch",
-    "rotating_frame",
+    "require_swept_parameter",
 ]
-
-_QUARTER_TURN = np.array([[0.0, -1.0], [1.0, 0.0]])
-
-
-def _turn(psi: float) -> np.ndarray:
-    c, s = math.cos(psi), math.sin(psi)
-    return np.array([[c, -s], [s, c]])
 
 
 @dataclass(frozen=True)
@@ -176,78 +159,6 @@ class LimitCycleBranch:
             "values": [float(v) for v in self.values],
             "cycles": [c.to_dict() for c in self.cycles],
         }
-
-
-def _require_autonomous(params: RotorBodyParameters, condition: str) -> None:
-    isotropic_hub = (
-        params.hub_mass_x == params.hub_mass_y
-        and params.hub_frequency_x == params.hub_frequency_y
-        and params.hub_damping_x == params.hub_damping_y
-    )
-    if condition not in ("hub", "clamped") or not params.is_isotropic:
-        raise ParameterError(
-            "condition",
-            condition,
-            "hub (with an isotropic hub), on an isotropic rotor: elsewhere the limit cycle is a "
-            "torus, not a periodic orbit (docs/nonlinear.md)",
-        )
-    if condition == "hub" and not isotropic_hub:
-        raise ParameterError(
-            "hub_mass_y",
-            params.hub_mass_y,
-            "the hub's x values (mass, frequency, damping equal along x and y): an "
-            "anisotropic hub's limit cycle is a torus, not a periodic orbit",
-        )
-
-
-def rotating_frame(
-    params: RotorBodyParameters, condition: str = "hub", ordering: str = "exact"
-) -> Callable[[float, np.ndarray], np.ndarray]:
-    """The first-order equations z' = f(tau, z) in the rotating frame (module docstring), in
-    vacuo; f does not depend on tau.
-
-    Parameters
-    ----------
-    params : RotorBodyParameters
-        An isotropic rotor, in vacuo.
-    condition : {"hub", "clamped"}
-        With an isotropic hub for ``hub``.
-    ordering : {"exact", "eps2"}
-        The equations.
-
-    Returns
-    -------
-    callable
-        ``f(tau, z)`` for z = (blade coordinates, hub x_r, y_r, their rates).
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> from rotorbody.dynamics.limit_cycles import rotating_frame
-    >>> from rotorbody.model.params import RotorBodyParameters
-    >>> f = rotating_frame(RotorBodyParameters(lock_number=0.0, interblade_stiffness=0.5))
-    >>> z = np.full(16, 0.01)
-    >>> bool(np.abs(f(0.0, z) - f(1.3, z)).max() < 1e-14)
-    True
-    """
-    require_vacuum(params, "the limit-cycle analysis")
-    _require_autonomous(params, condition)
-    structure = RotorBodySystem(params, condition, ordering=ordering)
-    n = structure.n_dofs
-    blades = structure.n_blades * structure.blade_dofs
-    speed = params.rotor_speed
-    j = _QUARTER_TURN
-
-    def f(tau: float, z: np.ndarray) -> np.ndarray:
-        fixed = _fixed(z, tau, speed, n, blades)
-        qdd = vacuum_accelerations(structure, tau, fixed[:n], fixed[n:])
-        if n > blades:
-            x, xd = z[blades:n], z[n + blades :]
-            turn = _turn(speed * tau)
-            qdd[blades:] = turn.T @ qdd[blades:] - 2 * speed * j @ xd - speed**2 * j @ j @ x
-        return np.concatenate([z[n:], qdd])
-
-    return f
 
 
 def describing_function_amplitude(
@@ -488,10 +399,7 @@ def limit_cycle_branch(
     ...
     rotorbody.errors.ParameterError: parameter parameter='omega' is invalid: ...
     """
-    spec = FIELD_SPECS.get(parameter)
-    if spec is None or spec.text or spec.integer:
-        names = ", ".join(k for k, v in FIELD_SPECS.items() if not (v.text or v.integer))
-        raise ParameterError("parameter", parameter, f"a real parameter: {names}")
+    require_swept_parameter(parameter)
     swept = np.asarray(values, dtype=float)
     cycles: list[LimitCycle] = []
     for k, value in enumerate(swept):
@@ -506,6 +414,30 @@ def limit_cycle_branch(
     return LimitCycleBranch(parameter, swept, tuple(cycles))
 
 
+def require_swept_parameter(parameter: str) -> None:
+    """Refuse, in one line, a swept parameter that is not a real field of the parameters.
+
+    Parameters
+    ----------
+    parameter : str
+        The name.
+
+    Raises
+    ------
+    ParameterError
+        Not a field, or a text or integer one.
+
+    Examples
+    --------
+    >>> from rotorbody.dynamics.limit_cycles import require_swept_parameter
+    >>> require_swept_parameter("interblade_damping")  # a real field: no error
+    """
+    spec = FIELD_SPECS.get(parameter)
+    if spec is None or spec.text or spec.integer:
+        names = ", ".join(k for k, v in FIELD_SPECS.items() if not (v.text or v.integer))
+        raise ParameterError("parameter", parameter, f"a real parameter: {names}")
+
+
 def _start(params, condition, structure, mode, amplitude, system):
     """The linear mode scaled to the element-rate amplitude, in the rotating frame at the
     phase where the phase coordinate's rate is zero, and its rotating-frame period."""
@@ -516,7 +448,7 @@ def _start(params, condition, structure, mode, amplitude, system):
     chosen = modes[mode]
     n = structure.n_dofs
     blades = structure.n_blades * structure.blade_dofs
-    speed, j = params.rotor_speed, _QUARTER_TURN
+    speed, j = params.rotor_speed, QUARTER_TURN
     best = None
     for angle in np.linspace(0.0, 2 * math.pi, 73)[:-1]:  # the phase: the hub's x_r rate = 0
         start = mode_disturbance(
@@ -530,22 +462,11 @@ def _start(params, condition, structure, mode, amplitude, system):
         if best is None or measure < best[0]:
             best = (measure, z)
     z = best[1]
-    fixed = _fixed(z, 0.0, speed, n, blades)
+    fixed = fixed_frame_state(z, 0.0, speed, n, blades)
     _, rate = element_motion(system, np.zeros(1), fixed[None, :n], fixed[None, n:])
     z = z * amplitude / max(np.abs(rate).max(), 1e-300)
     frequency = abs(speed - chosen.eigenvalue.imag)  # in the rotating frame
     return z, 2 * math.pi / frequency, bool(chosen.eigenvalue.imag < speed)
-
-
-def _fixed(z, tau, speed, n, blades):
-    """The fixed-frame state (q, q') of a rotating-frame one."""
-    out = z.copy()
-    if n > blades:
-        turn = _turn(speed * tau)
-        x, xd = z[blades:n], z[n + blades :]
-        out[blades:n] = turn @ x
-        out[n + blades :] = turn @ (xd + speed * _QUARTER_TURN @ x)
-    return out
 
 
 def _amplitudes(f, system, state, period, speed, blades):
@@ -555,7 +476,7 @@ def _amplitudes(f, system, state, period, speed, blades):
     sol = solve_ivp(
         f, (0.0, period), state, method="DOP853", rtol=1e-12, atol=1e-16, dense_output=True
     )
-    fixed = np.array([_fixed(sol.sol(t), t, speed, n, blades) for t in times])
+    fixed = fixed_frame_state(sol.sol(times).T, times, speed, n, blades)
     _, rate = element_motion(system, times, fixed[:, :n], fixed[:, n:])
     lag = system.structure.model.lag_angle_weights(system.params.blade(1))
     nd = system.structure.blade_dofs

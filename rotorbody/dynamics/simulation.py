@@ -450,12 +450,12 @@ def vacuum_accelerations(
         The equations.
     tau : float
         The time Omega t.
-    q, qd : ndarray, (n,)
-        Coordinates and rates.
+    q, qd : ndarray, (..., n)
+        Coordinates and rates (one state, or many).
 
     Returns
     -------
-    ndarray, (n,)
+    ndarray, (..., n)
         The accelerations.
 
     Examples
@@ -469,7 +469,7 @@ def vacuum_accelerations(
     True
     """
     f0, mass = structure.residual_and_mass(tau, q, qd, None, np.arange(structure.n_dofs))
-    return np.linalg.solve(mass, -f0)
+    return np.linalg.solve(mass, -f0[..., None])[..., 0]
 
 
 def require_hover(params: RotorBodyParameters) -> None:

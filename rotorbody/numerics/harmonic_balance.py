@@ -29,13 +29,21 @@ N = d (2H + 1) + 2 equations g(u) = 0 define a curve: the branch, which starts a
   dp/ds changes sign; a fold is then located on the branch, by regula falsi on dp/ds between
   the two points about the sign change.
 
-**Stability.** The Floquet exponents come from Hill's matrix, -dg/dX, whose eigenvalues
-approximate lambda + i k omega, every exponent lambda repeated at every harmonic k. The d
-eigenvalues whose eigenvectors are most centred on the mean are taken (Lazarus & Thomas, "A
-harmonic-based method for computing the stability of periodic solutions of dynamical
-systems", C. R. Mecanique 338(9), 2010: the energy's centroid over the signed harmonics of
-the complex series nearest zero), and the multipliers are exp(lambda T). One of them,
-the shift along the orbit, is 1.
+**Stability.** The Floquet multipliers are those of the variational equations
+dz' = J(z(tau)) dz about the orbit: J at 2M equally spaced points of the orbit (its Fourier
+series, exact between the balance's samples), its trigonometric interpolant
+(:class:`rotorbody.numerics.periodic.TrigonometricInterpolant`), and the monodromy matrix by
+the package's Magnus integrator (:func:`rotorbody.numerics.floquet.monodromy`, rtol 1e-10).
+One multiplier, the shift along the orbit, is 1. Hill's method gives the same multipliers from
+the balance's own Jacobian (:meth:`HarmonicBalance.hill_multipliers`): the eigenvalues of
+Hill's matrix -dg/dX approximate lambda + i k omega, every exponent lambda repeated at every
+harmonic k, and the d whose eigenvectors are most centred on the mean are taken (Lazarus &
+Thomas, "A harmonic-based method for computing the stability of periodic solutions of
+dynamical systems", C. R. Mecanique 338(9), 2010: the energy's centroid over the signed
+harmonics of the complex series nearest zero). With J at the M samples the two agree to 1e-8
+(measured); twice the samples put the trivial multiplier nearer 1 (1.4e-7 against 1.5e-5 for
+the saturating damper's cycle at H = 12: ``tests/test_branches.py``), and the monodromy costs
+a fifth of the eigenvectors of Hill's matrix.
 
 The Jacobian of f at the samples is central differences with a step ``jacobian_step``, all
 in one call of f; the derivatives in a and p are differences of the residual.
@@ -52,7 +60,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from rotorbody.errors import ConvergenceError
-from rotorbody.numerics.periodic import fourier_basis
+from rotorbody.numerics.floquet import monodromy
+from rotorbody.numerics.periodic import TrigonometricInterpolant, fourier_basis
 
 
 @dataclass(frozen=True)
@@ -70,7 +79,7 @@ class BalancedOrbit:
     residual : float
         The balance's largest residual where Newton's method stopped.
     multipliers : ndarray, (d,)
-        The Floquet multipliers from Hill's matrix, largest modulus first.
+        The Floquet multipliers (:meth:`HarmonicBalance.multipliers`), largest modulus first.
 
     Examples
     --------
@@ -396,6 +405,17 @@ class HarmonicBalance:
         return t / np.linalg.norm(t)
 
     def multipliers(self, u: np.ndarray) -> np.ndarray:
+        """The Floquet multipliers of the variational equations (module docstring), largest
+        modulus first."""
+        x, a, omega, p = self.split(u)
+        count = 2 * self.basis.shape[0]
+        theta = 2.0 * math.pi * np.arange(count) / count
+        samples = self.jacobians(a * fourier_basis(theta, self.harmonics) @ x, p)
+        jacobian = TrigonometricInterpolant.through(samples, omega)
+        values = np.linalg.eigvals(monodromy(jacobian, 2.0 * math.pi / omega, rtol=1e-10))
+        return values[np.argsort(-np.abs(values), kind="stable")]
+
+    def hill_multipliers(self, u: np.ndarray) -> np.ndarray:
         """The Floquet multipliers from Hill's matrix (module docstring), largest first."""
         x, _, omega, _ = self.split(u)
         values, vectors = np.linalg.eig(self.hill_matrix(u))
@@ -430,6 +450,7 @@ class HarmonicBalance:
         max_amplitude: float = math.inf,
         max_step: float | None = None,
         progress: Callable[[int, int], None] | None = None,
+        stop: Callable[[np.ndarray], bool] | None = None,
     ) -> tuple[list[BalancedOrbit], list[Fold]]:
         """The branch from a point u by pseudo-arclength (module docstring), towards growing
         amplitude, until ``max_points`` or it leaves the parameter range or the amplitude.
@@ -446,6 +467,8 @@ class HarmonicBalance:
         max_amplitude : float
         progress : callable, optional
             Called with the points done and ``max_points``.
+        stop : callable, optional
+            ``stop(u)``: end the branch after the point u where it is true.
 
         Returns
         -------
@@ -486,7 +509,8 @@ class HarmonicBalance:
             if progress is not None:
                 progress(len(points), max_points)
             a, p = corrected[-3], corrected[-1]
-            if not parameter_range[0] <= p <= parameter_range[1] or a > max_amplitude or a < 0:
+            outside = not parameter_range[0] <= p <= parameter_range[1]
+            if outside or a > max_amplitude or a < 0 or (stop is not None and stop(corrected)):
                 break
         orbits = [self.orbit(v) for v in points]
         folds = [

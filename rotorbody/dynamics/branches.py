@@ -1,0 +1,430 @@
+"""Limit-cycle branches of the rotor-body by harmonic balance, from the linear analysis's Hopf
+point, continued by pseudo-arclength.
+
+The equations are the rotating frame's, autonomous for an isotropic rotor on Coleman's
+isotropic hub (:mod:`rotorbody.dynamics.rotating_frame`), evaluated for all the balance's
+samples in one call (:func:`~rotorbody.dynamics.rotating_frame.rotating_frame_batch`). The
+balance, the continuation through folds and Hill's Floquet multipliers are
+:mod:`rotorbody.numerics.harmonic_balance`.
+
+1. **The Hopf point.** The linear law's mode (``mode``, labelled by the MBC analysis) is
+   followed over the parameter's values, and the boundary where its real part is zero is
+   bracketed and found by Brent's method on the MBC modes. The balance at zero amplitude is then
+   solved there with the parameter free, from the rotating-frame eigenvector: its parameter is
+   the Hopf point of the branch. ``tests/test_branches.py`` checks that it is the MBC
+   boundary, and that the branch's cycles at small amplitude extrapolate to it.
+2. **The branch** grows from it by pseudo-arclength in the plane (element-rate amplitude / the
+   largest asked for, parameter / its range), with the cycle's largest element rate ``|L'|``
+   and blade lag angle on 1024 points of each orbit, its fixed-frame whirl, and its multipliers.
+
+Shooting (:func:`rotorbody.dynamics.limit_cycles.limit_cycle`) finds the same cycles one by
+one, about a thousand times slower (docs/nonlinear.md gives the measured figures); it stays as
+the check of the balance.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import brentq
+
+from rotorbody.aero.aeroelastic_system import aeroelastic_system
+from rotorbody.dynamics.limit_cycles import LimitCycle, require_swept_parameter
+from rotorbody.dynamics.rotating_frame import (
+    fixed_frame_state,
+    require_autonomous,
+    rotating_frame_batch,
+    rotating_structure,
+)
+from rotorbody.errors import ParameterError
+from rotorbody.loads import element_motion
+from rotorbody.model.params import RotorBodyParameters
+from rotorbody.model.system import RotorBodySystem, require_vacuum
+from rotorbody.numerics.harmonic_balance import BalancedOrbit, HarmonicBalance
+from rotorbody.stability.modes import mbc_modes
+
+__all__ = ["HarmonicBranch", "harmonic_balance_branch", "harmonic_balance_cycle"]
+
+
+@dataclass(frozen=True)
+class HarmonicBranch:
+    """A limit-cycle branch by harmonic balance (:func:`harmonic_balance_branch`).
+
+    Parameters
+    ----------
+    parameter : str
+        The swept parameter's name.
+    values : ndarray, (k,)
+        Its value at each cycle (the branch's points after the Hopf point).
+    element_rate_amplitude, lag_amplitude : ndarray, (k,)
+        Each cycle's largest ``|L'|`` (per Omega R) and blade lag angle (rad).
+    whirl_frequency : ndarray, (k,)
+        The hub's whirl in the fixed frame, per rev (the linear mode's at the Hopf point).
+    period : ndarray, (k,)
+        The rotating-frame period, in tau.
+    stable : ndarray of bool, (k,)
+        Every multiplier but the trivial one inside the unit circle.
+    largest_multiplier : ndarray, (k,)
+        The modulus of the largest non-trivial multiplier.
+    hopf : float
+        The parameter at the Hopf point (the balance's, at zero amplitude).
+    linear_boundary : float
+        The MBC analysis's stability boundary of the mode.
+    folds : tuple of dict
+        Each fold's parameter and element-rate amplitude.
+    orbits : tuple of BalancedOrbit
+        The cycles' Fourier series (rotating frame; :func:`harmonic_balance_cycle` solves
+        between them).
+    settings : dict
+        Parameters, condition, mode, harmonics, samples and the range.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rotorbody.dynamics.branches import HarmonicBranch
+    >>> HarmonicBranch.__dataclass_fields__["hopf"].type
+    'float'
+    """
+
+    parameter: str
+    values: np.ndarray
+    element_rate_amplitude: np.ndarray
+    lag_amplitude: np.ndarray
+    whirl_frequency: np.ndarray
+    period: np.ndarray
+    stable: np.ndarray
+    largest_multiplier: np.ndarray
+    hopf: float
+    linear_boundary: float
+    folds: tuple[dict, ...]
+    orbits: tuple[BalancedOrbit, ...] = field(repr=False)
+    settings: dict = field(default_factory=dict)
+
+    def to_dict(self) -> dict:
+        """The branch in JSON types (without the Fourier series).
+
+        Returns
+        -------
+        dict
+        """
+        arrays = {
+            name: getattr(self, name).tolist()
+            for name in (
+                "values",
+                "element_rate_amplitude",
+                "lag_amplitude",
+                "whirl_frequency",
+                "period",
+                "stable",
+                "largest_multiplier",
+            )
+        }
+        return {
+            "parameter": self.parameter,
+            **arrays,
+            "hopf": self.hopf,
+            "linear_boundary": self.linear_boundary,
+            "folds": list(self.folds),
+            "settings": self.settings,
+        }
+
+
+def harmonic_balance_branch(
+    params: RotorBodyParameters,
+    parameter: str,
+    start: float,
+    stop: float,
+    points: int = 50,
+    max_amplitude: float | None = None,
+    harmonics: int = 12,
+    mode: str = "lag regressive",
+    condition: str = "hub",
+    ordering: str = "exact",
+    progress: Callable[[int, int], None] | None = None,
+) -> HarmonicBranch:
+    """The limit-cycle branch from the Hopf point of ``mode`` in [start, stop] (module
+    docstring).
+
+    Parameters
+    ----------
+    params : RotorBodyParameters
+        An isotropic rotor on the isotropic hub, in vacuo; the law ``params.element_model``.
+    parameter : str
+        The parameter swept (a real field of :class:`RotorBodyParameters`).
+    start, stop : float
+        Its range: the Hopf point is looked for in it, and the branch ends where it leaves it.
+    points : int
+        At most this many cycles after the Hopf point (the continuation's step is 1 / points
+        of the scaled plane at first, at most 2 / points).
+    max_amplitude : float, optional
+        The branch ends beyond this element rate (per Omega R); default 5 knees for the
+        saturating law, else 0.01.
+    harmonics : int
+        H, the balance's harmonics (12: the saturating damper's cycle in
+        ``tests/test_branches.py`` within 3.2e-6 of H = 24's, measured).
+    mode : str
+        The linear mode the branch grows from (an MBC label).
+    condition : {"hub"}
+    ordering : {"exact", "eps2"}
+    progress : callable, optional
+        Called with the cycles done and ``points``.
+
+    Returns
+    -------
+    HarmonicBranch
+
+    Raises
+    ------
+    ParameterError
+        A condition where the cycle is a torus, a bad argument, or no Hopf point of the mode in
+        the range.
+    ConvergenceError
+        The balance or the continuation did not converge (its residuals).
+
+    Examples
+    --------
+    See ``tests/test_branches.py``.
+
+    >>> from rotorbody.dynamics.branches import harmonic_balance_branch
+    >>> from rotorbody.model.params import RotorBodyParameters
+    >>> p = RotorBodyParameters(lock_number=0.0)
+    >>> harmonic_balance_branch(p, "omega", 0.1, 0.2)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    rotorbody.errors.ParameterError: parameter parameter='omega' is invalid: ...
+    """
+    low, high, max_amplitude = _checked(
+        params, parameter, start, stop, points, max_amplitude, harmonics, condition
+    )
+    boundary, nearest = _linear_boundary(params, parameter, low, high, mode, condition)
+    hb, n, blades = _balance(params, parameter, harmonics, condition, ordering, high - low)
+    # the Hopf point: the balance at zero amplitude from the nearest grid point's mode
+    eigenvalue = _mode_growth(params, parameter, nearest, mode, condition)
+    hopf = hb.solve(hb.linear_start(nearest, abs(params.rotor_speed - eigenvalue.imag)))
+    x, _, omega, value = hb.split(hopf)
+    unit = BalancedOrbit(x, omega, value, 0.0, np.ones(2 * n))  # the Hopf mode, |X| = 1
+    rate_per_amplitude = _motion(params, parameter, unit, n, blades)[0]
+    hb.amplitude_scale = max_amplitude / rate_per_amplitude
+    orbits, folds = hb.branch(
+        hopf,
+        1.0 / points,
+        points + 1,
+        parameter_range=(low, high),
+        max_amplitude=hb.amplitude_scale,
+        max_step=2.0 / points,
+        progress=None if progress is None else lambda k, total: progress(k - 1, points),
+    )
+    settings = {
+        "parameters": params.as_dict(),
+        "condition": condition,
+        "ordering": ordering,
+        "mode": mode,
+        "range": [start, stop],
+        "harmonics": harmonics,
+        "samples": hb.basis.shape[0],
+        "max_amplitude": max_amplitude,
+        "regressive": _regressive(params, parameter, boundary, mode, condition),
+        "method": "harmonic balance (Galerkin, AFT), pseudo-arclength, Hill's multipliers",
+    }
+    cycles = [_cycle(params, parameter, o, n, blades, settings) for o in orbits[1:]]
+    return HarmonicBranch(
+        parameter,
+        np.array([o.parameter for o in orbits[1:]]),
+        np.array([c.element_rate_amplitude for c in cycles]),
+        np.array([c.lag_amplitude for c in cycles]),
+        np.array([c.whirl_frequency for c in cycles]),
+        np.array([c.period for c in cycles]),
+        np.array([c.stable for c in cycles]),
+        np.array([_largest(c.multipliers) for c in cycles]),
+        float(hopf[-1]),
+        boundary,
+        tuple(
+            {"parameter": f.parameter, "element_rate_amplitude": f.amplitude * rate_per_amplitude}
+            for f in folds
+        ),
+        tuple(orbits[1:]),
+        settings,
+    )
+
+
+def _checked(params, parameter, start, stop, points, max_amplitude, harmonics, condition):
+    """The branch's arguments refused in one line where bad: (low, high, max_amplitude)."""
+    require_swept_parameter(parameter)
+    if not (math.isfinite(start) and math.isfinite(stop) and start != stop):
+        raise ParameterError("stop", stop, f"a finite value other than start={start:g}")
+    if not 2 <= points <= 10000:
+        raise ParameterError("points", points, "2 <= points <= 10000")
+    if not 1 <= harmonics <= 64:
+        raise ParameterError("harmonics", harmonics, "1 <= H <= 64")
+    if condition != "hub":
+        raise ParameterError(
+            "condition", condition, "hub: the clamped rotor in vacuo has no limit cycle"
+        )
+    low, high = min(start, stop), max(start, stop)
+    for value in (low, high):  # each end checked against the parameter's range, the condition
+        point = params.replace(**{parameter: value})
+        require_vacuum(point, "the limit-cycle analysis")
+        require_autonomous(point, condition)
+    if max_amplitude is None:
+        saturating = params.element_model == "saturating"
+        max_amplitude = 5.0 * params.damper_knee_rate if saturating else 0.01
+    if not (math.isfinite(max_amplitude) and max_amplitude > 0.0):
+        raise ParameterError("max_amplitude", max_amplitude, "> 0 (an element rate)")
+    return low, high, max_amplitude
+
+
+def harmonic_balance_cycle(
+    params: RotorBodyParameters, branch: HarmonicBranch, value: float
+) -> LimitCycle:
+    """The branch's cycle at one value of its parameter: the balance solved there from the
+    nearest point of the branch.
+
+    Parameters
+    ----------
+    params : RotorBodyParameters
+        The configuration the branch was computed for.
+    branch : HarmonicBranch
+        From :func:`harmonic_balance_branch`.
+    value : float
+        The parameter's value, inside the branch's span.
+
+    Returns
+    -------
+    LimitCycle
+        As :func:`~rotorbody.dynamics.limit_cycles.limit_cycle` gives by shooting: its state
+        at tau = 0 in the rotating frame, its multipliers Hill's.
+
+    Raises
+    ------
+    ParameterError
+        A value outside the branch's span.
+    ConvergenceError
+        The balance did not converge there.
+
+    Examples
+    --------
+    See ``tests/test_branches.py``, against the shooting.
+    """
+    if branch.values.size == 0 or not branch.values.min() <= value <= branch.values.max():
+        span = f"{branch.values.min():g} .. {branch.values.max():g}" if branch.values.size else ""
+        raise ParameterError(branch.parameter, value, f"inside the branch's span {span}")
+    settings = branch.settings
+    low, high = sorted(settings["range"])
+    hb, n, blades = _balance(
+        params,
+        branch.parameter,
+        settings["harmonics"],
+        settings["condition"],
+        settings["ordering"],
+        high - low,
+    )
+    orbit = branch.orbits[int(np.argmin(np.abs(branch.values - value)))]
+    u = np.concatenate(
+        [(orbit.coefficients / orbit.amplitude).ravel(), [orbit.amplitude, orbit.frequency, value]]
+    )
+    solved = hb.orbit(hb.solve(u, "parameter"))
+    return _cycle(params, branch.parameter, solved, n, blades, settings)
+
+
+def _balance(params, parameter, harmonics, condition, ordering, span):
+    """The :class:`HarmonicBalance` of the rotating-frame equations in the parameter, the
+    systems kept for the last few values; with n and the blade coordinates' count."""
+    systems: dict[float, Callable] = {}
+
+    def rhs(z: np.ndarray, value: float) -> np.ndarray:
+        if value not in systems:
+            if len(systems) > 4:
+                systems.clear()
+            systems[value] = rotating_frame_batch(
+                params.replace(**{parameter: value}), condition, ordering
+            )
+        return systems[value](z)
+
+    _, n, blades = rotating_structure(params, condition, ordering)
+    hb = HarmonicBalance(
+        rhs,
+        2 * n,
+        harmonics,
+        phase_coordinate=blades,  # the hub's x_r
+        parameter_scale=span,
+        jacobian_step=1e-8,  # well inside the knee's rounding (2e-6 at the tests' knee)
+        zero_step=1e-6,  # the Hopf point's optimum: 9e-10 of the MBC boundary (tests)
+    )
+    return hb, n, blades
+
+
+def _largest(multipliers):
+    """The largest non-trivial multiplier's modulus (the trivial: the nearest 1)."""
+    return float(np.abs(np.delete(multipliers, np.argmin(np.abs(multipliers - 1.0)))).max())
+
+
+def _cycle(params, parameter, orbit, n, blades, settings):
+    """The :class:`LimitCycle` of a balanced orbit."""
+    rate, lag = _motion(params, parameter, orbit, n, blades)
+    sign = -1.0 if settings["regressive"] else 1.0
+    point = params.replace(**{parameter: orbit.parameter})
+    return LimitCycle(
+        orbit.period,
+        float(params.rotor_speed + sign * orbit.frequency),
+        orbit.state(0.0),
+        orbit.multipliers,
+        rate,
+        lag,
+        orbit.residual,
+        {**settings, "parameters": point.as_dict(), "start": "the branch's nearest cycle"},
+    )
+
+
+def _mode_growth(params, parameter, value, mode, condition):
+    """The linear law's eigenvalue of the mode ``mode`` at the parameter's value (MBC)."""
+    linear = params.replace(element_model="linear", **{parameter: value})
+    modes = mbc_modes(RotorBodySystem(linear, condition))
+    if mode not in modes.labels:
+        raise ParameterError("mode", mode, ", ".join(modes.labels))
+    return modes[mode].eigenvalue
+
+
+def _linear_boundary(params, parameter, low, high, mode, condition):
+    """The mode's stability boundary in [low, high] from the MBC modes (the first sign change
+    of its real part on 17 points, then Brent's method to 1e-13), and the grid point nearer
+    it (the balance's Hopf point is searched from there, independently)."""
+    grid = np.linspace(low, high, 17)
+    growth = [_mode_growth(params, parameter, v, mode, condition).real for v in grid]
+    for k in range(grid.size - 1):
+        if growth[k] * growth[k + 1] <= 0.0:
+            boundary = brentq(
+                lambda v: _mode_growth(params, parameter, v, mode, condition).real,
+                grid[k],
+                grid[k + 1],
+                xtol=1e-13,
+                rtol=1e-13,
+            )
+            nearer = grid[k] if abs(growth[k]) < abs(growth[k + 1]) else grid[k + 1]
+            return float(boundary), float(nearer)
+    raise ParameterError(
+        "stop",
+        high,
+        f"a range where the linear law's {mode} mode changes stability (its growth rate "
+        f"{growth[0]:.2e} at {low:g} and {growth[-1]:.2e} at {high:g}): no Hopf point in it",
+    )
+
+
+def _regressive(params, parameter, value, mode, condition):
+    return bool(_mode_growth(params, parameter, value, mode, condition).imag < params.rotor_speed)
+
+
+def _motion(params, parameter, orbit, n, blades):
+    """The largest element rate and lag angle on the orbit (1024 points: a sinusoid's peak
+    within 5e-6), in the fixed frame."""
+    point = params.replace(**{parameter: orbit.parameter})
+    system = aeroelastic_system(point, "hub")
+    tau = np.linspace(0.0, orbit.period, 1024, endpoint=False)
+    fixed = fixed_frame_state(orbit.state(tau), tau, point.rotor_speed, n, blades)
+    _, rate = element_motion(system, tau, fixed[:, :n], fixed[:, n:])
+    weights = system.structure.model.lag_angle_weights(point.blade(1))
+    nd = system.structure.blade_dofs
+    angles = fixed[:, :blades].reshape(tau.size, -1, nd) @ weights
+    return float(np.abs(rate).max()), float(np.abs(angles).max())
