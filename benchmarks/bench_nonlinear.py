@@ -12,12 +12,13 @@ that derives and compiles the equations:
    and its time over the analytic model's at rtol 1e-8 (the same system and release; the
    analytic one is the more accurate);
 3. 100 revolutions of the analytic model from the hover trim with aerodynamics (lock 7);
-4. a 50-cycle limit-cycle branch by harmonic balance (H = 12, pseudo-arclength from the Hopf
-   point, Hill's multipliers): the saturating damper (knee 1e-4) in Coleman's isotropic hub
-   (omega_h = 0.55), continued in zeta_IB from the Hopf point; and one cycle at 1.5 times the
-   critical damping by shooting (DOP853 at rtol 1e-12, from the describing function's start)
-   against the same cycle by the balance from the branch's nearest point (the baseline does
-   the same work: one converged cycle with its multipliers).
+4. a limit-cycle branch of at least 50 cycles by harmonic balance (H = 12, pseudo-arclength
+   from the Hopf point, each cycle's Floquet multipliers): the saturating damper (knee 1e-4)
+   in Coleman's isotropic hub (omega_h = 0.55), continued in zeta_IB from the Hopf point;
+   and one cycle at 1.5 times the critical damping by shooting (DOP853 at rtol 1e-12)
+   against the same cycle by the balance, each from its own method's cycle at the branch's
+   nearest point (the baseline does the same work: one converged cycle with its
+   multipliers, from a start one branch step away).
 
 The forward-flight row is printed with why it is not measured: the forward-flight simulation is
 refused (not verified yet).
@@ -120,25 +121,31 @@ def _branches() -> None:
         lambda: found.setdefault(
             "branch",
             harmonic_balance_branch(
-                HUB, "interblade_damping", 0.004, 0.03, points=50, max_amplitude=1e-3
+                HUB, "interblade_damping", 0.004, 0.03, points=64, max_amplitude=1e-3
             ),
         )
     )
     branch = found["branch"]
+    count = branch.values.size
+    verdict = "met" if count >= 50 and seconds <= 10.0 else "not met"
     print("limit cycles, saturating damper (knee 1e-4), isotropic hub, in zeta_IB:")
     print(
-        f"  harmonic balance, H = 12, {branch.values.size} cycles from the Hopf point: "
-        f"{seconds:.2f} s ({seconds / branch.values.size * 1e3:.0f} ms a cycle; goal: 50 "
-        "cycles in <= 10 s)"
+        f"  harmonic balance, H = 12, {count} cycles from the Hopf point with their "
+        f"multipliers: {seconds:.2f} s ({seconds / count * 1e3:.0f} ms a cycle; goal: 50 "
+        f"cycles in <= 10 s: {verdict})"
     )
+    # one cycle at 1.5 x critical, each method from its own cycle at the branch's nearest
+    # point (the same start distance: one step of the branch)
     value = 1.5 * CRITICAL
-    start = describing_function_amplitude(CRITICAL, value, 0.0, 1e-4)
+    nearest = float(branch.values[np.argmin(np.abs(branch.values - value))])
+    start = describing_function_amplitude(CRITICAL, nearest, 0.0, 1e-4)
+    neighbour = limit_cycle(HUB.replace(interblade_damping=nearest), start)  # untimed
     point = HUB.replace(interblade_damping=value)
-    shooting = _seconds(lambda: limit_cycle(point, start))
+    shooting = _seconds(lambda: limit_cycle(point, None, start=neighbour))
     balance = _seconds(lambda: harmonic_balance_cycle(HUB, branch, value))
     print(
-        f"  one cycle at 1.5 x critical: shooting {shooting:.2f} s, harmonic balance "
-        f"{balance:.3f} s ({shooting / balance:.0f} x)"
+        f"  one cycle at 1.5 x critical from the cycle at {nearest / CRITICAL:.4f} x: shooting "
+        f"{shooting:.2f} s, harmonic balance {balance:.3f} s ({shooting / balance:.0f} x)"
     )
 
 

@@ -199,3 +199,21 @@ def test_both_models_settle_on_the_balance_s_stable_cycles_inside_the_band():
                 ends.setdefault(model, []).append(deviation[-1])
         for model, (above, below) in ends.items():
             assert abs(above + below) / 2.0 <= 3e-3, (model, omega_h, above, below)
+
+
+def test_the_multipliers_of_the_variational_equations_are_hill_s():
+    # the saturating damper's unstable cycle at 1.5 x critical (H = 12): the monodromy of the
+    # variational equations (J at twice the balance's samples) against Hill's matrix, within
+    # 3e-5 (measured 1.45e-5: Hill's trivial multiplier is 1 within 1.46e-5, the monodromy's
+    # within 1.4e-7, asserted 5e-7)
+    from rotorbody.dynamics.branches import _balance
+
+    branch = harmonic_balance_branch(SATURATING, "interblade_damping", 0.004, 0.012, points=50)
+    hb, _, _ = _balance(SATURATING, "interblade_damping", 12, "hub", "exact", 0.008)
+    orbit = branch.orbits[int(np.argmin(np.abs(branch.values - 1.5 * HUB_CRITICAL_DAMPING)))]
+    u = np.concatenate([(orbit.coefficients / orbit.amplitude).ravel()])
+    u = np.concatenate([u, [orbit.amplitude, orbit.frequency, orbit.parameter]])
+    monodromy, hill = hb.multipliers(u), hb.hill_multipliers(u)
+    assert np.abs(np.sort_complex(monodromy) - np.sort_complex(hill)).max() <= 3e-5
+    assert np.min(np.abs(monodromy - 1.0)) <= 5e-7
+    assert abs(monodromy[0]) > 1.02

@@ -4,7 +4,7 @@ point, continued by pseudo-arclength.
 The equations are the rotating frame's, autonomous for an isotropic rotor on Coleman's
 isotropic hub (:mod:`rotorbody.dynamics.rotating_frame`), evaluated for all the balance's
 samples in one call (:func:`~rotorbody.dynamics.rotating_frame.rotating_frame_batch`). The
-balance, the continuation through folds and Hill's Floquet multipliers are
+balance, the continuation through folds and the cycles' Floquet multipliers are
 :mod:`rotorbody.numerics.harmonic_balance`.
 
 1. **The Hopf point.** The linear law's mode (``mode``, labelled by the MBC analysis) is
@@ -158,7 +158,7 @@ def harmonic_balance_branch(
         Its range: the Hopf point is looked for in it, and the branch ends where it leaves it.
     points : int
         At most this many cycles after the Hopf point (the continuation's step is 1 / points
-        of the scaled plane at first, at most 2 / points).
+        of the scaled plane at first, at most 1.5 / points).
     max_amplitude : float, optional
         The branch ends beyond this element rate (per Omega R); default 5 knees for the
         saturating law, else 0.01.
@@ -208,14 +208,20 @@ def harmonic_balance_branch(
     unit = BalancedOrbit(x, omega, value, 0.0, np.ones(2 * n))  # the Hopf mode, |X| = 1
     rate_per_amplitude = _motion(params, parameter, unit, n, blades)[0]
     hb.amplitude_scale = max_amplitude / rate_per_amplitude
+
+    def beyond(u: np.ndarray) -> bool:  # the element rate past the largest asked for
+        x, a, omega, value = hb.split(u)
+        orbit = BalancedOrbit(a * x, omega, value, 0.0, np.ones(2 * n))
+        return _motion(params, parameter, orbit, n, blades)[0] > max_amplitude
+
     orbits, folds = hb.branch(
         hopf,
         1.0 / points,
         points + 1,
         parameter_range=(low, high),
-        max_amplitude=hb.amplitude_scale,
-        max_step=2.0 / points,
+        max_step=1.5 / points,
         progress=None if progress is None else lambda k, total: progress(k - 1, points),
+        stop=beyond,
     )
     settings = {
         "parameters": params.as_dict(),
@@ -227,7 +233,8 @@ def harmonic_balance_branch(
         "samples": hb.basis.shape[0],
         "max_amplitude": max_amplitude,
         "regressive": _regressive(params, parameter, boundary, mode, condition),
-        "method": "harmonic balance (Galerkin, AFT), pseudo-arclength, Hill's multipliers",
+        "method": "harmonic balance (Galerkin, AFT), pseudo-arclength, Floquet multipliers of "
+        "the variational equations",
     }
     cycles = [_cycle(params, parameter, o, n, blades, settings) for o in orbits[1:]]
     return HarmonicBranch(
@@ -295,7 +302,7 @@ def harmonic_balance_cycle(
     -------
     LimitCycle
         As :func:`~rotorbody.dynamics.limit_cycles.limit_cycle` gives by shooting: its state
-        at tau = 0 in the rotating frame, its multipliers Hill's.
+        at tau = 0 in the rotating frame, its multipliers the variational equations'.
 
     Raises
     ------
