@@ -264,9 +264,7 @@ def _lco_parser(commands) -> None:
         type=float,
         help="harmonic balance: end beyond this element rate (default 5 knees, or 0.01)",
     )
-    lco.add_argument(
-        "--harmonics", type=int, default=12, help="harmonic balance: the harmonics H (12)"
-    )
+    lco.add_argument("--harmonics", type=int, help="harmonic balance: the harmonics H (default 12)")
     lco.add_argument("--mode", default="lag regressive", help="the linear mode to start from")
     _add_ordering(lco, default="exact")
     _add_parameters(lco)
@@ -301,7 +299,7 @@ def _lco(params: RotorBodyParameters, args: argparse.Namespace):
             "--amplitude is the shooting's start: give --method shooting, or --max-amplitude "
             "for the harmonic balance's end"
         )
-    if shooting and (args.max_amplitude is not None or args.harmonics != 12):
+    if shooting and (args.max_amplitude is not None or args.harmonics is not None):
         raise ValueError("--max-amplitude and --harmonics are the harmonic balance's options")
     if not shooting and (values.size < 2 or values[0] == values[-1]):
         raise ValueError(
@@ -333,7 +331,7 @@ def _lco(params: RotorBodyParameters, args: argparse.Namespace):
             float(values[-1]),
             values.size,
             args.max_amplitude,
-            args.harmonics,
+            12 if args.harmonics is None else args.harmonics,
             args.mode,
             args.condition,
             args.ordering,

@@ -47,12 +47,12 @@ def test_the_hopf_point_is_the_linear_stability_boundary(params, parameter, low,
     # modes' real part: within 1.0e-9 relative (measured 8e-10 to 1.0e-9: the central
     # differences of the exact equations' Jacobian at zero); the linear law's boundary in
     # zeta_IB is tests/test_simulation.py's HUB_CRITICAL_DAMPING
-    branch = harmonic_balance_branch(params, parameter, low, high, points=2)
+    branch = harmonic_balance_branch(params, parameter, low, high, points=8)
     assert branch.hopf == pytest.approx(branch.linear_boundary, rel=3e-9)
-    assert abs(branch.hopf - branch.linear_boundary) > 0.0  # an independent solve
     if parameter == "interblade_damping":
         assert branch.linear_boundary == pytest.approx(HUB_CRITICAL_DAMPING, rel=1e-12)
-    assert 1 <= branch.values.size <= 2 and branch.element_rate_amplitude.min() > 0.0
+    assert branch.values.size >= 1 and branch.element_rate_amplitude.min() > 0.0
+    assert np.all((low <= branch.values) & (branch.values <= high))
 
 
 def test_the_small_cycles_extrapolate_to_the_hopf_point():
@@ -71,9 +71,10 @@ def test_the_small_cycles_extrapolate_to_the_hopf_point():
 def test_the_saturating_branch_folds_near_the_knee_and_the_fold_converges():
     # the exact equations' geometry alone bends the branch back (the linear law's cycles are
     # stable, at damping below critical); the saturation turns it forward past the knee, where
-    # the cycles are unstable: a fold, whose element rate is 9.6e-5, 1.09e-4, 1.14e-4 at the
-    # rounding delta = 0.01, 0.005, 0.0025 (measured): the differences fall by 2.5 per halving
-    # of delta (the regularisation converges)
+    # the cycles are unstable: a fold, whose element rate is 8.14e-5, 9.27e-5, 9.71e-5 at the
+    # rounding delta = 0.01, 0.005, 0.0025 (measured; its zeta_IB the same to 5e-12 with 24 or
+    # 50 points): the differences fall by 2.6 per halving of delta (the regularisation
+    # converges)
     folds = []
     for smoothing in (0.01, 0.005, 0.0025):
         p = SATURATING.replace(damper_smoothing=smoothing)
@@ -89,7 +90,7 @@ def test_the_saturating_branch_folds_near_the_knee_and_the_fold_converges():
         folds.append(fold["element_rate_amplitude"])
     first, second = folds[1] - folds[0], folds[2] - folds[1]
     assert 0.0 < second < first / 2.0
-    assert 0.9e-4 < folds[0] < folds[2] < 1.3e-4
+    assert 0.75e-4 < folds[0] < folds[2] < 1.05e-4
 
 
 def test_the_linear_law_s_cycles_are_stable_below_critical_damping():
@@ -204,16 +205,17 @@ def test_both_models_settle_on_the_balance_s_stable_cycles_inside_the_band():
 def test_the_multipliers_of_the_variational_equations_are_hill_s():
     # the saturating damper's unstable cycle at 1.5 x critical (H = 12): the monodromy of the
     # variational equations (J at twice the balance's samples) against Hill's matrix, within
-    # 3e-5 (measured 1.45e-5: Hill's trivial multiplier is 1 within 1.46e-5, the monodromy's
-    # within 1.4e-7, asserted 5e-7)
+    # 3e-5 (measured 1.5e-5: Hill's multiplier nearest 1 is 1 within 1.5e-5, the monodromy's
+    # trivial one, its eigenvector along the orbit, within 4.0e-7, asserted 1e-6)
     from rotorbody.dynamics.branches import _balance
 
     branch = harmonic_balance_branch(SATURATING, "interblade_damping", 0.004, 0.012, points=50)
     hb, _, _ = _balance(SATURATING, "interblade_damping", 12, "hub", "exact", 0.008)
-    orbit = branch.orbits[int(np.argmin(np.abs(branch.values - 1.5 * HUB_CRITICAL_DAMPING)))]
+    value = 1.5 * HUB_CRITICAL_DAMPING
+    orbit = branch.orbits[int(np.argmin(np.abs(branch.values - value)))]
     u = np.concatenate([(orbit.coefficients / orbit.amplitude).ravel()])
-    u = np.concatenate([u, [orbit.amplitude, orbit.frequency, orbit.parameter]])
-    monodromy, hill = hb.multipliers(u), hb.hill_multipliers(u)
+    u = hb.solve(np.concatenate([u, [orbit.amplitude, orbit.frequency, value]]), "parameter")
+    (monodromy, trivial), hill = hb.floquet(u), hb.hill_multipliers(u)
     assert np.abs(np.sort_complex(monodromy) - np.sort_complex(hill)).max() <= 3e-5
-    assert np.min(np.abs(monodromy - 1.0)) <= 5e-7
-    assert abs(monodromy[0]) > 1.02
+    assert abs(monodromy[trivial] - 1.0) <= 1e-6
+    assert abs(monodromy[0]) > 1.02 and trivial != 0

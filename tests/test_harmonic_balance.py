@@ -58,7 +58,8 @@ def _errors(orbits):
 def test_the_hopf_point_and_the_branch_through_the_fold_are_the_closed_forms():
     # H = 8: mu within 3.6e-12 of R^4 - R^2 at every point, the frequency 1 within 1e-11, the
     # multipliers within 7.7e-10 (measured); the Hopf point at mu = 0 within 1e-14; one fold, at
-    # mu = -1/4 within 2.6e-13; each cycle unstable below the fold's radius, stable above
+    # mu = -1/4 within 7.2e-13; each cycle unstable below the fold's radius, stable above; the
+    # trivial multiplier the one whose eigenvector is the orbit's tangent
     hopf, orbits, folds = _branch(8)
     assert abs(hopf[-1]) <= 1e-12 and hopf[-2] == pytest.approx(1.0, abs=1e-12)
     errors = _errors(orbits[1:])
@@ -69,6 +70,7 @@ def test_the_hopf_point_and_the_branch_through_the_fold_are_the_closed_forms():
         radius = abs(orbit.coefficients[1, 1])
         if abs(radius**2 - 0.5) > 0.02:
             assert orbit.stable == (radius**2 > 0.5)
+        assert abs(orbit.multipliers[orbit.trivial] - 1.0) <= 1e-9
     assert orbits[-1].parameter > 0.5 or orbits[-1].amplitude > 2.0  # it left the range
 
 

@@ -18,13 +18,14 @@ balance, the continuation through folds and the cycles' Floquet multipliers are
    and blade lag angle on 1024 points of each orbit, its fixed-frame whirl, and its multipliers.
 
 Shooting (:func:`rotorbody.dynamics.limit_cycles.limit_cycle`) finds the same cycles one by
-one, about a thousand times slower (docs/nonlinear.md gives the measured figures); it stays as
+one, about 400 times slower (docs/nonlinear.md gives the measured figures); it stays as
 the check of the balance.
 """
 
 from __future__ import annotations
 
 import math
+import numbers
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -62,7 +63,8 @@ class HarmonicBranch:
     element_rate_amplitude, lag_amplitude : ndarray, (k,)
         Each cycle's largest ``|L'|`` (per Omega R) and blade lag angle (rad).
     whirl_frequency : ndarray, (k,)
-        The hub's whirl in the fixed frame, per rev (the linear mode's at the Hopf point).
+        Each cycle's frequency in the fixed frame, ``|Omega - omega|`` per rev (omega the
+        rotating frame's; at the Hopf point the linear mode's MBC frequency).
     period : ndarray, (k,)
         The rotating-frame period, in tau.
     stable : ndarray of bool, (k,)
@@ -74,7 +76,8 @@ class HarmonicBranch:
     linear_boundary : float
         The MBC analysis's stability boundary of the mode.
     folds : tuple of dict
-        Each fold's parameter and element-rate amplitude.
+        Each fold's parameter, element-rate amplitude and ``index``: the cycle of ``values``
+        where the parameter is extreme among the branch's points.
     orbits : tuple of BalancedOrbit
         The cycles' Fourier series (rotating frame; :func:`harmonic_balance_cycle` solves
         between them).
@@ -201,18 +204,15 @@ def harmonic_balance_branch(
     )
     boundary, nearest = _linear_boundary(params, parameter, low, high, mode, condition)
     hb, n, blades = _balance(params, parameter, harmonics, condition, ordering, high - low)
-    # the Hopf point: the balance at zero amplitude from the nearest grid point's mode
-    eigenvalue = _mode_growth(params, parameter, nearest, mode, condition)
-    hopf = hb.solve(hb.linear_start(nearest, abs(params.rotor_speed - eigenvalue.imag)))
+    hopf = hb.solve(_hopf_start(hb, params, parameter, nearest, mode, condition))
     x, _, omega, value = hb.split(hopf)
-    unit = BalancedOrbit(x, omega, value, 0.0, np.ones(2 * n))  # the Hopf mode, |X| = 1
-    rate_per_amplitude = _motion(params, parameter, unit, n, blades)[0]
+    small = 1e-6 * max_amplitude  # the rate per unit a in the linear limit
+    unit = BalancedOrbit(small * x, omega, value, 0.0, np.ones(2 * n))  # the Hopf mode
+    rate_per_amplitude = _motion(params, parameter, unit, n, blades)[0] / small
     hb.amplitude_scale = max_amplitude / rate_per_amplitude
 
     def beyond(u: np.ndarray) -> bool:  # the element rate past the largest asked for
-        x, a, omega, value = hb.split(u)
-        orbit = BalancedOrbit(a * x, omega, value, 0.0, np.ones(2 * n))
-        return _motion(params, parameter, orbit, n, blades)[0] > max_amplitude
+        return _rate(params, parameter, hb, u, n, blades) > max_amplitude
 
     orbits, folds = hb.branch(
         hopf,
@@ -232,34 +232,76 @@ def harmonic_balance_branch(
         "harmonics": harmonics,
         "samples": hb.basis.shape[0],
         "max_amplitude": max_amplitude,
-        "regressive": _regressive(params, parameter, boundary, mode, condition),
         "method": "harmonic balance (Galerkin, AFT), pseudo-arclength, Floquet multipliers of "
         "the variational equations",
     }
     cycles = [_cycle(params, parameter, o, n, blades, settings) for o in orbits[1:]]
+    kept = [  # the cycles in the range and the amplitude (the last may be past them)
+        k
+        for k, c in enumerate(cycles)
+        if low <= orbits[k + 1].parameter <= high and c.element_rate_amplitude <= max_amplitude
+    ]
+    cycles = [cycles[k] for k in kept]
     return HarmonicBranch(
         parameter,
-        np.array([o.parameter for o in orbits[1:]]),
+        np.array([orbits[k + 1].parameter for k in kept]),
         np.array([c.element_rate_amplitude for c in cycles]),
         np.array([c.lag_amplitude for c in cycles]),
         np.array([c.whirl_frequency for c in cycles]),
         np.array([c.period for c in cycles]),
-        np.array([c.stable for c in cycles]),
-        np.array([_largest(c.multipliers) for c in cycles]),
+        np.array([c.stable for c in cycles], dtype=bool),
+        np.array([np.abs(c.others).max() for c in cycles]),
         float(hopf[-1]),
         boundary,
         tuple(
-            {"parameter": f.parameter, "element_rate_amplitude": f.amplitude * rate_per_amplitude}
+            {
+                "parameter": f.parameter,
+                "element_rate_amplitude": _rate(params, parameter, hb, f.point, n, blades),
+                "index": f.index - 1,  # the cycle (of values) where the parameter is extreme
+            }
             for f in folds
         ),
-        tuple(orbits[1:]),
+        tuple(orbits[k + 1] for k in kept),
         settings,
     )
+
+
+def _hopf_start(hb, params, parameter, nearest, mode, condition):
+    """The balance's start at zero amplitude on the mode at the grid point nearest the
+    boundary. The MBC frequency omega_f (>= 0) is the rotating frame's Omega -+ omega_f, the
+    sign the mode's whirl: of the two, the eigenvalue of the rotating frame's J(0) whose real
+    part is the MBC mode's (the same exponent in either frame)."""
+    point = params.replace(**{parameter: nearest})
+    eigenvalue = _mode_growth(params, parameter, nearest, mode, condition)
+    values = np.linalg.eigvals(hb.zero_jacobian(nearest))
+    best = None
+    for frequency in (
+        abs(point.rotor_speed - eigenvalue.imag),
+        point.rotor_speed + eigenvalue.imag,
+    ):
+        candidate = values[np.argmin(np.abs(values - 1j * frequency))]
+        miss = abs(candidate - (eigenvalue.real + 1j * frequency))
+        if best is None or miss < best[0]:
+            best = (miss, frequency)
+    return hb.linear_start(nearest, best[1])
+
+
+def _rate(params, parameter, hb, u, n, blades):
+    """The largest element rate on the orbit at u."""
+    x, a, omega, value = hb.split(u)
+    orbit = BalancedOrbit(a * x, omega, value, 0.0, np.ones(2 * n))
+    return _motion(params, parameter, orbit, n, blades)[0]
 
 
 def _checked(params, parameter, start, stop, points, max_amplitude, harmonics, condition):
     """The branch's arguments refused in one line where bad: (low, high, max_amplitude)."""
     require_swept_parameter(parameter)
+    for name, value in (("start", start), ("stop", stop)):
+        if not isinstance(value, numbers.Real):
+            raise ParameterError(name, value, "a real number")
+    for name, value in (("points", points), ("harmonics", harmonics)):
+        if not isinstance(value, numbers.Integral):
+            raise ParameterError(name, value, "an integer")
     if not (math.isfinite(start) and math.isfinite(stop) and start != stop):
         raise ParameterError("stop", stop, f"a finite value other than start={start:g}")
     if not 2 <= points <= 10000:
@@ -287,7 +329,8 @@ def harmonic_balance_cycle(
     params: RotorBodyParameters, branch: HarmonicBranch, value: float
 ) -> LimitCycle:
     """The branch's cycle at one value of its parameter: the balance solved there from the
-    nearest point of the branch.
+    nearest point of the branch (in the parameter: where a fold puts two cycles at the value,
+    the one nearer that point's).
 
     Parameters
     ----------
@@ -302,7 +345,9 @@ def harmonic_balance_cycle(
     -------
     LimitCycle
         As :func:`~rotorbody.dynamics.limit_cycles.limit_cycle` gives by shooting: its state
-        at tau = 0 in the rotating frame, its multipliers the variational equations'.
+        at tau = 0 in the rotating frame (the phase where the hub's x_r has no sin theta
+        term; the shooting's is where x_r's rate is zero), its multipliers the variational
+        equations'.
 
     Raises
     ------
@@ -315,8 +360,10 @@ def harmonic_balance_cycle(
     --------
     See ``tests/test_branches.py``, against the shooting.
     """
-    if branch.values.size == 0 or not branch.values.min() <= value <= branch.values.max():
-        span = f"{branch.values.min():g} .. {branch.values.max():g}" if branch.values.size else ""
+    if branch.values.size == 0:
+        raise ParameterError("branch", branch.parameter, "a branch with at least one cycle")
+    if not branch.values.min() <= value <= branch.values.max():
+        span = f"{branch.values.min():g} .. {branch.values.max():g}"
         raise ParameterError(branch.parameter, value, f"inside the branch's span {span}")
     settings = branch.settings
     low, high = sorted(settings["range"])
@@ -363,25 +410,21 @@ def _balance(params, parameter, harmonics, condition, ordering, span):
     return hb, n, blades
 
 
-def _largest(multipliers):
-    """The largest non-trivial multiplier's modulus (the trivial: the nearest 1)."""
-    return float(np.abs(np.delete(multipliers, np.argmin(np.abs(multipliers - 1.0)))).max())
-
-
 def _cycle(params, parameter, orbit, n, blades, settings):
-    """The :class:`LimitCycle` of a balanced orbit."""
+    """The :class:`LimitCycle` of a balanced orbit; its whirl ``|Omega - omega|``, the fixed
+    frame's frequency of the hub's motion (as the MBC analysis gives the mode's)."""
     rate, lag = _motion(params, parameter, orbit, n, blades)
-    sign = -1.0 if settings["regressive"] else 1.0
     point = params.replace(**{parameter: orbit.parameter})
     return LimitCycle(
         orbit.period,
-        float(params.rotor_speed + sign * orbit.frequency),
+        float(abs(point.rotor_speed - orbit.frequency)),
         orbit.state(0.0),
         orbit.multipliers,
         rate,
         lag,
         orbit.residual,
         {**settings, "parameters": point.as_dict(), "start": "the branch's nearest cycle"},
+        orbit.trivial,
     )
 
 
@@ -417,10 +460,6 @@ def _linear_boundary(params, parameter, low, high, mode, condition):
         f"a range where the linear law's {mode} mode changes stability (its growth rate "
         f"{growth[0]:.2e} at {low:g} and {growth[-1]:.2e} at {high:g}): no Hopf point in it",
     )
-
-
-def _regressive(params, parameter, value, mode, condition):
-    return bool(_mode_growth(params, parameter, value, mode, condition).imag < params.rotor_speed)
 
 
 def _motion(params, parameter, orbit, n, blades):

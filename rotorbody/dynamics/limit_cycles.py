@@ -78,6 +78,9 @@ class LimitCycle:
         The shooting residual where Newton's method stopped.
     settings : dict
         The parameters, condition, ordering and the start.
+    trivial : int or None
+        The index of the trivial multiplier where it is known (the harmonic balance's: the
+        eigenvector along the orbit); None: the multiplier nearest 1 (the shooting's).
 
     Examples
     --------
@@ -94,12 +97,20 @@ class LimitCycle:
     lag_amplitude: float
     residual: float
     settings: dict = field(default_factory=dict)
+    trivial: int | None = None
 
     @property
     def stable(self) -> bool:
-        """Every multiplier but the trivial one (the nearest to 1) inside the unit circle."""
-        others = np.delete(self.multipliers, np.argmin(np.abs(self.multipliers - 1.0)))
-        return bool(np.all(np.abs(others) < 1.0))
+        """Every multiplier but the trivial one inside the unit circle."""
+        return bool(np.all(np.abs(self.others) < 1.0))
+
+    @property
+    def others(self) -> np.ndarray:
+        """The multipliers but the trivial one (:attr:`trivial`, or the nearest 1)."""
+        k = self.trivial
+        if k is None:
+            k = int(np.argmin(np.abs(self.multipliers - 1.0)))
+        return np.delete(self.multipliers, k)
 
     def to_dict(self) -> dict:
         """The cycle in JSON types.
@@ -118,6 +129,7 @@ class LimitCycle:
             "lag_amplitude": self.lag_amplitude,
             "residual": self.residual,
             "stable": self.stable,
+            "trivial": self.trivial,
             "settings": self.settings,
         }
 

@@ -26,24 +26,20 @@ N = d (2H + 1) + 2 equations g(u) = 0 define a curve: the branch, which starts a
   2010, sec. 4.4) predicts along the tangent (the null vector of dg/du) and corrects on the
   hyperplane normal to it. The arclength is measured in the bifurcation diagram's scaled plane
   (a / a_s, p / p_s), so the points are evenly spaced on the figure. It passes folds, where
-  dp/ds changes sign; a fold is then located on the branch, by regula falsi on dp/ds between
-  the two points about the sign change.
+  p is extreme along the branch; a fold is located by Brent's bounded search for the extreme
+  of p(a) about the point where p is extreme among its neighbours (a is a regular coordinate
+  there).
 
-**Stability.** The Floquet multipliers are those of the variational equations
-dz' = J(z(tau)) dz about the orbit: J at 2M equally spaced points of the orbit (its Fourier
-series, exact between the balance's samples), its trigonometric interpolant
-(:class:`rotorbody.numerics.periodic.TrigonometricInterpolant`), and the monodromy matrix by
-the package's Magnus integrator (:func:`rotorbody.numerics.floquet.monodromy`, rtol 1e-10).
-One multiplier, the shift along the orbit, is 1. Hill's method gives the same multipliers from
-the balance's own Jacobian (:meth:`HarmonicBalance.hill_multipliers`): the eigenvalues of
-Hill's matrix -dg/dX approximate lambda + i k omega, every exponent lambda repeated at every
-harmonic k, and the d whose eigenvectors are most centred on the mean are taken (Lazarus &
-Thomas, "A harmonic-based method for computing the stability of periodic solutions of
-dynamical systems", C. R. Mecanique 338(9), 2010: the energy's centroid over the signed
-harmonics of the complex series nearest zero). With J at the M samples the two agree to 1e-8
-(measured); twice the samples put the trivial multiplier nearer 1 (1.4e-7 against 1.5e-5 for
-the saturating damper's cycle at H = 12: ``tests/test_branches.py``), and the monodromy costs
-a fifth of the eigenvectors of Hill's matrix.
+**Stability.** The Floquet multipliers of the variational equations dz' = J(z(tau)) dz: J at
+2M points of the orbit (its Fourier series), interpolated
+(:class:`rotorbody.numerics.periodic.TrigonometricInterpolant`), the monodromy by the Magnus
+integrator (:func:`rotorbody.numerics.floquet.monodromy`, rtol 1e-10). The trivial
+multiplier, 1, is the one whose eigenvector lies along the orbit. Hill's method is the check
+(:meth:`HarmonicBalance.hill_multipliers`): Hill's matrix -dg/dX has the eigenvalues
+lambda + i k omega, and the d whose eigenvectors are most centred on the mean are taken
+(Lazarus & Thomas, C. R. Mecanique 338(9), 2010). Measured in ``tests/test_branches.py``: the
+two within 1.5e-5, the monodromy's trivial multiplier 1 within 4.0e-7 against Hill's 1.5e-5,
+at a fifth of the cost.
 
 The Jacobian of f at the samples is central differences with a step ``jacobian_step``, all
 in one call of f; the derivatives in a and p are differences of the residual.
@@ -55,9 +51,10 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.optimize import minimize_scalar
 
 from rotorbody.errors import ConvergenceError
 from rotorbody.numerics.floquet import monodromy
@@ -80,6 +77,9 @@ class BalancedOrbit:
         The balance's largest residual where Newton's method stopped.
     multipliers : ndarray, (d,)
         The Floquet multipliers (:meth:`HarmonicBalance.multipliers`), largest modulus first.
+    trivial : int
+        The index of the trivial multiplier, the shift along the orbit (its eigenvector the
+        orbit's tangent); -1: the multiplier nearest 1.
 
     Examples
     --------
@@ -96,6 +96,7 @@ class BalancedOrbit:
     parameter: float
     residual: float
     multipliers: np.ndarray
+    trivial: int = -1
 
     @property
     def amplitude(self) -> float:
@@ -114,9 +115,14 @@ class BalancedOrbit:
 
     @property
     def stable(self) -> bool:
-        """Every multiplier but the trivial one (the nearest to 1) inside the unit circle."""
-        others = np.delete(self.multipliers, np.argmin(np.abs(self.multipliers - 1.0)))
-        return bool(np.all(np.abs(others) < 1.0))
+        """Every multiplier but the trivial one inside the unit circle."""
+        return bool(np.all(np.abs(self.others) < 1.0))
+
+    @property
+    def others(self) -> np.ndarray:
+        """The multipliers but the trivial one."""
+        k = self.trivial if self.trivial >= 0 else np.argmin(np.abs(self.multipliers - 1.0))
+        return np.delete(self.multipliers, k)
 
     def state(self, tau) -> np.ndarray:
         """z at the times tau: shape (*tau.shape, d)."""
@@ -126,25 +132,30 @@ class BalancedOrbit:
 
 @dataclass(frozen=True)
 class Fold:
-    """A fold of the branch, where dp/ds changes sign (:meth:`HarmonicBalance.branch`).
+    """A fold of the branch, where p is extreme along it (:meth:`HarmonicBalance.branch`).
 
     Parameters
     ----------
     parameter, amplitude : float
         p and a at the fold.
     index : int
-        The branch point after which dp/ds changes sign.
+        The branch point (of the list :meth:`HarmonicBalance.branch` returns) where p is
+        extreme among the points.
+    point : ndarray
+        u at the fold.
 
     Examples
     --------
+    >>> import numpy as np
     >>> from rotorbody.numerics.harmonic_balance import Fold
-    >>> Fold(-0.25, 0.707, 3).index
+    >>> Fold(-0.25, 0.707, 3, np.zeros(3)).index
     3
     """
 
     parameter: float
     amplitude: float
     index: int
+    point: np.ndarray = field(repr=False)
 
 
 class HarmonicBalance:
@@ -161,7 +172,8 @@ class HarmonicBalance:
     phase_coordinate : int
         The coordinate whose sin theta coefficient is held at zero.
     samples : int, optional
-        M >= 2H + 1; default 4 (H + 1).
+        M >= 2H + 1; default 4 (H + 1) (M >= 3H + 1 projects the products of two truncated
+        series without aliasing).
     amplitude_scale, parameter_scale : float
         a_s and p_s: the differences' steps (1e-6 of them, at least) and the continuation's
         plane.
@@ -214,10 +226,10 @@ class HarmonicBalance:
         weights[0] = 1.0 / samples
         self.projection = (self.basis * weights).T  # P (B, M): Galerkin coefficients
         b = 2 * harmonics + 1
-        self.rate = np.zeros((b, b))  # D: d/dtheta on the coefficients
+        self.derivative = np.zeros((b, b))  # D: d/dtheta on the coefficients
         for k in range(1, harmonics + 1):
-            self.rate[2 * k - 1, 2 * k] = k  # (a cos + b sin)' = k b cos - k a sin
-            self.rate[2 * k, 2 * k - 1] = -k
+            self.derivative[2 * k - 1, 2 * k] = k  # (a cos + b sin)' = k b cos - k a sin
+            self.derivative[2 * k, 2 * k - 1] = -k
         self._zero_jacobians: dict[float, np.ndarray] = {}
 
     @property
@@ -270,11 +282,12 @@ class HarmonicBalance:
         ndarray
             u, with omega the eigenvalue's imaginary part.
         """
-        values, vectors = np.linalg.eig(self._zero_jacobian(parameter))
+        values, vectors = np.linalg.eig(self.zero_jacobian(parameter))
         k = int(np.argmin(np.abs(values - 1j * frequency)))
         return self.start(vectors[:, k], float(values[k].imag), parameter)
 
-    def _zero_jacobian(self, p: float) -> np.ndarray:
+    def zero_jacobian(self, p: float) -> np.ndarray:
+        """df/dz at z = 0 (central differences, ``zero_step``), kept for the last p."""
         if p not in self._zero_jacobians:
             self._zero_jacobians = {p: self.jacobians(np.zeros((1, self.d)), p, self.zero_step)[0]}
         return self._zero_jacobians[p]
@@ -293,13 +306,13 @@ class HarmonicBalance:
         """f(a S X) / a at the samples (the linearised J(0) S X at a = 0)."""
         z = self.basis @ x
         if a == 0.0:
-            return z @ self._zero_jacobian(p).T
+            return z @ self.zero_jacobian(p).T
         return self.rhs(a * z, p) / a
 
     def residual(self, u: np.ndarray) -> np.ndarray:
         """g(u): the balance (2H + 1) d, the phase condition and ``|X|^2 - 1``."""
         x, a, omega, p = self.split(u)
-        balance = omega * self.rate @ x - self.projection @ self._scaled_rhs(x, a, p)
+        balance = omega * self.derivative @ x - self.projection @ self._scaled_rhs(x, a, p)
         return np.concatenate(
             [balance.ravel(), [x[2, self.phase_coordinate], x.ravel() @ x.ravel() - 1.0]]
         )
@@ -308,11 +321,11 @@ class HarmonicBalance:
         """-dg/dX of the balance rows: P J S - omega D, ((2H + 1) d, (2H + 1) d)."""
         x, a, omega, p = self.split(u)
         if a == 0.0:
-            jac = np.broadcast_to(self._zero_jacobian(p), (self.basis.shape[0], self.d, self.d))
+            jac = np.broadcast_to(self.zero_jacobian(p), (self.basis.shape[0], self.d, self.d))
         else:
             jac = self.jacobians(a * self.basis @ x, p)
         hill = np.einsum("bj,jik,jc->bick", self.projection, jac, self.basis, optimize=True)
-        hill -= omega * np.einsum("bc,ik->bick", self.rate, np.eye(self.d))
+        hill -= omega * np.einsum("bc,ik->bick", self.derivative, np.eye(self.d))
         n = x.size
         return hill.reshape(n, n)
 
@@ -325,7 +338,7 @@ class HarmonicBalance:
         out[:n, :n] = -self.hill_matrix(u)
         out[n, 2 * self.d + self.phase_coordinate] = 1.0
         out[n + 1, :n] = 2.0 * x.ravel()
-        out[:n, n + 1] = (self.rate @ x).ravel()
+        out[:n, n + 1] = (self.derivative @ x).ravel()
         step_a = 1e-6 * max(a, self.amplitude_scale)
         out[:, n] = (self.residual(_shifted(u, -3, step_a)) - g) / step_a
         step_p = 1e-7 * max(abs(p), self.parameter_scale)
@@ -351,7 +364,8 @@ class HarmonicBalance:
         hold : {"amplitude", "parameter", "arclength"}
             The extra equation: a or p held at its start's value, or ``constraint``.
         tol : float
-            On the largest residual.
+            On the largest residual; a residual within 100 tol that no longer halves (the
+            central differences' noise floor) is accepted.
         max_iterations : int
         constraint : (ndarray, ndarray), optional
             (w, u0) for ``hold="arclength"``: w . (u - u0) = 0.
@@ -364,7 +378,7 @@ class HarmonicBalance:
         Raises
         ------
         ConvergenceError
-            Newton's residuals did not fall below ``tol``.
+            Newton's residuals did not fall below ``tol``, or its matrix was singular.
         """
         index = {"amplitude": -3, "parameter": -1}.get(hold)
         target = u.copy()
@@ -385,10 +399,15 @@ class HarmonicBalance:
             history.append(float(max(np.abs(g).max(), abs(extra))))
             if history[-1] <= tol:
                 return u
+            if history[-1] <= 100.0 * tol and len(history) > 1 and history[-1] > history[-2] / 2:
+                return u  # stagnant at the differences' noise floor, within 100 tol
             if iteration == max_iterations or not np.isfinite(history[-1]):
                 break
             system = np.vstack([self.jacobian(u, g), row])
-            u = u + np.linalg.solve(system, -np.concatenate([g, [extra]]))
+            try:
+                u = u + np.linalg.solve(system, -np.concatenate([g, [extra]]))
+            except np.linalg.LinAlgError:
+                break
             if index is not None:
                 u[index] = target[index]
         raise ConvergenceError(
@@ -399,21 +418,36 @@ class HarmonicBalance:
 
     def tangent(self, u: np.ndarray, previous: np.ndarray) -> np.ndarray:
         """The unit null vector of dg/du, oriented along ``previous``."""
-        t = np.linalg.solve(
-            np.vstack([self.jacobian(u), previous]), np.r_[np.zeros(u.size - 1), 1.0]
-        )
+        try:
+            t = np.linalg.solve(
+                np.vstack([self.jacobian(u), previous]), np.r_[np.zeros(u.size - 1), 1.0]
+            )
+        except np.linalg.LinAlgError:
+            raise ConvergenceError(
+                "the branch's tangent is undefined (a singular Jacobian: a branch point)",
+                "take another continuation step, or start nearer",
+            ) from None
         return t / np.linalg.norm(t)
 
     def multipliers(self, u: np.ndarray) -> np.ndarray:
         """The Floquet multipliers of the variational equations (module docstring), largest
         modulus first."""
+        return self.floquet(u)[0]
+
+    def floquet(self, u: np.ndarray) -> tuple[np.ndarray, int]:
+        """The multipliers (:meth:`multipliers`) and the index of the trivial one: the one
+        whose eigenvector is the most nearly parallel to the orbit's tangent z'(0)."""
         x, a, omega, p = self.split(u)
         count = 2 * self.basis.shape[0]
         theta = 2.0 * math.pi * np.arange(count) / count
         samples = self.jacobians(a * fourier_basis(theta, self.harmonics) @ x, p)
         jacobian = TrigonometricInterpolant.through(samples, omega)
-        values = np.linalg.eigvals(monodromy(jacobian, 2.0 * math.pi / omega, rtol=1e-10))
-        return values[np.argsort(-np.abs(values), kind="stable")]
+        values, vectors = np.linalg.eig(monodromy(jacobian, 2.0 * math.pi / omega, rtol=1e-10))
+        order = np.argsort(-np.abs(values), kind="stable")
+        values, vectors = values[order], vectors[:, order]
+        tangent = _tangent_at_zero(x, self.harmonics)
+        cosines = np.abs(tangent @ vectors) / np.linalg.norm(vectors, axis=0)
+        return values, int(np.argmax(cosines))
 
     def hill_multipliers(self, u: np.ndarray) -> np.ndarray:
         """The Floquet multipliers from Hill's matrix (module docstring), largest first."""
@@ -438,8 +472,11 @@ class HarmonicBalance:
         """The :class:`BalancedOrbit` at u."""
         x, a, omega, p = self.split(u)
         residual = float(np.abs(self.residual(u)).max())
-        multipliers = self.multipliers(u) if with_multipliers else np.full(self.d, np.nan)
-        return BalancedOrbit(a * x, omega, p, residual, multipliers)
+        if with_multipliers:
+            multipliers, trivial = self.floquet(u)
+        else:
+            multipliers, trivial = np.full(self.d, np.nan), -1
+        return BalancedOrbit(a * x, omega, p, residual, multipliers, trivial)
 
     def branch(
         self,
@@ -461,7 +498,7 @@ class HarmonicBalance:
             A point of the branch (a Hopf point: a = 0).
         step, max_step : float
             The first and the largest step in the scaled plane (a / a_s, p / p_s); the step
-            grows by 1.5 after an easy correction and halves after a failed one.
+            grows by 1.5 after each converged correction and halves after a failed one.
         max_points : int
         parameter_range : (float, float)
         max_amplitude : float
@@ -513,41 +550,45 @@ class HarmonicBalance:
             if outside or a > max_amplitude or a < 0 or (stop is not None and stop(corrected)):
                 break
         orbits = [self.orbit(v) for v in points]
-        folds = [
-            self._fold(points[k], points[k + 1], tangents[k], k)
-            for k in range(len(points) - 1)
-            if tangents[k][-1] * tangents[k + 1][-1] < 0.0 and points[k][-3] > 0.0
-        ]  # at a Hopf point (a = 0) dp/ds is zero: not a fold
-        return orbits, folds
+        return orbits, self._folds(points)
 
-    def _fold(self, left, right, tangent, index) -> Fold:
-        """The fold between two branch points where dp/ds changes sign: regula falsi
-        (Illinois) on the fraction sigma of the chord, each trial point corrected onto the
-        branch on the hyperplane normal to the chord, until dp/ds < 1e-10 of the tangent."""
-        chord = right - left
-        row = chord / (chord @ chord)
-        ends = [(0.0, tangent[-1]), (1.0, self.tangent(right, tangent)[-1])]
-        side = 0
-        point = left
-        for _ in range(40):
-            (s0, t0), (s1, t1) = ends
-            sigma = (s0 * t1 - s1 * t0) / (t1 - t0)
-            anchor = left + sigma * chord
-            point = self.solve(anchor, "arclength", constraint=(row, anchor))
-            rate = self.tangent(point, tangent)[-1]
-            if abs(rate) < 1e-10:
-                break
-            if rate * t0 < 0.0:
-                ends[1] = (sigma, rate)
-                if side == 1:
-                    ends[0] = (s0, t0 / 2.0)
-                side = 1
-            else:
-                ends[0] = (sigma, rate)
-                if side == -1:
-                    ends[1] = (s1, t1 / 2.0)
-                side = -1
-        return Fold(float(point[-1]), float(point[-3]), index)
+    def _folds(self, points) -> list[Fold]:
+        """The folds: each interior point where p is extreme among its neighbours (by more
+        than 1e-10 of p_s), located by Brent's bounded search for the extreme of p(a) between
+        the neighbours, each p(a) the balance solved with a held."""
+        p = np.array([u[-1] for u in points])
+        a = np.array([u[-3] for u in points])
+        margin = 1e-10 * self.parameter_scale
+        folds = []
+        for k in range(1, len(points) - 1):
+            rise, fall = p[k] - p[k - 1], p[k + 1] - p[k]
+            if rise * fall >= 0.0 or min(abs(rise), abs(fall)) <= margin:
+                continue
+            sign = 1.0 if rise > 0.0 else -1.0  # a maximum of p: minimise -p
+            solved: dict[float, np.ndarray] = {}
+
+            def objective(amplitude, k=k, sign=sign, solved=solved):
+                start = points[k].copy()
+                start[-3] = amplitude
+                solved[amplitude] = self.solve(start, "amplitude")
+                return -sign * solved[amplitude][-1]
+
+            found = minimize_scalar(
+                objective,
+                bounds=(a[k - 1], a[k + 1]),
+                method="bounded",
+                options={"xatol": 1e-7 * (a[k + 1] - a[k - 1])},
+            )
+            point = solved[found.x] if found.x in solved else points[k]
+            folds.append(Fold(float(point[-1]), float(point[-3]), k, point))
+        return folds
+
+
+def _tangent_at_zero(x, harmonics):
+    """The direction of dz/dtheta at theta = 0 of the series X: sum_k k b_k, normalised."""
+    k = np.arange(1, harmonics + 1)
+    tangent = k @ x[2::2]
+    return tangent / max(np.linalg.norm(tangent), 1e-300)
 
 
 def _shifted(u, index, step):
