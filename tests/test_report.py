@@ -175,7 +175,8 @@ def test_the_verdict_rules():
 
 def test_each_figure_names_the_paper_figure_and_labels_its_axes(report):
     # The report as a reader sees it: every figure's title carries the paper's figure number
-    # (or says it is the cross-model check), every panel with data has axis labels.
+    # (or says it is the cross-model check, a published case, or beyond the paper), every
+    # panel with data has axis labels.
     import matplotlib
 
     matplotlib.use("Agg")
@@ -183,7 +184,8 @@ def test_each_figure_names_the_paper_figure_and_labels_its_axes(report):
         ds = xr.load_dataset(report / "data" / f"{name}.nc", engine="scipy")
         fig = module.plot(ds)
         title = fig._suptitle.get_text() if fig._suptitle else ""
-        assert any(source in title for source in ("Fig", "model", "Hammond")), name
+        sources = ("Fig", "model", "Hammond", "Beyond the paper")
+        assert any(source in title for source in sources), name
         for ax in fig.axes:
             if ax.has_data():
                 assert ax.get_xlabel() and ax.get_ylabel(), (name, ax.get_title())

@@ -19,6 +19,7 @@ MODULES = (
     "cross_elastic",
     "structural_coupling",
     "hammond1974",
+    "nonlinear",
 )
 
 
