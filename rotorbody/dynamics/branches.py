@@ -359,6 +359,15 @@ def harmonic_balance_cycle(
     Examples
     --------
     See ``tests/test_branches.py``, against the shooting.
+
+    >>> import numpy as np
+    >>> from rotorbody.dynamics.branches import HarmonicBranch, harmonic_balance_cycle
+    >>> from rotorbody.model.params import RotorBodyParameters
+    >>> empty = HarmonicBranch("interblade_damping", *[np.array([])] * 7, 0.0, 0.0, (), ())
+    >>> harmonic_balance_cycle(RotorBodyParameters(), empty, 0.01)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    rotorbody.errors.ParameterError: parameter branch='interblade_damping' is invalid: ...
     """
     if branch.values.size == 0:
         raise ParameterError("branch", branch.parameter, "a branch with at least one cycle")

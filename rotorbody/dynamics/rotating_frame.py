@@ -216,7 +216,9 @@ def rotating_structure(
     return structure, structure.n_dofs, structure.n_blades * structure.blade_dofs
 
 
-def fixed_frame_state(z, tau, speed: float, n: int, blades: int) -> np.ndarray:
+def fixed_frame_state(
+    z: np.ndarray, tau: float | np.ndarray, speed: float, n: int, blades: int
+) -> np.ndarray:
     """The fixed-frame states (q, q') of rotating-frame ones: x = R(psi) x_r,
     x' = R(psi) (x_r' + Omega J x_r), psi = Omega_R tau; the blade coordinates as they are.
 
