@@ -18,7 +18,7 @@ balance, the continuation through folds and the cycles' Floquet multipliers are
    and blade lag angle on 1024 points of each orbit, its fixed-frame whirl, and its multipliers.
 
 Shooting (:func:`rotorbody.dynamics.limit_cycles.limit_cycle`) finds the same cycles one by
-one, about 400 times slower (docs/nonlinear.md gives the measured figures); it stays as
+one, 330 to 420 times slower (docs/nonlinear.md gives the measured figures); it stays as
 the check of the balance.
 """
 

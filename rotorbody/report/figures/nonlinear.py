@@ -158,60 +158,81 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
     )
 
 
-def plot(ds: xr.Dataset):
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(1, 2, figsize=(11.0, 4.6), constrained_layout=True)
-    ax = axes[0]
-    hopf = json.loads(ds.attrs["hopf"])
+def _branch_lines(ax, ds: xr.Dataset, hopf: dict) -> None:
+    """Each law's branch from its Hopf point, one line per run of equal stability (solid
+    stable, dashed unstable)."""
     for law, colour in (("linear", "C0"), ("saturating", "C1")):
         x = np.r_[hopf[law][0], ds[f"{law}_omega_h"].values]
         y = np.r_[0.0, ds[f"{law}_lag"].values]
-        stable = np.r_[ds[f"{law}_stable"].values[:1], ds[f"{law}_stable"].values].astype(bool)
-        for k in range(x.size - 1):
-            ax.plot(x[k : k + 2], y[k : k + 2], "-" if stable[k + 1] else "--", color=colour)
-        ax.plot([], [], "-", color=colour, label=f"{law} law (solid: stable, dashed: unstable)")
-    ax.plot([hopf["linear"][0]], [0.0], "^", color="k", label="Hopf point")
-    for fold in json.loads(ds.attrs["folds"]):
-        ax.axvline(fold["parameter"], color="C1", lw=0.5, ls=":")
+        flags = ds[f"{law}_stable"].values.astype(bool)
+        stable = np.r_[flags[:1], flags]
+        start = 0
+        for k in range(1, x.size + 1):
+            if k == x.size or stable[k] != stable[start + 1 if start + 1 < x.size else start]:
+                run = slice(start, k)
+                style = "-" if stable[min(start + 1, x.size - 1)] else "--"
+                ax.plot(x[run], y[run], style, color=colour, lw=1.4)
+                start = k - 1
+        ax.plot([], [], "-", color=colour, label=f"{law} law")
+
+
+def plot(ds: xr.Dataset):
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(11.0, 4.8), constrained_layout=True)
+    ax = axes[0]
+    hopf = json.loads(ds.attrs["hopf"])
+    folds = json.loads(ds.attrs["folds"])
+    inset = ax.inset_axes((0.64, 0.52, 0.34, 0.42))
+    for where in (ax, inset):
+        _branch_lines(where, ds, hopf)
+        where.axvspan(RANGE[0], hopf["linear"][0], color="0.92", zorder=0)
+        where.plot([hopf["linear"][0]], [0.0], "^", color="k", ms=6)
+        for fold in folds:
+            where.axvline(fold["parameter"], color="C1", lw=0.6, ls=":")
+    ax.plot([], [], "^", color="k", label="Hopf point")
+    ax.plot([], [], ":", color="C1", label="folds (saturating)")
+    ax.plot([], [], "--", color="0.4", label="dashed: unstable cycles")
     ends = ds.period_lag.isel(period=-1)
     for model, marker in (("analytic", "o"), ("multibody", "x")):
-        for scale in ds.start.values:
-            ax.plot(
-                ds.case.values,
-                ends.sel(model=model, start=scale).values,
-                marker,
-                color="k",
-                ms=5,
-                mfc="none" if marker == "o" else None,
-                label=f"{model} simulation, last period" if scale == ds.start.values[0] else None,
-            )
-    ax.set_xlabel("omega_h, per rev")
-    ax.set_ylabel("largest blade lag angle, rad")
-    ax.set_title(f"zeta_IB = {DAMPING:g}: the cycles in omega_h", fontsize="medium")
-    ax.legend(fontsize="x-small")
+        values = ends.sel(model=model).mean("start")  # the two sides' mean (they bracket)
+        ax.plot(
+            ds.case.values,
+            values,
+            marker,
+            color="k",
+            ms=6,
+            mfc="none",
+            label=f"{model}: last period, mean of both starts",
+        )
+    low = min(f["parameter"] for f in folds) if folds else hopf["linear"][0]
+    high = max(f["parameter"] for f in folds) if folds else hopf["linear"][0]
+    pad = max(high - low, 1e-4)
+    inset.set_xlim(low - 0.5 * pad, high + 0.5 * pad)
+    inset.set_ylim(0.0, 0.1)
+    inset.set_xticks([low, hopf["linear"][0], high])
+    inset.set_xticklabels([f"{v:.4f}" for v in (low, hopf["linear"][0], high)], rotation=30)
+    inset.tick_params(labelsize="xx-small")
+    inset.set_title("the folds", fontsize="x-small")
+    ax.set_xlim(RANGE[0] + 0.03, RANGE[1] - 0.025)
+    ax.set_xlabel("interblade-element frequency omega_h, per rev (shaded: zero state unstable)")
+    ax.set_ylabel("largest blade lag angle on the cycle, rad")
+    ax.set_title(f"zeta_IB = {DAMPING:g}: the cycles' branches", fontsize="medium")
+    ax.legend(fontsize="x-small", loc="lower left")
     ax = axes[1]
-    case = float(ds.case.values[-1])
-    target = float(ds.balance_lag.sel(case=case))
-    for model, style in (("analytic", "-"), ("multibody", ":")):
-        for scale, colour in zip(ds.start.values, ("C3", "C2"), strict=True):
-            values = ds.period_lag.sel(model=model, case=case, start=scale).values
-            ax.plot(
-                ds.period.values,
-                values / target - 1.0,
-                style,
-                color=colour,
-                label=f"{model}, from {scale:g} x the cycle",
-            )
+    for case, colour in zip(ds.case.values, ("C2", "C4", "C5"), strict=False):
+        target = float(ds.balance_lag.sel(case=case))
+        for model, style in (("analytic", "-"), ("multibody", ":")):
+            for scale in ds.start.values:
+                values = ds.period_lag.sel(model=model, case=case, start=scale).values
+                label = f"omega_h = {case:g}, {model}" if scale == ds.start.values[0] else None
+                ax.plot(ds.period.values, values / target - 1.0, style, color=colour, label=label)
     ax.axhline(0.0, color="k", lw=0.8, label="the balance's cycle")
-    ax.set_xlabel("period of the cycle from the start")
+    ax.set_xlabel("periods of the cycle from the start (one period: about 1.76 rev)")
     ax.set_ylabel("largest lag in the period / the balance's - 1")
-    ax.set_title(f"linear law, omega_h = {case:g}: both models settle", fontsize="medium")
+    ax.set_title("linear law: both models from 1.05 and 0.95 x the cycle", fontsize="medium")
     ax.legend(fontsize="x-small")
-    fig.suptitle(
-        "Beyond the paper: limit cycles of the interblade elements on Coleman's isotropic hub, "
-        "in vacuo (harmonic balance, and both models' simulations)"
-    )
+    fig.suptitle("Beyond the paper: interblade-element limit cycles on the isotropic hub")
     return fig
 
 
@@ -267,7 +288,8 @@ def claims(ds: xr.Dataset) -> list[Claim]:
         error = abs(found - boundary) / boundary
         hopf_parts.append(
             part(
-                f"the {law} law's branch starts at the boundary",
+                f"the {law} law's branch starts at the boundary"
+                + (" (the same linearisation as the linear law's)" if law != "linear" else ""),
                 error < HOPF,
                 f"Hopf point {found:.8f} against {boundary:.8f}, {error:.1e} < {HOPF:g}: "
                 f"{'yes' if error < HOPF else 'no'}",
@@ -291,11 +313,13 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             source="attribute hopf: [the balance's, the MBC boundary] per law",
         ),
         Claim.graded(
-            "(beyond the paper) Both models' time simulations settle on the harmonic balance's "
-            "stable cycles inside the band",
+            "(beyond the paper) Both models' time simulations converge towards the harmonic "
+            "balance's stable cycles inside the band, from above and below",
             "nonlinear elements",
             "largest lag in the last period against the balance's, from 1.05 and 0.95 x the cycle",
-            f"{ds.case.size} omega_h, {int(ds.attrs['revolutions'])} rev each, both models",
+            f"{ds.case.size} omega_h, {int(ds.attrs['revolutions'])} rev each, both models: "
+            f"worst last period {float(np.abs(_measures(ds)[0]).max()):.2%}, largest mean of "
+            f"the two sides {float(np.abs(_measures(ds)[0].mean('start')).max()):.2%}",
             settle_parts,
             source="period_lag at the last period against balance_lag, per case and model",
         ),
@@ -343,21 +367,28 @@ def summary(ds: xr.Dataset) -> str:
     ends, _ = _measures(ds)
     worst = float(np.abs(ends).max())
     folds = json.loads(ds.attrs["folds"])
+    hopf = json.loads(ds.attrs["hopf"])["linear"][0]
+    beyond = [f["parameter"] for f in folds if f["parameter"] > hopf]
+    window = (
+        f" Past the linear boundary, from omega_h = {hopf:.5f} to {beyond[0]:.5f}, the rotor "
+        "the linear analysis calls stable also has an unstable cycle and a large stable one, "
+        "so by the branch's Floquet multipliers (not simulated here) a large enough "
+        "disturbance reaches the large cycle; the folds move with the knee's rounding."
+        if len(folds) == 2 and beyond
+        else ""
+    )
     return " ".join(
         [
             "The paper's interblade element is linear; this section computes the limit cycles "
             "of the exact nonlinear equations on Coleman's isotropic hub, where a "
             "ground-resonance cycle is a periodic orbit, by harmonic balance from the Hopf "
             "point of the linear analysis.",
-            "Inside the band the exact equations' geometry alone holds the paper's linear law "
-            "on a stable cycle, and both models' time simulations started 5 % above and below "
-            f"the balance's cycle come back to within {worst:.1%} of it.",
-            f"The saturating damper (knee {KNEE:g}) folds its branch {len(folds)} times"
-            + (
-                ", so near the band's edge a small stable cycle, an unstable one and a large "
-                "stable one coexist."
-                if len(folds) == 2
-                else "."
-            ),
+            "Inside the band the exact equations hold the paper's linear law on a stable cycle, "
+            f"but a large one (a lag of {float(ds.balance_lag.min()):.2f} to "
+            f"{float(ds.balance_lag.max()):.2f} rad a few per cent of omega_h inside), and "
+            "both models' time simulations started 5 % above and below the balance's cycle "
+            f"come back towards it, to within {worst:.1%} after "
+            f"{int(ds.attrs['revolutions'])} rev, from either side.",
+            f"The saturating damper (knee {KNEE:g}) folds its branch {len(folds)} times." + window,
         ]
     )
