@@ -367,7 +367,7 @@ def _lco_table(branch) -> str:
                 c.whirl_frequency,
                 c.element_rate_amplitude,
                 c.lag_amplitude,
-                np.abs(np.delete(c.multipliers, np.argmin(np.abs(c.multipliers - 1.0)))).max(),
+                np.abs(c.others).max(),
                 c.stable,
             )
             for value, c in zip(branch.values, branch.cycles, strict=True)

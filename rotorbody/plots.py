@@ -303,13 +303,12 @@ def plot_limit_cycles(branch: LimitCycleBranch | HarmonicBranch, path: str) -> F
     ):
         if hopf is not None:  # a line from the Hopf point through the branch, solid if stable
             x, y = np.r_[hopf, values], np.r_[0.0, amplitude]
-            for k in range(values.size):
-                ax.plot(
-                    x[k : k + 2],
-                    y[k : k + 2],
-                    "-" if stable[k] else "--",
-                    color="C0" if stable[k] else "C3",
-                )
+            flags = np.r_[stable[:1], stable].astype(bool)  # each point's; the Hopf point's next
+            edges = np.flatnonzero(np.diff(flags.astype(int))) + 1
+            for begin, end in zip(np.r_[0, edges], np.r_[edges, x.size], strict=True):
+                run = slice(max(begin - 1, 0), end)  # one line per run (dashes show)
+                style, colour = ("-", "C0") if flags[begin] else ("--", "C3")
+                ax.plot(x[run], y[run], style, color=colour)
             ax.plot([hopf], [0.0], "^", color="k", label="Hopf point")
         else:
             ax.plot(values, amplitude, color="0.6", lw=0.8)
