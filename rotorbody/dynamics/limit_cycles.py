@@ -42,6 +42,7 @@ from rotorbody.errors import ConvergenceError, ParameterError
 from rotorbody.loads import element_motion
 from rotorbody.model.params import FIELD_SPECS, RotorBodyParameters
 from rotorbody.model.system import RotorBodySystem
+from rotorbody.numerics.floquet import non_trivial
 from rotorbody.stability.modes import mbc_modes
 
 __all__ = [
@@ -107,10 +108,7 @@ class LimitCycle:
     @property
     def others(self) -> np.ndarray:
         """The multipliers but the trivial one (:attr:`trivial`, or the nearest 1)."""
-        k = self.trivial
-        if k is None:
-            k = int(np.argmin(np.abs(self.multipliers - 1.0)))
-        return np.delete(self.multipliers, k)
+        return non_trivial(self.multipliers, self.trivial)
 
     def to_dict(self) -> dict:
         """The cycle in JSON types.

@@ -332,3 +332,30 @@ def characteristic_exponents(monodromy_matrix: np.ndarray, period: float) -> np.
     """
     multipliers = np.linalg.eigvals(monodromy_matrix)
     return np.log(multipliers.astype(complex)) / period
+
+
+def non_trivial(multipliers: np.ndarray, trivial: int | None) -> np.ndarray:
+    """The Floquet multipliers of a cycle but the trivial one.
+
+    Parameters
+    ----------
+    multipliers : ndarray
+        All of them.
+    trivial : int or None
+        The trivial one's index where it is known (by its eigenvector along the orbit:
+        :meth:`rotorbody.numerics.harmonic_balance.HarmonicBalance.floquet`); None: the one
+        nearest 1.
+
+    Returns
+    -------
+    ndarray
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rotorbody.numerics.floquet import non_trivial
+    >>> non_trivial(np.array([1.02, 0.999, 0.5]), None).tolist()
+    [1.02, 0.5]
+    """
+    k = int(np.argmin(np.abs(multipliers - 1.0))) if trivial is None else trivial
+    return np.delete(multipliers, k)

@@ -57,7 +57,7 @@ import numpy as np
 from scipy.optimize import minimize_scalar
 
 from rotorbody.errors import ConvergenceError
-from rotorbody.numerics.floquet import monodromy
+from rotorbody.numerics.floquet import monodromy, non_trivial
 from rotorbody.numerics.periodic import TrigonometricInterpolant, fourier_basis
 
 
@@ -121,8 +121,7 @@ class BalancedOrbit:
     @property
     def others(self) -> np.ndarray:
         """The multipliers but the trivial one."""
-        k = self.trivial if self.trivial >= 0 else np.argmin(np.abs(self.multipliers - 1.0))
-        return np.delete(self.multipliers, k)
+        return non_trivial(self.multipliers, self.trivial if self.trivial >= 0 else None)
 
     def state(self, tau) -> np.ndarray:
         """z at the times tau: shape (*tau.shape, d)."""
@@ -522,7 +521,7 @@ class HarmonicBalance:
         direction = np.zeros(u.size)
         direction[-3] = 1.0
         t = self.tangent(u, direction)
-        points, tangents = [u], [t]
+        points = [u]
         size = step
         while len(points) < max_points:
             plane = t * scales
@@ -541,7 +540,6 @@ class HarmonicBalance:
                         raise
             t = self.tangent(corrected, t)
             points.append(corrected)
-            tangents.append(t)
             size = min(1.5 * size, max_step)
             if progress is not None:
                 progress(len(points), max_points)

@@ -28,6 +28,7 @@ import numpy as np
 import xarray as xr
 
 from rotorbody.dynamics.branches import harmonic_balance_branch, harmonic_balance_cycle
+from rotorbody.dynamics.rotating_frame import fixed_frame_state, rotating_structure
 from rotorbody.dynamics.simulation import Disturbance, simulate
 from rotorbody.model.params import RotorBodyParameters
 from rotorbody.report.claims import Claim, part
@@ -83,13 +84,12 @@ def _simulated(p, cycle, revolutions: int) -> dict[str, np.ndarray]:
     period) per model."""
     from rotorbody.multibody.simulate import simulate as multibody_simulate
 
-    n, blades = 8, 6
+    _, n, blades = rotating_structure(p, "hub", "exact")
     periods = int(2 * np.pi * revolutions // cycle.period)
     out: dict[str, list] = {"analytic": [], "multibody": []}
     for scale in STARTS:
-        z = cycle.state * scale  # psi = 0: x = x_r, x' = x_r' + Omega J x_r
-        q, qd = z[:n].copy(), z[n:].copy()
-        qd[blades:] += p.rotor_speed * np.array([-q[blades + 1], q[blades]])
+        fixed = fixed_frame_state(cycle.state * scale, 0.0, p.rotor_speed, n, blades)
+        q, qd = fixed[:n], fixed[n:]
         start = Disturbance(coordinates=tuple(q), rates=tuple(qd))
         analytic = simulate(p, "hub", start, revolutions, samples_per_rev=128, rtol=1e-9)
         marched = multibody_simulate(p, "hub", revolutions, 200, displacements=q, rates=qd)
@@ -296,6 +296,7 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             )
         )
     settle_parts = _settled(ds)
+    ends, _ = _measures(ds)
     folds = json.loads(ds.attrs["folds"])
     stable = ds.saturating_stable.values.astype(bool)
     flips = np.flatnonzero(np.diff(stable.astype(int))) + 0.5  # between two cycles
@@ -318,8 +319,8 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             "nonlinear elements",
             "largest lag in the last period against the balance's, from 1.05 and 0.95 x the cycle",
             f"{ds.case.size} omega_h, {int(ds.attrs['revolutions'])} rev each, both models: "
-            f"worst last period {float(np.abs(_measures(ds)[0]).max()):.2%}, largest mean of "
-            f"the two sides {float(np.abs(_measures(ds)[0].mean('start')).max()):.2%}",
+            f"worst last period {float(np.abs(ends).max()):.2%}, largest mean of "
+            f"the two sides {float(np.abs(ends.mean('start')).max()):.2%}",
             settle_parts,
             source="period_lag at the last period against balance_lag, per case and model",
         ),
