@@ -14,11 +14,46 @@ import numpy as np
 import pytest
 from test_simulation import HUB, HUB_CRITICAL_DAMPING
 
-from rotorbody.dynamics.branches import harmonic_balance_branch, harmonic_balance_cycle
+from rotorbody.dynamics.branches import (
+    harmonic_balance_branch,
+    harmonic_balance_cycle,
+    harmonic_balance_cycles,
+)
 from rotorbody.dynamics.rotating_frame import rotating_frame, rotating_frame_batch
 from rotorbody.errors import ParameterError
 
 SATURATING = HUB.replace(element_model="saturating", damper_knee_rate=1e-4)
+
+# a saturating damper that keeps 30 % of its slope past a knee of 1e-3 (the knee of a damper
+# with a relief valve: Tongue, AIAA J. 22(7), 1984), on the tests' hub at omega_h = 0.55
+S_SHAPED = HUB.replace(
+    element_model="saturating", damper_knee_rate=1e-3, damper_post_knee_ratio=0.3
+)
+
+# the same damper deeper in the band, omega_h = 0.5, with hub dampers of 0.05: the lag
+# regressive mode is neutral at zeta_IB = 0.19468 (brentq on its MBC real part, linear law)
+SUBCRITICAL = HUB.replace(
+    interblade_stiffness=0.5,
+    hub_damping_x=0.05,
+    hub_damping_y=0.05,
+    element_model="saturating",
+    damper_knee_rate=1e-3,
+    damper_post_knee_ratio=0.3,
+)
+SUBCRITICAL_DAMPING = 0.194682315892398
+
+
+def subcritical_branch():
+    """SUBCRITICAL's branch in zeta_IB over [0.5, 4] x critical: 40 points, up to an element
+    rate of 0.1."""
+    return harmonic_balance_branch(
+        SUBCRITICAL,
+        "interblade_damping",
+        0.5 * SUBCRITICAL_DAMPING,
+        4 * SUBCRITICAL_DAMPING,
+        points=40,
+        max_amplitude=0.1,
+    )
 
 
 @pytest.mark.parametrize("condition", ["hub", "clamped"])
@@ -56,9 +91,10 @@ def test_the_hopf_point_is_the_linear_stability_boundary(params, parameter, low,
 
 
 def test_the_small_cycles_extrapolate_to_the_hopf_point():
-    # the saturating damper's first two cycles (element rates 8.6e-6 and 2.1e-5, well below the
+    # the saturating damper's first two cycles (element rates 1.0e-5 and 2.5e-5, well below the
     # knee 1e-4): p = p_H + c A^2 through them gives p_H within 1e-7 of the MBC boundary
-    # (measured 4.3e-8 relative, the next order's error; the second cycle is 2.9e-6 from it)
+    # (measured 8.3e-8 relative, the next order's error, as A^4; the second cycle is 3.9e-6
+    # from it)
     branch = harmonic_balance_branch(SATURATING, "interblade_damping", 0.004, 0.012, points=50)
     (p1, p2), (a1, a2) = branch.values[:2], branch.element_rate_amplitude[:2]
     assert a2 < 0.3e-4
@@ -115,6 +151,79 @@ def test_a_cycle_between_the_branch_points():
     assert low < cycle.element_rate_amplitude < high
     with pytest.raises(ParameterError, match="interblade_damping"):
         harmonic_balance_cycle(HUB, branch, 0.02)
+
+
+def test_an_s_shaped_branch_has_three_cycles_between_its_folds():
+    # past the knee the damper keeps 30 % of its slope, and the geometry's stiffening (the
+    # linear law's supercritical Hopf point) takes over at large amplitude: the branch folds
+    # twice (zeta_IB = 0.980 and 1.396 x critical, measured). Between the lower fold and the
+    # Hopf point a small stable cycle, an unstable one and a large stable one coexist; between
+    # the Hopf point and the upper fold the zero state, the unstable cycle and the large stable
+    # one. (The continuation's Newton iterates once left zeta_IB >= 0 here: a halved step now,
+    # not a traceback.)
+    critical = HUB_CRITICAL_DAMPING
+    branch = harmonic_balance_branch(
+        S_SHAPED, "interblade_damping", 0.5 * critical, 4 * critical, points=60, max_amplitude=0.05
+    )
+    assert branch.hopf == pytest.approx(branch.linear_boundary, rel=3e-9)  # measured 9.3e-10
+    lower, upper = (fold["parameter"] / critical for fold in branch.folds)
+    assert 0.97 < lower < 0.99 < 1.39 < upper < 1.40
+    for value, stable in ((0.99, (True, False, True)), (1.2, (False, True)), (0.8, (True,))):
+        cycles = harmonic_balance_cycles(S_SHAPED, branch, value * critical)
+        assert tuple(c.stable for c in cycles) == stable, value
+        lags = [c.lag_amplitude for c in cycles]
+        assert lags == sorted(lags), value
+        assert max(c.residual for c in cycles) <= 1e-11
+        for cycle in cycles:
+            assert cycle.settings["parameters"]["interblade_damping"] == value * critical
+    with pytest.raises(ParameterError, match="interblade_damping"):
+        harmonic_balance_cycles(S_SHAPED, branch, 1.5 * critical)  # past the upper fold
+
+
+def test_deeper_in_the_band_the_unstable_cycles_reach_twice_the_critical_damping():
+    # the geometry's small stable cycles end at the knee, in a lower fold at 0.99800 x
+    # critical (element rate 9.4e-4); past it the saturated damper's unstable cycles rise to
+    # an upper fold at 2.0343 x critical and come back as large stable ones (measured, the
+    # same to 1e-12 with 40 or 80 points): from 1 to 2.03 x critical the zero state and the
+    # large cycle are both stable, the unstable cycle between them. The continuation refuses a
+    # correction longer than half its step, so no point jumps the turn past the lower fold (it
+    # did by 4.5 steps before), and its first step is a quarter of the knee
+    assert abs(_lag_regressive_real(SUBCRITICAL_DAMPING)) < 1e-12  # measured 2e-16
+    points, span, largest = 40, 3.5 * SUBCRITICAL_DAMPING, 0.1
+    branch = subcritical_branch()
+    assert branch.hopf == pytest.approx(SUBCRITICAL_DAMPING, rel=3e-9)
+    lower, upper = branch.folds
+    assert 0.9979 < lower["parameter"] / SUBCRITICAL_DAMPING < 0.9981
+    assert 0.8e-3 < lower["element_rate_amplitude"] < 1.1e-3  # at the knee, 1e-3
+    assert 2.034 < upper["parameter"] / SUBCRITICAL_DAMPING < 2.035
+    index = np.arange(branch.values.size)
+    unstable = (index > lower["index"]) & (index < upper["index"])
+    assert np.all(branch.stable[index < lower["index"]]) and np.all(
+        branch.stable[index > upper["index"]]
+    )
+    assert not np.any(branch.stable[unstable])
+    steps = np.hypot(
+        np.diff(branch.values) / span, np.diff(branch.element_rate_amplitude) / largest
+    )
+    assert steps.max() <= 2 * 1.5 / points  # the largest step, in about the scaled plane
+    unstable, stable = harmonic_balance_cycles(SUBCRITICAL, branch, 1.5 * SUBCRITICAL_DAMPING)
+    assert not unstable.stable and stable.stable
+    assert 4 * unstable.lag_amplitude < stable.lag_amplitude
+    # between the lower fold and the Hopf point, three cycles; Newton's method from the
+    # interpolated point of the segment past the fold reaches the small cycle (outside the
+    # segment's amplitudes): refused, and Brent's method along the segment finds the unstable
+    found = harmonic_balance_cycles(SUBCRITICAL, branch, 0.999 * SUBCRITICAL_DAMPING)
+    assert [c.stable for c in found] == [True, False, True]
+    lags = [c.lag_amplitude for c in found]
+    assert lags == sorted(lags) and lags[1] - lags[0] > 5e-3  # three distinct cycles
+
+
+def _lag_regressive_real(damping):
+    """The real part of the linear law's lag regressive mode on SUBCRITICAL's hub."""
+    import rotorbody as rb
+
+    linear = SUBCRITICAL.replace(element_model="linear", interblade_damping=damping)
+    return rb.modes(linear, "hub")["lag regressive"].real
 
 
 @pytest.mark.parametrize(
@@ -200,6 +309,51 @@ def test_both_models_settle_on_the_balance_s_stable_cycles_inside_the_band():
                 ends.setdefault(model, []).append(deviation[-1])
         for model, (above, below) in ends.items():
             assert abs(above + below) / 2.0 <= 3e-3, (model, omega_h, above, below)
+
+
+@pytest.mark.slow
+@pytest.mark.multibody
+def test_below_the_unstable_cycle_the_rotor_settles_at_rest_above_it_on_the_large_cycle():
+    # SUBCRITICAL at zeta_IB = 1.5 x critical, where the zero state is stable: its balance's
+    # unstable cycle (lag amplitude 0.0527 rad) and its large stable one (0.2692). Started on
+    # the unstable cycle scaled by 0.9, the analytic model comes to rest (the last period's
+    # largest lag 1.6 % of the first's in 160 rev, measured); scaled by 1.1 it grows, and both
+    # models settle on the large cycle: the last period's largest lag within 0.1 % of the
+    # balance's (measured -0.057 %, analytic, DOP853 at rtol 1e-8, and +0.014 %, Exudyn,
+    # trapezoidal at 200 steps per rev; the issue asks 2 %). Their transients agree: the
+    # largest lag in each period within 1 % of each other's throughout the growth (measured
+    # 0.44 %, where it is steepest)
+    from rotorbody.dynamics.rotating_frame import fixed_frame_state, rotating_structure
+    from rotorbody.dynamics.simulation import Disturbance, simulate
+    from rotorbody.multibody.simulate import simulate as multibody_simulate
+
+    branch = subcritical_branch()
+    unstable, stable = harmonic_balance_cycles(SUBCRITICAL, branch, 1.5 * SUBCRITICAL_DAMPING)
+    p = SUBCRITICAL.replace(interblade_damping=1.5 * SUBCRITICAL_DAMPING)
+    _, n, blades = rotating_structure(p, "hub", "exact")
+    revolutions = 160
+    maxima = {}
+    for scale in (0.9, 1.1):
+        fixed = fixed_frame_state(unstable.state * scale, 0.0, p.rotor_speed, n, blades)
+        start = Disturbance(coordinates=tuple(fixed[:n]), rates=tuple(fixed[n:]))
+        analytic = simulate(p, "hub", start, revolutions, samples_per_rev=64, rtol=1e-8)
+        time, lag = 2 * np.pi * analytic.time, analytic.q[:, 1:blades:2]
+        maxima["analytic", scale] = _lag_maxima(time, np.abs(lag).max(axis=1), stable.period)
+    fixed = fixed_frame_state(unstable.state * 1.1, 0.0, p.rotor_speed, n, blades)
+    marched = multibody_simulate(
+        p, "hub", revolutions, 200, displacements=fixed[:n], rates=fixed[n:]
+    )
+    lag = np.abs(marched.rotating[:, 1:blades:2]).max(axis=1)
+    maxima["multibody", 1.1] = _lag_maxima(marched.time, lag, stable.period)
+    decay = maxima["analytic", 0.9]
+    assert decay[-1] < 0.03 * decay[0], decay[-1] / decay[0]
+    for model in ("analytic", "multibody"):
+        growth = maxima[model, 1.1]
+        assert growth[0] < 1.2 * unstable.lag_amplitude  # started near the unstable cycle
+        assert growth[-1] == pytest.approx(stable.lag_amplitude, rel=1e-3), (model, growth[-1])
+    analytic, exudyn = maxima["analytic", 1.1], maxima["multibody", 1.1]
+    count = min(analytic.size, exudyn.size)
+    assert np.abs(exudyn[:count] / analytic[:count] - 1.0).max() <= 0.01
 
 
 def test_the_multipliers_of_the_variational_equations_are_hill_s():

@@ -19,6 +19,7 @@ import numpy as np
 import pytest
 
 from rotorbody.errors import ConvergenceError
+from rotorbody.numerics.arclength import continue_branch, orbits_at
 from rotorbody.numerics.harmonic_balance import HarmonicBalance
 
 KAPPA = 0.3
@@ -37,7 +38,9 @@ def bautin(w, mu):
 def _branch(harmonics):
     hb = HarmonicBalance(bautin, 2, harmonics, phase_coordinate=1)
     hopf = hb.solve(hb.linear_start(0.01, 1.0), "amplitude")
-    return hopf, *hb.branch(hopf, 0.05, 60, parameter_range=(-1.0, 0.5), max_amplitude=2.0)
+    return hopf, *continue_branch(
+        hb, hopf, 0.05, 60, parameter_range=(-1.0, 0.5), max_amplitude=2.0
+    )
 
 
 def _errors(orbits):
@@ -56,8 +59,8 @@ def _errors(orbits):
 
 
 def test_the_hopf_point_and_the_branch_through_the_fold_are_the_closed_forms():
-    # H = 8: mu within 3.6e-12 of R^4 - R^2 at every point, the frequency 1 within 1e-11, the
-    # multipliers within 7.7e-10 (measured); the Hopf point at mu = 0 within 1e-14; one fold, at
+    # H = 8: mu within 8.6e-12 of R^4 - R^2 at every point, the frequency 1 within 1e-11, the
+    # multipliers within 2.6e-10 (measured); the Hopf point at mu = 0 within 1e-14; one fold, at
     # mu = -1/4 within 7.2e-13; each cycle unstable below the fold's radius, stable above; the
     # trivial multiplier the one whose eigenvector is the orbit's tangent
     hopf, orbits, folds = _branch(8)
@@ -72,6 +75,50 @@ def test_the_hopf_point_and_the_branch_through_the_fold_are_the_closed_forms():
             assert orbit.stable == (radius**2 > 0.5)
         assert abs(orbit.multipliers[orbit.trivial] - 1.0) <= 1e-9
     assert orbits[-1].parameter > 0.5 or orbits[-1].amplitude > 2.0  # it left the range
+
+
+def test_the_orbits_at_one_value_are_both_closed_form_cycles_between_fold_and_hopf_point():
+    # at mu = -0.09, between the fold (-1/4) and the Hopf point (0), the branch crosses twice:
+    # R^2 = (1 -+ sqrt(1 + 4 mu)) / 2 = 0.1 and 0.9, the unstable and the stable cycle; each
+    # crossing found along its segment (Newton's method from the interpolated point, or
+    # Brent's on p(a)), within 5e-12 (measured 1.2e-12: Newton's residual tolerance, 1e-11);
+    # at mu = 0.3 (past the Hopf point) the one stable cycle, R^2 = 1.2416
+    hopf, orbits, _ = _branch(8)
+    hb = HarmonicBalance(bautin, 2, 8, phase_coordinate=1)
+    points = [hopf] + [hb.unknowns(orbit) for orbit in orbits[1:]]
+    root = math.sqrt(1.0 + 4 * 0.3)
+    for value, squares in ((-0.09, (0.1, 0.9)), (0.3, ((1.0 + root) / 2,))):
+        found = [hb.orbit(u) for u in orbits_at(hb, points, value)]
+        assert [o.parameter for o in found] == [value] * len(squares)
+        radii = [abs(o.coefficients[1, 1]) ** 2 for o in found]
+        assert np.abs(np.array(radii) - squares).max() <= 5e-12, np.array(radii) - squares
+        assert [o.stable for o in found] == [r > 0.5 for r in squares]
+    assert orbits_at(hb, points, -0.3) == []  # past the fold: no cycle
+
+
+def test_the_orbits_beside_a_fold_and_at_the_hopf_point():
+    # a value between the fold's p and the nearest point's (both sides of the fold lie in one
+    # pair of neighbours): with the located fold inserted among the points, both circles,
+    # R^2 = (1 -+ sqrt(1 + 4 mu)) / 2 within 5e-12; so on a coarse branch (step 0.3) at
+    # mu = -0.2. At the Hopf point's own p the zero orbit is no cycle: only the large one
+    for step, where in ((0.05, "beside"), (0.3, -0.2)):
+        hb = HarmonicBalance(bautin, 2, 8, phase_coordinate=1)
+        hopf = hb.solve(hb.linear_start(0.01, 1.0), "amplitude")
+        orbits, folds = continue_branch(
+            hb, hopf, step, 60, parameter_range=(-1.0, 0.5), max_amplitude=2.0
+        )
+        points = [hopf] + [hb.unknowns(orbit) for orbit in orbits[1:]]
+        (fold,) = folds
+        nearest = min(u[-1] for u in points)
+        value = 0.5 * (fold.parameter + nearest) if where == "beside" else where
+        assert fold.parameter < value <= nearest or where != "beside"
+        found = [hb.orbit(u) for u in orbits_at(hb, points, value, folds)]
+        root = math.sqrt(1.0 + 4.0 * value)
+        radii = np.array([abs(o.coefficients[1, 1]) ** 2 for o in found])
+        assert radii.size == 2, (step, value, radii)
+        assert np.abs(radii - [(1.0 - root) / 2, (1.0 + root) / 2]).max() <= 5e-12
+    at_hopf = [hb.orbit(u) for u in orbits_at(hb, points, float(hopf[-1]), folds)]
+    assert len(at_hopf) == 1 and at_hopf[0].amplitude > 1.0
 
 
 def test_hill_s_multipliers_are_the_monodromy_s():
@@ -96,7 +143,7 @@ def test_hill_s_multipliers_are_the_monodromy_s():
 
 
 def test_the_balance_converges_with_the_harmonics():
-    # mu's error 8.4e-2, 2.9e-2, 2.8e-6, 3.6e-12 at H = 1, 2, 4, 8 (measured): the orbit's
+    # mu's error 8.9e-2, 3.0e-2, 3.0e-6, 8.6e-12 at H = 1, 2, 4, 8 (measured): the orbit's
     # harmonics are I_k(R), so the error falls faster than any power of H
     errors = [_errors(_branch(h)[1][1:])[0] for h in (1, 2, 4, 8)]
     assert errors[0] > 1e-2 and errors[1] > 1e-2

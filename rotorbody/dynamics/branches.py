@@ -40,14 +40,20 @@ from rotorbody.dynamics.rotating_frame import (
     rotating_frame_batch,
     rotating_structure,
 )
-from rotorbody.errors import ParameterError
+from rotorbody.errors import ConvergenceError, ParameterError
 from rotorbody.loads import element_motion
 from rotorbody.model.params import RotorBodyParameters
 from rotorbody.model.system import RotorBodySystem, require_vacuum
+from rotorbody.numerics.arclength import Fold, continue_branch, orbits_at, with_folds
 from rotorbody.numerics.harmonic_balance import BalancedOrbit, HarmonicBalance
 from rotorbody.stability.modes import mbc_modes
 
-__all__ = ["HarmonicBranch", "harmonic_balance_branch", "harmonic_balance_cycle"]
+__all__ = [
+    "HarmonicBranch",
+    "harmonic_balance_branch",
+    "harmonic_balance_cycle",
+    "harmonic_balance_cycles",
+]
 
 
 @dataclass(frozen=True)
@@ -76,13 +82,15 @@ class HarmonicBranch:
     linear_boundary : float
         The MBC analysis's stability boundary of the mode.
     folds : tuple of dict
-        Each fold's parameter, element-rate amplitude and ``index``: the cycle of ``values``
-        where the parameter is extreme among the branch's points.
+        Each fold's parameter, element-rate and lag amplitudes and ``index``: the cycle of
+        ``values`` where the parameter is extreme among the branch's points.
     orbits : tuple of BalancedOrbit
         The cycles' Fourier series (rotating frame; :func:`harmonic_balance_cycle` solves
         between them).
     settings : dict
         Parameters, condition, mode, harmonics, samples and the range.
+    fold_orbits : tuple of BalancedOrbit
+        The folds' orbits, one per fold (the crossings between a fold and its neighbours).
 
     Examples
     --------
@@ -105,6 +113,7 @@ class HarmonicBranch:
     folds: tuple[dict, ...]
     orbits: tuple[BalancedOrbit, ...] = field(repr=False)
     settings: dict = field(default_factory=dict)
+    fold_orbits: tuple[BalancedOrbit, ...] = field(default=(), repr=False)
 
     def to_dict(self) -> dict:
         """The branch in JSON types (without the Fourier series).
@@ -205,21 +214,21 @@ def harmonic_balance_branch(
     boundary, nearest = _linear_boundary(params, parameter, low, high, mode, condition)
     hb, n, blades = _balance(params, parameter, harmonics, condition, ordering, high - low)
     hopf = hb.solve(_hopf_start(hb, params, parameter, nearest, mode, condition))
-    x, _, omega, value = hb.split(hopf)
-    small = 1e-6 * max_amplitude  # the rate per unit a in the linear limit
-    unit = BalancedOrbit(small * x, omega, value, 0.0, np.ones(2 * n))  # the Hopf mode
-    rate_per_amplitude = _motion(params, parameter, unit, n, blades)[0] / small
-    hb.amplitude_scale = max_amplitude / rate_per_amplitude
+    hb.amplitude_scale = _amplitude_scale(hb, params, parameter, hopf, max_amplitude, n, blades)
 
     def beyond(u: np.ndarray) -> bool:  # the element rate past the largest asked for
         return _rate(params, parameter, hb, u, n, blades) > max_amplitude
 
-    orbits, folds = hb.branch(
+    # the first step at most a quarter knee (the fold where the geometry's cycles end)
+    knee = params.damper_knee_rate if params.element_model == "saturating" else math.inf
+    orbits, folds = continue_branch(
+        hb,
         hopf,
         1.0 / points,
         points + 1,
         parameter_range=(low, high),
         max_step=1.5 / points,
+        first_step=min(1.0 / points, 0.25 * knee / max_amplitude),
         progress=None if progress is None else lambda k, total: progress(k - 1, points),
         stop=beyond,
     )
@@ -236,6 +245,7 @@ def harmonic_balance_branch(
         "the variational equations",
     }
     cycles = [_cycle(params, parameter, o, n, blades, settings) for o in orbits[1:]]
+    fold_orbits = tuple(hb.orbit(f.point, with_multipliers=False) for f in folds)
     kept = [  # the cycles in the range and the amplitude (the last may be past them)
         k
         for k, c in enumerate(cycles)
@@ -254,16 +264,22 @@ def harmonic_balance_branch(
         float(hopf[-1]),
         boundary,
         tuple(
-            {
-                "parameter": f.parameter,
-                "element_rate_amplitude": _rate(params, parameter, hb, f.point, n, blades),
-                "index": f.index - 1,  # the cycle (of values) where the parameter is extreme
-            }
-            for f in folds
+            _fold_entry(params, parameter, f, o, n, blades)
+            for f, o in zip(folds, fold_orbits, strict=True)
         ),
         tuple(orbits[k + 1] for k in kept),
         settings,
+        fold_orbits,
     )
+
+
+def _amplitude_scale(hb, params, parameter, hopf, max_amplitude, n, blades):
+    """a_s: the amplitude a whose element rate is ``max_amplitude`` in the linear limit (the
+    rate per unit a of the Hopf mode)."""
+    x, _, omega, value = hb.split(hopf)
+    small = 1e-6 * max_amplitude
+    unit = BalancedOrbit(small * x, omega, value, 0.0, np.ones(2 * n))  # the Hopf mode
+    return max_amplitude / (_motion(params, parameter, unit, n, blades)[0] / small)
 
 
 def _hopf_start(hb, params, parameter, nearest, mode, condition):
@@ -291,6 +307,17 @@ def _rate(params, parameter, hb, u, n, blades):
     x, a, omega, value = hb.split(u)
     orbit = BalancedOrbit(a * x, omega, value, 0.0, np.ones(2 * n))
     return _motion(params, parameter, orbit, n, blades)[0]
+
+
+def _fold_entry(params, parameter, fold, orbit, n, blades):
+    """A fold's parameter, rate and lag amplitudes on its orbit, and the cycle (of values)."""
+    rate, lag = _motion(params, parameter, orbit, n, blades)
+    return {
+        "parameter": fold.parameter,
+        "element_rate_amplitude": rate,
+        "lag_amplitude": lag,
+        "index": fold.index - 1,
+    }
 
 
 def _checked(params, parameter, start, stop, points, max_amplitude, harmonics, condition):
@@ -328,9 +355,10 @@ def _checked(params, parameter, start, stop, points, max_amplitude, harmonics, c
 def harmonic_balance_cycle(
     params: RotorBodyParameters, branch: HarmonicBranch, value: float
 ) -> LimitCycle:
-    """The branch's cycle at one value of its parameter: the balance solved there from the
-    nearest point of the branch (in the parameter: where a fold puts two cycles at the value,
-    the one nearer that point's).
+    """The branch's cycle at one value of its parameter: of the branch's crossings of the
+    value (:func:`harmonic_balance_cycles`), the one beside the branch point nearest in the
+    parameter (where a fold puts two or three cycles at the value, the one nearer that
+    point's).
 
     Parameters
     ----------
@@ -369,14 +397,90 @@ def harmonic_balance_cycle(
     ...
     rotorbody.errors.ParameterError: parameter branch='interblade_damping' is invalid: ...
     """
+    _require_inside(branch, value, with_hopf=False)
+    hb, n, blades = _branch_balance(params, branch)
+    points, folds = _branch_points(hb, branch)
+    points = with_folds(points, folds)
+    p = np.array([u[-1] for u in points])
+    crossings = [k for k in range(p.size - 1) if min(p[k : k + 2]) <= value <= max(p[k : k + 2])]
+    k = min(crossings, key=lambda k: np.abs(p[k : k + 2] - value).min())
+    found = orbits_at(hb, points[k : k + 2], value)
+    if not found:  # the Hopf point's own value: its cycle has zero amplitude
+        raise ParameterError(branch.parameter, value, "a value other than the Hopf point's")
+    return _cycle(params, branch.parameter, hb.orbit(found[0]), n, blades, branch.settings)
+
+
+def harmonic_balance_cycles(
+    params: RotorBodyParameters, branch: HarmonicBranch, value: float
+) -> tuple[LimitCycle, ...]:
+    """Every cycle of the branch at one value of its parameter: one wherever the branch
+    crosses the value between two of its points (or between the Hopf point and its first
+    cycle, or a fold and its neighbours), found along that segment: Newton's method with the
+    parameter held from the point interpolated on it, else Brent's method on the balance's
+    p(a) (:func:`rotorbody.numerics.arclength.orbits_at`).
+
+    Where the branch folds, a value between the folds has two or three cycles (the S-shaped
+    branch of a subcritical element: the small stable cycle, the unstable one and the large
+    stable one); they come in the branch's order, from the Hopf point.
+
+    Parameters
+    ----------
+    params : RotorBodyParameters
+        The configuration the branch was computed for.
+    branch : HarmonicBranch
+        From :func:`harmonic_balance_branch`.
+    value : float
+        The parameter's value, inside the branch's span (its Hopf point and its points).
+
+    Returns
+    -------
+    tuple of LimitCycle
+        As :func:`harmonic_balance_cycle`'s, in the branch's order.
+
+    Raises
+    ------
+    ParameterError
+        A value outside the branch's span.
+    ConvergenceError
+        The balance did not converge at one of the crossings.
+
+    Examples
+    --------
+    See ``tests/test_branches.py`` (the S-shaped branch; the simulations from its cycles).
+
+    >>> import numpy as np
+    >>> from rotorbody.dynamics.branches import HarmonicBranch, harmonic_balance_cycles
+    >>> from rotorbody.model.params import RotorBodyParameters
+    >>> empty = HarmonicBranch("interblade_damping", *[np.array([])] * 7, 0.0, 0.0, (), ())
+    >>> harmonic_balance_cycles(RotorBodyParameters(), empty, 0.01)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    rotorbody.errors.ParameterError: parameter branch='interblade_damping' is invalid: ...
+    """
+    _require_inside(branch, value, with_hopf=True)
+    hb, n, blades = _branch_balance(params, branch)
+    points, folds = _branch_points(hb, branch)
+    return tuple(
+        _cycle(params, branch.parameter, hb.orbit(u), n, blades, branch.settings)
+        for u in orbits_at(hb, points, value, folds)
+    )
+
+
+def _require_inside(branch, value, with_hopf):
+    """A ParameterError: an empty branch, or a value outside its span (the Hopf's if with_hopf)."""
     if branch.values.size == 0:
         raise ParameterError("branch", branch.parameter, "a branch with at least one cycle")
-    if not branch.values.min() <= value <= branch.values.max():
-        span = f"{branch.values.min():g} .. {branch.values.max():g}"
+    ends = [branch.values.min(), branch.values.max()] + ([branch.hopf] if with_hopf else [])
+    if not min(ends) <= value <= max(ends):
+        span = f"{min(ends):g} .. {max(ends):g}"
         raise ParameterError(branch.parameter, value, f"inside the branch's span {span}")
+
+
+def _branch_balance(params, branch):
+    """The branch's balance, as its settings made it: (balance, n, blades)."""
     settings = branch.settings
     low, high = sorted(settings["range"])
-    hb, n, blades = _balance(
+    return _balance(
         params,
         branch.parameter,
         settings["harmonics"],
@@ -384,12 +488,19 @@ def harmonic_balance_cycle(
         settings["ordering"],
         high - low,
     )
-    orbit = branch.orbits[int(np.argmin(np.abs(branch.values - value)))]
-    u = np.concatenate(
-        [(orbit.coefficients / orbit.amplitude).ravel(), [orbit.amplitude, orbit.frequency, value]]
-    )
-    solved = hb.orbit(hb.solve(u, "parameter"))
-    return _cycle(params, branch.parameter, solved, n, blades, settings)
+
+
+def _branch_points(hb, branch):
+    """The branch's points u, the Hopf point first (its a = 0 and p; its X the first
+    cycle's, which the crossings do not start from), and its folds as Folds of them."""
+    points = [hb.unknowns(orbit) for orbit in branch.orbits]
+    hopf = points[0].copy()
+    hopf[-3], hopf[-1] = 0.0, branch.hopf
+    folds = [
+        Fold(fold["parameter"], orbit.amplitude, fold["index"] + 1, hb.unknowns(orbit))
+        for fold, orbit in zip(branch.folds, branch.fold_orbits, strict=True)
+    ]
+    return [hopf, *points], folds
 
 
 def _balance(params, parameter, harmonics, condition, ordering, span):
@@ -401,9 +512,13 @@ def _balance(params, parameter, harmonics, condition, ordering, span):
         if value not in systems:
             if len(systems) > 4:
                 systems.clear()
-            systems[value] = rotating_frame_batch(
-                params.replace(**{parameter: value}), condition, ordering
-            )
+            try:
+                varied = params.replace(**{parameter: value})
+            except ParameterError as error:  # a corrector's iterate, not the user's input
+                raise ConvergenceError(
+                    f"the balance's Newton iterate left the range: {error}"
+                ) from error
+            systems[value] = rotating_frame_batch(varied, condition, ordering)
         return systems[value](z)
 
     _, n, blades = rotating_structure(params, condition, ordering)

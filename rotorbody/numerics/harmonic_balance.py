@@ -1,4 +1,4 @@
-"""Periodic orbits of autonomous systems by harmonic balance, continued by pseudo-arclength.
+"""Periodic orbits of autonomous systems by harmonic balance.
 
 An orbit of z' = f(z, p) with angular frequency omega (period T = 2 pi / omega) is a truncated
 Fourier series in theta = omega tau,
@@ -17,18 +17,8 @@ balance is the linearised one, f(a z) / a -> J(0) z: its solutions are the Hopf 
 J(0) has the eigenvalues +- i omega. A phase condition (one coordinate's sin theta
 coefficient is zero) fixes the orbit's time origin. The unknowns u = (X, a, omega, p) and the
 N = d (2H + 1) + 2 equations g(u) = 0 define a curve: the branch, which starts at a Hopf point.
-
-**Points and continuation.**
-
-- Newton's method with one more equation (a or p held) gives a point.
-- Pseudo-arclength continuation (Keller, "Numerical solution of bifurcation and nonlinear
-  eigenvalue problems", 1977; Seydel, *Practical Bifurcation and Stability Analysis*, 3rd ed.,
-  2010, sec. 4.4) predicts along the tangent (the null vector of dg/du) and corrects on the
-  hyperplane normal to it. The arclength is measured in the bifurcation diagram's scaled plane
-  (a / a_s, p / p_s), so the points are evenly spaced on the figure. It passes folds, where
-  p is extreme along the branch; a fold is located by Brent's bounded search for the extreme
-  of p(a) about the point where p is extreme among its neighbours (a is a regular coordinate
-  there).
+Newton's method with one more equation (a or p held, or an arclength's hyperplane) gives a
+point; :mod:`rotorbody.numerics.arclength` continues the branch through its folds.
 
 **Stability.** The Floquet multipliers of the variational equations dz' = J(z(tau)) dz: J at
 2M points of the orbit (its Fourier series), interpolated
@@ -42,7 +32,7 @@ two within 1.5e-5, the monodromy's trivial multiplier 1 within 4.0e-7 against Hi
 at a fifth of the cost.
 
 The Jacobian of f at the samples is central differences with a step ``jacobian_step``, all
-in one call of f; the derivatives in a and p are differences of the residual.
+in one call of f; the derivatives in a and p are central differences of the residual.
 ``tests/test_harmonic_balance.py`` checks all of it against the closed forms of Bautin's
 normal form, through its fold.
 """
@@ -51,10 +41,9 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import minimize_scalar
 
 from rotorbody.errors import ConvergenceError
 from rotorbody.numerics.floquet import monodromy, non_trivial
@@ -127,34 +116,6 @@ class BalancedOrbit:
         """z at the times tau: shape (*tau.shape, d)."""
         basis = fourier_basis(self.frequency * np.asarray(tau, dtype=float), self.harmonics)
         return basis @ self.coefficients
-
-
-@dataclass(frozen=True)
-class Fold:
-    """A fold of the branch, where p is extreme along it (:meth:`HarmonicBalance.branch`).
-
-    Parameters
-    ----------
-    parameter, amplitude : float
-        p and a at the fold.
-    index : int
-        The branch point (of the list :meth:`HarmonicBalance.branch` returns) where p is
-        extreme among the points.
-    point : ndarray
-        u at the fold.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> from rotorbody.numerics.harmonic_balance import Fold
-    >>> Fold(-0.25, 0.707, 3, np.zeros(3)).index
-    3
-    """
-
-    parameter: float
-    amplitude: float
-    index: int
-    point: np.ndarray = field(repr=False)
 
 
 class HarmonicBalance:
@@ -328,18 +289,21 @@ class HarmonicBalance:
         n = x.size
         return hill.reshape(n, n)
 
-    def jacobian(self, u: np.ndarray, g: np.ndarray | None = None) -> np.ndarray:
+    def jacobian(self, u: np.ndarray) -> np.ndarray:
         """dg/du, (N, N + 1): Hill's matrix for X, the rest by differences."""
         x, a, omega, p = self.split(u)
-        g = self.residual(u) if g is None else g
         n = x.size
         out = np.zeros((n + 2, n + 3))
         out[:n, :n] = -self.hill_matrix(u)
         out[n, 2 * self.d + self.phase_coordinate] = 1.0
         out[n + 1, :n] = 2.0 * x.ravel()
         out[:n, n + 1] = (self.derivative @ x).ravel()
+        # central in a too: at a = 0 the residual is the linearised balance, J(0) by
+        # differences, and a one-sided difference against it is their mismatch over the step
         step_a = 1e-6 * max(a, self.amplitude_scale)
-        out[:, n] = (self.residual(_shifted(u, -3, step_a)) - g) / step_a
+        out[:, n] = (
+            self.residual(_shifted(u, -3, step_a)) - self.residual(_shifted(u, -3, -step_a))
+        ) / (2.0 * step_a)
         step_p = 1e-7 * max(abs(p), self.parameter_scale)
         out[:, n + 2] = (
             self.residual(_shifted(u, -1, step_p)) - self.residual(_shifted(u, -1, -step_p))
@@ -402,7 +366,7 @@ class HarmonicBalance:
                 return u  # stagnant at the differences' noise floor, within 100 tol
             if iteration == max_iterations or not np.isfinite(history[-1]):
                 break
-            system = np.vstack([self.jacobian(u, g), row])
+            system = np.vstack([self.jacobian(u), row])
             try:
                 u = u + np.linalg.solve(system, -np.concatenate([g, [extra]]))
             except np.linalg.LinAlgError:
@@ -477,109 +441,14 @@ class HarmonicBalance:
             multipliers, trivial = np.full(self.d, np.nan), -1
         return BalancedOrbit(a * x, omega, p, residual, multipliers, trivial)
 
-    def branch(
-        self,
-        u: np.ndarray,
-        step: float,
-        max_points: int,
-        parameter_range: tuple[float, float] = (-math.inf, math.inf),
-        max_amplitude: float = math.inf,
-        max_step: float | None = None,
-        progress: Callable[[int, int], None] | None = None,
-        stop: Callable[[np.ndarray], bool] | None = None,
-    ) -> tuple[list[BalancedOrbit], list[Fold]]:
-        """The branch from a point u by pseudo-arclength (module docstring), towards growing
-        amplitude, until ``max_points`` or it leaves the parameter range or the amplitude.
-
-        Parameters
-        ----------
-        u : ndarray
-            A point of the branch (a Hopf point: a = 0).
-        step, max_step : float
-            The first and the largest step in the scaled plane (a / a_s, p / p_s); the step
-            grows by 1.5 after each converged correction and halves after a failed one.
-        max_points : int
-        parameter_range : (float, float)
-        max_amplitude : float
-        progress : callable, optional
-            Called with the points done and ``max_points``.
-        stop : callable, optional
-            ``stop(u)``: end the branch after the point u where it is true.
-
-        Returns
-        -------
-        (list of BalancedOrbit, list of Fold)
-
-        Raises
-        ------
-        ConvergenceError
-            The step fell below 1e-6 of ``step`` (the last residuals).
-        """
-        max_step = 8.0 * step if max_step is None else max_step
-        scales = np.zeros(u.size)
-        scales[-3], scales[-1] = 1.0 / self.amplitude_scale, 1.0 / self.parameter_scale
-        direction = np.zeros(u.size)
-        direction[-3] = 1.0
-        t = self.tangent(u, direction)
-        points = [u]
-        size = step
-        while len(points) < max_points:
-            plane = t * scales
-            norm = np.linalg.norm(plane)
-            while True:
-                predicted = points[-1] + size * t / norm
-                row = plane * scales / norm
-                try:
-                    corrected = self.solve(
-                        predicted, "arclength", max_iterations=6, constraint=(row, predicted)
-                    )
-                    break
-                except ConvergenceError:
-                    size /= 2.0
-                    if size < 1e-6 * step:
-                        raise
-            t = self.tangent(corrected, t)
-            points.append(corrected)
-            size = min(1.5 * size, max_step)
-            if progress is not None:
-                progress(len(points), max_points)
-            a, p = corrected[-3], corrected[-1]
-            outside = not parameter_range[0] <= p <= parameter_range[1]
-            if outside or a > max_amplitude or a < 0 or (stop is not None and stop(corrected)):
-                break
-        orbits = [self.orbit(v) for v in points]
-        return orbits, self._folds(points)
-
-    def _folds(self, points) -> list[Fold]:
-        """The folds: each interior point where p is extreme among its neighbours (by more
-        than 1e-10 of p_s), located by Brent's bounded search for the extreme of p(a) between
-        the neighbours, each p(a) the balance solved with a held."""
-        p = np.array([u[-1] for u in points])
-        a = np.array([u[-3] for u in points])
-        margin = 1e-10 * self.parameter_scale
-        folds = []
-        for k in range(1, len(points) - 1):
-            rise, fall = p[k] - p[k - 1], p[k + 1] - p[k]
-            if rise * fall >= 0.0 or min(abs(rise), abs(fall)) <= margin:
-                continue
-            sign = 1.0 if rise > 0.0 else -1.0  # a maximum of p: minimise -p
-            solved: dict[float, np.ndarray] = {}
-
-            def objective(amplitude, k=k, sign=sign, solved=solved):
-                start = points[k].copy()
-                start[-3] = amplitude
-                solved[amplitude] = self.solve(start, "amplitude")
-                return -sign * solved[amplitude][-1]
-
-            found = minimize_scalar(
-                objective,
-                bounds=(a[k - 1], a[k + 1]),
-                method="bounded",
-                options={"xatol": 1e-7 * (a[k + 1] - a[k - 1])},
-            )
-            point = solved[found.x] if found.x in solved else points[k]
-            folds.append(Fold(float(point[-1]), float(point[-3]), k, point))
-        return folds
+    def unknowns(self, orbit: BalancedOrbit) -> np.ndarray:
+        """The unknowns u = (X, a, omega, p) of an orbit (:meth:`orbit`'s inverse)."""
+        return np.concatenate(
+            [
+                (orbit.coefficients / orbit.amplitude).ravel(),
+                [orbit.amplitude, orbit.frequency, orbit.parameter],
+            ]
+        )
 
 
 def _tangent_at_zero(x, harmonics):
