@@ -99,6 +99,11 @@ def plot_loads(
     return fig
 
 
+SIGNED_OUTPUTS = ("max_real", "real", "damping_ratio")
+"""Study outputs whose sign is the verdict (stable or not): drawn on a diverging map about 0
+with its contour; the others on a sequential one."""
+
+
 def plot_study(
     ds: xr.Dataset,
     path: str,
@@ -153,26 +158,33 @@ def plot_study(
     values = field_of(ds, output, mode, keep)
     what = output if mode is None else f"{output} ({mode})"
     others = [d for d in ds.status.dims if d not in keep]
-    extreme = "smallest" if output == WORST_IS_SMALLEST else "largest"
+    extreme = "smallest" if output in WORST_IS_SMALLEST else "largest"
     title = what + (f", {extreme} over {', '.join(others)}" if others else "")
+    infinite = int(np.isinf(values.values).sum())  # threshold_lag's "nothing unstable"
+    if infinite:
+        values = values.where(np.isfinite(values))
+        title += f" (not drawn: {infinite} points at inf)"
+    signed = output in SIGNED_OUTPUTS  # a diverging map about 0 and its contour; else sequential
     fig, ax = plt.subplots(figsize=(6.4, 4.8), constrained_layout=True)
     if y is None:
         ax.plot(values[x].values, values.values, "o-", ms=3)
-        ax.axhline(0.0, color="k", lw=0.8)
+        if signed:
+            ax.axhline(0.0, color="k", lw=0.8)
         ax.set_ylabel(what)
     else:
         grid = values.transpose(y, x)
+        largest = np.nanmax(np.abs(grid.values))
         mesh = ax.pcolormesh(
             grid[x].values,
             grid[y].values,
             grid.values,
             shading="nearest",
-            cmap="RdBu_r",
-            vmin=-np.nanmax(np.abs(grid.values)),
-            vmax=np.nanmax(np.abs(grid.values)),
+            cmap="RdBu_r" if signed else "viridis",
+            vmin=-largest if signed else None,
+            vmax=largest if signed else None,
         )
         fig.colorbar(mesh, ax=ax, label=what)
-        if np.nanmin(grid.values) < 0.0 < np.nanmax(grid.values):
+        if signed and np.nanmin(grid.values) < 0.0 < np.nanmax(grid.values):
             ax.contour(grid[x].values, grid[y].values, grid.values, levels=[0.0], colors="k")
         if points:
             ax.plot(

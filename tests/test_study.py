@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 import psutil
 import pytest
+import xarray as xr
 
 from rotorbody import studies as study
 from rotorbody.cli import main
@@ -527,3 +528,86 @@ def test_field_of_takes_each_outputs_worst_case_over_the_other_axes():
     ratio = study.field_of(ds, "damping_ratio", "lag regressive", keep=("x",))
     np.testing.assert_array_equal(real.values, [0.1, -0.3])
     np.testing.assert_array_equal(ratio.values, [-0.1, 0.3])
+
+
+def test_a_limit_cycle_study_gives_the_branch_s_cycles_at_each_point(tmp_path):
+    # the subcritical saturating damper of tests/test_branches.py: at 1.5 x critical zeta_IB
+    # the zero state is stable, the unstable cycle (lag 0.0527 rad) is the threshold and the
+    # large stable cycle (0.2692) the limit cycle; at 0.9 x critical the zero state is
+    # unstable (threshold 0) and the one cycle is the large stable one (0.3319). The study's
+    # branch spans [zeta / 4, 4 zeta] about each point; its cycles equal those of the tests'
+    # branch over [0.5, 4] x critical within 1e-10 (measured 5.9e-12: both are roots of the
+    # same balance at the point)
+    from test_branches import SUBCRITICAL, SUBCRITICAL_DAMPING, subcritical_branch
+
+    from rotorbody.dynamics.branches import harmonic_balance_cycles
+
+    values = [1.5 * SUBCRITICAL_DAMPING, 0.9 * SUBCRITICAL_DAMPING, 0.5 * SUBCRITICAL_DAMPING]
+    spec = {
+        "study": {
+            "analysis": "limit_cycles",
+            "condition": "hub",
+            "outputs": ["limit_cycle_lag", "threshold_lag", "cycle_count"],
+        },
+        "parameters": {  # the rotor's departures from the defaults
+            name: value
+            for name, value in SUBCRITICAL.as_dict().items()
+            if value != type(SUBCRITICAL)().as_dict()[name]
+        },
+        "axes": {"interblade_damping": values},
+    }
+    ds = study.run(spec, tmp_path / "cycles.zarr", workers=1, progress=False).load()
+    # at 0.5 x critical the span [zeta / 4, 4 zeta] ends below the upper fold: the branch
+    # leaves it unstable, with no stable cycle at the point, and the point fails saying so
+    # (not 0: the large cycle is beyond what was computed)
+    assert ds.status.values.tolist() == [0, 0, 1], ds.message.values
+    assert "without a stable cycle there" in str(ds.message.values[2])
+    branch = subcritical_branch()
+    unstable, stable = harmonic_balance_cycles(SUBCRITICAL, branch, values[0])
+    (large,) = harmonic_balance_cycles(SUBCRITICAL, branch, values[1])
+    assert ds.cycle_count.values[:2].tolist() == [2, 1]
+    assert ds.limit_cycle_lag.values[0] == pytest.approx(stable.lag_amplitude, abs=1e-10)
+    assert ds.threshold_lag.values[0] == pytest.approx(unstable.lag_amplitude, abs=1e-10)
+    assert large.stable
+    assert ds.limit_cycle_lag.values[1] == pytest.approx(large.lag_amplitude, abs=1e-10)
+    assert ds.threshold_lag.values[1] == 0.0
+    with pytest.raises(study.StudyError, match="condition='ground' for analysis limit_cycles"):
+        study.load({**spec, "study": {**spec["study"], "condition": "ground"}})
+    with pytest.raises(study.StudyError, match="lock_number=7 for analysis limit_cycles"):
+        study.load({**spec, "parameters": {**spec["parameters"], "lock_number": 7.0}})
+
+
+def test_a_threshold_map_with_infinite_points_is_drawn_without_them(tmp_path):
+    # threshold_lag is inf where nothing is unstable: left out and counted in the title, on a
+    # sequential map (its sign is no verdict), in a line and in a map
+    import rotorbody.plots as plots
+
+    def dataset(values, dims, coords):
+        status = np.zeros(np.shape(values), dtype=np.int8)
+        return xr.Dataset(
+            {"threshold_lag": (dims, values), "status": (dims, status)}, coords=coords
+        )
+
+    line = dataset([0.0, 0.02, np.inf], ("x",), {"x": [0.1, 0.2, 0.3]})
+    values = [[0.0, 0.02, np.inf], [0.0, 0.05, 0.08]]
+    grid = dataset(values, ("x", "y"), {"x": [0.1, 0.2], "y": [0.5, 0.6, 0.7]})
+    saved = []
+    real_save = plots._save_atomic
+
+    def keep(fig, path):  # the figure as written, for its title and data
+        saved.append(fig)
+        real_save(fig, path)
+
+    plots._save_atomic = keep
+    try:
+        plots.plot_study(line, str(tmp_path / "line.png"), "x", None, "threshold_lag", None)
+        plots.plot_study(grid, str(tmp_path / "map.png"), "x", "y", "threshold_lag", None)
+    finally:
+        plots._save_atomic = real_save
+    drawn_line, drawn_map = (fig.axes[0] for fig in saved)
+    for ax in (drawn_line, drawn_map):
+        assert "not drawn: 1 points at inf" in ax.get_title()
+    assert np.isfinite(drawn_line.lines[0].get_ydata()).sum() == 2
+    assert not drawn_line.lines[1:]  # no zero line: the sign is no verdict
+    mesh = drawn_map.collections[0]
+    assert mesh.get_cmap().name == "viridis" and not np.isinf(mesh.get_array()).any()

@@ -16,7 +16,7 @@ from rotorbody.errors import ConvergenceError, ParameterError
 from rotorbody.model.params import RotorBodyParameters
 from rotorbody.studies.spec import COMPUTED, FAILED, MODE_OUTPUTS, Study
 
-__all__ = ["blocks", "evaluate"]
+__all__ = ["blocks", "evaluate", "limit_cycle_outputs"]
 
 
 @dataclass(frozen=True)
@@ -184,6 +184,8 @@ def _point_outputs(study: Study, params: RotorBodyParameters, previous) -> tuple
     ``previous``, the last point's (continuation), where that is a trim of the same problem."""
     from rotorbody.analysis import from_neighbour, loads, trim
 
+    if study.analysis == "limit_cycles":
+        return limit_cycle_outputs(params), None
     if study.analysis == "trim":
         result = from_neighbour(lambda start: trim(params, study.condition, start=start), previous)
         controls = result.controls
@@ -252,3 +254,113 @@ def _batched_max_real(study: Study, points: list[dict]) -> dict[str, np.ndarray]
     out = np.full(count, np.nan)
     out[[k for k, p in enumerate(params) if p is not None]] = found
     return {"max_real": out, "status": status, "message": message}
+
+
+BRANCH_SPAN = 4.0
+"""The limit cycles' branch in zeta_IB spans [zeta / 4, 4 zeta] about the point's zeta."""
+BRANCH_POINTS = 60
+BRANCH_RATE = 0.1
+"""The branch ends past this element rate (per Omega R): cycles larger are not looked for."""
+
+
+def limit_cycle_outputs(params: RotorBodyParameters, mode: str = "lag regressive") -> dict:
+    """The limit cycles of the mode at the point: ``limit_cycle_lag``, ``threshold_lag`` and
+    ``cycle_count`` (:data:`rotorbody.studies.spec.LIMIT_CYCLE_OUTPUTS`).
+
+    The branch by harmonic balance in zeta_IB over [zeta / 4, 4 zeta] about the point's
+    ``interblade_damping``, from the mode's Hopf point
+    (:func:`rotorbody.dynamics.branches.harmonic_balance_branch`, 60 points, up to an element
+    rate of 0.1), and its cycles at the point's zeta
+    (:func:`~rotorbody.dynamics.branches.harmonic_balance_cycles`). Where the mode is stable
+    over the whole span there is no Hopf point and no cycle on it: zero cycles, the zero state
+    stable. Cycles off that branch (an isolated branch) are not found.
+
+    Parameters
+    ----------
+    params : RotorBodyParameters
+        The point: an isotropic rotor on the isotropic hub, in vacuo, ``interblade_damping``
+        > 0.
+    mode : str
+        The MBC label of the mode whose branch it is.
+
+    Returns
+    -------
+    dict
+        ``limit_cycle_lag``: the largest blade lag angle on the largest stable cycle (0 where
+        there is none); ``threshold_lag``: on the smallest unstable cycle where the zero
+        state is stable (the disturbance a gust must exceed; 0 where the zero state is
+        unstable, inf where nothing is unstable); ``cycle_count``.
+
+    Raises
+    ------
+    ParameterError
+        A point that is not in vacuo, not isotropic, or with zeta_IB = 0; the mode unstable
+        over the whole span (no Hopf point to start from).
+    ConvergenceError
+        The balance or the continuation did not converge; or the branch ended (its span,
+        its largest element rate, its points) with the zero state unstable and no stable
+        cycle at the point, or after all its points: the answer is beyond what it computed.
+
+    Examples
+    --------
+    >>> from rotorbody.model.params import RotorBodyParameters
+    >>> from rotorbody.studies.evaluation import limit_cycle_outputs
+    >>> far = RotorBodyParameters(  # above the band: no Hopf point, no cycle
+    ...     lock_number=0.0, interblade_stiffness=0.9, interblade_damping=0.01
+    ... )
+    >>> limit_cycle_outputs(far)
+    {'limit_cycle_lag': 0.0, 'threshold_lag': inf, 'cycle_count': 0}
+    """
+    from rotorbody.analysis import modes
+    from rotorbody.dynamics.branches import harmonic_balance_branch, harmonic_balance_cycles
+
+    zeta = params.interblade_damping
+    if not zeta > 0.0:
+        raise ParameterError(
+            "interblade_damping", zeta, "> 0 (the branch is continued in it about the point)"
+        )
+    low, high = zeta / BRANCH_SPAN, zeta * BRANCH_SPAN
+    growth = [
+        modes(params.replace(interblade_damping=z), "hub")[mode].real for z in (low, zeta, high)
+    ]
+    if max(growth[0], growth[2]) < 0.0:
+        if growth[1] > 0.0:
+            raise ParameterError(
+                "interblade_damping",
+                zeta,
+                f"a point whose {mode} mode changes stability once in [{low:g}, {high:g}] "
+                f"(stable at the ends, unstable at the point: two Hopf points)",
+            )
+        return {"limit_cycle_lag": 0.0, "threshold_lag": math.inf, "cycle_count": 0}
+    if min(growth[0], growth[2]) > 0.0:
+        raise ParameterError(
+            "interblade_damping",
+            zeta,
+            f"a point whose {mode} mode is stable somewhere in [{low:g}, {high:g}] (growth "
+            f"{growth[0]:.2e} and {growth[2]:.2e} per rev at the ends: no Hopf point)",
+        )
+    branch = harmonic_balance_branch(
+        params, "interblade_damping", low, high, points=BRANCH_POINTS, max_amplitude=BRANCH_RATE
+    )
+    span = np.r_[branch.hopf, branch.values]
+    inside = branch.values.size > 0 and span.min() <= zeta <= span.max()
+    cycles = harmonic_balance_cycles(params, branch, zeta) if inside else ()
+    stable = [c.lag_amplitude for c in cycles if c.stable]
+    unstable = [c.lag_amplitude for c in cycles if not c.stable]
+    if branch.values.size >= BRANCH_POINTS or (growth[1] > 0.0 and not stable):
+        # the branch used all its points, or the zero state is unstable with no stable cycle
+        # on what was computed: the answer lies beyond it, not 0
+        last = f"zeta_IB = {branch.values[-1]:.6g}" if branch.values.size else "its Hopf point"
+        raise ConvergenceError(
+            f"limit cycles at interblade_damping={zeta:g}: the branch from the Hopf point "
+            f"({branch.values.size} cycles in [{low:g}, {high:g}], element rates up to "
+            f"{BRANCH_RATE:g}) ended at {last} without "
+            + ("reaching the point's answer" if stable or unstable else "a stable cycle there"),
+            "the cycle is larger than the branch went, or beyond the span",
+        )
+    threshold = 0.0 if growth[1] > 0.0 else (min(unstable) if unstable else math.inf)
+    return {
+        "limit_cycle_lag": max(stable) if stable else 0.0,
+        "threshold_lag": threshold,
+        "cycle_count": len(cycles),
+    }

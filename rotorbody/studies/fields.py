@@ -21,8 +21,9 @@ if TYPE_CHECKING:
 
 __all__ = ["boundary", "field_of"]
 
-WORST_IS_SMALLEST = "damping_ratio"
-"""The output whose worst case over an axis is its smallest value (the others': the largest)."""
+WORST_IS_SMALLEST = ("damping_ratio", "threshold_lag")
+"""The outputs whose worst case over an axis is their smallest value (the others': the
+largest)."""
 
 
 def field_of(
@@ -40,8 +41,8 @@ def field_of(
         The mode label of a per-mode output.
     keep : sequence of str
         The axes kept. Over the other axes the worst case of a stability output: the largest
-        real part (``max_real``, ``real``), the smallest damping ratio; of any other output
-        the largest value.
+        real part (``max_real``, ``real``), the smallest damping ratio and
+        ``threshold_lag``; of any other output the largest value.
 
     Returns
     -------
@@ -81,7 +82,7 @@ def field_of(
     others = [d for d in values.dims if d not in keep]
     if not others:
         return values
-    return values.min(dim=others) if output == WORST_IS_SMALLEST else values.max(dim=others)
+    return values.min(dim=others) if output in WORST_IS_SMALLEST else values.max(dim=others)
 
 
 def boundary(

@@ -19,11 +19,14 @@ from rotorbody.model.system import CONDITIONS
 
 __all__ = ["Study", "StudyError", "StudyInterrupted", "load", "saltelli_design"]
 
-ANALYSES: tuple[str, ...] = ("modes", "trim", "loads")
+ANALYSES: tuple[str, ...] = ("modes", "trim", "loads", "limit_cycles")
 """``modes``: :func:`rotorbody.analysis.modes`; ``trim``: :func:`rotorbody.analysis.trim`
 (Newton; the hover equilibrium, or the propulsive trim in the condition ``air``);
 ``loads``: :func:`rotorbody.analysis.loads` (blade 1's root moments and element 1's force
-over a revolution of the propulsive trim)."""
+over a revolution of the propulsive trim); ``limit_cycles``: the lag regressive mode's
+limit cycles at the point, on the isotropic hub in vacuo (condition ``hub``), from the
+branch by harmonic balance in zeta_IB from its Hopf point
+(:func:`rotorbody.studies.evaluation.limit_cycle_outputs`)."""
 POINT_OUTPUTS: dict[str, tuple[str, str]] = {
     "max_real": ("largest Re s of any mode (> 0 unstable)", "per rev"),
 }
@@ -44,6 +47,20 @@ LOADS_OUTPUTS: dict[str, tuple[str, str]] = {
     for kind in ("mean", "amplitude")
 }
 """``amplitude``: half the peak-to-peak."""
+LIMIT_CYCLE_OUTPUTS: dict[str, tuple[str, str]] = {
+    "limit_cycle_lag": (
+        "largest blade lag angle on the largest stable limit cycle at the point (0: none)",
+        "rad",
+    ),
+    "threshold_lag": (
+        "largest blade lag angle on the smallest unstable cycle where the zero state is "
+        "stable (0: the zero state is unstable; inf: no unstable cycle)",
+        "rad",
+    ),
+    "cycle_count": ("limit cycles at the point on the branch from the Hopf point", "1"),
+}
+"""The cycles at the point of the branch in zeta_IB from the lag regressive mode's Hopf point
+(:func:`rotorbody.studies.evaluation.limit_cycle_outputs`)."""
 MODE_OUTPUTS: dict[str, tuple[str, str]] = {
     "real": ("Re s of the mode (> 0 unstable)", "per rev"),
     "frequency": ("fixed-frame frequency |Im s| of the mode", "per rev"),
@@ -77,7 +94,7 @@ class StudyError(ValueError):
     ...     load({"study": {"analysis": "flutter"}})
     ... except StudyError as error:
     ...     print(error)
-    [study] analysis='flutter' is unknown: valid are modes, trim, loads
+    [study] analysis='flutter' is unknown: valid are modes, trim, loads, limit_cycles
     """
 
 
@@ -315,6 +332,11 @@ def _checked(data: dict, text: str) -> Study:
     analysis = _choice("analysis", head.get("analysis", "modes"), ANALYSES)
     condition = _choice("condition", head.get("condition", "ground"), CONDITIONS)
     method = _choice("method", head.get("method", "auto"), METHODS)
+    if analysis == "limit_cycles" and condition != "hub":
+        raise StudyError(
+            f"[study] condition={condition!r} for analysis limit_cycles: valid is hub (on the "
+            "paper's ground and in the air a ground-resonance cycle is a torus, not computed)"
+        )
     valid = _OUTPUTS[analysis]
     outputs = head.get("outputs", [valid[0]])
     if isinstance(outputs, str) or not outputs:
@@ -326,6 +348,13 @@ def _checked(data: dict, text: str) -> Study:
         base = RotorBodyParameters.from_mapping(parameters)
     except (ParameterError, ValueError) as error:
         raise StudyError(f"[parameters]: {error}") from None
+    if analysis == "limit_cycles" and (
+        base.lock_number != 0.0 or "lock_number" in data.get("axes", {})
+    ):
+        raise StudyError(
+            f"[parameters] lock_number={base.lock_number:g} for analysis limit_cycles: valid "
+            "is 0, not varied (the limit cycles are computed in vacuo)"
+        )
     if ("axes" in data) == ("sample" in data):
         raise StudyError(
             "a study needs one design: [axes] (a grid) or [sample] (n points in bounds), "
@@ -360,11 +389,12 @@ def _checked(data: dict, text: str) -> Study:
     return Study(text, key, analysis, condition, method, tuple(outputs), parameters, axes, sample)
 
 
-PER_POINT_OUTPUTS = {**POINT_OUTPUTS, **TRIM_OUTPUTS, **LOADS_OUTPUTS}
+PER_POINT_OUTPUTS = {**POINT_OUTPUTS, **TRIM_OUTPUTS, **LOADS_OUTPUTS, **LIMIT_CYCLE_OUTPUTS}
 _OUTPUTS = {
     "modes": (*POINT_OUTPUTS, *MODE_OUTPUTS),
     "trim": tuple(TRIM_OUTPUTS),
     "loads": tuple(LOADS_OUTPUTS),
+    "limit_cycles": tuple(LIMIT_CYCLE_OUTPUTS),
 }
 
 

@@ -18,6 +18,7 @@ from rotorbody.errors import ConvergenceError, ParameterError
 from rotorbody.model.params import FIELD_SPECS
 from rotorbody.studies.evaluation import iter_blocks
 from rotorbody.studies.spec import (
+    LIMIT_CYCLE_OUTPUTS,
     LOADS_OUTPUTS,
     MAX_POINTS,
     MODE_OUTPUTS,
@@ -208,6 +209,7 @@ REWRITTEN = (
     *POINT_OUTPUTS,
     *TRIM_OUTPUTS,
     *LOADS_OUTPUTS,
+    *LIMIT_CYCLE_OUTPUTS,
     *MODE_OUTPUTS,
 )
 """The arrays a run writes block by block: a damaged chunk of one of them is recomputed."""
@@ -443,7 +445,7 @@ def _attrs(study: Study) -> dict[str, str]:
         package = version("rotorbody")
     except Exception:  # not installed: a source checkout
         package = "unknown"
-    descriptions = {**POINT_OUTPUTS, **MODE_OUTPUTS, **TRIM_OUTPUTS, **LOADS_OUTPUTS}
+    descriptions = {**PER_POINT_OUTPUTS, **MODE_OUTPUTS}
     return {
         "study": study.text,
         "study_key": study.key,
