@@ -18,6 +18,18 @@ dataset's attribute ``hopf``).
   1e-9; Exudyn, trapezoidal at 200 steps per rev), started on the balance's cycle scaled by
   1.05 and by 0.95, at omega_h = 0.545, 0.540, 0.535 (the quick report: 0.535, over half the
   revolutions). Each period's largest blade lag is recorded.
+* A subcritical case: the saturating damper keeping 30 % of its slope past a knee of 1e-3,
+  deeper in the band (omega_h = 0.5, hub dampers 0.05), continued in zeta_IB; the knee rounded
+  over 10 % of it (delta = 0.1: half the integrator's work at the corners of the tests' 0.02,
+  whose cycles at 1.5 x critical are these within 0.12 %, measured). The rounding softens the
+  damper at small rates, so the geometry's small stable cycles end within 1e-5 of the
+  critical damping; the unstable cycles reach an upper fold at about twice it, and come back
+  as large stable cycles. At 1.5 times the critical damping the zero state, the unstable cycle
+  and the large cycle coexist: both models are started on the unstable cycle scaled by 0.9
+  and by 1.1 and run 160 rev (DOP853 at rtol 1e-7, the trapezoidal rule at 200 steps per rev;
+  the quick report: the analytic model only).
+
+The simulations are independent tasks on the report's Dask workers.
 """
 
 from __future__ import annotations
@@ -27,11 +39,16 @@ import json
 import numpy as np
 import xarray as xr
 
-from rotorbody.dynamics.branches import harmonic_balance_branch, harmonic_balance_cycle
+from rotorbody.dynamics.branches import (
+    harmonic_balance_branch,
+    harmonic_balance_cycle,
+    harmonic_balance_cycles,
+)
 from rotorbody.dynamics.rotating_frame import fixed_frame_state, rotating_structure
 from rotorbody.dynamics.simulation import Disturbance, simulate
 from rotorbody.model.params import RotorBodyParameters
 from rotorbody.report.claims import Claim, part
+from rotorbody.report.figures._parallel import parallel_map
 
 RIGID_ONLY = True  # the multibody simulation is the rigid blade's
 NAME = "nonlinear"
@@ -44,6 +61,21 @@ SETTLED = 0.02  # a simulation's last period within 2 % of the balance's amplitu
 MEAN = 3e-3  # the mean of the two sides' ends: the transient cancels to first order
 HOPF = 1e-8  # the Hopf point against the MBC boundary, relative (measured 3.3e-12 here,
 # up to 1.0e-9 in tests/test_branches.py; the issue asks 1e-6)
+SUBCRITICAL = {  # tests/test_branches.py's subcritical rotor and damper, its knee rounded over 10 %
+    "interblade_stiffness": 0.5,
+    "hub_damping_x": 0.05,
+    "hub_damping_y": 0.05,
+    "element_model": "saturating",
+    "damper_knee_rate": 1e-3,
+    "damper_post_knee_ratio": 0.3,
+    "damper_smoothing": 0.1,
+}
+CRITICAL = 0.194682315892398  # its linear law's critical zeta_IB (the branch's Hopf point)
+SUBCRITICAL_RATIO = 1.5  # the simulated zeta_IB over the critical
+SUBCRITICAL_STARTS = (0.9, 1.1)  # the unstable cycle's state scaled
+SUBCRITICAL_REVOLUTIONS = 160
+REST = 0.05  # below the unstable cycle: the last period's lag under 5 % of the first's
+RATE = 0.1  # the subcritical branch ends past this element rate (per Omega R)
 DESCRIPTIONS = {
     "linear_omega_h": ("interblade stiffness omega_h of the linear law's cycles", "per rev"),
     "linear_lag": ("largest blade lag angle on the linear law's cycle", "rad"),
@@ -61,6 +93,17 @@ DESCRIPTIONS = {
     "start": ("the start: the balance's cycle scaled by", "1"),
     "period": ("the cycle's period counted from the start", "1"),
     "linear_point": ("point of the linear law's branch", "1"),
+    "subcritical_damping": ("zeta_IB of the subcritical case's cycles", "1"),
+    "subcritical_lag": ("largest blade lag angle on the subcritical case's cycle", "rad"),
+    "subcritical_stable": ("the subcritical case's cycle is stable (Floquet multipliers)", "1"),
+    "subcritical_period_lag": (
+        "largest blade lag angle in each period of the subcritical case's simulation",
+        "rad",
+    ),
+    "subcritical_point": ("point of the subcritical case's branch", "1"),
+    "subcritical_start": ("the start: the unstable cycle scaled by", "1"),
+    "subcritical_model": ("the model simulated in the subcritical case", "none"),
+    "subcritical_period": ("the stable cycle's period counted from the start", "1"),
     "saturating_point": ("point of the saturating law's branch", "1"),
 }
 """long_name and units of the dataset's names (:mod:`rotorbody.report.figures._describe`)."""
@@ -79,28 +122,45 @@ def _hub(params: RotorBodyParameters) -> RotorBodyParameters:
     )
 
 
-def _simulated(p, cycle, revolutions: int) -> dict[str, np.ndarray]:
-    """Each model's largest lag per period from the cycle scaled by each start: (start,
-    period) per model."""
+def _period_maxima(p, state, model: str, revolutions: int, period: float) -> np.ndarray:
+    """One model's largest blade lag in each whole period, started from the rotating-frame
+    state at tau = 0 (a report task)."""
     from rotorbody.multibody.simulate import simulate as multibody_simulate
 
     _, n, blades = rotating_structure(p, "hub", "exact")
-    periods = int(2 * np.pi * revolutions // cycle.period)
-    out: dict[str, list] = {"analytic": [], "multibody": []}
-    for scale in STARTS:
-        fixed = fixed_frame_state(cycle.state * scale, 0.0, p.rotor_speed, n, blades)
-        q, qd = fixed[:n], fixed[n:]
+    fixed = fixed_frame_state(state, 0.0, p.rotor_speed, n, blades)
+    q, qd = fixed[:n], fixed[n:]
+    if model == "analytic":
+        # the saturating runs at 1e-7: their last period within 4e-7 of 1e-8's (measured)
+        rtol = 1e-7 if p.element_model == "saturating" else 1e-9
         start = Disturbance(coordinates=tuple(q), rates=tuple(qd))
-        analytic = simulate(p, "hub", start, revolutions, samples_per_rev=128, rtol=1e-9)
+        history = simulate(p, "hub", start, revolutions, samples_per_rev=128, rtol=rtol)
+        time, lag = 2 * np.pi * history.time, history.q[:, 1:blades:2]
+    else:
         marched = multibody_simulate(p, "hub", revolutions, 200, displacements=q, rates=qd)
-        for model, time, lag in (
-            ("analytic", 2 * np.pi * analytic.time, analytic.q[:, 1:blades:2]),
-            ("multibody", marched.time, marched.rotating[:, 1:blades:2]),
-        ):
-            largest = np.abs(lag).max(axis=1)
-            index = (time // cycle.period).astype(int)
-            out[model].append([largest[index == k].max() for k in range(periods)])
-    return {model: np.array(values) for model, values in out.items()}
+        time, lag = marched.time, marched.rotating[:, 1:blades:2]
+    largest = np.abs(lag).max(axis=1)
+    index = (time // period).astype(int)
+    return np.array([largest[index == k].max() for k in range(int(time[-1] // period))])
+
+
+def _subcritical_case(p: RotorBodyParameters, points: int):
+    """The subcritical case's branch in zeta_IB and, at 1.5 x critical, its unstable and
+    large stable cycles: (rotor there, branch, unstable, stable)."""
+    rotor = p.replace(**SUBCRITICAL)
+    branch = harmonic_balance_branch(
+        rotor,
+        "interblade_damping",
+        0.5 * CRITICAL,
+        4.0 * CRITICAL,
+        points=points,
+        max_amplitude=RATE,
+    )
+    value = SUBCRITICAL_RATIO * CRITICAL
+    cycles = harmonic_balance_cycles(rotor, branch, value)
+    unstable = next(c for c in cycles if not c.stable)
+    stable = max(cycles, key=lambda c: c.lag_amplitude)
+    return rotor.replace(interblade_damping=value), branch, unstable, stable
 
 
 def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
@@ -115,17 +175,34 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
     )
     cases = (0.535,) if quick else (0.545, 0.540, 0.535)
     revolutions = 30 if quick else 60
-    balance, simulated = [], []
-    for omega_h in cases:
-        cycle = harmonic_balance_cycle(p, linear, omega_h)
-        balance.append(cycle.lag_amplitude)
-        simulated.append(_simulated(p.replace(interblade_stiffness=omega_h), cycle, revolutions))
-    periods = min(s["analytic"].shape[1] for s in simulated)
     models = ("analytic", "multibody")
-    period_lag = np.array(
-        [[s[m][:, :periods] for s in simulated] for m in models]
-    )  # (model, case, start, period)
-    return xr.Dataset(
+    cycles = [harmonic_balance_cycle(p, linear, omega_h) for omega_h in cases]
+    jobs = [
+        (
+            p.replace(interblade_stiffness=omega_h),
+            cycle.state * scale,
+            model,
+            revolutions,
+            cycle.period,
+        )
+        for model in models
+        for omega_h, cycle in zip(cases, cycles, strict=True)
+        for scale in STARTS
+    ]
+    rotor, branch, unstable, stable = _subcritical_case(p, 40)
+    subcritical_models = ("analytic",) if quick else models  # Exudyn's 160 rev: the full one
+    jobs += [
+        (rotor, unstable.state * scale, model, SUBCRITICAL_REVOLUTIONS, stable.period)
+        for model in subcritical_models
+        for scale in SUBCRITICAL_STARTS
+    ]
+    maxima = parallel_map(_period_maxima, jobs, "nonlinear simulations")
+    count = len(models) * len(cases) * len(STARTS)
+    periods = min(m.size for m in maxima[:count])
+    period_lag = np.array([m[:periods] for m in maxima[:count]]).reshape(
+        len(models), len(cases), len(STARTS), periods
+    )
+    ds = xr.Dataset(
         {
             "linear_omega_h": ("linear_point", linear.values),
             "linear_lag": ("linear_point", linear.lag_amplitude),
@@ -133,7 +210,7 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
             "saturating_omega_h": ("saturating_point", saturating.values),
             "saturating_lag": ("saturating_point", saturating.lag_amplitude),
             "saturating_stable": ("saturating_point", saturating.stable.astype(int)),
-            "balance_lag": ("case", np.array(balance)),
+            "balance_lag": ("case", np.array([c.lag_amplitude for c in cycles])),
             "period_lag": (("model", "case", "start", "period"), period_lag),
         },
         coords={
@@ -156,30 +233,79 @@ def compute(params: RotorBodyParameters, quick: bool = False) -> xr.Dataset:
             "revolutions": revolutions,
         },
     )
+    subcritical = (rotor, branch, unstable, stable, subcritical_models)
+    return _with_subcritical(ds, subcritical, maxima[count:])
+
+
+def _with_subcritical(ds, subcritical, maxima) -> xr.Dataset:
+    """The dataset with the subcritical case's branch, simulations and attribute."""
+    rotor, branch, unstable, stable, models = subcritical
+    later = min(m.size for m in maxima)
+    lag = np.array([m[:later] for m in maxima]).reshape(len(models), -1, later)
+    ds = ds.assign(
+        subcritical_damping=("subcritical_point", branch.values),
+        subcritical_lag=("subcritical_point", branch.lag_amplitude),
+        subcritical_stable=("subcritical_point", branch.stable.astype(int)),
+        subcritical_period_lag=(
+            ("subcritical_model", "subcritical_start", "subcritical_period"),
+            lag,
+        ),
+    ).assign_coords(
+        subcritical_point=np.arange(branch.values.size),
+        subcritical_model=list(models),
+        subcritical_start=np.array(SUBCRITICAL_STARTS),
+        subcritical_period=np.arange(later),
+    )
+    ds.attrs["subcritical"] = json.dumps(
+        {
+            "parameters": rotor.as_dict(),
+            "critical": CRITICAL,
+            "hopf": [branch.hopf, branch.linear_boundary],
+            "folds": list(branch.folds),
+            "unstable_lag": unstable.lag_amplitude,
+            "stable_lag": stable.lag_amplitude,
+            "revolutions": SUBCRITICAL_REVOLUTIONS,
+        }
+    )
+    return ds
+
+
+def _branch_line(ax, x, y, flags, colour: str, label: str, folds=()) -> None:
+    """One branch from its Hopf point (x[0], y[0] = 0), one line per run of equal stability
+    (solid stable, dashed unstable; ``flags`` per cycle, the Hopf point taking the first's),
+    each located fold (``folds``: dicts with parameter, lag_amplitude, index) drawn among the
+    cycles, where the stability changes."""
+    stable = np.r_[flags[:1], flags].astype(bool)
+    for fold in sorted(folds, key=lambda f: f["index"], reverse=True):
+        k = fold["index"] + 1  # the cycle where the parameter is extreme, the Hopf point first
+        at = k + 1 if fold["lag_amplitude"] > y[k] else k
+        x = np.insert(x, at, fold["parameter"])
+        y = np.insert(y, at, fold["lag_amplitude"])
+        stable = np.insert(stable, at, stable[at - 1])
+    start = 0
+    for k in range(1, x.size + 1):
+        if k == x.size or stable[k] != stable[start + 1 if start + 1 < x.size else start]:
+            run = slice(start, k)
+            style = "-" if stable[min(start + 1, x.size - 1)] else "--"
+            ax.plot(x[run], y[run], style, color=colour, lw=1.4)
+            start = k - 1
+    ax.plot([], [], "-", color=colour, label=label)
 
 
 def _branch_lines(ax, ds: xr.Dataset, hopf: dict) -> None:
-    """Each law's branch from its Hopf point, one line per run of equal stability (solid
-    stable, dashed unstable)."""
+    """Each law's branch in omega_h (:func:`_branch_line`)."""
     for law, colour in (("linear", "C0"), ("saturating", "C1")):
         x = np.r_[hopf[law][0], ds[f"{law}_omega_h"].values]
         y = np.r_[0.0, ds[f"{law}_lag"].values]
-        flags = ds[f"{law}_stable"].values.astype(bool)
-        stable = np.r_[flags[:1], flags]
-        start = 0
-        for k in range(1, x.size + 1):
-            if k == x.size or stable[k] != stable[start + 1 if start + 1 < x.size else start]:
-                run = slice(start, k)
-                style = "-" if stable[min(start + 1, x.size - 1)] else "--"
-                ax.plot(x[run], y[run], style, color=colour, lw=1.4)
-                start = k - 1
-        ax.plot([], [], "-", color=colour, label=f"{law} law")
+        folds = json.loads(ds.attrs["folds"]) if law == "saturating" else ()
+        _branch_line(ax, x, y, ds[f"{law}_stable"].values, colour, f"{law} law", folds)
 
 
 def plot(ds: xr.Dataset):
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, 2, figsize=(11.0, 4.8), constrained_layout=True)
+    fig, grid = plt.subplots(2, 2, figsize=(11.0, 9.4), constrained_layout=True)
+    axes = grid[0]
     ax = axes[0]
     hopf = json.loads(ds.attrs["hopf"])
     folds = json.loads(ds.attrs["folds"])
@@ -232,8 +358,82 @@ def plot(ds: xr.Dataset):
     ax.set_ylabel("largest lag in the period / the balance's - 1")
     ax.set_title("linear law: both models from 1.05 and 0.95 x the cycle", fontsize="medium")
     ax.legend(fontsize="x-small")
+    _subcritical_panels(grid[1, 0], grid[1, 1], ds)
     fig.suptitle("Beyond the paper: interblade-element limit cycles on the isotropic hub")
     return fig
+
+
+MARKERS = {"analytic": "o", "multibody": "x"}
+
+
+def _subcritical_panels(branch_ax, history_ax, ds: xr.Dataset) -> None:
+    """The subcritical case: its branch in zeta_IB with each simulation's last period, and
+    each simulation's largest lag per period against the two cycles'."""
+    case = json.loads(ds.attrs["subcritical"])
+    critical = case["critical"]
+    x = np.r_[case["hopf"][0], ds.subcritical_damping.values] / critical
+    y = np.r_[0.0, ds.subcritical_lag.values]
+    folds = [{**f, "parameter": f["parameter"] / critical} for f in case["folds"]]
+    slope = SUBCRITICAL["damper_post_knee_ratio"]
+    _branch_line(
+        branch_ax,
+        x,
+        y,
+        ds.subcritical_stable.values,
+        "C1",
+        f"saturating, {slope:.0%} of the slope past the knee",
+        folds,
+    )
+    branch_ax.plot(x[-1:], y[-1:], "|", color="C1", ms=10, mew=1.5)
+    branch_ax.plot(
+        [], [], "|", color="C1", ms=10, mew=1.5, label=f"branch ends (element rate {RATE:g})"
+    )
+    branch_ax.axvspan(x.min() - 1.0, 1.0, color="0.92", zorder=0)
+    branch_ax.plot([1.0], [0.0], "^", color="k", ms=6, label="Hopf point")
+    for fold in case["folds"]:
+        branch_ax.axvline(fold["parameter"] / critical, color="C1", lw=0.6, ls=":")
+    ends = ds.subcritical_period_lag.isel(subcritical_period=-1)
+    for model in ds.subcritical_model.values:
+        branch_ax.plot(
+            [SUBCRITICAL_RATIO] * ds.subcritical_start.size,
+            ends.sel(subcritical_model=model).values,
+            MARKERS[str(model)],
+            color="k",
+            ms=7,
+            mfc="none",
+            label=f"{model}: last period from "
+            + " and ".join(f"{v:g}" for v in ds.subcritical_start.values)
+            + " x the unstable cycle",
+        )
+    branch_ax.set_xlim(0.4, 2.3)
+    branch_ax.set_xlabel("zeta_IB / its critical value (shaded: zero state unstable)")
+    branch_ax.set_ylabel("largest blade lag angle on the cycle, rad")
+    branch_ax.set_title(
+        f"subcritical: omega_h = {SUBCRITICAL['interblade_stiffness']:g}, knee "
+        f"{SUBCRITICAL['damper_knee_rate']:g}",
+        fontsize="medium",
+    )
+    branch_ax.set_ylim(-0.02, 0.52)
+    branch_ax.legend(fontsize="x-small", loc="upper right")
+    for model in ds.subcritical_model.values:
+        style = "-" if model == "analytic" else ":"
+        for scale, colour in zip(ds.subcritical_start.values, ("C0", "C3"), strict=True):
+            lag = ds.subcritical_period_lag.sel(subcritical_model=model, subcritical_start=scale)
+            values = lag.values
+            label = f"{model}, {scale:g} x the unstable cycle"
+            history_ax.plot(ds.subcritical_period.values, values, style, color=colour, label=label)
+    for name, style, label in (
+        ("stable_lag", "-", "the balance's large stable cycle"),
+        ("unstable_lag", "--", "the balance's unstable cycle"),
+    ):
+        history_ax.axhline(case[name], color="k", lw=0.8, ls=style, label=label)
+    history_ax.set_xlabel("periods of the large cycle from the start")
+    history_ax.set_ylabel("largest blade lag in the period, rad")
+    history_ax.set_title(
+        f"zeta_IB = {SUBCRITICAL_RATIO:g} x critical: from below and above the unstable cycle",
+        fontsize="medium",
+    )
+    history_ax.legend(fontsize="x-small", loc="center right")
 
 
 def _measures(ds: xr.Dataset):
@@ -349,7 +549,45 @@ def claims(ds: xr.Dataset) -> list[Claim]:
             ],
             source="attribute folds; saturating_stable over saturating_point",
         ),
+        _subcritical_claim(ds),
     ]
+
+
+def _subcritical_claim(ds: xr.Dataset) -> Claim:
+    """Below the unstable cycle each model comes to rest, above it each grows to the large
+    stable cycle (within SETTLED)."""
+    case = json.loads(ds.attrs["subcritical"])
+    below, above = (float(v) for v in ds.subcritical_start.values)
+    measures = _subcritical_measures(ds)
+    parts, measured = [], []
+    for model, (rest, miss, last) in measures.items():
+        measured.append(f"{model}: {rest:.1%} of its start, {miss:+.2%}")
+        parts += [
+            part(
+                f"{model} from {below:g} x the unstable cycle comes to rest",
+                rest < REST,
+                f"last period {rest:.1%} of the first (under {REST:.0%}): "
+                f"{'yes' if rest < REST else 'no'}",
+            ),
+            part(
+                f"{model} from {above:g} x the unstable cycle reaches the large stable cycle",
+                abs(miss) <= SETTLED,
+                f"last period {last:.4f} rad against the balance's "
+                f"{case['stable_lag']:.4f}, {miss:+.2%} (within {SETTLED:.0%}): "
+                f"{'yes' if abs(miss) <= SETTLED else 'no'}",
+            ),
+        ]
+    which = "both models" if len(measures) == 2 else f"the {next(iter(measures))} model"
+    return Claim.graded(
+        "(beyond the paper) Where the saturating damper is subcritical, a disturbance below "
+        "the unstable cycle dies out and one above it grows to the large stable cycle, in " + which,
+        "nonlinear elements",
+        f"{which} at zeta_IB = {SUBCRITICAL_RATIO:g} x critical, "
+        f"{case['revolutions']} rev from {below:g} and {above:g} x the balance's unstable cycle",
+        "; ".join(measured),
+        parts,
+        source="subcritical_period_lag at its first and last period; attribute subcritical",
+    )
 
 
 def summary(ds: xr.Dataset) -> str:
@@ -391,5 +629,48 @@ def summary(ds: xr.Dataset) -> str:
             f"come back towards it, to within {worst:.1%} after "
             f"{int(ds.attrs['revolutions'])} rev, from either side.",
             f"The saturating damper (knee {KNEE:g}) folds its branch {len(folds)} times." + window,
+            _subcritical_summary(ds),
         ]
     )
+
+
+def _subcritical_summary(ds: xr.Dataset) -> str:
+    """The subcritical case's sentence, from its measures (:func:`_subcritical_measures`)."""
+    case = json.loads(ds.attrs["subcritical"])
+    upper = max(f["parameter"] for f in case["folds"]) / case["critical"]
+    below, above = (float(v) for v in ds.subcritical_start.values)
+    said = []
+    for model, (rest, miss, last) in _subcritical_measures(ds).items():
+        decays = "comes to rest" if rest < REST else f"keeps {rest:.0%} of its start"
+        grows = (
+            f"grows to the large cycle (last period {last:.4f} rad, {miss:+.2%})"
+            if abs(miss) <= SETTLED
+            else f"ends {miss:+.1%} from the large cycle"
+        )
+        said.append(f"the {model} model {decays} from below and {grows} from above")
+    slope = SUBCRITICAL["damper_post_knee_ratio"]
+    return (
+        f"Deeper in the band a damper that keeps {slope:.0%} of its slope past the knee has "
+        f"unstable cycles up to {upper:.2f} times the critical damping. At "
+        f"{SUBCRITICAL_RATIO:g} times it, where the linear analysis calls the rotor stable, "
+        f"started {1 - below:.0%} below and {above - 1:.0%} above the balance's unstable cycle "
+        f"(the large cycle's lag {case['stable_lag']:.4f} rad): " + "; ".join(said) + "."
+    )
+
+
+def _subcritical_measures(ds: xr.Dataset) -> dict[str, tuple[float, float, float]]:
+    """Per model: the run from below's last period over its first, the run from above's last
+    period's miss of the large cycle, and that last period's lag."""
+    case = json.loads(ds.attrs["subcritical"])
+    lag = ds.subcritical_period_lag
+    below, above = (float(v) for v in ds.subcritical_start.values)
+    out = {}
+    for model in (str(m) for m in ds.subcritical_model.values):
+        decay = lag.sel(subcritical_model=model, subcritical_start=below).values
+        growth = lag.sel(subcritical_model=model, subcritical_start=above).values
+        out[model] = (
+            float(decay[-1] / decay[0]),
+            float(growth[-1] / case["stable_lag"] - 1.0),
+            float(growth[-1]),
+        )
+    return out
