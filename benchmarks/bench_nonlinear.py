@@ -20,8 +20,13 @@ that derives and compiles the equations:
    nearest point (the baseline does the same work: one converged cycle with its
    multipliers, from a start one branch step away).
 
-The forward-flight row is printed with why it is not measured: the forward-flight simulation is
-refused (not verified yet).
+5. 100 revolutions in forward flight (mu = 0.2, lock 7, the same element, from the
+   propulsive trim, 32 samples per rev): the simulation (DOP853 at rtol 1e-8, each section's
+   reverse-flow side held through the steps and switched at the located crossings), and as
+   its baseline the same march, per revolution to the same samples and tolerances, with the
+   side taken from the state at every stage (the code path before the switches; the force
+   then jumps inside the steps). Each one's error at the end against the switched march at
+   rtol 1e-12 is printed beside its time.
 """
 
 from __future__ import annotations
@@ -39,11 +44,13 @@ from rotorbody.dynamics.branches import (  # noqa: E402
     harmonic_balance_branch,
     harmonic_balance_cycle,
 )
+from rotorbody.dynamics.equations import simulation_equations  # noqa: E402
 from rotorbody.dynamics.limit_cycles import describing_function_amplitude, limit_cycle  # noqa: E402
 from rotorbody.dynamics.simulation import Disturbance  # noqa: E402
 from rotorbody.dynamics.simulation import simulate as simulate_from  # noqa: E402
 from rotorbody.model.params import RotorBodyParameters  # noqa: E402
 from rotorbody.multibody.simulate import simulate as multibody_simulate  # noqa: E402
+from rotorbody.numerics.switching import march_switched  # noqa: E402
 
 REVOLUTIONS = 100
 PARAMS = RotorBodyParameters(
@@ -107,11 +114,54 @@ def main() -> None:
         f"({exudyn / analytic[1e-8]:.2f} x the analytic model at rtol 1e-8)"
     )
     print(f"  analytic, about the hover trim with aerodynamics, rtol 1e-8: {aero:.2f} s")
-    print(
-        "  goal, forward flight in <= 2 s: not measured (the forward-flight simulation is "
-        "refused: not verified yet)"
-    )
+    _forward_flight(air.replace(advance_ratio=0.2), release)
     _branches()
+
+
+def _flight_march(equations, start, rtol, switched):
+    """The simulation's march (simulation._march's loop): per revolution to 32 samples."""
+    x, mode = start, None
+    rhs = equations.rhs if switched else (lambda t, y: equations.rhs(t, y, None))
+    for k in range(REVOLUTIONS):
+        span = (2 * np.pi * k, 2 * np.pi * (k + 1))
+        samples = 2 * np.pi * (k + np.arange(1, 33) / 32)
+        run = march_switched(
+            rhs, equations.surfaces if switched else None, span, x, samples, rtol, rtol * 1e-2,
+            mode,
+        )  # fmt: skip
+        assert run.success, run.message
+        x, mode = run.end, (run.mode if switched else None)
+    return x
+
+
+def _forward_flight(params, release) -> None:
+    """Row 5 (module docstring)."""
+    flight = trim(params, "air", ordering="exact")
+    equations = simulation_equations(params, "air", "exact", flight)
+    start = equations.start.copy()
+    q, qd = release.state(equations.system.structure)
+    n = q.size
+    start[:n] += q
+    start[n : 2 * n] += qd
+    reference = _flight_march(equations, start, 1e-12, True)
+    ends, seconds = {}, {}
+    for switched in (True, False):
+        began = time.perf_counter()
+        ends[switched] = _flight_march(equations, start, 1e-8, switched)
+        seconds[switched] = time.perf_counter() - began
+    public = _seconds(
+        lambda: simulate_from(
+            params, "air", release, REVOLUTIONS, samples_per_rev=32, rtol=1e-8, trim=flight
+        )
+    )
+    print(f"{REVOLUTIONS} rev in forward flight, mu 0.2, from the propulsive trim, rtol 1e-8:")
+    for switched, label in ((True, "reverse flow switched"), (False, "baseline, sign per stage")):
+        error = np.abs(ends[switched] - reference).max()
+        print(f"  {label}: {seconds[switched]:.2f} s, end state within {error:.1e}")
+    print(
+        f"  ratio {seconds[False] / seconds[True]:.1f} x; rotorbody simulate's path (with the "
+        f"history): {public:.2f} s (goal <= 2 s)"
+    )
 
 
 def _branches() -> None:

@@ -17,7 +17,7 @@ import numpy as np
 
 from rotorbody.aero.aeroelastic_system import aeroelastic_system
 from rotorbody.aero.strip_theory import Controls
-from rotorbody.dynamics.simulation import Disturbance, TimeHistory, require_hover
+from rotorbody.dynamics.simulation import Disturbance, TimeHistory
 from rotorbody.dynamics.simulation import simulate as simulate_from
 from rotorbody.errors import ConvergenceError, ParameterError
 from rotorbody.loads import RotorLoads, root_loads
@@ -564,7 +564,7 @@ def simulate(
     """
     start = None
     if params.lock_number > 0.0:
-        require_hover(params)  # before the trim
+        _require_flight_condition(params, condition)  # before the trim
         start = trim(params, condition, ordering=ordering)
     return simulate_from(
         params,

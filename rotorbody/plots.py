@@ -252,8 +252,10 @@ def plot_simulation(history: TimeHistory, path: str) -> Figure:
             ax.legend(fontsize="x-small", ncol=4, loc="upper right")
     settings = history.settings
     params = settings.get("parameters", {})
+    flight = params.get("advance_ratio") or 0.0
     fig.suptitle(
-        f"{settings.get('condition')}, {params.get('element_model')} elements, omega_h "
+        f"{settings.get('condition')}{f', mu {flight:g}' if flight else ''}, "
+        f"{params.get('element_model')} elements, omega_h "
         f"{params.get('interblade_stiffness')}, {settings.get('ordering')} equations",
         fontsize="small",
     )

@@ -148,11 +148,11 @@ def test_bad_input_is_one_line_naming_the_parameter(kwargs, name):
         simulate(GROUND, **kwargs)
 
 
-def test_aerodynamics_need_the_trim_and_forward_flight_is_refused():
+def test_aerodynamics_need_the_trim_and_forward_flight_is_in_the_air_only():
     with pytest.raises(ValueError, match="lock_number"):
         simulate(GROUND.replace(lock_number=7.0))  # no trim to start from
-    with pytest.raises(ParameterError, match="advance_ratio"):
-        rb.analysis.simulate(GROUND.replace(lock_number=7.0, advance_ratio=0.2), "air")
+    with pytest.raises(ParameterError, match="advance_ratio.*condition 'air'"):
+        rb.analysis.simulate(GROUND.replace(lock_number=7.0, advance_ratio=0.2), "ground")
     hover = rb.analysis.trim(GROUND.replace(lock_number=7.0), "ground", ordering="exact")
     with pytest.raises(ParameterError, match="trim"):  # a trim of other settings
         simulate(GROUND.replace(lock_number=7.0), "air", trim=hover)

@@ -170,18 +170,22 @@ class AeroelasticSystem:
         theta = (control_pitch(controls, psi) + pitch_change)[..., None] * np.ones(lam.shape[-1])
         return lam, air, theta
 
-    def loads(self, tau, q, qd, states, controls: Controls, uniform_inflow=0.0) -> AeroLoads:
+    def loads(
+        self, tau, q, qd, states, controls: Controls, uniform_inflow=0.0, sign=None
+    ) -> AeroLoads:
         """Generalised aerodynamic forces and the inflow forcing at time tau.
 
         Returns :class:`AeroLoads`. Leading axes of tau, q, qd and states broadcast (one per
-        time and complex-step perturbation, for instance).
+        time and complex-step perturbation, for instance). ``sign`` (..., Nb, P): each
+        section's side of the reverse-flow boundary, held (by default sign(U_T);
+        :func:`rotorbody.aero.strip_theory.sectional_force`).
         """
         q, qd, states = np.asarray(q), np.asarray(qd), np.asarray(states)
         kinematics = self.sections.state(
             tau, q, qd, self.quadrature.stations, batch_extra=states.shape[:-1]
         )
         shaft, pitch = self.sections.shaft_axis(q), self.sections.pitch_lag(q)
-        blades = self.blade_loads(kinematics, shaft, states, controls, uniform_inflow, pitch)
+        blades = self.blade_loads(kinematics, shaft, states, controls, uniform_inflow, pitch, sign)
         return AeroLoads(
             self.sections.assemble(blades.generalized),
             blades.tau_cos.sum(axis=-2),
@@ -191,21 +195,36 @@ class AeroelasticSystem:
         )
 
     def blade_loads(
-        self, kinematics, shaft, states, controls, uniform_inflow, pitch_change=0.0
+        self, kinematics, shaft, states, controls, uniform_inflow, pitch_change=0.0, sign=None
     ) -> AeroLoads:
         """The loads of each blade apart (before the sums over the blades): generalised forces
         (..., Nb, K) in the section coordinates, pressure coefficients (..., Nb, S), thrust
         (..., Nb) and rotor force (..., Nb, 3). ``pitch_change`` (..., Nb): the pitch-lag
-        coupling's addition to the control pitch."""
+        coupling's addition to the control pitch; ``sign`` as :meth:`loads`'."""
         psi = kinematics[0]
         _, air, pitch = self.section_air(
             kinematics, shaft, states, controls, uniform_inflow, pitch_change
         )
         blades = aerodynamics.blade_loads(
-            self.params, self.quadrature, kinematics, air, pitch, shaft
+            self.params, self.quadrature, kinematics, air, pitch, shaft, sign
         )
         tau_c, tau_s = self.inflow.pressures(blades.lift, psi)
         return AeroLoads(blades.generalized, tau_c, tau_s, blades.thrust, blades.rotor_force)
+
+    def tangential_velocity(
+        self, tau, q, qd, states, controls: Controls, uniform_inflow=0.0
+    ) -> np.ndarray:
+        """U_T at every blade's quadrature points (..., Nb, P), per Omega R: the air's velocity
+        relative to the section against the lead direction; reverse flow where it is
+        negative (:func:`rotorbody.aero.strip_theory.section_velocities`). The time
+        simulation switches each section's side of the boundary where it changes sign."""
+        q, qd, states = np.asarray(q), np.asarray(qd), np.asarray(states)
+        kinematics = self.sections.state(
+            tau, q, qd, self.quadrature.stations, batch_extra=states.shape[:-1]
+        )
+        shaft = self.sections.shaft_axis(q)
+        _, air, _ = self.section_air(kinematics, shaft, states, controls, uniform_inflow)
+        return aerodynamics.section_velocities(air - kinematics[2], kinematics[1])[0]
 
     def structural_pitch(self, tau, controls: Controls) -> np.ndarray:
         """The blades' control pitch at the times tau, (..., Nb) rad: the pitch at which the
@@ -232,16 +251,17 @@ class AeroelasticSystem:
         return self.inflow.apparent_mass()
 
     # ------------------------------------------------------------- the whole system in time
-    def accelerations(self, tau, q, qd, states, controls: Controls, flow: MassFlow):
+    def accelerations(self, tau, q, qd, states, controls: Controls, flow: MassFlow, sign=None):
         """q'' and the inflow states' rates s' of the whole system, every coordinate free: the
         residual is linear in q'' (:meth:`RotorBodySystem.residual_and_mass
         <rotorbody.model.system.RotorBodySystem.residual_and_mass>`), so
         q'' = M^-1 (Q - F0) with the aerodynamic forces Q of :meth:`loads`, and
         s' = -M_in^-1 (D s - tau / 2) with the mass-flow parameters ``flow`` held (the
         equations the perturbation equations linearise, :mod:`rotorbody.stability.perturbation`).
-        Returns ``(qdd, states_dot)``, with the leading axes of the arguments."""
+        Returns ``(qdd, states_dot)``, with the leading axes of the arguments. ``sign``: each
+        section's side of the reverse-flow boundary, held (:meth:`loads`)."""
         structure = self.structure
-        aero = self.loads(tau, q, qd, states, controls, flow.uniform_inflow)
+        aero = self.loads(tau, q, qd, states, controls, flow.uniform_inflow, sign)
         pitch = self.structural_pitch(tau, controls)
         f0, mass = structure.residual_and_mass(tau, q, qd, pitch, np.arange(structure.n_dofs))
         qdd = np.linalg.solve(mass, (aero.generalized - f0)[..., None])[..., 0]

@@ -101,13 +101,16 @@ def section_velocities(relative_air, axes):
     return -components[..., 1], -components[..., 2], components[..., 0]
 
 
-def sectional_force(u_t, u_p, pitch, drag_ratio):
+def sectional_force(u_t, u_p, pitch, drag_ratio, sign=None):
     """Force components (lead, normal) and circulatory lift per rho a c (Omega R)^2.
 
     ``drag_ratio`` = C_d0 / a. Returns ``(f_lead, f_normal, lift)``; f_lead < 0 opposes
-    the rotation.
+    the rotation. ``sign``: the side of the reverse-flow boundary each section is taken on,
+    +1 (U_T >= 0) or -1, broadcasting against ``u_t``; by default sign(U_T). Held through an
+    integrator's step, it makes the force smooth there: at U_T = 0 the lead force jumps by
+    (theta U_T - U_P) U_P (the time simulation's switching, :mod:`rotorbody.numerics.switching`).
     """
-    s = _sign(u_t)
+    s = _sign(u_t) if sign is None else sign
     abs_t = s * u_t
     a = pitch * u_t - u_p
     lift = 0.5 * abs_t * a
@@ -125,16 +128,19 @@ def air_velocity(advance_ratio: float, inflow, shaft) -> np.ndarray:
     return free - inflow[..., None] * shaft
 
 
-def section_forces(axes, velocity, air, pitch, drag_ratio):
+def section_forces(axes, velocity, air, pitch, drag_ratio, sign=None):
     """The sectional force vectors (inertial, per rho a c (Omega R)^2, (..., P, 3)) and the
-    circulatory lift (..., P) of sections with ``axes`` moving at ``velocity`` in ``air``."""
+    circulatory lift (..., P) of sections with ``axes`` moving at ``velocity`` in ``air``
+    (``sign``: as :func:`sectional_force`'s)."""
     u_t, u_p, _ = section_velocities(air - velocity, axes)
-    f_lead, f_normal, lift = sectional_force(u_t, u_p, pitch, drag_ratio)
+    f_lead, f_normal, lift = sectional_force(u_t, u_p, pitch, drag_ratio, sign)
     force = f_lead[..., None] * axes[..., :, 1] + f_normal[..., None] * axes[..., :, 2]
     return force, lift
 
 
-def generalized_forces(axes, velocity, partial, air, pitch, drag_ratio, weights, lock_number):
+def generalized_forces(
+    axes, velocity, partial, air, pitch, drag_ratio, weights, lock_number, sign=None
+):
     """Generalised aerodynamic forces of one blade by virtual work, and the sectional lift.
 
     Parameters
@@ -155,6 +161,8 @@ def generalized_forces(axes, velocity, partial, air, pitch, drag_ratio, weights,
         Quadrature weights over the span.
     lock_number : float
         gamma.
+    sign : (..., P), optional
+        The sections' side of the reverse-flow boundary (:func:`sectional_force`).
 
     Returns
     -------
@@ -165,7 +173,7 @@ def generalized_forces(axes, velocity, partial, air, pitch, drag_ratio, weights,
     section_force : (..., P, 3)
         The sectional force vectors, inertial, per rho a c (Omega R)^2 (for hub loads).
     """
-    force, lift = section_forces(axes, velocity, air, pitch, drag_ratio)
+    force, lift = section_forces(axes, velocity, air, pitch, drag_ratio, sign)
     work = (partial @ force[..., None])[..., 0]  # (..., P, K)
     return lock_number * (work.swapaxes(-1, -2) @ weights), lift, force
 
@@ -192,14 +200,15 @@ class BladeLoads:
     rotor_force: np.ndarray
 
 
-def blade_loads(params, quadrature, kinematics, air, pitch, shaft):
+def blade_loads(params, quadrature, kinematics, air, pitch, shaft, sign=None):
     """The loads of every blade from its section kinematics (module docstring).
 
     ``kinematics``: ``(psi, axes, velocity, partial, position)`` of the sections (as
     :meth:`rotorbody.aero.sections.BladeSections.state`); ``air`` the air's velocity at the sections
     (..., Nb, P, 3) and ``pitch`` the blade pitch there (..., Nb, P), from the section chain
     (:meth:`rotorbody.aero.aeroelastic_system.AeroelasticSystem.section_air`); ``shaft`` the shaft
-    direction (..., 3). Returns :class:`BladeLoads`.
+    direction (..., 3); ``sign`` (..., Nb, P) the sections' side of the reverse-flow boundary
+    (:func:`sectional_force`). Returns :class:`BladeLoads`.
     """
     p, nb = params, params.n_blades
     _, axes, velocity, partial, _ = kinematics
@@ -212,6 +221,7 @@ def blade_loads(params, quadrature, kinematics, air, pitch, shaft):
         p.drag_coefficient / p.lift_slope,
         quadrature.weights,
         p.lock_number,
+        sign,
     )
     w = quadrature.weights
     force = p.lift_slope * p.solidity / nb * np.einsum("...bpi,p->...bi", section_force, w)

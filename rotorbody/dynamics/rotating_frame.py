@@ -28,7 +28,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from rotorbody.dynamics.simulation import vacuum_accelerations
+from rotorbody.dynamics.equations import vacuum_accelerations
 from rotorbody.errors import ParameterError
 from rotorbody.model.params import RotorBodyParameters
 from rotorbody.model.system import RotorBodySystem, require_vacuum

@@ -1,21 +1,26 @@
 """Time simulation of the analytic model: the nonlinear equations marched from a disturbance.
 
-The residual of :class:`~rotorbody.model.system.RotorBodySystem`, ``F(tau, q, q', q'') = 0``,
-is linear in the accelerations: ``F = F0(tau, q, q') + M(tau, q) q''``, with F0 and the mass
-columns from one call (:meth:`~rotorbody.model.system.RotorBodySystem.residual_and_mass`).
-The first-order system ``x = (q, q')``, ``x' = (q', -M^-1 F0)`` is marched by an explicit
-Runge-Kutta pair with error control, SciPy's ``DOP853`` (Hairer, Norsett & Wanner, *Solving
-Ordinary Differential Equations I*, 1993, sec. II.10), one revolution at a time (the progress
-callback's unit), its dense output sampled at a fixed number of points per revolution.
+The first-order equations (:func:`rotorbody.dynamics.equations.simulation_equations`) are
+marched by an explicit Runge-Kutta pair with error control, SciPy's ``DOP853`` (Hairer, Norsett
+& Wanner, *Solving Ordinary Differential Equations I*, 1993, sec. II.10), one revolution at a
+time (the progress callback's unit), its dense output sampled at a fixed number of points per
+revolution.
 
 What it marches is the analytic model's own equations: the exact ones by default
 (``ordering="exact"``: the element law's force as it is, the geometry unordered), or the
 paper's eps^2 ones. In vacuo (``lock_number = 0``) from the zero state, in the four
-conditions; with aerodynamics from the hover trim, the whole system free
-(:meth:`~rotorbody.aero.aeroelastic_system.AeroelasticSystem.accelerations`: the loads, the
-inflow states with the mass flow held at the trim's, the controls held). Forward flight is
-refused in one line: its trim holds the body at its attitude, and the free-body simulation
-from it is not verified yet (docs/nonlinear.md, "Not built yet").
+conditions; with aerodynamics from the trim, hover or forward flight, the whole system free
+(the loads, the inflow states with the mass flow held at the trim's, the controls held).
+The propulsive trim holds the body at its attitude while the rotor settles, so that in
+forward flight the free body starts a small vibration about it (its Nb/rev response, about
+3e-4 rad at mu = 0.2).
+
+**Reverse flow.** In forward flight the inboard sections of the retreating blade meet the air
+from their trailing edge, and where U_T changes sign their lead force jumps. Each section's
+side of the boundary is held through the pair's steps and switched where its U_T crosses zero,
+located on the dense output (:func:`rotorbody.numerics.switching.march_switched`): the march
+keeps the pair's order, where the jumps inside its steps cost it most of its steps before
+(12 switches a revolution at mu = 0.2 with 8 span points; docs/nonlinear.md).
 
 The disturbance (:class:`Disturbance`) is added to the start: a lag and a flap angle of
 one blade, the body's pitch and roll (ground and air), their rates. The history carries the
@@ -34,15 +39,15 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
-from rotorbody.aero.aeroelastic_system import aeroelastic_system
+from rotorbody.dynamics.equations import simulation_equations
 from rotorbody.errors import ConvergenceError, ParameterError
 from rotorbody.loads import element_law_force, element_motion
 from rotorbody.model import mbc
 from rotorbody.model.params import RotorBodyParameters
-from rotorbody.model.system import CONDITIONS, RotorBodySystem, require_vacuum
-from rotorbody.trim.state import Trim, system_of, trim_flow
+from rotorbody.model.system import CONDITIONS, RotorBodySystem
+from rotorbody.numerics.switching import march_switched
+from rotorbody.trim.state import Trim
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -51,9 +56,7 @@ __all__ = [
     "Disturbance",
     "TimeHistory",
     "mode_disturbance",
-    "require_hover",
     "simulate",
-    "vacuum_accelerations",
 ]
 
 
@@ -371,13 +374,16 @@ def simulate(
         raise ParameterError("ordering", ordering, "exact, eps2")
     _checked(revolutions, samples_per_rev, rtol, atol)
     disturbance = disturbance or Disturbance(lag=0.01)
-    system, rhs, start = _equations(params, condition, ordering, trim)
+    equations = simulation_equations(params, condition, ordering, trim)
+    system = equations.system
     q0, qd0 = disturbance.state(system.structure)
-    x0 = start.copy()
+    x0 = equations.start.copy()
     n = system.n_dofs
     x0[:n] += q0
     x0[n : 2 * n] += qd0
-    times, states = _march(rhs, x0, revolutions, samples_per_rev, rtol, atol, progress)
+    times, states, switches = _march(
+        equations.rhs, equations.surfaces, x0, revolutions, samples_per_rev, (rtol, atol), progress
+    )
     settings = {
         "parameters": params.as_dict(),
         "condition": condition,
@@ -388,6 +394,7 @@ def simulate(
         "rtol": float(rtol),
         "atol": float(atol),
         "integrator": "DOP853",
+        "reverse_flow_switches": int(switches),
         "start": "zero state" if trim is None else "trim",
     }
     if trim is not None:
@@ -437,107 +444,6 @@ def mode_disturbance(
     return Disturbance(coordinates=tuple(map(float, q)), rates=tuple(map(float, qd)))
 
 
-def vacuum_accelerations(
-    structure: RotorBodySystem, tau: float, q: np.ndarray, qd: np.ndarray
-) -> np.ndarray:
-    """q'' of the structure in vacuo, every coordinate free: ``-M^-1 F0`` from one call of
-    :meth:`~rotorbody.model.system.RotorBodySystem.residual_and_mass` (the residual is linear
-    in q''), at the zero-pitch root springs.
-
-    Parameters
-    ----------
-    structure : RotorBodySystem
-        The equations.
-    tau : float
-        The time Omega t.
-    q, qd : ndarray, (..., n)
-        Coordinates and rates (one state, or many).
-
-    Returns
-    -------
-    ndarray, (..., n)
-        The accelerations.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> from rotorbody.dynamics.simulation import vacuum_accelerations
-    >>> from rotorbody.model.params import RotorBodyParameters
-    >>> from rotorbody.model.system import RotorBodySystem
-    >>> structure = RotorBodySystem(RotorBodyParameters(lock_number=0.0))
-    >>> bool(np.abs(vacuum_accelerations(structure, 0.0, np.zeros(8), np.zeros(8))).max() < 1e-15)
-    True
-    """
-    f0, mass = structure.residual_and_mass(tau, q, qd, None, np.arange(structure.n_dofs))
-    return np.linalg.solve(mass, -f0[..., None])[..., 0]
-
-
-def require_hover(params: RotorBodyParameters) -> None:
-    """Refuse forward flight in one line (module docstring).
-
-    Parameters
-    ----------
-    params : RotorBodyParameters
-        The configuration.
-
-    Raises
-    ------
-    ParameterError
-        Where ``advance_ratio`` is not 0.
-
-    Examples
-    --------
-    >>> from rotorbody.dynamics.simulation import require_hover
-    >>> from rotorbody.model.params import RotorBodyParameters
-    >>> require_hover(RotorBodyParameters(advance_ratio=0.0))  # hover: no error
-    """
-    if params.advance_ratio != 0.0:
-        raise ParameterError(
-            "advance_ratio",
-            params.advance_ratio,
-            "0 (hover): the time simulation in forward flight is not verified yet "
-            "(docs/nonlinear.md)",
-        )
-
-
-def _equations(params, condition, ordering, trim):
-    """The system, the right-hand side x' = f(tau, x) and the start x (zero, or the trim's at
-    tau = 0): in vacuo x = (q, q'), with aerodynamics x = (q, q', s)."""
-    if params.lock_number == 0.0:
-        if trim is not None:
-            raise ParameterError("trim", "given", "none in vacuo (lock_number = 0)")
-        system = aeroelastic_system(params, condition, ordering=ordering)
-        structure = system.structure
-        n = structure.n_dofs
-
-        def in_vacuo(tau, x):
-            q, qd = x[:n], x[n:]
-            return np.concatenate([qd, vacuum_accelerations(structure, tau, q, qd)])
-
-        return system, in_vacuo, np.zeros(2 * n)
-    if trim is None:
-        require_vacuum(params, "a time simulation without a trim to start from")
-    assert trim is not None
-    given = trim.settings
-    if trim.params != params or given.condition != condition or given.ordering != ordering:
-        raise ParameterError(
-            "trim",
-            f"of {given.condition}, {given.ordering}",
-            f"a trim of these parameters, condition {condition!r} and ordering {ordering!r}",
-        )
-    require_hover(params)
-    system = system_of(trim)
-    n, controls, flow = system.n_dofs, trim.controls, trim_flow(trim)
-
-    def aerodynamic(tau, x):
-        q, qd, s = x[:n], x[n : 2 * n], x[2 * n :]
-        qdd, sd = system.accelerations(tau, q, qd, s, controls, flow)
-        return np.concatenate([qd, qdd, sd])
-
-    q, qd, _, s = trim.state_at(np.zeros(1))
-    return system, aerodynamic, np.concatenate([q[0], qd[0], s[0]])
-
-
 def _history(system, times, states, settings) -> TimeHistory:
     """The :class:`TimeHistory` of the marched states (N, 2n [+ S])."""
     structure = system.structure
@@ -566,34 +472,39 @@ def _history(system, times, states, settings) -> TimeHistory:
     )
 
 
-def _march(rhs, x0, revolutions, samples_per_rev, rtol, atol, progress):
-    """DOP853 one revolution at a time, sampled on the grid ``k / samples_per_rev`` rev."""
+def _march(rhs, surfaces, x0, revolutions, samples_per_rev, tolerances, progress):
+    """DOP853 one revolution at a time, sampled on the grid ``k / samples_per_rev`` rev, each
+    section's reverse-flow side held through the steps and switched where its U_T crosses
+    zero (:func:`rotorbody.numerics.switching.march_switched`). Returns the grid, the states
+    and the number of switches."""
+    rtol, atol = tolerances
     total = int(math.ceil(revolutions * samples_per_rev - 1e-9))
     grid = np.arange(total + 1) / samples_per_rev
     grid[-1] = revolutions
     out = np.empty((grid.size, x0.size))
     out[0] = x0
-    x, start, done = np.array(x0, dtype=float), 0.0, 1
+    x, start, done, mode, switches = np.array(x0, dtype=float), 0.0, 1, None, 0
     while start < revolutions:
         end = min(start + 1.0, revolutions)
         wanted = grid[(grid > start) & (grid <= end + 1e-12)]
-        sol = solve_ivp(
+        run = march_switched(
             rhs,
+            surfaces,
             (2 * math.pi * start, 2 * math.pi * end),
             x,
-            method="DOP853",
-            t_eval=2 * math.pi * wanted,
-            rtol=rtol,
-            atol=atol,
+            2 * math.pi * wanted,
+            rtol,
+            atol,
+            mode,
         )
-        if sol.status != 0 or not np.all(np.isfinite(sol.y)):
+        if not run.success or not np.all(np.isfinite(run.y)):
             raise ConvergenceError(
-                f"the time simulation stopped at {sol.t[-1] / (2 * math.pi):.4g} rev: "
-                f"{sol.message}; loosen rtol (now {rtol:g}) or reduce the disturbance"
+                f"the time simulation stopped at {run.reached / (2 * math.pi):.4g} rev: "
+                f"{run.message}; loosen rtol (now {rtol:g}) or reduce the disturbance"
             )
-        out[done : done + wanted.size] = sol.y.T
+        out[done : done + wanted.size] = run.y.T
         done += wanted.size
-        x, start = sol.y[:, -1], end
+        x, start, mode, switches = run.end, end, run.mode, switches + run.switches
         if progress is not None:
             progress(min(1.0, start / revolutions))
-    return grid, out
+    return grid, out, switches

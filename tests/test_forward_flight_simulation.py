@@ -1,0 +1,161 @@
+"""The time simulation in forward flight, against the Floquet analysis and closed forms.
+
+In forward flight the inboard sections of the retreating blades are in reverse flow, and where
+a section's U_T changes sign its lead force jumps (rotorbody/aero/strip_theory.py). The
+simulation holds each section's side through its steps and switches it where U_T crosses
+zero (rotorbody/numerics/switching.py). Checked here:
+
+* the switches: two a revolution for every blade's quadrature point inside the reverse-flow
+  circle r < mu (a section at r meets U_T = r + mu sin psi = 0 twice a revolution; the lag
+  angle only moves the azimuths);
+* the march converges with its tolerance;
+* the monodromy of the simulation (central differences over one revolution) against the
+  Floquet analysis about the same propulsive trim. With the crossings held at the
+  undisturbed run's times it is the linearisation the Floquet analysis makes (A(tau) with
+  each section's sign that of the trim), and the multipliers agree to the trim's
+  discretisation. With the crossings located, as the simulation marches, each jump adds its
+  saltation matrix S = I + (f+ - f-) grad(g)^T / (grad(g) . f- + dg/dt) (Aizerman &
+  Gantmacher, "Stability of periodic motions", J. Appl. Math. Mech. 22, 1958; Leine &
+  Nijmeijer, *Dynamics and Bifurcations of Non-Smooth Mechanical Systems*, 2004, sec. 7.3),
+  which the Floquet analysis omits.
+"""
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+import rotorbody as rb
+from rotorbody.dynamics.equations import simulation_equations
+from rotorbody.dynamics.simulation import Disturbance, simulate
+from rotorbody.model.params import RotorBodyParameters
+from rotorbody.numerics.switching import march_switched, mode_of
+from rotorbody.stability.aeroelastic_modes import trim_floquet_modes
+from rotorbody.trim.propulsive import propulsive_trim
+from rotorbody.trim.state import system_of
+
+FLIGHT = RotorBodyParameters(advance_ratio=0.2)
+PERIOD = 2.0 * np.pi
+RTOL, ATOL = 1e-11, 1e-14  # of every march of the monodromies
+STEP = 1e-5  # the central differences' perturbation of each state
+
+
+@pytest.mark.parametrize("advance_ratio", [0.2, 0.3])
+def test_reverse_flow_switches_twice_a_revolution_at_each_inboard_section(advance_ratio):
+    p = FLIGHT.replace(advance_ratio=advance_ratio)
+    trim = rb.analysis.trim(p, "air", ordering="exact")
+    history = simulate(
+        p, "air", Disturbance(lag=1e-3), 2, samples_per_rev=8, rtol=1e-8, atol=1e-10, trim=trim
+    )
+    radius = system_of(trim).quadrature.radius  # 0.020, 0.102, 0.237, 0.408, ...
+    expected = 2 * 2 * p.n_blades * int(np.sum(radius < advance_ratio))  # 2 rev: 24, 36
+    assert history.settings["reverse_flow_switches"] == expected
+
+
+def test_the_forward_flight_march_converges_with_its_tolerance():
+    # 3 rev from a lag disturbance of 1e-3: the states at rtol 1e-10 and 1e-8 against 1e-12.
+    # Measured 2.2e-11 and 2.2e-9 (the pair's order kept through the jumps)
+    trim = rb.analysis.trim(FLIGHT, "air", ordering="exact")
+    runs = {
+        rtol: simulate(
+            FLIGHT,
+            "air",
+            Disturbance(lag=1e-3),
+            3,
+            samples_per_rev=16,
+            rtol=rtol,
+            atol=rtol * 1e-2,
+            trim=trim,
+        )  # fmt: skip
+        for rtol in (1e-12, 1e-10, 1e-8)
+    }
+    states = {r: np.concatenate([h.q, h.qd, h.inflow_states], axis=1) for r, h in runs.items()}
+    assert np.abs(states[1e-10] - states[1e-12]).max() < 5e-11
+    assert np.abs(states[1e-8] - states[1e-12]).max() < 5e-9
+
+
+def _central(march, start):
+    """The monodromy by central differences of ``march`` (state -> state one period on)."""
+    n = start.size
+    out = np.empty((n, n))
+    for j in range(n):
+        e = np.zeros(n)
+        e[j] = STEP
+        out[:, j] = (march(start + e) - march(start - e)) / (2 * STEP)
+    return out
+
+
+def _saltation(equations, t, x, before, after):
+    """S = I + (f+ - f-) grad(g)^T / (grad(g) . f- + dg/dt) of the one surface that switched."""
+    (i,) = np.flatnonzero(after != before)
+    g = lambda s, y: equations.surfaces(s, y)[i]  # noqa: E731
+    h = 1e-7
+    eye = np.eye(x.size)
+    grad = np.array([(g(t, x + h * e) - g(t, x - h * e)) / (2 * h) for e in eye])
+    rate = (g(t + h, x) - g(t - h, x)) / (2 * h)
+    before_rate = equations.rhs(t, x, before)
+    jump = equations.rhs(t, x, after) - before_rate
+    return eye + np.outer(jump, grad) / (grad @ before_rate + rate)
+
+
+@pytest.fixture(scope="module")
+def monodromies():
+    """The trim (96 steps a rev) and its Floquet modes (48 Magnus steps); the simulation's
+    monodromy with the crossings located, and the product over the undisturbed run's segments
+    of their held-mode transition matrices without and with the saltation at each crossing."""
+    trim = propulsive_trim(FLIGHT, "air", steps=96, ordering="exact")
+    floquet = trim_floquet_modes(system_of(trim), trim, steps=48)
+    eq = simulation_equations(FLIGHT, "air", "exact", trim)
+    run = march_switched(eq.rhs, eq.surfaces, (0, PERIOD), eq.start, [PERIOD], 1e-12, 1e-15)
+    times = [0.0, *(t for t, _ in run.crossings), PERIOD]
+    modes = [mode_of(eq.surfaces(0.0, eq.start)), *(m for _, m in run.crossings)]
+
+    def held(x, a, b, mode):
+        rhs = lambda s, y: eq.rhs(s, y, mode)  # noqa: E731
+        sol = solve_ivp(rhs, (a, b), x, "DOP853", rtol=RTOL, atol=ATOL)
+        return sol.y[:, -1]
+
+    x, plain, salted = eq.start, np.eye(eq.start.size), np.eye(eq.start.size)
+    for k, mode in enumerate(modes):
+        a, b = times[k], times[k + 1]
+        step = _central(lambda y, a=a, b=b, m=mode: held(y, a, b, m), x)
+        x = held(x, a, b, mode)
+        plain, salted = step @ plain, step @ salted
+        if k + 1 < len(modes):
+            salted = _saltation(eq, b, x, mode, modes[k + 1]) @ salted
+    located = _central(
+        lambda y: march_switched(eq.rhs, eq.surfaces, (0, PERIOD), y, [PERIOD], RTOL, ATOL).end,
+        eq.start,
+    )
+    return floquet, located, plain, salted, len(run.crossings)
+
+
+def _multipliers(matrix):
+    return np.linalg.eigvals(matrix)
+
+
+def test_with_its_crossings_held_the_simulation_has_the_floquet_multipliers(monodromies):
+    # each Floquet multiplier exp(s T) against the nearest of the held monodromy's. Measured:
+    # flap 4.4e-8 to 2.7e-6, lag 2.1e-6 to 5.8e-6, body 4.9e-5 and 7.3e-5, inflow 2.1e-8 and
+    # 5.3e-7 (the trim's 96 steps and the Floquet analysis's 48: at 24 and 12 the body's are
+    # 1.5e-4 and 1.9e-4, the lag's within 2e-4 of the located ones below)
+    floquet, _, held, _, crossings = monodromies
+    assert crossings == 12
+    multipliers = _multipliers(held)
+    tolerance = {"flap": 5e-6, "lag": 1e-5, "body": 1e-4, "inflow": 1e-6}
+    for mode in floquet.modes:
+        error = np.min(np.abs(multipliers - np.exp(mode.eigenvalue * PERIOD)))
+        assert error < tolerance[mode.label.split()[0]], (mode.label, error)
+
+
+def test_located_crossings_add_the_saltation_of_each_jump(monodromies):
+    # the simulation's monodromy (crossings located) is the held segments' product with the
+    # saltation matrices: measured 7.8e-9 apart (the central differences' and the marches'
+    # error), the multipliers 3.8e-9. Without the saltation 8.4e-4 apart, multipliers
+    # 2.1e-4: what the Floquet analysis, which linearises with each section's sign held,
+    # leaves out (at mu = 0.2 it moves the lag regressive damping by 0.3 %, -0.004550 to
+    # -0.004537 per Omega t, and the lag frequencies by about 2.6e-5)
+    _, located, held, salted, _ = monodromies
+    assert np.abs(located - salted).max() < 2e-8
+    with_jumps, without = _multipliers(located), _multipliers(held)
+    assert max(np.min(np.abs(with_jumps - v)) for v in _multipliers(salted)) < 1e-8
+    assert max(np.min(np.abs(with_jumps - v)) for v in without) > 1e-4  # the jumps' effect

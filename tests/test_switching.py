@@ -1,0 +1,72 @@
+"""The march through switching surfaces (rotorbody/numerics/switching.py) against a closed form.
+
+The mass on a spring with Coulomb friction, x'' + x = -F sign(x') (Den Hartog, *Mechanical
+Vibrations*, 4th ed., 1956, sec. 8.3): each half-swing is half a period of x'' + x = -+F about
+x = -+F, so the swings end at t = k pi with x_k = (-1)^k (x_0 - 2 k F), at rest, until the
+spring's force |x_k| is no more than F and the mass sticks.
+"""
+
+import numpy as np
+
+from rotorbody.numerics.switching import march_switched
+
+
+def _friction(force):
+    def rhs(t, x, mode):
+        return np.array([x[1], -x[0] - force * mode[0]])
+
+    return rhs
+
+
+def _velocity(t, x):
+    return x[1:]
+
+
+def test_the_swings_of_coulomb_friction_end_where_the_closed_form_says():
+    # from x = 10 at rest with F = 1: -8, 6, -4, 2 at pi, 2 pi, 3 pi, 4 pi, one switch each.
+    # Measured at rtol 1e-12: the positions within 5.8e-12 of the closed form, the rates 3.2e-12
+    # from rest, the crossings' times within 9.0e-13; the end 5.7e-12. The mode at the start
+    # is the side past it (x'' = -10: moving down)
+    times = np.pi * np.arange(1, 5)
+    run = march_switched(
+        _friction(1.0), _velocity, (0.0, 4.5 * np.pi), np.array([10.0, 0.0]), times, 1e-12, 1e-14
+    )
+    assert run.success and run.switches == 4
+    expected = [(-1) ** k * (10.0 - 2.0 * k) for k in range(1, 5)]
+    assert np.abs(run.y[0] - expected).max() < 1e-11
+    assert np.abs(run.y[1]).max() < 6e-12  # at rest at the ends of the swings
+    assert np.abs(np.array([t for t, _ in run.crossings]) - times).max() < 2e-12
+    assert [float(m[0]) for _, m in run.crossings] == [1.0, -1.0, 1.0, -1.0]
+    # the end: half-way through the fifth swing, from 2 towards 0 about x = 1
+    assert np.abs(run.end - [1.0, -1.0]).max() < 1e-11
+
+
+def test_a_state_that_slides_along_a_surface_stops_the_march_with_its_reason():
+    # the fifth swing ends at x = 0 at 5 pi, where |x| < F: the mass sticks, and x' = 0 is a
+    # sliding surface (Filippov): each side's force sends the state back across it. The
+    # march stops there with success False and says why, rather than going on with a mode
+    # the state is not on (friction pushing the mass along, back up to x = 2 by 6 pi, before
+    # this check). Measured: stopped 1.3e-10 past 5 pi, at x = 8.8e-12
+    run = march_switched(
+        _friction(1.0),
+        _velocity,
+        (0.0, 6.0 * np.pi),
+        np.array([10.0, 0.0]),
+        np.array([6.0 * np.pi]),
+        1e-10,
+        1e-12,
+        max_switches=20,
+    )
+    assert not run.success and "slides along surfaces [0]" in run.message
+    assert run.switches == 5 and abs(run.reached - 5 * np.pi) < 5e-10
+    assert abs(run.end[0]) < 5e-11  # where it stuck
+    assert run.t.size == 0  # the output at 6 pi was not reached
+
+
+def test_without_surfaces_it_is_one_plain_march():
+    # a smooth system through the same call: the pair's result as it is (x' = -x)
+    run = march_switched(
+        lambda t, x: -x, None, (0.0, 1.0), np.array([1.0]), np.array([0.5, 1.0]), 1e-12, 1e-14
+    )
+    assert run.success and run.switches == 0
+    assert np.abs(run.y[0] - np.exp(-np.array([0.5, 1.0]))).max() < 1e-12
