@@ -159,3 +159,69 @@ def test_located_crossings_add_the_saltation_of_each_jump(monodromies):
     with_jumps, without = _multipliers(located), _multipliers(held)
     assert max(np.min(np.abs(with_jumps - v)) for v in _multipliers(salted)) < 1e-8
     assert max(np.min(np.abs(with_jumps - v)) for v in without) > 1e-4  # the jumps' effect
+
+
+def _both_models(advance_ratio):
+    """2 rev from the clamped propulsive trim (exact, uniform inflow held), blade 1 lagged by
+    0.01 rad: the analytic simulation (rtol 1e-11) and Exudyn's rotor with the shared sectional
+    aerodynamics (the trapezoidal rule at 192, 384 and 768 steps a rev), the second revolution
+    at 96 samples, flap angles then lag angles of the three blades."""
+    from dataclasses import replace
+
+    from rotorbody.compare import flight_inputs
+    from rotorbody.multibody.flight import simulate_flight
+
+    p = FLIGHT.replace(advance_ratio=advance_ratio)
+    trim = propulsive_trim(p, "clamped", ordering="exact", inflow="uniform")
+    release = Disturbance(lag=0.01)
+    history = simulate(
+        p, "clamped", release, 2, samples_per_rev=96, rtol=1e-11, atol=1e-13, trim=trim
+    )
+    analytic = history.q[96:192]
+    analytic = np.concatenate([analytic[:, 0::2], analytic[:, 1::2]], axis=1)
+    inflow = trim.uniform_inflow
+    inputs = replace(
+        flight_inputs(trim),
+        inflow=lambda tau, radius, az: np.full((az.size, radius.size), inflow),
+    )
+    q0, qd0 = trim.q[0, : 2 * p.n_blades].copy(), trim.qd[0, : 2 * p.n_blades]
+    q0[1] += release.lag
+    multibody = {}
+    for steps in (192, 384, 768):
+        r = simulate_flight(p, inputs, q0, qd0, revolutions=2, steps_per_rev=steps)
+        multibody[steps] = np.concatenate(
+            [r.flap_angle[:: steps // 96], r.lag_angle[:: steps // 96]], axis=1
+        )
+    return history.settings["reverse_flow_switches"], analytic, multibody
+
+
+@pytest.mark.multibody
+def test_both_models_transients_agree_in_forward_flight_without_reverse_flow():
+    # mu = 0.01: every Gauss point outside the reverse-flow circle (no switch). Exudyn's
+    # error falls as h^2 (measured flap 1.1e-7, 2.7e-8, 6.7e-9; lag 4.6e-7, 1.2e-7, 2.9e-8) and
+    # its Richardson extrapolation from 384 and 768 steps is within 6.0e-12 (flap) and 1.8e-10
+    # (lag) of the analytic simulation, on a lag response of 1e-2
+    switches, analytic, multibody = _both_models(0.01)
+    assert switches == 0
+    errors = [np.abs(multibody[s] - analytic).max() for s in (192, 384, 768)]
+    assert errors[0] / errors[1] == pytest.approx(4.0, rel=0.05)
+    assert errors[1] / errors[2] == pytest.approx(4.0, rel=0.05)
+    extrapolated = (4.0 * multibody[768] - multibody[384]) / 3.0
+    assert np.abs(extrapolated - analytic)[:, :3].max() < 2e-11
+    assert np.abs(extrapolated - analytic)[:, 3:].max() < 5e-10
+
+
+@pytest.mark.multibody
+def test_both_models_transients_agree_in_forward_flight_through_reverse_flow():
+    # mu = 0.2, 24 switches in 2 rev. The flap still converges as h^2 (Richardson within
+    # 6.6e-8, measured). The lag converges, but at about first order and not cleanly:
+    # measured 5.9e-6, 2.7e-6, 1.5e-6 (ratios 2.2 and 1.8). Exudyn's trapezoidal rule steps
+    # over the lead force's jumps, which fall anywhere inside its steps, while the analytic
+    # march locates them (a jump inside a step costs a one-step method an order)
+    switches, analytic, multibody = _both_models(0.2)
+    assert switches == 24
+    extrapolated = (4.0 * multibody[768] - multibody[384]) / 3.0
+    assert np.abs(extrapolated - analytic)[:, :3].max() < 1.5e-7
+    lag = [np.abs(multibody[s] - analytic)[:, 3:].max() for s in (192, 384, 768)]
+    assert lag[2] < 2e-6
+    assert 1.5 < lag[0] / lag[1] < 2.8 and 1.5 < lag[1] / lag[2] < 2.8
