@@ -51,6 +51,21 @@ def test_reverse_flow_switches_twice_a_revolution_at_each_inboard_section(advanc
     assert history.settings["reverse_flow_switches"] == expected
 
 
+def test_near_the_reverse_flow_circle_s_edge_every_crossing_is_switched():
+    # mu = 0.2386, just past the Gauss point at r = 0.2372: that section dips into reverse
+    # flow for about 0.2 rad, shorter than the pair's steps, so the steps' ends alone missed
+    # 6 of the 18 crossings at rtol 1e-10 (and 4 at mu = 0.239, breaking the blades'
+    # symmetry). The switches against U_T's sign changes along the history at 4000 samples
+    p = FLIGHT.replace(advance_ratio=0.2386)
+    trim = rb.analysis.trim(p, "air", ordering="exact")
+    history = simulate(p, "air", Disturbance(lag=1e-3), 1, samples_per_rev=4000, trim=trim)
+    eq = simulation_equations(p, "air", "exact", trim)
+    states = np.concatenate([history.q, history.qd, history.inflow_states], axis=1).T
+    u_t = eq.surfaces(2 * np.pi * history.time, states)  # (sections, samples)
+    changes = int(np.sum(np.sign(u_t[:, 1:]) != np.sign(u_t[:, :-1])))
+    assert history.settings["reverse_flow_switches"] == changes == 18
+
+
 def test_the_forward_flight_march_converges_with_its_tolerance():
     # 3 rev from a lag disturbance of 1e-3: the states at rtol 1e-10 and 1e-8 against 1e-12.
     # Measured 2.2e-11 and 2.2e-9 (the pair's order kept through the jumps)

@@ -70,3 +70,46 @@ def test_without_surfaces_it_is_one_plain_march():
     )
     assert run.success and run.switches == 0
     assert np.abs(run.y[0] - np.exp(-np.array([0.5, 1.0]))).max() < 1e-12
+
+
+def _dip(t, x):
+    # g = (t - 1/2)^2 - 1e-4: below zero for |t - 1/2| < 0.01 only, inside one step of the
+    # pair (x' = m: the state is the time, so the steps are long)
+    return np.asarray((np.asarray(t) - 0.5) ** 2 - 1e-4)[None, ...]
+
+
+def test_a_dip_across_a_surface_and_back_inside_one_step_is_found():
+    # x' = m with the mode +1 outside the dip and -1 in it: x(1) = 1 - 2 (0.02) = 0.96. The
+    # events alone see g > 0 at both ends of the pair's one step and miss it (x(1) = 1); the
+    # steps' interior samples find it. Measured: 0.96 within 1.1e-16
+    run = march_switched(
+        lambda t, x, m: np.array([m[0]]), _dip, (0.0, 1.0), np.array([0.0]), [1.0], 1e-10, 1e-12
+    )
+    assert run.success and run.switches == 2
+    assert abs(run.end[0] - 0.96) < 1e-12
+    assert np.abs(np.array([t for t, _ in run.crossings]) - [0.49, 0.51]).max() < 1e-12
+
+
+def test_a_crossing_at_the_span_s_end_ends_the_march():
+    # g = 1 - t reaches zero at the end itself: one switch, the end's sample, success (it
+    # looped to max_switches on empty spans before)
+    run = march_switched(
+        lambda t, x, m: np.array([1.0]),
+        lambda t, x: np.asarray(1.0 - np.asarray(t))[None, ...],
+        (0.0, 1.0),
+        np.array([0.0]),
+        [0.5, 1.0],
+        1e-10,
+        1e-12,
+    )
+    assert run.success and run.switches == 1 and run.t.tolist() == [0.5, 1.0]
+    assert abs(run.y[0, -1] - 1.0) < 1e-12
+
+
+def test_an_output_at_the_span_s_start_is_the_start():
+    # the outputs are the times asked for, the start's included (shifted by one before)
+    run = march_switched(
+        lambda t, x, m: -x, _dip, (0.0, 1.0), np.array([1.0]), [0.0, 0.25], 1e-12, 1e-14
+    )
+    assert run.t.tolist() == [0.0, 0.25]
+    assert run.y[0, 0] == 1.0 and abs(run.y[0, 1] - np.exp(-0.25)) < 1e-12

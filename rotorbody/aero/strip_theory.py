@@ -108,7 +108,7 @@ def sectional_force(u_t, u_p, pitch, drag_ratio, sign=None):
     the rotation. ``sign``: the side of the reverse-flow boundary each section is taken on,
     +1 (U_T >= 0) or -1, broadcasting against ``u_t``; by default sign(U_T). Held through an
     integrator's step, it makes the force smooth there: at U_T = 0 the lead force jumps by
-    (theta U_T - U_P) U_P (the time simulation's switching, :mod:`rotorbody.numerics.switching`).
+    U_P^2 in size (the time simulation's switching, :mod:`rotorbody.numerics.switching`).
     """
     s = _sign(u_t) if sign is None else sign
     abs_t = s * u_t

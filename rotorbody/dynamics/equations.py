@@ -7,8 +7,9 @@ In vacuo x = (q, q') and x' = (q', -M^-1 F0) (:func:`vacuum_accelerations`, whic
 cycles' rotating frame calls too). With aerodynamics x = (q, q', s) with the inflow states s
 (:meth:`~rotorbody.aero.aeroelastic_system.AeroelasticSystem.accelerations`), from the trim.
 
-**Reverse flow switches the loads.** Where a section's U_T changes sign its lead force jumps by
-(theta U_T - U_P) U_P (:func:`rotorbody.aero.strip_theory.sectional_force`), so the right-hand
+**Reverse flow switches the loads.** Where a section's U_T changes sign its lead force
+-(theta U_T - U_P) sign(U_T) U_P / 2 jumps by U_P^2 in size
+(:func:`rotorbody.aero.strip_theory.sectional_force`), so the right-hand
 side takes each section's side of the boundary as a mode held through an integrator's step,
 and the sections' U_T are the switching surfaces
 (:func:`rotorbody.numerics.switching.march_switched`).
@@ -81,7 +82,8 @@ class SimulationEquations:
         then jumping where a section's U_T crosses zero).
     surfaces : callable or None
         With aerodynamics ``surfaces(tau, x)``: every section's U_T, flat (its sign is the
-        physical mode, :func:`rotorbody.numerics.switching.march_switched`); None in vacuo.
+        physical mode, :func:`rotorbody.numerics.switching.march_switched`), (S,) for a state
+        (N,) and (S, M) for M times and states (N, M); None in vacuo.
     start : ndarray
         The undisturbed start: the zero state, or the trim's state at tau = 0.
 
@@ -177,9 +179,11 @@ def simulation_equations(
         qdd, sd = system.accelerations(tau, q, qd, s, controls, flow, sign)
         return np.concatenate([qd, qdd, sd])
 
-    def reverse_flow(tau, x):
-        q, qd, s = x[:n], x[n : 2 * n], x[2 * n :]
-        return system.tangential_velocity(tau, q, qd, s, controls, flow.uniform_inflow).ravel()
+    def reverse_flow(tau, x):  # x (N,) at a time, or (N, M) at M times: (S,) or (S, M)
+        rows = np.asarray(x).T  # (N,) or (M, N)
+        q, qd, s = rows[..., :n], rows[..., n : 2 * n], rows[..., 2 * n :]
+        u = system.tangential_velocity(tau, q, qd, s, controls, flow.uniform_inflow)
+        return u.reshape(*u.shape[:-2], -1).T
 
     q, qd, _, s = trim.state_at(np.zeros(1))
     return SimulationEquations(

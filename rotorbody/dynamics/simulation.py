@@ -498,9 +498,10 @@ def _march(rhs, surfaces, x0, revolutions, samples_per_rev, tolerances, progress
             mode,
         )
         if not run.success or not np.all(np.isfinite(run.y)):
+            advice = "" if run.halted else f"; loosen rtol (now {rtol:g}) or reduce the disturbance"
             raise ConvergenceError(
                 f"the time simulation stopped at {run.reached / (2 * math.pi):.4g} rev: "
-                f"{run.message}; loosen rtol (now {rtol:g}) or reduce the disturbance"
+                f"{run.message}{advice}"
             )
         out[done : done + wanted.size] = run.y.T
         done += wanted.size

@@ -7,15 +7,17 @@ The system is ``x' = f(t, x, m)`` with a mode ``m``, one entry +1 or -1 per surf
 evaluates f with the physical mode sees each crossing as a large local error: it rejects step
 after step and shrinks its step around every crossing, and its order is lost there.
 
-Here the mode is held through every step, so that each stage sees the same smooth f, and the
-crossings are located as events of ``min_i m_i g_i(t, x)`` on the pair's dense output (the
-event location of SciPy's ``solve_ivp``; Hairer, Norsett & Wanner, *Solving Ordinary
-Differential Equations I*, 2nd ed., 1993, sec. II.6, "discontinuous equations": integrate to
-the switching point, then restart with the new right-hand side). At a crossing the new mode is
-the sign of every surface a short Euler step past it (``probe`` of the time scale), so that a
-surface that only touches zero and turns back keeps its side. The march is then as accurate
-as the pair on a smooth problem, and much cheaper (measured on the rotor in forward flight,
-docs/nonlinear.md).
+Here the mode is held through every step, so that each stage sees the same smooth f, and each
+surface's ``m_i g_i(t, x)`` falling through zero is located on the pair's dense output (SciPy's
+``solve_ivp`` events, one per surface; Hairer, Norsett & Wanner, *Solving Ordinary Differential
+Equations I*, 2nd ed., 1993, sec. II.6, "discontinuous equations": integrate to the switching
+point, then restart with the new right-hand side). The events see a surface's sign at the
+steps' ends only, so a surface that dips across zero and back inside one step would be missed:
+every step's dense output is also sampled at ``DIP_SAMPLES`` interior points, and the first
+sample on the wrong side starts a root search there. (A dip shorter than about a fifth of a
+step can still pass unseen; its effect is that of the jump over its duration.) At a crossing
+the new mode is the sign of every surface a short Euler step past it, so that a surface that
+only touches zero and turns back keeps its side.
 """
 
 from __future__ import annotations
@@ -25,9 +27,11 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
 
 PROBE = 1e-9  # the Euler step past a crossing, per unit of the span: well above the event's xtol
 MISSED = 1e-9  # a surface this far on the wrong side of its mode at the end: a missed crossing
+DIP_SAMPLES = 4  # interior points of every step where the surfaces' signs are checked
 
 
 @dataclass(frozen=True)
@@ -41,7 +45,7 @@ class SwitchedMarch:
     y : ndarray, (n, K)
         The state there.
     end : ndarray, (n,)
-        The state at the last time reached.
+        The state at ``reached``.
     mode : ndarray
         The mode there (empty without surfaces).
     switches : int
@@ -53,7 +57,11 @@ class SwitchedMarch:
     success : bool
         Whether the end of the span was reached.
     message : str
-        The integrator's message where it stopped.
+        The integrator's message where it stopped, or why the switching stopped it (and what
+        to change).
+    halted : bool
+        Whether the switching stopped it (a sliding surface, a missed crossing, too many
+        switches) rather than the integrator.
     reached : float
         The last time reached.
     """
@@ -68,6 +76,7 @@ class SwitchedMarch:
     success: bool
     message: str
     reached: float
+    halted: bool = False
 
 
 def mode_of(values: np.ndarray) -> np.ndarray:
@@ -112,14 +121,15 @@ def march_switched(
     rhs : callable
         ``rhs(t, x, mode) -> x'``; without surfaces ``rhs(t, x)``.
     surfaces : callable or None
-        ``surfaces(t, x) -> g`` (a flat array, one value per surface); None: a smooth
+        ``surfaces(t, x) -> g``, one value per surface: (S,) for a time and a state (n,), and
+        (S, M) for times (M,) and states (n, M) (the steps' interior samples). None: a smooth
         ``rhs(t, x)``, marched by one call of ``solve_ivp``.
     span : (float, float)
         From, to.
     start : ndarray, (n,)
         The state at ``span[0]``.
     times : ndarray
-        Output times inside the span, increasing.
+        Output times inside the span (its ends included), increasing.
     rtol, atol : float
         The pair's tolerances.
     mode : ndarray, optional
@@ -159,8 +169,9 @@ def march_switched(
         times = np.append(times, span[1])  # the end's state, dropped from the outputs
     if surfaces is None:
         sol = solve_ivp(rhs, span, start, method=method, t_eval=times, rtol=rtol, atol=atol)
+        end = sol.y[:, -1] if sol.status == 0 else start
         reached = span[1] if sol.status == 0 else (sol.t[-1] if sol.t.size else span[0])
-        return _result([sol.t], [sol.y], start, np.empty(0), [], sol.nfev, sol, requested, reached)
+        return _result([sol.t], [sol.y], end, np.empty(0), [], sol.nfev, sol, requested, reached)
     t, x = float(span[0]), np.array(start, dtype=float)
     scale = abs(span[1] - span[0])
     if mode is None:
@@ -168,35 +179,72 @@ def march_switched(
     pieces_t: list[np.ndarray] = []
     pieces_y: list[np.ndarray] = []
     crossings: list[tuple[float, np.ndarray]] = []
-    nfev = 0
+    nfev, wanted = 0, times
     while True:
         sol = solve_ivp(
             lambda s, y, m=mode: rhs(s, y, m),
             (t, span[1]),
             x,
             method=method,
-            t_eval=times[times > t],
+            t_eval=wanted,
             rtol=rtol,
             atol=atol,
             events=_leaving(surfaces, mode),
+            dense_output=True,
         )
         nfev += sol.nfev
-        pieces_t.append(sol.t)
-        pieces_y.append(np.reshape(sol.y, (x.size, -1)))  # (n, 0) where no output was reached
-        if sol.status != 1:  # the end (0) or a failure (-1), after the last output
-            reached = span[1] if sol.status == 0 else (sol.t[-1] if sol.t.size else t)
-            missed = _missed(surfaces, span[1], sol.y[:, -1], mode) if sol.status == 0 else ""
+        found = _first_crossing(surfaces, mode, sol)
+        out_t = np.asarray(sol.t, dtype=float)  # a list where no output was wanted
+        out_y = np.reshape(np.asarray(sol.y, dtype=float), (x.size, -1))
+        kept = out_t <= found if found is not None else np.ones(out_t.size, bool)
+        pieces_t.append(out_t[kept])
+        pieces_y.append(out_y[:, kept])
+        if found is None:  # the end (0) or a failure (-1)
+            end = out_y[:, -1] if sol.status == 0 else sol.sol(sol.sol.t_max)
+            reached = span[1] if sol.status == 0 else float(sol.sol.t_max)
+            missed = _missed(surfaces, span[1], end, mode) if sol.status == 0 else ""
             return _result(
-                pieces_t, pieces_y, x, mode, crossings, nfev, sol, requested, reached, missed
+                pieces_t, pieces_y, end, mode, crossings, nfev, sol, requested, reached, missed
             )
-        hit = min((e[0], i) for i, e in enumerate(sol.t_events) if e.size)[1]
-        t, x = float(sol.t_events[hit][0]), sol.y_events[hit][0]
+        t, x = found, sol.sol(found)
         mode, stop = _switch(rhs, surfaces, t, x, mode, scale)
         crossings.append((t, mode))
         if not stop and len(crossings) > max_switches:
-            stop = f"more than {max_switches} switches (tighten rtol)"
-        if stop:
+            stop = f"more than {max_switches} switches (tighten rtol, or the state chatters)"
+        if stop or t >= span[1]:  # a crossing at the span's end: nothing left to march
+            if not stop and np.concatenate(pieces_t).size < times.size:
+                pieces_t.append(np.array([span[1]]))
+                pieces_y.append(x[:, None])
             return _result(pieces_t, pieces_y, x, mode, crossings, nfev, sol, requested, t, stop)
+        wanted = times[times > t]
+
+
+def _first_crossing(surfaces, mode, sol):
+    """The earliest crossing of a piece: its located event, or a surface found on the wrong
+    side of its mode at a step's interior sample (a dip across zero and back inside a step,
+    which the events do not see), located by Brent's method on the dense output. None where
+    the piece has neither."""
+    event = min((float(e[0]) for e in sol.t_events if e.size), default=None)
+    steps = sol.sol.ts
+    fractions = np.arange(1, DIP_SAMPLES + 1) / (DIP_SAMPLES + 1)
+    samples = (steps[:-1, None] + np.diff(steps)[:, None] * fractions).ravel()
+    if event is not None:
+        samples = samples[samples < event]
+    if not samples.size:
+        return event
+    values = mode[:, None] * np.real(surfaces(samples, sol.sol(samples)))  # (S, M)
+    wrong = np.flatnonzero((values < 0.0).any(axis=0))
+    if not wrong.size:
+        return event
+    k = wrong[0]
+    i = int(np.argmin(values[:, k]))
+    low = samples[k - 1] if k > 0 else steps[0]
+
+    def side(s):
+        return float(mode[i] * np.real(surfaces(s, sol.sol(s)))[i])
+
+    dip = brentq(side, low, samples[k], xtol=1e-14) if side(low) > 0.0 else low
+    return dip if event is None else min(dip, event)
 
 
 def _leaving(surfaces, mode):
@@ -244,7 +292,10 @@ def _switch(rhs, surfaces, t, x, mode, scale):
     new = _mode_past(rhs, surfaces, t, x, mode, scale)
     sliding = np.flatnonzero(_mode_past(rhs, surfaces, t, x, new, scale) != new)
     if sliding.size:
-        return new, f"the state slides along surfaces {sliding.tolist()} {t_stamp}"
+        return new, (
+            f"the state slides along surfaces {sliding.tolist()} {t_stamp}, a sliding mode this "
+            "march does not follow"
+        )
     return new, ""
 
 
@@ -254,14 +305,13 @@ def _mode_past(rhs, surfaces, t, x, mode, scale):
     return mode_of(surfaces(t + h, x + h * rhs(t, x, mode)))
 
 
-def _result(pieces_t, pieces_y, last, mode, crossings, nfev, sol, requested, reached, halted=None):
-    """The :class:`SwitchedMarch` of the pieces; ``last`` the state where the last piece began
-    (the end where no output was reached); ``halted``: stopped for too many switches."""
+def _result(pieces_t, pieces_y, end, mode, crossings, nfev, sol, requested, reached, halted=""):
+    """The :class:`SwitchedMarch` of the pieces, ``end`` the state at ``reached``; ``halted``:
+    why the march stopped early (too many switches, a sliding surface, a missed crossing)."""
     t = np.concatenate(pieces_t)
-    y = np.concatenate(pieces_y, axis=1) if t.size else np.empty((last.size, 0))
-    success = sol.status == 0 and not halted
-    end = last if halted or not t.size else y[:, -1]
+    y = np.concatenate(pieces_y, axis=1) if t.size else np.empty((np.size(end), 0))
+    success = sol.status in (0, 1) and not halted
     return SwitchedMarch(
         t[:requested], y[:, :requested], end, mode, len(crossings), tuple(crossings), nfev, success,
-        halted or sol.message, float(reached),
+        halted or sol.message, float(reached), bool(halted),
     )  # fmt: skip
