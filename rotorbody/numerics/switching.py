@@ -169,7 +169,7 @@ def march_switched(
         times = np.append(times, span[1])  # the end's state, dropped from the outputs
     if surfaces is None:
         sol = solve_ivp(rhs, span, start, method=method, t_eval=times, rtol=rtol, atol=atol)
-        end = sol.y[:, -1] if sol.status == 0 else start
+        end = sol.y[:, -1] if sol.t.size else start  # the last output's, or the start's
         reached = span[1] if sol.status == 0 else (sol.t[-1] if sol.t.size else span[0])
         return _result([sol.t], [sol.y], end, np.empty(0), [], sol.nfev, sol, requested, reached)
     t, x = float(span[0]), np.array(start, dtype=float)
@@ -237,13 +237,15 @@ def _first_crossing(surfaces, mode, sol):
     if not wrong.size:
         return event
     k = wrong[0]
-    i = int(np.argmin(values[:, k]))
     low = samples[k - 1] if k > 0 else steps[0]
 
-    def side(s):
-        return float(mode[i] * np.real(surfaces(s, sol.sol(s)))[i])
+    def root(i):  # where surface i leaves its side between the last good sample and k
+        def side(s):
+            return float(mode[i] * np.real(surfaces(s, sol.sol(s)))[i])
 
-    dip = brentq(side, low, samples[k], xtol=1e-14) if side(low) > 0.0 else low
+        return brentq(side, low, samples[k], xtol=1e-14) if side(low) > 0.0 else low
+
+    dip = min(root(i) for i in np.flatnonzero(values[:, k] < 0.0))
     return dip if event is None else min(dip, event)
 
 
