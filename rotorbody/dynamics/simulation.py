@@ -11,9 +11,9 @@ What it marches is the analytic model's own equations: the exact ones by default
 paper's eps^2 ones. In vacuo (``lock_number = 0``) from the zero state, in the four
 conditions; with aerodynamics from the trim, hover or forward flight, the whole system free
 (the loads, the inflow states with the mass flow held at the trim's, the controls held).
-The propulsive trim holds the body at its attitude while the rotor settles, so that in
-forward flight the free body starts a small vibration about it (its Nb/rev response, about
-3e-4 rad at mu = 0.2).
+The propulsive trim holds the body at its attitude while the rotor settles (its moments
+balance on average only), so in forward flight the free body moves off it even undisturbed:
+at mu = 0.2 by 3.0e-4 rad in roll and 1.8e-5 in pitch over 3 rev, the blades by 6.2e-5.
 
 **Reverse flow.** In forward flight the inboard sections of the retreating blade meet the air
 from their trailing edge, and where U_T changes sign their lead force jumps. Each section's
