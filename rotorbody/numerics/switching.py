@@ -272,14 +272,14 @@ def _leaving(surfaces, mode):
     return [crossing(i) for i in range(mode.size)]
 
 
-def _missed(surfaces, t, x, mode) -> str:
-    """'' where the end's mode is every surface's side, else the message naming the surfaces
-    whose crossing was not located (beyond the rounding of a value at zero)."""
-    values = mode * np.real(surfaces(t, x))
-    wrong = np.flatnonzero(values < -MISSED)
+def _missed(surfaces, t, x, mode, where="(tighten rtol)") -> str:
+    """'' where the mode at (t, x) is every surface's side, else the message naming the
+    surfaces whose crossing was not located (beyond the rounding of a value at zero), then
+    ``where``."""
+    wrong = np.flatnonzero(mode * np.real(surfaces(t, x)) < -MISSED)
     if not wrong.size:
         return ""
-    return f"the crossings of surfaces {wrong.tolist()} were not located (tighten rtol)"
+    return f"the crossings of surfaces {wrong.tolist()} were not located {where}"
 
 
 def _switch(rhs, surfaces, t, x, mode, scale):
@@ -288,9 +288,9 @@ def _switch(rhs, surfaces, t, x, mode, scale):
     side sends the state back across it (the state slides along the surface, a Filippov
     sliding mode this march does not follow)."""
     t_stamp = f"at t = {t:.10g}"
-    wrong = np.flatnonzero(mode * np.real(surfaces(t, x)) < -MISSED)
-    if wrong.size:
-        return mode, f"the crossings of surfaces {wrong.tolist()} were not located {t_stamp}"
+    missed = _missed(surfaces, t, x, mode, t_stamp)
+    if missed:
+        return mode, missed
     new = _mode_past(rhs, surfaces, t, x, mode, scale)
     sliding = np.flatnonzero(_mode_past(rhs, surfaces, t, x, new, scale) != new)
     if sliding.size:
