@@ -228,15 +228,19 @@ def test_both_models_transients_agree_in_forward_flight_without_reverse_flow():
 
 @pytest.mark.multibody
 def test_both_models_transients_agree_in_forward_flight_through_reverse_flow():
-    # mu = 0.2, 24 switches in 2 rev. The flap still converges as h^2 (Richardson within
-    # 6.6e-8, measured). The lag converges, but at about first order and not cleanly:
-    # measured 5.9e-6, 2.7e-6, 1.5e-6 (ratios 2.2 and 1.8). Exudyn's trapezoidal rule steps
-    # over the lead force's jumps, which fall anywhere inside its steps, while the analytic
-    # march locates them (a jump inside a step costs a one-step method an order)
+    # mu = 0.2, 24 switches in 2 rev. The flap still converges as h^2: observed orders
+    # log2(e_h / e_h/2) 1.97 and 1.92 (errors 9.9e-6, 2.5e-6, 6.7e-7), Richardson within
+    # 6.6e-8. The lag converges at first order: 5.9e-6, 2.7e-6, 1.5e-6, orders 1.12 and
+    # 0.88. Exudyn's trapezoidal rule steps over the lead force's jumps, which fall anywhere
+    # inside its steps, while the analytic march locates them: a jump inside a step costs a
+    # one-step method an order, and the lead force acts on the lag
     switches, analytic, multibody = _both_models(0.2)
     assert switches == 24
     extrapolated = (4.0 * multibody[768] - multibody[384]) / 3.0
     assert np.abs(extrapolated - analytic)[:, :3].max() < 1.5e-7
+    flap = [np.abs(multibody[s] - analytic)[:, :3].max() for s in (192, 384, 768)]
     lag = [np.abs(multibody[s] - analytic)[:, 3:].max() for s in (192, 384, 768)]
     assert lag[2] < 2e-6
-    assert 1.5 < lag[0] / lag[1] < 2.8 and 1.5 < lag[1] / lag[2] < 2.8
+    flap_orders, lag_orders = (np.log2(np.array(e[:-1]) / np.array(e[1:])) for e in (flap, lag))
+    assert np.all(flap_orders > 1.85)  # second order where the jumps barely act
+    assert np.all(np.abs(lag_orders - 1.0) < 0.2)  # first order: one lost to the jumps
