@@ -294,7 +294,9 @@ def compare_flight_floquet(
     ordering, momentum inflow held in the perturbation) in both models. The analytic
     trimmed-state Floquet modes against the multibody model's RK4 transition matrix from
     Exudyn's equations with the shared sectional aerodynamics, linearised along the analytic
-    trim's revolution (:class:`rotorbody.multibody.flight.TrajectoryLinearization`).
+    trim's revolution (:class:`rotorbody.multibody.flight.TrajectoryLinearization`), both with
+    each section's side of the reverse-flow boundary held (without the saltation of
+    :mod:`rotorbody.stability.saltation`, which the multibody route does not have).
     Returns ``(cases, analytic ModeSet, multibody exponents)``."""
     from rotorbody.multibody.flight import FlightInputs, TrajectoryLinearization
     from rotorbody.multibody.floquet import characteristic_exponents
@@ -304,7 +306,11 @@ def compare_flight_floquet(
 
     trim = propulsive_trim(params, "air", ordering="exact", inflow="uniform")
     system = system_of(trim)
-    analytic = trim_floquet_modes(system, trim, steps=2 * (trim.steps_per_rev or 0))
+    # the multibody model linearises with each section's side of the reverse-flow boundary
+    # held and no saltation at its crossings: the analytic model's same linearisation
+    analytic = trim_floquet_modes(
+        system, trim, steps=2 * (trim.steps_per_rev or 0), saltation=False
+    )
     lam = trim_flow(trim).uniform_inflow
     c = trim.controls
     inputs = FlightInputs(

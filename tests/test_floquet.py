@@ -146,3 +146,50 @@ def test_monodromy_meets_its_rtol(system, period, n, rtol):
 def test_monodromy_refuses_a_bad_rtol():
     with pytest.raises(ValueError, match="rtol"):
         monodromy(mathieu(1.0, 1.0), math.pi, rtol=0.0)
+
+
+def _piecewise(matrices, switches):
+    """A(t) constant between the switch times: matrices[k] on [switches[k-1], switches[k])."""
+
+    def a(t):
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        return np.asarray(matrices)[np.searchsorted(switches, t, "right")]
+
+    return a
+
+
+def test_jumps_inside_a_step_give_the_product_of_exponentials_and_saltations():
+    # A piecewise constant with state jumps S at its switches: the exact transition matrix is
+    # expm(A3 (T - t2)) S2 expm(A2 (t2 - t1)) S1 expm(A1 t1). Both switches in one step of 4,
+    # 16 and 37, the jumps given out of order, and by the step doubling: measured 1.6e-14
+    # relative (round-off of the Pade exponentials)
+    from scipy.linalg import expm
+
+    rng = np.random.default_rng(3)
+    a1, a2, a3 = (0.5 * rng.normal(size=(4, 4)) for _ in range(3))
+    s1, s2 = (np.eye(4) + 0.3 * rng.normal(size=(4, 4)) for _ in range(2))
+    period, t1, t2 = 2.0 * math.pi, 1.0, 1.1
+    a = _piecewise([a1, a2, a3], [t1, t2])
+    exact = expm(a3 * (period - t2)) @ s2 @ expm(a2 * (t2 - t1)) @ s1 @ expm(a1 * t1)
+    scale = np.abs(exact).max()
+    for steps in (4, 16, 37, None):
+        product = monodromy(a, period, steps, jumps=[(t2, s2), (t1, s1)])
+        assert np.abs(product - exact).max() < 1e-13 * scale, steps
+    without = monodromy(a, period, 16)  # the jumps matter
+    assert np.abs(without - exact).max() > 0.1 * scale
+
+
+def test_jumps_on_the_steps_edges_and_the_period_s_ends():
+    from scipy.linalg import expm
+
+    rng = np.random.default_rng(5)
+    a1 = 0.4 * rng.normal(size=(3, 3))
+    s1, s2 = (np.eye(3) + 0.2 * rng.normal(size=(3, 3)) for _ in range(2))
+    period = 2.0 * math.pi
+    edge = 3 * period / 8  # the start of the fourth of 8 steps
+    a = _piecewise([a1], [])
+    product = monodromy(a, period, 8, jumps=[(0.0, s1), (edge, s2), (period, s1)])
+    exact = s1 @ expm(a1 * (period - edge)) @ s2 @ expm(a1 * edge) @ s1
+    assert np.abs(product - exact).max() < 1e-13 * np.abs(exact).max()
+    with pytest.raises(ValueError, match="jump time"):
+        monodromy(a, period, 8, jumps=[(period + 0.1, s1)])

@@ -11,13 +11,13 @@ zero (rotorbody/numerics/switching.py). Checked here:
 * the march converges with its tolerance;
 * the monodromy of the simulation (central differences over one revolution) against the
   Floquet analysis about the same propulsive trim. With the crossings held at the
-  undisturbed run's times it is the linearisation the Floquet analysis makes (A(tau) with
-  each section's sign that of the trim), and the multipliers agree to the trim's
-  discretisation. With the crossings located, as the simulation marches, each jump adds its
-  saltation matrix S = I + (f+ - f-) grad(g)^T / (grad(g) . f- + dg/dt) (Aizerman &
-  Gantmacher, "Stability of periodic motions", J. Appl. Math. Mech. 22, 1958; Leine &
-  Nijmeijer, *Dynamics and Bifurcations of Non-Smooth Mechanical Systems*, 2004, sec. 7.3),
-  which the Floquet analysis omits.
+  undisturbed run's times it is the linearisation with each section's sign that of the trim
+  (``saltation=False``), and the multipliers agree to the trim's discretisation. With the
+  crossings located, as the simulation marches, each jump adds its saltation matrix
+  S = I + (f+ - f-) grad(g)^T / (grad(g) . f- + dg/dt) (Aizerman & Gantmacher, "Stability of
+  periodic motions", J. Appl. Math. Mech. 22, 1958; Leine & Nijmeijer, *Dynamics and
+  Bifurcations of Non-Smooth Mechanical Systems*, 2004, sec. 7.3), which the Floquet analysis
+  takes in at the trim's own crossings (rotorbody/stability/saltation.py).
 """
 
 import numpy as np
@@ -30,6 +30,7 @@ from rotorbody.dynamics.simulation import Disturbance, simulate
 from rotorbody.model.params import RotorBodyParameters
 from rotorbody.numerics.switching import march_switched, mode_of
 from rotorbody.stability.aeroelastic_modes import trim_floquet_modes
+from rotorbody.stability.saltation import reverse_flow_jumps
 from rotorbody.trim.propulsive import propulsive_trim
 from rotorbody.trim.state import system_of
 
@@ -114,11 +115,15 @@ def _saltation(equations, t, x, before, after):
 
 @pytest.fixture(scope="module")
 def monodromies():
-    """The trim (96 steps a rev) and its Floquet modes (48 Magnus steps); the simulation's
-    monodromy with the crossings located, and the product over the undisturbed run's segments
-    of their held-mode transition matrices without and with the saltation at each crossing."""
+    """The trim (96 steps a rev) and its Floquet modes (48 Magnus steps) without and with the
+    saltation; the simulation's monodromy with the crossings located, and the product over
+    the undisturbed run's segments of their held-mode transition matrices without and with
+    the saltation at each crossing."""
     trim = propulsive_trim(FLIGHT, "air", steps=96, ordering="exact")
-    floquet = trim_floquet_modes(system_of(trim), trim, steps=48)
+    floquet = {
+        salted: trim_floquet_modes(system_of(trim), trim, steps=48, saltation=salted)
+        for salted in (False, True)
+    }
     eq = simulation_equations(FLIGHT, "air", "exact", trim)
     run = march_switched(eq.rhs, eq.surfaces, (0, PERIOD), eq.start, [PERIOD], 1e-12, 1e-15)
     times = [0.0, *(t for t, _ in run.crossings), PERIOD]
@@ -148,27 +153,95 @@ def _multipliers(matrix):
     return np.linalg.eigvals(matrix)
 
 
-def test_with_its_crossings_held_the_simulation_has_the_floquet_multipliers(monodromies):
-    # each Floquet multiplier exp(s T) against the nearest of the held monodromy's. Measured:
-    # flap 4.4e-8 to 2.7e-6, lag 2.1e-6 to 5.8e-6, body 4.9e-5 and 7.3e-5, inflow 2.1e-8 and
-    # 5.3e-7 (the trim's 96 steps and the Floquet analysis's 48: at 24 and 12 the body's are
-    # 1.5e-4 and 1.9e-4, the lag's within 2e-4 of the located ones below)
+def _worst_by_kind(modes, monodromy):
+    """Each kind's largest distance from a Floquet multiplier exp(s T) to the nearest of the
+    monodromy's."""
+    multipliers, worst = _multipliers(monodromy), {}
+    for mode in modes.modes:
+        kind = mode.label.split()[0]
+        error = np.min(np.abs(multipliers - np.exp(mode.eigenvalue * PERIOD)))
+        worst[kind] = max(worst.get(kind, 0.0), float(error))
+    return worst
+
+
+def test_with_its_crossings_held_the_simulation_has_the_held_floquet_multipliers(monodromies):
+    # each Floquet multiplier without the saltation against the nearest of the held
+    # monodromy's. Measured: flap 2.7e-6, lag 5.8e-6, body 7.3e-5, inflow 5.3e-7 (the trim's
+    # 96 steps and the Floquet analysis's 48: at 24 and 12 the body's are 1.5e-4 and 1.9e-4)
     floquet, _, held, _, crossings = monodromies
     assert crossings == 12
-    multipliers = _multipliers(held)
     tolerance = {"flap": 5e-6, "lag": 1e-5, "body": 1e-4, "inflow": 1e-6}
-    for mode in floquet.modes:
-        error = np.min(np.abs(multipliers - np.exp(mode.eigenvalue * PERIOD)))
-        assert error < tolerance[mode.label.split()[0]], (mode.label, error)
+    for kind, error in _worst_by_kind(floquet[False], held).items():
+        assert error < tolerance[kind], (kind, error)
+
+
+def test_the_floquet_analysis_has_the_multipliers_of_the_located_crossings(monodromies):
+    # the Floquet analysis with the saltation of the trim's 12 crossings against the
+    # simulation's monodromy with its crossings located. Measured: lag 6.0e-6 (2.1e-4 without
+    # the saltation), inflow 1.7e-6, flap 1.9e-5 and body 8.6e-5. The flap's and the body's
+    # are the trim's distance from the simulated orbit: the air trim is not a periodic orbit
+    # of the free body's equations (it holds the body's mean attitude), and they do not fall
+    # with finer trims (192 steps: flap 2.7e-5); the clamped rotor's below is one
+    floquet, located, _, _, _ = monodromies
+    tolerance = {"flap": 4e-5, "lag": 1e-5, "body": 1.5e-4, "inflow": 4e-6}
+    for kind, error in _worst_by_kind(floquet[True], located).items():
+        assert error < tolerance[kind], (kind, error)
+    assert _worst_by_kind(floquet[False], located)["lag"] > 1e-4  # what the saltation adds
+
+
+def test_the_reverse_flow_saltation_matrices_against_the_simulation_s_equations():
+    # the saltation matrices of the trim's crossings (rotorbody/stability/saltation.py: the
+    # accelerations with each side held, grad(U_T) by a complex step) against the same
+    # formula from the simulation's right-hand side and switching surfaces by central
+    # differences at the trim's state: measured within 6.9e-13 (the differences' error), on
+    # jumps S - I of 2.4e-6 to 1.8e-4
+    trim = propulsive_trim(FLIGHT, "air", steps=96, ordering="exact")
+    jumps = reverse_flow_jumps(system_of(trim), trim)
+    eq = simulation_equations(FLIGHT, "air", "exact", trim)
+    assert jumps.times.size == 12 and np.all(np.diff(jumps.times) > 0)
+    assert np.array_equal(jumps.entering, np.tile([True, False], 6))
+    for t, section, matrix in zip(jumps.times, jumps.sections, jumps.matrices, strict=True):
+        q, qd, _, s = trim.state_at(np.array([t]))
+        x = np.concatenate([q[0], qd[0], s[0]])
+        assert abs(eq.surfaces(t, x)[section]) < 1e-12  # on the boundary
+        before = mode_of(eq.surfaces(t - 1e-9, x))
+        after = before.copy()
+        after[section] *= -1.0
+        reference = _saltation(eq, t, x, before, after)
+        assert np.abs(reference - matrix).max() < 5e-12
+        assert np.abs(matrix - np.eye(x.size)).max() > 1e-6
+
+
+def test_on_the_clamped_rotor_s_periodic_orbit_the_floquet_multipliers_are_the_located_ones():
+    # The clamped rotor's propulsive trim is a periodic orbit of the simulated equations (it
+    # returns within 4.7e-6 after one revolution, the trim's 96 steps' error), so the
+    # Floquet analysis with the saltation has the located monodromy's multipliers to the
+    # trim's discretisation: measured lag 2.2e-8 (2.2e-4 without the saltation), flap 2.2e-7,
+    # inflow 9.2e-9
+    p = FLIGHT
+    trim = propulsive_trim(p, "clamped", steps=96, ordering="exact")
+    eq = simulation_equations(p, "clamped", "exact", trim)
+
+    def march(y):
+        return march_switched(eq.rhs, eq.surfaces, (0, PERIOD), y, [PERIOD], RTOL, ATOL).end
+
+    located = _central(march, eq.start)
+    salted, held = (
+        trim_floquet_modes(system_of(trim), trim, steps=48, saltation=salted)
+        for salted in (True, False)
+    )
+    tolerance = {"flap": 1e-6, "lag": 1e-7, "inflow": 5e-8}
+    for kind, error in _worst_by_kind(salted, located).items():
+        assert error < tolerance[kind], (kind, error)
+    assert _worst_by_kind(held, located)["lag"] > 1e-4
 
 
 def test_located_crossings_add_the_saltation_of_each_jump(monodromies):
     # the simulation's monodromy (crossings located) is the held segments' product with the
     # saltation matrices: measured 7.8e-9 apart (the central differences' and the marches'
     # error), the multipliers 3.8e-9. Without the saltation 8.4e-4 apart, multipliers
-    # 2.1e-4: what the Floquet analysis, which linearises with each section's sign held,
-    # leaves out (at mu = 0.2 it moves the lag regressive damping by 0.3 %, -0.004550 to
-    # -0.004537 per Omega t, and the lag frequencies by about 2.6e-5)
+    # 2.1e-4: what a linearisation with each section's sign held leaves out (at mu = 0.2 it
+    # moves the lag regressive damping by 0.3 %, -0.004537 to -0.004550 per Omega t)
     _, located, held, salted, _ = monodromies
     assert np.abs(located - salted).max() < 2e-8
     with_jumps, without = _multipliers(located), _multipliers(held)
@@ -244,3 +317,25 @@ def test_both_models_transients_agree_in_forward_flight_through_reverse_flow():
     flap_orders, lag_orders = (np.log2(np.array(e[:-1]) / np.array(e[1:])) for e in (flap, lag))
     assert np.all(flap_orders > 1.85)  # second order where the jumps barely act
     assert np.all(np.abs(lag_orders - 1.0) < 0.2)  # first order: one lost to the jumps
+
+
+def test_a_dip_into_reverse_flow_between_u_t_s_samples_is_found():
+    # mu = 0.238225 (the default ordering's trim): the third Gauss point (r = 0.2372) dips into
+    # reverse flow by about 6e-7 of U_T for about 0.005 rad, a seventh of the 2-degree spacing
+    # of U_T's samples (rotorbody/stability/saltation.py): the parabola through the sampled
+    # minimum finds it. Its crossings against U_T's sign changes along the trim at 40000
+    # samples (found down to a depth of 1.9e-8 at mu = 0.23822438, measured)
+    from rotorbody.trim.state import trim_flow
+
+    p = FLIGHT.replace(advance_ratio=0.238225)
+    trim = rb.analysis.trim(p, "air")
+    system = system_of(trim)
+    grid = 2 * np.pi * np.arange(40001) / 40000
+    q, qd, _, s = trim.state_at(grid)
+    u_t = system.tangential_velocity(grid, q, qd, s, trim.controls, trim_flow(trim).uniform_inflow)
+    u_t = u_t.reshape(grid.size, -1)
+    changes = int(np.sum(np.sign(u_t[1:]) != np.sign(u_t[:-1])))
+    jumps = reverse_flow_jumps(system, trim)
+    assert changes == jumps.times.size == 18
+    shallow = np.min(np.abs(u_t.min(axis=0)[u_t.min(axis=0) < 0]))
+    assert shallow < 2e-6  # the dip is shallow: its depth, measured 6e-7

@@ -7,6 +7,7 @@ spring's force |x_k| is no more than F and the mass sticks.
 """
 
 import numpy as np
+import pytest
 
 from rotorbody.numerics.switching import march_switched
 
@@ -113,3 +114,43 @@ def test_an_output_at_the_span_s_start_is_the_start():
     )
     assert run.t.tolist() == [0.0, 0.25]
     assert run.y[0, 0] == 1.0 and abs(run.y[0, 1] - np.exp(-0.25)) < 1e-12
+
+
+def test_saltation_matrix_of_a_kink_against_the_flow_s_central_differences():
+    # x' = f- (constant) until the surface g = x_0 - 3 t reaches zero, then f+: the flow to
+    # t = 1 is piecewise linear in the start, so its central differences are exact to
+    # round-off, and they are the saltation matrix S = I + (f+ - f-) grad(g)^T / (grad g . f-
+    # + dg/dt) (Leine & Nijmeijer 2004, sec. 7.3): measured 1e-10 apart
+    from rotorbody.numerics.switching import saltation_matrix
+
+    f_minus, f_plus = np.array([1.0, 0.5]), np.array([-2.0, 1.5])
+    gradient, g_t = np.array([1.0, 0.0]), -3.0
+
+    def flow(x, t_end=1.0):
+        t_star = x[0] / (3.0 - f_minus[0])  # x_0 + t - 3 t = 0
+        return x + f_minus * t_star + f_plus * (t_end - t_star)
+
+    x, h = np.array([0.6, 0.2]), 1e-6
+    numeric = np.column_stack([(flow(x + h * e) - flow(x - h * e)) / (2 * h) for e in np.eye(2)])
+    matrix = saltation_matrix(f_minus, f_plus, gradient, g_t)
+    assert np.abs(matrix - numeric).max() < 1e-9
+    assert np.abs(matrix - np.eye(2)).max() > 1.0  # the jump matters
+    with pytest.raises(ValueError, match="grazes"):
+        saltation_matrix(f_minus, f_plus, gradient, -1.0)  # grad g . f- + dg/dt = 0
+
+
+def test_bracketed_roots_find_every_root_at_once():
+    from rotorbody.numerics.switching import bracketed_roots
+
+    shifts = np.array([-0.9, -0.5, 0.0, 0.3, 0.99])
+    calls = []
+
+    def function(index, t):
+        calls.append(t.size)
+        return np.sin(t) + shifts[index]
+
+    roots = bracketed_roots(function, np.full(5, -np.pi / 2), np.full(5, np.pi / 2))
+    assert np.abs(roots - np.arcsin(-shifts)).max() < 1e-15  # measured 5.6e-17
+    assert len(calls) < 20  # superlinear: measured 14 calls (2 for the brackets' ends)
+    with pytest.raises(ValueError, match="does not change sign"):
+        bracketed_roots(function, np.zeros(5) + 1.0, np.zeros(5) + 1.5)

@@ -27,7 +27,7 @@ logarithm: the imaginary parts are known modulo 2 pi / T, Floquet's frequency am
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
@@ -148,11 +148,15 @@ def _commutator(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     return x @ y - y @ x
 
 
-def step_propagators(a_values: np.ndarray, h: float) -> np.ndarray:
+def step_propagators(a_values: np.ndarray, h: float | np.ndarray) -> np.ndarray:
     """Magnus-6 propagators of consecutive steps from A at their Gauss points, (N, n, n).
 
-    ``a_values`` has shape (N, 3, n, n): A at the three Gauss points of each step.
+    ``a_values`` has shape (N, 3, n, n): A at the three Gauss points of each step; ``h`` the
+    steps' length, one for all or (N,).
     """
+    h = np.asarray(h, dtype=float)
+    if h.ndim:
+        h = h[:, None, None]
     a1_, a2_, a3_ = a_values[:, 0], a_values[:, 1], a_values[:, 2]
     b1 = h * a2_
     b2 = (np.sqrt(15.0) * h / 3.0) * (a3_ - a1_)
@@ -184,6 +188,7 @@ def monodromy(
     steps: int | None = None,
     t0: float = 0.0,
     rtol: float = _TOLERANCE,
+    jumps: Sequence[tuple[float, np.ndarray]] = (),
 ) -> np.ndarray:
     """Floquet transition matrix Phi(t0 + T, t0) of x' = A(t) x.
 
@@ -204,17 +209,22 @@ def monodromy(
     rtol : float
         The relative error accepted with ``steps=None`` (1e-14 <= rtol < 1; default 1e-8;
         module docstring).
+    jumps : sequence of (float, ndarray)
+        Times t0 <= t_j <= t0 + T where the state jumps, x(t_j+) = S_j x(t_j-) (a saltation
+        matrix, :func:`rotorbody.numerics.switching.saltation_matrix`), in any order: the
+        steps that hold one are split there (module docstring). A(t) may be discontinuous at
+        them.
     """
     if steps is not None:
-        return ordered_product(step_sequence(a, period, steps, t0, rtol))
+        return ordered_product(step_sequence(a, period, steps, t0, rtol, jumps))
     _check_period(period)
     if not (1e-14 <= rtol < 1.0):
         raise ValueError(f"rtol={rtol!r} is invalid: valid range is 1e-14 <= rtol < 1")
     with np.errstate(over="ignore", invalid="ignore"):  # a coarse product may overflow
-        return _extrapolated_product(a, period, t0, rtol)
+        return _extrapolated_product(a, period, t0, rtol, _checked_jumps(jumps, period, t0))
 
 
-def _extrapolated_product(a, period: float, t0: float, rtol: float) -> np.ndarray:
+def _extrapolated_product(a, period: float, t0: float, rtol: float, jumps=()) -> np.ndarray:
     """The monodromy to ``rtol`` by Richardson extrapolation of the doubled Magnus products.
 
     The Gauss-point Magnus step is time-symmetric, so the product's error expands in even
@@ -226,7 +236,7 @@ def _extrapolated_product(a, period: float, t0: float, rtol: float) -> np.ndarra
     it), else the extrapolation once its estimate does: the same products, fewer doublings.
     """
     extrapolated = None
-    for _, current, previous, scale, estimate in _doublings(a, period, t0):
+    for _, current, previous, scale, estimate in _doublings(a, period, t0, jumps):
         if estimate <= rtol * scale:
             return current
         better = current + (current - previous) / 63.0
@@ -243,27 +253,41 @@ def step_sequence(
     steps: int | None = None,
     t0: float = 0.0,
     rtol: float = _TOLERANCE,
+    jumps: Sequence[tuple[float, np.ndarray]] = (),
 ) -> np.ndarray:
     """The Magnus step propagators Phi(t_k+1, t_k) over one period, (N, n, n).
 
     Same arguments as :func:`monodromy`, whose result is their ordered product; the
     intermediate transition matrices Phi(t_k, t0) (:func:`transition_matrices`) give the
-    periodic Floquet eigenvectors.
+    periodic Floquet eigenvectors. The steps are equal; a step that holds jumps is the
+    product of the Magnus steps between them with their matrices.
     """
     _check_period(period)
+    jumps = _checked_jumps(jumps, period, t0)
     if steps is not None:
         if int(steps) != steps or steps < 1:
             raise ValueError(f"steps={steps!r} is invalid: valid range is an integer >= 1")
-        return _propagators(a, period, int(steps), t0)
+        return _propagators(a, period, int(steps), t0, jumps)
     if not (1e-14 <= rtol < 1.0):
         raise ValueError(f"rtol={rtol!r} is invalid: valid range is 1e-14 <= rtol < 1")
     with np.errstate(over="ignore", invalid="ignore"):  # a coarse product may overflow
-        return _converged_sequence(a, period, t0, rtol)
+        return _converged_sequence(a, period, t0, rtol, jumps)
 
 
-def _converged_sequence(a, period: float, t0: float, rtol: float) -> np.ndarray:
+def _checked_jumps(jumps, period: float, t0: float) -> tuple[tuple[float, np.ndarray], ...]:
+    """The jumps sorted by time, each inside [t0, t0 + T]."""
+    checked = sorted(((float(t), np.asarray(m)) for t, m in jumps), key=lambda j: j[0])
+    for t, _ in checked:
+        if not (t0 <= t <= t0 + period):
+            raise ValueError(
+                f"jump time={t!r} is invalid: valid range is {t0:g} <= t <= {t0 + period:g}"
+            )
+    return tuple(checked)
+
+
+def _converged_sequence(a, period: float, t0: float, rtol: float, jumps=()) -> np.ndarray:
     """Double the steps from 16 until the product changes by less than the tolerance."""
-    for sequence, _, _, scale, estimate in _doublings(a, period, t0):
+    for sequence, _, _, scale, estimate in _doublings(a, period, t0, jumps):
         if estimate <= rtol * scale:
             return sequence
     raise _not_converged(a, period, t0, rtol, _MOST_STEPS, estimate / scale)
@@ -272,15 +296,15 @@ def _converged_sequence(a, period: float, t0: float, rtol: float) -> np.ndarray:
 _MOST_STEPS = 1 << 12  # the doubling's last step count
 
 
-def _doublings(a, period: float, t0: float):
+def _doublings(a, period: float, t0: float, jumps=()):
     """The Magnus step sequences of 32, 64, ... up to :data:`_MOST_STEPS` steps, each with its
     product, the previous product (half the steps), the scale max(``|Phi|``, 1) and the estimated
     error of the product ``|Phi_2N - Phi_N| / 63`` (the sixth-order method's)."""
     n_steps = 16
-    previous = ordered_product(_propagators(a, period, n_steps, t0))
+    previous = ordered_product(_propagators(a, period, n_steps, t0, jumps))
     while n_steps < _MOST_STEPS:
         n_steps *= 2
-        sequence = _propagators(a, period, n_steps, t0)
+        sequence = _propagators(a, period, n_steps, t0, jumps)
         current = ordered_product(sequence)
         scale = max(np.abs(current).max(), 1.0)
         yield sequence, current, previous, scale, np.abs(current - previous).max() / 63.0
@@ -313,15 +337,49 @@ def transition_matrices(propagators: np.ndarray) -> np.ndarray:
     return out
 
 
-def _propagators(a: Callable, period: float, steps: int, t0: float) -> np.ndarray:
+def _propagators(a: Callable, period: float, steps: int, t0: float, jumps=()) -> np.ndarray:
+    """The propagators of ``steps`` equal steps (:func:`step_sequence`)."""
     h = period / steps
+    if jumps:
+        return _split_propagators(a, t0 + h * np.arange(steps + 1), jumps)
     starts = t0 + h * np.arange(steps)
-    times = (starts[:, None] + h * _GAUSS[None, :]).ravel()
+    return step_propagators(_gauss_values(a, starts, h), h)
+
+
+def _gauss_values(a: Callable, starts: np.ndarray, lengths) -> np.ndarray:
+    """A at the Gauss points of steps from ``starts`` of ``lengths``, (N, 3, n, n)."""
+    lengths = np.broadcast_to(np.asarray(lengths, dtype=float), starts.shape)
+    times = (starts[:, None] + lengths[:, None] * _GAUSS[None, :]).ravel()
     values = _evaluate(a, times)
     if not np.all(np.isfinite(values)):
         raise ValueError("A(t) returned a non-finite value")
     n = values.shape[-1]
-    return step_propagators(values.reshape(steps, 3, n, n), h)
+    return values.reshape(starts.size, 3, n, n)
+
+
+def _split_propagators(a: Callable, edges: np.ndarray, jumps) -> np.ndarray:
+    """The steps between ``edges``, each that holds jumps split there into Magnus steps (A
+    at all their Gauss points in one call), their product taken with the jumps' matrices."""
+    steps = edges.size - 1
+    holder = np.minimum(np.searchsorted(edges, [t for t, _ in jumps], "right") - 1, steps - 1)
+    cuts = np.sort(np.concatenate([edges, [t for t, _ in jumps]]))
+    starts, lengths = cuts[:-1], np.diff(cuts)
+    starts, lengths = starts[lengths > 0], lengths[lengths > 0]
+    magnus = step_propagators(_gauss_values(a, starts, lengths), lengths)
+    first = np.searchsorted(starts, edges[:-1])  # each step's first Magnus step
+    out = magnus[first].copy()  # a step without jumps is its one Magnus step
+    n = out.shape[-1]
+    for k in np.unique(holder):
+        product, piece = np.eye(n), first[k]
+        held = [(t, m) for (t, m), j in zip(jumps, holder, strict=True) if j == k]
+        events = [*held, (edges[k + 1], None)]
+        for t, matrix in events:
+            if piece < starts.size and starts[piece] < t:  # the Magnus step that ends at t
+                product, piece = magnus[piece] @ product, piece + 1
+            if matrix is not None:
+                product = matrix @ product
+        out[k] = product
+    return out
 
 
 def characteristic_exponents(monodromy_matrix: np.ndarray, period: float) -> np.ndarray:

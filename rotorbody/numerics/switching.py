@@ -317,3 +317,133 @@ def _result(pieces_t, pieces_y, end, mode, crossings, nfev, sol, requested, reac
         t[:requested], y[:, :requested], end, mode, len(crossings), tuple(crossings), nfev, success,
         halted or sol.message, float(reached), bool(halted),
     )  # fmt: skip
+
+
+def saltation_matrix(
+    before: np.ndarray, after: np.ndarray, gradient: np.ndarray, time_derivative: float
+) -> np.ndarray:
+    """The jump of the variations where a trajectory crosses a switching surface.
+
+    Where ``g(t, x) = 0`` switches ``x' = f-`` to ``f+``, a variation dx before the crossing
+    is ``S dx`` after it, with
+
+        S = I + (f+ - f-) grad(g)^T / (grad(g) . f- + dg/dt)
+
+    (Aizerman & Gantmacher, "Determination of stability by linear approximation of a periodic
+    solution of a system of differential equations with discontinuous right-hand sides",
+    Q. J. Mech. Appl. Math. 11, 1958; Leine & Nijmeijer, *Dynamics and Bifurcations of
+    Non-Smooth Mechanical Systems*, Springer, 2004, sec. 7.3): the crossing moves by
+    -grad(g) . dx / (dg/dt along f-), and over that time the two fields differ by f+ - f-.
+
+    Parameters
+    ----------
+    before, after : ndarray, (n,)
+        f- and f+ at the crossing's time and state.
+    gradient : ndarray, (n,)
+        grad(g) there.
+    time_derivative : float
+        The explicit dg/dt there.
+
+    Returns
+    -------
+    ndarray, (n, n)
+        S.
+
+    Raises
+    ------
+    ValueError
+        Where the trajectory only grazes the surface (``grad(g) . f- + dg/dt`` is zero to
+        round-off): the crossing's time is then not a smooth function of the state.
+
+    Examples
+    --------
+    A bouncing-free kink: x' = 1 for x < 0 and x' = 2 past it, on the surface g = x. A start
+    dx earlier reaches the surface dx sooner and runs at twice the speed for that time:
+
+    >>> import numpy as np
+    >>> from rotorbody.numerics.switching import saltation_matrix
+    >>> saltation_matrix(np.array([1.0]), np.array([2.0]), np.array([1.0]), 0.0)
+    array([[2.]])
+    """
+    rate = float(gradient @ before + time_derivative)
+    scale = float(np.abs(gradient) @ np.abs(before) + abs(time_derivative))
+    if not abs(rate) > 1e-12 * scale:
+        raise ValueError(
+            f"the trajectory grazes the surface (dg/dt = {rate:.3g} of {scale:.3g}): "
+            "its crossing is not transversal, and no saltation matrix exists there"
+        )
+    return np.eye(before.size) + np.outer(after - before, gradient) / rate
+
+
+def bracketed_roots(
+    function: Callable[[np.ndarray, np.ndarray], np.ndarray],
+    low: np.ndarray,
+    high: np.ndarray,
+    xtol: float = 1e-14,
+    iterations: int = 100,
+) -> np.ndarray:
+    """Roots of many scalar functions at once, each bracketed, by the Illinois method.
+
+    Regula falsi with the Illinois modification (Dowell & Jarratt, BIT 11, 1971: a kept end's
+    value is halved, superlinear convergence of order about 1.44), all brackets in one
+    vectorised call of ``function`` per iteration.
+
+    Parameters
+    ----------
+    function : callable
+        ``function(index, t) -> values``: the functions ``index`` (an integer array) at the
+        points ``t``, one value each.
+    low, high : ndarray, (B,)
+        The brackets: each function changes sign between them.
+    xtol : float
+        The brackets' width at which to stop, relative to max(1, |t|).
+    iterations : int
+        The most iterations.
+
+    Returns
+    -------
+    ndarray, (B,)
+        The roots.
+
+    Raises
+    ------
+    ValueError
+        A bracket over which its function keeps its sign.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rotorbody.numerics.switching import bracketed_roots
+    >>> shifts = np.array([0.5, 1.0, 2.0])
+    >>> low, high = np.zeros(3), np.full(3, 3.0)
+    >>> roots = bracketed_roots(lambda i, t: np.cos(t) - np.cos(shifts[i]), low, high)
+    >>> bool(np.allclose(roots, shifts, atol=1e-13))
+    True
+    """
+    index = np.arange(np.size(low))
+    a, b = np.array(low, dtype=float), np.array(high, dtype=float)
+    fa, fb = function(index, a), function(index, b)
+    if np.any(np.sign(fa) * np.sign(fb) > 0):
+        raise ValueError("a bracket of bracketed_roots does not change sign")
+    side = np.zeros(index.size)  # which end was replaced last: -1 low, +1 high
+    for _ in range(iterations):
+        open_ = (np.abs(b - a) > xtol * np.maximum(1.0, np.abs(a))) & (fa != 0) & (fb != 0)
+        if not open_.any():
+            break
+        c = np.where(open_, _secant(a, b, fa, fb), a)
+        fc = function(index, c)
+        left = open_ & (np.sign(fc) == np.sign(fa))  # the root is in (c, b): c replaces a
+        right = open_ & ~left
+        fb = np.where(left & (side == -1), fb / 2, fb)  # a kept twice: Illinois's halving
+        fa = np.where(right & (side == 1), fa / 2, fa)
+        a, fa = np.where(left, c, a), np.where(left, fc, fa)
+        b, fb = np.where(right, c, b), np.where(right, fc, fb)
+        side = np.where(left, -1, np.where(right, 1, side))
+    return np.where(fa == 0, a, np.where(fb == 0, b, _secant(a, b, fa, fb)))
+
+
+def _secant(a, b, fa, fb):
+    """The secant's zero between the ends a and b (their values of opposite signs), kept
+    inside the bracket."""
+    c = b - fb * (b - a) / np.where(fb != fa, fb - fa, 1.0)
+    return np.clip(c, np.minimum(a, b), np.maximum(a, b))

@@ -27,6 +27,7 @@ from rotorbody.numerics.periodic import TrigonometricInterpolant
 from rotorbody.stability.floquet_modes import periodic_modes
 from rotorbody.stability.modes import ModeSet, PeriodicSystemError, state_matrix_modes
 from rotorbody.stability.perturbation import linearize, state_matrix
+from rotorbody.stability.saltation import reverse_flow_jumps
 from rotorbody.trim.marching import stable_steps
 from rotorbody.trim.propulsive import hover_trim
 from rotorbody.trim.state import Trim
@@ -75,11 +76,19 @@ def hover_modes(system: AeroelasticSystem, trim: Trim | None = None) -> ModeSet:
 
 
 def trim_floquet_modes(
-    system: AeroelasticSystem, trim: Trim | None = None, steps: int | None = None
+    system: AeroelasticSystem,
+    trim: Trim | None = None,
+    steps: int | None = None,
+    saltation: bool = True,
 ) -> ModeSet:
     """Floquet modes about a trim: the hover trim (computed if None) or a periodic
     forward-flight trim (:func:`rotorbody.trim.propulsive.propulsive_trim`), any inflow
-    truncation."""
+    truncation.
+
+    In forward flight each crossing of the reverse-flow boundary on the trim's revolution
+    adds its saltation matrix to the transition matrix (:mod:`rotorbody.stability.saltation`);
+    ``saltation=False`` leaves them out, the linearisation with each section's side held
+    (the multibody model's, :func:`rotorbody.compare.compare_flight_floquet`)."""
     s = system.structure
     if trim is None:
         trim = hover_trim(system)
@@ -87,12 +96,14 @@ def trim_floquet_modes(
     if steps is None and not smooth:
         # Reverse flow makes A(tau) only piecewise smooth in forward flight, so the sixth-order
         # step doubling would not reach 1e-10; and the trim is known at its own azimuth steps
-        # only (interpolated between them). Half as many Magnus steps (1.5 evaluations of A
-        # per trim sample) resolve it: at mu = 0.2 the lag regressive damping is within 0.03 %
-        # of a 16 times finer trim and Floquet analysis (benchmarks/bench_trim.py). A stiff
-        # blade model keeps half its RK4-stable steps, even where its trim marched fewer by
-        # the exponential step: with 12 Magnus steps the elastic-hinged exponents at
-        # mu = 0.2 move by 1e-3, with 32 by 3e-5 (as the RK4 trim's, 2e-5).
+        # only (interpolated between them). The steps that hold a crossing are split there
+        # (with its saltation), so half as many Magnus steps as the trim has samples (1.5
+        # evaluations of A per sample) integrate the pieces: at mu = 0.2 the exponents with
+        # 12 steps are within 1.7e-6 of 192's, and the lag regressive damping within 0.04 %
+        # of a 192-step trim's (the trim's own first-order error). A stiff blade model keeps
+        # half its RK4-stable steps, even where its trim marched fewer by the exponential
+        # step: with 12 Magnus steps the elastic-hinged exponents at mu = 0.2 move by 1e-3,
+        # with 32 by 3e-5 (as the RK4 trim's, 2e-5).
         steps = max((trim.steps_per_rev or 0) // 2, stable_steps(s) // 2, 4)
 
     def mass(t):
@@ -100,8 +111,11 @@ def trim_floquet_modes(
 
     period = 2.0 * math.pi / s.params.rotor_speed
     a = lambda t: state_matrix(system, trim, t)  # noqa: E731
+    jumps: list[tuple[float, np.ndarray]] = []
     if smooth:  # a trigonometric polynomial in the azimuth
         a = _trigonometric_sampling(a, period)
+    elif saltation:
+        jumps = reverse_flow_jumps(system, trim).jumps()
     return periodic_modes(
         s,
         a,
@@ -110,6 +124,7 @@ def trim_floquet_modes(
         extra_weights=np.diag(system.inflow_mass()),
         steps=steps,
         extra_labels=system.inflow.state_labels(),
+        jumps=jumps,
     )
 
 

@@ -97,6 +97,7 @@ def periodic_modes(
     extra_weights: np.ndarray | None = None,
     steps: int | None = None,
     extra_labels: Sequence[str] | None = None,
+    jumps: Sequence[tuple[float, np.ndarray]] = (),
 ) -> ModeSet:
     """Floquet modes of any periodic linearisation of the rotor-body system.
 
@@ -104,11 +105,13 @@ def periodic_modes(
     s after the structure's (the Peters-He inflow), vectorised over an array of times;
     ``mass(tau)`` the structural mass matrices (energy weights of the blade and body
     coordinates); ``extra_weights`` the weights of the extra states, ``extra_labels`` their
-    labels (default: Peters-He's by their number).
+    labels (default: Peters-He's by their number); ``jumps`` the (time, saltation matrix) of
+    each discontinuity of the state's variations over the revolution (reverse flow,
+    :mod:`rotorbody.stability.saltation`), taken into the step propagators.
     """
     omega = system.params.rotor_speed
     period = 2.0 * math.pi / omega
-    propagators = step_sequence(state_matrix, period, steps, rtol=ANALYSIS_RTOL)
+    propagators = step_sequence(state_matrix, period, steps, rtol=ANALYSIS_RTOL, jumps=jumps)
     count = propagators.shape[0]
     phis = transition_matrices(propagators)  # Phi(t_k, 0), k = 0 .. N - 1
     monodromy = propagators[-1] @ phis[-1]
