@@ -206,13 +206,14 @@ def _simulate_parser(commands) -> None:
     simulate = commands.add_parser(
         "simulate",
         help="time simulation of the analytic model from a disturbance (in vacuo, or about "
-        "the hover trim)",
+        "the hover or the propulsive trim)",
         description="March the analytic model's nonlinear equations (exact by default: the "
         "element law as it is, element_model=saturating for the saturating damper) from the "
-        "zero state (in vacuo) or the hover trim (lock_number > 0) disturbed by a blade's lag "
-        "or flap, or the body's pitch or roll, with "
-        "DOP853's error control (docs/nonlinear.md). Writes the time histories as NetCDF with "
-        "units (--out), prints a summary or JSON.",
+        "zero state (in vacuo) or the trim (lock_number > 0: hover, or propulsive with "
+        "advance_ratio > 0 in the condition air) disturbed by a blade's lag or flap, the "
+        "body's pitch or roll, or a 1 - cosine gust up through the disk, with "
+        "DOP853's error control through the reverse-flow switches (docs/nonlinear.md). Writes "
+        "the time histories as NetCDF with units (--out), prints a summary or JSON.",
     )
     simulate.add_argument("--condition", choices=CONDITIONS, default="ground", help=CONDITION_HELP)
     simulate.add_argument("--revolutions", type=float, default=20.0, help="how long (default 20)")
@@ -221,7 +222,7 @@ def _simulate_parser(commands) -> None:
     )
     simulate.add_argument("--rtol", type=float, default=1e-10, help="DOP853's rtol (1e-10)")
     for name, text in (
-        ("lag", "the disturbed blade's lead angle, rad (default 0.01 when no disturbance)"),
+        ("lag", "the disturbed blade's lead angle, rad (default 0.01 when no other disturbance)"),
         ("flap", "its flap angle, rad"),
         ("lag-rate", "its lag rate, rad per Omega t"),
         ("body-pitch", "the body's pitch alpha_p, rad (ground, air)"),
@@ -229,6 +230,18 @@ def _simulate_parser(commands) -> None:
     ):
         simulate.add_argument(f"--{name}", type=float, default=0.0, help=text)
     simulate.add_argument("--blade", type=int, default=1, help="the disturbed blade (1)")
+    simulate.add_argument(
+        "--gust-velocity",
+        type=float,
+        default=0.0,
+        help="a 1 - cosine gust's peak up the shaft, per Omega R (lock_number > 0; 0: none)",
+    )
+    simulate.add_argument(
+        "--gust-start", type=float, default=0.0, help="when the gust begins, rev (0)"
+    )
+    simulate.add_argument(
+        "--gust-duration", type=float, default=1.0, help="how long the gust lasts, rev (1)"
+    )
     _add_ordering(simulate, default="exact")
     _add_parameters(simulate)
     simulate.add_argument("--out", metavar="FILE.nc", help="write the time histories (NetCDF)")
@@ -722,9 +735,15 @@ def _simulate(params: RotorBodyParameters, args: argparse.Namespace):
         "body_pitch": args.body_pitch,
         "body_roll": args.body_roll,
     }
-    if not any(given.values()):
+    if not any(given.values()) and args.gust_velocity == 0.0:
         given["lag"] = 0.01
-    disturbance = Disturbance(blade=args.blade, **given)
+    gust = {
+        "gust_velocity": args.gust_velocity,
+        "gust_start": args.gust_start,
+        "gust_duration": args.gust_duration,
+    }
+    disturbance = Disturbance(blade=args.blade, **given, **gust)
+    disturbance.gust()  # its fields checked before the trim
     bar = _ProgressBar("simulate", args.revolutions, "rev")
     try:
         return simulate(

@@ -337,9 +337,11 @@ def compare_flight_floquet(
 LOADS = ("flap_root_moment", "lag_root_moment", "interblade_force")
 
 
-def flight_inputs(trim):
+def flight_inputs(trim, gust=None):
     """The multibody rotor's inputs from an analytic periodic trim: the controls, the free
-    stream in the shaft frame and the trim's inflow (its inflow model's), interpolated in time."""
+    stream in the shaft frame and the trim's inflow (its inflow model's), interpolated in time;
+    less a vertical gust's velocity (:class:`rotorbody.aero.gust.Gust`) where one is given, as
+    the analytic simulation's loads see it."""
     from rotorbody.multibody.flight import FlightInputs
     from rotorbody.trim.state import system_of
 
@@ -354,7 +356,8 @@ def flight_inputs(trim):
 
     def inflow(tau, radius, azimuths):
         states = trim.state_at(tau)[3][0]
-        return model.at(states, azimuths, trim.uniform_inflow, radius)
+        lam = model.at(states, azimuths, trim.uniform_inflow, radius)
+        return lam if gust is None else lam - gust.at(tau)
 
     c = trim.controls
     return FlightInputs(c.collective, c.cos_cyclic, c.sin_cyclic, free, inflow)

@@ -204,7 +204,8 @@ def plot_study(
 
 def plot_simulation(history: TimeHistory, path: str) -> Figure:
     """A simulated response: the lag multiblade coordinates, the body angles and the element
-    forces against time.
+    forces against time; with aerodynamics the flap multiblade coordinates too, and a gust's
+    interval shaded.
 
     Parameters
     ----------
@@ -234,24 +235,34 @@ def plot_simulation(history: TimeHistory, path: str) -> Figure:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(3, 1, figsize=(6.4, 7.2), sharex=True, constrained_layout=True)
-    lag = [n for n in history.multiblade_names if n.startswith("xi") and n != "xi_0"]
-    body = [n for n in history.multiblade_names if n.startswith("alpha")]
-    for name in lag:
-        axes[0].plot(history.time, history[name], label=name, lw=0.9)
-    for name in body:
-        axes[1].plot(history.time, history[name], label=name, lw=0.9)
+    settings = history.settings
+    params = settings.get("parameters", {})
+    aerodynamic = bool(params.get("lock_number"))
+    rows = 4 if aerodynamic else 3
+    fig, axes = plt.subplots(
+        rows, 1, figsize=(6.4, 2.4 * rows), sharex=True, constrained_layout=True
+    )
+    panels = [("xi", "lag, multiblade, rad"), ("alpha", "body angles, rad")]
+    if aerodynamic:
+        panels.insert(0, ("beta", "flap, multiblade, rad"))
+    for ax, (prefix, label) in zip(axes, panels, strict=False):
+        for name in history.multiblade_names:
+            if name.startswith(prefix) and name != "xi_0":
+                ax.plot(history.time, history[name], label=name, lw=0.9)
+        ax.set_ylabel(label, fontsize="small")
     for k in range(history.element_force.shape[1]):
-        axes[2].plot(history.time, history.element_force[:, k], label=f"element {k + 1}", lw=0.9)
-    axes[0].set_ylabel("lag, multiblade, rad", fontsize="small")
-    axes[1].set_ylabel("body angles, rad", fontsize="small")
-    axes[2].set_ylabel("element force / (I_b Omega^2 / R)", fontsize="small")
-    axes[2].set_xlabel("time, rev")
+        axes[-1].plot(history.time, history.element_force[:, k], label=f"element {k + 1}", lw=0.9)
+    axes[-1].set_ylabel("element force / (I_b Omega^2 / R)", fontsize="small")
+    axes[-1].set_xlabel("time, rev")
+    disturbance = settings.get("disturbance", {})
+    if disturbance.get("gust_velocity"):
+        start = disturbance["gust_start"]
+        for ax in axes:
+            ax.axvspan(start, start + disturbance["gust_duration"], color="0.9", zorder=0)
+        axes[0].plot([], [], color="0.8", lw=6, label=f"gust {disturbance['gust_velocity']:g}")
     for ax in axes:
         if ax.lines:
             ax.legend(fontsize="x-small", ncol=4, loc="upper right")
-    settings = history.settings
-    params = settings.get("parameters", {})
     flight = params.get("advance_ratio") or 0.0
     fig.suptitle(
         f"{settings.get('condition')}{f', mu {flight:g}' if flight else ''}, "

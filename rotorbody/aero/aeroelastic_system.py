@@ -130,6 +130,7 @@ class AeroelasticSystem:
         uniform_inflow,
         pitch_change=0.0,
         radius=None,
+        gust=0.0,
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The section chain, in the one place that computes it: from the sections'
         kinematics ``(psi, axes, velocity, partial, position)`` (as
@@ -153,6 +154,9 @@ class AeroelasticSystem:
         radius : ndarray, (P,), optional
             The sections' distances from the shaft per R, where they are not the system's
             quadrature points.
+        gust : float
+            A gust's velocity w_g up the shaft, per Omega R (:mod:`rotorbody.aero.gust`): the
+            inflow is the model's less it.
 
         Returns
         -------
@@ -165,27 +169,30 @@ class AeroelasticSystem:
             theta = theta_0 + theta_1c cos psi + theta_1s sin psi + the pitch-lag change.
         """
         psi = kinematics[0]
-        lam = self.inflow_at(states, psi, uniform_inflow, radius)
+        lam = self.inflow_at(states, psi, uniform_inflow, radius) - gust
         air = aerodynamics.air_velocity(self.params.advance_ratio, lam, shaft[..., None, None, :])
         theta = (control_pitch(controls, psi) + pitch_change)[..., None] * np.ones(lam.shape[-1])
         return lam, air, theta
 
     def loads(
-        self, tau, q, qd, states, controls: Controls, uniform_inflow=0.0, sign=None
+        self, tau, q, qd, states, controls: Controls, uniform_inflow=0.0, sign=None, gust=0.0
     ) -> AeroLoads:
         """Generalised aerodynamic forces and the inflow forcing at time tau.
 
         Returns :class:`AeroLoads`. Leading axes of tau, q, qd and states broadcast (one per
         time and complex-step perturbation, for instance). ``sign`` (..., Nb, P): each
         section's side of the reverse-flow boundary, held (by default sign(U_T);
-        :func:`rotorbody.aero.strip_theory.sectional_force`).
+        :func:`rotorbody.aero.strip_theory.sectional_force`); ``gust`` a gust's velocity up the
+        shaft (:meth:`section_air`).
         """
         q, qd, states = np.asarray(q), np.asarray(qd), np.asarray(states)
         kinematics = self.sections.state(
             tau, q, qd, self.quadrature.stations, batch_extra=states.shape[:-1]
         )
         shaft, pitch = self.sections.shaft_axis(q), self.sections.pitch_lag(q)
-        blades = self.blade_loads(kinematics, shaft, states, controls, uniform_inflow, pitch, sign)
+        blades = self.blade_loads(
+            kinematics, shaft, states, controls, uniform_inflow, pitch, sign, gust
+        )
         return AeroLoads(
             self.sections.assemble(blades.generalized),
             blades.tau_cos.sum(axis=-2),
@@ -195,15 +202,23 @@ class AeroelasticSystem:
         )
 
     def blade_loads(
-        self, kinematics, shaft, states, controls, uniform_inflow, pitch_change=0.0, sign=None
+        self,
+        kinematics,
+        shaft,
+        states,
+        controls,
+        uniform_inflow,
+        pitch_change=0.0,
+        sign=None,
+        gust=0.0,
     ) -> AeroLoads:
         """The loads of each blade apart (before the sums over the blades): generalised forces
         (..., Nb, K) in the section coordinates, pressure coefficients (..., Nb, S), thrust
         (..., Nb) and rotor force (..., Nb, 3). ``pitch_change`` (..., Nb): the pitch-lag
-        coupling's addition to the control pitch; ``sign`` as :meth:`loads`'."""
+        coupling's addition to the control pitch; ``sign`` and ``gust`` as :meth:`loads`'."""
         psi = kinematics[0]
         _, air, pitch = self.section_air(
-            kinematics, shaft, states, controls, uniform_inflow, pitch_change
+            kinematics, shaft, states, controls, uniform_inflow, pitch_change, gust=gust
         )
         blades = aerodynamics.blade_loads(
             self.params, self.quadrature, kinematics, air, pitch, shaft, sign
@@ -251,7 +266,9 @@ class AeroelasticSystem:
         return self.inflow.apparent_mass()
 
     # ------------------------------------------------------------- the whole system in time
-    def accelerations(self, tau, q, qd, states, controls: Controls, flow: MassFlow, sign=None):
+    def accelerations(
+        self, tau, q, qd, states, controls: Controls, flow: MassFlow, sign=None, gust=0.0
+    ):
         """q'' and the inflow states' rates s' of the whole system, every coordinate free: the
         residual is linear in q'' (:meth:`RotorBodySystem.residual_and_mass
         <rotorbody.model.system.RotorBodySystem.residual_and_mass>`), so
@@ -259,9 +276,11 @@ class AeroelasticSystem:
         s' = -M_in^-1 (D s - tau / 2) with the mass-flow parameters ``flow`` held (the
         equations the perturbation equations linearise, :mod:`rotorbody.stability.perturbation`).
         Returns ``(qdd, states_dot)``, with the leading axes of the arguments. ``sign``: each
-        section's side of the reverse-flow boundary, held (:meth:`loads`)."""
+        section's side of the reverse-flow boundary, held (:meth:`loads`). ``gust``: a gust's
+        velocity w_g up the shaft (per Omega R), uniform over the disk, which the loads see as
+        the inflow lambda - w_g (:mod:`rotorbody.aero.gust`; U_T does not depend on it)."""
         structure = self.structure
-        aero = self.loads(tau, q, qd, states, controls, flow.uniform_inflow, sign)
+        aero = self.loads(tau, q, qd, states, controls, flow.uniform_inflow, sign, gust)
         pitch = self.structural_pitch(tau, controls)
         f0, mass = structure.residual_and_mass(tau, q, qd, pitch, np.arange(structure.n_dofs))
         qdd = np.linalg.solve(mass, (aero.generalized - f0)[..., None])[..., 0]

@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rotorbody.aero.aeroelastic_system import AeroelasticSystem, aeroelastic_system
+from rotorbody.aero.gust import Gust
 from rotorbody.errors import ParameterError
 from rotorbody.model.params import RotorBodyParameters
 from rotorbody.model.system import RotorBodySystem, require_vacuum
@@ -113,6 +114,7 @@ def simulation_equations(
     condition: str = "ground",
     ordering: str = "exact",
     trim: Trim | None = None,
+    gust: Gust | None = None,
 ) -> SimulationEquations:
     """The first-order equations of the time simulation and its undisturbed start.
 
@@ -126,6 +128,10 @@ def simulation_equations(
     ----------
     params, condition, ordering, trim
         As :func:`simulate`'s.
+    gust : Gust, optional
+        A gust up through the disk (:mod:`rotorbody.aero.gust`), with aerodynamics: the
+        loads see the inflow lambda - w_g(tau). The sections' U_T, the switching surfaces,
+        do not depend on it.
 
     Returns
     -------
@@ -134,8 +140,8 @@ def simulation_equations(
     Raises
     ------
     ParameterError
-        A trim in vacuo, none with aerodynamics, or one of other parameters, condition or
-        ordering.
+        A trim or a gust in vacuo, no trim with aerodynamics, or one of other parameters,
+        condition or ordering.
 
     Examples
     --------
@@ -150,6 +156,8 @@ def simulation_equations(
     if params.lock_number == 0.0:
         if trim is not None:
             raise ParameterError("trim", "given", "none in vacuo (lock_number = 0)")
+        if gust is not None:
+            raise ParameterError("gust_velocity", gust.velocity, "0 in vacuo (lock_number = 0)")
         system = aeroelastic_system(params, condition, ordering=ordering)
         structure = system.structure
         n = structure.n_dofs
@@ -176,7 +184,8 @@ def simulation_equations(
     def aerodynamic(tau, x, mode=None):
         q, qd, s = x[:n], x[n : 2 * n], x[2 * n :]
         sign = None if mode is None else np.reshape(mode, sides)
-        qdd, sd = system.accelerations(tau, q, qd, s, controls, flow, sign)
+        w = 0.0 if gust is None else gust.at(tau)
+        qdd, sd = system.accelerations(tau, q, qd, s, controls, flow, sign, w)
         return np.concatenate([qd, qdd, sd])
 
     def reverse_flow(tau, x):  # x (N,) at a time, or (N, M) at M times: (S,) or (S, M)

@@ -40,6 +40,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from rotorbody.aero.gust import Gust
 from rotorbody.dynamics.equations import simulation_equations
 from rotorbody.errors import ConvergenceError, ParameterError
 from rotorbody.loads import element_law_force, element_motion
@@ -78,12 +79,18 @@ class Disturbance:
     coordinates, rates : tuple of float
         Any state: rotating coordinates and rates (the system's layout, n each) added to the
         above (empty: none), as :func:`mode_disturbance` makes them.
+    gust_velocity, gust_start, gust_duration : float
+        A "1 - cosine" gust up the shaft through the disk (:class:`rotorbody.aero.gust.Gust`,
+        with aerodynamics): its peak per Omega R, upward (0: none), when it begins
+        and how long it lasts, in revolutions.
 
     Examples
     --------
     >>> from rotorbody.dynamics.simulation import Disturbance
     >>> Disturbance(lag=0.01).to_dict()["lag"]
     0.01
+    >>> Disturbance(gust_velocity=0.005, gust_duration=0.5).gust().at(0.5 * 3.141592653589793)
+    0.005
     """
 
     blade: int = 1
@@ -95,6 +102,26 @@ class Disturbance:
     body_roll: float = 0.0
     coordinates: tuple[float, ...] = ()
     rates: tuple[float, ...] = ()
+    gust_velocity: float = 0.0
+    gust_start: float = 0.0
+    gust_duration: float = 1.0
+
+    def gust(self) -> Gust | None:
+        """The gust of this disturbance.
+
+        Returns
+        -------
+        Gust or None
+            None where ``gust_velocity`` is 0.
+
+        Raises
+        ------
+        ParameterError
+            For a gust field out of its range.
+        """
+        if self.gust_velocity == 0.0:
+            return None
+        return Gust(self.gust_velocity, self.gust_start, self.gust_duration)
 
     def to_dict(self) -> dict:
         """The fields, for JSON.
@@ -374,7 +401,7 @@ def simulate(
         raise ParameterError("ordering", ordering, "exact, eps2")
     _checked(revolutions, samples_per_rev, rtol, atol)
     disturbance = disturbance or Disturbance(lag=0.01)
-    equations = simulation_equations(params, condition, ordering, trim)
+    equations = simulation_equations(params, condition, ordering, trim, disturbance.gust())
     system = equations.system
     q0, qd0 = disturbance.state(system.structure)
     x0 = equations.start.copy()
