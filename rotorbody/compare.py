@@ -337,11 +337,14 @@ def compare_flight_floquet(
 LOADS = ("flap_root_moment", "lag_root_moment", "interblade_force")
 
 
-def flight_inputs(trim, gust=None):
+def flight_inputs(trim, gust=None, free_body: bool = False):
     """The multibody rotor's inputs from an analytic periodic trim: the controls, the free
-    stream in the shaft frame and the trim's inflow (its inflow model's), interpolated in time;
-    less a vertical gust's velocity (:class:`rotorbody.aero.gust.Gust`) where one is given, as
-    the analytic simulation's loads see it."""
+    stream in the shaft frame (for the held body of
+    :func:`rotorbody.multibody.flight.simulate_flight`; inertial with ``free_body``, for
+    :func:`rotorbody.multibody.flight.simulate_free_flight`) and the trim's inflow (its inflow
+    model's), interpolated in time; less a gust's velocity up the shaft
+    (:class:`rotorbody.aero.gust.Gust`) where one is given, as the analytic simulation's loads
+    see it."""
     from rotorbody.multibody.flight import FlightInputs
     from rotorbody.trim.state import system_of
 
@@ -352,7 +355,9 @@ def flight_inputs(trim, gust=None):
     body = np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]]) @ np.array(
         [[cp, 0, -sp], [0, 1, 0], [sp, 0, cp]]
     )  # Rx(alpha_r) Ry(-alpha_p)
-    free = body.T @ np.array([p.advance_ratio, 0.0, 0.0])
+    free = np.array([p.advance_ratio, 0.0, 0.0])
+    if not free_body:
+        free = body.T @ free
 
     def inflow(tau, radius, azimuths):
         states = trim.state_at(tau)[3][0]

@@ -339,3 +339,43 @@ def test_a_dip_into_reverse_flow_between_u_t_s_samples_is_found():
     assert changes == jumps.times.size == 18
     shallow = np.min(np.abs(u_t.min(axis=0)[u_t.min(axis=0) < 0]))
     assert shallow < 2e-6  # the dip is shallow: its depth, measured 6e-7
+
+
+@pytest.mark.multibody
+def test_both_models_with_the_body_free_in_forward_flight_through_a_gust():
+    # 2 rev from the free propulsive trim at mu = 0.01 (exact, uniform inflow held, no section
+    # in reverse flow), blade 1 lagged by 0.01 rad and a gust of 0.005 up the shaft from 1.0 to
+    # 1.5 rev: the analytic simulation (rtol 1e-11) and Exudyn's whole tree in the air
+    # (rotorbody.multibody.flight.simulate_free_flight) with the shared sectional
+    # aerodynamics and the inflow lambda - w_g, at 192, 384 and 768 steps a rev. Exudyn's
+    # error falls as h^2 (measured 1.2e-6, 2.9e-7, 7.3e-8) and its Richardson extrapolation
+    # is within 1.2e-10 of the analytic simulation in the blades' angles, 2.7e-12 in the
+    # body's pitch and 1.0e-10 in its roll; the gust moves the flap by 4.4e-3 rad
+    from rotorbody.compare import flight_inputs
+    from rotorbody.multibody.flight import simulate_free_flight
+
+    p = FLIGHT.replace(advance_ratio=0.01)
+    trim = propulsive_trim(p, "air", ordering="exact", inflow="uniform")
+    disturbance = Disturbance(lag=0.01, gust_velocity=0.005, gust_start=1.0, gust_duration=0.5)
+    history = simulate(
+        p, "air", disturbance, 2, samples_per_rev=96, rtol=1e-11, atol=1e-13, trim=trim
+    )
+    inputs = flight_inputs(trim, disturbance.gust(), free_body=True)
+    q0 = trim.q[0].copy()
+    q0[1] += 0.01
+    multibody = {
+        steps: simulate_free_flight(p, inputs, q0, trim.qd[0], 2, steps_per_rev=steps).rotating[
+            :: steps // 96
+        ]
+        for steps in (192, 384, 768)
+    }
+    assert history.coordinate_names[-2:] == ("alpha_p", "alpha_r")
+    errors = [np.abs(multibody[s] - history.q).max() for s in (192, 384, 768)]
+    assert errors[0] / errors[1] == pytest.approx(4.0, rel=0.05)
+    assert errors[1] / errors[2] == pytest.approx(4.0, rel=0.05)
+    extrapolated = (4.0 * multibody[768] - multibody[384]) / 3.0
+    assert np.abs(extrapolated - history.q).max() < 3e-10
+    without = simulate(
+        p, "air", Disturbance(lag=0.01), 2, samples_per_rev=96, rtol=1e-11, atol=1e-13, trim=trim
+    )
+    assert np.abs(history.q - without.q)[:, 0::2][:, :3].max() > 3e-3  # the gust lifts the blades

@@ -13,8 +13,8 @@ The loads enter through the tree's ``forceUserFunction`` as generalised forces o
 coordinates, Q = sum_p w_p J_p^T F_p (virtual work of the section forces F_p), with each
 section's axes, velocity and Jacobian J_p from the tree's own coordinates
 (:class:`rotorbody.multibody.chain.BladeChain`: exact rotation matrices and joint axes), the body
-moving (ground contact, linearised about the hover trim by :func:`linearize_with_aerodynamics`) or
-held (:func:`simulate_flight`).
+moving (ground contact, linearised about the hover trim by :func:`linearize_with_aerodynamics`),
+held (:func:`simulate_flight`) or free in the air (:func:`simulate_free_flight`).
 
 Outputs (Exudyn sensors): the joint coordinates and rates (root moments K q + C q' from the
 root springs and dampers) and each interblade connector's axial force.
@@ -35,14 +35,14 @@ from rotorbody.model.params import RotorBodyParameters
 from rotorbody.multibody.chain import BladeChain
 from rotorbody.multibody.exudyn_api import exu
 from rotorbody.multibody.scales import DEFAULT_SCALES, Scales
-from rotorbody.multibody.simulate import march, node_sensors
+from rotorbody.multibody.simulate import Response, march, node_sensors, response_of
 from rotorbody.multibody.tree import LinearizedModel, StateEvaluator, build_tree, linearized
 
 if TYPE_CHECKING:
     import xarray as xr
 
 
-__all__ = ["FlightInputs", "FlightResponse", "simulate_flight"]
+__all__ = ["FlightInputs", "FlightResponse", "simulate_flight", "simulate_free_flight"]
 
 
 @dataclass(frozen=True)
@@ -343,6 +343,68 @@ def simulate_flight(
     force = _paper_force(tension, params, scales)
     azimuth = q[last][:, model.hub] - q[last][0, model.hub]  # blade 1, from 0
     return FlightResponse(azimuth, flap, lag, flap_moment, lag_moment, force)
+
+
+def simulate_free_flight(
+    params: RotorBodyParameters,
+    inputs: FlightInputs,
+    displacements: np.ndarray,
+    rates: np.ndarray,
+    revolutions: float = 2.0,
+    steps_per_rev: int = 192,
+    span_points: int = 8,
+    scales: Scales = DEFAULT_SCALES,
+) -> Response:
+    """March the whole tree in the air, the body free in pitch and roll, with the aerodynamic
+    loads of ``inputs`` (the controls and the inflow held; the free stream inertial).
+
+    Parameters
+    ----------
+    params : RotorBodyParameters
+        The configuration, with aerodynamics (``lock_number`` > 0).
+    inputs : FlightInputs
+        The controls, the inertial free stream (x aft, z up: ``(mu, 0, 0)`` for a level flight
+        along -x) and the inflow, held.
+    displacements, rates : ndarray, (2 Nb + 2,)
+        The shared coordinates at psi = 0 (each blade's beta and xi, then alpha_p, alpha_r;
+        rad) and their rates (per rev): a propulsive trim's state, disturbed.
+    revolutions : float, default 2
+        How long.
+    steps_per_rev : int, default 192
+        Time steps per revolution (Exudyn's implicit trapezoidal rule).
+    span_points : int, default 8
+        Gauss-Legendre points of the aerodynamic loads over each blade.
+    scales : Scales
+        The dimensional realisation.
+
+    Returns
+    -------
+    Response
+        Every step: the shared rotating coordinates and their multiblade ones.
+
+    Examples
+    --------
+    The free helicopter from its propulsive trim at mu = 0.2 barely moves in a revolution:
+
+    >>> import numpy as np
+    >>> import rotorbody as rb
+    >>> from rotorbody.multibody.flight import FlightInputs, simulate_free_flight
+    >>> p = rb.RotorBodyParameters(advance_ratio=0.2)
+    >>> trim = rb.analysis.trim(p, "air", ordering="exact", inflow="uniform")
+    >>> c, lam = trim.controls, trim.uniform_inflow
+    >>> inputs = FlightInputs(c.collective, c.cos_cyclic, c.sin_cyclic, np.array([0.2, 0, 0]),
+    ...                       lambda tau, r, az: np.full((az.size, r.size), lam))
+    >>> response = simulate_free_flight(p, inputs, trim.q[0], trim.qd[0], 1, steps_per_rev=48)
+    >>> bool(np.abs(response.rotating[-1, -2:] - trim.q[0, -2:]).max() < 1e-3)
+    True
+    """
+    if params.lock_number <= 0.0:
+        raise ValueError(f"parameter lock_number={params.lock_number!r}: valid range is > 0")
+    model = build_tree(params, "air", scales, 0.0, rates=rates, displacements=displacements)
+    attach_aerodynamics(model, inputs, span_points)
+    (sensor,) = node_sensors(model, exu.OutputVariableType.Coordinates)
+    march(model, revolutions, steps_per_rev)
+    return response_of(model, sensor)
 
 
 def _element_sensor(mbs) -> int | None:

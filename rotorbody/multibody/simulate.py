@@ -68,10 +68,16 @@ def simulate(
             "an integer >= 8"
         )
     model = build_tree(params, condition, scales, 0.0, rates=rates, displacements=displacements)
-    mbs = model.mbs
     (sensor,) = node_sensors(model, exu.OutputVariableType.Coordinates)
     march(model, revolutions, int(steps_per_rev))
-    data = np.asarray(mbs.GetSensorStoredData(sensor))
+    return response_of(model, sensor)
+
+
+def response_of(model, sensor: int) -> Response:
+    """The :class:`Response` of a marched tree from its sensor of the node's coordinates: the
+    shared rotating coordinates and their multiblade ones at each step's hub azimuth."""
+    params, scales = model.params, model.scales
+    data = np.asarray(model.mbs.GetSensorStoredData(sensor))
     time = data[:, 0] * scales.rotor_speed
     tree = data[:, 1:]
     s = model.to_shared()
