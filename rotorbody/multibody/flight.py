@@ -317,11 +317,8 @@ def simulate_flight(
     >>> bool(np.abs(response.flap_angle[::4, 0] - flap).max() < 1e-3)
     True
     """
-    if params.lock_number <= 0.0:
-        raise ValueError(f"parameter lock_number={params.lock_number!r}: valid range is > 0")
-    model = build_tree(params, "clamped", scales, 0.0, rates=rates, displacements=displacements)
+    model = _flight_tree(params, "clamped", inputs, displacements, rates, span_points, scales)
     mbs = model.mbs
-    attach_aerodynamics(model, inputs, span_points)
     coordinates, velocities = node_sensors(
         model, exu.OutputVariableType.Coordinates, exu.OutputVariableType.Coordinates_t
     )
@@ -398,13 +395,19 @@ def simulate_free_flight(
     >>> bool(np.abs(response.rotating[-1, -2:] - trim.q[0, -2:]).max() < 1e-3)
     True
     """
-    if params.lock_number <= 0.0:
-        raise ValueError(f"parameter lock_number={params.lock_number!r}: valid range is > 0")
-    model = build_tree(params, "air", scales, 0.0, rates=rates, displacements=displacements)
-    attach_aerodynamics(model, inputs, span_points)
+    model = _flight_tree(params, "air", inputs, displacements, rates, span_points, scales)
     (sensor,) = node_sensors(model, exu.OutputVariableType.Coordinates)
     march(model, revolutions, steps_per_rev)
     return response_of(model, sensor)
+
+
+def _flight_tree(params, condition, inputs, displacements, rates, span_points, scales):
+    """The tree of ``condition`` from a state, with the aerodynamic loads of ``inputs``."""
+    if params.lock_number <= 0.0:
+        raise ValueError(f"parameter lock_number={params.lock_number!r}: valid range is > 0")
+    model = build_tree(params, condition, scales, 0.0, rates=rates, displacements=displacements)
+    attach_aerodynamics(model, inputs, span_points)
+    return model
 
 
 def _element_sensor(mbs) -> int | None:
