@@ -379,3 +379,60 @@ def test_both_models_with_the_body_free_in_forward_flight_through_a_gust():
         p, "air", Disturbance(lag=0.01), 2, samples_per_rev=96, rtol=1e-11, atol=1e-13, trim=trim
     )
     assert np.abs(history.q - without.q)[:, 0::2][:, :3].max() > 3e-3  # the gust lifts the blades
+
+
+def _synthetic_crossings(monkeypatch, velocities):
+    """The crossings :func:`reverse_flow_jumps` finds on synthetic U_T(tau) (k, sections),
+    with each crossing's modes before it, its saltation matrices left out."""
+    from types import SimpleNamespace
+
+    from rotorbody.stability import saltation
+
+    seen = {}
+
+    def modes_only(system, trim, times, sections, before, after):
+        seen["before"] = before
+        return np.zeros((times.size, 1, 1))
+
+    monkeypatch.setattr(saltation, "_velocities", lambda system, trim, tau, lam: velocities(tau))
+    monkeypatch.setattr(saltation, "trim_flow", lambda trim: SimpleNamespace(uniform_inflow=0.0))
+    monkeypatch.setattr(saltation, "_saltations", modes_only)
+    params = SimpleNamespace(rotor_speed=1.0)
+    system = SimpleNamespace(structure=SimpleNamespace(params=params), n_dofs=0, n_inflow=1)
+    return reverse_flow_jumps(system, None), seen["before"]
+
+
+def test_crossings_about_the_revolution_s_start_are_in_order_with_their_modes(monkeypatch):
+    # three synthetic sections: an ordinary one, a dip centred at tau = -0.01 (its first root
+    # is below 0 and wraps to T - 0.02) and one that crosses at T - 0.009. The crossings come
+    # in time order, and each one's modes before it are U_T's signs just before it (a review
+    # found the dip's wrapped root sorted first, and the third section's mode wrong there)
+    def velocities(tau):
+        tau = np.asarray(tau, dtype=float)
+        return np.stack(
+            [
+                0.3 + np.sin(tau - 1.0),
+                2000.0 * (1.0 - np.cos(tau + 0.01)) - 0.01,
+                np.sin(tau + 0.009),
+            ],
+            axis=-1,
+        )
+
+    jumps, before = _synthetic_crossings(monkeypatch, velocities)
+    assert jumps.times.size == 6 and np.all(np.diff(jumps.times) > 0)
+    assert np.all((jumps.times >= 0) & (jumps.times < PERIOD))
+    for t, modes in zip(jumps.times, before, strict=True):
+        assert np.array_equal(modes, mode_of(velocities(t - 1e-9)))
+
+
+def test_a_sample_exactly_on_the_boundary_is_a_crossing(monkeypatch):
+    # U_T = sin(tau - tau_10) is zero at the tenth of the 180 samples: both of its crossings
+    # are found (the zero is the forward side, as the strip theory takes it); before, a
+    # sign of 0 hid the first, and the odd count stopped the analysis
+    from rotorbody.stability.saltation import SAMPLES
+
+    at = PERIOD * 10 / SAMPLES
+    jumps, _ = _synthetic_crossings(
+        monkeypatch, lambda tau: np.sin(np.asarray(tau) - at)[..., None]
+    )
+    np.testing.assert_allclose(jumps.times, [at, at + np.pi], atol=1e-12)

@@ -154,3 +154,23 @@ def test_bracketed_roots_find_every_root_at_once():
     assert len(calls) < 20  # superlinear: measured 14 calls (2 for the brackets' ends)
     with pytest.raises(ValueError, match="does not change sign"):
         bracketed_roots(function, np.zeros(5) + 1.0, np.zeros(5) + 1.5)
+
+
+def test_bracketed_roots_converge_where_the_ends_differ_by_many_orders():
+    # exp(k t) - 1 on [-1, 1]: at k = 200 the ends' values are -1 and e^200, where the Illinois
+    # steps crawl (it returned -1.0 after 100 iterations, unconverged, before the bisection
+    # past BISECT_AFTER iterations): the root 0 within 1e-12 (measured 0.0, 23 calls)
+    from rotorbody.errors import ConvergenceError
+    from rotorbody.numerics.switching import bracketed_roots
+
+    for k in (40.0, 200.0):
+        root = bracketed_roots(
+            lambda i, t, k=k: np.exp(k * t) - 1.0, np.array([-1.0]), np.array([1.0])
+        )
+        assert abs(root[0]) < 1e-12, k
+    with pytest.raises(ConvergenceError, match="did not converge in 10 iterations"):
+        bracketed_roots(
+            lambda i, t: np.exp(200 * t) - 1, np.array([-1.0]), np.array([1.0]), 1e-14, 10
+        )
+    with pytest.raises(ValueError, match="not finite"), np.errstate(over="ignore"):
+        bracketed_roots(lambda i, t: np.exp(1000 * t) - 1, np.array([-1.0]), np.array([1.0]))

@@ -29,9 +29,12 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
+from rotorbody.errors import ConvergenceError
+
 PROBE = 1e-9  # the Euler step past a crossing, per unit of the span: well above the event's xtol
 MISSED = 1e-9  # a surface this far on the wrong side of its mode at the end: a missed crossing
 DIP_SAMPLES = 4  # interior points of every step where the surfaces' signs are checked
+BISECT_AFTER = 20  # bracketed_roots' Illinois iterations before it bisects (smooth roots: < 12)
 
 
 @dataclass(frozen=True)
@@ -386,7 +389,9 @@ def bracketed_roots(
 
     Regula falsi with the Illinois modification (Dowell & Jarratt, BIT 11, 1971: a kept end's
     value is halved, superlinear convergence of order about 1.44), all brackets in one
-    vectorised call of ``function`` per iteration.
+    vectorised call of ``function`` per iteration. The brackets still open after
+    :data:`BISECT_AFTER` iterations are bisected, so a function whose values at the ends differ
+    by many orders (where the Illinois steps crawl) still converges.
 
     Parameters
     ----------
@@ -408,7 +413,9 @@ def bracketed_roots(
     Raises
     ------
     ValueError
-        A bracket over which its function keeps its sign.
+        A bracket over which its function keeps its sign, or a value that is not finite.
+    ConvergenceError
+        A bracket still wider than ``xtol`` after ``iterations``.
 
     Examples
     --------
@@ -422,16 +429,19 @@ def bracketed_roots(
     """
     index = np.arange(np.size(low))
     a, b = np.array(low, dtype=float), np.array(high, dtype=float)
-    fa, fb = function(index, a), function(index, b)
+    fa, fb = _finite(function(index, a), a), _finite(function(index, b), b)
     if np.any(np.sign(fa) * np.sign(fb) > 0):
         raise ValueError("a bracket of bracketed_roots does not change sign")
     side = np.zeros(index.size)  # which end was replaced last: -1 low, +1 high
-    for _ in range(iterations):
+    for iteration in range(iterations):
         open_ = (np.abs(b - a) > xtol * np.maximum(1.0, np.abs(a))) & (fa != 0) & (fb != 0)
         if not open_.any():
-            break
-        c = np.where(open_, _secant(a, b, fa, fb), a)
-        fc = function(index, c)
+            return np.where(fa == 0, a, np.where(fb == 0, b, _secant(a, b, fa, fb)))
+        # past BISECT_AFTER iterations the brackets still open are bisected: a bound on the
+        # iterations where |f| differs by many orders between the ends
+        c = _secant(a, b, fa, fb) if iteration < BISECT_AFTER else 0.5 * (a + b)
+        c = np.where(open_, c, a)
+        fc = _finite(function(index, c), c)
         left = open_ & (np.sign(fc) == np.sign(fa))  # the root is in (c, b): c replaces a
         right = open_ & ~left
         fb = np.where(left & (side == -1), fb / 2, fb)  # a kept twice: Illinois's halving
@@ -439,7 +449,20 @@ def bracketed_roots(
         a, fa = np.where(left, c, a), np.where(left, fc, fa)
         b, fb = np.where(right, c, b), np.where(right, fc, fb)
         side = np.where(left, -1, np.where(right, 1, side))
-    return np.where(fa == 0, a, np.where(fb == 0, b, _secant(a, b, fa, fb)))
+    raise ConvergenceError(
+        f"bracketed_roots did not converge in {iterations} iterations (widest bracket "
+        f"{np.abs(b - a).max():.3g})",
+        "give tighter brackets or more iterations",
+    )
+
+
+def _finite(values: np.ndarray, at: np.ndarray) -> np.ndarray:
+    """The function's values, refused where one is not finite."""
+    values = np.asarray(values, dtype=float)
+    if not np.all(np.isfinite(values)):
+        bad = at[~np.isfinite(values)][0]
+        raise ValueError(f"bracketed_roots: the function is not finite at t={float(bad)!r}")
+    return values
 
 
 def _secant(a, b, fa, fb):

@@ -182,29 +182,32 @@ def _crossings(system, trim, period):
             "move the advance ratio away from a quadrature point's radius (the section grazes "
             "the reverse-flow circle)",
         )
+    times = times % period  # a dip about tau = 0 has a root below it: wrapped, then sorted
     order = np.argsort(times, kind="stable")
-    return times[order] % period, section[order], mode_of(g[0])
+    return times[order], section[order], mode_of(g[0])
 
 
 def _brackets(system, trim, grid, g, lam):
     """Brackets of every crossing: the sample intervals where U_T changes sign, and on either
     side of a sampled extremum whose parabola (through it and its neighbours) dips across
-    zero where U_T itself does."""
-    j, i = np.nonzero(np.sign(g[1:]) * np.sign(g[:-1]) < 0)
+    zero where U_T itself does. A side is the mode's (:func:`mode_of`: U_T = 0 is the forward
+    side, as the strip theory takes it)."""
+    side = mode_of(g)
+    j, i = np.nonzero(side[1:] != side[:-1])
     low, high, section = [grid[j]], [grid[j + 1]], [i]
     middle = g[:-1]  # one revolution's samples, periodic
     left, right = np.roll(middle, 1, axis=0), np.roll(middle, -1, axis=0)
     turning = (np.abs(middle) < np.abs(left)) & (np.abs(middle) < np.abs(right))
-    turning &= (np.sign(left) == np.sign(middle)) & (np.sign(right) == np.sign(middle))
+    turning &= (mode_of(left) == mode_of(middle)) & (mode_of(right) == mode_of(middle))
     with np.errstate(divide="ignore", invalid="ignore"):
         offset = 0.5 * (left - right) / (left - 2 * middle + right)  # samples from the middle
         vertex = middle - 0.25 * (left - right) * offset
-    k, i = np.nonzero(turning & (np.sign(vertex) != np.sign(middle)) & (np.abs(offset) < 1))
+    k, i = np.nonzero(turning & (mode_of(vertex) != mode_of(middle)) & (np.abs(offset) < 1))
     if k.size:
         step = grid[1] - grid[0]
         t = grid[k] + step * offset[k, i]
         at_vertex = _velocities(system, trim, t, lam)[np.arange(t.size), i]
-        dips = np.sign(at_vertex) != np.sign(middle[k, i])
+        dips = mode_of(at_vertex) != mode_of(middle[k, i])
         k, i, t = k[dips], i[dips], t[dips]
         low += [grid[k] - step, t]
         high += [t, grid[k] + step]
