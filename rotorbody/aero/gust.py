@@ -35,7 +35,8 @@ class Gust:
     Parameters
     ----------
     velocity : float
-        Its peak W, per Omega R, up the shaft (|W| < 0.1: a tenth of the tip speed).
+        Its peak W, per Omega R, up the shaft (between -0.1 and 0.1: a tenth of the tip
+        speed).
     start : float
         When it begins, in revolutions from the start of the simulation (>= 0).
     duration : float
