@@ -390,7 +390,7 @@ def _synthetic_crossings(monkeypatch, velocities):
 
     seen = {}
 
-    def modes_only(system, trim, times, sections, before, after):
+    def modes_only(system, trim, flow, times, sections, before, after):
         seen["before"] = before
         return np.zeros((times.size, 1, 1))
 

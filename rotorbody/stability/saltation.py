@@ -132,7 +132,8 @@ def reverse_flow_jumps(system: AeroelasticSystem, trim: Trim) -> ReverseFlowJump
     (12, 6)
     """
     period = 2.0 * math.pi / system.structure.params.rotor_speed
-    times, sections, start_mode = _crossings(system, trim, period)
+    flow = trim_flow(trim)  # the mass flow the perturbation equations hold
+    times, sections, start_mode = _crossings(system, trim, period, flow.uniform_inflow)
     n_state = 2 * system.n_dofs + system.n_inflow
     if not times.size:
         empty = np.zeros(0)
@@ -146,7 +147,7 @@ def reverse_flow_jumps(system: AeroelasticSystem, trim: Trim) -> ReverseFlowJump
         mode[section] = -mode[section]
     after = before.copy()
     after[np.arange(times.size), sections] *= -1.0
-    matrices = _saltations(system, trim, times, sections, before, after)
+    matrices = _saltations(system, trim, flow, times, sections, before, after)
     entering = before[np.arange(times.size), sections] > 0
     return ReverseFlowJumps(times, sections, entering, matrices)
 
@@ -158,9 +159,9 @@ def _velocities(system: AeroelasticSystem, trim: Trim, tau: np.ndarray, lam: flo
     return system.tangential_velocity(tau, q, qd, s, trim.controls, lam).reshape(tau.size, -1)
 
 
-def _crossings(system, trim, period):
-    """The crossings' times and sections in time order, and every section's mode at tau = 0."""
-    lam = trim_flow(trim).uniform_inflow
+def _crossings(system, trim, period, lam):
+    """The crossings' times and sections in time order, and every section's mode at tau = 0
+    (U_T at the uniform inflow ``lam``)."""
     grid = period * np.arange(SAMPLES + 1) / SAMPLES
     g = _velocities(system, trim, grid, lam)
     g[-1] = g[0]  # the revolution's end is its start
@@ -215,14 +216,13 @@ def _brackets(system, trim, grid, g, lam):
     return np.concatenate(low), np.concatenate(high), np.concatenate(section)
 
 
-def _saltations(system, trim, times, sections, before, after):
+def _saltations(system, trim, flow, times, sections, before, after):
     """The saltation matrix of each crossing, (J, N, N), at the trim's state there."""
     n = system.n_dofs
     q, qd, _, s = trim.state_at(times)
     x = np.concatenate([q, qd, s], axis=1)  # (J, N)
-    controls, flow = trim.controls, trim_flow(trim)
+    controls = trim.controls
     sides = (times.size, system.structure.n_blades, -1)  # the modes, per blade and point
-
     both = np.concatenate([before, after]).reshape(2 * times.size, *sides[1:])  # one call
     doubled = [np.tile(v, (2, 1)) for v in (q, qd, s)]
     qdd, sd = system.accelerations(np.tile(times, 2), *doubled, controls, flow, both)
