@@ -23,6 +23,7 @@ import json
 import signal
 import sys
 import threading
+import warnings
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
@@ -827,6 +828,9 @@ def _study(args: argparse.Namespace) -> int:
     from rotorbody.studies.runner import silence_engine
 
     silence_engine()  # the command's own lines only, to its end (the engine logs as it closes)
+    # an interrupt abandons the store's asynchronous writes in flight (the store verifies its
+    # points on load); Python then notes each unawaited coroutine as it is freed
+    warnings.filterwarnings("ignore", "coroutine .* was never awaited", RuntimeWarning)
     summary: list = []
     main_thread = threading.current_thread() is threading.main_thread()
     previous = signal.signal(signal.SIGTERM, _as_interrupt) if main_thread else None
