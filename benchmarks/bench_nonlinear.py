@@ -120,17 +120,17 @@ def main() -> None:
 
 def _flight_march(equations, start, rtol, switched):
     """The simulation's march (simulation._march's loop): per revolution to 32 samples."""
-    x, mode = start, None
+    x, mode, step = start, None, None
     rhs = equations.rhs if switched else (lambda t, y: equations.rhs(t, y, None))
     for k in range(REVOLUTIONS):
         span = (2 * np.pi * k, 2 * np.pi * (k + 1))
         samples = 2 * np.pi * (k + np.arange(1, 33) / 32)
         run = march_switched(
             rhs, equations.surfaces if switched else None, span, x, samples, rtol, rtol * 1e-2,
-            mode,
+            mode, first_step=step,
         )  # fmt: skip
         assert run.success, run.message
-        x, mode = run.end, (run.mode if switched else None)
+        x, mode, step = run.end, (run.mode if switched else None), run.step
     return x
 
 

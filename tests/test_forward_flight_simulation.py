@@ -69,7 +69,7 @@ def test_near_the_reverse_flow_circle_s_edge_every_crossing_is_switched():
 
 def test_the_forward_flight_march_converges_with_its_tolerance():
     # 3 rev from a lag disturbance of 1e-3: the states at rtol 1e-10 and 1e-8 against 1e-12.
-    # Measured 2.2e-11 and 2.2e-9 (the pair's order kept through the jumps)
+    # Measured 3.8e-11 and 1.8e-9 (the pair's order kept through the jumps)
     trim = rb.analysis.trim(FLIGHT, "air", ordering="exact")
     runs = {
         rtol: simulate(
@@ -238,12 +238,13 @@ def test_on_the_clamped_rotor_s_periodic_orbit_the_floquet_multipliers_are_the_l
 
 def test_located_crossings_add_the_saltation_of_each_jump(monodromies):
     # the simulation's monodromy (crossings located) is the held segments' product with the
-    # saltation matrices: measured 7.8e-9 apart (the central differences' and the marches'
-    # error), the multipliers 3.8e-9. Without the saltation 8.4e-4 apart, multipliers
-    # 2.1e-4: what a linearisation with each section's sign held leaves out (at mu = 0.2 it
-    # moves the lag regressive damping by 0.3 %, -0.004537 to -0.004550 per Omega t)
+    # saltation matrices: measured 2.0e-9 apart (the central differences' and the marches'
+    # error; 7.8e-9 when each restart took a fresh first step), the multipliers 3.0e-9.
+    # Without the saltation 8.4e-4 apart, multipliers 2.1e-4: what a linearisation with each
+    # section's sign held leaves out (at mu = 0.2 it moves the lag regressive damping by
+    # 0.3 %, -0.004537 to -0.004550 per Omega t)
     _, located, held, salted, _ = monodromies
-    assert np.abs(located - salted).max() < 2e-8
+    assert np.abs(located - salted).max() < 5e-9
     with_jumps, without = _multipliers(located), _multipliers(held)
     assert max(np.min(np.abs(with_jumps - v)) for v in _multipliers(salted)) < 1e-8
     assert max(np.min(np.abs(with_jumps - v)) for v in without) > 1e-4  # the jumps' effect

@@ -107,7 +107,7 @@ def _gust_responses():
 def test_both_models_respond_alike_to_a_gust():
     # The gust lifts every blade (an upward gust raises the angle of attack): 4.4e-3 rad of
     # flap at most, 1.3e-3 of lag. Exudyn's error falls as h^2 (measured 9.4e-7, 2.3e-7,
-    # 5.9e-8) and its Richardson extrapolation from 384 and 768 steps is within 4.5e-12 (flap)
+    # 5.9e-8) and its Richardson extrapolation from 384 and 768 steps is within 5.8e-12 (flap)
     # and 5.0e-11 (lag) of the analytic simulation
     analytic, still, multibody = _gust_responses()
     response = analytic - still

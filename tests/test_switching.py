@@ -25,9 +25,10 @@ def _velocity(t, x):
 
 def test_the_swings_of_coulomb_friction_end_where_the_closed_form_says():
     # from x = 10 at rest with F = 1: -8, 6, -4, 2 at pi, 2 pi, 3 pi, 4 pi, one switch each.
-    # Measured at rtol 1e-12: the positions within 5.8e-12 of the closed form, the rates 3.2e-12
-    # from rest, the crossings' times within 9.0e-13; the end 5.7e-12. The mode at the start
-    # is the side past it (x'' = -10: moving down)
+    # Measured at rtol 1e-12: the positions within 2.2e-12 of the closed form, the rates 3.6e-12
+    # from rest, the crossings' times within 9.8e-13; the end 2.2e-12 (5.8e-12, 3.2e-12,
+    # 9.0e-13 and 5.7e-12 before the restarts carried the step). The mode at the start is the
+    # side past it (x'' = -10: moving down)
     times = np.pi * np.arange(1, 5)
     run = march_switched(
         _friction(1.0), _velocity, (0.0, 4.5 * np.pi), np.array([10.0, 0.0]), times, 1e-12, 1e-14
@@ -47,7 +48,9 @@ def test_a_state_that_slides_along_a_surface_stops_the_march_with_its_reason():
     # sliding surface (Filippov): each side's force sends the state back across it. The
     # march stops there with success False and says why, rather than going on with a mode
     # the state is not on (friction pushing the mass along, back up to x = 2 by 6 pi, before
-    # this check). Measured: stopped 1.3e-10 past 5 pi, at x = 8.8e-12
+    # this check). Measured: stopped 1.5e-10 past 5 pi, at x = 4.8e-10 (rtol 1e-10 on a swing
+    # of 10; the restarts begun with a fresh step, before, ended 8.8e-12 from 0 by chance:
+    # the other swings' ends were 2.6e-10 off at this rtol, 4.8e-10 now)
     run = march_switched(
         _friction(1.0),
         _velocity,
@@ -60,7 +63,7 @@ def test_a_state_that_slides_along_a_surface_stops_the_march_with_its_reason():
     )
     assert not run.success and "slides along surfaces [0]" in run.message
     assert run.switches == 5 and abs(run.reached - 5 * np.pi) < 5e-10
-    assert abs(run.end[0]) < 5e-11  # where it stuck
+    assert abs(run.end[0]) < 1e-9  # where it stuck: rtol times the swing
     assert run.t.size == 0  # the output at 6 pi was not reached
 
 
@@ -73,6 +76,65 @@ def test_without_surfaces_it_is_one_plain_march():
     assert np.abs(run.y[0] - np.exp(-np.array([0.5, 1.0]))).max() < 1e-12
 
 
+def _oscillator(t, x, mode=None):
+    return np.array([x[1], -x[0]])
+
+
+def _restart_cost(surface):
+    """Evaluations of x'' = -x over 20 with the surface ``surface(t)``, which the right-hand
+    side ignores: every crossing is a restart of the pair, and nothing else changes."""
+    run = march_switched(
+        _oscillator,
+        lambda t, x: np.atleast_1d(surface(np.asarray(t))),
+        (0.0, 20.0),
+        np.array([1.0, 0.0]),
+        np.linspace(2.0, 20.0, 10),
+        1e-10,
+        1e-12,
+    )
+    assert run.success and abs(run.end - [np.cos(20.0), -np.sin(20.0)]).max() < 2e-10
+    return run.nfev, run.switches
+
+
+def test_a_restart_at_a_crossing_costs_about_one_step():
+    # The same march with a surface that never crosses (962 evaluations) and with one that
+    # crosses 19 times: each restart begins with the last full step before it and costs 12.1
+    # evaluations (one DOP853 step is 12 stages, plus 3 for its dense output; the step cut at
+    # the crossing is the loss). Restarted with solve_ivp's own first step, as before, each
+    # cost 28.1. The end within 1.4e-10 of cos, -sin.
+    never, none = _restart_cost(lambda t: 2.0 + np.sin(3.0 * t))
+    crossing, switches = _restart_cost(lambda t: np.sin(3.0 * t + 0.1))
+    assert none == 0 and switches == 19
+    assert (crossing - never) / switches < 15.0
+
+
+def test_the_last_full_step_carries_into_the_next_march():
+    # two marches over halves, the second begun with the first's step: the same end as one
+    # march within the tolerance, for fewer evaluations than a fresh second start
+    surface = lambda t, x: np.atleast_1d(np.sin(3.0 * np.asarray(t) + 0.1))  # noqa: E731
+    first = march_switched(
+        _oscillator, surface, (0.0, 10.0), np.array([1.0, 0.0]), [10.0], 1e-10, 1e-12
+    )
+    assert first.step is not None and 0.0 < first.step < 10.0
+    runs = {
+        carried: march_switched(
+            _oscillator,
+            surface,
+            (10.0, 20.0),
+            first.end,
+            [20.0],
+            1e-10,
+            1e-12,
+            first.mode,
+            first_step=first.step if carried else None,
+        )  # fmt: skip
+        for carried in (True, False)
+    }
+    exact = np.array([np.cos(20.0), -np.sin(20.0)])
+    assert all(abs(run.end - exact).max() < 2e-10 for run in runs.values())
+    assert runs[True].nfev < runs[False].nfev
+
+
 def _dip(t, x):
     # g = (t - 1/2)^2 - 1e-4: below zero for |t - 1/2| < 0.01 only, inside one step of the
     # pair (x' = m: the state is the time, so the steps are long)
@@ -82,7 +144,10 @@ def _dip(t, x):
 def test_a_dip_across_a_surface_and_back_inside_one_step_is_found():
     # x' = m with the mode +1 outside the dip and -1 in it: x(1) = 1 - 2 (0.02) = 0.96. The
     # events alone see g > 0 at both ends of the pair's one step and miss it (x(1) = 1); the
-    # steps' interior samples find it. Measured: 0.96 within 1.1e-16
+    # steps' interior samples find it. Measured: 0.96 within 1.1e-16. After the switch at
+    # 0.49 the restart's step (the last full one, cut to the span) spans the exit at 0.51:
+    # the search begins just past the restart, which it found again and again (10000
+    # switches at 0.49) when it began at the restart itself
     run = march_switched(
         lambda t, x, m: np.array([m[0]]), _dip, (0.0, 1.0), np.array([0.0]), [1.0], 1e-10, 1e-12
     )

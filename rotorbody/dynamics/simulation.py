@@ -502,8 +502,9 @@ def _history(system, times, states, settings) -> TimeHistory:
 def _march(rhs, surfaces, x0, revolutions, samples_per_rev, tolerances, progress):
     """DOP853 one revolution at a time, sampled on the grid ``k / samples_per_rev`` rev, each
     section's reverse-flow side held through the steps and switched where its U_T crosses
-    zero (:func:`rotorbody.numerics.switching.march_switched`). Returns the grid, the states
-    and the number of switches."""
+    zero (:func:`rotorbody.numerics.switching.march_switched`), each revolution begun with
+    the last full step of the one before. Returns the grid, the states and the number of
+    switches."""
     rtol, atol = tolerances
     total = int(math.ceil(revolutions * samples_per_rev - 1e-9))
     grid = np.arange(total + 1) / samples_per_rev
@@ -511,6 +512,7 @@ def _march(rhs, surfaces, x0, revolutions, samples_per_rev, tolerances, progress
     out = np.empty((grid.size, x0.size))
     out[0] = x0
     x, start, done, mode, switches = np.array(x0, dtype=float), 0.0, 1, None, 0
+    step = None  # the pair's last full step, carried into the next revolution
     while start < revolutions:
         end = min(start + 1.0, revolutions)
         wanted = grid[(grid > start) & (grid <= end + 1e-12)]
@@ -523,6 +525,7 @@ def _march(rhs, surfaces, x0, revolutions, samples_per_rev, tolerances, progress
             rtol,
             atol,
             mode,
+            first_step=step,
         )
         if not run.success or not np.all(np.isfinite(run.y)):
             advice = "" if run.halted else f"; loosen rtol (now {rtol:g}) or reduce the disturbance"
@@ -533,6 +536,7 @@ def _march(rhs, surfaces, x0, revolutions, samples_per_rev, tolerances, progress
         out[done : done + wanted.size] = run.y.T
         done += wanted.size
         x, start, mode, switches = run.end, end, run.mode, switches + run.switches
+        step = run.step
         if progress is not None:
             progress(min(1.0, start / revolutions))
     return grid, out, switches

@@ -17,7 +17,10 @@ every step's dense output is also sampled at ``DIP_SAMPLES`` interior points, an
 sample on the wrong side starts a root search there. (A dip shorter than about a fifth of a
 step can still pass unseen; its effect is that of the jump over its duration.) At a crossing
 the new mode is the sign of every surface a short Euler step past it, so that a surface that
-only touches zero and turns back keeps its side.
+only touches zero and turns back keeps its side. Each restart begins with the last full step
+the pair took before it (``first_step``), not with a step chosen afresh: a fresh start's
+estimate is cautious and ramps up over several steps, which at a dozen crossings a revolution
+cost a third of the evaluations.
 """
 
 from __future__ import annotations
@@ -57,6 +60,9 @@ class SwitchedMarch:
         Each crossing's time and the mode after it, in order.
     nfev : int
         Right-hand side evaluations of the integrator.
+    step : float or None
+        The last full step the pair took (a next march's ``first_step``); None without
+        surfaces (no dense output to read it from) or where it took none.
     success : bool
         Whether the end of the span was reached.
     message : str
@@ -80,6 +86,7 @@ class SwitchedMarch:
     message: str
     reached: float
     halted: bool = False
+    step: float | None = None
 
 
 def mode_of(values: np.ndarray) -> np.ndarray:
@@ -115,6 +122,7 @@ def march_switched(
     mode: np.ndarray | None = None,
     method: str = "DOP853",
     max_switches: int = 10_000,
+    first_step: float | None = None,
 ) -> SwitchedMarch:
     """March ``x' = f(t, x, m)`` over ``span``, the mode held through each step and switched
     where a surface crosses zero (module docstring).
@@ -144,6 +152,9 @@ def march_switched(
         More crossings than this in one march stop it (``success`` False). So does a surface
         the state would slide along (each side sends it back to the other: a Filippov
         sliding mode, which this march does not follow) or a crossing found not located.
+    first_step : float, optional
+        The pair's first step (a previous march's ``step``); by default ``solve_ivp``'s
+        estimate. Every restart after a crossing begins with the last full step before it.
 
     Returns
     -------
@@ -171,7 +182,10 @@ def march_switched(
     if not (times.size and times[-1] == span[1]):
         times = np.append(times, span[1])  # the end's state, dropped from the outputs
     if surfaces is None:
-        sol = solve_ivp(rhs, span, start, method=method, t_eval=times, rtol=rtol, atol=atol)
+        sol = solve_ivp(
+            rhs, span, start, method=method, t_eval=times, rtol=rtol, atol=atol,
+            first_step=_fitting(first_step, span[1] - span[0]),
+        )  # fmt: skip
         end = sol.y[:, -1] if sol.t.size else start  # the last output's, or the start's
         reached = span[1] if sol.status == 0 else (sol.t[-1] if sol.t.size else span[0])
         return _result([sol.t], [sol.y], end, np.empty(0), [], sol.nfev, sol, requested, reached)
@@ -182,7 +196,7 @@ def march_switched(
     pieces_t: list[np.ndarray] = []
     pieces_y: list[np.ndarray] = []
     crossings: list[tuple[float, np.ndarray]] = []
-    nfev, wanted = 0, times
+    nfev, wanted, step = 0, times, first_step
     while True:
         sol = solve_ivp(
             lambda s, y, m=mode: rhs(s, y, m),
@@ -194,9 +208,11 @@ def march_switched(
             atol=atol,
             events=_leaving(surfaces, mode),
             dense_output=True,
+            first_step=_fitting(step, span[1] - t),
         )
         nfev += sol.nfev
-        found = _first_crossing(surfaces, mode, sol)
+        step = _last_step(sol, step)
+        found = _first_crossing(surfaces, mode, sol, PROBE * max(scale, 1.0))
         out_t = np.asarray(sol.t, dtype=float)  # a list where no output was wanted
         out_y = np.reshape(np.asarray(sol.y, dtype=float), (x.size, -1))
         kept = out_t <= found if found is not None else np.ones(out_t.size, bool)
@@ -207,8 +223,9 @@ def march_switched(
             reached = span[1] if sol.status == 0 else float(sol.sol.t_max)
             missed = _missed(surfaces, span[1], end, mode) if sol.status == 0 else ""
             return _result(
-                pieces_t, pieces_y, end, mode, crossings, nfev, sol, requested, reached, missed
-            )
+                pieces_t, pieces_y, end, mode, crossings, nfev, sol, requested, reached, missed,
+                step,
+            )  # fmt: skip
         t, x = found, sol.sol(found)
         mode, stop = _switch(rhs, surfaces, t, x, mode, scale)
         crossings.append((t, mode))
@@ -218,15 +235,34 @@ def march_switched(
             if not stop and np.concatenate(pieces_t).size < times.size:
                 pieces_t.append(np.array([span[1]]))
                 pieces_y.append(x[:, None])
-            return _result(pieces_t, pieces_y, x, mode, crossings, nfev, sol, requested, t, stop)
+            return _result(
+                pieces_t, pieces_y, x, mode, crossings, nfev, sol, requested, t, stop, step
+            )
         wanted = times[times > t]
 
 
-def _first_crossing(surfaces, mode, sol):
+def _fitting(step, room):
+    """A first step for ``solve_ivp`` over ``room`` (> 0): ``step``, at most the room; None
+    (its own estimate) without one."""
+    return min(step, room) if step is not None and step > 0.0 else None
+
+
+def _last_step(sol, previous):
+    """The last full step of a ``solve_ivp`` run with dense output: the longer of its last two
+    (an event or the span's end cuts the last one short), else ``previous``."""
+    steps = np.diff(sol.sol.ts) if sol.sol is not None else np.empty(0)
+    if steps.size >= 2:
+        return float(steps[-2:].max())
+    return previous if previous is not None or not steps.size else float(steps[-1])
+
+
+def _first_crossing(surfaces, mode, sol, probe):
     """The earliest crossing of a piece: its located event, or a surface found on the wrong
     side of its mode at a step's interior sample (a dip across zero and back inside a step,
     which the events do not see), located by Brent's method on the dense output. None where
-    the piece has neither."""
+    the piece has neither. A piece that starts at a crossing starts on that surface (zero
+    there, to rounding): its search from the start begins ``probe`` past it, where the mode
+    was taken (:func:`_mode_past`), so that the start itself is not found again."""
     event = min((float(e[0]) for e in sol.t_events if e.size), default=None)
     steps = sol.sol.ts
     fractions = np.arange(1, DIP_SAMPLES + 1) / (DIP_SAMPLES + 1)
@@ -240,7 +276,7 @@ def _first_crossing(surfaces, mode, sol):
     if not wrong.size:
         return event
     k = wrong[0]
-    low = samples[k - 1] if k > 0 else steps[0]
+    low = samples[k - 1] if k > 0 else min(steps[0] + probe, samples[0])
 
     def root(i):  # where surface i leaves its side between the last good sample and k
         def side(s):
@@ -310,15 +346,18 @@ def _mode_past(rhs, surfaces, t, x, mode, scale):
     return mode_of(surfaces(t + h, x + h * rhs(t, x, mode)))
 
 
-def _result(pieces_t, pieces_y, end, mode, crossings, nfev, sol, requested, reached, halted=""):
+def _result(
+    pieces_t, pieces_y, end, mode, crossings, nfev, sol, requested, reached, halted="", step=None
+):
     """The :class:`SwitchedMarch` of the pieces, ``end`` the state at ``reached``; ``halted``:
-    why the march stopped early (too many switches, a sliding surface, a missed crossing)."""
+    why the march stopped early (too many switches, a sliding surface, a missed crossing);
+    ``step`` the last full step."""
     t = np.concatenate(pieces_t)
     y = np.concatenate(pieces_y, axis=1) if t.size else np.empty((np.size(end), 0))
     success = sol.status in (0, 1) and not halted
     return SwitchedMarch(
         t[:requested], y[:, :requested], end, mode, len(crossings), tuple(crossings), nfev, success,
-        halted or sol.message, float(reached), bool(halted),
+        halted or sol.message, float(reached), bool(halted), step,
     )  # fmt: skip
 
 
