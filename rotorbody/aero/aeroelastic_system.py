@@ -22,7 +22,7 @@ The trims are in :mod:`rotorbody.trim.propulsive`, the linearisation about a
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cached_property, lru_cache
 
 import numpy as np
 
@@ -287,7 +287,17 @@ class AeroelasticSystem:
         if not self.n_inflow:
             return qdd, np.zeros_like(states)
         r = self.inflow_residual(np.zeros_like(states), states, aero.tau_cos, aero.tau_sin, flow)
+        if self._diagonal_inflow_mass is not None:  # what the solve gives: r_i / m_ii
+            return qdd, -(r / self._diagonal_inflow_mass)
         return qdd, -np.linalg.solve(self.inflow_mass(), r[..., None])[..., 0]
+
+    @cached_property
+    def _diagonal_inflow_mass(self) -> np.ndarray | None:
+        """The inflow's apparent mass's diagonal where the matrix is diagonal (the Peters-He
+        one is), else None."""
+        mass = self.inflow_mass()
+        diagonal = np.diag(mass).copy()
+        return diagonal if np.array_equal(mass, np.diag(diagonal)) else None
 
 
 def aeroelastic_system(

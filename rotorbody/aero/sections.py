@@ -35,6 +35,17 @@ class BladeSections:
         views = [params.blade(k + 1) for k in range(params.n_blades)]
         values = [structure.symbol_values(v, structure.model) for v in views]
         self._values = tuple(np.array([v[n] for v in values])[:, None] for n in names)
+        nb, nd, dofs = structure.n_blades, structure.blade_dofs, structure.model.dof_names
+        body = structure.body_names
+
+        def gathered(name):  # where each blade's value of a coordinate is in (q, 0)
+            if name in dofs:
+                return np.arange(nb) * nd + dofs.index(name)
+            if name in body:
+                return np.full(nb, nb * nd + body.index(name))
+            return np.full(nb, structure.n_dofs)  # held at zero: the appended 0
+
+        self._gather = np.array([gathered(c) for c in coordinates]).reshape(-1, nb)
 
     def state(self, tau, q, qd, stations, batch_extra=()):
         """Exact kinematics of every blade's sections at ``stations`` (distances from the
@@ -44,21 +55,15 @@ class BladeSections:
         """
         s = self.structure
         q, qd = np.asarray(q), np.asarray(qd)
-        nb, nd = s.n_blades, s.blade_dofs
+        nb = s.n_blades
         psi = s.azimuths(np.asarray(tau, dtype=float))  # (..., Nb)
         batch = np.broadcast_shapes(q.shape[:-1], qd.shape[:-1], psi.shape[:-1], batch_extra)
         psi = np.broadcast_to(psi, (*batch, nb))
-        names, body_names = s.model.dof_names, s.body_names
-
-        def coordinate(v, name):
-            if name in names:
-                return v[..., np.arange(nb) * nd + names.index(name)][..., None]  # (..., Nb, 1)
-            if name in body_names:
-                return v[..., nb * nd + body_names.index(name)][..., None, None]
-            return np.zeros(v.shape[:-1] + (1, 1))
-
-        x = [coordinate(q, c) for c in self.coordinates]
-        x += [coordinate(qd, c) for c in self.coordinates]
+        x = []
+        for v in (q, qd):  # each coordinate's value per blade, (..., Nb, 1)
+            padded = np.concatenate([v, np.zeros((*v.shape[:-1], 1), dtype=v.dtype)], axis=-1)
+            values = padded[..., self._gather, None]  # (..., K, Nb, 1)
+            x += [values[..., k, :, :] for k in range(len(self.coordinates))]
         x += [psi[..., None], np.atleast_1d(np.asarray(stations, dtype=float))]
         k = len(self.coordinates)
         shape = np.broadcast_shapes(*(np.shape(a) for a in x))

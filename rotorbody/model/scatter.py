@@ -2,7 +2,8 @@
 
 A component (the blades, the elements, the body) is evaluated for all its rows at once, each row
 a blade or an element with its own coordinates; its residual, mass columns and Jacobians are
-then added into the system's arrays at those coordinates. :func:`add_by_rows` is that addition.
+then added into the system's arrays at those coordinates. :func:`add_by_rows` is that addition;
+:func:`columns_scatter` says where a component's mass columns go.
 """
 
 from __future__ import annotations
@@ -45,3 +46,67 @@ def add_by_rows(
     for row in range(index[0].shape[0]):
         part = values[(..., row) + (slice(None),) * (depth - 1)]
         target[(..., *(i[row] for i in index))] += part
+
+
+def columns_scatter(index: np.ndarray, columns: np.ndarray, n_dofs: int):
+    """Where a component's mass columns go in a system's mass matrix, for the system's
+    columns ``columns``.
+
+    Parameters
+    ----------
+    index : ndarray of int, (rows, nc)
+        Each row's coordinates in the system (-1: held at zero).
+    columns : ndarray of int
+        The system's coordinates whose mass columns are wanted.
+    n_dofs : int
+        The system's coordinates.
+
+    Returns
+    -------
+    wanted : list of int
+        The component's coordinates (positions in a row) whose acceleration moves a wanted
+        column in some row.
+    rows_index, column_index : ndarray of int, (rows, W, nc)
+        The scatter's indices into the (n + 1, C + 1) matrix: row r's change with a unit
+        acceleration of its coordinate ``wanted[w]`` adds into the rows of its coordinates,
+        in the column of that coordinate (the last row and column: held or not wanted, which
+        the caller drops). Each row's entries are distinct where its coordinates are
+        (:func:`add_by_rows`).
+
+    Examples
+    --------
+    Two rows of 2 coordinates, the system's columns 0 and 3 wanted (of 4):
+
+    >>> import numpy as np
+    >>> from rotorbody.model.scatter import columns_scatter
+    >>> wanted, rows, cols = columns_scatter(np.array([[0, 1], [2, 3]]), np.array([0, 3]), 4)
+    >>> wanted, rows[1].tolist(), cols[1].tolist()
+    ([0, 1], [[2, 3], [2, 3]], [[2, 2], [1, 1]])
+    """
+    slot_of = np.full(n_dofs + 1, columns.size)  # a coordinate's column (the last: not wanted)
+    slot_of[columns] = np.arange(columns.size)
+    wanted = [j for j in range(index.shape[1]) if np.any(slot_of[index[:, j]] < columns.size)]
+    rows, nc = index.shape
+    rows_index = np.broadcast_to(index[:, None, :], (rows, len(wanted), nc))
+    column_index = np.broadcast_to(slot_of[index[:, wanted]][:, :, None], rows_index.shape)
+    return wanted, rows_index, column_index
+
+
+def padded_states(batch: tuple[int, ...], n_dofs: int, *vectors) -> list[np.ndarray]:
+    """States broadcast to ``batch`` with a zero appended, (*batch, n + 1) each: index -1
+    reads a coordinate held at zero (the body in the clamped condition).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rotorbody.model.scatter import padded_states
+    >>> (q,) = padded_states((2,), 3, np.array([1.0, 2.0, 3.0]))
+    >>> q.tolist()
+    [[1.0, 2.0, 3.0, 0.0], [1.0, 2.0, 3.0, 0.0]]
+    """
+    out = []
+    for v in vectors:
+        v = np.asarray(v)
+        v = np.broadcast_to(v.astype(np.result_type(v, float)), (*batch, n_dofs))
+        out.append(np.concatenate([v, np.zeros((*batch, 1), dtype=v.dtype)], axis=-1))
+    return out

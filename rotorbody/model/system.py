@@ -29,7 +29,7 @@ from rotorbody.model.codegen import GeneratedModel, load_model
 from rotorbody.model.elements import get_element_model
 from rotorbody.model.mbc import PROBE_AZIMUTH
 from rotorbody.model.params import RotorBodyParameters
-from rotorbody.model.scatter import add_by_rows
+from rotorbody.model.scatter import add_by_rows, columns_scatter, padded_states
 from rotorbody.numerics.periodic import TrigonometricInterpolant
 
 Condition = Literal["clamped", "ground", "air", "hub"]
@@ -124,6 +124,7 @@ class RotorBodySystem:
         self.blade_dofs = len(self.model.dof_names)
         self.body_names = BODY_COORDINATES[condition]
         self.body_dofs = len(self.body_names)
+        self._mass_plans: dict = {}  # _mass_scatter's, per component and columns
         hub = condition == "hub"
         self.components = {  # role -> generated component
             "blade": "blade_hub" if hub else "blade",
@@ -300,14 +301,14 @@ class RotorBodySystem:
         q, qd, qdd = (np.asarray(v) for v in (q, qd, qdd))
         batch = np.broadcast_shapes(q.shape[:-1], qd.shape[:-1], qdd.shape[:-1], np.shape(tau))
         dtype = np.result_type(q, qd, qdd, float)
-        extended = self._extended(batch, q, qd, qdd)
+        extended = padded_states(batch, self.n_dofs, q, qd, qdd)
         psi = self.azimuths(np.broadcast_to(tau, batch))
         spacing = 2.0 * math.pi / self.n_blades
         total = np.zeros((*batch, self.n_dofs + 1), dtype=dtype)  # last slot absorbs -1
         for name, par in self._active_components:
             par = self._pitched(name, par, pitch)
             index, blade = self._layout[name]
-            x = [v[..., index[:, j]] for v in extended for j in range(index.shape[1])]
+            x: list = [v[..., index[:, j]] for v in extended for j in range(index.shape[1])]
             for argument in self.generated.arguments(name)[3 * index.shape[1] :]:
                 x.append(psi[..., blade] if argument == "psi" else spacing)
             out = np.zeros((*batch, *index.shape), dtype=dtype)
@@ -330,26 +331,28 @@ class RotorBodySystem:
         n = self.n_dofs
         batch = np.broadcast_shapes(q.shape[:-1], qd.shape[:-1], np.shape(tau))
         columns = np.arange(n) if columns is None else np.asarray(columns)
-        slot_of = np.full(n + 1, columns.size)  # a coordinate's column (the last: not wanted)
-        slot_of[columns] = np.arange(columns.size)
-        extended = self._extended(batch, q, qd, np.zeros(n))
+        extended = padded_states(batch, self.n_dofs, q, qd, np.zeros(n))
         psi = self.azimuths(np.broadcast_to(tau, batch))
         pitch = None if pitch is None else np.asarray(pitch, dtype=float)
         total = np.zeros((*batch, n + 1))
         mass = np.zeros((*batch, n + 1, columns.size + 1))
         for name, par in self._active_components:
             index, blade = self._layout[name]
-            rows, nc = index.shape
-            wanted = [j for j in range(nc) if np.any(slot_of[index[:, j]] < columns.size)]
+            wanted, rows_index, slots = self._mass_scatter(name, columns)
             f0, differences = self._value_and_columns(
                 name, par, pitch, index, blade, extended, psi, wanted
             )
             distinct = self._distinct_rows[name]
             add_by_rows(total, (index,), f0, distinct)
-            for a, j in enumerate(wanted):
-                slots = np.broadcast_to(slot_of[index[:, j]][:, None], index.shape)
-                add_by_rows(mass, (index, slots), differences[a], distinct)
+            add_by_rows(mass, (rows_index, slots), differences, distinct)
         return total[..., :n], mass[..., :n, : columns.size]
+
+    def _mass_scatter(self, name: str, columns: np.ndarray) -> tuple[list[int], Any, Any]:
+        """:func:`rotorbody.model.scatter.columns_scatter` of a component (once per columns)."""
+        key = (name, columns.tobytes())
+        if key not in self._mass_plans:
+            self._mass_plans[key] = columns_scatter(self._layout[name][0], columns, self.n_dofs)
+        return self._mass_plans[key]
 
     def _columns(self, name: str):
         """A component's compiled columns kernel (:func:`rotorbody.model.c_printer.c_units`);
@@ -358,8 +361,9 @@ class RotorBodySystem:
 
     def _value_and_columns(self, name, par, pitch, index, blade, extended, psi, wanted):
         """A component's F at q'' = 0, (..., rows, nc), and its change with a unit
-        acceleration of each ``wanted`` coordinate: from the compiled columns kernel in one
-        pass where there is one (its derivatives, exact), else F at q'' = 0 and at each unit
+        acceleration of each ``wanted`` coordinate, (..., rows, W, nc) (as
+        :meth:`_mass_scatter` scatters them): from the compiled columns kernel in one pass
+        where there is one (its derivatives, exact), else F at q'' = 0 and at each unit
         acceleration, the differences (the NumPy code's)."""
         rows, nc = index.shape
         batch = extended[0].shape[:-1]
@@ -371,7 +375,7 @@ class RotorBodySystem:
             out = np.zeros((*batch, rows, (1 + nc) * nc))
             columns(out, x, par)
             out = out.reshape(*batch, rows, 1 + nc, nc)
-            return out[..., 0, :], [out[..., 1 + j, :] for j in wanted]
+            return out[..., 0, :], out[..., :, 1 + np.asarray(wanted, dtype=int), :]
         par = self._pitched(name, par, None if pitch is None else pitch[..., None, :])
         kick = np.zeros((len(wanted) + 1, nc))  # row 0: q'' = 0; then one unit each
         kick[np.arange(1, len(wanted) + 1), wanted] = 1.0
@@ -381,17 +385,8 @@ class RotorBodySystem:
         out = np.zeros((*batch, kick.shape[0], rows, nc))
         self.generated.function(name)(out, x, par)
         f0 = out[..., 0, :, :]
-        return f0, [out[..., a, :, :] - f0 for a in range(1, len(wanted) + 1)]
-
-    def _extended(self, batch, *vectors):
-        """States broadcast to ``batch`` with a zero appended: index -1 reads a coordinate
-        held at zero (the body in the clamped condition)."""
-        out = []
-        for v in vectors:
-            v = np.asarray(v)
-            v = np.broadcast_to(v.astype(np.result_type(v, float)), (*batch, self.n_dofs))
-            out.append(np.concatenate([v, np.zeros((*batch, 1), dtype=v.dtype)], axis=-1))
-        return out
+        differences = out[..., 1:, :, :] - f0[..., None, :, :]  # (..., W, rows, nc)
+        return f0, np.swapaxes(differences, -3, -2)
 
     def mass_matrix(self, tau, q) -> np.ndarray:
         """The mass matrix M(q) = dF/dq'' at the displacements q, (..., n, n).
@@ -424,7 +419,7 @@ class RotorBodySystem:
         batch = tau.shape
         steady = q is None and qd is None and qdd is None  # the zero state at every time
         q, qd, qdd = (zero if v is None else v for v in (q, qd, qdd))
-        extended = self._extended(batch, q, qd, qdd)
+        extended = padded_states(batch, self.n_dofs, q, qd, qdd)
         psi = self.azimuths(tau)
         total = np.zeros((*batch, 3, (n + 1) * (n + 1)))
         for name, par in self._active_components:

@@ -63,6 +63,18 @@ _CHORD_MARGIN = 1e-4
 (its residual squares), and where the Jacobian is less well conditioned (the stiff blades) a
 residual of 1e-12 is still 1e-10 rad from the solution; so a trim that the chord ends is as
 accurate as the Newton ones were."""
+_ROUND_OFF = 1e-15
+"""The chord steps' target is at least this: the round-off of a converged trim's residual.
+Measured on the single-shooting trim at mu = 0.2, omega_h = 0.65, tol 1e-12 (a target of
+1e-16): its converged residual came out 8.9e-17, or 1.1e-16 and then 4.6e-17 one chord step
+later, as the order of the sums in the loads changed: the number of steps was a matter of
+round-off."""
+
+
+def _chord_target(tol: float) -> float:
+    """Where the chord steps stop: ``tol`` x :data:`_CHORD_MARGIN`, not below the residual's
+    round-off (:data:`_ROUND_OFF`)."""
+    return max(_CHORD_MARGIN * tol, _ROUND_OFF)
 
 
 def _chord_converges(history: list[float], tol: float) -> bool:
@@ -91,7 +103,8 @@ def shooting_newton(evaluate, z, params: RotorBodyParameters, tol: float, max_it
     (:func:`_chord_converges`), the iterate is evaluated without its Jacobian (one trajectory
     instead of one per unknown, about a third of the work) and the step is taken with the
     held one, for as long as each such step divides the residual by
-    1 / :data:`_CHORD_CONTRACTION`, down to ``tol`` x :data:`_CHORD_MARGIN`; where one does
+    1 / :data:`_CHORD_CONTRACTION`, down to ``tol`` x :data:`_CHORD_MARGIN` (not below the
+    residual's round-off, :data:`_ROUND_OFF`); where one does
     not, the Jacobian is evaluated there. ``max_iterations`` counts the Newton iterations (each
     a Jacobian, or an iterate outside the range), not the chord steps, which are bounded by
     their contraction.
@@ -120,9 +133,7 @@ def shooting_newton(evaluate, z, params: RotorBodyParameters, tol: float, max_it
         try:
             g, jacobian = flight_residual(lambda v, c=chord: evaluate(v, not c), z, params)
             norm = np.linalg.norm(g)
-            if chord and not (
-                norm < _CHORD_MARGIN * tol or norm < _CHORD_CONTRACTION * history[-1]
-            ):
+            if chord and not (norm < _chord_target(tol) or norm < _CHORD_CONTRACTION * history[-1]):
                 chord = False  # the chord fell short: the Jacobian here, if one is left
                 exhausted = iterations >= max_iterations
                 if not exhausted:
@@ -141,7 +152,7 @@ def shooting_newton(evaluate, z, params: RotorBodyParameters, tol: float, max_it
         failed = 0
         fresh = jacobian is not None
         held = jacobian if fresh else held
-        target = _CHORD_MARGIN * tol if chord else tol
+        target = _chord_target(tol) if chord else tol
         z, step, outcome = newton_step(g, lambda j=held: j, history, z, step, target, fresh)
         if outcome == "converged":
             break

@@ -36,7 +36,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from functools import cached_property
 
 import numpy as np
 from scipy.special import lpmv
@@ -218,41 +218,42 @@ class InflowField:
 
     def at(self, states, psi) -> np.ndarray:
         """lambda(r, psi) at (..., Nb, P) from the states (..., S), cosine then sine, at the
-        blade azimuths psi (..., Nb): induced inflow, positive down through the disk."""
-        states = np.asarray(states)
-        nc = len(self.matrices.cos_states)
-        total: Any = 0.0
-        for i, (m, _) in enumerate(self.matrices.cos_states):
-            total = (
-                total + states[..., i, None, None] * np.cos(m * psi)[..., None] * self.shapes_cos[i]
-            )
-        for i, (m, _) in enumerate(self.matrices.sin_states):
-            total = (
-                total
-                + states[..., nc + i, None, None] * np.sin(m * psi)[..., None] * self.shapes_sin[i]
-            )
-        return total
+        blade azimuths psi (..., Nb): induced inflow, positive down through the disk,
+        sum_n^m phi_n^m(r) (alpha_n^m cos m psi + beta_n^m sin m psi)."""
+        weighted = np.asarray(states)[..., :, None] * self._harmonics(psi)  # (..., S, Nb)
+        return np.swapaxes(weighted, -1, -2) @ self._shapes
 
     def blade_pressures(self, lift, psi) -> tuple[np.ndarray, np.ndarray]:
         """Each blade's part of tau^c, tau^s, (..., Nb, S_c) and (..., Nb, S_s), from its
         circulatory lift ``lift`` (..., Nb, P), L / (rho Omega^2 R^3) at the quadrature points:
         ``tau_n^0c = (1/2pi) sum_i int L_i phi_n^0 dr``, ``tau_n^mc = (1/pi) sum_i int L_i
         phi_n^m cos(m psi_i) dr``, likewise sine (the sums over the blades are tau)."""
-        w = self.weights
-        tau_c = []
-        for i, (m, _) in enumerate(self.matrices.cos_states):
-            integral = np.einsum("...bp,p->...b", lift, w * self.shapes_cos[i])
-            scale = 1.0 / (2.0 * math.pi) if m == 0 else 1.0 / math.pi
-            tau_c.append(scale * integral * np.cos(m * psi))
-        tau_s = []
-        for i, (m, _) in enumerate(self.matrices.sin_states):
-            integral = np.einsum("...bp,p->...b", lift, w * self.shapes_sin[i])
-            tau_s.append(integral * np.sin(m * psi) / math.pi)
-        empty = np.zeros((*np.shape(psi), 0))
-        return (
-            np.stack(tau_c, axis=-1) if tau_c else empty,
-            np.stack(tau_s, axis=-1) if tau_s else empty,
-        )
+        integrals = np.asarray(lift) @ (self.weights * self._shapes).T  # (..., Nb, S)
+        tau = self._scales * integrals * np.swapaxes(self._harmonics(psi), -1, -2)
+        nc = len(self.matrices.cos_states)
+        return tau[..., :nc], tau[..., nc:]
+
+    def _harmonics(self, psi) -> np.ndarray:
+        """cos(m psi) of the cosine states, then sin(m psi) of the sine ones, (..., S, Nb)."""
+        angles = self._orders[:, None] * np.asarray(psi)[..., None, :]
+        nc = len(self.matrices.cos_states)
+        return np.concatenate([np.cos(angles[..., :nc, :]), np.sin(angles[..., nc:, :])], -2)
+
+    @cached_property
+    def _orders(self) -> np.ndarray:
+        """Each state's harmonic m, (S,), cosine then sine."""
+        m = self.matrices
+        return np.array([float(h) for h, _ in (*m.cos_states, *m.sin_states)])
+
+    @cached_property
+    def _shapes(self) -> np.ndarray:
+        """phi_n^m at the quadrature radii, (S, P), cosine then sine."""
+        return np.concatenate([self.shapes_cos, self.shapes_sin])
+
+    @cached_property
+    def _scales(self) -> np.ndarray:
+        """The pressures' factors, (S,): 1 / (2 pi) for m = 0, else 1 / pi."""
+        return np.where(self._orders == 0.0, 1.0 / (2.0 * math.pi), 1.0 / math.pi)
 
 
 def mass_flow(
