@@ -289,28 +289,47 @@ def compare_flight_floquet(
     steps: int = 32,
     scales: Scales = DEFAULT_SCALES,
     tolerances: Tolerances = GENEROUS,
+    saltation: bool = False,
 ):
     """Route (b) in forward flight: Floquet modes about the propulsive trim (free body, exact
     ordering, momentum inflow held in the perturbation) in both models. The analytic
     trimmed-state Floquet modes against the multibody model's RK4 transition matrix from
     Exudyn's equations with the shared sectional aerodynamics, linearised along the analytic
     trim's revolution (:class:`rotorbody.multibody.flight.TrajectoryLinearization`), both with
-    each section's side of the reverse-flow boundary held (without the saltation of
-    :mod:`rotorbody.stability.saltation`, which the multibody route does not have).
-    Returns ``(cases, analytic ModeSet, multibody exponents)``."""
-    from rotorbody.multibody.flight import FlightInputs, TrajectoryLinearization
+    each section's side of the reverse-flow boundary held; with ``saltation`` both add each
+    crossing's saltation matrix, each model its own (:mod:`rotorbody.stability.saltation`,
+    :mod:`rotorbody.multibody.saltation`). Returns ``(cases, analytic ModeSet, multibody
+    exponents)``."""
     from rotorbody.multibody.floquet import characteristic_exponents
+    from rotorbody.multibody.saltation import reverse_flow_jumps
     from rotorbody.stability.aeroelastic_modes import trim_floquet_modes
     from rotorbody.trim.propulsive import propulsive_trim
-    from rotorbody.trim.state import system_of, trim_flow
+    from rotorbody.trim.state import system_of
 
     trim = propulsive_trim(params, "air", ordering="exact", inflow="uniform")
     system = system_of(trim)
-    # the multibody model linearises with each section's side of the reverse-flow boundary
-    # held and no saltation at its crossings: the analytic model's same linearisation
     analytic = trim_floquet_modes(
-        system, trim, steps=2 * (trim.steps_per_rev or 0), saltation=False
+        system, trim, steps=2 * (trim.steps_per_rev or 0), saltation=saltation
     )
+    linearization = flight_linearization(trim, scales)
+    jumps = reverse_flow_jumps(linearization) if saltation else None
+    exponents = characteristic_exponents(params, "air", steps, scales, linearization, jumps)
+    return (
+        _floquet_cases(analytic, exponents, params.rotor_speed, tolerances),
+        analytic,
+        exponents,
+    )
+
+
+def flight_linearization(trim, scales: Scales = DEFAULT_SCALES):
+    """The multibody tree with the shared sectional aerodynamics about an analytic propulsive
+    trim's revolution (free body, momentum inflow held: the trim's uniform inflow and
+    controls), for its Floquet analysis
+    (:class:`rotorbody.multibody.flight.TrajectoryLinearization`)."""
+    from rotorbody.multibody.flight import FlightInputs, TrajectoryLinearization
+    from rotorbody.trim.state import trim_flow
+
+    params = trim.params
     lam = trim_flow(trim).uniform_inflow
     c = trim.controls
     inputs = FlightInputs(
@@ -325,13 +344,7 @@ def compare_flight_floquet(
         q, qd, qdd, _ = trim.state_at(tau)
         return q[0], qd[0], qdd[0]
 
-    linearization = TrajectoryLinearization(params, "air", inputs, state, scales=scales)
-    exponents = characteristic_exponents(params, "air", steps, scales, linearization)
-    return (
-        _floquet_cases(analytic, exponents, params.rotor_speed, tolerances),
-        analytic,
-        exponents,
-    )
+    return TrajectoryLinearization(params, "air", inputs, state, scales=scales)
 
 
 LOADS = ("flap_root_moment", "lag_root_moment", "interblade_force")

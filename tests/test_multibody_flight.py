@@ -146,6 +146,86 @@ def test_forward_flight_floquet_agrees(advance_ratio, omega_h):
     assert analytic["lag regressive"].real < 0.0
 
 
+def test_the_split_monodromy_against_the_exact_product_with_its_jumps():
+    # Piecewise-constant A, each segment's own (the sign held), and two jumps S1, S2 at
+    # tau = 1 and 4.5: the RK4 product with the steps split there against
+    # e^{A+ (T - t2)} S2 e^{A- (t2 - t1)} S1 e^{A+ t1}. Fourth order: measured 5.3e-4, 4.1e-5,
+    # 2.7e-6 at 16, 32 and 64 steps (ratios 12.9 and 15.2)
+    import numpy as np
+    from scipy.linalg import expm
+
+    from rotorbody.multibody.floquet import monodromy
+    from rotorbody.multibody.saltation import MultibodyJumps
+
+    a0, b = np.array([[0.0, 1.0], [-0.8, -0.05]]), np.array([[0.0, 0.0], [0.1, -0.02]])
+    s1, s2 = np.array([[1.0, 0.0], [0.03, 1.0]]), np.array([[1.0, 0.01], [-0.02, 1.0]])
+    t1, t2, period = 1.0, 4.5, 2 * np.pi
+    modes = np.array([1.0, -1.0, 1.0]).reshape(3, 1, 1)
+    jumps = MultibodyJumps(np.array([t1, t2]), np.zeros((2, 2), int), modes, np.array([s1, s2]))
+    exact = expm((a0 + b) * (period - t2)) @ s2 @ expm((a0 - b) * (t2 - t1)) @ s1
+    exact = exact @ expm((a0 + b) * t1)
+    errors = [
+        np.abs(
+            monodromy(
+                VACUUM, "air", steps, state_matrix_at=lambda psi, m: a0 + m[0, 0] * b, jumps=jumps
+            )
+            - exact
+        ).max()
+        for steps in (32, 64)
+    ]
+    assert errors[1] < 3e-6
+    assert errors[0] / errors[1] == pytest.approx(16.0, rel=0.1)
+
+
+# With each model's saltation at the reverse-flow crossings (rotorbody/stability/saltation.py,
+# rotorbody/multibody/saltation.py), measured at the two cases below: the lag and body modes
+# agree within 2.5e-6 per rev in real part and 1.6e-5 per rev in frequency (held, without it:
+# 1.2e-5 and 2.1e-5, the held route's RK4 steps straddling the crossings, where A jumps); the
+# flap ones within 1.2e-5 and 4.9e-6 per rev (held 1.6e-5 and 5.8e-6: the RK4 steps')
+SALTED_REAL, SALTED_FREQUENCY = 4e-6, 2.5e-5  # lag and body modes, per rev
+
+
+@pytest.mark.parametrize("advance_ratio, omega_h", [(0.2, 0.6), (0.35, 1.2)])
+def test_forward_flight_floquet_with_each_model_s_saltation_agrees(advance_ratio, omega_h):
+    # Both models with their own saltation matrices at their own crossings of the same
+    # trajectory: the same crossings (12 and 24: two a revolution for each blade's
+    # quadrature points r < mu) at the same times (measured within 8.9e-16),
+    # every exponent within FLIGHT_FLOQUET and the lag and body ones within SALTED_*; and what
+    # the saltation adds to the lag collective mode, its own effect, the same in both models
+    # within 3 % (measured 1.9 % and 2.0 % in real part, 0.2 % and 1.1 % in frequency, on
+    # shifts of 3.9e-6 to 2.1e-4 per rev)
+    import numpy as np
+
+    from rotorbody.compare import compare_flight_floquet, flight_linearization
+    from rotorbody.multibody.saltation import reverse_flow_jumps as multibody_jumps
+    from rotorbody.stability.saltation import reverse_flow_jumps
+    from rotorbody.trim.propulsive import propulsive_trim
+    from rotorbody.trim.state import system_of
+
+    p = RotorBodyParameters(advance_ratio=advance_ratio, interblade_stiffness=omega_h)
+    trim = propulsive_trim(p, "air", ordering="exact", inflow="uniform")
+    inboard = int(np.sum(system_of(trim).quadrature.radius < advance_ratio))
+    analytic_times = reverse_flow_jumps(system_of(trim), trim).times
+    times = multibody_jumps(flight_linearization(trim)).times
+    assert times.size == analytic_times.size == 2 * p.n_blades * inboard
+    assert np.abs(times - analytic_times).max() < 1e-12  # the root finders' xtol
+    held, salted = (
+        compare_flight_floquet(p, tolerances=FLIGHT_FLOQUET, saltation=s)[0] for s in (False, True)
+    )
+    assert all(case.ok for case in salted), [case for case in salted if not case.ok]
+    bound = {"real": SALTED_REAL, "frequency": SALTED_FREQUENCY}
+    for case in salted:
+        if case.label.startswith(("lag", "body")):
+            assert abs(case.difference) <= bound[case.quantity], case
+    held_cases = {(case.quantity, case.label): case for case in held}
+    salted_cases = {(case.quantity, case.label): case for case in salted}
+    for key in (("real", "lag collective"), ("frequency", "lag collective")):
+        analytic = salted_cases[key].analytic - held_cases[key].analytic
+        multibody = salted_cases[key].multibody - held_cases[key].multibody
+        assert abs(analytic) > 3e-6
+        assert abs(multibody - analytic) < 0.03 * abs(analytic), (key, analytic, multibody)
+
+
 def test_flight_response_serialises_itself(tmp_path):
     import numpy as np
     import xarray as xr

@@ -175,9 +175,11 @@ class _AerodynamicForce:
         self.omega, self.radius = scales.rotor_speed, scales.radius
         self.scale = p.lock_number * scales.moment  # gamma I_b Omega^2
         self.calls = 0
+        self.held = None  # each section's side of the reverse-flow boundary, or sign(U_T)
 
-    def __call__(self, mbs, t, item, q, q_t):
-        self.calls += 1
+    def sections(self, q, q_t):
+        """The sections' axes (Nb, P, 3, 3) and Jacobians (Nb, P, 3, n), their U_T and U_P
+        per Omega R (Nb, P) and the blade azimuths (Nb,), at the tree's state."""
         p, quad, c = self.params, self.quadrature, self.inputs
         q, q_t = np.asarray(q), np.asarray(q_t)
         axes, _, velocity, jac = self.chain.points(q, q_t, self.stations)
@@ -186,11 +188,17 @@ class _AerodynamicForce:
         tau = q[self.model.hub] / p.rotor_speed  # the hub azimuth is Omega_R tau
         lam = c.inflow(tau, quad.radius, psi)  # (Nb, P)
         air = c.free_stream - lam[..., None] * self.chain.shaft(q)
-        section_axes = axes  # (Nb, P, 3, 3): a segmented blade's turn along the span
-        u_t, u_p, _ = section_velocities(air - velocity, section_axes)
+        # (Nb, P, 3, 3) axes: a segmented blade's turn along the span
+        u_t, u_p, _ = section_velocities(air - velocity, axes)
+        return axes, jac, u_t, u_p, psi
+
+    def __call__(self, mbs, t, item, q, q_t):
+        self.calls += 1
+        p, quad, c = self.params, self.quadrature, self.inputs
+        section_axes, jac, u_t, u_p, psi = self.sections(q, q_t)
         theta = c.collective + c.cos_cyclic * np.cos(psi) + c.sin_cyclic * np.sin(psi)
         f_lead, f_normal, _ = sectional_force(
-            u_t, u_p, theta[:, None], p.drag_coefficient / p.lift_slope
+            u_t, u_p, theta[:, None], p.drag_coefficient / p.lift_slope, self.held
         )
         force = (
             f_lead[..., None] * section_axes[..., :, 1]
@@ -231,7 +239,10 @@ def linearize_with_aerodynamics(
 class TrajectoryLinearization:
     """A(psi) of the tree with aerodynamics about a periodic state (a trimmed revolution): at
     each hub azimuth the shared state from ``state(tau)`` -> (q, q', q''), linearised by
-    :class:`rotorbody.multibody.tree.StateEvaluator` (the inflow of ``inputs`` held)."""
+    :class:`rotorbody.multibody.tree.StateEvaluator` (the inflow of ``inputs`` held); with
+    ``sign`` each section's side of the reverse-flow boundary held (by default sign(U_T)).
+    The sections' U_T and the accelerations with a side held, at any shared state, are the
+    reverse-flow saltation's (:mod:`rotorbody.multibody.saltation`)."""
 
     def __init__(
         self,
@@ -244,22 +255,52 @@ class TrajectoryLinearization:
     ) -> None:
         self.params, self.state = params, state
         self.model = build_tree(params, condition, scales, 0.0)
-        attach_aerodynamics(self.model, inputs, span_points)
+        self.force = attach_aerodynamics(self.model, inputs, span_points)
         self.model.mbs.Assemble()
         self.evaluator = StateEvaluator(self.model)
         self.to_tree = self.model.to_shared()
 
-    def __call__(self, azimuth: float) -> np.ndarray:
-        m, omega = self.model, self.model.scales.rotor_speed
+    def tree_state(self, tau: float, q, qd, azimuth=None) -> tuple[np.ndarray, np.ndarray]:
+        """The tree's coordinates and rates (SI) at the shared state (q, q') at time tau, the
+        hub at its azimuth Omega_R tau (or ``azimuth``)."""
+        m, omega, speed = self.model, self.model.scales.rotor_speed, self.params.rotor_speed
+        tree_q, tree_qd = self.to_tree @ np.asarray(q), self.to_tree @ np.asarray(qd) * omega
+        tree_q[m.hub] = speed * tau if azimuth is None else azimuth
+        tree_qd[m.hub] = speed * omega
+        return tree_q, tree_qd
+
+    def tangential_velocity(self, tau: float, q=None, qd=None) -> np.ndarray:
+        """U_T per Omega R at every blade's quadrature points (Nb, P), at the shared state
+        (q, q') (by default the trajectory's) at time tau."""
+        if q is None:
+            q, qd, _ = self.state(tau)
+        return self.force.sections(*self.tree_state(tau, q, qd))[2]
+
+    def accelerations(self, tau: float, q, qd, sign) -> np.ndarray:
+        """q'' of the shared coordinates (per 1/Omega^2) from Exudyn's equations at the state
+        (q, q') at time tau, each section's side held at ``sign`` (Nb, P): the tree's
+        M q'' = f projected on the shared coordinates (the hub's prescribed rotation drops
+        out with its row)."""
+        tree_q, tree_qd = self.tree_state(tau, q, qd)
+        self.force.held = sign
+        try:
+            f, mass = self.evaluator.rhs(tree_q, tree_qd), self.evaluator.mass(tree_q)
+        finally:
+            self.force.held = None
+        s, omega = self.to_tree, self.model.scales.rotor_speed
+        return np.linalg.solve(s.T @ mass @ s, s.T @ f) / omega**2
+
+    def __call__(self, azimuth: float, sign=None) -> np.ndarray:
+        omega = self.model.scales.rotor_speed
         tau = azimuth / self.params.rotor_speed
         q, qd, qdd = (np.asarray(v, dtype=float) for v in self.state(tau))
-        tree_q, tree_qd, tree_qdd = (
-            self.to_tree @ q,
-            self.to_tree @ qd * omega,
-            (self.to_tree @ qdd * omega**2),
-        )
-        tree_q[m.hub], tree_qd[m.hub] = azimuth, self.params.rotor_speed * omega
-        lin = self.evaluator.linearize(tree_q, tree_qd, tree_qdd, azimuth)
+        tree_q, tree_qd = self.tree_state(tau, q, qd, azimuth)
+        tree_qdd = self.to_tree @ qdd * omega**2
+        self.force.held = sign
+        try:
+            lin = self.evaluator.linearize(tree_q, tree_qd, tree_qdd, azimuth)
+        finally:
+            self.force.held = None
         n = lin.mass.shape[0]
         minv = np.linalg.inv(lin.mass)
         return np.block(
