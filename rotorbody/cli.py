@@ -922,13 +922,20 @@ def _compare(params: RotorBodyParameters, args: argparse.Namespace) -> int:
             )
         if with_thrust:
             title += "; modes about the hover trim with aerodynamics (momentum inflow held)"
+        if result.with_flight_floquet:
+            title += (
+                "; Floquet modes about the propulsive trim (momentum inflow held, each model's "
+                "saltation at the reverse-flow crossings)"
+            )
+        width = max([24, *(len(c.label) + 2 for c in cases)])
         lines = [
             title,
-            f"{'quantity':<18}{'label':<24}{'analytic':>13}{'multibody':>13}{'difference':>12}  ok",
+            f"{'quantity':<18}{'label':<{width}}{'analytic':>13}{'multibody':>13}"
+            f"{'difference':>12}  ok",
         ]
         for c in cases:
             lines.append(
-                f"{c.quantity:<18}{c.label:<24}{c.analytic:>13.7f}{c.multibody:>13.7f}"
+                f"{c.quantity:<18}{c.label:<{width}}{c.analytic:>13.7f}{c.multibody:>13.7f}"
                 f"{c.difference:>12.2e}  {'yes' if c.ok else 'NO'}"
             )
         lines.append(

@@ -518,11 +518,15 @@ class Comparison:
         Floquet analysis otherwise.
     cases : tuple of Case
         The in-vacuo modes; then the propulsive trim's loads (``with_loads``) or the modes
-        about the hover trim with aerodynamics (``with_thrust``).
+        about the hover trim with aerodynamics (``with_thrust``), and in forward flight the
+        Floquet modes about the propulsive trim (``with_flight_floquet``).
     with_loads, with_thrust : bool
         Which cases with aerodynamics were added.
     tolerances : Tolerances
         What the cases are held to.
+    with_flight_floquet : bool
+        Whether the forward-flight Floquet modes were added (:func:`compare_flight_floquet`,
+        each model with its saltation at the reverse-flow crossings).
 
     Examples
     --------
@@ -540,6 +544,7 @@ class Comparison:
     with_loads: bool
     with_thrust: bool
     tolerances: Tolerances = GENEROUS
+    with_flight_floquet: bool = False
 
     @property
     def ok(self) -> bool:
@@ -572,7 +577,10 @@ def comparison(
 
     The in-vacuo modes (multiblade coordinates where the rotor is isotropic, else Floquet),
     and with aerodynamics the loads of the propulsive trim (condition ``air``) or the modes
-    about the hover trim (clamped or ground contact, in hover, isotropic).
+    about the hover trim (clamped or ground contact, in hover, isotropic); in forward flight
+    (``air``, advance ratio > 0, isotropic) also the Floquet modes about the propulsive trim
+    with each model's saltation at the reverse-flow crossings (:func:`compare_flight_floquet`:
+    exact ordering and the momentum inflow held, whatever ``ordering``).
 
     Parameters
     ----------
@@ -620,4 +628,10 @@ def comparison(
     if with_thrust:  # modes about the hover trim, with aerodynamics
         hover = compare_hover_modes(params, condition, ordering=ordering, tolerances=tolerances)
         cases += [replace(c, label=f"{c.label} (hover trim)") for c in hover[0]]
-    return Comparison(params, condition, route, tuple(cases), with_loads, with_thrust, tolerances)
+    in_flight = with_loads and params.advance_ratio > 0.0 and params.is_isotropic
+    if in_flight:  # the Floquet modes about the propulsive trim, with the saltation
+        flight = compare_flight_floquet(params, tolerances=tolerances, saltation=True)
+        cases += [replace(c, label=f"{c.label} (flight Floquet)") for c in flight[0]]
+    return Comparison(
+        params, condition, route, tuple(cases), with_loads, with_thrust, tolerances, in_flight
+    )

@@ -226,6 +226,25 @@ def test_forward_flight_floquet_with_each_model_s_saltation_agrees(advance_ratio
         assert abs(multibody - analytic) < 0.03 * abs(analytic), (key, analytic, multibody)
 
 
+def test_rotorbody_compare_in_forward_flight_has_the_floquet_modes_with_the_saltation(capsys):
+    # `rotorbody compare --condition air` at mu = 0.2: after the loads, every analytic Floquet
+    # mode about the propulsive trim in both models with their saltation (the test above), in
+    # the JSON, each within the generous tolerances, the lag modes far closer
+    import json
+
+    from rotorbody.cli import main
+
+    argv = ["compare", "--condition", "air", "--set", "advance_ratio=0.2", "--set"]
+    assert main([*argv, "interblade_stiffness=0.6", "--json"]) == 0
+    cases = json.loads(capsys.readouterr().out)["cases"]
+    flight = [c for c in cases if c["label"].endswith("(flight Floquet)")]
+    labels = {c["label"].removesuffix(" (flight Floquet)") for c in flight}
+    assert {"lag collective", "lag regressive", "lag progressive", "body pitch"} <= labels
+    assert len(flight) == 2 * len(labels) and all(c["ok"] for c in flight)
+    lag = [c for c in flight if c["label"].startswith("lag") and c["quantity"] == "real"]
+    assert max(abs(c["difference"]) for c in lag) < SALTED_REAL
+
+
 def test_flight_response_serialises_itself(tmp_path):
     import numpy as np
     import xarray as xr
