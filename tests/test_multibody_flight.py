@@ -146,6 +146,67 @@ def test_forward_flight_floquet_agrees(advance_ratio, omega_h):
     assert analytic["lag regressive"].real < 0.0
 
 
+class _OneSection:
+    """A stand-in for the multibody linearisation: one section whose U_T is sin(tau + d) along
+    the orbit, one coordinate, the side's jump in q'' of 1."""
+
+    def __init__(self, d, power=1):
+        from types import SimpleNamespace
+
+        import numpy as np
+
+        self.d, self.power = d, power
+        self.params, self.to_tree = SimpleNamespace(rotor_speed=1.0), np.eye(1)
+
+    def state(self, tau):
+        import numpy as np
+
+        return np.zeros(1), np.zeros(1), np.zeros(1)
+
+    def tangential_velocity(self, tau, q=None, qd=None):
+        import numpy as np
+
+        return np.array([[np.sin(tau + self.d) ** self.power + (0.0 if q is None else q[0])]])
+
+    def accelerations(self, tau, q, qd, sign):
+        import numpy as np
+
+        return np.array([float(sign[0, 0])])
+
+
+def test_a_crossing_at_the_revolution_s_end_is_the_last():
+    # U_T = sin(tau + 1e-14) crosses at pi - d and 2 pi - d, the second within 1e-14 of the
+    # end. It stays the last crossing, after the one at pi, and the sides go +1, -1, +1 (it
+    # was wrapped to tau = 0 and put first, the sides swapped for the whole revolution)
+    import numpy as np
+
+    from rotorbody.multibody.saltation import reverse_flow_jumps
+
+    d = 1e-14
+    jumps = reverse_flow_jumps(_OneSection(d))
+    assert np.abs(jumps.times - [np.pi - d, 2 * np.pi - d]).max() < 1e-12
+    assert jumps.modes[:, 0, 0].tolist() == [1.0, -1.0, 1.0]
+
+
+def test_a_crossing_that_only_grazes_is_refused():
+    # U_T = sin(tau + 0.1)^3 changes sign with a zero rate: no saltation matrix exists there,
+    # and the search says so in one line rather than return one divided by round-off
+    from rotorbody.multibody.saltation import reverse_flow_jumps
+
+    with pytest.raises(ValueError, match=r"only grazes the reverse-flow boundary"):
+        reverse_flow_jumps(_OneSection(0.1, power=3))
+
+
+def test_a_crossing_at_the_revolution_s_start_itself_is_refused():
+    # U_T = sin(tau): exactly 0 at the start (the forward side) and -2.4e-16 at the end: the
+    # sides at the start and the end differ, one crossing is found, and the search says so
+    # in one line (the root search failed with SciPy's message before)
+    from rotorbody.multibody.saltation import reverse_flow_jumps
+
+    with pytest.raises(ValueError, match=r"section 1 crosses .* an odd number of times"):
+        reverse_flow_jumps(_OneSection(0.0))
+
+
 def test_the_split_monodromy_against_the_exact_product_with_its_jumps():
     # Piecewise-constant A, each segment's own (the sign held), and two jumps S1, S2 at
     # tau = 1 and 4.5: the RK4 product with the steps split there against

@@ -330,7 +330,7 @@ class RotorBodySystem:
         q, qd = np.asarray(q, dtype=float), np.asarray(qd, dtype=float)
         n = self.n_dofs
         batch = np.broadcast_shapes(q.shape[:-1], qd.shape[:-1], np.shape(tau))
-        columns = np.arange(n) if columns is None else np.asarray(columns)
+        columns = np.arange(n) if columns is None else np.asarray(columns, dtype=np.intp)
         extended = padded_states(batch, self.n_dofs, q, qd, np.zeros(n))
         psi = self.azimuths(np.broadcast_to(tau, batch))
         pitch = None if pitch is None else np.asarray(pitch, dtype=float)
@@ -349,7 +349,7 @@ class RotorBodySystem:
 
     def _mass_scatter(self, name: str, columns: np.ndarray) -> tuple[list[int], Any, Any]:
         """:func:`rotorbody.model.scatter.columns_scatter` of a component (once per columns)."""
-        key = (name, columns.tobytes())
+        key = (name, columns.astype(np.intp).tobytes())  # one dtype: its bytes are its values
         if key not in self._mass_plans:
             self._mass_plans[key] = columns_scatter(self._layout[name][0], columns, self.n_dofs)
         return self._mass_plans[key]

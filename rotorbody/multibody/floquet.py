@@ -95,6 +95,8 @@ def _split_monodromy(omega, period, steps, state_matrix_at, jumps) -> np.ndarray
             phi = jumps.matrices[passed] @ phi
             passed += 1
         phi = _rk4(a_at(a, passed), a_at(0.5 * (a + b), passed), a_at(b, passed), phi, b - a)
+    for matrix in jumps.matrices[passed:]:  # a crossing at the revolution's end
+        phi = matrix @ phi
     return phi
 
 

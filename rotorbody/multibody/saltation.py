@@ -36,6 +36,7 @@ __all__ = ["MultibodyJumps", "reverse_flow_jumps"]
 
 SAMPLES = 720  # U_T's samples a revolution, where its sign changes are looked for
 STEP = 1e-7  # the central differences' step, in each shared coordinate and in tau
+GRAZING = 1e-6  # dU_T/dtau at a crossing below this of its largest on the orbit: refused
 
 
 @dataclass(frozen=True)
@@ -45,7 +46,9 @@ class MultibodyJumps:
     Parameters
     ----------
     times : ndarray, (K,)
-        Each crossing's time tau = Omega t, increasing in (0, 2 pi / Omega_R).
+        Each crossing's time tau = Omega t, increasing in [0, 2 pi / Omega_R] (a crossing at
+        the revolution's end, where U_T rounds to the other side of zero than at its start,
+        is the last).
     sections : ndarray of int, (K, 2)
         Its blade and quadrature point.
     modes : ndarray, (K + 1, Nb, P)
@@ -76,6 +79,13 @@ def reverse_flow_jumps(linearization, samples: int = SAMPLES) -> MultibodyJumps:
     -------
     MultibodyJumps
 
+    Raises
+    ------
+    ValueError
+        A crossing where the trajectory only grazes U_T = 0 (:data:`GRAZING`), a section
+        whose sides at the revolution's start and end differ (an odd number of crossings: one
+        at the start itself, or one not found), or a bad ``samples``.
+
     Examples
     --------
     :func:`rotorbody.compare.compare_flight_floquet` with ``saltation=True`` builds the
@@ -92,9 +102,9 @@ def reverse_flow_jumps(linearization, samples: int = SAMPLES) -> MultibodyJumps:
     if int(samples) != samples or samples < 8:
         raise ValueError(f"samples={samples!r} is invalid: valid range is an integer >= 8")
     period = 2.0 * math.pi / linearization.params.rotor_speed
-    taus = period * np.arange(samples + 1) / samples
-    u_t = np.array([linearization.tangential_velocity(t) for t in taus[:-1]])
-    sides = np.where(np.concatenate([u_t, u_t[:1]]) >= 0.0, 1.0, -1.0)  # the end is the start
+    taus = period * np.arange(samples + 1) / samples  # the end too: the roots search there
+    u_t = np.array([linearization.tangential_velocity(t) for t in taus])
+    sides = np.where(u_t >= 0.0, 1.0, -1.0)
     found = []
     for blade, point in np.ndindex(*u_t.shape[1:]):
         side = sides[:, blade, point]
@@ -103,15 +113,25 @@ def reverse_flow_jumps(linearization, samples: int = SAMPLES) -> MultibodyJumps:
             def g(t, b=blade, p=point):
                 return float(linearization.tangential_velocity(t)[b, p])
 
-            found.append((brentq(g, taus[k], taus[k + 1], xtol=1e-13) % period, blade, point))
+            # (a simple root takes about 10 iterations; a grazing one, 100 or more)
+            root = brentq(g, taus[k], taus[k + 1], xtol=1e-13, maxiter=400)
+            found.append((root, blade, point))
+        if np.count_nonzero(side[:-1] != side[1:]) % 2:
+            raise ValueError(
+                f"blade {blade + 1}'s section {point + 1} crosses the reverse-flow boundary an "
+                f"odd number of times on {samples} samples (its U_T at the revolution's end is "
+                "on the other side of zero than at its start): move the advance ratio or the "
+                "trim off the section's radius"
+            )
     found.sort()
     modes = [sides[0]]
     for _, blade, point in found:
         after = modes[-1].copy()
         after[blade, point] *= -1.0
         modes.append(after)
+    rates = np.abs(np.diff(u_t, axis=0)).max(axis=0) / (taus[1] - taus[0])  # (Nb, P)
     matrices = [
-        _saltation(linearization, time, (blade, point), modes[k], modes[k + 1])
+        _saltation(linearization, time, (blade, point), modes[k], modes[k + 1], rates[blade, point])
         for k, (time, blade, point) in enumerate(found)
     ]
     n = 2 * linearization.to_tree.shape[1]
@@ -123,8 +143,10 @@ def reverse_flow_jumps(linearization, samples: int = SAMPLES) -> MultibodyJumps:
     )
 
 
-def _saltation(linearization, tau, section, before, after) -> np.ndarray:
-    """S at the crossing of ``section`` at tau, from the sides ``before`` to ``after``."""
+def _saltation(linearization, tau, section, before, after, typical) -> np.ndarray:
+    """S at the crossing of ``section`` at tau, from the sides ``before`` to ``after``;
+    ``typical``: the section's largest dU_T/dtau on the orbit (a crossing slower than
+    :data:`GRAZING` of it is a grazing, refused)."""
     q, qd, _ = (np.asarray(v, dtype=float) for v in linearization.state(tau))
     n = q.size
     x = np.concatenate([q, qd])
@@ -140,4 +162,12 @@ def _saltation(linearization, tau, section, before, after) -> np.ndarray:
     time_derivative = (g(x, tau + STEP) - g(x, tau - STEP)) / (2 * STEP)
     rate_before = rate(before)
     jump = rate(after) - rate_before
-    return eye + np.outer(jump, gradient) / (gradient @ rate_before + time_derivative)
+    crossing = float(gradient @ rate_before + time_derivative)
+    if not abs(crossing) > GRAZING * typical:
+        raise ValueError(
+            f"at tau = {tau:.6g} blade {section[0] + 1}'s section {section[1] + 1} only grazes "
+            f"the reverse-flow boundary (dU_T/dtau = {crossing:.3g}, up to {typical:.3g} on "
+            "the orbit): no saltation matrix exists there; move the advance ratio off the "
+            "section's radius"
+        )
+    return eye + np.outer(jump, gradient) / crossing

@@ -61,8 +61,9 @@ class SwitchedMarch:
     nfev : int
         Right-hand side evaluations of the integrator.
     step : float or None
-        The last full step the pair took (a next march's ``first_step``); None without
-        surfaces (no dense output to read it from) or where it took none.
+        The last full step the pair took (a next march's ``first_step``; where a piece took
+        only one, that one, cut short or not); None without surfaces (no dense output to read
+        it from) or where it took none.
     success : bool
         Whether the end of the span was reached.
     message : str
@@ -249,11 +250,10 @@ def _fitting(step, room):
 
 def _last_step(sol, previous):
     """The last full step of a ``solve_ivp`` run with dense output: the longer of its last two
-    (an event or the span's end cuts the last one short), else ``previous``."""
+    (an event or the span's end cuts the last one short); its only one (cut or not) where it
+    took one; else ``previous``."""
     steps = np.diff(sol.sol.ts) if sol.sol is not None else np.empty(0)
-    if steps.size >= 2:
-        return float(steps[-2:].max())
-    return previous if previous is not None or not steps.size else float(steps[-1])
+    return float(steps[-2:].max()) if steps.size else previous
 
 
 def _first_crossing(surfaces, mode, sol, probe):

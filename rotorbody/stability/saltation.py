@@ -183,7 +183,9 @@ def _crossings(system, trim, period, lam):
             "move the advance ratio away from a quadrature point's radius (the section grazes "
             "the reverse-flow circle)",
         )
-    times = times % period  # a dip about tau = 0 has a root below it: wrapped, then sorted
+    # a dip about tau = 0 has a root below it: wrapped, then sorted (a root at the period
+    # itself stays there, the last: wrapped to 0 it would come first, its sides swapped)
+    times = np.where(times < 0.0, times + period, times)
     order = np.argsort(times, kind="stable")
     return times[order], section[order], mode_of(g[0])
 

@@ -73,8 +73,8 @@ round-off."""
 
 def _chord_target(tol: float) -> float:
     """Where the chord steps stop: ``tol`` x :data:`_CHORD_MARGIN`, not below the residual's
-    round-off (:data:`_ROUND_OFF`)."""
-    return max(_CHORD_MARGIN * tol, _ROUND_OFF)
+    round-off (:data:`_ROUND_OFF`) and never above ``tol``."""
+    return min(tol, max(_CHORD_MARGIN * tol, _ROUND_OFF))
 
 
 def _chord_converges(history: list[float], tol: float) -> bool:
