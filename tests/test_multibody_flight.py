@@ -249,7 +249,7 @@ SALTED_REAL, SALTED_FREQUENCY = 4e-6, 2.5e-5  # lag and body modes, per rev
 @pytest.mark.parametrize("advance_ratio, omega_h", [(0.2, 0.6), (0.35, 1.2)])
 def test_forward_flight_floquet_with_each_model_s_saltation_agrees(advance_ratio, omega_h):
     # Both models with their own saltation matrices at their own crossings of the same
-    # trajectory: the same crossings (12 and 24: two a revolution for each blade's
+    # trajectory: the same crossings (12 and 18: two a revolution for each blade's
     # quadrature points r < mu) at the same times (measured within 8.9e-16),
     # every exponent within FLIGHT_FLOQUET and the lag and body ones within SALTED_*; and what
     # the saltation adds to the lag collective mode, its own effect, the same in both models

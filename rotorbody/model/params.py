@@ -600,6 +600,8 @@ class RotorBodyParameters:
         (0.0, 0.02)
         """
         _check_index("blade", k, self.n_blades)
+        if not self.blade_overrides and not self.element_overrides:
+            return self  # the same values: no view to build (and validate) again
         own: dict[str, Any] = {n: v for i, n, v in self.blade_overrides if i == k}
         return dataclasses.replace(self, blade_overrides=(), element_overrides=(), **own)
 
@@ -620,6 +622,8 @@ class RotorBodyParameters:
             Element k's parameters, without overrides.
         """
         _check_index("element", k, self.n_elements)
+        if not self.blade_overrides and not self.element_overrides:
+            return self  # the same values: no view to build (and validate) again
         own: dict[str, Any] = {n: v for i, n, v in self.element_overrides if i == k}
         return dataclasses.replace(self, blade_overrides=(), element_overrides=(), **own)
 

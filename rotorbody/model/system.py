@@ -254,7 +254,7 @@ class RotorBodySystem:
         """The blade parameters whose values turn with the blade pitch (none without
         structural flap-lag coupling), found by evaluating each blade's at two pitches."""
         changed: set[str] = set()
-        for k in range(self.n_blades):
+        for k in range(1 if self.params.is_isotropic else self.n_blades):  # (all alike)
             view = self.params.blade(k + 1)
             flat = self.symbol_values(view, self.model)
             pitched = self.symbol_values(view, self.model, 0.3)

@@ -32,6 +32,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
+from rotorbody.multibody.flight import TrajectoryLinearization
+
 __all__ = ["MultibodyJumps", "reverse_flow_jumps"]
 
 SAMPLES = 720  # U_T's samples a revolution, where its sign changes are looked for
@@ -55,6 +57,17 @@ class MultibodyJumps:
         Each segment's sides held, +1 or -1: before the first crossing, then after each.
     matrices : ndarray, (K, 2n, 2n)
         Each crossing's saltation matrix in the shared coordinates x = (q, q').
+
+    Examples
+    --------
+    A revolution without reverse flow has no crossings, and one segment:
+
+    >>> import numpy as np
+    >>> from rotorbody.multibody.saltation import MultibodyJumps
+    >>> modes, matrices = np.ones((1, 3, 8)), np.empty((0, 16, 16))
+    >>> none = MultibodyJumps(np.empty(0), np.empty((0, 2), int), modes, matrices)
+    >>> none.times.size, none.modes.shape
+    (0, (1, 3, 8))
     """
 
     times: np.ndarray
@@ -63,7 +76,9 @@ class MultibodyJumps:
     matrices: np.ndarray
 
 
-def reverse_flow_jumps(linearization, samples: int = SAMPLES) -> MultibodyJumps:
+def reverse_flow_jumps(
+    linearization: TrajectoryLinearization, samples: int = SAMPLES
+) -> MultibodyJumps:
     """The crossings of U_T = 0 along the linearisation's trajectory and their saltation
     matrices (module docstring).
 
@@ -88,16 +103,17 @@ def reverse_flow_jumps(linearization, samples: int = SAMPLES) -> MultibodyJumps:
 
     Examples
     --------
-    :func:`rotorbody.compare.compare_flight_floquet` with ``saltation=True`` builds the
-    linearisation and takes its jumps; at mu = 0.2 there are 12 (two a revolution for each
-    blade's innermost quadrature points, r < mu). A revolution without reverse flow has none:
+    About the propulsive trim at mu = 0.2 (3 blades): two crossings a revolution for each blade's
+    quadrature points inside the reverse-flow circle (r < mu: 0.020 and 0.102), 12 in all:
 
-    >>> import numpy as np
-    >>> from rotorbody.multibody.saltation import MultibodyJumps
-    >>> modes, matrices = np.ones((1, 4, 8)), np.empty((0, 20, 20))
-    >>> none = MultibodyJumps(np.empty(0), np.empty((0, 2), int), modes, matrices)
-    >>> none.times.size, none.modes.shape
-    (0, (1, 4, 8))
+    >>> import rotorbody as rb
+    >>> from rotorbody.compare import flight_linearization
+    >>> from rotorbody.multibody.saltation import reverse_flow_jumps
+    >>> p = rb.RotorBodyParameters(advance_ratio=0.2)
+    >>> trim = rb.analysis.trim(p, "air", ordering="exact", inflow="uniform")
+    >>> jumps = reverse_flow_jumps(flight_linearization(trim))
+    >>> jumps.times.size, jumps.matrices.shape
+    (12, (12, 16, 16))
     """
     if int(samples) != samples or samples < 8:
         raise ValueError(f"samples={samples!r} is invalid: valid range is an integer >= 8")
