@@ -54,7 +54,11 @@ def local_cluster(count: int, dashboard: bool = False):
             host="127.0.0.1",
             dashboard_address="127.0.0.1:0" if dashboard else None,
             scheduler_kwargs={} if dashboard else {"dashboard_address": "127.0.0.1:0"},
-            silence_logs=logging.ERROR,
+            # the worker processes print to this process's stderr: a worker whose heartbeat
+            # meets the scheduler closed by an interrupt logged an ERROR with its traceback
+            # (a clean-clone CI run, SIGTERM); a task's error reaches the client as its
+            # exception, and the run says what happened in one line
+            silence_logs=logging.CRITICAL,
         )
 
 

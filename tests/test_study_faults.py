@@ -691,6 +691,28 @@ def test_a_new_store_on_a_full_filesystem_is_refused_before_its_lock(tmp_path, m
     assert list(tmp_path.iterdir()) == []  # no lock file, no store
 
 
+def _worker_log_levels():
+    import logging
+
+    return [handler.level for handler in logging.getLogger("distributed").handlers]
+
+
+def test_the_local_cluster_s_workers_print_no_error_lines():
+    # The worker processes print to the run's stderr. A worker whose heartbeat met the
+    # scheduler an interrupt had closed logged an ERROR with a traceback after the run's one
+    # line (a clean-clone CI run, the SIGTERM case below, once): their Dask handlers are at
+    # CRITICAL (ERROR before). A task's error reaches the client as its exception
+    import logging
+
+    from distributed import Client
+
+    from rotorbody.engine import local_cluster
+
+    with local_cluster(1) as cluster, Client(cluster) as client:
+        levels = list(client.run(_worker_log_levels).values())
+    assert levels == [[logging.CRITICAL]]
+
+
 @pytest.mark.parametrize("how", ["SIGINT to the group", "SIGTERM"])
 def test_ctrl_c_or_sigterm_stops_with_one_line_and_leaves_no_process(tmp_path, how):
     file = tmp_path / "hover.toml"
