@@ -18,13 +18,15 @@ numerical method did not converge, one line with its diagnostics and what to cha
 
 from __future__ import annotations
 
+import _thread
 import argparse
+import contextlib
 import json
 import signal
 import sys
 import threading
 import warnings
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -821,6 +823,35 @@ def _as_interrupt(signum: int, frame: object) -> None:
     raise KeyboardInterrupt
 
 
+@contextlib.contextmanager
+def _interrupts_kept() -> Iterator[None]:
+    """An interrupt that lands in a finalizer is raised again, in the main thread.
+
+    A signal's KeyboardInterrupt is raised wherever the main thread is. When that is an
+    object's ``__del__`` (a Dask future freed as the run goes on), Python prints it as an
+    exception ignored, and drops it, so the run would go on to its end. Here it is not
+    printed, and ``_thread.interrupt_main`` raises it again in the main thread 10 ms later,
+    from a timer's thread (called from the hook itself it would land in the hook, and be
+    dropped again); should that land in a finalizer too, the hook goes round once more.
+    Other unraisable exceptions go to the hook in force.
+    """
+    previous = sys.unraisablehook
+
+    def hook(unraisable: Any) -> None:
+        if isinstance(unraisable.exc_value, KeyboardInterrupt):
+            again = threading.Timer(0.01, _thread.interrupt_main)
+            again.daemon = True
+            again.start()
+        else:
+            previous(unraisable)
+
+    sys.unraisablehook = hook
+    try:
+        yield
+    finally:
+        sys.unraisablehook = previous
+
+
 def _study(args: argparse.Namespace) -> int:
     """``rotorbody study``: exit status 0 (failed points are recorded, not fatal), 2 with one
     line for a bad study file or store (the store untouched), 4 with one line for a run
@@ -835,7 +866,8 @@ def _study(args: argparse.Namespace) -> int:
     main_thread = threading.current_thread() is threading.main_thread()
     previous = signal.signal(signal.SIGTERM, _as_interrupt) if main_thread else None
     try:
-        return _study_run(args, summary)
+        with _interrupts_kept():
+            return _study_run(args, summary)
     except KeyboardInterrupt:  # a second Ctrl-C while the first's line was made
         print("rotorbody: interrupted: stopped (Ctrl-C or SIGTERM)", file=sys.stderr)
         return EXIT_INTERRUPTED

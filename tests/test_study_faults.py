@@ -691,6 +691,31 @@ def test_a_new_store_on_a_full_filesystem_is_refused_before_its_lock(tmp_path, m
     assert list(tmp_path.iterdir()) == []  # no lock file, no store
 
 
+class _InterruptedWhenFreed:
+    def __del__(self):
+        raise KeyboardInterrupt  # as a signal's, when it lands in a finalizer
+
+
+def test_an_interrupt_a_finalizer_swallowed_is_raised_again():
+    # A clean-clone CI run: the SIGTERM's KeyboardInterrupt landed in a Dask future's
+    # __del__, Python printed it as ignored, and the study ran to its end (exit 0). Within
+    # the study command's guard it is raised again in the main thread, and not printed
+    import gc
+
+    from rotorbody.cli import _interrupts_kept
+
+    caught = False
+    with _interrupts_kept():
+        try:
+            _InterruptedWhenFreed()  # freed at once: its __del__ raises, and is swallowed
+            gc.collect()
+            for _ in range(1000):  # the main thread's next instructions
+                time.sleep(0.001)
+        except KeyboardInterrupt:
+            caught = True
+    assert caught
+
+
 def _worker_log_levels():
     import logging
 
