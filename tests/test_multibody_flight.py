@@ -3,6 +3,7 @@ the analytic model: modes about the hover trim with thrust, loads of the trimmed
 modes in forward flight. Reference: the analytic model (docs/multibody.md).
 """
 
+import numpy as np
 import pytest
 
 from rotorbody.compare import Tolerances
@@ -153,24 +154,16 @@ class _OneSection:
     def __init__(self, d, power=1):
         from types import SimpleNamespace
 
-        import numpy as np
-
         self.d, self.power = d, power
         self.params, self.to_tree = SimpleNamespace(rotor_speed=1.0), np.eye(1)
 
     def state(self, tau):
-        import numpy as np
-
         return np.zeros(1), np.zeros(1), np.zeros(1)
 
     def tangential_velocity(self, tau, q=None, qd=None):
-        import numpy as np
-
         return np.array([[np.sin(tau + self.d) ** self.power + (0.0 if q is None else q[0])]])
 
     def accelerations(self, tau, q, qd, sign):
-        import numpy as np
-
         return np.array([float(sign[0, 0])])
 
 

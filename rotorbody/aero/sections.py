@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from rotorbody.model.params import RotorBodyParameters
+from rotorbody.model.scatter import padded_states
 from rotorbody.model.system import RotorBodySystem
 
 
@@ -61,7 +62,7 @@ class BladeSections:
         psi = np.broadcast_to(psi, (*batch, nb))
         x = []
         for v in (q, qd):  # each coordinate's value per blade, (..., Nb, 1)
-            padded = np.concatenate([v, np.zeros((*v.shape[:-1], 1), dtype=v.dtype)], axis=-1)
+            (padded,) = padded_states(v.shape[:-1], s.n_dofs, v)
             values = padded[..., self._gather, None]  # (..., K, Nb, 1)
             x += [values[..., k, :, :] for k in range(len(self.coordinates))]
         x += [psi[..., None], np.atleast_1d(np.asarray(stations, dtype=float))]

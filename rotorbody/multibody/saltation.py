@@ -124,7 +124,8 @@ def reverse_flow_jumps(
     found = []
     for blade, point in np.ndindex(*u_t.shape[1:]):
         side = sides[:, blade, point]
-        for k in np.flatnonzero(side[:-1] != side[1:]):
+        changes = np.flatnonzero(side[:-1] != side[1:])
+        for k in changes:
 
             def g(t, b=blade, p=point):
                 return float(linearization.tangential_velocity(t)[b, p])
@@ -132,7 +133,7 @@ def reverse_flow_jumps(
             # (a simple root takes about 10 iterations; a grazing one, 100 or more)
             root = brentq(g, taus[k], taus[k + 1], xtol=1e-13, maxiter=400)
             found.append((root, blade, point))
-        if np.count_nonzero(side[:-1] != side[1:]) % 2:
+        if changes.size % 2:
             raise ValueError(
                 f"blade {blade + 1}'s section {point + 1} crosses the reverse-flow boundary an "
                 f"odd number of times on {samples} samples (its U_T at the revolution's end is "
